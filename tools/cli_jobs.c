@@ -53,42 +53,51 @@ typedef struct job_runner {
     void *ctx;
     job_slot *slots;
     size_t finished;   /* slots done, for the progress bar */
+    int waiting;       /* the writer sleeps on ready */
     pthread_mutex_t lock;
     pthread_cond_t ready;
 } job_runner;
 
+/* Takes the next file not yet taken; returns 0 when none is left. */
+static int take_file(job_runner *r, size_t *i)
+{
+    pthread_mutex_lock(&r->lock);
+    *i = r->next < r->n ? r->next++ : r->n;
+    pthread_mutex_unlock(&r->lock);
+    return *i < r->n;
+}
+
+/* File i into its slot (its output in memory). */
+static void do_file(job_runner *r, size_t i)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    int rc;
+    FILE *mem = open_memstream(&buf, &len);
+    if (mem == NULL) {
+        rc = cli_file_error(r->paths[i], 0, "out of memory");
+    } else {
+        rc = r->each(r->paths[i], mem, r->ctx);
+        if (fclose(mem) != 0 && rc == CLI_OK)
+            rc = cli_file_error(r->paths[i], 0, "out of memory");
+    }
+    pthread_mutex_lock(&r->lock);
+    r->slots[i].buf = buf;
+    r->slots[i].len = len;
+    r->slots[i].rc = rc;
+    r->slots[i].done = 1;
+    r->finished++;
+    if (r->waiting) /* only the writer waits, and only at the end */
+        pthread_cond_signal(&r->ready);
+    pthread_mutex_unlock(&r->lock);
+}
+
 static void *job_worker(void *arg)
 {
     job_runner *r = arg;
-    for (;;) {
-        size_t i;
-        char *buf = NULL;
-        size_t len = 0;
-        int rc;
-        FILE *mem;
-
-        pthread_mutex_lock(&r->lock);
-        i = r->next++;
-        pthread_mutex_unlock(&r->lock);
-        if (i >= r->n)
-            break;
-        mem = open_memstream(&buf, &len);
-        if (mem == NULL) {
-            rc = cli_file_error(r->paths[i], 0, "out of memory");
-        } else {
-            rc = r->each(r->paths[i], mem, r->ctx);
-            if (fclose(mem) != 0 && rc == CLI_OK)
-                rc = cli_file_error(r->paths[i], 0, "out of memory");
-        }
-        pthread_mutex_lock(&r->lock);
-        r->slots[i].buf = buf;
-        r->slots[i].len = len;
-        r->slots[i].rc = rc;
-        r->slots[i].done = 1;
-        r->finished++;
-        pthread_cond_broadcast(&r->ready);
-        pthread_mutex_unlock(&r->lock);
-    }
+    size_t i;
+    while (take_file(r, &i))
+        do_file(r, i);
     return NULL;
 }
 
@@ -137,10 +146,40 @@ static void wait_for_slot(job_runner *r, size_t i, progress_bar *bar)
         pthread_mutex_unlock(&r->lock);
         progress_set(bar, finished);
         pthread_mutex_lock(&r->lock);
-        if (!r->slots[i].done && r->finished == finished)
+        if (!r->slots[i].done && r->finished == finished) {
+            r->waiting = 1;
             pthread_cond_wait(&r->ready, &r->lock);
+            r->waiting = 0;
+        }
     }
     pthread_mutex_unlock(&r->lock);
+}
+
+static int slot_done(job_runner *r, size_t i)
+{
+    int done;
+    pthread_mutex_lock(&r->lock);
+    done = r->slots[i].done;
+    pthread_mutex_unlock(&r->lock);
+    return done;
+}
+
+/* Slot i's output to out, in the files' order. */
+static void write_slot(job_runner *r, size_t i, FILE *out, int shared, progress_bar *bar,
+                       int *worst)
+{
+    if (r->slots[i].len > 0) {
+        if (shared)
+            progress_clear(bar);
+        fwrite(r->slots[i].buf, 1, r->slots[i].len, out);
+        if (shared)
+            fflush(out);
+    }
+    free(r->slots[i].buf);
+    r->slots[i].buf = NULL;
+    progress_set(bar, finished_count(r));
+    if (r->slots[i].rc > *worst)
+        *worst = r->slots[i].rc;
 }
 
 int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
@@ -175,24 +214,24 @@ int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
     pthread_cond_init(&r.ready, NULL);
     if (jobs > n)
         jobs = (unsigned)n;
-    for (i = 0; i < jobs; i++)
+    /* jobs - 1 threads; this one works too, writing out each file's output
+     * as soon as every earlier one is out (no thread sits idle waiting) */
+    for (i = 0; i + 1 < jobs; i++)
         if (pthread_create(&threads[started], NULL, job_worker, &r) == 0)
             started++;
-    if (started == 0)
-        job_worker(&r); /* no thread to be had: do them all here */
-    for (i = 0; i < n; i++) {
-        wait_for_slot(&r, i, &bar);
-        if (r.slots[i].len > 0) {
-            if (shared)
-                progress_clear(&bar);
-            fwrite(r.slots[i].buf, 1, r.slots[i].len, out);
-            fflush(out);
-        }
-        free(r.slots[i].buf);
-        progress_set(&bar, finished_count(&r));
-        if (r.slots[i].rc > worst)
-            worst = r.slots[i].rc;
+    for (i = 0;;) {
+        size_t mine;
+        while (i < n && slot_done(&r, i))
+            write_slot(&r, i++, out, shared, &bar, &worst);
+        if (!take_file(&r, &mine))
+            break;
+        do_file(&r, mine);
     }
+    for (; i < n; i++) {
+        wait_for_slot(&r, i, &bar);
+        write_slot(&r, i, out, shared, &bar, &worst);
+    }
+    fflush(out);
     progress_end(&bar);
     for (i = 0; i < started; i++)
         pthread_join(threads[i], NULL);
