@@ -10,6 +10,19 @@
 
 #define C3D_BLOCK 512u
 
+/* Bulk loops over values (scaling, byte swapping) are written plainly and
+ * auto-vectorise.  On x86-64 Linux they are also built for AVX2, chosen at
+ * load time (ifunc), since the x86-64 baseline (SSE2) handles two doubles
+ * an instruction.  AVX2 alone has no FMA: results are bit for bit the same. */
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define C3D_WIDE_VECTORS __attribute__((target_clones("avx2", "default")))
+#endif
+#endif
+#ifndef C3D_WIDE_VECTORS
+#define C3D_WIDE_VECTORS
+#endif
+
 /* ---- allocation (alloc.c) ------------------------------------------------ */
 
 typedef struct c3d_alloc {

@@ -358,6 +358,7 @@ static void one_point(const c3d_codec *c, const uint8_t *r, const point_out *o, 
 
 /* Physical values of one sample row: ((raw - OFFSET) * SCALE) * GEN_SCALE,
  * in double, left to right. */
+C3D_WIDE_VECTORS
 static void phys_row(const float *restrict raw, size_t n, const double *restrict off,
                      const double *restrict sc, double g, double *restrict out) {
     for (size_t i = 0; i < n; i++) out[i] = ((double)raw[i] - off[i]) * sc[i] * g;
@@ -396,6 +397,7 @@ static void phys_rows(const c3d_codec *c, const float *restrict raw, double *res
         phys_row(raw + s * a, a, c->offset, c->ascale, c->gen_scale, out + s * a);
 }
 
+C3D_WIDE_VECTORS
 static void raw_int(const uint8_t *restrict w, size_t n, bool uns, float *restrict raw) {
     if (uns)
         for (size_t i = 0; i < n; i++) raw[i] = (float)(uint16_t)load_i16(w + 2 * i);

@@ -127,6 +127,7 @@ static inline uint32_t dec32(const uint8_t *p) {
     return (u >> 16) | (u << 16);
 }
 
+C3D_WIDE_VECTORS
 static uint32_t dec_array(float *restrict dst, const uint8_t *restrict src, size_t n) {
     uint32_t special = 0;
     for (size_t i = 0; i < n; i++) {
@@ -145,6 +146,16 @@ void c3d__decode_f32_array(float *dst, const uint8_t *src, size_t n, c3d_process
     (void)c3d__decode_f32_check(dst, src, n, proc);
 }
 
+C3D_WIDE_VECTORS
+static void swap_f32_array(float *restrict dst, const uint8_t *restrict src, size_t n) {
+    for (size_t i = 0; i < n; i++) dst[i] = bits_to_float(swap32(load32(src + 4 * i)));
+}
+
+C3D_WIDE_VECTORS
+static void swap_i16_array(int16_t *restrict dst, const uint8_t *restrict src, size_t n) {
+    for (size_t i = 0; i < n; i++) dst[i] = (int16_t)swap16(load16(src + 2 * i));
+}
+
 bool c3d__decode_f32_check(float *restrict dst, const uint8_t *restrict src, size_t n,
                            c3d_processor proc) {
     if (proc == C3D_PROC_DEC) return dec_array(dst, src, n) != 0;
@@ -153,7 +164,7 @@ bool c3d__decode_f32_check(float *restrict dst, const uint8_t *restrict src, siz
         if (n) memcpy(dst, src, n * 4);
         return false;
     }
-    for (size_t i = 0; i < n; i++) dst[i] = bits_to_float(swap32(load32(src + 4 * i)));
+    swap_f32_array(dst, src, n);
     return false;
 }
 
@@ -164,7 +175,7 @@ void c3d__decode_i16_array(int16_t *restrict dst, const uint8_t *restrict src, s
         if (n) memcpy(dst, src, n * 2);
         return;
     }
-    for (size_t i = 0; i < n; i++) dst[i] = (int16_t)swap16(load16(src + 2 * i));
+    swap_i16_array(dst, src, n);
 }
 
 void c3d__encode_bits32_array(uint8_t *restrict dst, const void *restrict src, size_t n,
