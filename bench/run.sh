@@ -53,6 +53,9 @@ while [ $i -lt "$corpus" ]; do
 done
 ls -l "$work/small.c3d" "$work/small-1mb.c3d" "$big" | awk '{print "size", $NF, $5}'
 echo "made_in_s $(( $(date +%s) - t0 ))"
+# the files just written go to disk now, not while the figures are taken
+# (write-back of a gigabyte competes for memory bandwidth and the CPUs)
+sync
 
 section "full decode, each encoding ($mid_frames frames, 200 points, 200 x 4 analog)"
 for enc in intel-float intel-int dec-float dec-int mips-float mips-int; do
@@ -90,6 +93,7 @@ section "saving"
 for enc in intel-int dec-float dec-int mips-float mips-int; do
   "$b/bench_write" "$work/mid-intel-float.c3d" "$enc" "$repeat"
 done
+sync # the saves to a path above
 
 section "c3dtool bench on the large file (the same cases through the CLI)"
 "$tool" bench "$big" --repeat "$repeat"
@@ -102,16 +106,24 @@ section "c3dtool bench on the large file (the same cases through the CLI)"
 "$tool" bench "$big" --repeat "$repeat" --points 100
 "$tool" bench "$big" --repeat "$repeat" --write intel-float
 
-section "corpus of $corpus small files: info and bench with --jobs 1 and 2"
-for jobs in 1 2; do
-  best=
-  for k in 1 2 3; do
-    t0=$(date +%s%N)
-    "$tool" info --jobs $jobs "$work"/corpus/*.c3d > /dev/null
-    t=$(( ($(date +%s%N) - t0) / 1000000 ))
-    [ -z "$best" ] || [ "$t" -lt "$best" ] && best=$t
+section "corpus of $corpus small files: the many-file commands with --jobs 1 and 2"
+# best of 5, the two job counts taken in turn (the VM's speed drifts)
+for cmd in info audit params events; do
+  best1= best2=
+  for k in 1 2 3 4 5; do
+    for jobs in 1 2; do
+      t0=$(date +%s%N)
+      "$tool" $cmd --jobs $jobs "$work"/corpus/*.c3d > /dev/null
+      t=$(( ($(date +%s%N) - t0) / 1000000 ))
+      if [ $jobs = 1 ]; then
+        { [ -z "$best1" ] || [ "$t" -lt "$best1" ]; } && best1=$t
+      else
+        { [ -z "$best2" ] || [ "$t" -lt "$best2" ]; } && best2=$t
+      fi
+    done
   done
-  echo "info_jobs_${jobs}_ms $best"
+  echo "${cmd}_jobs_1_ms $best1"
+  echo "${cmd}_jobs_2_ms $best2"
 done
 for jobs in 1 2; do
   t0=$(date +%s%N)

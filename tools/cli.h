@@ -278,5 +278,12 @@ int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs, cli_job_fn e
 int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
                     cli_job_fn each, void *ctx, FILE *out, const char *label,
                     int quiet);
+/* A command's FILE... arguments through cli_run_jobs_ex, with its --jobs
+ * and --quiet options; the bar is labelled with the command's name. */
+int cli_each_file(const cli_parsed *args, cli_job_fn each, void *ctx, FILE *out,
+                  const char *label);
+/* "file: PATH" on a line of its own: what starts each file's text output
+ * when a command is given several files. */
+void cli_file_heading(FILE *out, const char *path);
 
 #endif /* C3DTOOL_CLI_H */

@@ -77,7 +77,9 @@ static void do_file(job_runner *r, size_t i)
     if (mem == NULL) {
         rc = cli_file_error(r->paths[i], 0, "out of memory");
     } else {
+        flockfile(mem); /* its own: every character written without a lock's atomics */
         rc = r->each(r->paths[i], mem, r->ctx);
+        funlockfile(mem);
         if (fclose(mem) != 0 && rc == CLI_OK)
             rc = cli_file_error(r->paths[i], 0, "out of memory");
     }
@@ -239,6 +241,25 @@ int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
     pthread_mutex_destroy(&r.lock);
     free(r.slots);
     return worst;
+}
+
+int cli_each_file(const cli_parsed *args, cli_job_fn each, void *ctx, FILE *out,
+                  const char *label)
+{
+    unsigned jobs;
+    if (cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK)
+        return CLI_USAGE;
+    if (args->npositional > 1)
+        cli_reuse_freed_memory();
+    return cli_run_jobs_ex((const char *const *)args->positional, args->npositional, jobs,
+                           each, ctx, out, label, cli_value(args, "--quiet") != NULL);
+}
+
+void cli_file_heading(FILE *out, const char *path)
+{
+    fputs("file: ", out);
+    text_one_line(out, path);
+    fputc('\n', out);
 }
 
 int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs, cli_job_fn each,

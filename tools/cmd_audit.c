@@ -5,7 +5,7 @@
 #include <string.h>
 
 static const char audit_help[] =
-    "Usage: c3dtool audit FILE [--json]\n"
+    "Usage: c3dtool audit FILE... [--json] [--jobs N] [--quiet]\n"
     "\n"
     "Audit the analog scaling of FILE (c3d_audit): pre-scaled data,\n"
     "quantisation grids, recoverable raw counts, known GEN_SCALE values,\n"
@@ -24,9 +24,18 @@ static const char audit_help[] =
     "  --json   a JSON list of objects {\"channel\": N or null, \"code\":\n"
     "           \"CODE\", \"message\": \"...\", NAME: number, ...}, one per\n"
     "           finding, in the same order; NAME are the finding's values\n"
-    "           (e.g. \"samples\", \"step\"), non-finite numbers null.\n";
+    "           (e.g. \"samples\", \"step\"), non-finite numbers null.\n"
+    "  --jobs N  with several files, read N at a time (the output keeps\n"
+    "            the files' order).\n"
+    "  --quiet   no progress bar (one is shown on stderr over several files\n"
+    "            when stderr is a terminal).\n"
+    "With several files each file's text starts with a line 'file: PATH';\n"
+    "with --json each file is one line, {\"file\": PATH, \"findings\": [...]}.\n"
+    "The exit status is 1 if any file could not be read.\n";
 
-static const cli_option audit_options[] = { { "--json", 0 } };
+static const cli_option audit_options[] = {
+    { "--json", 0 }, { "--jobs", 1 }, { "--quiet", 0 }
+};
 
 /* Sort key: file-level findings (-1) first, then by channel; the library's
  * order is kept among equal keys. */
@@ -49,13 +58,22 @@ static int reserved_key(const char *name)
            strcmp(name, "message") == 0;
 }
 
-static void print_json(FILE *out, const ordered *list, size_t n)
+/* The list; with path (several files) on one line as {"file", "findings"}. */
+static void print_json(FILE *out, const ordered *list, size_t n, const char *path)
 {
     size_t i, k;
+    if (path != NULL) {
+        fputs("{\"file\":", out);
+        json_string(out, path);
+        fputs(",\"findings\":", out);
+    }
     fputc('[', out);
     for (i = 0; i < n; i++) {
         const c3d_finding *x = list[i].finding;
-        fputs(i ? ",\n" : "\n", out);
+        if (path != NULL)
+            fputs(i ? "," : "", out);
+        else
+            fputs(i ? ",\n" : "\n", out);
         fputs("{\"channel\":", out);
         if (x->channel < 0)
             fputs("null", out);
@@ -75,7 +93,10 @@ static void print_json(FILE *out, const ordered *list, size_t n)
         }
         fputc('}', out);
     }
-    fputs(n ? "\n]\n" : "]\n", out);
+    if (path != NULL)
+        fputs("]}\n", out);
+    else
+        fputs(n ? "\n]\n" : "]\n", out);
 }
 
 static void print_text(FILE *out, const c3d_file *file, const ordered *list,
@@ -105,9 +126,14 @@ static void print_text(FILE *out, const c3d_file *file, const ordered *list,
     }
 }
 
-static int run_audit(const cli_parsed *args, FILE *out)
+typedef struct audit_ctx {
+    int json;
+    int several; /* say which file each output is of */
+} audit_ctx;
+
+static int audit_file(const char *path, FILE *out, void *vctx)
 {
-    const char *path = args->positional[0];
+    const audit_ctx *ctx = vctx;
     c3d_file *file;
     c3d_finding *findings = NULL;
     ordered *list;
@@ -132,18 +158,29 @@ static int run_audit(const cli_parsed *args, FILE *out)
         list[i].position = i;
     }
     qsort(list, n, sizeof *list, compare_findings);
-    if (cli_value(args, "--json"))
-        print_json(out, list, n);
-    else
+    if (ctx->json) {
+        print_json(out, list, n, ctx->several ? path : NULL);
+    } else {
+        if (ctx->several)
+            cli_file_heading(out, path);
         print_text(out, file, list, n);
+    }
     free(list);
     c3d_free(file, findings);
     c3d_close(file);
     return CLI_OK;
 }
 
+static int run_audit(const cli_parsed *args, FILE *out)
+{
+    audit_ctx ctx;
+    ctx.json = cli_value(args, "--json") != NULL;
+    ctx.several = args->npositional > 1;
+    return cli_each_file(args, audit_file, &ctx, out, "audit");
+}
+
 const cli_command cmd_audit = {
     "audit", "audit the analog scaling (findings per file and channel)",
     audit_help, audit_options,
-    sizeof audit_options / sizeof audit_options[0], 1, 1, run_audit
+    sizeof audit_options / sizeof audit_options[0], 1, CLI_UNLIMITED, run_audit
 };

@@ -7,7 +7,7 @@
 #include <string.h>
 
 static const char events_help[] =
-    "Usage: c3dtool events FILE\n"
+    "Usage: c3dtool events FILE... [--jobs N] [--quiet]\n"
     "       c3dtool events FILE [--add LABEL@TIME[:CONTEXT]]...\n"
     "                           [--remove LABEL]... -o OUT\n"
     "\n"
@@ -15,6 +15,13 @@ static const char events_help[] =
     "  source,label,context,time,frame,description\n"
     "source is 'header' (header block events) or 'event' (EVENT group);\n"
     "time is in seconds as stored; frame is in the file's own numbering.\n"
+    "With several files one table of them all, in the files' order, with a\n"
+    "first column more:\n"
+    "  file,source,label,context,time,frame,description\n"
+    "  --jobs N  with several files, read N at a time\n"
+    "  --quiet   no progress bar (one is shown on stderr over several files\n"
+    "            when stderr is a terminal)\n"
+    "The exit status is 1 if any file could not be read.\n"
     "\n"
     "With them, write FILE with its events edited to OUT (OUT may be FILE;\n"
     "the save is atomic) and print nothing:\n"
@@ -27,10 +34,11 @@ static const char events_help[] =
     "                             capture), with CONTEXT (e.g. Left, Right,\n"
     "                             General; empty if not given).  LABEL ends\n"
     "                             at the last '@'.\n"
-    "  -o OUT                     the file to write (required).\n";
+    "  -o OUT                     the file to write (required).\n"
+    "Editing takes one FILE.\n";
 
 static const cli_option events_options[] = {
-    { "--add", 1 }, { "--remove", 1 }, { "-o", 1 }
+    { "--add", 1 }, { "--remove", 1 }, { "-o", 1 }, { "--jobs", 1 }, { "--quiet", 0 }
 };
 
 /* "LABEL@TIME[:CONTEXT]" split in place into a copy; 0 on success. */
@@ -153,21 +161,19 @@ static int edit_events(const cli_parsed *args)
     return rc;
 }
 
-static int run_events(const cli_parsed *args, FILE *out)
+/* One file's events as CSV rows; with several files each row starts with
+ * the file's path. */
+static int events_file(const char *path, FILE *out, void *vctx)
 {
-    const char *path = args->positional[0];
+    const int *several = vctx;
     c3d_file *file;
     size_t i, n;
 
-    if (cli_count(args, "--add") || cli_count(args, "--remove"))
-        return edit_events(args);
-    if (cli_value(args, "-o") != NULL)
-        return cli_usage_error("events -o needs --add or --remove");
-
     if (cli_open(path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
         return CLI_FAIL;
+    if (!*several) /* (several files: one header above them all) */
+        fputs("source,label,context,time,frame,description\n", out);
     n = c3d_event_count(file);
-    fputs("source,label,context,time,frame,description\n", out);
     for (i = 0; i < n; i++) {
         c3d_event e;
         c3d_status st = c3d_event_at(file, i, &e);
@@ -176,6 +182,10 @@ static int run_events(const cli_parsed *args, FILE *out)
                                     c3d_strerror(st));
             c3d_close(file);
             return rc;
+        }
+        if (*several) {
+            csv_field(out, path, NULL);
+            fputc(',', out);
         }
         fputs(e.source == C3D_EVENT_HEADER ? "header," : "event,", out);
         csv_field(out, e.label, NULL);
@@ -191,8 +201,28 @@ static int run_events(const cli_parsed *args, FILE *out)
     return CLI_OK;
 }
 
+static int run_events(const cli_parsed *args, FILE *out)
+{
+    int several = args->npositional > 1;
+    unsigned jobs;
+
+    if (cli_count(args, "--add") || cli_count(args, "--remove")) {
+        if (several)
+            return cli_usage_error("events --add/--remove edits one FILE, not %zu",
+                                   args->npositional);
+        return edit_events(args);
+    }
+    if (cli_value(args, "-o") != NULL)
+        return cli_usage_error("events -o needs --add or --remove");
+    if (cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK)
+        return CLI_USAGE; /* before the table's first line */
+    if (several)
+        fputs("file,source,label,context,time,frame,description\n", out);
+    return cli_each_file(args, events_file, &several, out, "events");
+}
+
 const cli_command cmd_events = {
     "events", "events as CSV; --add/--remove -o OUT edits them",
     events_help, events_options,
-    sizeof events_options / sizeof events_options[0], 1, 1, run_events
+    sizeof events_options / sizeof events_options[0], 1, CLI_UNLIMITED, run_events
 };

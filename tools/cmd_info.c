@@ -108,11 +108,8 @@ static void print_text(FILE *out, const c3d_file *file, const info_field *f,
                        const char *path)
 {
     size_t i, n = c3d_diagnostic_count(file);
-    if (path != NULL) {
-        fputs("file: ", out);
-        text_one_line(out, path);
-        fputc('\n', out);
-    }
+    if (path != NULL)
+        cli_file_heading(out, path);
     for (i = 0; i < NFIELDS; i++) {
         fprintf(out, "%s: ", f[i].key);
         if (f[i].kind == F_STRING)
@@ -207,17 +204,9 @@ static int info_file(const char *path, FILE *out, void *vctx)
 static int run_info(const cli_parsed *args, FILE *out)
 {
     info_ctx ctx;
-    unsigned jobs;
-
-    if (cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK)
-        return CLI_USAGE;
     ctx.json = cli_value(args, "--json") != NULL;
     ctx.label = args->npositional > 1;
-    if (ctx.label)
-        cli_reuse_freed_memory();
-    return cli_run_jobs_ex((const char *const *)args->positional, args->npositional,
-                           jobs, info_file, &ctx, out, "info",
-                           cli_value(args, "--quiet") != NULL);
+    return cli_each_file(args, info_file, &ctx, out, "info");
 }
 
 const cli_command cmd_info = {

@@ -5,7 +5,7 @@
 #include <string.h>
 
 static const char params_help[] =
-    "Usage: c3dtool params FILE [--json]\n"
+    "Usage: c3dtool params FILE... [--json] [--jobs N] [--quiet]\n"
     "\n"
     "List every group and parameter in file order.  Text form, one line each:\n"
     "  GROUP group locked|unlocked \"DESCRIPTION\"\n"
@@ -19,7 +19,15 @@ static const char params_help[] =
     "           parameter name, group, parameter, group_id, type,\n"
     "           dimensions, locked, description, offset, values.  Bytes\n"
     "           that are not UTF-8 are read as Latin-1 and written as\n"
-    "           \\u00XX.\n";
+    "           \\u00XX.\n"
+    "  --jobs N  with several files, read N at a time (the output keeps\n"
+    "            the files' order).\n"
+    "  --quiet   no progress bar (one is shown on stderr over several files\n"
+    "            when stderr is a terminal).\n"
+    "With several files each file's text starts with a line 'file: PATH';\n"
+    "with --json each file is one line, {\"file\": PATH, \"groups\": [...],\n"
+    "\"parameters\": [...]}.  The exit status is 1 if any file could not be\n"
+    "read.\n";
 
 static const char get_help[] =
     "Usage: c3dtool get FILE GROUP:PARAM\n"
@@ -28,7 +36,9 @@ static const char get_help[] =
     "numbers with %.9g.  The name is matched case-insensitively.  An\n"
     "unknown parameter is an error (status 1).\n";
 
-static const cli_option params_options[] = { { "--json", 0 } };
+static const cli_option params_options[] = {
+    { "--json", 0 }, { "--jobs", 1 }, { "--quiet", 0 }
+};
 
 /* "GROUP:PARAM", or "#ID:PARAM" for an orphan parameter. */
 static void print_param_name(FILE *out, const c3d_param *p, int json)
@@ -157,33 +167,58 @@ static void json_param(FILE *out, const c3d_param *p)
     fputs("]}", out);
 }
 
-static void print_json(FILE *out, const c3d_file *file)
+/* The object; with path (several files) on one line, "file" first. */
+static void print_json(FILE *out, const c3d_file *file, const char *path)
 {
     size_t i, ng = c3d_group_count(file), np = c3d_param_count(file);
-    fputs("{\"groups\":[", out);
+    const char *first = path ? "" : "\n", *next = path ? "," : ",\n";
+    fputc('{', out);
+    if (path != NULL) {
+        fputs("\"file\":", out);
+        json_string(out, path);
+        fputc(',', out);
+    }
+    fputs("\"groups\":[", out);
     for (i = 0; i < ng; i++) {
-        fputs(i ? ",\n" : "\n", out);
+        fputs(i ? next : first, out);
         json_group(out, c3d_group_at(file, i));
     }
-    fputs("],\n\"parameters\":[", out);
+    fputs(path ? "],\"parameters\":[" : "],\n\"parameters\":[", out);
     for (i = 0; i < np; i++) {
-        fputs(i ? ",\n" : "\n", out);
+        fputs(i ? next : first, out);
         json_param(out, c3d_param_at(file, i));
     }
     fputs("]}\n", out);
 }
 
-static int run_params(const cli_parsed *args, FILE *out)
+typedef struct params_ctx {
+    int json;
+    int several; /* say which file each output is of */
+} params_ctx;
+
+static int params_file(const char *path, FILE *out, void *vctx)
 {
+    const params_ctx *ctx = vctx;
     c3d_file *file;
-    if (cli_open(args->positional[0], C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
+    if (cli_open(path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
         return CLI_FAIL;
-    if (cli_value(args, "--json"))
-        print_json(out, file);
-    else
+    if (ctx->json) {
+        print_json(out, file, ctx->several ? path : NULL);
+    } else {
+        if (ctx->several)
+            cli_file_heading(out, path);
         print_text(out, file);
+    }
     c3d_close(file);
     return CLI_OK;
+}
+
+static int run_params(const cli_parsed *args, FILE *out)
+{
+    params_ctx ctx;
+    ctx.json = cli_value(args, "--json") != NULL;
+    ctx.several = args->npositional > 1;
+    return cli_each_file(args, params_file, &ctx, out, "params");
 }
 
 static int run_get(const cli_parsed *args, FILE *out)
@@ -217,7 +252,7 @@ static int run_get(const cli_parsed *args, FILE *out)
 const cli_command cmd_params = {
     "params", "every group and parameter in file order",
     params_help, params_options,
-    sizeof params_options / sizeof params_options[0], 1, 1, run_params
+    sizeof params_options / sizeof params_options[0], 1, CLI_UNLIMITED, run_params
 };
 
 const cli_command cmd_get = {

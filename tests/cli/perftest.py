@@ -15,7 +15,15 @@ info  : several files give each file's own output after a 'file:' line
         (text) or one JSON object per line with "file" first; --jobs N
         gives the same bytes as --jobs 1; a bad file among them gives its
         error line and status 1 while the others are still printed.
+audit, params : the same rules as info for several files (JSON: audit's
+        list under "findings", params' object with "file" first).
+events : several files make one CSV table with a first column 'file'
+        (quoted where the path needs it) whose rows are each file's own;
+        editing (--add/--remove) with several files is a usage error.
 """
+
+import csv
+import io
 
 import json
 import os
@@ -238,6 +246,85 @@ def test_info_many(tool, work, files):
         fail('info --jobs many: status %d' % rc)
 
 
+def json_lines(tool, args, n):
+    out = expect_ok(tool, args)
+    lines = out.splitlines()
+    if len(lines) != n:
+        fail('c3dtool %s: %d lines for %d files' % (' '.join(args), len(lines), n))
+        return []
+    return [json.loads(line) for line in lines]
+
+
+def test_many_as_info(tool, cmd, names, key):
+    """audit/params: several files as info gives them, text and JSON."""
+    singles = [expect_ok(tool, [cmd, p]) for p in names]
+    want = ''.join('file: %s\n%s' % (p, s) for p, s in zip(names, singles))
+    for jobs in ('1', '2', '3'):
+        if expect_ok(tool, [cmd] + names + ['--jobs', jobs]) != want:
+            fail('%s %d files --jobs %s differs from the single runs' % (cmd, len(names), jobs))
+    jsingles = [json.loads(expect_ok(tool, [cmd, '--json', p])) for p in names]
+    for jobs in ('1', '2'):
+        objs = json_lines(tool, [cmd, '--json', '--jobs', jobs] + names, len(names))
+        for p, obj, single in zip(names, objs, jsingles):
+            if list(obj)[0] != 'file' or obj.pop('file') != p:
+                fail('%s --json: "file" is not first or not %s' % (cmd, p))
+            got = obj.get(key) if key else obj
+            if (key and list(obj) != [key]) or got != single:
+                fail('%s --json --jobs %s: the object for %s differs' % (cmd, jobs, p))
+    bad = names[-1] + '.missing.c3d'
+    rc, out, err = run(tool, [cmd, names[0], bad, names[1], '--jobs', '2'])
+    lines = err.splitlines()
+    if rc != 1 or len(lines) != 1 or not lines[0].startswith('c3dtool: %s: ' % bad):
+        fail('%s with a missing file: status %d, stderr %r' % (cmd, rc, err))
+    if out != 'file: %s\n%sfile: %s\n%s' % (names[0], singles[0], names[1], singles[1]):
+        fail('%s with a missing file: the good files\' output differs' % cmd)
+    rc, _, _ = run(tool, [cmd, names[0], names[1], '--jobs', '0'])
+    if rc != 2:
+        fail('%s --jobs 0: status %d' % (cmd, rc))
+
+
+def csv_rows(text):
+    return list(csv.reader(io.StringIO(text)))
+
+
+def test_events_many(tool, work, names):
+    # events to list: one with a comma in a label, one file with a comma in
+    # its name (the file column is quoted), one without events
+    made = []
+    for k, p in enumerate(names[:2]):
+        out = os.path.join(work, 'ev,%d.c3d' % k if k else 'ev%d.c3d' % k)
+        expect_ok(tool, ['events', p, '--add', 'Foot Strike@0.5:Left',
+                         '--add', 'Toe, Off@%d.25:Right' % (k + 1), '-o', out])
+        made.append(out)
+    paths = made + [names[2]]
+    singles = [csv_rows(expect_ok(tool, ['events', p])) for p in paths]
+    head = ['source', 'label', 'context', 'time', 'frame', 'description']
+    for p, rows in zip(paths, singles):
+        if not rows or rows[0] != head:
+            fail('events %s: header %r' % (p, rows[:1]))
+    if len(singles[0]) < 3:
+        fail('events: the added events are missing: %r' % singles[0])
+    want = [['file'] + head] + [[p] + r for p, rows in zip(paths, singles) for r in rows[1:]]
+    for jobs in ('1', '2', '3'):
+        text = expect_ok(tool, ['events'] + paths + ['--jobs', jobs])
+        if not text.startswith('file,source,label,context,time,frame,description\n'):
+            fail('events several files: first line %r' % text.split('\n')[0])
+        if csv_rows(text) != want:
+            fail('events %d files --jobs %s: rows differ from the single runs' % (len(paths), jobs))
+    if '"%s"' % made[1] not in expect_ok(tool, ['events'] + paths):
+        fail('events: the path with a comma is not quoted')
+    rc, out, err = run(tool, ['events', paths[0], paths[0] + '.missing', '--jobs', '2'])
+    if rc != 1 or len(err.splitlines()) != 1 or csv_rows(out) != want[:len(singles[0])]:
+        fail('events with a missing file: status %d, stderr %r' % (rc, err))
+    rc, _, err = run(tool, ['events', paths[0], paths[1], '--add', 'X@1', '-o',
+                            os.path.join(work, 'never.c3d')])
+    if rc != 2 or os.path.exists(os.path.join(work, 'never.c3d')):
+        fail('events --add with two files: status %d (wanted 2), stderr %r' % (rc, err))
+    rc, out, _ = run(tool, ['events', paths[0], '--jobs', 'x'])
+    if rc != 2 or out:
+        fail('events --jobs x: status %d, stdout %r' % (rc, out))
+
+
 def main():
     if len(sys.argv) != 3:
         print(__doc__)
@@ -248,6 +335,10 @@ def main():
     files = test_synth(tool, work)
     test_bench(tool, work, files)
     test_info_many(tool, work, files)
+    names = [files[k] for k in sorted(files)]
+    test_many_as_info(tool, 'audit', names, 'findings')
+    test_many_as_info(tool, 'params', names, None)
+    test_events_many(tool, work, names)
     if failures:
         print('%d failure(s)' % len(failures))
         return 1
