@@ -413,6 +413,18 @@ static float one_sample(const c3d_codec *c, const uint8_t *p) {
 
 /* ---- frames --------------------------------------------------------------------- */
 
+/* Frames in memory far larger than the caches (an open from memory): the
+ * frame after next is fetched while this one decodes; the hardware's own
+ * prefetch, following the input and five output streams, falls behind. */
+static inline void prefetch_frame(const uint8_t *frame, size_t len) {
+#if defined(__GNUC__)
+    for (size_t o = 0; o < len; o += 64) __builtin_prefetch(frame + o);
+#else
+    (void)frame;
+    (void)len;
+#endif
+}
+
 void c3d__frame_span(const c3d_codec *c, const c3d_frames_dst *d, size_t *lo, size_t *hi) {
     size_t a = SIZE_MAX, b = 0, rec = 4 * c->word;
     bool pts = (d->xyz || d->residual || d->cameras || d->word4) && c->points &&
@@ -465,6 +477,8 @@ void c3d__decode_frames(const c3d_codec *c, const uint8_t *bytes, size_t n, size
     for (size_t k = 0; k < n; k++) {
         const uint8_t *fb = bytes + k * stride;
         bool irregular = false;
+        /* (k + 3 < n: the bytes up to the next frame's start are the caller's) */
+        if (k + 3 < n && !d->points && !d->channels) prefetch_frame(bytes + (k + 2) * stride, stride);
         if (pts) {
             /* arrays the caller did not ask for go to scratch, row after row */
             point_out o = {d->xyz ? d->xyz + 3 * k * np : m.xyz,
