@@ -138,6 +138,29 @@ c3d_status c3d_open_io(c3d_file **out, const c3d_io *io,
 /* Frees the handle and everything it owns.  c3d_close(NULL) does nothing. */
 void c3d_close(c3d_file *file);
 
+/* A pool for opening many files one after another.  An open allocates the
+ * decoded arrays (about twice the file's size for float files); the system
+ * hands that memory out as zeroed pages, which costs about as much as the
+ * decoding itself.  With c3d_open_options.allocator = c3d_pool_allocator(p)
+ * the large blocks (1 MiB and more) a c3d_close frees are kept and given to
+ * the next open that fits them (a block of n to 2n bytes for n); smaller
+ * ones go to malloc.  At most max_bytes of free blocks are kept (0: 1 GiB;
+ * the oldest go first).  One pool may serve handles on several threads.
+ * c3d_pool_free releases the kept blocks; blocks of handles still open are
+ * released when they close, the pool itself with the last of them. */
+typedef struct c3d_pool c3d_pool;
+typedef struct c3d_pool_stats {
+    uint64_t reused;        /* large blocks handed out again              */
+    uint64_t allocated;     /* large blocks taken from the system         */
+    size_t kept_blocks;     /* free large blocks kept now                 */
+    size_t kept_bytes;      /* ... and their bytes                        */
+    size_t outstanding;     /* blocks of any size handed out, not freed   */
+} c3d_pool_stats;
+c3d_pool *c3d_pool_new(size_t max_bytes);            /* NULL: out of memory */
+const c3d_allocator *c3d_pool_allocator(c3d_pool *pool); /* NULL for NULL */
+void c3d_pool_get_stats(c3d_pool *pool, c3d_pool_stats *out);
+void c3d_pool_free(c3d_pool *pool);                  /* NULL: nothing       */
+
 /* ------------------------------------------------------------------------ */
 /* File summary                                                             */
 /* ------------------------------------------------------------------------ */

@@ -115,3 +115,5 @@ foreach(t test_stream test_threads)
   c3d_add_test(${t})
   set_tests_properties(${t} PROPERTIES TIMEOUT 900)
 endforeach()
+# c3d_pool: reuse, fit, limit, freed under open handles, two threads.
+c3d_add_test(test_pool)

@@ -56,11 +56,11 @@ static const char bench_help[] =
     "               first, not timed) or io (c3d_io callbacks on a file\n"
     "               descriptor)\n"
     "  --threads T  c3d_open_options.threads for full and write\n"
-    "  --reuse      open with an allocator that keeps the blocks of 2 MiB\n"
-    "               and more a close frees and hands them out again: the\n"
-    "               decoder's own speed, without the system zeroing fresh\n"
-    "               memory for every open (alloc reuse; default: the\n"
-    "               library's allocator, alloc default)\n"
+    "  --reuse      open through a c3d_pool: the blocks of 1 MiB and more\n"
+    "               a close frees are handed to the next open, so the\n"
+    "               decoder's own speed is measured, without the system\n"
+    "               zeroing fresh memory for every open (alloc reuse;\n"
+    "               default: the library's allocator, alloc default)\n"
     "  --jobs N     bench N files at a time (output in the files' order)\n"
     "  --quiet      no progress bar (one is shown on stderr over several\n"
     "               files when stderr is a terminal)\n";
@@ -152,86 +152,6 @@ static void *big_alloc(size_t n)
     (void)madvise(p, whole, MADV_HUGEPAGE);
 #endif
     return p;
-}
-
-/* ---- an allocator that hands freed large blocks out again ---------------- */
-
-#define POOL_MIN ((size_t)2 << 20)
-#define POOL_SLOTS 64
-
-typedef struct pool_block {
-    void *p;
-    size_t n;
-    int used;
-} pool_block;
-
-typedef struct pool {
-    pool_block b[POOL_SLOTS];
-    size_t count;
-} pool;
-
-static void *pool_malloc(void *ctx, size_t n)
-{
-    pool *pl = ctx;
-    size_t i;
-    void *p;
-    if (n < POOL_MIN)
-        return malloc(n);
-    for (i = 0; i < pl->count; i++)
-        if (!pl->b[i].used && pl->b[i].n == n) {
-            pl->b[i].used = 1;
-            return pl->b[i].p;
-        }
-    p = big_alloc(n);
-    if (p != NULL && pl->count < POOL_SLOTS) {
-        pl->b[pl->count].p = p;
-        pl->b[pl->count].n = n;
-        pl->b[pl->count].used = 1;
-        pl->count++;
-    }
-    return p;
-}
-
-static pool_block *pool_find(pool *pl, const void *p)
-{
-    size_t i;
-    for (i = 0; i < pl->count; i++)
-        if (pl->b[i].p == p)
-            return &pl->b[i];
-    return NULL;
-}
-
-static void pool_free(void *ctx, void *p)
-{
-    pool_block *b = pool_find(ctx, p);
-    if (b != NULL)
-        b->used = 0;
-    else
-        free(p);
-}
-
-static void *pool_realloc(void *ctx, void *p, size_t n)
-{
-    pool_block *b = p ? pool_find(ctx, p) : NULL;
-    void *q;
-    if (p == NULL)
-        return pool_malloc(ctx, n);
-    if (b == NULL)
-        return realloc(p, n); /* not pooled (its size is not known here) */
-    q = pool_malloc(ctx, n);
-    if (q == NULL)
-        return NULL;
-    memcpy(q, p, b->n < n ? b->n : n);
-    b->used = 0;
-    return q;
-}
-
-static void pool_release(pool *pl)
-{
-    size_t i;
-    for (i = 0; i < pl->count; i++)
-        free(pl->b[i].p);
-    pl->count = 0;
 }
 
 /* ---- c3d_io over a file descriptor ------------------------------------ */
@@ -537,18 +457,20 @@ static int bench_file(const char *path, FILE *out, void *ctx)
     int rc = CLI_OK;
     char mode[64];
 
-    pool pl;
-    c3d_allocator pa = {pool_malloc, pool_realloc, pool_free, &pl};
+    c3d_pool *pl = NULL;
     memset(&b, 0, sizeof b);
-    memset(&pl, 0, sizeof pl);
     b.path = path;
     b.o = o;
     b.mem = &mem;
-    b.alloc = o->reuse ? &pa : NULL;
     if (stat(path, &sb) != 0)
         return cli_file_error(path, 0, "cannot open: %s", strerror(errno));
     if (o->door == D_MEMORY && load_file(path, &mem) != CLI_OK)
         return CLI_FAIL;
+    if (o->reuse && (pl = c3d_pool_new(0)) == NULL) {
+        free(mem.bytes);
+        return cli_file_error(path, 0, "out of memory");
+    }
+    b.alloc = c3d_pool_allocator(pl);
     if (o->mode == M_SUBSET)
         rc = resolve_subset(&b);
     if (rc == CLI_OK && o->mode == M_WRITE)
@@ -561,7 +483,7 @@ static int bench_file(const char *path, FILE *out, void *ctx)
     }
     peak = peak_bytes();
     c3d_close(b.opened);
-    pool_release(&pl);
+    c3d_pool_free(pl);
     free(b.points);
     free(b.channels);
     if (rc != CLI_OK) {
