@@ -32,7 +32,7 @@ from . import _libc3d
 __all__ = [
     "open", "new", "File", "C3DError", "Event", "Diagnostic", "Finding", "Parameter",
     "Group", "Params", "Plate", "IntAnalogPlan", "ChannelScaling", "C3D_VERSION",
-    "strerror", "status_name", "diag_name", "audit_name",
+    "strerror", "status_name", "diag_name", "audit_name", "Pool",
 ]
 
 C3D_VERSION = _libc3d.C3D_VERSION
@@ -41,6 +41,10 @@ strerror = _libc3d.strerror
 status_name = _libc3d.status_name
 diag_name = _libc3d.diag_name
 audit_name = _libc3d.audit_name
+# Pool(max_bytes=0): for many files opened in turn, open(..., pool=p) decodes
+# into the arrays of files already freed (c3d_pool); p.stats() says how many
+# blocks were reused.
+Pool = _libc3d.Pool
 
 # Status codes (c3d_status): OK, ERR_INVALID_ARG, ERR_IO, ... ERR_INEXACT
 for _name in dir(_libc3d):
@@ -453,16 +457,18 @@ class File(_libc3d.File):
         self.cut_frames(first_frame - self.first_frame, last_frame - first_frame + 1)
 
 
-def open(source, *, params_only=False, strict=False):
+def open(source, *, params_only=False, strict=False, pool=None):
     """Open a C3D file: a path (str or os.PathLike), bytes-like data, or a
     binary file object (read whole).  params_only: header and parameters
-    only (no data arrays); strict: refuse any deviation from the spec.
+    only (no data arrays); strict: refuse any deviation from the spec;
+    pool: a Pool whose kept arrays the file decodes into (for many files
+    opened in turn; the file's arrays go back to it when it is freed).
     Raises C3DError."""
     if isinstance(source, (bytes, bytearray, memoryview)):
-        return File._open_memory(source, params_only, strict)
+        return File._open_memory(source, params_only, strict, pool)
     if hasattr(source, "read"):
-        return File._open_memory(source.read(), params_only, strict)
-    return File._open_path(os.fspath(source), params_only, strict)
+        return File._open_memory(source.read(), params_only, strict, pool)
+    return File._open_path(os.fspath(source), params_only, strict, pool)
 
 
 def new(point_rate, samples_per_frame=0, *, processor=None, storage=None, gen_scale=0.0,

@@ -438,7 +438,8 @@ PyMODINIT_FUNC PyInit__libc3d(void)
     import_array();
     if (assemble_methods() < 0)
         return NULL;
-    if (PyType_Ready(&pyc3d_FileType) < 0 || PyType_Ready(&pyc3d_OwnerType) < 0)
+    if (PyType_Ready(&pyc3d_FileType) < 0 || PyType_Ready(&pyc3d_OwnerType) < 0 ||
+        PyType_Ready(&pyc3d_PoolType) < 0)
         return NULL;
     PyObject *m = PyModule_Create(&moduledef);
     if (m == NULL)
@@ -453,7 +454,8 @@ PyMODINIT_FUNC PyInit__libc3d(void)
         goto fail;
     pyc3d_Error = Py_NewRef(pyc3d_Error_base);
     if (PyModule_AddObjectRef(m, "File", (PyObject *)&pyc3d_FileType) < 0 ||
-        PyModule_AddObjectRef(m, "ArrayOwner", (PyObject *)&pyc3d_OwnerType) < 0)
+        PyModule_AddObjectRef(m, "ArrayOwner", (PyObject *)&pyc3d_OwnerType) < 0 ||
+        PyModule_AddObjectRef(m, "Pool", (PyObject *)&pyc3d_PoolType) < 0)
         goto fail;
     if (PyModule_AddStringConstant(m, "C3D_VERSION", C3D_VERSION_STRING) < 0)
         goto fail;

@@ -201,16 +201,20 @@ static unsigned open_flags(int params_only, int strict)
            (strict ? (unsigned)C3D_OPEN_STRICT : 0u);
 }
 
-/* File._open_path(path, params_only=False, strict=False) */
+/* File._open_path(path, params_only=False, strict=False, pool=None) */
 static PyObject *file_open_path(PyTypeObject *type, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "path", "params_only", "strict", NULL };
-    PyObject *path = NULL;
+    static char *kwlist[] = { "path", "params_only", "strict", "pool", NULL };
+    PyObject *path = NULL, *pool = Py_None;
     int params_only = 0, strict = 0;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "O&|pp:_open_path", kwlist, PyUnicode_FSConverter,
-                                     &path, &params_only, &strict))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O&|ppO:_open_path", kwlist, PyUnicode_FSConverter,
+                                     &path, &params_only, &strict, &pool))
         return NULL;
-    c3d_open_options o = { &pyc3d_allocator, open_flags(params_only, strict) };
+    c3d_open_options o = { pyc3d_pool_allocator(pool), open_flags(params_only, strict) };
+    if (o.allocator == NULL) {
+        Py_DECREF(path);
+        return NULL;
+    }
     c3d_file *f = NULL;
     c3d_error err;
     memset(&err, 0, sizeof err);
@@ -228,16 +232,21 @@ static PyObject *file_open_path(PyTypeObject *type, PyObject *args, PyObject *kw
     return pyc3d_file_wrap(type, f, params_only);
 }
 
-/* File._open_memory(buffer, params_only=False, strict=False) */
+/* File._open_memory(buffer, params_only=False, strict=False, pool=None) */
 static PyObject *file_open_memory(PyTypeObject *type, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "data", "params_only", "strict", NULL };
+    static char *kwlist[] = { "data", "params_only", "strict", "pool", NULL };
     Py_buffer view;
+    PyObject *pool = Py_None;
     int params_only = 0, strict = 0;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "y*|pp:_open_memory", kwlist, &view, &params_only,
-                                     &strict))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "y*|ppO:_open_memory", kwlist, &view, &params_only,
+                                     &strict, &pool))
         return NULL;
-    c3d_open_options o = { &pyc3d_allocator, open_flags(params_only, strict) };
+    c3d_open_options o = { pyc3d_pool_allocator(pool), open_flags(params_only, strict) };
+    if (o.allocator == NULL) {
+        PyBuffer_Release(&view);
+        return NULL;
+    }
     c3d_file *f = NULL;
     c3d_error err;
     memset(&err, 0, sizeof err);
@@ -948,9 +957,9 @@ static PyObject *file_diagnostics(FileObject *self, PyObject *unused)
 
 PyMethodDef pyc3d_file_methods[] = {
     { "_open_path", METH_KW(file_open_path), METH_VARARGS | METH_KEYWORDS | METH_CLASS,
-      "_open_path(path, params_only=False, strict=False) -> File (c3d_open_path)" },
+      "_open_path(path, params_only=False, strict=False, pool=None) -> File (c3d_open_path)" },
     { "_open_memory", METH_KW(file_open_memory), METH_VARARGS | METH_KEYWORDS | METH_CLASS,
-      "_open_memory(data, params_only=False, strict=False) -> File (c3d_open_memory)" },
+      "_open_memory(data, params_only=False, strict=False, pool=None) -> File (c3d_open_memory)" },
     { "_new", METH_KW(file_new), METH_VARARGS | METH_KEYWORDS | METH_CLASS,
       "_new(point_rate, samples_per_frame=0, processor=None, storage=None, gen_scale=0.0, "
       "point_units=None) -> File (c3d_new)" },

@@ -53,6 +53,14 @@ typedef struct {
 
 extern PyTypeObject pyc3d_FileType;
 extern PyTypeObject pyc3d_OwnerType;
+extern PyTypeObject pyc3d_PoolType;
+typedef struct pyc3d_Pool {
+    PyObject_HEAD
+    c3d_pool *pool;
+} pyc3d_Pool;
+/* The allocator for an open: pool's (a libc3d.Pool), or PyMem_Raw's for
+ * None; NULL with TypeError set for anything else. */
+const c3d_allocator *pyc3d_pool_allocator(PyObject *pool);
 extern PyObject *pyc3d_Error;      /* libc3d.C3DError */
 extern const c3d_allocator pyc3d_allocator; /* PyMem_Raw*: seen by tracemalloc */
 
