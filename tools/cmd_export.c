@@ -3,7 +3,9 @@
  * the format (export_*.c). */
 #include "export.h"
 
+#include <inttypes.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char export_help[] =
@@ -11,6 +13,7 @@ static const char export_help[] =
     "                      [--frames A:B] [--points L1,L2,...] [--channels C1,C2,...]\n"
     "                      [--rotate NAME|AXES] [--units mm|m|...]\n"
     "                      [--analog | --forces] [--rate analog|point] [--all-points]\n"
+    "                      [--plates N1,N2,...] [--threshold NEWTONS]\n"
     "                      [--mat-version 5|7.3]\n"
     "\n"
     "Write IN's data to OUT in the format of OUT's extension (or --format).\n"
@@ -47,6 +50,14 @@ static const char export_help[] =
     "  --units U             output length unit: mm, cm, dm, m, in or ft.\n"
     "  --analog              mot/sto/csv: analog channels (physical values).\n"
     "  --forces              csv: force plate outputs.\n"
+    "  --plates N1,N2,...    mot/sto and csv --forces: these plates (1-based,\n"
+    "                        FORCE_PLATFORM order), in this order; in mot/sto\n"
+    "                        the first one listed is unprefixed, the next 1_,\n"
+    "                        ...; csv keeps each plate's number (FP2_fx).\n"
+    "                        Plates not listed need not be usable.\n"
+    "  --threshold NEWTONS   mot/sto and csv --forces: a plate is unloaded\n"
+    "                        (no centre of pressure; 0 in mot/sto) while its\n"
+    "                        normal force is below NEWTONS (default 10).\n"
     "  --rate analog|point   rows per analog sample (default) or per frame,\n"
     "                        each frame's samples averaged.\n"
     "  --mat-version 5|7.3   MAT file version (default 5).\n"
@@ -57,7 +68,8 @@ static const char export_help[] =
 static const cli_option export_options[] = {
     { "--format", 1 }, { "--frames", 1 }, { "--points", 1 }, { "--channels", 1 },
     { "--rotate", 1 }, { "--units", 1 }, { "--analog", 0 }, { "--forces", 0 },
-    { "--rate", 1 }, { "--mat-version", 1 }, { "--all-points", 0 }
+    { "--rate", 1 }, { "--mat-version", 1 }, { "--all-points", 0 },
+    { "--plates", 1 }, { "--threshold", 1 }
 };
 
 typedef struct format_name {
@@ -209,6 +221,61 @@ static int set_length_unit(export_request *req, const char *wanted)
 
 /* ---- the request ------------------------------------------------------- */
 
+/* Whether the request writes plate outputs: mot/sto without --analog, csv
+ * with --forces. */
+static int writes_plates(const export_request *req)
+{
+    return (req->format == EXPORT_MOT && !req->analog) ||
+           (req->format == EXPORT_CSV && req->forces);
+}
+
+static int parse_plate_options(const cli_parsed *args, export_request *req)
+{
+    const char *plates = cli_value(args, "--plates");
+    const char *threshold = cli_value(args, "--threshold");
+    int integer;
+    if ((plates != NULL || threshold != NULL) && !writes_plates(req))
+        return cli_usage_error("--plates and --threshold are for mot/sto (without "
+                               "--analog) and csv --forces");
+    if (threshold != NULL &&
+        (cli_parse_number(threshold, strlen(threshold), &req->threshold, &integer) != 0 ||
+         !(req->threshold > 0.0) || !isfinite(req->threshold)))
+        return cli_usage_error("--threshold wants a force in newtons > 0, not '%s'",
+                               threshold);
+    return CLI_OK;
+}
+
+/* --plates "N1,N2,...": 1-based plate numbers of the file, none twice. */
+static int select_plates(const export_request *req, const char *list, cli_selection *out)
+{
+    size_t nplates = c3d_plate_count(req->file), n = 1, k = 0;
+    const char *s;
+    for (s = list; *s; s++)
+        n += *s == ',';
+    out->index = malloc(n * sizeof *out->index);
+    out->count = 0;
+    if (out->index == NULL)
+        return cli_file_error(req->in_path, 0, "out of memory");
+    for (s = list; k < n; k++) {
+        const char *end = strchr(s, ',');
+        size_t len = end ? (size_t)(end - s) : strlen(s), i;
+        uint64_t v;
+        if (cli_parse_u64(s, len, &v) != 0 || v < 1 || v > nplates) {
+            cli_selection_free(out);
+            return cli_usage_error("--plates: '%.*s' is not a plate number from 1 to %zu",
+                                   (int)len, s, nplates);
+        }
+        for (i = 0; i < out->count; i++)
+            if (out->index[i] == v - 1u) {
+                cli_selection_free(out);
+                return cli_usage_error("--plates lists plate %" PRIu64 " twice", v);
+            }
+        out->index[out->count++] = (uint32_t)(v - 1u);
+        s = end ? end + 1 : s + len;
+    }
+    return CLI_OK;
+}
+
 static int parse_options(const cli_parsed *args, export_request *req)
 {
     const char *rate = cli_value(args, "--rate");
@@ -254,7 +321,7 @@ static int parse_options(const cli_parsed *args, export_request *req)
     }
     if (rotate != NULL && parse_rotation(rotate, req->axes) != CLI_OK)
         return CLI_USAGE;
-    return CLI_OK;
+    return parse_plate_options(args, req);
 }
 
 /* TRC without --points: the markers only, unless --all-points (model
@@ -342,10 +409,18 @@ static int run_export(const cli_parsed *args, FILE *out)
         if (rc != CLI_OK)
             cli_selection_free(&req.points);
     }
+    if (rc == CLI_OK && cli_value(args, "--plates") != NULL) {
+        rc = select_plates(&req, cli_value(args, "--plates"), &req.plates);
+        if (rc != CLI_OK) {
+            cli_selection_free(&req.points);
+            cli_selection_free(&req.channels);
+        }
+    }
     if (rc == CLI_OK) {
         rc = dispatch(&req);
         cli_selection_free(&req.points);
         cli_selection_free(&req.channels);
+        cli_selection_free(&req.plates);
     }
     c3d_close(file);
     return rc;

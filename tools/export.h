@@ -42,6 +42,10 @@ typedef struct export_request {
     int forces;               /* --forces: CSV of the plate outputs      */
     int per_frame;            /* --rate point: one row per frame (analog
                                * samples and plate outputs averaged)     */
+    cli_selection plates;     /* --plates: 0-based plates, in output
+                               * order (index NULL: every plate)         */
+    double threshold;         /* --threshold: N below which a plate is
+                               * unloaded (0: the library's 10 N)        */
 } export_request;
 
 /* out = req->axes * v (the --rotate mapping; lengths are not scaled). */

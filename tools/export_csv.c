@@ -108,7 +108,7 @@ static int write_forces(cli_output *o, const export_request *req,
     fputs(p.rows.per_frame ? "frame,time" : "sample,time", o->fp);
     for (k = 0; k < p.nplates; k++)
         for (c = 0; c < NFORCE_COLUMNS; c++)
-            fprintf(o->fp, ",FP%zu_%s", k + 1u, force_columns[c]);
+            fprintf(o->fp, ",FP%u_%s", (unsigned)p.number[k] + 1u, force_columns[c]);
     fputc('\n', o->fp);
     end = p.rows.first + p.rows.count;
     if (p.nplates == 0)

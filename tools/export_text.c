@@ -107,22 +107,25 @@ int export_plates_open(export_plates *p, const export_request *req,
     size_t k;
     memset(p, 0, sizeof *p);
     p->req = req;
-    p->nplates = c3d_plate_count(req->file);
+    p->nplates = req->plates.index ? req->plates.count : c3d_plate_count(req->file);
     export_rows(req, info, &p->rows);
     if (req->per_frame)
         p->options.flags |= C3D_FORCES_POINT_RATE;
+    p->options.cop_threshold = req->threshold;
+    p->number = malloc((p->nplates + 1u) * sizeof *p->number);
     p->plates = malloc((p->nplates + 1u) * sizeof *p->plates);
     p->buf = malloc((p->nplates + 1u) * EXPORT_CHUNK * sizeof *p->buf);
-    if (p->plates == NULL || p->buf == NULL) {
+    if (p->number == NULL || p->plates == NULL || p->buf == NULL) {
         export_plates_free(p);
         return cli_file_error(req->in_path, 0, "out of memory");
     }
-    /* Every plate must be usable before anything is written. */
+    /* Every plate written must be usable before anything is written. */
     for (k = 0; k < p->nplates; k++) {
         c3d_error err;
         c3d_status st;
+        p->number[k] = req->plates.index ? req->plates.index[k] : (uint32_t)k;
         memset(&err, 0, sizeof err);
-        st = c3d_plate_get(req->file, k, &p->plates[k], &err);
+        st = c3d_plate_get(req->file, p->number[k], &p->plates[k], &err);
         if (st != C3D_OK) {
             export_plates_free(p);
             return cli_status_error(req->in_path, err.offset, "", st, &err);
@@ -138,7 +141,7 @@ int export_plates_chunk(export_plates *p, uint64_t first, uint64_t n)
         c3d_error err;
         c3d_status st;
         memset(&err, 0, sizeof err);
-        st = c3d_plate_forces(p->req->file, k, &p->options, first, n,
+        st = c3d_plate_forces(p->req->file, p->number[k], &p->options, first, n,
                               p->buf + k * EXPORT_CHUNK, &err);
         if (st != C3D_OK)
             return cli_status_error(p->req->in_path, err.offset, "", st, &err);
@@ -173,8 +176,10 @@ void export_plate_load(const export_plates *p, size_t plate, size_t i,
 
 void export_plates_free(export_plates *p)
 {
+    free(p->number);
     free(p->plates);
     free(p->buf);
+    p->number = NULL;
     p->plates = NULL;
     p->buf = NULL;
 }

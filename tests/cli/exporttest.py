@@ -295,11 +295,11 @@ def plate_columns(nplates):
     return cols
 
 
-def expected_plate_row(plate, load, length, axes):
+def expected_plate_row(plate, load, length, axes, threshold=10.0):
     """force (N), point (length), torque (N x length) of one plate, rotated;
-    zeros while the plate is unloaded (forcestest's 10 N threshold)."""
+    zeros while the plate is unloaded (normal force under threshold N)."""
     F, u, v, Tn = load
-    want = forcestest.expected(plate, F, u, v, Tn, length=length)
+    want = forcestest.expected(plate, F, u, v, Tn, length=length, threshold=threshold)
     if want[6] is None:
         return [0.0] * 6, [0.0] * 3
     n = [-plate['R'][i][2] for i in range(3)]   # outward normal, lab
@@ -307,13 +307,17 @@ def expected_plate_row(plate, load, length, axes):
     return rotate(axes, want[0:3]) + rotate(axes, want[6:9]), rotate(axes, torque)
 
 
-def check_mot_forces(tool, path, work, plates, frames, spf, extra, length, axes):
+def check_mot_forces(tool, path, work, plates, frames, spf, extra, length, axes,
+                     select=None, threshold=10.0):
+    """select: the 0-based plates --plates asks for, in its order (plate 1
+    alone is never unloaded at the default threshold)."""
     out = os.path.join(work, 'plates.mot')
     what = 'export plates.c3d %s' % ' '.join(extra)
     if not expect_silent(tool, ['export', path, out] + extra):
         return
+    select = list(range(len(plates))) if select is None else select
     _, _, columns, rows = read_storage(out)
-    if columns != plate_columns(len(plates)):
+    if columns != plate_columns(len(select)):
         fail('%s: columns %r' % (what, columns))
         return
     if len(rows) != frames * spf:
@@ -325,8 +329,9 @@ def check_mot_forces(tool, path, work, plates, frames, spf, extra, length, axes)
             fail('%s: sample %d time %r' % (what, s, r[0]))
             return
         forces, torques = [], []
-        for k, p in enumerate(plates):
-            fp, t = expected_plate_row(p, forcestest.synth_load(k, s), length, axes)
+        for k in select:
+            fp, t = expected_plate_row(plates[k], forcestest.synth_load(k, s), length, axes,
+                                       threshold)
             forces += fp
             torques += t
             unloaded += fp == [0.0] * 6
@@ -337,8 +342,47 @@ def check_mot_forces(tool, path, work, plates, frames, spf, extra, length, axes)
             if abs(g - w) > tol:
                 fail('%s: sample %d %s = %r, wanted %r' % (what, s, col, g, w))
                 return
-    if unloaded == 0:
+    if unloaded == 0 and (select != [0] or threshold > 10.0):
         fail('%s: no unloaded sample was checked' % what)
+
+
+def check_plate_options(tool, path, work, plates, frames, spf):
+    # csv --forces --plates 2: plate 2's columns under its own number
+    out = os.path.join(work, 'plate2.csv')
+    if expect_silent(tool, ['export', path, out, '--forces', '--plates', '2',
+                            '--threshold', '600']):
+        rows = list(csv.reader(io.StringIO(read_text(out))))
+        if not rows or not rows[0][2].startswith('FP2_') or any(h.startswith('FP1_')
+                                                                 for h in rows[0]):
+            fail('export --forces --plates 2: header %r' % rows[:1])
+        elif len(rows) != 1 + frames * spf:
+            fail('export --forces --plates 2: %d rows' % len(rows))
+        else:
+            cx = rows[0].index('FP2_copx')
+            for s, r in enumerate(rows[1:]):
+                F, u, v, Tn = forcestest.synth_load(1, s)
+                w = forcestest.expected(plates[1], F, u, v, Tn, threshold=600.0)
+                if (r[cx] == '') != (w[6] is None):
+                    fail('export --forces --threshold 600: sample %d copx %r, wanted %r'
+                         % (s, r[cx], w[6]))
+                    break
+    # a plate the library cannot model: an error unless left out
+    bad = os.path.join(work, 'plates-bad.c3d')
+    rc, _, err = run(tool, ['set', path, 'FORCE_PLATFORM:TYPE=2,5', '-o', bad])
+    if rc != 0:
+        fail('set FORCE_PLATFORM:TYPE=2,5: status %d %r' % (rc, err))
+        return
+    expect_error(tool, ['export', bad, os.path.join(work, 'bad.mot')], 1)
+    check_mot_forces(tool, bad, work, plates, frames, spf, ['--plates', '1'], 0.001,
+                     ['x', 'y', 'z'], select=[0])
+    for args in (['--plates', '3'], ['--plates', '0'], ['--plates', '1,1'],
+                 ['--plates', '1,'], ['--plates', ''], ['--threshold', '0'],
+                 ['--threshold', '-5'], ['--threshold', 'x'], ['--threshold', 'inf']):
+        expect_error(tool, ['export', path, os.path.join(work, 'x.mot')] + args, 2)
+    for args in (['--analog', '--plates', '1'], ['--threshold', '20']):
+        target = 'x.csv' if args[0] != '--analog' else 'x.mot'
+        expect_error(tool, ['export', path, os.path.join(work, target)] + args, 2)
+    expect_error(tool, ['export', path, os.path.join(work, 'x.trc'), '--plates', '1'], 2)
 
 
 def test_mot_forces(tool, golden, work):
@@ -361,6 +405,15 @@ def test_mot_forces(tool, golden, work):
                      0.001, ['x', 'z', '-y'])
     check_mot_forces(tool, path, work, plates, frames, spf,
                      ['--rotate', 'y,z,x', '--format', 'sto'], 0.001, ['y', 'z', 'x'])
+    # --plates: the second plate alone (unprefixed), both in reverse order;
+    # --threshold 600 N: samples between 10 and 600 N written as unloaded
+    check_mot_forces(tool, path, work, plates, frames, spf, ['--plates', '2'], 0.001,
+                     ['x', 'y', 'z'], select=[1])
+    check_mot_forces(tool, path, work, plates, frames, spf, ['--plates', '2,1'], 0.001,
+                     ['x', 'y', 'z'], select=[1, 0])
+    check_mot_forces(tool, path, work, plates, frames, spf, ['--threshold', '600'], 0.001,
+                     ['x', 'y', 'z'], threshold=600.0)
+    check_plate_options(tool, path, work, plates, frames, spf)
     # --rate point: one row per frame, the frame's outputs averaged by the
     # library (c3dtool forces --point-rate --si), rotated here
     out = os.path.join(work, 'frames.mot')
