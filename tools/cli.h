@@ -91,6 +91,10 @@ int cli_file_error(const char *path, uint64_t offset, const char *fmt, ...)
 /* Opens path with the given c3d_open_flags; on failure prints the error
  * line and returns CLI_FAIL with *out NULL. */
 int cli_open(const char *path, unsigned flags, c3d_file **out);
+/* cli_open through an allocator (NULL: the library's), e.g. a c3d_pool's
+ * for a command going through many files. */
+int cli_open_with(const char *path, unsigned flags, const c3d_allocator *alloc,
+                  c3d_file **out);
 /* cli_open, then c3d_get_info into *info. */
 int cli_open_info(const char *path, unsigned flags, c3d_file **out,
                   c3d_info *info);

@@ -169,6 +169,12 @@ int cli_file_error(const char *path, uint64_t offset, const char *fmt, ...)
 
 int cli_open(const char *path, unsigned flags, c3d_file **out)
 {
+    return cli_open_with(path, flags, NULL, out);
+}
+
+int cli_open_with(const char *path, unsigned flags, const c3d_allocator *alloc,
+                  c3d_file **out)
+{
     c3d_open_options options;
     c3d_error err;
     c3d_status st;
@@ -176,6 +182,7 @@ int cli_open(const char *path, unsigned flags, c3d_file **out)
     memset(&options, 0, sizeof options);
     memset(&err, 0, sizeof err);
     options.flags = flags;
+    options.allocator = alloc;
     *out = NULL;
     st = c3d_open_path(out, path, &options, &err);
     if (st == C3D_OK && *out != NULL)

@@ -128,7 +128,8 @@ static void print_text(FILE *out, const c3d_file *file, const ordered *list,
 
 typedef struct audit_ctx {
     int json;
-    int several; /* say which file each output is of */
+    int several;    /* say which file each output is of */
+    c3d_pool *pool; /* several files: each decodes into the arrays of one done */
 } audit_ctx;
 
 static int audit_file(const char *path, FILE *out, void *vctx)
@@ -140,7 +141,7 @@ static int audit_file(const char *path, FILE *out, void *vctx)
     size_t n = 0, i;
     c3d_status st;
 
-    if (cli_open(path, 0, &file) != CLI_OK)
+    if (cli_open_with(path, 0, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
         return CLI_FAIL;
     st = c3d_audit(file, &findings, &n);
     if (st != C3D_OK) {
@@ -174,9 +175,13 @@ static int audit_file(const char *path, FILE *out, void *vctx)
 static int run_audit(const cli_parsed *args, FILE *out)
 {
     audit_ctx ctx;
+    int rc;
     ctx.json = cli_value(args, "--json") != NULL;
     ctx.several = args->npositional > 1;
-    return cli_each_file(args, audit_file, &ctx, out, "audit");
+    ctx.pool = ctx.several ? c3d_pool_new(0) : NULL; /* (NULL: the library's allocator) */
+    rc = cli_each_file(args, audit_file, &ctx, out, "audit");
+    c3d_pool_free(ctx.pool);
+    return rc;
 }
 
 const cli_command cmd_audit = {

@@ -180,7 +180,8 @@ static void print_json(FILE *out, const c3d_file *file, const info_field *f,
 
 typedef struct info_ctx {
     int json;
-    int label; /* several files: say which */
+    int label;      /* several files: say which */
+    c3d_pool *pool; /* several files: each decodes into the arrays of one done */
 } info_ctx;
 
 static int info_file(const char *path, FILE *out, void *vctx)
@@ -188,10 +189,16 @@ static int info_file(const char *path, FILE *out, void *vctx)
     const info_ctx *ctx = vctx;
     c3d_file *file;
     c3d_info info;
+    c3d_status st;
     info_field fields[NFIELDS];
 
-    if (cli_open_info(path, 0, &file, &info) != CLI_OK)
+    if (cli_open_with(path, 0, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
         return CLI_FAIL;
+    st = c3d_get_info(file, &info);
+    if (st != C3D_OK) {
+        c3d_close(file);
+        return cli_file_error(path, 0, "%s", c3d_strerror(st));
+    }
     fill_fields(file, &info, fields);
     if (ctx->json)
         print_json(out, file, fields, ctx->label ? path : NULL);
@@ -204,9 +211,13 @@ static int info_file(const char *path, FILE *out, void *vctx)
 static int run_info(const cli_parsed *args, FILE *out)
 {
     info_ctx ctx;
+    int rc;
     ctx.json = cli_value(args, "--json") != NULL;
     ctx.label = args->npositional > 1;
-    return cli_each_file(args, info_file, &ctx, out, "info");
+    ctx.pool = ctx.label ? c3d_pool_new(0) : NULL; /* (NULL: the library's allocator) */
+    rc = cli_each_file(args, info_file, &ctx, out, "info");
+    c3d_pool_free(ctx.pool);
+    return rc;
 }
 
 const cli_command cmd_info = {
