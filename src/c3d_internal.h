@@ -14,7 +14,16 @@
  * auto-vectorise.  On x86-64 Linux they are also built for AVX2, chosen at
  * load time (ifunc), since the x86-64 baseline (SSE2) handles two doubles
  * an instruction.  AVX2 alone has no FMA: results are bit for bit the same. */
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && defined(__has_attribute)
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define C3D_NO_IFUNC 1 /* their runtime is not ready when the resolvers run */
+#endif
+#endif
+#if defined(__SANITIZE_THREAD__)
+#define C3D_NO_IFUNC 1
+#endif
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && defined(__has_attribute) && \
+    !defined(C3D_NO_IFUNC)
 #if __has_attribute(target_clones)
 #define C3D_WIDE_VECTORS __attribute__((target_clones("avx2", "default")))
 #endif

@@ -8,6 +8,7 @@
 #include "c3d_internal.h"
 #include "threads.h"
 
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #if defined(__linux__)
@@ -37,8 +38,11 @@ struct c3d_pool {
     free_block *kept;
     size_t nkept, cap_kept, kept_bytes, max_bytes;
     uint64_t reused, allocated;
-    size_t outstanding;        /* blocks handed out and not yet freed */
-    bool closing;              /* c3d_pool_free called: go with the last block */
+    bool closing;              /* c3d_pool_free called: keep nothing more */
+    /* 1 (the pool's own, given up by c3d_pool_free) + the blocks handed out
+     * and not yet freed: whoever takes it to 0 frees the pool.  Atomic, so
+     * that small blocks never take the lock. */
+    atomic_size_t refs;
 };
 
 static void *data_of(block_head *h) { return (uint8_t *)h + HEAD; }
@@ -89,23 +93,31 @@ static void *pool_malloc(void *ctx, size_t n) {
     if (n > SIZE_MAX - HEAD - POOL_GRAIN) return NULL;
     bool large = n >= POOL_MIN;
     block_head *h = NULL;
-    c3d__lock(pl->lock);
-    if (large) h = take_kept(pl, n);
-    c3d__unlock(pl->lock);
-    bool fresh = !h;
-    if (fresh) {
+    if (large) {
+        c3d__lock(pl->lock);
+        h = take_kept(pl, n);
+        c3d__unlock(pl->lock);
+    }
+    if (!h) {
         /* (from the system outside the lock: it may take a while) */
         size_t cap = large ? ((n + HEAD + POOL_GRAIN - 1) & ~(POOL_GRAIN - 1)) - HEAD : n;
         h = large ? new_large(cap) : malloc(HEAD + n);
         if (!h) return NULL;
         h->cap = cap;
         h->pooled = large;
+        if (large) {
+            c3d__lock(pl->lock);
+            pl->allocated++;
+            c3d__unlock(pl->lock);
+        }
     }
-    c3d__lock(pl->lock);
-    pl->outstanding++;
-    if (large && fresh) pl->allocated++;
-    c3d__unlock(pl->lock);
+    atomic_fetch_add(&pl->refs, 1);
     return data_of(h);
+}
+
+/* Gives up one reference; the last one frees the pool. */
+static void release(c3d_pool *pl) {
+    if (atomic_fetch_sub(&pl->refs, 1) == 1) destroy(pl);
 }
 
 /* Keeps h for a later open, making room under max_bytes by releasing the
@@ -138,12 +150,14 @@ static void pool_free(void *ctx, void *p) {
     c3d_pool *pl = ctx;
     if (!p) return;
     block_head *h = head_of(p);
-    c3d__lock(pl->lock);
-    if (h->pooled) keep(pl, h);
-    else free(h);
-    bool last = --pl->outstanding == 0 && pl->closing;
-    c3d__unlock(pl->lock);
-    if (last) destroy(pl);
+    if (h->pooled) {
+        c3d__lock(pl->lock);
+        keep(pl, h);
+        c3d__unlock(pl->lock);
+    } else {
+        free(h);
+    }
+    release(pl);
 }
 
 static void *pool_realloc(void *ctx, void *p, size_t n) {
@@ -177,6 +191,7 @@ c3d_pool *c3d_pool_new(size_t max_bytes) {
     }
     pl->max_bytes = max_bytes ? max_bytes : POOL_DEFAULT_KEEP;
     pl->allocator = (c3d_allocator){pool_malloc, pool_realloc, pool_free, pl};
+    atomic_init(&pl->refs, 1);
     return pl;
 }
 
@@ -191,8 +206,8 @@ void c3d_pool_get_stats(c3d_pool *pool, c3d_pool_stats *out) {
     out->allocated = pool->allocated;
     out->kept_blocks = pool->nkept;
     out->kept_bytes = pool->kept_bytes;
-    out->outstanding = pool->outstanding;
     c3d__unlock(pool->lock);
+    out->outstanding = atomic_load(&pool->refs) - 1; /* (the pool's own reference) */
 }
 
 void c3d_pool_free(c3d_pool *pool) {
@@ -201,7 +216,6 @@ void c3d_pool_free(c3d_pool *pool) {
     for (size_t i = 0; i < pool->nkept; i++) free(pool->kept[i].head);
     pool->nkept = pool->kept_bytes = 0;
     pool->closing = true;
-    bool now = pool->outstanding == 0;
     c3d__unlock(pool->lock);
-    if (now) destroy(pool);
+    release(pool);
 }
