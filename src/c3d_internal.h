@@ -198,6 +198,21 @@ c3d_status c3d__put_string_list(c3d_file *f, const char *group, const char *name
 c3d_status c3d__put_number_list(c3d_file *f, const char *group, const char *name, c3d_type type,
                                 const double *values, size_t n);
 c3d_status c3d__remove_param(c3d_file *f, const char *group, const char *name);
+
+/* The parameter section (groups, parameters) and the header as they were
+ * before an edit that rewrites several of them: taken first (the only step
+ * that may fail before anything changes), given back when a later step
+ * fails, dropped when the edit has succeeded. */
+typedef struct c3d_param_undo {
+    bool taken;
+    c3d_vec groups, params;
+    c3d_header header;
+    uint32_t next_seq;
+    bool edited_params, edited_header;
+} c3d_param_undo;
+c3d_status c3d__param_undo_take(c3d_file *f, c3d_param_undo *u);
+void c3d__param_undo_restore(c3d_file *f, c3d_param_undo *u);
+void c3d__param_undo_drop(c3d_file *f, c3d_param_undo *u);
 c3d_group *c3d__add_group(c3d_file *f, const char *name, const char *description, c3d_status *st);
 
 /* ---- header (header.c) --------------------------------------------------- */
@@ -300,6 +315,7 @@ c3d_status c3d__open_params(c3d_file **out, c3d_source *src, const c3d_open_opti
 /* What a layout edit replaced, kept until it has fully succeeded (edit.c). */
 typedef struct layout_undo {
     bool armed, points_saved, analog_saved;
+    c3d_param_undo params;
     float *points, *residuals, *word4;
     uint8_t *cameras;
     float *analog_raw;

@@ -114,17 +114,22 @@ static void free_points_of(c3d_file *f, float *xyz, float *res, float *w4, uint8
     c3d__free(&f->al, cam);
 }
 
-static void arm_undo(c3d_file *f) {
+/* (the parameter section and header are copied first: the only step that
+ * may fail, before anything has changed) */
+static c3d_status arm_undo(c3d_file *f) {
     layout_undo *u = &f->undo;
     memset(u, 0, sizeof *u);
+    if (c3d__param_undo_take(f, &u->params) != C3D_OK) return C3D_ERR_NOMEM;
     u->armed = true;
     u->info = f->info;
     u->frame_bytes = f->frame_bytes;
     u->analog_samples = f->analog_samples;
+    return C3D_OK;
 }
 
 static void commit_undo(c3d_file *f) {
     layout_undo *u = &f->undo;
+    c3d__param_undo_drop(f, &u->params);
     if (u->points_saved) free_points_of(f, u->points, u->residuals, u->word4, u->cameras);
     if (u->analog_saved) {
         c3d__free(&f->al, u->analog_raw);
@@ -139,6 +144,7 @@ static void commit_undo(c3d_file *f) {
 
 static void roll_back(c3d_file *f) {
     layout_undo *u = &f->undo;
+    c3d__param_undo_restore(f, &u->params);
     if (u->points_saved) {
         free_points_of(f, f->points, f->residuals, f->word4, f->cameras);
         f->points = u->points;
@@ -290,7 +296,7 @@ c3d_status c3d_add_point(c3d_file *f, const char *label, const char *description
     if (f->info.points >= 65535) return C3D_ERR_TOO_LARGE;
     if (label_taken(&f->point_labels, label, SIZE_MAX)) return C3D_ERR_EXISTS;
     size_t p = f->info.points;
-    arm_undo(f);
+    if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
     long *map = c3d__malloc(&f->al, (p + 1) * sizeof *map);
     char **labels = copy_list(f, &f->point_labels, 1);
     char **descs = copy_list(f, &f->point_descriptions, 1);
@@ -318,7 +324,7 @@ c3d_status c3d_add_point(c3d_file *f, const char *label, const char *description
 static c3d_status remove_point_data(c3d_file *f, size_t point) {
     size_t p = f->info.points;
     if (point >= p) return C3D_ERR_RANGE;
-    arm_undo(f);
+    if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
     long *map = c3d__malloc(&f->al, p * sizeof *map);
     char **labels = copy_list(f, &f->point_labels, 0);
     char **descs = copy_list(f, &f->point_descriptions, 0);
@@ -408,7 +414,7 @@ c3d_status c3d_add_analog(c3d_file *f, const char *label, const char *descriptio
     if (a >= 65535) return C3D_ERR_TOO_LARGE;
     if (label_taken(&f->analog_labels, label, SIZE_MAX)) return C3D_ERR_EXISTS;
     channel_lists l = {0};
-    arm_undo(f);
+    if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
     long *map = c3d__malloc(&f->al, (a + 1) * sizeof *map);
     c3d_status st = map ? channel_lists_alloc(f, &l, 1) : C3D_ERR_NOMEM;
     if (st == C3D_OK) {
@@ -453,7 +459,7 @@ c3d_status c3d_remove_analog(c3d_file *f, size_t ch) {
     size_t a = f->info.analog_channels;
     if (ch >= a) return C3D_ERR_RANGE;
     channel_lists l = {0};
-    arm_undo(f);
+    if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
     long *map = c3d__malloc(&f->al, a * sizeof *map);
     c3d_status st = map ? channel_lists_alloc(f, &l, 0) : C3D_ERR_NOMEM;
     if (st == C3D_OK) {
@@ -524,7 +530,7 @@ c3d_status c3d_set_frame_count(c3d_file *f, uint32_t n) {
     if (!f) return C3D_ERR_INVALID_ARG;
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_ERR_NO_DATA;
     if ((uint64_t)f->info.first_frame + n > 0xFFFFFFFFull) return C3D_ERR_RANGE;
-    arm_undo(f);
+    if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
     c3d_status st = reshape_frames(f, 0, n);
     if (st != C3D_OK) return finish_layout(f, st);
     layout_changed(f);
@@ -535,7 +541,7 @@ c3d_status c3d_set_frame_count(c3d_file *f, uint32_t n) {
 c3d_status c3d_set_first_frame(c3d_file *f, uint32_t first) {
     if (!f || first == 0) return C3D_ERR_INVALID_ARG;
     if ((uint64_t)first + f->info.frames > 0xFFFFFFFFull) return C3D_ERR_RANGE;
-    arm_undo(f);
+    if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
     set_frame_numbers(f, first, f->info.frames);
     f->edited_header = true;
     return finish_layout(f, write_frame_params(f));
@@ -545,7 +551,7 @@ c3d_status c3d_cut_frames(c3d_file *f, uint32_t first_index, uint32_t n) {
     if (!f) return C3D_ERR_INVALID_ARG;
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_ERR_NO_DATA;
     if (first_index > f->info.frames || n > f->info.frames - first_index) return C3D_ERR_RANGE;
-    arm_undo(f);
+    if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
     c3d_status st = reshape_frames(f, first_index, n);
     if (st != C3D_OK) return finish_layout(f, st);
     layout_changed(f);
@@ -564,11 +570,11 @@ c3d_status c3d_set_rates(c3d_file *f, double point_rate, uint32_t samples_per_fr
     if (samples_per_frame != f->info.samples_per_frame && f->analog_samples &&
         f->info.analog_channels)
         return C3D_ERR_INVALID_ARG;
+    if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
     c3d_status st = c3d__put_float(f, "POINT", "RATE", (float)point_rate);
     if (st == C3D_OK)
         st = c3d__put_float(f, "ANALOG", "RATE", (float)(point_rate * samples_per_frame));
-    if (st != C3D_OK) return st;
-    arm_undo(f);
+    if (st != C3D_OK) return finish_layout(f, st);
     if (samples_per_frame != f->info.samples_per_frame) {
         f->info.samples_per_frame = samples_per_frame;
         f->analog_samples = (uint64_t)f->info.frames * samples_per_frame;

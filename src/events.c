@@ -292,8 +292,17 @@ static c3d_status edit_group_event(c3d_file *f, size_t index, const c3d_event *e
     return st;
 }
 
-static c3d_status after_event_edit(c3d_file *f, c3d_status st) {
-    return st == C3D_OK ? c3d__refresh_model(f) : st; /* keeps the old list on failure */
+/* The event lists live in several parameters (and the header): an edit that
+ * fails part way gives all of them back as they were. */
+static c3d_status begin_event_edit(c3d_file *f, c3d_param_undo *u) {
+    return c3d__param_undo_take(f, u) == C3D_OK ? C3D_OK : C3D_ERR_NOMEM;
+}
+
+static c3d_status after_event_edit(c3d_file *f, c3d_param_undo *u, c3d_status st) {
+    if (st == C3D_OK) st = c3d__refresh_model(f); /* keeps the old list on failure */
+    if (st == C3D_OK) c3d__param_undo_drop(f, u);
+    else c3d__param_undo_restore(f, u);
+    return st;
 }
 
 c3d_status c3d_add_event(c3d_file *f, const c3d_event *ev, size_t *index) {
@@ -301,12 +310,14 @@ c3d_status c3d_add_event(c3d_file *f, const c3d_event *ev, size_t *index) {
     c3d_status st = check_event(ev);
     if (st != C3D_OK) return st;
     size_t nh = header_event_count(f);
+    c3d_param_undo u;
+    if ((st = begin_event_edit(f, &u)) != C3D_OK) return st;
     if (ev->source == C3D_EVENT_HEADER) {
-        st = after_event_edit(f, edit_header_event(f, 0, ev, true));
+        st = after_event_edit(f, &u, edit_header_event(f, 0, ev, true));
         if (st == C3D_OK && index) *index = nh;
         return st;
     }
-    st = after_event_edit(f, edit_group_event(f, 0, ev, true));
+    st = after_event_edit(f, &u, edit_group_event(f, 0, ev, true));
     if (st == C3D_OK && index) *index = f->events.count - 1;
     return st;
 }
@@ -319,14 +330,19 @@ c3d_status c3d_set_event(c3d_file *f, size_t index, const c3d_event *ev) {
     size_t nh = header_event_count(f);
     bool in_header = index < nh;
     if (in_header != (ev->source == C3D_EVENT_HEADER)) return C3D_ERR_INVALID_ARG;
-    if (in_header) return after_event_edit(f, edit_header_event(f, index, ev, false));
-    return after_event_edit(f, edit_group_event(f, index - nh, ev, false));
+    c3d_param_undo u;
+    if ((st = begin_event_edit(f, &u)) != C3D_OK) return st;
+    if (in_header) return after_event_edit(f, &u, edit_header_event(f, index, ev, false));
+    return after_event_edit(f, &u, edit_group_event(f, index - nh, ev, false));
 }
 
 c3d_status c3d_remove_event(c3d_file *f, size_t index) {
     if (!f) return C3D_ERR_INVALID_ARG;
     if (index >= f->events.count) return C3D_ERR_RANGE;
     size_t nh = header_event_count(f);
-    if (index < nh) return after_event_edit(f, edit_header_event(f, index, NULL, false));
-    return after_event_edit(f, edit_group_event(f, index - nh, NULL, false));
+    c3d_param_undo u;
+    c3d_status st = begin_event_edit(f, &u);
+    if (st != C3D_OK) return st;
+    if (index < nh) return after_event_edit(f, &u, edit_header_event(f, index, NULL, false));
+    return after_event_edit(f, &u, edit_group_event(f, index - nh, NULL, false));
 }

@@ -294,9 +294,18 @@ static bool split_name(const char *full, char group[128], const char **param) {
     return true;
 }
 
-static c3d_status edited(c3d_file *f, c3d_status st) {
-    if (st != C3D_OK) return st;
-    return c3d__refresh_model(f);
+/* A parameter edit is one step for the caller: the edit, then the model
+ * derived again; when either fails the section is given back as it was
+ * (a refused refresh would leave the parameter and the model disagreeing). */
+static c3d_status begin_edit(c3d_file *f, c3d_param_undo *u) {
+    return c3d__param_undo_take(f, u) == C3D_OK ? C3D_OK : C3D_ERR_NOMEM;
+}
+
+static c3d_status edited(c3d_file *f, c3d_param_undo *u, c3d_status st) {
+    if (st == C3D_OK) st = c3d__refresh_model(f);
+    if (st == C3D_OK) c3d__param_undo_drop(f, u);
+    else c3d__param_undo_restore(f, u);
+    return st;
 }
 
 c3d_status c3d_add_group(c3d_file *f, const char *name, const char *description) {
@@ -335,7 +344,9 @@ c3d_status c3d_set_param(c3d_file *f, const char *name, c3d_type type, int ndims
     const char *param;
     if (!f || !split_name(name, group, &param)) return C3D_ERR_INVALID_ARG;
     if (managed(group, param)) return C3D_ERR_MANAGED;
-    return edited(f, c3d__put_param(f, group, param, type, ndims, dims, data, description));
+    c3d_param_undo u;
+    if (begin_edit(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
+    return edited(f, &u, c3d__put_param(f, group, param, type, ndims, dims, data, description));
 }
 
 c3d_status c3d_set_param_numbers(c3d_file *f, const char *name, c3d_type type, const double *values,
@@ -345,7 +356,9 @@ c3d_status c3d_set_param_numbers(c3d_file *f, const char *name, c3d_type type, c
     if (!f || !split_name(name, group, &param) || (!values && n)) return C3D_ERR_INVALID_ARG;
     if (n > 255) return C3D_ERR_RANGE;
     if (managed(group, param)) return C3D_ERR_MANAGED;
-    return edited(f, put_numbers(f, group, param, type, n == 1 ? 0 : 1, values, n));
+    c3d_param_undo u;
+    if (begin_edit(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
+    return edited(f, &u, put_numbers(f, group, param, type, n == 1 ? 0 : 1, values, n));
 }
 
 c3d_status c3d_set_param_strings(c3d_file *f, const char *name, const char *const *strings, size_t n) {
@@ -366,9 +379,14 @@ c3d_status c3d_set_param_strings(c3d_file *f, const char *name, const char *cons
     memset(buf, ' ', len * (n ? n : 1));
     for (size_t i = 0; i < n; i++) memcpy(buf + i * len, strings[i], strlen(strings[i]));
     int dims[2] = {(int)len, (int)n};
-    c3d_status st = c3d__put_param(f, group, param, C3D_TYPE_CHAR, 2, dims, buf, NULL);
+    c3d_param_undo u;
+    c3d_status st = begin_edit(f, &u);
+    if (st == C3D_OK) {
+        st = c3d__put_param(f, group, param, C3D_TYPE_CHAR, 2, dims, buf, NULL);
+        st = edited(f, &u, st);
+    }
     c3d__free(&f->al, buf);
-    return edited(f, st);
+    return st;
 }
 
 c3d_status c3d_set_param_string(c3d_file *f, const char *name, const char *s) {
@@ -379,7 +397,9 @@ c3d_status c3d_set_param_string(c3d_file *f, const char *name, const char *s) {
     size_t len = strlen(s);
     if (len > 255) return C3D_ERR_RANGE;
     int dims[1] = {(int)len};
-    return edited(f, c3d__put_param(f, group, param, C3D_TYPE_CHAR, 1, dims, s, NULL));
+    c3d_param_undo u;
+    if (begin_edit(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
+    return edited(f, &u, c3d__put_param(f, group, param, C3D_TYPE_CHAR, 1, dims, s, NULL));
 }
 
 c3d_status c3d_remove_param(c3d_file *f, const char *name) {
@@ -387,7 +407,9 @@ c3d_status c3d_remove_param(c3d_file *f, const char *name) {
     const char *param;
     if (!f || !split_name(name, group, &param)) return C3D_ERR_INVALID_ARG;
     if (managed(group, param)) return C3D_ERR_MANAGED;
-    return edited(f, c3d__remove_param(f, group, param));
+    c3d_param_undo u;
+    if (begin_edit(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
+    return edited(f, &u, c3d__remove_param(f, group, param));
 }
 
 c3d_status c3d_set_locked(c3d_file *f, const char *name, int locked) {
@@ -438,4 +460,107 @@ c3d_status c3d_set_description(c3d_file *f, const char *name, const char *descri
     *raw = NULL;
     f->edited_params = true;
     return C3D_OK;
+}
+
+/* ---- undo of multi-parameter edits ------------------------------------------- */
+
+static void free_groups_params(const c3d_alloc *al, c3d_vec *groups, c3d_vec *params) {
+    c3d_group *g = groups->items;
+    for (size_t i = 0; i < groups->count; i++) {
+        c3d__free(al, g[i].name);
+        c3d__free(al, g[i].description);
+    }
+    c3d_param *p = params->items;
+    for (size_t i = 0; i < params->count; i++) c3d__free_param(al, &p[i]);
+    c3d__vec_free(al, groups);
+    c3d__vec_free(al, params);
+}
+
+static void *dup_bytes(const c3d_alloc *al, const void *src, size_t n, bool *ok) {
+    if (!src) return NULL;
+    void *d = c3d__malloc(al, n);
+    if (d && n) memcpy(d, src, n);
+    if (!d) *ok = false;
+    return d;
+}
+
+/* A deep copy of p whose group_name points into the copied groups. */
+static bool copy_param(const c3d_alloc *al, const c3d_param *p, const c3d_vec *from_groups,
+                       const c3d_vec *to_groups, c3d_param *out) {
+    bool ok = true;
+    *out = *p;
+    out->name = dup_bytes(al, p->name, strlen(p->name) + 1, &ok);
+    out->description = dup_bytes(al, p->description, strlen(p->description) + 1, &ok);
+    out->data = dup_bytes(al, p->data, p->data_size, &ok);
+    out->strings = NULL;
+    if (ok && p->strings) {
+        out->strings = c3d__calloc(al, p->elements ? p->elements : 1, sizeof *out->strings);
+        ok = out->strings != NULL;
+        for (size_t i = 0; ok && i < p->elements; i++)
+            out->strings[i] = dup_bytes(al, p->strings[i], strlen(p->strings[i]) + 1, &ok);
+    }
+    const c3d_group *fg = from_groups->items, *tg = to_groups->items;
+    for (size_t i = 0; i < from_groups->count; i++)
+        if (p->group_name == fg[i].name) out->group_name = tg[i].name;
+    if (!ok) {
+        if (!out->strings) out->elements = 0; /* (the strings were never made) */
+        c3d__free_param(al, out);
+    }
+    return ok;
+}
+
+c3d_status c3d__param_undo_take(c3d_file *f, c3d_param_undo *u) {
+    memset(u, 0, sizeof *u);
+    const c3d_group *g = f->groups.items;
+    const c3d_param *p = f->params.items;
+    size_t bytes;
+    bool ok = true;
+    if (f->groups.count) {
+        if (!c3d__mul_size(f->groups.count, sizeof *g, &bytes) ||
+            !(u->groups.items = c3d__calloc(&f->al, f->groups.count, sizeof *g)))
+            return C3D_ERR_NOMEM;
+        u->groups.cap = f->groups.count;
+        for (size_t i = 0; ok && i < f->groups.count; i++) {
+            c3d_group *c = (c3d_group *)u->groups.items + i;
+            *c = g[i];
+            c->name = dup_bytes(&f->al, g[i].name, strlen(g[i].name) + 1, &ok);
+            c->description = dup_bytes(&f->al, g[i].description, strlen(g[i].description) + 1, &ok);
+            u->groups.count = i + 1;
+        }
+    }
+    if (ok && f->params.count) {
+        if (!(u->params.items = c3d__calloc(&f->al, f->params.count, sizeof *p))) ok = false;
+        u->params.cap = f->params.count;
+        for (size_t i = 0; ok && i < f->params.count; i++) {
+            ok = copy_param(&f->al, &p[i], &f->groups, &u->groups, (c3d_param *)u->params.items + i);
+            if (ok) u->params.count = i + 1;
+        }
+    }
+    if (!ok) {
+        free_groups_params(&f->al, &u->groups, &u->params);
+        return C3D_ERR_NOMEM;
+    }
+    u->header = f->header;
+    u->next_seq = f->next_seq;
+    u->edited_params = f->edited_params;
+    u->edited_header = f->edited_header;
+    u->taken = true;
+    return C3D_OK;
+}
+
+void c3d__param_undo_restore(c3d_file *f, c3d_param_undo *u) {
+    if (!u->taken) return;
+    free_groups_params(&f->al, &f->groups, &f->params);
+    f->groups = u->groups;
+    f->params = u->params;
+    f->header = u->header;
+    f->next_seq = u->next_seq;
+    f->edited_params = u->edited_params;
+    f->edited_header = u->edited_header;
+    memset(u, 0, sizeof *u);
+}
+
+void c3d__param_undo_drop(c3d_file *f, c3d_param_undo *u) {
+    if (u->taken) free_groups_params(&f->al, &u->groups, &u->params);
+    memset(u, 0, sizeof *u);
 }

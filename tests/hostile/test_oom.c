@@ -195,13 +195,21 @@ static c3d_status op_add_event(c3d_file *f)
     e.description = "added";
     e.subject = "";
     e.time = 0.02;
-    c3d_status st = c3d_add_event(f, &e, NULL);
-    if (st != C3D_OK)
-        return st;
+    return c3d_add_event(f, &e, NULL);
+}
+
+static c3d_status op_add_header_event(c3d_file *f)
+{
+    c3d_event e;
+    memset(&e, 0, sizeof e);
     e.source = C3D_EVENT_HEADER;
     e.label = "HEV";
-    st = c3d_add_event(f, &e, NULL);
-    return st == C3D_ERR_RANGE ? C3D_OK : st; /* 18 header events already */
+    e.context = "";
+    e.description = "";
+    e.subject = "";
+    e.time = 0.02;
+    c3d_status st = c3d_add_event(f, &e, NULL);
+    return st == C3D_ERR_RANGE || st == C3D_ERR_TOO_LARGE ? C3D_OK : st; /* 18 already */
 }
 
 static c3d_status op_grow_frames(c3d_file *f)
@@ -234,9 +242,48 @@ static const struct {
     {"c3d_add_analog", op_add_analog, 1},
     {"c3d_cut_frames", op_cut_frames, 1},
     {"c3d_add_event", op_add_event, 1},
+    {"c3d_add_event (header)", op_add_header_event, 1},
     {"c3d_set_frame_count", op_grow_frames, 1},
     {"c3d_remove_point", op_remove_point, 1},
 };
+
+/* FNV-1a over every group and parameter as the API gives them (order,
+ * names, types, dimensions, values, descriptions, locks): a failed edit must
+ * leave this unchanged. */
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+    const uint8_t *b = p;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+static uint64_t params_print(const c3d_file *f)
+{
+    uint64_t h = 14695981039346656037ull;
+    for (size_t i = 0; i < c3d_group_count(f); i++) {
+        const c3d_group *g = c3d_group_at(f, i);
+        const char *name = c3d_group_name(g), *desc = c3d_group_description(g);
+        h = fnv(h, name, strlen(name) + 1);
+        h = fnv(h, desc, strlen(desc) + 1);
+    }
+    for (size_t i = 0; i < c3d_param_count(f); i++) {
+        const c3d_param *p = c3d_param_at(f, i);
+        const char *g = c3d_param_group_name(p), *n = c3d_param_name(p),
+                   *d = c3d_param_description(p);
+        int meta[4 + 7] = {c3d_param_type(p), c3d_param_ndims(p), c3d_param_locked(p),
+                           c3d_param_group_id(p)};
+        for (int k = 0; k < 7; k++)
+            meta[4 + k] = c3d_param_dim(p, k);
+        h = fnv(h, g, strlen(g) + 1);
+        h = fnv(h, n, strlen(n) + 1);
+        h = fnv(h, d, strlen(d) + 1);
+        h = fnv(h, meta, sizeof meta);
+        if (c3d_param_data(p))
+            h = fnv(h, c3d_param_data(p), c3d_param_data_size(p));
+    }
+    return h;
+}
 
 /* After a refused operation the handle still works: every accessor, and a
  * save that reopens. */
@@ -290,6 +337,7 @@ static void test_operations_nomem(test_ctx *t)
                 c3d_file *f = NULL;
                 if (!CHECK(c3d_open_memory(&f, in[i].bytes, in[i].size, &o, NULL) == C3D_OK))
                     break;
+                uint64_t print = params_print(f);
                 a.fail_at = a.calls + nth;
                 c3d_status st = operations[k].op(f);
                 char what[200];
@@ -303,6 +351,8 @@ static void test_operations_nomem(test_ctx *t)
                     failures++;
                     CHECK_MSG(st == C3D_ERR_NOMEM, "%s: gave %s", what, c3d_strerror(st));
                     a.fail_at = 0;
+                    CHECK_MSG(params_print(f) == print,
+                              "%s: the parameters changed although the edit failed", what);
                     check_usable(t, f, what);
                 }
                 c3d_close(f);
