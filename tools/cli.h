@@ -282,10 +282,18 @@ int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs, cli_job_fn e
 int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
                     cli_job_fn each, void *ctx, FILE *out, const char *label,
                     int quiet);
-/* A command's FILE... arguments through cli_run_jobs_ex, with its --jobs
- * and --quiet options; the bar is labelled with the command's name. */
-int cli_each_file(const cli_parsed *args, cli_job_fn each, void *ctx, FILE *out,
-                  const char *label);
+/* What a command over FILE... tells each file's call (its ctx). */
+typedef struct cli_batch {
+    int json;        /* --json given */
+    int several;     /* more than one FILE: each output says which file */
+    c3d_pool *pool;  /* several files, full opens: the arrays of a file done
+                      * go to the next (NULL: the library's allocator) */
+} cli_batch;
+/* A command's FILE... arguments through cli_run_jobs_ex with its --jobs and
+ * --quiet options (the bar labelled with the command's name), each call
+ * given a cli_batch; pooled: make b.pool for several files. */
+int cli_each_file(const cli_parsed *args, cli_job_fn each, FILE *out, const char *label,
+                  int pooled);
 /* "file: PATH" on a line of its own: what starts each file's text output
  * when a command is given several files. */
 void cli_file_heading(FILE *out, const char *path);

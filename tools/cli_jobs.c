@@ -243,16 +243,26 @@ int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
     return worst;
 }
 
-int cli_each_file(const cli_parsed *args, cli_job_fn each, void *ctx, FILE *out,
-                  const char *label)
+int cli_each_file(const cli_parsed *args, cli_job_fn each, FILE *out, const char *label,
+                  int pooled)
 {
     unsigned jobs;
+    cli_batch b;
+    int rc;
     if (cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK)
         return CLI_USAGE;
-    if (args->npositional > 1)
+    b.json = cli_value(args, "--json") != NULL;
+    b.several = args->npositional > 1;
+    b.pool = NULL;
+    if (b.several) {
         cli_reuse_freed_memory();
-    return cli_run_jobs_ex((const char *const *)args->positional, args->npositional, jobs,
-                           each, ctx, out, label, cli_value(args, "--quiet") != NULL);
+        if (pooled && (b.pool = c3d_pool_new(0)) == NULL)
+            return cli_usage_error("out of memory");
+    }
+    rc = cli_run_jobs_ex((const char *const *)args->positional, args->npositional, jobs,
+                         each, &b, out, label, cli_value(args, "--quiet") != NULL);
+    c3d_pool_free(b.pool);
+    return rc;
 }
 
 void cli_file_heading(FILE *out, const char *path)

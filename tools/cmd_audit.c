@@ -126,15 +126,9 @@ static void print_text(FILE *out, const c3d_file *file, const ordered *list,
     }
 }
 
-typedef struct audit_ctx {
-    int json;
-    int several;    /* say which file each output is of */
-    c3d_pool *pool; /* several files: each decodes into the arrays of one done */
-} audit_ctx;
-
 static int audit_file(const char *path, FILE *out, void *vctx)
 {
-    const audit_ctx *ctx = vctx;
+    const cli_batch *ctx = vctx;
     c3d_file *file;
     c3d_finding *findings = NULL;
     ordered *list;
@@ -174,14 +168,7 @@ static int audit_file(const char *path, FILE *out, void *vctx)
 
 static int run_audit(const cli_parsed *args, FILE *out)
 {
-    audit_ctx ctx;
-    int rc;
-    ctx.json = cli_value(args, "--json") != NULL;
-    ctx.several = args->npositional > 1;
-    ctx.pool = ctx.several ? c3d_pool_new(0) : NULL; /* (NULL: the library's allocator) */
-    rc = cli_each_file(args, audit_file, &ctx, out, "audit");
-    c3d_pool_free(ctx.pool);
-    return rc;
+    return cli_each_file(args, audit_file, out, "audit", 1);
 }
 
 const cli_command cmd_audit = {

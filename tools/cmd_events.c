@@ -165,13 +165,13 @@ static int edit_events(const cli_parsed *args)
  * the file's path. */
 static int events_file(const char *path, FILE *out, void *vctx)
 {
-    const int *several = vctx;
+    const cli_batch *b = vctx;
     c3d_file *file;
     size_t i, n;
 
     if (cli_open(path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
         return CLI_FAIL;
-    if (!*several) /* (several files: one header above them all) */
+    if (!b->several) /* (several files: one header above them all) */
         fputs("source,label,context,time,frame,description\n", out);
     n = c3d_event_count(file);
     for (i = 0; i < n; i++) {
@@ -183,7 +183,7 @@ static int events_file(const char *path, FILE *out, void *vctx)
             c3d_close(file);
             return rc;
         }
-        if (*several) {
+        if (b->several) {
             csv_field(out, path, NULL);
             fputc(',', out);
         }
@@ -218,7 +218,7 @@ static int run_events(const cli_parsed *args, FILE *out)
         return CLI_USAGE; /* before the table's first line */
     if (several)
         fputs("file,source,label,context,time,frame,description\n", out);
-    return cli_each_file(args, events_file, &several, out, "events");
+    return cli_each_file(args, events_file, out, "events", 0);
 }
 
 const cli_command cmd_events = {

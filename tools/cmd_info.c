@@ -178,15 +178,9 @@ static void print_json(FILE *out, const c3d_file *file, const info_field *f,
     fputs("}\n", out);
 }
 
-typedef struct info_ctx {
-    int json;
-    int label;      /* several files: say which */
-    c3d_pool *pool; /* several files: each decodes into the arrays of one done */
-} info_ctx;
-
 static int info_file(const char *path, FILE *out, void *vctx)
 {
-    const info_ctx *ctx = vctx;
+    const cli_batch *ctx = vctx;
     c3d_file *file;
     c3d_info info;
     c3d_status st;
@@ -201,23 +195,16 @@ static int info_file(const char *path, FILE *out, void *vctx)
     }
     fill_fields(file, &info, fields);
     if (ctx->json)
-        print_json(out, file, fields, ctx->label ? path : NULL);
+        print_json(out, file, fields, ctx->several ? path : NULL);
     else
-        print_text(out, file, fields, ctx->label ? path : NULL);
+        print_text(out, file, fields, ctx->several ? path : NULL);
     c3d_close(file);
     return CLI_OK;
 }
 
 static int run_info(const cli_parsed *args, FILE *out)
 {
-    info_ctx ctx;
-    int rc;
-    ctx.json = cli_value(args, "--json") != NULL;
-    ctx.label = args->npositional > 1;
-    ctx.pool = ctx.label ? c3d_pool_new(0) : NULL; /* (NULL: the library's allocator) */
-    rc = cli_each_file(args, info_file, &ctx, out, "info");
-    c3d_pool_free(ctx.pool);
-    return rc;
+    return cli_each_file(args, info_file, out, "info", 1);
 }
 
 const cli_command cmd_info = {

@@ -191,14 +191,9 @@ static void print_json(FILE *out, const c3d_file *file, const char *path)
     fputs("]}\n", out);
 }
 
-typedef struct params_ctx {
-    int json;
-    int several; /* say which file each output is of */
-} params_ctx;
-
 static int params_file(const char *path, FILE *out, void *vctx)
 {
-    const params_ctx *ctx = vctx;
+    const cli_batch *ctx = vctx;
     c3d_file *file;
     if (cli_open(path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
         return CLI_FAIL;
@@ -215,10 +210,7 @@ static int params_file(const char *path, FILE *out, void *vctx)
 
 static int run_params(const cli_parsed *args, FILE *out)
 {
-    params_ctx ctx;
-    ctx.json = cli_value(args, "--json") != NULL;
-    ctx.several = args->npositional > 1;
-    return cli_each_file(args, params_file, &ctx, out, "params");
+    return cli_each_file(args, params_file, out, "params", 0);
 }
 
 static int run_get(const cli_parsed *args, FILE *out)
