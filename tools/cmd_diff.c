@@ -7,7 +7,7 @@
 #include <string.h>
 
 static const char diff_help[] =
-    "Usage: c3dtool diff A B [--tolerance X] [--json]\n"
+    "Usage: c3dtool diff A B [--tolerance X] [--forces] [--json]\n"
     "\n"
     "Compare two C3D files: header fields, parameters (by GROUP:NAME: type,\n"
     "dimensions, values, description), points (by label: coordinates,\n"
@@ -25,13 +25,18 @@ static const char diff_help[] =
     "                 and residuals, the channel's unit for physical analog\n"
     "                 values, counts for raw samples, seconds for event\n"
     "                 times, the value itself for parameters and header.\n"
+    "  --forces       also compare the force plates' outputs (c3d_plate_forces,\n"
+    "                 plates paired by number, over the samples compared):\n"
+    "                 force (N), moment (N x POINT:UNITS), centre of pressure\n"
+    "                 (POINT:UNITS), free moment; a plate one file has and the\n"
+    "                 other lacks, or cannot model, is a difference too.\n"
     "  --json         one JSON object (schema in docs/cli.md).\n"
     "\n"
     "Exit status: 0 equal within the tolerance, 1 different, 2 usage error,\n"
     "3 a file cannot be read (the one-line error on stderr).\n";
 
 static const cli_option diff_options[] = {
-    { "--tolerance", 1 }, { "--json", 0 }
+    { "--tolerance", 1 }, { "--json", 0 }, { "--forces", 0 }
 };
 
 /* 1 is "different" here (as for diff(1)); a file that cannot be read
@@ -68,6 +73,19 @@ typedef struct series_diff {
     uint64_t second_count;    /* analog: raw samples that differ */
 } series_diff;
 
+/* A force plate whose outputs differ: the largest difference of each. */
+typedef struct plate_diff {
+    size_t plate;             /* 1-based */
+    uint64_t count, first;    /* samples that differ, the first of them */
+    double force, moment, cop, free_moment;
+} plate_diff;
+
+/* A plate one file cannot model (c3d_plate_get fails). */
+typedef struct plate_unusable {
+    size_t plate;             /* 1-based */
+    const char *message;      /* static (the library's) */
+} plate_unusable;
+
 typedef struct event_entry {
     const char *label, *context;
     double time;
@@ -93,6 +111,10 @@ typedef struct diff_report {
     list events_a, events_b;             /* event_entry  */
     uint64_t compared_frames, compared_samples;
     int analog_compared;                 /* same samples per frame */
+    int forces;                          /* --forces */
+    list plates;                         /* plate_diff   */
+    list plates_a, plates_b;             /* size_t: plates one file only has */
+    list unusable_a, unusable_b;         /* plate_unusable */
 } diff_report;
 
 static void list_init(list *l, size_t size)
@@ -149,6 +171,11 @@ static void report_init(diff_report *r, double tol)
     list_init(&r->channels, sizeof(series_diff));
     list_init(&r->events_a, sizeof(event_entry));
     list_init(&r->events_b, sizeof(event_entry));
+    list_init(&r->plates, sizeof(plate_diff));
+    list_init(&r->plates_a, sizeof(size_t));
+    list_init(&r->plates_b, sizeof(size_t));
+    list_init(&r->unusable_a, sizeof(plate_unusable));
+    list_init(&r->unusable_b, sizeof(plate_unusable));
 }
 
 static void free_owned_strings(list *l)
@@ -164,7 +191,8 @@ static void report_free(diff_report *r)
     list *all[] = { &r->encoding, &r->header, &r->groups_a, &r->groups_b,
                     &r->params_a, &r->params_b, &r->params, &r->points_a,
                     &r->points_b, &r->points, &r->channels_a, &r->channels_b,
-                    &r->channels, &r->events_a, &r->events_b };
+                    &r->channels, &r->events_a, &r->events_b, &r->plates,
+                    &r->plates_a, &r->plates_b, &r->unusable_a, &r->unusable_b };
     free_owned_strings(&r->params_a);
     free_owned_strings(&r->params_b);
     for (i = 0; i < r->params.count; i++)
@@ -180,7 +208,9 @@ static int report_differs(const diff_report *r)
            r->params_a.count || r->params_b.count || r->params.count ||
            r->points_a.count || r->points_b.count || r->points.count ||
            r->channels_a.count || r->channels_b.count || r->channels.count ||
-           r->events_a.count || r->events_b.count;
+           r->events_a.count || r->events_b.count || r->plates.count ||
+           r->plates_a.count || r->plates_b.count || r->unusable_a.count ||
+           r->unusable_b.count;
 }
 
 /* ---- numbers ------------------------------------------------------------- */
@@ -609,6 +639,93 @@ static void compare_analog(diff_report *r, const c3d_file *a, const c3d_info *ia
     }
 }
 
+/* ---- force plates --------------------------------------------------------- */
+
+#define PLATE_CHUNK 4096u
+
+/* Largest |x - y| over n components, and whether any is beyond tol (NaN
+ * pairs only with NaN: a CoP defined in one file only differs). */
+static int vector_differs(const double *x, const double *y, size_t n, double tol, double *max)
+{
+    size_t i;
+    int differs = 0;
+    for (i = 0; i < n; i++) {
+        if (!within(x[i], y[i], tol))
+            differs = 1;
+        if (abs_diff(x[i], y[i]) > *max)
+            *max = abs_diff(x[i], y[i]);
+    }
+    return differs;
+}
+
+static void compare_plate(diff_report *r, const c3d_file *a, uint64_t sa, const c3d_file *b,
+                          uint64_t sb, uint64_t n, size_t plate)
+{
+    c3d_force_sample *x = malloc(PLATE_CHUNK * sizeof *x), *y = malloc(PLATE_CHUNK * sizeof *y);
+    plate_diff d;
+    uint64_t done = 0;
+    memset(&d, 0, sizeof d);
+    d.plate = plate + 1u;
+    if (x == NULL || y == NULL) {
+        r->failed = 1;
+        n = 0;
+    }
+    while (done < n) {
+        size_t want = n - done < PLATE_CHUNK ? (size_t)(n - done) : PLATE_CHUNK, i;
+        if (c3d_plate_forces(a, plate, NULL, sa + done, want, x, NULL) != C3D_OK ||
+            c3d_plate_forces(b, plate, NULL, sb + done, want, y, NULL) != C3D_OK) {
+            r->failed = 1; /* (both plates were usable: memory) */
+            break;
+        }
+        for (i = 0; i < want; i++) {
+            int differs = vector_differs(x[i].force, y[i].force, 3, r->tol, &d.force);
+            differs |= vector_differs(x[i].moment, y[i].moment, 3, r->tol, &d.moment);
+            differs |= vector_differs(x[i].cop, y[i].cop, 3, r->tol, &d.cop);
+            differs |= vector_differs(&x[i].free_moment, &y[i].free_moment, 1, r->tol,
+                                      &d.free_moment);
+            if (differs && d.count++ == 0)
+                d.first = sa + done + i;
+        }
+        done += want;
+    }
+    free(x);
+    free(y);
+    if (d.count > 0)
+        list_push(r, &r->plates, &d);
+}
+
+/* Whether plate i of file can be modelled; if not, noted in unusable. */
+static int plate_usable(diff_report *r, const c3d_file *file, size_t i, list *unusable)
+{
+    c3d_plate p;
+    c3d_error err;
+    memset(&err, 0, sizeof err);
+    if (c3d_plate_get(file, i, &p, &err) == C3D_OK)
+        return 1;
+    plate_unusable u = { i + 1u, err.message ? err.message : "unusable plate" };
+    list_push(r, unusable, &u);
+    return 0;
+}
+
+static void compare_forces(diff_report *r, const c3d_file *a, const c3d_info *ia,
+                           const c3d_file *b, const c3d_info *ib)
+{
+    overlap o = common_frames(ia, ib);
+    size_t na = c3d_plate_count(a), nb = c3d_plate_count(b), i;
+    uint64_t spf = ia->samples_per_frame;
+    for (i = nb; i < na; i++)
+        list_push(r, &r->plates_a, &(size_t){ i + 1u });
+    for (i = na; i < nb; i++)
+        list_push(r, &r->plates_b, &(size_t){ i + 1u });
+    for (i = 0; i < na && i < nb; i++) {
+        int ua = plate_usable(r, a, i, &r->unusable_a);
+        int ub = plate_usable(r, b, i, &r->unusable_b);
+        /* outputs pair up only at the same samples per frame */
+        if (ua && ub && r->analog_compared && o.n > 0)
+            compare_plate(r, a, o.row_a * spf, b, o.row_b * spf, o.n * spf, i);
+    }
+}
+
 /* ---- events -------------------------------------------------------------- */
 
 static int same_event(const c3d_event *x, const c3d_event *y, double tol)
@@ -806,6 +923,64 @@ static void text_events(FILE *out, const diff_report *r)
     fputc('\n', out);
 }
 
+static void text_plate_numbers(FILE *out, const char *what, const list *l, int *first)
+{
+    size_t i;
+    if (l->count == 0)
+        return;
+    fprintf(out, "%s%s:", *first ? ": " : "; ", what);
+    for (i = 0; i < l->count; i++)
+        fprintf(out, "%s%zu", i ? ", " : " plate ", *(const size_t *)list_at(l, i));
+    *first = 0;
+}
+
+static void text_plates_unusable(FILE *out, const char *side, const list *l, int *first)
+{
+    size_t i;
+    for (i = 0; i < l->count; i++) {
+        const plate_unusable *u = list_at(l, i);
+        fprintf(out, "%sunusable in %s: plate %zu (", *first ? ": " : "; ", side, u->plate);
+        text_one_line(out, u->message);
+        fputc(')', out);
+        *first = 0;
+    }
+}
+
+static void text_forces(FILE *out, const diff_report *r)
+{
+    size_t i;
+    int first = 1;
+    if (!r->forces || !(r->plates.count || r->plates_a.count || r->plates_b.count ||
+                        r->unusable_a.count || r->unusable_b.count))
+        return;
+    fprintf(out, "forces: %zu differ", r->plates.count);
+    if (r->analog_compared)
+        fprintf(out, " over %" PRIu64 " samples", r->compared_samples);
+    else
+        fputs(" (not compared: samples per frame differ)", out);
+    for (i = 0; i < r->plates.count && i < DIFF_SHOWN; i++) {
+        const plate_diff *d = list_at(&r->plates, i);
+        fprintf(out, "%splate %zu (%" PRIu64 " samples from %" PRIu64 ", max force ",
+                i ? ", " : ": ", d->plate, d->count, d->first);
+        text_number(out, d->force);
+        fputs(", moment ", out);
+        text_number(out, d->moment);
+        fputs(", cop ", out);
+        text_number(out, d->cop);
+        fputs(", free moment ", out);
+        text_number(out, d->free_moment);
+        fputc(')', out);
+        first = 0;
+    }
+    if (r->plates.count > DIFF_SHOWN)
+        fprintf(out, ", and %zu more", r->plates.count - DIFF_SHOWN);
+    text_plate_numbers(out, "only in A", &r->plates_a, &first);
+    text_plate_numbers(out, "only in B", &r->plates_b, &first);
+    text_plates_unusable(out, "A", &r->unusable_a, &first);
+    text_plates_unusable(out, "B", &r->unusable_b, &first);
+    fputc('\n', out);
+}
+
 static void print_text(FILE *out, const diff_report *r)
 {
     text_fields(out, "header", &r->header, "field");
@@ -815,6 +990,7 @@ static void print_text(FILE *out, const diff_report *r)
     text_series(out, "analog", "samples", &r->channels, &r->channels_a,
                 &r->channels_b, r->analog_compared ? r->compared_samples : UINT64_MAX);
     text_events(out, r);
+    text_forces(out, r);
     /* how the values are stored: said, but not a difference */
     if (r->encoding.count > 0)
         text_fields(out, "note: encoding", &r->encoding, "field");
@@ -938,6 +1114,57 @@ static void json_events(FILE *out, const list *l)
     fputc(']', out);
 }
 
+static void json_plate_numbers(FILE *out, const list *l)
+{
+    size_t i;
+    fputc('[', out);
+    for (i = 0; i < l->count; i++)
+        fprintf(out, "%s%zu", i ? "," : "", *(const size_t *)list_at(l, i));
+    fputc(']', out);
+}
+
+static void json_plates_unusable(FILE *out, const list *l)
+{
+    size_t i;
+    fputc('[', out);
+    for (i = 0; i < l->count; i++) {
+        const plate_unusable *u = list_at(l, i);
+        fprintf(out, "%s{\"plate\":%zu,\"message\":", i ? "," : "", u->plate);
+        json_string(out, u->message);
+        fputc('}', out);
+    }
+    fputc(']', out);
+}
+
+static void json_forces(FILE *out, const diff_report *r)
+{
+    size_t i;
+    fprintf(out, ",\"forces\":{\"compared\":%" PRIu64 ",\"compared_values\":%s,\"changed\":[",
+            r->analog_compared ? r->compared_samples : 0, r->analog_compared ? "true" : "false");
+    for (i = 0; i < r->plates.count; i++) {
+        const plate_diff *d = list_at(&r->plates, i);
+        fprintf(out, "%s{\"plate\":%zu,\"samples\":%" PRIu64 ",\"first_sample\":%" PRIu64
+                     ",\"force_max_abs\":", i ? "," : "", d->plate, d->count, d->first);
+        json_number(out, d->force);
+        fputs(",\"moment_max_abs\":", out);
+        json_number(out, d->moment);
+        fputs(",\"cop_max_abs\":", out);
+        json_number(out, d->cop);
+        fputs(",\"free_moment_max_abs\":", out);
+        json_number(out, d->free_moment);
+        fputc('}', out);
+    }
+    fputs("],\"only_a\":", out);
+    json_plate_numbers(out, &r->plates_a);
+    fputs(",\"only_b\":", out);
+    json_plate_numbers(out, &r->plates_b);
+    fputs(",\"unusable_a\":", out);
+    json_plates_unusable(out, &r->unusable_a);
+    fputs(",\"unusable_b\":", out);
+    json_plates_unusable(out, &r->unusable_b);
+    fputc('}', out);
+}
+
 static void print_json(FILE *out, const diff_report *r, const char *pa, const char *pb)
 {
     fputs("{\"a\":", out);
@@ -962,7 +1189,10 @@ static void print_json(FILE *out, const diff_report *r, const char *pa, const ch
     json_events(out, &r->events_a);
     fputs(",\"only_b\":", out);
     json_events(out, &r->events_b);
-    fputs("}}\n", out);
+    fputc('}', out);
+    if (r->forces)
+        json_forces(out, r);
+    fputs("}\n", out);
 }
 
 /* ---- the command --------------------------------------------------------- */
@@ -1002,6 +1232,8 @@ static void compare_files(diff_report *r, const c3d_file *a, const c3d_info *ia,
     compare_analog(r, a, ia, b, ib);
     events_missing(r, a, b, &r->events_a);
     events_missing(r, b, a, &r->events_b);
+    if (r->forces)
+        compare_forces(r, a, ia, b, ib);
 }
 
 static int run_diff(const cli_parsed *args, FILE *out)
@@ -1019,6 +1251,7 @@ static int run_diff(const cli_parsed *args, FILE *out)
     if (rc != CLI_OK)
         return rc;
     report_init(&r, tol);
+    r.forces = cli_value(args, "--forces") != NULL;
     compare_files(&r, a, &ia, b, &ib);
     if (r.failed) {
         rc = DIFF_FILE_ERROR;

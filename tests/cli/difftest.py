@@ -14,6 +14,10 @@ within half the scale; an added event, rescaled analog (max difference
 from `analog` output), and two synth files of different sizes; the JSON
 report parsed and checked; status 3 and one error line for a file that
 cannot be read, 2 for usage errors.
+forces (--forces): two plates; the file against itself equal; plate 2's
+channel rescaled: plate 2 differs, plate 1 not, the largest differences
+equal those of `c3dtool forces` of both files; a plate only one file has,
+a plate the other cannot model; the "forces" key only with --forces.
 samples: two different sample files differ; each equals its own copy in
 another processor's encoding.
 """
@@ -27,6 +31,9 @@ import struct
 import subprocess
 import sys
 from cliutil import FILE_ERROR, USAGE_ERROR, expect_ok, fail, failures, run  # noqa: F401
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import forcestest  # noqa: E402  (its C3D writer and plate load model)
 
 
 def diff(tool, a, b, status, tol=None):
@@ -334,6 +341,102 @@ def samples(tool, samples_dir, work):
     return 0
 
 
+FORCES_KEYS = ['compared', 'compared_values', 'changed', 'only_a', 'only_b', 'unusable_a',
+               'unusable_b']
+
+
+def diff_forces(tool, a, b, status):
+    rc, text, err = run(tool, ['diff', a, b, '--forces'])
+    rcj, js, errj = run(tool, ['diff', a, b, '--forces', '--json'])
+    if rc != status or rcj != status or err or errj:
+        fail('diff --forces %s %s: status %d/%d (want %d), stderr %r %r'
+             % (os.path.basename(a), os.path.basename(b), rc, rcj, status, err, errj))
+        return text, None
+    r = json.loads(js)
+    if list(r)[-1] != 'forces' or list(r['forces']) != FORCES_KEYS:
+        fail('diff --forces --json: keys %r, forces keys %r' % (list(r), list(r.get('forces', {}))))
+        return text, None
+    return text, r['forces']
+
+
+def plate_outputs(tool, path):
+    rows = list(csv.reader(io.StringIO(expect_ok(tool, ['forces', path]))))
+    head = rows[0]
+    return [{h: (float(v) if v != '' else None) for h, v in zip(head, r)} for r in rows[1:]]
+
+
+def largest(xs, ys, keys):
+    m = 0.0
+    for x, y in zip(xs, ys):
+        for k in keys:
+            if x[k] is not None and y[k] is not None:
+                m = max(m, abs(x[k] - y[k]))
+    return m
+
+
+def forces(tool, work):
+    plates = forcestest.plates_for_synth()
+    a = os.path.join(work, 'plates-a.c3d')
+    forcestest.make_file(a, plates, forcestest.synth_load, 6, 3)
+    text, f = diff_forces(tool, a, a, 0)
+    if text != '' or (f and (f['compared'] != 18 or f['changed'] or f['only_a'] or
+                             f['unusable_a'] or not f['compared_values'])):
+        fail('diff --forces of a file with itself: %r %r' % (text, f))
+    rc, js, _ = run(tool, ['diff', a, a, '--json'])
+    if rc != 0 or 'forces' in json.loads(js):
+        fail('diff --json without --forces has a "forces" key')
+    # plate 2's third channel (analog channel 9) scaled by 1.01
+    b = os.path.join(work, 'plates-b.c3d')
+    expect_ok(tool, ['scale', a, b, '--rescale', '--channel', '9', '--scale', '1.01'])
+    text, f = diff_forces(tool, a, b, 1)
+    line = [ln for ln in text.splitlines() if ln.startswith('forces: ')]
+    if line != [] and not line[0].startswith('forces: 1 differ over 18 samples: plate 2 ('):
+        fail('diff --forces, plate 2 rescaled: %r' % line)
+    if not line:
+        fail('diff --forces, plate 2 rescaled: no forces line in %r' % text)
+    rc, plain, _ = run(tool, ['diff', a, b])
+    if 'forces:' in plain:
+        fail('diff without --forces printed a forces line')
+    if f is not None:
+        if [c['plate'] for c in f['changed']] != [2]:
+            fail('diff --forces: changed plates %r, wanted [2]' % f['changed'])
+        else:
+            c = f['changed'][0]
+            oa, ob = plate_outputs(tool, a), plate_outputs(tool, b)
+            want = {'force_max_abs': largest(oa, ob, ['FP2_fx', 'FP2_fy', 'FP2_fz']),
+                    'moment_max_abs': largest(oa, ob, ['FP2_mx', 'FP2_my', 'FP2_mz']),
+                    'cop_max_abs': largest(oa, ob, ['FP2_copx', 'FP2_copy', 'FP2_copz']),
+                    'free_moment_max_abs': largest(oa, ob, ['FP2_tz'])}
+            differing = sum(1 for x, y in zip(oa, ob)
+                            if any(x[k] != y[k] for k in x if k.startswith('FP2_')))
+            for k, w in want.items():
+                if w <= 0 or abs(c[k] - w) > 1e-6 * max(1.0, w):
+                    fail('diff --forces: %s %r, forces output gives %r' % (k, c[k], w))
+            if c['samples'] != differing:
+                fail('diff --forces: %d samples differ, forces output %d'
+                     % (c['samples'], differing))
+    # within a tolerance above the largest difference: equal
+    rc, _, _ = run(tool, ['diff', a, b, '--forces', '--tolerance', '100'])
+    rcp, _, _ = run(tool, ['diff', a, b, '--tolerance', '100'])
+    if rc != rcp:
+        fail('diff --forces --tolerance 100: status %d, without --forces %d' % (rc, rcp))
+    # one plate fewer; a plate that cannot be modelled
+    c = os.path.join(work, 'plates-one.c3d')
+    expect_ok(tool, ['set', a, 'FORCE_PLATFORM:USED=1', '-o', c])
+    text, f = diff_forces(tool, a, c, 1)
+    if f and (f['only_a'] != [2] or f['only_b'] != [] or f['changed']):
+        fail('diff --forces, one plate fewer: %r' % f)
+    if 'only in A: plate 2' not in text:
+        fail('diff --forces, one plate fewer: %r' % text)
+    d = os.path.join(work, 'plates-type5.c3d')
+    expect_ok(tool, ['set', a, 'FORCE_PLATFORM:TYPE=2,5', '-o', d])
+    text, f = diff_forces(tool, a, d, 1)
+    if f and ([u['plate'] for u in f['unusable_b']] != [2] or f['unusable_a'] or f['changed']):
+        fail('diff --forces, plate 2 of type 5: %r' % f)
+    if 'unusable in B: plate 2 (' not in text:
+        fail('diff --forces, plate 2 of type 5: %r' % text)
+
+
 def main():
     if len(sys.argv) < 4:
         print(__doc__)
@@ -341,6 +444,7 @@ def main():
     mode, tool = sys.argv[1], sys.argv[2]
     if mode == 'files' and len(sys.argv) == 5:
         files(tool, sys.argv[3], sys.argv[4])
+        forces(tool, sys.argv[4])
     elif mode == 'samples' and len(sys.argv) == 5:
         if samples(tool, sys.argv[3], sys.argv[4]) == 77:
             return 77
