@@ -89,20 +89,22 @@ c3d_status c3d_set_gen_scale(c3d_file *f, double g_new, c3d_scale_mode mode, siz
     if (mode != C3D_SCALE_KEEP_PHYSICAL && mode != C3D_SCALE_RESCALE) return C3D_ERR_INVALID_ARG;
     g_new = (float)g_new; /* the parameter is a float */
     size_t a = f->info.analog_channels, bad_channels = 0;
-    c3d_status st = C3D_OK;
+    c3d_param_undo u; /* SCALE without GEN_SCALE would change physical values */
+    c3d_status st = c3d__param_undo_take(f, &u);
+    if (st != C3D_OK) return st;
     if (mode == C3D_SCALE_KEEP_PHYSICAL && a) {
         double *scales = copy_doubles(f, f->analog_scale, a);
-        if (!scales) return C3D_ERR_NOMEM;
-        for (size_t c = 0; c < a; c++) {
+        if (!scales) st = C3D_ERR_NOMEM;
+        for (size_t c = 0; scales && c < a; c++) {
             size_t bad;
             scales[c] = compensated_scale(f, c, g_new, &bad);
             if (bad) bad_channels++;
         }
-        st = put_scales(f, scales);
+        if (st == C3D_OK) st = put_scales(f, scales);
         c3d__free(&f->al, scales);
     }
     if (st == C3D_OK) st = c3d__put_float(f, "ANALOG", "GEN_SCALE", (float)g_new);
-    if (st == C3D_OK) st = c3d__refresh_model(f);
+    st = c3d__param_undo_finish(f, &u, st);
     if (st == C3D_OK && inexact) *inexact = mode == C3D_SCALE_KEEP_PHYSICAL ? bad_channels : 0;
     return st;
 }
@@ -142,18 +144,27 @@ typedef struct channel_change {
 static c3d_status apply_channel_change(c3d_file *f, const channel_change *ch, size_t *inexact) {
     size_t a = f->info.analog_channels, c = ch->c;
     double old_off = f->analog_offset[c], old_scale = f->analog_scale[c], g = f->info.gen_scale;
-    float *raw = NULL;
+    float *raw = NULL, *old_raw = NULL;
     double *before = NULL;
-    c3d_status st = C3D_OK;
+    uint32_t sel = (uint32_t)c;
+    bool raw_set = false;
     size_t bad = 0;
+    /* the raw samples, OFFSET and SCALE change together or not at all */
+    c3d_param_undo u;
+    c3d_status st = c3d__param_undo_take(f, &u);
+    if (st != C3D_OK) return st;
     if (ch->mode == C3D_SCALE_KEEP_PHYSICAL && f->analog_raw && f->analog_samples) {
         raw = c3d__malloc(&f->al, (size_t)f->analog_samples * sizeof *raw);
+        old_raw = c3d__malloc(&f->al, (size_t)f->analog_samples * sizeof *old_raw);
         before = c3d__malloc(&f->al, (size_t)f->analog_samples * sizeof *before);
-        if (!raw || !before) st = C3D_ERR_NOMEM;
+        if (!raw || !old_raw || !before) st = C3D_ERR_NOMEM;
         if (st == C3D_OK) st = rebuilt_raw(f, c, old_off, old_scale / ch->scale, ch->offset, raw);
-        for (uint64_t s = 0; st == C3D_OK && s < f->analog_samples; s++) before[s] = f->analog_phys[s * a + c];
-        uint32_t sel = (uint32_t)c;
+        for (uint64_t s = 0; st == C3D_OK && s < f->analog_samples; s++) {
+            before[s] = f->analog_phys[s * a + c];
+            old_raw[s] = f->analog_raw[s * a + c];
+        }
         if (st == C3D_OK) st = c3d_set_analog_raw(f, 0, f->analog_samples, &sel, 1, raw);
+        raw_set = st == C3D_OK;
     }
     double *offsets = copy_doubles(f, f->analog_offset, a), *scales = copy_doubles(f, f->analog_scale, a);
     if (st == C3D_OK && (!offsets || !scales)) st = C3D_ERR_NOMEM;
@@ -163,12 +174,16 @@ static c3d_status apply_channel_change(c3d_file *f, const channel_change *ch, si
         st = put_offsets(f, offsets);
     }
     if (st == C3D_OK) st = put_scales(f, scales);
-    if (st == C3D_OK) st = c3d__refresh_model(f);
+    st = c3d__param_undo_finish(f, &u, st);
+    /* (on failure the model kept the old factors: the old raw samples give
+     * the old physical values back exactly) */
+    if (st != C3D_OK && raw_set) (void)c3d_set_analog_raw(f, 0, f->analog_samples, &sel, 1, old_raw);
     for (uint64_t s = 0; st == C3D_OK && before && s < f->analog_samples; s++)
         if (f->analog_phys[s * a + c] != before[s]) bad++;
     (void)g;
     if (st == C3D_OK && inexact) *inexact = bad;
     c3d__free(&f->al, raw);
+    c3d__free(&f->al, old_raw);
     c3d__free(&f->al, before);
     c3d__free(&f->al, offsets);
     c3d__free(&f->al, scales);

@@ -210,9 +210,13 @@ typedef struct c3d_param_undo {
     uint32_t next_seq;
     bool edited_params, edited_header;
 } c3d_param_undo;
-c3d_status c3d__param_undo_take(c3d_file *f, c3d_param_undo *u);
+c3d_status c3d__param_undo_take(c3d_file *f, c3d_param_undo *u); /* NOMEM or OK */
 void c3d__param_undo_restore(c3d_file *f, c3d_param_undo *u);
 void c3d__param_undo_drop(c3d_file *f, c3d_param_undo *u);
+/* The end of a parameter edit: with st OK the model derived again (it
+ * keeps its old state when that fails); then u dropped on success, given
+ * back on failure.  Returns the edit's status. */
+c3d_status c3d__param_undo_finish(c3d_file *f, c3d_param_undo *u, c3d_status st);
 c3d_group *c3d__add_group(c3d_file *f, const char *name, const char *description, c3d_status *st);
 
 /* ---- header (header.c) --------------------------------------------------- */

@@ -30,15 +30,24 @@ static bool label_taken(const c3d_labels *l, const char *label, size_t except) {
     return false;
 }
 
-/* Writes one entry of a POINT or ANALOG string list, keeping the others. */
-static c3d_status set_list_entry(c3d_file *f, const char *group, const char *name,
+/* Writes one entry of a POINT or ANALOG string list, keeping the others
+ * (the model is derived again by the caller). */
+static c3d_status put_list_entry(c3d_file *f, const char *group, const char *name,
                                  const c3d_labels *l, size_t index, const char *value) {
     char **items = copy_list(f, l, 0);
     if (!items) return C3D_ERR_NOMEM;
     items[index] = (char *)(uintptr_t)value;
     c3d_status st = c3d__put_string_list(f, group, name, items, l->count);
     c3d__free(&f->al, items);
-    return st == C3D_OK ? c3d__refresh_model(f) : st;
+    return st;
+}
+
+/* The same as a whole edit: all of it, or (out of memory) none of it. */
+static c3d_status set_list_entry(c3d_file *f, const char *group, const char *name,
+                                 const c3d_labels *l, size_t index, const char *value) {
+    c3d_param_undo u;
+    if (c3d__param_undo_take(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
+    return c3d__param_undo_finish(f, &u, put_list_entry(f, group, name, l, index, value));
 }
 
 static bool text_ok(const char *s) { return s && strlen(s) <= 255; }
@@ -47,14 +56,16 @@ c3d_status c3d_set_point_label(c3d_file *f, size_t i, const char *label) {
     if (!f || !text_ok(label) || !label[0]) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.points) return C3D_ERR_RANGE;
     if (label_taken(&f->point_labels, label, i)) return C3D_ERR_EXISTS;
+    c3d_param_undo u;
+    if (c3d__param_undo_take(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
     /* the kind lists (POINT:ANGLES ...) follow the new name (kinds.c) */
     const char *cur = c3d_point_label(f, i);
     char *old = c3d__strndup(&f->al, cur, strlen(cur));
     c3d_status st = old ? c3d__kinds_add_alias(f, i, label) : C3D_ERR_NOMEM;
-    if (st == C3D_OK) st = set_list_entry(f, "POINT", "LABELS", &f->point_labels, i, label);
-    if (st == C3D_OK) st = c3d__kinds_drop_label(f, old);
+    if (st == C3D_OK) st = put_list_entry(f, "POINT", "LABELS", &f->point_labels, i, label);
+    if (st == C3D_OK) st = c3d__kinds_drop_renamed(f, old, i, label);
     c3d__free(&f->al, old);
-    return st;
+    return c3d__param_undo_finish(f, &u, st);
 }
 
 c3d_status c3d_set_point_description(c3d_file *f, size_t i, const char *text) {

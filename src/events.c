@@ -295,14 +295,11 @@ static c3d_status edit_group_event(c3d_file *f, size_t index, const c3d_event *e
 /* The event lists live in several parameters (and the header): an edit that
  * fails part way gives all of them back as they were. */
 static c3d_status begin_event_edit(c3d_file *f, c3d_param_undo *u) {
-    return c3d__param_undo_take(f, u) == C3D_OK ? C3D_OK : C3D_ERR_NOMEM;
+    return c3d__param_undo_take(f, u);
 }
 
 static c3d_status after_event_edit(c3d_file *f, c3d_param_undo *u, c3d_status st) {
-    if (st == C3D_OK) st = c3d__refresh_model(f); /* keeps the old list on failure */
-    if (st == C3D_OK) c3d__param_undo_drop(f, u);
-    else c3d__param_undo_restore(f, u);
-    return st;
+    return c3d__param_undo_finish(f, u, st); /* the model keeps the old list on failure */
 }
 
 c3d_status c3d_add_event(c3d_file *f, const c3d_event *ev, size_t *index) {

@@ -698,16 +698,23 @@ static c3d_status add_alias_in(c3d_file *f, const char *name, label_forms old, l
     return write_if_changed(f, name, &l, changed, st);
 }
 
-static bool named_by_some_point(const c3d_file *f, const char *entry) {
+/* What is dropped: entries naming `gone` that no point answers to any
+ * more, point `point` (SIZE_MAX: none) being labelled `now` already. */
+typedef struct drop_ctx {
+    label_forms gone;
+    size_t point;
+    const char *now;
+} drop_ctx;
+
+static bool named_by_some_point(const c3d_file *f, const char *entry, const drop_ctx *d) {
     for (size_t i = 0; i < f->info.points; i++) {
-        const char *label = c3d_point_label(f, i);
+        const char *label = i == d->point ? d->now : c3d_point_label(f, i);
         if (entry_names(entry, label, unprefixed(f, label))) return true;
     }
     return false;
 }
 
-/* Entries naming `gone` that no point answers to any more. */
-static c3d_status drop_in(c3d_file *f, const char *name, label_forms gone) {
+static c3d_status drop_in(c3d_file *f, const char *name, const drop_ctx *d) {
     list_copy l = {NULL, 0, 0};
     entry_iter it;
     const char *e;
@@ -715,7 +722,7 @@ static c3d_status drop_in(c3d_file *f, const char *name, label_forms gone) {
     c3d_status st = C3D_OK;
     iter_start(&it, f, "POINT", name);
     while (st == C3D_OK && (e = iter_next(&it)) != NULL) {
-        if (entry_names(e, gone.label, gone.bare) && !named_by_some_point(f, e)) {
+        if (entry_names(e, d->gone.label, d->gone.bare) && !named_by_some_point(f, e, d)) {
             changed = true;
             continue;
         }
@@ -751,7 +758,7 @@ static c3d_status alias_fn(c3d_file *f, const char *name, const void *vctx) {
 }
 
 static c3d_status drop_fn(c3d_file *f, const char *name, const void *vctx) {
-    return drop_in(f, name, *(const label_forms *)vctx);
+    return drop_in(f, name, vctx);
 }
 
 c3d_status c3d__kinds_add_alias(c3d_file *f, size_t point, const char *new_label) {
@@ -762,6 +769,11 @@ c3d_status c3d__kinds_add_alias(c3d_file *f, size_t point, const char *new_label
 }
 
 c3d_status c3d__kinds_drop_label(c3d_file *f, const char *label) {
-    label_forms gone = {label, unprefixed(f, label)};
-    return each_kind_list(f, drop_fn, &gone);
+    drop_ctx d = {{label, unprefixed(f, label)}, SIZE_MAX, NULL};
+    return each_kind_list(f, drop_fn, &d);
+}
+
+c3d_status c3d__kinds_drop_renamed(c3d_file *f, const char *label, size_t point, const char *now) {
+    drop_ctx d = {{label, unprefixed(f, label)}, point, now};
+    return each_kind_list(f, drop_fn, &d);
 }

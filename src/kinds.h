@@ -13,5 +13,8 @@ c3d_status c3d__kinds_add_alias(c3d_file *f, size_t point, const char *new_label
 /* After a point labelled `label` was renamed or removed: the kind-list
  * entries naming `label` that no remaining point matches are removed. */
 c3d_status c3d__kinds_drop_label(c3d_file *f, const char *label);
+/* The same while point `point` is being renamed from `label` to `now` (the
+ * model does not know the new name yet). */
+c3d_status c3d__kinds_drop_renamed(c3d_file *f, const char *label, size_t point, const char *now);
 
 #endif

@@ -297,15 +297,10 @@ static bool split_name(const char *full, char group[128], const char **param) {
 /* A parameter edit is one step for the caller: the edit, then the model
  * derived again; when either fails the section is given back as it was
  * (a refused refresh would leave the parameter and the model disagreeing). */
-static c3d_status begin_edit(c3d_file *f, c3d_param_undo *u) {
-    return c3d__param_undo_take(f, u) == C3D_OK ? C3D_OK : C3D_ERR_NOMEM;
-}
+static c3d_status begin_edit(c3d_file *f, c3d_param_undo *u) { return c3d__param_undo_take(f, u); }
 
 static c3d_status edited(c3d_file *f, c3d_param_undo *u, c3d_status st) {
-    if (st == C3D_OK) st = c3d__refresh_model(f);
-    if (st == C3D_OK) c3d__param_undo_drop(f, u);
-    else c3d__param_undo_restore(f, u);
-    return st;
+    return c3d__param_undo_finish(f, u, st);
 }
 
 c3d_status c3d_add_group(c3d_file *f, const char *name, const char *description) {
@@ -563,4 +558,11 @@ void c3d__param_undo_restore(c3d_file *f, c3d_param_undo *u) {
 void c3d__param_undo_drop(c3d_file *f, c3d_param_undo *u) {
     if (u->taken) free_groups_params(&f->al, &u->groups, &u->params);
     memset(u, 0, sizeof *u);
+}
+
+c3d_status c3d__param_undo_finish(c3d_file *f, c3d_param_undo *u, c3d_status st) {
+    if (st == C3D_OK) st = c3d__refresh_model(f);
+    if (st == C3D_OK) c3d__param_undo_drop(f, u);
+    else c3d__param_undo_restore(f, u);
+    return st;
 }

@@ -427,14 +427,22 @@ c3d_status c3d_set_rotations(c3d_file *f, const char *const *labels, uint32_t ns
     r.frames = frames;
     r.rate = rate;
     fill_poses(&r, poses, reliability);
+    c3d_param_undo u;
+    if (c3d__param_undo_take(f, &u) != C3D_OK) {
+        c3d__free(&f->al, r.poses);
+        c3d__free(&f->al, r.reliability);
+        return C3D_ERR_NOMEM;
+    }
     c3d_rotation_data old = f->rot;
     f->rot = r;
     st = write_rotation_params(f, labels, nseg);
-    if (st != C3D_OK) { /* the arrays the handle had come back */
+    if (st != C3D_OK) { /* the arrays and ROTATION parameters the handle had come back */
+        c3d__param_undo_restore(f, &u);
         c3d__free_rotations(f);
         f->rot = old;
         return st;
     }
+    c3d__param_undo_drop(f, &u);
     c3d__free(&f->al, old.poses);
     c3d__free(&f->al, old.reliability);
     return C3D_OK;

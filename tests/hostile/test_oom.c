@@ -226,6 +226,71 @@ static c3d_status op_remove_point(c3d_file *f)
     return info.points ? c3d_remove_point(f, 0) : C3D_OK;
 }
 
+static c3d_status op_rename_point(c3d_file *f)
+{
+    c3d_info info;
+    c3d_get_info(f, &info);
+    return info.points ? c3d_set_point_label(f, 0, "RENAMED") : C3D_OK;
+}
+
+static c3d_status op_rename_channel(c3d_file *f)
+{
+    c3d_info info;
+    c3d_get_info(f, &info);
+    return info.analog_channels ? c3d_set_analog_label(f, 0, "RENAMED") : C3D_OK;
+}
+
+static c3d_status op_set_unit(c3d_file *f)
+{
+    c3d_info info;
+    c3d_get_info(f, &info);
+    return info.analog_channels ? c3d_set_analog_unit(f, 0, "mV") : C3D_OK;
+}
+
+static c3d_status op_gen_scale(c3d_file *f)
+{
+    return c3d_set_gen_scale(f, 0.25, C3D_SCALE_KEEP_PHYSICAL, NULL);
+}
+
+static c3d_status op_channel_scale(c3d_file *f)
+{
+    c3d_info info;
+    c3d_get_info(f, &info);
+    return info.analog_channels ? c3d_set_channel_scale(f, 0, 0.5, C3D_SCALE_RESCALE, NULL)
+                                : C3D_OK;
+}
+
+static c3d_status op_channel_offset_keep(c3d_file *f)
+{
+    c3d_info info;
+    c3d_analog_scaling sc;
+    c3d_get_info(f, &info);
+    if (!info.analog_channels || c3d_analog_get_scaling(f, 0, &sc) != C3D_OK)
+        return C3D_OK;
+    /* raw samples re-expressed under a new OFFSET: the data arrays change too */
+    c3d_status st = c3d_set_channel_offset(f, 0, sc.offset + 2.0, C3D_SCALE_KEEP_PHYSICAL, NULL);
+    return st == C3D_ERR_NOMEM ? st : C3D_OK; /* other refusals are not this test's */
+}
+
+static c3d_status op_make_int(c3d_file *f)
+{
+    c3d_status st = c3d_make_int_analog(f, 0.0, NULL);
+    return st == C3D_ERR_NOMEM ? st : C3D_OK; /* other refusals are not this test's */
+}
+
+static c3d_status op_set_rotations(c3d_file *f)
+{
+    static const char *const labels[1] = {"PELVIS"};
+    c3d_info info;
+    c3d_get_info(f, &info);
+    float poses[16 * 4] = {0}, rel[4] = {0};
+    for (int k = 0; k < 4; k++)
+        poses[16 * k] = poses[16 * k + 5] = poses[16 * k + 10] = poses[16 * k + 15] = 1.0f;
+    if (info.frames < 4)
+        return C3D_OK;
+    return c3d_set_rotations(f, labels, 1, 4, info.point_rate, poses, rel);
+}
+
 static const struct {
     const char *name;
     operation op;
@@ -245,6 +310,14 @@ static const struct {
     {"c3d_add_event (header)", op_add_header_event, 1},
     {"c3d_set_frame_count", op_grow_frames, 1},
     {"c3d_remove_point", op_remove_point, 1},
+    {"c3d_set_point_label", op_rename_point, 1},
+    {"c3d_set_analog_label", op_rename_channel, 1},
+    {"c3d_set_analog_unit", op_set_unit, 1},
+    {"c3d_set_gen_scale", op_gen_scale, 1},
+    {"c3d_set_channel_scale", op_channel_scale, 1},
+    {"c3d_set_channel_offset (keep)", op_channel_offset_keep, 1},
+    {"c3d_make_int_analog", op_make_int, 1},
+    {"c3d_set_rotations", op_set_rotations, 1},
 };
 
 /* FNV-1a over every group and parameter as the API gives them (order,
@@ -282,6 +355,22 @@ static uint64_t params_print(const c3d_file *f)
         if (c3d_param_data(p))
             h = fnv(h, c3d_param_data(p), c3d_param_data_size(p));
     }
+    return h;
+}
+
+/* The same over the data arrays: points, residuals, analog raw samples and
+ * physical values (a failed scale edit must not change one of them). */
+static uint64_t data_print(const c3d_file *f)
+{
+    c3d_info in;
+    uint64_t h = 14695981039346656037ull;
+    c3d_get_info(f, &in);
+    size_t k = (size_t)in.frames * in.points, v = (size_t)c3d_analog_samples(f) * in.analog_channels;
+    h = fnv(h, &in, sizeof in);
+    if (c3d_points(f))
+        h = fnv(fnv(h, c3d_points(f), 12 * k), c3d_residuals(f), 4 * k);
+    if (c3d_analog_raw(f))
+        h = fnv(fnv(h, c3d_analog_raw(f), 4 * v), c3d_analog_physical(f), 8 * v);
     return h;
 }
 
@@ -337,7 +426,7 @@ static void test_operations_nomem(test_ctx *t)
                 c3d_file *f = NULL;
                 if (!CHECK(c3d_open_memory(&f, in[i].bytes, in[i].size, &o, NULL) == C3D_OK))
                     break;
-                uint64_t print = params_print(f);
+                uint64_t print = params_print(f), data = data_print(f);
                 a.fail_at = a.calls + nth;
                 c3d_status st = operations[k].op(f);
                 char what[200];
@@ -353,6 +442,8 @@ static void test_operations_nomem(test_ctx *t)
                     a.fail_at = 0;
                     CHECK_MSG(params_print(f) == print,
                               "%s: the parameters changed although the edit failed", what);
+                    CHECK_MSG(data_print(f) == data,
+                              "%s: the data arrays changed although the edit failed", what);
                     check_usable(t, f, what);
                 }
                 c3d_close(f);
