@@ -246,9 +246,20 @@ static bool offsets_mid_scale(c3d_file *f) {
 
 /* ---- counts and rates ------------------------------------------------------ */
 
+/* Counts are 16-bit words in the spec (read unsigned: at most 65535), as
+ * are the header's; a float parameter can say more, which no file of this
+ * format holds (and the per-point and per-channel state would follow it). */
+#define MAX_COUNT 65535u
+
 static uint32_t resolve_u16(c3d_file *f, const char *g, const char *n, uint32_t header_value,
                             const char *what, uint64_t header_offset) {
     uint32_t v;
+    if (first_uint(f, g, n, &v) && v > MAX_COUNT) {
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, g, n),
+                  "%s:%s is %u, more than a 16-bit count; header %s %u used", g, n, v, what,
+                  header_value);
+        return header_value;
+    }
     if (first_uint(f, g, n, &v)) {
         if (v != header_value)
             c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, param_offset(f, g, n),
@@ -512,12 +523,18 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
     in->file_size = f->file_size;
     in->points = resolve_u16(f, "POINT", "USED", h->points, "point count", 2);
     uint32_t channels;
-    if (first_uint(f, "ANALOG", "USED", &channels)) {
+    bool have_channels = first_uint(f, "ANALOG", "USED", &channels);
+    if (have_channels && channels <= MAX_COUNT) {
         in->analog_channels = channels;
     } else {
         in->analog_channels = h->analog_per_frame ? h->analog_words / h->analog_per_frame : 0;
-        c3d__diag(f, C3D_DIAG_MISSING_PARAM, 4, "ANALOG:USED missing; %u channels from the header",
-                  in->analog_channels);
+        if (have_channels)
+            c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, "ANALOG", "USED"),
+                      "ANALOG:USED is %u, more than a 16-bit count; %u channels from the header",
+                      channels, in->analog_channels);
+        else
+            c3d__diag(f, C3D_DIAG_MISSING_PARAM, 4, "ANALOG:USED missing; %u channels from the header",
+                      in->analog_channels);
     }
     in->samples_per_frame = resolve_samples_per_frame(f, in->analog_channels);
     if (in->analog_channels && (uint64_t)in->analog_channels * in->samples_per_frame != h->analog_words &&
@@ -532,6 +549,12 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
     arbitrate_points(f);
     uint32_t fp;
     in->force_plates = first_uint(f, "FORCE_PLATFORM", "USED", &fp) ? fp : 0;
+    if (in->force_plates > MAX_COUNT) {
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, "FORCE_PLATFORM", "USED"),
+                  "FORCE_PLATFORM:USED is %u, more than a 16-bit count; no plates taken",
+                  in->force_plates);
+        in->force_plates = 0;
+    }
     c3d_status st = resolve_analog(f);
     if (st == C3D_OK) st = resolve_labels(f);
     if (st != C3D_OK) return c3d__fail(err, st, NULL, 0, NULL);

@@ -130,6 +130,23 @@ static size_t make_files(crafted *c)
     c[n].size = size;
     c3dgen_free(g), n++;
 
+    /* counts beyond 16 bits, as float parameters: 662700032 channels made a
+     * 7 KB fuzzed file allocate 5.3 GB (and 24 GB before it was killed) */
+    g = c3dgen_new(C3DGEN_INTEL, C3DGEN_FLOAT);
+    c3dgen_group(g, 1, "POINT", "");
+    c3dgen_param_float(g, "POINT", "USED", 7e8);
+    c3dgen_param_float(g, "POINT", "RATE", 100.0);
+    c3dgen_param_data_start(g);
+    c3dgen_param_int(g, "POINT", "FRAMES", 3);
+    c3dgen_group(g, 2, "ANALOG", "");
+    c3dgen_param_float(g, "ANALOG", "USED", 662700032.0);
+    c3dgen_param_float(g, "ANALOG", "RATE", 100.0);
+    c3dgen_group(g, 3, "FORCE_PLATFORM", "");
+    c3dgen_param_float(g, "FORCE_PLATFORM", "USED", 4e9);
+    c[n].name = "POINT:USED 7e8, ANALOG:USED 6.6e8, FORCE_PLATFORM:USED 4e9 as floats";
+    c[n].bytes = build_with_data(g, 2, &c[n].size);
+    c3dgen_free(g), n++;
+
     /* the slowest to open (labels generated for every point and channel)
      * come last: the time bound ends the test at the first hang */
     /* every count at its largest with no labels (slowest to open) */
@@ -233,9 +250,43 @@ static void test_capped_allocator(test_ctx *t)
     }
 }
 
+/* Float counts beyond 16 bits are refused with a diagnostic each (the
+ * header's counts used, no plates), strict mode refuses the file. */
+static void test_counts_beyond_16_bits(test_ctx *t)
+{
+    crafted c[16];
+    size_t n = make_files(c), k = n;
+    for (size_t i = 0; i < n; i++)
+        if (strstr(c[i].name, "as floats"))
+            k = i;
+    REQUIRE(k < n);
+    c3d_file *f = NULL;
+    REQUIRE(c3d_open_memory(&f, c[k].bytes, c[k].size, NULL, NULL) == C3D_OK);
+    c3d_info in;
+    c3d_get_info(f, &in);
+    CHECK(in.points <= 65535 && in.analog_channels <= 65535);
+    CHECK_EQ_UINT(in.force_plates, 0);
+    CHECK_EQ_UINT(c3d_plate_count(f), 0);
+    int bad = 0;
+    for (size_t i = 0; i < c3d_diagnostic_count(f); i++) {
+        c3d_diagnostic d;
+        c3d_diagnostic_at(f, i, &d);
+        if (d.code == C3D_DIAG_BAD_VALUE && strstr(d.message, "more than a 16-bit count"))
+            bad++;
+    }
+    CHECK_MSG(bad == 3, "%d diagnostics for the three counts", bad);
+    c3d_close(f);
+    c3d_open_options o = {NULL, C3D_OPEN_STRICT, 0};
+    f = NULL;
+    CHECK(c3d_open_memory(&f, c[k].bytes, c[k].size, &o, NULL) != C3D_OK && f == NULL);
+    for (size_t i = 0; i < n; i++)
+        free(c[i].bytes);
+}
+
 int main(void)
 {
     test_ctx t = TEST_INIT;
+    TEST_RUN(&t, test_counts_beyond_16_bits);
     TEST_RUN(&t, test_capped_allocator);
     TEST_RUN(&t, test_peak_bounded_by_input);
     return test_finish(&t);
