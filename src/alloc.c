@@ -16,10 +16,11 @@
  * request) makes that 512 times fewer.  Only the library's own default
  * allocator does this; a caller's allocator is left alone. */
 #define HUGE_MIN (4u << 20)
+#define HUGE_PAGE ((size_t)2 << 20)
 
 static void *advise_huge(void *p, size_t n) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (p && n >= HUGE_MIN) {
+    if (p && n >= HUGE_PAGE) {
         uintptr_t a = ((uintptr_t)p + 4095u) & ~(uintptr_t)4095u;
         uintptr_t b = ((uintptr_t)p + n) & ~(uintptr_t)4095u;
         if (b > a) (void)madvise((void *)a, b - a, MADV_HUGEPAGE);
@@ -32,20 +33,22 @@ static void *advise_huge(void *p, size_t n) {
 
 /* Large blocks start on a huge-page boundary and fill their last huge
  * page: a block that straddles boundaries keeps 4 KiB pages at both ends. */
-#define HUGE_PAGE ((size_t)2 << 20)
+void *c3d__alloc_huge(size_t n) {
+    if (n > SIZE_MAX - HUGE_PAGE) return NULL;
+    void *p = NULL;
+    size_t whole = (n + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+    if (posix_memalign(&p, HUGE_PAGE, whole ? whole : HUGE_PAGE) != 0) return NULL;
+    return advise_huge(p, whole);
+}
 
 static void *std_malloc(void *ctx, size_t n) {
     (void)ctx;
-    if (n < HUGE_MIN || n > SIZE_MAX - HUGE_PAGE) return malloc(n);
-    void *p = NULL;
-    size_t whole = (n + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
-    if (posix_memalign(&p, HUGE_PAGE, whole) != 0) return NULL;
-    return advise_huge(p, whole);
+    return n < HUGE_MIN ? malloc(n) : c3d__alloc_huge(n);
 }
 static void *std_realloc(void *ctx, void *p, size_t n) {
     if (!p) return std_malloc(ctx, n);
     (void)ctx;
-    return advise_huge(realloc(p, n), n);
+    return n < HUGE_MIN ? realloc(p, n) : advise_huge(realloc(p, n), n);
 }
 static void std_free(void *ctx, void *p) { (void)ctx; free(p); }
 

@@ -44,6 +44,10 @@ void *c3d__calloc(const c3d_alloc *al, size_t count, size_t size);
 void *c3d__realloc(const c3d_alloc *al, void *p, size_t n);
 void c3d__free(const c3d_alloc *al, void *p);
 char *c3d__strndup(const c3d_alloc *al, const char *s, size_t n);
+/* n bytes (rounded up to whole 2 MiB huge pages) from the C library,
+ * aligned to a huge page, transparent huge pages asked for (Linux): for
+ * the data arrays; released with free(). */
+void *c3d__alloc_huge(size_t n);
 
 /* Overflow-checked size arithmetic: return false on overflow. */
 static inline bool c3d__mul_size(size_t a, size_t b, size_t *out) {

@@ -2,18 +2,12 @@
  * memory from the system arrives as zeroed pages, one fault each: for a
  * full open that zeroing costs about as much as the decoding.  Blocks a
  * close frees are kept and handed to the next open of a similar file. */
-#if defined(__linux__) && !defined(_DEFAULT_SOURCE)
-#define _DEFAULT_SOURCE /* madvise */
-#endif
 #include "c3d_internal.h"
 #include "threads.h"
 
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 #define POOL_MIN ((size_t)1 << 20)      /* smaller blocks go to malloc     */
 #define POOL_GRAIN ((size_t)2 << 20)    /* large blocks: whole huge pages  */
@@ -48,15 +42,6 @@ struct c3d_pool {
 static void *data_of(block_head *h) { return (uint8_t *)h + HEAD; }
 
 static block_head *head_of(void *p) { return (block_head *)(void *)((uint8_t *)p - HEAD); }
-
-static block_head *new_large(size_t cap) {
-    void *p = NULL;
-    if (posix_memalign(&p, POOL_GRAIN, HEAD + cap) != 0) return NULL;
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    (void)madvise(p, HEAD + cap, MADV_HUGEPAGE); /* the arrays: 512x fewer faults */
-#endif
-    return p;
-}
 
 /* Index of the smallest kept block of n bytes or more, at most twice n
  * (a much larger one stays for a larger file); nkept when none fits. */
@@ -101,7 +86,7 @@ static void *pool_malloc(void *ctx, size_t n) {
     if (!h) {
         /* (from the system outside the lock: it may take a while) */
         size_t cap = large ? ((n + HEAD + POOL_GRAIN - 1) & ~(POOL_GRAIN - 1)) - HEAD : n;
-        h = large ? new_large(cap) : malloc(HEAD + n);
+        h = large ? c3d__alloc_huge(HEAD + cap) : malloc(HEAD + n);
         if (!h) return NULL;
         h->cap = cap;
         h->pooled = large;
