@@ -9,6 +9,9 @@
 #include <stdint.h>
 
 #define C3D_BLOCK 512u
+/* Counts (points, channels, plates) are 16-bit words in the spec, read
+ * unsigned; a float parameter saying more is no count. */
+#define C3D_MAX_COUNT 65535u
 
 /* Bulk loops over values (scaling, byte swapping) are written plainly and
  * auto-vectorise.  On x86-64 Linux they are also built for AVX2, chosen at

@@ -293,28 +293,20 @@ static c3d_status edit_group_event(c3d_file *f, size_t index, const c3d_event *e
 }
 
 /* The event lists live in several parameters (and the header): an edit that
- * fails part way gives all of them back as they were. */
-static c3d_status begin_event_edit(c3d_file *f, c3d_param_undo *u) {
-    return c3d__param_undo_take(f, u);
-}
-
-static c3d_status after_event_edit(c3d_file *f, c3d_param_undo *u, c3d_status st) {
-    return c3d__param_undo_finish(f, u, st); /* the model keeps the old list on failure */
-}
-
+ * fails part way gives all of them back as they were (c3d__param_undo_*). */
 c3d_status c3d_add_event(c3d_file *f, const c3d_event *ev, size_t *index) {
     if (!f) return C3D_ERR_INVALID_ARG;
     c3d_status st = check_event(ev);
     if (st != C3D_OK) return st;
     size_t nh = header_event_count(f);
     c3d_param_undo u;
-    if ((st = begin_event_edit(f, &u)) != C3D_OK) return st;
+    if ((st = c3d__param_undo_take(f, &u)) != C3D_OK) return st;
     if (ev->source == C3D_EVENT_HEADER) {
-        st = after_event_edit(f, &u, edit_header_event(f, 0, ev, true));
+        st = c3d__param_undo_finish(f, &u, edit_header_event(f, 0, ev, true));
         if (st == C3D_OK && index) *index = nh;
         return st;
     }
-    st = after_event_edit(f, &u, edit_group_event(f, 0, ev, true));
+    st = c3d__param_undo_finish(f, &u, edit_group_event(f, 0, ev, true));
     if (st == C3D_OK && index) *index = f->events.count - 1;
     return st;
 }
@@ -328,9 +320,9 @@ c3d_status c3d_set_event(c3d_file *f, size_t index, const c3d_event *ev) {
     bool in_header = index < nh;
     if (in_header != (ev->source == C3D_EVENT_HEADER)) return C3D_ERR_INVALID_ARG;
     c3d_param_undo u;
-    if ((st = begin_event_edit(f, &u)) != C3D_OK) return st;
-    if (in_header) return after_event_edit(f, &u, edit_header_event(f, index, ev, false));
-    return after_event_edit(f, &u, edit_group_event(f, index - nh, ev, false));
+    if ((st = c3d__param_undo_take(f, &u)) != C3D_OK) return st;
+    if (in_header) return c3d__param_undo_finish(f, &u, edit_header_event(f, index, ev, false));
+    return c3d__param_undo_finish(f, &u, edit_group_event(f, index - nh, ev, false));
 }
 
 c3d_status c3d_remove_event(c3d_file *f, size_t index) {
@@ -338,8 +330,8 @@ c3d_status c3d_remove_event(c3d_file *f, size_t index) {
     if (index >= f->events.count) return C3D_ERR_RANGE;
     size_t nh = header_event_count(f);
     c3d_param_undo u;
-    c3d_status st = begin_event_edit(f, &u);
+    c3d_status st = c3d__param_undo_take(f, &u);
     if (st != C3D_OK) return st;
-    if (index < nh) return after_event_edit(f, &u, edit_header_event(f, index, NULL, false));
-    return after_event_edit(f, &u, edit_group_event(f, index - nh, NULL, false));
+    if (index < nh) return c3d__param_undo_finish(f, &u, edit_header_event(f, index, NULL, false));
+    return c3d__param_undo_finish(f, &u, edit_group_event(f, index - nh, NULL, false));
 }

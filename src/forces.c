@@ -115,7 +115,7 @@ size_t c3d_plate_count(const c3d_file *f) {
     const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:USED");
     uint32_t n;
     if (!p || c3d_param_type(p) == C3D_TYPE_CHAR || c3d_param_get_uint(p, 0, &n) != C3D_OK) return 0;
-    return n <= 65535u ? n : 0; /* a 16-bit count; a float saying more is not one */
+    return n <= C3D_MAX_COUNT ? n : 0; /* as c3d_get_info's force_plates */
 }
 
 static c3d_status read_type(const c3d_file *f, size_t plate, int32_t *type, c3d_error *err) {

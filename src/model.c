@@ -246,21 +246,19 @@ static bool offsets_mid_scale(c3d_file *f) {
 
 /* ---- counts and rates ------------------------------------------------------ */
 
-/* Counts are 16-bit words in the spec (read unsigned: at most 65535), as
- * are the header's; a float parameter can say more, which no file of this
- * format holds (and the per-point and per-channel state would follow it). */
-#define MAX_COUNT 65535u
-
+/* (C3D_MAX_COUNT: beyond it, the per-point and per-channel state would
+ * follow a count no file of this format holds) */
 static uint32_t resolve_u16(c3d_file *f, const char *g, const char *n, uint32_t header_value,
                             const char *what, uint64_t header_offset) {
     uint32_t v;
-    if (first_uint(f, g, n, &v) && v > MAX_COUNT) {
+    bool have = first_uint(f, g, n, &v);
+    if (have && v > C3D_MAX_COUNT) {
         c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, g, n),
                   "%s:%s is %u, more than a 16-bit count; header %s %u used", g, n, v, what,
                   header_value);
         return header_value;
     }
-    if (first_uint(f, g, n, &v)) {
+    if (have) {
         if (v != header_value)
             c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, param_offset(f, g, n),
                       "%s:%s is %u but the header %s is %u; parameter used", g, n, v, what,
@@ -524,7 +522,7 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
     in->points = resolve_u16(f, "POINT", "USED", h->points, "point count", 2);
     uint32_t channels;
     bool have_channels = first_uint(f, "ANALOG", "USED", &channels);
-    if (have_channels && channels <= MAX_COUNT) {
+    if (have_channels && channels <= C3D_MAX_COUNT) {
         in->analog_channels = channels;
     } else {
         in->analog_channels = h->analog_per_frame ? h->analog_words / h->analog_per_frame : 0;
@@ -549,7 +547,7 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
     arbitrate_points(f);
     uint32_t fp;
     in->force_plates = first_uint(f, "FORCE_PLATFORM", "USED", &fp) ? fp : 0;
-    if (in->force_plates > MAX_COUNT) {
+    if (in->force_plates > C3D_MAX_COUNT) {
         c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, "FORCE_PLATFORM", "USED"),
                   "FORCE_PLATFORM:USED is %u, more than a 16-bit count; no plates taken",
                   in->force_plates);

@@ -296,12 +296,7 @@ static bool split_name(const char *full, char group[128], const char **param) {
 
 /* A parameter edit is one step for the caller: the edit, then the model
  * derived again; when either fails the section is given back as it was
- * (a refused refresh would leave the parameter and the model disagreeing). */
-static c3d_status begin_edit(c3d_file *f, c3d_param_undo *u) { return c3d__param_undo_take(f, u); }
-
-static c3d_status edited(c3d_file *f, c3d_param_undo *u, c3d_status st) {
-    return c3d__param_undo_finish(f, u, st);
-}
+ * (c3d__param_undo_take / c3d__param_undo_finish). */
 
 c3d_status c3d_add_group(c3d_file *f, const char *name, const char *description) {
     if (!f || !name) return C3D_ERR_INVALID_ARG;
@@ -340,8 +335,8 @@ c3d_status c3d_set_param(c3d_file *f, const char *name, c3d_type type, int ndims
     if (!f || !split_name(name, group, &param)) return C3D_ERR_INVALID_ARG;
     if (managed(group, param)) return C3D_ERR_MANAGED;
     c3d_param_undo u;
-    if (begin_edit(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
-    return edited(f, &u, c3d__put_param(f, group, param, type, ndims, dims, data, description));
+    if (c3d__param_undo_take(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
+    return c3d__param_undo_finish(f, &u, c3d__put_param(f, group, param, type, ndims, dims, data, description));
 }
 
 c3d_status c3d_set_param_numbers(c3d_file *f, const char *name, c3d_type type, const double *values,
@@ -352,8 +347,8 @@ c3d_status c3d_set_param_numbers(c3d_file *f, const char *name, c3d_type type, c
     if (n > 255) return C3D_ERR_RANGE;
     if (managed(group, param)) return C3D_ERR_MANAGED;
     c3d_param_undo u;
-    if (begin_edit(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
-    return edited(f, &u, put_numbers(f, group, param, type, n == 1 ? 0 : 1, values, n));
+    if (c3d__param_undo_take(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
+    return c3d__param_undo_finish(f, &u, put_numbers(f, group, param, type, n == 1 ? 0 : 1, values, n));
 }
 
 c3d_status c3d_set_param_strings(c3d_file *f, const char *name, const char *const *strings, size_t n) {
@@ -375,10 +370,10 @@ c3d_status c3d_set_param_strings(c3d_file *f, const char *name, const char *cons
     for (size_t i = 0; i < n; i++) memcpy(buf + i * len, strings[i], strlen(strings[i]));
     int dims[2] = {(int)len, (int)n};
     c3d_param_undo u;
-    c3d_status st = begin_edit(f, &u);
+    c3d_status st = c3d__param_undo_take(f, &u);
     if (st == C3D_OK) {
         st = c3d__put_param(f, group, param, C3D_TYPE_CHAR, 2, dims, buf, NULL);
-        st = edited(f, &u, st);
+        st = c3d__param_undo_finish(f, &u, st);
     }
     c3d__free(&f->al, buf);
     return st;
@@ -393,8 +388,8 @@ c3d_status c3d_set_param_string(c3d_file *f, const char *name, const char *s) {
     if (len > 255) return C3D_ERR_RANGE;
     int dims[1] = {(int)len};
     c3d_param_undo u;
-    if (begin_edit(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
-    return edited(f, &u, c3d__put_param(f, group, param, C3D_TYPE_CHAR, 1, dims, s, NULL));
+    if (c3d__param_undo_take(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
+    return c3d__param_undo_finish(f, &u, c3d__put_param(f, group, param, C3D_TYPE_CHAR, 1, dims, s, NULL));
 }
 
 c3d_status c3d_remove_param(c3d_file *f, const char *name) {
@@ -403,8 +398,8 @@ c3d_status c3d_remove_param(c3d_file *f, const char *name) {
     if (!f || !split_name(name, group, &param)) return C3D_ERR_INVALID_ARG;
     if (managed(group, param)) return C3D_ERR_MANAGED;
     c3d_param_undo u;
-    if (begin_edit(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
-    return edited(f, &u, c3d__remove_param(f, group, param));
+    if (c3d__param_undo_take(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
+    return c3d__param_undo_finish(f, &u, c3d__remove_param(f, group, param));
 }
 
 c3d_status c3d_set_locked(c3d_file *f, const char *name, int locked) {
