@@ -3,6 +3,7 @@
 
 #include <inttypes.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -77,8 +78,21 @@ typedef struct series_diff {
 typedef struct plate_diff {
     size_t plate;             /* 1-based */
     uint64_t count, first;    /* samples that differ, the first of them */
-    double force, moment, cop, free_moment;
+    double max[4];            /* PLATE_QUANTITIES order */
 } plate_diff;
+
+/* The plate outputs compared: names in the text and JSON reports, and
+ * where each sits in a c3d_force_sample. */
+#define PLATE_QUANTITIES 4
+static const struct {
+    const char *text, *json;
+    size_t offset, n;
+} plate_quantity[PLATE_QUANTITIES] = {
+    { "force", "force_max_abs", offsetof(c3d_force_sample, force), 3 },
+    { "moment", "moment_max_abs", offsetof(c3d_force_sample, moment), 3 },
+    { "cop", "cop_max_abs", offsetof(c3d_force_sample, cop), 3 },
+    { "free moment", "free_moment_max_abs", offsetof(c3d_force_sample, free_moment), 1 },
+};
 
 /* A plate one file cannot model (c3d_plate_get fails). */
 typedef struct plate_unusable {
@@ -678,11 +692,14 @@ static void compare_plate(diff_report *r, const c3d_file *a, uint64_t sa, const 
             break;
         }
         for (i = 0; i < want; i++) {
-            int differs = vector_differs(x[i].force, y[i].force, 3, r->tol, &d.force);
-            differs |= vector_differs(x[i].moment, y[i].moment, 3, r->tol, &d.moment);
-            differs |= vector_differs(x[i].cop, y[i].cop, 3, r->tol, &d.cop);
-            differs |= vector_differs(&x[i].free_moment, &y[i].free_moment, 1, r->tol,
-                                      &d.free_moment);
+            int differs = 0, q;
+            for (q = 0; q < PLATE_QUANTITIES; q++) {
+                const double *u = (const double *)(const void *)((const char *)&x[i] +
+                                                                 plate_quantity[q].offset);
+                const double *v = (const double *)(const void *)((const char *)&y[i] +
+                                                                 plate_quantity[q].offset);
+                differs |= vector_differs(u, v, plate_quantity[q].n, r->tol, &d.max[q]);
+            }
             if (differs && d.count++ == 0)
                 d.first = sa + done + i;
         }
@@ -960,15 +977,13 @@ static void text_forces(FILE *out, const diff_report *r)
         fputs(" (not compared: samples per frame differ)", out);
     for (i = 0; i < r->plates.count && i < DIFF_SHOWN; i++) {
         const plate_diff *d = list_at(&r->plates, i);
-        fprintf(out, "%splate %zu (%" PRIu64 " samples from %" PRIu64 ", max force ",
+        int q;
+        fprintf(out, "%splate %zu (%" PRIu64 " samples from %" PRIu64 ", max",
                 i ? ", " : ": ", d->plate, d->count, d->first);
-        text_number(out, d->force);
-        fputs(", moment ", out);
-        text_number(out, d->moment);
-        fputs(", cop ", out);
-        text_number(out, d->cop);
-        fputs(", free moment ", out);
-        text_number(out, d->free_moment);
+        for (q = 0; q < PLATE_QUANTITIES; q++) {
+            fprintf(out, "%s %s ", q ? "," : "", plate_quantity[q].text);
+            text_number(out, d->max[q]);
+        }
         fputc(')', out);
         first = 0;
     }
@@ -1143,15 +1158,13 @@ static void json_forces(FILE *out, const diff_report *r)
             r->analog_compared ? r->compared_samples : 0, r->analog_compared ? "true" : "false");
     for (i = 0; i < r->plates.count; i++) {
         const plate_diff *d = list_at(&r->plates, i);
-        fprintf(out, "%s{\"plate\":%zu,\"samples\":%" PRIu64 ",\"first_sample\":%" PRIu64
-                     ",\"force_max_abs\":", i ? "," : "", d->plate, d->count, d->first);
-        json_number(out, d->force);
-        fputs(",\"moment_max_abs\":", out);
-        json_number(out, d->moment);
-        fputs(",\"cop_max_abs\":", out);
-        json_number(out, d->cop);
-        fputs(",\"free_moment_max_abs\":", out);
-        json_number(out, d->free_moment);
+        int q;
+        fprintf(out, "%s{\"plate\":%zu,\"samples\":%" PRIu64 ",\"first_sample\":%" PRIu64,
+                i ? "," : "", d->plate, d->count, d->first);
+        for (q = 0; q < PLATE_QUANTITIES; q++) {
+            fprintf(out, ",\"%s\":", plate_quantity[q].json);
+            json_number(out, d->max[q]);
+        }
         fputc('}', out);
     }
     fputs("],\"only_a\":", out);
