@@ -274,11 +274,9 @@ typedef int (*cli_job_fn)(const char *path, FILE *out, void *ctx);
  * for the next file rather than returning it to the system (glibc; a no-op
  * elsewhere). */
 void cli_reuse_freed_memory(void);
-int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs, cli_job_fn each,
-                 void *ctx, FILE *out);
-/* cli_run_jobs with a progress bar (tools/progress.h) labelled `label` on
- * stderr while several files are worked through, unless quiet or stderr is
- * not a terminal (cli_run_jobs: label "c3dtool", not quiet). */
+/* The files through each, with a progress bar (tools/progress.h) labelled
+ * `label` on stderr while several files are worked through, unless quiet or
+ * stderr is not a terminal. */
 int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
                     cli_job_fn each, void *ctx, FILE *out, const char *label,
                     int quiet);

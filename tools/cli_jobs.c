@@ -271,9 +271,3 @@ void cli_file_heading(FILE *out, const char *path)
     text_one_line(out, path);
     fputc('\n', out);
 }
-
-int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs, cli_job_fn each,
-                 void *ctx, FILE *out)
-{
-    return cli_run_jobs_ex(paths, n, jobs, each, ctx, out, "c3dtool", 0);
-}
