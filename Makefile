@@ -1,16 +1,26 @@
 # Thin wrapper over CMake.
-#   make            build the static and shared library and build/c3dtool
-#   make run        build, write build/example.c3d, show it with c3dtool
-#   make test       build everything and run every test (ctest)
+#   make            build everything (library, c3dtool, tests, benchmarks)
+#   make run        build the library and c3dtool only, write
+#                   build/example.c3d and show it with c3dtool
+#   make test       build everything, run every test (ctest), then list
+#                   what was not tested and why
 #   make asan       the same in build-asan with AddressSanitizer + UBSan
 #   make install    install under PREFIX (default /usr/local); DESTDIR honoured
+#   make uninstall  remove what the last make install installed
+#   make deb        Debian packages in build/packages (CPack)
 #   make fuzz       libFuzzer targets (clang) in build-fuzz, FUZZ_SECONDS each
 #   make bench      bench/ programs and c3dtool bench on synth files (one of
 #                   >= 1 GB, made and deleted); numbers only, not a test
 #
+# run and test first check what they need (tools/deps.sh): as root with
+# apt-get they install what is missing, otherwise they name the packages
+# and go on with what there is.  DEPS=0 skips the check.
+#
 # CMAKE_FLAGS is passed to the configure step, e.g.
 #   make test CMAKE_FLAGS=-DC3D_WERROR=ON
-# Giving CMAKE_FLAGS re-runs the configure step on an existing build dir.
+# Giving CMAKE_FLAGS re-runs the configure step on an existing build dir;
+# so does an optional dependency (numpy, libmatio, ...) that appeared or
+# went away since the last one (tools/configure.sh).
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 CMAKE_FLAGS ?=
@@ -20,25 +30,32 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_CC ?= clang
+DEPS ?= 1
 
-.PHONY: all configure run test asan fuzz bench install clean
+.PHONY: all configure run test asan fuzz bench install uninstall deb clean deps-run deps-test
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 configure:
-	@if [ ! -f $(BUILD)/CMakeCache.txt ] || [ -n "$(strip $(CMAKE_FLAGS))" ]; then \
-	  cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS); \
-	fi
+	@sh tools/configure.sh $(BUILD) $(BUILD_TYPE) $(CMAKE_FLAGS)
 
-run: all
+deps-run deps-test:
+	@if [ "$(DEPS)" = 1 ]; then sh tools/deps.sh $(@:deps-%=%); fi
+
+# only what it runs: the library, c3dtool and the example's writer
+run: deps-run
+	@$(MAKE) --no-print-directory configure
+	cmake --build $(BUILD) -j $(JOBS) --target c3dtool mkexample
 	$(BUILD)/mkexample $(BUILD)/example.c3d
 	$(BUILD)/c3dtool info $(BUILD)/example.c3d
 	$(BUILD)/c3dtool points $(BUILD)/example.c3d --frames 1:3
 	$(BUILD)/c3dtool analog $(BUILD)/example.c3d | head -6
 
-test: all
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+test: deps-test
+	@$(MAKE) --no-print-directory all
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS); status=$$?; \
+	  echo "== not tested:"; sh $(CURDIR)/tools/test-summary.sh .; exit $$status
 
 asan:
 	$(MAKE) test BUILD=$(ASAN_BUILD) BUILD_TYPE=Debug \
@@ -58,6 +75,16 @@ bench: all
 
 install: all
 	cmake --install $(BUILD) --prefix $(PREFIX)
+
+# the files the last install wrote (CMake lists them in install_manifest.txt)
+uninstall:
+	@if [ ! -f $(BUILD)/install_manifest.txt ]; then \
+	  echo "uninstall: no $(BUILD)/install_manifest.txt (nothing installed from $(BUILD))" >&2; exit 1; fi
+	@while IFS= read -r f; do rm -f "$(DESTDIR)$$f" && echo "removed $(DESTDIR)$$f"; done \
+	  < $(BUILD)/install_manifest.txt
+
+deb: all
+	cd $(BUILD) && cpack -G DEB -B $(abspath $(BUILD))/packages
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD)
