@@ -20,13 +20,27 @@ _c3dtool_options()
     printf '%s\n' --help
 }
 
-# Words for the value of option $1 (status 1: no fixed list).
+# Words for the value of option $3 of command $2 (status 1: no fixed list):
+# the choices the command's help spells "--opt a|b|c" (so they follow the
+# tool), else a few listed here.
 _c3dtool_values()
 {
-    case $1 in
+    local listed
+    listed=$("$1" "$2" --help 2>/dev/null |
+        grep -oE -- "(^|[][ (|,])$3[ =][a-z0-9.-]+(\|[a-z0-9.-]+)+" | head -n 1)
+    if [[ -n $listed ]]; then
+        listed=${listed#*$3}
+        listed=${listed:1}
+        listed=${listed//|/ }
+        echo "${listed//.../}"
+        return 0
+    fi
+    case $3 in
         --layout) echo "wide long" ;;
         --processor) echo "intel dec mips" ;;
-        --storage) echo "int float" ;;
+        --storage) echo "int integer float" ;;
+        --format) echo "trc mot sto csv json mat" ;;
+        --time) echo "capture trial" ;;
         --from) echo "path memory io" ;;
         --write) echo "intel-int intel-float dec-int dec-float mips-int mips-float" ;;
         *) return 1 ;;
@@ -65,7 +79,7 @@ _c3dtool()
         return 0
     fi
     # an option's value
-    if words=$(_c3dtool_values "$prev"); then
+    if words=$(_c3dtool_values "$tool" "$command" "$prev"); then
         mapfile -t COMPREPLY < <(compgen -W "$words" -- "$cur")
         return 0
     fi
@@ -74,7 +88,7 @@ _c3dtool()
     fi
     if [[ $cur == -* ]]; then
         # --opt=value: the value part
-        if [[ $cur == --*=* ]] && words=$(_c3dtool_values "${cur%%=*}"); then
+        if [[ $cur == --*=* ]] && words=$(_c3dtool_values "$tool" "$command" "${cur%%=*}"); then
             mapfile -t COMPREPLY < <(compgen -P "${cur%%=*}=" -W "$words" -- "${cur#*=}")
             return 0
         fi

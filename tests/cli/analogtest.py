@@ -35,6 +35,8 @@ import struct
 import subprocess
 import sys
 
+from cliutil import samples_dir
+
 failures = []
 FILE_ERROR = re.compile(r'^c3dtool: .+: .+ \(offset [0-9]+\)$')
 USAGE_ERROR = re.compile(r'^c3dtool: [^\n]+$')
@@ -670,7 +672,7 @@ def main(argv):
         rc = 0
     elif len(argv) == 5 and argv[1] == 'samples':
         os.makedirs(argv[4], exist_ok=True)
-        rc = main_samples(argv[2], argv[3], argv[4])
+        rc = main_samples(argv[2], samples_dir(argv[3]), argv[4])
     else:
         print(__doc__)
         return 2

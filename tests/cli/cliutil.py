@@ -64,3 +64,11 @@ def expect_error(tool, args, status, contains=None):
                                        ' with %r' % contains if contains else '',
                                        rc, out[:200], err))
     return err
+
+
+def samples_dir(configured):
+    """The sample folder a test reads: C3D_SAMPLES from the environment when
+    set (it overrides the configured one, as for every test), else the
+    folder CMake configured."""
+    import os
+    return os.environ.get('C3D_SAMPLES') or configured

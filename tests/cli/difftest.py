@@ -30,7 +30,7 @@ import os
 import struct
 import subprocess
 import sys
-from cliutil import FILE_ERROR, USAGE_ERROR, expect_ok, fail, failures, run  # noqa: F401
+from cliutil import FILE_ERROR, USAGE_ERROR, expect_ok, fail, failures, run, samples_dir  # noqa: F401
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import forcestest  # noqa: E402  (its C3D writer and plate load model)
@@ -446,7 +446,7 @@ def main():
         files(tool, sys.argv[3], sys.argv[4])
         forces(tool, sys.argv[4])
     elif mode == 'samples' and len(sys.argv) == 5:
-        if samples(tool, sys.argv[3], sys.argv[4]) == 77:
+        if samples(tool, samples_dir(sys.argv[3]), sys.argv[4]) == 77:
             return 77
     else:
         print(__doc__)

@@ -112,7 +112,7 @@ def unescape(roff_text):
 def test_man(tool, man_dir, build, cmake, work):
     how = lint_command()
     if how is None:
-        print('note: neither man nor groff installed; pages not linted')
+        print('SKIP (man lint): neither man nor groff installed (apt-get install man-db)')
     names = commands(tool)
     for name in names:
         page = os.path.join(man_dir, 'c3dtool-%s.1' % name)
@@ -137,11 +137,11 @@ def test_man(tool, man_dir, build, cmake, work):
     extra = [p for p in pages if p[len('c3dtool-'):-2] not in names]
     if extra:
         fail('pages for no command: %r' % extra)
-    # pages as the help gives them now (a note, not a failure: a help text
-    # changed since the pages were written)
+    # pages as the help gives them now: a help text changed since the pages
+    # were written (synopsis or options drifted) fails until mkman.py is run
     rc, out, _ = run([sys.executable, os.path.join(man_dir, 'mkman.py'), '--check', tool, man_dir])
     if rc != 0:
-        print('note: ' + out.strip())
+        fail('man pages differ from --help (run man/mkman.py build/c3dtool): ' + out.strip())
     # cmake --install puts them in place
     prefix = os.path.join(work, 'prefix')
     shutil.rmtree(work, ignore_errors=True)
@@ -214,7 +214,14 @@ def test_completion(tool, script, work):
     for words, want in ((['c3dtool', 'points', 'walk.c3d', '--layout', ''], ['long', 'wide']),
                         (['c3dtool', 'convert', 'a', 'b', '--processor', 'm'], ['mips']),
                         (['c3dtool', 'convert', 'a', 'b', '--storage=f'], ['--storage=float']),
-                        (['c3dtool', 'plot', 'walk.c3d', '--frames', ''], [])):
+                        (['c3dtool', 'plot', 'walk.c3d', '--frames', ''], []),
+                        (['c3dtool', 'export', 'a', 'b', '--format', ''],
+                         ['csv', 'json', 'mat', 'mot', 'sto', 'trc']),
+                        (['c3dtool', 'export', 'a', 'b', '--format=m'], ['--format=mat', '--format=mot']),
+                        (['c3dtool', 'export', 'a', 'b', '--mat-version', ''], ['5', '7.3']),
+                        (['c3dtool', 'export', 'a', 'b', '--units', ''], ['m', 'mm']),
+                        (['c3dtool', 'synth', 'a', '--storage', ''], ['float', 'int']),
+                        (['c3dtool', 'forces', 'walk.c3d', '--layout', ''], ['long', 'wide'])):
         got = complete(tool, script, words, work)
         if sorted(got) != want:
             fail('%s<TAB>: %r, expected %r' % (' '.join(words), got, want))

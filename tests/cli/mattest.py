@@ -24,7 +24,7 @@ import math
 import os
 import subprocess
 import sys
-from cliutil import FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, failures, run  # noqa: F401
+from cliutil import FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, failures, run, samples_dir  # noqa: F401
 
 # scipy and h5py come from Debian's python3 (python3-scipy, python3-h5py):
 # another interpreter without them hands over to it.
@@ -483,7 +483,7 @@ def main():
         selection(tool, example, work)
         errors(tool, example, work)
     elif mode == 'samples':
-        samples, work = sys.argv[3], sys.argv[4]
+        samples, work = samples_dir(sys.argv[3]), sys.argv[4]
         if not os.path.isdir(samples):
             print('SKIP: no sample files at %s' % samples)
             return 77

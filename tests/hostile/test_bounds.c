@@ -4,7 +4,10 @@
  * POINT:LONG_FRAMES, 65535 events or plates, a parameter declaring more
  * bytes than the file has) in a few blocks must open (or fail cleanly) with
  * a peak allocation of at most BOUND_FACTOR x the file size + BOUND_SLACK,
- * measured through the caller's allocator, and within the case time bound.
+ * measured through the caller's allocator, with a number of allocations
+ * linear in the file size and the declared counts (work, not seconds: no
+ * check here depends on the machine's speed; the alarm of hostile.h only
+ * ends a hang).
  * A capped allocator (refuses past N live bytes) gives C3D_ERR_NOMEM
  * cleanly for every cap below what the open needs.
  */
@@ -24,6 +27,14 @@
  * missing labels on demand would remove it. */
 #define BOUND_FACTOR 8u
 #define BOUND_SLACK (8u * 1024u * 1024u)
+/* Allocations: a few per declared point and channel (label, description,
+ * unit; at most 65535 of each kind) and per stored byte, never a product of
+ * two counts. */
+#define CALLS_PER_DECLARED 4u
+#define CALLS_PER_BYTE 1u
+#define CALLS_SLACK 1000u
+#define CALLS_BOUND(size) \
+    (CALLS_PER_DECLARED * 2u * 65535u + CALLS_PER_BYTE * (size) + CALLS_SLACK)
 
 static void base(c3dgen *g, long points, long channels, long spf, double frames)
 {
@@ -179,13 +190,13 @@ static void test_peak_bounded_by_input(test_ctx *t)
         hz_disarm();
         double dt = hz_now() - t0;
         size_t bound = BOUND_FACTOR * c[i].size + BOUND_SLACK;
-        printf("%s, peak %zu bytes (%.1f x size), %.2f s\n",
+        printf("%s, peak %zu bytes (%.1f x size), %zu allocations, %.2f s\n",
                st == C3D_OK ? "opened" : c3d_strerror(st), a.peak_bytes,
-               (double)a.peak_bytes / (double)c[i].size, dt);
+               (double)a.peak_bytes / (double)c[i].size, a.calls, dt);
         CHECK_MSG(a.peak_bytes <= bound, "%s: peak allocation %zu > bound %zu", c[i].name,
                   a.peak_bytes, bound);
-        /* a tenth of the hang guard: 2 s, more under valgrind */
-        CHECK_MSG(dt < hz_case_seconds() / 10.0, "%s: open took %.2f s", c[i].name, dt);
+        CHECK_MSG(a.calls <= CALLS_BOUND(c[i].size), "%s: %zu allocations > bound %zu",
+                  c[i].name, a.calls, (size_t)CALLS_BOUND(c[i].size));
         if (st == C3D_OK) {
             a.peak_bytes = a.live_bytes;
             fz_walk_all(f);
