@@ -43,6 +43,11 @@ else()
 endif()
 set(C3D_SAMPLES_DIR "${_c3d_samples_default}" CACHE PATH "Directory of the c3d.org sample files")
 
+# Python binding: option C3D_PYTHON, ON when Python 3 with its headers and
+# numpy is found (python/detect.cmake); decided before the tests, which use
+# the same interpreter.
+include(python/detect.cmake)
+
 if(C3D_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -50,9 +55,7 @@ if(C3D_BUILD_TESTS)
   add_subdirectory(examples) # the programs of docs/API.md, built and run
 endif()
 
-# Python binding (python/ -> build/python): option C3D_PYTHON, ON when
-# Python 3 with its headers and numpy is found (python/detect.cmake).
-include(python/detect.cmake)
+# Python binding (python/ -> build/python), detected above.
 if(C3D_PYTHON_BUILD)
   add_subdirectory(python)
 endif()
@@ -67,25 +70,30 @@ include(CMakePackageConfigHelpers)
 set_target_properties(c3d_shared PROPERTIES EXPORT_NAME c3d)
 set_target_properties(c3d_static PROPERTIES EXPORT_NAME c3d_static)
 
-install(FILES include/c3d.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Components (one Debian package each, cmake/packaging.cmake): lib (the
+# shared library), dev (header, static library, pkg-config and CMake files),
+# tools (c3dtool, its man pages and completion), python (the binding).
+install(FILES include/c3d.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
 install(TARGETS c3d_static c3d_shared EXPORT libc3dTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT lib NAMELINK_COMPONENT dev
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT lib)
 # c3dtool (and its man page) are installed by tools/CMakeLists.txt.
 
 set(C3D_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/libc3d)
-install(EXPORT libc3dTargets NAMESPACE libc3d:: DESTINATION ${C3D_CMAKE_DIR})
+install(EXPORT libc3dTargets NAMESPACE libc3d:: DESTINATION ${C3D_CMAKE_DIR} COMPONENT dev)
 configure_package_config_file(cmake/libc3dConfig.cmake.in
   ${PROJECT_BINARY_DIR}/libc3dConfig.cmake INSTALL_DESTINATION ${C3D_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/libc3dConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/libc3dConfig.cmake
               ${PROJECT_BINARY_DIR}/libc3dConfigVersion.cmake
-        DESTINATION ${C3D_CMAKE_DIR})
+        DESTINATION ${C3D_CMAKE_DIR} COMPONENT dev)
 
 # pkg-config: written at install time so that `cmake --install --prefix P`
 # (what `make install PREFIX=P` runs) records P, not the configure-time prefix.
+# Outside the linker's own directories the flags carry an rpath, so that a
+# program built with them runs without LD_LIBRARY_PATH.
 foreach(_d LIBDIR INCLUDEDIR)
   if(IS_ABSOLUTE "${CMAKE_INSTALL_${_d}}")
     set(C3D_PC_${_d} "${CMAKE_INSTALL_${_d}}")
@@ -96,8 +104,21 @@ endforeach()
 install(CODE "
   set(C3D_PC_PREFIX \"\${CMAKE_INSTALL_PREFIX}\")
   set(C3D_PC_LIBDIR [[${C3D_PC_LIBDIR}]])
+  set(C3D_PC_RPATH \"\")
+  set(_c3d_system_libdirs [[${CMAKE_C_IMPLICIT_LINK_DIRECTORIES}]])
+  set(_abs_libdir [[${CMAKE_INSTALL_LIBDIR}]])
+  if(NOT IS_ABSOLUTE \"\${_abs_libdir}\")
+    set(_abs_libdir \"\${CMAKE_INSTALL_PREFIX}/\${_abs_libdir}\")
+  endif()
+  list(FIND _c3d_system_libdirs \"\${_abs_libdir}\" _c3d_found)
+  if(_c3d_found LESS 0)
+    set(C3D_PC_RPATH \" -Wl,-rpath,\\\${libdir}\")
+  endif()
   set(C3D_PC_INCLUDEDIR [[${C3D_PC_INCLUDEDIR}]])
   set(PROJECT_VERSION ${PROJECT_VERSION})
   configure_file([[${PROJECT_SOURCE_DIR}/libc3d.pc.in]] [[${PROJECT_BINARY_DIR}/libc3d.pc]] @ONLY)
-")
-install(FILES ${PROJECT_BINARY_DIR}/libc3d.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+" COMPONENT dev)
+install(FILES ${PROJECT_BINARY_DIR}/libc3d.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
+        COMPONENT dev)
+
+include(cmake/packaging.cmake)  # make deb

@@ -7,7 +7,7 @@
 #   make asan       the same in build-asan with AddressSanitizer + UBSan
 #   make install    install under PREFIX (default /usr/local); DESTDIR honoured
 #   make uninstall  remove what the last make install installed
-#   make deb        Debian packages in build/packages (CPack)
+#   make deb        Debian packages in build/deb/packages (CPack)
 #   make fuzz       libFuzzer targets (clang) in build-fuzz, FUZZ_SECONDS each
 #   make bench      bench/ programs and c3dtool bench on synth files (one of
 #                   >= 1 GB, made and deleted); numbers only, not a test
@@ -31,6 +31,7 @@ FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_CC ?= clang
 DEPS ?= 1
+DEB_BUILD ?= build/deb
 
 .PHONY: all configure run test asan fuzz bench install uninstall deb clean deps-run deps-test
 
@@ -73,18 +74,26 @@ fuzz:
 bench: all
 	sh bench/run.sh $(BUILD)
 
+# install_manifest.txt is rewritten by every cmake --install (the install
+# test's too): make install keeps its own copy for make uninstall
 install: all
 	cmake --install $(BUILD) --prefix $(PREFIX)
+	cp $(BUILD)/install_manifest.txt $(BUILD)/installed-files.txt
 
-# the files the last install wrote (CMake lists them in install_manifest.txt)
 uninstall:
-	@if [ ! -f $(BUILD)/install_manifest.txt ]; then \
-	  echo "uninstall: no $(BUILD)/install_manifest.txt (nothing installed from $(BUILD))" >&2; exit 1; fi
-	@while IFS= read -r f; do rm -f "$(DESTDIR)$$f" && echo "removed $(DESTDIR)$$f"; done \
-	  < $(BUILD)/install_manifest.txt
+	@if [ ! -f $(BUILD)/installed-files.txt ]; then \
+	  echo "uninstall: no $(BUILD)/installed-files.txt (nothing installed from $(BUILD))" >&2; exit 1; fi
+	@while IFS= read -r f || [ -n "$$f" ]; do rm -f "$(DESTDIR)$$f" && echo "removed $(DESTDIR)$$f"; done \
+	  < $(BUILD)/installed-files.txt
+	@rm -f $(BUILD)/installed-files.txt
 
-deb: all
-	cd $(BUILD) && cpack -G DEB -B $(abspath $(BUILD))/packages
+# a build of its own for the packages: installed under /usr, no tests
+deb:
+	@sh tools/configure.sh $(DEB_BUILD) Release -DCMAKE_INSTALL_PREFIX=/usr \
+	  -DC3D_BUILD_TESTS=OFF -DC3D_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(DEB_BUILD) -j $(JOBS)
+	cd $(DEB_BUILD) && cpack -G DEB
+	@ls $(DEB_BUILD)/packages/*.deb
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD)

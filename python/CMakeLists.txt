@@ -37,3 +37,27 @@ if(C3D_BUILD_TESTS)
     SKIP_RETURN_CODE 77 TIMEOUT 900
     ENVIRONMENT "PYTHONPATH=${C3D_PY_OUT};C3DTOOL=$<TARGET_FILE:c3dtool>;MKEXAMPLE=$<TARGET_FILE:mkexample>;C3D_SAMPLES_DEFAULT=${C3D_SAMPLES_DIR}")
 endif()
+
+# make install / make deb: the package (the .py files and the extension)
+# into C3D_PYTHON_INSTALL_DIR under the prefix.  Default: Debian's own
+# folder for the prefix /usr (lib/python3/dist-packages), else the
+# interpreter's version folder (dist-packages where its sys.path has such
+# folders, as Debian's has for /usr/local; site-packages elsewhere): with
+# another prefix, PYTHONPATH names the folder.
+if(NOT DEFINED C3D_PYTHON_INSTALL_DIR)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+    "import sys; print('dist-packages' if any(p.endswith('dist-packages') for p in sys.path) else 'site-packages')"
+    OUTPUT_VARIABLE _c3d_py_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(CMAKE_INSTALL_PREFIX STREQUAL "/usr" AND _c3d_py_site STREQUAL "dist-packages")
+    set(_c3d_py_dir lib/python3/dist-packages)
+  else()
+    set(_c3d_py_dir lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${_c3d_py_site})
+  endif()
+  set(C3D_PYTHON_INSTALL_DIR ${_c3d_py_dir} CACHE STRING
+      "Where make install puts the Python package (relative: under the prefix)")
+endif()
+install(TARGETS _libc3d LIBRARY DESTINATION ${C3D_PYTHON_INSTALL_DIR}/libc3d COMPONENT python)
+foreach(f ${C3D_PY_FILES})
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/libc3d/${f}
+          DESTINATION ${C3D_PYTHON_INSTALL_DIR}/libc3d COMPONENT python)
+endforeach()

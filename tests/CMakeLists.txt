@@ -51,8 +51,20 @@ add_test(NAME install_consumer
           ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-test
           ${CMAKE_COMMAND} ${CMAKE_C_COMPILER} "${C3D_PKG_CONFIG}"
           ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer "${C3D_SANITIZE}"
-          ${CMAKE_CURRENT_BINARY_DIR}/mkexample-install.c3d $<TARGET_FILE:mkexample>)
+          ${CMAKE_CURRENT_BINARY_DIR}/mkexample-install.c3d $<TARGET_FILE:mkexample>
+          ${PROJECT_SOURCE_DIR} "${Python3_EXECUTABLE}")
 set_tests_properties(install_consumer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# --- make deb: the packages unpacked into a scratch root and used ----------
+# (a build of its own, without sanitizers: not registered in those builds)
+if(NOT C3D_SANITIZE)
+  add_test(NAME deb_packages
+    COMMAND ${C3D_SH} ${CMAKE_CURRENT_SOURCE_DIR}/install/deb.sh ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/deb-test ${CMAKE_C_COMPILER}
+            ${CMAKE_CURRENT_BINARY_DIR}/mkexample-deb.c3d $<TARGET_FILE:mkexample>
+            ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer/main.c "${Python3_EXECUTABLE}")
+  set_tests_properties(deb_packages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
 
 # --- the CLI's tests (owned by the CLI work) -------------------------------
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)

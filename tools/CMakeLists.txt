@@ -30,16 +30,16 @@ set_target_properties(c3dtool PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 include(GNUInstallDirs)
-install(TARGETS c3dtool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS c3dtool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
 install(FILES ${PROJECT_SOURCE_DIR}/man/c3dtool.1
-  DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT tools)
 # One page per command (man/mkman.py writes them from the help texts) and
 # the bash completion.
 file(GLOB _c3dtool_command_pages ${PROJECT_SOURCE_DIR}/man/c3dtool-*.1)
 install(FILES ${_c3dtool_command_pages}
-  DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT tools)
 install(FILES ${PROJECT_SOURCE_DIR}/completion/c3dtool.bash
   DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
-  RENAME c3dtool)
+  RENAME c3dtool COMPONENT tools)
 
 # The CLI's tests are in tests/cli/CMakeLists.txt (added by tests/).

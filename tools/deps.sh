@@ -75,7 +75,7 @@ h5py:have_py h5py:python3-h5py:the .mat v7.3 checks
 bash:have_cmd bash:bash:the completion tests
 man:have_cmd man:man-db:the man page lint
 groff:have_cmd groff:groff-base:the man page lint
-dpkg-deb:have_cmd dpkg-deb:dpkg:the Debian package test (make deb)
+dpkg-shlibdeps:have_cmd dpkg-shlibdeps:dpkg-dev:make deb and its test (package dependencies)
 '
 parts_ci='
 clang:have_fuzzer:clang libclang-rt-14-dev:the fuzz targets (make fuzz)

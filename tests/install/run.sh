@@ -1,11 +1,17 @@
 #!/bin/sh
 # Install the build tree into a temporary prefix (and a DESTDIR staging
 # area), then build and run a tiny program against the installed copy with
-# pkg-config and with find_package(libc3d).
+# pkg-config and with find_package(libc3d); the program built with
+# pkg-config's flags runs without LD_LIBRARY_PATH (the flags carry an rpath
+# outside the system's directories); the installed c3dtool and Python
+# package work from there; make uninstall removes every installed file.
 #
 # run.sh BUILD_DIR WORK_DIR CMAKE CC PKG_CONFIG CONSUMER_SRC SANITIZE EXAMPLE MKEXAMPLE
+#        SOURCE_DIR PYTHON
 set -eu
 build=$1 work=$2 cmake=$3 cc=$4 pkgconfig=$5 src=$6 sanitize=$7 example=$8 mkexample=$9
+shift 9
+srcdir=$1 python=${2:-}
 
 fail() { echo "install test: FAIL: $*" >&2; exit 1; }
 step() { echo "== $*"; }
@@ -16,6 +22,9 @@ prefix=$work/prefix
 
 step "cmake --install into $prefix"
 "$cmake" --install "$build" --prefix "$prefix" >"$work/install.log" || { cat "$work/install.log"; fail "cmake --install"; }
+# what make install keeps for make uninstall (tested last)
+mkdir -p "$work/ubuild"
+cp "$build/install_manifest.txt" "$work/ubuild/installed-files.txt"
 
 libdir=
 for d in lib lib64 lib/*-linux-gnu*; do
@@ -61,5 +70,30 @@ libs=$("$pkgconfig" --libs libc3d) || fail "pkg-config --libs"
 # shellcheck disable=SC2086
 "$cc" -std=c11 -Wall -Werror $san_flags $cflags "$src/main.c" -o "$work/pc-consumer" $libs \
   || fail "compile with pkg-config flags ($cflags $libs)"
-LD_LIBRARY_PATH="$libdir" "$work/pc-consumer" "$example" || fail "pc-consumer"
+env -u LD_LIBRARY_PATH "$work/pc-consumer" "$example" \
+  || fail "pc-consumer does not run without LD_LIBRARY_PATH (pkg-config --libs: $libs)"
+
+step "installed c3dtool"
+if [ -x "$prefix/bin/c3dtool" ]; then
+  "$prefix/bin/c3dtool" info "$example" | grep -q '^frames: ' || fail "installed c3dtool info"
+  [ -f "$prefix/share/bash-completion/completions/c3dtool" ] || fail "no bash completion installed"
+fi
+
+pkgdir=$(find "$prefix/lib" -path '*-packages/libc3d/__init__.py' 2>/dev/null | head -n 1)
+if [ -n "$pkgdir" ]; then
+  step "installed Python package"
+  [ -n "$python" ] || fail "Python package installed but no interpreter given"
+  PYTHONPATH=$(dirname "$(dirname "$pkgdir")") "$python" -c "
+import sys, libc3d
+assert libc3d.__file__.startswith(sys.argv[1]), libc3d.__file__
+f = libc3d.open(sys.argv[2])
+assert f.points.shape[0] > 0
+" "$prefix" "$example" || fail "import libc3d from $pkgdir"
+fi
+
+step "make uninstall"
+make -s -C "$srcdir" uninstall BUILD="$work/ubuild" >"$work/uninstall.log" 2>&1 \
+  || { cat "$work/uninstall.log"; fail "make uninstall"; }
+left=$(find "$prefix" -type f -o -type l | head -n 5)
+[ -z "$left" ] || fail "make uninstall left: $left"
 echo "install test: ok"
