@@ -6,9 +6,25 @@ Metadata is in pyproject.toml; see there for how to install.
 """
 import os
 import re
+import sys
+import sysconfig
 
-import numpy
 from setuptools import Extension, setup
+
+
+def requirements():
+    """numpy and the Python headers, or one line saying what is missing."""
+    where = sys.executable
+    try:
+        import numpy
+    except ImportError:
+        raise SystemExit(f"libc3d: numpy is not installed for {where} "
+                         "(Debian: apt-get install python3-numpy; a venv: pip install numpy)")
+    include = sysconfig.get_paths().get("include", "")
+    if not os.path.isfile(os.path.join(include, "Python.h")):
+        raise SystemExit(f"libc3d: no Python headers (Python.h) for {where} "
+                         "(Debian: apt-get install python3-dev)")
+    return numpy.get_include()
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -32,7 +48,7 @@ ext = Extension(
     "libc3d._libc3d",
     sources=[os.path.join("src", n) for n in BINDING] + library_sources(),
     include_dirs=[os.path.join("..", "include"), os.path.join("..", "src"), "src",
-                  numpy.get_include()],
+                  requirements()],
     define_macros=[("_POSIX_C_SOURCE", "200809L")],
     extra_compile_args=["-std=c11", "-Wall", "-Wextra"],
     libraries=["m"],
