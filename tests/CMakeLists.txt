@@ -55,6 +55,12 @@ add_test(NAME install_consumer
           ${PROJECT_SOURCE_DIR} "${Python3_EXECUTABLE}")
 set_tests_properties(install_consumer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# --- make re-configures when an optional dependency comes or goes ----------
+add_test(NAME make_reconfigure
+  COMMAND ${C3D_SH} ${CMAKE_CURRENT_SOURCE_DIR}/install/reconfigure.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/reconfigure-test)
+set_tests_properties(make_reconfigure PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # --- make deb: the packages unpacked into a scratch root and used ----------
 # (a build of its own, without sanitizers: not registered in those builds)
 if(NOT C3D_SANITIZE)
