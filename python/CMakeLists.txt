@@ -15,7 +15,7 @@ set_target_properties(_libc3d PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${C3D_PY_OUT}/libc3d
   C_VISIBILITY_PRESET hidden)
 
-set(C3D_PY_FILES __init__.py _frames.py dask.py)
+set(C3D_PY_FILES __init__.py _frames.py dask.py _catalogue.py)
 set(_c3d_py_outputs "")
 foreach(f ${C3D_PY_FILES})
   add_custom_command(OUTPUT ${C3D_PY_OUT}/libc3d/${f}

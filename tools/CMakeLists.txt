@@ -26,6 +26,20 @@ else()
   message(STATUS "libmatio not found: c3dtool export cannot write .mat files")
   set(C3D_HAVE_MATIO OFF CACHE INTERNAL "c3dtool writes .mat files")
 endif()
+# index and query (the catalogue) through SQLite when pkg-config finds it;
+# without it both commands say how to get them.
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(SQLITE3 IMPORTED_TARGET sqlite3)
+endif()
+if(SQLITE3_FOUND)
+  target_sources(c3dtool PRIVATE catalogue.c cmd_index.c cmd_query.c sha256.c)
+  target_link_libraries(c3dtool PRIVATE PkgConfig::SQLITE3)
+  set(C3D_HAVE_SQLITE ON CACHE INTERNAL "c3dtool index and query")
+else()
+  message(STATUS "SQLite not found: c3dtool index and query are not available")
+  target_sources(c3dtool PRIVATE cmd_nocatalogue.c)
+  set(C3D_HAVE_SQLITE OFF CACHE INTERNAL "c3dtool index and query")
+endif()
 set_target_properties(c3dtool PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

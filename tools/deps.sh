@@ -61,6 +61,7 @@ parts_run='
 pkg-config:have_cmd pkg-config:pkg-config:finding libmatio and librsvg
 matio:have_pc matio:libmatio-dev:.mat export (c3dtool export --format mat)
 rsvg:have_pc librsvg-2.0:librsvg2-dev:PNG plots (c3dtool plot -o FILE.png)
+sqlite:have_pc sqlite3:libsqlite3-dev:the catalogue (c3dtool index, query)
 '
 parts_test='
 python3:have_cmd '"$py"':python3:the c3dtool tests and the Python binding

@@ -32,7 +32,7 @@ from . import _libc3d
 __all__ = [
     "open", "new", "File", "C3DError", "Event", "Diagnostic", "Finding", "Parameter",
     "Group", "Params", "Plate", "IntAnalogPlan", "ChannelScaling", "C3D_VERSION",
-    "strerror", "status_name", "diag_name", "audit_name", "Pool",
+    "strerror", "status_name", "diag_name", "audit_name", "Pool", "catalogue",
 ]
 
 C3D_VERSION = _libc3d.C3D_VERSION
@@ -478,3 +478,12 @@ def new(point_rate, samples_per_frame=0, *, processor=None, storage=None, gen_sc
     analog rate = point_rate x samples_per_frame; gen_scale 0: 1.0;
     point_units None: 'mm'."""
     return File._new(point_rate, samples_per_frame, processor, storage, gen_scale, point_units)
+
+
+def catalogue(path, tables=None):
+    """The catalogue made by ``c3dtool index`` (docs/catalogue.md) as a dict
+    {table: pandas.DataFrame}; tables: a subset of its table names (default
+    all: trials, points, channels, events, plates, diagnostics,
+    parameters).  Needs pandas."""
+    from . import _catalogue
+    return _catalogue.catalogue(path, _catalogue.TABLES if tables is None else tuple(tables))

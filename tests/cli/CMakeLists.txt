@@ -161,3 +161,21 @@ add_test(NAME cli_diff_samples
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/difftest.py samples
           $<TARGET_FILE:c3dtool> ${_cli_samples} ${_cli_work}/diff-samples)
 set_tests_properties(cli_diff cli_diff_samples PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# --- c3dtool index / query (the catalogue): generated trials checked table
+# by table against info/events/points, re-indexing after touching, editing,
+# corrupting and deleting files, a reader in a second process; the sample
+# folder (skipped without it).  Only when c3dtool has SQLite.
+if(C3D_HAVE_SQLITE)
+  add_test(NAME cli_index
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/indextest.py files
+            $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/index)
+  add_test(NAME cli_index_samples
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/indextest.py samples
+            $<TARGET_FILE:c3dtool> ${_cli_samples} ${_cli_work}/index-samples)
+  set_tests_properties(cli_index cli_index_samples PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+else()
+  add_test(NAME cli_index
+    COMMAND ${Python3_EXECUTABLE} -c "print('SKIP: c3dtool built without SQLite (apt-get install libsqlite3-dev)'); raise SystemExit(77)")
+  set_tests_properties(cli_index PROPERTIES SKIP_RETURN_CODE 77)
+endif()
