@@ -179,3 +179,9 @@ else()
     COMMAND ${Python3_EXECUTABLE} -c "print('SKIP: c3dtool built without SQLite (apt-get install libsqlite3-dev)'); raise SystemExit(77)")
   set_tests_properties(cli_index PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# The catalogue's SHA-256 (tools/sha256.c) against the FIPS 180-4 digests.
+add_executable(test_sha256 test_sha256.c ${PROJECT_SOURCE_DIR}/tools/sha256.c)
+target_include_directories(test_sha256 PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_compile_options(test_sha256 PRIVATE ${C3D_WARNINGS})
+add_test(NAME test_sha256 COMMAND test_sha256)
