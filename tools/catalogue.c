@@ -92,6 +92,7 @@ struct cat_writer {
     sqlite3 *db;
     sqlite3_stmt *st[ST_COUNT];
     strbuf text;
+    strbuf utf8;               /* bind_text's conversions */
     c3d_force_sample *forces;  /* one plate's frames, reused */
     size_t forces_cap;
     char message[256];
@@ -244,6 +245,7 @@ void cat_writer_free(cat_writer *w)
     for (i = 0; i < ST_COUNT; i++)
         sqlite3_finalize(w->st[i]);
     free(w->text.s);
+    free(w->utf8.s);
     free(w->forces);
     free(w);
 }
@@ -269,12 +271,39 @@ static int step_done(cat_writer *w, int which, const char *what)
     return rc == SQLITE_DONE ? 0 : fail(w, what);
 }
 
-static void bind_text(sqlite3_stmt *s, int i, const char *v)
+/* s as valid UTF-8: SQLite's TEXT is UTF-8 and its readers (Python's
+ * sqlite3 among them) refuse anything else.  Bytes that are not part of a
+ * valid sequence are taken as Latin-1, as c3dtool's JSON takes them
+ * (vendors write labels in Latin-1 or CP1252: "re. H\xfcfte"). */
+static const char *as_utf8(strbuf *b, const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    uint32_t cp;
+    while (*p && (*p < 0x80 || cli_utf8_decode(p, &cp) > 0))
+        p += *p < 0x80 ? 1 : cli_utf8_decode(p, &cp);
+    if (*p == '\0')
+        return s;
+    sb_reset(b);
+    for (p = (const unsigned char *)s; *p;) {
+        size_t n = *p < 0x80 ? 1 : cli_utf8_decode(p, &cp);
+        if (n == 0) {
+            char two[2] = {(char)(0xC0 | (*p >> 6)), (char)(0x80 | (*p & 0x3F))};
+            sb_add(b, two, 2);
+            p++;
+        } else {
+            sb_add(b, (const char *)p, n);
+            p += n;
+        }
+    }
+    return b->failed ? "" : b->s;
+}
+
+static void bind_text(cat_writer *w, sqlite3_stmt *s, int i, const char *v)
 {
     if (v == NULL)
         sqlite3_bind_null(s, i);
     else
-        sqlite3_bind_text(s, i, v, -1, SQLITE_TRANSIENT);
+        sqlite3_bind_text(s, i, as_utf8(&w->utf8, v), -1, SQLITE_TRANSIENT);
 }
 
 /* A real; NULL for NaN (SQLite stores NaN as NULL anyway: say so). */
@@ -425,14 +454,14 @@ static int put_trial_row(cat_writer *w, const char *path, const cat_stamp *stamp
     sqlite3_bind_int64(s, 2, stamp->size);
     sqlite3_bind_double(s, 3, (double)stamp->mtime_ns * 1e-9);
     sqlite3_bind_int64(s, 4, stamp->mtime_ns);
-    bind_text(s, 5, stamp->sha256[0] ? stamp->sha256 : NULL);
-    bind_text(s, 6, error);
+    bind_text(w, s, 5, stamp->sha256[0] ? stamp->sha256 : NULL);
+    bind_text(w, s, 6, error);
     if (f != NULL) {
         c3d_info in;
         int64_t field;
         c3d_get_info(f, &in);
-        bind_text(s, 7, cli_processor_name(in.processor));
-        bind_text(s, 8, cli_storage_name(in.storage));
+        bind_text(w, s, 7, cli_processor_name(in.processor));
+        bind_text(w, s, 8, cli_storage_name(in.storage));
         sqlite3_bind_int64(s, 9, in.frames);
         sqlite3_bind_int64(s, 10, in.frames_declared);
         sqlite3_bind_int64(s, 11, in.first_frame);
@@ -446,17 +475,17 @@ static int put_trial_row(cat_writer *w, const char *path, const cat_stamp *stamp
         sqlite3_bind_int64(s, 19, in.events);
         sqlite3_bind_int64(s, 20, (sqlite3_int64)c3d_subject_count(f));
         sqlite3_bind_int64(s, 21, (sqlite3_int64)c3d_diagnostic_count(f));
-        bind_text(s, 22, c3d_point_units(f));
-        bind_text(s, 23, param_text(w, f, "MANUFACTURER:COMPANY"));
-        bind_text(s, 24, param_text(w, f, "MANUFACTURER:SOFTWARE"));
-        bind_text(s, 25, param_text(w, f, "MANUFACTURER:VERSION"));
+        bind_text(w, s, 22, c3d_point_units(f));
+        bind_text(w, s, 23, param_text(w, f, "MANUFACTURER:COMPANY"));
+        bind_text(w, s, 24, param_text(w, f, "MANUFACTURER:SOFTWARE"));
+        bind_text(w, s, 25, param_text(w, f, "MANUFACTURER:VERSION"));
         if ((field = trial_field(f, "TRIAL:ACTUAL_START_FIELD")) >= 0)
             sqlite3_bind_int64(s, 26, field);
         if ((field = trial_field(f, "TRIAL:ACTUAL_END_FIELD")) >= 0)
             sqlite3_bind_int64(s, 27, field);
         sqlite3_bind_int(s, 29, data_read != 0);
     }
-    bind_text(s, 28, now_utc(when));
+    bind_text(w, s, 28, now_utc(when));
     return step_done(w, ST_TRIAL, "cannot add a trial");
 }
 
@@ -468,11 +497,11 @@ static int put_points(cat_writer *w, int64_t id, const c3d_file *f, uint32_t n)
         long subject = c3d_point_subject(f, i);
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int64(s, 2, i + 1);
-        bind_text(s, 3, c3d_point_label(f, i));
-        bind_text(s, 4, c3d_point_description(f, i));
-        bind_text(s, 5, c3d_point_kind_name(f, i));
-        bind_text(s, 6, c3d_point_unit(f, i));
-        bind_text(s, 7, subject >= 0 ? c3d_subject_name(f, (size_t)subject) : NULL);
+        bind_text(w, s, 3, c3d_point_label(f, i));
+        bind_text(w, s, 4, c3d_point_description(f, i));
+        bind_text(w, s, 5, c3d_point_kind_name(f, i));
+        bind_text(w, s, 6, c3d_point_unit(f, i));
+        bind_text(w, s, 7, subject >= 0 ? c3d_subject_name(f, (size_t)subject) : NULL);
         if (step_done(w, ST_POINT, "cannot add a point") != 0)
             return -1;
     }
@@ -487,9 +516,9 @@ static int put_channels(cat_writer *w, int64_t id, const c3d_file *f, uint32_t n
         c3d_analog_scaling sc;
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int64(s, 2, i + 1);
-        bind_text(s, 3, c3d_analog_label(f, i));
-        bind_text(s, 4, c3d_analog_description(f, i));
-        bind_text(s, 5, c3d_analog_unit(f, i));
+        bind_text(w, s, 3, c3d_analog_label(f, i));
+        bind_text(w, s, 4, c3d_analog_description(f, i));
+        bind_text(w, s, 5, c3d_analog_unit(f, i));
         if (c3d_analog_get_scaling(f, i, &sc) == C3D_OK) {
             bind_real(s, 6, sc.scale);
             bind_real(s, 7, sc.offset);
@@ -518,13 +547,13 @@ static int put_events(cat_writer *w, int64_t id, const c3d_file *f, const c3d_in
             t += (double)(in->first_frame - 1) / in->point_rate;
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int64(s, 2, (sqlite3_int64)i + 1);
-        bind_text(s, 3, e.label);
-        bind_text(s, 4, e.context);
-        bind_text(s, 5, e.description);
-        bind_text(s, 6, e.subject);
+        bind_text(w, s, 3, e.label);
+        bind_text(w, s, 4, e.context);
+        bind_text(w, s, 5, e.description);
+        bind_text(w, s, 6, e.subject);
         bind_real(s, 7, t);
         sqlite3_bind_int64(s, 8, e.frame);
-        bind_text(s, 9, e.source == C3D_EVENT_HEADER ? "header" : "parameter");
+        bind_text(w, s, 9, e.source == C3D_EVENT_HEADER ? "header" : "parameter");
         if (step_done(w, ST_EVENT, "cannot add an event") != 0)
             return -1;
     }
@@ -603,11 +632,11 @@ static int put_plates(cat_writer *w, int64_t id, const c3d_file *f, const c3d_in
             const char *loads;
             sqlite3_bind_int(s, 3, p.type);
             json_triples(&w->text, &p.corners[0][0], 12);
-            bind_text(s, 4, w->text.failed ? NULL : w->text.s);
+            bind_text(w, s, 4, w->text.failed ? NULL : w->text.s);
             json_triples(&w->text, p.origin, 3);
-            bind_text(s, 5, w->text.failed ? NULL : w->text.s);
+            bind_text(w, s, 5, w->text.failed ? NULL : w->text.s);
             if ((loads = plate_loads(w, f, in, i, &frames)) != NULL) {
-                bind_text(s, 6, loads);
+                bind_text(w, s, 6, loads);
                 sqlite3_bind_int64(s, 7, frames);
             }
         } else {
@@ -615,7 +644,7 @@ static int put_plates(cat_writer *w, int64_t id, const c3d_file *f, const c3d_in
             int32_t type;
             if (t != NULL && c3d_param_get_int(t, i, &type) == C3D_OK)
                 sqlite3_bind_int(s, 3, type);
-            bind_text(s, 8, err.message[0] ? err.message : "plate cannot be modelled");
+            bind_text(w, s, 8, err.message[0] ? err.message : "plate cannot be modelled");
         }
         if (step_done(w, ST_PLATE, "cannot add a plate") != 0)
             return -1;
@@ -633,9 +662,9 @@ static int put_diagnostics(cat_writer *w, int64_t id, const c3d_file *f)
             continue;
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int64(s, 2, (sqlite3_int64)i + 1);
-        bind_text(s, 3, c3d_diag_name(d.code));
+        bind_text(w, s, 3, c3d_diag_name(d.code));
         sqlite3_bind_int64(s, 4, (sqlite3_int64)d.offset);
-        bind_text(s, 5, d.message);
+        bind_text(w, s, 5, d.message);
         if (step_done(w, ST_DIAG, "cannot add a diagnostic") != 0)
             return -1;
     }
@@ -685,12 +714,12 @@ static int put_parameters(cat_writer *w, int64_t id, const c3d_file *f)
                                      c3d_param_dim(p, d));
         memcpy(dims + used, "]", 2);
         sqlite3_bind_int64(s, 1, id);
-        bind_text(s, 2, c3d_param_group_name(p));
-        bind_text(s, 3, c3d_param_name(p));
-        bind_text(s, 4, cli_type_name(c3d_param_type(p)));
-        bind_text(s, 5, dims);
-        bind_text(s, 6, param_json(&w->text, p));
-        bind_text(s, 7, c3d_param_description(p));
+        bind_text(w, s, 2, c3d_param_group_name(p));
+        bind_text(w, s, 3, c3d_param_name(p));
+        bind_text(w, s, 4, cli_type_name(c3d_param_type(p)));
+        bind_text(w, s, 5, dims);
+        bind_text(w, s, 6, param_json(&w->text, p));
+        bind_text(w, s, 7, c3d_param_description(p));
         sqlite3_bind_int(s, 8, c3d_param_locked(p) != 0);
         if (step_done(w, ST_PARAM, "cannot add a parameter") != 0)
             return -1;

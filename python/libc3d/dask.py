@@ -26,7 +26,8 @@ import dask.dataframe as dd
 
 import libc3d
 
-__all__ = ["read_metadata", "read_points", "read_analog", "read_forces", "expand_paths"]
+__all__ = ["read_metadata", "read_points", "read_analog", "read_forces", "read_catalogue",
+           "expand_paths"]
 
 
 def expand_paths(paths):
@@ -205,3 +206,244 @@ def read_forces(paths, si=False, baseline=True, per_frame=False, errors="raise")
     parts = [dask.delayed(_forces_one)(p, errors, si, baseline, per_frame)
              for p in expand_paths(paths)]
     return _from_delayed(parts, _empty(_FORCE_COLUMNS))
+
+
+# ---- the catalogue (c3dtool index, docs/catalogue.md) as Dask tables -----------
+
+import hashlib as _hashlib
+import json as _json
+import math as _math
+import time as _time
+
+_CATALOGUE_COLUMNS = {
+    "trials": [
+        ("id", "Int64"), ("path", object), ("size", "Int64"), ("mtime", "float64"),
+        ("mtime_ns", "Int64"), ("sha256", object), ("error", object), ("processor", object),
+        ("storage", object), ("frames", "Int64"), ("frames_declared", "Int64"),
+        ("first_frame", "Int64"), ("last_frame", "Int64"), ("point_rate", "float64"),
+        ("analog_rate", "float64"), ("points", "Int64"), ("channels", "Int64"),
+        ("samples_per_frame", "Int64"), ("plates", "Int64"), ("events", "Int64"),
+        ("subjects", "Int64"), ("diagnostics", "Int64"), ("point_units", object),
+        ("manufacturer_company", object), ("manufacturer_software", object),
+        ("manufacturer_version", object), ("trial_start_field", "Int64"),
+        ("trial_end_field", "Int64"), ("data_read", "Int64"), ("indexed_at", object)],
+    "points": [("trial", "Int64"), ("idx", "Int64"), ("label", object),
+               ("description", object), ("kind", object), ("unit", object),
+               ("subject", object)],
+    "channels": [("trial", "Int64"), ("idx", "Int64"), ("label", object),
+                 ("description", object), ("unit", object), ("scale", "float64"),
+                 ("offset", "float64"), ("gen_scale", "float64")],
+    "events": [("trial", "Int64"), ("idx", "Int64"), ("label", object), ("context", object),
+               ("description", object), ("subject", object), ("time", "float64"),
+               ("frame", "Int64"), ("source", object)],
+    "plates": [("trial", "Int64"), ("number", "Int64"), ("type", "Int64"), ("corners", object),
+               ("origin", object), ("loaded", object), ("loaded_frames", "Int64"),
+               ("error", object)],
+    "diagnostics": [("trial", "Int64"), ("idx", "Int64"), ("code", object),
+                    ("offset", "Int64"), ("message", object)],
+    "parameters": [("trial", "Int64"), ("grp", object), ("name", object), ("type", object),
+                   ("dims", object), ("value", object), ("description", object),
+                   ("locked", "Int64")],
+}
+
+# |F| at or above it: the plate is loaded (c3dtool index's rule)
+_LOAD_THRESHOLD_N = 10.0
+
+
+def _g9(v):
+    """A number as c3dtool writes it into the catalogue (%.9g; null for NaN
+    and infinities in JSON)."""
+    return "%.9g" % v if _math.isfinite(v) else "null"
+
+
+def _json_str(s):
+    """A JSON string escaped as c3dtool index escapes it (", \\ and control
+    characters as \\u00XX)."""
+    out = []
+    for ch in s:
+        if ch in '"\\':
+            out.append("\\" + ch)
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append("\\u%04x" % ord(ch))
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def _param_json(p):
+    dims = list(p.dimensions)
+    char = p.type == "char"
+    scalar = len(dims) == 0 or (char and len(dims) == 1)
+    if char:
+        items = [_json_str(s) for s in p.value]
+    else:
+        items = [_g9(float(v)) for v in np.asarray(p.value).ravel(order="F")]
+    if scalar:
+        return items[0] if items else "null"
+    return "[" + ",".join(items) + "]"
+
+
+def _param_text(f, name):
+    """GROUP:NAME as c3dtool index's trials columns hold it (strings joined
+    by a space, numbers by a comma), or None."""
+    if name not in f.params:
+        return None
+    p = f.params.parameter(name)
+    if p.type == "char":
+        return " ".join(p.value) if p.value else None
+    values = np.asarray(p.value).ravel(order="F")
+    return ",".join(_g9(float(v)) for v in values) if values.size else None
+
+
+def _trial_field(f, name):
+    if name not in f.params:
+        return None
+    p = f.params.parameter(name)
+    if p.type == "char":
+        return None
+    v = [int(x) & 0xFFFF for x in np.asarray(p.value).ravel(order="F")]
+    return (v[0] + 65536 * v[1] if len(v) > 1 else v[0]) if v else None
+
+
+def _plate_loads(f, i):
+    F = f.forces(i, per_frame=True)["force"]
+    loaded = np.sqrt((F * F).sum(axis=1)) >= _LOAD_THRESHOLD_N if len(F) else np.zeros(0, bool)
+    runs, k, n = [], 0, len(loaded)
+    while k < n:
+        if loaded[k]:
+            s = k
+            while k < n and loaded[k]:
+                k += 1
+            runs.append((f.first_frame + s, f.first_frame + k - 1))
+        else:
+            k += 1
+    text = "[" + ",".join("[%d,%d]" % r for r in runs) + "]"
+    return text, sum(b - a + 1 for a, b in runs)
+
+
+def _triples(values):
+    flat = [_g9(float(v)) for v in np.asarray(values, dtype=float).ravel()]
+    return "[" + ",".join("[" + ",".join(flat[k:k + 3]) + "]" for k in range(0, len(flat), 3)) + "]"
+
+
+def _catalogue_rows(f, tid, rows):
+    info = f.info()
+    subject_of = {}
+    for s in f.subjects:
+        for p in s["points"]:
+            subject_of[p] = s["name"]
+    kinds, units = f.point_kinds, f.point_units
+    for i, label in enumerate(f.point_labels):
+        rows["points"].append((tid, i + 1, label, f.point_descriptions[i], kinds[i], units[i],
+                               subject_of.get(i)))
+    for c, label in enumerate(f.analog_labels):
+        off, scale, gen = f.analog_scaling(c)
+        rows["channels"].append((tid, c + 1, label, f.analog_descriptions[c],
+                                 f.analog_units[c], scale, off, gen))
+    for k, e in enumerate(f.events):
+        t = e.time
+        if e.source == "header" and f.point_rate > 0 and f.first_frame > 0:
+            t += (f.first_frame - 1) / f.point_rate   # capture time, EVENT:TIMES' base
+        rows["events"].append((tid, k + 1, e.label, e.context, e.description, e.subject, t,
+                               e.frame, "header" if e.source == "header" else "parameter"))
+    for i in range(f.plate_count):
+        try:
+            p = f.plate(i)
+        except libc3d.C3DError as e:
+            ptype = None
+            if "FORCE_PLATFORM:TYPE" in f.params:
+                types = np.asarray(f.params["FORCE_PLATFORM:TYPE"]).ravel(order="F")
+                ptype = int(types[i]) if i < types.size else None
+            rows["plates"].append((tid, i + 1, ptype, None, None, None, None,
+                                   e.message or str(e)))
+            continue
+        try:
+            loads, nload = _plate_loads(f, i)
+        except libc3d.C3DError:
+            loads, nload = None, None
+        rows["plates"].append((tid, i + 1, p.type, _triples(p.corners), _triples([p.origin]),
+                               loads, nload, None))
+    for k, d in enumerate(f.diagnostics):
+        rows["diagnostics"].append((tid, k + 1, d.name, d.offset, d.message))
+    for p in f.params.parameters():
+        dims = "[" + ",".join(str(d) for d in p.dimensions) + "]"
+        rows["parameters"].append((tid, p.group, p.name, p.type, dims, _param_json(p),
+                                   p.description, int(bool(p.locked))))
+    return info
+
+
+def _catalogue_one(path, tid):
+    """The catalogue rows of one file, {table: DataFrame}, by c3dtool index's
+    rules: parameters only, the data too for a file with force plates."""
+    rows = {t: [] for t in _CATALOGUE_COLUMNS}
+    path = os.path.realpath(path)
+    st = os.stat(path)
+    with open(path, "rb") as fh:
+        data = fh.read()
+    trial = {"id": tid, "path": path, "size": st.st_size, "mtime": st.st_mtime_ns * 1e-9,
+             "mtime_ns": st.st_mtime_ns, "sha256": _hashlib.sha256(data).hexdigest(),
+             "indexed_at": _time.strftime("%Y-%m-%dT%H:%M:%SZ", _time.gmtime())}
+    try:
+        f = libc3d.open(data, params_only=True)
+    except libc3d.C3DError as e:
+        f = None
+        trial["error"] = e.message if e.message else str(e)
+        if e.message and e.offset is not None:
+            trial["error"] = "%s (offset %d)" % (e.message, e.offset)
+    data_read = False
+    if f is not None and f.plate_count > 0:
+        try:
+            full = libc3d.open(data)
+            f.close()
+            f, data_read = full, True
+        except libc3d.C3DError:
+            pass
+    if f is not None:
+        with f:
+            info = _catalogue_rows(f, tid, rows)
+            trial.update({
+                "processor": info["processor"],
+                "storage": "integer" if info["storage"] == "int" else info["storage"],
+                "frames": info["frames"], "frames_declared": info["frames_declared"],
+                "first_frame": info["first_frame"], "last_frame": info["last_frame"],
+                "point_rate": info["point_rate"], "analog_rate": info["analog_rate"],
+                "points": info["points"], "channels": info["analog_channels"],
+                "samples_per_frame": info["samples_per_frame"], "plates": f.plate_count,
+                "events": info["events"], "subjects": len(f.subjects),
+                "diagnostics": len(f.diagnostics), "point_units": f.units,
+                "manufacturer_company": _param_text(f, "MANUFACTURER:COMPANY"),
+                "manufacturer_software": _param_text(f, "MANUFACTURER:SOFTWARE"),
+                "manufacturer_version": _param_text(f, "MANUFACTURER:VERSION"),
+                "trial_start_field": _trial_field(f, "TRIAL:ACTUAL_START_FIELD"),
+                "trial_end_field": _trial_field(f, "TRIAL:ACTUAL_END_FIELD"),
+                "data_read": int(data_read)})
+    rows["trials"].append(tuple(trial.get(c) for c, _ in _CATALOGUE_COLUMNS["trials"]))
+    return {t: _table(t, r) for t, r in rows.items()}
+
+
+def _table(name, rows):
+    cols = _CATALOGUE_COLUMNS[name]
+    df = pd.DataFrame(rows, columns=[c for c, _ in cols])
+    return df.astype(dict(cols))
+
+
+def read_catalogue(paths):
+    """The tables of ``c3dtool index`` (docs/catalogue.md) as Dask dataframes,
+    {table: dask.dataframe}, one partition per file, built by the workers
+    (one task per file reads it once for every table).  A trial's ``id``
+    (``trial`` in the other tables) is its place in the sorted list of
+    files, from 1: the ids a new catalogue of the same files has.  A file
+    that cannot be read is a trials row with its ``error``."""
+    files = expand_paths(paths)
+    parts = [dask.delayed(_catalogue_one)(p, k + 1) for k, p in enumerate(files)]
+    out = {}
+    for name, cols in _CATALOGUE_COLUMNS.items():
+        pieces = [dask.delayed(_pick)(part, name) for part in parts]
+        meta = _empty(cols)
+        out[name] = dd.from_delayed(pieces, meta=meta) if pieces else dd.from_pandas(meta, 1)
+    return out
+
+
+def _pick(tables, name):
+    return tables[name]
+
