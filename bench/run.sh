@@ -139,5 +139,23 @@ for jobs in 1 2; do
   echo "bench_jobs_${jobs}_ms $(( ($(date +%s%N) - t0) / 1000000 ))"
 done
 
+section "catalogue: c3dtool index of the corpus (new catalogue, then unchanged)"
+if "$tool" index --help 2>/dev/null | grep -q 'Not available'; then
+  echo "index_skipped built_without_sqlite"
+else
+  for jobs in 1 2; do
+    rm -f "$work/cat.sqlite" "$work/cat.sqlite-wal" "$work/cat.sqlite-shm"
+    t0=$(date +%s%N)
+    "$tool" index "$work/corpus" -o "$work/cat.sqlite" --jobs $jobs > /dev/null
+    t=$(( ($(date +%s%N) - t0) / 1000000 ))
+    echo "index_new_jobs_${jobs}_ms $t"
+    echo "index_new_jobs_${jobs}_trials_per_s $(( corpus * 1000 / (t > 0 ? t : 1) ))"
+  done
+  t0=$(date +%s%N)
+  "$tool" index "$work/corpus" -o "$work/cat.sqlite" > /dev/null
+  echo "index_unchanged_ms $(( ($(date +%s%N) - t0) / 1000000 ))"
+  rm -f "$work/cat.sqlite" "$work/cat.sqlite-wal" "$work/cat.sqlite-shm"
+fi
+
 section done
 printf 'load %s\n' "$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo ?)"
