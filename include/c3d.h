@@ -982,6 +982,71 @@ c3d_status c3d_copy_points_converted(const c3d_file *file, uint32_t first_index,
                                      float *out_residual, c3d_error *err);
 
 /* ------------------------------------------------------------------------ */
+/* Processing: gap filling and zero-lag filtering, as edits of the file     */
+/* ------------------------------------------------------------------------ */
+/* The first steps of a gait pipeline, on the public data: valid samples are
+ * never changed by a fill, a filter never runs across a gap, and filled or
+ * filtered points keep the C3D convention for computed points (residual 0,
+ * camera mask 0).  Methods, references and limits: docs/processing.md. */
+
+typedef struct c3d_filter_options {
+    double cutoff;  /* Hz, the cut-off of each pass's design (> 0, below Nyquist) */
+    int order;      /* Butterworth order of each pass, 1..8; 0: 2 (4th order zero-lag) */
+} c3d_filter_options;
+
+/* Zero-lag low-pass Butterworth of x[0..n) sampled at rate Hz into y (x == y
+ * allowed): the digital design of order N (bilinear transform, cut-off
+ * pre-warped), run forward then backward over the signal padded at each end
+ * by 3 (N + 1) samples of its odd reflection (fewer when n is shorter: n - 1),
+ * each pass started from the filter's steady state for the first sample.
+ * The same numbers as SciPy's filtfilt(*butter(N, cutoff / (rate / 2)), x).
+ * C3D_ERR_INVALID_ARG for a cut-off at or above Nyquist, an order out of
+ * range, a non-finite sample; C3D_ERR_NOMEM. */
+c3d_status c3d_filtfilt(const double *x, size_t n, double rate, const c3d_filter_options *options,
+                        double *y, c3d_error *err);
+
+/* The points (NULL: all) filtered in place at POINT:RATE, each coordinate of
+ * each run of valid frames on its own; filtered samples get residual 0 and
+ * camera mask 0.  Analog channels (NULL: all) at the analog rate, physical
+ * values, written back as raw samples raw = OFFSET + physical / (SCALE x
+ * GEN_SCALE) (rounded to the nearest count, clamped to the ADC's range, in
+ * integer storage).  On failure nothing is changed. */
+c3d_status c3d_filter_points(c3d_file *file, const uint32_t *points, size_t npoints,
+                             const c3d_filter_options *options, c3d_error *err);
+c3d_status c3d_filter_analog(c3d_file *file, const uint32_t *channels, size_t nchannels,
+                             const c3d_filter_options *options, c3d_error *err);
+
+typedef enum c3d_fill_method {
+    C3D_FILL_SPLINE = 0,  /* cubic spline through the valid frames around the gap */
+    C3D_FILL_PATTERN = 1, /* the donor's motion, the offset to it interpolated   */
+    C3D_FILL_RIGID = 2    /* the segment's rigid motion (least squares, Kabsch) */
+} c3d_fill_method;
+
+typedef struct c3d_fill_options {
+    c3d_fill_method method;
+    uint32_t max_gap;         /* longest gap filled, frames; 0: 10            */
+    uint32_t donor;           /* C3D_FILL_PATTERN: the donor point (0-based)  */
+    const uint32_t *segment;  /* C3D_FILL_RIGID: other markers of the segment */
+    size_t nsegment;          /* at least 3                                   */
+} c3d_fill_options;
+
+typedef struct c3d_fill_report {
+    uint32_t gaps;            /* runs of invalid frames between valid ones    */
+    uint32_t gaps_filled;
+    uint32_t frames_filled;
+    uint32_t longest_left;    /* frames of the longest gap left invalid, 0: none */
+} c3d_fill_report;
+
+/* Fills the gaps of one point: every run of invalid frames with valid frames
+ * on both sides, at most max_gap long, that the method has a source for
+ * (pattern: the donor valid over the gap and at its ends; rigid: three
+ * segment markers visible in the frame, fitted on the nearest frames where
+ * all are visible).  Runs at the start or end of the trial stay invalid.
+ * report may be NULL.  On failure nothing is changed. */
+c3d_status c3d_fill_gaps(c3d_file *file, uint32_t point, const c3d_fill_options *options,
+                         c3d_fill_report *report, c3d_error *err);
+
+/* ------------------------------------------------------------------------ */
 /* Number formats (exposed for tools and tests)                             */
 /* ------------------------------------------------------------------------ */
 

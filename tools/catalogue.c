@@ -644,7 +644,7 @@ static int put_plates(cat_writer *w, int64_t id, const c3d_file *f, const c3d_in
             int32_t type;
             if (t != NULL && c3d_param_get_int(t, i, &type) == C3D_OK)
                 sqlite3_bind_int(s, 3, type);
-            bind_text(w, s, 8, err.message[0] ? err.message : "plate cannot be modelled");
+            bind_text(w, s, 8, err.message && err.message[0] ? err.message : "plate cannot be modelled");
         }
         if (step_done(w, ST_PLATE, "cannot add a plate") != 0)
             return -1;

@@ -181,7 +181,7 @@ static int hash_by_chunks(const char *path, char hex[65])
 
 static void set_open_error(job *j, c3d_status st, const c3d_error *err)
 {
-    if (err->message[0])
+    if (err->message && err->message[0])
         snprintf(j->error, sizeof j->error, "%s (offset %llu)", err->message,
                  (unsigned long long)err->offset);
     else
