@@ -3,7 +3,7 @@
 # EXAMPLE.md, written here by mkexample) or on a file it creates itself; each
 # checks its results and exits non-zero when one is wrong.
 set(C3D_EXAMPLES open params read_points kinds rotations read_analog events
-    scale edit save forces stream errors numbers)
+    scale edit save forces process stream errors numbers)
 set(_example_file ${CMAKE_CURRENT_BINARY_DIR}/example.c3d)
 set(_example_out ${CMAKE_CURRENT_BINARY_DIR}/out)
 file(MAKE_DIRECTORY ${_example_out})

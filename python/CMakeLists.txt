@@ -6,7 +6,7 @@
 set(C3D_PY_OUT ${CMAKE_BINARY_DIR}/python)
 
 Python3_add_library(_libc3d MODULE WITH_SOABI
-  src/_libc3d.c src/file.c src/params.c src/edit.c src/save.c src/pool.c)
+  src/_libc3d.c src/file.c src/params.c src/edit.c src/save.c src/pool.c src/process.c)
 # Python's and numpy's headers come from imported targets, so they are
 # system includes: the warnings below apply to our own code only.
 target_link_libraries(_libc3d PRIVATE c3d_static Python3::NumPy)

@@ -42,7 +42,7 @@ def library_sources():
     return [os.path.join("..", "src", name) for name in m.group(1).split()]
 
 
-BINDING = ["_libc3d.c", "file.c", "params.c", "edit.c", "save.c", "pool.c"]
+BINDING = ["_libc3d.c", "file.c", "params.c", "edit.c", "save.c", "pool.c", "process.c"]
 
 ext = Extension(
     "libc3d._libc3d",

@@ -135,3 +135,5 @@ foreach(t test_stream test_threads)
 endforeach()
 # c3d_pool: reuse, fit, limit, freed under open handles, two threads.
 c3d_add_test(test_pool)
+# processing: zero-lag filter and gap filling (docs/processing.md)
+c3d_add_test(test_process)

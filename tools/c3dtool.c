@@ -11,6 +11,7 @@ static const cli_command *const commands[] = {
     &cmd_convert, &cmd_set, &cmd_cut, &cmd_rename,
     &cmd_scale, &cmd_audit, &cmd_diff,
     &cmd_export, &cmd_plot,
+    &cmd_fill, &cmd_filter,
     &cmd_index, &cmd_query,
     &cmd_synth, &cmd_bench
 };

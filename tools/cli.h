@@ -260,6 +260,8 @@ extern const cli_command cmd_plot;
 extern const cli_command cmd_rotations;
 extern const cli_command cmd_synth;
 extern const cli_command cmd_bench;
+extern const cli_command cmd_fill;
+extern const cli_command cmd_filter;
 extern const cli_command cmd_index;   /* cmd_index.c, or cmd_nocatalogue.c */
 extern const cli_command cmd_query;   /* cmd_query.c, or cmd_nocatalogue.c */
 

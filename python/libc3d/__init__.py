@@ -33,6 +33,7 @@ __all__ = [
     "open", "new", "File", "C3DError", "Event", "Diagnostic", "Finding", "Parameter",
     "Group", "Params", "Plate", "IntAnalogPlan", "ChannelScaling", "C3D_VERSION",
     "strerror", "status_name", "diag_name", "audit_name", "Pool", "catalogue",
+    "filter", "fill_gaps", "FillReport",
 ]
 
 C3D_VERSION = _libc3d.C3D_VERSION
@@ -120,6 +121,12 @@ Plate = collections.namedtuple(
 Plate.__doc__ = """A force plate model (c3d_plate): channels 0-based; corners (4, 3) in
 the lab; axes (3, 3), axes[k] = plate axis k in the lab; cal_matrix (n, n)
 or None."""
+
+FillReport = collections.namedtuple("FillReport", "gaps gaps_filled frames_filled longest_left")
+FillReport.__doc__ = """What File.fill_gaps did (c3d_fill_report): gaps found, gaps filled,
+frames filled, frames of the longest gap left invalid (0: none)."""
+
+_FILL_METHODS = {"spline": 0, "pattern": 1, "rigid": 2}
 
 _ParamBase = collections.namedtuple(
     "Parameter", "group name type dimensions description locked offset group_id value")
@@ -449,6 +456,54 @@ class File(_libc3d.File):
             raise C3DError(_libc3d.ERR_NOT_FOUND, f"no point or channel labelled {old!r}",
                            None, "", "rename")
 
+    def _indices(self, items, lookup, what):
+        if items is None or (isinstance(items, str) and items == "all"):
+            return None
+        if isinstance(items, (str, int)):
+            items = [items]
+        out = []
+        for it in items:
+            if isinstance(it, str):
+                i = lookup(it)
+                if i < 0:
+                    raise KeyError(f"no {what} {it!r}")
+                out.append(i)
+            else:
+                out.append(int(it))
+        return out
+
+    def filter(self, cutoff, order=2, points=None, analog=None):
+        """Zero-lag low-pass Butterworth in place (c3d_filter_points /
+        c3d_filter_analog; docs/processing.md): cutoff in Hz of each pass of
+        a design of `order` run forward and backward.  points / analog:
+        labels or 0-based indices, or "all"; with neither given, every
+        point.  Each valid run of a point is filtered on its own and gets
+        residual 0; channels are filtered as physical values and written back
+        as raw samples through their scaling."""
+        if points is None and analog is None:
+            points = "all"
+        if points is not None:
+            self._filter(False, self._indices(points, self.point_index, "point"), cutoff, order)
+        if analog is not None:
+            self._filter(True, self._indices(analog, self.analog_index, "channel"), cutoff, order)
+
+    def fill_gaps(self, point, method="spline", max_gap=10, donor=None, segment=None):
+        """Fill the gaps of one point in place (c3d_fill_gaps): method
+        'spline', 'pattern' (donor: the marker whose motion it follows) or
+        'rigid' (segment: at least three other markers of its segment);
+        gaps longer than max_gap frames stay invalid.  Returns a
+        FillReport."""
+        if method not in _FILL_METHODS:
+            raise ValueError("method must be 'spline', 'pattern' or 'rigid'")
+        p = self._indices(point, self.point_index, "point")[0]
+        d = 0 if donor is None else self._indices(donor, self.point_index, "point")[0]
+        if method == "pattern" and donor is None:
+            raise ValueError("method 'pattern' needs donor=")
+        seg = None if segment is None else self._indices(segment, self.point_index, "point")
+        if method == "rigid" and not seg:
+            raise ValueError("method 'rigid' needs segment=")
+        return FillReport(*self._fill_gaps(p, _FILL_METHODS[method], max_gap, d, seg))
+
     def cut(self, first_frame, last_frame):
         """Keep frames first_frame..last_frame inclusive, in the file's own
         numbering (as `c3dtool cut --frames A:B`); c3d_cut_frames."""
@@ -487,3 +542,25 @@ def catalogue(path, tables=None):
     parameters).  Needs pandas."""
     from . import _catalogue
     return _catalogue.catalogue(path, _catalogue.TABLES if tables is None else tuple(tables))
+
+
+def filter(x, rate, cutoff, order=2):
+    """x (1-D, or 2-D: each column) low-pass filtered by the library's
+    zero-lag Butterworth (c3d_filtfilt): a new float64 array.  The numbers
+    of SciPy's filtfilt(*butter(order, cutoff / (rate / 2)), x) (odd padding
+    of 3 (order + 1) samples); x must be finite.  ValueError for a cut-off
+    at or above Nyquist."""
+    a = _np.asarray(x, dtype=_np.float64)
+    if a.ndim == 1:
+        return _libc3d.filtfilt(a, float(rate), float(cutoff), int(order))
+    if a.ndim == 2:
+        return _np.column_stack([_libc3d.filtfilt(_np.ascontiguousarray(a[:, k]), float(rate),
+                                                  float(cutoff), int(order))
+                                 for k in range(a.shape[1])]) if a.shape[1] else a.copy()
+    raise ValueError("filter wants a 1-D or 2-D array")
+
+
+def fill_gaps(file, point, method="spline", max_gap=10, donor=None, segment=None):
+    """File.fill_gaps(point, ...) of an open file (edits it; returns a
+    FillReport)."""
+    return file.fill_gaps(point, method=method, max_gap=max_gap, donor=donor, segment=segment)

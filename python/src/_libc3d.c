@@ -398,6 +398,8 @@ static PyMethodDef module_methods[] = {
     { "status_name", mod_status_name, METH_O, "status_name(code) -> 'TRUNCATED', ..." },
     { "diag_name", mod_diag_name, METH_O, "diag_name(code) -> c3d_diag_name(code)" },
     { "audit_name", mod_audit_name, METH_O, "audit_name(code) -> c3d_audit_name(code)" },
+    { "filtfilt", pyc3d_filtfilt, METH_VARARGS,
+      "filtfilt(x, rate, cutoff, order) -> c3d_filtfilt of a 1-D array (a new array)" },
     { NULL, NULL, 0, NULL },
 };
 
@@ -409,7 +411,7 @@ static PyMethodDef all_methods[160];
 static int assemble_methods(void)
 {
     PyMethodDef *tables[] = { pyc3d_file_methods, pyc3d_param_methods, pyc3d_edit_methods,
-                              pyc3d_save_methods };
+                              pyc3d_save_methods, pyc3d_process_methods };
     size_t n = 0;
     for (size_t t = 0; t < sizeof tables / sizeof tables[0]; t++) {
         for (PyMethodDef *m = tables[t]; m->ml_name; m++) {

@@ -119,6 +119,9 @@ PyObject *pyc3d_file_wrap(PyTypeObject *type, c3d_file *file, int params_only);
 extern PyMethodDef pyc3d_param_methods[];
 extern PyMethodDef pyc3d_edit_methods[];
 extern PyMethodDef pyc3d_save_methods[];
+extern PyMethodDef pyc3d_process_methods[];  /* process.c */
+/* libc3d._libc3d.filtfilt (process.c) */
+PyObject *pyc3d_filtfilt(PyObject *mod, PyObject *args);
 
 /* Raise for a failed edit status: C3DError naming the call. */
 PyObject *pyc3d_edit_failed(c3d_status st, const char *what);

@@ -185,3 +185,10 @@ add_executable(test_sha256 test_sha256.c ${PROJECT_SOURCE_DIR}/tools/sha256.c)
 target_include_directories(test_sha256 PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_compile_options(test_sha256 PRIVATE ${C3D_WARNINGS})
 add_test(NAME test_sha256 COMMAND test_sha256)
+
+# --- c3dtool fill and filter (processing): the summary contract, valid
+# frames unchanged, gaps filled, errors (docs/processing.md)
+add_test(NAME cli_process
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/processtest.py
+          $<TARGET_FILE:c3dtool> ${_cli_work}/process)
+set_tests_properties(cli_process PROPERTIES TIMEOUT 300)
