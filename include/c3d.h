@@ -1046,6 +1046,44 @@ typedef struct c3d_fill_report {
 c3d_status c3d_fill_gaps(c3d_file *file, uint32_t point, const c3d_fill_options *options,
                          c3d_fill_report *report, c3d_error *err);
 
+/* Gait events: foot strikes and foot offs found in the data (not edits:
+ * c3d_add_event stores them).  From forces: where a plate's force normal to
+ * its surface rises through (strike) or falls through (off) the threshold
+ * and stays past it for min_duration, at analog precision; the foot is the
+ * one whose heel (else toe) marker is nearest the centre of pressure at the
+ * strike.  From markers (Zeni et al. 2008): strikes at the maxima and offs
+ * at the minima of the heel's and the toe's position relative to the
+ * sacrum along the walking direction (the sacrum's displacement over the
+ * trial).  Markers are found by their labels, prefixes and case ignored:
+ * LHEE/RHEE, LTOE/RTOE, SACR (or the mean of LPSI and RPSI), with common
+ * spellings (docs/processing.md). */
+typedef enum c3d_gait_source {
+    C3D_GAIT_FORCES = 0,
+    C3D_GAIT_MARKERS = 1
+} c3d_gait_source;
+
+typedef struct c3d_gait_options {
+    c3d_gait_source source;
+    double threshold;     /* N, forces: 0 means 20 N                          */
+    double min_duration;  /* s, forces: a contact shorter is ignored; 0: 0.05 */
+} c3d_gait_options;
+
+typedef struct c3d_gait_event {
+    int strike;           /* 1: foot strike, 0: foot off                      */
+    int side;             /* 'L', 'R', or 0 when the foot is not known        */
+    double frame;         /* in the file's numbering, fractional (analog rate) */
+    double time;          /* capture seconds: (frame - 1) / POINT:RATE        */
+    uint32_t plate;       /* 1-based plate (forces), 0 (markers)              */
+} c3d_gait_event;
+
+/* The events in time order into out[0..cap), their number in *count (out
+ * may be NULL to count them).  C3D_ERR_NO_DATA without the data needed,
+ * C3D_ERR_NOT_FOUND when the markers (or, from forces, any usable plate)
+ * are missing. */
+c3d_status c3d_detect_gait_events(const c3d_file *file, const c3d_gait_options *options,
+                                  c3d_gait_event *out, size_t cap, size_t *count,
+                                  c3d_error *err);
+
 /* ------------------------------------------------------------------------ */
 /* Number formats (exposed for tools and tests)                             */
 /* ------------------------------------------------------------------------ */

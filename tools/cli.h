@@ -260,6 +260,8 @@ extern const cli_command cmd_plot;
 extern const cli_command cmd_rotations;
 extern const cli_command cmd_synth;
 extern const cli_command cmd_bench;
+/* c3dtool events detect IN [OUT] (cmd_events_detect.c), called by events. */
+int cli_events_detect(const cli_parsed *args, FILE *out);
 extern const cli_command cmd_fill;
 extern const cli_command cmd_filter;
 extern const cli_command cmd_index;   /* cmd_index.c, or cmd_nocatalogue.c */

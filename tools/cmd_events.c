@@ -10,6 +10,8 @@ static const char events_help[] =
     "Usage: c3dtool events FILE... [--jobs N] [--quiet]\n"
     "       c3dtool events FILE [--add LABEL@TIME[:CONTEXT]]...\n"
     "                           [--remove LABEL]... -o OUT\n"
+    "       c3dtool events detect IN [OUT] [--from forces|markers]\n"
+    "                           [--threshold NEWTONS] [--replace]\n"
     "\n"
     "Without --add or --remove, write the events as CSV on stdout:\n"
     "  source,label,context,time,frame,description\n"
@@ -35,10 +37,24 @@ static const char events_help[] =
     "                             General; empty if not given).  LABEL ends\n"
     "                             at the last '@'.\n"
     "  -o OUT                     the file to write (required).\n"
-    "Editing takes one FILE.\n";
+    "Editing takes one FILE.\n"
+    "\n"
+    "events detect finds foot strikes and foot offs in IN's data: --from\n"
+    "forces (default when IN has force plates) where a plate's normal force\n"
+    "crosses --threshold (default 20 N) for at least 0.05 s, the foot being\n"
+    "the one whose heel marker is nearest the centre of pressure; --from\n"
+    "markers (Zeni et al. 2008) at the heel's forward-most and the toe's\n"
+    "backward-most positions relative to the sacrum along the walking\n"
+    "direction (markers LHEE/RHEE, LTOE/RTOE, SACR or LPSI+RPSI, prefixes\n"
+    "and case ignored).  Labels 'Foot Strike' / 'Foot Off', contexts\n"
+    "'Left' / 'Right' ('General' when the foot is unknown).  Without OUT\n"
+    "they are printed as the CSV above; with OUT they are added to IN's\n"
+    "events as EVENT group events and written to OUT (--replace: the Foot\n"
+    "Strike / Foot Off events IN has are removed first).\n";
 
 static const cli_option events_options[] = {
-    { "--add", 1 }, { "--remove", 1 }, { "-o", 1 }, { "--jobs", 1 }, { "--quiet", 0 }
+    { "--add", 1 }, { "--remove", 1 }, { "-o", 1 }, { "--jobs", 1 }, { "--quiet", 0 },
+    { "--from", 1 }, { "--threshold", 1 }, { "--replace", 0 }
 };
 
 /* "LABEL@TIME[:CONTEXT]" split in place into a copy; 0 on success. */
@@ -206,6 +222,10 @@ static int run_events(const cli_parsed *args, FILE *out)
     int several = args->npositional > 1;
     unsigned jobs;
 
+    if (strcmp(args->positional[0], "detect") == 0)
+        return cli_events_detect(args, out);
+    if (cli_value(args, "--from") || cli_value(args, "--threshold") || cli_value(args, "--replace"))
+        return cli_usage_error("--from, --threshold and --replace are options of events detect");
     if (cli_count(args, "--add") || cli_count(args, "--remove")) {
         if (several)
             return cli_usage_error("events --add/--remove edits one FILE, not %zu",

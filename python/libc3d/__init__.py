@@ -33,7 +33,7 @@ __all__ = [
     "open", "new", "File", "C3DError", "Event", "Diagnostic", "Finding", "Parameter",
     "Group", "Params", "Plate", "IntAnalogPlan", "ChannelScaling", "C3D_VERSION",
     "strerror", "status_name", "diag_name", "audit_name", "Pool", "catalogue",
-    "filter", "fill_gaps", "FillReport",
+    "filter", "fill_gaps", "FillReport", "detect_events", "GaitEvent",
 ]
 
 C3D_VERSION = _libc3d.C3D_VERSION
@@ -127,6 +127,12 @@ FillReport.__doc__ = """What File.fill_gaps did (c3d_fill_report): gaps found, g
 frames filled, frames of the longest gap left invalid (0: none)."""
 
 _FILL_METHODS = {"spline": 0, "pattern": 1, "rigid": 2}
+
+GaitEvent = collections.namedtuple("GaitEvent", "label context frame time plate")
+GaitEvent.__doc__ = """A detected gait event (c3d_gait_event): label 'Foot Strike' or
+'Foot Off', context 'Left', 'Right' or 'General', frame in the file's
+numbering (fractional from forces), time in capture seconds ((frame - 1) /
+point_rate), plate 1-based (0 from markers)."""
 
 _ParamBase = collections.namedtuple(
     "Parameter", "group name type dimensions description locked offset group_id value")
@@ -504,6 +510,22 @@ class File(_libc3d.File):
             raise ValueError("method 'rigid' needs segment=")
         return FillReport(*self._fill_gaps(p, _FILL_METHODS[method], max_gap, d, seg))
 
+    def detect_events(self, source=None, threshold=0.0, min_duration=0.0):
+        """Foot strikes and foot offs found in the data (c3d_detect_gait_events;
+        docs/processing.md): source 'forces' (default when the file has force
+        plates) or 'markers' (Zeni et al. 2008).  A list of GaitEvent in
+        time order; the file is not changed (add_event stores them)."""
+        if source is None:
+            source = "forces" if self.plate_count else "markers"
+        if source not in ("forces", "markers"):
+            raise ValueError("source must be 'forces' or 'markers'")
+        sides = {"L": "Left", "R": "Right"}
+        return [GaitEvent("Foot Strike" if strike else "Foot Off", sides.get(side, "General"),
+                          frame, time, plate)
+                for strike, side, frame, time, plate in
+                self._detect_gait_events(source == "markers", float(threshold),
+                                         float(min_duration))]
+
     def cut(self, first_frame, last_frame):
         """Keep frames first_frame..last_frame inclusive, in the file's own
         numbering (as `c3dtool cut --frames A:B`); c3d_cut_frames."""
@@ -564,3 +586,8 @@ def fill_gaps(file, point, method="spline", max_gap=10, donor=None, segment=None
     """File.fill_gaps(point, ...) of an open file (edits it; returns a
     FillReport)."""
     return file.fill_gaps(point, method=method, max_gap=max_gap, donor=donor, segment=segment)
+
+
+def detect_events(file, source=None, threshold=0.0, min_duration=0.0):
+    """File.detect_events(...) of an open file: a list of GaitEvent."""
+    return file.detect_events(source=source, threshold=threshold, min_duration=min_duration)

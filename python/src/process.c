@@ -101,7 +101,51 @@ static PyObject *f_fill_gaps(FileObject *self, PyObject *args)
     return Py_BuildValue("(IIII)", r.gaps, r.gaps_filled, r.frames_filled, r.longest_left);
 }
 
+/* _detect_gait_events(markers: bool, threshold, min_duration)
+ *   -> [(strike, side, frame, time, plate)] */
+static PyObject *f_detect_gait_events(FileObject *self, PyObject *args)
+{
+    int markers;
+    double threshold, min_duration;
+    if (!PyArg_ParseTuple(args, "pdd:_detect_gait_events", &markers, &threshold, &min_duration))
+        return NULL;
+    if (pyc3d_enter(self) < 0)
+        return NULL;
+    c3d_gait_options o = {markers ? C3D_GAIT_MARKERS : C3D_GAIT_FORCES, threshold, min_duration};
+    c3d_error err = {0};
+    c3d_gait_event *ev = NULL;
+    size_t n = 0, got = 0;
+    c3d_status st;
+    Py_BEGIN_ALLOW_THREADS
+    st = c3d_detect_gait_events(self->file, &o, NULL, 0, &n, &err);
+    if (st == C3D_OK && n > 0) {
+        ev = malloc(n * sizeof *ev);
+        st = ev ? c3d_detect_gait_events(self->file, &o, ev, n, &got, &err) : C3D_ERR_NOMEM;
+    }
+    Py_END_ALLOW_THREADS
+    pyc3d_leave(self);
+    if (st != C3D_OK) {
+        free(ev);
+        return failed(st, &err, "detect_gait_events");
+    }
+    PyObject *list = PyList_New((Py_ssize_t)n);
+    for (size_t i = 0; list && i < n; i++) {
+        char side[2] = {(char)ev[i].side, 0};
+        PyObject *t = Py_BuildValue("(isddI)", ev[i].strike, side, ev[i].frame, ev[i].time,
+                                    (unsigned)ev[i].plate);
+        if (t == NULL) {
+            Py_CLEAR(list);
+            break;
+        }
+        PyList_SET_ITEM(list, (Py_ssize_t)i, t);
+    }
+    free(ev);
+    return list;
+}
+
 PyMethodDef pyc3d_process_methods[] = {
+    { "_detect_gait_events", (PyCFunction)f_detect_gait_events, METH_VARARGS,
+      "_detect_gait_events(markers, threshold, min_duration): c3d_detect_gait_events" },
     { "_filter", (PyCFunction)f_filter, METH_VARARGS,
       "_filter(analog, indices, cutoff, order): c3d_filter_points / c3d_filter_analog" },
     { "_fill_gaps", (PyCFunction)f_fill_gaps, METH_VARARGS,

@@ -200,3 +200,21 @@ def test_fill_accuracy_on_a_real_trial(method):
             kw["segment"] = [name for _, name in spread[:4]]
         rms = cut_and_fill(path, target, method, P0, **kw)
         assert rms <= LIMITS_MM[method], (target, method, rms)
+
+
+def test_detect_events_forces_and_markers_agree():
+    path = os.path.join(samples_dir(), "sample_06", "newwalk.c3d")
+    if not os.path.isfile(path):
+        pytest.skip("no sample files (set C3D_SAMPLES)")
+    f = libc3d.open(path)
+    forces = f.detect_events()                       # plates: from the forces
+    markers = libc3d.detect_events(f, "markers")
+    assert [e.label for e in forces] == ["Foot Strike", "Foot Strike", "Foot Off", "Foot Off"]
+    assert {e.context for e in forces} == {"Left", "Right"}
+    for e in forces:
+        assert e.plate in (1, 2) and abs(e.time - (e.frame - 1) / f.point_rate) < 1e-12
+        near = [m.frame for m in markers if m.label == e.label and m.context == e.context]
+        assert min(abs(m - e.frame) for m in near) <= 3
+    assert all(m.plate == 0 and m.frame == int(m.frame) for m in markers)
+    with pytest.raises(ValueError):
+        f.detect_events("plates")

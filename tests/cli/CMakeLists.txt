@@ -192,3 +192,12 @@ add_test(NAME cli_process
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/processtest.py
           $<TARGET_FILE:c3dtool> ${_cli_work}/process)
 set_tests_properties(cli_process PROPERTIES TIMEOUT 300)
+
+# --- c3dtool events detect (gait events from forces and markers)
+add_test(NAME cli_gait
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gaittest.py files
+          $<TARGET_FILE:c3dtool> ${_cli_work}/gait)
+add_test(NAME cli_gait_samples
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gaittest.py samples
+          $<TARGET_FILE:c3dtool> ${_cli_samples})
+set_tests_properties(cli_gait cli_gait_samples PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
