@@ -720,7 +720,12 @@ size_t c3d_plate_count(const c3d_file *file);
 /* Model of plate i.  Missing or inconsistent parameters (channel numbers
  * beyond ANALOG:USED, wrong dimensions) fail with C3D_ERR_BAD_PARAMETERS
  * naming the parameter in err; a type without a confirmed definition with
- * C3D_ERR_UNSUPPORTED ("plate type N is not supported"). */
+ * C3D_ERR_UNSUPPORTED ("plate type N is not supported").  The error is
+ * that plate's own: the other plates of the file are unaffected.  Two
+ * repairs, each listed as a diagnostic at open: a CHANNEL with fewer rows
+ * than a type needs, where the plates' outputs laid end to end fit
+ * ANALOG:USED and the channel labels name the plates in that order, is
+ * read as that layout; types 3, 6, 7 use |ORIGIN x| and |ORIGIN y|. */
 c3d_status c3d_plate_get(const c3d_file *file, size_t plate, c3d_plate *out, c3d_error *err);
 
 enum c3d_force_flags {
@@ -729,9 +734,19 @@ enum c3d_force_flags {
     C3D_FORCES_POINT_RATE = 1u << 2   /* average the analog samples per frame */
 };
 
+/* Where a plate's baseline comes from (c3d_force_options.zero); none of
+ * them edits the file.  C3D_FORCES_NO_BASELINE overrides all three. */
+enum c3d_zero_source {
+    C3D_ZERO_FILE = 0,  /* FORCE_PLATFORM:ZERO; none when absent, 0,0 or n,0 */
+    C3D_ZERO_FRAMES,    /* frame indices zero_frames[0]..zero_frames[1] (0-based, inclusive) */
+    C3D_ZERO_AUTO       /* the quietest unloaded window of >= 0.1 s (docs/forces.md) */
+};
+
 typedef struct c3d_force_options {
     unsigned flags;            /* c3d_force_flags */
     double cop_threshold;      /* N; |normal force| below it: CoP and free moment NaN; 0: 10 N */
+    int zero;                  /* c3d_zero_source; 0 (zeroed struct): FORCE_PLATFORM:ZERO */
+    uint64_t zero_frames[2];   /* C3D_ZERO_FRAMES: first and last frame index */
 } c3d_force_options;
 
 typedef struct c3d_force_sample {
@@ -746,6 +761,25 @@ typedef struct c3d_force_sample {
  * C3D_FORCES_POINT_RATE.  options may be NULL. */
 c3d_status c3d_plate_forces(const c3d_file *file, size_t plate, const c3d_force_options *options,
                             uint64_t first, uint64_t n, c3d_force_sample *out, c3d_error *err);
+
+/* The baseline window of a plate (c3d_plate_baseline). */
+typedef struct c3d_plate_zero {
+    int has_window;            /* 0: no baseline is removed (frames and force unset) */
+    uint64_t frames[2];        /* first and last frame index of the window (0-based) */
+    double force[3];           /* lab, N: mean plate force over the window, no baseline */
+    double normal_force;       /* its component along the outward normal, N */
+} c3d_plate_zero;
+
+/* The window whose mean c3d_plate_forces removes from plate i with these
+ * options (options->zero; NULL: FORCE_PLATFORM:ZERO) and what the plate
+ * reads there before any baseline: with C3D_ZERO_AUTO the window chosen,
+ * so a caller can report it; with C3D_ZERO_AUTO on a file without ZERO, a
+ * plate that reads more than the threshold unloaded.  Errors as
+ * c3d_plate_forces (C3D_ERR_RANGE for zero_frames beyond the data,
+ * C3D_ERR_NO_DATA without analog samples or for a trial shorter than the
+ * 0.1 s auto window). */
+c3d_status c3d_plate_baseline(const c3d_file *file, size_t plate, const c3d_force_options *options,
+                              c3d_plate_zero *out, c3d_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Speed and scale: streaming and partial reads                             */

@@ -238,6 +238,8 @@ typedef struct c3d_labels {
     size_t count;
 } c3d_labels;
 
+/* The force plate repairs c3d_plate_get makes, as diagnostics (forces.c). */
+void c3d__plate_diagnostics(c3d_file *f);
 c3d_status c3d__build_model(c3d_file *f, c3d_error *err);
 void c3d__free_model(c3d_file *f);
 /* After parameter edits: labels, units, rates and scaling derived again

@@ -55,6 +55,9 @@ static const char *unsupported_message(int32_t type) {
     return "plate type is not supported";
 }
 
+/* Types 3, 6, 7: four sensors at (+-a, +-b), a, b from ORIGIN x, y. */
+static bool uses_sensors(int type) { return type == 3 || type == 6 || type == 7; }
+
 /* ---- small vector helpers ------------------------------------------------- */
 
 static void cross3(const double a[3], const double b[3], double out[3]) {
@@ -129,12 +132,74 @@ static c3d_status read_type(const c3d_file *f, size_t plate, int32_t *type, c3d_
     return C3D_OK;
 }
 
+/* ---- CHANNEL laid end to end ---------------------------------------------- */
+
+/* The first run of decimal digits in s as a number; -1 when none (or huge). */
+static long first_number(const char *s) {
+    while (*s && (*s < '0' || *s > '9')) s++;
+    if (!*s) return -1;
+    long v = 0;
+    for (; *s >= '0' && *s <= '9'; s++) {
+        if (v > 100000) return -1;
+        v = v * 10 + (*s - '0');
+    }
+    return v;
+}
+
+/* Outputs of plate k's type; 0 when the type cannot be read or is not supported. */
+static uint32_t plate_outputs(const c3d_param *types, size_t k) {
+    int32_t type;
+    uint32_t n, cal;
+    if (c3d_param_get_int(types, k, &type) != C3D_OK) return 0;
+    type_layout(type, &n, &cal);
+    return n;
+}
+
+/* Whether CHANNEL (rows x USED) is too short for the plate types and the
+ * outputs of every plate laid end to end, from CHANNEL(1,1), fit ANALOG:USED
+ * with every channel's label naming its plate (the first number in the
+ * label is the plate number: "F1X", "F2Z4").  Some exporters (EVaRT) write
+ * six rows for every plate, type-3 plates included.  *start (may be NULL)
+ * receives the 1-based first channel of plate `plate`, *total the channels
+ * the layout spans. */
+static bool laid_end_to_end(const c3d_file *f, const c3d_param *chan, size_t rows, size_t plate,
+                            uint32_t *start, uint32_t *total) {
+    const c3d_param *types = c3d_find_param(f, "FORCE_PLATFORM:TYPE");
+    size_t nplates = c3d_plate_count(f);
+    int32_t c;
+    if (!types || c3d_param_type(types) == C3D_TYPE_CHAR || c3d_param_elements(types) < nplates ||
+        c3d_param_get_int(chan, 0, &c) != C3D_OK || c < 1)
+        return false;
+    c3d_info info;
+    c3d_get_info(f, &info);
+    bool short_rows = false;
+    uint64_t next = (uint64_t)c;
+    for (size_t k = 0; k < nplates; k++) {
+        uint32_t n = plate_outputs(types, k);
+        if (n == 0) return false;
+        if (n > rows) short_rows = true;
+        if (k == plate && start) *start = (uint32_t)next;
+        for (uint32_t j = 0; j < n; j++, next++) {
+            if (next > info.analog_channels) return false;
+            const char *label = c3d_analog_label(f, (size_t)(next - 1u));
+            if (!label || first_number(label) != (long)(k + 1u)) return false;
+        }
+    }
+    if (total) *total = (uint32_t)(next - (uint64_t)c);
+    return short_rows;
+}
+
 static c3d_status read_channels(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err) {
     static const char name[] = "FORCE_PLATFORM:CHANNEL";
     c3d_status st;
     const c3d_param *p = numeric(f, err, name, &st);
     if (!p) return st;
     size_t rows = c3d_param_ndims(p) >= 1 ? (size_t)c3d_param_dim(p, 0) : 1;
+    uint32_t start;
+    if (rows > 0 && laid_end_to_end(f, p, rows, plate, &start, NULL)) {
+        for (uint32_t j = 0; j < out->nchannels; j++) out->channels[j] = start - 1u + j;
+        return C3D_OK;
+    }
     if (rows < out->nchannels)
         return bad_param(f, err, name, p, "first dimension is smaller than the plate type's output count");
     if (c3d_param_elements(p) / rows <= plate)
@@ -200,10 +265,16 @@ static c3d_status read_origin(const c3d_file *f, size_t plate, c3d_plate *out, c
      * Types 3, 6, 7: x and y are the sensor half-distances a and b, not a
      * direction; only z is negated. */
     out->origin_repaired = 0;
+    if (uses_sensors(out->type)) {
+        /* a and b are distances (Kistler: "sensor offset, positive values");
+         * a negative sign would mirror the CoP through the plate centre */
+        out->origin[0] = fabs(out->origin[0]);
+        out->origin[1] = fabs(out->origin[1]);
+    }
     if (out->origin[2] > 0) {
         out->origin_repaired = 1;
         /* 0 - v: a zero component stays +0 */
-        if (out->type == 3 || out->type == 6 || out->type == 7) {
+        if (uses_sensors(out->type)) {
             out->origin[2] = 0.0 - out->origin[2];
         } else {
             for (int i = 0; i < 3; i++) out->origin[i] = 0.0 - out->origin[i];
@@ -297,6 +368,48 @@ c3d_status c3d_plate_get(const c3d_file *f, size_t plate, c3d_plate *out, c3d_er
     return read_zero(f, out, err);
 }
 
+/* ---- diagnostics at open --------------------------------------------------- */
+
+/* The CHANNEL layout repair, once for the file. */
+static void diagnose_channels(c3d_file *f) {
+    const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:CHANNEL");
+    if (!p || c3d_param_type(p) == C3D_TYPE_CHAR || c3d_plate_count(f) == 0) return;
+    size_t rows = c3d_param_ndims(p) >= 1 ? (size_t)c3d_param_dim(p, 0) : 1;
+    uint32_t start, total;
+    if (rows == 0 || !laid_end_to_end(f, p, rows, 0, &start, &total)) return;
+    c3d__diag(f, C3D_DIAG_BAD_VALUE, c3d_param_offset(p),
+              "FORCE_PLATFORM:CHANNEL has %zu rows, fewer than the plate types need; "
+              "the %zu plates' outputs laid end to end from channel %u (%u channels), "
+              "as their labels name them, used",
+              rows, c3d_plate_count(f), start, total);
+}
+
+/* Types 3, 6, 7 stored with a negative sensor offset a or b. */
+static void diagnose_sensor_offsets(c3d_file *f) {
+    const c3d_param *types = c3d_find_param(f, "FORCE_PLATFORM:TYPE");
+    const c3d_param *origin = c3d_find_param(f, "FORCE_PLATFORM:ORIGIN");
+    if (!types || !origin || c3d_param_type(types) == C3D_TYPE_CHAR ||
+        c3d_param_type(origin) == C3D_TYPE_CHAR || c3d_param_ndims(origin) < 1 ||
+        c3d_param_dim(origin, 0) != 3)
+        return;
+    size_t n = c3d_plate_count(f);
+    for (size_t k = 0; k < n && k < c3d_param_elements(types); k++) {
+        int32_t type;
+        double a, b;
+        if (c3d_param_get_int(types, k, &type) != C3D_OK || !uses_sensors((int)type) ||
+            !finite_at(origin, 3 * k, &a) || !finite_at(origin, 3 * k + 1, &b) || (a >= 0 && b >= 0))
+            continue;
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, c3d_param_offset(origin),
+                  "FORCE_PLATFORM:ORIGIN of plate %zu (type %d) has a negative sensor offset "
+                  "(a %g, b %g); |a| %g, |b| %g used", k + 1u, (int)type, a, b, fabs(a), fabs(b));
+    }
+}
+
+void c3d__plate_diagnostics(c3d_file *f) {
+    diagnose_channels(f);
+    diagnose_sensor_offsets(f);
+}
+
 /* ---- forces ---------------------------------------------------------------- */
 
 /* Metres per POINT:UNITS, for C3D_FORCES_SI. */
@@ -328,7 +441,7 @@ static void apply_cal(const c3d_plate *p, const double *v, double *out) {
 
 /* Vector from the plate origin to the surface centre, plate frame. */
 static void origin_to_centre(const c3d_plate *p, double r[3]) {
-    bool sensors = p->type == 3 || p->type == 6 || p->type == 7;
+    bool sensors = uses_sensors(p->type);
     r[0] = sensors ? 0.0 : p->origin[0];
     r[1] = sensors ? 0.0 : p->origin[1];
     r[2] = p->origin[2];
@@ -421,64 +534,275 @@ static void finish(const c3d_plate *p, const double F[3], const double M[3], dou
     out->free_moment += 0.0;
 }
 
-c3d_status c3d_plate_forces(const c3d_file *f, size_t plate, const c3d_force_options *options,
-                            uint64_t first, uint64_t n, c3d_force_sample *out, c3d_error *err) {
-    if (!f || (!out && n)) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or output", 0, NULL);
-    unsigned flags = options ? options->flags : 0;
-    double threshold = options ? options->cop_threshold : 0.0;
-    if (!(threshold >= 0) || !isfinite(threshold))
-        return c3d__fail(err, C3D_ERR_INVALID_ARG, "force threshold is negative or not finite", 0, NULL);
-    if (threshold == 0) threshold = 10.0;
-    c3d_plate p;
-    c3d_status st = c3d_plate_get(f, plate, &p, err);
-    if (st != C3D_OK) return st;
-    double length = 1.0;
-    if ((flags & C3D_FORCES_SI) && (st = length_factor(f, &length, err)) != C3D_OK) return st;
+/* ---- baseline ----------------------------------------------------------- */
 
-    c3d_info info;
-    c3d_get_info(f, &info);
-    uint64_t samples = c3d_analog_samples(f);
-    uint64_t per = (flags & C3D_FORCES_POINT_RATE) ? info.samples_per_frame : 1;
-    uint64_t count = (flags & C3D_FORCES_POINT_RATE) ? info.frames : samples;
-    if (first > count || n > count - first)
-        return c3d__fail(err, C3D_ERR_RANGE, "samples beyond the data", 0, NULL);
-    if (n == 0) return C3D_OK;
-    const double *phys = c3d_analog_physical(f);
-    if (!phys || per == 0 || samples == 0)
-        return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no analog samples", 0, NULL);
-    size_t stride = info.analog_channels;
+/* Where the analog samples are and how they are grouped in frames. */
+typedef struct sample_view {
+    const double *phys;     /* c3d_analog_physical */
+    size_t stride;          /* ANALOG:USED */
+    uint64_t spf;           /* samples per frame */
+    uint64_t frames;
+    double point_rate;
+} sample_view;
 
-    /* Baseline: mean of each plate channel over the samples of frames
-     * ZERO[0]..ZERO[1] (1 = the first frame stored), before CAL_MATRIX. */
-    double base[C3D_PLATE_MAX_CHANNELS] = {0};
-    if (!(flags & C3D_FORCES_NO_BASELINE) && p.zero[1] > 0) {
-        uint64_t spf = info.samples_per_frame;
-        uint64_t last = p.zero[1] < info.frames ? p.zero[1] : info.frames;
-        uint64_t s0 = (uint64_t)(p.zero[0] - 1u) * spf, s1 = last * spf;
-        if (s0 >= s1) {
+/* A baseline window, frame indices first..last (0-based, inclusive). */
+typedef struct zero_window {
+    bool has;
+    uint64_t first, last;
+} zero_window;
+
+/* Mean plate-frame force of frame `frame`, no baseline. */
+static void frame_force(const c3d_plate *p, const sample_view *sv, uint64_t frame, double F[3]) {
+    F[0] = F[1] = F[2] = 0;
+    for (uint64_t k = 0; k < sv->spf; k++) {
+        double v[C3D_PLATE_MAX_CHANNELS], Fk[3], Mk[3];
+        const double *row = sv->phys + (frame * sv->spf + k) * sv->stride;
+        for (uint32_t j = 0; j < p->nchannels; j++) v[j] = row[p->channels[j]];
+        plate_load(p, v, Fk, Mk);
+        for (int c = 0; c < 3; c++) F[c] += Fk[c];
+    }
+    for (int c = 0; c < 3; c++) F[c] /= (double)sv->spf;
+}
+
+/* Sums over a sliding window of frames: force components shifted by a
+ * reference (frame 0) so that the squares keep their precision. */
+typedef struct window_sums {
+    double ref[3], s1[3], s2[3];
+} window_sums;
+
+static void window_add(window_sums *w, const double F[3], double sign) {
+    for (int c = 0; c < 3; c++) {
+        double d = F[c] - w->ref[c];
+        w->s1[c] += sign * d;
+        w->s2[c] += sign * d * d;
+    }
+}
+
+/* Slides a window of n frames over the trial; calls visit(ctx, first
+ * frame, sums) for every complete window. */
+static void slide(const c3d_plate *p, const sample_view *sv, uint64_t n,
+                  void (*visit)(void *ctx, uint64_t first, const window_sums *w), void *ctx) {
+    window_sums w;
+    memset(&w, 0, sizeof w);
+    frame_force(p, sv, 0, w.ref);
+    for (uint64_t i = 0; i < sv->frames; i++) {
+        double F[3];
+        frame_force(p, sv, i, F);
+        window_add(&w, F, 1.0);
+        if (i >= n) {
+            frame_force(p, sv, i - n, F);
+            window_add(&w, F, -1.0);
+        }
+        if (i + 1u >= n) visit(ctx, i + 1u - n, &w);
+    }
+}
+
+typedef struct auto_search {
+    double n;               /* frames per window */
+    double threshold;       /* N */
+    double least;           /* the least |mean normal force| of a window */
+    double best_var;        /* the quietest unloaded window so far */
+    uint64_t best;
+} auto_search;
+
+static double window_mean(const window_sums *w, double n, int c) { return w->ref[c] + w->s1[c] / n; }
+
+static void visit_least(void *ctx, uint64_t first, const window_sums *w) {
+    auto_search *a = ctx;
+    double m = fabs(window_mean(w, a->n, 2));
+    (void)first;
+    if (m < a->least) a->least = m;
+}
+
+static void visit_quietest(void *ctx, uint64_t first, const window_sums *w) {
+    auto_search *a = ctx;
+    double var = 0;
+    if (fabs(fabs(window_mean(w, a->n, 2)) - a->least) > a->threshold) return; /* loaded */
+    for (int c = 0; c < 3; c++) {
+        double m = w->s1[c] / a->n, v = w->s2[c] / a->n - m * m;
+        var += v > 0 ? v : 0;
+    }
+    if (var < a->best_var) {
+        a->best_var = var;
+        a->best = first;
+    }
+}
+
+/* C3D_ZERO_AUTO: among the windows of ceil(0.1 s) frames, those whose
+ * mean normal force lies within the threshold of the least-loaded
+ * window's are unloaded (the plate's offset is small against a body's
+ * weight); the one with the least force variance wins, the earliest on
+ * a tie. */
+static c3d_status auto_window(const c3d_plate *p, const sample_view *sv, double threshold,
+                              zero_window *out, c3d_error *err) {
+    double want = ceil(0.1 * sv->point_rate);
+    if (!(want >= 1)) want = 1; /* also a NaN rate */
+    if (want > (double)sv->frames)
+        return c3d__fail(err, C3D_ERR_NO_DATA, "the trial is shorter than the 0.1 s baseline window",
+                         0, NULL);
+    uint64_t n = (uint64_t)want;
+    auto_search a = {want, threshold, INFINITY, INFINITY, 0};
+    slide(p, sv, n, visit_least, &a);
+    slide(p, sv, n, visit_quietest, &a);
+    if (!isfinite(a.best_var))
+        return c3d__fail(err, C3D_ERR_BAD_DATA, "no unloaded baseline window (non-finite plate values)",
+                         0, NULL);
+    out->has = true;
+    out->first = a.best;
+    out->last = a.best + n - 1u;
+    return C3D_OK;
+}
+
+/* The window the options select (see c3d_force_options.zero). */
+static c3d_status choose_window(const c3d_file *f, const c3d_plate *p, unsigned flags, int zero,
+                                const uint64_t frames[2], double threshold, const sample_view *sv,
+                                zero_window *out, c3d_error *err) {
+    out->has = false;
+    out->first = out->last = 0;
+    if (flags & C3D_FORCES_NO_BASELINE) return C3D_OK;
+    switch (zero) {
+    case C3D_ZERO_FILE: {
+        if (p->zero[1] == 0) return C3D_OK;
+        uint64_t last = p->zero[1] < sv->frames ? p->zero[1] : sv->frames; /* 1-based, cut at the data */
+        if (p->zero[0] > last) {
             const c3d_param *z = c3d_find_param(f, "FORCE_PLATFORM:ZERO");
             return c3d__fail(err, C3D_ERR_BAD_PARAMETERS, "baseline frames lie beyond the data",
                              z ? c3d_param_offset(z) : section_offset(f), "FORCE_PLATFORM:ZERO");
         }
-        for (uint32_t j = 0; j < p.nchannels; j++) {
-            double s = 0;
-            for (uint64_t k = s0; k < s1; k++) s += phys[k * stride + p.channels[j]];
-            base[j] = s / (double)(s1 - s0);
-        }
+        out->has = true;
+        out->first = p->zero[0] - 1u;
+        out->last = last - 1u;
+        return C3D_OK;
     }
+    case C3D_ZERO_FRAMES:
+        if (frames[0] > frames[1])
+            return c3d__fail(err, C3D_ERR_INVALID_ARG, "baseline frames end before they start", 0, NULL);
+        if (frames[1] >= sv->frames)
+            return c3d__fail(err, C3D_ERR_RANGE, "baseline frames beyond the data", 0, NULL);
+        out->has = true;
+        out->first = frames[0];
+        out->last = frames[1];
+        return C3D_OK;
+    case C3D_ZERO_AUTO:
+        return auto_window(p, sv, threshold, out, err);
+    default:
+        return c3d__fail(err, C3D_ERR_INVALID_ARG, "unknown baseline source (c3d_force_options.zero)", 0,
+                         NULL);
+    }
+}
+
+/* Each plate channel's mean over the window's samples (before CAL_MATRIX). */
+static void channel_means(const c3d_plate *p, const sample_view *sv, const zero_window *w,
+                          double base[C3D_PLATE_MAX_CHANNELS]) {
+    uint64_t s0 = w->first * sv->spf, s1 = (w->last + 1u) * sv->spf;
+    for (uint32_t j = 0; j < p->nchannels; j++) {
+        double s = 0;
+        for (uint64_t k = s0; k < s1; k++) s += sv->phys[k * sv->stride + p->channels[j]];
+        base[j] = s / (double)(s1 - s0);
+    }
+}
+
+/* What every computation needs: options checked, the plate, the samples. */
+typedef struct plate_setup {
+    unsigned flags;
+    double threshold;
+    c3d_plate plate;
+    c3d_info info;
+    sample_view sv;
+} plate_setup;
+
+static c3d_status setup(const c3d_file *f, size_t plate, const c3d_force_options *options,
+                        plate_setup *ps, c3d_error *err) {
+    ps->flags = options ? options->flags : 0;
+    ps->threshold = options ? options->cop_threshold : 0.0;
+    if (!(ps->threshold >= 0) || !isfinite(ps->threshold))
+        return c3d__fail(err, C3D_ERR_INVALID_ARG, "force threshold is negative or not finite", 0, NULL);
+    if (ps->threshold == 0) ps->threshold = 10.0;
+    c3d_status st = c3d_plate_get(f, plate, &ps->plate, err);
+    if (st != C3D_OK) return st;
+    c3d_get_info(f, &ps->info);
+    ps->sv.phys = c3d_analog_physical(f);
+    ps->sv.stride = ps->info.analog_channels;
+    ps->sv.spf = ps->info.samples_per_frame;
+    ps->sv.frames = ps->info.frames;
+    ps->sv.point_rate = ps->info.point_rate;
+    return C3D_OK;
+}
+
+static c3d_status no_samples(c3d_error *err) {
+    return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no analog samples", 0, NULL);
+}
+
+static bool has_samples(const c3d_file *f, const plate_setup *ps) {
+    return ps->sv.phys && ps->sv.spf > 0 && c3d_analog_samples(f) > 0;
+}
+
+c3d_status c3d_plate_baseline(const c3d_file *f, size_t plate, const c3d_force_options *options,
+                              c3d_plate_zero *out, c3d_error *err) {
+    if (!f || !out) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or output", 0, NULL);
+    memset(out, 0, sizeof *out);
+    plate_setup ps;
+    c3d_status st = setup(f, plate, options, &ps, err);
+    if (st != C3D_OK) return st;
+    if (!has_samples(f, &ps)) return no_samples(err);
+    static const uint64_t none[2] = {0, 0};
+    zero_window w;
+    st = choose_window(f, &ps.plate, ps.flags, options ? options->zero : C3D_ZERO_FILE,
+                       options ? options->zero_frames : none, ps.threshold, &ps.sv, &w, err);
+    if (st != C3D_OK || !w.has) return st;
+    double F[3] = {0, 0, 0};
+    for (uint64_t i = w.first; i <= w.last; i++) {
+        double Fi[3];
+        frame_force(&ps.plate, &ps.sv, i, Fi);
+        for (int c = 0; c < 3; c++) F[c] += Fi[c];
+    }
+    for (int c = 0; c < 3; c++) F[c] /= (double)(w.last - w.first + 1u);
+    out->has_window = 1;
+    out->frames[0] = w.first;
+    out->frames[1] = w.last;
+    const c3d_plate *pl = &ps.plate; /* to_lab takes const axes */
+    to_lab(pl->axes, F, out->force);
+    out->normal_force = 0.0 - F[2]; /* the outward normal is -z */
+    return C3D_OK;
+}
+
+c3d_status c3d_plate_forces(const c3d_file *f, size_t plate, const c3d_force_options *options,
+                            uint64_t first, uint64_t n, c3d_force_sample *out, c3d_error *err) {
+    if (!f || (!out && n)) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or output", 0, NULL);
+    plate_setup ps;
+    c3d_status st = setup(f, plate, options, &ps, err);
+    if (st != C3D_OK) return st;
+    const c3d_plate *p = &ps.plate;
+    double length = 1.0;
+    if ((ps.flags & C3D_FORCES_SI) && (st = length_factor(f, &length, err)) != C3D_OK) return st;
+
+    uint64_t per = (ps.flags & C3D_FORCES_POINT_RATE) ? ps.info.samples_per_frame : 1;
+    uint64_t count = (ps.flags & C3D_FORCES_POINT_RATE) ? ps.info.frames : c3d_analog_samples(f);
+    if (first > count || n > count - first)
+        return c3d__fail(err, C3D_ERR_RANGE, "samples beyond the data", 0, NULL);
+    if (n == 0) return C3D_OK;
+    if (!has_samples(f, &ps) || per == 0) return no_samples(err);
+
+    static const uint64_t none[2] = {0, 0};
+    zero_window w;
+    double base[C3D_PLATE_MAX_CHANNELS] = {0};
+    st = choose_window(f, p, ps.flags, options ? options->zero : C3D_ZERO_FILE,
+                       options ? options->zero_frames : none, ps.threshold, &ps.sv, &w, err);
+    if (st != C3D_OK) return st;
+    if (w.has) channel_means(p, &ps.sv, &w, base);
 
     for (uint64_t i = 0; i < n; i++) {
         double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
         uint64_t s0 = (first + i) * per;
         for (uint64_t k = 0; k < per; k++) {
             double v[C3D_PLATE_MAX_CHANNELS], Fk[3], Mk[3];
-            const double *row = phys + (s0 + k) * stride;
-            for (uint32_t j = 0; j < p.nchannels; j++) v[j] = row[p.channels[j]] - base[j];
-            plate_load(&p, v, Fk, Mk);
+            const double *row = ps.sv.phys + (s0 + k) * ps.sv.stride;
+            for (uint32_t j = 0; j < p->nchannels; j++) v[j] = row[p->channels[j]] - base[j];
+            plate_load(p, v, Fk, Mk);
             for (int c = 0; c < 3; c++) F[c] += Fk[c], M[c] += Mk[c];
         }
         for (int c = 0; c < 3; c++) F[c] /= (double)per, M[c] /= (double)per;
-        finish(&p, F, M, threshold, length, out + i);
+        finish(p, F, M, ps.threshold, length, out + i);
     }
     return C3D_OK;
 }

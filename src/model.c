@@ -556,6 +556,7 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
     c3d_status st = resolve_analog(f);
     if (st == C3D_OK) st = resolve_labels(f);
     if (st != C3D_OK) return c3d__fail(err, st, NULL, 0, NULL);
+    c3d__plate_diagnostics(f);
     return compute_frame_bytes(f, err);
 }
 

@@ -112,6 +112,7 @@ typedef struct synth_plate {
     double cal[144];        /* row-major n x n for types 4, 6, 7            */
     double scale, offset;   /* ANALOG:SCALE / OFFSET of its channels        */
     double bias[12];        /* added to each channel in every sample        */
+    int negate_ab;          /* types 3, 6, 7: store ORIGIN x, y negated     */
 } synth_plate;
 
 /* A load: ground reaction force (lab) at a point of the surface, plus a
@@ -231,6 +232,9 @@ typedef struct synth_file {
     const char *units;      /* POINT:UNITS                                  */
     int by_row;             /* store CAL_MATRIX row by row + MATRIX_STORE   */
     double gen_scale;
+    int channel_rows;       /* > 0: CHANNEL with these rows, columns of
+                             * consecutive channels (as EVaRT writes it)    */
+    int plain_labels;       /* channel labels "A<n>" that name no plate     */
 } synth_file;
 
 static c3d_file *build(test_ctx *t, const synth_file *s)
@@ -250,7 +254,10 @@ static c3d_file *build(test_ctx *t, const synth_file *s)
     for (int k = 0; k < s->nplates; k++) {
         first[k] = total;
         for (uint32_t j = 0; j < outputs_of(s->plates[k].type); j++) {
-            snprintf(label, sizeof label, "P%dC%u", k + 1, j + 1);
+            if (s->plain_labels)
+                snprintf(label, sizeof label, "A%u", total + 1);
+            else
+                snprintf(label, sizeof label, "P%dC%u", k + 1, j + 1);
             CHECK(c3d_add_analog(f, label, "", "", s->plates[k].offset, s->plates[k].scale, NULL) ==
                   C3D_OK);
             total++;
@@ -281,6 +288,7 @@ static c3d_file *build(test_ctx *t, const synth_file *s)
     int np = s->nplates, rows = 6;
     for (int k = 0; k < np; k++)
         if ((int)outputs_of(s->plates[k].type) > rows) rows = (int)outputs_of(s->plates[k].type);
+    if (s->channel_rows > 0) rows = s->channel_rows;
     double used = np;
     CHECK(c3d_set_param_numbers(f, "FORCE_PLATFORM:USED", C3D_TYPE_INT16, &used, 1) == C3D_OK);
     int16_t types[8], chans[8 * 12];
@@ -290,8 +298,9 @@ static c3d_file *build(test_ctx *t, const synth_file *s)
     for (int k = 0; k < np; k++) {
         synth_plate *p = &s->plates[k];
         types[k] = (int16_t)p->type;
-        for (uint32_t j = 0; j < outputs_of(p->type); j++)
-            chans[k * rows + (int)j] = (int16_t)(first[k] + j + 1);
+        for (uint32_t j = 0; j < outputs_of(p->type) && (int)j < rows; j++)
+            chans[k * rows + (int)j] =
+                (int16_t)(s->channel_rows > 0 ? k * rows + (int)j + 1 : (int)(first[k] + j + 1));
         static const double qx[4] = {1, -1, -1, 1}, qy[4] = {1, 1, -1, -1};
         for (int c = 0; c < 4; c++) {
             load l = {{0, 0, 0}, qx[c] * p->half[0], qy[c] * p->half[1], 0};
@@ -302,6 +311,7 @@ static c3d_file *build(test_ctx *t, const synth_file *s)
         for (int i = 0; i < 3; i++) {
             double o = p->origin[i];
             if (p->flip_origin && (i == 2 || !uses_sensors(p->type))) o = -o;
+            if (p->negate_ab && i < 2) o = -o;
             origin[k * 3 + i] = (float)o;
         }
         if (p->type == 4 || p->type == 6 || p->type == 7) caln = (int)outputs_of(p->type);
@@ -661,6 +671,237 @@ static void test_point_rate(test_ctx *t)
 }
 
 /* ------------------------------------------------------------------------ */
+/* Repairs: CHANNEL laid end to end, Kistler sensor offsets                 */
+/* ------------------------------------------------------------------------ */
+
+/* How many diagnostics of the file hold `text`. */
+static int diagnostics_with(const c3d_file *f, const char *text)
+{
+    int n = 0;
+    for (size_t i = 0; i < c3d_diagnostic_count(f); i++) {
+        c3d_diagnostic d;
+        if (c3d_diagnostic_at(f, i, &d) == C3D_OK && strstr(d.message, text)) n++;
+    }
+    return n;
+}
+
+/* EVaRT-like: plates of types 3, 3, 2, 2 (8 + 8 + 6 + 6 channels) with a
+ * CHANNEL of 6 rows, each column six consecutive channels (1-6, 7-12,
+ * 13-18, 19-24); the labels P1.., P2.., P3.., P4.. confirm the layout. */
+static void test_channel_layout(test_ctx *t)
+{
+    synth_plate p[4];
+    static const int types[4] = {3, 3, 2, 2};
+    static const uint32_t starts[4] = {0, 8, 16, 22};
+    for (unsigned k = 0; k < 4; k++) synth_default(&p[k], types[k], k);
+    synth_file s = {p, 4, 4, 2, walk_load, {-1, -1}, "mm", 0, 0, 6, 0};
+    c3d_file *f = build(t, &s);
+    REQUIRE(f != NULL);
+    CHECK_EQ_INT(diagnostics_with(f, "FORCE_PLATFORM:CHANNEL has 6 rows"), 1);
+    CHECK_EQ_INT(diagnostics_with(f, "from channel 1 (28 channels)"), 1);
+    for (int k = 0; k < 4; k++) {
+        c3d_plate m;
+        c3d_error err;
+        memset(&err, 0, sizeof err);
+        c3d_status st = c3d_plate_get(f, (size_t)k, &m, &err);
+        CHECK_MSG(st == C3D_OK, "plate %d: %s", k + 1, err.message);
+        if (st != C3D_OK) continue;
+        CHECK_EQ_UINT(m.nchannels, outputs_of(types[k]));
+        for (uint32_t j = 0; j < m.nchannels; j++) CHECK_EQ_UINT(m.channels[j], starts[k] + j);
+        /* plates 3 and 4 included: they read their own channels (Fz ~650 N) */
+        check_plate(t, f, &p[k], k, walk_load, 8, 0, 1.0);
+    }
+    c3d_close(f);
+
+    /* The same file with labels that name no plate: plates 1 and 2 (type 3
+     * needs 8 rows) are unusable, each with its own error; plates 3 and 4
+     * keep the channels CHANNEL gives them; no repair, no diagnostic. */
+    s.plain_labels = 1;
+    f = build(t, &s);
+    REQUIRE(f != NULL);
+    CHECK_EQ_INT(diagnostics_with(f, "FORCE_PLATFORM:CHANNEL"), 0);
+    for (size_t k = 0; k < 2; k++) {
+        c3d_plate m;
+        c3d_error err;
+        memset(&err, 0, sizeof err);
+        CHECK_EQ_INT(c3d_plate_get(f, k, &m, &err), C3D_ERR_BAD_PARAMETERS);
+        CHECK_EQ_STR(err.param, "FORCE_PLATFORM:CHANNEL");
+    }
+    c3d_plate m;
+    REQUIRE(c3d_plate_get(f, 2, &m, NULL) == C3D_OK);
+    CHECK_EQ_UINT(m.channels[0], 12);
+    REQUIRE(c3d_plate_get(f, 3, &m, NULL) == C3D_OK);
+    CHECK_EQ_UINT(m.channels[0], 18);
+    c3d_close(f);
+
+    /* one label out of order (channel 20, plate 3's, names plate 4): no repair */
+    s.plain_labels = 0;
+    f = build(t, &s);
+    REQUIRE(f != NULL);
+    REQUIRE(c3d_set_analog_label(f, 19, "P4C9") == C3D_OK);
+    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_ERR_BAD_PARAMETERS);
+    REQUIRE(c3d_set_analog_label(f, 19, "P3C4") == C3D_OK);
+    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_OK);
+    c3d_close(f);
+}
+
+/* Types 3, 6, 7 with ORIGIN x, y stored negative: |a|, |b| are used (a
+ * negative sign would mirror the CoP through the plate centre), with a
+ * diagnostic naming the plate. */
+static void test_sensor_offsets(test_ctx *t)
+{
+    static const int types[] = {3, 6, 7};
+    for (size_t i = 0; i < sizeof types / sizeof types[0]; i++) {
+        synth_plate p[2];
+        synth_default(&p[0], types[i], 0);
+        synth_default(&p[1], types[i], 1);
+        p[1].negate_ab = 1;
+        synth_file s = {p, 2, 4, 2, walk_load, {-1, -1}, "mm", 0, 0, 0, 0};
+        c3d_file *f = build(t, &s);
+        REQUIRE(f != NULL);
+        CHECK_EQ_INT(diagnostics_with(f, "ORIGIN of plate 2"), 1);
+        CHECK_EQ_INT(diagnostics_with(f, "ORIGIN of plate 1"), 0);
+        CHECK_EQ_INT(diagnostics_with(f, "negative sensor offset (a -121, b -209)"), 1);
+        c3d_plate m;
+        REQUIRE(c3d_plate_get(f, 1, &m, NULL) == C3D_OK);
+        CHECK_NEAR(m.origin[0], 121.0, 1e-4);
+        CHECK_NEAR(m.origin[1], 209.0, 1e-4);
+        CHECK_EQ_INT(m.origin_repaired, 0);
+        check_plate(t, f, &p[0], 0, walk_load, 8, 0, 1.0);
+        check_plate(t, f, &p[1], 1, walk_load, 8, 0, 1.0);
+        c3d_close(f);
+    }
+    /* a type-2 plate's ORIGIN x, y are a direction: kept as stored */
+    synth_plate q[1];
+    synth_default(&q[0], 2, 0);
+    synth_file s2 = {q, 1, 2, 2, walk_load, {-1, -1}, "mm", 0, 0, 0, 0};
+    c3d_file *f = build(t, &s2);
+    REQUIRE(f != NULL);
+    c3d_plate m;
+    REQUIRE(c3d_plate_get(f, 0, &m, NULL) == C3D_OK);
+    CHECK_NEAR(m.origin[1], -0.8, 1e-6);
+    CHECK_EQ_INT(diagnostics_with(f, "negative sensor offset"), 0);
+    c3d_close(f);
+}
+
+/* ------------------------------------------------------------------------ */
+/* Baseline options: --zero A:B and --zero auto                             */
+/* ------------------------------------------------------------------------ */
+
+/* 30 frames of 4 samples at 50 Hz: unloaded frames 0-6 (noise +-2 N) and
+ * 20-29 (noise +-0.2 N), loaded in between. */
+static double rest_noise(uint64_t s) { return (double)((s * 7u) % 5u) / 2.0 - 1.0; }
+
+static void rest_load(int plate, uint64_t s, load *l)
+{
+    uint64_t frame = s / 4;
+    if (frame >= 7 && frame < 20) {
+        walk_load(plate, s, l);
+        return;
+    }
+    memset(l, 0, sizeof *l);
+    l->F[2] = rest_noise(s) * (frame < 7 ? 2.0 : 0.2);
+}
+
+static void test_zero_options(test_ctx *t)
+{
+    synth_plate p[1];
+    synth_default(&p[0], 2, 0);
+    memset(&p[0].R, 0, sizeof p[0].R); /* level, Z up: plate z points down */
+    p[0].R[0][0] = 1, p[0].R[1][1] = -1, p[0].R[2][2] = -1;
+    /* unloaded, the plate reads (25, 22, -71) N in plate axes */
+    p[0].bias[0] = 25, p[0].bias[1] = 22, p[0].bias[2] = -71;
+    synth_file s = {p, 1, 30, 4, rest_load, {0, 0}, "mm", 0, 0, 0, 0};
+    c3d_file *f = build(t, &s);
+    REQUIRE(f != NULL);
+    c3d_force_sample out[120], ref[120];
+    c3d_plate_zero z;
+
+    /* ZERO 0,0: no baseline; the offset shows in every sample */
+    c3d_force_options o = {0, 0, C3D_ZERO_FILE, {0, 0}};
+    REQUIRE(c3d_plate_baseline(f, 0, &o, &z, NULL) == C3D_OK);
+    CHECK_EQ_INT(z.has_window, 0);
+    REQUIRE(c3d_plate_forces(f, 0, &o, 0, 120, out, NULL) == C3D_OK);
+    CHECK_NEAR(out[100].force[2], 71.0, 0.25);   /* lab z = -plate z */
+    CHECK(!isnan(out[100].cop[0]));             /* a CoP on an unloaded plate */
+
+    /* auto: the quiet window at the end, 5 frames (0.1 s at 50 Hz) */
+    o.zero = C3D_ZERO_AUTO;
+    REQUIRE(c3d_plate_baseline(f, 0, &o, &z, NULL) == C3D_OK);
+    CHECK_EQ_INT(z.has_window, 1);
+    CHECK_EQ_UINT(z.frames[1] - z.frames[0] + 1, 5);
+    CHECK_MSG(z.frames[0] >= 20 && z.frames[1] <= 29, "auto window %llu-%llu",
+              (unsigned long long)z.frames[0], (unsigned long long)z.frames[1]);
+    CHECK_NEAR(z.force[0], 25.0, 0.25);
+    CHECK_NEAR(z.force[1], -22.0, 0.25);
+    CHECK_NEAR(z.force[2], 71.0, 0.25);
+    CHECK_NEAR(z.normal_force, 71.0, 0.25);
+    REQUIRE(c3d_plate_forces(f, 0, &o, 0, 120, out, NULL) == C3D_OK);
+    for (uint64_t i = 0; i < 120; i++) {
+        load l;
+        c3d_force_sample e;
+        rest_load(0, i, &l);
+        expected(&p[0], &l, 1.0, &e);
+        CHECK_VEC(out[i].force, e.force, 0.25, "auto-baselined force", 2, i);
+        if (i >= 28 && i < 80) CHECK_VEC(out[i].cop, e.cop, 1.0, "auto-baselined cop", 2, i);
+        if (i >= 80) CHECK(isnan(out[i].cop[0]) && isnan(out[i].free_moment));
+    }
+    /* the same as the window given explicitly */
+    c3d_force_options ex = {0, 0, C3D_ZERO_FRAMES, {z.frames[0], z.frames[1]}};
+    REQUIRE(c3d_plate_forces(f, 0, &ex, 0, 120, ref, NULL) == C3D_OK);
+    CHECK(memcmp(out, ref, sizeof out) == 0);
+
+    /* frames 0-4 (the noisier rest): within the noise of the load */
+    ex.zero_frames[0] = 0, ex.zero_frames[1] = 4;
+    REQUIRE(c3d_plate_baseline(f, 0, &ex, &z, NULL) == C3D_OK);
+    CHECK_EQ_UINT(z.frames[0], 0);
+    CHECK_EQ_UINT(z.frames[1], 4);
+    REQUIRE(c3d_plate_forces(f, 0, &ex, 0, 120, out, NULL) == C3D_OK);
+    load l;
+    c3d_force_sample e;
+    rest_load(0, 50, &l);
+    expected(&p[0], &l, 1.0, &e);
+    CHECK_VEC(out[50].force, e.force, 2.5, "frames 0-4 baseline", 2, 50);
+    /* per frame, the same window */
+    ex.flags = C3D_FORCES_POINT_RATE;
+    REQUIRE(c3d_plate_forces(f, 0, &ex, 0, 30, ref, NULL) == C3D_OK);
+    CHECK_NEAR(ref[25].force[2], 0.0, 2.5);
+
+    /* errors */
+    ex.flags = 0;
+    ex.zero_frames[1] = 30;
+    CHECK_EQ_INT(c3d_plate_forces(f, 0, &ex, 0, 1, out, NULL), C3D_ERR_RANGE);
+    ex.zero_frames[0] = 5, ex.zero_frames[1] = 4;
+    CHECK_EQ_INT(c3d_plate_forces(f, 0, &ex, 0, 1, out, NULL), C3D_ERR_INVALID_ARG);
+    ex.zero = 7;
+    CHECK_EQ_INT(c3d_plate_baseline(f, 0, &ex, &z, NULL), C3D_ERR_INVALID_ARG);
+    /* C3D_FORCES_NO_BASELINE wins over any source */
+    c3d_force_options nb = {C3D_FORCES_NO_BASELINE, 0, C3D_ZERO_AUTO, {0, 0}};
+    REQUIRE(c3d_plate_baseline(f, 0, &nb, &z, NULL) == C3D_OK);
+    CHECK_EQ_INT(z.has_window, 0);
+    c3d_close(f);
+
+    /* a trial shorter than 0.1 s: no auto window */
+    s.frames = 4;
+    f = build(t, &s);
+    REQUIRE(f != NULL);
+    CHECK_EQ_INT(c3d_plate_baseline(f, 0, &o, &z, NULL), C3D_ERR_NO_DATA);
+    CHECK_EQ_INT(c3d_plate_forces(f, 0, &o, 0, 1, out, NULL), C3D_ERR_NO_DATA);
+    c3d_close(f);
+
+    /* a file ZERO is reported as its window (frames 1..2 = indices 0..1) */
+    s.frames = 30;
+    s.zero[0] = 1, s.zero[1] = 2;
+    f = build(t, &s);
+    REQUIRE(f != NULL);
+    REQUIRE(c3d_plate_baseline(f, 0, NULL, &z, NULL) == C3D_OK);
+    CHECK_EQ_INT(z.has_window, 1);
+    CHECK_EQ_UINT(z.frames[0], 0);
+    CHECK_EQ_UINT(z.frames[1], 1);
+    c3d_close(f);
+}
+
+/* ------------------------------------------------------------------------ */
 /* Errors                                                                   */
 /* ------------------------------------------------------------------------ */
 
@@ -721,8 +962,12 @@ static void test_errors(test_ctx *t)
     ch[2] = 7; /* the EMG channel: allowed (a plate may use any channel) */
     set_i16(t, f, "FORCE_PLATFORM:CHANNEL", 2, d2, ch);
     CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_OK);
+    /* too few rows; laid end to end from channel 2 the outputs would reach
+     * the EMG channel, whose label names no plate: not repaired */
+    ch[0] = 2;
     set_i16(t, f, "FORCE_PLATFORM:CHANNEL", 2, d25, ch);
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:CHANNEL");
+    ch[0] = 1;
     ch[2] = 3;
     set_i16(t, f, "FORCE_PLATFORM:CHANNEL", 2, d2, ch);
     CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_OK);
@@ -1299,6 +1544,9 @@ int main(void)
     TEST_RUN(&t, test_baseline);
     TEST_RUN(&t, test_threshold);
     TEST_RUN(&t, test_point_rate);
+    TEST_RUN(&t, test_channel_layout);
+    TEST_RUN(&t, test_sensor_offsets);
+    TEST_RUN(&t, test_zero_options);
     TEST_RUN(&t, test_errors);
     TEST_RUN(&t, test_params_only);
     TEST_RUN(&t, test_sample_pins);
