@@ -28,6 +28,7 @@ _c3dtool_values()
         --processor) echo "intel dec mips" ;;
         --storage) echo "int float" ;;
         --from) echo "path memory io" ;;
+        --zero) echo "auto" ;;
         --write) echo "intel-int intel-float dec-int dec-float mips-int mips-float" ;;
         *) return 1 ;;
     esac

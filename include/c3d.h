@@ -777,7 +777,9 @@ typedef struct c3d_plate_zero {
  * plate that reads more than the threshold unloaded.  Errors as
  * c3d_plate_forces (C3D_ERR_RANGE for zero_frames beyond the data,
  * C3D_ERR_NO_DATA without analog samples or for a trial shorter than the
- * 0.1 s auto window). */
+ * 0.1 s auto window, C3D_ERR_NOT_FOUND for a plate loaded throughout).
+ * C3D_ZERO_AUTO searches the whole trial on every call: for many calls
+ * pass the window found here as C3D_ZERO_FRAMES. */
 c3d_status c3d_plate_baseline(const c3d_file *file, size_t plate, const c3d_force_options *options,
                               c3d_plate_zero *out, c3d_error *err);
 

@@ -601,6 +601,8 @@ typedef struct auto_search {
     double n;               /* frames per window */
     double threshold;       /* N */
     double least;           /* the least |mean normal force| of a window */
+    double most;            /* the largest */
+    double lo, hi;          /* the lowest and highest mean normal force */
     double best_var;        /* the quietest unloaded window so far */
     uint64_t best;
 } auto_search;
@@ -609,9 +611,12 @@ static double window_mean(const window_sums *w, double n, int c) { return w->ref
 
 static void visit_least(void *ctx, uint64_t first, const window_sums *w) {
     auto_search *a = ctx;
-    double m = fabs(window_mean(w, a->n, 2));
+    double z = window_mean(w, a->n, 2), m = fabs(z);
     (void)first;
     if (m < a->least) a->least = m;
+    if (m > a->most) a->most = m;
+    if (z < a->lo) a->lo = z;
+    if (z > a->hi) a->hi = z;
 }
 
 static void visit_quietest(void *ctx, uint64_t first, const window_sums *w) {
@@ -632,7 +637,10 @@ static void visit_quietest(void *ctx, uint64_t first, const window_sums *w) {
  * mean normal force lies within the threshold of the least-loaded
  * window's are unloaded (the plate's offset is small against a body's
  * weight); the one with the least force variance wins, the earliest on
- * a tie. */
+ * a tie.  Loaded throughout, no window: a plate whose normal force
+ * changes by more than twice the threshold while its least-loaded window
+ * reads more than a quarter of its most loaded one, or that changes less
+ * and reads more than ten times the threshold everywhere. */
 static c3d_status auto_window(const c3d_plate *p, const sample_view *sv, double threshold,
                               zero_window *out, c3d_error *err) {
     double want = ceil(0.1 * sv->point_rate);
@@ -641,8 +649,13 @@ static c3d_status auto_window(const c3d_plate *p, const sample_view *sv, double 
         return c3d__fail(err, C3D_ERR_NO_DATA, "the trial is shorter than the 0.1 s baseline window",
                          0, NULL);
     uint64_t n = (uint64_t)want;
-    auto_search a = {want, threshold, INFINITY, INFINITY, 0};
+    auto_search a = {want, threshold, INFINITY, 0, INFINITY, -INFINITY, INFINITY, 0};
     slide(p, sv, n, visit_least, &a);
+    bool changes = a.hi - a.lo > 2 * threshold;
+    if ((changes && a.least > 0.25 * a.most) || (!changes && a.least > 10 * threshold))
+        return c3d__fail(err, C3D_ERR_NOT_FOUND,
+                         "no unloaded baseline window: the plate is loaded throughout the trial", 0,
+                         NULL);
     slide(p, sv, n, visit_quietest, &a);
     if (!isfinite(a.best_var))
         return c3d__fail(err, C3D_ERR_BAD_DATA, "no unloaded baseline window (non-finite plate values)",

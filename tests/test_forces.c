@@ -889,6 +889,15 @@ static void test_zero_options(test_ctx *t)
     CHECK_EQ_INT(c3d_plate_forces(f, 0, &o, 0, 1, out, NULL), C3D_ERR_NO_DATA);
     c3d_close(f);
 
+    /* a plate loaded throughout (650 +- 200 N): no unloaded window */
+    synth_plate w[1];
+    synth_default(&w[0], 2, 0);
+    synth_file sw = {w, 1, 30, 4, walk_load, {0, 0}, "mm", 0, 0, 0, 0};
+    f = build(t, &sw);
+    REQUIRE(f != NULL);
+    CHECK_EQ_INT(c3d_plate_baseline(f, 0, &o, &z, NULL), C3D_ERR_NOT_FOUND);
+    c3d_close(f);
+
     /* a file ZERO is reported as its window (frames 1..2 = indices 0..1) */
     s.frames = 30;
     s.zero[0] = 1, s.zero[1] = 2;

@@ -2,7 +2,7 @@
 add_executable(c3dtool
   c3dtool.c cli_common.c format.c
   cmd_info.c cmd_params.c cmd_points.c cmd_analog.c cmd_events.c
-  cmd_forces.c
+  cmd_forces.c cli_plates.c
   cmd_convert.c cmd_set.c cmd_cut.c cmd_rename.c
   cmd_scale.c cmd_audit.c cmd_diff.c
   cmd_synth.c cmd_bench.c cli_jobs.c progress.c cmd_plot.c svg.c

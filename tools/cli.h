@@ -214,6 +214,51 @@ const char *cli_processor_name(c3d_processor p);
 const char *cli_storage_name(c3d_storage s);
 const char *cli_type_name(c3d_type t);
 
+/* ---- Force platforms (cli_plates.c) ---------------------------------- */
+
+/* The one door for warnings about force plates: "c3dtool: FILE: warning:
+ * MESSAGE" on stderr.  Returns CLI_OK; a caller stops with CLI_FAIL when
+ * it returns that (warnings made errors). */
+int cli_plate_warning(const char *path, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* "N1,N2,...": 1-based plate numbers, none twice, each <= max (0: no
+ * bound) into 0-based out->index.  CLI_OK, or CLI_USAGE after the error
+ * line naming `option`. */
+int cli_parse_plate_list(const char *option, const char *list, uint64_t max,
+                         cli_selection *out);
+
+/* --zero: NULL (the file's FORCE_PLATFORM:ZERO), "auto" or "A:B" (frames
+ * in the file's numbering). */
+typedef struct cli_zero {
+    int source;          /* c3d_zero_source */
+    uint64_t lo, hi;     /* C3D_ZERO_FRAMES: the file's frame numbers */
+} cli_zero;
+/* CLI_OK, or CLI_USAGE after the error line. */
+int cli_parse_zero(const char *value, cli_zero *out);
+
+/* The usable plates of a selection and each one's options. */
+typedef struct cli_plate_set {
+    size_t count;
+    uint32_t *index;               /* 0-based plates, in output order    */
+    c3d_force_options *options;    /* per plate: baseline settled        */
+} cli_plate_set;
+
+/* The plates of `wanted` (NULL or index NULL: every plate) that can be
+ * computed with `base` and --zero: each one that cannot gives the warning
+ * "plate N skipped: REASON [PARAM]"; with none left, one error line
+ * "no usable force plate: plate N: REASON [PARAM]; ..." and CLI_FAIL.
+ * --zero auto's window is reported once per plate on stderr; a file
+ * without a baseline whose unloaded plate reads more than the threshold
+ * gives a warning.  --zero frames outside the file: an error line. */
+int cli_plate_set_open(cli_plate_set *set, const char *path, const c3d_file *file,
+                       const c3d_force_options *base, const cli_zero *zero,
+                       const cli_selection *wanted);
+void cli_plate_set_free(cli_plate_set *set);
+
 /* ---- Force platforms (cmd_forces.c) --------------------------------- */
 
 /* c3dtool info's plate entries: text lines "plate: N ..." and the JSON

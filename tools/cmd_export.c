@@ -14,6 +14,7 @@ static const char export_help[] =
     "                      [--rotate NAME|AXES] [--units mm|m|...]\n"
     "                      [--analog | --forces] [--rate analog|point] [--all-points]\n"
     "                      [--plates N1,N2,...] [--threshold NEWTONS]\n"
+    "                      [--zero A:B|auto]\n"
     "                      [--mat-version 5|7.3]\n"
     "\n"
     "Write IN's data to OUT in the format of OUT's extension (or --format).\n"
@@ -54,10 +55,14 @@ static const char export_help[] =
     "                        FORCE_PLATFORM order), in this order; in mot/sto\n"
     "                        the first one listed is unprefixed, the next 1_,\n"
     "                        ...; csv keeps each plate's number (FP2_fx).\n"
-    "                        Plates not listed need not be usable.\n"
+    "                        An unusable plate is left out with a warning\n"
+    "                        line; no usable plate: an error.\n"
     "  --threshold NEWTONS   mot/sto and csv --forces: a plate is unloaded\n"
     "                        (no centre of pressure; 0 in mot/sto) while its\n"
     "                        normal force is below NEWTONS (default 10).\n"
+    "  --zero A:B|auto       mot/sto and csv --forces: baseline from frames\n"
+    "                        A to B, or each plate's quietest unloaded 0.1 s\n"
+    "                        (auto, reported), not FORCE_PLATFORM:ZERO.\n"
     "  --rate analog|point   rows per analog sample (default) or per frame,\n"
     "                        each frame's samples averaged.\n"
     "  --mat-version 5|7.3   MAT file version (default 5).\n"
@@ -69,7 +74,7 @@ static const cli_option export_options[] = {
     { "--format", 1 }, { "--frames", 1 }, { "--points", 1 }, { "--channels", 1 },
     { "--rotate", 1 }, { "--units", 1 }, { "--analog", 0 }, { "--forces", 0 },
     { "--rate", 1 }, { "--mat-version", 1 }, { "--all-points", 0 },
-    { "--plates", 1 }, { "--threshold", 1 }
+    { "--plates", 1 }, { "--threshold", 1 }, { "--zero", 1 }
 };
 
 typedef struct format_name {
@@ -233,10 +238,13 @@ static int parse_plate_options(const cli_parsed *args, export_request *req)
 {
     const char *plates = cli_value(args, "--plates");
     const char *threshold = cli_value(args, "--threshold");
+    const char *zero = cli_value(args, "--zero");
     int integer;
-    if ((plates != NULL || threshold != NULL) && !writes_plates(req))
-        return cli_usage_error("--plates and --threshold are for mot/sto (without "
+    if ((plates != NULL || threshold != NULL || zero != NULL) && !writes_plates(req))
+        return cli_usage_error("--plates, --threshold and --zero are for mot/sto (without "
                                "--analog) and csv --forces");
+    if (cli_parse_zero(zero, &req->zero) != CLI_OK)
+        return CLI_USAGE;
     if (threshold != NULL &&
         (cli_parse_number(threshold, strlen(threshold), &req->threshold, &integer) != 0 ||
          !(req->threshold > 0.0) || !isfinite(req->threshold)))
@@ -248,32 +256,7 @@ static int parse_plate_options(const cli_parsed *args, export_request *req)
 /* --plates "N1,N2,...": 1-based plate numbers of the file, none twice. */
 static int select_plates(const export_request *req, const char *list, cli_selection *out)
 {
-    size_t nplates = c3d_plate_count(req->file), n = 1, k = 0;
-    const char *s;
-    for (s = list; *s; s++)
-        n += *s == ',';
-    out->index = malloc(n * sizeof *out->index);
-    out->count = 0;
-    if (out->index == NULL)
-        return cli_file_error(req->in_path, 0, "out of memory");
-    for (s = list; k < n; k++) {
-        const char *end = strchr(s, ',');
-        size_t len = end ? (size_t)(end - s) : strlen(s), i;
-        uint64_t v;
-        if (cli_parse_u64(s, len, &v) != 0 || v < 1 || v > nplates) {
-            cli_selection_free(out);
-            return cli_usage_error("--plates: '%.*s' is not a plate number from 1 to %zu",
-                                   (int)len, s, nplates);
-        }
-        for (i = 0; i < out->count; i++)
-            if (out->index[i] == v - 1u) {
-                cli_selection_free(out);
-                return cli_usage_error("--plates lists plate %" PRIu64 " twice", v);
-            }
-        out->index[out->count++] = (uint32_t)(v - 1u);
-        s = end ? end + 1 : s + len;
-    }
-    return CLI_OK;
+    return cli_parse_plate_list("--plates", list, c3d_plate_count(req->file), out);
 }
 
 static int parse_options(const cli_parsed *args, export_request *req)

@@ -8,8 +8,8 @@
 #include <string.h>
 
 static const char forces_help[] =
-    "Usage: c3dtool forces FILE [--plate N] [--point-rate] [--si]\n"
-    "                           [--layout wide|long]\n"
+    "Usage: c3dtool forces FILE [--plate N1,N2,...] [--point-rate] [--si]\n"
+    "                           [--zero A:B|auto] [--layout wide|long]\n"
     "\n"
     "Write each force platform's outputs in the lab frame as CSV on stdout,\n"
     "one row per analog sample (per frame with --point-rate):\n"
@@ -28,14 +28,25 @@ static const char forces_help[] =
     "pressure and tz are empty cells while the plate's normal force is\n"
     "below 10 N.  The baseline (FORCE_PLATFORM:ZERO) is removed.\n"
     "See docs/forces.md for the formulas of each plate type.\n"
+    "A plate that cannot be computed is left out with the stderr line\n"
+    "  c3dtool: FILE: warning: plate N skipped: REASON [PARAMETER]\n"
+    "and the command fails only when no plate is left.  A file without a\n"
+    "baseline (ZERO absent or 0,0) whose unloaded plate reads more than\n"
+    "10 N gives a warning line naming the plate.\n"
     "\n"
-    "  --plate N     only plate N (1-based).\n"
+    "  --plate N1,N2,... only these plates (1-based), in this order.\n"
     "  --point-rate  one row per frame: the analog samples of each frame\n"
     "                averaged.\n"
-    "  --si          lengths in m, moments in N m.\n";
+    "  --si          lengths in m, moments in N m.\n"
+    "  --zero A:B    baseline: each plate channel's mean over frames A to B\n"
+    "                (the file's numbering) instead of FORCE_PLATFORM:ZERO;\n"
+    "                the file is not changed.\n"
+    "  --zero auto   baseline: each plate's quietest unloaded window of at\n"
+    "                least 0.1 s, reported on stderr with its frames.\n";
 
 static const cli_option forces_options[] = {
-    { "--plate", 1 }, { "--point-rate", 0 }, { "--si", 0 }, { "--layout", 1 }
+    { "--plate", 1 }, { "--point-rate", 0 }, { "--si", 0 }, { "--layout", 1 },
+    { "--zero", 1 }
 };
 
 #define FORCES_CHUNK 1024u
@@ -56,7 +67,7 @@ static void sample_values(const c3d_force_sample *s, double v[NCOLUMNS])
     v[9] = s->free_moment;
 }
 
-static void write_header(FILE *out, int wide, const size_t *plates,
+static void write_header(FILE *out, int wide, const uint32_t *plates,
                          size_t nplates)
 {
     size_t k;
@@ -68,15 +79,15 @@ static void write_header(FILE *out, int wide, const size_t *plates,
     fputs("sample,time", out);
     for (k = 0; k < nplates; k++)
         for (c = 0; c < NCOLUMNS; c++)
-            fprintf(out, ",FP%zu_%s", plates[k] + 1u, column_names[c]);
+            fprintf(out, ",FP%" PRIu32 "_%s", plates[k] + 1u, column_names[c]);
     fputc('\n', out);
 }
 
 typedef struct forces_run {
     const char *path;
     const c3d_file *file;
-    c3d_force_options options;
-    const size_t *plates;
+    const c3d_force_options *options;  /* [nplates] */
+    const uint32_t *plates;
     size_t nplates;
     uint64_t rows;          /* samples or frames */
     uint64_t number_base;   /* added to the row index in the first column */
@@ -92,7 +103,7 @@ static int compute_chunk(const forces_run *r, uint64_t first, uint64_t n)
         c3d_error err;
         c3d_status st;
         memset(&err, 0, sizeof err);
-        st = c3d_plate_forces(r->file, r->plates[k], &r->options, first, n,
+        st = c3d_plate_forces(r->file, r->plates[k], &r->options[k], first, n,
                               r->buf + k * FORCES_CHUNK, &err);
         if (st != C3D_OK)
             return cli_status_error(r->path, err.offset, "", st, &err);
@@ -117,7 +128,7 @@ static void write_chunk(FILE *out, const forces_run *r, uint64_t first,
             double v[NCOLUMNS];
             sample_values(r->buf + k * FORCES_CHUNK + i, v);
             if (!r->wide)
-                fprintf(out, "%" PRIu64 ",%zu", r->number_base + row,
+                fprintf(out, "%" PRIu64 ",%" PRIu32, r->number_base + row,
                         r->plates[k] + 1u);
             for (c = 0; c < NCOLUMNS; c++) {
                 fputc(',', out);
@@ -137,66 +148,76 @@ static uint64_t used_offset(const c3d_file *file)
     return used ? c3d_param_offset(used) : cli_param_section_offset(file);
 }
 
+/* --plate: the listed plates, each one of the file's (a file error
+ * otherwise); wanted->index NULL without the option. */
+static int wanted_plates(const char *path, const c3d_file *file, const char *list,
+                         cli_selection *wanted)
+{
+    size_t count = c3d_plate_count(file), k;
+    int rc;
+    memset(wanted, 0, sizeof *wanted);
+    if (list == NULL)
+        return CLI_OK;
+    rc = cli_parse_plate_list("--plate", list, 0, wanted);
+    for (k = 0; rc == CLI_OK && k < wanted->count; k++)
+        if (wanted->index[k] >= count)
+            rc = cli_file_error(path, used_offset(file),
+                                "no force plate %" PRIu32 " (FORCE_PLATFORM:USED is %zu)",
+                                wanted->index[k] + 1u, count);
+    if (rc != CLI_OK)
+        cli_selection_free(wanted);
+    return rc;
+}
+
 static int run_forces(const cli_parsed *args, FILE *out)
 {
     const char *path = args->positional[0];
     const char *plate_arg = cli_value(args, "--plate");
-    int wide, rc = CLI_OK;
-    uint64_t wanted = 0, first;
-    size_t count, k, *plates = NULL;
+    int wide, rc;
+    uint64_t first;
     c3d_file *file;
     c3d_info info;
+    c3d_force_options base;
+    cli_selection wanted, probe;
+    cli_plate_set set;
+    cli_zero zero;
     forces_run r;
 
     if (cli_layout(cli_value(args, "--layout"), &wide) != CLI_OK)
         return CLI_USAGE;
-    if (plate_arg != NULL &&
-        (cli_parse_u64(plate_arg, strlen(plate_arg), &wanted) != 0 ||
-         wanted == 0))
-        return cli_usage_error("--plate must be a plate number from 1, not '%s'",
-                               plate_arg);
+    if (cli_parse_zero(cli_value(args, "--zero"), &zero) != CLI_OK)
+        return CLI_USAGE;
+    /* the list's syntax is a usage error before the file is opened */
+    if (plate_arg != NULL && cli_parse_plate_list("--plate", plate_arg, 0, &probe) != CLI_OK)
+        return CLI_USAGE;
+    if (plate_arg != NULL)
+        cli_selection_free(&probe);
     if (cli_open_info(path, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
-    count = c3d_plate_count(file);
-    if (plate_arg != NULL && wanted > count) {
-        rc = cli_file_error(path, used_offset(file),
-                            "no force plate %" PRIu64 " (FORCE_PLATFORM:USED is %zu)",
-                            wanted, count);
+    if (wanted_plates(path, file, plate_arg, &wanted) != CLI_OK) {
+        c3d_close(file);
+        return CLI_FAIL;
+    }
+    memset(&base, 0, sizeof base);
+    if (cli_value(args, "--si"))
+        base.flags |= C3D_FORCES_SI;
+    if (cli_value(args, "--point-rate"))
+        base.flags |= C3D_FORCES_POINT_RATE;
+    /* Every plate written is checked before anything is written. */
+    rc = cli_plate_set_open(&set, path, file, &base, &zero, &wanted);
+    cli_selection_free(&wanted);
+    if (rc != CLI_OK) {
         c3d_close(file);
         return rc;
     }
     memset(&r, 0, sizeof r);
-    r.nplates = plate_arg != NULL ? 1u : count;
-    plates = malloc((r.nplates + 1u) * sizeof *plates);
-    if (plates == NULL) {
-        c3d_close(file);
-        return cli_file_error(path, 0, "out of memory");
-    }
-    for (k = 0; k < r.nplates; k++)
-        plates[k] = plate_arg != NULL ? (size_t)(wanted - 1u) : k;
-    /* Every plate must be usable before anything is written. */
-    for (k = 0; k < r.nplates && rc == CLI_OK; k++) {
-        c3d_plate plate;
-        c3d_error err;
-        c3d_status st;
-        memset(&err, 0, sizeof err);
-        st = c3d_plate_get(file, plates[k], &plate, &err);
-        if (st != C3D_OK)
-            rc = cli_status_error(path, err.offset, "", st, &err);
-    }
-    if (rc == CLI_OK) {
-        r.buf = malloc((r.nplates + 1u) * FORCES_CHUNK * sizeof *r.buf);
-        if (r.buf == NULL)
-            rc = cli_file_error(path, 0, "out of memory");
-    }
     r.path = path;
     r.file = file;
-    r.plates = plates;
+    r.plates = set.index;
+    r.options = set.options;
+    r.nplates = set.count;
     r.wide = wide;
-    if (cli_value(args, "--si"))
-        r.options.flags |= C3D_FORCES_SI;
-    if (cli_value(args, "--point-rate")) {
-        r.options.flags |= C3D_FORCES_POINT_RATE;
+    if (base.flags & C3D_FORCES_POINT_RATE) {
         r.rows = info.samples_per_frame > 0 ? info.frames : 0;
         r.number_base = info.first_frame;
         r.rate = info.point_rate;
@@ -206,6 +227,9 @@ static int run_forces(const cli_parsed *args, FILE *out)
     }
     if (r.nplates == 0 || info.analog_channels == 0)
         r.rows = 0;
+    r.buf = malloc((r.nplates + 1u) * FORCES_CHUNK * sizeof *r.buf);
+    if (r.buf == NULL)
+        rc = cli_file_error(path, 0, "out of memory");
     /* The first chunk is computed before the header: a file whose plates
      * cannot be computed prints only the error line. */
     first = 0;
@@ -215,11 +239,11 @@ static int run_forces(const cli_parsed *args, FILE *out)
         if (rc != CLI_OK || (n > 0 && (rc = compute_chunk(&r, first, n)) != CLI_OK))
             break;
         if (first == 0)
-            write_header(out, wide, plates, r.nplates);
+            write_header(out, wide, set.index, r.nplates);
         write_chunk(out, &r, first, n);
         first += n;
     } while (first < r.rows);
-    free(plates);
+    cli_plate_set_free(&set);
     free(r.buf);
     c3d_close(file);
     return rc;

@@ -12,6 +12,7 @@
 static const char plot_help[] =
     "Usage: c3dtool plot FILE -o OUT.svg [--analog C1,C2,...]... [--forces]\n"
     "                    [--points L1,L2,...]... [--frames A:B] [--quiet]\n"
+    "                    [--zero A:B|auto]\n"
     "\n"
     "Draw time series of FILE as an SVG image in OUT (written beside it and\n"
     "renamed over it; no other program is used).  Panels are stacked\n"
@@ -33,7 +34,12 @@ static const char plot_help[] =
     "  --analog C1,C2,...  these analog channels, each a label\n"
     "                      (case-insensitive) or a 1-based index; may be\n"
     "                      repeated.\n"
-    "  --forces            the forces of every force plate.\n"
+    "  --forces            the forces of every force plate (a plate that\n"
+    "                      cannot be computed is left out with a warning).\n"
+    "  --zero A:B|auto     with --forces: the plates' baseline from frames A\n"
+    "                      to B (the file's numbering), or each plate's\n"
+    "                      quietest unloaded window of at least 0.1 s (auto,\n"
+    "                      reported on stderr), not FORCE_PLATFORM:ZERO.\n"
     "  --points L1,L2,...  these points (labels or 1-based indices); may be\n"
     "                      repeated.\n"
     "  --frames A:B        frames A to B inclusive, in the file's numbering\n"
@@ -43,7 +49,7 @@ static const char plot_help[] =
 
 static const cli_option plot_options[] = {
     { "-o", 1 }, { "--analog", 1 }, { "--forces", 0 }, { "--points", 1 },
-    { "--frames", 1 }, { "--quiet", 0 }
+    { "--frames", 1 }, { "--quiet", 0 }, { "--zero", 1 }
 };
 
 /* ---- geometry (pixels) ---------------------------------------------------- */
@@ -330,7 +336,8 @@ static int add_analog(plot *p, const cli_selection *sel)
     return CLI_OK;
 }
 
-static int add_plate(plot *p, size_t plate, c3d_force_sample *buf)
+static int add_plate(plot *p, size_t plate, const c3d_force_options *o,
+                     c3d_force_sample *buf)
 {
     static const char *const names[3] = { " Fx", " Fy", " Fz" };
     uint32_t spf = p->info.samples_per_frame;
@@ -352,7 +359,7 @@ static int add_plate(plot *p, size_t plate, c3d_force_sample *buf)
         c3d_error err;
         c3d_status st;
         memset(&err, 0, sizeof err);
-        st = c3d_plate_forces(p->file, plate, NULL, at, n, buf, &err);
+        st = c3d_plate_forces(p->file, plate, o, at, n, buf, &err);
         if (st != C3D_OK)
             return cli_status_error(p->path, err.offset, "", st, &err);
         for (i = 0; i < n; i++)
@@ -365,11 +372,13 @@ static int add_plate(plot *p, size_t plate, c3d_force_sample *buf)
     return CLI_OK;
 }
 
-static int add_forces(plot *p)
+static int add_forces(plot *p, const cli_zero *zero)
 {
     size_t count = c3d_plate_count(p->file), k;
     c3d_force_sample *buf;
-    int rc = CLI_OK;
+    c3d_force_options base;
+    cli_plate_set set;
+    int rc;
 
     if (count == 0)
         return cli_file_error(p->path, cli_param_offset(p->file, "FORCE_PLATFORM:USED"),
@@ -377,21 +386,15 @@ static int add_forces(plot *p)
     if (!rate_ok(p->info.analog_rate))
         return cli_file_error(p->path, cli_param_offset(p->file, "ANALOG:RATE"),
                               "cannot plot forces: the analog rate is not positive");
-    for (k = 0; k < count; k++) {
-        c3d_plate plate;
-        c3d_error err;
-        c3d_status st;
-        memset(&err, 0, sizeof err);
-        st = c3d_plate_get(p->file, k, &plate, &err);
-        if (st != C3D_OK)
-            return cli_status_error(p->path, err.offset, "", st, &err);
-    }
+    memset(&base, 0, sizeof base);
+    if (cli_plate_set_open(&set, p->path, p->file, &base, zero, NULL) != CLI_OK)
+        return CLI_FAIL;
     buf = malloc(FORCE_CHUNK * sizeof *buf);
-    if (buf == NULL)
-        return cli_file_error(p->path, 0, "out of memory");
-    for (k = 0; k < count && rc == CLI_OK; k++)
-        rc = add_plate(p, k, buf);
+    rc = buf == NULL ? cli_file_error(p->path, 0, "out of memory") : CLI_OK;
+    for (k = 0; k < set.count && rc == CLI_OK; k++)
+        rc = add_plate(p, set.index[k], &set.options[k], buf);
     free(buf);
+    cli_plate_set_free(&set);
     return rc;
 }
 
@@ -712,6 +715,7 @@ static void time_axis(plot *p, int analog)
 typedef struct plot_request {
     cli_selection channels, points;
     int forces;
+    cli_zero zero;         /* --zero, for --forces */
 } plot_request;
 
 static int select_items(const cli_parsed *args, plot *p, plot_request *rq)
@@ -760,7 +764,7 @@ static int build(plot *p, const plot_request *rq)
     int rc = add_analog(p, &rq->channels);
     size_t k;
     if (rc == CLI_OK && rq->forces)
-        rc = add_forces(p);
+        rc = add_forces(p, &rq->zero);
     if (rc == CLI_OK)
         rc = add_points(p, &rq->points);
     for (k = 0; rc == CLI_OK && k < p->nseries; k++)
@@ -804,6 +808,10 @@ static int run_plot(const cli_parsed *args, FILE *out)
         return cli_usage_error("--frames wants A:B with A <= B, not '%s'", frames);
     memset(&p, 0, sizeof p);
     memset(&rq, 0, sizeof rq);
+    if (cli_value(args, "--zero") != NULL && cli_value(args, "--forces") == NULL)
+        return cli_usage_error("--zero is for --forces");
+    if (cli_parse_zero(cli_value(args, "--zero"), &rq.zero) != CLI_OK)
+        return CLI_USAGE;
     p.path = args->positional[0];
     if (progress_open(p.path, 0, "plot", cli_value(args, "--quiet") != NULL,
                       PROGRESS_MIN_BYTES, &file) != CLI_OK)

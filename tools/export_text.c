@@ -104,33 +104,29 @@ double export_analog_value(const export_row_range *r, const double *physical,
 int export_plates_open(export_plates *p, const export_request *req,
                        const c3d_info *info)
 {
+    c3d_force_options base;
     size_t k;
     memset(p, 0, sizeof *p);
     p->req = req;
-    p->nplates = req->plates.index ? req->plates.count : c3d_plate_count(req->file);
     export_rows(req, info, &p->rows);
+    memset(&base, 0, sizeof base);
     if (req->per_frame)
-        p->options.flags |= C3D_FORCES_POINT_RATE;
-    p->options.cop_threshold = req->threshold;
-    p->number = malloc((p->nplates + 1u) * sizeof *p->number);
+        base.flags |= C3D_FORCES_POINT_RATE;
+    base.cop_threshold = req->threshold;
+    if (cli_plate_set_open(&p->set, req->in_path, req->file, &base, &req->zero,
+                           &req->plates) != CLI_OK)
+        return CLI_FAIL;
+    p->nplates = p->set.count;
+    p->number = p->set.index;
+    p->options = p->set.options;
     p->plates = malloc((p->nplates + 1u) * sizeof *p->plates);
     p->buf = malloc((p->nplates + 1u) * EXPORT_CHUNK * sizeof *p->buf);
-    if (p->number == NULL || p->plates == NULL || p->buf == NULL) {
+    if (p->plates == NULL || p->buf == NULL) {
         export_plates_free(p);
         return cli_file_error(req->in_path, 0, "out of memory");
     }
-    /* Every plate written must be usable before anything is written. */
-    for (k = 0; k < p->nplates; k++) {
-        c3d_error err;
-        c3d_status st;
-        p->number[k] = req->plates.index ? req->plates.index[k] : (uint32_t)k;
-        memset(&err, 0, sizeof err);
-        st = c3d_plate_get(req->file, p->number[k], &p->plates[k], &err);
-        if (st != C3D_OK) {
-            export_plates_free(p);
-            return cli_status_error(req->in_path, err.offset, "", st, &err);
-        }
-    }
+    for (k = 0; k < p->nplates; k++) /* usable: checked by the set */
+        c3d_plate_get(req->file, p->number[k], &p->plates[k], NULL);
     return CLI_OK;
 }
 
@@ -141,7 +137,7 @@ int export_plates_chunk(export_plates *p, uint64_t first, uint64_t n)
         c3d_error err;
         c3d_status st;
         memset(&err, 0, sizeof err);
-        st = c3d_plate_forces(p->req->file, p->number[k], &p->options, first, n,
+        st = c3d_plate_forces(p->req->file, p->number[k], &p->options[k], first, n,
                               p->buf + k * EXPORT_CHUNK, &err);
         if (st != C3D_OK)
             return cli_status_error(p->req->in_path, err.offset, "", st, &err);
@@ -176,10 +172,11 @@ void export_plate_load(const export_plates *p, size_t plate, size_t i,
 
 void export_plates_free(export_plates *p)
 {
-    free(p->number);
+    cli_plate_set_free(&p->set);
     free(p->plates);
     free(p->buf);
     p->number = NULL;
+    p->options = NULL;
     p->plates = NULL;
     p->buf = NULL;
 }

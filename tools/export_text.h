@@ -40,16 +40,18 @@ typedef struct export_load {
 
 typedef struct export_plates {
     const export_request *req;
-    size_t nplates;          /* the plates written (--plates, else all) */
+    size_t nplates;          /* the usable plates written (--plates, else all) */
     uint32_t *number;        /* [nplates]: 0-based plate in the file     */
     c3d_plate *plates;
-    c3d_force_options options;
+    c3d_force_options *options; /* [nplates]: baseline settled (--zero) */
+    cli_plate_set set;       /* owns number and options               */
     export_row_range rows;
     c3d_force_sample *buf; /* nplates x EXPORT_CHUNK */
 } export_plates;
 
 /* The plates to write (--plates, else every plate of the file) checked:
- * one error line if one of them is unusable. */
+ * an unusable plate is left out with a warning line; one error line when
+ * none is left (cli_plate_set_open). */
 int export_plates_open(export_plates *p, const export_request *req,
                        const c3d_info *info);
 /* Rows [first, first + n) (n <= EXPORT_CHUNK) of every plate into buf. */

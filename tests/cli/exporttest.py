@@ -366,13 +366,27 @@ def check_plate_options(tool, path, work, plates, frames, spf):
                     fail('export --forces --threshold 600: sample %d copx %r, wanted %r'
                          % (s, r[cx], w[6]))
                     break
-    # a plate the library cannot model: an error unless left out
+    # a plate the library cannot model: left out with one warning line
+    # naming it (issue 14); the file is the one --plates 1 writes
     bad = os.path.join(work, 'plates-bad.c3d')
     rc, _, err = run(tool, ['set', path, 'FORCE_PLATFORM:TYPE=2,5', '-o', bad])
     if rc != 0:
         fail('set FORCE_PLATFORM:TYPE=2,5: status %d %r' % (rc, err))
         return
-    expect_error(tool, ['export', bad, os.path.join(work, 'bad.mot')], 1)
+    skipped, only1 = os.path.join(work, 'bad.mot'), os.path.join(work, 'bad1.mot')
+    rc, _, err = run(tool, ['export', bad, skipped])
+    want = ('c3dtool: %s: warning: plate 2 skipped: plate type 5 is not supported '
+            '[FORCE_PLATFORM:TYPE]\n' % bad)
+    if rc != 0 or want not in err or any(
+            not l.startswith('c3dtool: %s: warning: ' % bad) for l in err.splitlines()):
+        fail('export with an unusable plate 2: status %d, stderr %r' % (rc, err))
+    elif expect_silent(tool, ['export', bad, only1, '--plates', '1']) and \
+            read_text(skipped).replace('bad.mot', 'bad1.mot') != read_text(only1):
+        fail('export with an unusable plate 2 differs from --plates 1')
+    rc, _, err = run(tool, ['export', bad, os.path.join(work, 'bad2.mot'), '--plates', '2'])
+    if rc != 1 or 'no usable force plate: plate 2: plate type 5 is not supported' not in err \
+            or os.path.exists(os.path.join(work, 'bad2.mot')):
+        fail('export --plates 2 (unusable): status %d, stderr %r' % (rc, err))
     check_mot_forces(tool, bad, work, plates, frames, spf, ['--plates', '1'], 0.001,
                      ['x', 'y', 'z'], select=[0])
     for args in (['--plates', '3'], ['--plates', '0'], ['--plates', '1,1'],

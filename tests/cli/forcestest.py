@@ -30,6 +30,7 @@ from cliutil import FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, fail
 
 NUMBER = re.compile(r'^-?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:e[-+][0-9]+)?$')
 LONG_HEADER = 'sample,plate,fx,fy,fz,mx,my,mz,copx,copy,copz,tz'
+WARNING = re.compile(r'^c3dtool: .+: warning: [^\n]+$')
 COLUMNS = ['fx', 'fy', 'fz', 'mx', 'my', 'mz', 'copx', 'copy', 'copz', 'tz']
 
 # ---------------------------------------------------------------------------
@@ -108,13 +109,19 @@ def write_c3d(path, groups, data_start_param, frames, first_frame, point_rate,
 
 
 def make_file(path, plates, loads, frames, spf, first_frame=1, types=None,
-              point_rate=100.0, units='mm', zero=(0, 0)):
-    """plates: list of dicts (type, R, centre, half, origin); loads(k, s)
-    gives (F_lab, u, v, Tn); returns the channel matrix."""
+              point_rate=100.0, units='mm', zero=(0, 0), channel_rows=None,
+              labels=None):
+    """plates: list of dicts (type, R, centre, half, origin, optional bias:
+    added to each output); loads(k, s) gives (F_lab, u, v, Tn); returns the
+    channel matrix.  channel_rows: CHANNEL with that many rows, each column
+    that many consecutive channels (as EVaRT writes it); labels: the
+    channel labels (default CH1, CH2, ...)."""
     nsamples = frames * spf
     outs = []
     for k, p in enumerate(plates):
-        outs.append([plate_outputs(p, *loads(k, s)) for s in range(nsamples)])
+        bias = p.get('bias', [0.0] * 8)
+        outs.append([[v + b for v, b in zip(plate_outputs(p, *loads(k, s)), bias)]
+                     for s in range(nsamples)])
     nch = sum(len(o[0]) for o in outs)
     analog = [[f32(v) for o in outs for v in o[s]] for s in range(nsamples)]
     rows = max(len(o[0]) for o in outs)
@@ -123,13 +130,16 @@ def make_file(path, plates, loads, frames, spf, first_frame=1, types=None,
         n = len(o[0])
         channels += list(range(first, first + n)) + [0] * (rows - n)
         first += n
+    if channel_rows:
+        rows = channel_rows
+        channels = list(range(1, rows * len(plates) + 1))
     corners, origins = [], []
     for p in plates:
         for qx, qy in ((1, 1), (-1, 1), (-1, -1), (1, -1)):
             corners += [f32(c) for c in surface_point(p, qx * p['half'][0],
                                                       qy * p['half'][1])]
         origins += p['stored_origin']
-    labels = ['CH%d' % (i + 1) for i in range(nch)]
+    labels = labels or ['CH%d' % (i + 1) for i in range(nch)]
     np_ = len(plates)
     data_start = Param('DATA_START', 'int16', [], [0])
     point = [Param('USED', 'int16', [], [0]),
@@ -143,7 +153,7 @@ def make_file(path, plates, loads, frames, spf, first_frame=1, types=None,
                Param('GEN_SCALE', 'float', [], [1.0]),
                Param('SCALE', 'float', [nch], [1.0] * nch),
                Param('OFFSET', 'int16', [nch], [0] * nch),
-               Param('LABELS', 'char', [4, nch], labels),
+               Param('LABELS', 'char', [max(4, max(len(l) for l in labels)), nch], labels),
                Param('UNITS', 'char', [1, nch], ['N'] * nch)]
     fp = [Param('USED', 'int16', [], [np_]),
           Param('TYPE', 'int16', [np_], types or [p['type'] for p in plates]),
@@ -387,14 +397,23 @@ def test_synth(tool, work):
 
     bad = os.path.join(work, 'type5.c3d')
     make_file(bad, plates, synth_load, 2, 1, types=[2, 5])
-    expect_error(tool, ['forces', bad], 1,
-                 contains='plate type 5 is not supported [FORCE_PLATFORM:TYPE]')
+    # plate 2 unusable: left out with one warning line, plate 1 computed
+    out, warnings = run_warned(tool, ['forces', bad])
+    if warnings != ['c3dtool: %s: warning: plate 2 skipped: plate type 5 is not '
+                    'supported [FORCE_PLATFORM:TYPE]' % bad]:
+        fail('forces with an unusable plate 2: warnings %r' % warnings)
+    if out != expect_ok(tool, ['forces', bad, '--plate', '1']):
+        fail('forces with an unusable plate 2 differs from --plate 1')
+    expect_error(tool, ['forces', bad, '--plate', '2'], 1,
+                 contains='no usable force plate: plate 2: plate type 5 is not supported '
+                          '[FORCE_PLATFORM:TYPE]')
     out = expect_ok(tool, ['forces', bad, '--plate', '1', '--layout', 'long'])
     if len(out.strip().split('\n')) != 3:
         fail('forces --plate 1 on a file whose plate 2 is unusable: %r' % out[:200])
     furlong = os.path.join(work, 'furlong.c3d')
     make_file(furlong, plates, synth_load, 2, 1, units='fl')
-    expect_error(tool, ['forces', furlong, '--si'], 1, contains='[POINT:UNITS]')
+    expect_error(tool, ['forces', furlong, '--si'], 1,
+                 contains='no usable force plate: plate 1: POINT:UNITS')
     expect_ok(tool, ['forces', furlong])
     zero = os.path.join(work, 'zero-beyond.c3d')
     make_file(zero, plates, synth_load, 2, 1, zero=(5, 9))
@@ -500,8 +519,19 @@ def test_info(tool, path, bad, plates):
 
 # ---------------------------------------------------------------------------
 
+def run_warned(tool, args):
+    """stdout and the warning lines of a run that must succeed with
+    nothing but warning lines on stderr."""
+    rc, out, err = run(tool, args)
+    lines = err.splitlines()
+    if rc != 0 or any(not WARNING.match(l) for l in lines):
+        fail('c3dtool %s: status %d, stderr %r' % (' '.join(args), rc, err[:500]))
+    return out, lines
+
+
 def check_outcome(what, path, rc, err):
-    if rc == 0 and err == '':
+    if rc == 0 and all(l.startswith('c3dtool: %s: warning: ' % path)
+                       for l in err.splitlines()):
         return True
     lines = err.split('\n')
     if (rc == 1 and len(lines) == 2 and lines[1] == '' and FILE_ERROR.match(lines[0]) and
