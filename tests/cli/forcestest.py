@@ -31,6 +31,8 @@ from cliutil import FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, fail
 NUMBER = re.compile(r'^-?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:e[-+][0-9]+)?$')
 LONG_HEADER = 'sample,plate,fx,fy,fz,mx,my,mz,copx,copy,copz,tz'
 WARNING = re.compile(r'^c3dtool: .+: warning: [^\n]+$')
+BASELINE_NOTE = re.compile(r'^c3dtool: .+: plate [0-9]+ baseline: frames [0-9]+:[0-9]+ '
+                           r'\(--zero auto; [^\n]+ N unloaded\)$')
 COLUMNS = ['fx', 'fy', 'fz', 'mx', 'my', 'mz', 'copx', 'copy', 'copz', 'tz']
 
 # ---------------------------------------------------------------------------
@@ -434,7 +436,216 @@ def test_synth(tool, work):
         fail('forces --layout long without plates: wanted the header row only')
 
     test_info(tool, path, bad, plates)
+    test_plate_repairs(tool, work)
+    test_zero(tool, work)
     test_damaged(tool, path, work)
+
+
+def evart_plates():
+    """Types 3, 3, 2, 2: 8 + 8 + 6 + 6 = 28 channels."""
+    p1, p2 = plates_for_synth()
+    plates = []
+    for k, base in enumerate((p2, p2, p1, p1)):
+        p = dict(base)
+        p['centre'] = [base['centre'][0] + 700.0 * k, base['centre'][1], base['centre'][2]]
+        plates.append(p)
+    return plates
+
+
+def check_long_values(tool, path, plates, numbers, args, what, tol=1e-5, rows_per_plate=2):
+    """forces --layout long of `numbers` (1-based plates, in output order)
+    against the load; returns the warning lines."""
+    out, warnings = run_warned(tool, ['forces', path, '--layout', 'long'] + args)
+    _, rows = parse_csv(out, what)
+    if len(rows) != rows_per_plate * len(numbers):
+        fail('%s: %d rows, wanted %d' % (what, len(rows), rows_per_plate * len(numbers)))
+        return warnings
+    for i, r in enumerate(rows):
+        s, k = divmod(i, len(numbers))
+        n = numbers[k]
+        want = expected(plates[n - 1], *synth_load(n - 1, s))
+        got = [cell(c) for c in r[2:]]
+        if r[1] != str(n):
+            fail('%s: row %d is plate %s, wanted %d' % (what, i + 1, r[1], n))
+        for c, (g, w) in enumerate(zip(got, want)):
+            scale = max(abs(x) for x in want[:6] if x is not None)
+            t = tol * scale + 1e-6 if c < 6 else (1e-3 if c < 9 else 0.05)
+            if not close(g, w, t):
+                fail('%s: sample %d plate %d %s = %r, wanted %r' % (what, s, n, COLUMNS[c], g, w))
+                return warnings
+    return warnings
+
+
+def test_plate_repairs(tool, work):
+    """Issue 14 item 2 on files made here: an EVaRT-like CHANNEL, labels
+    that do not confirm it, Kistler a/b stored negative, --plate lists."""
+    plates = evart_plates()
+    labels = ['F%dC%d' % (k + 1, j + 1) for k, n in enumerate((8, 8, 6, 6)) for j in range(n)]
+    evart = os.path.join(work, 'evart.c3d')
+    make_file(evart, plates, synth_load, 2, 1, channel_rows=6, labels=labels)
+    # every plate on its own channels: plates 3 and 4 read ~600 N, not
+    # the channels of plates 2 and 3
+    check_long_values(tool, evart, plates, [1, 2, 3, 4], [], 'forces evart.c3d')
+    info = expect_ok(tool, ['info', evart])
+    if 'FORCE_PLATFORM:CHANNEL has 6 rows, fewer than the plate types need; the 4 ' \
+            "plates' outputs laid end to end from channel 1 (28 channels)" not in info:
+        fail('info evart.c3d: no CHANNEL diagnostic: %r' % info[-800:])
+    for k, chans in enumerate(('1,2,3,4,5,6,7,8', '9,10,11,12,13,14,15,16',
+                               '17,18,19,20,21,22', '23,24,25,26,27,28')):
+        if 'plate: %d type %d channels %s ' % (k + 1, plates[k]['type'], chans) not in info:
+            fail('info evart.c3d: plate %d channels, wanted %s' % (k + 1, chans))
+
+    # labels that name no plate: plates 1 and 2 skipped, 3 and 4 computed
+    plain = os.path.join(work, 'evart-plain.c3d')
+    make_file(plain, plates, synth_load, 2, 1, channel_rows=6)
+    out, warnings = run_warned(tool, ['forces', plain])
+    want = ['c3dtool: %s: warning: plate %d skipped: first dimension is smaller than the '
+            "plate type's output count [FORCE_PLATFORM:CHANNEL]" % (plain, k) for k in (1, 2)]
+    if [w for w in warnings if 'skipped' in w] != want:
+        fail('forces evart-plain.c3d: warnings %r' % warnings)
+    header = out.split('\n', 1)[0].split(',')
+    if header != ['sample', 'time'] + ['FP%d_%s' % (k, c) for k in (3, 4) for c in COLUMNS]:
+        fail('forces evart-plain.c3d: header %r' % header)
+    expect_error(tool, ['forces', plain, '--plate', '1,2'], 1,
+                 contains='no usable force plate: plate 1: first dimension is smaller than '
+                          "the plate type's output count [FORCE_PLATFORM:CHANNEL]; plate 2: ")
+    for target, extra in (('plain.mot', []), ('plain.csv', ['--forces'])):
+        rc, _, err = run(tool, ['export', plain, os.path.join(work, target)] + extra)
+        if rc != 0 or err.count('warning: plate') != 2:
+            fail('export %s with plates 1-2 unusable: status %d %r' % (target, rc, err))
+    rc, _, err = run(tool, ['plot', plain, '-o', os.path.join(work, 'plain.svg'), '--forces'])
+    svg = read_file(os.path.join(work, 'plain.svg')) if rc == 0 else ''
+    if rc != 0 or err.count('warning: plate') != 2 or 'Plate 3 force' not in svg or \
+            'Plate 1 force' in svg:
+        fail('plot --forces with plates 1-2 unusable: status %d %r' % (rc, err))
+
+    # Kistler a, b stored negative: |a|, |b|, the same values as stored positive
+    kistler = [dict(p) for p in plates_for_synth()]
+    kistler[1]['stored_origin'] = [-120.0, -200.0, -50.0]
+    kpath = os.path.join(work, 'kistler-negative.c3d')
+    make_file(kpath, kistler, synth_load, 4, 2)
+    # the CoP as with a, b positive (a negative sign would mirror it)
+    check_long_values(tool, kpath, kistler, [1, 2], [], 'forces kistler-negative.c3d',
+                      rows_per_plate=8)
+    info = expect_ok(tool, ['info', kpath])
+    if 'FORCE_PLATFORM:ORIGIN of plate 2 (type 3) has a negative sensor offset ' \
+            '(a -120, b -200); |a| 120, |b| 200 used' not in info or \
+            'origin 120,200,-50' not in info:
+        fail('info kistler-negative.c3d: %r' % info[-600:])
+
+    # --plate lists, in the order given
+    path = os.path.join(work, 'plates.c3d')
+    out = expect_ok(tool, ['forces', path, '--plate', '2,1'])
+    h, rows = parse_csv(out, 'forces --plate 2,1')
+    if h != ['sample', 'time'] + ['FP%d_%s' % (k, c) for k in (2, 1) for c in COLUMNS]:
+        fail('forces --plate 2,1: header %r' % h)
+    one = parse_csv(expect_ok(tool, ['forces', path, '--plate', '1']), '--plate 1')[1]
+    two = parse_csv(expect_ok(tool, ['forces', path, '--plate', '2']), '--plate 2')[1]
+    if [r[2:12] for r in rows] != [r[2:] for r in two] or \
+            [r[12:] for r in rows] != [r[2:] for r in one]:
+        fail('forces --plate 2,1: columns differ from --plate 2 and --plate 1')
+    for bad in ('1,1', '1,', ',1', '1;2', '0,1'):
+        expect_error(tool, ['forces', path, '--plate', bad], 2)
+    expect_error(tool, ['forces', path, '--plate', '1,3'], 1, contains='no force plate 3')
+
+
+def rest_load(k, s):
+    """Frames of 2 samples: unloaded frames 1-12 (noise 2 N) and 29-40
+    (noise 0.2 N), loaded 13-28."""
+    frame = s // 2
+    if 12 <= frame < 28:
+        return synth_load(0, s)
+    noise = ((s * 7) % 5 / 2.0 - 1.0) * (2.0 if frame < 12 else 0.2)
+    return [0.0, 0.0, noise], 0.0, 0.0, 0.0
+
+
+def test_zero(tool, work):
+    """Issue 14 item 3: ZERO 0,0 and a type-2 plate reading (25, 22, -71) N
+    in plate axes while unloaded."""
+    plate = plates_for_synth()[0]
+    plate['bias'] = [25.0, 22.0, -71.0, 0.0, 0.0, 0.0]
+    plates = [plate]
+    path = os.path.join(work, 'zero00.c3d')
+    make_file(path, plates, rest_load, 40, 2, zero=(0, 0))
+    offset = rot_apply(plate['R'], [25.0, 22.0, -71.0])
+
+    def rows_of(args):
+        out, warnings = run_warned(tool, ['forces', path, '--layout', 'long'] + args)
+        return [[cell(c) for c in r[2:]] for r in parse_csv(out, 'forces ' + ' '.join(args))[1]], \
+            warnings
+
+    # no baseline: the offset in every sample, and one warning naming the plate
+    rows, warnings = rows_of([])
+    w = [l for l in warnings if 'unloaded' in l]
+    if len(w) != 1 or not re.match(
+            r'^c3dtool: .+: warning: plate 1 reads 71 N unloaded \(frames (\d+):(\d+)\) and '
+            r'FORCE_PLATFORM:ZERO is 0,0: no baseline removed \(see --zero\)$', w[0]):
+        fail('forces zero00.c3d: warnings %r' % warnings)
+    F, u, v, Tn = rest_load(0, 70)
+    if not all(close(rows[70][i], F[i] + offset[i], 0.25) for i in range(3)):
+        fail('forces zero00.c3d sample 70: force %r, wanted load + offset' % rows[70][:3])
+
+    # --zero auto: the quiet window at the end, reported; the load comes back
+    rows, warnings = rows_of(['--zero', 'auto'])
+    m = [re.match(r'^c3dtool: .+: plate 1 baseline: frames (\d+):(\d+) \(--zero auto; 71 N '
+                  r'unloaded\)$', l) for l in run(tool, ['forces', path, '--zero', 'auto'])[2]
+         .splitlines()]
+    m = [x for x in m if x]
+    if len(m) != 1 or not (29 <= int(m[0].group(1)) and int(m[0].group(2)) <= 40 and
+                           int(m[0].group(2)) - int(m[0].group(1)) == 9):
+        fail('forces --zero auto: report %r' % run(tool, ['forces', path, '--zero', 'auto'])[2])
+    for s_ in (0, 30, 40, 79):
+        F, u, v, Tn = rest_load(0, s_)
+        want = expected(plate, F, u, v, Tn)
+        if not all(close(rows[s_][i], want[i], 0.25) for i in range(3)) or \
+                (want[6] is not None and not close(rows[s_][6], want[6], 1.0)) or \
+                (want[6] is None and rows[s_][6] is not None):
+            fail('forces --zero auto sample %d: %r, wanted %r' % (s_, rows[s_], want))
+    if any('unloaded (frames' in l for l in warnings):
+        fail('forces --zero auto: the no-baseline warning is given: %r' % warnings)
+
+    # --zero A:B in the file's numbering (a file starting at frame 101)
+    late = os.path.join(work, 'zero00-101.c3d')
+    make_file(late, plates, rest_load, 40, 2, zero=(0, 0), first_frame=101)
+    out, warnings = run_warned(tool, ['forces', late, '--zero', '130:139', '--layout', 'long'])
+    frames_ = [[cell(c) for c in r[2:]] for r in parse_csv(out, '--zero 130:139')[1]]
+    if warnings or not all(close(frames_[50][i], rest_load(0, 50)[0][i], 0.25) for i in range(3)):
+        fail('forces --zero 130:139: %r %r' % (warnings, frames_[50][:3]))
+    out = expect_ok(tool, ['forces', late, '--zero', '101:110', '--layout', 'long'])
+    r = [cell(c) for c in parse_csv(out, '--zero 101:110')[1][50][2:5]]
+    if not all(close(r[i], rest_load(0, 50)[0][i], 2.5) for i in range(3)):
+        fail('forces --zero 101:110 sample 50: %r' % r)
+    expect_error(tool, ['forces', late, '--zero', '1:10'], 1,
+                 contains="--zero 1:10 is outside the file's frames 101:140")
+    expect_error(tool, ['forces', late, '--zero', '135:141'], 1, contains='outside')
+    for bad in ('5', 'auto2', '10:5', ':5', '5:', '0:5', 'a:b', ''):
+        expect_error(tool, ['forces', path, '--zero', bad], 2)
+
+    # export and plot take the same option, with the same values
+    csv_path = os.path.join(work, 'zero.csv')
+    rc, _, err = run(tool, ['export', path, csv_path, '--forces', '--zero', 'auto'])
+    if rc != 0 or 'plate 1 baseline: frames' not in err:
+        fail('export --forces --zero auto: status %d %r' % (rc, err))
+    else:
+        exp = parse_csv(read_file(csv_path), 'export --zero auto')[1]
+        fz = [r[2:] for r in parse_csv(run(tool, ['forces', path, '--zero', 'auto'])[1],
+                                       'forces --zero auto')[1]]
+        if [r[2:12] for r in exp] != [r[:10] for r in fz]:
+            fail('export --forces --zero auto differs from forces --zero auto')
+    rc, _, err = run(tool, ['export', path, os.path.join(work, 'zero.mot'), '--zero', '1:10'])
+    if rc != 0 or 'warning' in err:
+        fail('export mot --zero 1:10: status %d %r' % (rc, err))
+    expect_error(tool, ['export', path, os.path.join(work, 'x.trc'), '--zero', 'auto'], 2)
+    svg = os.path.join(work, 'zero.svg')
+    rc, _, err = run(tool, ['plot', path, '-o', svg, '--forces', '--zero', 'auto'])
+    if rc != 0 or 'plate 1 baseline: frames' not in err:
+        fail('plot --forces --zero auto: status %d %r' % (rc, err))
+    expect_error(tool, ['plot', path, '-o', svg, '--zero', 'auto'], 2)
+
+
+def read_file(path):
+    with open(path, encoding='utf-8') as fh:
+        return fh.read()
 
 
 def test_damaged(tool, path, work):
@@ -523,7 +734,7 @@ def run_warned(tool, args):
     """stdout and the warning lines of a run that must succeed with
     nothing but warning lines on stderr."""
     rc, out, err = run(tool, args)
-    lines = err.splitlines()
+    lines = [l for l in err.splitlines() if not BASELINE_NOTE.match(l)]
     if rc != 0 or any(not WARNING.match(l) for l in lines):
         fail('c3dtool %s: status %d, stderr %r' % (' '.join(args), rc, err[:500]))
     return out, lines
