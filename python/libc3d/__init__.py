@@ -31,7 +31,7 @@ from . import _libc3d
 
 __all__ = [
     "open", "new", "File", "C3DError", "Event", "Diagnostic", "Finding", "Parameter",
-    "Group", "Params", "Plate", "IntAnalogPlan", "ChannelScaling", "C3D_VERSION",
+    "Group", "Params", "Plate", "PlateBaseline", "IntAnalogPlan", "ChannelScaling", "C3D_VERSION",
     "strerror", "status_name", "diag_name", "audit_name", "Pool",
 ]
 
@@ -114,6 +114,11 @@ IntAnalogPlan.__doc__ = "Per channel OFFSET/SCALE for integer analog (c3d_int_an
 ChannelScaling = collections.namedtuple(
     "ChannelScaling", "offset scale gen_scale factor label unit bits format format_declared")
 ChannelScaling.__doc__ = "A channel's scaling (c3d_channel_scaling)."
+
+PlateBaseline = collections.namedtuple("PlateBaseline", "frames force normal_force")
+PlateBaseline.__doc__ = """A plate's baseline window (c3d_plate_baseline): frames (A, B) in the
+file's numbering, force (3) in the lab in N and normal_force (N, along the
+outward normal): what the plate reads there before any baseline."""
 
 Plate = collections.namedtuple(
     "Plate", "type channels corners origin origin_repaired cal_matrix zero centre axes")
@@ -354,18 +359,74 @@ class File(_libc3d.File):
         """Every force plate model (C3DError if one cannot be modelled)."""
         return [self.plate(i) for i in range(self._plate_count())]
 
+    def _zero_args(self, zero):
+        """zero= as (c3d_zero_source, first index, last index)."""
+        if zero is None:
+            return _libc3d.ZERO_FILE, 0, 0
+        if isinstance(zero, str):
+            if zero != "auto":
+                raise ValueError(f"zero must be None, 'auto' or (first, last), not {zero!r}")
+            return _libc3d.ZERO_AUTO, 0, 0
+        try:
+            a, b = (int(v) for v in zero)
+        except (TypeError, ValueError):
+            raise ValueError(f"zero must be None, 'auto' or (first, last), not {zero!r}") from None
+        first, last = self.first_frame, self.first_frame + self.frames - 1
+        if not first <= a <= b <= last:
+            raise ValueError(f"zero frames {a}:{b} are not within the file's frames "
+                             f"{first}:{last}")
+        return _libc3d.ZERO_FRAMES, a - first, b - first
+
+    def plate_baseline(self, plate, *, zero=None, per_frame=False, cop_threshold=0.0):
+        """The baseline window of a plate (c3d_plate_baseline): None when no
+        baseline is removed, else PlateBaseline(frames=(A, B) in the file's
+        numbering, force (3) lab N and normal_force: what the plate reads
+        there before any baseline).  zero as in forces(); with 'auto' the
+        window chosen."""
+        flags = _libc3d.FORCES_POINT_RATE if per_frame else 0
+        z = self._plate_baseline(plate, flags, float(cop_threshold), *self._zero_args(zero))
+        if z is None:
+            return None
+        first, last, force, normal = z
+        return PlateBaseline((self.first_frame + first, self.first_frame + last),
+                             _np.array(force), normal)
+
     def forces(self, plate, *, si=False, baseline=True, per_frame=False, cop_threshold=0.0,
-               first=0, count=None):
+               first=0, count=None, zero=None):
         """Force, moments, centre of pressure and free moment of one plate in
         the lab frame (c3d_plate_forces), as a structured array with fields
         force (3), moment (3), moment_lab (3), cop (3), free_moment: one row
         per analog sample, or per frame with per_frame=True.  si: metres and
         N m; baseline=False ignores FORCE_PLATFORM:ZERO; cop_threshold in N
-        (0: the library's 10 N)."""
+        (0: the library's 10 N).  zero: None (FORCE_PLATFORM:ZERO), 'auto'
+        (the quietest unloaded window of >= 0.1 s) or (A, B), frames in the
+        file's numbering; the file is not changed.  Without a baseline (ZERO
+        absent or 0,0) a plate that reads more than the threshold while
+        unloaded gives a warning."""
         flags = ((_libc3d.FORCES_SI if si else 0) |
                  (0 if baseline else _libc3d.FORCES_NO_BASELINE) |
                  (_libc3d.FORCES_POINT_RATE if per_frame else 0))
-        return self._forces(plate, flags, float(cop_threshold), first, count)
+        source, zf, zl = self._zero_args(zero)
+        if baseline and zero is None:
+            self._warn_unbaselined(plate, float(cop_threshold))
+        return self._forces(plate, flags, float(cop_threshold), first, count, source, zf, zl)
+
+    def _warn_unbaselined(self, plate, threshold):
+        """The warning of a file without a baseline whose unloaded plate
+        reads more than the threshold (as c3dtool's)."""
+        import warnings
+        try:
+            if self._plate_baseline(plate, 0, threshold) is not None:
+                return
+            z = self._plate_baseline(plate, 0, threshold, _libc3d.ZERO_AUTO)
+        except C3DError:
+            return
+        if z is None or not abs(z[3]) > (threshold or 10.0):
+            return
+        a, b = self.first_frame + z[0], self.first_frame + z[1]
+        warnings.warn(f"plate {plate + 1} reads {z[3]:.3g} N unloaded (frames {a}:{b}) and "
+                      f"FORCE_PLATFORM:ZERO gives no baseline (see zero=)",
+                      globals().get("C3DWarning", UserWarning), stacklevel=3)
 
     # ---- pandas ------------------------------------------------------------
 

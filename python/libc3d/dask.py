@@ -17,6 +17,7 @@ row whose ``error`` column holds the message).
 
 import glob
 import os
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -169,7 +170,7 @@ _FORCE_COLUMNS = [("path", object), ("plate", "int64"), ("sample", "int64")] + [
 ] + [("free_moment", "float64")]
 
 
-def _forces_one(path, errors, si, baseline, per_frame):
+def _forces_one(path, errors, si, baseline, per_frame, zero):
     f, _ = _open(path, errors)
     if f is None:
         return _empty(_FORCE_COLUMNS)
@@ -177,10 +178,15 @@ def _forces_one(path, errors, si, baseline, per_frame):
     with f:
         for plate in range(f.plate_count):
             try:
-                s = f.forces(plate, si=si, baseline=baseline, per_frame=per_frame)
-            except libc3d.C3DError:
-                if errors == "raise":
-                    raise
+                s = f.forces(plate, si=si, baseline=baseline, per_frame=per_frame, zero=zero)
+            except (libc3d.C3DError, ValueError) as e:
+                # one unusable plate never blanks the file's others; the
+                # text of c3dtool's warning line
+                reason = getattr(e, "message", None) or str(e)
+                if getattr(e, "param", ""):
+                    reason += f" [{e.param}]"
+                warnings.warn(f"{path}: plate {plate + 1} skipped: {reason}",
+                              getattr(libc3d, "C3DWarning", UserWarning), stacklevel=2)
                 continue
             cols = {"path": np.full(len(s), path, dtype=object),
                     "plate": np.full(len(s), plate, dtype=np.int64),
@@ -195,13 +201,16 @@ def _forces_one(path, errors, si, baseline, per_frame):
     return pd.concat(frames, ignore_index=True).astype(dict(_FORCE_COLUMNS))
 
 
-def read_forces(paths, si=False, baseline=True, per_frame=False, errors="raise"):
+def read_forces(paths, si=False, baseline=True, per_frame=False, errors="raise", zero=None):
     """Long format, one row per file, plate and sample (per frame with
     per_frame=True): path, plate (0-based), sample, force_x..z,
     moment_x..z (about the plate origin), moment_lab_x..z, cop_x..z,
     free_moment — c3d_plate_forces in the lab frame.  Files without plates
-    give no rows; errors="skip" also skips plates the library cannot model."""
+    give no rows; a plate the library cannot compute is left out with a
+    warning naming it (the file's other plates are read); errors applies
+    to files that cannot be opened.  zero: as File.forces (None, 'auto' or
+    (A, B) frames in each file's numbering)."""
     _check_errors(errors)
-    parts = [dask.delayed(_forces_one)(p, errors, si, baseline, per_frame)
+    parts = [dask.delayed(_forces_one)(p, errors, si, baseline, per_frame, zero)
              for p in expand_paths(paths)]
     return _from_delayed(parts, _empty(_FORCE_COLUMNS))

@@ -468,6 +468,9 @@ PyMODINIT_FUNC PyInit__libc3d(void)
     if (PyModule_AddIntConstant(m, "FORCES_SI", C3D_FORCES_SI) < 0 ||
         PyModule_AddIntConstant(m, "FORCES_NO_BASELINE", C3D_FORCES_NO_BASELINE) < 0 ||
         PyModule_AddIntConstant(m, "FORCES_POINT_RATE", C3D_FORCES_POINT_RATE) < 0 ||
+        PyModule_AddIntConstant(m, "ZERO_FILE", C3D_ZERO_FILE) < 0 ||
+        PyModule_AddIntConstant(m, "ZERO_FRAMES", C3D_ZERO_FRAMES) < 0 ||
+        PyModule_AddIntConstant(m, "ZERO_AUTO", C3D_ZERO_AUTO) < 0 ||
         PyModule_AddIntConstant(m, "PLATE_MAX_CHANNELS", C3D_PLATE_MAX_CHANNELS) < 0 ||
         PyModule_AddIntConstant(m, "AUDIT_CODE_COUNT", C3D_AUDIT_CODE_COUNT) < 0 ||
         PyModule_AddIntConstant(m, "HEADER_EVENTS", C3D_HEADER_EVENTS) < 0)

@@ -172,22 +172,73 @@ static PyArray_Descr *force_dtype(void)
     return d;
 }
 
-/* _forces(plate, flags=0, cop_threshold=0.0, first=0, count=None) ->
- * structured array (force, moment, moment_lab, cop, free_moment) */
-static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
+/* zero (c3d_zero_source) and its frame indices, checked. */
+static int zero_options(int zero, PyObject *zf_o, PyObject *zl_o, c3d_force_options *o)
 {
-    static char *kwlist[] = { "plate", "flags", "cop_threshold", "first", "count", NULL };
-    PyObject *plate_o, *first_o = NULL, *count_o = Py_None;
+    o->zero = zero;
+    if ((zf_o && pyc3d_as_u64(zf_o, &o->zero_frames[0], "zero_first") < 0) ||
+        (zl_o && pyc3d_as_u64(zl_o, &o->zero_frames[1], "zero_last") < 0))
+        return -1;
+    return 0;
+}
+
+/* _plate_baseline(plate, flags=0, cop_threshold=0.0, zero=0, zero_first=0,
+ * zero_last=0) -> None (no baseline) or (first, last, (fx, fy, fz), normal)
+ * (c3d_plate_baseline; frame indices 0-based) */
+static PyObject *f_plate_baseline(FileObject *self, PyObject *args, PyObject *kw)
+{
+    static char *kwlist[] = { "plate", "flags", "cop_threshold", "zero", "zero_first",
+                              "zero_last", NULL };
+    PyObject *plate_o, *zf_o = NULL, *zl_o = NULL;
     unsigned int flags = 0;
     double threshold = 0.0;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "O|IdOO:_forces", kwlist, &plate_o, &flags,
-                                     &threshold, &first_o, &count_o))
+    int zero = 0;
+    size_t plate;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O|IdiOO:_plate_baseline", kwlist, &plate_o,
+                                     &flags, &threshold, &zero, &zf_o, &zl_o))
+        return NULL;
+    c3d_force_options o = { flags, threshold, 0, { 0, 0 } };
+    if (pyc3d_as_size(plate_o, &plate, "plate") < 0 || zero_options(zero, zf_o, zl_o, &o) < 0 ||
+        pyc3d_enter(self) < 0)
+        return NULL;
+    c3d_plate_zero z;
+    c3d_error err;
+    c3d_status st;
+    memset(&err, 0, sizeof err);
+    Py_BEGIN_ALLOW_THREADS
+    st = c3d_plate_baseline(self->file, plate, &o, &z, &err);
+    Py_END_ALLOW_THREADS
+    pyc3d_leave(self);
+    if (st != C3D_OK)
+        return pyc3d_raise_err("plate_baseline", &err, st);
+    if (!z.has_window)
+        Py_RETURN_NONE;
+    return Py_BuildValue("(KK(ddd)d)", (unsigned long long)z.frames[0],
+                         (unsigned long long)z.frames[1], z.force[0], z.force[1], z.force[2],
+                         z.normal_force);
+}
+
+/* _forces(plate, flags=0, cop_threshold=0.0, first=0, count=None, zero=0,
+ * zero_first=0, zero_last=0) -> structured array (force, moment,
+ * moment_lab, cop, free_moment) */
+static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
+{
+    static char *kwlist[] = { "plate", "flags", "cop_threshold", "first", "count", "zero",
+                              "zero_first", "zero_last", NULL };
+    PyObject *plate_o, *first_o = NULL, *count_o = Py_None, *zf_o = NULL, *zl_o = NULL;
+    unsigned int flags = 0;
+    double threshold = 0.0;
+    int zero = 0;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O|IdOOiOO:_forces", kwlist, &plate_o, &flags,
+                                     &threshold, &first_o, &count_o, &zero, &zf_o, &zl_o))
         return NULL;
     size_t plate;
     uint64_t first = 0, count = 0;
+    c3d_force_options o = { flags, threshold, 0, { 0, 0 } };
     if (pyc3d_as_size(plate_o, &plate, "plate") < 0 ||
         (first_o && pyc3d_as_u64(first_o, &first, "first") < 0) ||
-        (count_o != Py_None && pyc3d_as_u64(count_o, &count, "count") < 0))
+        (count_o != Py_None && pyc3d_as_u64(count_o, &count, "count") < 0) ||
+        zero_options(zero, zf_o, zl_o, &o) < 0)
         return NULL;
     PyArray_Descr *dt = force_dtype();
     if (dt == NULL)
@@ -214,7 +265,6 @@ static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
         pyc3d_leave(self);
         return NULL;
     }
-    c3d_force_options o = { flags, threshold };
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_status st;
@@ -248,6 +298,9 @@ PyMethodDef pyc3d_save_methods[] = {
       "to_bytes(processor=None, storage=None, point_scale=0.0) -> bytes (c3d_save_memory)" },
     { "_plate", (PyCFunction)f_plate, METH_O, "_plate(i) -> dict (c3d_plate_get)" },
     { "_plate_count", (PyCFunction)f_plate_total, METH_NOARGS, "c3d_plate_count" },
+    { "_plate_baseline", METH_KW(f_plate_baseline), METH_VARARGS | METH_KEYWORDS,
+      "_plate_baseline(plate, flags=0, cop_threshold=0.0, zero=0, zero_first=0, zero_last=0)"
+      " -> None or (first, last, force, normal_force)" },
     { "_forces", METH_KW(f_forces), METH_VARARGS | METH_KEYWORDS,
       "_forces(plate, flags=0, cop_threshold=0.0, first=0, count=None) -> structured array" },
     { NULL, NULL, 0, NULL },
