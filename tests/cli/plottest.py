@@ -554,7 +554,9 @@ def sweep(tool, samples, work):
             lines = err.split('\n')
             if rc == 1 and len(lines) == 2 and lines[0].startswith('c3dtool: %s: ' % path):
                 continue
-            if rc != 0 or err or stdout:
+            # warning lines (a plate skipped or without a baseline) are fine
+            warned = all(l.startswith('c3dtool: %s: warning: ' % path) for l in lines[:-1])
+            if rc != 0 or not warned or stdout:
                 fail('plot %s: status %d, stderr %r' % (' '.join(args), rc, err[:300]))
                 continue
             try:
