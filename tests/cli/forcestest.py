@@ -620,6 +620,19 @@ def test_zero(tool, work):
     expect_error(tool, ['forces', late, '--zero', '135:141'], 1, contains='outside')
     for bad in ('5', 'auto2', '10:5', ':5', '5:', '0:5', 'a:b', ''):
         expect_error(tool, ['forces', path, '--zero', bad], 2)
+    # no window: 5 frames at 100 Hz are shorter than 0.1 s; a plate loaded
+    # throughout (600 +- 150 N over 40 frames) cannot be told from an offset
+    short = os.path.join(work, 'plates.c3d')
+    expect_error(tool, ['forces', short, '--zero', 'auto'], 1,
+                 contains='no usable force plate: plate 1: the trial is shorter than the 0.1 s '
+                          'baseline window; plate 2: the trial is shorter')
+    loaded = os.path.join(work, 'loaded.c3d')
+    make_file(loaded, plates, lambda k, s_: synth_load(0, s_), 40, 2)
+    expect_error(tool, ['forces', loaded, '--zero', 'auto'], 1,
+                 contains='plate 1: no unloaded baseline window: the plate is loaded '
+                          'throughout the trial')
+    if run_warned(tool, ['forces', loaded])[1]:
+        fail('forces loaded.c3d: a no-baseline warning for a plate loaded throughout')
 
     # export and plot take the same option, with the same values
     csv_path = os.path.join(work, 'zero.csv')
