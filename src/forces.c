@@ -600,8 +600,9 @@ static void slide(const c3d_plate *p, const sample_view *sv, uint64_t n,
 typedef struct auto_search {
     double n;               /* frames per window */
     double threshold;       /* N */
-    double least;           /* the least |mean normal force| of a window */
-    double most;            /* the largest */
+    double least;           /* the least |mean normal force| of a steady window */
+    double least_mean;      /* that window's mean (signed) */
+    double most;            /* the largest |mean| of any window */
     double lo, hi;          /* the lowest and highest mean normal force */
     double best_var;        /* the quietest unloaded window so far */
     uint64_t best;
@@ -609,11 +610,26 @@ typedef struct auto_search {
 
 static double window_mean(const window_sums *w, double n, int c) { return w->ref[c] + w->s1[c] / n; }
 
+static double window_var(const window_sums *w, double n, int c) {
+    double m = w->s1[c] / n, v = w->s2[c] / n - m * m;
+    return v > 0 ? v : 0;
+}
+
+/* An offset is steady: a normal force varying by at most a quarter of the
+ * threshold (standard deviation).  A window across a load's onset is not. */
+static bool steady(const auto_search *a, const window_sums *w) {
+    double quiet = a->threshold / 4;
+    return window_var(w, a->n, 2) <= quiet * quiet;
+}
+
 static void visit_least(void *ctx, uint64_t first, const window_sums *w) {
     auto_search *a = ctx;
     double z = window_mean(w, a->n, 2), m = fabs(z);
     (void)first;
-    if (m < a->least) a->least = m;
+    if (steady(a, w) && m < a->least) {
+        a->least = m;
+        a->least_mean = z;
+    }
     if (m > a->most) a->most = m;
     if (z < a->lo) a->lo = z;
     if (z > a->hi) a->hi = z;
@@ -621,26 +637,23 @@ static void visit_least(void *ctx, uint64_t first, const window_sums *w) {
 
 static void visit_quietest(void *ctx, uint64_t first, const window_sums *w) {
     auto_search *a = ctx;
-    double var = 0;
-    if (fabs(fabs(window_mean(w, a->n, 2)) - a->least) > a->threshold) return; /* loaded */
-    for (int c = 0; c < 3; c++) {
-        double m = w->s1[c] / a->n, v = w->s2[c] / a->n - m * m;
-        var += v > 0 ? v : 0;
-    }
+    if (!steady(a, w) || fabs(window_mean(w, a->n, 2) - a->least_mean) > a->threshold) return;
+    double var = window_var(w, a->n, 0) + window_var(w, a->n, 1) + window_var(w, a->n, 2);
     if (var < a->best_var) {
         a->best_var = var;
         a->best = first;
     }
 }
 
-/* C3D_ZERO_AUTO: among the windows of ceil(0.1 s) frames, those whose
- * mean normal force lies within the threshold of the least-loaded
- * window's are unloaded (the plate's offset is small against a body's
- * weight); the one with the least force variance wins, the earliest on
- * a tie.  Loaded throughout, no window: a plate whose normal force
- * changes by more than twice the threshold while its least-loaded window
- * reads more than a quarter of its most loaded one, or that changes less
- * and reads more than ten times the threshold everywhere. */
+/* C3D_ZERO_AUTO: among the steady windows of ceil(0.1 s) frames (see
+ * steady), the least-loaded one (least |mean normal force|: an offset is
+ * small against a body's weight) and those within the threshold of its
+ * mean are unloaded; the one with the least force variance wins, the
+ * earliest on a tie.  Loaded throughout, no window: no steady window; a
+ * normal force that changes by more than twice the threshold while the
+ * least-loaded window still reads more than a quarter of the most loaded
+ * one; or one that changes less and reads more than ten times the
+ * threshold everywhere. */
 static c3d_status auto_window(const c3d_plate *p, const sample_view *sv, double threshold,
                               zero_window *out, c3d_error *err) {
     double want = ceil(0.1 * sv->point_rate);
@@ -649,17 +662,16 @@ static c3d_status auto_window(const c3d_plate *p, const sample_view *sv, double 
         return c3d__fail(err, C3D_ERR_NO_DATA, "the trial is shorter than the 0.1 s baseline window",
                          0, NULL);
     uint64_t n = (uint64_t)want;
-    auto_search a = {want, threshold, INFINITY, 0, INFINITY, -INFINITY, INFINITY, 0};
+    auto_search a = {want, threshold, INFINITY, 0, 0, INFINITY, -INFINITY, INFINITY, 0};
     slide(p, sv, n, visit_least, &a);
     bool changes = a.hi - a.lo > 2 * threshold;
-    if ((changes && a.least > 0.25 * a.most) || (!changes && a.least > 10 * threshold))
+    if (isfinite(a.least) && !(changes && a.least > 0.25 * a.most) &&
+        !(!changes && a.least > 10 * threshold))
+        slide(p, sv, n, visit_quietest, &a);
+    if (!isfinite(a.best_var))
         return c3d__fail(err, C3D_ERR_NOT_FOUND,
                          "no unloaded baseline window: the plate is loaded throughout the trial", 0,
                          NULL);
-    slide(p, sv, n, visit_quietest, &a);
-    if (!isfinite(a.best_var))
-        return c3d__fail(err, C3D_ERR_BAD_DATA, "no unloaded baseline window (non-finite plate values)",
-                         0, NULL);
     out->has = true;
     out->first = a.best;
     out->last = a.best + n - 1u;

@@ -803,6 +803,14 @@ static void rest_load(int plate, uint64_t s, load *l)
     l->F[2] = rest_noise(s) * (frame < 7 ? 2.0 : 0.2);
 }
 
+/* As rest_load with a light, changing load in the rests (+-20 N per frame). */
+static void shaky_load(int plate, uint64_t s, load *l)
+{
+    rest_load(plate, s, l);
+    uint64_t frame = s / 4;
+    if (frame < 7 || frame >= 20) l->F[2] = 20.0 * (double)(frame % 2) + 5.0;
+}
+
 static void test_zero_options(test_ctx *t)
 {
     synth_plate p[1];
@@ -894,6 +902,35 @@ static void test_zero_options(test_ctx *t)
     synth_default(&w[0], 2, 0);
     synth_file sw = {w, 1, 30, 4, walk_load, {0, 0}, "mm", 0, 0, 0, 0};
     f = build(t, &sw);
+    REQUIRE(f != NULL);
+    CHECK_EQ_INT(c3d_plate_baseline(f, 0, &o, &z, NULL), C3D_ERR_NOT_FOUND);
+    c3d_close(f);
+
+    /* an offset against the load (lab -71 N while the load is up): the
+     * windows across the load's onset average near 0 N but are not
+     * steady; the rests are found all the same */
+    p[0].bias[2] = 71;
+    s.frames = 30;
+    f = build(t, &s);
+    REQUIRE(f != NULL);
+    REQUIRE(c3d_plate_baseline(f, 0, &o, &z, NULL) == C3D_OK);
+    CHECK_MSG(z.frames[0] >= 20 && z.frames[1] <= 29, "auto window %llu-%llu",
+              (unsigned long long)z.frames[0], (unsigned long long)z.frames[1]);
+    CHECK_NEAR(z.normal_force, -71.0, 0.25);
+    REQUIRE(c3d_plate_forces(f, 0, &o, 0, 120, out, NULL) == C3D_OK);
+    for (uint64_t i = 0; i < 120; i += 7) {
+        rest_load(0, i, &l);
+        expected(&p[0], &l, 1.0, &e);
+        CHECK_VEC(out[i].force, e.force, 0.25, "auto-baselined force (offset against the load)", 2, i);
+    }
+    c3d_close(f);
+    p[0].bias[2] = -71;
+
+    /* rests that are not steady (+-20 N): no unloaded window either */
+    synth_plate q[1];
+    synth_default(&q[0], 2, 0);
+    synth_file sq = {q, 1, 30, 4, shaky_load, {0, 0}, "mm", 0, 0, 0, 0};
+    f = build(t, &sq);
     REQUIRE(f != NULL);
     CHECK_EQ_INT(c3d_plate_baseline(f, 0, &o, &z, NULL), C3D_ERR_NOT_FOUND);
     c3d_close(f);
