@@ -42,6 +42,7 @@ _c3dtool_values()
         --format) echo "trc mot sto csv json mat" ;;
         --time) echo "capture trial" ;;
         --from) echo "path memory io" ;;
+        --zero) echo "auto" ;;
         --write) echo "intel-int intel-float dec-int dec-float mips-int mips-float" ;;
         *) return 1 ;;
     esac
