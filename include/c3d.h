@@ -60,6 +60,7 @@ typedef enum c3d_status {
     C3D_ERR_ENCODE,          /* a value cannot be stored in the chosen encoding */
     C3D_ERR_UNSUPPORTED,     /* a documented feature this version cannot do  */
     C3D_ERR_INEXACT,         /* the change would lose information; not done  */
+    C3D_ERR_LINKED,          /* the save target has other hard links         */
     C3D_STATUS_COUNT
 } c3d_status;
 
@@ -564,7 +565,16 @@ typedef struct c3d_save_options {
      * coordinates or residuals is refused with C3D_ERR_ENCODE. */
     double point_scale;
     const c3d_fs_ops *fs;      /* c3d_save_path only; NULL: the system's    */
+    unsigned flags;            /* c3d_save_path only: C3D_SAVE_* bits        */
 } c3d_save_options;
+
+/* Replace a target that has other hard links by a new file (the other
+ * names keep the old contents); without it such a save is C3D_ERR_LINKED. */
+#define C3D_SAVE_BREAK_LINKS 1u
+/* c3d_replace_begin: a temporary named from the start (signals held back
+ * meanwhile), for a library that opens the file by name several times and
+ * cannot work through an unnamed file's /proc link (HDF5). */
+#define C3D_REPLACE_NAMED 2u
 
 /* Sequential writer for c3d_save_io: returns bytes written or < 0. */
 typedef struct c3d_writer {
@@ -574,9 +584,34 @@ typedef struct c3d_writer {
 
 /* Atomic: writes a temporary file in the target's folder, flushes and
  * fsyncs it, then renames it over the target.  On any failure the target is
- * untouched and the temporary file removed. */
+ * untouched and the temporary file removed.  What is replaced is the file
+ * the path names once every symlink is followed (the link stays a link),
+ * keeping its permissions and, where permitted, its owner.  A target that
+ * exists and is no regular file (a device, FIFO or socket, or a descriptor
+ * path such as /dev/stdout) is written straight to, never renamed over.  A
+ * target with other hard links is refused (C3D_ERR_LINKED) unless
+ * options->flags has C3D_SAVE_BREAK_LINKS.  On Linux the temporary file is
+ * unnamed (O_TMPFILE) until the rename, so that nothing is left behind even
+ * by SIGKILL; where it must be named from the start, SIGINT, SIGTERM and
+ * SIGHUP are held back (in the calling thread) until it is renamed or
+ * removed.  A temporary's name is the target's cut to fit NAME_MAX plus
+ * ".tmp-XXXXXX". */
 c3d_status c3d_save_path(const c3d_file *file, const char *path,
                          const c3d_save_options *options, c3d_error *err);
+
+/* The same replacement for a caller's own output (c3dtool's exports): write
+ * the new contents to c3d_replace_fd (or open c3d_replace_write_path, a
+ * path for libraries that insist on opening a name themselves; it stays
+ * valid until commit or abort), then c3d_replace_commit (fsync, rename,
+ * folder sync) or c3d_replace_abort (the target untouched, nothing left).
+ * Both free the replacement and close the descriptor.  flags: C3D_SAVE_*. */
+typedef struct c3d_replacement c3d_replacement;
+c3d_status c3d_replace_begin(const char *path, unsigned flags, c3d_replacement **out,
+                             c3d_error *err);
+int c3d_replace_fd(const c3d_replacement *replacement);
+const char *c3d_replace_write_path(const c3d_replacement *replacement);
+c3d_status c3d_replace_commit(c3d_replacement *replacement, c3d_error *err);
+void c3d_replace_abort(c3d_replacement *replacement);
 /* *out is allocated with the file's allocator; release with c3d_free. */
 c3d_status c3d_save_memory(const c3d_file *file, const c3d_save_options *options,
                            void **out, size_t *size, c3d_error *err);

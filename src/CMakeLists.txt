@@ -2,7 +2,7 @@
 set(C3D_SOURCES
   status.c alloc.c pool.c numfmt.c source.c header.c params.c
   model.c data.c events.c diag.c file.c
-  params_edit.c edit.c create.c write.c save.c
+  params_edit.c edit.c create.c write.c save.c replace.c
   analog.c audit.c forces.c rotation.c kinds.c
   decode.c threads.c stream.c)
 

@@ -270,6 +270,14 @@ typedef struct c3d_outbuf {
 } c3d_outbuf;
 
 /* The whole file as bytes in out (allocated with the handle's allocator). */
+/* replace.c: the safe replacement of a file, under c3d_save_path and the
+ * public c3d_replace_* calls; fs NULL or members NULL: the system's calls. */
+c3d_status c3d__replace_begin(const c3d_alloc *al, const c3d_fs_ops *fs, const char *path,
+                              unsigned flags, c3d_replacement **out, c3d_error *err);
+int c3d__replace_fd(const c3d_replacement *r);
+const c3d_fs_ops *c3d__replace_fs(const c3d_replacement *r);
+c3d_status c3d__replace_commit(c3d_replacement *r, c3d_error *err);
+void c3d__replace_abort(c3d_replacement *r);
 c3d_status c3d__serialize(const c3d_file *f, const c3d_save_options *o, c3d_outbuf *out, c3d_error *err);
 
 /* ---- analog grid (audit.c) ---------------------------------------------- */

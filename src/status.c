@@ -24,6 +24,7 @@ static const char *const status_messages[C3D_STATUS_COUNT] = {
     [C3D_ERR_ENCODE] = "a value cannot be stored in the chosen encoding",
     [C3D_ERR_UNSUPPORTED] = "not supported",
     [C3D_ERR_INEXACT] = "the change would lose information and was not made",
+    [C3D_ERR_LINKED] = "the target has other hard links; replacing it would split them",
 };
 
 const char *c3d_strerror(c3d_status code) {

@@ -46,7 +46,7 @@ audit_name = _libc3d.audit_name
 # blocks were reused.
 Pool = _libc3d.Pool
 
-# Status codes (c3d_status): OK, ERR_INVALID_ARG, ERR_IO, ... ERR_INEXACT
+# Status codes (c3d_status): OK, ERR_INVALID_ARG, ERR_IO, ... ERR_LINKED
 for _name in dir(_libc3d):
     if _name == "OK" or _name.startswith("ERR_"):
         globals()[_name] = getattr(_libc3d, _name)

@@ -26,7 +26,7 @@ static const char *const status_names[] = {
     "OK", "INVALID_ARG", "IO", "NOMEM", "TOO_LARGE", "TRUNCATED", "NOT_C3D",
     "BAD_PROCESSOR", "BAD_HEADER", "BAD_PARAMETERS", "BAD_DATA", "NOT_FOUND",
     "TYPE", "RANGE", "NO_DATA", "EXISTS", "MANAGED", "ENCODE", "UNSUPPORTED",
-    "INEXACT",
+    "INEXACT", "LINKED",
 };
 _Static_assert(sizeof status_names / sizeof status_names[0] == C3D_STATUS_COUNT,
                "status_names must follow c3d_status");

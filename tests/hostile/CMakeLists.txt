@@ -18,3 +18,15 @@ foreach(t test_mutate test_oom test_io test_bounds test_strict)
     set_tests_properties(${t} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS hostile)
   endif()
 endforeach()
+
+# Saves onto symlinks, special files, hard links, long names, and saves
+# interrupted by signals (c3d_save_path, c3d_replace_*).
+add_executable(test_save_target test_save_target.c ${PROJECT_SOURCE_DIR}/tests/test_write_common.c)
+target_compile_options(test_save_target PRIVATE ${C3D_WARNINGS})
+target_compile_definitions(test_save_target PRIVATE _POSIX_C_SOURCE=200809L
+  C3D_SAMPLES_DIR="${C3D_SAMPLES_DIR}")
+target_include_directories(test_save_target PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(test_save_target PRIVATE c3d_static c3dgen m)
+add_test(NAME test_save_target COMMAND test_save_target)
+set_tests_properties(test_save_target PROPERTIES TIMEOUT 120 LABELS hostile)
+
