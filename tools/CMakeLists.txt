@@ -7,7 +7,7 @@ add_executable(c3dtool
   cmd_scale.c cmd_audit.c cmd_diff.c
   cmd_synth.c cmd_bench.c cli_jobs.c progress.c cmd_plot.c svg.c
   cmd_export.c export_text.c export_trc.c export_mot.c export_csv.c
-  export_json.c export_mat.c cmd_rotations.c cli_output.c)
+  export_json.c export_mat.c cmd_rotations.c cli_output.c cli_edit.c)
 find_package(Threads REQUIRED)
 target_link_libraries(c3dtool PRIVATE c3d_static m Threads::Threads)
 target_compile_options(c3dtool PRIVATE ${C3D_WARNINGS})

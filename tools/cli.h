@@ -127,6 +127,34 @@ int cli_strcaseeq(const char *a, const char *b);
  * path and returns CLI_FAIL. */
 int cli_save(const c3d_file *file, const char *path,
              const c3d_save_options *options);
+/* The error line of a failed save or replacement of path (a target with
+ * other hard links names --break-links); returns CLI_FAIL. */
+int cli_save_error(const char *path, c3d_status st, const c3d_error *err);
+
+/* ---- the writing commands' policy (cli_edit.c) ------------------------- */
+
+/* --break-links and --no-wait, for the option tables of the commands that
+ * write files (CLI_EDIT_OPTIONS) or only replace outputs (CLI_OUT_OPTIONS). */
+#define CLI_OUT_OPTIONS { "--break-links", 0 }
+#define CLI_EDIT_OPTIONS { "--break-links", 0 }, { "--no-wait", 0 }
+/* c3d_save_options.flags for the options given (C3D_SAVE_BREAK_LINKS). */
+unsigned cli_save_flags(const cli_parsed *args);
+/* cli_save with options (NULL: the file's own encoding) and the flags of
+ * the options given. */
+int cli_save_for(const cli_parsed *args, const c3d_file *file,
+                 const char *path, const c3d_save_options *options);
+
+/* An in-place edit (out NULL, or the same file as in) holds an advisory
+ * lock (flock) on the file from before it is read until after it is
+ * replaced, so that two editors never lose each other's change: the second
+ * waits, or fails at once with --no-wait.  For another OUT nothing is
+ * locked.  CLI_OK, or CLI_FAIL after the error line. */
+typedef struct cli_edit_lock {
+    int fd;
+} cli_edit_lock;
+int cli_lock_edit(cli_edit_lock *lock, const cli_parsed *args, const char *in,
+                  const char *out);
+void cli_unlock_edit(cli_edit_lock *lock);
 
 /* "cannot WHAT: <c3d_strerror(st)>" error line for an edit the library
  * refused; returns CLI_FAIL. */
@@ -164,14 +192,17 @@ void cli_selection_free(cli_selection *sel);
 
 /* An output written atomically: a temporary file beside `path`, renamed
  * over it by cli_output_commit; cli_output_abort (or a failed
- * commit) removes the temporary file and leaves `path` untouched. */
+ * commit) removes the temporary file and leaves `path` untouched.  The
+ * rules of c3d_save_path apply (symlinks followed, special files written
+ * straight to, hard links refused without C3D_SAVE_BREAK_LINKS in flags);
+ * "-" is standard output. */
 typedef struct cli_output {
     FILE *fp;
     const char *path;
-    char *tmp_path;
+    c3d_replacement *replacement;
 } cli_output;
 /* CLI_OK, or CLI_FAIL after printing the error line for path. */
-int cli_output_open(cli_output *o, const char *path);
+int cli_output_open(cli_output *o, const char *path, unsigned flags);
 /* Flushes, fsyncs, closes and renames; CLI_OK or CLI_FAIL (error line). */
 int cli_output_commit(cli_output *o);
 void cli_output_abort(cli_output *o);

@@ -435,6 +435,22 @@ int cli_status_error(const char *path, uint64_t offset, const char *prefix,
     return cli_file_error(path, offset, "%s%s", prefix, message);
 }
 
+int cli_save_error(const char *path, c3d_status st, const c3d_error *err)
+{
+    if (st == C3D_ERR_LINKED)
+        return cli_file_error(path, 0, "cannot write: %s (--break-links "
+                              "replaces it, the other names keep the old "
+                              "contents)", c3d_strerror(st));
+    return cli_status_error(path, err->offset, "cannot write: ", st, err);
+}
+
+static int64_t write_stdout(void *ctx, const void *buf, size_t n)
+{
+    (void)ctx;
+    n = fwrite(buf, 1, n, stdout);
+    return n > 0 ? (int64_t)n : -1;
+}
+
 int cli_save(const c3d_file *file, const char *path,
              const c3d_save_options *options)
 {
@@ -442,10 +458,17 @@ int cli_save(const c3d_file *file, const char *path,
     c3d_status st;
 
     memset(&err, 0, sizeof err);
-    st = c3d_save_path(file, path, options, &err);
+    if (strcmp(path, "-") == 0) { /* standard output, written straight */
+        c3d_writer w;
+        w.write = write_stdout;
+        w.ctx = NULL;
+        st = c3d_save_io(file, &w, options, &err);
+    } else {
+        st = c3d_save_path(file, path, options, &err);
+    }
     if (st == C3D_OK)
         return CLI_OK;
-    return cli_status_error(path, err.offset, "cannot write: ", st, &err);
+    return cli_save_error(path, st, &err);
 }
 
 int cli_edit_error(const char *path, uint64_t offset, c3d_status st,

@@ -1,65 +1,42 @@
-/* c3dtool's text outputs (exports, plots) written atomically: a temporary
- * file beside the target, flushed, synced and renamed over it. */
-#define _POSIX_C_SOURCE 200809L /* fdopen, fileno, fchmod, fsync */
+/* c3dtool's text outputs (exports, plots) written through the library's
+ * safe replacement (c3d_replace_*): a temporary file beside the target,
+ * flushed, synced and renamed over it; a special file (device, FIFO,
+ * /dev/stdout) written straight to; "-" is standard output. */
+#define _POSIX_C_SOURCE 200809L /* fdopen, dup */
 #include "cli.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
-/* A new file beside path: path.tmp-PID-N, created exclusively with mode
- * 0666 so that the umask applies as to any new file. */
-static int open_temp(char *tmp, size_t size, const char *path)
+int cli_output_open(cli_output *o, const char *path, unsigned flags)
 {
-    unsigned attempt;
-    for (attempt = 0; attempt < 100; attempt++) {
-        int fd;
-        snprintf(tmp, size, "%s.tmp-%ld-%u", path, (long)getpid(), attempt);
-        fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
-        if (fd >= 0 || errno != EEXIST)
-            return fd;
-    }
-    return -1;
-}
-
-/* A replaced file keeps its permissions. */
-static void keep_mode(int fd, const char *path)
-{
-    struct stat sb;
-    if (stat(path, &sb) == 0 && S_ISREG(sb.st_mode))
-        (void)fchmod(fd, sb.st_mode & 07777);
-}
-
-int cli_output_open(cli_output *o, const char *path)
-{
-    size_t size = strlen(path) + 64u;
-    int fd, e;
+    c3d_error err;
+    c3d_status st;
+    int fd;
 
     o->fp = NULL;
     o->path = path;
-    o->tmp_path = malloc(size);
-    if (o->tmp_path == NULL)
-        return cli_file_error(path, 0, "out of memory");
-    fd = open_temp(o->tmp_path, size, path);
-    if (fd < 0) {
-        e = errno;
-        free(o->tmp_path);
-        o->tmp_path = NULL;
-        return cli_file_error(path, 0,
-                              "cannot create a temporary file beside the target: %s",
-                              strerror(e));
+    o->replacement = NULL;
+    if (strcmp(path, "-") == 0) {
+        o->fp = stdout;
+        return CLI_OK;
     }
-    keep_mode(fd, path);
-    o->fp = fdopen(fd, "w");
+    memset(&err, 0, sizeof err);
+    st = c3d_replace_begin(path, flags, &o->replacement, &err);
+    if (st != C3D_OK)
+        return cli_save_error(path, st, &err);
+    /* the stream gets its own descriptor: the replacement's stays open
+     * for the fsync and the rename */
+    fd = dup(c3d_replace_fd(o->replacement));
+    o->fp = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (o->fp == NULL) {
-        e = errno;
-        close(fd);
-        unlink(o->tmp_path);
-        free(o->tmp_path);
-        o->tmp_path = NULL;
+        int e = errno;
+        if (fd >= 0)
+            close(fd);
+        c3d_replace_abort(o->replacement);
+        o->replacement = NULL;
         return cli_file_error(path, 0, "cannot write: %s", strerror(e));
     }
     return CLI_OK;
@@ -67,43 +44,38 @@ int cli_output_open(cli_output *o, const char *path)
 
 void cli_output_abort(cli_output *o)
 {
-    if (o->fp != NULL)
+    if (o->fp != NULL && o->fp != stdout)
         fclose(o->fp);
-    if (o->tmp_path != NULL) {
-        unlink(o->tmp_path);
-        free(o->tmp_path);
-    }
+    c3d_replace_abort(o->replacement);
     o->fp = NULL;
-    o->tmp_path = NULL;
+    o->replacement = NULL;
 }
 
 int cli_output_commit(cli_output *o)
 {
-    const char *what = NULL;
+    c3d_error err;
+    c3d_status st;
     int e = 0;
 
-    if (fflush(o->fp) != 0 || ferror(o->fp)) {
-        what = "writing the temporary file failed";
-        e = errno;
-    } else if (fsync(fileno(o->fp)) != 0) {
-        what = "flushing the temporary file failed";
-        e = errno;
+    if (fflush(o->fp) != 0 || ferror(o->fp))
+        e = errno ? errno : EIO;
+    if (o->fp == stdout) {
+        o->fp = NULL;
+        return e ? cli_file_error(o->path, 0, "cannot write: %s", strerror(e))
+                 : CLI_OK;
     }
-    if (fclose(o->fp) != 0 && what == NULL) {
-        what = "closing the temporary file failed";
-        e = errno;
-    }
+    if (fclose(o->fp) != 0 && e == 0)
+        e = errno ? errno : EIO;
     o->fp = NULL;
-    if (what == NULL && rename(o->tmp_path, o->path) != 0) {
-        what = "renaming the temporary file over the target failed";
-        e = errno;
-    }
-    if (what != NULL) {
+    if (e != 0) {
         cli_output_abort(o);
-        return cli_file_error(o->path, 0, "cannot write: %s: %s", what,
-                              e ? strerror(e) : "unknown error");
+        return cli_file_error(o->path, 0, "cannot write: writing the "
+                              "temporary file failed: %s", strerror(e));
     }
-    free(o->tmp_path);
-    o->tmp_path = NULL;
+    memset(&err, 0, sizeof err);
+    st = c3d_replace_commit(o->replacement, &err);
+    o->replacement = NULL;
+    if (st != C3D_OK)
+        return cli_save_error(o->path, st, &err);
     return CLI_OK;
 }

@@ -9,6 +9,7 @@ static const char convert_help[] =
     "Usage: c3dtool convert IN OUT [--processor intel|dec|mips]\n"
     "                              [--storage int|float] [--scale S]\n"
     "                              [--accept-loss] [--quiet]\n"
+    "                              [--break-links] [--no-wait]\n"
     "\n"
     "Write IN to OUT through the library's atomic save.  Without an option\n"
     "the file's own encoding is kept, and an unedited file is copied byte\n"
@@ -27,6 +28,10 @@ static const char convert_help[] =
     "                 on stderr each changed channel's largest error.\n"
     "  --quiet        no progress bar (one is shown on stderr while an IN of\n"
     "                 16 MiB or more is read, when stderr is a terminal).\n"
+    "  --break-links  replace OUT even when it has other hard links (they\n"
+    "                 keep the old contents); without it that is an error.\n"
+    "  --no-wait      an edit in place (OUT is IN) holds a lock on the file\n"
+    "                 and waits for another one's; fail at once instead.\n"
     "Integer storage re-expresses such analog samples as counts with a new\n"
     "OFFSET/SCALE per channel (no clipping, the least resolution lost); when\n"
     "a physical value would change, convert fails unless --accept-loss.\n"
@@ -36,7 +41,7 @@ static const char convert_help[] =
 
 static const cli_option convert_options[] = {
     { "--processor", 1 }, { "--storage", 1 }, { "--scale", 1 },
-    { "--accept-loss", 0 }, { "--quiet", 0 }
+    { "--accept-loss", 0 }, { "--quiet", 0 }, CLI_EDIT_OPTIONS
 };
 
 /* Integer storage: analog samples that are not integer counts go through
@@ -127,6 +132,7 @@ static int run_convert(const cli_parsed *args, FILE *out)
     c3d_file *file;
     c3d_info info;
     c3d_int_analog *lossy = NULL;
+    cli_edit_lock lock;
     int rc, integer;
 
     (void)out;
@@ -157,20 +163,25 @@ static int run_convert(const cli_parsed *args, FILE *out)
          !(options.point_scale > 0.0)))
         return cli_usage_error("--scale wants a positive number, not '%s'",
                                scale);
-    if (progress_open(in, 0, "convert", cli_value(args, "--quiet") != NULL,
-                      (uint64_t)16 << 20, &file) != CLI_OK)
+    if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
         return CLI_FAIL;
+    if (progress_open(in, 0, "convert", cli_value(args, "--quiet") != NULL,
+                      (uint64_t)16 << 20, &file) != CLI_OK) {
+        cli_unlock_edit(&lock);
+        return CLI_FAIL;
+    }
     rc = CLI_OK;
     if (c3d_get_info(file, &info) == C3D_OK &&
         (options.storage ? options.storage : info.storage) == C3D_STORAGE_INT)
         rc = int_analog(file, in, path,
                         cli_value(args, "--accept-loss") != NULL, &lossy);
     if (rc == CLI_OK)
-        rc = cli_save(file, path, &options);
+        rc = cli_save_for(args, file, path, &options);
     if (rc == CLI_OK)
         loss_notes(file, lossy);
     free(lossy);
     c3d_close(file);
+    cli_unlock_edit(&lock);
     return rc;
 }
 

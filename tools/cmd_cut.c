@@ -4,7 +4,7 @@
 #include <inttypes.h>
 
 static const char cut_help[] =
-    "Usage: c3dtool cut IN OUT --frames A:B\n"
+    "Usage: c3dtool cut IN OUT --frames A:B [--break-links] [--no-wait]\n"
     "\n"
     "Write to OUT the frames A to B (inclusive) of IN, in IN's own frame\n"
     "numbering; OUT numbers them A to B as well (its first frame is A).\n"
@@ -14,9 +14,13 @@ static const char cut_help[] =
     "\n"
     "  --frames A:B   required; A: and :B leave one end open (the file's\n"
     "                 first or last frame), A alone is A:A.  Frames the\n"
-    "                 file does not hold are an error.\n";
+    "                 file does not hold are an error.\n"
+    "  --break-links  replace OUT even when it has other hard links (they\n"
+    "                 keep the old contents); without it that is an error.\n"
+    "  --no-wait      an edit in place (OUT is IN) holds a lock on the file\n"
+    "                 and waits for another one's; fail at once instead.\n";
 
-static const cli_option cut_options[] = { { "--frames", 1 } };
+static const cli_option cut_options[] = { { "--frames", 1 }, CLI_EDIT_OPTIONS };
 
 static int run_cut(const cli_parsed *args, FILE *out)
 {
@@ -26,6 +30,7 @@ static int run_cut(const cli_parsed *args, FILE *out)
     c3d_file *file;
     c3d_info info;
     c3d_status st;
+    cli_edit_lock lock;
     int rc;
 
     (void)out;
@@ -34,8 +39,12 @@ static int run_cut(const cli_parsed *args, FILE *out)
     if (cli_parse_frames(frames, &lo, &hi) != 0)
         return cli_usage_error("--frames wants A:B with A <= B, not '%s'",
                                frames);
-    if (cli_open_info(in, 0, &file, &info) != CLI_OK)
+    if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
         return CLI_FAIL;
+    if (cli_open_info(in, 0, &file, &info) != CLI_OK) {
+        cli_unlock_edit(&lock);
+        return CLI_FAIL;
+    }
     if (lo == 0)
         lo = info.first_frame;
     if (hi == UINT64_MAX)
@@ -47,6 +56,7 @@ static int run_cut(const cli_parsed *args, FILE *out)
                             "frames %" PRIu32 ":%" PRIu32 ")",
                             frames, info.first_frame, info.last_frame);
         c3d_close(file);
+        cli_unlock_edit(&lock);
         return rc;
     }
     st = c3d_cut_frames(file, (uint32_t)(lo - info.first_frame),
@@ -55,8 +65,9 @@ static int run_cut(const cli_parsed *args, FILE *out)
         rc = cli_edit_error(in, cli_param_offset(file, "POINT:FRAMES"), st,
                             "cut the frames");
     else
-        rc = cli_save(file, path, NULL);
+        rc = cli_save_for(args, file, path, NULL);
     c3d_close(file);
+    cli_unlock_edit(&lock);
     return rc;
 }
 

@@ -10,6 +10,7 @@ static const char events_help[] =
     "Usage: c3dtool events FILE... [--jobs N] [--quiet]\n"
     "       c3dtool events FILE [--add LABEL@TIME[:CONTEXT]]...\n"
     "                           [--remove LABEL]... -o OUT\n"
+    "                           [--break-links] [--no-wait]\n"
     "\n"
     "Without --add or --remove, write the events as CSV on stdout:\n"
     "  source,label,context,time,frame,description\n"
@@ -35,10 +36,17 @@ static const char events_help[] =
     "                             General; empty if not given).  LABEL ends\n"
     "                             at the last '@'.\n"
     "  -o OUT                     the file to write (required).\n"
+    "  --break-links              replace OUT even when it has other hard\n"
+    "                             links (they keep the old contents);\n"
+    "                             without it that is an error.\n"
+    "  --no-wait                  an edit in place (OUT is FILE) holds a\n"
+    "                             lock on the file and waits for another\n"
+    "                             one's; fail at once instead.\n"
     "Editing takes one FILE.\n";
 
 static const cli_option events_options[] = {
-    { "--add", 1 }, { "--remove", 1 }, { "-o", 1 }, { "--jobs", 1 }, { "--quiet", 0 }
+    { "--add", 1 }, { "--remove", 1 }, { "-o", 1 }, { "--jobs", 1 }, { "--quiet", 0 },
+    CLI_EDIT_OPTIONS
 };
 
 /* "LABEL@TIME[:CONTEXT]" split in place into a copy; 0 on success. */
@@ -92,6 +100,7 @@ static int edit_events(const cli_parsed *args)
     event_spec *specs;
     c3d_file *file = NULL;
     c3d_status st;
+    cli_edit_lock lock = { -1 };
     int rc = CLI_OK;
 
     if (target == NULL || target[0] == '\0')
@@ -108,6 +117,8 @@ static int edit_events(const cli_parsed *args)
     for (k = 0; k < nremove && rc == CLI_OK; k++)
         if (cli_value_at(args, "--remove", k)[0] == '\0')
             rc = cli_usage_error("--remove wants a label");
+    if (rc == CLI_OK)
+        rc = cli_lock_edit(&lock, args, path, target);
     if (rc == CLI_OK)
         rc = cli_open(path, 0, &file);
     /* Every --remove label must name an event of the file as read. */
@@ -153,8 +164,9 @@ static int edit_events(const cli_parsed *args)
         }
     }
     if (rc == CLI_OK)
-        rc = cli_save(file, target, NULL);
+        rc = cli_save_for(args, file, target, NULL);
     c3d_close(file);
+    cli_unlock_edit(&lock);
     for (k = 0; k < nadd; k++)
         free(specs[k].text);
     free(specs);

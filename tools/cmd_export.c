@@ -14,11 +14,13 @@ static const char export_help[] =
     "                      [--rotate NAME|AXES] [--units mm|m|...]\n"
     "                      [--analog | --forces] [--rate analog|point] [--all-points]\n"
     "                      [--plates N1,N2,...] [--threshold NEWTONS]\n"
-    "                      [--mat-version 5|7.3]\n"
+    "                      [--mat-version 5|7.3] [--break-links]\n"
     "\n"
     "Write IN's data to OUT in the format of OUT's extension (or --format).\n"
     "OUT is written through a temporary file renamed over it: on any error\n"
-    "it is left as it was.  Nothing is printed on success.\n"
+    "it is left as it was.  Nothing is printed on success.  OUT '-' is\n"
+    "standard output (not for mat); a device or FIFO is written straight\n"
+    "to; an OUT with other hard links is refused unless --break-links.\n"
     "  trc       OpenSim marker file (PathFileType 4) of the selected points;\n"
     "            Frame# is the file's own frame number, Time = (frame -\n"
     "            first_frame) / point_rate; missing markers are empty cells.\n"
@@ -69,7 +71,7 @@ static const cli_option export_options[] = {
     { "--format", 1 }, { "--frames", 1 }, { "--points", 1 }, { "--channels", 1 },
     { "--rotate", 1 }, { "--units", 1 }, { "--analog", 0 }, { "--forces", 0 },
     { "--rate", 1 }, { "--mat-version", 1 }, { "--all-points", 0 },
-    { "--plates", 1 }, { "--threshold", 1 }
+    { "--plates", 1 }, { "--threshold", 1 }, CLI_OUT_OPTIONS
 };
 
 typedef struct format_name {
@@ -380,6 +382,7 @@ static int run_export(const cli_parsed *args, FILE *out)
     rc = parse_options(args, &req);
     if (rc != CLI_OK)
         return rc;
+    req.save_flags = cli_save_flags(args);
     if (frames != NULL && cli_parse_frames(frames, &lo, &hi) != 0)
         return cli_usage_error("--frames wants A:B with A <= B, not '%s'", frames);
     if (units != NULL && export_unit_metres(units, &(double){ 0.0 }) == 0)

@@ -12,6 +12,7 @@
 static const char plot_help[] =
     "Usage: c3dtool plot FILE -o OUT.svg [--analog C1,C2,...]... [--forces]\n"
     "                    [--points L1,L2,...]... [--frames A:B] [--quiet]\n"
+    "                    [--break-links]\n"
     "\n"
     "Draw time series of FILE as an SVG image in OUT (written beside it and\n"
     "renamed over it; no other program is used).  Panels are stacked\n"
@@ -39,11 +40,14 @@ static const char plot_help[] =
     "  --frames A:B        frames A to B inclusive, in the file's numbering\n"
     "                      (A: and :B leave one end open).\n"
     "  --quiet             no progress bar (one is shown on stderr while a\n"
-    "                      large file is read, when stderr is a terminal).\n";
+    "                      large file is read, when stderr is a terminal).\n"
+    "  --break-links       replace OUT even when it has other hard links\n"
+    "                      (they keep the old contents).  OUT '-' is\n"
+    "                      standard output.\n";
 
 static const cli_option plot_options[] = {
     { "-o", 1 }, { "--analog", 1 }, { "--forces", 0 }, { "--points", 1 },
-    { "--frames", 1 }, { "--quiet", 0 }
+    { "--frames", 1 }, { "--quiet", 0 }, CLI_OUT_OPTIONS
 };
 
 /* ---- geometry (pixels) ---------------------------------------------------- */
@@ -769,10 +773,10 @@ static int build(plot *p, const plot_request *rq)
     return rc;
 }
 
-static int write_output(const plot *p, const char *out_path)
+static int write_output(const plot *p, const char *out_path, unsigned flags)
 {
     cli_output o;
-    if (cli_output_open(&o, out_path) != CLI_OK)
+    if (cli_output_open(&o, out_path, flags) != CLI_OK)
         return CLI_FAIL;
     write_svg(o.fp, p);
     return cli_output_commit(&o);
@@ -830,7 +834,7 @@ static int run_plot(const cli_parsed *args, FILE *out)
     }
     if (rc == CLI_OK) {
         layout(&p);
-        rc = write_output(&p, out_path);
+        rc = write_output(&p, out_path, cli_save_flags(args));
     }
     plot_free(&p);
     cli_selection_free(&rq.channels);

@@ -5,14 +5,21 @@
 #include <string.h>
 
 static const char rename_help[] =
-    "Usage: c3dtool rename IN OUT OLD=NEW...\n"
+    "Usage: c3dtool rename IN OUT OLD=NEW... [--break-links] [--no-wait]\n"
     "\n"
     "Write IN to OUT with points and analog channels renamed.  OLD is a\n"
     "label, matched without regard to case; a label that names both a\n"
     "point and a channel renames both.  The renames are applied in order\n"
     "(A=TMP B=A TMP=B swaps two labels).  An OLD that names no point and\n"
     "no channel, or a NEW that another point (channel) already has, is an\n"
-    "error and nothing is written.  Data are not changed.\n";
+    "error and nothing is written.  Data are not changed.\n"
+    "\n"
+    "  --break-links  replace OUT even when it has other hard links (they\n"
+    "                 keep the old contents); without it that is an error.\n"
+    "  --no-wait      an edit in place (OUT is IN) holds a lock on the file\n"
+    "                 and waits for another one's; fail at once instead.\n";
+
+static const cli_option rename_options[] = { CLI_EDIT_OPTIONS };
 
 static int rename_one(c3d_file *file, const char *path, const char *pair)
 {
@@ -63,6 +70,7 @@ static int run_rename(const cli_parsed *args, FILE *out)
 {
     const char *in = args->positional[0], *path = args->positional[1];
     c3d_file *file;
+    cli_edit_lock lock;
     size_t i;
     int rc = CLI_OK;
 
@@ -72,17 +80,24 @@ static int run_rename(const cli_parsed *args, FILE *out)
         if (eq == NULL || eq == a || eq[1] == '\0')
             return cli_usage_error("'%s' is not of the form OLD=NEW", a);
     }
-    if (cli_open(in, 0, &file) != CLI_OK)
+    if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
         return CLI_FAIL;
+    if (cli_open(in, 0, &file) != CLI_OK) {
+        cli_unlock_edit(&lock);
+        return CLI_FAIL;
+    }
     for (i = 2; i < args->npositional && rc == CLI_OK; i++)
         rc = rename_one(file, in, args->positional[i]);
     if (rc == CLI_OK)
-        rc = cli_save(file, path, NULL);
+        rc = cli_save_for(args, file, path, NULL);
     c3d_close(file);
+    cli_unlock_edit(&lock);
     return rc;
 }
 
 const cli_command cmd_rename = {
     "rename", "rename points and analog channels (OLD=NEW)",
-    rename_help, NULL, 0, 3, CLI_UNLIMITED, run_rename
+    rename_help, rename_options,
+    sizeof rename_options / sizeof rename_options[0], 3, CLI_UNLIMITED,
+    run_rename
 };

@@ -11,6 +11,7 @@
 static const char scale_help[] =
     "Usage: c3dtool scale IN OUT --keep-physical|--rescale\n"
     "                     [--gen-scale X] [--channel N [--scale X] [--offset X]]...\n"
+    "                     [--break-links] [--no-wait]\n"
     "\n"
     "Change the analog scale factors of IN and write the result to OUT (the\n"
     "library's atomic save, in IN's own encoding).  Exactly one mode:\n"
@@ -27,6 +28,10 @@ static const char scale_help[] =
     "                   several --channel groups to change several channels.\n"
     "  --scale X        new ANALOG:SCALE of that channel (X != 0).\n"
     "  --offset X       new ANALOG:OFFSET of that channel (an integer).\n"
+    "  --break-links    replace OUT even when it has other hard links (they\n"
+    "                   keep the old contents); without it that is an error.\n"
+    "  --no-wait        an edit in place (OUT is IN) holds a lock on the file\n"
+    "                   and waits for another one's; fail at once instead.\n"
     "GEN_SCALE changes first, then the channels in command-line order.\n"
     "With --keep-physical one line per change on stderr says how many\n"
     "channels (GEN_SCALE) or samples (SCALE, OFFSET) could not stay\n"
@@ -35,7 +40,7 @@ static const char scale_help[] =
 
 static const cli_option scale_options[] = {
     { "--keep-physical", 0 }, { "--rescale", 0 }, { "--gen-scale", 1 },
-    { "--channel", 1 }, { "--scale", 1 }, { "--offset", 1 }
+    { "--channel", 1 }, { "--scale", 1 }, { "--offset", 1 }, CLI_EDIT_OPTIONS
 };
 
 enum edit_kind { EDIT_GEN_SCALE, EDIT_SCALE, EDIT_OFFSET };
@@ -227,6 +232,7 @@ static int run_scale(const cli_parsed *args, FILE *out)
     size_t n = 0, i;
     c3d_scale_mode mode;
     c3d_file *file;
+    cli_edit_lock lock = { -1 };
     int rc;
 
     (void)out;
@@ -237,15 +243,19 @@ static int run_scale(const cli_parsed *args, FILE *out)
     if (rc == CLI_OK && path[0] == '\0')
         rc = cli_usage_error("scale wants an output file name");
     if (rc == CLI_OK)
+        rc = cli_lock_edit(&lock, args, in, path);
+    if (rc == CLI_OK)
         rc = cli_open(in, 0, &file);
     if (rc != CLI_OK) {
+        cli_unlock_edit(&lock);
         free(edits);
         return rc;
     }
     for (i = 0; i < n && rc == CLI_OK; i++)
         rc = apply_edit(file, in, &edits[i], mode);
     if (rc == CLI_OK)
-        rc = cli_save(file, path, NULL);
+        rc = cli_save_for(args, file, path, NULL);
+    cli_unlock_edit(&lock);
     for (i = 0; rc == CLI_OK && mode == C3D_SCALE_KEEP_PHYSICAL && i < n; i++)
         report(file, &edits[i]);
     c3d_close(file);

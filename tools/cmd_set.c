@@ -6,6 +6,7 @@
 
 static const char set_help[] =
     "Usage: c3dtool set FILE GROUP:PARAM=VALUE... [-o OUT] [--force]\n"
+    "                  [--break-links] [--no-wait]\n"
     "\n"
     "Set parameters, then save FILE in place (atomically) or to OUT.\n"
     "VALUE is one value or a comma list (an array); in a value '\\,' is a\n"
@@ -22,9 +23,14 @@ static const char set_help[] =
     "\n"
     "  -o OUT    write OUT instead of replacing FILE.\n"
     "  --force   also change locked parameters (and parameters of locked\n"
-    "            groups); the lock flags are kept.\n";
+    "            groups); the lock flags are kept.\n"
+    "  --break-links  replace the file even when it has other hard links\n"
+    "            (they keep the old contents); without it that is an error.\n"
+    "  --no-wait  an edit in place holds a lock on FILE and waits for\n"
+    "            another edit's; fail at once instead.\n";
 
-static const cli_option set_options[] = { { "-o", 1 }, { "--force", 0 } };
+static const cli_option set_options[] = { { "-o", 1 }, { "--force", 0 },
+                                          CLI_EDIT_OPTIONS };
 
 /* VALUE split on unescaped commas, escapes resolved. */
 typedef struct value_list {
@@ -220,6 +226,7 @@ static int run_set(const cli_parsed *args, FILE *out)
     const char *target = cli_value(args, "-o");
     int force = cli_value(args, "--force") != NULL;
     c3d_file *file;
+    cli_edit_lock lock;
     size_t i;
     int rc = CLI_OK;
 
@@ -229,13 +236,18 @@ static int run_set(const cli_parsed *args, FILE *out)
             return CLI_USAGE;
     if (target != NULL && target[0] == '\0')
         return cli_usage_error("-o wants a file name");
-    if (cli_open(path, 0, &file) != CLI_OK)
+    if (cli_lock_edit(&lock, args, path, target) != CLI_OK)
         return CLI_FAIL;
+    if (cli_open(path, 0, &file) != CLI_OK) {
+        cli_unlock_edit(&lock);
+        return CLI_FAIL;
+    }
     for (i = 1; i < args->npositional && rc == CLI_OK; i++)
         rc = apply(file, path, args->positional[i], force);
     if (rc == CLI_OK)
-        rc = cli_save(file, target ? target : path, NULL);
+        rc = cli_save_for(args, file, target ? target : path, NULL);
     c3d_close(file);
+    cli_unlock_edit(&lock);
     return rc;
 }
 

@@ -46,6 +46,7 @@ typedef struct export_request {
                                * order (index NULL: every plate)         */
     double threshold;         /* --threshold: N below which a plate is
                                * unloaded (0: the library's 10 N)        */
+    unsigned save_flags;      /* --break-links: C3D_SAVE_BREAK_LINKS     */
 } export_request;
 
 /* out = req->axes * v (the --rotate mapping; lengths are not scaled). */

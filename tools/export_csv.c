@@ -141,7 +141,7 @@ int export_csv(const export_request *req)
     if (req->analog && physical == NULL && req->channels.count > 0 &&
         req->frame_end > req->frame_lo && info.samples_per_frame > 0)
         return cli_file_error(req->in_path, 0, "no analog data");
-    if (cli_output_open(&o, req->out_path) != CLI_OK)
+    if (cli_output_open(&o, req->out_path, req->save_flags) != CLI_OK)
         return CLI_FAIL;
     if (req->forces)
         rc = write_forces(&o, req, &info);

@@ -150,7 +150,7 @@ int export_json(const export_request *req)
 
     if (c3d_get_info(req->file, &info) != C3D_OK)
         return cli_file_error(req->in_path, 0, "cannot read the file summary");
-    if (cli_output_open(&o, req->out_path) != CLI_OK)
+    if (cli_output_open(&o, req->out_path, req->save_flags) != CLI_OK)
         return CLI_FAIL;
     fputc('{', o.fp);
     write_metadata(o.fp, req, &info);

@@ -667,29 +667,6 @@ static void quiet_matio_log(int level, char *message)
     (void)message;
 }
 
-/* A new empty file beside out_path: "OUT.tmp-PID-N". */
-static char *create_temp(const char *out_path)
-{
-    size_t len = strlen(out_path) + 48;
-    char *tmp = malloc(len);
-    unsigned k;
-    if (tmp == NULL)
-        return NULL;
-    for (k = 0; k < 100; k++) {
-        int fd;
-        snprintf(tmp, len, "%s.tmp-%ld-%u", out_path, (long)getpid(), k);
-        fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
-        if (fd >= 0) {
-            close(fd);
-            return tmp;
-        }
-        if (errno != EEXIST)
-            break;
-    }
-    free(tmp);
-    return NULL;
-}
-
 static int write_mat(const char *path, matvar_t *var, int version)
 {
     enum mat_ft ft = version == 73 ? MAT_FT_MAT73 : MAT_FT_MAT5;
@@ -721,7 +698,8 @@ int export_mat(const export_request *req)
 {
     mat_view v;
     matvar_t *var;
-    char *tmp;
+    c3d_replacement *r = NULL;
+    c3d_error err;
     c3d_status st;
     int rc;
 
@@ -748,30 +726,33 @@ int export_mat(const export_request *req)
     var = build_c3d(&v);
     if (var == NULL)
         return cli_file_error(req->out_path, 0, "out of memory");
-    tmp = create_temp(req->out_path);
-    if (tmp == NULL) {
-        int e = errno;
+    if (strcmp(req->out_path, "-") == 0) {
         Mat_VarFree(var);
-        return cli_file_error(req->out_path, 0, "cannot create: %s",
-                              strerror(e));
+        return cli_usage_error("mat cannot be written to standard output");
     }
-    rc = write_mat(tmp, var, req->mat_version);
+    /* matio opens a name itself: the replacement's path of its temporary
+     * file (or of the special file written straight to) */
+    memset(&err, 0, sizeof err);
+    st = c3d_replace_begin(req->out_path,
+                           req->save_flags |
+                               (req->mat_version == 73 ? C3D_REPLACE_NAMED : 0u),
+                           &r, &err);
+    if (st != C3D_OK) {
+        Mat_VarFree(var);
+        return cli_save_error(req->out_path, st, &err);
+    }
+    rc = write_mat(c3d_replace_write_path(r), var, req->mat_version);
     Mat_VarFree(var);
-    if (rc == 0 && rename(tmp, req->out_path) != 0)
-        rc = -2;
     if (rc != 0) {
-        int e = errno;
-        unlink(tmp);
-        free(tmp);
-        if (rc == -2)
-            return cli_file_error(req->out_path, 0, "cannot rename: %s",
-                                  strerror(e));
+        c3d_replace_abort(r);
         return cli_file_error(req->out_path, 0,
                               req->mat_version == 73
                                   ? "cannot write MAT v7.3 (HDF5) file"
                                   : "cannot write MAT file");
     }
-    free(tmp);
+    st = c3d_replace_commit(r, &err);
+    if (st != C3D_OK)
+        return cli_save_error(req->out_path, st, &err);
     return CLI_OK;
 }
 

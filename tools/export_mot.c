@@ -107,7 +107,7 @@ static int export_forces(const export_request *req, const c3d_info *info)
         export_plates_free(&p);
         return cli_file_error(req->in_path, 0, "out of memory");
     }
-    if (cli_output_open(&o, req->out_path) != CLI_OK) {
+    if (cli_output_open(&o, req->out_path, req->save_flags) != CLI_OK) {
         free(loads);
         export_plates_free(&p);
         return CLI_FAIL;
@@ -142,7 +142,7 @@ static int export_analog(const export_request *req, const c3d_info *info)
     export_rows(req, info, &r);
     if (physical == NULL && r.count > 0 && req->channels.count > 0)
         return cli_file_error(req->in_path, 0, "no analog data");
-    if (cli_output_open(&o, req->out_path) != CLI_OK)
+    if (cli_output_open(&o, req->out_path, req->save_flags) != CLI_OK)
         return CLI_FAIL;
     write_header(o.fp, req, r.count, 1u + (uint64_t)req->channels.count);
     fputs("time", o.fp);

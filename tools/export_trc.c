@@ -85,7 +85,7 @@ int export_trc(const export_request *req)
     position = export_position_flags(req);
     if (position == NULL)
         return CLI_FAIL;
-    if (cli_output_open(&o, req->out_path) != CLI_OK) {
+    if (cli_output_open(&o, req->out_path, req->save_flags) != CLI_OK) {
         free(position);
         return CLI_FAIL;
     }

@@ -18,20 +18,24 @@ static int save_options(PyObject *proc, PyObject *storage, double scale, c3d_sav
     return 0;
 }
 
-/* save(path, processor=None, storage=None, point_scale=0.0): atomic */
+/* save(path, processor=None, storage=None, point_scale=0.0,
+ *      break_links=False): atomic */
 static PyObject *f_save(FileObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "path", "processor", "storage", "point_scale", NULL };
+    static char *kwlist[] = { "path", "processor", "storage", "point_scale", "break_links", NULL };
     PyObject *path = NULL, *proc = Py_None, *storage = Py_None;
     double scale = 0.0;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "O&|OOd:save", kwlist, PyUnicode_FSConverter, &path,
-                                     &proc, &storage, &scale))
+    int break_links = 0;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O&|OOdp:save", kwlist, PyUnicode_FSConverter, &path,
+                                     &proc, &storage, &scale, &break_links))
         return NULL;
     c3d_save_options o;
     if (save_options(proc, storage, scale, &o) < 0 || pyc3d_enter(self) < 0) {
         Py_DECREF(path);
         return NULL;
     }
+    if (break_links)
+        o.flags = C3D_SAVE_BREAK_LINKS;
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_status st;
@@ -242,8 +246,9 @@ static PyObject *f_plate_total(FileObject *self, PyObject *unused)
 
 PyMethodDef pyc3d_save_methods[] = {
     { "save", METH_KW(f_save), METH_VARARGS | METH_KEYWORDS,
-      "save(path, processor=None, storage=None, point_scale=0.0): atomic write (c3d_save_path);\n"
-      "processor 'intel'|'dec'|'mips', storage 'int'|'float', None: the file's own" },
+      "save(path, processor=None, storage=None, point_scale=0.0, break_links=False): atomic write\n"
+      "(c3d_save_path); processor 'intel'|'dec'|'mips', storage 'int'|'float', None: the file's\n"
+      "own; a path with other hard links raises C3DError ERR_LINKED unless break_links" },
     { "to_bytes", METH_KW(f_to_bytes), METH_VARARGS | METH_KEYWORDS,
       "to_bytes(processor=None, storage=None, point_scale=0.0) -> bytes (c3d_save_memory)" },
     { "_plate", (PyCFunction)f_plate, METH_O, "_plate(i) -> dict (c3d_plate_get)" },

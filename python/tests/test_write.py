@@ -254,6 +254,19 @@ def test_save_failure_leaves_nothing(tmp_path, example):
     assert os.listdir(tmp_path) == []
 
 
+def test_save_hard_link_needs_break_links(tmp_path, example):
+    a, b = tmp_path / "a.c3d", tmp_path / "b.c3d"
+    a.write_bytes(b"old")
+    os.link(a, b)
+    with libc3d.open(example) as f:
+        with pytest.raises(libc3d.C3DError) as e:
+            f.save(a)
+        assert e.value.code == libc3d.ERR_LINKED
+        assert a.read_bytes() == b"old" and b.read_bytes() == b"old"
+        f.save(a, break_links=True)
+        assert a.read_bytes() == f.to_bytes() and b.read_bytes() == b"old"
+
+
 # ---- the same edits as c3dtool give the same bytes ----------------------------
 
 

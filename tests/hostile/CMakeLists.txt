@@ -30,3 +30,13 @@ target_link_libraries(test_save_target PRIVATE c3d_static c3dgen m)
 add_test(NAME test_save_target COMMAND test_save_target)
 set_tests_properties(test_save_target PROPERTIES TIMEOUT 120 LABELS hostile)
 
+# The same through c3dtool: special targets, links, long names, the lock of
+# in-place edits (--no-wait, --break-links).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME hostile_saves
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/savetest.py
+            $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample>
+            ${CMAKE_CURRENT_BINARY_DIR}/saves)
+  set_tests_properties(hostile_saves PROPERTIES TIMEOUT 600 LABELS hostile)
+endif()
