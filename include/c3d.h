@@ -973,8 +973,15 @@ const char *c3d_subject_name(const c3d_file *file, size_t subject);
 const char *c3d_subject_prefix(const c3d_file *file, size_t subject);
 /* Index of a subject by name (case-insensitive), or -1. */
 long c3d_subject_index(const c3d_file *file, const char *name);
-/* The point's subject, or -1 (none, or point out of range). */
+/* The point's subject, or -1 (none, or point out of range).  Time linear
+ * in the subjects: for every point use c3d_point_subjects. */
 long c3d_point_subject(const c3d_file *file, size_t point);
+/* The subjects of points [0, min(cap, points)) (-1: none) into subjects
+ * and the lengths of their prefixes (what c3d_point_label_unprefixed
+ * skips) into prefix_lengths; either may be NULL.  Time linear in the
+ * points plus the subjects (a hash of the prefixes). */
+c3d_status c3d_point_subjects(const c3d_file *file, long *subjects, size_t *prefix_lengths,
+                              size_t cap);
 /* The label without its subject's prefix (a pointer into the label; the
  * label itself when it has none); NULL when point is out of range. */
 const char *c3d_point_label_unprefixed(const c3d_file *file, size_t point);

@@ -403,7 +403,13 @@ struct c3d_file {
     bool edited_params, edited_header, edited_layout, edited_data;
     double word4_scale;         /* |POINT:SCALE| the word4 array was made with */
     layout_undo undo;
+    uint64_t work;              /* steps of the label lookups (c3d__work_done) */
 };
+
+/* Steps (list entries visited, comparisons, hash probes) the subject and
+ * prefix lookups of kinds.c have taken on this handle: the tests of the
+ * time bounds check it against the input's size. */
+static inline uint64_t c3d__work_done(const c3d_file *f) { return f->work; }
 
 /* Case-insensitive ASCII comparison, and a hash (FNV-1a of the upper-cased
  * bytes) that agrees with it, for the label and list-entry hash sets. */

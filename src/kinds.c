@@ -49,13 +49,16 @@ static size_t list_length(const c3d_file *f, const char *group, const char *name
     return n;
 }
 
+/* Entry k, a whole parameter (continuation) at a time: looping over the
+ * entries of a list stays linear. */
 static const char *list_entry(const c3d_file *f, const char *group, const char *name, size_t k) {
-    entry_iter it;
-    const char *s;
-    iter_start(&it, f, group, name);
-    while ((s = iter_next(&it)) != NULL)
-        if (k-- == 0) return s;
-    return NULL;
+    for (size_t part = 1;; part++) {
+        const c3d_param *p = c3d__continuation(f, group, name, part);
+        if (!p) return NULL;
+        size_t n = p->type == C3D_TYPE_CHAR ? p->elements : 0;
+        if (k < n) return p->strings[k];
+        k -= n;
+    }
 }
 
 /* ---- kind names ------------------------------------------------------------ */
@@ -161,21 +164,134 @@ const char *c3d_subject_prefix(const c3d_file *f, size_t s) {
 
 long c3d_subject_index(const c3d_file *f, const char *name) {
     size_t n = c3d_subject_count(f);
-    for (size_t s = 0; name && s < n; s++)
-        if (c3d__strcaseeq(c3d_subject_name(f, s), name)) return (long)s;
+    entry_iter it;
+    const char *e;
+    iter_start(&it, f, "SUBJECTS", "NAMES");
+    for (size_t s = 0; name && s < n && (e = iter_next(&it)) != NULL; s++)
+        if (c3d__strcaseeq(e, name)) return (long)s;
     return -1;
+}
+
+/* ---- which subject a label belongs to ------------------------------------------ */
+
+/* Work of the lookups below (list entries visited, prefix comparisons,
+ * hash probes), counted on the handle for the tests of the time bounds
+ * (c3d__work_done).  A handle is used by one thread at a time. */
+static void count_work(const c3d_file *f, uint64_t n) {
+    ((c3d_file *)(uintptr_t)f)->work += n;
+}
+
+/* Every subject's prefix, hashed: the subject of a label is then found
+ * with one probe per distinct prefix length instead of a pass over the
+ * subjects (files declare up to 65535 subjects over 65535 points). */
+typedef struct prefix_slot {
+    const char *prefix; /* NULL: free */
+    size_t len;
+    long subject;       /* the first subject with this prefix */
+} prefix_slot;
+
+typedef struct subject_index {
+    bool uses_prefixes;
+    size_t count;
+    prefix_slot *slots;
+    size_t mask;
+    size_t nlengths;
+    size_t lengths[256]; /* distinct prefix lengths, longest first (a char
+                          * element holds at most 255 bytes) */
+} subject_index;
+
+static uint64_t hash_span(const char *s, size_t n) {
+    uint64_t h = 1469598103934665603ull;
+    for (size_t i = 0; i < n; i++) {
+        unsigned c = (unsigned char)s[i];
+        if (c >= 'a' && c <= 'z') c -= 32;
+        h = (h ^ c) * 1099511628211ull;
+    }
+    return h;
+}
+
+static bool span_eq_nocase(const char *a, const char *b, size_t n) {
+    for (size_t i = 0; i < n; i++) {
+        int x = (unsigned char)a[i], y = (unsigned char)b[i];
+        if (x >= 'a' && x <= 'z') x -= 32;
+        if (y >= 'a' && y <= 'z') y -= 32;
+        if (x != y) return false;
+    }
+    return true;
+}
+
+static prefix_slot *prefix_find(const c3d_file *f, const subject_index *ix, const char *s, size_t n) {
+    size_t i = (size_t)hash_span(s, n) & ix->mask, probes = 1;
+    while (ix->slots[i].prefix &&
+           !(ix->slots[i].len == n && span_eq_nocase(ix->slots[i].prefix, s, n))) {
+        i = (i + 1) & ix->mask;
+        probes++;
+    }
+    count_work(f, probes);
+    return &ix->slots[i];
+}
+
+static void subject_index_free(const c3d_file *f, subject_index *ix) {
+    c3d__free(&f->al, ix->slots);
+    ix->slots = NULL;
 }
 
 /* SUBJECTS:USES_PREFIXES when present; otherwise whether any subject has
  * a non-blank prefix. */
-static bool uses_prefixes(const c3d_file *f) {
+static c3d_status subject_index_build(const c3d_file *f, subject_index *ix) {
+    memset(ix, 0, sizeof *ix);
+    ix->count = c3d_subject_count(f);
     int32_t v;
-    const c3d_param *p = c3d__param(f, "SUBJECTS", "USES_PREFIXES");
-    if (p && c3d_param_get_int(p, 0, &v) == C3D_OK) return v != 0;
-    size_t n = c3d_subject_count(f);
-    for (size_t s = 0; s < n; s++)
-        if (c3d_subject_prefix(f, s)[0]) return true;
-    return false;
+    const c3d_param *up = c3d__param(f, "SUBJECTS", "USES_PREFIXES");
+    bool told = up && c3d_param_get_int(up, 0, &v) == C3D_OK;
+    size_t cap = 16, bytes;
+    while (cap < ix->count * 2 + 1) {
+        if (cap > SIZE_MAX / 4) return C3D_ERR_TOO_LARGE;
+        cap *= 2;
+    }
+    if (!c3d__mul_size(cap, sizeof *ix->slots, &bytes)) return C3D_ERR_TOO_LARGE;
+    ix->slots = c3d__calloc(&f->al, cap, sizeof *ix->slots);
+    if (!ix->slots) return C3D_ERR_NOMEM;
+    ix->mask = cap - 1;
+    bool any = false, has_len[256] = {false};
+    entry_iter it;
+    const char *p;
+    iter_start(&it, f, "SUBJECTS", "LABEL_PREFIXES");
+    for (size_t s = 0; s < ix->count && (p = iter_next(&it)) != NULL; s++) {
+        size_t n = strlen(p);
+        count_work(f, 1);
+        if (n == 0 || n > 255) continue;
+        any = true;
+        prefix_slot *slot = prefix_find(f, ix, p, n);
+        if (!slot->prefix) *slot = (prefix_slot){p, n, (long)s};
+        has_len[n] = true;
+    }
+    ix->uses_prefixes = told ? v != 0 : any;
+    for (size_t n = 255; n > 0; n--)
+        if (has_len[n]) ix->lengths[ix->nlengths++] = n;
+    return C3D_OK;
+}
+
+/* The subject a label belongs to, and the length of its prefix.  With
+ * prefixes: the subject with the longest non-blank prefix the label starts
+ * with and is longer than (the first such subject).  Without: the only
+ * subject, when there is one. */
+static long indexed_subject(const c3d_file *f, const subject_index *ix, const char *label,
+                            size_t *prefix_len) {
+    *prefix_len = 0;
+    if (!label) return -1;
+    if (!ix->uses_prefixes) return ix->count == 1 ? 0 : -1;
+    size_t len = strlen(label);
+    for (size_t k = 0; k < ix->nlengths; k++) {
+        size_t n = ix->lengths[k];
+        if (n >= len) continue;
+        const prefix_slot *slot = prefix_find(f, ix, label, n);
+        if (slot->prefix) {
+            *prefix_len = n;
+            return slot->subject;
+        }
+    }
+    return -1;
 }
 
 static bool starts_with_nocase(const char *s, const char *prefix) {
@@ -188,24 +304,31 @@ static bool starts_with_nocase(const char *s, const char *prefix) {
     return true;
 }
 
-/* The subject a label belongs to, and the length of its prefix.  With
- * prefixes: the subject with the longest non-blank prefix the label starts
- * with and is longer than.  Without: the only subject, when there is one. */
+/* The same for one label without an index: one pass over the subjects
+ * (no allocation), for the one-point calls. */
 static long subject_of_label(const c3d_file *f, const char *label, size_t *prefix_len) {
-    size_t n = c3d_subject_count(f), best_len = 0;
+    size_t n = c3d_subject_count(f), best_len = 0, len;
     long best = -1;
     *prefix_len = 0;
     if (!label) return -1;
-    if (!uses_prefixes(f)) return n == 1 ? 0 : -1;
-    size_t len = strlen(label);
-    for (size_t s = 0; s < n; s++) {
-        const char *p = c3d_subject_prefix(f, s);
+    int32_t v;
+    const c3d_param *up = c3d__param(f, "SUBJECTS", "USES_PREFIXES");
+    bool told = up && c3d_param_get_int(up, 0, &v) == C3D_OK, any = false;
+    if (told && v == 0) return n == 1 ? 0 : -1;
+    len = strlen(label);
+    entry_iter it;
+    const char *p;
+    iter_start(&it, f, "SUBJECTS", "LABEL_PREFIXES");
+    for (size_t s = 0; s < n && (p = iter_next(&it)) != NULL; s++) {
         size_t pl = strlen(p);
+        count_work(f, 1);
+        any = any || pl > 0;
         if (pl > 0 && pl < len && pl > best_len && starts_with_nocase(label, p)) {
             best = (long)s;
             best_len = pl;
         }
     }
+    if (!told && !any) return n == 1 ? 0 : -1;
     *prefix_len = best_len;
     return best;
 }
@@ -213,6 +336,21 @@ static long subject_of_label(const c3d_file *f, const char *label, size_t *prefi
 long c3d_point_subject(const c3d_file *f, size_t point) {
     size_t len;
     return f && point < f->info.points ? subject_of_label(f, c3d_point_label(f, point), &len) : -1;
+}
+
+c3d_status c3d_point_subjects(const c3d_file *f, long *subjects, size_t *prefix_lengths,
+                              size_t cap) {
+    if (!f || (!subjects && !prefix_lengths && cap)) return C3D_ERR_INVALID_ARG;
+    subject_index ix;
+    c3d_status st = subject_index_build(f, &ix);
+    for (size_t i = 0; st == C3D_OK && i < cap && i < f->info.points; i++) {
+        size_t len;
+        long s = indexed_subject(f, &ix, c3d_point_label(f, i), &len);
+        if (subjects) subjects[i] = s;
+        if (prefix_lengths) prefix_lengths[i] = len;
+    }
+    subject_index_free(f, &ix);
+    return st;
 }
 
 static const char *unprefixed(const c3d_file *f, const char *label) {
@@ -364,9 +502,12 @@ static c3d_status table_build(const c3d_file *f, entry_table *t) {
     return C3D_OK;
 }
 
-static c3d_kind table_kind(const c3d_file *f, const entry_table *t, const char *label) {
+static c3d_kind table_kind(const c3d_file *f, const entry_table *t, const subject_index *ix,
+                           const char *label) {
     kind_vote v = {false, C3D_KIND_MARKER, NULL};
-    const char *bare = unprefixed(f, label);
+    size_t len;
+    indexed_subject(f, ix, label, &len);
+    const char *bare = label ? label + len : label;
     const entry_slot *s = table_find(t, label);
     if (s->key) vote(&v, s->kind, NULL);
     if (bare != label && (s = table_find(t, bare))->key) vote(&v, s->kind, NULL);
@@ -376,12 +517,15 @@ static c3d_kind table_kind(const c3d_file *f, const entry_table *t, const char *
 c3d_status c3d_point_kinds(const c3d_file *f, c3d_kind *out, size_t cap) {
     if (!f || (!out && cap)) return C3D_ERR_INVALID_ARG;
     entry_table t;
+    subject_index ix;
     c3d_status st = table_build(f, &t);
     if (st != C3D_OK) return st;
-    for (size_t i = 0; i < cap && i < f->info.points; i++)
-        out[i] = table_kind(f, &t, c3d_point_label(f, i));
+    st = subject_index_build(f, &ix);
+    for (size_t i = 0; st == C3D_OK && i < cap && i < f->info.points; i++)
+        out[i] = table_kind(f, &t, &ix, c3d_point_label(f, i));
+    subject_index_free(f, &ix);
     c3d__free(&f->al, t.slots);
-    return C3D_OK;
+    return st;
 }
 
 c3d_status c3d_points_of_kind(const c3d_file *f, c3d_kind kind, const char *subject,
@@ -392,22 +536,23 @@ c3d_status c3d_points_of_kind(const c3d_file *f, c3d_kind kind, const char *subj
     if (subject && subject[0] && (want = c3d_subject_index(f, subject)) < 0)
         return C3D_ERR_NOT_FOUND;
     entry_table t = {NULL, 0};
-    if (kind != C3D_KIND_ANY) {
-        c3d_status st = table_build(f, &t);
-        if (st != C3D_OK) return st;
-    }
+    subject_index ix;
+    c3d_status st = kind != C3D_KIND_ANY ? table_build(f, &t) : C3D_OK;
+    if (st != C3D_OK) return st;
+    st = subject_index_build(f, &ix);
     size_t n = 0;
-    for (size_t i = 0; i < f->info.points; i++) {
+    for (size_t i = 0; st == C3D_OK && i < f->info.points; i++) {
         const char *label = c3d_point_label(f, i);
         size_t len;
-        if (subject && subject_of_label(f, label, &len) != want) continue;
-        if (kind != C3D_KIND_ANY && table_kind(f, &t, label) != kind) continue;
+        if (subject && indexed_subject(f, &ix, label, &len) != want) continue;
+        if (kind != C3D_KIND_ANY && table_kind(f, &t, &ix, label) != kind) continue;
         if (n < cap) out[n] = (uint32_t)i;
         n++;
     }
+    subject_index_free(f, &ix);
     c3d__free(&f->al, t.slots);
-    *count = n;
-    return C3D_OK;
+    if (st == C3D_OK) *count = n;
+    return st;
 }
 
 /* ---- units ---------------------------------------------------------------------- */

@@ -42,11 +42,13 @@ static const cli_option points_options[] = {
     { "--kind", 1 }, { "--subject", 1 }, { "--strip-prefix", 0 }
 };
 
-/* The label a column or row shows: in full, or without its prefix. */
-static const char *shown_label(const c3d_file *file, uint32_t point, int strip)
+/* The label a column or row shows: in full, or without its prefix
+ * (strip: every point's prefix length, from c3d_point_subjects). */
+static const char *shown_label(const c3d_file *file, uint32_t point,
+                               const size_t *strip)
 {
-    return strip ? c3d_point_label_unprefixed(file, point)
-                 : c3d_point_label(file, point);
+    const char *label = c3d_point_label(file, point);
+    return strip != NULL && label != NULL ? label + strip[point] : label;
 }
 
 /* --kind / --subject: keeps the selected points that match, in order.
@@ -57,6 +59,7 @@ static int filter_points(const c3d_file *file, const char *path, c3d_kind kind,
     size_t i, kept = 0;
     long want = -1;
     c3d_kind *kinds;
+    long *of;
     c3d_info info;
 
     if (kind == C3D_KIND_ANY && subject == NULL)
@@ -67,22 +70,25 @@ static int filter_points(const c3d_file *file, const char *path, c3d_kind kind,
                               "no subject '%s' (SUBJECTS:NAMES)", subject);
     c3d_get_info(file, &info);
     kinds = malloc(((size_t)info.points + 1u) * sizeof *kinds);
-    if (kinds == NULL)
-        return cli_file_error(path, 0, "out of memory");
-    if (c3d_point_kinds(file, kinds, info.points) != C3D_OK) {
+    of = malloc(((size_t)info.points + 1u) * sizeof *of);
+    if (kinds == NULL || of == NULL ||
+        c3d_point_kinds(file, kinds, info.points) != C3D_OK ||
+        c3d_point_subjects(file, of, NULL, info.points) != C3D_OK) {
         free(kinds);
+        free(of);
         return cli_file_error(path, 0, "out of memory");
     }
     for (i = 0; i < sel->count; i++) {
         uint32_t p = sel->index[i];
         if (kind != C3D_KIND_ANY && kinds[p] != kind)
             continue;
-        if (subject != NULL && c3d_point_subject(file, p) != want)
+        if (subject != NULL && of[p] != want)
             continue;
         sel->index[kept++] = p;
     }
     sel->count = kept;
     free(kinds);
+    free(of);
     return 0;
 }
 
@@ -95,7 +101,8 @@ typedef struct point_view {
 
 static void write_wide(FILE *out, const c3d_file *file, const point_view *v,
                        const cli_selection *sel, uint32_t first_frame,
-                       double rate, uint64_t row_lo, uint64_t row_end, int strip)
+                       double rate, uint64_t row_lo, uint64_t row_end,
+                       const size_t *strip)
 {
     uint64_t row;
     size_t k;
@@ -123,7 +130,7 @@ static void write_wide(FILE *out, const c3d_file *file, const point_view *v,
 
 static void write_long(FILE *out, const c3d_file *file, const point_view *v,
                        const cli_selection *sel, uint32_t first_frame,
-                       uint64_t row_lo, uint64_t row_end, int strip)
+                       uint64_t row_lo, uint64_t row_end, const size_t *strip)
 {
     uint64_t row;
     size_t k;
@@ -163,6 +170,7 @@ static int run_points(const cli_parsed *args, FILE *out)
     c3d_info info;
     cli_selection sel;
     point_view view;
+    size_t *prefix_len = NULL;
 
     if (cli_layout(layout, &wide) != CLI_OK)
         return CLI_USAGE;
@@ -187,7 +195,16 @@ static int run_points(const cli_parsed *args, FILE *out)
                     "POINT:LABELS", &sel);
     if (rc == 0 && (rc = filter_points(file, path, kind, subject, &sel)) != 0)
         cli_selection_free(&sel);
+    if (rc == 0 && strip) {
+        prefix_len = malloc(((size_t)info.points + 1u) * sizeof *prefix_len);
+        if (prefix_len == NULL ||
+            c3d_point_subjects(file, NULL, prefix_len, info.points) != C3D_OK) {
+            cli_selection_free(&sel);
+            rc = cli_file_error(path, 0, "out of memory");
+        }
+    }
     if (rc != 0) {
+        free(prefix_len);
         c3d_close(file);
         return rc;
     }
@@ -202,10 +219,11 @@ static int run_points(const cli_parsed *args, FILE *out)
         row_lo = row_end;
     if (wide)
         write_wide(out, file, &view, &sel, info.first_frame, info.point_rate,
-                   row_lo, row_end, strip);
+                   row_lo, row_end, prefix_len);
     else
         write_long(out, file, &view, &sel, info.first_frame, row_lo,
-                   row_end, strip);
+                   row_end, prefix_len);
+    free(prefix_len);
     cli_selection_free(&sel);
     c3d_close(file);
     return CLI_OK;
@@ -256,13 +274,19 @@ static size_t *count_subjects(const c3d_file *file, size_t count)
 {
     c3d_info info;
     size_t i, *n = calloc(count + 1u, sizeof *n);
+    long *of;
     if (n == NULL)
         return NULL;
     c3d_get_info(file, &info);
-    for (i = 0; i < info.points; i++) {
-        long s = c3d_point_subject(file, i);
-        n[s >= 0 && (size_t)s < count ? (size_t)s : count]++;
+    of = malloc(((size_t)info.points + 1u) * sizeof *of);
+    if (of == NULL || c3d_point_subjects(file, of, NULL, info.points) != C3D_OK) {
+        free(of);
+        free(n);
+        return NULL;
     }
+    for (i = 0; i < info.points; i++)
+        n[of[i] >= 0 && (size_t)of[i] < count ? (size_t)of[i] : count]++;
+    free(of);
     return n;
 }
 

@@ -745,27 +745,22 @@ static PyObject *file_get_units(FileObject *self, void *closure)
     return u;
 }
 
-/* [{"name", "prefix", "points": [indices]}] from SUBJECTS (c3d.h). */
-static PyObject *subject_entry(const c3d_file *f, size_t s, size_t npoints)
+/* {"name", "prefix", "points": []} of subject s; the points are added by
+ * file_get_subjects in one pass over c3d_point_subjects. */
+static PyObject *subject_entry(const c3d_file *f, size_t s, PyObject *pts)
 {
-    PyObject *d = PyDict_New(), *pts = PyList_New(0);
+    PyObject *d = PyDict_New();
     int ok = d != NULL && pts != NULL;
-    for (size_t i = 0; ok && i < npoints; i++) {
-        if (c3d_point_subject(f, i) != (long)s)
-            continue;
-        PyObject *n = PyLong_FromSize_t(i);
-        ok = n != NULL && PyList_Append(pts, n) == 0;
-        Py_XDECREF(n);
-    }
     ok = ok && dict_put(d, "name", pyc3d_str(c3d_subject_name(f, s))) == 0 &&
          dict_put(d, "prefix", pyc3d_str(c3d_subject_prefix(f, s))) == 0 &&
          dict_put(d, "points", Py_NewRef(pts)) == 0;
-    Py_XDECREF(pts);
     if (!ok)
         Py_CLEAR(d);
     return d;
 }
 
+/* [{"name", "prefix", "points": [indices]}] from SUBJECTS (c3d.h), in
+ * time linear in the points plus the subjects. */
 static PyObject *file_get_subjects(FileObject *self, void *closure)
 {
     (void)closure;
@@ -774,15 +769,33 @@ static PyObject *file_get_subjects(FileObject *self, void *closure)
     c3d_info info;
     c3d_get_info(self->file, &info);
     size_t n = c3d_subject_count(self->file);
-    PyObject *list = PyList_New((Py_ssize_t)n);
+    long *of = PyMem_Calloc((size_t)info.points + 1u, sizeof *of);
+    PyObject **pts = PyMem_Calloc(n + 1u, sizeof *pts);
+    PyObject *list = of && pts ? PyList_New((Py_ssize_t)n) : PyErr_NoMemory();
+    if (list != NULL && c3d_point_subjects(self->file, of, NULL, info.points) != C3D_OK) {
+        Py_CLEAR(list);
+        PyErr_NoMemory();
+    }
     for (size_t s = 0; list != NULL && s < n; s++) {
-        PyObject *d = subject_entry(self->file, s, info.points);
+        PyObject *d = (pts[s] = PyList_New(0)) ? subject_entry(self->file, s, pts[s]) : NULL;
         if (d == NULL) {
             Py_CLEAR(list);
             break;
         }
         PyList_SET_ITEM(list, (Py_ssize_t)s, d);
     }
+    for (size_t i = 0; list != NULL && i < info.points; i++) {
+        if (of[i] < 0 || (size_t)of[i] >= n)
+            continue;
+        PyObject *k = PyLong_FromSize_t(i);
+        if (k == NULL || PyList_Append(pts[of[i]], k) != 0)
+            Py_CLEAR(list);
+        Py_XDECREF(k);
+    }
+    for (size_t s = 0; pts && s < n; s++)
+        Py_XDECREF(pts[s]);
+    PyMem_Free(pts);
+    PyMem_Free(of);
     pyc3d_leave(self);
     return list;
 }
