@@ -530,7 +530,9 @@ c3d_status c3d_set_analog_raw(c3d_file *file, uint64_t first_sample, uint64_t ns
                               const uint32_t *channels, size_t nchannels, const float *raw);
 
 /* Events: the source field picks the list (header: label of at most 4
- * characters, at most 18 events).  The frame field is ignored (time rules). */
+ * characters, at most 18 events).  The frame field is ignored (time rules).
+ * A time that is not finite is C3D_ERR_INVALID_ARG; one a 32-bit float
+ * cannot hold (|time| > FLT_MAX, e.g. 1e300) is C3D_ERR_RANGE. */
 c3d_status c3d_add_event(c3d_file *file, const c3d_event *event, size_t *index);
 c3d_status c3d_set_event(c3d_file *file, size_t index, const c3d_event *event);
 c3d_status c3d_remove_event(c3d_file *file, size_t index);

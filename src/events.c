@@ -1,6 +1,7 @@
 /* Events: the header's event table and the EVENT group, behind one list. */
 #include "c3d_internal.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -127,6 +128,9 @@ static size_t header_event_count(const c3d_file *f) {
 
 static c3d_status check_event(const c3d_event *ev) {
     if (!ev || !isfinite(ev->time)) return C3D_ERR_INVALID_ARG;
+    /* Times are stored as 32-bit floats (header seconds; EVENT minutes and
+     * seconds): a time beyond FLT_MAX would be stored as infinity. */
+    if (fabs(ev->time) > FLT_MAX) return C3D_ERR_RANGE;
     if (ev->source != C3D_EVENT_HEADER && ev->source != C3D_EVENT_PARAMETER) return C3D_ERR_INVALID_ARG;
     const char *texts[4] = {ev->label, ev->context, ev->description, ev->subject};
     for (int k = 0; k < 4; k++)

@@ -228,7 +228,9 @@ class Params(collections.abc.MutableMapping):
     ``params["ANALOG:SCALE"]`` is a value (numpy array or list of str),
     ``params["ANALOG"]`` a Group, ``params.parameter("ANALOG:SCALE")`` a
     Parameter with type, dimensions, description and lock flag.
-    Iteration gives "GROUP:NAME" for every parameter in file order.
+    Iteration gives "GROUP:NAME" for every parameter in file order
+    ("#ID:NAME" for one whose group record is missing; such keys index
+    and test membership like the others).
     Assigning sets a parameter (File.set_param), del removes a parameter
     or a group.  Lookups are case-insensitive; with duplicates the first
     match wins (see records() for all of them).
@@ -237,7 +239,25 @@ class Params(collections.abc.MutableMapping):
     def __init__(self, file):
         self._file = file
 
+    def _orphan(self, name):
+        """The parameter a "#ID:NAME" key names: its group record is missing,
+        so the library's GROUP:NAME lookup cannot find it."""
+        gid, _, pname = name[1:].partition(":")
+        try:
+            gid = int(gid)
+        except ValueError:
+            return None
+        for p in self._all():
+            if not p.group and p.group_id == gid and p.name.upper() == pname.upper():
+                return p
+        return None
+
     def parameter(self, name):
+        if isinstance(name, str) and name.startswith("#") and ":" in name:
+            p = self._orphan(name)
+            if p is None:
+                raise KeyError(name)
+            return p
         t = self._file._param(name) if isinstance(name, str) and ":" in name else None
         if t is None:
             raise KeyError(name)
@@ -266,6 +286,8 @@ class Params(collections.abc.MutableMapping):
     def __contains__(self, key):
         if not isinstance(key, str):
             return False
+        if key.startswith("#") and ":" in key:
+            return self._orphan(key) is not None
         if ":" in key:
             return self._file._param(key) is not None
         return self._file._group(key) is not None

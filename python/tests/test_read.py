@@ -327,3 +327,36 @@ def test_strict_open_samples(samples):
                 libc3d.open(path, strict=True)
         else:
             libc3d.open(path, strict=True).close()
+
+
+def test_params_keys_all_indexable(example):
+    """A parameter whose group record is missing is yielded as "#ID:NAME";
+    that key must index like every other (dict(params.items()) works)."""
+    with open(example, "rb") as fh:
+        data = bytearray(fh.read())
+    with libc3d.open(bytes(data)) as f:
+        p = f.params.parameter("POINT:DESCRIPTIONS")
+    assert data[p.offset + 1] == p.group_id  # the record's group id byte
+    data[p.offset + 1] = 99  # no group 99
+    with libc3d.open(bytes(data)) as f:
+        keys = list(f.params)
+        assert "#99:DESCRIPTIONS" in keys
+        assert "#99:DESCRIPTIONS" in f.params
+        assert list(f.params["#99:descriptions"]) == list(p.value)
+        d = dict(f.params.items())
+        assert len(d) == len(set(k.upper() for k in keys))
+        assert all(k in f.params for k in keys)
+        with pytest.raises(KeyError):
+            f.params["#98:DESCRIPTIONS"]
+        with pytest.raises(KeyError):
+            f.params["#x:DESCRIPTIONS"]
+
+
+@pytest.mark.skipif(not any(s.endswith("TYPE-2.C3D") for s in SAMPLES), reason="no sample files")
+def test_params_keys_type2_sample():
+    path = next(s for s in SAMPLES if s.endswith("TYPE-2.C3D"))
+    with libc3d.open(path) as f:
+        orphans = [k for k in f.params if k.startswith("#")]
+        assert len(orphans) == 9
+        d = dict(f.params.items())
+        assert all(k in d for k in orphans)

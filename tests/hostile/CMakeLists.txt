@@ -51,3 +51,10 @@ target_include_directories(test_time_bounds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(test_time_bounds PRIVATE c3d_static c3dgen m)
 add_test(NAME test_time_bounds COMMAND test_time_bounds)
 set_tests_properties(test_time_bounds PROPERTIES TIMEOUT 120 LABELS hostile)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME hostile_values
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/valuestest.py
+            $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample>
+            ${CMAKE_CURRENT_BINARY_DIR}/values)
+  set_tests_properties(hostile_values PROPERTIES TIMEOUT 300 LABELS hostile)
+endif()
