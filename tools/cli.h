@@ -209,9 +209,17 @@ void cli_output_abort(cli_output *o);
 
 /* ---- CSV (RFC 4180, '\n' line ends) ---------------------------------- */
 
-/* Writes s (followed by suffix, may be NULL), quoting only when the field
- * contains a comma, a double quote, CR or LF. */
+/* Writes s (followed by suffix, may be NULL) as one RFC 4180 field, made
+ * safe as text_clean does (so CR and LF never end a row), quoted when it
+ * contains a comma or a double quote; a field starting with = + - or @ is
+ * quoted and prefixed with ' so that a spreadsheet shows it as text
+ * instead of running it as a formula. */
 void csv_field(FILE *out, const char *s, const char *suffix);
+/* A file-controlled string (label, unit, description, value) made safe for
+ * a text file: control characters (C0, DEL, C1) become '?', bytes that are
+ * not UTF-8 are read as Latin-1 and written as UTF-8, `quote` (0: none) is
+ * doubled.  NULL writes nothing. */
+void text_clean(FILE *out, const char *s, int quote);
 /* ",<label>_X,<label>_Y,<label>_Z": a point's header cells. */
 void csv_xyz_fields(FILE *out, const char *label);
 /* %.9g; an empty field for NaN. */

@@ -823,7 +823,7 @@ static void text_names(FILE *out, const char *side, const list *l, int owned)
         const char *s = owned ? *(char *const *)list_at(l, i)
                               : *(const char *const *)list_at(l, i);
         fputs(i ? ", " : " ", out);
-        fputs(s, out);
+        text_one_line(out, s); /* labels and names come from the files */
     }
     if (l->count > DIFF_SHOWN)
         fprintf(out, ", and %zu more", l->count - DIFF_SHOWN);
@@ -856,7 +856,8 @@ static void text_params(FILE *out, const diff_report *r)
     fprintf(out, "parameters: %zu differ", r->params.count);
     for (i = 0; i < r->params.count && i < DIFF_SHOWN; i++) {
         const param_diff *d = list_at(&r->params, i);
-        fprintf(out, "%s%s", i ? ", " : ": ", d->name);
+        fputs(i ? ", " : ": ", out);
+        text_one_line(out, d->name);
         text_param_what(out, d);
     }
     if (r->params.count > DIFF_SHOWN)
@@ -891,9 +892,10 @@ static void text_series(FILE *out, const char *kind, const char *unit_word,
             compared, unit_word);
     for (i = 0; i < changed->count && i < DIFF_SHOWN; i++) {
         const series_diff *d = list_at(changed, i);
-        fprintf(out, "%s%s (%" PRIu64 " %s from %" PRIu64 ", max ", i ? ", " : ": ",
-                d->label, d->count ? d->count : d->second_count, unit_word,
-                d->first);
+        fputs(i ? ", " : ": ", out);
+        text_one_line(out, d->label);
+        fprintf(out, " (%" PRIu64 " %s from %" PRIu64 ", max ",
+                d->count ? d->count : d->second_count, unit_word, d->first);
         text_number(out, d->count ? d->max_abs : d->second_max);
         if (d->only_a || d->only_b)
             fprintf(out, ", valid only in A %" PRIu64 ", only in B %" PRIu64,

@@ -53,7 +53,7 @@ static void print_param_name(FILE *out, const c3d_param *p, int json)
     if (json)
         json_string(out, name);
     else
-        fputs(name, out);
+        text_one_line(out, name);
 }
 
 /* Writes value i of p; style 0 text, 1 JSON, 2 bare (for get). */
@@ -66,7 +66,7 @@ static void print_value(FILE *out, const c3d_param *p, size_t i, int style)
         else if (style == 0)
             text_quoted(out, s);
         else
-            fputs(s ? s : "", out);
+            text_one_line(out, s);
     } else {
         double v = 0.0;
         if (c3d_param_get_double(p, i, &v) != C3D_OK)
@@ -89,8 +89,8 @@ static void print_dims(FILE *out, const c3d_param *p, char open, char close)
 
 static void text_group(FILE *out, const c3d_group *g)
 {
-    fprintf(out, "%s group %s ", c3d_group_name(g),
-            c3d_group_locked(g) ? "locked" : "unlocked");
+    text_one_line(out, c3d_group_name(g));
+    fprintf(out, " group %s ", c3d_group_locked(g) ? "locked" : "unlocked");
     text_quoted(out, c3d_group_description(g));
     fputc('\n', out);
 }

@@ -186,8 +186,7 @@ void export_plates_free(export_plates *p)
 
 void export_tsv_text(FILE *out, const char *s)
 {
-    for (; s != NULL && *s; s++)
-        fputc(*s == '\t' || *s == '\r' || *s == '\n' ? ' ' : *s, out);
+    text_clean(out, s, 0); /* tabs, CR and LF become '?' with the controls */
 }
 
 const char *export_base_name(const char *path)

@@ -67,7 +67,8 @@ unsigned char *export_position_flags(const export_request *req);
 void export_point_value(const export_request *req, const float *p, int position,
                         double out[3]);
 
-/* Text in a tab-separated line: tabs and line ends become spaces. */
+/* Text in a tab-separated line (TRC, MOT): text_clean, so tabs, line ends
+ * and other control characters become '?' and non-UTF-8 bytes Latin-1. */
 void export_tsv_text(FILE *out, const char *s);
 /* The last component of a path. */
 const char *export_base_name(const char *path);

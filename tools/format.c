@@ -6,32 +6,73 @@
 
 static int csv_needs_quotes(const char *s)
 {
-    return s != NULL && strpbrk(s, ",\"\r\n") != NULL;
+    return s != NULL && strpbrk(s, ",\"") != NULL;
 }
 
-static void csv_put_escaped(FILE *out, const char *s)
+/* A cell a spreadsheet would run as a formula (the common CSV-injection
+ * guidance: cells starting with = + - @). */
+static int csv_formula_start(const char *s)
 {
-    for (; *s; s++) {
-        if (*s == '"')
-            fputc('"', out);
-        fputc(*s, out);
+    return s[0] == '=' || s[0] == '+' || s[0] == '-' || s[0] == '@';
+}
+
+/* One byte or UTF-8 sequence of a file-controlled string, made safe for a
+ * text file: control characters (C0, DEL, C1) become '?', a byte that is
+ * no valid UTF-8 is read as Latin-1 and written as UTF-8 (the rule of the
+ * JSON output), `quote` (if not 0) is doubled.  Returns the bytes used. */
+static size_t put_clean_char(FILE *out, const unsigned char *s, int quote)
+{
+    uint32_t cp;
+    size_t n;
+    if (*s < 0x20 || *s == 0x7f) {
+        fputc('?', out);
+        return 1;
     }
+    if (*s < 0x80) {
+        if (quote && *s == quote)
+            fputc(quote, out);
+        fputc(*s, out);
+        return 1;
+    }
+    n = cli_utf8_decode(s, &cp);
+    if (n == 0) {
+        cp = *s;
+        n = 1;
+    }
+    if (cp < 0xa0) {
+        fputc('?', out);
+    } else if (n == 1) {
+        fputc(0xc0 | (int)(cp >> 6), out);
+        fputc(0x80 | (int)(cp & 0x3fu), out);
+    } else {
+        fwrite(s, 1, n, out);
+    }
+    return n;
+}
+
+void text_clean(FILE *out, const char *str, int quote)
+{
+    const unsigned char *s = (const unsigned char *)(str ? str : "");
+    while (*s)
+        s += put_clean_char(out, s, quote);
 }
 
 void csv_field(FILE *out, const char *s, const char *suffix)
 {
+    int formula;
     if (s == NULL)
         s = "";
-    if (csv_needs_quotes(s) || csv_needs_quotes(suffix)) {
+    formula = csv_formula_start(s);
+    if (formula || csv_needs_quotes(s) || csv_needs_quotes(suffix)) {
         fputc('"', out);
-        csv_put_escaped(out, s);
-        if (suffix)
-            csv_put_escaped(out, suffix);
+        if (formula)
+            fputc('\'', out); /* shown as text, not run */
+        text_clean(out, s, '"');
+        text_clean(out, suffix, '"');
         fputc('"', out);
     } else {
-        fputs(s, out);
-        if (suffix)
-            fputs(suffix, out);
+        text_clean(out, s, 0);
+        text_clean(out, suffix, 0);
     }
 }
 

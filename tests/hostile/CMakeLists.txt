@@ -58,3 +58,10 @@ if(Python3_Interpreter_FOUND)
             ${CMAKE_CURRENT_BINARY_DIR}/values)
   set_tests_properties(hostile_values PROPERTIES TIMEOUT 300 LABELS hostile)
 endif()
+if(Python3_Interpreter_FOUND)
+  add_test(NAME hostile_escape
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/escapetest.py
+            $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample>
+            ${CMAKE_CURRENT_BINARY_DIR}/escape)
+  set_tests_properties(hostile_escape PROPERTIES TIMEOUT 300 LABELS hostile)
+endif()
