@@ -88,13 +88,59 @@ static matvar_t *mat_scalar(double v)
 }
 
 /* A char row vector (1 x strlen(s)). */
+/* s as valid UTF-8 (a byte that is no UTF-8 read as Latin-1, the rule of
+ * the JSON output); *chars gets the number of characters.  NULL when out
+ * of memory. */
+static char *utf8_of(const char *str, size_t *chars)
+{
+    const unsigned char *s = (const unsigned char *)str;
+    size_t k = 0, n = 0;
+    unsigned char *u = malloc(2u * strlen(str) + 1u); /* a byte gives at most 2 */
+    if (u == NULL)
+        return NULL;
+    while (*s) {
+        uint32_t cp;
+        size_t used = cli_utf8_decode(s, &cp);
+        if (used == 0) {
+            u[k++] = (unsigned char)(0xc0u | (*s >> 6));
+            u[k++] = (unsigned char)(0x80u | (*s & 0x3fu));
+            used = 1;
+        } else {
+            memcpy(u + k, s, used);
+            k += used;
+        }
+        s += used;
+        n++;
+    }
+    u[k] = '\0';
+    *chars = n;
+    return (char *)u;
+}
+
+/* A char row vector.  Plain ASCII is stored as bytes; anything else as
+ * UTF-8 declared with its character count (miUTF8 in v5, which MATLAB,
+ * Octave and SciPy read; matio turns it into UTF-16 for v7.3).  Declaring
+ * the byte length, as before, gave files SciPy refused ("buffer is too
+ * small for requested array"). */
 static matvar_t *mat_string(const char *s)
 {
-    size_t dims[2];
+    size_t dims[2], i, n = 0;
+    char *u;
+    matvar_t *v;
     dims[0] = 1;
     dims[1] = strlen(s);
-    return Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UINT8, 2, dims,
-                         dims[1] == 0 ? NULL : (void *)(uintptr_t)s, 0);
+    for (i = 0; i < dims[1] && (unsigned char)s[i] < 0x80; i++)
+        ;
+    if (i == dims[1])
+        return Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UINT8, 2, dims,
+                             dims[1] == 0 ? NULL : (void *)(uintptr_t)s, 0);
+    u = utf8_of(s, &n);
+    if (u == NULL)
+        return NULL;
+    dims[1] = n;
+    v = Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UTF8, 2, dims, u, 0);
+    free(u);
+    return v;
 }
 
 /* An empty cell array of the given dimensions, filled by set_cell. */

@@ -174,6 +174,8 @@ def check_svg(what, h):
 
 
 def check_mat(tool, files, work):
+    """MAT v5 (and v7.3 through h5py): the hostile file reads, and
+    non-ASCII labels come back as the characters they are."""
     try:
         import scipy.io
     except ImportError:
@@ -185,13 +187,35 @@ def check_mat(tool, files, work):
         fail('export mat: status %d, %s' % (rc, err))
         return
     try:
-        m = scipy.io.loadmat(out)
-        c3d = m['c3d']
-        labels = [str(x[0]) if len(x) else '' for x in c3d['point_labels'][0, 0].ravel()]
-        if len(labels) != len(set(labels)) and len(labels) < 3:
-            fail('export mat: point labels %r' % labels)
+        scipy.io.loadmat(out)
     except Exception as e:  # noqa: BLE001 - any failure of the reader counts
-        fail('export mat: scipy cannot read it: %s' % e)
+        fail('export mat: scipy cannot read the hostile file: %s' % e)
+    uni = os.path.join(work, 'unicode.c3d')
+    want = ['caf\u00e9', '\u65e5\u672c', '\u00e9t\u00e9']
+    rc, _, err = run_bytes(tool, ['rename', os.path.join(work, 'example.c3d'), uni,
+                                  'LASI=' + want[0], 'RASI=' + want[1],
+                                  'LHEE=' + arg('\xe9t\xe9')])  # Latin-1 bytes
+    for version in ('5', '7.3'):
+        out = os.path.join(work, 'unicode-%s.mat' % version)
+        rc, _, err = run_bytes(tool, ['export', uni, out, '--mat-version', version])
+        if rc != 0:
+            fail('export mat %s: status %d, %s' % (version, rc, err))
+            continue
+        try:
+            if version == '5':
+                m = scipy.io.loadmat(out)
+                got = [str(x[0]) for x in m['c3d']['point_labels'][0, 0].ravel()][:3]
+            else:
+                import h5py
+                import numpy as np
+                with h5py.File(out, 'r') as h:
+                    refs = np.array(h['c3d']['point_labels']).ravel()[:3]
+                    got = [''.join(chr(c) for c in np.array(h[r]).ravel()) for r in refs]
+        except Exception as e:  # noqa: BLE001
+            fail('export mat %s: cannot read it: %s' % (version, e))
+            continue
+        if got != want:
+            fail('export mat %s: labels %r, want %r' % (version, got, want))
 
 
 def main():
