@@ -350,17 +350,49 @@ static uint32_t resolve_samples_per_frame(c3d_file *f, uint32_t channels) {
     return from_header;
 }
 
+/* A rate a capture can have.  The spec names no limits; 1e-3..1e6 Hz
+ * spans slow sensors to fast analog boards, and keeps 0, negative and
+ * absurd values (1e-30, 1e30) from placing events and times. */
+static bool plausible_rate(double r) { return isfinite(r) && r >= 1e-3 && r <= 1e6; }
+
+/* POINT:RATE, checked against its header copy (word 11-12, a float). */
+static void resolve_point_rate(c3d_file *f) {
+    double r, h = (double)f->header.frame_rate;
+    uint64_t at = param_offset(f, "POINT", "RATE");
+    if (!first_double(f, "POINT", "RATE", &r)) {
+        f->info.point_rate = h;
+        if (at)
+            c3d__diag(f, C3D_DIAG_BAD_VALUE, at, "POINT:RATE is not a finite number; header rate %g used", h);
+        else
+            c3d__diag(f, C3D_DIAG_MISSING_PARAM, 20, "POINT:RATE missing; header rate %g used", h);
+        if (!plausible_rate(h))
+            c3d__diag(f, C3D_DIAG_BAD_VALUE, 20, "header frame rate %g is not a usable rate", h);
+        return;
+    }
+    f->info.point_rate = r;
+    if (!plausible_rate(r)) {
+        if (plausible_rate(h)) f->info.point_rate = h;
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, at,
+                  plausible_rate(h) ? "POINT:RATE is %g Hz, not a usable rate; header rate %g used"
+                                    : "POINT:RATE is %g Hz and the header rate %g; neither is a usable "
+                                      "rate, POINT:RATE kept",
+                  r, h);
+    } else if ((float)r != f->header.frame_rate) {
+        c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, 20,
+                  "header frame rate %g disagrees with POINT:RATE %g; parameter used", h, r);
+    }
+}
+
 static void resolve_rates(c3d_file *f) {
     double r;
-    if (first_double(f, "POINT", "RATE", &r)) {
-        f->info.point_rate = r;
-    } else {
-        f->info.point_rate = f->header.frame_rate;
-        c3d__diag(f, C3D_DIAG_MISSING_PARAM, 20, "POINT:RATE missing; header rate %g used",
-                  (double)f->header.frame_rate);
-    }
-    if (first_double(f, "ANALOG", "RATE", &r)) {
+    resolve_point_rate(f);
+    if (first_double(f, "ANALOG", "RATE", &r) && (plausible_rate(r) || !f->info.analog_channels)) {
         f->info.analog_rate = r;
+    } else if (c3d__param(f, "ANALOG", "RATE") && f->info.analog_channels) {
+        f->info.analog_rate = f->info.point_rate * f->info.samples_per_frame;
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, "ANALOG", "RATE"),
+                  "ANALOG:RATE is not a usable rate; %g Hz from the point rate used",
+                  f->info.analog_rate);
     } else {
         f->info.analog_rate = f->info.point_rate * f->info.samples_per_frame;
         if (f->info.analog_channels)
@@ -487,6 +519,32 @@ static uint64_t frames_that_fit(const c3d_file *f, uint32_t points) {
     return (f->file_size - off) / bytes;
 }
 
+/* The header's frame range against POINT:FRAMES: a first frame after the
+ * last is diagnosed (the count then comes from POINT:FRAMES alone); a
+ * POINT:FRAMES below the header's range while the data section holds the
+ * whole range would drop frames that are there (a writer that did not
+ * update it): the range is taken, as the point count is arbitrated. */
+static void arbitrate_frames(c3d_file *f) {
+    const c3d_header *h = &f->header;
+    uint32_t declared = f->info.frames_declared;
+    if (h->last_frame < h->first_frame) {
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, 6, "header first frame %u is after its last frame %u",
+                  h->first_frame, h->last_frame);
+        return;
+    }
+    uint32_t range = h->last_frame - h->first_frame + 1;
+    if (declared >= range || declared == 65535 || f->info.first_frame != h->first_frame ||
+        !c3d__param(f, "POINT", "FRAMES"))
+        return;
+    if (frames_that_fit(f, f->info.points) >= range) {
+        f->info.frames_declared = range;
+        c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, param_offset(f, "POINT", "FRAMES"),
+                  "POINT:FRAMES is %u but the header says frames %u..%u and the data section "
+                  "holds them; header range used",
+                  declared, h->first_frame, h->last_frame);
+    }
+}
+
 /* POINT:USED and header word 2 disagree: take the one the data section
  * length supports (parameters first). */
 static void arbitrate_points(c3d_file *f) {
@@ -545,6 +603,7 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
     resolve_rates(f);
     resolve_frames(f);
     arbitrate_points(f);
+    arbitrate_frames(f);
     uint32_t fp;
     in->force_plates = first_uint(f, "FORCE_PLATFORM", "USED", &fp) ? fp : 0;
     if (in->force_plates > C3D_MAX_COUNT) {

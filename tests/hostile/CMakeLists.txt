@@ -65,3 +65,13 @@ if(Python3_Interpreter_FOUND)
             ${CMAKE_CURRENT_BINARY_DIR}/escape)
   set_tests_properties(hostile_escape PROPERTIES TIMEOUT 300 LABELS hostile)
 endif()
+
+# Values that make no sense diagnosed at open (rates, frame ranges) and
+# event times beyond a float refused.
+add_executable(test_values test_values.c)
+target_compile_options(test_values PRIVATE ${C3D_WARNINGS})
+target_compile_definitions(test_values PRIVATE _POSIX_C_SOURCE=200809L)
+target_include_directories(test_values PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(test_values PRIVATE c3d_static c3dgen m)
+add_test(NAME test_values COMMAND test_values)
+set_tests_properties(test_values PROPERTIES TIMEOUT 120 LABELS hostile)

@@ -1,0 +1,207 @@
+/*
+ * Values that make no sense are diagnosed at open, with a documented
+ * fallback, and strict mode refuses them (before, each of these opened
+ * with no diagnostic and strict mode accepted it):
+ *   POINT:RATE 0, negative, 1e-30, 1e30, NaN  -> BAD_VALUE, header rate used
+ *   header frame rate disagreeing with POINT:RATE, or NaN -> HEADER_MISMATCH
+ *   ANALOG:RATE 0 or negative (with channels) -> BAD_VALUE, point rate x
+ *                                               samples per frame used
+ *   header first frame after its last frame   -> BAD_VALUE
+ *   POINT:FRAMES 1 while the header says 1..89 and the data hold 89
+ *   frames                                    -> HEADER_MISMATCH, 89 read
+ * Event times beyond a float are refused by c3d_add_event (C3D_ERR_RANGE).
+ */
+#include "c3dgen.h"
+#include "testutil.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct spec {
+    double point_rate;   /* POINT:RATE (NAN: the parameter holds NaN) */
+    double header_rate;  /* header words 11-12 */
+    double analog_rate;  /* ANALOG:RATE; 0 leaves it at 2 x point rate */
+    int analog_bad;      /* write analog_rate as given, even 0 or negative */
+    long point_frames;   /* POINT:FRAMES; 0: the frame count */
+    long first, last;    /* header frame range; 0: 1..frames */
+    uint32_t frames;
+} spec;
+
+static uint8_t *build(const spec *s, size_t *size)
+{
+    c3dgen *g = c3dgen_new(C3DGEN_INTEL, C3DGEN_FLOAT);
+    uint32_t frames = s->frames ? s->frames : 10;
+    g->point_rate = s->header_rate;
+    if (s->first)
+        g->first_frame = s->first;
+    if (s->last)
+        g->last_frame = s->last;
+    c3dgen_group(g, 1, "POINT", "");
+    c3dgen_group(g, 2, "ANALOG", "");
+    c3dgen_param_int(g, "POINT", "USED", 2);
+    c3dgen_param_float(g, "POINT", "SCALE", -0.1);
+    c3dgen_param_float(g, "POINT", "RATE", s->point_rate);
+    c3dgen_param_int(g, "POINT", "FRAMES", s->point_frames ? s->point_frames : (long)frames);
+    c3dgen_param_data_start(g);
+    static const char *const labels[] = {"A", "B"};
+    c3dgen_param_strings(g, "POINT", "LABELS", 2, labels, 0);
+    c3dgen_param_int(g, "ANALOG", "USED", 1);
+    c3dgen_param_float(g, "ANALOG", "RATE",
+                       s->analog_bad ? s->analog_rate : 2.0 * (isfinite(s->point_rate) &&
+                                                               s->point_rate > 0
+                                                           ? s->point_rate : 100.0));
+    c3dgen_param_float(g, "ANALOG", "GEN_SCALE", 1.0);
+    static const char *const channel[] = {"EMG"};
+    static const double one[] = {1.0}, zero[] = {0.0};
+    c3dgen_param_strings(g, "ANALOG", "LABELS", 1, channel, 0);
+    c3dgen_param_floats(g, "ANALOG", "SCALE", 1, one);
+    c3dgen_param_ints(g, "ANALOG", "OFFSET", 1, zero);
+    c3dgen_set_data(g, frames, 2, 1, 2);
+    for (uint32_t f = 0; f < frames; f++)
+        c3dgen_point(g, f, 0, f, 1, 2, 0);
+    uint8_t *b = c3dgen_build(g, size);
+    c3dgen_free(g);
+    return b;
+}
+
+typedef struct outcome {
+    double point_rate, analog_rate;
+    uint32_t frames;
+    size_t bad_value, mismatch;
+    int strict_refuses;
+} outcome;
+
+static void show_diags(const c3d_file *f)
+{
+    for (size_t i = 0; i < c3d_diagnostic_count(f); i++) {
+        c3d_diagnostic d;
+        if (c3d_diagnostic_at(f, i, &d) == C3D_OK)
+            printf("    diagnostic: %s %s\n", c3d_diag_name(d.code), d.message);
+    }
+}
+
+static outcome open_spec(test_ctx *t, const spec *s)
+{
+    outcome o;
+    memset(&o, 0, sizeof o);
+    size_t size = 0;
+    uint8_t *b = build(s, &size);
+    c3d_file *f = OPEN_MEM(b, size, NULL);
+    if (f != NULL) {
+        c3d_info info;
+        c3d_get_info(f, &info);
+        o.point_rate = info.point_rate;
+        o.analog_rate = info.analog_rate;
+        o.frames = info.frames;
+        o.bad_value = diag_count(f, C3D_DIAG_BAD_VALUE);
+        o.mismatch = diag_count(f, C3D_DIAG_HEADER_MISMATCH);
+        if (getenv("VALUES_VERBOSE"))
+            show_diags(f);
+        c3d_close(f);
+    }
+    c3d_open_options opt;
+    memset(&opt, 0, sizeof opt);
+    opt.flags = C3D_OPEN_STRICT;
+    c3d_file *sf = NULL;
+    o.strict_refuses = c3d_open_memory(&sf, b, size, &opt, NULL) != C3D_OK;
+    c3d_close(sf);
+    free(b);
+    return o;
+}
+
+static void test_point_rates(test_ctx *t)
+{
+    static const double bad[] = {0.0, -100.0, 1e-30, 1e30, NAN};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        spec s = {bad[i], 50.0, 0, 0, 0, 0, 0, 0};
+        outcome o = open_spec(t, &s);
+        CHECK_MSG(o.bad_value >= 1 && o.point_rate == 50.0,
+                  "POINT:RATE %g: %zu BAD_VALUE, rate %g (want the header's 50)", bad[i],
+                  o.bad_value, o.point_rate);
+        CHECK_MSG(o.strict_refuses, "POINT:RATE %g: strict mode accepted it", bad[i]);
+    }
+    /* both unusable: diagnosed, POINT:RATE kept */
+    spec both = {-1.0, 0.0, 0, 0, 0, 0, 0, 0};
+    outcome o = open_spec(t, &both);
+    CHECK(o.bad_value >= 1 && o.point_rate == -1.0 && o.strict_refuses);
+}
+
+static void test_header_rate(test_ctx *t)
+{
+    static const double header[] = {60.0, NAN, 0.0, 1e38};
+    for (size_t i = 0; i < sizeof header / sizeof header[0]; i++) {
+        spec s = {100.0, header[i], 0, 0, 0, 0, 0, 0};
+        outcome o = open_spec(t, &s);
+        CHECK_MSG(o.mismatch == 1 && o.point_rate == 100.0 && o.strict_refuses,
+                  "header rate %g: %zu HEADER_MISMATCH, rate %g, strict %d", header[i],
+                  o.mismatch, o.point_rate, o.strict_refuses);
+    }
+    spec same = {100.0, 100.0, 0, 0, 0, 0, 0, 0};
+    outcome o = open_spec(t, &same);
+    CHECK(o.mismatch == 0 && o.bad_value == 0 && !o.strict_refuses);
+}
+
+static void test_analog_rate(test_ctx *t)
+{
+    static const double bad[] = {0.0, -200.0};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        spec s = {100.0, 100.0, bad[i], 1, 0, 0, 0, 0};
+        outcome o = open_spec(t, &s);
+        CHECK_MSG(o.bad_value >= 1 && o.analog_rate == 200.0 && o.strict_refuses,
+                  "ANALOG:RATE %g: %zu BAD_VALUE, analog rate %g", bad[i], o.bad_value,
+                  o.analog_rate);
+    }
+}
+
+static void test_frames(test_ctx *t)
+{
+    /* POINT:FRAMES 1 on an 89-frame file whose header says 1..89 */
+    spec lost = {100.0, 100.0, 0, 0, 1, 0, 0, 89};
+    outcome o = open_spec(t, &lost);
+    CHECK_MSG(o.frames == 89 && o.mismatch == 1 && o.strict_refuses,
+              "POINT:FRAMES 1 of 89: %u frames read, %zu HEADER_MISMATCH", o.frames, o.mismatch);
+    /* a POINT:FRAMES beyond what the header says is not shortened */
+    spec fine = {100.0, 100.0, 0, 0, 0, 0, 0, 20};
+    o = open_spec(t, &fine);
+    CHECK(o.frames == 20 && o.mismatch == 0 && !o.strict_refuses);
+    /* header first frame after the last */
+    spec reversed = {100.0, 100.0, 0, 0, 10, 50, 20, 10};
+    o = open_spec(t, &reversed);
+    CHECK_MSG(o.bad_value == 1 && o.frames == 10 && o.strict_refuses,
+              "header 50..20: %zu BAD_VALUE, %u frames", o.bad_value, o.frames);
+}
+
+static void test_event_time_beyond_float(test_ctx *t)
+{
+    spec s = {100.0, 100.0, 0, 0, 0, 0, 0, 0};
+    size_t size = 0;
+    uint8_t *b = build(&s, &size);
+    c3d_file *f = OPEN_MEM(b, size, NULL);
+    REQUIRE(f != NULL);
+    c3d_event e;
+    memset(&e, 0, sizeof e);
+    e.source = C3D_EVENT_PARAMETER;
+    e.label = "Huge";
+    e.context = e.description = e.subject = "";
+    e.time = 1e300;
+    CHECK_EQ_INT(c3d_add_event(f, &e, NULL), C3D_ERR_RANGE);
+    e.source = C3D_EVENT_HEADER;
+    CHECK_EQ_INT(c3d_add_event(f, &e, NULL), C3D_ERR_RANGE);
+    e.time = 3e38;
+    CHECK_EQ_INT(c3d_add_event(f, &e, NULL), C3D_OK);
+    CHECK_EQ_UINT(c3d_event_count(f), 1);
+    c3d_close(f);
+    free(b);
+}
+
+int main(void)
+{
+    test_ctx t = TEST_INIT;
+    TEST_RUN(&t, test_point_rates);
+    TEST_RUN(&t, test_header_rate);
+    TEST_RUN(&t, test_analog_rate);
+    TEST_RUN(&t, test_frames);
+    TEST_RUN(&t, test_event_time_beyond_float);
+    return test_finish(&t);
+}
