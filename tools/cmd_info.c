@@ -12,7 +12,9 @@ static const char info_help[] =
     "  point_rate, analog_rate, points, analog_channels, samples_per_frame,\n"
     "  events, force_plates, point_scale (POINT:SCALE), gen_scale\n"
     "  (ANALOG:GEN_SCALE), point_units, diagnostics (their count), then one\n"
-    "  'diagnostic: CODE NAME offset N: MESSAGE' line per diagnostic.\n"
+    "  'diagnostic: CODE NAME offset N: MESSAGE' line per diagnostic, at\n"
+    "  most 10 of one code: the rest are counted in one\n"
+    "  'diagnostics_not_shown: CODE NAME N' line per code (--json lists all).\n"
     "Then one line per force plate (FORCE_PLATFORM:USED of them):\n"
     "  'plate: N type T channels C1,... corners X,Y,Z X,Y,Z X,Y,Z X,Y,Z\n"
     "  origin X,Y,Z' (channels 1-based; origin after the sign repair, then\n"
@@ -104,10 +106,42 @@ static void fill_fields(const c3d_file *file, const c3d_info *in,
 #undef FD
 }
 
+/* Text output shows at most this many diagnostics of one code, then one
+ * 'diagnostics_not_shown: CODE NAME N' line (a 43 KB file can carry tens of
+ * thousands of them); --json lists them all. */
+#define DIAGS_SHOWN_PER_CODE 10u
+#define DIAG_CODES 64
+
+static void print_diagnostics_text(FILE *out, const c3d_file *file)
+{
+    size_t i, n = c3d_diagnostic_count(file), seen[DIAG_CODES] = { 0 };
+    int code;
+    for (i = 0; i < n; i++) {
+        c3d_diagnostic d;
+        char name[32];
+        if (c3d_diagnostic_at(file, i, &d) != C3D_OK)
+            continue;
+        code = (int)d.code >= 0 && (int)d.code < DIAG_CODES ? (int)d.code : 0;
+        if (seen[code]++ >= DIAGS_SHOWN_PER_CODE)
+            continue;
+        fprintf(out, "diagnostic: %d %s offset %" PRIu64 ": ", (int)d.code,
+                diag_name(d.code, name, sizeof name), d.offset);
+        text_one_line(out, d.message);
+        fputc('\n', out);
+    }
+    for (code = 0; code < DIAG_CODES; code++) {
+        char name[32];
+        if (seen[code] > DIAGS_SHOWN_PER_CODE)
+            fprintf(out, "diagnostics_not_shown: %d %s %zu\n", code,
+                    diag_name((c3d_diag_code)code, name, sizeof name),
+                    seen[code] - DIAGS_SHOWN_PER_CODE);
+    }
+}
+
 static void print_text(FILE *out, const c3d_file *file, const info_field *f,
                        const char *path)
 {
-    size_t i, n = c3d_diagnostic_count(file);
+    size_t i;
     if (path != NULL)
         cli_file_heading(out, path);
     for (i = 0; i < NFIELDS; i++) {
@@ -120,16 +154,7 @@ static void print_text(FILE *out, const c3d_file *file, const info_field *f,
             text_number(out, f[i].d);
         fputc('\n', out);
     }
-    for (i = 0; i < n; i++) {
-        c3d_diagnostic d;
-        if (c3d_diagnostic_at(file, i, &d) != C3D_OK)
-            continue;
-        char name[32];
-        fprintf(out, "diagnostic: %d %s offset %" PRIu64 ": ", (int)d.code,
-                diag_name(d.code, name, sizeof name), d.offset);
-        text_one_line(out, d.message);
-        fputc('\n', out);
-    }
+    print_diagnostics_text(out, file);
     cli_plates_text(out, file);
     cli_rotations_text(out, file);
     cli_kinds_text(out, file);

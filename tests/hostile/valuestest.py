@@ -1,12 +1,15 @@
 """Values the file cannot hold are refused, not stored as something else:
 `c3dtool events FILE --add X@1e300` would store +inf in the 32-bit float
 EVENT:TIMES (it did); it is an error naming the event, and OUT is not
-written.  A time a float holds (3e38) is stored and read back.
+written.  A time a float holds (3e38) is stored and read back.  info on a
+file with 28 orphan groups shows 10 of those diagnostics and counts the
+rest on one diagnostics_not_shown line (--json lists them all).
 
 usage: valuestest.py C3DTOOL MKEXAMPLE WORKDIR
 """
 import csv
 import io
+import json
 import os
 import shutil
 import subprocess
@@ -15,6 +18,51 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                 '..', 'cli'))
 from cliutil import fail, failures, run, expect_silent, expect_error  # noqa: E402
+
+
+def orphan_every_parameter(src, dst):
+    """A copy of the (Intel) file whose parameter records all name group ids
+    that have no group record: one PARAM_ORPHAN diagnostic per id."""
+    data = bytearray(open(src, 'rb').read())
+    pos = (data[0] - 1) * 512 + 4
+    k = 0
+    while pos + 4 <= len(data):
+        nlen = abs(int.from_bytes(data[pos:pos + 1], 'little', signed=True))
+        if nlen == 0:
+            break
+        gid = int.from_bytes(data[pos + 1:pos + 2], 'little', signed=True)
+        if gid > 0:
+            data[pos + 1] = 60 + k  # ids 60.. have no group
+            k += 1
+        at = pos + 2 + nlen
+        nxt = int.from_bytes(data[at:at + 2], 'little')
+        if nxt == 0:
+            break
+        pos = at + nxt
+    open(dst, 'wb').write(bytes(data))
+    return k
+
+
+def check_info_summary(tool, ex, work):
+    """info shows at most 10 diagnostics of one code, then counts the rest."""
+    path = os.path.join(work, 'orphans.c3d')
+    n = orphan_every_parameter(ex, path)
+    rc, text, err = run(tool, ['info', path])
+    lines = text.splitlines()
+    shown = [x for x in lines if x.startswith('diagnostic: 4 ')]
+    rest = [x for x in lines if x.startswith('diagnostics_not_shown: 4 ')]
+    total = [x for x in lines if x.startswith('diagnostics: ')]
+    if n <= 10 or len(shown) != 10 or rest != ['diagnostics_not_shown: 4 param_orphan %d' % (n - 10)]:
+        fail('info on %d orphan groups: %d diagnostic lines, summary %r' % (n, len(shown), rest))
+    if not total or int(total[0].split()[1]) < n:
+        fail('info: diagnostics count %r for %d orphan groups' % (total, n))
+    rc, text, err = run(tool, ['info', path, '--json'])
+    try:
+        listed = [d for d in json.loads(text)['diagnostics'] if d['code'] == 4]
+        if len(listed) != n:
+            fail('info --json lists %d of %d orphan diagnostics' % (len(listed), n))
+    except ValueError as e:
+        fail('info --json: %s' % e)
 
 
 def main():
@@ -34,6 +82,7 @@ def main():
     rows = [r for r in csv.DictReader(io.StringIO(text)) if r['label'] == 'Big']
     if rc != 0 or len(rows) != 1 or not (2.9e38 < float(rows[0]['time']) < 3.1e38):
         fail('events --add Big@3e38: read back %r (status %d, %r)' % (rows, rc, err))
+    check_info_summary(tool, ex, work)
     if failures:
         print('%d failure(s)' % len(failures))
         return 1
