@@ -513,7 +513,7 @@ c3d_status c3d_audit(const c3d_file *f, c3d_finding **out, size_t *count) {
     auditor au = {f, {NULL, 0, 0}, C3D_OK, 0};
     uint32_t bits;
     const c3d_param *b = c3d__param(f, "ANALOG", "BITS");
-    if (b && c3d_param_get_uint(b, 0, &bits) == C3D_OK && bits <= 32) au.bits = (int)bits;
+    if (b && c3d_param_get_uint(b, 0, &bits) == C3D_OK && bits >= 2 && bits <= 32) au.bits = (int)bits;
     if (f->info.analog_channels) {
         check_file(&au);
         check_lists(&au);

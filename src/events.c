@@ -30,6 +30,16 @@ static int64_t frame_at(double t, double rate, int64_t frame_of_zero) {
     return (int64_t)llround(t * rate) + frame_of_zero;
 }
 
+/* Times that are NaN or infinite place an event nowhere: one diagnostic
+ * per list; the events are kept with the time as stored and the frame of
+ * time 0. */
+static void note_nonfinite(c3d_file *f, size_t bad, size_t first, const char *list, uint64_t at) {
+    if (bad)
+        c3d__diag(f, C3D_DIAG_EVENTS, at,
+                  "%zu %s event time(s) are not finite numbers (first: event %zu); kept at the "
+                  "frame of time 0", bad, list, first + 1);
+}
+
 /* Header times count from the first stored frame (time 0.0). */
 static c3d_status header_events(c3d_file *f) {
     const c3d_header *h = &f->header;
@@ -41,7 +51,9 @@ static c3d_status header_events(c3d_file *f) {
     }
     if (h->event_label_key != 12345)
         c3d__diag(f, C3D_DIAG_EVENTS, 298, "header events without the 4-character label key 12345");
+    size_t bad = 0, first_bad = 0;
     for (int i = 0; i < n; i++) {
+        if (!isfinite(h->event_times[i]) && bad++ == 0) first_bad = (size_t)i;
         char label[5];
         size_t len = 4;
         memcpy(label, h->event_labels[i], 5);
@@ -56,6 +68,7 @@ static c3d_status header_events(c3d_file *f) {
         c3d_status st = push_event(f, &ev, text);
         if (st != C3D_OK) return st;
     }
+    note_nonfinite(f, bad, first_bad, "header", 304); /* word 153: the first time */
     return C3D_OK;
 }
 
@@ -77,6 +90,7 @@ static c3d_status group_events(c3d_file *f) {
     const c3d_param *subjects = c3d__param(f, "EVENT", "SUBJECTS");
     const c3d_param *icons = c3d__param(f, "EVENT", "ICON_IDS");
     if (!icons) icons = c3d__param(f, "EVENT", "ICONS_IDS"); /* Motion Analysis spelling */
+    size_t bad = 0, first_bad = 0;
     for (uint32_t i = 0; i < n; i++) {
         double minutes = 0, seconds = 0;
         c3d_param_get_double(times, 2 * (size_t)i, &minutes);
@@ -84,6 +98,7 @@ static c3d_status group_events(c3d_file *f) {
         c3d_event ev = {0};
         ev.source = C3D_EVENT_PARAMETER;
         ev.time = 60.0 * minutes + seconds;
+        if (!isfinite(ev.time) && bad++ == 0) first_bad = i;
         ev.frame = frame_at(ev.time, f->info.point_rate, 1);
         ev.status = 1;
         int32_t icon = 0;
@@ -93,6 +108,7 @@ static c3d_status group_events(c3d_file *f) {
         c3d_status st = push_event(f, &ev, text);
         if (st != C3D_OK) return st;
     }
+    note_nonfinite(f, bad, first_bad, "EVENT:TIMES", times->offset);
     return C3D_OK;
 }
 

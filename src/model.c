@@ -453,6 +453,30 @@ static void resolve_frames(c3d_file *f) {
     f->info.frames_declared = frames;
 }
 
+/* A NaN or infinite OFFSET or SCALE makes every physical value of its
+ * channel NaN: diagnosed once per parameter; the value is kept as stored
+ * (the raw samples stay readable, c3d_audit names the channels). */
+static void note_nonfinite(c3d_file *f, const double *v, size_t n, const char *name) {
+    size_t bad = 0, first = 0;
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(v[i]) && bad++ == 0) first = i;
+    if (bad)
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, "ANALOG", name),
+                  "ANALOG:%s has %zu value(s) that are not finite numbers (first: channel %zu); "
+                  "their physical values are NaN", name, bad, first + 1);
+}
+
+/* ANALOG:BITS is an ADC's resolution: 0, 1 or more than 32 bits is none
+ * (the audit then works as without BITS). */
+static void check_bits(c3d_file *f) {
+    const c3d_param *b = c3d__param(f, "ANALOG", "BITS");
+    double bits;
+    if (!b || !f->info.analog_channels || c3d_param_get_double(b, 0, &bits) != C3D_OK) return;
+    if (!(bits >= 2 && bits <= 32))
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, b->offset,
+                  "ANALOG:BITS is %g, not an ADC resolution (2..32); ignored", bits);
+}
+
 static c3d_status resolve_analog(c3d_file *f) {
     const char *fmt = NULL;
     const c3d_param *p = c3d__param(f, "ANALOG", "FORMAT");
@@ -471,8 +495,12 @@ static c3d_status resolve_analog(c3d_file *f) {
     double g;
     const c3d_param *gp = c3d__param(f, "ANALOG", "GEN_SCALE");
     f->info.gen_scale = 1.0;
-    if (first_double(f, "ANALOG", "GEN_SCALE", &g))
-        f->info.gen_scale = g;
+    bool have_gen = first_double(f, "ANALOG", "GEN_SCALE", &g);
+    if (have_gen && (g != 0.0 || !f->info.analog_channels))
+        f->info.gen_scale = g; /* 0 with no channels scales nothing */
+    else if (have_gen)
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, gp->offset,
+                  "ANALOG:GEN_SCALE is 0: every physical value would be 0; 1.0 used");
     else if (gp)
         c3d__diag(f, C3D_DIAG_BAD_VALUE, gp->offset, "ANALOG:GEN_SCALE is not a finite number; 1.0 used");
     else if (f->info.analog_channels)
@@ -488,6 +516,11 @@ static c3d_status resolve_analog(c3d_file *f) {
     }
     c3d_status st = build_numbers(f, &f->analog_offset, offset_name, a, 0.0, uns);
     if (st == C3D_OK) st = build_numbers(f, &f->analog_scale, "SCALE", a, 1.0, false);
+    if (st == C3D_OK) {
+        note_nonfinite(f, f->analog_offset, a, offset_name);
+        note_nonfinite(f, f->analog_scale, a, "SCALE");
+        check_bits(f);
+    }
     return st;
 }
 

@@ -26,6 +26,13 @@ typedef struct spec {
     long point_frames;   /* POINT:FRAMES; 0: the frame count */
     long first, last;    /* header frame range; 0: 1..frames */
     uint32_t frames;
+    double gen_scale;    /* ANALOG:GEN_SCALE; 0: 1.0 (set gen_zero for 0) */
+    int gen_zero;
+    double scale;        /* ANALOG:SCALE[0]; 0: 1.0 */
+    int bits;            /* ANALOG:BITS; 0: none (bits_given for 0) */
+    int bits_given;
+    double header_event; /* one header event at this time; 0: none */
+    double group_event;  /* one EVENT group event at this time (seconds); 0: none */
 } spec;
 
 static uint8_t *build(const spec *s, size_t *size)
@@ -51,24 +58,41 @@ static uint8_t *build(const spec *s, size_t *size)
                        s->analog_bad ? s->analog_rate : 2.0 * (isfinite(s->point_rate) &&
                                                                s->point_rate > 0
                                                            ? s->point_rate : 100.0));
-    c3dgen_param_float(g, "ANALOG", "GEN_SCALE", 1.0);
+    c3dgen_param_float(g, "ANALOG", "GEN_SCALE",
+                       s->gen_zero ? 0.0 : s->gen_scale != 0.0 ? s->gen_scale : 1.0);
     static const char *const channel[] = {"EMG"};
-    static const double one[] = {1.0}, zero[] = {0.0};
+    static const double zero[] = {0.0};
+    double scale[1] = {s->scale != 0.0 ? s->scale : 1.0};
     c3dgen_param_strings(g, "ANALOG", "LABELS", 1, channel, 0);
-    c3dgen_param_floats(g, "ANALOG", "SCALE", 1, one);
+    c3dgen_param_floats(g, "ANALOG", "SCALE", 1, scale);
+    if (s->bits || s->bits_given)
+        c3dgen_param_int(g, "ANALOG", "BITS", s->bits);
+    if (s->header_event != 0.0) /* NaN is patched in after the build */
+        c3dgen_header_event(g, "HEEL", isnan(s->header_event) ? 0.5 : s->header_event, 1);
+    if (s->group_event != 0.0) {
+        static const char *const ev_label[] = {"Foot Strike"};
+        double times[2] = {0.0, s->group_event};
+        c3dgen_group(g, 3, "EVENT", "");
+        c3dgen_param_int(g, "EVENT", "USED", 1);
+        int dims[2] = {2, 1};
+        c3dgen_param_raw(g, 3, "TIMES", C3DGEN_FLOAT32, 2, dims, times, NULL, "");
+        c3dgen_param_strings(g, "EVENT", "LABELS", 1, ev_label, 0);
+    }
     c3dgen_param_ints(g, "ANALOG", "OFFSET", 1, zero);
     c3dgen_set_data(g, frames, 2, 1, 2);
     for (uint32_t f = 0; f < frames; f++)
         c3dgen_point(g, f, 0, f, 1, 2, 0);
     uint8_t *b = c3dgen_build(g, size);
+    if (isnan(s->header_event))
+        c3dgen_put_header_f32(b, 153, NAN, C3DGEN_INTEL); /* the first event time */
     c3dgen_free(g);
     return b;
 }
 
 typedef struct outcome {
-    double point_rate, analog_rate;
+    double point_rate, analog_rate, gen_scale, scale;
     uint32_t frames;
-    size_t bad_value, mismatch;
+    size_t bad_value, mismatch, events;
     int strict_refuses;
 } outcome;
 
@@ -96,6 +120,11 @@ static outcome open_spec(test_ctx *t, const spec *s)
         o.frames = info.frames;
         o.bad_value = diag_count(f, C3D_DIAG_BAD_VALUE);
         o.mismatch = diag_count(f, C3D_DIAG_HEADER_MISMATCH);
+        o.events = diag_count(f, C3D_DIAG_EVENTS);
+        o.gen_scale = info.gen_scale;
+        c3d_channel_scaling cs;
+        if (c3d_analog_channel_scaling(f, 0, &cs) == C3D_OK)
+            o.scale = cs.scale;
         if (getenv("VALUES_VERBOSE"))
             show_diags(f);
         c3d_close(f);
@@ -172,6 +201,41 @@ static void test_frames(test_ctx *t)
               "header 50..20: %zu BAD_VALUE, %u frames", o.bad_value, o.frames);
 }
 
+static void test_analog_scaling(test_ctx *t)
+{
+    spec gen = {100.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0};
+    outcome o = open_spec(t, &gen);
+    CHECK_MSG(o.bad_value == 1 && o.gen_scale == 1.0 && o.strict_refuses,
+              "GEN_SCALE 0: %zu BAD_VALUE, gen_scale %g", o.bad_value, o.gen_scale);
+    spec nan_scale = {100.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, NAN, 0, 0, 0, 0};
+    o = open_spec(t, &nan_scale);
+    CHECK_MSG(o.bad_value == 1 && isnan(o.scale) && o.strict_refuses,
+              "SCALE NaN: %zu BAD_VALUE, scale %g", o.bad_value, o.scale);
+    static const int bad_bits[] = {0, 1, 64, 255};
+    for (size_t i = 0; i < sizeof bad_bits / sizeof bad_bits[0]; i++) {
+        spec b = {100.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, bad_bits[i], 1, 0, 0};
+        o = open_spec(t, &b);
+        CHECK_MSG(o.bad_value == 1 && o.strict_refuses, "ANALOG:BITS %d: %zu BAD_VALUE",
+                  bad_bits[i], o.bad_value);
+    }
+    spec good = {100.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 16, 1, 0, 0};
+    o = open_spec(t, &good);
+    CHECK(o.bad_value == 0 && !o.strict_refuses);
+}
+
+static void test_event_times(test_ctx *t)
+{
+    spec header = {100.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, NAN, 0};
+    outcome o = open_spec(t, &header);
+    CHECK_MSG(o.events == 1 && o.strict_refuses, "header event time NaN: %zu EVENTS", o.events);
+    spec group = {100.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, NAN};
+    o = open_spec(t, &group);
+    CHECK_MSG(o.events == 1 && o.strict_refuses, "EVENT:TIMES NaN: %zu EVENTS", o.events);
+    spec fine = {100.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.5, 0.25};
+    o = open_spec(t, &fine);
+    CHECK(o.events == 0 && !o.strict_refuses);
+}
+
 static void test_event_time_beyond_float(test_ctx *t)
 {
     spec s = {100.0, 100.0, 0, 0, 0, 0, 0, 0};
@@ -202,6 +266,8 @@ int main(void)
     TEST_RUN(&t, test_header_rate);
     TEST_RUN(&t, test_analog_rate);
     TEST_RUN(&t, test_frames);
+    TEST_RUN(&t, test_analog_scaling);
+    TEST_RUN(&t, test_event_times);
     TEST_RUN(&t, test_event_time_beyond_float);
     return test_finish(&t);
 }
