@@ -711,17 +711,15 @@ static void compare_plate(diff_report *r, const c3d_file *a, uint64_t sa, const 
         list_push(r, &r->plates, &d);
 }
 
-/* Whether plate i of file can be modelled; if not, noted in unusable. */
-static int plate_usable(diff_report *r, const c3d_file *file, size_t i, list *unusable)
+/* NULL when plate i of file can be modelled, else why not (static). */
+static const char *plate_problem(const c3d_file *file, size_t i)
 {
     c3d_plate p;
     c3d_error err;
     memset(&err, 0, sizeof err);
     if (c3d_plate_get(file, i, &p, &err) == C3D_OK)
-        return 1;
-    plate_unusable u = { i + 1u, err.message ? err.message : "unusable plate" };
-    list_push(r, unusable, &u);
-    return 0;
+        return NULL;
+    return err.message ? err.message : "unusable plate";
 }
 
 static void compare_forces(diff_report *r, const c3d_file *a, const c3d_info *ia,
@@ -735,10 +733,17 @@ static void compare_forces(diff_report *r, const c3d_file *a, const c3d_info *ia
     for (i = na; i < nb; i++)
         list_push(r, &r->plates_b, &(size_t){ i + 1u });
     for (i = 0; i < na && i < nb; i++) {
-        int ua = plate_usable(r, a, i, &r->unusable_a);
-        int ub = plate_usable(r, b, i, &r->unusable_b);
+        const char *pa = plate_problem(a, i), *pb = plate_problem(b, i);
+        /* a plate unusable in both files for the same reason is no
+         * difference: the two files say the same thing about it */
+        if ((pa || pb) && !(pa && pb && strcmp(pa, pb) == 0)) {
+            if (pa)
+                list_push(r, &r->unusable_a, &(plate_unusable){ i + 1u, pa });
+            if (pb)
+                list_push(r, &r->unusable_b, &(plate_unusable){ i + 1u, pb });
+        }
         /* outputs pair up only at the same samples per frame */
-        if (ua && ub && r->analog_compared && o.n > 0)
+        if (!pa && !pb && r->analog_compared && o.n > 0)
             compare_plate(r, a, o.row_a * spf, b, o.row_b * spf, o.n * spf, i);
     }
 }

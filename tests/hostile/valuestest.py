@@ -3,7 +3,8 @@
 EVENT:TIMES (it did); it is an error naming the event, and OUT is not
 written.  A time a float holds (3e38) is stored and read back.  info on a
 file with 28 orphan groups shows 10 of those diagnostics and counts the
-rest on one diagnostics_not_shown line (--json lists them all).
+rest on one diagnostics_not_shown line (--json lists them all).  diff A A
+--forces is equal when both have the same unusable plates.
 
 usage: valuestest.py C3DTOOL MKEXAMPLE WORKDIR
 """
@@ -65,6 +66,23 @@ def check_info_summary(tool, ex, work):
         fail('info --json: %s' % e)
 
 
+def check_diff_unusable_plates(tool, ex, work):
+    """diff A A --forces is equal when A's plates cannot be modelled (they
+    were reported as differences, in A and in B)."""
+    fp = os.path.join(work, 'plates.c3d')
+    expect_silent(tool, ['set', ex, 'FORCE_PLATFORM:USED=2', '-o', fp])
+    rc, text, err = run(tool, ['diff', fp, fp, '--forces'])
+    if rc != 0 or 'unusable' in text:
+        fail('diff A A --forces with unusable plates: status %d, %r' % (rc, text))
+    rc, text, err = run(tool, ['diff', fp, fp, '--forces', '--json'])
+    try:
+        d = json.loads(text)
+        if rc != 0 or not d['equal'] or d['forces']['unusable_a'] or d['forces']['unusable_b']:
+            fail('diff --json A A --forces: status %d, %r' % (rc, text[:300]))
+    except (ValueError, KeyError) as e:
+        fail('diff --json A A --forces: %s' % e)
+
+
 def main():
     tool, mkexample, work = sys.argv[1:4]
     shutil.rmtree(work, ignore_errors=True)
@@ -83,6 +101,7 @@ def main():
     if rc != 0 or len(rows) != 1 or not (2.9e38 < float(rows[0]['time']) < 3.1e38):
         fail('events --add Big@3e38: read back %r (status %d, %r)' % (rows, rc, err))
     check_info_summary(tool, ex, work)
+    check_diff_unusable_plates(tool, ex, work)
     if failures:
         print('%d failure(s)' % len(failures))
         return 1
