@@ -336,6 +336,12 @@ const char *c3d_analog_unit(const c3d_file *file, size_t channel); /* "" */
 /* Index of a point / channel by label (case-insensitive, trimmed), or -1. */
 long c3d_point_index(const c3d_file *file, const char *label);
 long c3d_analog_index(const c3d_file *file, const char *label);
+/* c3d_point_index (c3d_analog_index) in `file` of every point (channel)
+ * label of `other`: out[i] for other's item i, i < min(cap, its count), -1
+ * when file has no such label.  Time linear in both counts (file's labels
+ * hashed), where a loop of c3d_point_index calls is quadratic. */
+c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
+c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
 
 /* Per-channel scaling as used for physical values. */
 typedef struct c3d_analog_scaling {

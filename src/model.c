@@ -790,6 +790,52 @@ static long index_of(const c3d_labels *l, const char *label) {
 long c3d_point_index(const c3d_file *f, const char *label) { return f ? index_of(&f->point_labels, label) : -1; }
 long c3d_analog_index(const c3d_file *f, const char *label) { return f ? index_of(&f->analog_labels, label) : -1; }
 
+/* index_of for every label of `want` at once: file's labels hashed (first
+ * of equal ones kept), one probe sequence per label.  Steps are counted on
+ * `file` (c3d__work_done). */
+static c3d_status match_labels(const c3d_file *file, const c3d_labels *have, const c3d_labels *want,
+                               long *out, size_t cap) {
+    size_t slots = 16, n = cap < want->count ? cap : want->count;
+    while (slots < 2 * have->count + 2) {
+        if (slots > SIZE_MAX / 4) return C3D_ERR_TOO_LARGE;
+        slots *= 2;
+    }
+    long *table = c3d__malloc(&file->al, slots * sizeof *table);
+    if (!table) return C3D_ERR_NOMEM;
+    for (size_t i = 0; i < slots; i++) table[i] = -1;
+    uint64_t steps = 0;
+    for (size_t i = 0; i < have->count; i++) {
+        size_t k = (size_t)c3d__hash_nocase(have->items[i]) & (slots - 1);
+        for (; table[k] >= 0; k = (k + 1) & (slots - 1), steps++)
+            if (c3d__strcaseeq(have->items[table[k]], have->items[i])) break;
+        if (table[k] < 0) table[k] = (long)i;
+        steps++;
+    }
+    for (size_t i = 0; i < n; i++) {
+        size_t k = (size_t)c3d__hash_nocase(want->items[i]) & (slots - 1);
+        out[i] = -1;
+        for (; table[k] >= 0; k = (k + 1) & (slots - 1), steps++)
+            if (c3d__strcaseeq(have->items[table[k]], want->items[i])) {
+                out[i] = table[k];
+                break;
+            }
+        steps++;
+    }
+    ((c3d_file *)(uintptr_t)file)->work += steps;
+    c3d__free(&file->al, table);
+    return C3D_OK;
+}
+
+c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap) {
+    if (!file || !other || (!out && cap)) return C3D_ERR_INVALID_ARG;
+    return match_labels(file, &file->point_labels, &other->point_labels, out, cap);
+}
+
+c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap) {
+    if (!file || !other || (!out && cap)) return C3D_ERR_INVALID_ARG;
+    return match_labels(file, &file->analog_labels, &other->analog_labels, out, cap);
+}
+
 c3d_status c3d_analog_get_scaling(const c3d_file *f, size_t ch, c3d_analog_scaling *out) {
     if (!f || !out) return C3D_ERR_INVALID_ARG;
     if (ch >= f->info.analog_channels) return C3D_ERR_RANGE;

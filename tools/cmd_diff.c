@@ -487,25 +487,34 @@ static void compare_params(diff_report *r, const c3d_file *a, const c3d_file *b)
  * (case-insensitive; the library makes repeated labels unique, LABEL_2...). */
 typedef struct item_kind {
     const char *(*label)(const c3d_file *file, size_t i);
-    long (*index)(const c3d_file *file, const char *label);
+    /* out[i]: the item of file with other's label i, or -1 (hashed: a
+     * file may declare 65535 points) */
+    c3d_status (*match)(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
 } item_kind;
 
-static const item_kind points_kind = { c3d_point_label, c3d_point_index };
-static const item_kind channels_kind = { c3d_analog_label, c3d_analog_index };
+static const item_kind points_kind = { c3d_point_label, c3d_point_match };
+static const item_kind channels_kind = { c3d_analog_label, c3d_analog_match };
 
-/* Item of `file` with own's label `index`, or -1. */
-static long matching_label(const c3d_file *own, size_t index, const c3d_file *file,
-                           const item_kind *kind)
+/* For each of own's nown items, the item of `other` with its label (-1:
+ * none); NULL after marking the report failed. */
+static long *match_items(diff_report *r, const c3d_file *own, size_t nown,
+                         const c3d_file *other, const item_kind *kind)
 {
-    return kind->index(file, kind->label(own, index));
+    long *m = malloc((nown + 1u) * sizeof *m);
+    if (m == NULL || kind->match(other, own, m, nown) != C3D_OK) {
+        free(m);
+        r->failed = 1;
+        return NULL;
+    }
+    return m;
 }
 
 static void labels_missing(diff_report *r, const c3d_file *own, size_t nown,
-                           const c3d_file *other, const item_kind *kind, list *only)
+                           const long *match, const item_kind *kind, list *only)
 {
     size_t i;
-    for (i = 0; i < nown; i++)
-        if (matching_label(own, i, other, kind) < 0) {
+    for (i = 0; match != NULL && i < nown; i++)
+        if (match[i] < 0) {
             const char *name = kind->label(own, i);
             list_push(r, only, &name);
         }
@@ -583,17 +592,18 @@ static void compare_points(diff_report *r, const c3d_file *a, const c3d_info *ia
 {
     overlap o = common_frames(ia, ib);
     size_t i;
-    labels_missing(r, a, ia->points, b, &points_kind, &r->points_a);
-    labels_missing(r, b, ib->points, a, &points_kind, &r->points_b);
+    long *ab = match_items(r, a, ia->points, b, &points_kind);
+    long *ba = match_items(r, b, ib->points, a, &points_kind);
+    labels_missing(r, a, ia->points, ab, &points_kind, &r->points_a);
+    labels_missing(r, b, ib->points, ba, &points_kind, &r->points_b);
     r->compared_frames = o.n;
-    if (o.n == 0 || c3d_points(a) == NULL || c3d_points(b) == NULL ||
-        c3d_residuals(a) == NULL || c3d_residuals(b) == NULL)
-        return;
-    for (i = 0; i < ia->points; i++) {
-        long j = matching_label(a, i, b, &points_kind);
-        if (j >= 0)
-            compare_point(r, &o, a, ia, i, b, ib, (size_t)j);
-    }
+    if (ab != NULL && o.n > 0 && c3d_points(a) != NULL && c3d_points(b) != NULL &&
+        c3d_residuals(a) != NULL && c3d_residuals(b) != NULL)
+        for (i = 0; i < ia->points; i++)
+            if (ab[i] >= 0)
+                compare_point(r, &o, a, ia, i, b, ib, (size_t)ab[i]);
+    free(ab);
+    free(ba);
 }
 
 /* ---- analog -------------------------------------------------------------- */
@@ -635,22 +645,29 @@ static void compare_analog(diff_report *r, const c3d_file *a, const c3d_info *ia
 {
     overlap o = common_frames(ia, ib);
     size_t i;
-    labels_missing(r, a, ia->analog_channels, b, &channels_kind, &r->channels_a);
-    labels_missing(r, b, ib->analog_channels, a, &channels_kind, &r->channels_b);
+    long *ab = match_items(r, a, ia->analog_channels, b, &channels_kind);
+    long *ba = match_items(r, b, ib->analog_channels, a, &channels_kind);
+    labels_missing(r, a, ia->analog_channels, ab, &channels_kind, &r->channels_a);
+    labels_missing(r, b, ib->analog_channels, ba, &channels_kind, &r->channels_b);
+    free(ba);
     /* samples pair up only at the same number per frame */
     r->analog_compared = ia->samples_per_frame == ib->samples_per_frame;
-    if (!r->analog_compared)
+    if (!r->analog_compared || ab == NULL) {
+        free(ab);
         return;
+    }
     r->compared_samples = o.n * ia->samples_per_frame;
     if (r->compared_samples == 0 || c3d_analog_physical(a) == NULL ||
         c3d_analog_physical(b) == NULL || c3d_analog_raw(a) == NULL ||
-        c3d_analog_raw(b) == NULL)
+        c3d_analog_raw(b) == NULL) {
+        free(ab);
         return;
+    }
     for (i = 0; i < ia->analog_channels; i++) {
-        long j = matching_label(a, i, b, &channels_kind);
+        long j = ab[i];
         if (j >= 0)
             compare_channel(r, &o, a, ia, i, b, ib, (size_t)j);
-    }
+    }    free(ab);
 }
 
 /* ---- force plates --------------------------------------------------------- */

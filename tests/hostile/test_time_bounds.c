@@ -27,7 +27,7 @@ static uint8_t *many_subjects(size_t n, size_t *size)
     char *labels = malloc(n * (size_t)width), *names = malloc(n * (size_t)width),
          *prefixes = malloc(n * (size_t)width);
     for (size_t i = 0; i < n; i++) {
-        char buf[32];
+        char buf[64];
         snprintf(buf, sizeof buf, "P%zu:M%zu", (i * 7u) % n, i);
         memset(labels + i * (size_t)width, ' ', (size_t)width);
         memcpy(labels + i * (size_t)width, buf, strlen(buf));
@@ -119,9 +119,43 @@ static void test_subjects_linear(test_ctx *t)
               (double)large / (double)small);
 }
 
+/* Pairing two files' points by label (c3dtool diff): one hash of the
+ * labels, not a c3d_point_index per label (23-26 s for diff A A on a file
+ * declaring 65535 points). */
+static void test_label_match_linear(test_ctx *t)
+{
+    uint64_t work[2];
+    size_t counts[2] = {510, 2040};
+    for (int k = 0; k < 2; k++) {
+        size_t n = counts[k], size = 0, wrong = 0;
+        uint8_t *bytes = many_subjects(n, &size);
+        c3d_file *f = OPEN_MEM(bytes, size, NULL);
+        REQUIRE(f != NULL);
+        long *m = calloc(n, sizeof *m);
+        uint64_t before = c3d__work_done(f);
+        CHECK(c3d_point_match(f, f, m, n) == C3D_OK);
+        work[k] = c3d__work_done(f) - before;
+        for (size_t i = 0; i < n; i++)
+            if (m[i] != (long)i || (i % 97 == 0 && c3d_point_index(f, c3d_point_label(f, i)) != m[i]))
+                wrong++;
+        CHECK_MSG(wrong == 0, "%zu of %zu labels paired wrongly", wrong, n);
+        CHECK(c3d_analog_match(f, f, NULL, 0) == C3D_OK);
+        CHECK(c3d_point_match(f, NULL, m, n) == C3D_ERR_INVALID_ARG);
+        free(m);
+        c3d_close(f);
+        free(bytes);
+    }
+    printf("    work: %llu steps to pair 510 labels, %llu for 2040\n",
+           (unsigned long long)work[0], (unsigned long long)work[1]);
+    CHECK_MSG(work[1] <= 8u * 2040u, "%llu steps for 2040 labels", (unsigned long long)work[1]);
+    CHECK_MSG(work[1] <= 6u * work[0], "work grew %.1f-fold for 4-fold counts",
+              (double)work[1] / (double)work[0]);
+}
+
 int main(void)
 {
     test_ctx t = TEST_INIT;
     TEST_RUN(&t, test_subjects_linear);
+    TEST_RUN(&t, test_label_match_linear);
     return test_finish(&t);
 }
