@@ -425,6 +425,24 @@ static bool long_frames(const c3d_file *f, double *out) {
     return c3d_param_get_double(p, 0, out) == C3D_OK && *out >= 0 && *out <= 4294967295.0;
 }
 
+/* TRIAL:ACTUAL_START_FIELD / END_FIELD, when both are there, name the
+ * frames first_frame..first_frame + frames - 1 (they decide only for
+ * 65535 frames): frame 0, an end before the start or another range is
+ * diagnosed; the fields are then not used. */
+static void check_trial(c3d_file *f, uint32_t frames) {
+    uint32_t start, end;
+    if (!trial_field(f, "ACTUAL_START_FIELD", &start) || !trial_field(f, "ACTUAL_END_FIELD", &end))
+        return;
+    uint64_t at = param_offset(f, "TRIAL", "ACTUAL_START_FIELD");
+    if (start == 0 || end < start)
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, at, "TRIAL:ACTUAL_START_FIELD..END_FIELD %u..%u is no frame "
+                  "range; not used", start, end);
+    else if (frames != 65535 && (start != f->info.first_frame || end - start + 1 != frames))
+        c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, at, "TRIAL fields %u..%u disagree with frames %u..%u; "
+                  "not used", start, end, f->info.first_frame,
+                  (uint32_t)(f->info.first_frame + (frames ? frames - 1 : 0)));
+}
+
 static void resolve_frames(c3d_file *f) {
     const c3d_header *h = &f->header;
     uint32_t frames, start = 0, end = 0;
@@ -450,6 +468,7 @@ static void resolve_frames(c3d_file *f) {
         }
         if (have_trial) f->info.first_frame = start;
     }
+    check_trial(f, frames);
     f->info.frames_declared = frames;
 }
 

@@ -33,6 +33,8 @@ typedef struct spec {
     int bits_given;
     double header_event; /* one header event at this time; 0: none */
     double group_event;  /* one EVENT group event at this time (seconds); 0: none */
+    int trial;           /* write TRIAL fields trial_start..trial_end (low words) */
+    long trial_start, trial_end;
 } spec;
 
 static uint8_t *build(const spec *s, size_t *size)
@@ -69,6 +71,13 @@ static uint8_t *build(const spec *s, size_t *size)
         c3dgen_param_int(g, "ANALOG", "BITS", s->bits);
     if (s->header_event != 0.0) /* NaN is patched in after the build */
         c3dgen_header_event(g, "HEEL", isnan(s->header_event) ? 0.5 : s->header_event, 1);
+    if (s->trial) {
+        double lo[2] = {(double)s->trial_start, s->trial_start < 0 ? -1.0 : 0.0};
+        double hi[2] = {(double)s->trial_end, s->trial_end < 0 ? -1.0 : 0.0};
+        c3dgen_group(g, 4, "TRIAL", "");
+        c3dgen_param_ints(g, "TRIAL", "ACTUAL_START_FIELD", 2, lo);
+        c3dgen_param_ints(g, "TRIAL", "ACTUAL_END_FIELD", 2, hi);
+    }
     if (s->group_event != 0.0) {
         static const char *const ev_label[] = {"Foot Strike"};
         double times[2] = {0.0, s->group_event};
@@ -236,6 +245,21 @@ static void test_event_times(test_ctx *t)
     CHECK(o.events == 0 && !o.strict_refuses);
 }
 
+static void test_trial_fields(test_ctx *t)
+{
+    static const long bad[][2] = {{0, 0}, {-1, -1}, {32767, 32767}, {5, 2}, {1, 99}};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        spec s = {100.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, bad[i][0], bad[i][1]};
+        outcome o = open_spec(t, &s);
+        CHECK_MSG(o.bad_value + o.mismatch == 1 && o.frames == 10 && o.strict_refuses,
+                  "TRIAL %ld..%ld: %zu diagnostics, %u frames", bad[i][0], bad[i][1],
+                  o.bad_value + o.mismatch, o.frames);
+    }
+    spec good = {100.0, 100.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 10};
+    outcome o = open_spec(t, &good);
+    CHECK(o.bad_value == 0 && o.mismatch == 0 && !o.strict_refuses);
+}
+
 static void test_event_time_beyond_float(test_ctx *t)
 {
     spec s = {100.0, 100.0, 0, 0, 0, 0, 0, 0};
@@ -268,6 +292,7 @@ int main(void)
     TEST_RUN(&t, test_frames);
     TEST_RUN(&t, test_analog_scaling);
     TEST_RUN(&t, test_event_times);
+    TEST_RUN(&t, test_trial_fields);
     TEST_RUN(&t, test_event_time_beyond_float);
     return test_finish(&t);
 }
