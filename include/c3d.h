@@ -60,6 +60,7 @@ typedef enum c3d_status {
     C3D_ERR_ENCODE,          /* a value cannot be stored in the chosen encoding */
     C3D_ERR_UNSUPPORTED,     /* a documented feature this version cannot do  */
     C3D_ERR_INEXACT,         /* the change would lose information; not done  */
+    C3D_ERR_LINKED,          /* the save target has other hard links         */
     C3D_STATUS_COUNT
 } c3d_status;
 
@@ -335,6 +336,12 @@ const char *c3d_analog_unit(const c3d_file *file, size_t channel); /* "" */
 /* Index of a point / channel by label (case-insensitive, trimmed), or -1. */
 long c3d_point_index(const c3d_file *file, const char *label);
 long c3d_analog_index(const c3d_file *file, const char *label);
+/* c3d_point_index (c3d_analog_index) in `file` of every point (channel)
+ * label of `other`: out[i] for other's item i, i < min(cap, its count), -1
+ * when file has no such label.  Time linear in both counts (file's labels
+ * hashed), where a loop of c3d_point_index calls is quadratic. */
+c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
+c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
 
 /* Per-channel scaling as used for physical values. */
 typedef struct c3d_analog_scaling {
@@ -529,7 +536,9 @@ c3d_status c3d_set_analog_raw(c3d_file *file, uint64_t first_sample, uint64_t ns
                               const uint32_t *channels, size_t nchannels, const float *raw);
 
 /* Events: the source field picks the list (header: label of at most 4
- * characters, at most 18 events).  The frame field is ignored (time rules). */
+ * characters, at most 18 events).  The frame field is ignored (time rules).
+ * A time that is not finite is C3D_ERR_INVALID_ARG; one a 32-bit float
+ * cannot hold (|time| > FLT_MAX, e.g. 1e300) is C3D_ERR_RANGE. */
 c3d_status c3d_add_event(c3d_file *file, const c3d_event *event, size_t *index);
 c3d_status c3d_set_event(c3d_file *file, size_t index, const c3d_event *event);
 c3d_status c3d_remove_event(c3d_file *file, size_t index);
@@ -564,7 +573,16 @@ typedef struct c3d_save_options {
      * coordinates or residuals is refused with C3D_ERR_ENCODE. */
     double point_scale;
     const c3d_fs_ops *fs;      /* c3d_save_path only; NULL: the system's    */
+    unsigned flags;            /* c3d_save_path only: C3D_SAVE_* bits        */
 } c3d_save_options;
+
+/* Replace a target that has other hard links by a new file (the other
+ * names keep the old contents); without it such a save is C3D_ERR_LINKED. */
+#define C3D_SAVE_BREAK_LINKS 1u
+/* c3d_replace_begin: a temporary named from the start (signals held back
+ * meanwhile), for a library that opens the file by name several times and
+ * cannot work through an unnamed file's /proc link (HDF5). */
+#define C3D_REPLACE_NAMED 2u
 
 /* Sequential writer for c3d_save_io: returns bytes written or < 0. */
 typedef struct c3d_writer {
@@ -574,9 +592,34 @@ typedef struct c3d_writer {
 
 /* Atomic: writes a temporary file in the target's folder, flushes and
  * fsyncs it, then renames it over the target.  On any failure the target is
- * untouched and the temporary file removed. */
+ * untouched and the temporary file removed.  What is replaced is the file
+ * the path names once every symlink is followed (the link stays a link),
+ * keeping its permissions and, where permitted, its owner.  A target that
+ * exists and is no regular file (a device, FIFO or socket, or a descriptor
+ * path such as /dev/stdout) is written straight to, never renamed over.  A
+ * target with other hard links is refused (C3D_ERR_LINKED) unless
+ * options->flags has C3D_SAVE_BREAK_LINKS.  On Linux the temporary file is
+ * unnamed (O_TMPFILE) until the rename, so that nothing is left behind even
+ * by SIGKILL; where it must be named from the start, SIGINT, SIGTERM and
+ * SIGHUP are held back (in the calling thread) until it is renamed or
+ * removed.  A temporary's name is the target's cut to fit NAME_MAX plus
+ * ".tmp-XXXXXX". */
 c3d_status c3d_save_path(const c3d_file *file, const char *path,
                          const c3d_save_options *options, c3d_error *err);
+
+/* The same replacement for a caller's own output (c3dtool's exports): write
+ * the new contents to c3d_replace_fd (or open c3d_replace_write_path, a
+ * path for libraries that insist on opening a name themselves; it stays
+ * valid until commit or abort), then c3d_replace_commit (fsync, rename,
+ * folder sync) or c3d_replace_abort (the target untouched, nothing left).
+ * Both free the replacement and close the descriptor.  flags: C3D_SAVE_*. */
+typedef struct c3d_replacement c3d_replacement;
+c3d_status c3d_replace_begin(const char *path, unsigned flags, c3d_replacement **out,
+                             c3d_error *err);
+int c3d_replace_fd(const c3d_replacement *replacement);
+const char *c3d_replace_write_path(const c3d_replacement *replacement);
+c3d_status c3d_replace_commit(c3d_replacement *replacement, c3d_error *err);
+void c3d_replace_abort(c3d_replacement *replacement);
 /* *out is allocated with the file's allocator; release with c3d_free. */
 c3d_status c3d_save_memory(const c3d_file *file, const c3d_save_options *options,
                            void **out, size_t *size, c3d_error *err);
@@ -974,8 +1017,15 @@ const char *c3d_subject_name(const c3d_file *file, size_t subject);
 const char *c3d_subject_prefix(const c3d_file *file, size_t subject);
 /* Index of a subject by name (case-insensitive), or -1. */
 long c3d_subject_index(const c3d_file *file, const char *name);
-/* The point's subject, or -1 (none, or point out of range). */
+/* The point's subject, or -1 (none, or point out of range).  Time linear
+ * in the subjects: for every point use c3d_point_subjects. */
 long c3d_point_subject(const c3d_file *file, size_t point);
+/* The subjects of points [0, min(cap, points)) (-1: none) into subjects
+ * and the lengths of their prefixes (what c3d_point_label_unprefixed
+ * skips) into prefix_lengths; either may be NULL.  Time linear in the
+ * points plus the subjects (a hash of the prefixes). */
+c3d_status c3d_point_subjects(const c3d_file *file, long *subjects, size_t *prefix_lengths,
+                              size_t cap);
 /* The label without its subject's prefix (a pointer into the label; the
  * label itself when it has none); NULL when point is out of range. */
 const char *c3d_point_label_unprefixed(const c3d_file *file, size_t point);

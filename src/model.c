@@ -350,17 +350,49 @@ static uint32_t resolve_samples_per_frame(c3d_file *f, uint32_t channels) {
     return from_header;
 }
 
+/* A rate a capture can have.  The spec names no limits; 1e-3..1e6 Hz
+ * spans slow sensors to fast analog boards, and keeps 0, negative and
+ * absurd values (1e-30, 1e30) from placing events and times. */
+static bool plausible_rate(double r) { return isfinite(r) && r >= 1e-3 && r <= 1e6; }
+
+/* POINT:RATE, checked against its header copy (word 11-12, a float). */
+static void resolve_point_rate(c3d_file *f) {
+    double r, h = (double)f->header.frame_rate;
+    uint64_t at = param_offset(f, "POINT", "RATE");
+    if (!first_double(f, "POINT", "RATE", &r)) {
+        f->info.point_rate = h;
+        if (at)
+            c3d__diag(f, C3D_DIAG_BAD_VALUE, at, "POINT:RATE is not a finite number; header rate %g used", h);
+        else
+            c3d__diag(f, C3D_DIAG_MISSING_PARAM, 20, "POINT:RATE missing; header rate %g used", h);
+        if (!plausible_rate(h))
+            c3d__diag(f, C3D_DIAG_BAD_VALUE, 20, "header frame rate %g is not a usable rate", h);
+        return;
+    }
+    f->info.point_rate = r;
+    if (!plausible_rate(r)) {
+        if (plausible_rate(h)) f->info.point_rate = h;
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, at,
+                  plausible_rate(h) ? "POINT:RATE is %g Hz, not a usable rate; header rate %g used"
+                                    : "POINT:RATE is %g Hz and the header rate %g; neither is a usable "
+                                      "rate, POINT:RATE kept",
+                  r, h);
+    } else if ((float)r != f->header.frame_rate) {
+        c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, 20,
+                  "header frame rate %g disagrees with POINT:RATE %g; parameter used", h, r);
+    }
+}
+
 static void resolve_rates(c3d_file *f) {
     double r;
-    if (first_double(f, "POINT", "RATE", &r)) {
-        f->info.point_rate = r;
-    } else {
-        f->info.point_rate = f->header.frame_rate;
-        c3d__diag(f, C3D_DIAG_MISSING_PARAM, 20, "POINT:RATE missing; header rate %g used",
-                  (double)f->header.frame_rate);
-    }
-    if (first_double(f, "ANALOG", "RATE", &r)) {
+    resolve_point_rate(f);
+    if (first_double(f, "ANALOG", "RATE", &r) && (plausible_rate(r) || !f->info.analog_channels)) {
         f->info.analog_rate = r;
+    } else if (c3d__param(f, "ANALOG", "RATE") && f->info.analog_channels) {
+        f->info.analog_rate = f->info.point_rate * f->info.samples_per_frame;
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, "ANALOG", "RATE"),
+                  "ANALOG:RATE is not a usable rate; %g Hz from the point rate used",
+                  f->info.analog_rate);
     } else {
         f->info.analog_rate = f->info.point_rate * f->info.samples_per_frame;
         if (f->info.analog_channels)
@@ -393,6 +425,24 @@ static bool long_frames(const c3d_file *f, double *out) {
     return c3d_param_get_double(p, 0, out) == C3D_OK && *out >= 0 && *out <= 4294967295.0;
 }
 
+/* TRIAL:ACTUAL_START_FIELD / END_FIELD, when both are there, name the
+ * frames first_frame..first_frame + frames - 1 (they decide only for
+ * 65535 frames): frame 0, an end before the start or another range is
+ * diagnosed; the fields are then not used. */
+static void check_trial(c3d_file *f, uint32_t frames) {
+    uint32_t start, end;
+    if (!trial_field(f, "ACTUAL_START_FIELD", &start) || !trial_field(f, "ACTUAL_END_FIELD", &end))
+        return;
+    uint64_t at = param_offset(f, "TRIAL", "ACTUAL_START_FIELD");
+    if (start == 0 || end < start)
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, at, "TRIAL:ACTUAL_START_FIELD..END_FIELD %u..%u is no frame "
+                  "range; not used", start, end);
+    else if (frames != 65535 && (start != f->info.first_frame || end - start + 1 != frames))
+        c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, at, "TRIAL fields %u..%u disagree with frames %u..%u; "
+                  "not used", start, end, f->info.first_frame,
+                  (uint32_t)(f->info.first_frame + (frames ? frames - 1 : 0)));
+}
+
 static void resolve_frames(c3d_file *f) {
     const c3d_header *h = &f->header;
     uint32_t frames, start = 0, end = 0;
@@ -418,7 +468,32 @@ static void resolve_frames(c3d_file *f) {
         }
         if (have_trial) f->info.first_frame = start;
     }
+    check_trial(f, frames);
     f->info.frames_declared = frames;
+}
+
+/* A NaN or infinite OFFSET or SCALE makes every physical value of its
+ * channel NaN: diagnosed once per parameter; the value is kept as stored
+ * (the raw samples stay readable, c3d_audit names the channels). */
+static void note_nonfinite(c3d_file *f, const double *v, size_t n, const char *name) {
+    size_t bad = 0, first = 0;
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(v[i]) && bad++ == 0) first = i;
+    if (bad)
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, "ANALOG", name),
+                  "ANALOG:%s has %zu value(s) that are not finite numbers (first: channel %zu); "
+                  "their physical values are NaN", name, bad, first + 1);
+}
+
+/* ANALOG:BITS is an ADC's resolution: 0, 1 or more than 32 bits is none
+ * (the audit then works as without BITS). */
+static void check_bits(c3d_file *f) {
+    const c3d_param *b = c3d__param(f, "ANALOG", "BITS");
+    double bits;
+    if (!b || !f->info.analog_channels || c3d_param_get_double(b, 0, &bits) != C3D_OK) return;
+    if (!(bits >= 2 && bits <= 32))
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, b->offset,
+                  "ANALOG:BITS is %g, not an ADC resolution (2..32); ignored", bits);
 }
 
 static c3d_status resolve_analog(c3d_file *f) {
@@ -439,8 +514,12 @@ static c3d_status resolve_analog(c3d_file *f) {
     double g;
     const c3d_param *gp = c3d__param(f, "ANALOG", "GEN_SCALE");
     f->info.gen_scale = 1.0;
-    if (first_double(f, "ANALOG", "GEN_SCALE", &g))
-        f->info.gen_scale = g;
+    bool have_gen = first_double(f, "ANALOG", "GEN_SCALE", &g);
+    if (have_gen && (g != 0.0 || !f->info.analog_channels))
+        f->info.gen_scale = g; /* 0 with no channels scales nothing */
+    else if (have_gen)
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, gp->offset,
+                  "ANALOG:GEN_SCALE is 0: every physical value would be 0; 1.0 used");
     else if (gp)
         c3d__diag(f, C3D_DIAG_BAD_VALUE, gp->offset, "ANALOG:GEN_SCALE is not a finite number; 1.0 used");
     else if (f->info.analog_channels)
@@ -456,6 +535,11 @@ static c3d_status resolve_analog(c3d_file *f) {
     }
     c3d_status st = build_numbers(f, &f->analog_offset, offset_name, a, 0.0, uns);
     if (st == C3D_OK) st = build_numbers(f, &f->analog_scale, "SCALE", a, 1.0, false);
+    if (st == C3D_OK) {
+        note_nonfinite(f, f->analog_offset, a, offset_name);
+        note_nonfinite(f, f->analog_scale, a, "SCALE");
+        check_bits(f);
+    }
     return st;
 }
 
@@ -485,6 +569,32 @@ static uint64_t frames_that_fit(const c3d_file *f, uint32_t points) {
     uint64_t off = (uint64_t)(f->info.data_start ? f->info.data_start - 1 : 0) * C3D_BLOCK;
     if (!frame_size(f, points, &bytes) || bytes == 0 || off > f->file_size) return 0;
     return (f->file_size - off) / bytes;
+}
+
+/* The header's frame range against POINT:FRAMES: a first frame after the
+ * last is diagnosed (the count then comes from POINT:FRAMES alone); a
+ * POINT:FRAMES below the header's range while the data section holds the
+ * whole range would drop frames that are there (a writer that did not
+ * update it): the range is taken, as the point count is arbitrated. */
+static void arbitrate_frames(c3d_file *f) {
+    const c3d_header *h = &f->header;
+    uint32_t declared = f->info.frames_declared;
+    if (h->last_frame < h->first_frame) {
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, 6, "header first frame %u is after its last frame %u",
+                  h->first_frame, h->last_frame);
+        return;
+    }
+    uint32_t range = h->last_frame - h->first_frame + 1;
+    if (declared >= range || declared == 65535 || f->info.first_frame != h->first_frame ||
+        !c3d__param(f, "POINT", "FRAMES"))
+        return;
+    if (frames_that_fit(f, f->info.points) >= range) {
+        f->info.frames_declared = range;
+        c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, param_offset(f, "POINT", "FRAMES"),
+                  "POINT:FRAMES is %u but the header says frames %u..%u and the data section "
+                  "holds them; header range used",
+                  declared, h->first_frame, h->last_frame);
+    }
 }
 
 /* POINT:USED and header word 2 disagree: take the one the data section
@@ -545,6 +655,7 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
     resolve_rates(f);
     resolve_frames(f);
     arbitrate_points(f);
+    arbitrate_frames(f);
     uint32_t fp;
     in->force_plates = first_uint(f, "FORCE_PLATFORM", "USED", &fp) ? fp : 0;
     if (in->force_plates > C3D_MAX_COUNT) {
@@ -698,6 +809,52 @@ static long index_of(const c3d_labels *l, const char *label) {
 
 long c3d_point_index(const c3d_file *f, const char *label) { return f ? index_of(&f->point_labels, label) : -1; }
 long c3d_analog_index(const c3d_file *f, const char *label) { return f ? index_of(&f->analog_labels, label) : -1; }
+
+/* index_of for every label of `want` at once: file's labels hashed (first
+ * of equal ones kept), one probe sequence per label.  Steps are counted on
+ * `file` (c3d__work_done). */
+static c3d_status match_labels(const c3d_file *file, const c3d_labels *have, const c3d_labels *want,
+                               long *out, size_t cap) {
+    size_t slots = 16, n = cap < want->count ? cap : want->count;
+    while (slots < 2 * have->count + 2) {
+        if (slots > SIZE_MAX / 4) return C3D_ERR_TOO_LARGE;
+        slots *= 2;
+    }
+    long *table = c3d__malloc(&file->al, slots * sizeof *table);
+    if (!table) return C3D_ERR_NOMEM;
+    for (size_t i = 0; i < slots; i++) table[i] = -1;
+    uint64_t steps = 0;
+    for (size_t i = 0; i < have->count; i++) {
+        size_t k = (size_t)c3d__hash_nocase(have->items[i]) & (slots - 1);
+        for (; table[k] >= 0; k = (k + 1) & (slots - 1), steps++)
+            if (c3d__strcaseeq(have->items[table[k]], have->items[i])) break;
+        if (table[k] < 0) table[k] = (long)i;
+        steps++;
+    }
+    for (size_t i = 0; i < n; i++) {
+        size_t k = (size_t)c3d__hash_nocase(want->items[i]) & (slots - 1);
+        out[i] = -1;
+        for (; table[k] >= 0; k = (k + 1) & (slots - 1), steps++)
+            if (c3d__strcaseeq(have->items[table[k]], want->items[i])) {
+                out[i] = table[k];
+                break;
+            }
+        steps++;
+    }
+    ((c3d_file *)(uintptr_t)file)->work += steps;
+    c3d__free(&file->al, table);
+    return C3D_OK;
+}
+
+c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap) {
+    if (!file || !other || (!out && cap)) return C3D_ERR_INVALID_ARG;
+    return match_labels(file, &file->point_labels, &other->point_labels, out, cap);
+}
+
+c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap) {
+    if (!file || !other || (!out && cap)) return C3D_ERR_INVALID_ARG;
+    return match_labels(file, &file->analog_labels, &other->analog_labels, out, cap);
+}
 
 c3d_status c3d_analog_get_scaling(const c3d_file *f, size_t ch, c3d_analog_scaling *out) {
     if (!f || !out) return C3D_ERR_INVALID_ARG;

@@ -84,6 +84,7 @@ int cli_events_detect(const cli_parsed *args, FILE *out)
     c3d_file *file;
     c3d_error err;
     c3d_status st;
+    cli_edit_lock lock = {-1};
     int rc, integer;
 
     if (args->npositional < 2 || args->npositional > 3)
@@ -101,8 +102,13 @@ int cli_events_detect(const cli_parsed *args, FILE *out)
     if (thr && (cli_parse_number(thr, strlen(thr), &o.threshold, &integer) != 0 ||
                 !(o.threshold > 0)))
         return cli_usage_error("--threshold wants newtons above 0, not '%s'", thr);
-    if (cli_open(in, 0, &file) != CLI_OK)
+    if (path && cli_lock_edit(&lock, args, in, path) != CLI_OK)
         return CLI_FAIL;
+    if (cli_open(in, 0, &file) != CLI_OK) {
+        if (path)
+            cli_unlock_edit(&lock);
+        return CLI_FAIL;
+    }
     if (from == NULL && c3d_plate_count(file) == 0)
         o.source = C3D_GAIT_MARKERS; /* no plates: the markers */
     memset(&err, 0, sizeof err);
@@ -126,10 +132,12 @@ int cli_events_detect(const cli_parsed *args, FILE *out)
         st = cli_value(args, "--replace") ? remove_gait_events(file) : C3D_OK;
         if (st == C3D_OK)
             st = add_events(file, ev, n);
-        rc = st == C3D_OK ? cli_save(file, path, NULL)
+        rc = st == C3D_OK ? cli_save_for(args, file, path, NULL)
                           : cli_edit_error(in, 0, st, "store the events");
     }
     free(ev);
     c3d_close(file);
+    if (path)
+        cli_unlock_edit(&lock);
     return rc;
 }

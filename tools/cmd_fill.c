@@ -8,7 +8,7 @@
 static const char fill_help[] =
     "Usage: c3dtool fill IN OUT [--points L1,L2,...] [--max-gap FRAMES]\n"
     "                   [--method spline|pattern|rigid] [--donor D]\n"
-    "                   [--segment M1,M2,M3,...]\n"
+    "                   [--segment M1,M2,M3,...] [--break-links] [--no-wait]\n"
     "\n"
     "Write IN to OUT with the gaps of the points filled: a gap is a run of\n"
     "invalid frames with valid frames on both sides (runs at the start or\n"
@@ -29,10 +29,14 @@ static const char fill_help[] =
     "                   on the nearest frames where all are visible\n"
     "  --donor D        pattern: the donor marker\n"
     "  --segment M,...  rigid: other markers of the same segment\n"
+    "  --break-links    replace OUT even when it has other hard links\n"
+    "  --no-wait        an edit in place (OUT is IN) waits for another\n"
+    "                   editor's lock; fail at once instead\n"
     "See docs/processing.md for the methods.\n";
 
 static const cli_option fill_options[] = {
-    {"--points", 1}, {"--max-gap", 1}, {"--method", 1}, {"--donor", 1}, {"--segment", 1}};
+    {"--points", 1}, {"--max-gap", 1}, {"--method", 1}, {"--donor", 1}, {"--segment", 1},
+    CLI_EDIT_OPTIONS};
 
 static int parse_method(const char *s, c3d_fill_method *m)
 {
@@ -83,6 +87,7 @@ static int run_fill(const cli_parsed *args, FILE *out)
     cli_selection sel = {0}, seg = {0}, don = {0};
     c3d_file *file;
     c3d_info info;
+    cli_edit_lock lock;
     uint64_t max_gap = 10;
     int rc;
     size_t i;
@@ -98,8 +103,12 @@ static int run_fill(const cli_parsed *args, FILE *out)
         return cli_usage_error("--method pattern needs --donor D");
     if (o.method == C3D_FILL_RIGID && segment == NULL)
         return cli_usage_error("--method rigid needs --segment M1,M2,M3");
-    if (cli_open_info(in, 0, &file, &info) != CLI_OK)
+    if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
         return CLI_FAIL;
+    if (cli_open_info(in, 0, &file, &info) != CLI_OK) {
+        cli_unlock_edit(&lock);
+        return CLI_FAIL;
+    }
     o.max_gap = (uint32_t)max_gap;
     rc = cli_value(args, "--points")
              ? cli_select(file, in, cli_value(args, "--points"), info.points, "point",
@@ -140,11 +149,12 @@ static int run_fill(const cli_parsed *args, FILE *out)
             report_line(file, sel.index[i], &r);
     }
     if (rc == CLI_OK)
-        rc = cli_save(file, path, NULL);
+        rc = cli_save_for(args, file, path, NULL);
     cli_selection_free(&sel);
     cli_selection_free(&seg);
     cli_selection_free(&don);
     c3d_close(file);
+    cli_unlock_edit(&lock);
     return rc;
 }
 

@@ -7,6 +7,7 @@
 static const char filter_help[] =
     "Usage: c3dtool filter IN OUT --lowpass HZ [--order N]\n"
     "                     [--points L1,L2,...|all] [--analog C1,C2,...|all]\n"
+    "                     [--break-links] [--no-wait]\n"
     "\n"
     "Write IN to OUT with points and analog channels low-pass filtered by a\n"
     "zero-lag Butterworth filter: a design of order N (default 2) run\n"
@@ -24,10 +25,13 @@ static const char filter_help[] =
     "  --order N         1 to 8 (default 2)\n"
     "  --points L,...    these points (labels or 1-based indices), or all;\n"
     "                    default: all points when --analog is not given\n"
-    "  --analog C,...    these channels, or all; default: none\n";
+    "  --analog C,...    these channels, or all; default: none\n"
+    "  --break-links     replace OUT even when it has other hard links\n"
+    "  --no-wait         an edit in place (OUT is IN) waits for another\n"
+    "                    editor's lock; fail at once instead\n";
 
 static const cli_option filter_options[] = {
-    {"--lowpass", 1}, {"--order", 1}, {"--points", 1}, {"--analog", 1}};
+    {"--lowpass", 1}, {"--order", 1}, {"--points", 1}, {"--analog", 1}, CLI_EDIT_OPTIONS};
 
 static int select_list(const c3d_file *file, const char *in, const char *list, uint32_t total,
                        const char *kind, long (*lookup)(const c3d_file *, const char *),
@@ -46,6 +50,7 @@ static int run_filter(const cli_parsed *args, FILE *out)
     cli_selection ps = {0}, cs = {0};
     c3d_file *file;
     c3d_info info;
+    cli_edit_lock lock;
     c3d_error err;
     c3d_status st = C3D_OK;
     double hz;
@@ -66,8 +71,12 @@ static int run_filter(const cli_parsed *args, FILE *out)
     o.cutoff = hz;
     if (points == NULL && analog == NULL)
         points = "all";
-    if (cli_open_info(in, 0, &file, &info) != CLI_OK)
+    if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
         return CLI_FAIL;
+    if (cli_open_info(in, 0, &file, &info) != CLI_OK) {
+        cli_unlock_edit(&lock);
+        return CLI_FAIL;
+    }
     rc = CLI_OK;
     if (points)
         rc = select_list(file, in, points, info.points, "point", c3d_point_index, "POINT:LABELS",
@@ -83,10 +92,11 @@ static int run_filter(const cli_parsed *args, FILE *out)
     if (rc == CLI_OK && st != C3D_OK)
         rc = cli_status_error(in, 0, "cannot filter: ", st, &err);
     if (rc == CLI_OK)
-        rc = cli_save(file, path, NULL);
+        rc = cli_save_for(args, file, path, NULL);
     cli_selection_free(&ps);
     cli_selection_free(&cs);
     c3d_close(file);
+    cli_unlock_edit(&lock);
     return rc;
 }
 

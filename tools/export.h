@@ -47,6 +47,7 @@ typedef struct export_request {
     double threshold;         /* --threshold: N below which a plate is
                                * unloaded (0: the library's 10 N)        */
     cli_zero zero;            /* --zero: the plates' baseline            */
+    unsigned save_flags;      /* --break-links: C3D_SAVE_BREAK_LINKS     */
 } export_request;
 
 /* out = req->axes * v (the --rotate mapping; lengths are not scaled). */

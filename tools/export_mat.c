@@ -88,13 +88,59 @@ static matvar_t *mat_scalar(double v)
 }
 
 /* A char row vector (1 x strlen(s)). */
+/* s as valid UTF-8 (a byte that is no UTF-8 read as Latin-1, the rule of
+ * the JSON output); *chars gets the number of characters.  NULL when out
+ * of memory. */
+static char *utf8_of(const char *str, size_t *chars)
+{
+    const unsigned char *s = (const unsigned char *)str;
+    size_t k = 0, n = 0;
+    unsigned char *u = malloc(2u * strlen(str) + 1u); /* a byte gives at most 2 */
+    if (u == NULL)
+        return NULL;
+    while (*s) {
+        uint32_t cp;
+        size_t used = cli_utf8_decode(s, &cp);
+        if (used == 0) {
+            u[k++] = (unsigned char)(0xc0u | (*s >> 6));
+            u[k++] = (unsigned char)(0x80u | (*s & 0x3fu));
+            used = 1;
+        } else {
+            memcpy(u + k, s, used);
+            k += used;
+        }
+        s += used;
+        n++;
+    }
+    u[k] = '\0';
+    *chars = n;
+    return (char *)u;
+}
+
+/* A char row vector.  Plain ASCII is stored as bytes; anything else as
+ * UTF-8 declared with its character count (miUTF8 in v5, which MATLAB,
+ * Octave and SciPy read; matio turns it into UTF-16 for v7.3).  Declaring
+ * the byte length, as before, gave files SciPy refused ("buffer is too
+ * small for requested array"). */
 static matvar_t *mat_string(const char *s)
 {
-    size_t dims[2];
+    size_t dims[2], i, n = 0;
+    char *u;
+    matvar_t *v;
     dims[0] = 1;
     dims[1] = strlen(s);
-    return Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UINT8, 2, dims,
-                         dims[1] == 0 ? NULL : (void *)(uintptr_t)s, 0);
+    for (i = 0; i < dims[1] && (unsigned char)s[i] < 0x80; i++)
+        ;
+    if (i == dims[1])
+        return Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UINT8, 2, dims,
+                             dims[1] == 0 ? NULL : (void *)(uintptr_t)s, 0);
+    u = utf8_of(s, &n);
+    if (u == NULL)
+        return NULL;
+    dims[1] = n;
+    v = Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UTF8, 2, dims, u, 0);
+    free(u);
+    return v;
 }
 
 /* An empty cell array of the given dimensions, filled by set_cell. */
@@ -667,29 +713,6 @@ static void quiet_matio_log(int level, char *message)
     (void)message;
 }
 
-/* A new empty file beside out_path: "OUT.tmp-PID-N". */
-static char *create_temp(const char *out_path)
-{
-    size_t len = strlen(out_path) + 48;
-    char *tmp = malloc(len);
-    unsigned k;
-    if (tmp == NULL)
-        return NULL;
-    for (k = 0; k < 100; k++) {
-        int fd;
-        snprintf(tmp, len, "%s.tmp-%ld-%u", out_path, (long)getpid(), k);
-        fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
-        if (fd >= 0) {
-            close(fd);
-            return tmp;
-        }
-        if (errno != EEXIST)
-            break;
-    }
-    free(tmp);
-    return NULL;
-}
-
 static int write_mat(const char *path, matvar_t *var, int version)
 {
     enum mat_ft ft = version == 73 ? MAT_FT_MAT73 : MAT_FT_MAT5;
@@ -721,7 +744,8 @@ int export_mat(const export_request *req)
 {
     mat_view v;
     matvar_t *var;
-    char *tmp;
+    c3d_replacement *r = NULL;
+    c3d_error err;
     c3d_status st;
     int rc;
 
@@ -748,30 +772,33 @@ int export_mat(const export_request *req)
     var = build_c3d(&v);
     if (var == NULL)
         return cli_file_error(req->out_path, 0, "out of memory");
-    tmp = create_temp(req->out_path);
-    if (tmp == NULL) {
-        int e = errno;
+    if (strcmp(req->out_path, "-") == 0) {
         Mat_VarFree(var);
-        return cli_file_error(req->out_path, 0, "cannot create: %s",
-                              strerror(e));
+        return cli_usage_error("mat cannot be written to standard output");
     }
-    rc = write_mat(tmp, var, req->mat_version);
+    /* matio opens a name itself: the replacement's path of its temporary
+     * file (or of the special file written straight to) */
+    memset(&err, 0, sizeof err);
+    st = c3d_replace_begin(req->out_path,
+                           req->save_flags |
+                               (req->mat_version == 73 ? C3D_REPLACE_NAMED : 0u),
+                           &r, &err);
+    if (st != C3D_OK) {
+        Mat_VarFree(var);
+        return cli_save_error(req->out_path, st, &err);
+    }
+    rc = write_mat(c3d_replace_write_path(r), var, req->mat_version);
     Mat_VarFree(var);
-    if (rc == 0 && rename(tmp, req->out_path) != 0)
-        rc = -2;
     if (rc != 0) {
-        int e = errno;
-        unlink(tmp);
-        free(tmp);
-        if (rc == -2)
-            return cli_file_error(req->out_path, 0, "cannot rename: %s",
-                                  strerror(e));
+        c3d_replace_abort(r);
         return cli_file_error(req->out_path, 0,
                               req->mat_version == 73
                                   ? "cannot write MAT v7.3 (HDF5) file"
                                   : "cannot write MAT file");
     }
-    free(tmp);
+    st = c3d_replace_commit(r, &err);
+    if (st != C3D_OK)
+        return cli_save_error(req->out_path, st, &err);
     return CLI_OK;
 }
 
