@@ -288,8 +288,9 @@ static void walk_points(const c3d_file *f, const c3d_info *info)
     }
     FZ_ASSERT(xyz != NULL && res != NULL && w4 != NULL && cam != NULL);
     for (size_t k = 0; k < n; k++) {
+        /* invalid: NaN coordinates, or NaN or infinite ones kept as stored */
         if (res[k] == -1.0f)
-            FZ_ASSERT(isnan(xyz[3 * k]) && isnan(xyz[3 * k + 1]) && isnan(xyz[3 * k + 2]) &&
+            FZ_ASSERT(!(isfinite(xyz[3 * k]) && isfinite(xyz[3 * k + 1]) && isfinite(xyz[3 * k + 2])) &&
                       cam[k] == 0);
         FZ_ASSERT(cam[k] < 0x80);
         volatile float last = w4[k];

@@ -350,13 +350,39 @@ c3d_status c3d_analog_get_scaling(const c3d_file *file, size_t channel,
 /* Data arrays, owned by the handle, contiguous                             */
 /* ------------------------------------------------------------------------ */
 /* NULL when the file has no such data (0 frames, 0 points, 0 channels) or
- * was opened with C3D_OPEN_PARAMS_ONLY. */
+ * was opened with C3D_OPEN_PARAMS_ONLY.
+ *
+ * An open decodes the stored values once: points (xyz), the fourth words
+ * and the raw analog samples.  The arrays derived from them (residuals,
+ * camera masks, physical analog values) are computed on the first call of
+ * their getter, once: any number of threads may call getters on one shared
+ * handle at once (no lock after the first call).  A derived getter returns
+ * NULL also when that first computation cannot allocate its array; the
+ * handle stays usable, and c3d_prepare computes them up front with a
+ * c3d_error instead.  Edits keep computed derived arrays up to date; a
+ * layout edit (points, channels, frames) replaces every array. */
+
+/* Derived arrays, for c3d_prepare. */
+typedef enum c3d_derived {
+    C3D_DERIVED_RESIDUALS = 1u << 0,          /* c3d_residuals            */
+    C3D_DERIVED_CAMERAS = 1u << 1,            /* c3d_cameras              */
+    C3D_DERIVED_ANALOG_PHYSICAL = 1u << 2,    /* c3d_analog_physical      */
+    C3D_DERIVED_ALL = (1u << 3) - 1u
+} c3d_derived;
+
+/* Computes the derived arrays of the mask what (c3d_derived bits) that are
+ * not computed yet.  C3D_ERR_NOMEM (err filled) leaves the handle as it
+ * was; C3D_ERR_INVALID_ARG for a NULL handle or unknown bits.  Thread-safe
+ * like the getters. */
+c3d_status c3d_prepare(const c3d_file *file, unsigned what, c3d_error *err);
 
 /* float[frames][points][3]; invalid points are NaN. */
 const float *c3d_points(const c3d_file *file);
-/* float[frames][points]; residual in POINT:UNITS, -1 for invalid points. */
+/* float[frames][points]; residual in POINT:UNITS, -1 for invalid points
+ * and for points whose coordinates are NaN or infinite (derived). */
 const float *c3d_residuals(const c3d_file *file);
-/* uint8[frames][points]; bit k = camera k+1 (7 cameras), 0 for invalid. */
+/* uint8[frames][points]; bit k = camera k+1 (7 cameras), 0 for invalid
+ * (derived, as residuals). */
 const uint8_t *c3d_cameras(const c3d_file *file);
 /* float[frames][points]; the fourth word exactly as stored: the int16 value
  * in integer files, the float value in float files (e.g. 65535.0, -1.0). */
@@ -367,7 +393,8 @@ uint64_t c3d_analog_samples(const c3d_file *file);
 /* float[samples][channels]: the samples as stored (int16, uint16 for
  * UNSIGNED data, or float), exactly representable in float. */
 const float *c3d_analog_raw(const c3d_file *file);
-/* double[samples][channels]: (raw - OFFSET[c]) * SCALE[c] * GEN_SCALE. */
+/* double[samples][channels]: (raw - OFFSET[c]) * SCALE[c] * GEN_SCALE
+ * (derived). */
 const double *c3d_analog_physical(const c3d_file *file);
 
 /* Copy-out for a range of frames and a subset of points (points == NULL:

@@ -1,7 +1,7 @@
 # The library, one source file per concern.
 set(C3D_SOURCES
   status.c alloc.c pool.c numfmt.c source.c header.c params.c
-  model.c data.c events.c diag.c file.c
+  model.c data.c lazy.c events.c diag.c file.c
   params_edit.c edit.c create.c write.c save.c
   analog.c audit.c forces.c rotation.c kinds.c
   decode.c threads.c stream.c)

@@ -38,7 +38,7 @@ static size_t mismatches(const c3d_file *f, size_t c, double offset, double scal
     size_t a = f->info.analog_channels, n = 0;
     for (uint64_t s = 0; f->analog_raw && s < f->analog_samples; s++) {
         double v = physical(f->analog_raw[s * a + c], offset, scale, gen);
-        if (v != f->analog_phys[s * a + c] && !(isnan(v) && isnan(f->analog_phys[s * a + c]))) n++;
+        if (v != c3d__physical_at(f, s, c) && !(isnan(v) && isnan(c3d__physical_at(f, s, c)))) n++;
     }
     return n;
 }
@@ -160,7 +160,7 @@ static c3d_status apply_channel_change(c3d_file *f, const channel_change *ch, si
         if (!raw || !old_raw || !before) st = C3D_ERR_NOMEM;
         if (st == C3D_OK) st = rebuilt_raw(f, c, old_off, old_scale / ch->scale, ch->offset, raw);
         for (uint64_t s = 0; st == C3D_OK && s < f->analog_samples; s++) {
-            before[s] = f->analog_phys[s * a + c];
+            before[s] = c3d__physical_at(f, s, c);
             old_raw[s] = f->analog_raw[s * a + c];
         }
         if (st == C3D_OK) st = c3d_set_analog_raw(f, 0, f->analog_samples, &sel, 1, raw);
@@ -179,7 +179,7 @@ static c3d_status apply_channel_change(c3d_file *f, const channel_change *ch, si
      * the old physical values back exactly) */
     if (st != C3D_OK && raw_set) (void)c3d_set_analog_raw(f, 0, f->analog_samples, &sel, 1, old_raw);
     for (uint64_t s = 0; st == C3D_OK && before && s < f->analog_samples; s++)
-        if (f->analog_phys[s * a + c] != before[s]) bad++;
+        if (c3d__physical_at(f, s, c) != before[s]) bad++;
     (void)g;
     if (st == C3D_OK && inexact) *inexact = bad;
     c3d__free(&f->al, raw);
@@ -232,12 +232,11 @@ static bool all_integers_in_range(const c3d_file *f, size_t c) {
 /* Largest |physical change| of channel c with the plan applied (infinite
  * when a count would fall outside the 16-bit range). */
 static double plan_error(const c3d_file *f, size_t c, const c3d_int_analog *p, bool *exact) {
-    size_t a = f->info.analog_channels;
     double g = f->info.gen_scale, worst = 0, lo, hi;
     raw_limits(f, &lo, &hi);
     *exact = true;
     for (uint64_t s = 0; s < f->analog_samples; s++) {
-        double want = f->analog_phys[s * a + c];
+        double want = c3d__physical_at(f, s, c);
         double k = floor(want / ((double)p->scale * g) + p->offset + 0.5);
         if (!(k >= lo && k <= hi)) {
             *exact = false;
@@ -275,10 +274,9 @@ static bool offset_for(const c3d_file *f, double kbase, double ktop, double *off
  * from 0 against their spread need a step of about max|v| / 65536, since
  * OFFSET itself is 16-bit. */
 static void spread_plan(const c3d_file *f, size_t c, c3d_int_analog *p) {
-    size_t a = f->info.analog_channels;
     double lo = INFINITY, hi = -INFINITY, g = f->info.gen_scale;
     for (uint64_t s = 0; s < f->analog_samples; s++) {
-        double v = f->analog_phys[s * a + c];
+        double v = c3d__physical_at(f, s, c);
         if (v < lo) lo = v;
         if (v > hi) hi = v;
     }
@@ -368,7 +366,7 @@ c3d_status c3d_make_int_analog(c3d_file *f, double max_error, c3d_error *err) {
                 double step = (double)plan[c].scale * g;
                 raw[i] = keep ? f->analog_raw[i]
                          : step == 0 ? 0.0f
-                                     : (float)floor(f->analog_phys[i] / step + plan[c].offset + 0.5);
+                                     : (float)floor(c3d__physical_at(f, s, c) / step + plan[c].offset + 0.5);
             }
         st = c3d_set_analog_raw(f, 0, f->analog_samples, NULL, 0, raw);
         if (st == C3D_OK) st = put_offsets(f, offsets);

@@ -213,13 +213,13 @@ static bool fit_step(const double *u, size_t m, double gap, double tol, grid *g)
 static c3d_status find_grid(const c3d_file *f, size_t c, grid *out) {
     grid g = {false, 0, 0, 0, false};
     *out = g;
-    size_t a = f->info.analog_channels, n = (size_t)f->analog_samples;
+    size_t n = (size_t)f->analog_samples;
     double *u = c3d__malloc(&f->al, (n ? n : 1) * sizeof *u);
     if (!u) return C3D_ERR_NOMEM;
     size_t m = 0;
     double vmax = 0;
     for (size_t s = 0; s < n; s++) {
-        double v = f->analog_phys[s * a + c];
+        double v = c3d__physical_at(f, s, c);
         if (!isfinite(v)) continue;
         u[m++] = v;
         if (fabs(v) > vmax) vmax = fabs(v);
@@ -271,9 +271,8 @@ static bool recoverable(const c3d_file *f, size_t c, const grid *g, rebuild *r) 
     double kbase = floor(g->base / step + 0.5), ktop = kbase + g->levels - 1;
     /* the grid passes through 0: value = step x (count - OFFSET) */
     if (!offset_for(kbase, ktop, lo, hi, uns, &r->offset)) return false;
-    size_t a = f->info.analog_channels;
     for (uint64_t s = 0; s < f->analog_samples; s++) {
-        double want = f->analog_phys[s * a + c];
+        double want = c3d__physical_at(f, s, c);
         if (!isfinite(want)) return false;
         double k = floor(want / step + 0.5) + r->offset;
         double got = ((k - r->offset) * r->scale) * gen;
@@ -553,7 +552,7 @@ c3d_status c3d_reconstruct_raw(c3d_file *f, size_t *channels) {
         if (!recoverable(f, c, &g, &r)) continue;
         double step = r.scale * f->info.gen_scale;
         for (uint64_t s = 0; s < f->analog_samples; s++)
-            raw[s] = (float)(floor(f->analog_phys[s * a + c] / step + 0.5) + r.offset);
+            raw[s] = (float)(floor(c3d__physical_at(f, s, c) / step + 0.5) + r.offset);
         uint32_t sel = (uint32_t)c;
         st = c3d_set_analog_raw(f, 0, f->analog_samples, &sel, 1, raw);
         offsets[c] = r.offset;

@@ -4,6 +4,8 @@
 
 #include "c3d.h"
 
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -249,7 +251,27 @@ c3d_status c3d__update_frame_bytes(c3d_file *f);
 /* ---- data section (data.c) ----------------------------------------------- */
 
 c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err);
-void c3d__compute_physical(c3d_file *f);
+/* Physical values of every raw sample into out (analog_samples x channels). */
+void c3d__compute_physical(const c3d_file *f, double *out);
+
+/* ---- derived arrays (lazy.c) ----------------------------------------------- */
+
+/* Residuals, camera masks and physical analog values are derived from the
+ * stored values on first request, once per handle (f->derived says which
+ * are made; C3D_DERIVED_* bits).  Edits run on one thread by contract and
+ * may change the arrays and the bits directly. */
+void c3d__derived_init(c3d_file *f);   /* at handle creation */
+void c3d__derived_free(c3d_file *f);   /* at close, after the arrays */
+bool c3d__has_derived(const c3d_file *f, unsigned what);
+/* Computes those of what not made yet: C3D_ERR_NOMEM leaves them as they were. */
+c3d_status c3d__derive(const c3d_file *f, unsigned what);
+/* Marks what as made (arrays installed) or not (arrays freed) by an edit. */
+void c3d__set_derived(c3d_file *f, unsigned what, bool made);
+/* The int16 a fourth word stands for (sign: invalid; low byte: residual
+ * units; high byte: cameras), from the word4 value; stored, when not NULL,
+ * is the point's stored record (a float word out of the int16 range holds
+ * an int16 word in its first two bytes). */
+int16_t c3d__fourth_word(const c3d_file *f, float word4, const uint8_t *stored);
 
 /* Stored bytes that decoding cannot give back (coordinates under invalid
  * points, DEC zero or denormal patterns): restored when the data are saved
@@ -331,6 +353,7 @@ typedef struct layout_undo {
     uint8_t *cameras;
     float *analog_raw;
     double *analog_phys;
+    unsigned derived;           /* f->derived when the arrays were saved */
     uint64_t analog_samples;
     c3d_info info;
     size_t frame_bytes;
@@ -367,6 +390,10 @@ struct c3d_file {
     float *analog_raw;
     double *analog_phys;
     uint64_t analog_samples;
+    /* derived arrays made (C3D_DERIVED_* bits): published with release
+     * order after the array, read with acquire order (lazy.c) */
+    atomic_uint derived;
+    pthread_mutex_t derive_lock; /* taken only while an array is made */
 
     c3d_rotation_data rot;
 
@@ -396,6 +423,13 @@ struct c3d_file {
     double word4_scale;         /* |POINT:SCALE| the word4 array was made with */
     layout_undo undo;
 };
+
+/* Channel c's physical value of raw sample s: the one formula, left to
+ * right in double; the analog_phys array holds exactly these values. */
+static inline double c3d__physical_at(const c3d_file *f, uint64_t s, size_t c) {
+    double raw = f->analog_raw[s * f->info.analog_channels + c];
+    return ((raw - f->analog_offset[c]) * f->analog_scale[c]) * f->info.gen_scale;
+}
 
 /* Case-insensitive ASCII comparison, and a hash (FNV-1a of the upper-cased
  * bytes) that agrees with it, for the label and list-entry hash sets. */

@@ -49,6 +49,7 @@ c3d_status c3d_new(c3d_file **out, const c3d_new_options *o, c3d_error *err) {
     c3d_file *f = c3d__calloc(&al, 1, sizeof *f);
     if (!f) return c3d__fail(err, C3D_ERR_NOMEM, NULL, 0, NULL);
     f->al = al;
+    c3d__derived_init(f);
     f->processor = o->processor ? o->processor : C3D_PROC_INTEL;
     c3d_info *in = &f->info;
     in->processor = f->processor;

@@ -41,7 +41,7 @@ static c3d_status note_exceptions(c3d_file *f, const uint8_t *b, size_t first, s
         for (uint32_t p = 0; p < np && st == C3D_OK; p++) {
             const uint8_t *xyz = b + (size_t)p * 4 * word;
             const float *v = f->points + 3 * (fr * np + p);
-            bool invalid = f->residuals[fr * np + p] < 0;
+            bool invalid = c3d__fourth_word(f, f->word4[fr * np + p], xyz) < 0;
             /* a NaN coordinate of a valid point may not survive the trip
              * through double (signalling NaNs are quietened) */
             bool nan = !invalid && word == 4 && (isnan(v[0]) || isnan(v[1]) || isnan(v[2]));
@@ -64,17 +64,6 @@ static c3d_status note_exceptions(c3d_file *f, const uint8_t *b, size_t first, s
     return st;
 }
 
-void c3d__compute_physical(c3d_file *f) {
-    size_t a = f->info.analog_channels;
-    double g = f->info.gen_scale;
-    for (uint64_t s = 0; s < f->analog_samples; s++) {
-        const float *raw = f->analog_raw + s * a;
-        double *out = f->analog_phys + s * a;
-        for (size_t c = 0; c < a; c++)
-            out[c] = ((double)raw[c] - f->analog_offset[c]) * f->analog_scale[c] * g;
-    }
-}
-
 static c3d_status allocate(c3d_file *f, size_t frames) {
     size_t pts, samples, vals;
     if (!c3d__mul_size(frames, f->info.points, &pts) ||
@@ -85,15 +74,12 @@ static c3d_status allocate(c3d_file *f, size_t frames) {
     f->analog_samples = samples;
     if (pts) {
         f->points = c3d__malloc(&f->al, pts * 3 * sizeof(float));
-        f->residuals = c3d__malloc(&f->al, pts * sizeof(float));
         f->word4 = c3d__malloc(&f->al, pts * sizeof(float));
-        f->cameras = c3d__malloc(&f->al, pts);
-        if (!f->points || !f->residuals || !f->word4 || !f->cameras) return C3D_ERR_NOMEM;
+        if (!f->points || !f->word4) return C3D_ERR_NOMEM;
     }
     if (vals) {
         f->analog_raw = c3d__malloc(&f->al, vals * sizeof(float));
-        f->analog_phys = c3d__malloc(&f->al, vals * sizeof(double));
-        if (!f->analog_raw || !f->analog_phys) return C3D_ERR_NOMEM;
+        if (!f->analog_raw) return C3D_ERR_NOMEM;
     }
     return C3D_OK;
 }
@@ -139,14 +125,13 @@ static c3d_frames_dst rows_from(c3d_file *f, size_t frame) {
     c3d_frames_dst d = {0};
     if (f->points) {
         d.xyz = f->points + 3 * k;
-        d.residual = f->residuals + k;
-        d.cameras = f->cameras + k;
         d.word4 = f->word4 + k;
     }
-    if (f->analog_raw) {
-        d.analog_raw = f->analog_raw + frame * a;
-        d.analog_phys = f->analog_phys + frame * a;
+    if (f->residuals) { /* only when the stored bytes must explain them */
+        d.residual = f->residuals + k;
+        d.cameras = f->cameras + k;
     }
+    if (f->analog_raw) d.analog_raw = f->analog_raw + frame * a;
     return d;
 }
 
@@ -224,7 +209,8 @@ static c3d_status note_deferred(job *j, c3d_error *err) {
     return C3D_OK;
 }
 
-static c3d_status decode_all(c3d_file *f, const c3d_source *src, size_t frames, c3d_error *err) {
+static c3d_status decode_all(c3d_file *f, const c3d_source *src, size_t frames, uint64_t *bad,
+                             c3d_error *err) {
     c3d_codec codec;
     c3d__codec_init(&codec, f);
     codec.want_irregular = true;
@@ -271,12 +257,25 @@ static c3d_status decode_all(c3d_file *f, const c3d_source *src, size_t frames, 
     }
     if (st == C3D_OK && j.nparts > 1) st = note_deferred(&j, err);
     free_parts(f, j.parts, j.nparts);
-    if (st != C3D_OK) return st;
-    if (bad_word4)
-        c3d__diag(f, C3D_DIAG_DATA_VALUE, f->data_offset,
-                  "%llu float fourth point words hold an int16 word instead of a number; read as that word",
-                  (unsigned long long)bad_word4);
-    return C3D_OK;
+    *bad = bad_word4;
+    return st;
+}
+
+/* Fourth words holding an int16 word in a float's first half (a writer's
+ * quirk): their residuals and cameras come from the stored bytes, so the
+ * frames are decoded again with those arrays, made now. */
+static c3d_status decode_with_stored_words(c3d_file *f, const c3d_source *src, size_t frames,
+                                           c3d_error *err) {
+    size_t n = frames * f->info.points;
+    f->residuals = c3d__malloc(&f->al, n * sizeof(float));
+    f->cameras = c3d__malloc(&f->al, n);
+    if (!f->residuals || !f->cameras) return c3d__fail(err, C3D_ERR_NOMEM, NULL, 0, NULL);
+    c3d__vec_free(&f->al, &f->exceptions);
+    f->nonfinite_points = 0;
+    uint64_t bad;
+    c3d_status st = decode_all(f, src, frames, &bad, err);
+    if (st == C3D_OK) c3d__set_derived(f, C3D_DERIVED_RESIDUALS | C3D_DERIVED_CAMERAS, true);
+    return st;
 }
 
 c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err) {
@@ -288,7 +287,14 @@ c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err) {
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_OK;
     c3d_status st = allocate(f, frames);
     if (st != C3D_OK) return c3d__fail(err, st, NULL, f->data_offset, NULL);
-    if (frames && f->frame_bytes && (st = decode_all(f, src, frames, err)) != C3D_OK) return st;
+    uint64_t bad_word4 = 0;
+    if (frames && f->frame_bytes && (st = decode_all(f, src, frames, &bad_word4, err)) != C3D_OK) return st;
+    if (bad_word4 && f->points && (st = decode_with_stored_words(f, src, frames, err)) != C3D_OK)
+        return st;
+    if (bad_word4)
+        c3d__diag(f, C3D_DIAG_DATA_VALUE, f->data_offset,
+                  "%llu float fourth point words hold an int16 word instead of a number; read as that word",
+                  (unsigned long long)bad_word4);
     if (f->nonfinite_points)
         c3d__diag(f, C3D_DIAG_DATA_VALUE, f->data_offset,
                   "%llu valid points have NaN or infinite coordinates; kept as stored",
@@ -299,12 +305,9 @@ c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err) {
 /* ---- public accessors ------------------------------------------------------ */
 
 const float *c3d_points(const c3d_file *f) { return f ? f->points : NULL; }
-const float *c3d_residuals(const c3d_file *f) { return f ? f->residuals : NULL; }
-const uint8_t *c3d_cameras(const c3d_file *f) { return f ? f->cameras : NULL; }
 const float *c3d_point_word4(const c3d_file *f) { return f ? f->word4 : NULL; }
 uint64_t c3d_analog_samples(const c3d_file *f) { return f ? f->analog_samples : 0; }
 const float *c3d_analog_raw(const c3d_file *f) { return f ? f->analog_raw : NULL; }
-const double *c3d_analog_physical(const c3d_file *f) { return f ? f->analog_phys : NULL; }
 
 static bool valid_selection(const uint32_t *idx, size_t n, uint32_t limit) {
     for (size_t i = 0; i < n; i++)
@@ -320,6 +323,8 @@ c3d_status c3d_copy_points(const c3d_file *f, uint32_t first, uint32_t nframes, 
     if (first > f->info.frames || nframes > f->info.frames - first) return C3D_ERR_RANGE;
     if (points && !valid_selection(points, npoints, p)) return C3D_ERR_RANGE;
     if (nframes && npoints && !f->points) return C3D_ERR_NO_DATA;
+    if (out_residual && nframes && npoints && c3d__derive(f, C3D_DERIVED_RESIDUALS) != C3D_OK)
+        return C3D_ERR_NOMEM;
     for (uint32_t fr = 0; fr < nframes; fr++) {
         for (size_t i = 0; i < npoints; i++) {
             size_t src = (size_t)(first + fr) * p + (points ? points[i] : i);
@@ -347,10 +352,9 @@ c3d_status c3d_copy_analog_physical(const c3d_file *f, uint64_t first, uint64_t 
                                     const uint32_t *ch, size_t nch, double *out) {
     c3d_status st = check_analog_copy(f, first, n, ch, &nch, out);
     if (st != C3D_OK) return st;
-    size_t a = f->info.analog_channels;
     for (uint64_t s = 0; s < n; s++)
         for (size_t i = 0; i < nch; i++)
-            out[s * nch + i] = f->analog_phys[(first + s) * a + (ch ? ch[i] : i)];
+            out[s * nch + i] = c3d__physical_at(f, first + s, ch ? ch[i] : i);
     return C3D_OK;
 }
 
@@ -359,10 +363,9 @@ c3d_status c3d_copy_analog_physical_f32(const c3d_file *f, uint64_t first, uint6
                                         const uint32_t *ch, size_t nch, float *out) {
     c3d_status st = check_analog_copy(f, first, n, ch, &nch, out);
     if (st != C3D_OK) return st;
-    size_t a = f->info.analog_channels;
     for (uint64_t s = 0; s < n; s++)
         for (size_t i = 0; i < nch; i++)
-            out[s * nch + i] = (float)f->analog_phys[(first + s) * a + (ch ? ch[i] : i)];
+            out[s * nch + i] = (float)c3d__physical_at(f, first + s, ch ? ch[i] : i);
     return C3D_OK;
 }
 

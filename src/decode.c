@@ -137,12 +137,14 @@ typedef struct point_out {
 static inline void put_point(const c3d_codec *c, const point_out *o, size_t p, float x, float y,
                              float z, int16_t w, float w4) {
     bool inv = w < 0;
+    /* NaN or infinite coordinates: no residual, no cameras (as lazy.c) */
+    bool gone = inv || (nonfinite(x) | nonfinite(y) | nonfinite(z));
     o->word4[p] = w4;
     o->xyz[3 * p] = inv ? NAN : x;
     o->xyz[3 * p + 1] = inv ? NAN : y;
     o->xyz[3 * p + 2] = inv ? NAN : z;
-    o->residual[p] = inv ? -1.0f : c->residual_lut[w & 0xFF];
-    o->cameras[p] = (uint8_t)(inv ? 0 : (w >> 8) & 0x7F);
+    o->residual[p] = gone ? -1.0f : c->residual_lut[w & 0xFF];
+    o->cameras[p] = (uint8_t)(gone ? 0 : (w >> 8) & 0x7F);
 }
 
 #if C3D_SSE2
@@ -170,11 +172,13 @@ static inline int put4(const c3d_codec *c, const point_out *o, size_t p, size_t 
     int irregular = _mm_movemask_ps(
         _mm_castsi128_ps(_mm_or_si128(_mm_and_si128(invi, nz), _mm_andnot_si128(invi, nf))));
     _mm_storeu_ps(o->word4 + p, q);
+    __m128i gonei = _mm_or_si128(invi, nf); /* NaN or infinite: as invalid here */
+    __m128 gone = _mm_castsi128_ps(gonei);
     __m128 res = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(iw, _mm_set1_epi32(0xFF))),
                             _mm_set1_ps(c->abs_scale_f));
-    res = _mm_or_ps(_mm_andnot_ps(inv, res), _mm_and_ps(inv, _mm_set1_ps(-1.0f)));
+    res = _mm_or_ps(_mm_andnot_ps(gone, res), _mm_and_ps(gone, _mm_set1_ps(-1.0f)));
     _mm_storeu_ps(o->residual + p, res);
-    __m128i cam = _mm_andnot_si128(invi, _mm_and_si128(_mm_srai_epi32(iw, 8), _mm_set1_epi32(0x7F)));
+    __m128i cam = _mm_andnot_si128(gonei, _mm_and_si128(_mm_srai_epi32(iw, 8), _mm_set1_epi32(0x7F)));
     cam = _mm_packs_epi32(cam, cam);
     cam = _mm_packus_epi16(cam, cam);
     int cams = _mm_cvtsi128_si32(cam);
@@ -344,14 +348,15 @@ static void one_point(const c3d_codec *c, const uint8_t *r, const point_out *o, 
         }
     }
     bool inv = w < 0;
+    bool gone = inv || (nonfinite(x) | nonfinite(y) | nonfinite(z));
     if (o->word4) o->word4[i] = w4;
     if (o->xyz) {
         o->xyz[3 * i] = inv ? NAN : x;
         o->xyz[3 * i + 1] = inv ? NAN : y;
         o->xyz[3 * i + 2] = inv ? NAN : z;
     }
-    if (o->residual) o->residual[i] = inv ? -1.0f : c->residual_lut[w & 0xFF];
-    if (o->cameras) o->cameras[i] = (uint8_t)(inv ? 0 : (w >> 8) & 0x7F);
+    if (o->residual) o->residual[i] = gone ? -1.0f : c->residual_lut[w & 0xFF];
+    if (o->cameras) o->cameras[i] = (uint8_t)(gone ? 0 : (w >> 8) & 0x7F);
 }
 
 /* ---- analog -------------------------------------------------------------------- */

@@ -100,12 +100,15 @@ typedef struct point_arrays {
     uint8_t *cam;
 } point_arrays;
 
-static c3d_status alloc_points(c3d_file *f, size_t n, point_arrays *a) {
+/* The stored-value arrays, and the derived ones when derived is true. */
+static c3d_status alloc_points(c3d_file *f, size_t n, bool derived, point_arrays *a) {
     a->xyz = c3d__malloc(&f->al, n * 3 * sizeof(float));
-    a->res = c3d__malloc(&f->al, n * sizeof(float));
     a->w4 = c3d__malloc(&f->al, n * sizeof(float));
-    a->cam = c3d__malloc(&f->al, n);
-    if (a->xyz && a->res && a->w4 && a->cam) return C3D_OK;
+    if (derived) {
+        a->res = c3d__malloc(&f->al, n * sizeof(float));
+        a->cam = c3d__malloc(&f->al, n);
+    }
+    if (a->xyz && a->w4 && (!derived || (a->res && a->cam))) return C3D_OK;
     c3d__free(&f->al, a->xyz);
     c3d__free(&f->al, a->res);
     c3d__free(&f->al, a->w4);
@@ -132,6 +135,7 @@ static c3d_status arm_undo(c3d_file *f) {
     memset(u, 0, sizeof *u);
     if (c3d__param_undo_take(f, &u->params) != C3D_OK) return C3D_ERR_NOMEM;
     u->armed = true;
+    u->derived = atomic_load(&f->derived);
     u->info = f->info;
     u->frame_bytes = f->frame_bytes;
     u->analog_samples = f->analog_samples;
@@ -173,6 +177,7 @@ static void roll_back(c3d_file *f) {
         c3d__free_rotations(f);
         f->rot = u->rotations;
     }
+    atomic_store(&f->derived, u->derived);
     f->info = u->info;
     f->frame_bytes = u->frame_bytes;
     f->analog_samples = u->analog_samples;
@@ -205,11 +210,14 @@ static c3d_status reshape_points(c3d_file *f, size_t nframes, size_t npoints, si
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_ERR_NO_DATA;
     if (!c3d__mul_size(nframes, npoints, &total) || total > SIZE_MAX / 12) return C3D_ERR_TOO_LARGE;
     point_arrays a = {0};
+    /* residuals and cameras made before (or set) go along; else they are
+     * made from the fourth words when asked for */
+    bool derived = c3d__has_derived(f, C3D_DERIVED_RESIDUALS | C3D_DERIVED_CAMERAS);
     if (total == 0) {
         install_points(f, &a);
         return C3D_OK;
     }
-    c3d_status st = alloc_points(f, total, &a);
+    c3d_status st = alloc_points(f, total, derived, &a);
     if (st != C3D_OK) return st;
     for (size_t fr = 0; fr < nframes; fr++) {
         for (size_t j = 0; j < npoints; j++) {
@@ -218,15 +226,19 @@ static c3d_status reshape_points(c3d_file *f, size_t nframes, size_t npoints, si
             size_t ofr = frame0 + fr;
             if (src < 0 || ofr >= oldf || (size_t)src >= oldp || !f->points) {
                 a.xyz[3 * k] = a.xyz[3 * k + 1] = a.xyz[3 * k + 2] = NAN;
-                a.res[k] = -1.0f;
-                a.cam[k] = 0;
+                if (derived) {
+                    a.res[k] = -1.0f;
+                    a.cam[k] = 0;
+                }
                 a.w4[k] = invalid_word4();
                 continue;
             }
             size_t o = ofr * oldp + (size_t)src;
             memcpy(a.xyz + 3 * k, f->points + 3 * o, 3 * sizeof(float));
-            a.res[k] = f->residuals[o];
-            a.cam[k] = f->cameras[o];
+            if (derived) {
+                a.res[k] = f->residuals[o];
+                a.cam[k] = f->cameras[o];
+            }
             a.w4[k] = f->word4[o];
         }
     }
@@ -245,16 +257,7 @@ static c3d_status reshape_analog(c3d_file *f, size_t nframes, size_t nch, size_t
         total > SIZE_MAX / 8)
         return C3D_ERR_TOO_LARGE;
     float *raw = NULL;
-    double *phys = NULL;
-    if (total) {
-        raw = c3d__malloc(&f->al, total * sizeof(float));
-        phys = c3d__malloc(&f->al, total * sizeof(double));
-        if (!raw || !phys) {
-            c3d__free(&f->al, raw);
-            c3d__free(&f->al, phys);
-            return C3D_ERR_NOMEM;
-        }
-    }
+    if (total && !(raw = c3d__malloc(&f->al, total * sizeof(float)))) return C3D_ERR_NOMEM;
     for (size_t s = 0; s < samples; s++) {
         uint64_t os = (uint64_t)frame0 * n + s;
         for (size_t c = 0; c < nch; c++) {
@@ -273,7 +276,8 @@ static c3d_status reshape_analog(c3d_file *f, size_t nframes, size_t nch, size_t
         c3d__free(&f->al, f->analog_phys);
     }
     f->analog_raw = raw;
-    f->analog_phys = phys;
+    f->analog_phys = NULL; /* made again from the new raw samples when asked for */
+    c3d__set_derived(f, C3D_DERIVED_ANALOG_PHYSICAL, false);
     f->analog_samples = samples;
     return C3D_OK;
 }
@@ -620,6 +624,9 @@ c3d_status c3d_set_point_data(c3d_file *f, uint32_t first, uint32_t nframes, con
     for (size_t i = 0; points && i < npoints; i++)
         if (points[i] >= p) return C3D_ERR_RANGE;
     if (nframes && npoints && !f->points) return C3D_ERR_NO_DATA;
+    /* the residuals given are kept as given, beside the fourth words */
+    if (nframes && npoints && c3d__derive(f, C3D_DERIVED_RESIDUALS | C3D_DERIVED_CAMERAS) != C3D_OK)
+        return C3D_ERR_NOMEM;
     size_t w = word_bytes(f);
     for (uint32_t fr = 0; fr < nframes; fr++) {
         for (size_t i = 0; i < npoints; i++) {
@@ -656,15 +663,13 @@ c3d_status c3d_set_analog_raw(c3d_file *f, uint64_t first, uint64_t n, const uin
     if (n && a && !f->analog_raw) return C3D_ERR_NO_DATA;
     size_t w = word_bytes(f), per_frame = f->info.samples_per_frame;
     uint64_t analog_start = (uint64_t)f->info.points * 4 * w;
-    double g = f->info.gen_scale;
     for (uint64_t s = 0; s < n; s++) {
         uint64_t ss = first + s;
         for (size_t i = 0; i < nch; i++) {
             size_t c = ch ? ch[i] : i;
             if (!isfinite(raw[s * nch + i])) return C3D_ERR_ENCODE;
             f->analog_raw[ss * a + c] = raw[s * nch + i];
-            f->analog_phys[ss * a + c] =
-                ((double)raw[s * nch + i] - f->analog_offset[c]) * f->analog_scale[c] * g;
+            if (f->analog_phys) f->analog_phys[ss * a + c] = c3d__physical_at(f, ss, c);
             if (f->exceptions.count && per_frame) {
                 uint64_t fr = ss / per_frame, j = ss % per_frame;
                 drop_exceptions(f, fr * f->frame_bytes + analog_start + (j * a + c) * w, w);

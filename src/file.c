@@ -29,6 +29,7 @@ void c3d_close(c3d_file *f) {
     c3d__free(&f->al, f->pre_data);
     c3d__free(&f->al, f->tail);
     c3d__vec_free(&f->al, &f->exceptions);
+    c3d__derived_free(f);
     c3d_alloc al = f->al;
     c3d__free(&al, f);
 }
@@ -114,6 +115,7 @@ static c3d_status open_core(c3d_file **out, c3d_source *src, const c3d_open_opti
     c3d_file *f = c3d__calloc(al, 1, sizeof *f);
     if (!f) return c3d__fail(err, C3D_ERR_NOMEM, NULL, 0, NULL);
     f->al = *al;
+    c3d__derived_init(f);
     f->flags = opt ? opt->flags : 0;
     f->file_size = src->size;
     src->threads = opt ? opt->threads : 0;

@@ -443,6 +443,7 @@ c3d_status c3d_plate_forces(const c3d_file *f, size_t plate, const c3d_force_opt
     if (first > count || n > count - first)
         return c3d__fail(err, C3D_ERR_RANGE, "samples beyond the data", 0, NULL);
     if (n == 0) return C3D_OK;
+    if ((st = c3d_prepare(f, C3D_DERIVED_ANALOG_PHYSICAL, err)) != C3D_OK) return st;
     const double *phys = c3d_analog_physical(f);
     if (!phys || per == 0 || samples == 0)
         return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no analog samples", 0, NULL);

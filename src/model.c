@@ -639,7 +639,7 @@ c3d_status c3d__refresh_model(c3d_file *f) {
     put_model(f, &done);
     uint32_t fp;
     f->info.force_plates = first_uint(f, "FORCE_PLATFORM", "USED", &fp) ? fp : 0;
-    if (f->analog_raw) c3d__compute_physical(f);
+    if (f->analog_phys) c3d__compute_physical(f, f->analog_phys); /* made before: kept up to date */
     return C3D_OK;
 }
 

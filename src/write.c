@@ -200,8 +200,17 @@ static bool put_f32(uint8_t *p, float v, c3d_processor proc) {
 
 /* ---- data section ------------------------------------------------------------ */
 
+/* Invalid as stored (a negative fourth word): the coordinates written as 0.
+ * Valid points with NaN or infinite coordinates keep them, though their
+ * residual reads -1. */
+static bool stored_invalid(const c3d_file *f, size_t k) {
+    float q = f->word4[k];
+    if (q >= -32768.0f && q < 65536.0f) return c3d__fourth_word(f, q, NULL) < 0;
+    return f->residuals[k] < 0; /* an int16 word in a float: made from the stored bytes */
+}
+
 static int16_t canonical_word4(const c3d_file *f, size_t k, double abs_scale) {
-    if (f->residuals[k] < 0) return -1;
+    if (stored_invalid(f, k)) return -1;
     double r = floor(f->residuals[k] / abs_scale + 0.5);
     if (r > 255) r = 255;
     if (r < 0) r = 0;
@@ -243,7 +252,7 @@ static c3d_status encode_points(data_ctx *c, uint8_t *b, size_t fr) {
     for (size_t p = 0; p < np; p++) {
         size_t k = fr * np + p;
         const float *v = f->points + 3 * k;
-        bool invalid = f->residuals[k] < 0;
+        bool invalid = stored_invalid(f, k);
         if (pl->storage == C3D_STORAGE_INT) {
             int16_t w = pl->verbatim_word4 ? (int16_t)f->word4[k] : canonical_word4(f, k, s);
             for (int i = 0; i < 3; i++) {
@@ -315,7 +324,7 @@ static void encode_ieee_float_frame(const c3d_file *f, const plan *pl, uint8_t *
     for (size_t p = 0; p < np; p++) {
         size_t k = fr * np + p;
         const float *v = f->points + 3 * k;
-        bool invalid = f->residuals[k] < 0;
+        bool invalid = stored_invalid(f, k);
         tmp[4 * p] = invalid ? 0.0f : v[0];
         tmp[4 * p + 1] = invalid ? 0.0f : v[1];
         tmp[4 * p + 2] = invalid ? 0.0f : v[2];
@@ -742,6 +751,9 @@ static c3d_status lossless(const c3d_file *f, const plan *pl, c3d_outbuf *out, c
 c3d_status c3d__serialize(const c3d_file *f, const c3d_save_options *o, c3d_outbuf *out, c3d_error *err) {
     if (f->flags & C3D_OPEN_PARAMS_ONLY)
         return fail(err, C3D_ERR_NO_DATA, "file was opened for parameters only", NULL);
+    /* the encoder reads validity, residuals and cameras from their arrays */
+    if (c3d__derive(f, C3D_DERIVED_RESIDUALS | C3D_DERIVED_CAMERAS) != C3D_OK)
+        return fail(err, C3D_ERR_NOMEM, NULL, NULL);
     plan pl;
     c3d_status st = make_plan(f, o, &pl, err);
     if (st != C3D_OK) return st;

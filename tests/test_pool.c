@@ -17,7 +17,10 @@ static c3d_status open_pooled(const pu_file *pf, c3d_pool *pool, c3d_file **out)
     c3d_open_options o;
     memset(&o, 0, sizeof o);
     o.allocator = c3d_pool_allocator(pool);
-    return c3d_open_memory(out, pf->bytes, pf->size, &o, NULL);
+    c3d_status st = c3d_open_memory(out, pf->bytes, pf->size, &o, NULL);
+    /* the derived arrays too, so that every array of the handle is made */
+    if (st == C3D_OK) st = c3d_prepare(*out, C3D_DERIVED_ALL, NULL);
+    return st;
 }
 
 static pu_file make_file(uint32_t frames, uint32_t points, unsigned seed)

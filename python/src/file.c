@@ -551,6 +551,15 @@ static int array_layout(FileObject *self, int kind, const void **data, int *nd, 
         *typenum = NPY_FLOAT32;
         break;
     }
+    /* derived arrays are made on first access: NULL beside stored values
+     * means that allocation failed */
+    int derived = kind == A_RESIDUALS || kind == A_CAMERAS || kind == A_ANALOG;
+    const void *stored = kind == A_ANALOG ? (const void *)c3d_analog_raw(self->file)
+                                          : (const void *)c3d_point_word4(self->file);
+    if (derived && *data == NULL && stored != NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
     return 0;
 }
 

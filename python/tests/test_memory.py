@@ -48,6 +48,7 @@ def test_no_copy_is_made(tmp_path):
     for i in range(10):
         f.add_analog(f"A{i}", scale=1.0)
     f.set_frame_count(50000)
+    f.analog  # the physical values are made on first access
     tracemalloc.start()
     try:
         before = tracemalloc.get_traced_memory()[0]

@@ -38,9 +38,9 @@ def test_reused_in_turn(trial):
         assert kept["kept_blocks"] == first["allocated"] and kept["outstanding"] == 0
         with open(trial, "rb") as fh:
             g = libc3d.open(fh.read(), pool=pool)  # the memory door too
+        same(ref, g)  # (derived arrays are made on first access)
         assert pool.stats()["reused"] == first["allocated"]
         assert g._address("analog") == address
-        same(ref, g)
         g.close()
 
 
