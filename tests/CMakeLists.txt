@@ -135,3 +135,6 @@ foreach(t test_stream test_threads)
 endforeach()
 # c3d_pool: reuse, fit, limit, freed under open handles, two threads.
 c3d_add_test(test_pool)
+# Derived arrays made on first request: once under concurrent first calls,
+# NOMEM with a usable handle, edits before and after, non-finite points.
+c3d_add_test(test_lazy)
