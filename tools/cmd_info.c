@@ -178,6 +178,13 @@ static void print_json(FILE *out, const c3d_file *file, const info_field *f,
     fputs("}\n", out);
 }
 
+static int declares_rotations(const c3d_file *file)
+{
+    const c3d_param *p = c3d_find_param(file, "ROTATION:USED");
+    double used;
+    return p != NULL && c3d_param_get_double(p, 0, &used) == C3D_OK && used > 0;
+}
+
 static int info_file(const char *path, FILE *out, void *vctx)
 {
     const cli_batch *ctx = vctx;
@@ -186,8 +193,16 @@ static int info_file(const char *path, FILE *out, void *vctx)
     c3d_status st;
     info_field fields[NFIELDS];
 
-    if (cli_open_with(path, 0, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
+    /* the summary needs no data values: only the header and parameters are
+     * read (the diagnostics of the data section's extent still come);
+     * rotation blocks are read in full for their frame count and labels */
+    if (cli_open_with(path, C3D_OPEN_PARAMS_ONLY, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
         return CLI_FAIL;
+    if (declares_rotations(file)) {
+        c3d_close(file);
+        if (cli_open_with(path, 0, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
+            return CLI_FAIL;
+    }
     st = c3d_get_info(file, &info);
     if (st != C3D_OK) {
         c3d_close(file);

@@ -325,6 +325,54 @@ def test_events_many(tool, work, names):
         fail('events --jobs x: status %d, stdout %r' % (rc, out))
 
 
+def peak_rss_kb(tool, args):
+    """Peak RSS of one run of c3dtool, measured in a fresh process (the
+    children's maximum would otherwise carry earlier runs)."""
+    probe = ('import resource, subprocess, sys\n'
+             'subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, check=True)\n'
+             'print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n')
+    p = subprocess.run([sys.executable, '-c', probe, tool] + args,
+                       stdout=subprocess.PIPE, timeout=300)
+    return int(p.stdout) if p.returncode == 0 else None
+
+
+def test_info_reads_no_data(tool, work):
+    """info (issue 16) decodes no data: on a 38 MB file it stays far below
+    the file's size, where audit (which needs every value) does not; a
+    short data section is still reported."""
+    path = os.path.join(work, 'nodata.c3d')
+    expect_ok(tool, ['synth', path, '--points', '200', '--frames', '6000',
+                     '--analog', '200', '--samples', '4'])
+    size = os.path.getsize(path)
+    info_kb = peak_rss_kb(tool, ['info', path])
+    audit_kb = peak_rss_kb(tool, ['audit', path])
+    if info_kb is None or audit_kb is None:
+        fail('info/audit on %s failed' % path)
+        return
+    if info_kb * 1024 >= size / 2:
+        fail('info on a %d-byte file: peak RSS %d KB' % (size, info_kb))
+    if audit_kb * 1024 < size:
+        fail('audit peak RSS %d KB below the file: the probe measures nothing'
+             % audit_kb)
+    d = info_dict(expect_ok(tool, ['info', path]))
+    if d.get('frames') != '6000' or d.get('diagnostics') != '0':
+        fail('info of the whole file: %r' % d)
+    with open(path, 'rb') as fh:
+        head = fh.read(size // 2)
+    short = os.path.join(work, 'nodata-short.c3d')
+    with open(short, 'wb') as fh:
+        fh.write(head)
+    text = expect_ok(tool, ['info', short])
+    d = info_dict(text)
+    if d.get('frames_declared') != '6000' or not 0 < int(d.get('frames', '0')) < 6000:
+        fail('info of a short file: frames %r of %r' % (d.get('frames'),
+                                                       d.get('frames_declared')))
+    if 'data section holds' not in text or d.get('diagnostics') != '1':
+        fail('info of a short file: no truncation diagnostic:\n' + text)
+    os.remove(path)
+    os.remove(short)
+
+
 def main():
     if len(sys.argv) != 3:
         print(__doc__)
@@ -339,6 +387,7 @@ def main():
     test_many_as_info(tool, 'audit', names, 'findings')
     test_many_as_info(tool, 'params', names, None)
     test_events_many(tool, work, names)
+    test_info_reads_no_data(tool, work)
     if failures:
         print('%d failure(s)' % len(failures))
         return 1
