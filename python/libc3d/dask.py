@@ -49,9 +49,9 @@ def _check_errors(errors):
         raise ValueError(f"errors must be 'raise' or 'skip', not {errors!r}")
 
 
-def _open(path, errors):
+def _open(path, errors, params_only=False):
     try:
-        return libc3d.open(path), None
+        return libc3d.open(path, params_only=params_only), None
     except libc3d.C3DError as e:
         if errors == "raise":
             raise
@@ -76,7 +76,8 @@ def _empty(columns):
 
 
 def _metadata_one(path, errors):
-    f, error = _open(path, errors)
+    # the summary needs no data values: header and parameters only
+    f, error = _open(path, errors, params_only=True)
     row = {"path": path, "error": error or ""}
     if f is not None:
         with f:
@@ -93,7 +94,10 @@ def read_metadata(paths, errors="raise"):
     analog_format, frames, frames_declared, first_frame, last_frame,
     point_rate, analog_rate, points, analog_channels, samples_per_frame,
     events, force_plates, point_scale, gen_scale, point_units, file_size,
-    diagnostics (count) — the fields of c3d_get_info."""
+    diagnostics (count) — the fields of c3d_get_info.  Files are opened
+    params_only (no data value is decoded, as by c3dtool info): errors and
+    diagnostics are those of the header, parameters and the data section's
+    extent."""
     _check_errors(errors)
     parts = [dask.delayed(_metadata_one)(p, errors)
              for p in expand_paths(paths)]

@@ -35,9 +35,9 @@ def corpus():
     return samples_dir(), SAMPLES
 
 
-def direct(path):
+def direct(path, params_only=False):
     try:
-        return libc3d.open(path)
+        return libc3d.open(path, params_only=params_only)
     except libc3d.C3DError:
         return None
 
@@ -50,7 +50,7 @@ def test_read_metadata(client, corpus):
     assert sorted(meta.index) == files
     for p in files:
         row = meta.loc[p]
-        f = direct(p)
+        f = direct(p, params_only=True)  # read_metadata decodes no data
         if f is None:
             assert row.error != ""
             continue

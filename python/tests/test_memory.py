@@ -178,3 +178,31 @@ def test_repeated_failures_release_memory(example):
     finally:
         tracemalloc.stop()
     assert grown < 16 * 1024, grown
+
+
+def test_derived_arrays_made_on_first_access(tmp_path):
+    # An open holds the stored values; the physical doubles (8 bytes a
+    # sample, twice the raw floats) come with the first f.analog, once.
+    f = libc3d.new(100.0, 10)
+    for i in range(10):
+        f.add_analog(f"A{i}", scale=0.5)
+    f.set_frame_count(20000)
+    path = tmp_path / "lazy.c3d"
+    f.save(str(path))
+    f.close()
+    tracemalloc.start()
+    try:
+        with libc3d.open(str(path)) as g:
+            opened = tracemalloc.get_traced_memory()[0]
+            raw = g.analog_raw
+            assert tracemalloc.get_traced_memory()[0] - opened < 100_000
+            first = g.analog
+            made = tracemalloc.get_traced_memory()[0] - opened
+            again = g.analog
+            assert tracemalloc.get_traced_memory()[0] - opened - made < 100_000
+            assert made >= first.nbytes == 200000 * 10 * 8
+            np.testing.assert_array_equal(first, raw.astype(np.float64) * 0.5)
+            assert g._address("analog") == again.__array_interface__["data"][0]
+            del raw, first, again
+    finally:
+        tracemalloc.stop()

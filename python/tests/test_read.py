@@ -183,7 +183,9 @@ def check_info(f, run_c3dtool, path):
         if j[k] is not None:
             assert "%.9g" % j[k] == fmt(info[k]) or float(fmt(info[k])) == j[k]
     assert j["point_units"] == f.units
-    diags = f.diagnostics
+    # info reads no data values: its diagnostics are a params_only open's
+    with libc3d.open(path, params_only=True) as g:
+        diags = g.diagnostics
     assert len(j["diagnostics"]) == len(diags)
     for jd, d in zip(j["diagnostics"], diags):
         assert jd["code"] == d.code and jd["offset"] == d.offset and jd["message"] == d.message
