@@ -9,6 +9,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #if defined(__linux__)
@@ -37,11 +38,22 @@ static const char bench_help[] =
     "  peak_rss_MB      peak resident memory of the process while timing\n"
     "                   (10^6 bytes; process-wide, so with --jobs > 1 it\n"
     "                   covers the files timed at the same time)\n"
+    "  floor_ms         what the operation cannot go below, measured in the\n"
+    "                   same run (median): reading the file with pread in\n"
+    "                   1 MiB chunks (doors path and io), plus, for full\n"
+    "                   without --reuse, the first touch of as many fresh\n"
+    "                   bytes as the open writes (points, fourth words, raw\n"
+    "                   and physical analog)\n"
+    "  ratio_to_floor   floor_ms / decode_ms (write_ms with --write)\n"
+    "  memset_speedup   memset of those bytes (already touched) on one\n"
+    "                   thread over the same on two: the memory bandwidth a\n"
+    "                   second thread adds, the bound of --threads 2\n"
     "With --write the two decode_ keys are write_ms and write_MBps.\n"
     "\n"
     "Operations (mode):\n"
     "  full         open and decode everything (points to float arrays,\n"
-    "               analog to physical values), then close (default)\n"
+    "               raw analog, then the physical values with\n"
+    "               c3d_prepare), then close (default)\n"
     "  params-only  --params-only: open for header and parameters only\n"
     "  stream       --stream: a stream read frame by frame, every point\n"
     "               and channel\n"
@@ -355,7 +367,12 @@ static int run_once(bench_run *b)
         if (open_file(b, b->o->mode == M_PARAMS ? C3D_OPEN_PARAMS_ONLY : 0u, b->o->threads,
                       &f) != CLI_OK)
             return CLI_FAIL;
+        memset(&err, 0, sizeof err);
+        /* the physical values are derived: made on request */
+        st = b->o->mode == M_FULL ? c3d_prepare(f, C3D_DERIVED_ANALOG_PHYSICAL, &err) : C3D_OK;
         c3d_close(f);
+        if (st != C3D_OK)
+            return cli_file_error(b->path, 0, "%s", c3d_strerror(st));
         return CLI_OK;
     case M_STREAM:
     case M_SUBSET:
@@ -429,6 +446,113 @@ static double memcpy_median(size_t size, unsigned repeat, const uint8_t *src)
     return median(t, repeat);
 }
 
+/* Bytes a full open writes into its arrays, with the physical values:
+ * xyz and fourth word per point entry, raw float and double per sample. */
+static double open_bytes(const bench_run *b)
+{
+    c3d_file *f;
+    c3d_info in;
+    bench_run plain = *b;
+    plain.alloc = NULL; /* (the --reuse pool is gone by now) */
+    if (open_file(&plain, C3D_OPEN_PARAMS_ONLY, 0, &f) != CLI_OK)
+        return 0.0;
+    c3d_get_info(f, &in);
+    c3d_close(f);
+    double samples = (double)in.frames * in.samples_per_frame * in.analog_channels;
+    return (double)in.frames * in.points * 16.0 + samples * 12.0;
+}
+
+/* One pass of pread over the file in 1 MiB chunks, as c3d_open_path reads. */
+static double pread_s(const char *path, uint8_t *buf, size_t chunk)
+{
+    int fd = open(path, O_RDONLY);
+    double t0 = now_s();
+    if (fd < 0)
+        return 0.0;
+    for (off_t off = 0;; off += (off_t)chunk) {
+        ssize_t r = pread(fd, buf, chunk, off);
+        if (r <= 0)
+            break;
+    }
+    t0 = now_s() - t0;
+    close(fd);
+    return t0;
+}
+
+/* Fresh memory handed out and touched: one byte per 4 KiB page, so the
+ * time is the kernel's (zeroing and mapping), as the open's arrays pay. */
+static double fresh_touch_s(size_t n)
+{
+    double t0 = now_s();
+    volatile uint8_t *p = big_alloc(n);
+    if (p == NULL)
+        return 0.0;
+    for (size_t k = 0; k < n; k += 4096u)
+        p[k] = 1;
+    free((void *)(uintptr_t)p);
+    return now_s() - t0;
+}
+
+typedef struct fill_part {
+    uint8_t *p;
+    size_t n;
+} fill_part;
+
+static void *fill(void *arg)
+{
+    fill_part *h = arg;
+    memset(h->p, 0x5A, h->n);
+    return NULL;
+}
+
+/* memset of n bytes already touched, on one thread or split over two. */
+static double memset_s(uint8_t *p, size_t n, int threads)
+{
+    fill_part h[2] = {{p, threads == 2 ? n / 2 : n}, {p + n / 2, n - n / 2}};
+    pthread_t th;
+    double t0 = now_s();
+    if (threads == 2 && pthread_create(&th, NULL, fill, &h[1]) == 0) {
+        fill(&h[0]);
+        pthread_join(th, NULL);
+    } else {
+        h[0].n = n;
+        fill(&h[0]);
+    }
+    return now_s() - t0;
+}
+
+typedef struct floor_figures {
+    double floor_s, memset_speedup;
+} floor_figures;
+
+/* The floor of the operation and the second thread's memory bandwidth,
+ * in the same run as the timings. */
+static floor_figures measure_floor(const bench_run *b, unsigned repeat)
+{
+    floor_figures r = {0.0, 0.0};
+    double tf[64], t1[64], t2[64], want = open_bytes(b);
+    size_t chunk = (size_t)1 << 20, n = want > 0 && want < 1e15 ? (size_t)want : 0;
+    int reads = b->o->door != D_MEMORY, touches = b->o->mode == M_FULL && !b->o->reuse;
+    uint8_t *buf = malloc(chunk), *big = big_alloc(n ? n : 1u);
+    if (buf == NULL || big == NULL) {
+        free(buf);
+        free(big);
+        return r;
+    }
+    memset(big, 0, n ? n : 1u);
+    for (unsigned i = 0; i < repeat; i++) {
+        tf[i] = (reads ? pread_s(b->path, buf, chunk) : 0.0) + (touches ? fresh_touch_s(n) : 0.0);
+        t1[i] = memset_s(big, n, 1);
+        t2[i] = memset_s(big, n, 2);
+    }
+    free(buf);
+    free(big);
+    r.floor_s = median(tf, repeat);
+    double m2 = median(t2, repeat);
+    r.memset_speedup = m2 > 0 ? median(t1, repeat) / m2 : 0.0;
+    return r;
+}
+
 static const char *mode_name(enum bench_mode m)
 {
     switch (m) {
@@ -493,6 +617,7 @@ static int bench_file(const char *path, FILE *out, void *ctx)
     decode = median(t, o->repeat);
     bytes = o->mode == M_WRITE ? (double)b.written : (double)sb.st_size;
     copy = memcpy_median((size_t)bytes, o->repeat, o->mode == M_WRITE ? NULL : mem.bytes);
+    floor_figures fl = measure_floor(&b, o->repeat);
     free(mem.bytes);
     if (o->mode == M_SUBSET)
         snprintf(mode, sizeof mode, "%s%s%s", o->points ? "points" : "",
@@ -511,6 +636,8 @@ static int bench_file(const char *path, FILE *out, void *ctx)
     fprintf(out, "memcpy_ms %.3f\nmemcpy_MBps %.1f\nratio_to_memcpy %.4f\npeak_rss_MB %.1f\n",
             copy * 1e3, copy > 0 ? bytes / copy / 1e6 : 0.0, decode > 0 ? copy / decode : 0.0,
             peak / 1e6);
+    fprintf(out, "floor_ms %.3f\nratio_to_floor %.4f\nmemset_speedup %.3f\n", fl.floor_s * 1e3,
+            decode > 0 ? fl.floor_s / decode : 0.0, fl.memset_speedup);
     return CLI_OK;
 }
 

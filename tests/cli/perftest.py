@@ -63,7 +63,8 @@ def info_dict(text):
 
 BENCH_KEYS = ['file', 'bytes', 'mode', 'from', 'threads', 'alloc', 'repeat',
               'decode_ms', 'decode_MBps', 'memcpy_ms', 'memcpy_MBps',
-              'ratio_to_memcpy', 'peak_rss_MB']
+              'ratio_to_memcpy', 'peak_rss_MB', 'floor_ms', 'ratio_to_floor',
+              'memset_speedup']
 WRITE_KEYS = [k.replace('decode_', 'write_') for k in BENCH_KEYS]
 
 
@@ -187,6 +188,17 @@ def test_bench(tool, work, files):
                 continue
             check_block(blocks[0], keys, path, mode, 'c3dtool ' + ' '.join(args))
             d = dict(blocks[0])
+            timed = d.get('write_ms', d.get('decode_ms'))
+            try:
+                want = float(d['floor_ms']) / float(timed) if float(timed) > 0 else 0.0
+                if abs(float(d['ratio_to_floor']) - want) > 0.002 + 0.01 * want:  # (rounded figures)
+                    fail('c3dtool %s: ratio_to_floor %s, floor_ms / time = %.4f'
+                         % (' '.join(args), d['ratio_to_floor'], want))
+                # memory: no read; reused arrays: no fresh memory; neither: no floor
+                if door == 'memory' and '--reuse' in extra and float(d['floor_ms']) != 0:
+                    fail('c3dtool %s: floor_ms %s' % (' '.join(args), d['floor_ms']))
+            except (KeyError, TypeError, ValueError):
+                pass  # check_block reported it
             if d.get('from') != door:
                 fail('c3dtool %s: from %r' % (' '.join(args), d.get('from')))
             if d.get('alloc') != ('reuse' if '--reuse' in extra else 'default'):
