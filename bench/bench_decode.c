@@ -1,6 +1,7 @@
 /* bench_decode FILE [REPEAT [THREADS [path|memory]]]: median time of
  * c3d_open_* + full decode + c3d_close, against memcpy of the file's bytes;
- * peak resident memory against the decoded arrays. */
+ * peak resident memory against the arrays an open hands out (the stored
+ * values: no derived array is asked for). */
 #include "bench_util.h"
 
 int main(int argc, char **argv)
@@ -46,7 +47,7 @@ int main(int argc, char **argv)
            "peak_rss_MB %.1f\npeak_minus_arrays_MB %.1f\ndecode_cpu_ms %.3f\nmemcpy_cpu_ms %.3f\n"
            "ratio_cpu %.4f\n",
            path, size, memory ? "memory" : "path", threads, ms, (double)size / ms / 1e3, copy,
-           (double)size / copy / 1e3, copy / ms, bu_arrays_mb(&info), peak,
-           peak - bu_arrays_mb(&info), cms, ccopy, ccopy / cms);
+           (double)size / copy / 1e3, copy / ms, bu_arrays_mb(&info, 0), peak,
+           peak - bu_arrays_mb(&info, 0), cms, ccopy, ccopy / cms);
     return 0;
 }

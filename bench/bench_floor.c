@@ -1,7 +1,7 @@
 /* bench_floor FILE [REPEAT]: what a full open of FILE through the path
  * door cannot go below on this machine: reading the file with pread in
  * 1 MiB chunks (what c3d_open_path does), and the system handing out the
- * decoded arrays' size of fresh memory (huge pages asked for, as the
+ * size of the arrays of an open plus its physical values in fresh memory (huge pages asked for, as the
  * library's default allocator does; one byte written per 4 KiB, so the
  * time is the kernel zeroing pages), against memcpy of the file's bytes;
  * and how memory bandwidth grows from one thread to two (memset of the
@@ -65,7 +65,7 @@ int main(int argc, char **argv)
     c3d_info in;
     c3d_get_info(f, &in);
     c3d_close(f);
-    size_t arrays = (size_t)(bu_arrays_mb(&in) * 1e6);
+    size_t arrays = (size_t)(bu_arrays_mb(&in, 1) * 1e6);
     size_t size = (size_t)bu_file_size(path), chunk = (size_t)1 << 20;
     uint8_t *buf = bu_buffer(chunk);
     double tr[64], tz[64];

@@ -164,11 +164,14 @@ static inline void bu_fail(const char *what, c3d_status st, const c3d_error *err
 /* Bytes of the arrays a full open decodes: points (12), residuals (4),
  * fourth words (4), cameras (1) per point; raw (4) and physical (8) per
  * analog value. */
-static inline double bu_arrays_mb(const c3d_info *in)
+/* What an open hands out: xyz and the fourth word per point entry (16
+ * bytes), the raw float per sample (4); with_physical adds the physical
+ * doubles (8 a sample) that c3d_analog_physical makes on request. */
+static inline double bu_arrays_mb(const c3d_info *in, int with_physical)
 {
     double pts = (double)in->frames * in->points;
     double vals = (double)in->frames * in->samples_per_frame * in->analog_channels;
-    return (pts * 21.0 + vals * 12.0) / 1e6;
+    return (pts * 16.0 + vals * (with_physical ? 12.0 : 4.0)) / 1e6;
 }
 
 #endif

@@ -62,12 +62,15 @@ for enc in intel-float intel-int dec-float dec-int mips-float mips-int; do
   "$b/bench_decode" "$work/mid-$enc.c3d" "$repeat" 1
 done
 
-section "each encoding, ratio to memcpy: fresh arrays / arrays from a c3d_pool (memory door) / stream frame by frame"
-# one line per encoding; the same files, c3dtool bench (median of REPEAT)
+section "each encoding, ratio to memcpy: fresh arrays (and ratio to their floor) / arrays from a c3d_pool (memory door) / stream frame by frame"
+# one line per encoding; the same files, c3dtool bench (median of REPEAT);
+# full = open + points + physical analog
 ratio() { "$tool" bench "$@" --repeat "$repeat" | awk '$1 == "ratio_to_memcpy" { print $2 }'; }
+floor() { "$tool" bench "$@" --repeat "$repeat" |
+  awk '$1 == "ratio_to_memcpy" { m = $2 } $1 == "ratio_to_floor" { print m " floor " $2 }'; }
 for enc in intel-float intel-int dec-float dec-int mips-float mips-int; do
   f="$work/mid-$enc.c3d"
-  echo "$enc fresh $(ratio "$f") pool $(ratio "$f" --reuse --from memory) stream $(ratio "$f" --stream)"
+  echo "$enc fresh $(floor "$f") pool $(ratio "$f" --reuse --from memory) stream $(ratio "$f" --stream)"
 done
 
 section "the floor under a full open of the large file: pread, fresh memory"
