@@ -39,9 +39,9 @@ int16_t c3d__fourth_word(const c3d_file *f, float word4, const uint8_t *stored) 
      * the residual and camera arrays from the stored bytes (data.c) */
     if (!stored) return -1;
     const uint8_t *w = stored + 12;
-    uint16_t v = f->processor == C3D_PROC_MIPS ? (uint16_t)(w[0] << 8 | w[1])
-                                               : (uint16_t)(w[1] << 8 | w[0]);
-    return (int16_t)v;
+    unsigned first = w[0], second = w[1];
+    unsigned v = f->processor == C3D_PROC_MIPS ? (first << 8 | second) : (second << 8 | first);
+    return (int16_t)(uint16_t)v;
 }
 
 /* Residual units times |POINT:SCALE| of the open (the scale the fourth
