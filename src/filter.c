@@ -264,6 +264,7 @@ c3d_status c3d_filter_analog(c3d_file *f, const uint32_t *channels, size_t nchan
     if (st == C3D_OK) st = design(o->cutoff, in.analog_rate, o->order, &d, err);
     uint64_t samples = c3d_analog_samples(f);
     if (st != C3D_OK || nchannels == 0 || samples == 0) return st;
+    if ((st = c3d_prepare(f, C3D_DERIVED_ANALOG_PHYSICAL, err)) != C3D_OK) return st;
     const double *phys = c3d_analog_physical(f);
     if (!phys) return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no analog samples", 0, NULL);
     if (samples > SIZE_MAX / 8) return c3d__fail(err, C3D_ERR_TOO_LARGE, "too many samples", 0, NULL);

@@ -746,6 +746,8 @@ static c3d_status setup(const c3d_file *f, size_t plate, const c3d_force_options
     c3d_status st = c3d_plate_get(f, plate, &ps->plate, err);
     if (st != C3D_OK) return st;
     c3d_get_info(f, &ps->info);
+    /* physical values are made on first request: NOMEM is reported as such */
+    if ((st = c3d_prepare(f, C3D_DERIVED_ANALOG_PHYSICAL, err)) != C3D_OK) return st;
     ps->sv.phys = c3d_analog_physical(f);
     ps->sv.stride = ps->info.analog_channels;
     ps->sv.spf = ps->info.samples_per_frame;

@@ -167,6 +167,8 @@ static c3d_status from_forces(const c3d_file *f, const c3d_info *in, const c3d_g
     size_t plates = c3d_plate_count(f), usable = 0;
     uint64_t samples = c3d_analog_samples(f);
     if (plates == 0) return c3d__fail(err, C3D_ERR_NOT_FOUND, "the file has no force plate", 0, NULL);
+    c3d_status pst = c3d_prepare(f, C3D_DERIVED_ANALOG_PHYSICAL, err);
+    if (pst != C3D_OK) return pst;
     if (samples < 2 || !c3d_analog_physical(f) || in->samples_per_frame == 0)
         return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no analog samples", 0, NULL);
     if (samples > SIZE_MAX / sizeof(c3d_force_sample))

@@ -137,3 +137,6 @@ endforeach()
 c3d_add_test(test_pool)
 # processing: zero-lag filter and gap filling (docs/processing.md)
 c3d_add_test(test_process)
+# Derived arrays made on first request: once under concurrent first calls,
+# NOMEM with a usable handle, edits before and after, non-finite points.
+c3d_add_test(test_lazy)

@@ -120,8 +120,10 @@ def check_trial(tool, catalogue, path):
     want = (info['processor'], info['storage'], info['frames'], info['first_frame'],
             info['point_rate'], info['analog_rate'], info['points'], info['analog_channels'],
             info['force_plates'], info['events'], len(info['diagnostics']), None)
-    if not data_read:
-        # diagnostics about data values need the data (index --full)
+    # c3dtool info reads the header and parameters only: the diagnostics
+    # about data values (non-finite coordinates, odd fourth words) are in
+    # the catalogue only when it read the data (plates, or index --full)
+    if data_read and diags >= len(info['diagnostics']):
         want = want[:-2] + (diags, None)
     got = (proc, storage, frames, first, prate, arate, points, channels, plates, events, diags,
            error)
@@ -129,6 +131,11 @@ def check_trial(tool, catalogue, path):
     got = tuple(float('%.9g' % v) if isinstance(v, float) else v for v in got)
     if got != want:
         fail('%s: trials row %r, c3dtool info says %r' % (path, got, want))
+    msgs = set(r[0] for r in db_rows(catalogue, 'SELECT message FROM diagnostics WHERE trial = ?',
+                                     (tid,)))
+    missing = [d['message'] for d in info['diagnostics'] if d['message'] not in msgs]
+    if missing:
+        fail('%s: diagnostics of c3dtool info not in the catalogue: %r' % (path, missing[:3]))
     labels = [r[0] for r in db_rows(catalogue, 'SELECT label FROM points WHERE trial = ?'
                                     ' ORDER BY idx', (tid,))]
     if points:
