@@ -72,6 +72,9 @@ typedef struct c3d_error {
     const char *message;   /* static string, never NULL after a failed open */
     uint64_t offset;       /* byte offset in the file where the problem lies */
     char param[64];        /* "GROUP:PARAMETER" involved, or "" */
+    /* errno of the system call that failed (C3D_ERR_IO from c3d_open_path or
+     * c3d_save_path: ENOENT, EISDIR, EACCES, ...), 0 otherwise. */
+    int sys_errno;
 } c3d_error;
 
 /* ------------------------------------------------------------------------ */
@@ -444,6 +447,13 @@ const char *c3d_diag_name(c3d_diag_code code);
 size_t c3d_diagnostic_count(const c3d_file *file);
 c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index,
                              c3d_diagnostic *out);
+/* Index of the diagnostic that matters most to a reader of the data, the
+ * one a one-line warning should name: missing frames (TRUNCATED_DATA)
+ * first, then DATA_VALUE, LABEL_GENERATED, MISSING_PARAM, BAD_VALUE,
+ * HEADER_MISMATCH, EVENTS, PARAM_RECORD, DUPLICATE, PARAM_BLOCKS,
+ * PARAM_ORPHAN; the first in file order among equals.
+ * c3d_diagnostic_count(file) when there is none (0 for NULL). */
+size_t c3d_diagnostic_principal(const c3d_file *file);
 
 /* ------------------------------------------------------------------------ */
 /* Creating and editing                                                     */

@@ -136,6 +136,8 @@ void c3d__diag(c3d_file *f, c3d_diag_code code, uint64_t offset, const char *fmt
 /* Fills err (may be NULL) and returns code. */
 c3d_status c3d__fail(c3d_error *err, c3d_status code, const char *message,
                      uint64_t offset, const char *param);
+/* C3D_ERR_IO for a failed system call, keeping its errno in err->sys_errno. */
+c3d_status c3d__fail_errno(c3d_error *err, const char *message, int sys_errno);
 
 /* ---- parameters (params.c) ----------------------------------------------- */
 
@@ -257,8 +259,19 @@ void c3d__compute_physical(c3d_file *f);
 typedef struct c3d_exception {
     uint64_t offset;     /* from the start of the data section */
     uint8_t len;
-    uint8_t bytes[12];
+    uint8_t bytes[16];   /* up to a whole float point record */
 } c3d_exception;
+
+/* Whether a fourth point word (as c3d_point_word4 gives it) says "valid"
+ * (spec 4.3: a negative int16 marks an invalid point; a float file's word
+ * is truncated to 16 bits first).  A float word outside the int16/uint16
+ * range (an int16 some writers put in the float's first half) gives -1:
+ * unknown from the value alone. */
+static inline int c3d__word4_says_valid(float word4, c3d_storage storage) {
+    if (!(word4 >= -32768.0f && word4 < 65536.0f)) return -1;
+    if (storage == C3D_STORAGE_INT) return word4 >= 0.0f;
+    return (int16_t)(uint16_t)((uint32_t)(int32_t)word4 & 0xFFFFu) >= 0;
+}
 
 /* ---- writing (write.c, save.c) -------------------------------------------- */
 

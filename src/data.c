@@ -2,6 +2,7 @@
  * analog samples, decoded into contiguous arrays owned by the handle. */
 #include "c3d_internal.h"
 #include "decode.h"
+#include "numfmt.h"
 #include "threads.h"
 
 #include <math.h>
@@ -27,11 +28,21 @@ static c3d_status add_exception(c3d_file *f, uint64_t offset, const uint8_t *b, 
     return C3D_OK;
 }
 
+/* Whether point record r (as stored) says "valid": its fourth word, from
+ * the decoded value or, for a float word out of range, from the int16 in
+ * its first half (as the decoder reads it). */
+static bool stored_valid(const c3d_file *f, const uint8_t *r, float word4) {
+    int says = c3d__word4_says_valid(word4, f->info.storage);
+    if (says >= 0) return says != 0;
+    uint16_t w = f->processor == C3D_PROC_MIPS ? c3d__be16(r + 12) : c3d__le16(r + 12);
+    return (int16_t)w >= 0;
+}
+
 /* Records the stored bytes a re-encoding of the decoded frames would not
- * reproduce: coordinates under invalid points (read as NaN), integer
- * coordinates whose scaled value overflowed and, in DEC
- * files, non-zero patterns with exponent 0 and the two exponents that map
- * to IEEE denormals. */
+ * reproduce: coordinates under invalid points (read as NaN), whole records
+ * of points stored valid with NaN or infinite coordinates (read invalid)
+ * and, in DEC files, non-zero patterns with exponent 0 and the two
+ * exponents that map to IEEE denormals. */
 static c3d_status note_exceptions(c3d_file *f, const uint8_t *b, size_t first, size_t n) {
     size_t word = f->info.storage == C3D_STORAGE_FLOAT ? 4 : 2;
     uint32_t np = f->info.points;
@@ -39,19 +50,17 @@ static c3d_status note_exceptions(c3d_file *f, const uint8_t *b, size_t first, s
     for (size_t fr = first; fr < first + n && st == C3D_OK; fr++, b += f->frame_bytes) {
         uint64_t base = (uint64_t)fr * f->frame_bytes;
         for (uint32_t p = 0; p < np && st == C3D_OK; p++) {
-            const uint8_t *xyz = b + (size_t)p * 4 * word;
-            const float *v = f->points + 3 * (fr * np + p);
-            bool invalid = f->residuals[fr * np + p] < 0;
-            /* a NaN coordinate of a valid point may not survive the trip
-             * through double (signalling NaNs are quietened) */
-            bool nan = !invalid && word == 4 && (isnan(v[0]) || isnan(v[1]) || isnan(v[2]));
-            bool nonfinite = !invalid && !(isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]));
+            const uint8_t *rec = b + (size_t)p * 4 * word;
+            size_t k = fr * np + p;
+            if (!(f->residuals[k] < 0)) continue;
+            /* read invalid although its fourth word says valid: the
+             * coordinates are not finite (decode.c, put_point) */
+            bool nonfinite = stored_valid(f, rec, f->word4[k]);
             if (nonfinite) f->nonfinite_points++;
-            /* integers times a huge POINT:SCALE overflow the float: only
-             * the stored words can be written back */
-            bool overflow = nonfinite && word == 2;
-            if ((invalid && !all_zero(xyz, 3 * word)) || nan || overflow)
-                st = add_exception(f, base + (uint64_t)p * 4 * word, xyz, (uint8_t)(3 * word));
+            if (nonfinite)
+                st = add_exception(f, base + (uint64_t)p * 4 * word, rec, (uint8_t)(4 * word));
+            else if (!all_zero(rec, 3 * word))
+                st = add_exception(f, base + (uint64_t)p * 4 * word, rec, (uint8_t)(3 * word));
         }
         if (word != 4 || f->processor != C3D_PROC_DEC) continue;
         for (size_t i = 0; i + 4 <= f->frame_bytes && st == C3D_OK; i += 4) {
@@ -291,7 +300,7 @@ c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err) {
     if (frames && f->frame_bytes && (st = decode_all(f, src, frames, err)) != C3D_OK) return st;
     if (f->nonfinite_points)
         c3d__diag(f, C3D_DIAG_DATA_VALUE, f->data_offset,
-                  "%llu valid points have NaN or infinite coordinates; kept as stored",
+                  "%llu points stored valid have NaN or infinite coordinates; read as invalid, stored words kept",
                   (unsigned long long)f->nonfinite_points);
     return C3D_OK;
 }

@@ -136,7 +136,9 @@ typedef struct point_out {
 /* One point from its coordinates (already scaled) and fourth word. */
 static inline void put_point(const c3d_codec *c, const point_out *o, size_t p, float x, float y,
                              float z, int16_t w, float w4) {
-    bool inv = w < 0;
+    /* a point stored valid with NaN or infinite coordinates has no position:
+     * it reads invalid (its stored words are kept for a lossless save) */
+    bool inv = w < 0 || (nonfinite(x) | nonfinite(y) | nonfinite(z));
     o->word4[p] = w4;
     o->xyz[3 * p] = inv ? NAN : x;
     o->xyz[3 * p + 1] = inv ? NAN : y;
@@ -169,6 +171,9 @@ static inline int put4(const c3d_codec *c, const point_out *o, size_t p, size_t 
     __m128i invi = _mm_castps_si128(inv);
     int irregular = _mm_movemask_ps(
         _mm_castsi128_ps(_mm_or_si128(_mm_and_si128(invi, nz), _mm_andnot_si128(invi, nf))));
+    /* NaN or infinite coordinates: invalid, as put_point */
+    inv = _mm_or_ps(inv, _mm_castsi128_ps(nf));
+    invi = _mm_castps_si128(inv);
     _mm_storeu_ps(o->word4 + p, q);
     __m128 res = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(iw, _mm_set1_epi32(0xFF))),
                             _mm_set1_ps(c->abs_scale_f));
@@ -343,7 +348,7 @@ static void one_point(const c3d_codec *c, const uint8_t *r, const point_out *o, 
             z = (float)(d * c->scale);
         }
     }
-    bool inv = w < 0;
+    bool inv = w < 0 || (nonfinite(x) | nonfinite(y) | nonfinite(z)); /* as put_point */
     if (o->word4) o->word4[i] = w4;
     if (o->xyz) {
         o->xyz[3 * i] = inv ? NAN : x;

@@ -54,3 +54,33 @@ c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index, c3d_diagnostic 
     out->message = it->message;
     return C3D_OK;
 }
+
+/* How much a diagnostic changes what a reader of the data gets: lost frames
+ * first, then values read differently, invented labels, parameters taken
+ * from elsewhere, and last the bookkeeping of the parameter section. */
+static int diag_weight(c3d_diag_code code) {
+    switch (code) {
+    case C3D_DIAG_TRUNCATED_DATA: return 11;
+    case C3D_DIAG_DATA_VALUE: return 10;
+    case C3D_DIAG_LABEL_GENERATED: return 9;
+    case C3D_DIAG_MISSING_PARAM: return 8;
+    case C3D_DIAG_BAD_VALUE: return 7;
+    case C3D_DIAG_HEADER_MISMATCH: return 6;
+    case C3D_DIAG_EVENTS: return 5;
+    case C3D_DIAG_PARAM_RECORD: return 4;
+    case C3D_DIAG_DUPLICATE: return 3;
+    case C3D_DIAG_PARAM_BLOCKS: return 2;
+    case C3D_DIAG_PARAM_ORPHAN: return 1;
+    }
+    return 0;
+}
+
+size_t c3d_diagnostic_principal(const c3d_file *file) {
+    if (!file) return 0;
+    const c3d_diag_item *d = file->diags.items;
+    size_t best = file->diags.count;
+    for (size_t i = 0; i < file->diags.count; i++)
+        if (best == file->diags.count || diag_weight(d[i].code) > diag_weight(d[best].code))
+            best = i;
+    return best;
+}

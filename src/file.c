@@ -172,10 +172,15 @@ c3d_status c3d_open_path(c3d_file **out, const char *path, const c3d_open_option
     if (!start(out, &al, opt) || !path)
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or path", 0, NULL);
     int fd = open(path, O_RDONLY);
-    if (fd < 0) return c3d__fail(err, C3D_ERR_IO, "cannot open the file", 0, NULL);
+    if (fd < 0) return c3d__fail_errno(err, "cannot open the file", errno);
     struct stat sb;
     c3d_status st;
-    if (fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size > 0) {
+    bool have_stat = fstat(fd, &sb) == 0;
+    if (have_stat && S_ISDIR(sb.st_mode)) {
+        close(fd);
+        return c3d__fail_errno(err, "cannot open the file", EISDIR);
+    }
+    if (have_stat && S_ISREG(sb.st_mode) && sb.st_size > 0) {
         /* Read with pread in chunks, straight into the decoder: the file is
          * read once and never held whole in memory (no mapping either:
          * page faults on a mapping cost more than the copy of a read). */
@@ -190,7 +195,9 @@ c3d_status c3d_open_path(c3d_file **out, const char *path, const c3d_open_option
     uint8_t *buf = NULL;
     size_t len = 0;
     st = c3d__slurp_fd(fd, &al, &buf, &len);
+    int read_errno = errno;
     close(fd);
+    if (st == C3D_ERR_IO) return c3d__fail_errno(err, "cannot read the file", read_errno);
     if (st != C3D_OK) return c3d__fail(err, st, "cannot read the file", 0, NULL);
     c3d_source src = {.mem = buf, .size = len, .al = &al, .fd = -1};
     st = open_core(out, &src, opt, &al, err);

@@ -87,7 +87,9 @@ c3d_status c3d__slurp_fd(int fd, const c3d_alloc *al, uint8_t **buf, size_t *len
         ssize_t r = read(fd, b + n, cap - n);
         if (r < 0 && errno == EINTR) continue;
         if (r < 0) {
+            int e = errno; /* the caller reports it */
             c3d__free(al, b);
+            errno = e;
             return C3D_ERR_IO;
         }
         if (r == 0) break;

@@ -38,6 +38,7 @@ c3d_status c3d__fail(c3d_error *err, c3d_status code, const char *message,
         err->code = code;
         err->message = message ? message : c3d_strerror(code);
         err->offset = offset;
+        err->sys_errno = 0;
         err->param[0] = '\0';
         if (param) {
             size_t n = strlen(param);
@@ -47,4 +48,10 @@ c3d_status c3d__fail(c3d_error *err, c3d_status code, const char *message,
         }
     }
     return code;
+}
+
+c3d_status c3d__fail_errno(c3d_error *err, const char *message, int sys_errno) {
+    c3d__fail(err, C3D_ERR_IO, message, 0, NULL);
+    if (err) err->sys_errno = sys_errno;
+    return C3D_ERR_IO;
 }

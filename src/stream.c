@@ -116,21 +116,29 @@ c3d_status c3d_stream_open_path(c3d_stream **out, const char *path, const c3d_op
     if (!s) return c3d__fail(err, C3D_ERR_NOMEM, NULL, 0, NULL);
     s->fd = open(path, O_RDONLY);
     if (s->fd < 0) {
+        int e = errno;
         stream_free(s);
-        return c3d__fail(err, C3D_ERR_IO, "cannot open the file", 0, NULL);
+        return c3d__fail_errno(err, "cannot open the file", e);
     }
     struct stat sb;
-    if (fstat(s->fd, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size > 0) {
+    bool have_stat = fstat(s->fd, &sb) == 0;
+    if (have_stat && S_ISDIR(sb.st_mode)) {
+        stream_free(s); /* closes s->fd */
+        return c3d__fail_errno(err, "cannot open the file", EISDIR);
+    }
+    if (have_stat && S_ISREG(sb.st_mode) && sb.st_size > 0) {
         s->src.fd = s->fd;
         s->src.size = (uint64_t)sb.st_size;
     } else {
         size_t len = 0;
         c3d_status st = c3d__slurp_fd(s->fd, &s->al, &s->owned, &len);
+        int read_errno = errno;
         close(s->fd);
         s->fd = -1;
         if (st != C3D_OK) {
             stream_free(s);
-            return c3d__fail(err, st, "cannot read the file", 0, NULL);
+            return st == C3D_ERR_IO ? c3d__fail_errno(err, "cannot read the file", read_errno)
+                                    : c3d__fail(err, st, "cannot read the file", 0, NULL);
         }
         s->src.mem = s->owned;
         s->src.size = len;

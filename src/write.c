@@ -200,6 +200,16 @@ static bool put_f32(uint8_t *p, float v, c3d_processor proc) {
 
 /* ---- data section ------------------------------------------------------------ */
 
+/* The fourth word of point k as the file stores it, unless the point reads
+ * invalid while that word says valid (NaN or infinite coordinates): then
+ * the canonical invalid word, so that the written point stays invalid (a
+ * lossless save puts the stored record back through the exceptions). */
+static float verbatim_word4(const c3d_file *f, size_t k) {
+    float w = f->word4[k];
+    if (f->residuals[k] < 0 && c3d__word4_says_valid(w, f->info.storage) == 1) return -1.0f;
+    return w;
+}
+
 static int16_t canonical_word4(const c3d_file *f, size_t k, double abs_scale) {
     if (f->residuals[k] < 0) return -1;
     double r = floor(f->residuals[k] / abs_scale + 0.5);
@@ -245,7 +255,7 @@ static c3d_status encode_points(data_ctx *c, uint8_t *b, size_t fr) {
         const float *v = f->points + 3 * k;
         bool invalid = f->residuals[k] < 0;
         if (pl->storage == C3D_STORAGE_INT) {
-            int16_t w = pl->verbatim_word4 ? (int16_t)f->word4[k] : canonical_word4(f, k, s);
+            int16_t w = pl->verbatim_word4 ? (int16_t)verbatim_word4(f, k) : canonical_word4(f, k, s);
             for (int i = 0; i < 3; i++) {
                 double x = invalid ? 0.0 : floor(v[i] / s + 0.5);
                 if (!(x >= -32768.0 && x <= 32767.0) && !isfinite(v[i]) &&
@@ -258,7 +268,7 @@ static c3d_status encode_points(data_ctx *c, uint8_t *b, size_t fr) {
             c3d_encode_i16(b + 6, w, pl->proc);
             b += 8;
         } else {
-            float w = pl->verbatim_word4 ? f->word4[k] : (float)canonical_word4(f, k, s);
+            float w = pl->verbatim_word4 ? verbatim_word4(f, k) : (float)canonical_word4(f, k, s);
             for (int i = 0; i < 3; i++)
                 if (!put_f32(b + 4 * i, invalid ? 0.0f : v[i], pl->proc))
                     return point_error(c, fr, p, "point coordinate cannot be stored in this float format");
@@ -319,7 +329,7 @@ static void encode_ieee_float_frame(const c3d_file *f, const plan *pl, uint8_t *
         tmp[4 * p] = invalid ? 0.0f : v[0];
         tmp[4 * p + 1] = invalid ? 0.0f : v[1];
         tmp[4 * p + 2] = invalid ? 0.0f : v[2];
-        tmp[4 * p + 3] = pl->verbatim_word4 ? f->word4[k] : (float)canonical_word4(f, k, s);
+        tmp[4 * p + 3] = pl->verbatim_word4 ? verbatim_word4(f, k) : (float)canonical_word4(f, k, s);
     }
     bool big = pl->proc == C3D_PROC_MIPS;
     if (np) c3d__encode_bits32_array(b, tmp, 4 * np, big);

@@ -299,6 +299,90 @@ static void test_word4_float(test_ctx *t)
     }
 }
 
+/* Points stored valid with NaN or infinite coordinates read invalid
+ * (residual -1, cameras 0, NaN xyz) from the handle and from a stream,
+ * with one DATA_VALUE diagnostic; the stored words come back on a save in
+ * the same encoding, and another encoding writes them invalid. */
+static void test_nonfinite_points_invalid(test_ctx *t)
+{
+    for (int i = 0; i < 2; i++) { /* Intel and MIPS: IEEE NaN and infinity */
+        int proc = i == 0 ? C3DGEN_INTEL : C3DGEN_MIPS;
+        c3dgen *g = c3dgen_new(proc, C3DGEN_FLOAT);
+        g->point_scale = -0.25;
+        gen_minimal(g, 3, 2);
+        c3dgen_set_data(g, 2, 3, 0, 0);
+        for (uint32_t fr = 0; fr < 2; fr++) {
+            c3dgen_point(g, fr, 0, 1, NAN, 3, 0x0305);      /* valid word, NaN y  */
+            c3dgen_point(g, fr, 1, INFINITY, 2, 3, 0x0102); /* valid word, +inf x */
+            c3dgen_point(g, fr, 2, 4, 5, 6, 0x0201);        /* valid, finite      */
+        }
+        size_t size = 0;
+        uint8_t *bytes = c3dgen_build(g, &size);
+        c3dgen_free(g);
+        c3d_file *f = OPEN_MEM(bytes, size, NULL);
+        if (f == NULL) {
+            free(bytes);
+            continue;
+        }
+        const float *xyz = c3d_points(f), *res = c3d_residuals(f), *w4 = c3d_point_word4(f);
+        const uint8_t *cam = c3d_cameras(f);
+        for (uint32_t fr = 0; fr < 2; fr++)
+            for (uint32_t p = 0; p < 2; p++) {
+                size_t k = fr * 3 + p;
+                CHECK(isnan(xyz[3 * k]) && isnan(xyz[3 * k + 1]) && isnan(xyz[3 * k + 2]));
+                CHECK_EQ_DBL(res[k], -1.0);
+                CHECK_EQ_UINT(cam[k], 0);
+                CHECK_EQ_DBL(w4[k], p == 0 ? 0x0305 : 0x0102); /* the stored word */
+            }
+        CHECK_EQ_DBL(xyz[6], 4.0);
+        CHECK_EQ_DBL(res[2], 0.25);
+        CHECK_EQ_UINT(cam[2], 2);
+        size_t nd = c3d_diagnostic_count(f), hits = 0;
+        for (size_t d = 0; d < nd; d++) {
+            c3d_diagnostic dg;
+            if (c3d_diagnostic_at(f, d, &dg) == C3D_OK && dg.code == C3D_DIAG_DATA_VALUE &&
+                strstr(dg.message, "4 points stored valid") != NULL)
+                hits++;
+        }
+        CHECK_EQ_UINT(hits, 1);
+        CHECK_EQ_UINT(c3d_diagnostic_principal(f), 0);
+
+        /* a stream reads them the same way */
+        c3d_stream *s = NULL;
+        c3d_error err;
+        REQUIRE(c3d_stream_open_memory(&s, bytes, size, NULL, &err) == C3D_OK);
+        float sx[2 * 3 * 3], sr[2 * 3];
+        REQUIRE(c3d_stream_read(s, 0, 2, NULL, 0, NULL, 0, sx, sr, NULL) == C3D_OK);
+        CHECK(isnan(sx[1]) && isnan(sx[3]) && sr[0] == -1.0f && sr[1] == -1.0f);
+        CHECK_EQ_DBL(sx[6], 4.0);
+        c3d_stream_close(s);
+
+        /* same encoding: byte for byte */
+        void *out = NULL;
+        size_t n = 0;
+        REQUIRE(c3d_save_memory(f, NULL, &out, &n, &err) == C3D_OK);
+        CHECK(n == size && memcmp(out, bytes, n) == 0);
+        c3d_free(f, out);
+        /* another processor: invalid points */
+        c3d_save_options so;
+        memset(&so, 0, sizeof so);
+        so.processor = proc == C3DGEN_INTEL ? C3D_PROC_MIPS : C3D_PROC_INTEL;
+        REQUIRE(c3d_save_memory(f, &so, &out, &n, &err) == C3D_OK);
+        c3d_file *back = OPEN_MEM(out, n, NULL);
+        if (back != NULL) {
+            CHECK_EQ_DBL(c3d_residuals(back)[0], -1.0);
+            CHECK_EQ_DBL(c3d_residuals(back)[4], -1.0);
+            CHECK_EQ_DBL(c3d_point_word4(back)[0], -1.0);
+            CHECK_EQ_DBL(c3d_points(back)[6], 4.0);
+            CHECK_EQ_UINT(c3d_diagnostic_count(back), 0);
+            c3d_close(back);
+        }
+        c3d_free(f, out);
+        c3d_close(f);
+        free(bytes);
+    }
+}
+
 static void test_word4_int(test_ctx *t)
 {
     c3dgen *g = c3dgen_new(C3DGEN_MIPS, C3DGEN_INT);
@@ -1051,6 +1135,7 @@ int main(void)
     TEST_RUN(&t, test_events);
     TEST_RUN(&t, test_word4_float);
     TEST_RUN(&t, test_word4_int);
+    TEST_RUN(&t, test_nonfinite_points_invalid);
     TEST_RUN(&t, test_analog_unsigned);
     TEST_RUN(&t, test_analog_signed_float);
     TEST_RUN(&t, test_continuation_parameters);

@@ -428,13 +428,26 @@ static void test_overflowing_scale(test_ctx *t)
     c3d_file *f = NULL;
     c3d_error err;
     REQUIRE(c3d_open_memory(&f, b, size, NULL, &err) == C3D_OK);
-    CHECK(isinf(c3d_points(f)[0]) && isinf(c3d_points(f)[1]));
+    /* point 0 has no finite position: it reads invalid, its words stay */
+    CHECK(isnan(c3d_points(f)[0]) && isnan(c3d_points(f)[1]) && isnan(c3d_points(f)[2]));
+    CHECK(c3d_residuals(f)[0] == -1.0f && c3d_cameras(f)[0] == 0);
+    CHECK(c3d_point_word4(f)[0] == 0.0f);
+    CHECK(c3d_residuals(f)[1] == 0.0f && isfinite(c3d_points(f)[4]));
     c3d_save_options so;
     memset(&so, 0, sizeof so);
     so.processor = C3D_PROC_MIPS;
     void *out = NULL;
     size_t n = 0;
-    CHECK_EQ_INT(c3d_save_memory(f, &so, &out, &n, &err), C3D_ERR_ENCODE);
+    /* another encoding: the point is written invalid, the finite one kept */
+    CHECK_EQ_INT(c3d_save_memory(f, &so, &out, &n, &err), C3D_OK);
+    c3d_file *back = NULL;
+    REQUIRE(c3d_open_memory(&back, out, n, NULL, &err) == C3D_OK);
+    for (uint32_t fr = 0; fr < 3; fr++) {
+        CHECK(c3d_residuals(back)[2 * fr] == -1.0f && c3d_point_word4(back)[2 * fr] == -1.0f);
+        CHECK(c3d_points(back)[6 * fr + 4] == c3d_points(f)[6 * fr + 4]);
+    }
+    c3d_close(back);
+    c3d_free(f, out);
     c3d_close(f);
     free(b);
     c3dgen_free(g);
