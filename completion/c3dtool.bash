@@ -26,7 +26,8 @@ _c3dtool_values()
     case $1 in
         --layout) echo "wide long" ;;
         --processor) echo "intel dec mips" ;;
-        --storage) echo "int float" ;;
+        --storage) echo "int integer float" ;;
+        --time) echo "capture trial" ;;
         --from) echo "path memory io" ;;
         --write) echo "intel-int intel-float dec-int dec-float mips-int mips-float" ;;
         *) return 1 ;;

@@ -300,8 +300,9 @@ c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err) {
     if (frames && f->frame_bytes && (st = decode_all(f, src, frames, err)) != C3D_OK) return st;
     if (f->nonfinite_points)
         c3d__diag(f, C3D_DIAG_DATA_VALUE, f->data_offset,
-                  "%llu points stored valid have NaN or infinite coordinates; read as invalid, stored words kept",
-                  (unsigned long long)f->nonfinite_points);
+                  "%llu point record%s stored valid with NaN or infinite coordinates; read as "
+                  "invalid, stored words kept",
+                  (unsigned long long)f->nonfinite_points, f->nonfinite_points == 1 ? "" : "s");
     return C3D_OK;
 }
 

@@ -341,7 +341,7 @@ static void test_nonfinite_points_invalid(test_ctx *t)
         for (size_t d = 0; d < nd; d++) {
             c3d_diagnostic dg;
             if (c3d_diagnostic_at(f, d, &dg) == C3D_OK && dg.code == C3D_DIAG_DATA_VALUE &&
-                strstr(dg.message, "4 points stored valid") != NULL)
+                strstr(dg.message, "4 point records stored valid") != NULL)
                 hits++;
         }
         CHECK_EQ_UINT(hits, 1);

@@ -36,8 +36,20 @@ static void print_main_help(FILE *out)
           "on stderr.\n"
           "On error c3dtool prints one line on stderr,\n"
           "  c3dtool: FILE: message (offset N)\n"
-          "and exits with status 1 (usage errors: status 2).\n"
+          "(without the offset where no byte of FILE is concerned) and exits\n"
+          "with status 1 (usage errors: status 2).  A file the library had to\n"
+          "repair gives one warning line on stderr,\n"
+          "  c3dtool: FILE: warning: N repairs: ... (c3dtool info FILE lists them)\n"
+          "and the command goes on (--no-warnings: no line; --strict: an error).\n"
           "See c3dtool(1).\n", out);
+}
+
+/* COMMAND --help: its own text, then the reading options it also takes. */
+static void print_command_help(const cli_command *command, FILE *out)
+{
+    fputs(command->help, out);
+    if (!command->no_input)
+        fputs(cli_reading_help, out);
 }
 
 static const cli_command *find_command(const char *name)
@@ -75,7 +87,7 @@ int main(int argc, char **argv)
             command = find_command(argv[2]);
             if (command == NULL)
                 return cli_usage_error("unknown command '%s'", argv[2]);
-            fputs(command->help, stdout);
+            print_command_help(command, stdout);
             return finish_output(CLI_OK);
         }
         print_main_help(stdout);
@@ -98,7 +110,7 @@ int main(int argc, char **argv)
         return rc;
     if (help) {
         cli_parsed_free(&args);
-        fputs(command->help, stdout);
+        print_command_help(command, stdout);
         return finish_output(CLI_OK);
     }
     rc = command->run(&args, stdout);

@@ -40,7 +40,23 @@ typedef struct cli_command {
     size_t npositional;     /* minimum number of positional arguments  */
     size_t max_positional;  /* maximum (CLI_UNLIMITED: no maximum)     */
     int (*run)(const cli_parsed *args, FILE *out);
+    /* 1 for a command that reads no C3D file (synth): it takes none of the
+     * reading options (cli_reading) */
+    int no_input;
 } cli_command;
+
+/* The options every command that reads a file takes, whatever its own
+ * (parsed by cli_parse, listed by cli_reading_help):
+ *   --strict       a file the library repaired is an error
+ *   --no-warnings  no warning lines */
+typedef struct cli_reading {
+    int strict;
+    int no_warnings;
+} cli_reading;
+
+/* The help paragraph of those options, printed after a reading command's
+ * own help text. */
+extern const char cli_reading_help[];
 
 /* One option given on the command line, in command-line order. */
 typedef struct cli_occurrence {
@@ -59,6 +75,7 @@ struct cli_parsed {
     const char *values[CLI_MAX_OPTIONS];
     cli_occurrence *occurrences;
     size_t noccurrences;
+    cli_reading reading;  /* --strict, --no-warnings */
 };
 
 /* Value of the option named `name` (NULL if absent). */
@@ -88,16 +105,51 @@ int cli_file_error(const char *path, uint64_t offset, const char *fmt, ...)
 #endif
     ;
 
+/* "c3dtool: FILE: message" on stderr, for a problem no byte of the file
+ * locates (a name that is not there, an empty selection, a file that
+ * cannot be opened); returns CLI_FAIL. */
+int cli_error(const char *path, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
 /* Opens path with the given c3d_open_flags; on failure prints the error
- * line and returns CLI_FAIL with *out NULL. */
-int cli_open(const char *path, unsigned flags, c3d_file **out);
+ * line and returns CLI_FAIL with *out NULL.  A file the library repaired
+ * (it has diagnostics) gives its warning line (cli_opened). */
+int cli_open(const cli_reading *reading, const char *path, unsigned flags,
+             c3d_file **out);
 /* cli_open through an allocator (NULL: the library's), e.g. a c3d_pool's
  * for a command going through many files. */
-int cli_open_with(const char *path, unsigned flags, const c3d_allocator *alloc,
-                  c3d_file **out);
+int cli_open_with(const cli_reading *reading, const char *path, unsigned flags,
+                  const c3d_allocator *alloc, c3d_file **out);
 /* cli_open, then c3d_get_info into *info. */
-int cli_open_info(const char *path, unsigned flags, c3d_file **out,
-                  c3d_info *info);
+int cli_open_info(const cli_reading *reading, const char *path, unsigned flags,
+                  c3d_file **out, c3d_info *info);
+/* The error line of a failed open: the system's reason for a path that
+ * cannot be read ("cannot open: No such file or directory"), else the
+ * library's message at its offset.  Returns CLI_FAIL. */
+int cli_open_error(const char *path, c3d_status st, const c3d_error *err);
+/* What every open does once the file is open: when the library repaired
+ * it, one line "c3dtool: FILE: warning: N repairs: <the principal
+ * diagnostic> (c3dtool info FILE lists them)" (none with --no-warnings);
+ * with --strict the error line instead, *file closed and set to NULL and
+ * CLI_FAIL returned.  CLI_OK otherwise. */
+int cli_opened(const cli_reading *reading, const char *path, c3d_file **file);
+
+/* For any other problem a command works around (a skipped force plate,
+ * ...): "c3dtool: FILE: warning: MESSAGE" on stderr (nothing with
+ * --no-warnings), CLI_OK; with --strict it is an error instead: the error
+ * line "c3dtool: FILE: refused (--strict): MESSAGE (offset N)" and
+ * CLI_FAIL, and the command must then write nothing. */
+int cli_warning(const cli_reading *reading, const char *path, uint64_t offset,
+                const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+/* Whether --strict was given (reading may be NULL: no). */
+int cli_strict(const cli_reading *reading);
 
 /* --layout: NULL or "wide" sets *wide = 1, "long" *wide = 0; anything else
  * is a usage error (returns CLI_USAGE). */
@@ -282,6 +334,7 @@ int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
                     int quiet);
 /* What a command over FILE... tells each file's call (its ctx). */
 typedef struct cli_batch {
+    const cli_reading *reading; /* the command's --strict, --no-warnings */
     int json;        /* --json given */
     int several;     /* more than one FILE: each output says which file */
     c3d_pool *pool;  /* several files, full opens: the arrays of a file done

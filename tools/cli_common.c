@@ -2,12 +2,49 @@
 #define _POSIX_C_SOURCE 200809L /* flockfile: error lines whole under --jobs */
 #include "cli.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
 static const char cli_flag_given[] = "";
+
+const char cli_reading_help[] =
+    "\n"
+    "Options of every command that reads a C3D file:\n"
+    "  --strict            a file the library had to repair (truncated data,\n"
+    "                      missing parameters, generated labels, ...: the\n"
+    "                      diagnostics c3dtool info lists) is an error:\n"
+    "                      status 1, nothing written, OUT left as it was.\n"
+    "  --no-warnings       no warning line on stderr for such a file (by\n"
+    "                      default one line per file: c3dtool: FILE: warning:\n"
+    "                      N repairs: ... (c3dtool info FILE lists them)).\n";
+
+/* --strict, --no-warnings: the options of every reading command.
+ * Returns 1 when arg[0..name_len) is one of them (handled, *i moved past a
+ * separate value), 0 when not, or CLI_USAGE + 2 after a usage error. */
+static int reading_option(const cli_command *command, int argc, char **argv, int *i,
+                          size_t name_len, const char *eq, cli_reading *r)
+{
+    const char *arg = argv[*i];
+    (void)argc;
+    if (command->no_input)
+        return 0;
+    if ((name_len == 8 && strncmp(arg, "--strict", 8) == 0) ||
+        (name_len == 13 && strncmp(arg, "--no-warnings", 13) == 0)) {
+        if (eq) {
+            cli_usage_error("option '%.*s' takes no value", (int)name_len, arg);
+            return CLI_USAGE + 2;
+        }
+        if (arg[2] == 's')
+            r->strict = 1;
+        else
+            r->no_warnings = 1;
+        return 1;
+    }
+    return 0;
+}
 
 const char *cli_value(const cli_parsed *args, const char *name)
 {
@@ -92,6 +129,13 @@ int cli_parse(const cli_command *command, int argc, char **argv, int first,
             const char *eq = strchr(arg, '=');
             size_t name_len = eq ? (size_t)(eq - arg) : strlen(arg);
             long k = find_option(command, arg, name_len);
+            int common = k < 0 ? reading_option(command, argc, argv, &i, name_len, eq,
+                                                &out->reading)
+                               : 0;
+            if (common == 1)
+                continue;
+            if (common != 0)
+                return parse_failed(out, CLI_USAGE);
             if (k < 0)
                 return parse_failed(out, cli_usage_error(
                     "unknown option '%.*s' for %s (try 'c3dtool %s --help')",
@@ -167,13 +211,36 @@ int cli_file_error(const char *path, uint64_t offset, const char *fmt, ...)
     return CLI_FAIL;
 }
 
-int cli_open(const char *path, unsigned flags, c3d_file **out)
+int cli_error(const char *path, const char *fmt, ...)
 {
-    return cli_open_with(path, flags, NULL, out);
+    va_list ap;
+    flockfile(stderr);
+    fputs("c3dtool: ", stderr);
+    text_one_line(stderr, path);
+    fputs(": ", stderr);
+    va_start(ap, fmt);
+    put_formatted(fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    funlockfile(stderr);
+    return CLI_FAIL;
 }
 
-int cli_open_with(const char *path, unsigned flags, const c3d_allocator *alloc,
-                  c3d_file **out)
+int cli_open(const cli_reading *reading, const char *path, unsigned flags,
+             c3d_file **out)
+{
+    return cli_open_with(reading, path, flags, NULL, out);
+}
+
+int cli_open_error(const char *path, c3d_status st, const c3d_error *err)
+{
+    if (st == C3D_ERR_IO && err->sys_errno != 0)
+        return cli_error(path, "cannot open: %s", strerror(err->sys_errno));
+    return cli_status_error(path, err->offset, "", st, err);
+}
+
+int cli_open_with(const cli_reading *reading, const char *path, unsigned flags,
+                  const c3d_allocator *alloc, c3d_file **out)
 {
     c3d_open_options options;
     c3d_error err;
@@ -186,16 +253,16 @@ int cli_open_with(const char *path, unsigned flags, const c3d_allocator *alloc,
     *out = NULL;
     st = c3d_open_path(out, path, &options, &err);
     if (st == C3D_OK && *out != NULL)
-        return CLI_OK;
+        return cli_opened(reading, path, out);
     *out = NULL;
-    return cli_status_error(path, err.offset, "", st, &err);
+    return cli_open_error(path, st, &err);
 }
 
-int cli_open_info(const char *path, unsigned flags, c3d_file **out,
-                  c3d_info *info)
+int cli_open_info(const cli_reading *reading, const char *path, unsigned flags,
+                  c3d_file **out, c3d_info *info)
 {
     c3d_status st;
-    if (cli_open(path, flags, out) != CLI_OK)
+    if (cli_open(reading, path, flags, out) != CLI_OK)
         return CLI_FAIL;
     st = c3d_get_info(*out, info);
     if (st != C3D_OK) {
@@ -204,6 +271,61 @@ int cli_open_info(const char *path, unsigned flags, c3d_file **out,
         return cli_file_error(path, 0, "%s", c3d_strerror(st));
     }
     return CLI_OK;
+}
+
+int cli_strict(const cli_reading *reading)
+{
+    return reading != NULL && reading->strict;
+}
+
+/* "c3dtool: FILE: warning: MESSAGE" (the text already formatted). */
+static void warning_line(const char *path, const char *message)
+{
+    flockfile(stderr);
+    fputs("c3dtool: ", stderr);
+    text_one_line(stderr, path);
+    fputs(": warning: ", stderr);
+    text_one_line(stderr, message);
+    fputc('\n', stderr);
+    funlockfile(stderr);
+}
+
+static int warn_or_refuse(const cli_reading *reading, const char *path, uint64_t offset,
+                          const char *message)
+{
+    if (cli_strict(reading))
+        return cli_file_error(path, offset, "refused (--strict): %s", message);
+    if (reading == NULL || !reading->no_warnings)
+        warning_line(path, message);
+    return CLI_OK;
+}
+
+int cli_warning(const cli_reading *reading, const char *path, uint64_t offset,
+                const char *fmt, ...)
+{
+    char buf[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    return warn_or_refuse(reading, path, offset, buf);
+}
+
+int cli_opened(const cli_reading *reading, const char *path, c3d_file **file)
+{
+    size_t n = c3d_diagnostic_count(*file);
+    c3d_diagnostic d;
+    int rc;
+
+    if (n == 0 || c3d_diagnostic_at(*file, c3d_diagnostic_principal(*file), &d) != C3D_OK)
+        return CLI_OK;
+    rc = cli_warning(reading, path, d.offset, "%zu repair%s: %s (c3dtool info %s lists them)",
+                     n, n == 1 ? "" : "s", d.message, path);
+    if (rc != CLI_OK) {
+        c3d_close(*file);
+        *file = NULL;
+    }
+    return rc;
 }
 
 int cli_layout(const char *value, int *wide)

@@ -251,6 +251,7 @@ int cli_each_file(const cli_parsed *args, cli_job_fn each, FILE *out, const char
     int rc;
     if (cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK)
         return CLI_USAGE;
+    b.reading = &args->reading;
     b.json = cli_value(args, "--json") != NULL;
     b.several = args->npositional > 1;
     b.pool = NULL;

@@ -94,7 +94,7 @@ static int run_analog(const cli_parsed *args, FILE *out)
         return CLI_USAGE;
     if (cli_value(args, "--raw") && cli_value(args, "--physical"))
         return cli_usage_error("--raw and --physical exclude each other");
-    if (cli_open_info(path, 0, &file, &info) != CLI_OK)
+    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
     samples = c3d_analog_samples(file);
     view.nchannels = info.analog_channels;

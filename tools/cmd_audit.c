@@ -135,7 +135,7 @@ static int audit_file(const char *path, FILE *out, void *vctx)
     size_t n = 0, i;
     c3d_status st;
 
-    if (cli_open_with(path, 0, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
+    if (cli_open_with(ctx->reading, path, 0, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
         return CLI_FAIL;
     st = c3d_audit(file, &findings, &n);
     if (st != C3D_OK) {

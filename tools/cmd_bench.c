@@ -83,6 +83,7 @@ typedef struct bench_opts {
     const char *points, *channels; /* M_SUBSET */
     const char *encoding;          /* M_WRITE */
     c3d_save_options save;
+    const cli_reading *reading;    /* --strict, --no-warnings */
 } bench_opts;
 
 static double now_s(void)
@@ -463,7 +464,13 @@ static int bench_file(const char *path, FILE *out, void *ctx)
     b.o = o;
     b.mem = &mem;
     if (stat(path, &sb) != 0)
-        return cli_file_error(path, 0, "cannot open: %s", strerror(errno));
+        return cli_error(path, "cannot open: %s", strerror(errno));
+    /* the repairs of the file: its warning, or the refusal of --strict
+     * (one open, before the timed ones) */
+    if (cli_open(o->reading, path, C3D_OPEN_PARAMS_ONLY, &b.opened) != CLI_OK)
+        return CLI_FAIL;
+    c3d_close(b.opened);
+    b.opened = NULL;
     if (o->door == D_MEMORY && load_file(path, &mem) != CLI_OK)
         return CLI_FAIL;
     if (o->reuse && (pl = c3d_pool_new(0)) == NULL) {
@@ -557,6 +564,7 @@ static int run_bench(const cli_parsed *args, FILE *out)
     const char *from = cli_value(args, "--from");
 
     memset(&o, 0, sizeof o);
+    o.reading = &args->reading;
     if (parse_uint("--repeat", cli_value(args, "--repeat"), 5, 1, 64, &o.repeat) != CLI_OK ||
         parse_uint("--threads", cli_value(args, "--threads"), 1, 1, 64, &o.threads) != CLI_OK ||
         cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK)

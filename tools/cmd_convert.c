@@ -157,7 +157,7 @@ static int run_convert(const cli_parsed *args, FILE *out)
          !(options.point_scale > 0.0)))
         return cli_usage_error("--scale wants a positive number, not '%s'",
                                scale);
-    if (progress_open(in, 0, "convert", cli_value(args, "--quiet") != NULL,
+    if (progress_open(&args->reading, in, 0, "convert", cli_value(args, "--quiet") != NULL,
                       (uint64_t)16 << 20, &file) != CLI_OK)
         return CLI_FAIL;
     rc = CLI_OK;

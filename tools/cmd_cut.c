@@ -34,7 +34,7 @@ static int run_cut(const cli_parsed *args, FILE *out)
     if (cli_parse_frames(frames, &lo, &hi) != 0)
         return cli_usage_error("--frames wants A:B with A <= B, not '%s'",
                                frames);
-    if (cli_open_info(in, 0, &file, &info) != CLI_OK)
+    if (cli_open_info(&args->reading, in, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
     if (lo == 0)
         lo = info.first_frame;

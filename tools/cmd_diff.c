@@ -1221,13 +1221,13 @@ static int parse_tolerance(const char *value, double *tol)
     return CLI_OK;
 }
 
-static int open_both(const char *pa, const char *pb, c3d_file **a, c3d_info *ia,
-                     c3d_file **b, c3d_info *ib)
+static int open_both(const cli_reading *reading, const char *pa, const char *pb,
+                     c3d_file **a, c3d_info *ia, c3d_file **b, c3d_info *ib)
 {
     *b = NULL;
-    if (cli_open_info(pa, 0, a, ia) != CLI_OK)
+    if (cli_open_info(reading, pa, 0, a, ia) != CLI_OK)
         return DIFF_FILE_ERROR;
-    if (cli_open_info(pb, 0, b, ib) != CLI_OK) {
+    if (cli_open_info(reading, pb, 0, b, ib) != CLI_OK) {
         c3d_close(*a);
         *a = NULL;
         return DIFF_FILE_ERROR;
@@ -1260,7 +1260,7 @@ static int run_diff(const cli_parsed *args, FILE *out)
 
     if (parse_tolerance(cli_value(args, "--tolerance"), &tol) != CLI_OK)
         return CLI_USAGE;
-    rc = open_both(pa, pb, &a, &ia, &b, &ib);
+    rc = open_both(&args->reading, pa, pb, &a, &ia, &b, &ib);
     if (rc != CLI_OK)
         return rc;
     report_init(&r, tol);

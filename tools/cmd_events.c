@@ -109,7 +109,7 @@ static int edit_events(const cli_parsed *args)
         if (cli_value_at(args, "--remove", k)[0] == '\0')
             rc = cli_usage_error("--remove wants a label");
     if (rc == CLI_OK)
-        rc = cli_open(path, 0, &file);
+        rc = cli_open(&args->reading, path, 0, &file);
     /* Every --remove label must name an event of the file as read. */
     n = file ? c3d_event_count(file) : 0;
     for (k = 0; k < nremove && rc == CLI_OK; k++) {
@@ -169,7 +169,7 @@ static int events_file(const char *path, FILE *out, void *vctx)
     c3d_file *file;
     size_t i, n;
 
-    if (cli_open(path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
+    if (cli_open(b->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
         return CLI_FAIL;
     if (!b->several) /* (several files: one header above them all) */
         fputs("source,label,context,time,frame,description\n", out);

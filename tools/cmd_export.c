@@ -385,7 +385,7 @@ static int run_export(const cli_parsed *args, FILE *out)
     if (units != NULL && export_unit_metres(units, &(double){ 0.0 }) == 0)
         return cli_usage_error("--units wants mm, cm, dm, m, in or ft, not '%s'",
                                units);
-    if (cli_open_info(req.in_path, 0, &file, &info) != CLI_OK)
+    if (cli_open_info(&args->reading, req.in_path, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
     req.file = file;
     set_frames(&req, &info, lo, hi);

@@ -155,7 +155,7 @@ static int run_forces(const cli_parsed *args, FILE *out)
          wanted == 0))
         return cli_usage_error("--plate must be a plate number from 1, not '%s'",
                                plate_arg);
-    if (cli_open_info(path, 0, &file, &info) != CLI_OK)
+    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
     count = c3d_plate_count(file);
     if (plate_arg != NULL && wanted > count) {

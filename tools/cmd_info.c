@@ -186,7 +186,7 @@ static int info_file(const char *path, FILE *out, void *vctx)
     c3d_status st;
     info_field fields[NFIELDS];
 
-    if (cli_open_with(path, 0, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
+    if (cli_open_with(ctx->reading, path, 0, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
         return CLI_FAIL;
     st = c3d_get_info(file, &info);
     if (st != C3D_OK) {

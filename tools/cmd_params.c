@@ -195,7 +195,7 @@ static int params_file(const char *path, FILE *out, void *vctx)
 {
     const cli_batch *ctx = vctx;
     c3d_file *file;
-    if (cli_open(path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
+    if (cli_open(ctx->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
         return CLI_FAIL;
     if (ctx->json) {
         print_json(out, file, ctx->several ? path : NULL);
@@ -223,7 +223,7 @@ static int run_get(const cli_parsed *args, FILE *out)
     if (strchr(name, ':') == NULL)
         return cli_usage_error("'%s' is not of the form GROUP:PARAM",
                                name);
-    if (cli_open(path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
+    if (cli_open(&args->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
         return CLI_FAIL;
     p = c3d_find_param(file, name);
     if (p == NULL) {

@@ -805,7 +805,7 @@ static int run_plot(const cli_parsed *args, FILE *out)
     memset(&p, 0, sizeof p);
     memset(&rq, 0, sizeof rq);
     p.path = args->positional[0];
-    if (progress_open(p.path, 0, "plot", cli_value(args, "--quiet") != NULL,
+    if (progress_open(&args->reading, p.path, 0, "plot", cli_value(args, "--quiet") != NULL,
                       PROGRESS_MIN_BYTES, &file) != CLI_OK)
         return CLI_FAIL;
     p.file = file;

@@ -172,7 +172,7 @@ static int run_points(const cli_parsed *args, FILE *out)
     if (kind_name != NULL && c3d_kind_from_name(kind_name, &kind) != C3D_OK)
         return cli_usage_error("--kind wants marker, angle, force, moment, power, "
                                "scalar or other, not '%s'", kind_name);
-    if (cli_open_info(path, 0, &file, &info) != CLI_OK)
+    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
     view.xyz = c3d_points(file);
     view.residual = c3d_residuals(file);

@@ -72,7 +72,7 @@ static int run_rename(const cli_parsed *args, FILE *out)
         if (eq == NULL || eq == a || eq[1] == '\0')
             return cli_usage_error("'%s' is not of the form OLD=NEW", a);
     }
-    if (cli_open(in, 0, &file) != CLI_OK)
+    if (cli_open(&args->reading, in, 0, &file) != CLI_OK)
         return CLI_FAIL;
     for (i = 2; i < args->npositional && rc == CLI_OK; i++)
         rc = rename_one(file, in, args->positional[i]);

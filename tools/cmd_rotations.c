@@ -106,7 +106,7 @@ static int run_rotations(const cli_parsed *args, FILE *out)
         return CLI_USAGE;
     if (frames != NULL && cli_parse_frames(frames, &lo, &hi) != 0)
         return cli_usage_error("--frames wants A:B with A <= B, not '%s'", frames);
-    if (cli_open_info(path, 0, &file, &info) != CLI_OK)
+    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
     v.file = file;
     v.poses = c3d_rotations(file);

@@ -237,7 +237,7 @@ static int run_scale(const cli_parsed *args, FILE *out)
     if (rc == CLI_OK && path[0] == '\0')
         rc = cli_usage_error("scale wants an output file name");
     if (rc == CLI_OK)
-        rc = cli_open(in, 0, &file);
+        rc = cli_open(&args->reading, in, 0, &file);
     if (rc != CLI_OK) {
         free(edits);
         return rc;

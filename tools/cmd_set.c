@@ -229,7 +229,7 @@ static int run_set(const cli_parsed *args, FILE *out)
             return CLI_USAGE;
     if (target != NULL && target[0] == '\0')
         return cli_usage_error("-o wants a file name");
-    if (cli_open(path, 0, &file) != CLI_OK)
+    if (cli_open(&args->reading, path, 0, &file) != CLI_OK)
         return CLI_FAIL;
     for (i = 1; i < args->npositional && rc == CLI_OK; i++)
         rc = apply(file, path, args->positional[i], force);

@@ -381,5 +381,5 @@ static int run_synth(const cli_parsed *args, FILE *out)
 const cli_command cmd_synth = {
     "synth", "write a realistic synthetic trial (benchmarks, examples)",
     synth_help, synth_options, sizeof synth_options / sizeof synth_options[0],
-    1, 1, run_synth
+    1, 1, run_synth, 1
 };

@@ -167,8 +167,8 @@ void progress_reader_close(progress_reader *r)
     r->fd = -1;
 }
 
-int progress_open(const char *path, unsigned flags, const char *label,
-                  int quiet, uint64_t min_bytes, c3d_file **out)
+int progress_open(const cli_reading *reading, const char *path, unsigned flags,
+                  const char *label, int quiet, uint64_t min_bytes, c3d_file **out)
 {
     progress_reader reader;
     progress_bar bar;
@@ -180,10 +180,10 @@ int progress_open(const char *path, unsigned flags, const char *label,
     *out = NULL;
     if (!progress_wanted(quiet) ||
         progress_reader_open(&reader, path, &bar, &io) != 0)
-        return cli_open(path, flags, out); /* its error line for a bad path */
+        return cli_open(reading, path, flags, out); /* its error line for a bad path */
     if (reader.size < min_bytes) {
         progress_reader_close(&reader);
-        return cli_open(path, flags, out);
+        return cli_open(reading, path, flags, out);
     }
     progress_begin(&bar, 1, label, PROGRESS_BYTES, NULL, reader.size);
     memset(&options, 0, sizeof options);
@@ -193,7 +193,7 @@ int progress_open(const char *path, unsigned flags, const char *label,
     progress_end(&bar);
     progress_reader_close(&reader);
     if (st == C3D_OK && *out != NULL)
-        return CLI_OK;
+        return cli_opened(reading, path, out);
     *out = NULL;
-    return cli_status_error(path, err.offset, "", st, &err);
+    return cli_open_error(path, st, &err);
 }

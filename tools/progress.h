@@ -12,6 +12,7 @@
 #include <stdio.h>
 
 #include "c3d.h"
+#include "cli.h"
 
 /* What the counts are: files (n/N files) or bytes (shown as MB). */
 typedef enum progress_unit { PROGRESS_ITEMS, PROGRESS_BYTES } progress_unit;
@@ -62,7 +63,7 @@ void progress_reader_close(progress_reader *r);
 /* Opens path like cli_open (same error line on failure) through a
  * progress_reader: a bar labelled `label` while a file of at least
  * min_bytes is read, when progress_wanted(quiet). */
-int progress_open(const char *path, unsigned flags, const char *label,
-                  int quiet, uint64_t min_bytes, c3d_file **out);
+int progress_open(const cli_reading *reading, const char *path, unsigned flags,
+                  const char *label, int quiet, uint64_t min_bytes, c3d_file **out);
 
 #endif /* C3DTOOL_PROGRESS_H */

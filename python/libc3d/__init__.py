@@ -23,7 +23,9 @@ be processed from distinct threads.
 """
 
 import collections
+import errno as _errno
 import os
+import warnings as _warnings
 
 import numpy as _np
 
@@ -32,7 +34,8 @@ from . import _libc3d
 __all__ = [
     "open", "new", "File", "C3DError", "Event", "Diagnostic", "Finding", "Parameter",
     "Group", "Params", "Plate", "IntAnalogPlan", "ChannelScaling", "C3D_VERSION",
-    "strerror", "status_name", "diag_name", "audit_name", "Pool",
+    "strerror", "status_name", "diag_name", "audit_name", "Pool", "C3DWarning",
+    "C3DFileNotFoundError", "C3DIsADirectoryError", "C3DPermissionError", "C3DOSError",
 ]
 
 C3D_VERSION = _libc3d.C3D_VERSION
@@ -57,21 +60,38 @@ del _name
 class C3DError(_libc3d.C3DError):
     """A libc3d call failed.
 
-    code     the c3d_status number (libc3d.ERR_TRUNCATED, ...)
-    name     its name ("TRUNCATED", ...)
-    message  the library's message
-    offset   byte offset in the file the problem concerns, or None
-    param    "GROUP:PARAMETER" involved, or ""
-    call     what was being done (the path for an open, the method name...)
+    code       the c3d_status number (libc3d.ERR_TRUNCATED, ...)
+    name       its name ("TRUNCATED", ...)
+    message    the library's message
+    offset     byte offset in the file the problem concerns, or None
+    param      "GROUP:PARAMETER" involved, or ""
+    call       what was being done (the path for an open, the method name...)
+    sys_errno  the errno of a failed system call (c3d_error.sys_errno), or 0
+
+    A file that cannot be opened (sys_errno set) raises a subclass that is
+    also the matching OSError: C3DFileNotFoundError (FileNotFoundError),
+    C3DIsADirectoryError (IsADirectoryError), C3DPermissionError
+    (PermissionError) or C3DOSError (OSError), with errno, strerror and
+    filename set.
     """
 
-    def __init__(self, code, message, offset=None, param="", call=""):
+    def __new__(cls, code, message, offset=None, param="", call="", sys_errno=0):
+        if cls is C3DError and sys_errno:
+            cls = _SYSTEM_ERRORS.get(sys_errno, C3DOSError)
+        return super().__new__(cls, code, message, offset, param, call)
+
+    def __init__(self, code, message, offset=None, param="", call="", sys_errno=0):
         super().__init__(code, message, offset, param, call)
         self.code = code
         self.message = message
         self.offset = offset
         self.param = param
         self.call = call
+        self.sys_errno = sys_errno
+        if isinstance(self, OSError):
+            self.errno = sys_errno
+            self.strerror = os.strerror(sys_errno)
+            self.filename = call
 
     @property
     def name(self):
@@ -87,7 +107,39 @@ class C3DError(_libc3d.C3DError):
         return s
 
     def __reduce__(self):
-        return (type(self), (self.code, self.message, self.offset, self.param, self.call))
+        return (C3DError, (self.code, self.message, self.offset, self.param, self.call,
+                           self.sys_errno))
+
+
+class C3DOSError(C3DError, OSError):
+    """A file that cannot be opened, for a reason of the system's."""
+
+
+class C3DFileNotFoundError(C3DOSError, FileNotFoundError):
+    """No such file (ENOENT)."""
+
+
+class C3DIsADirectoryError(C3DOSError, IsADirectoryError):
+    """The path is a folder (EISDIR)."""
+
+
+class C3DPermissionError(C3DOSError, PermissionError):
+    """Not allowed to read the file (EACCES, EPERM)."""
+
+
+_SYSTEM_ERRORS = {
+    _errno.ENOENT: C3DFileNotFoundError,
+    _errno.EISDIR: C3DIsADirectoryError,
+    _errno.EACCES: C3DPermissionError,
+    _errno.EPERM: C3DPermissionError,
+}
+
+
+class C3DWarning(UserWarning):
+    """A file the library had to repair: issued once per open, with the
+    text of c3dtool's warning line: "FILE: N repairs: <the principal
+    diagnostic> (c3dtool info FILE lists them)".  File.diagnostics lists
+    them all; open(..., strict=True) refuses such a file."""
 
 
 _libc3d._set_error_class(C3DError)
@@ -463,12 +515,32 @@ def open(source, *, params_only=False, strict=False, pool=None):
     only (no data arrays); strict: refuse any deviation from the spec;
     pool: a Pool whose kept arrays the file decodes into (for many files
     opened in turn; the file's arrays go back to it when it is freed).
-    Raises C3DError."""
+    Raises C3DError (FileNotFoundError, IsADirectoryError, PermissionError
+    too when the path cannot be read); a file the library repaired issues
+    one C3DWarning."""
     if isinstance(source, (bytes, bytearray, memoryview)):
-        return File._open_memory(source, params_only, strict, pool)
-    if hasattr(source, "read"):
-        return File._open_memory(source.read(), params_only, strict, pool)
-    return File._open_path(os.fspath(source), params_only, strict, pool)
+        f, name = File._open_memory(source, params_only, strict, pool), "<memory>"
+    elif hasattr(source, "read"):
+        f = File._open_memory(source.read(), params_only, strict, pool)
+        name = str(getattr(source, "name", "<memory>"))
+    else:
+        name = os.fspath(source)
+        f = File._open_path(name, params_only, strict, pool)
+        name = os.fsdecode(name)
+    _warn_repairs(f, name)
+    return f
+
+
+def _warn_repairs(f, name):
+    """The C3DWarning of a file with diagnostics (c3dtool's warning line)."""
+    principal = f._diagnostic_principal()
+    if principal is None:
+        return
+    diagnostics = f.diagnostics
+    n = len(diagnostics)
+    text = (f"{name}: {n} repair{'' if n == 1 else 's'}: {diagnostics[principal].message} "
+            f"(c3dtool info {name} lists them)")
+    _warnings.warn(text, C3DWarning, stacklevel=3)
 
 
 def new(point_rate, samples_per_frame=0, *, processor=None, storage=None, gen_scale=0.0,

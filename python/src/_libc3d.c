@@ -5,6 +5,7 @@
 #define PYC3D_IMPORT_ARRAY
 #include "pyc3d.h"
 
+#include <stdio.h>
 #include <string.h>
 
 PyObject *pyc3d_Error;             /* the class raised */
@@ -63,8 +64,29 @@ PyObject *pyc3d_raise(c3d_status code, const char *what, const char *message,
     return NULL;
 }
 
+/* A failed system call: C3DError(code, "cannot open: <strerror>", None, "",
+ * what, errno), which libc3d/__init__.py makes a FileNotFoundError,
+ * IsADirectoryError, PermissionError (or OSError) that is also a
+ * C3DError; raised as that instance, whatever class it chose. */
+static PyObject *raise_system(const char *what, const c3d_error *err)
+{
+    char message[256];
+    snprintf(message, sizeof message, "cannot open: %s", strerror(err->sys_errno));
+    PyObject *args = Py_BuildValue("(isOssi)", (int)err->code, message, Py_None, "",
+                                   what ? what : "", err->sys_errno);
+    PyObject *inst = args ? PyObject_CallObject(pyc3d_Error, args) : NULL;
+    Py_XDECREF(args);
+    if (inst != NULL) {
+        PyErr_SetObject((PyObject *)Py_TYPE(inst), inst);
+        Py_DECREF(inst);
+    }
+    return NULL;
+}
+
 PyObject *pyc3d_raise_err(const char *what, const c3d_error *err, c3d_status code)
 {
+    if (err->code == C3D_ERR_IO && err->sys_errno != 0)
+        return raise_system(what, err);
     if (err->code != C3D_OK && err->message != NULL)
         return pyc3d_raise(err->code, what, err->message, (long long)err->offset, err->param);
     return pyc3d_raise(code, what, NULL, -1, NULL);

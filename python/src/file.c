@@ -951,6 +951,21 @@ static PyObject *file_diagnostics(FileObject *self, PyObject *unused)
     return list;
 }
 
+/* _diagnostic_principal() -> the index of the diagnostic a warning names,
+ * None without diagnostics */
+static PyObject *file_diagnostic_principal(FileObject *self, PyObject *unused)
+{
+    (void)unused;
+    if (pyc3d_enter(self) < 0)
+        return NULL;
+    size_t n = c3d_diagnostic_count(self->file);
+    size_t i = c3d_diagnostic_principal(self->file);
+    pyc3d_leave(self);
+    if (i >= n)
+        Py_RETURN_NONE;
+    return PyLong_FromSize_t(i);
+}
+
 /* ---- type ------------------------------------------------------------------ */
 
 #define METH_KW(f) (PyCFunction)(void (*)(void))(f)
@@ -981,6 +996,8 @@ PyMethodDef pyc3d_file_methods[] = {
     { "_events", (PyCFunction)file_events, METH_NOARGS, "_events() -> list of tuples" },
     { "_diagnostics", (PyCFunction)file_diagnostics, METH_NOARGS,
       "_diagnostics() -> list of (code, name, offset, message)" },
+    { "_diagnostic_principal", (PyCFunction)file_diagnostic_principal, METH_NOARGS,
+      "_diagnostic_principal() -> index or None (c3d_diagnostic_principal)" },
     { NULL, NULL, 0, NULL },
 };
 

@@ -161,3 +161,10 @@ add_test(NAME cli_diff_samples
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/difftest.py samples
           $<TARGET_FILE:c3dtool> ${_cli_samples} ${_cli_work}/diff-samples)
 set_tests_properties(cli_diff cli_diff_samples PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# --- trust on real trials (issue 14): the warning line of a repaired file,
+# --no-warnings, --strict on every reading command, NaN points invalid.
+add_test(NAME cli_trust
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py warnings
+          $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust)
+set_tests_properties(cli_trust PROPERTIES TIMEOUT 600)

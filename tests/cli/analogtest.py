@@ -35,6 +35,9 @@ import struct
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cliutil import strip_repair_warnings  # noqa: E402
+
 failures = []
 FILE_ERROR = re.compile(r'^c3dtool: .+: .+ \(offset [0-9]+\)$')
 USAGE_ERROR = re.compile(r'^c3dtool: [^\n]+$')
@@ -49,7 +52,7 @@ def run(tool, args):
     p = subprocess.run([tool] + args, stdout=subprocess.PIPE,
                        stderr=subprocess.PIPE, timeout=120)
     return p.returncode, p.stdout.decode('utf-8', 'replace'), \
-        p.stderr.decode('utf-8', 'replace')
+        strip_repair_warnings(tool, p.stderr.decode('utf-8', 'replace'))
 
 
 def describe(args):
@@ -72,11 +75,11 @@ def expect_usage(tool, args):
             describe(args), rc, err))
 
 
-def expect_file_error(tool, args, path, contains=None):
+def expect_file_error(tool, args, path, contains=None, offset=True):
     rc, out, err = run(tool, args)
     lines = err.split('\n')
     ok = (rc == 1 and len(lines) == 2 and lines[1] == '' and
-          FILE_ERROR.match(lines[0]) is not None and
+          (FILE_ERROR.match(lines[0]) is not None) == offset and
           lines[0].startswith('c3dtool: %s: ' % path) and
           (contains is None or contains in lines[0]))
     if not ok:
@@ -531,7 +534,8 @@ def test_audit(tool, work):
             fail('RAW_RECOVERABLE values %r' % x)
     expect_usage(tool, ['audit', path, '--bogus'])
     expect_file_error(tool, ['audit', os.path.join(work, 'missing.c3d')],
-                      os.path.join(work, 'missing.c3d'))
+                      os.path.join(work, 'missing.c3d'),
+                      contains='cannot open: No such file or directory', offset=False)
 
 
 def test_convert_int(tool, work):

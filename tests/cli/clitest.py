@@ -27,11 +27,22 @@ import re
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cliutil  # noqa: E402
+from cliutil import strip_repair_warnings  # noqa: E402
+
 ENCODINGS = [(p, s) for p in ('intel', 'dec', 'mips') for s in ('int', 'float')]
 STORAGE_NAME = {'int': 'integer', 'float': 'float'}
 
 FILE_ERROR = re.compile(r'^c3dtool: .+: .+ \(offset [0-9]+\)$')
+# An error that no byte of the file locates (an open the system refused, a
+# name that is not there, an empty selection): no offset.
+PLAIN_ERROR = re.compile(r'^c3dtool: .+: .+$')
 USAGE_ERROR = re.compile(r'^c3dtool: [^\n]+$')
+# The warning line of a file the library repaired (docs/cli.md).
+WARNING = re.compile(r'^c3dtool: (.+): warning: ([0-9]+) repairs?: (.+) '
+                     r'\(c3dtool info (.+) lists them\)$')
+TOOL = []  # the c3dtool under test, for diagnostic_count
 
 # The exact header rows of every CSV layout (the contract).
 POINTS_WIDE_HEADER = ('frame,time,LASI_X,LASI_Y,LASI_Z,RASI_X,RASI_Y,RASI_Z,'
@@ -49,11 +60,13 @@ def fail(msg):
     print('FAIL: ' + msg)
 
 
-def run(tool, args, timeout=120):
-    """Runs c3dtool; returns (status, stdout bytes, stderr text)."""
+def run(tool, args, timeout=120, keep_warnings=False):
+    """Runs c3dtool; returns (status, stdout bytes, stderr text), stderr
+    without the warning lines of repaired files unless keep_warnings."""
     p = subprocess.run([tool] + args, stdout=subprocess.PIPE,
                        stderr=subprocess.PIPE, timeout=timeout)
-    return p.returncode, p.stdout, p.stderr.decode('utf-8', 'replace')
+    err = p.stderr.decode('utf-8', 'replace')
+    return p.returncode, p.stdout, err if keep_warnings else strip_repair_warnings(tool, err)
 
 
 def describe(args):
@@ -67,11 +80,15 @@ def expect_ok(tool, args):
     return out
 
 
-def expect_file_error(tool, args, path, status=1, contains=None):
+def expect_file_error(tool, args, path, status=1, contains=None, offset=True):
+    """One error line for path: with its offset, or (offset False) the
+    form without one."""
     rc, out, err = run(tool, args)
     lines = err.split('\n')
+    form = FILE_ERROR if offset else PLAIN_ERROR
     ok = (rc == status and len(lines) == 2 and lines[1] == '' and
-          FILE_ERROR.match(lines[0]) is not None and
+          form.match(lines[0]) is not None and
+          (offset or not FILE_ERROR.match(lines[0])) and
           lines[0].startswith('c3dtool: %s: ' % path))
     if ok and contains is not None and contains not in lines[0]:
         ok = False
@@ -319,10 +336,18 @@ def test_errors(tool, mkexample, work):
         fh.write(bytes(100))
     for path in (missing, empty, zeros):
         for args in COMMANDS_ON_FILE:
-            out = expect_file_error(tool, with_file(args, path), path)
+            # the system's reason, no offset, for a path that cannot be read
+            out = expect_file_error(tool, with_file(args, path), path,
+                                    offset=path != missing,
+                                    contains=(': cannot open: No such file or directory'
+                                              if path == missing else None))
             if out:
                 fail('%s: error but stdout %r' % (describe(with_file(args, path)),
                                                   out[:100]))
+
+    for args in COMMANDS_ON_FILE:
+        expect_file_error(tool, with_file(args, work), work, offset=False,
+                          contains=': cannot open: Is a directory')
 
     # Truncated copies: each either reads (status 0, no stderr) or fails
     # with exactly one well-formed line; cuts that leave no parameter
@@ -336,7 +361,7 @@ def test_errors(tool, mkexample, work):
 
     def one(run_):
         size, cut, full = run_
-        rc, _, err = run(tool, full)
+        rc, _, err = run(tool, full, keep_warnings=True)
         if size <= 512 and rc == 0:
             fail('%s: a %d-byte cut of the example was accepted' % (
                 describe(full), size))
@@ -367,13 +392,38 @@ def test_errors(tool, mkexample, work):
                  'status %d, stderr %r' % (p.returncode, err))
 
 
+def diagnostic_count(path):
+    """How many diagnostics `info --json` lists for path (None: unreadable)."""
+    return cliutil.diagnostic_count(TOOL[0], path)
+
+
+def warning_ok(path, err):
+    """err is the one warning line of path, its count the diagnostics'."""
+    lines = err.split('\n')
+    m = WARNING.match(lines[0]) if len(lines) == 2 and lines[1] == '' else None
+    # (a params-only open, e.g. get or events, sees no data diagnostic)
+    return (m is not None and m.group(1) == path and m.group(4) == path and
+            1 <= int(m.group(2)) <= diagnostic_count(path))
+
+
+PARAMS_ONLY = ('params', 'get', 'events')  # they open header and parameters only
+
+
 def check_outcome(args, path, rc, err):
-    """Status 0 with empty stderr, or status 1 with one error line."""
-    if rc == 0 and err == '':
+    """Status 0 with empty stderr (the warning line when the file has
+    diagnostics; a params-only open may see none of them), or status 1 with
+    one error line (after the warning line)."""
+    if rc == 0 and err == '' and (not diagnostic_count(path) or args[0] in PARAMS_ONLY):
         return True
+    if rc == 0 and diagnostic_count(path) and warning_ok(path, err):
+        return True
+    first = err.split('\n', 1)[0] + '\n'
+    if rc == 1 and diagnostic_count(path) and warning_ok(path, first):
+        err = err[len(first):]
     lines = err.split('\n')
     if (rc == 1 and len(lines) == 2 and lines[1] == '' and
-            FILE_ERROR.match(lines[0]) and
+            (FILE_ERROR.match(lines[0]) or PLAIN_ERROR.match(lines[0])) and
+            not WARNING.match(lines[0]) and
             lines[0].startswith('c3dtool: %s: ' % path)):
         return True
     fail('%s: status %d, stderr %r' % (describe(args), rc, err[:2000]))
@@ -427,7 +477,7 @@ SAMPLE_COMMANDS = [['info'], ['info', '--json'], ['params'], ['params', '--json'
 def check_sample(tool, path, args):
     full = with_file(args, path)
     try:
-        rc, out, err = run(tool, full, timeout=600)
+        rc, out, err = run(tool, full, timeout=600, keep_warnings=True)
     except subprocess.TimeoutExpired:
         fail('%s: timed out' % describe(full))
         return
@@ -494,6 +544,8 @@ def main(argv):
         print(__doc__)
         return 2
     mode = argv[1]
+    if len(argv) > 2:
+        TOOL.append(argv[2])
     if mode == 'golden' and len(argv) == 6:
         test_golden(*argv[2:6])
     elif mode == 'errors' and len(argv) == 5:

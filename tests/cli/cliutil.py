@@ -2,13 +2,56 @@
 and the checks of the error-line contract (docs/cli.md: one line on stderr,
 "c3dtool: FILE: message (offset N)" with status 1, a usage line with 2).
 Imported by the scripts beside it (their own folder is on sys.path)."""
+import json
 import re
 import subprocess
 
 FILE_ERROR = re.compile(r'^c3dtool: .+: .+ \(offset [0-9]+\)$')
+# An error no byte of the file locates (a path the system cannot open, a
+# name that is not there, an empty selection): no offset.
+PLAIN_ERROR = re.compile(r'^c3dtool: .+: .+$')
+NO_SUCH_FILE = 'cannot open: No such file or directory'
 USAGE_ERROR = re.compile(r'^c3dtool: [^\n]+$')
+# The warning line of a file the library repaired (docs/cli.md).
+WARNING = re.compile(r'^c3dtool: (.+): warning: ([0-9]+) repairs?: (.+) '
+                     r'\(c3dtool info (.+) lists them\)$')
 
 failures = []
+_diagnostics = {}
+
+
+def diagnostic_count(tool, path):
+    """How many diagnostics `info --json` lists for path (None: unreadable)."""
+    key = (tool, path)
+    if key not in _diagnostics:
+        p = subprocess.run([tool, 'info', '--json', '--no-warnings', path],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=900)
+        try:
+            _diagnostics[key] = (len(json.loads(p.stdout)['diagnostics'])
+                                 if p.returncode == 0 else None)
+        except ValueError:
+            _diagnostics[key] = None
+    return _diagnostics[key]
+
+
+def is_repair_warning(tool, line):
+    """line is the warning line of a file that has diagnostics, with a count
+    no larger than info's (a params-only open sees no data diagnostic); a
+    warning about a clean file is not."""
+    m = WARNING.match(line)
+    if m is None or m.group(1) != m.group(4):
+        return False
+    n = diagnostic_count(tool, m.group(1))
+    return n is not None and 1 <= int(m.group(2)) <= n
+
+
+def strip_repair_warnings(tool, err):
+    """stderr without the warning lines of repaired files (the tests of
+    other things run on sample files, many of which have diagnostics)."""
+    if 'warning: ' not in err:
+        return err
+    lines = err.split('\n')
+    return '\n'.join(l for l in lines if not is_repair_warning(tool, l))
 
 
 def fail(msg):
@@ -20,7 +63,8 @@ def run_bytes(tool, args, timeout=900):
     """(status, stdout bytes, stderr text)."""
     p = subprocess.run([tool] + args, stdout=subprocess.PIPE,
                        stderr=subprocess.PIPE, timeout=timeout)
-    return p.returncode, p.stdout, p.stderr.decode('utf-8', 'replace')
+    return p.returncode, p.stdout, strip_repair_warnings(
+        tool, p.stderr.decode('utf-8', 'replace'))
 
 
 def run(tool, args, timeout=900):
@@ -47,15 +91,18 @@ def expect_silent(tool, args):
     return True
 
 
-def expect_error(tool, args, status, contains=None):
+def expect_error(tool, args, status, contains=None, offset=True):
     """A failure with `status`, nothing on stdout and exactly one error line
-    of the contract's form (a file error for 1, a usage error for 2),
-    holding `contains` when given.  Returns stderr."""
+    of the contract's form (a file error for 1, with an offset unless
+    `offset` is False, a usage error for 2), holding `contains` when
+    given.  Returns stderr."""
     rc, out, err = run(tool, args)
     lines = err.split('\n')
     usage = status == 2
+    form = USAGE_ERROR if usage else FILE_ERROR if offset else PLAIN_ERROR
     ok = (rc == status and len(lines) == 2 and lines[1] == '' and out == '' and
-          (USAGE_ERROR if usage else FILE_ERROR).match(lines[0]) is not None and
+          form.match(lines[0]) is not None and
+          (usage or offset or not FILE_ERROR.match(lines[0])) and
           not (usage and FILE_ERROR.match(lines[0])) and
           (contains is None or contains in lines[0]))
     if not ok:

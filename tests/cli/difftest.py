@@ -30,7 +30,7 @@ import os
 import struct
 import subprocess
 import sys
-from cliutil import FILE_ERROR, USAGE_ERROR, expect_ok, fail, failures, run  # noqa: F401
+from cliutil import PLAIN_ERROR, FILE_ERROR, USAGE_ERROR, expect_ok, fail, failures, run  # noqa: F401
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import forcestest  # noqa: E402  (its C3D writer and plate load model)
@@ -305,8 +305,8 @@ def files(tool, mkexample, work):
 
     # errors: an unreadable file is 3 (1 means different), usage errors 2
     for args, status, pattern in (
-            (['diff', example, os.path.join(work, 'missing.c3d')], 3, FILE_ERROR),
-            (['diff', os.path.join(work, 'missing.c3d'), example, '--json'], 3, FILE_ERROR),
+            (['diff', example, os.path.join(work, 'missing.c3d')], 3, PLAIN_ERROR),
+            (['diff', os.path.join(work, 'missing.c3d'), example, '--json'], 3, PLAIN_ERROR),
             (['diff', example], 2, USAGE_ERROR),
             (['diff', example, example, '--tolerance', '-1'], 2, USAGE_ERROR),
             (['diff', example, example, '--tolerance', 'x'], 2, USAGE_ERROR)):

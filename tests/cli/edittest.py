@@ -129,7 +129,7 @@ def make_example(mkexample, path, proc='intel', storage='int'):
 
 
 def expect_refused(tool, args, report_path, out_path, contains=None,
-                   status=1, before=None):
+                   status=1, before=None, offset=True):
     """One error line for report_path (or any of a tuple of paths); out_path
     absent (or, when `before` is given, unchanged) and no temporary file
     beside it."""
@@ -146,7 +146,8 @@ def expect_refused(tool, args, report_path, out_path, contains=None,
                  '(offset N)" for one of %s; got status %d, stderr %r' % (
                      describe(args), status, report_path, rc, err))
     else:
-        expect_file_error(tool, args, report_path, status=status, contains=contains)
+        expect_file_error(tool, args, report_path, status=status, contains=contains,
+                          offset=offset)
     if before is None:
         if os.path.exists(out_path):
             fail('%s: refused but wrote %s' % (describe(args), out_path))
@@ -330,7 +331,8 @@ def test_convert(tool, mkexample, work):
     # A file that cannot be read: the error names IN, no OUT.
     missing = os.path.join(work, 'missing.c3d')
     out = os.path.join(work, 'never.c3d')
-    expect_refused(tool, ['convert', missing, out], missing, out)
+    expect_refused(tool, ['convert', missing, out], missing, out, offset=False,
+                   contains='cannot open: No such file or directory')
     junk = os.path.join(work, 'junk.c3d')
     with open(junk, 'wb') as fh:
         fh.write(bytes(100))
@@ -583,7 +585,8 @@ def set_errors(tool, work, mkexample):
     # The file cannot be read.
     os.unlink(out)
     missing = os.path.join(work, 'missing.c3d')
-    expect_refused(tool, ['set', missing, 'A:B=1', '-o', out], missing, out)
+    expect_refused(tool, ['set', missing, 'A:B=1', '-o', out], missing, out, offset=False,
+                   contains='cannot open: No such file or directory')
     # Usage errors (nothing opened, nothing written).
     for args in (['set'], ['set', base], ['set', base, 'NOEQUALS'],
                  ['set', base, 'NOCOLON=1'], ['set', base, ':PARAM=1'],
@@ -856,7 +859,8 @@ def test_events(tool, mkexample, work):
                 fail('%s: wrote OUT' % describe(args))
                 os.unlink(out)
         missing = os.path.join(work, 'missing.c3d')
-        expect_refused(tool, ['events', missing, '--remove', 'X', '-o', out], missing, out)
+        expect_refused(tool, ['events', missing, '--remove', 'X', '-o', out], missing, out,
+                       offset=False, contains='cannot open: No such file or directory')
 
 
 # ---------------------------------------------------------------------------

@@ -28,7 +28,7 @@ import math
 import os
 import subprocess
 import sys
-from cliutil import FILE_ERROR, USAGE_ERROR, expect_error, expect_silent, fail, failures, run  # noqa: F401
+from cliutil import NO_SUCH_FILE, FILE_ERROR, USAGE_ERROR, expect_error, expect_silent, fail, failures, run  # noqa: F401
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import forcestest  # noqa: E402  (its C3D writer and plate load model)
@@ -559,7 +559,7 @@ def test_errors(tool, examples, plates_path, work):
                  "no point 'NOPE'")
     expect_error(tool, ['export', path, os.path.join(work, 'x.csv'), '--channels', '9'], 1)
     expect_error(tool, ['export', os.path.join(work, 'missing.c3d'),
-                        os.path.join(work, 'x.trc')], 1)
+                        os.path.join(work, 'x.trc')], 1, contains=NO_SUCH_FILE, offset=False)
     # unwritable output: no file and no temporary file left, the target untouched
     for target in (os.path.join(work, 'no-such-dir', 'x.trc'),
                    os.path.join(path, 'x.trc')):

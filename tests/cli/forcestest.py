@@ -26,7 +26,7 @@ import os
 import re
 import struct
 import sys
-from cliutil import FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, failures, run  # noqa: F401
+from cliutil import NO_SUCH_FILE, FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, failures, run  # noqa: F401
 
 NUMBER = re.compile(r'^-?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:e[-+][0-9]+)?$')
 LONG_HEADER = 'sample,plate,fx,fy,fz,mx,my,mz,copx,copy,copz,tz'
@@ -383,7 +383,8 @@ def test_synth(tool, work):
                  ['--plate'], ['--layout', 'tall'], ['--bogus'], ['--si=yes']):
         expect_error(tool, ['forces', path] + args, 2)
     expect_error(tool, ['forces', path, '--plate', '3'], 1, contains='no force plate 3')
-    expect_error(tool, ['forces', os.path.join(work, 'missing.c3d')], 1)
+    expect_error(tool, ['forces', os.path.join(work, 'missing.c3d')], 1, contains=NO_SUCH_FILE,
+                 offset=False)
 
     bad = os.path.join(work, 'type5.c3d')
     make_file(bad, plates, synth_load, 2, 1, types=[2, 5])

@@ -1,0 +1,219 @@
+#!/usr/bin/env python3
+"""c3dtool on files the library had to repair (issue 14): nothing partial
+is ever silent.
+
+    trusttest.py warnings C3DTOOL MKEXAMPLE WORK
+
+On files made here from the example (mkexample): a copy cut after 3 of its
+10 frames and a float copy with a NaN and an infinity patched into point
+coordinates whose fourth word says valid.  Checks, for every command that
+reads a file: the one warning line per file (its exact text), --no-warnings
+(no line, the same stdout), --quiet (the line stays), --strict (status 1,
+one error line, nothing on stdout, OUT left as it was); a clean file gives
+nothing on stderr with or without --strict; the NaN points read invalid in
+every output.
+"""
+import csv
+import io
+import json
+import os
+import struct
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cliutil import FILE_ERROR, fail, failures  # noqa: E402
+
+
+def run(tool, args):
+    """(status, stdout bytes, stderr text), stderr as it is."""
+    p = subprocess.run([tool] + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       timeout=600)
+    return p.returncode, p.stdout, p.stderr.decode('utf-8', 'replace')
+
+
+def describe(args):
+    return 'c3dtool ' + ' '.join(args)
+
+
+def make_example(mkexample, path, proc='intel', storage='int'):
+    subprocess.run([mkexample, path, '--processor', proc, '--storage', storage], check=True)
+    with open(path, 'rb') as fh:
+        return fh.read()
+
+
+def data_offset(data):
+    """Byte offset of the data section (header word 9)."""
+    return (struct.unpack_from('<H', data, 16)[0] - 1) * 512
+
+
+def info_json(tool, path):
+    rc, out, _ = run(tool, ['info', '--json', '--no-warnings', path])
+    if rc != 0:
+        fail('info --json %s: status %d' % (path, rc))
+        return {}
+    return json.loads(out)
+
+
+def reading_commands(path, work):
+    """Every command that reads a C3D file, as (args, output file or None)."""
+    out = lambda name: os.path.join(work, name)  # noqa: E731
+    return [
+        (['info', path], None), (['info', path, '--json'], None), (['params', path], None),
+        (['get', path, 'POINT:RATE'], None), (['points', path], None),
+        (['analog', path], None), (['events', path], None), (['forces', path], None),
+        (['rotations', path], None), (['audit', path], None),
+        (['bench', path, '--repeat', '1'], None),
+        (['export', path, out('x.trc')], out('x.trc')),
+        (['export', path, out('x.csv'), '--analog'], out('x.csv')),
+        (['plot', path, '-o', out('x.svg')], out('x.svg')),
+        (['convert', path, out('x.c3d')], out('x.c3d')),
+        (['set', path, 'SUBJECTS:NAMES=Ann', '-o', out('set.c3d')], out('set.c3d')),
+        (['cut', path, out('cut.c3d'), '--frames', '1:2'], out('cut.c3d')),
+        (['rename', path, out('ren.c3d'), 'LASI=L_ASIS'], out('ren.c3d')),
+        (['scale', path, out('sc.c3d'), '--rescale', '--gen-scale', '2'], out('sc.c3d')),
+        (['events', path, '--add', 'X@0.01', '-o', out('ev.c3d')], out('ev.c3d')),
+    ]
+
+
+def check_warning_line(args, err, path, count, principal):
+    """err is exactly the warning line of path."""
+    want = ('c3dtool: %s: warning: %d repair%s: %s (c3dtool info %s lists them)\n' %
+            (path, count, '' if count == 1 else 's', principal, path))
+    if err != want:
+        fail('%s: stderr %r, wanted %r' % (describe(args), err, want))
+
+
+def check_repaired(tool, path, work, principal):
+    """Every reading command on a repaired file: the warning (diff: one per
+    file), --no-warnings, --quiet, --strict."""
+    count = len(info_json(tool, path)['diagnostics'])
+    if count == 0:
+        fail('%s: the test file has no diagnostic' % path)
+        return
+    for args, target in reading_commands(path, work):
+        rc, out, err = run(tool, args)
+        if rc != 0:
+            fail('%s: status %d, stderr %r' % (describe(args), rc, err))
+            continue
+        check_warning_line(args, err, path, count, principal)
+        # --no-warnings: no line, the same output
+        rc2, out2, err2 = run(tool, args + ['--no-warnings'])
+        if rc2 != 0 or err2 != '':
+            fail('%s --no-warnings: status %d, stderr %r' % (describe(args), rc2, err2))
+        if target is None and args[0] != 'bench' and out2 != out:
+            fail('%s --no-warnings: another output' % describe(args))
+        # --strict: an error, nothing written, OUT as it was
+        if target is not None:
+            with open(target, 'wb') as fh:
+                fh.write(b'previous')
+        rc3, out3, err3 = run(tool, args + ['--strict'])
+        lines = err3.split('\n')
+        if not (rc3 == 1 and out3 == b'' and len(lines) == 2 and lines[1] == '' and
+                FILE_ERROR.match(lines[0]) and
+                lines[0].startswith('c3dtool: %s: refused (--strict): %d repair' % (path, count))
+                and principal in lines[0]):
+            fail('%s --strict: status %d, stdout %r, stderr %r' % (describe(args), rc3,
+                                                                   out3[:100], err3))
+        if target is not None:
+            with open(target, 'rb') as fh:
+                if fh.read() != b'previous':
+                    fail('%s --strict: OUT was changed' % describe(args))
+            os.unlink(target)
+        if any('.tmp-' in n for n in os.listdir(work)):
+            fail('%s --strict: a temporary file was left' % describe(args))
+    # diff: one line per file; --quiet (info) hides the progress bar only
+    rc, _, err = run(tool, ['diff', path, path])
+    line = ('c3dtool: %s: warning: %d repair%s: %s (c3dtool info %s lists them)\n' %
+            (path, count, '' if count == 1 else 's', principal, path))
+    if rc != 0 or err != line * 2:
+        fail('diff %s %s: status %d, stderr %r' % (path, path, rc, err))
+    rc, _, err = run(tool, ['info', path, '--quiet'])
+    check_warning_line(['info', path, '--quiet'], err, path, count, principal)
+    # several files: one line for each repaired one
+    rc, _, err = run(tool, ['info', path, path, '--jobs', '2'])
+    if rc != 0 or err != line * 2:
+        fail('info FILE FILE --jobs 2: status %d, stderr %r' % (rc, err))
+
+
+def check_clean(tool, path, work):
+    """A file without diagnostics: nothing on stderr, also with --strict."""
+    for args, target in reading_commands(path, work):
+        for extra in ([], ['--strict']):
+            rc, _, err = run(tool, args + extra)
+            if rc != 0 or err != '':
+                fail('%s: status %d, stderr %r' % (describe(args + extra), rc, err))
+            if target is not None and os.path.exists(target):
+                os.unlink(target)
+
+
+def check_usage(tool, path):
+    for args in (['points', path, '--strict=1'], ['points', path, '--no-warnings=yes'],
+                 ['synth', os.devnull + '.c3d', '--strict']):
+        rc, out, err = run(tool, args)
+        if rc != 2 or out or len(err.split('\n')) != 2:
+            fail('%s: status %d (wanted 2), stderr %r' % (describe(args), rc, err))
+
+
+def check_nonfinite(tool, mkexample, work):
+    """A valid fourth word over NaN / infinite coordinates: the point reads
+    invalid in points, export and info; the save keeps the stored bytes."""
+    path = os.path.join(work, 'nan.c3d')
+    data = bytearray(make_example(mkexample, path, 'intel', 'float'))
+    base = data_offset(data)
+    info = info_json(tool, path)
+    frame_bytes = (info['points'] * 4 + info['analog_channels'] * info['samples_per_frame']) * 4
+    struct.pack_into('<f', data, base + 4, float('nan'))                     # LASI y, frame 1
+    struct.pack_into('<f', data, base + frame_bytes + 16, float('inf'))      # RASI x, frame 2
+    with open(path, 'wb') as fh:
+        fh.write(data)
+    rc, out, err = run(tool, ['points', path, '--layout', 'long', '--frames', '1:2'])
+    rows = list(csv.reader(io.StringIO(out.decode())))
+    byname = {(r[0], r[2]): r for r in rows[1:]}
+    for key in (('1', 'LASI'), ('2', 'RASI')):
+        r = byname.get(key)
+        if r is None or r[3:] != ['', '', '', '-1', '0']:
+            fail('points --layout long: %s %s reads %r, wanted invalid' % (key[1], key[0], r))
+    r = byname.get(('1', 'RASI'))
+    if r is None or r[3] == '' or r[6] == '-1':
+        fail('points --layout long: RASI 1 should stay valid: %r' % r)
+    want = '2 point records stored valid with NaN or infinite coordinates; read as invalid, ' \
+        'stored words kept'
+    check_warning_line(['points', path], err, path, 1, want)
+    codes = [d['name'] for d in info_json(tool, path)['diagnostics']]
+    if codes != ['data_value']:
+        fail('info: diagnostics %r, wanted one data_value' % codes)
+    copy = os.path.join(work, 'nan-copy.c3d')
+    rc, _, _ = run(tool, ['convert', path, copy, '--no-warnings'])
+    with open(copy, 'rb') as fh:
+        if rc != 0 or fh.read() != bytes(data):
+            fail('convert without options: the NaN file does not come back byte for byte')
+
+
+def main(argv):
+    if len(argv) != 5 or argv[1] != 'warnings':
+        print(__doc__)
+        return 2
+    tool, mkexample, work = argv[2:5]
+    os.makedirs(work, exist_ok=True)
+    clean = os.path.join(work, 'clean.c3d')
+    data = make_example(mkexample, clean)
+    info = info_json(tool, clean)
+    frame_bytes = (info['points'] * 4 + info['analog_channels'] * info['samples_per_frame']) * 2
+    cut = os.path.join(work, 'short.c3d')
+    with open(cut, 'wb') as fh:
+        fh.write(data[:data_offset(data) + 3 * frame_bytes + 7])
+    check_repaired(tool, cut, work,
+                   'data section holds 3 of 10 frames; the rest is missing')
+    check_clean(tool, clean, work)
+    check_usage(tool, clean)
+    check_nonfinite(tool, mkexample, work)
+    if failures:
+        print('%d failure(s)' % len(failures))
+        return 1
+    print('ok')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv))
