@@ -161,6 +161,13 @@ uint64_t cli_param_section_offset(const c3d_file *file);
 /* Parses a non-negative decimal integer that fits in uint64.  0 on success. */
 int cli_parse_u64(const char *s, size_t len, uint64_t *out);
 
+/* An empty selection of frames is an error (every command alike):
+ * "no frame in 1:3: the file holds frames 705 to 1044", or "no frame to
+ * write: the file holds none" when count is 0.  what: "frame", "rotation
+ * frame".  Returns CLI_FAIL. */
+int cli_no_frame(const char *path, const char *range, const char *what, uint64_t first,
+                 uint64_t count);
+
 /* Parses "A:B", "A:", ":B" or "A" into an inclusive [lo, hi] (an open end
  * gives 0 or UINT64_MAX).  0 on success, -1 when malformed or A > B. */
 int cli_parse_frames(const char *s, uint64_t *lo, uint64_t *hi);
@@ -190,6 +197,19 @@ int cli_edit_error(const char *path, uint64_t offset, c3d_status st,
 int cli_status_error(const char *path, uint64_t offset, const char *prefix,
                      c3d_status st, const c3d_error *err);
 
+/* ---- names that are not there ---------------------------------------- */
+
+#define CLI_HINT_MAX 512
+/* "; did you mean X?" ("X or Y?", "X, Y or Z?") into out: the names, among
+ * name_at(ctx, 0..n), nearest `name` in case-insensitive edit distance
+ * (at most 1 edit for a name of up to 4 characters, else 2); "" when none
+ * is that near.  cap: CLI_HINT_MAX. */
+void cli_suggest(const char *name, size_t n, const char *(*name_at)(const void *, size_t),
+                 const void *ctx, char *out, size_t cap);
+/* "c3dtool: FILE: no KIND 'NAME'; did you mean LASI?" (kind "point" or
+ * "channel"; the hint from the file's labels, cli_suggest); CLI_FAIL. */
+int cli_no_label(const c3d_file *file, const char *path, const char *kind, const char *name);
+
 /* Offset of parameter `name` when the file has it, else of the parameter
  * section (for error lines about a parameter). */
 uint64_t cli_param_offset(const c3d_file *file, const char *name);
@@ -203,9 +223,9 @@ typedef struct cli_selection {
 /* Resolves a comma-separated list of labels (case-insensitive, first
  * preference) or 1-based indices against `total` items; list NULL selects
  * all of them in order.  kind is "point" or "channel"; lookup is
- * c3d_point_index or c3d_analog_index; labels_param (e.g. "POINT:LABELS")
- * gives the offset of an error about an unknown item.  Prints an error
- * line and returns non-zero on failure. */
+ * c3d_point_index or c3d_analog_index; labels_param is no longer used
+ * (an unknown item's error line has no offset: cli_no_label).  Prints an
+ * error line and returns non-zero on failure. */
 int cli_select(const c3d_file *file, const char *path, const char *list,
                uint32_t total, const char *kind,
                long (*lookup)(const c3d_file *, const char *),

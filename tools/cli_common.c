@@ -396,6 +396,7 @@ int cli_select(const c3d_file *file, const char *path, const char *list,
     const char *p;
     char *token;
 
+    (void)labels_param;
     out->index = NULL;
     out->count = 0;
     if (list == NULL)
@@ -430,11 +431,7 @@ int cli_select(const c3d_file *file, const char *path, const char *list,
             number >= 1 && number <= total)
             found = (long)(number - 1u);
         if (found < 0 || (uint64_t)found >= total) {
-            const c3d_param *labels = c3d_find_param(file, labels_param);
-            int rc = cli_file_error(path,
-                                    labels ? c3d_param_offset(labels)
-                                           : cli_param_section_offset(file),
-                                    "no %s '%s'", kind, token);
+            int rc = cli_no_label(file, path, kind, token);
             free(token);
             cli_selection_free(out);
             return rc;
@@ -444,6 +441,111 @@ int cli_select(const c3d_file *file, const char *path, const char *list,
     }
     free(token);
     return 0;
+}
+
+/* ---- names that are not there: the closest valid ones ------------------ */
+
+static char upper_ascii(char c)
+{
+    return c >= 'a' && c <= 'z' ? (char)(c - 'a' + 'A') : c;
+}
+
+#define CLI_NAME_MAX 255u
+
+/* Case-insensitive edit distance (insert, delete, replace: one each) of a
+ * and b, or CLI_NAME_MAX + 1 when either is longer than CLI_NAME_MAX. */
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t row[CLI_NAME_MAX + 1u], la = strlen(a), lb = strlen(b), i, j;
+    if (la > CLI_NAME_MAX || lb > CLI_NAME_MAX)
+        return CLI_NAME_MAX + 1u;
+    for (j = 0; j <= lb; j++)
+        row[j] = j;
+    for (i = 1; i <= la; i++) {
+        size_t diagonal = row[0];
+        row[0] = i;
+        for (j = 1; j <= lb; j++) {
+            size_t above = row[j];
+            size_t best = diagonal + (upper_ascii(a[i - 1]) == upper_ascii(b[j - 1]) ? 0u : 1u);
+            if (above + 1u < best)
+                best = above + 1u;
+            if (row[j - 1] + 1u < best)
+                best = row[j - 1] + 1u;
+            row[j] = best;
+            diagonal = above;
+        }
+    }
+    return row[lb];
+}
+
+void cli_suggest(const char *name, size_t n, const char *(*name_at)(const void *, size_t),
+                 const void *ctx, char *out, size_t cap)
+{
+    /* a typo, not another name: 1 edit in a short name, 2 in a longer one */
+    size_t limit = strlen(name) <= 4 ? 1u : 2u, best = limit + 1u, i, found = 0, len = 0;
+    char picked[3][CLI_NAME_MAX + 1u]; /* copies: name_at may reuse its buffer */
+    out[0] = '\0';
+    for (i = 0; i < n; i++) {
+        const char *candidate = name_at(ctx, i);
+        size_t d = candidate ? edit_distance(name, candidate) : CLI_NAME_MAX + 1u;
+        size_t k;
+        int seen = 0;
+        if (d > best)
+            continue;
+        if (d < best) {
+            best = d;
+            found = 0;
+        }
+        for (k = 0; k < found; k++)
+            seen |= cli_strcaseeq(picked[k], candidate);
+        if (!seen && found < 3)
+            snprintf(picked[found++], sizeof picked[0], "%s", candidate);
+    }
+    if (best > limit || found == 0 || cap < 32)
+        return;
+    for (i = 0; i < found; i++) {
+        int w = snprintf(out + len, cap - len, "%s%s", i == 0 ? "; did you mean " :
+                         i + 1 == found ? " or " : ", ", picked[i]);
+        if (w < 0 || (size_t)w >= cap - len - 1u) {
+            out[0] = '\0';
+            return;
+        }
+        len += (size_t)w;
+    }
+    out[len++] = '?';
+    out[len] = '\0';
+}
+
+static const char *point_name_at(const void *file, size_t i)
+{
+    return c3d_point_label(file, i);
+}
+
+static const char *channel_name_at(const void *file, size_t i)
+{
+    return c3d_analog_label(file, i);
+}
+
+int cli_no_label(const c3d_file *file, const char *path, const char *kind, const char *name)
+{
+    char hint[CLI_HINT_MAX];
+    c3d_info info;
+    int points = strcmp(kind, "point") == 0;
+    if (c3d_get_info(file, &info) != C3D_OK)
+        memset(&info, 0, sizeof info);
+    cli_suggest(name, points ? info.points : info.analog_channels,
+                points ? point_name_at : channel_name_at, file, hint, sizeof hint);
+    return cli_error(path, "no %s '%s'%s", kind, name, hint);
+}
+
+int cli_no_frame(const char *path, const char *range, const char *what, uint64_t first,
+                 uint64_t count)
+{
+    if (count == 0)
+        return cli_error(path, "no %s to write: the file holds none", what);
+    return cli_error(path, "no %s in %s: the file holds %ss %llu to %llu", what,
+                     range ? range : "the selection", what, (unsigned long long)first,
+                     (unsigned long long)(first + count - 1u));
 }
 
 int cli_parse_frames(const char *s, uint64_t *lo, uint64_t *hi)

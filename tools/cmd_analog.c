@@ -113,7 +113,14 @@ static int run_analog(const cli_parsed *args, FILE *out)
         samples = 0;
     rc = cli_select(file, path, list, info.analog_channels, "channel",
                     c3d_analog_index, "ANALOG:LABELS", &sel);
+    if (rc == 0 && sel.count == 0)
+        rc = cli_error(path, "no analog channel to write: the file has none "
+                       "(ANALOG:USED is 0)");
+    else if (rc == 0 && samples == 0)
+        rc = cli_error(path, "no analog sample to write: the file holds %s",
+                       info.frames == 0 ? "no frame" : "no sample per frame");
     if (rc != 0) {
+        cli_selection_free(&sel);
         c3d_close(file);
         return rc;
     }

@@ -84,6 +84,22 @@ static int removed(const cli_parsed *args, const char *label)
     return 0;
 }
 
+/* The label of event i (one at a time). */
+
+static const char *event_label_at(const void *file, size_t i)
+{
+    c3d_event e;
+    return c3d_event_at(file, i, &e) == C3D_OK ? e.label : NULL;
+}
+
+/* "no event 'NAME'; did you mean Foot Strike?" */
+static int no_event(const c3d_file *file, const char *path, const char *label)
+{
+    char hint[CLI_HINT_MAX];
+    cli_suggest(label, c3d_event_count(file), event_label_at, file, hint, sizeof hint);
+    return cli_error(path, "no event '%s'%s", label, hint);
+}
+
 static int edit_events(const cli_parsed *args)
 {
     const char *path = args->positional[0], *target = cli_value(args, "-o");
@@ -121,8 +137,7 @@ static int edit_events(const cli_parsed *args)
                     cli_strcaseeq(e.label, label);
         }
         if (!found)
-            rc = cli_file_error(path, cli_param_offset(file, "EVENT:LABELS"),
-                                "no event '%s'", label);
+            rc = no_event(file, path, label);
     }
     /* From the end, so that the indices still to visit do not move. */
     for (i = n; i-- > 0 && rc == CLI_OK;) {

@@ -354,6 +354,34 @@ static void set_frames(export_request *req, const c3d_info *info,
         req->frame_lo = req->frame_end;
 }
 
+/* A selection that leaves a table empty is an error, with its reason (as
+ * in points, analog, forces and rotations).  JSON and MAT hold the
+ * parameters and events too: only an explicit --frames range must select
+ * something there. */
+static int check_not_empty(const export_request *req, const c3d_info *info,
+                           const char *frames)
+{
+    int table = req->format != EXPORT_JSON && req->format != EXPORT_MAT;
+    int points_table = req->format == EXPORT_TRC ||
+                       (req->format == EXPORT_CSV && !req->analog && !req->forces);
+    if (req->frame_lo == req->frame_end && (table || frames != NULL))
+        return cli_no_frame(req->in_path, frames, "frame", info->first_frame, info->frames);
+    if (points_table && req->points.count == 0) {
+        if (info->points == 0)
+            return cli_error(req->in_path, "no point to write: the file has none "
+                             "(POINT:USED is 0)");
+        return cli_error(req->in_path, "no marker to write: the file's %u points are model "
+                         "outputs (POINT:ANGLES, FORCES, ...; --all-points or --points "
+                         "takes them)", info->points);
+    }
+    if (req->analog && table && req->channels.count == 0)
+        return cli_error(req->in_path, "no analog channel to write: the file has none "
+                         "(ANALOG:USED is 0)");
+    if (req->forces && req->format == EXPORT_CSV && info->force_plates == 0)
+        return cli_error(req->in_path, "no force plates (FORCE_PLATFORM:USED is 0)");
+    return CLI_OK;
+}
+
 static int dispatch(const export_request *req)
 {
     switch (req->format) {
@@ -415,6 +443,13 @@ static int run_export(const cli_parsed *args, FILE *out)
             cli_selection_free(&req.points);
             cli_selection_free(&req.channels);
         }
+    }
+    if (rc == CLI_OK)
+        rc = check_not_empty(&req, &info, frames);
+    if (rc != CLI_OK) {
+        cli_selection_free(&req.points);
+        cli_selection_free(&req.channels);
+        cli_selection_free(&req.plates);
     }
     if (rc == CLI_OK) {
         rc = dispatch(&req);

@@ -158,6 +158,10 @@ static int run_forces(const cli_parsed *args, FILE *out)
     if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
     count = c3d_plate_count(file);
+    if (count == 0) { /* an empty selection is an error, as in every command */
+        c3d_close(file);
+        return cli_error(path, "no force plates (FORCE_PLATFORM:USED is 0)");
+    }
     if (plate_arg != NULL && wanted > count) {
         rc = cli_file_error(path, used_offset(file),
                             "no force plate %" PRIu64 " (FORCE_PLATFORM:USED is %zu)",

@@ -2,6 +2,8 @@
 #include "cli.h"
 
 #include <inttypes.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 static const char params_help[] =
@@ -213,6 +215,34 @@ static int run_params(const cli_parsed *args, FILE *out)
     return cli_each_file(args, params_file, out, "params", 0);
 }
 
+/* "GROUP:PARAM" of parameter i, into the caller's buffer (one at a time). */
+typedef struct param_names {
+    const c3d_file *file;
+    char buf[300];
+} param_names;
+
+static const char *param_name_at(const void *vctx, size_t i)
+{
+    param_names *ctx = (param_names *)(uintptr_t)vctx;
+    const c3d_param *p = c3d_param_at(ctx->file, i);
+    if (p == NULL)
+        return NULL;
+    snprintf(ctx->buf, sizeof ctx->buf, "%s:%s", c3d_param_group_name(p), c3d_param_name(p));
+    return ctx->buf;
+}
+
+/* "no parameter NAME; did you mean POINT:RATE?" (no offset: a name is no
+ * place in the file). */
+static int no_parameter(const c3d_file *file, const char *path, const char *name)
+{
+    param_names names;
+    char hint[CLI_HINT_MAX];
+    memset(&names, 0, sizeof names);
+    names.file = file;
+    cli_suggest(name, c3d_param_count(file), param_name_at, &names, hint, sizeof hint);
+    return cli_error(path, "no parameter %s%s", name, hint);
+}
+
 static int run_get(const cli_parsed *args, FILE *out)
 {
     const char *path = args->positional[0], *name = args->positional[1];
@@ -227,8 +257,7 @@ static int run_get(const cli_parsed *args, FILE *out)
         return CLI_FAIL;
     p = c3d_find_param(file, name);
     if (p == NULL) {
-        int rc = cli_file_error(path, cli_param_section_offset(file),
-                                "no parameter %s", name);
+        int rc = no_parameter(file, path, name);
         c3d_close(file);
         return rc;
     }

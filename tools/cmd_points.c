@@ -23,7 +23,8 @@ static const char points_help[] =
     "\n"
     "  --frames A:B        frames A to B inclusive, in the file's numbering;\n"
     "                      A: and :B leave one end open, A alone is A:A.\n"
-    "                      Frames outside the file are ignored.\n"
+    "                      A range with none of the file's frames is an\n"
+    "                      error.\n"
     "  --points L1,L2,...  only these points, in this order, each a label\n"
     "                      (case-insensitive) or a 1-based index.\n"
     "  --kind KIND         only points of this kind: marker, angle, force,\n"
@@ -49,6 +50,19 @@ static const char *shown_label(const c3d_file *file, uint32_t point, int strip)
                  : c3d_point_label(file, point);
 }
 
+static const char *subject_name_at(const void *file, size_t i)
+{
+    return c3d_subject_name(file, i);
+}
+
+/* "no subject 'NAME' (SUBJECTS:NAMES); did you mean Matt?" */
+static int no_subject(const c3d_file *file, const char *path, const char *subject)
+{
+    char hint[CLI_HINT_MAX];
+    cli_suggest(subject, c3d_subject_count(file), subject_name_at, file, hint, sizeof hint);
+    return cli_error(path, "no subject '%s' (SUBJECTS:NAMES)%s", subject, hint);
+}
+
 /* --kind / --subject: keeps the selected points that match, in order.
  * kind C3D_KIND_ANY and subject NULL keep everything. */
 static int filter_points(const c3d_file *file, const char *path, c3d_kind kind,
@@ -63,8 +77,7 @@ static int filter_points(const c3d_file *file, const char *path, c3d_kind kind,
         return 0;
     if (subject != NULL && subject[0] != '\0' &&
         (want = c3d_subject_index(file, subject)) < 0)
-        return cli_file_error(path, cli_param_offset(file, "SUBJECTS:NAMES"),
-                              "no subject '%s' (SUBJECTS:NAMES)", subject);
+        return no_subject(file, path, subject);
     c3d_get_info(file, &info);
     kinds = malloc(((size_t)info.points + 1u) * sizeof *kinds);
     if (kinds == NULL)
@@ -147,6 +160,18 @@ static void write_long(FILE *out, const c3d_file *file, const point_view *v,
     }
 }
 
+/* A selection of no point is an error, with its reason. */
+static int no_point_selected(const char *path, const c3d_info *info, const char *kind,
+                             const char *subject)
+{
+    if (info->points == 0)
+        return cli_error(path, "no point to write: the file has none (POINT:USED is 0)");
+    return cli_error(path, "no point selected: none is%s%s%s%s%s", kind ? " of kind " : "",
+                     kind ? kind : "", kind && subject ? " and" : "",
+                     subject ? " of subject " : "",
+                     subject ? (subject[0] ? subject : "'' (no subject)") : "");
+}
+
 static int run_points(const cli_parsed *args, FILE *out)
 {
     const char *path = args->positional[0];
@@ -200,6 +225,16 @@ static int run_points(const cli_parsed *args, FILE *out)
         row_end = hi - info.first_frame + 1u;
     if (row_lo > row_end)
         row_lo = row_end;
+    rc = CLI_OK;
+    if (sel.count == 0)
+        rc = no_point_selected(path, &info, kind_name, subject);
+    else if (row_lo == row_end)
+        rc = cli_no_frame(path, frames, "frame", info.first_frame, info.frames);
+    if (rc != CLI_OK) {
+        cli_selection_free(&sel);
+        c3d_close(file);
+        return rc;
+    }
     if (wide)
         write_wide(out, file, &view, &sel, info.first_frame, info.point_rate,
                    row_lo, row_end, strip);

@@ -14,6 +14,27 @@ static const char rename_help[] =
     "no channel, or a NEW that another point (channel) already has, is an\n"
     "error and nothing is written.  Data are not changed.\n";
 
+/* Label i of the points, then of the channels. */
+static const char *label_at(const void *vfile, size_t i)
+{
+    const c3d_file *file = vfile;
+    c3d_info info;
+    if (c3d_get_info(file, &info) != C3D_OK)
+        return NULL;
+    return i < info.points ? c3d_point_label(file, i) : c3d_analog_label(file, i - info.points);
+}
+
+static int no_point_or_channel(const c3d_file *file, const char *path, const char *old)
+{
+    char hint[CLI_HINT_MAX];
+    c3d_info info;
+    if (c3d_get_info(file, &info) != C3D_OK)
+        memset(&info, 0, sizeof info);
+    cli_suggest(old, (size_t)info.points + info.analog_channels, label_at, file, hint,
+                sizeof hint);
+    return cli_error(path, "no point or channel '%s'%s", old, hint);
+}
+
 static int rename_one(c3d_file *file, const char *path, const char *pair)
 {
     const char *eq = strchr(pair, '=');
@@ -32,8 +53,7 @@ static int rename_one(c3d_file *file, const char *path, const char *pair)
     point = c3d_point_index(file, old);
     channel = c3d_analog_index(file, old);
     if (point < 0 && channel < 0) {
-        rc = cli_file_error(path, cli_param_offset(file, "POINT:LABELS"),
-                            "no point or channel '%s'", old);
+        rc = no_point_or_channel(file, path, old);
     } else {
         if (point >= 0) {
             st = c3d_set_point_label(file, (size_t)point, label);

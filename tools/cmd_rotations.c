@@ -122,6 +122,16 @@ static int run_rotations(const cli_parsed *args, FILE *out)
         row_end = hi - v.first_number + 1u;
     if (row_lo > row_end)
         row_lo = row_end;
+    if (v.segments == 0 || v.poses == NULL) {
+        c3d_close(file);
+        return cli_error(path, "no rotations: the file has no ROTATION group with poses");
+    }
+    if (row_lo == row_end) {
+        int rc = cli_no_frame(path, frames, "rotation frame", v.first_number,
+                              c3d_rotation_frames(file));
+        c3d_close(file);
+        return rc;
+    }
     if (wide)
         write_wide(out, &v, (uint32_t)row_lo, (uint32_t)row_end);
     else

@@ -140,8 +140,7 @@ static int resolve_channel(const c3d_file *file, const char *path,
         number >= 1 && number <= total)
         found = (long)(number - 1u);
     if (found < 0 || (uint64_t)found >= total)
-        return cli_file_error(path, cli_param_offset(file, "ANALOG:LABELS"),
-                              "no channel '%s'", name);
+        return cli_no_label(file, path, "channel", name);
     *out = (size_t)found;
     return CLI_OK;
 }

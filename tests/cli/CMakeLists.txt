@@ -168,3 +168,8 @@ add_test(NAME cli_trust
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py warnings
           $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust)
 set_tests_properties(cli_trust PROPERTIES TIMEOUT 600)
+# empty selections and unknown names: errors with reasons, no offset
+add_test(NAME cli_trust_errors
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py errors
+          $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust-errors)
+set_tests_properties(cli_trust_errors PROPERTIES TIMEOUT 600)

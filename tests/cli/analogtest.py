@@ -400,9 +400,10 @@ def test_scale_channels(tool, work):
         if os.path.exists(bad):
             fail('refused %s edit wrote %s' % (what, bad))
     expect_file_error(tool, ['scale', path, os.path.join(work, 'x.c3d'), '--rescale',
-                             '--channel', 'NOPE', '--scale', '2'], path, contains="'NOPE'")
+                             '--channel', 'NOPE', '--scale', '2'], path, contains="'NOPE'",
+                      offset=False)
     expect_file_error(tool, ['scale', path, os.path.join(work, 'x.c3d'), '--rescale',
-                             '--channel', '4', '--scale', '2'], path)
+                             '--channel', '4', '--scale', '2'], path, offset=False)
     expect_file_error(tool, ['scale', path, os.path.join(work, 'x.c3d'), '--rescale',
                              '--channel', 'A', '--offset', '0.5'], path)
     if os.path.exists(os.path.join(work, 'x.c3d')):

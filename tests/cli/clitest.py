@@ -233,10 +233,9 @@ def test_golden(tool, mkexample, golden, work):
         got = first_line(expect_ok(tool, args))
         if got != header:
             fail('%s: header row %r, wanted %r' % (describe(args), got, header))
-    # A frame range outside the file leaves the header row alone.
-    out = expect_ok(tool, ['points', path, '--frames', '20:30'])
-    if out != (POINTS_WIDE_HEADER + '\n').encode():
-        fail('points --frames 20:30: wanted only the header row, got %r' % out)
+    # A frame range outside the file is an error with its reason.
+    expect_file_error(tool, ['points', path, '--frames', '20:30'], path, offset=False,
+                      contains='no frame in 20:30: the file holds frames 1 to 10')
 
     test_quoting(tool, path, work)
     test_non_utf8(tool, path, work)
@@ -369,16 +368,19 @@ def test_errors(tool, mkexample, work):
     parallel(one, runs)
 
     # Lookups that fail on a good file: status 1, one line.
-    expect_file_error(tool, ['get', good, 'POINT:NOPE'], good,
+    # (lookups: no offset, a name is no place in the file)
+    expect_file_error(tool, ['get', good, 'POINT:NOPE'], good, offset=False,
                       contains='POINT:NOPE')
-    expect_file_error(tool, ['get', good, 'NOGROUP:RATE'], good)
+    expect_file_error(tool, ['get', good, 'NOGROUP:RATE'], good, offset=False)
     expect_file_error(tool, ['points', good, '--points', 'LASI,XYZ'], good,
-                      contains='XYZ')
-    expect_file_error(tool, ['points', good, '--points', '4'], good)
-    expect_file_error(tool, ['points', good, '--points', '0'], good)
+                      contains="no point 'XYZ'", offset=False)
+    expect_file_error(tool, ['points', good, '--points', 'LASIS'], good,
+                      contains="no point 'LASIS'; did you mean LASI?", offset=False)
+    expect_file_error(tool, ['points', good, '--points', '4'], good, offset=False)
+    expect_file_error(tool, ['points', good, '--points', '0'], good, offset=False)
     expect_file_error(tool, ['analog', good, '--channels', 'FZ2'], good,
-                      contains='FZ2')
-    expect_file_error(tool, ['analog', good, '--channels', '3'], good)
+                      contains="no channel 'FZ2'; did you mean FZ1?", offset=False)
+    expect_file_error(tool, ['analog', good, '--channels', '3'], good, offset=False)
 
     # A write error on stdout is reported, not ignored.
     if os.path.exists('/dev/full'):
@@ -530,7 +532,7 @@ def check_point_rows(tool, path):
     """`points` prints one row per frame the file holds, whatever its first
     frame number (sample_30/emgwl.c3d starts at frame 0)."""
     rc, out, _ = run(tool, ['info', '--json', path])
-    if rc != 0:
+    if rc != 0 or json.loads(out)['points'] == 0:  # no point: an error, checked above
         return
     frames = json.loads(out)['frames']
     rc, out, _ = run(tool, ['points', path])

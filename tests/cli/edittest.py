@@ -64,7 +64,16 @@ CONTENT_KEYS = ('analog_format', 'frames', 'first_frame', 'last_frame',
                 'point_units')
 
 
+EMPTY_TABLE = ('no analog channel to write: the file has none',
+               'no point to write: the file has none')
+
+
 def text(tool, args):
+    """stdout of a reading command; '' for a table the file has nothing for
+    (an error with its reason since issue 14: no channels, no points)."""
+    rc, out, err = clitest.run(tool, args)
+    if rc == 1 and err.count('\n') == 1 and any(e in err for e in EMPTY_TABLE):
+        return ''
     return expect_ok(tool, args).decode('utf-8', 'replace')
 
 
@@ -633,6 +642,8 @@ def check_cut(tool, src, dst, lo, hi, what):
                 fail('%s: points %s row %r, wanted %r' % (what, layout, y, x))
                 break
     # Analog: the samples of those frames, numbered from 0.
+    if int(info_of(tool, src)['analog_channels']) == 0:
+        return
     spf = int(info_of(tool, src)['samples_per_frame'])
     first = int(info_of(tool, src)['first_frame'])
     a = rows_of(text(tool, ['analog', src, '--raw']))
@@ -722,6 +733,8 @@ def check_rename(tool, src, dst, point_map, channel_map, what):
     for args in (['analog'], ['analog', '--raw']):
         a = rows_of(text(tool, [args[0], src] + args[1:]))
         b = rows_of(text(tool, [args[0], dst] + args[1:]))
+        if not a and not b:  # no channels in either: an error in both
+            continue
         if not a or not b:
             fail('%s: no %s output' % (what, ' '.join(args)))
             return
@@ -748,9 +761,10 @@ def test_rename(tool, mkexample, work):
         check_rename(tool, src, dst, {'LASI': 'RASI', 'RASI': 'LASI'}, {}, 'rename swap')
         # Refused: unknown label, a label another point has, empty NEW.
         out = os.path.join(work, 'refused.c3d')
-        expect_refused(tool, ['rename', src, out, 'NOPE=X'], src, out, contains='NOPE')
+        expect_refused(tool, ['rename', src, out, 'NOPE=X'], src, out, contains='NOPE',
+                       offset=False)
         expect_refused(tool, ['rename', src, out, 'LASI=A', 'NOPE=X'], src, out,
-                       contains='NOPE')
+                       contains='NOPE', offset=False)
         expect_refused(tool, ['rename', src, out, 'LASI=rasi'], src, out, contains='rasi')
         expect_refused(tool, ['rename', src, out, 'FZ1=emg1'], src, out, contains='emg1')
         for args in (['rename', src, out], ['rename', src, out, 'LASI'],
@@ -841,9 +855,9 @@ def test_events(tool, mkexample, work):
         # Refused and usage errors: nothing written.
         out = os.path.join(work, 'refused.c3d')
         expect_refused(tool, ['events', src, '--remove', 'Nope', '-o', out], src, out,
-                       contains='Nope')
+                       contains="no event 'Nope'", offset=False)
         expect_refused(tool, ['events', src, '--add', 'X@1', '--remove', 'Nope', '-o', out],
-                       src, out)
+                       src, out, offset=False)
         expect_refused(tool, ['events', src, '--add', 'L' * 300 + '@1', '-o', out], src, out)
         for args in (['events', src, '--add', 'X@1'], ['events', src, '-o', out],
                      ['events', src, '--add', 'X', '-o', out],

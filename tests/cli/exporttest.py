@@ -556,8 +556,8 @@ def test_errors(tool, examples, plates_path, work):
     expect_error(tool, ['export', path, os.path.join(work, 'x.mat'), '--mat-version', '6'],
                  2)
     expect_error(tool, ['export', path, os.path.join(work, 'x.trc'), '--points', 'NOPE'], 1,
-                 "no point 'NOPE'")
-    expect_error(tool, ['export', path, os.path.join(work, 'x.csv'), '--channels', '9'], 1)
+                 "no point 'NOPE'", offset=False)
+    expect_error(tool, ['export', path, os.path.join(work, 'x.csv'), '--channels', '9'], 1, offset=False)
     expect_error(tool, ['export', os.path.join(work, 'missing.c3d'),
                         os.path.join(work, 'x.trc')], 1, contains=NO_SUCH_FILE, offset=False)
     # unwritable output: no file and no temporary file left, the target untouched

@@ -410,10 +410,9 @@ def test_synth(tool, work):
     struct.pack_into('<h', data, i + 4 + 2 + 2, 0)   # name, next, type+dims -> value
     with open(none, 'wb') as fh:
         fh.write(data)
-    if expect_ok(tool, ['forces', none]) != 'sample,time\n':
-        fail('forces on a file without plates: wanted the header row only')
-    if expect_ok(tool, ['forces', none, '--layout', 'long']) != LONG_HEADER + '\n':
-        fail('forces --layout long without plates: wanted the header row only')
+    for extra in ([], ['--layout', 'long']):  # an empty selection: an error with its reason
+        expect_error(tool, ['forces', none] + extra, 1, offset=False,
+                     contains='no force plates (FORCE_PLATFORM:USED is 0)')
 
     test_info(tool, path, bad, plates)
     test_damaged(tool, path, work)
@@ -505,7 +504,9 @@ def check_outcome(what, path, rc, err):
     if rc == 0 and err == '':
         return True
     lines = err.split('\n')
-    if (rc == 1 and len(lines) == 2 and lines[1] == '' and FILE_ERROR.match(lines[0]) and
+    if (rc == 1 and len(lines) == 2 and lines[1] == '' and
+            (FILE_ERROR.match(lines[0]) or lines[0].endswith(': no force plates '
+                                                              '(FORCE_PLATFORM:USED is 0)')) and
             lines[0].startswith('c3dtool: %s: ' % path)):
         return True
     fail('%s: status %d, stderr %r' % (what, rc, err[:500]))

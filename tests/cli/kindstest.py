@@ -48,12 +48,6 @@ def strip_header(csv_bytes, prefix):
     return (','.join(out) + '\n').encode() + rest
 
 
-def frame_time_only(csv_bytes):
-    """The first two columns of a wide CSV: what a selection of no point gives."""
-    lines = csv_bytes.decode().split('\n')
-    return ('\n'.join(','.join(l.split(',')[:2]) for l in lines if l) + '\n').encode()
-
-
 def info_text(tool, path):
     out = expect_ok(tool, ['info', path]).decode()
     return dict(l.split(': ', 1) for l in out.split('\n') if ': ' in l and
@@ -87,15 +81,20 @@ def test_synth(tool, mkexample, work):
             'force': pts('--points', '3')}
     for kind in KINDS:
         args = ['points', k, '--kind', kind]
+        if kind not in want:  # a selection of no point: an error with its reason
+            expect_file_error(tool, args, k, offset=False,
+                              contains='no point selected: none is of kind %s' % kind)
+            continue
         got = expect_ok(tool, args)
-        check_same(args, got, want.get(kind, frame_time_only(pts())))
+        check_same(args, got, want[kind])
     check_same(['--kind', 'ANGLE'], pts('--kind', 'ANGLE'), want['angle'])
     check_same(['--subject', 'bob'], pts('--subject', 'bob'), pts('--points', '1,2'))
     check_same(['--subject', ''], pts('--subject', ''), pts('--points', '3'))
     check_same(['--subject', 'Bob', '--kind', 'angle'], pts('--subject', 'Bob', '--kind', 'angle'),
                want['angle'])
-    check_same(['--subject', 'Bob', '--kind', 'force'], pts('--subject', 'Bob', '--kind', 'force'),
-               frame_time_only(pts()))
+    expect_file_error(tool, ['points', k, '--subject', 'Bob', '--kind', 'force'], k,
+                      offset=False,
+                      contains='no point selected: none is of kind force and of subject Bob')
     # --points keeps its order, the filters keep what matches
     check_same(['--points', '3,1,2', '--kind', 'marker'],
                pts('--points', '3,1,2', '--kind', 'marker'), pts('--points', '1'))
@@ -115,7 +114,8 @@ def test_synth(tool, mkexample, work):
     # errors
     expect_usage_error(tool, ['points', k, '--kind', 'bogus'])
     expect_usage_error(tool, ['points', k, '--kind'])
-    expect_file_error(tool, ['points', k, '--subject', 'Eve'], k, contains="no subject 'Eve'")
+    expect_file_error(tool, ['points', k, '--subject', 'Eve'], k, contains="no subject 'Eve'",
+                      offset=False)
 
     # info: counts by the same rule, subjects
     fields, text = info_text(tool, k)
@@ -174,10 +174,12 @@ def check_sample(tool, path, prefix, pinned):
     for kind in KINDS:
         idx = [str(i + 1) for i, kd in enumerate(kind_of) if kd == kind]
         args = ['points', path, '--kind', kind] + frames
+        if not idx:  # a selection of no point: an error with its reason
+            expect_file_error(tool, args, path, offset=False,
+                              contains='no point selected: none is of kind %s' % kind)
+            continue
         got = expect_ok(tool, args)
-        whole = expect_ok(tool, ['points', path] + frames)
-        want = expect_ok(tool, ['points', path, '--points', ','.join(idx)] + frames) if idx \
-            else frame_time_only(whole)
+        want = expect_ok(tool, ['points', path, '--points', ','.join(idx)] + frames)
         check_same(args, got, want)
     fields, _ = info_text(tool, path)
     want = ', '.join('%s %d' % (kd, n) for kd, n in zip(KINDS, pinned))

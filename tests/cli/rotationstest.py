@@ -210,7 +210,8 @@ def main():
                       'wide: frame %d segment %d values %r' % (fr, s, cells))
 
     rc, out, err = run(tool, 'rotations', plain, '--layout', 'long')
-    check(rc == 0 and out == LONG_HEADER + '\n', 'no rotations: %d %r' % (rc, out))
+    check(rc == 1 and out == '' and err == 'c3dtool: %s: no rotations: the file has no '
+          'ROTATION group with poses\n' % plain, 'no rotations: %d %r %r' % (rc, out, err))
 
     rc, out, err = run(tool, 'info', path)
     lines = out.splitlines()

@@ -3,6 +3,7 @@
 is ever silent.
 
     trusttest.py warnings C3DTOOL MKEXAMPLE WORK
+    trusttest.py errors C3DTOOL MKEXAMPLE WORK
 
 On files made here from the example (mkexample): a copy cut after 3 of its
 10 frames and a float copy with a NaN and an infinity patched into point
@@ -12,6 +13,11 @@ reads a file: the one warning line per file (its exact text), --no-warnings
 one error line, nothing on stdout, OUT left as it was); a clean file gives
 nothing on stderr with or without --strict; the NaN points read invalid in
 every output.
+
+errors: empty selections and names that are not there, on a synth trial
+cut to frames 705-1044 with an event, the example and copies of it: each
+an error with its reason (status 1, one line without offset, nothing on
+stdout, OUT not written), unknown names with the closest valid ones.
 """
 import csv
 import io
@@ -61,8 +67,7 @@ def reading_commands(path, work):
     return [
         (['info', path], None), (['info', path, '--json'], None), (['params', path], None),
         (['get', path, 'POINT:RATE'], None), (['points', path], None),
-        (['analog', path], None), (['events', path], None), (['forces', path], None),
-        (['rotations', path], None), (['audit', path], None),
+        (['analog', path], None), (['events', path], None), (['audit', path], None),
         (['bench', path, '--repeat', '1'], None),
         (['export', path, out('x.trc')], out('x.trc')),
         (['export', path, out('x.csv'), '--analog'], out('x.csv')),
@@ -190,12 +195,110 @@ def check_nonfinite(tool, mkexample, work):
             fail('convert without options: the NaN file does not come back byte for byte')
 
 
+def expect_plain_error(tool, args, want, target=None):
+    """Status 1, nothing on stdout, exactly the line 'c3dtool: FILE: want'
+    (no offset), and target (when given) not written."""
+    if target is not None and os.path.exists(target):
+        os.unlink(target)
+    rc, out, err = run(tool, args)
+    lines = err.split('\n')
+    path = args[1]
+    if not (rc == 1 and out == b'' and len(lines) == 2 and lines[1] == '' and
+            lines[0] == 'c3dtool: %s: %s' % (path, want) and not FILE_ERROR.match(lines[0])):
+        fail('%s: status %d, stdout %r, stderr %r; wanted %r' % (
+            describe(args), rc, out[:100], err, 'c3dtool: %s: %s' % (path, want)))
+    if target is not None and os.path.exists(target):
+        fail('%s: failed but wrote %s' % (describe(args), target))
+        os.unlink(target)
+
+
+def late_trial(tool, work):
+    """A synth trial (3 markers, 2 channels) cut to frames 705-1044, with an
+    EVENT group event LHS at 7.18 s (capture time: frame 719)."""
+    full = os.path.join(work, 'synth.c3d')
+    cut = os.path.join(work, 'late-noevent.c3d')
+    late = os.path.join(work, 'late.c3d')
+    for args in (['synth', full, '--frames', '1044', '--points', '3', '--analog', '2'],
+                 ['cut', full, cut, '--frames', '705:1044'],
+                 ['events', cut, '--add', 'LHS@7.18:Left', '-o', late]):
+        rc, _, err = run(tool, args)
+        if rc != 0:
+            fail('%s: status %d, %r' % (describe(args), rc, err))
+    return late
+
+
+def check_errors(tool, mkexample, work):
+    late = late_trial(tool, work)
+    out = os.path.join(work, 'never.out')
+    held = 'the file holds frames 705 to 1044'
+    expect_plain_error(tool, ['points', late, '--frames', '1:3'], 'no frame in 1:3: ' + held)
+    expect_plain_error(tool, ['points', late, '--frames', '2000:'],
+                       'no frame in 2000:: ' + held)
+    expect_plain_error(tool, ['export', late, out + '.trc', '--frames', '1:3'],
+                       'no frame in 1:3: ' + held, out + '.trc')
+    expect_plain_error(tool, ['export', late, out + '.json', '--frames', '1:3'],
+                       'no frame in 1:3: ' + held, out + '.json')
+    expect_plain_error(tool, ['export', late, out + '.mot', '--analog', '--frames', '9'],
+                       'no frame in 9: ' + held, out + '.mot')
+    expect_plain_error(tool, ['points', late, '--points', 'NOPE'], "no point 'NOPE'")
+    expect_plain_error(tool, ['points', late, '--points', 'M01'],
+                       "no point 'M01'; did you mean M001?")
+    expect_plain_error(tool, ['points', late, '--points', 'M00'],
+                       "no point 'M00'; did you mean M001, M002 or M003?")
+    expect_plain_error(tool, ['points', late, '--kind', 'angle'],
+                       'no point selected: none is of kind angle')
+    expect_plain_error(tool, ['forces', late], 'no force plates (FORCE_PLATFORM:USED is 0)')
+    expect_plain_error(tool, ['export', late, out + '.csv', '--forces'],
+                       'no force plates (FORCE_PLATFORM:USED is 0)', out + '.csv')
+    expect_plain_error(tool, ['rotations', late],
+                       'no rotations: the file has no ROTATION group with poses')
+    expect_plain_error(tool, ['get', late, 'POINT:RATES'],
+                       'no parameter POINT:RATES; did you mean POINT:RATE?')
+    expect_plain_error(tool, ['get', late, 'NOGROUP:X'], 'no parameter NOGROUP:X')
+    expect_plain_error(tool, ['events', late, '--remove', 'LHX', '-o', out],
+                       "no event 'LHX'; did you mean LHS?", out)
+    expect_plain_error(tool, ['rename', late, out, 'M0001=X'],
+                       "no point or channel 'M0001'; did you mean M001?", out)
+    expect_plain_error(tool, ['analog', late, '--channels', 'FX'],
+                       "no channel 'FX'; did you mean FX1?")
+    expect_plain_error(tool, ['scale', late, out, '--rescale', '--channel', 'FY', '--scale',
+                              '2'], "no channel 'FY'; did you mean FY1?", out)
+    # no channels; a TRC of a file whose points are all model outputs
+    bare = os.path.join(work, 'bare.c3d')
+    run(tool, ['synth', bare, '--frames', '5', '--points', '2', '--analog', '0'])
+    expect_plain_error(tool, ['analog', bare],
+                       'no analog channel to write: the file has none (ANALOG:USED is 0)')
+    expect_plain_error(tool, ['export', bare, out + '.mot', '--analog'],
+                       'no analog channel to write: the file has none (ANALOG:USED is 0)',
+                       out + '.mot')
+    angles = os.path.join(work, 'angles.c3d')
+    rc, _, err = run(tool, ['set', bare, 'POINT:ANGLES=M001,M002', '-o', angles])
+    if rc != 0:
+        fail('set POINT:ANGLES: %d %r' % (rc, err))
+    expect_plain_error(tool, ['export', angles, out + '.trc'],
+                       'no marker to write: the file\'s 2 points are model outputs '
+                       '(POINT:ANGLES, FORCES, ...; --all-points or --points takes them)',
+                       out + '.trc')
+    rc, _, err = run(tool, ['export', angles, out + '.trc', '--all-points'])
+    if rc != 0 or err:
+        fail('export --all-points of the angles file: %d %r' % (rc, err))
+    # a partial range is no error: the frames the file holds
+    rc, data, err = run(tool, ['points', late, '--frames', '1000:2000'])
+    if rc != 0 or err or len(data.decode().splitlines()) != 1 + 45:
+        fail('points --frames 1000:2000: status %d, %d lines, %r' % (
+            rc, len(data.decode().splitlines()), err))
+
+
 def main(argv):
-    if len(argv) != 5 or argv[1] != 'warnings':
+    if len(argv) != 5 or argv[1] not in ('warnings', 'errors'):
         print(__doc__)
         return 2
     tool, mkexample, work = argv[2:5]
     os.makedirs(work, exist_ok=True)
+    if argv[1] == 'errors':
+        check_errors(tool, mkexample, work)
+        print('%d failure(s)' % len(failures) if failures else 'ok')
+        return 1 if failures else 0
     clean = os.path.join(work, 'clean.c3d')
     data = make_example(mkexample, clean)
     info = info_json(tool, clean)
