@@ -418,6 +418,29 @@ size_t c3d_event_count(const c3d_file *file);
 c3d_status c3d_event_at(const c3d_file *file, size_t index, c3d_event *out);
 
 /* ------------------------------------------------------------------------ */
+/* One time base for frames, samples and events                             */
+/* ------------------------------------------------------------------------ */
+
+typedef enum c3d_time_base {
+    /* capture time: the frame numbered n is at (n - 1) / POINT:RATE, the base
+     * of EVENT:TIMES, so an event's time finds its frame in any output */
+    C3D_TIME_CAPTURE = 0,
+    /* trial time: seconds from the file's first frame */
+    C3D_TIME_TRIAL = 1
+} c3d_time_base;
+
+/* The time of the file's first frame (frame index 0, analog sample 0) in
+ * that base: (first_frame - 1) / POINT:RATE in capture time, 0 in trial
+ * time; NaN when POINT:RATE is not positive (or file is NULL).  Frame
+ * index i is at origin + i / point_rate, analog sample s (counted from 0
+ * over the file) at origin + s / analog_rate. */
+double c3d_time_origin(const c3d_file *file, c3d_time_base base);
+/* An event's time in that base: EVENT group times are capture times,
+ * header event times count from the first frame; NaN for NULL
+ * arguments or a point rate that is not positive. */
+double c3d_event_time(const c3d_file *file, const c3d_event *event, c3d_time_base base);
+
+/* ------------------------------------------------------------------------ */
 /* Diagnostics: everything the reader tolerated                             */
 /* ------------------------------------------------------------------------ */
 

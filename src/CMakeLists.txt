@@ -4,7 +4,7 @@ set(C3D_SOURCES
   model.c data.c events.c diag.c file.c
   params_edit.c edit.c create.c write.c save.c
   analog.c audit.c forces.c rotation.c kinds.c
-  decode.c threads.c stream.c)
+  decode.c threads.c stream.c timebase.c)
 
 # The decoder's loops are written to be vectorised: GCC's -O2 cost model
 # (very-cheap) leaves most of them scalar, and -ftrapping-math keeps the

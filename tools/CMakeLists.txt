@@ -5,7 +5,7 @@ add_executable(c3dtool
   cmd_forces.c
   cmd_convert.c cmd_set.c cmd_cut.c cmd_rename.c
   cmd_scale.c cmd_audit.c cmd_diff.c
-  cmd_synth.c cmd_bench.c cli_jobs.c progress.c cmd_plot.c svg.c
+  cmd_synth.c cmd_bench.c cli_jobs.c progress.c cmd_plot.c plot_png.c svg.c
   cmd_export.c export_text.c export_trc.c export_mot.c export_csv.c
   export_json.c export_mat.c cmd_rotations.c cli_output.c)
 find_package(Threads REQUIRED)
@@ -25,6 +25,21 @@ if(MATIO_FOUND)
 else()
   message(STATUS "libmatio not found: c3dtool export cannot write .mat files")
   set(C3D_HAVE_MATIO OFF CACHE INTERNAL "c3dtool writes .mat files")
+endif()
+# plot -o OUT.png (plot_png.c) renders the SVG through librsvg and cairo
+# when pkg-config finds them; without them plot refuses .png with a clear
+# message (SVG output is unchanged).
+option(C3D_WITH_RSVG "plot -o OUT.png through librsvg when it is found" ON)
+if(PKG_CONFIG_FOUND AND C3D_WITH_RSVG)
+  pkg_check_modules(RSVG IMPORTED_TARGET librsvg-2.0 cairo)
+endif()
+if(RSVG_FOUND)
+  target_compile_definitions(c3dtool PRIVATE HAVE_RSVG=1)
+  target_link_libraries(c3dtool PRIVATE PkgConfig::RSVG)
+  set(C3D_HAVE_RSVG ON CACHE INTERNAL "c3dtool plot writes PNG")
+else()
+  message(STATUS "librsvg/cairo not found: c3dtool plot cannot write .png files")
+  set(C3D_HAVE_RSVG OFF CACHE INTERNAL "c3dtool plot writes PNG")
 endif()
 set_target_properties(c3dtool PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -28,7 +28,8 @@ static void print_main_help(FILE *out)
     for (i = 0; i < NCOMMANDS; i++)
         fprintf(out, "  %-9s %s\n", commands[i]->name, commands[i]->summary);
     fputs("\n"
-          "Tables are CSV with a header row; numbers are printed with %.9g.\n"
+          "Tables are CSV with a header row; a number is printed in the\n"
+          "shortest form that reads back to the same float (0.03).\n"
           "convert, set, cut, rename, scale and events --add/--remove write\n"
           "a C3D file through the library's atomic save (a temporary file\n"
           "renamed over the target) and print nothing on success, except the\n"

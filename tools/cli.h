@@ -48,10 +48,12 @@ typedef struct cli_command {
 /* The options every command that reads a file takes, whatever its own
  * (parsed by cli_parse, listed by cli_reading_help):
  *   --strict       a file the library repaired is an error
- *   --no-warnings  no warning lines */
+ *   --no-warnings  no warning lines
+ *   --time capture|trial  the time base of every output */
 typedef struct cli_reading {
     int strict;
     int no_warnings;
+    c3d_time_base time_base;  /* C3D_TIME_CAPTURE unless --time trial */
 } cli_reading;
 
 /* The help paragraph of those options, printed after a reading command's
@@ -75,7 +77,7 @@ struct cli_parsed {
     const char *values[CLI_MAX_OPTIONS];
     cli_occurrence *occurrences;
     size_t noccurrences;
-    cli_reading reading;  /* --strict, --no-warnings */
+    cli_reading reading;  /* --strict, --no-warnings, --time */
 };
 
 /* Value of the option named `name` (NULL if absent). */
@@ -148,6 +150,14 @@ int cli_warning(const cli_reading *reading, const char *path, uint64_t offset,
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
+/* --time: the base of every time printed (reading NULL: capture time), the
+ * time of the file's first frame and first analog sample in it
+ * (c3d_time_origin), and origin + row / rate (NaN when the rate is not
+ * positive): the time of frame index row, or of analog sample row. */
+c3d_time_base cli_time_base(const cli_reading *reading);
+double cli_time_origin(const cli_reading *reading, const c3d_file *file);
+double cli_row_time(double origin, uint64_t row, double rate);
+
 /* Whether --strict was given (reading may be NULL: no). */
 int cli_strict(const cli_reading *reading);
 
@@ -177,6 +187,10 @@ int cli_parse_frames(const char *s, uint64_t *lo, uint64_t *hi);
  * trailing blanks allowed.  Returns 0 and sets *out (and *integer: 1 when
  * written without fraction or exponent) on success, -1 otherwise. */
 int cli_parse_number(const char *s, size_t len, double *out, int *integer);
+
+/* --storage: "int" or "integer" (the word info prints) and "float"; a
+ * usage error (CLI_USAGE) otherwise. */
+int cli_parse_storage(const char *value, c3d_storage *out);
 
 /* ASCII case-insensitive comparison: 1 when equal, else 0. */
 int cli_strcaseeq(const char *a, const char *b);
@@ -248,6 +262,18 @@ int cli_output_open(cli_output *o, const char *path);
 int cli_output_commit(cli_output *o);
 void cli_output_abort(cli_output *o);
 
+/* ---- Numbers ------------------------------------------------------------- */
+
+/* Every number c3dtool prints (CSV, TRC, MOT, JSON, info, params): the
+ * shortest decimal that reads back (strtof) to the same float as v
+ * ((float)v: the data are float32; 0.03, not 0.0299999993), in %g form
+ * with the integer digits written out below 1e9 (1000, not 1e+03).  NaN
+ * and infinities as %.9g gives them, doubles beyond the float range with
+ * %.17g.  buf holds CLI_NUMBER_MAX bytes; returns buf. */
+#define CLI_NUMBER_MAX 40
+const char *cli_number_text(double v, char *buf, size_t cap);
+void cli_put_number(FILE *out, double v);
+
 /* ---- CSV (RFC 4180, '\n' line ends) ---------------------------------- */
 
 /* Writes s (followed by suffix, may be NULL), quoting only when the field
@@ -255,7 +281,7 @@ void cli_output_abort(cli_output *o);
 void csv_field(FILE *out, const char *s, const char *suffix);
 /* ",<label>_X,<label>_Y,<label>_Z": a point's header cells. */
 void csv_xyz_fields(FILE *out, const char *label);
-/* %.9g; an empty field for NaN. */
+/* cli_put_number; an empty field for NaN. */
 void csv_number(FILE *out, double v);
 
 /* ---- JSON -------------------------------------------------------------- */
@@ -268,7 +294,7 @@ size_t cli_utf8_decode(const unsigned char *s, uint32_t *cp);
  * not part of a valid UTF-8 sequence is taken as Latin-1 and written as
  * \u00XX; control characters are escaped. */
 void json_string(FILE *out, const char *s);
-/* %.9g, or null for NaN and infinities (JSON has no such numbers). */
+/* cli_put_number, or null for NaN and infinities (JSON has no such numbers). */
 void json_number(FILE *out, double v);
 
 /* ---- Text -------------------------------------------------------------- */
@@ -278,7 +304,7 @@ void json_number(FILE *out, double v);
 void text_one_line(FILE *out, const char *s);
 /* s in double quotes with \" \\ and \xNN for control bytes. */
 void text_quoted(FILE *out, const char *s);
-/* %.9g */
+/* cli_put_number */
 void text_number(FILE *out, double v);
 
 /* ---- Names of enumerations (presentation) ------------------------------ */
@@ -354,7 +380,7 @@ int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
                     int quiet);
 /* What a command over FILE... tells each file's call (its ctx). */
 typedef struct cli_batch {
-    const cli_reading *reading; /* the command's --strict, --no-warnings */
+    const cli_reading *reading; /* the command's --strict, --no-warnings, --time */
     int json;        /* --json given */
     int several;     /* more than one FILE: each output says which file */
     c3d_pool *pool;  /* several files, full opens: the arrays of a file done

@@ -19,16 +19,20 @@ const char cli_reading_help[] =
     "                      status 1, nothing written, OUT left as it was.\n"
     "  --no-warnings       no warning line on stderr for such a file (by\n"
     "                      default one line per file: c3dtool: FILE: warning:\n"
-    "                      N repairs: ... (c3dtool info FILE lists them)).\n";
+    "                      N repairs: ... (c3dtool info FILE lists them)).\n"
+    "  --time capture|trial  the time base of every output, events included:\n"
+    "                      capture (default): frame n at (n - 1) /\n"
+    "                      point_rate, the base of EVENT:TIMES, so an event\n"
+    "                      time finds its row; trial: seconds from the\n"
+    "                      file's first frame.\n";
 
-/* --strict, --no-warnings: the options of every reading command.
+/* --strict, --no-warnings, --time: the options of every reading command.
  * Returns 1 when arg[0..name_len) is one of them (handled, *i moved past a
  * separate value), 0 when not, or CLI_USAGE + 2 after a usage error. */
 static int reading_option(const cli_command *command, int argc, char **argv, int *i,
                           size_t name_len, const char *eq, cli_reading *r)
 {
-    const char *arg = argv[*i];
-    (void)argc;
+    const char *arg = argv[*i], *value;
     if (command->no_input)
         return 0;
     if ((name_len == 8 && strncmp(arg, "--strict", 8) == 0) ||
@@ -43,7 +47,25 @@ static int reading_option(const cli_command *command, int argc, char **argv, int
             r->no_warnings = 1;
         return 1;
     }
-    return 0;
+    if (!(name_len == 6 && strncmp(arg, "--time", 6) == 0))
+        return 0;
+    if (eq) {
+        value = eq + 1;
+    } else if (*i + 1 < argc) {
+        value = argv[++*i];
+    } else {
+        cli_usage_error("option '--time' needs a value");
+        return CLI_USAGE + 2;
+    }
+    if (strcmp(value, "trial") == 0) {
+        r->time_base = C3D_TIME_TRIAL;
+    } else if (strcmp(value, "capture") == 0) {
+        r->time_base = C3D_TIME_CAPTURE;
+    } else {
+        cli_usage_error("--time must be capture or trial, not '%s'", value);
+        return CLI_USAGE + 2;
+    }
+    return 1;
 }
 
 const char *cli_value(const cli_parsed *args, const char *name)
@@ -271,6 +293,21 @@ int cli_open_info(const cli_reading *reading, const char *path, unsigned flags,
         return cli_file_error(path, 0, "%s", c3d_strerror(st));
     }
     return CLI_OK;
+}
+
+c3d_time_base cli_time_base(const cli_reading *reading)
+{
+    return reading != NULL ? reading->time_base : C3D_TIME_CAPTURE;
+}
+
+double cli_time_origin(const cli_reading *reading, const c3d_file *file)
+{
+    return c3d_time_origin(file, cli_time_base(reading));
+}
+
+double cli_row_time(double origin, uint64_t row, double rate)
+{
+    return rate > 0.0 && isfinite(rate) ? origin + (double)row / rate : NAN;
 }
 
 int cli_strict(const cli_reading *reading)
@@ -632,6 +669,18 @@ int cli_parse_number(const char *s, size_t len, double *out, int *integer)
         return -1;
     *out = v;
     return 0;
+}
+
+int cli_parse_storage(const char *value, c3d_storage *out)
+{
+    if (strcmp(value, "int") == 0 || strcmp(value, "integer") == 0)
+        *out = C3D_STORAGE_INT;
+    else if (strcmp(value, "float") == 0)
+        *out = C3D_STORAGE_FLOAT;
+    else
+        return cli_usage_error("--storage must be int (or integer, as info says) or float, "
+                               "not '%s'", value);
+    return CLI_OK;
 }
 
 int cli_strcaseeq(const char *a, const char *b)

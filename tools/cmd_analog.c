@@ -13,8 +13,9 @@ static const char analog_help[] =
     "((raw - ANALOG:OFFSET) * ANALOG:SCALE * ANALOG:GEN_SCALE) unless --raw.\n"
     "  wide (default): sample,time,<label>,...\n"
     "  long:           sample,channel,label,value\n"
-    "sample counts from 0, channel from 1; time = sample / analog_rate, in\n"
-    "seconds.\n"
+    "sample counts from 0, channel from 1; time = (first_frame - 1) /\n"
+    "point_rate + sample / analog_rate in seconds, the base of EVENT:TIMES\n"
+    "(--time trial: sample / analog_rate).\n"
     "\n"
     "  --raw                 the samples as stored, without scaling\n"
     "                        (c3d_analog_raw).\n"
@@ -40,7 +41,8 @@ static double sample_value(const analog_view *v, uint64_t sample, uint32_t ch)
 }
 
 static void write_wide(FILE *out, const c3d_file *file, const analog_view *v,
-                       const cli_selection *sel, uint64_t samples, double rate)
+                       const cli_selection *sel, uint64_t samples, double rate,
+                       double origin)
 {
     uint64_t s;
     size_t k;
@@ -52,7 +54,7 @@ static void write_wide(FILE *out, const c3d_file *file, const analog_view *v,
     fputc('\n', out);
     for (s = 0; s < samples; s++) {
         fprintf(out, "%" PRIu64 ",", s);
-        csv_number(out, rate > 0.0 && isfinite(rate) ? (double)s / rate : NAN);
+        csv_number(out, cli_row_time(origin, s, rate));
         for (k = 0; k < sel->count; k++) {
             fputc(',', out);
             csv_number(out, sample_value(v, s, sel->index[k]));
@@ -125,7 +127,8 @@ static int run_analog(const cli_parsed *args, FILE *out)
         return rc;
     }
     if (wide)
-        write_wide(out, file, &view, &sel, samples, info.analog_rate);
+        write_wide(out, file, &view, &sel, samples, info.analog_rate,
+                   cli_time_origin(&args->reading, file));
     else
         write_long(out, file, &view, &sel, samples);
     cli_selection_free(&sel);

@@ -536,7 +536,8 @@ static int parse_encoding(const char *v, c3d_save_options *so)
         so->processor = C3D_PROC_MIPS;
     if (so->processor && strcmp(dash + 1, "float") == 0)
         so->storage = C3D_STORAGE_FLOAT;
-    else if (so->processor && strcmp(dash + 1, "int") == 0)
+    else if (so->processor && (strcmp(dash + 1, "int") == 0 ||
+                               strcmp(dash + 1, "integer") == 0))
         so->storage = C3D_STORAGE_INT;
     if (!so->storage)
         return cli_usage_error("--write wants PROCESSOR-STORAGE (intel, dec or mips; "

@@ -16,7 +16,8 @@ static const char convert_help[] =
     "\n"
     "  --processor P  intel (little-endian, IEEE), dec (little-endian, VAX\n"
     "                 floats) or mips (big-endian, IEEE).\n"
-    "  --storage S    int (16-bit integers scaled by POINT:SCALE) or float.\n"
+    "  --storage S    int or integer (16-bit integers scaled by POINT:SCALE)\n"
+    "                 or float.\n"
     "  --scale S      POINT:SCALE magnitude to use (S > 0); without it an\n"
     "                 integer file keeps its scale while the data fit, else\n"
     "                 max|coordinate|/32000 is used.  In float storage the\n"
@@ -143,13 +144,8 @@ static int run_convert(const cli_parsed *args, FILE *out)
                 "--processor must be intel, dec or mips, not '%s'", processor);
     }
     if (storage != NULL) {
-        if (strcmp(storage, "int") == 0)
-            options.storage = C3D_STORAGE_INT;
-        else if (strcmp(storage, "float") == 0)
-            options.storage = C3D_STORAGE_FLOAT;
-        else
-            return cli_usage_error("--storage must be int or float, not '%s'",
-                                   storage);
+        if (cli_parse_storage(storage, &options.storage) != CLI_OK)
+            return CLI_USAGE;
     }
     if (scale != NULL &&
         (cli_parse_number(scale, strlen(scale), &options.point_scale,

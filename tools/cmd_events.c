@@ -14,7 +14,10 @@ static const char events_help[] =
     "Without --add or --remove, write the events as CSV on stdout:\n"
     "  source,label,context,time,frame,description\n"
     "source is 'header' (header block events) or 'event' (EVENT group);\n"
-    "time is in seconds as stored; frame is in the file's own numbering.\n"
+    "time is in seconds, capture time (EVENT:TIMES as stored; a header\n"
+    "event's time plus (first_frame - 1) / point_rate), the time base of\n"
+    "every output; --time trial: seconds from the first frame.  frame is in\n"
+    "the file's own numbering.\n"
     "With several files one table of them all, in the files' order, with a\n"
     "first column more:\n"
     "  file,source,label,context,time,frame,description\n"
@@ -207,7 +210,7 @@ static int events_file(const char *path, FILE *out, void *vctx)
         fputc(',', out);
         csv_field(out, e.context, NULL);
         fputc(',', out);
-        csv_number(out, e.time);
+        csv_number(out, c3d_event_time(file, &e, cli_time_base(b->reading)));
         fprintf(out, ",%" PRId64 ",", e.frame);
         csv_field(out, e.description, NULL);
         fputc('\n', out);

@@ -416,6 +416,8 @@ static int run_export(const cli_parsed *args, FILE *out)
     if (cli_open_info(&args->reading, req.in_path, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
     req.file = file;
+    req.time_base = cli_time_base(&args->reading);
+    req.time_origin = cli_time_origin(&args->reading, file);
     set_frames(&req, &info, lo, hi);
     /* OpenSim works in metres: the storage file's lengths default to m. */
     if (units == NULL && req.format == EXPORT_MOT && !req.analog)

@@ -17,9 +17,10 @@ static const char forces_help[] =
     "                  FP1_copx,FP1_copy,FP1_copz,FP1_tz,FP2_fx,...\n"
     "  long:           sample,plate,fx,fy,fz,mx,my,mz,copx,copy,copz,tz\n"
     "                  one row per sample and plate.\n"
-    "sample counts from 0 (time = sample / analog_rate); with --point-rate it\n"
-    "is the file's own frame number (time = (frame - first_frame) /\n"
-    "point_rate).  plate counts from 1.\n"
+    "sample counts from 0 (time = (first_frame - 1) / point_rate + sample /\n"
+    "analog_rate); with --point-rate it is the file's own frame number\n"
+    "(time = (frame - 1) / point_rate).  --time trial: seconds from the\n"
+    "first frame.  plate counts from 1.\n"
     "  fx,fy,fz        ground reaction force (exerted on the subject), N\n"
     "  mx,my,mz        its moment about the plate origin, lab axes\n"
     "  copx,copy,copz  centre of pressure on the plate surface\n"
@@ -81,6 +82,7 @@ typedef struct forces_run {
     uint64_t rows;          /* samples or frames */
     uint64_t number_base;   /* added to the row index in the first column */
     double rate;            /* rows per second */
+    double origin;          /* time of row 0 (--time) */
     int wide;
     c3d_force_sample *buf;  /* nplates x FORCES_CHUNK */
 } forces_run;
@@ -110,8 +112,7 @@ static void write_chunk(FILE *out, const forces_run *r, uint64_t first,
         uint64_t row = first + i;
         if (r->wide) {
             fprintf(out, "%" PRIu64 ",", r->number_base + row);
-            csv_number(out, r->rate > 0.0 && isfinite(r->rate)
-                                ? (double)row / r->rate : NAN);
+            csv_number(out, cli_row_time(r->origin, row, r->rate));
         }
         for (k = 0; k < r->nplates; k++) {
             double v[NCOLUMNS];
@@ -208,6 +209,7 @@ static int run_forces(const cli_parsed *args, FILE *out)
         r.rows = c3d_analog_samples(file);
         r.rate = info.analog_rate;
     }
+    r.origin = cli_time_origin(&args->reading, file);
     if (r.nplates == 0 || info.analog_channels == 0)
         r.rows = 0;
     /* The first chunk is computed before the header: a file whose plates

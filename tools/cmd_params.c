@@ -13,8 +13,8 @@ static const char params_help[] =
     "  GROUP group locked|unlocked \"DESCRIPTION\"\n"
     "  GROUP:PARAM TYPE (DIMS) locked|unlocked \"DESCRIPTION\" = V1, V2, ...\n"
     "TYPE is char, byte, int16 or float; strings are quoted and trimmed;\n"
-    "numbers use %.9g.  A parameter whose group id matches no group is\n"
-    "named #ID:PARAM.\n"
+    "numbers are the shortest text that reads back to the same float.  A\n"
+    "parameter whose group id matches no group is named #ID:PARAM.\n"
     "\n"
     "  --json   {\"groups\": [...], \"parameters\": [...]}, in file order;\n"
     "           a group has name, id, locked, description, offset; a\n"
@@ -35,8 +35,8 @@ static const char get_help[] =
     "Usage: c3dtool get FILE GROUP:PARAM\n"
     "\n"
     "Print the value(s) of one parameter, one per line: strings trimmed,\n"
-    "numbers with %.9g.  The name is matched case-insensitively.  An\n"
-    "unknown parameter is an error (status 1).\n";
+    "numbers in their shortest form.  The name is matched\n"
+    "case-insensitively.  An unknown parameter is an error (status 1).\n";
 
 static const cli_option params_options[] = {
     { "--json", 0 }, { "--jobs", 1 }, { "--quiet", 0 }

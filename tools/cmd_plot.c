@@ -1,6 +1,7 @@
 /* c3dtool plot: time series of analog channels, force-plate forces and
  * marker coordinates as one SVG file, one panel per quantity group. */
 #include "cli.h"
+#include "plot_png.h"
 #include "progress.h"
 #include "svg.h"
 
@@ -10,12 +11,17 @@
 #include <string.h>
 
 static const char plot_help[] =
-    "Usage: c3dtool plot FILE -o OUT.svg [--analog C1,C2,...]... [--forces]\n"
-    "                    [--points L1,L2,...]... [--frames A:B] [--quiet]\n"
+    "Usage: c3dtool plot FILE -o OUT.svg|OUT.png [--analog C1,C2,...]...\n"
+    "                    [--forces] [--points L1,L2,...]... [--frames A:B]\n"
+    "                    [--quiet]\n"
     "\n"
     "Draw time series of FILE as an SVG image in OUT (written beside it and\n"
-    "renamed over it; no other program is used).  Panels are stacked\n"
-    "vertically on one time axis in seconds (time 0 is the first frame):\n"
+    "renamed over it; no other program is used); an OUT ending in .png gets\n"
+    "the same image as PNG, rendered through librsvg and cairo (a c3dtool\n"
+    "built without them refuses .png).  Panels are stacked\n"
+    "vertically on one time axis in seconds (capture time, the base of\n"
+    "EVENT:TIMES: frame n at (n - 1) / point_rate; --time trial: 0 at the\n"
+    "first frame):\n"
     "  analog   one panel per unit (ANALOG:UNITS), the physical values of\n"
     "           the channels in that unit\n"
     "  forces   one panel per force plate: Fx, Fy, Fz in N, lab frame, at\n"
@@ -105,6 +111,7 @@ typedef struct plot {
     c3d_info info;
     uint64_t row_lo, row_end;  /* frames [row_lo, row_end), 0-based */
     double t0, t1;             /* the time axis                     */
+    double origin;             /* time of frame index 0 (--time)    */
     series *series;
     size_t nseries, series_cap;
     panel *panels;
@@ -322,7 +329,7 @@ static int add_analog(plot *p, const cli_selection *sel)
             if (s == NULL)
                 return CLI_FAIL;
             for (smp = s_lo; smp < s_end; smp++)
-                series_add(p, s, (double)smp / p->info.analog_rate,
+                series_add(p, s, p->origin + (double)smp / p->info.analog_rate,
                            phys[smp * nch + ch]);
             series_done(s);
         }
@@ -358,7 +365,8 @@ static int add_plate(plot *p, size_t plate, c3d_force_sample *buf)
         for (i = 0; i < n; i++)
             for (c = 0; c < 3; c++)
                 series_add(p, &p->series[first + (size_t)c],
-                           (double)(at + i) / p->info.analog_rate, buf[i].force[c]);
+                           p->origin + (double)(at + i) / p->info.analog_rate,
+                           buf[i].force[c]);
     }
     for (c = 0; c < 3; c++)
         series_done(&p->series[first + (size_t)c]);
@@ -423,7 +431,7 @@ static int add_points(plot *p, const cli_selection *sel)
         for (row = p->row_lo; row < p->row_end; row++)
             for (c = 0; c < 3; c++)
                 series_add(p, &p->series[first + (size_t)c],
-                           (double)row / p->info.point_rate,
+                           p->origin + (double)row / p->info.point_rate,
                            (double)xyz[(row * np + pt) * 3u + (unsigned)c]);
         for (c = 0; c < 3; c++)
             series_done(&p->series[first + (size_t)c]);
@@ -698,10 +706,10 @@ static void frame_rows(plot *p, uint64_t lo, uint64_t hi)
 /* Time axis: from the first selected frame to the last sample drawn. */
 static void time_axis(plot *p, int analog)
 {
-    double end = (double)(p->row_end - 1u) / p->info.point_rate;
-    p->t0 = (double)p->row_lo / p->info.point_rate;
+    double end = p->origin + (double)(p->row_end - 1u) / p->info.point_rate;
+    p->t0 = p->origin + (double)p->row_lo / p->info.point_rate;
     if (analog && rate_ok(p->info.analog_rate) && p->info.samples_per_frame > 0) {
-        double a = (double)(p->row_end * p->info.samples_per_frame - 1u) /
+        double a = p->origin + (double)(p->row_end * p->info.samples_per_frame - 1u) /
                    p->info.analog_rate;
         if (a > end)
             end = a;
@@ -769,9 +777,17 @@ static int build(plot *p, const plot_request *rq)
     return rc;
 }
 
+static void write_svg_of(FILE *out, const void *p)
+{
+    write_svg(out, p);
+}
+
+/* OUT.png: PNG (plot_png.c); any other name: SVG. */
 static int write_output(const plot *p, const char *out_path)
 {
     cli_output o;
+    if (plot_is_png(out_path))
+        return plot_png_write(p->path, out_path, write_svg_of, p);
     if (cli_output_open(&o, out_path) != CLI_OK)
         return CLI_FAIL;
     write_svg(o.fp, p);
@@ -818,11 +834,11 @@ static int run_plot(const cli_parsed *args, FILE *out)
         rc = cli_file_error(p.path, cli_param_offset(file, "POINT:RATE"),
                             "cannot plot: the frame rate is not positive");
     if (rc == CLI_OK) {
+        p.origin = cli_time_origin(&args->reading, file);
         frame_rows(&p, lo, hi);
         if (p.row_end <= p.row_lo)
-            rc = cli_file_error(p.path, 0, "no frame to plot (the file holds "
-                                "frames %" PRIu32 " to %" PRIu32 ")",
-                                p.info.first_frame, p.info.last_frame);
+            rc = cli_no_frame(p.path, cli_value(args, "--frames"), "frame",
+                              p.info.first_frame, p.info.frames);
     }
     if (rc == CLI_OK) {
         time_axis(&p, rq.channels.count > 0 || rq.forces);

@@ -18,8 +18,9 @@ static const char points_help[] =
     "                  one row per frame and point; point counts from 1;\n"
     "                  invalid points have empty x,y,z and residual -1;\n"
     "                  cameras is the camera mask (bit k = camera k+1).\n"
-    "frame is the file's own frame number; time = (frame - first_frame) /\n"
-    "point_rate, in seconds.\n"
+    "frame is the file's own frame number; time = (frame - 1) / point_rate\n"
+    "in seconds, the base of EVENT:TIMES (--time trial: (frame -\n"
+    "first_frame) / point_rate).\n"
     "\n"
     "  --frames A:B        frames A to B inclusive, in the file's numbering;\n"
     "                      A: and :B leave one end open, A alone is A:A.\n"
@@ -108,7 +109,8 @@ typedef struct point_view {
 
 static void write_wide(FILE *out, const c3d_file *file, const point_view *v,
                        const cli_selection *sel, uint32_t first_frame,
-                       double rate, uint64_t row_lo, uint64_t row_end, int strip)
+                       double rate, double origin, uint64_t row_lo, uint64_t row_end,
+                       int strip)
 {
     uint64_t row;
     size_t k;
@@ -120,8 +122,7 @@ static void write_wide(FILE *out, const c3d_file *file, const point_view *v,
     fputc('\n', out);
     for (row = row_lo; row < row_end; row++) {
         fprintf(out, "%" PRIu64 ",", (uint64_t)first_frame + row);
-        csv_number(out, rate > 0.0 && isfinite(rate) ? (double)row / rate
-                                                     : NAN);
+        csv_number(out, cli_row_time(origin, row, rate));
         for (k = 0; k < sel->count; k++) {
             const float *p = v->xyz + (row * v->npoints + sel->index[k]) * 3u;
             int c;
@@ -237,7 +238,7 @@ static int run_points(const cli_parsed *args, FILE *out)
     }
     if (wide)
         write_wide(out, file, &view, &sel, info.first_frame, info.point_rate,
-                   row_lo, row_end, strip);
+                   cli_time_origin(&args->reading, file), row_lo, row_end, strip);
     else
         write_long(out, file, &view, &sel, info.first_frame, row_lo,
                    row_end, strip);

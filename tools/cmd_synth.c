@@ -116,12 +116,9 @@ static int parse_opts(const cli_parsed *args, synth_opts *o)
             return cli_usage_error("--rate wants a positive number, not '%s'", v);
     }
     v = cli_value(args, "--storage");
-    if (v == NULL || strcmp(v, "float") == 0)
-        o->storage = C3D_STORAGE_FLOAT;
-    else if (strcmp(v, "int") == 0)
-        o->storage = C3D_STORAGE_INT;
-    else
-        return cli_usage_error("--storage must be int or float, not '%s'", v);
+    o->storage = C3D_STORAGE_FLOAT;
+    if (v != NULL && cli_parse_storage(v, &o->storage) != CLI_OK)
+        return CLI_USAGE;
     v = cli_value(args, "--processor");
     if (v == NULL || strcmp(v, "intel") == 0)
         o->processor = C3D_PROC_INTEL;

@@ -46,6 +46,8 @@ typedef struct export_request {
                                * order (index NULL: every plate)         */
     double threshold;         /* --threshold: N below which a plate is
                                * unloaded (0: the library's 10 N)        */
+    c3d_time_base time_base;  /* --time: of every time written          */
+    double time_origin;       /* the first frame's time in that base     */
 } export_request;
 
 /* out = req->axes * v (the --rotate mapping; lengths are not scaled). */

@@ -21,8 +21,7 @@ static void write_points(FILE *out, const export_request *req,
     fputc('\n', out);
     for (row = req->frame_lo; row < req->frame_end; row++) {
         fprintf(out, "%" PRIu64 ",", (uint64_t)info->first_frame + row);
-        csv_number(out, info->point_rate > 0.0 && isfinite(info->point_rate)
-                            ? (double)row / info->point_rate : NAN);
+        csv_number(out, cli_row_time(req->time_origin, row, info->point_rate));
         for (k = 0; k < req->points.count; k++) {
             const float *p = xyz + (row * info->points + req->points.index[k]) * 3u;
             double v[3];

@@ -118,7 +118,7 @@ static void write_parameters(FILE *out, const c3d_file *file)
     fputc(']', out);
 }
 
-static void write_events(FILE *out, const c3d_file *file)
+static void write_events(FILE *out, const c3d_file *file, c3d_time_base time_base)
 {
     size_t i, n = c3d_event_count(file);
     fputs(",\n\"events\":[", out);
@@ -133,7 +133,7 @@ static void write_events(FILE *out, const c3d_file *file)
         fputs(",\"context\":", out);
         json_string(out, e.context);
         fputs(",\"time\":", out);
-        json_number(out, e.time);
+        json_number(out, c3d_event_time(file, &e, time_base));
         fprintf(out, ",\"frame\":%" PRId64 ",\"description\":", e.frame);
         json_string(out, e.description);
         fputs(",\"subject\":", out);
@@ -157,7 +157,7 @@ int export_json(const export_request *req)
     write_selection(o.fp, req, &info);
     write_groups(o.fp, req->file);
     write_parameters(o.fp, req->file);
-    write_events(o.fp, req->file);
+    write_events(o.fp, req->file, req->time_base);
     fputs("}\n", o.fp);
     return cli_output_commit(&o);
 }

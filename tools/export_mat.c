@@ -315,7 +315,7 @@ static matvar_t *build_analog(const mat_view *v, int raw)
 /* ---- events -------------------------------------------------------------- */
 
 /* label and context (1 x n cells), time and frame (1 x n), all events. */
-static matvar_t *build_events(const c3d_file *file)
+static matvar_t *build_events(const c3d_file *file, c3d_time_base time_base)
 {
     size_t n = c3d_event_count(file), i, dims[2];
     matvar_t *s = mat_struct(), *labels, *contexts;
@@ -334,7 +334,7 @@ static matvar_t *build_events(const c3d_file *file)
             rc = -1;
             break;
         }
-        times[i] = e.time;
+        times[i] = c3d_event_time(file, &e, time_base);
         frames[i] = (double)e.frame;
         rc |= set_cell(labels, i, mat_string(e.label));
         rc |= set_cell(contexts, i, mat_string(e.context));
@@ -647,7 +647,7 @@ static matvar_t *build_c3d(const mat_view *v)
                     mat_cellstr(file, analog_unit_at, req->channels.index,
                                 req->channels.count));
     rc |= set_field(s, "analog_rate", 0, mat_scalar(v->info.analog_rate));
-    rc |= set_field(s, "events", 0, build_events(file));
+    rc |= set_field(s, "events", 0, build_events(file, req->time_base));
     rc |= set_field(s, "forces", 0, build_forces(v));
     rc |= set_field(s, "parameters", 0, build_parameters(file));
     if (rc != 0) {

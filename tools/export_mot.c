@@ -34,8 +34,10 @@ static void put_value(FILE *out, double v)
 {
     if (isnan(v))
         fputs("\tNaN", out);
-    else
-        fprintf(out, "\t%.9g", v);
+    else {
+        fputc('\t', out);
+        cli_put_number(out, v);
+    }
 }
 
 static void write_force_labels(FILE *out, size_t nplates)
@@ -71,7 +73,7 @@ static void write_force_chunk(FILE *out, const export_plates *p,
     size_t k;
     int c;
     for (i = 0; i < n; i++) {
-        fprintf(out, "%.9g", export_row_time(&p->rows, first + i));
+        cli_put_number(out, export_row_time(&p->rows, first + i));
         for (k = 0; k < p->nplates; k++) {
             const export_load *l = &loads[k];
             export_plate_load(p, k, (size_t)i, &loads[k]);
@@ -152,7 +154,7 @@ static int export_analog(const export_request *req, const c3d_info *info)
     }
     fputc('\n', o.fp);
     for (row = r.first; row < r.first + r.count; row++) {
-        fprintf(o.fp, "%.9g", export_row_time(&r, row));
+        cli_put_number(o.fp, export_row_time(&r, row));
         for (k = 0; k < req->channels.count; k++)
             put_value(o.fp, export_analog_value(&r, physical, info, row,
                                                 req->channels.index[k]));

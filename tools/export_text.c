@@ -69,6 +69,7 @@ void export_rows(const export_request *req, const c3d_info *info,
     uint64_t spf = info->samples_per_frame;
     uint64_t frames = req->frame_end - req->frame_lo;
     out->per_frame = req->per_frame;
+    out->origin = req->time_origin;
     if (req->per_frame) {
         out->first = req->frame_lo;
         out->count = frames;
@@ -86,7 +87,7 @@ void export_rows(const export_request *req, const c3d_info *info,
 
 double export_row_time(const export_row_range *r, uint64_t row)
 {
-    return r->rate > 0.0 && isfinite(r->rate) ? (double)row / r->rate : NAN;
+    return cli_row_time(r->origin, row, r->rate);
 }
 
 double export_analog_value(const export_row_range *r, const double *physical,

@@ -17,11 +17,12 @@ typedef struct export_row_range {
     uint64_t number_base;  /* added to a row index for its number:
                             * 0 for samples, first_frame for frames     */
     int per_frame;
+    double origin;         /* the time of row 0 (--time)               */
 } export_row_range;
 
 void export_rows(const export_request *req, const c3d_info *info,
                  export_row_range *out);
-/* Seconds from the file's first frame; NaN when the rate is not usable. */
+/* Seconds in the --time base; NaN when the rate is not usable. */
 double export_row_time(const export_row_range *r, uint64_t row);
 /* Physical value of channel at an absolute row (the frame's mean with
  * --rate point). */

@@ -26,11 +26,15 @@ static void write_header(FILE *out, const export_request *req,
           "OrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n", out);
     /* OrigDataStartFrame: the Frame# of the first row, so that OpenSim's
      * t = (frame - OrigDataStartFrame) / DataRate holds for a whole file. */
-    fprintf(out, "%.9g\t%.9g\t%" PRIu64 "\t%zu\t", info->point_rate,
-            info->point_rate, rows, req->points.count);
+    cli_put_number(out, info->point_rate);
+    fputc('\t', out);
+    cli_put_number(out, info->point_rate);
+    fprintf(out, "\t%" PRIu64 "\t%zu\t", rows, req->points.count);
     export_tsv_text(out, req->length_unit);
-    fprintf(out, "\t%.9g\t%" PRIu64 "\t%" PRIu32 "\n", info->point_rate,
-            (uint64_t)info->first_frame + req->frame_lo, info->frames);
+    fputc('\t', out);
+    cli_put_number(out, info->point_rate);
+    fprintf(out, "\t%" PRIu64 "\t%" PRIu32 "\n", (uint64_t)info->first_frame + req->frame_lo,
+            info->frames);
     fputs("Frame#\tTime\t", out);
     for (k = 0; k < req->points.count; k++) {
         export_tsv_text(out, c3d_point_label(req->file, req->points.index[k]));
@@ -49,8 +53,9 @@ static void write_rows(FILE *out, const export_request *req,
     uint64_t row;
     size_t k;
     for (row = req->frame_lo; row < req->frame_end; row++) {
-        fprintf(out, "%" PRIu64 "\t%.9g\t", (uint64_t)info->first_frame + row,
-                (double)row / info->point_rate);
+        fprintf(out, "%" PRIu64 "\t", (uint64_t)info->first_frame + row);
+        cli_put_number(out, cli_row_time(req->time_origin, row, info->point_rate));
+        fputc('\t', out);
         for (k = 0; k < req->points.count; k++) {
             const float *p = xyz + (row * info->points + req->points.index[k]) * 3u;
             double v[3];
@@ -59,7 +64,10 @@ static void write_rows(FILE *out, const export_request *req,
                 continue;
             }
             export_point_value(req, p, position[k], v);
-            fprintf(out, "%.9g\t%.9g\t%.9g\t", v[0], v[1], v[2]);
+            for (int c = 0; c < 3; c++) {
+                cli_put_number(out, v[c]);
+                fputc('\t', out);
+            }
         }
         fputc('\n', out);
     }

@@ -1,8 +1,61 @@
 /* Output formatting: CSV fields, JSON strings and numbers, quoted text. */
 #include "cli.h"
 
+#include <float.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
+
+/* ---- numbers: the shortest decimal that reads back to the same float ---- */
+
+/* "%.*e" of v with `digits` significant digits reads back (strtof) as f. */
+static int float_round_trips(char *buf, size_t cap, int digits, float f)
+{
+    snprintf(buf, cap, "%.*e", digits - 1, (double)f);
+    return strtof(buf, NULL) == f;
+}
+
+/* The decimal exponent of the "%e" text in buf. */
+static int text_exponent(const char *buf)
+{
+    const char *e = strchr(buf, 'e');
+    return e ? atoi(e + 1) : 0;
+}
+
+const char *cli_number_text(double v, char *buf, size_t cap)
+{
+    float f;
+    int digits, exponent, precision;
+    if (!isfinite(v) || fabs(v) > FLT_MAX) {
+        /* NaN, infinities as %.9g; doubles beyond the float range: %.17g */
+        snprintf(buf, cap, isfinite(v) ? "%.17g" : "%.9g", v);
+        return buf;
+    }
+    f = (float)v;
+    /* from 6 digits down while the number still reads back, else up to 9
+     * (9 always do: float32 needs at most 9 significant digits) */
+    digits = 6;
+    if (float_round_trips(buf, cap, digits, f)) {
+        while (digits > 1 && float_round_trips(buf, cap, digits - 1, f))
+            digits--;
+    } else {
+        while (digits < 9 && !float_round_trips(buf, cap, ++digits, f))
+            ;
+    }
+    float_round_trips(buf, cap, digits, f);
+    exponent = text_exponent(buf);
+    /* %g with as many digits as the integer part needs below 1e9, so that
+     * 1000 stays 1000 (not 1e+03), as %.9g wrote it */
+    precision = exponent >= digits && exponent < 9 ? exponent + 1 : digits;
+    snprintf(buf, cap, "%.*g", precision, (double)f);
+    return buf;
+}
+
+void cli_put_number(FILE *out, double v)
+{
+    char buf[CLI_NUMBER_MAX];
+    fputs(cli_number_text(v, buf, sizeof buf), out);
+}
 
 static int csv_needs_quotes(const char *s)
 {
@@ -48,7 +101,7 @@ void csv_xyz_fields(FILE *out, const char *label)
 void csv_number(FILE *out, double v)
 {
     if (!isnan(v))
-        fprintf(out, "%.9g", v);
+        cli_put_number(out, v);
 }
 
 size_t cli_utf8_decode(const unsigned char *s, uint32_t *cp)
@@ -132,7 +185,7 @@ void json_string(FILE *out, const char *str)
 void json_number(FILE *out, double v)
 {
     if (isfinite(v))
-        fprintf(out, "%.9g", v);
+        cli_put_number(out, v);
     else
         fputs("null", out);
 }
@@ -164,7 +217,7 @@ void text_quoted(FILE *out, const char *str)
 
 void text_number(FILE *out, double v)
 {
-    fprintf(out, "%.9g", v);
+    cli_put_number(out, v);
 }
 
 const char *cli_processor_name(c3d_processor p)

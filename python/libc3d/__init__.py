@@ -374,6 +374,28 @@ class File(_libc3d.File):
         """Header events then EVENT group events (list of Event)."""
         return [Event(*t) for t in self._events()]
 
+    def frame_times(self, base="capture"):
+        """Seconds of each frame (float64, one per frame) in the time base of
+        every c3dtool output: 'capture' (default; frame n at (n - 1) /
+        point_rate, the base of EVENT:TIMES, so an event time finds its
+        frame) or 'trial' (from the first frame).  c3d_time_origin."""
+        origin = self._time_origin(base)
+        with _np.errstate(divide="ignore", invalid="ignore"):  # rate 0: NaN
+            return origin + _np.arange(self.frames) / self.point_rate
+
+    def sample_times(self, base="capture"):
+        """Seconds of each analog sample (float64, one per row of analog) in
+        that base: the first frame's time + sample / analog_rate."""
+        origin = self._time_origin(base)
+        with _np.errstate(divide="ignore", invalid="ignore"):  # rate 0: NaN
+            return origin + _np.arange(self.frames * self.samples_per_frame) / self.analog_rate
+
+    def event_times(self, base="capture"):
+        """Each event's time in that base (float64, in events order):
+        EVENT:TIMES are capture times, header event times count from the
+        first frame (c3d_event_time)."""
+        return _np.array(self._event_times(base), dtype=_np.float64)
+
     @property
     def diagnostics(self):
         """What the reader tolerated (list of Diagnostic)."""

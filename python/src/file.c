@@ -951,6 +951,54 @@ static PyObject *file_diagnostics(FileObject *self, PyObject *unused)
     return list;
 }
 
+/* "capture" or "trial" -> c3d_time_base; -1 with ValueError otherwise. */
+static int time_base_of(PyObject *name, c3d_time_base *out)
+{
+    if (PyUnicode_Check(name) && PyUnicode_CompareWithASCIIString(name, "capture") == 0)
+        *out = C3D_TIME_CAPTURE;
+    else if (PyUnicode_Check(name) && PyUnicode_CompareWithASCIIString(name, "trial") == 0)
+        *out = C3D_TIME_TRIAL;
+    else {
+        PyErr_Format(PyExc_ValueError, "base must be 'capture' or 'trial', not %R", name);
+        return -1;
+    }
+    return 0;
+}
+
+/* _time_origin(base) -> float (c3d_time_origin) */
+static PyObject *file_time_origin(FileObject *self, PyObject *base)
+{
+    c3d_time_base b;
+    if (time_base_of(base, &b) < 0 || pyc3d_enter(self) < 0)
+        return NULL;
+    double t = c3d_time_origin(self->file, b);
+    pyc3d_leave(self);
+    return PyFloat_FromDouble(t);
+}
+
+/* _event_times(base) -> [float] (c3d_event_time of every event, in order) */
+static PyObject *file_event_times(FileObject *self, PyObject *base)
+{
+    c3d_time_base b;
+    if (time_base_of(base, &b) < 0 || pyc3d_enter(self) < 0)
+        return NULL;
+    size_t n = c3d_event_count(self->file);
+    PyObject *list = PyList_New((Py_ssize_t)n);
+    for (size_t i = 0; list != NULL && i < n; i++) {
+        c3d_event ev;
+        PyObject *t = c3d_event_at(self->file, i, &ev) == C3D_OK
+                          ? PyFloat_FromDouble(c3d_event_time(self->file, &ev, b))
+                          : pyc3d_raise(C3D_ERR_RANGE, "c3d_event_at", NULL, -1, NULL);
+        if (t == NULL) {
+            Py_CLEAR(list);
+            break;
+        }
+        PyList_SET_ITEM(list, (Py_ssize_t)i, t);
+    }
+    pyc3d_leave(self);
+    return list;
+}
+
 /* _diagnostic_principal() -> the index of the diagnostic a warning names,
  * None without diagnostics */
 static PyObject *file_diagnostic_principal(FileObject *self, PyObject *unused)
@@ -998,6 +1046,10 @@ PyMethodDef pyc3d_file_methods[] = {
       "_diagnostics() -> list of (code, name, offset, message)" },
     { "_diagnostic_principal", (PyCFunction)file_diagnostic_principal, METH_NOARGS,
       "_diagnostic_principal() -> index or None (c3d_diagnostic_principal)" },
+    { "_time_origin", (PyCFunction)file_time_origin, METH_O,
+      "_time_origin(base) -> float (c3d_time_origin; base 'capture' or 'trial')" },
+    { "_event_times", (PyCFunction)file_event_times, METH_O,
+      "_event_times(base) -> list of float (c3d_event_time)" },
     { NULL, NULL, 0, NULL },
 };
 

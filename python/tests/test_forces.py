@@ -3,11 +3,11 @@ import numpy as np
 import pytest
 
 import libc3d
-from conftest import SAMPLES, cli_text, sample_id
+from conftest import cli_number, SAMPLES, cli_text, sample_id
 
 
 def fmt_all(values):
-    return ["" if v != v else "%.9g" % v for v in np.asarray(values, np.float64).ravel().tolist()]
+    return ["" if v != v else cli_number(v) for v in np.asarray(values, np.float64).ravel().tolist()]
 
 
 def plated_samples():

@@ -10,17 +10,17 @@ import numpy as np
 import pytest
 
 import libc3d
-from conftest import EXAMPLE_VARIANTS, SAMPLES, cli_text, readable, sample_id
+from conftest import cli_number, EXAMPLE_VARIANTS, SAMPLES, cli_text, readable, sample_id
 
 
 def fmt(v):
-    """c3dtool's number format: %.9g, NaN as an empty cell."""
+    """c3dtool's number format (shortest float32 text), NaN as an empty cell."""
     v = float(v)
-    return "" if math.isnan(v) else "%.9g" % v
+    return "" if math.isnan(v) else cli_number(v)
 
 
 def fmt_all(values):
-    return ["" if v != v else "%.9g" % v for v in np.asarray(values, dtype=np.float64).ravel().tolist()]
+    return ["" if v != v else cli_number(v) for v in np.asarray(values, dtype=np.float64).ravel().tolist()]
 
 
 # ---------------------------------------------------------------------------
@@ -181,7 +181,7 @@ def check_info(f, run_c3dtool, path):
         assert (j[k] if j[k] is not None else float("nan")) == pytest.approx(
             float(fmt(info[k]) or "nan"), nan_ok=True), k
         if j[k] is not None:
-            assert "%.9g" % j[k] == fmt(info[k]) or float(fmt(info[k])) == j[k]
+            assert cli_number(j[k]) == fmt(info[k]) or float(fmt(info[k])) == j[k]
     assert j["point_units"] == f.units
     diags = f.diagnostics
     assert len(j["diagnostics"]) == len(diags)
@@ -219,7 +219,7 @@ def check_params(f, run_c3dtool, path):
                 if a is None:
                     assert not math.isfinite(b)
                 elif p.type == "float":
-                    assert np.float32(a) == np.float32(b) or fmt(b) == "%.9g" % a
+                    assert np.float32(a) == np.float32(b) or fmt(b) == cli_number(a)
                 else:
                     assert a == b
 
@@ -286,7 +286,7 @@ def check_audit(f, run_c3dtool, path):
         assert jf["code"] == a.name and jf["message"] == a.message
         assert jf["channel"] == (None if a.channel < 0 else a.channel + 1)
         for k, v in a.values.items():
-            assert k in jf and (jf[k] is None or "%.9g" % jf[k] == fmt(v) or jf[k] == v), k
+            assert k in jf and (jf[k] is None or cli_number(jf[k]) == fmt(v) or jf[k] == v), k
 
 
 CHECKS = [check_info, check_params, check_points, check_analog, check_events, check_audit]

@@ -142,3 +142,44 @@ def test_system_errors_pickle(tmp_path):
         libc3d.open(tmp_path / "nope.c3d")
     back = pickle.loads(pickle.dumps(e.value))
     assert type(back) is type(e.value) and str(back) == str(e.value)
+
+
+# ---- one time base (issue 14, item 4) --------------------------------------
+
+@pytest.fixture()
+def late_trial(run_c3dtool, tmp_path):
+    """A synth trial (100 Hz, 10 samples per frame) cut to frames 705-1044
+    with an EVENT group event LHS at 7.18 s (frame 719) and a header event
+    0.1 s after the first frame."""
+    full, cut, late = tmp_path / "full.c3d", tmp_path / "cut.c3d", tmp_path / "late.c3d"
+    run_c3dtool("synth", full, "--frames", "1044", "--points", "3", "--analog", "2")
+    run_c3dtool("cut", full, cut, "--frames", "705:1044")
+    run_c3dtool("events", cut, "--add", "LHS@7.18:Left", "-o", late)
+    with libc3d.open(late) as f:
+        f.add_event("HS", 0.1, source="header")
+        f.save(str(late))
+    return str(late)
+
+
+def test_frame_times_capture_and_trial(late_trial):
+    with libc3d.open(late_trial) as f:
+        assert f.first_frame == 705 and f.frames == 340
+        t = f.frame_times()
+        assert t.shape == (340,) and t.dtype == np.float64
+        assert t[0] == pytest.approx(7.04) and t[14] == pytest.approx(7.18)
+        trial = f.frame_times("trial")
+        assert trial[0] == 0.0 and trial[14] == pytest.approx(0.14)
+        s = f.sample_times()
+        assert s.shape == (3400,) and s[0] == pytest.approx(7.04) and s[10] == pytest.approx(7.05)
+        assert f.sample_times("trial")[10] == pytest.approx(0.01)
+        labels = [e.label for e in f.events]
+        lhs, hs = labels.index("LHS"), labels.index("HS")
+        cap, tri = f.event_times(), f.event_times("trial")
+        # the EVENT group's time is a capture time: frame 719's row in both bases
+        assert cap[lhs] == pytest.approx(t[14], abs=1e-6)
+        assert tri[lhs] == pytest.approx(trial[14], abs=1e-6)
+        # a header event counts from the first frame
+        assert tri[hs] == pytest.approx(0.1, abs=1e-6)
+        assert cap[hs] == pytest.approx(7.14, abs=1e-6)
+        with pytest.raises(ValueError):
+            f.frame_times("absolute")

@@ -172,4 +172,10 @@ set_tests_properties(cli_trust PROPERTIES TIMEOUT 600)
 add_test(NAME cli_trust_errors
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py errors
           $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust-errors)
-set_tests_properties(cli_trust_errors PROPERTIES TIMEOUT 600)
+set_tests_properties(cli_trust_errors PROPERTIES TIMEOUT 600
+  ENVIRONMENT "C3D_HAVE_RSVG=${C3D_HAVE_RSVG}")
+# one time base in every output (capture time by default, --time trial)
+add_test(NAME cli_trust_time
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py time
+          $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust-time)
+set_tests_properties(cli_trust_time PROPERTIES TIMEOUT 600)

@@ -112,7 +112,8 @@ def f32(v):
 
 
 def g9(v):
-    return '%.9g' % v
+    """c3dtool's number text (the shortest that reads back as float32)."""
+    return ex.g9(v)
 
 
 def half_up(x):
@@ -354,7 +355,7 @@ def test_convert(tool, mkexample, work):
                  ['convert', src, out, '--processor', 'vax'],
                  ['convert', src, out, '--processor'],
                  ['convert', src, out, '--storage', 'double'],
-                 ['convert', src, out, '--storage', 'integer'],
+                 ['convert', src, out, '--storage', 'Integer'],
                  ['convert', src, out, '--scale', '0'],
                  ['convert', src, out, '--scale', '-0.1'],
                  ['convert', src, out, '--scale', 'abc'],
@@ -632,8 +633,8 @@ def check_cut(tool, src, dst, lo, hi, what):
             continue
         for x, y in zip(keep, b[1:]):
             if layout == 'wide':
-                # time counts from the new first frame
-                t = (int(x[0]) - lo) / rate
+                # capture time: a frame keeps its time, (frame - 1) / rate
+                t = (int(x[0]) - 1) / rate
                 if abs(float(y[1]) - t) > 1e-7 * max(1.0, t):
                     fail('%s: frame %s at time %s, wanted %.9g' % (what, y[0], y[1], t))
                     break

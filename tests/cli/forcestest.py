@@ -26,7 +26,7 @@ import os
 import re
 import struct
 import sys
-from cliutil import NO_SUCH_FILE, FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, failures, run  # noqa: F401
+from cliutil import number, NO_SUCH_FILE, FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, failures, run  # noqa: F401
 
 NUMBER = re.compile(r'^-?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:e[-+][0-9]+)?$')
 LONG_HEADER = 'sample,plate,fx,fy,fz,mx,my,mz,copx,copy,copz,tz'
@@ -258,8 +258,8 @@ def cell(text):
 def check_number_format(rows, what, skip=0):
     for r in rows:
         for c in r[skip:]:
-            if c != '' and (not NUMBER.match(c) or '%.9g' % float(c) != c):
-                fail('%s: %r is not a %%.9g number' % (what, c))
+            if c != '' and (not NUMBER.match(c) or number(float(c)) != c):
+                fail('%s: %r is not in c3dtool\'s shortest number form' % (what, c))
                 return
 
 
@@ -343,7 +343,7 @@ def test_synth(tool, work):
         fail('forces wide: header %r' % ','.join(wh))
     check_number_format(wrows, 'forces wide')
     for s, r in enumerate(wrows):
-        if r[0] != str(s) or r[1] != '%.9g' % (s / 300.0):
+        if r[0] != str(s) or r[1] != number(s / 300.0):
             fail('forces wide: row %d starts %r' % (s + 1, r[:2]))
             break
         for k in range(2):
@@ -361,7 +361,7 @@ def test_synth(tool, work):
     if h != ['sample', 'time'] + ['FP2_%s' % c for c in COLUMNS]:
         fail('forces --plate 2: header %r' % ','.join(h))
     if [r[0] for r in rows] != [str(first_frame + i) for i in range(frames)] or \
-            [r[1] for r in rows] != ['%.9g' % (i / 100.0) for i in range(frames)]:
+            [r[1] for r in rows] != [number(i / 100.0) for i in range(frames)]:
         fail('forces --point-rate: sample/time columns %r' % [r[:2] for r in rows])
     # --point-rate = mean of the frame's samples (force and moment)
     per = [lrows[2 * s + 1][2:8] for s in range(frames * spf)]
@@ -447,7 +447,8 @@ def test_damaged(tool, path, work):
 
 
 def g9(v):
-    return '%.9g' % v
+    """c3dtool's number text (the shortest that reads back as float32)."""
+    return number(v)
 
 
 def test_info(tool, path, bad, plates):

@@ -4,6 +4,7 @@ is ever silent.
 
     trusttest.py warnings C3DTOOL MKEXAMPLE WORK
     trusttest.py errors C3DTOOL MKEXAMPLE WORK
+    trusttest.py time C3DTOOL MKEXAMPLE WORK
 
 On files made here from the example (mkexample): a copy cut after 3 of its
 10 frames and a float copy with a NaN and an infinity patched into point
@@ -18,11 +19,18 @@ errors: empty selections and names that are not there, on a synth trial
 cut to frames 705-1044 with an event, the example and copies of it: each
 an error with its reason (status 1, one line without offset, nothing on
 stdout, OUT not written), unknown names with the closest valid ones.
+
+time: one time base in every output, on that trial: by default capture
+time (frame n at (n - 1) / POINT:RATE, the base of EVENT:TIMES), so the
+event at 7.18 s is the time of frame 719's row in points, analog, TRC,
+MOT, CSV, JSON and plot; --time trial moves all of them, events included,
+to seconds from the first frame (0.14 s).
 """
 import csv
 import io
 import json
 import os
+import re
 import struct
 import subprocess
 import sys
@@ -227,6 +235,53 @@ def late_trial(tool, work):
     return late
 
 
+def png_chunks(data):
+    """[(type, payload)] of a PNG file, or None when it is not one."""
+    if data[:8] != b'\x89PNG\r\n\x1a\n':
+        return None
+    out, at = [], 8
+    while at + 8 <= len(data):
+        n, kind = struct.unpack_from('>I4s', data, at)
+        out.append((kind, data[at + 8:at + 8 + n]))
+        at += 12 + n
+    return out
+
+
+def check_png(tool, path, work):
+    """plot -o OUT.png writes PNG (librsvg and cairo at build time:
+    C3D_HAVE_RSVG=ON from CMake), the SVG's size, not blank; without them a
+    clear refusal and no file.  Never SVG bytes in a .png."""
+    png = os.path.join(work, 'plot.PNG')
+    svg = os.path.join(work, 'plot.svg')
+    for p in (png, svg):
+        if os.path.exists(p):
+            os.unlink(p)
+    args = ['--points', 'M001', '--analog', 'FX1', '--frames', '705:800']
+    rc, _, err = run(tool, ['plot', path, '-o', png] + args)
+    if os.environ.get('C3D_HAVE_RSVG', 'OFF') != 'ON':
+        if rc != 1 or os.path.exists(png) or 'PNG output needs librsvg' not in err:
+            fail('plot -o .png without librsvg: status %d, %r' % (rc, err))
+        return
+    ok_output(tool, ['plot', path, '-o', svg] + args)
+    with open(svg) as fh:
+        head = fh.read(400)
+    size = [int(float(v)) for v in re.findall(r'<svg[^>]* width="([0-9.]+)" height="([0-9.]+)"',
+                                               head)[0]]
+    with open(png, 'rb') if os.path.exists(png) else open(os.devnull, 'rb') as fh:
+        data = fh.read()
+    chunks = png_chunks(data)
+    if rc != 0 or err or chunks is None or chunks[0][0] != b'IHDR':
+        fail('plot -o .png: status %d, %r, not a PNG file (starts %r)' % (rc, err, data[:16]))
+        return
+    w, h = struct.unpack_from('>II', chunks[0][1])
+    if [w, h] != size:
+        fail('plot -o .png: %dx%d pixels, the SVG is %r' % (w, h, size))
+    import zlib
+    pixels = zlib.decompress(b''.join(p for k, p in chunks if k == b'IDAT'))
+    if len(set(pixels)) < 3:
+        fail('plot -o .png: a blank image')
+
+
 def check_errors(tool, mkexample, work):
     late = late_trial(tool, work)
     out = os.path.join(work, 'never.out')
@@ -282,6 +337,31 @@ def check_errors(tool, mkexample, work):
     rc, _, err = run(tool, ['export', angles, out + '.trc', '--all-points'])
     if rc != 0 or err:
         fail('export --all-points of the angles file: %d %r' % (rc, err))
+    # one spelling accepted everywhere: info says 'integer', --storage takes it
+    ex = os.path.join(work, 'example.c3d')
+    make_example(mkexample, ex, 'intel', 'float')
+    outs = {}
+    for word in ('int', 'integer'):
+        outs[word] = os.path.join(work, 'conv-%s.c3d' % word)
+        rc, _, err = run(tool, ['convert', ex, outs[word], '--storage', word])
+        if rc != 0 or err:
+            fail('convert --storage %s: %d %r' % (word, rc, err))
+        syn = os.path.join(work, 'synth-%s.c3d' % word)
+        rc, _, err = run(tool, ['synth', syn, '--frames', '3', '--storage', word])
+        if rc != 0 or info_json(tool, syn).get('storage') != 'integer':
+            fail('synth --storage %s: %d %r, storage %r' % (
+                word, rc, err, info_json(tool, syn).get('storage')))
+    with open(outs['int'], 'rb') as a, open(outs['integer'], 'rb') as b:
+        if a.read() != b.read():
+            fail('convert --storage integer and int differ')
+    if info_json(tool, outs['integer']).get('storage') != 'integer':
+        fail('convert --storage integer: not an integer file')
+    rc, out_b, _ = run(tool, ['bench', ex, '--repeat', '1', '--write', 'intel-integer'])
+    if rc != 0 or b'mode write:intel-integer' not in out_b:
+        fail('bench --write intel-integer: status %d' % rc)
+
+    check_png(tool, late, work)
+
     # a partial range is no error: the frames the file holds
     rc, data, err = run(tool, ['points', late, '--frames', '1000:2000'])
     if rc != 0 or err or len(data.decode().splitlines()) != 1 + 45:
@@ -289,14 +369,86 @@ def check_errors(tool, mkexample, work):
             rc, len(data.decode().splitlines()), err))
 
 
+def csv_rows(data, sep=','):
+    return list(csv.reader(io.StringIO(data.decode()), delimiter=sep))
+
+
+def near(a, b, tol=1e-6):
+    try:
+        return abs(float(a) - float(b)) <= tol
+    except (TypeError, ValueError):
+        return False
+
+
+def ok_output(tool, args):
+    rc, out, err = run(tool, args)
+    if rc != 0 or err:
+        fail('%s: status %d, stderr %r' % (describe(args), rc, err))
+    return out
+
+
+def check_time(tool, mkexample, work):
+    late = late_trial(tool, work)
+    for extra, t0, t719 in (([], 7.04, 7.18), (['--time', 'trial'], 0.0, 0.14),
+                            (['--time=capture'], 7.04, 7.18)):
+        what = ' '.join(extra) or 'default'
+        ev = csv_rows(ok_output(tool, ['events', late] + extra))
+        if len(ev) != 2 or ev[1][1] != 'LHS' or ev[1][4] != '719' or not near(ev[1][3], t719):
+            fail('events (%s): %r, wanted LHS at %g s, frame 719' % (what, ev, t719))
+        pts = csv_rows(ok_output(tool, ['points', late, '--frames', '719:720'] + extra))
+        if pts[1][0] != '719' or not near(pts[1][1], t719) or not near(pts[2][1], t719 + 0.01):
+            fail('points (%s): rows %r, wanted frame 719 at %g s' % (what, pts[1:], t719))
+        if ev[1:] and not near(pts[1][1], ev[1][3], 0.005):
+            fail('points (%s): the event time %s finds no row' % (what, ev[1][3]))
+        an = csv_rows(ok_output(tool, ['analog', late] + extra))
+        if not near(an[1][1], t0) or not near(an[141][1], t719):
+            fail('analog (%s): sample 0 at %s, 140 at %s; wanted %g, %g' % (
+                what, an[1][1], an[141][1], t0, t719))
+        trc = os.path.join(work, 'time.trc')
+        ok_output(tool, ['export', late, trc, '--frames', '719:'] + extra)
+        with open(trc, 'rb') as fh:
+            rows = csv_rows(fh.read(), '	')
+        if rows[6][0] != '719' or not near(rows[6][1], t719):
+            fail('TRC (%s): first row %r, wanted Frame# 719 at %g' % (what, rows[6][:2], t719))
+        mot = os.path.join(work, 'time.mot')
+        ok_output(tool, ['export', late, mot, '--analog'] + extra)
+        with open(mot, 'rb') as fh:
+            rows = csv_rows(fh.read(), '	')
+        if not near(rows[7][0], t0) or not near(rows[7 + 140][0], t719):
+            fail('MOT (%s): times %s, %s; wanted %g, %g' % (what, rows[7][0], rows[147][0],
+                                                            t0, t719))
+        csvp = os.path.join(work, 'time.csv')
+        ok_output(tool, ['export', late, csvp, '--frames', '719:720'] + extra)
+        with open(csvp, 'rb') as fh:
+            if fh.read() != ok_output(tool, ['points', late, '--frames', '719:720'] + extra):
+                fail('CSV (%s): not the points output' % what)
+        js = os.path.join(work, 'time.json')
+        ok_output(tool, ['export', late, js] + extra)
+        with open(js) as fh:
+            events = json.load(fh)['events']
+        if len(events) != 1 or not near(events[0]['time'], t719):
+            fail('JSON (%s): events %r, wanted LHS at %g' % (what, events, t719))
+        svg = os.path.join(work, 'time.svg')
+        ok_output(tool, ['plot', late, '-o', svg, '--points', 'M001', '--frames', '719:730']
+                  + extra)
+        with open(svg) as fh:
+            text = fh.read()
+        starts = re.findall(r'data-t0="([^"]+)"', text)
+        if not starts or not all(near(v, t719, 1e-9) for v in starts):
+            fail('plot (%s): the time axis starts at %r, wanted %g' % (what, starts, t719))
+    rc, _, err = run(tool, ['points', late, '--time', 'absolute'])
+    if rc != 2 or 'capture or trial' not in err:
+        fail('--time absolute: status %d, %r' % (rc, err))
+
+
 def main(argv):
-    if len(argv) != 5 or argv[1] not in ('warnings', 'errors'):
+    if len(argv) != 5 or argv[1] not in ('warnings', 'errors', 'time'):
         print(__doc__)
         return 2
     tool, mkexample, work = argv[2:5]
     os.makedirs(work, exist_ok=True)
-    if argv[1] == 'errors':
-        check_errors(tool, mkexample, work)
+    if argv[1] in ('errors', 'time'):
+        (check_errors if argv[1] == 'errors' else check_time)(tool, mkexample, work)
         print('%d failure(s)' % len(failures) if failures else 'ok')
         return 1 if failures else 0
     clean = os.path.join(work, 'clean.c3d')

@@ -35,8 +35,30 @@ def f32(v):
 
 
 def g9(v):
-    """%.9g, the CLI's number format."""
-    return '%.9g' % v
+    """The CLI's number format (tools/format.c, cli_number_text): the
+    shortest decimal that reads back to the same float32, in %g form with
+    the integer digits written out below 1e9 (the name is older than it)."""
+    v = float(v)
+    if v != v or v in (float('inf'), float('-inf')):
+        return '%.9g' % v
+    if abs(v) > 3.4028234663852886e38:
+        return '%.17g' % v
+    f = f32(v)
+
+    def ok(d):
+        return f32(float('%.*e' % (d - 1, f))) == f
+    d = 6
+    if ok(d):
+        while d > 1 and ok(d - 1):
+            d -= 1
+    else:
+        while d < 9:
+            d += 1
+            if ok(d):
+                break
+    exponent = int(('%.*e' % (d - 1, f)).split('e')[1])
+    precision = exponent + 1 if d <= exponent < 9 else d
+    return '%.*g' % (precision, f)
 
 
 FRAMES, POINTS, CHANNELS, SPF = 10, 3, 2, 4
