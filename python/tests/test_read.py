@@ -233,6 +233,10 @@ def points_cli(run_c3dtool, f, path, *args):
 
 
 def check_points(f, run_c3dtool, path):
+    if f.point_count == 0 or f.frames == 0:  # an empty table: an error with its reason
+        r = run_c3dtool("points", path, check=False)
+        assert r.returncode == 1 and b"no " in r.stderr
+        return
     out = points_cli(run_c3dtool, f, path)
     header = next(csv.reader([out[0]]))
     labels = f.point_labels
@@ -256,6 +260,10 @@ def check_points(f, run_c3dtool, path):
 
 
 def check_analog(f, run_c3dtool, path):
+    if f.analog_count == 0 or f.frames * f.samples_per_frame == 0:  # an error, no table
+        r = run_c3dtool("analog", path, check=False)
+        assert r.returncode == 1 and b"no analog" in r.stderr
+        return
     for args, data in ((("--physical",), f.analog), (("--raw",), f.analog_raw)):
         out = cli_text(run_c3dtool("analog", path, *args).stdout).split("\n")
         header = next(csv.reader([out[0]]))
@@ -274,8 +282,10 @@ def check_events(f, run_c3dtool, path):
     assert rows[0] == ["source", "label", "context", "time", "frame", "description"]
     evs = f.events
     assert len(rows) - 1 == len(evs)
-    for r, e in zip(rows[1:], evs):
-        assert r == [e.source, e.label, e.context, fmt(e.time), str(e.frame), e.description]
+    # times in the capture base of every output (header events moved by the
+    # first frame's time), the same as the binding's event_times()
+    for r, e, t in zip(rows[1:], evs, f.event_times()):
+        assert r == [e.source, e.label, e.context, fmt(t), str(e.frame), e.description]
 
 
 def check_audit(f, run_c3dtool, path):

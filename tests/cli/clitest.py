@@ -280,8 +280,8 @@ def test_quoting(tool, path, work):
     out = expect_ok(tool, ['points', odd, '--layout', 'long', '--frames', '1'])
     want = ('frame,point,label,x,y,z,residual,cameras\n'
             '1,1,"L,SI",100,200,1000,1,5\n'
-            '1,2,"R""SI",200,210,1000,1.10000002,10\n'
-            '1,3,LHEE,300,220,1000,1.20000005,20\n')
+            '1,2,"R""SI",200,210,1000,1.1,10\n'
+            '1,3,LHEE,300,220,1000,1.2,20\n')
     if out.decode() != want:
         fail('points --layout long on odd labels: got %r' % out.decode())
     # Selection by a label holding a comma is impossible; by index it works.

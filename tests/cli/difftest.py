@@ -113,11 +113,16 @@ def num(cell):
     return float(cell) if cell != '' else math.nan
 
 
+def as_f32(v):
+    return v if math.isnan(v) else struct.unpack('<f', struct.pack('<f', v))[0]
+
+
 def point_values(tool, path):
-    """{label: [(frame, x, y, z) or None when invalid]}"""
+    """{label: [(frame, x, y, z) or None when invalid]}: the stored float32
+    values (c3dtool's shortest text reads back to them as float32)."""
     out = {}
     for row in table(expect_ok(tool, ['points', path, '--layout', 'long'])):
-        v = (num(row['x']), num(row['y']), num(row['z']))
+        v = tuple(as_f32(num(row[k])) for k in ('x', 'y', 'z'))
         out.setdefault(row['label'], []).append(None if math.isnan(v[0]) else v)
     return out
 
@@ -403,14 +408,20 @@ def forces(tool, work):
         else:
             c = f['changed'][0]
             oa, ob = plate_outputs(tool, a), plate_outputs(tool, b)
-            want = {'force_max_abs': largest(oa, ob, ['FP2_fx', 'FP2_fy', 'FP2_fz']),
-                    'moment_max_abs': largest(oa, ob, ['FP2_mx', 'FP2_my', 'FP2_mz']),
-                    'cop_max_abs': largest(oa, ob, ['FP2_copx', 'FP2_copy', 'FP2_copz']),
-                    'free_moment_max_abs': largest(oa, ob, ['FP2_tz'])}
+            cols = {'force_max_abs': ['FP2_fx', 'FP2_fy', 'FP2_fz'],
+                    'moment_max_abs': ['FP2_mx', 'FP2_my', 'FP2_mz'],
+                    'cop_max_abs': ['FP2_copx', 'FP2_copy', 'FP2_copz'],
+                    'free_moment_max_abs': ['FP2_tz']}
+            want = dict((k, largest(oa, ob, v)) for k, v in cols.items())
+            scale = dict((k, max([1.0] + [abs(r[c]) for r in oa + ob for c in v
+                                          if r[c] is not None and not math.isnan(r[c])]))
+                         for k, v in cols.items())
             differing = sum(1 for x, y in zip(oa, ob)
                             if any(x[k] != y[k] for k in x if k.startswith('FP2_')))
             for k, w in want.items():
-                if w <= 0 or abs(c[k] - w) > 1e-6 * max(1.0, w):
+                # the forces output is float32 text: within a float32 ulp of
+                # the largest value compared (moments ~1e5 N mm: ~0.01)
+                if w <= 0 or abs(c[k] - w) > 2.4e-7 * scale[k]:
                     fail('diff --forces: %s %r, forces output gives %r' % (k, c[k], w))
             if c['samples'] != differing:
                 fail('diff --forces: %d samples differ, forces output %d'

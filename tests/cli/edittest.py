@@ -673,13 +673,15 @@ def test_cut(tool, mkexample, work):
         want = ex.points_long(range(2, 7)).split('\n')
         if text(tool, ['points', dst, '--layout', 'long']).split('\n') != want:
             fail('cut --frames 3:7: points differ from the example formulas')
-        # Header event RHS1 (frame 4) stays on frame 4; EVENT group events
-        # (capture-absolute times) keep their times and frames.
+        # Header event RHS1 (frame 4) stays on frame 4, so at its capture
+        # time 0.03 s (stored 0.01 s after the new first frame: --time trial);
+        # EVENT group events (capture-absolute times) keep times and frames.
         ev = rows_of(text(tool, ['events', dst]))
         orig = rows_of(ex.events())
+        trial = rows_of(text(tool, ['events', dst, '--time', 'trial']))
         if len(ev) != 4 or ev[2:] != orig[2:] or ev[1][:3] != orig[1][:3] or ev[1][4] != '4' \
-                or abs(float(ev[1][3]) - 0.01) > 1e-6:
-            fail('cut --frames 3:7: events %r' % ev)
+                or abs(float(ev[1][3]) - 0.03) > 1e-6 or abs(float(trial[1][3]) - 0.01) > 1e-6:
+            fail('cut --frames 3:7: events %r (--time trial %r)' % (ev, trial))
         # Frames the file does not hold, and usage errors.
         out = os.path.join(work, 'cut-refused.c3d')
         for spec in ('0:12', '11:12', '9:11', '11', '11:'):

@@ -43,6 +43,10 @@ def read_text(path):
         fail('%s: CR in the output' % path)
     return data.decode('utf-8')
 
+# c3dtool prints float32 values (the shortest text that reads back to the
+# float32 nearest): within a float32 ulp, 1.2e-7 relative
+F32 = 1.2e-7
+
 
 def number(cell):
     return None if cell == '' else float(cell)
@@ -270,7 +274,8 @@ def test_mot_analog(tool, examples, golden, work):
         _, _, columns, rows = read_storage(out)
         want = [[s / 400.0, example_analog(1, s)] for s in range(4, 12)]
         if columns != ['time', 'EMG1'] or len(rows) != 8 or any(
-                abs(g - w) > 1e-9 for r, wr in zip(rows, want) for g, w in zip(r, wr)):
+                abs(g - w) > F32 * max(1.0, abs(w)) for r, wr in zip(rows, want)
+                for g, w in zip(r, wr)):
             fail('export --analog --channels EMG1 --frames 2:3: %r %r' % (columns, rows))
     out = os.path.join(work, 'frames.mot')
     if expect_silent(tool, ['export', path, out, '--analog', '--rate', 'point']):
@@ -278,7 +283,7 @@ def test_mot_analog(tool, examples, golden, work):
         for f, r in enumerate(rows):
             want = [f / 100.0] + [sum(example_analog(c, 4 * f + j) for j in range(4)) / 4
                                   for c in (0, 1)]
-            if any(abs(g - w) > 1e-9 for g, w in zip(r, want)):
+            if any(abs(g - w) > F32 * max(1.0, abs(w)) for g, w in zip(r, want)):
                 fail('export --analog --rate point: frame %d %r, wanted %r' % (f, r, want))
                 break
         if len(rows) != 10:
@@ -325,7 +330,8 @@ def check_mot_forces(tool, path, work, plates, frames, spf, extra, length, axes,
         return
     unloaded = 0
     for s, r in enumerate(rows):
-        if abs(r[0] - s / (100.0 * spf)) > 1e-9:
+        # the time as the float32 c3dtool prints: within one float32 ulp
+        if abs(r[0] - s / (100.0 * spf)) > 1.2e-7 * (s / (100.0 * spf)):
             fail('%s: sample %d time %r' % (what, s, r[0]))
             return
         forces, torques = [], []
@@ -464,7 +470,7 @@ def test_mot_forces(tool, golden, work):
                 for part in (b[0:3], b[3:6], b[6:9]):
                     want += part if part[0] is None else rotate(['x', 'z', '-y'], part)
                 want.append(b[9])
-            if not all(close(g, w, 1e-9 * max(1.0, abs(w)) if w is not None else 0)
+            if not all(close(g, w, 2 * F32 * max(1.0, abs(w)) if w is not None else 0)
                        for g, w in zip(got, want)):
                 fail('export --forces --rotate --units m: %r, wanted %r' % (got, want))
                 break
@@ -493,7 +499,8 @@ def test_csv_json(tool, examples, work):
                 want = [None] * 3 if want is None else \
                     rotate(['x', 'z', '-y'], [c * 0.001 for c in want])
                 got = [number(c) for c in r[2 + 3 * p:5 + 3 * p]]
-                if not all(close(g, w, 1e-9) for g, w in zip(got, want)):
+                if not all(close(g, w, 2 * F32 * max(1e-3, abs(w)) if w is not None else 0)
+                           for g, w in zip(got, want)):
                     fail('export CSV --units m --rotate: frame %d %s %r, wanted %r' % (
                         f + 1, LABELS[p], got, want))
     out = os.path.join(work, 'example.json')
@@ -666,15 +673,15 @@ def test_samples(tool, samples, work):
             continue
         for (frame, time, markers), c in zip(rows, ref):
             v = [number(x) for x in c]
-            if str(frame) != c[0] or abs(time - v[1]) > 1e-9:
+            if str(frame) != c[0] or abs(time - v[1]) > F32 * max(1.0, abs(v[1])):
                 fail('export %s TRC: frame %d time %r, points %r' % (name, frame, time, c[:2]))
                 break
             for m, k in zip(markers, range(len(labels))):
                 p = v[2 + 3 * k:5 + 3 * k]
                 want = None if p[0] is None else rotate(['x', 'z', '-y'], [x * 0.001 for x in p])
                 if (m is None) != (want is None) or (m is not None and any(
-                        abs(g - w) > 1e-8 * max(1e-3, abs(w)) for g, w in zip(m, want))):
-                    # both sides rounded to 9 digits (%.9g of mm, then of m)
+                        abs(g - w) > 2 * F32 * max(1e-3, abs(w)) for g, w in zip(m, want))):
+                    # both sides float32 texts (of mm, then of m): two roundings
                     fail('export %s TRC: frame %d %s %r, wanted %r' % (name, frame,
                                                                      labels[k], m, want))
                     break
@@ -727,7 +734,7 @@ def test_kinds(tool, samples, work):
                     want = rotate(['x', 'z', '-y'], [x * 0.001 for x in p])
                 m = values[k]
                 if (m is None) != (want is None) or (m is not None and any(
-                        abs(g - w) > 1e-8 * max(1e-3, abs(w)) for g, w in zip(m, want))):
+                        abs(g - w) > 2 * F32 * max(1e-3, abs(w)) for g, w in zip(m, want))):
                     fail('export gait-pig.c3d --all-points: frame %d %s %r, wanted %r' % (
                         frame, label, m, want))
                     return

@@ -342,8 +342,10 @@ def test_synth(tool, work):
     if wh != want_header:
         fail('forces wide: header %r' % ','.join(wh))
     check_number_format(wrows, 'forces wide')
+    # capture time: sample 0 is frame first_frame, at (first_frame - 1) / 100 s
+    origin = (first_frame - 1) / 100.0
     for s, r in enumerate(wrows):
-        if r[0] != str(s) or r[1] != number(s / 300.0):
+        if r[0] != str(s) or r[1] != number(origin + s / 300.0):
             fail('forces wide: row %d starts %r' % (s + 1, r[:2]))
             break
         for k in range(2):
@@ -361,7 +363,7 @@ def test_synth(tool, work):
     if h != ['sample', 'time'] + ['FP2_%s' % c for c in COLUMNS]:
         fail('forces --plate 2: header %r' % ','.join(h))
     if [r[0] for r in rows] != [str(first_frame + i) for i in range(frames)] or \
-            [r[1] for r in rows] != [number(i / 100.0) for i in range(frames)]:
+            [r[1] for r in rows] != [number(origin + i / 100.0) for i in range(frames)]:
         fail('forces --point-rate: sample/time columns %r' % [r[:2] for r in rows])
     # --point-rate = mean of the frame's samples (force and moment)
     per = [lrows[2 * s + 1][2:8] for s in range(frames * spf)]

@@ -225,7 +225,9 @@ def check_analog(name, c3d, exp, samples, chans):
         for i, s in enumerate(samples):
             for k, ch in enumerate(chans):
                 cell = rows_[s * nch + ch]['value']
-                ok = same32(num(cell), a[i, k]) if exact else close(num(cell), a[i, k], 1e-8)
+                # c3dtool prints the float32 nearest a double: within half a
+                # float32 ulp (6e-8 relative)
+                ok = same32(num(cell), a[i, k]) if exact else close(num(cell), a[i, k], 1.2e-7)
                 if not ok and bad < 5:
                     fail('%s: %s sample %d channel %d: %r, want %r'
                          % (name, key, s, ch + 1, a[i, k], cell))
@@ -278,14 +280,14 @@ def check_forces(name, c3d, exp, samples, axes, factor):
                 want = [sum(axes[a][j] * lab[j] for j in range(3)) * scale
                         for a in range(3)]
                 for c in range(3):
-                    if not close(want[c], arr[i, c], 1e-7, 1e-6) and bad < 5:
+                    if not close(want[c], arr[i, c], 4e-7, 1e-6) and bad < 5:
                         fail('%s: plate %d %s sample %d axis %d: %r, want %r'
                              % (name, p + 1, key, s, c, arr[i, c], want[c]))
                         bad += 1
         fm = plate['free_moment']
         for i, s in enumerate(samples):
             want = num(rows[(s, p + 1)]['tz']) * factor
-            if not close(want, fm[i, 0], 1e-7, 1e-6) and bad < 5:
+            if not close(want, fm[i, 0], 4e-7, 1e-6) and bad < 5:
                 fail('%s: plate %d free_moment sample %d: %r, want %r'
                      % (name, p + 1, s, fm[i, 0], want))
                 bad += 1
@@ -302,7 +304,7 @@ def check_events(name, c3d, exp):
             fail('%s: event %d %r/%r, want %r/%r' % (name, k, ev['label'][k],
                                                      ev['context'][k], line['label'],
                                                      line['context']))
-        if not close(num(line['time']), ev['time'].ravel()[k], 1e-8) or \
+        if not close(num(line['time']), ev['time'].ravel()[k], 1.2e-7) or \
                 int(line['frame']) != ev['frame'].ravel()[k]:
             fail('%s: event %d time/frame %r/%r, want %s/%s'
                  % (name, k, ev['time'].ravel()[k], ev['frame'].ravel()[k],
