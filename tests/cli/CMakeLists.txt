@@ -173,7 +173,7 @@ add_test(NAME cli_trust_errors
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py errors
           $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust-errors)
 set_tests_properties(cli_trust_errors PROPERTIES TIMEOUT 600
-  ENVIRONMENT "C3D_HAVE_RSVG=${C3D_HAVE_RSVG}")
+  ENVIRONMENT "C3D_HAVE_RSVG=${C3D_HAVE_RSVG};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-fontconfig.supp:print_suppressions=0")
 # one time base in every output (capture time by default, --time trial)
 add_test(NAME cli_trust_time
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py time
