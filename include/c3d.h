@@ -73,6 +73,9 @@ typedef struct c3d_error {
     const char *message;   /* static string, never NULL after a failed open */
     uint64_t offset;       /* byte offset in the file where the problem lies */
     char param[64];        /* "GROUP:PARAMETER" involved, or "" */
+    /* errno of the system call that failed (C3D_ERR_IO from c3d_open_path or
+     * c3d_save_path: ENOENT, EISDIR, EACCES, ...), 0 otherwise. */
+    int sys_errno;
 } c3d_error;
 
 /* ------------------------------------------------------------------------ */
@@ -449,6 +452,29 @@ size_t c3d_event_count(const c3d_file *file);
 c3d_status c3d_event_at(const c3d_file *file, size_t index, c3d_event *out);
 
 /* ------------------------------------------------------------------------ */
+/* One time base for frames, samples and events                             */
+/* ------------------------------------------------------------------------ */
+
+typedef enum c3d_time_base {
+    /* capture time: the frame numbered n is at (n - 1) / POINT:RATE, the base
+     * of EVENT:TIMES, so an event's time finds its frame in any output */
+    C3D_TIME_CAPTURE = 0,
+    /* trial time: seconds from the file's first frame */
+    C3D_TIME_TRIAL = 1
+} c3d_time_base;
+
+/* The time of the file's first frame (frame index 0, analog sample 0) in
+ * that base: (first_frame - 1) / POINT:RATE in capture time, 0 in trial
+ * time; NaN when POINT:RATE is not positive (or file is NULL).  Frame
+ * index i is at origin + i / point_rate, analog sample s (counted from 0
+ * over the file) at origin + s / analog_rate. */
+double c3d_time_origin(const c3d_file *file, c3d_time_base base);
+/* An event's time in that base: EVENT group times are capture times,
+ * header event times count from the first frame; NaN for NULL
+ * arguments or a point rate that is not positive. */
+double c3d_event_time(const c3d_file *file, const c3d_event *event, c3d_time_base base);
+
+/* ------------------------------------------------------------------------ */
 /* Diagnostics: everything the reader tolerated                             */
 /* ------------------------------------------------------------------------ */
 
@@ -478,6 +504,13 @@ const char *c3d_diag_name(c3d_diag_code code);
 size_t c3d_diagnostic_count(const c3d_file *file);
 c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index,
                              c3d_diagnostic *out);
+/* Index of the diagnostic that matters most to a reader of the data, the
+ * one a one-line warning should name: missing frames (TRUNCATED_DATA)
+ * first, then DATA_VALUE, LABEL_GENERATED, MISSING_PARAM, BAD_VALUE,
+ * HEADER_MISMATCH, EVENTS, PARAM_RECORD, DUPLICATE, PARAM_BLOCKS,
+ * PARAM_ORPHAN; the first in file order among equals.
+ * c3d_diagnostic_count(file) when there is none (0 for NULL). */
+size_t c3d_diagnostic_principal(const c3d_file *file);
 
 /* ------------------------------------------------------------------------ */
 /* Creating and editing                                                     */

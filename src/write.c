@@ -200,17 +200,25 @@ static bool put_f32(uint8_t *p, float v, c3d_processor proc) {
 
 /* ---- data section ------------------------------------------------------------ */
 
-/* Invalid as stored (a negative fourth word): the coordinates written as 0.
- * Valid points with NaN or infinite coordinates keep them, though their
- * residual reads -1. */
-static bool stored_invalid(const c3d_file *f, size_t k) {
-    float q = f->word4[k];
-    if (q >= -32768.0f && q < 65536.0f) return c3d__fourth_word(f, q, NULL) < 0;
-    return f->residuals[k] < 0; /* an int16 word in a float: made from the stored bytes */
+/* The fourth word of point k as the file stores it, unless the point reads
+ * invalid while that word says valid (NaN or infinite coordinates): then
+ * the canonical invalid word, so that the written point stays invalid (a
+ * lossless save puts the stored record back through the exceptions). */
+/* Point k reads invalid (a negative fourth word, or NaN or infinite
+ * coordinates): its coordinates are written as 0.  The residuals are made
+ * before encoding (c3d__derive). */
+static bool reads_invalid(const c3d_file *f, size_t k) {
+    return f->residuals[k] < 0;
+}
+
+static float verbatim_word4(const c3d_file *f, size_t k) {
+    float w = f->word4[k];
+    if (reads_invalid(f, k) && c3d__word4_says_valid(w, f->info.storage) == 1) return -1.0f;
+    return w;
 }
 
 static int16_t canonical_word4(const c3d_file *f, size_t k, double abs_scale) {
-    if (stored_invalid(f, k)) return -1;
+    if (reads_invalid(f, k)) return -1;
     double r = floor(f->residuals[k] / abs_scale + 0.5);
     if (r > 255) r = 255;
     if (r < 0) r = 0;
@@ -252,9 +260,9 @@ static c3d_status encode_points(data_ctx *c, uint8_t *b, size_t fr) {
     for (size_t p = 0; p < np; p++) {
         size_t k = fr * np + p;
         const float *v = f->points + 3 * k;
-        bool invalid = stored_invalid(f, k);
+        bool invalid = reads_invalid(f, k);
         if (pl->storage == C3D_STORAGE_INT) {
-            int16_t w = pl->verbatim_word4 ? (int16_t)f->word4[k] : canonical_word4(f, k, s);
+            int16_t w = pl->verbatim_word4 ? (int16_t)verbatim_word4(f, k) : canonical_word4(f, k, s);
             for (int i = 0; i < 3; i++) {
                 double x = invalid ? 0.0 : floor(v[i] / s + 0.5);
                 if (!(x >= -32768.0 && x <= 32767.0) && !isfinite(v[i]) &&
@@ -267,7 +275,7 @@ static c3d_status encode_points(data_ctx *c, uint8_t *b, size_t fr) {
             c3d_encode_i16(b + 6, w, pl->proc);
             b += 8;
         } else {
-            float w = pl->verbatim_word4 ? f->word4[k] : (float)canonical_word4(f, k, s);
+            float w = pl->verbatim_word4 ? verbatim_word4(f, k) : (float)canonical_word4(f, k, s);
             for (int i = 0; i < 3; i++)
                 if (!put_f32(b + 4 * i, invalid ? 0.0f : v[i], pl->proc))
                     return point_error(c, fr, p, "point coordinate cannot be stored in this float format");
@@ -324,11 +332,11 @@ static void encode_ieee_float_frame(const c3d_file *f, const plan *pl, uint8_t *
     for (size_t p = 0; p < np; p++) {
         size_t k = fr * np + p;
         const float *v = f->points + 3 * k;
-        bool invalid = stored_invalid(f, k);
+        bool invalid = reads_invalid(f, k);
         tmp[4 * p] = invalid ? 0.0f : v[0];
         tmp[4 * p + 1] = invalid ? 0.0f : v[1];
         tmp[4 * p + 2] = invalid ? 0.0f : v[2];
-        tmp[4 * p + 3] = pl->verbatim_word4 ? f->word4[k] : (float)canonical_word4(f, k, s);
+        tmp[4 * p + 3] = pl->verbatim_word4 ? verbatim_word4(f, k) : (float)canonical_word4(f, k, s);
     }
     bool big = pl->proc == C3D_PROC_MIPS;
     if (np) c3d__encode_bits32_array(b, tmp, 4 * np, big);

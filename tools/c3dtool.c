@@ -30,7 +30,8 @@ static void print_main_help(FILE *out)
     for (i = 0; i < NCOMMANDS; i++)
         fprintf(out, "  %-9s %s\n", commands[i]->name, commands[i]->summary);
     fputs("\n"
-          "Tables are CSV with a header row; numbers are printed with %.9g.\n"
+          "Tables are CSV with a header row; a number is printed in the\n"
+          "shortest form that reads back to the same float (0.03).\n"
           "convert, set, cut, rename, scale and events --add/--remove write\n"
           "a C3D file through the library's atomic save (a temporary file\n"
           "renamed over the target) and print nothing on success, except the\n"
@@ -38,8 +39,20 @@ static void print_main_help(FILE *out)
           "on stderr.\n"
           "On error c3dtool prints one line on stderr,\n"
           "  c3dtool: FILE: message (offset N)\n"
-          "and exits with status 1 (usage errors: status 2).\n"
+          "(without the offset where no byte of FILE is concerned) and exits\n"
+          "with status 1 (usage errors: status 2).  A file the library had to\n"
+          "repair gives one warning line on stderr,\n"
+          "  c3dtool: FILE: warning: N repairs: ... (c3dtool info FILE lists them)\n"
+          "and the command goes on (--no-warnings: no line; --strict: an error).\n"
           "See c3dtool(1).\n", out);
+}
+
+/* COMMAND --help: its own text, then the reading options it also takes. */
+static void print_command_help(const cli_command *command, FILE *out)
+{
+    fputs(command->help, out);
+    if (!command->no_input)
+        fputs(cli_reading_help, out);
 }
 
 static const cli_command *find_command(const char *name)
@@ -77,7 +90,7 @@ int main(int argc, char **argv)
             command = find_command(argv[2]);
             if (command == NULL)
                 return cli_usage_error("unknown command '%s'", argv[2]);
-            fputs(command->help, stdout);
+            print_command_help(command, stdout);
             return finish_output(CLI_OK);
         }
         print_main_help(stdout);
@@ -100,7 +113,7 @@ int main(int argc, char **argv)
         return rc;
     if (help) {
         cli_parsed_free(&args);
-        fputs(command->help, stdout);
+        print_command_help(command, stdout);
         return finish_output(CLI_OK);
     }
     rc = command->run(&args, stdout);

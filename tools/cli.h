@@ -40,7 +40,25 @@ typedef struct cli_command {
     size_t npositional;     /* minimum number of positional arguments  */
     size_t max_positional;  /* maximum (CLI_UNLIMITED: no maximum)     */
     int (*run)(const cli_parsed *args, FILE *out);
+    /* 1 for a command that reads no C3D file (synth): it takes none of the
+     * reading options (cli_reading) */
+    int no_input;
 } cli_command;
+
+/* The options every command that reads a file takes, whatever its own
+ * (parsed by cli_parse, listed by cli_reading_help):
+ *   --strict       a file the library repaired is an error
+ *   --no-warnings  no warning lines
+ *   --time capture|trial  the time base of every output */
+typedef struct cli_reading {
+    int strict;
+    int no_warnings;
+    c3d_time_base time_base;  /* C3D_TIME_CAPTURE unless --time trial */
+} cli_reading;
+
+/* The help paragraph of those options, printed after a reading command's
+ * own help text. */
+extern const char cli_reading_help[];
 
 /* One option given on the command line, in command-line order. */
 typedef struct cli_occurrence {
@@ -59,6 +77,7 @@ struct cli_parsed {
     const char *values[CLI_MAX_OPTIONS];
     cli_occurrence *occurrences;
     size_t noccurrences;
+    cli_reading reading;  /* --strict, --no-warnings, --time */
 };
 
 /* Value of the option named `name` (NULL if absent). */
@@ -88,16 +107,59 @@ int cli_file_error(const char *path, uint64_t offset, const char *fmt, ...)
 #endif
     ;
 
+/* "c3dtool: FILE: message" on stderr, for a problem no byte of the file
+ * locates (a name that is not there, an empty selection, a file that
+ * cannot be opened); returns CLI_FAIL. */
+int cli_error(const char *path, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
 /* Opens path with the given c3d_open_flags; on failure prints the error
- * line and returns CLI_FAIL with *out NULL. */
-int cli_open(const char *path, unsigned flags, c3d_file **out);
+ * line and returns CLI_FAIL with *out NULL.  A file the library repaired
+ * (it has diagnostics) gives its warning line (cli_opened). */
+int cli_open(const cli_reading *reading, const char *path, unsigned flags,
+             c3d_file **out);
 /* cli_open through an allocator (NULL: the library's), e.g. a c3d_pool's
  * for a command going through many files. */
-int cli_open_with(const char *path, unsigned flags, const c3d_allocator *alloc,
-                  c3d_file **out);
+int cli_open_with(const cli_reading *reading, const char *path, unsigned flags,
+                  const c3d_allocator *alloc, c3d_file **out);
 /* cli_open, then c3d_get_info into *info. */
-int cli_open_info(const char *path, unsigned flags, c3d_file **out,
-                  c3d_info *info);
+int cli_open_info(const cli_reading *reading, const char *path, unsigned flags,
+                  c3d_file **out, c3d_info *info);
+/* The error line of a failed open: the system's reason for a path that
+ * cannot be read ("cannot open: No such file or directory"), else the
+ * library's message at its offset.  Returns CLI_FAIL. */
+int cli_open_error(const char *path, c3d_status st, const c3d_error *err);
+/* What every open does once the file is open: when the library repaired
+ * it, one line "c3dtool: FILE: warning: N repairs: <the principal
+ * diagnostic> (c3dtool info FILE lists them)" (none with --no-warnings);
+ * with --strict the error line instead, *file closed and set to NULL and
+ * CLI_FAIL returned.  CLI_OK otherwise. */
+int cli_opened(const cli_reading *reading, const char *path, c3d_file **file);
+
+/* For any other problem a command works around (a skipped force plate,
+ * ...): "c3dtool: FILE: warning: MESSAGE" on stderr (nothing with
+ * --no-warnings), CLI_OK; with --strict it is an error instead: the error
+ * line "c3dtool: FILE: refused (--strict): MESSAGE (offset N)" and
+ * CLI_FAIL, and the command must then write nothing. */
+int cli_warning(const cli_reading *reading, const char *path, uint64_t offset,
+                const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+/* --time: the base of every time printed (reading NULL: capture time), the
+ * time of the file's first frame and first analog sample in it
+ * (c3d_time_origin), and origin + row / rate (NaN when the rate is not
+ * positive): the time of frame index row, or of analog sample row. */
+c3d_time_base cli_time_base(const cli_reading *reading);
+double cli_time_origin(const cli_reading *reading, const c3d_file *file);
+double cli_row_time(double origin, uint64_t row, double rate);
+
+/* Whether --strict was given (reading may be NULL: no). */
+int cli_strict(const cli_reading *reading);
 
 /* --layout: NULL or "wide" sets *wide = 1, "long" *wide = 0; anything else
  * is a usage error (returns CLI_USAGE). */
@@ -109,6 +171,13 @@ uint64_t cli_param_section_offset(const c3d_file *file);
 /* Parses a non-negative decimal integer that fits in uint64.  0 on success. */
 int cli_parse_u64(const char *s, size_t len, uint64_t *out);
 
+/* An empty selection of frames is an error (every command alike):
+ * "no frame in 1:3: the file holds frames 705 to 1044", or "no frame to
+ * write: the file holds none" when count is 0.  what: "frame", "rotation
+ * frame".  Returns CLI_FAIL. */
+int cli_no_frame(const char *path, const char *range, const char *what, uint64_t first,
+                 uint64_t count);
+
 /* Parses "A:B", "A:", ":B" or "A" into an inclusive [lo, hi] (an open end
  * gives 0 or UINT64_MAX).  0 on success, -1 when malformed or A > B. */
 int cli_parse_frames(const char *s, uint64_t *lo, uint64_t *hi);
@@ -118,6 +187,10 @@ int cli_parse_frames(const char *s, uint64_t *lo, uint64_t *hi);
  * trailing blanks allowed.  Returns 0 and sets *out (and *integer: 1 when
  * written without fraction or exponent) on success, -1 otherwise. */
 int cli_parse_number(const char *s, size_t len, double *out, int *integer);
+
+/* --storage: "int" or "integer" (the word info prints) and "float"; a
+ * usage error (CLI_USAGE) otherwise. */
+int cli_parse_storage(const char *value, c3d_storage *out);
 
 /* ASCII case-insensitive comparison: 1 when equal, else 0. */
 int cli_strcaseeq(const char *a, const char *b);
@@ -166,6 +239,19 @@ int cli_edit_error(const char *path, uint64_t offset, c3d_status st,
 int cli_status_error(const char *path, uint64_t offset, const char *prefix,
                      c3d_status st, const c3d_error *err);
 
+/* ---- names that are not there ---------------------------------------- */
+
+#define CLI_HINT_MAX 512
+/* "; did you mean X?" ("X or Y?", "X, Y or Z?") into out: the names, among
+ * name_at(ctx, 0..n), nearest `name` in case-insensitive edit distance
+ * (at most 1 edit for a name of up to 4 characters, else 2); "" when none
+ * is that near.  cap: CLI_HINT_MAX. */
+void cli_suggest(const char *name, size_t n, const char *(*name_at)(const void *, size_t),
+                 const void *ctx, char *out, size_t cap);
+/* "c3dtool: FILE: no KIND 'NAME'; did you mean LASI?" (kind "point" or
+ * "channel"; the hint from the file's labels, cli_suggest); CLI_FAIL. */
+int cli_no_label(const c3d_file *file, const char *path, const char *kind, const char *name);
+
 /* Offset of parameter `name` when the file has it, else of the parameter
  * section (for error lines about a parameter). */
 uint64_t cli_param_offset(const c3d_file *file, const char *name);
@@ -179,9 +265,9 @@ typedef struct cli_selection {
 /* Resolves a comma-separated list of labels (case-insensitive, first
  * preference) or 1-based indices against `total` items; list NULL selects
  * all of them in order.  kind is "point" or "channel"; lookup is
- * c3d_point_index or c3d_analog_index; labels_param (e.g. "POINT:LABELS")
- * gives the offset of an error about an unknown item.  Prints an error
- * line and returns non-zero on failure. */
+ * c3d_point_index or c3d_analog_index; labels_param is no longer used
+ * (an unknown item's error line has no offset: cli_no_label).  Prints an
+ * error line and returns non-zero on failure. */
 int cli_select(const c3d_file *file, const char *path, const char *list,
                uint32_t total, const char *kind,
                long (*lookup)(const c3d_file *, const char *),
@@ -207,6 +293,18 @@ int cli_output_open(cli_output *o, const char *path, unsigned flags);
 int cli_output_commit(cli_output *o);
 void cli_output_abort(cli_output *o);
 
+/* ---- Numbers ------------------------------------------------------------- */
+
+/* Every number c3dtool prints (CSV, TRC, MOT, JSON, info, params): the
+ * shortest decimal that reads back (strtof) to the same float as v
+ * ((float)v: the data are float32; 0.03, not 0.0299999993), in %g form
+ * with the integer digits written out below 1e9 (1000, not 1e+03).  NaN
+ * and infinities as %.9g gives them, doubles beyond the float range with
+ * %.17g.  buf holds CLI_NUMBER_MAX bytes; returns buf. */
+#define CLI_NUMBER_MAX 40
+const char *cli_number_text(double v, char *buf, size_t cap);
+void cli_put_number(FILE *out, double v);
+
 /* ---- CSV (RFC 4180, '\n' line ends) ---------------------------------- */
 
 /* Writes s (followed by suffix, may be NULL) as one RFC 4180 field, made
@@ -222,7 +320,7 @@ void csv_field(FILE *out, const char *s, const char *suffix);
 void text_clean(FILE *out, const char *s, int quote);
 /* ",<label>_X,<label>_Y,<label>_Z": a point's header cells. */
 void csv_xyz_fields(FILE *out, const char *label);
-/* %.9g; an empty field for NaN. */
+/* cli_put_number; an empty field for NaN. */
 void csv_number(FILE *out, double v);
 
 /* ---- JSON -------------------------------------------------------------- */
@@ -235,7 +333,7 @@ size_t cli_utf8_decode(const unsigned char *s, uint32_t *cp);
  * not part of a valid UTF-8 sequence is taken as Latin-1 and written as
  * \u00XX; control characters are escaped. */
 void json_string(FILE *out, const char *s);
-/* %.9g, or null for NaN and infinities (JSON has no such numbers). */
+/* cli_put_number, or null for NaN and infinities (JSON has no such numbers). */
 void json_number(FILE *out, double v);
 
 /* ---- Text -------------------------------------------------------------- */
@@ -245,7 +343,7 @@ void json_number(FILE *out, double v);
 void text_one_line(FILE *out, const char *s);
 /* s in double quotes with \" \\ and \xNN for control bytes. */
 void text_quoted(FILE *out, const char *s);
-/* %.9g */
+/* cli_put_number */
 void text_number(FILE *out, double v);
 
 /* ---- Names of enumerations (presentation) ------------------------------ */
@@ -372,6 +470,7 @@ int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
                     int quiet);
 /* What a command over FILE... tells each file's call (its ctx). */
 typedef struct cli_batch {
+    const cli_reading *reading; /* the command's --strict, --no-warnings, --time */
     int json;        /* --json given */
     int several;     /* more than one FILE: each output says which file */
     c3d_pool *pool;  /* several files, full opens: the arrays of a file done

@@ -41,7 +41,7 @@ static int run_cut(const cli_parsed *args, FILE *out)
                                frames);
     if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
         return CLI_FAIL;
-    if (cli_open_info(in, 0, &file, &info) != CLI_OK) {
+    if (cli_open_info(&args->reading, in, 0, &file, &info) != CLI_OK) {
         cli_unlock_edit(&lock);
         return CLI_FAIL;
     }

@@ -17,7 +17,10 @@ static const char events_help[] =
     "Without --add or --remove, write the events as CSV on stdout:\n"
     "  source,label,context,time,frame,description\n"
     "source is 'header' (header block events) or 'event' (EVENT group);\n"
-    "time is in seconds as stored; frame is in the file's own numbering.\n"
+    "time is in seconds, capture time (EVENT:TIMES as stored; a header\n"
+    "event's time plus (first_frame - 1) / point_rate), the time base of\n"
+    "every output; --time trial: seconds from the first frame.  frame is in\n"
+    "the file's own numbering.\n"
     "With several files one table of them all, in the files' order, with a\n"
     "first column more:\n"
     "  file,source,label,context,time,frame,description\n"
@@ -107,6 +110,22 @@ static int removed(const cli_parsed *args, const char *label)
     return 0;
 }
 
+/* The label of event i (one at a time). */
+
+static const char *event_label_at(const void *file, size_t i)
+{
+    c3d_event e;
+    return c3d_event_at(file, i, &e) == C3D_OK ? e.label : NULL;
+}
+
+/* "no event 'NAME'; did you mean Foot Strike?" */
+static int no_event(const c3d_file *file, const char *path, const char *label)
+{
+    char hint[CLI_HINT_MAX];
+    cli_suggest(label, c3d_event_count(file), event_label_at, file, hint, sizeof hint);
+    return cli_error(path, "no event '%s'%s", label, hint);
+}
+
 static int edit_events(const cli_parsed *args)
 {
     const char *path = args->positional[0], *target = cli_value(args, "-o");
@@ -135,7 +154,7 @@ static int edit_events(const cli_parsed *args)
     if (rc == CLI_OK)
         rc = cli_lock_edit(&lock, args, path, target);
     if (rc == CLI_OK)
-        rc = cli_open(path, 0, &file);
+        rc = cli_open(&args->reading, path, 0, &file);
     /* Every --remove label must name an event of the file as read. */
     n = file ? c3d_event_count(file) : 0;
     for (k = 0; k < nremove && rc == CLI_OK; k++) {
@@ -147,8 +166,7 @@ static int edit_events(const cli_parsed *args)
                     cli_strcaseeq(e.label, label);
         }
         if (!found)
-            rc = cli_file_error(path, cli_param_offset(file, "EVENT:LABELS"),
-                                "no event '%s'", label);
+            rc = no_event(file, path, label);
     }
     /* From the end, so that the indices still to visit do not move. */
     for (i = n; i-- > 0 && rc == CLI_OK;) {
@@ -196,7 +214,7 @@ static int events_file(const char *path, FILE *out, void *vctx)
     c3d_file *file;
     size_t i, n;
 
-    if (cli_open(path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
+    if (cli_open(b->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
         return CLI_FAIL;
     if (!b->several) /* (several files: one header above them all) */
         fputs("source,label,context,time,frame,description\n", out);
@@ -219,7 +237,7 @@ static int events_file(const char *path, FILE *out, void *vctx)
         fputc(',', out);
         csv_field(out, e.context, NULL);
         fputc(',', out);
-        csv_number(out, e.time);
+        csv_number(out, c3d_event_time(file, &e, cli_time_base(b->reading)));
         fprintf(out, ",%" PRId64 ",", e.frame);
         csv_field(out, e.description, NULL);
         fputc('\n', out);

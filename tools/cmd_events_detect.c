@@ -104,7 +104,7 @@ int cli_events_detect(const cli_parsed *args, FILE *out)
         return cli_usage_error("--threshold wants newtons above 0, not '%s'", thr);
     if (path && cli_lock_edit(&lock, args, in, path) != CLI_OK)
         return CLI_FAIL;
-    if (cli_open(in, 0, &file) != CLI_OK) {
+    if (cli_open(&args->reading, in, 0, &file) != CLI_OK) {
         if (path)
             cli_unlock_edit(&lock);
         return CLI_FAIL;
@@ -123,7 +123,7 @@ int cli_events_detect(const cli_parsed *args, FILE *out)
     if (st != C3D_OK)
         rc = cli_status_error(in, 0, "cannot detect events: ", st, &err);
     else if (n == 0)
-        rc = cli_file_error(in, 0, "no foot strike or foot off found %s",
+        rc = cli_error(in, "no foot strike or foot off found %s",
                             o.source == C3D_GAIT_MARKERS ? "from the markers" : "from the forces");
     else if (path == NULL) {
         print_events(out, ev, n);

@@ -339,6 +339,34 @@ static void set_frames(export_request *req, const c3d_info *info,
         req->frame_lo = req->frame_end;
 }
 
+/* A selection that leaves a table empty is an error, with its reason (as
+ * in points, analog, forces and rotations).  JSON and MAT hold the
+ * parameters and events too: only an explicit --frames range must select
+ * something there. */
+static int check_not_empty(const export_request *req, const c3d_info *info,
+                           const char *frames)
+{
+    int table = req->format != EXPORT_JSON && req->format != EXPORT_MAT;
+    int points_table = req->format == EXPORT_TRC ||
+                       (req->format == EXPORT_CSV && !req->analog && !req->forces);
+    if (req->frame_lo == req->frame_end && (table || frames != NULL))
+        return cli_no_frame(req->in_path, frames, "frame", info->first_frame, info->frames);
+    if (points_table && req->points.count == 0) {
+        if (info->points == 0)
+            return cli_error(req->in_path, "no point to write: the file has none "
+                             "(POINT:USED is 0)");
+        return cli_error(req->in_path, "no marker to write: the file's %u points are model "
+                         "outputs (POINT:ANGLES, FORCES, ...; --all-points or --points "
+                         "takes them)", info->points);
+    }
+    if (req->analog && table && req->channels.count == 0)
+        return cli_error(req->in_path, "no analog channel to write: the file has none "
+                         "(ANALOG:USED is 0)");
+    if (req->forces && req->format == EXPORT_CSV && info->force_plates == 0)
+        return cli_error(req->in_path, "no force plates (FORCE_PLATFORM:USED is 0)");
+    return CLI_OK;
+}
+
 static int dispatch(const export_request *req)
 {
     switch (req->format) {
@@ -371,9 +399,11 @@ static int run_export(const cli_parsed *args, FILE *out)
     if (units != NULL && export_unit_metres(units, &(double){ 0.0 }) == 0)
         return cli_usage_error("--units wants mm, cm, dm, m, in or ft, not '%s'",
                                units);
-    if (cli_open_info(req.in_path, 0, &file, &info) != CLI_OK)
+    if (cli_open_info(&args->reading, req.in_path, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
     req.file = file;
+    req.time_base = cli_time_base(&args->reading);
+    req.time_origin = cli_time_origin(&args->reading, file);
     set_frames(&req, &info, lo, hi);
     /* OpenSim works in metres: the storage file's lengths default to m. */
     if (units == NULL && req.format == EXPORT_MOT && !req.analog)
@@ -401,6 +431,13 @@ static int run_export(const cli_parsed *args, FILE *out)
             cli_selection_free(&req.points);
             cli_selection_free(&req.channels);
         }
+    }
+    if (rc == CLI_OK)
+        rc = check_not_empty(&req, &info, frames);
+    if (rc != CLI_OK) {
+        cli_selection_free(&req.points);
+        cli_selection_free(&req.channels);
+        cli_selection_free(&req.plates);
     }
     if (rc == CLI_OK) {
         rc = dispatch(&req);

@@ -105,7 +105,7 @@ static int run_fill(const cli_parsed *args, FILE *out)
         return cli_usage_error("--method rigid needs --segment M1,M2,M3");
     if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
         return CLI_FAIL;
-    if (cli_open_info(in, 0, &file, &info) != CLI_OK) {
+    if (cli_open_info(&args->reading, in, 0, &file, &info) != CLI_OK) {
         cli_unlock_edit(&lock);
         return CLI_FAIL;
     }
@@ -125,7 +125,7 @@ static int run_fill(const cli_parsed *args, FILE *out)
     if (rc == CLI_OK && segment && seg.count < 3)
         rc = cli_usage_error("--segment wants at least three markers");
     if (rc == CLI_OK && sel.count == 0)
-        rc = cli_file_error(in, 0, "no point to fill");
+        rc = cli_error(in, "no point to fill");
     for (i = 0; rc == CLI_OK && i < sel.count; i++) {
         c3d_fill_report r;
         c3d_error err;

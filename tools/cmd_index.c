@@ -99,7 +99,7 @@ static int walk(const char *dir, path_list *out)
     struct dirent *e;
     int rc = 0;
     if (d == NULL)
-        return cli_file_error(dir, 0, "cannot read the folder: %s", strerror(errno));
+        return cli_error(dir, "cannot read the folder: %s", strerror(errno));
     while (rc == 0 && (e = readdir(d)) != NULL) {
         struct stat st;
         char *p;
@@ -302,7 +302,7 @@ static int write_batch(cat_writer *w, job *jobs, size_t n, counts *c, const char
     size_t i;
     int rc = 0;
     if (cat_begin(w) != 0)
-        return cli_file_error(db_path, 0, "%s", cat_error(w));
+        return cli_error(db_path, "%s", cat_error(w));
     for (i = 0; i < n && rc == 0; i++) {
         job *j = &jobs[i];
         if (j->action == ACT_TOUCH) {
@@ -323,7 +323,7 @@ static int write_batch(cat_writer *w, job *jobs, size_t n, counts *c, const char
         rc = -1;
     if (rc != 0) {
         cat_rollback(w);
-        return cli_file_error(db_path, 0, "%s", cat_error(w));
+        return cli_error(db_path, "%s", cat_error(w));
     }
     return CLI_OK;
 }
@@ -361,7 +361,7 @@ static int index_files(cat_writer *w, const path_list *files, unsigned threads, 
                 continue; /* gone since the walk */
             found = cat_find(w, j->path, &j->id, &j->old_stamp);
             if (found < 0) {
-                rc = cli_file_error(db_path, 0, "%s", cat_error(w));
+                rc = cli_error(db_path, "%s", cat_error(w));
                 break;
             }
             j->known = found;
@@ -424,7 +424,7 @@ static int remove_gone(cat_writer *w, const path_list *roots, const path_list *f
         c->removed += g.gone.n;
     }
     free_paths(&g.gone);
-    return rc == 0 ? CLI_OK : cli_file_error(db_path, 0, "%s", cat_error(w));
+    return rc == 0 ? CLI_OK : cli_error(db_path, "%s", cat_error(w));
 }
 
 /* Each DIR (or file) made absolute; folders walked, files taken as given. */
@@ -436,7 +436,7 @@ static int collect(const cli_parsed *args, path_list *roots, path_list *files)
         struct stat st;
         const char *arg = args->positional[i];
         if (realpath(arg, real) == NULL || stat(real, &st) != 0)
-            return cli_file_error(arg, 0, "cannot open: %s", strerror(errno));
+            return cli_error(arg, "cannot open: %s", strerror(errno));
         if (push_path(roots, real) != 0)
             return cli_usage_error("out of memory");
         if (S_ISDIR(st.st_mode)) {
@@ -466,9 +466,9 @@ static int run_index(const cli_parsed *args, FILE *out)
         return CLI_USAGE;
     rc = collect(args, &roots, &files);
     if (rc == CLI_OK && cat_open_write(db_path, &db, msg, sizeof msg) != 0)
-        rc = cli_file_error(db_path, 0, "%s", msg);
+        rc = cli_error(db_path, "%s", msg);
     if (rc == CLI_OK && (w = cat_writer_new(db, msg, sizeof msg)) == NULL)
-        rc = cli_file_error(db_path, 0, "%s", msg);
+        rc = cli_error(db_path, "%s", msg);
     if (rc == CLI_OK)
         rc = index_files(w, &files, jobs, cli_value(args, "--full") != NULL, &c, db_path,
                          cli_value(args, "--quiet") != NULL);

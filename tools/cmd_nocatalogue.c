@@ -22,7 +22,7 @@ static const cli_option query_options[] = {{"--list", 0}};
 static int run_missing(const cli_parsed *args, FILE *out)
 {
     (void)args, (void)out;
-    return cli_file_error(args->positional[0], 0, "%s", no_sqlite);
+    return cli_error(args->positional[0], "%s", no_sqlite);
 }
 
 const cli_command cmd_index = {"index", "catalogue folders of C3D files in an SQLite database",

@@ -2,6 +2,8 @@
 #include "cli.h"
 
 #include <inttypes.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 static const char params_help[] =
@@ -11,8 +13,8 @@ static const char params_help[] =
     "  GROUP group locked|unlocked \"DESCRIPTION\"\n"
     "  GROUP:PARAM TYPE (DIMS) locked|unlocked \"DESCRIPTION\" = V1, V2, ...\n"
     "TYPE is char, byte, int16 or float; strings are quoted and trimmed;\n"
-    "numbers use %.9g.  A parameter whose group id matches no group is\n"
-    "named #ID:PARAM.\n"
+    "numbers are the shortest text that reads back to the same float.  A\n"
+    "parameter whose group id matches no group is named #ID:PARAM.\n"
     "\n"
     "  --json   {\"groups\": [...], \"parameters\": [...]}, in file order;\n"
     "           a group has name, id, locked, description, offset; a\n"
@@ -33,8 +35,8 @@ static const char get_help[] =
     "Usage: c3dtool get FILE GROUP:PARAM\n"
     "\n"
     "Print the value(s) of one parameter, one per line: strings trimmed,\n"
-    "numbers with %.9g.  The name is matched case-insensitively.  An\n"
-    "unknown parameter is an error (status 1).\n";
+    "numbers in their shortest form.  The name is matched\n"
+    "case-insensitively.  An unknown parameter is an error (status 1).\n";
 
 static const cli_option params_options[] = {
     { "--json", 0 }, { "--jobs", 1 }, { "--quiet", 0 }
@@ -195,7 +197,7 @@ static int params_file(const char *path, FILE *out, void *vctx)
 {
     const cli_batch *ctx = vctx;
     c3d_file *file;
-    if (cli_open(path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
+    if (cli_open(ctx->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
         return CLI_FAIL;
     if (ctx->json) {
         print_json(out, file, ctx->several ? path : NULL);
@@ -213,6 +215,34 @@ static int run_params(const cli_parsed *args, FILE *out)
     return cli_each_file(args, params_file, out, "params", 0);
 }
 
+/* "GROUP:PARAM" of parameter i, into the caller's buffer (one at a time). */
+typedef struct param_names {
+    const c3d_file *file;
+    char buf[300];
+} param_names;
+
+static const char *param_name_at(const void *vctx, size_t i)
+{
+    param_names *ctx = (param_names *)(uintptr_t)vctx;
+    const c3d_param *p = c3d_param_at(ctx->file, i);
+    if (p == NULL)
+        return NULL;
+    snprintf(ctx->buf, sizeof ctx->buf, "%s:%s", c3d_param_group_name(p), c3d_param_name(p));
+    return ctx->buf;
+}
+
+/* "no parameter NAME; did you mean POINT:RATE?" (no offset: a name is no
+ * place in the file). */
+static int no_parameter(const c3d_file *file, const char *path, const char *name)
+{
+    param_names names;
+    char hint[CLI_HINT_MAX];
+    memset(&names, 0, sizeof names);
+    names.file = file;
+    cli_suggest(name, c3d_param_count(file), param_name_at, &names, hint, sizeof hint);
+    return cli_error(path, "no parameter %s%s", name, hint);
+}
+
 static int run_get(const cli_parsed *args, FILE *out)
 {
     const char *path = args->positional[0], *name = args->positional[1];
@@ -223,12 +253,11 @@ static int run_get(const cli_parsed *args, FILE *out)
     if (strchr(name, ':') == NULL)
         return cli_usage_error("'%s' is not of the form GROUP:PARAM",
                                name);
-    if (cli_open(path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
+    if (cli_open(&args->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
         return CLI_FAIL;
     p = c3d_find_param(file, name);
     if (p == NULL) {
-        int rc = cli_file_error(path, cli_param_section_offset(file),
-                                "no parameter %s", name);
+        int rc = no_parameter(file, path, name);
         c3d_close(file);
         return rc;
     }

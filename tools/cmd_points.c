@@ -18,12 +18,14 @@ static const char points_help[] =
     "                  one row per frame and point; point counts from 1;\n"
     "                  invalid points have empty x,y,z and residual -1;\n"
     "                  cameras is the camera mask (bit k = camera k+1).\n"
-    "frame is the file's own frame number; time = (frame - first_frame) /\n"
-    "point_rate, in seconds.\n"
+    "frame is the file's own frame number; time = (frame - 1) / point_rate\n"
+    "in seconds, the base of EVENT:TIMES (--time trial: (frame -\n"
+    "first_frame) / point_rate).\n"
     "\n"
     "  --frames A:B        frames A to B inclusive, in the file's numbering;\n"
     "                      A: and :B leave one end open, A alone is A:A.\n"
-    "                      Frames outside the file are ignored.\n"
+    "                      A range with none of the file's frames is an\n"
+    "                      error.\n"
     "  --points L1,L2,...  only these points, in this order, each a label\n"
     "                      (case-insensitive) or a 1-based index.\n"
     "  --kind KIND         only points of this kind: marker, angle, force,\n"
@@ -51,6 +53,19 @@ static const char *shown_label(const c3d_file *file, uint32_t point,
     return strip != NULL && label != NULL ? label + strip[point] : label;
 }
 
+static const char *subject_name_at(const void *file, size_t i)
+{
+    return c3d_subject_name(file, i);
+}
+
+/* "no subject 'NAME' (SUBJECTS:NAMES); did you mean Matt?" */
+static int no_subject(const c3d_file *file, const char *path, const char *subject)
+{
+    char hint[CLI_HINT_MAX];
+    cli_suggest(subject, c3d_subject_count(file), subject_name_at, file, hint, sizeof hint);
+    return cli_error(path, "no subject '%s' (SUBJECTS:NAMES)%s", subject, hint);
+}
+
 /* --kind / --subject: keeps the selected points that match, in order.
  * kind C3D_KIND_ANY and subject NULL keep everything. */
 static int filter_points(const c3d_file *file, const char *path, c3d_kind kind,
@@ -66,8 +81,7 @@ static int filter_points(const c3d_file *file, const char *path, c3d_kind kind,
         return 0;
     if (subject != NULL && subject[0] != '\0' &&
         (want = c3d_subject_index(file, subject)) < 0)
-        return cli_file_error(path, cli_param_offset(file, "SUBJECTS:NAMES"),
-                              "no subject '%s' (SUBJECTS:NAMES)", subject);
+        return no_subject(file, path, subject);
     c3d_get_info(file, &info);
     kinds = malloc(((size_t)info.points + 1u) * sizeof *kinds);
     of = malloc(((size_t)info.points + 1u) * sizeof *of);
@@ -101,7 +115,7 @@ typedef struct point_view {
 
 static void write_wide(FILE *out, const c3d_file *file, const point_view *v,
                        const cli_selection *sel, uint32_t first_frame,
-                       double rate, uint64_t row_lo, uint64_t row_end,
+                       double rate, double origin, uint64_t row_lo, uint64_t row_end,
                        const size_t *strip)
 {
     uint64_t row;
@@ -114,8 +128,7 @@ static void write_wide(FILE *out, const c3d_file *file, const point_view *v,
     fputc('\n', out);
     for (row = row_lo; row < row_end; row++) {
         fprintf(out, "%" PRIu64 ",", (uint64_t)first_frame + row);
-        csv_number(out, rate > 0.0 && isfinite(rate) ? (double)row / rate
-                                                     : NAN);
+        csv_number(out, cli_row_time(origin, row, rate));
         for (k = 0; k < sel->count; k++) {
             const float *p = v->xyz + (row * v->npoints + sel->index[k]) * 3u;
             int c;
@@ -154,6 +167,18 @@ static void write_long(FILE *out, const c3d_file *file, const point_view *v,
     }
 }
 
+/* A selection of no point is an error, with its reason. */
+static int no_point_selected(const char *path, const c3d_info *info, const char *kind,
+                             const char *subject)
+{
+    if (info->points == 0)
+        return cli_error(path, "no point to write: the file has none (POINT:USED is 0)");
+    return cli_error(path, "no point selected: none is%s%s%s%s%s", kind ? " of kind " : "",
+                     kind ? kind : "", kind && subject ? " and" : "",
+                     subject ? " of subject " : "",
+                     subject ? (subject[0] ? subject : "'' (no subject)") : "");
+}
+
 static int run_points(const cli_parsed *args, FILE *out)
 {
     const char *path = args->positional[0];
@@ -180,7 +205,7 @@ static int run_points(const cli_parsed *args, FILE *out)
     if (kind_name != NULL && c3d_kind_from_name(kind_name, &kind) != C3D_OK)
         return cli_usage_error("--kind wants marker, angle, force, moment, power, "
                                "scalar or other, not '%s'", kind_name);
-    if (cli_open_info(path, 0, &file, &info) != CLI_OK)
+    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK)
         return CLI_FAIL;
     view.xyz = c3d_points(file);
     view.residual = c3d_residuals(file);
@@ -217,9 +242,19 @@ static int run_points(const cli_parsed *args, FILE *out)
         row_end = hi - info.first_frame + 1u;
     if (row_lo > row_end)
         row_lo = row_end;
+    rc = CLI_OK;
+    if (sel.count == 0)
+        rc = no_point_selected(path, &info, kind_name, subject);
+    else if (row_lo == row_end)
+        rc = cli_no_frame(path, frames, "frame", info.first_frame, info.frames);
+    if (rc != CLI_OK) {
+        cli_selection_free(&sel);
+        c3d_close(file);
+        return rc;
+    }
     if (wide)
         write_wide(out, file, &view, &sel, info.first_frame, info.point_rate,
-                   row_lo, row_end, prefix_len);
+                   cli_time_origin(&args->reading, file), row_lo, row_end, prefix_len);
     else
         write_long(out, file, &view, &sel, info.first_frame, row_lo,
                    row_end, prefix_len);

@@ -56,9 +56,9 @@ static int run_query(const cli_parsed *args, FILE *out)
     char msg[300];
     int rc, i, ncol, col;
     if (cat_open_read(path, &db, msg, sizeof msg) != 0)
-        return cli_file_error(path, 0, "%s", msg);
+        return cli_error(path, "%s", msg);
     if (sqlite3_prepare_v2(db, sql, -1, &s, &tail) != SQLITE_OK || s == NULL) {
-        rc = cli_file_error(path, 0, "query: %s", s == NULL && sqlite3_errcode(db) == SQLITE_OK
+        rc = cli_error(path, "query: %s", s == NULL && sqlite3_errcode(db) == SQLITE_OK
                                                       ? "no SQL statement"
                                                       : sqlite3_errmsg(db));
         sqlite3_finalize(s);
@@ -93,7 +93,7 @@ static int run_query(const cli_parsed *args, FILE *out)
         }
     }
     if (rc != SQLITE_DONE)
-        rc = cli_file_error(path, 0, "query: %s", sqlite3_errmsg(db));
+        rc = cli_error(path, "query: %s", sqlite3_errmsg(db));
     else
         rc = CLI_OK;
     sqlite3_finalize(s);

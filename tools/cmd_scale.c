@@ -145,8 +145,7 @@ static int resolve_channel(const c3d_file *file, const char *path,
         number >= 1 && number <= total)
         found = (long)(number - 1u);
     if (found < 0 || (uint64_t)found >= total)
-        return cli_file_error(path, cli_param_offset(file, "ANALOG:LABELS"),
-                              "no channel '%s'", name);
+        return cli_no_label(file, path, "channel", name);
     *out = (size_t)found;
     return CLI_OK;
 }
@@ -245,7 +244,7 @@ static int run_scale(const cli_parsed *args, FILE *out)
     if (rc == CLI_OK)
         rc = cli_lock_edit(&lock, args, in, path);
     if (rc == CLI_OK)
-        rc = cli_open(in, 0, &file);
+        rc = cli_open(&args->reading, in, 0, &file);
     if (rc != CLI_OK) {
         cli_unlock_edit(&lock);
         free(edits);

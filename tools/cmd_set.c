@@ -238,7 +238,7 @@ static int run_set(const cli_parsed *args, FILE *out)
         return cli_usage_error("-o wants a file name");
     if (cli_lock_edit(&lock, args, path, target) != CLI_OK)
         return CLI_FAIL;
-    if (cli_open(path, 0, &file) != CLI_OK) {
+    if (cli_open(&args->reading, path, 0, &file) != CLI_OK) {
         cli_unlock_edit(&lock);
         return CLI_FAIL;
     }

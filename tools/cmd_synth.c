@@ -116,12 +116,9 @@ static int parse_opts(const cli_parsed *args, synth_opts *o)
             return cli_usage_error("--rate wants a positive number, not '%s'", v);
     }
     v = cli_value(args, "--storage");
-    if (v == NULL || strcmp(v, "float") == 0)
-        o->storage = C3D_STORAGE_FLOAT;
-    else if (strcmp(v, "int") == 0)
-        o->storage = C3D_STORAGE_INT;
-    else
-        return cli_usage_error("--storage must be int or float, not '%s'", v);
+    o->storage = C3D_STORAGE_FLOAT;
+    if (v != NULL && cli_parse_storage(v, &o->storage) != CLI_OK)
+        return CLI_USAGE;
     v = cli_value(args, "--processor");
     if (v == NULL || strcmp(v, "intel") == 0)
         o->processor = C3D_PROC_INTEL;
@@ -381,5 +378,5 @@ static int run_synth(const cli_parsed *args, FILE *out)
 const cli_command cmd_synth = {
     "synth", "write a realistic synthetic trial (benchmarks, examples)",
     synth_help, synth_options, sizeof synth_options / sizeof synth_options[0],
-    1, 1, run_synth
+    1, 1, run_synth, 1
 };

@@ -48,6 +48,8 @@ typedef struct export_request {
                                * unloaded (0: the library's 10 N)        */
     cli_zero zero;            /* --zero: the plates' baseline            */
     unsigned save_flags;      /* --break-links: C3D_SAVE_BREAK_LINKS     */
+    c3d_time_base time_base;  /* --time: of every time written          */
+    double time_origin;       /* the first frame's time in that base     */
 } export_request;
 
 /* out = req->axes * v (the --rotate mapping; lengths are not scaled). */

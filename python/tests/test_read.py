@@ -10,17 +10,17 @@ import numpy as np
 import pytest
 
 import libc3d
-from conftest import EXAMPLE_VARIANTS, SAMPLES, cli_text, readable, sample_id
+from conftest import cli_number, EXAMPLE_VARIANTS, SAMPLES, cli_text, readable, sample_id
 
 
 def fmt(v):
-    """c3dtool's number format: %.9g, NaN as an empty cell."""
+    """c3dtool's number format (shortest float32 text), NaN as an empty cell."""
     v = float(v)
-    return "" if math.isnan(v) else "%.9g" % v
+    return "" if math.isnan(v) else cli_number(v)
 
 
 def fmt_all(values):
-    return ["" if v != v else "%.9g" % v for v in np.asarray(values, dtype=np.float64).ravel().tolist()]
+    return ["" if v != v else cli_number(v) for v in np.asarray(values, dtype=np.float64).ravel().tolist()]
 
 
 # ---------------------------------------------------------------------------
@@ -181,11 +181,11 @@ def check_info(f, run_c3dtool, path):
         assert (j[k] if j[k] is not None else float("nan")) == pytest.approx(
             float(fmt(info[k]) or "nan"), nan_ok=True), k
         if j[k] is not None:
-            assert "%.9g" % j[k] == fmt(info[k]) or float(fmt(info[k])) == j[k]
+            assert cli_number(j[k]) == fmt(info[k]) or float(fmt(info[k])) == j[k]
     assert j["point_units"] == f.units
-    # info reads no data values: its diagnostics are a params_only open's
-    with libc3d.open(path, params_only=True) as g:
-        diags = g.diagnostics
+    # info lists every repair, those of the data values too (the warning
+    # line of a repaired file sends the user to it): a full open's
+    diags = f.diagnostics
     assert len(j["diagnostics"]) == len(diags)
     for jd, d in zip(j["diagnostics"], diags):
         assert jd["code"] == d.code and jd["offset"] == d.offset and jd["message"] == d.message
@@ -221,7 +221,7 @@ def check_params(f, run_c3dtool, path):
                 if a is None:
                     assert not math.isfinite(b)
                 elif p.type == "float":
-                    assert np.float32(a) == np.float32(b) or fmt(b) == "%.9g" % a
+                    assert np.float32(a) == np.float32(b) or fmt(b) == cli_number(a)
                 else:
                     assert a == b
 
@@ -235,6 +235,10 @@ def points_cli(run_c3dtool, f, path, *args):
 
 
 def check_points(f, run_c3dtool, path):
+    if f.point_count == 0 or f.frames == 0:  # an empty table: an error with its reason
+        r = run_c3dtool("points", path, check=False)
+        assert r.returncode == 1 and b"no " in r.stderr
+        return
     out = points_cli(run_c3dtool, f, path)
     header = next(csv.reader([out[0]]))
     labels = f.point_labels
@@ -258,6 +262,10 @@ def check_points(f, run_c3dtool, path):
 
 
 def check_analog(f, run_c3dtool, path):
+    if f.analog_count == 0 or f.frames * f.samples_per_frame == 0:  # an error, no table
+        r = run_c3dtool("analog", path, check=False)
+        assert r.returncode == 1 and b"no analog" in r.stderr
+        return
     for args, data in ((("--physical",), f.analog), (("--raw",), f.analog_raw)):
         out = cli_text(run_c3dtool("analog", path, *args).stdout).split("\n")
         header = next(csv.reader([out[0]]))
@@ -276,8 +284,10 @@ def check_events(f, run_c3dtool, path):
     assert rows[0] == ["source", "label", "context", "time", "frame", "description"]
     evs = f.events
     assert len(rows) - 1 == len(evs)
-    for r, e in zip(rows[1:], evs):
-        assert r == [e.source, e.label, e.context, fmt(e.time), str(e.frame), e.description]
+    # times in the capture base of every output (header events moved by the
+    # first frame's time), the same as the binding's event_times()
+    for r, e, t in zip(rows[1:], evs, f.event_times()):
+        assert r == [e.source, e.label, e.context, fmt(t), str(e.frame), e.description]
 
 
 def check_audit(f, run_c3dtool, path):
@@ -288,7 +298,7 @@ def check_audit(f, run_c3dtool, path):
         assert jf["code"] == a.name and jf["message"] == a.message
         assert jf["channel"] == (None if a.channel < 0 else a.channel + 1)
         for k, v in a.values.items():
-            assert k in jf and (jf[k] is None or "%.9g" % jf[k] == fmt(v) or jf[k] == v), k
+            assert k in jf and (jf[k] is None or cli_number(jf[k]) == fmt(v) or jf[k] == v), k
 
 
 CHECKS = [check_info, check_params, check_points, check_analog, check_events, check_audit]

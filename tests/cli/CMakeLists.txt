@@ -201,3 +201,21 @@ add_test(NAME cli_gait_samples
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gaittest.py samples
           $<TARGET_FILE:c3dtool> ${_cli_samples})
 set_tests_properties(cli_gait cli_gait_samples PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# --- trust on real trials (issue 14): the warning line of a repaired file,
+# --no-warnings, --strict on every reading command, NaN points invalid.
+add_test(NAME cli_trust
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py warnings
+          $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust)
+set_tests_properties(cli_trust PROPERTIES TIMEOUT 600)
+# empty selections and unknown names: errors with reasons, no offset
+add_test(NAME cli_trust_errors
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py errors
+          $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust-errors)
+set_tests_properties(cli_trust_errors PROPERTIES TIMEOUT 600
+  ENVIRONMENT "C3D_HAVE_RSVG=${C3D_HAVE_RSVG};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-fontconfig.supp:print_suppressions=0")
+# one time base in every output (capture time by default, --time trial)
+add_test(NAME cli_trust_time
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py time
+          $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust-time)
+set_tests_properties(cli_trust_time PROPERTIES TIMEOUT 600)

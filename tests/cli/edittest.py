@@ -64,7 +64,16 @@ CONTENT_KEYS = ('analog_format', 'frames', 'first_frame', 'last_frame',
                 'point_units')
 
 
+EMPTY_TABLE = ('no analog channel to write: the file has none',
+               'no point to write: the file has none')
+
+
 def text(tool, args):
+    """stdout of a reading command; '' for a table the file has nothing for
+    (an error with its reason since issue 14: no channels, no points)."""
+    rc, out, err = clitest.run(tool, args)
+    if rc == 1 and err.count('\n') == 1 and any(e in err for e in EMPTY_TABLE):
+        return ''
     return expect_ok(tool, args).decode('utf-8', 'replace')
 
 
@@ -103,7 +112,8 @@ def f32(v):
 
 
 def g9(v):
-    return '%.9g' % v
+    """c3dtool's number text (the shortest that reads back as float32)."""
+    return ex.g9(v)
 
 
 def half_up(x):
@@ -129,7 +139,7 @@ def make_example(mkexample, path, proc='intel', storage='int'):
 
 
 def expect_refused(tool, args, report_path, out_path, contains=None,
-                   status=1, before=None):
+                   status=1, before=None, offset=True):
     """One error line for report_path (or any of a tuple of paths); out_path
     absent (or, when `before` is given, unchanged) and no temporary file
     beside it."""
@@ -146,7 +156,8 @@ def expect_refused(tool, args, report_path, out_path, contains=None,
                  '(offset N)" for one of %s; got status %d, stderr %r' % (
                      describe(args), status, report_path, rc, err))
     else:
-        expect_file_error(tool, args, report_path, status=status, contains=contains)
+        expect_file_error(tool, args, report_path, status=status, contains=contains,
+                          offset=offset)
     if before is None:
         if os.path.exists(out_path):
             fail('%s: refused but wrote %s' % (describe(args), out_path))
@@ -330,7 +341,8 @@ def test_convert(tool, mkexample, work):
     # A file that cannot be read: the error names IN, no OUT.
     missing = os.path.join(work, 'missing.c3d')
     out = os.path.join(work, 'never.c3d')
-    expect_refused(tool, ['convert', missing, out], missing, out)
+    expect_refused(tool, ['convert', missing, out], missing, out, offset=False,
+                   contains='cannot open: No such file or directory')
     junk = os.path.join(work, 'junk.c3d')
     with open(junk, 'wb') as fh:
         fh.write(bytes(100))
@@ -343,7 +355,7 @@ def test_convert(tool, mkexample, work):
                  ['convert', src, out, '--processor', 'vax'],
                  ['convert', src, out, '--processor'],
                  ['convert', src, out, '--storage', 'double'],
-                 ['convert', src, out, '--storage', 'integer'],
+                 ['convert', src, out, '--storage', 'Integer'],
                  ['convert', src, out, '--scale', '0'],
                  ['convert', src, out, '--scale', '-0.1'],
                  ['convert', src, out, '--scale', 'abc'],
@@ -583,7 +595,8 @@ def set_errors(tool, work, mkexample):
     # The file cannot be read.
     os.unlink(out)
     missing = os.path.join(work, 'missing.c3d')
-    expect_refused(tool, ['set', missing, 'A:B=1', '-o', out], missing, out)
+    expect_refused(tool, ['set', missing, 'A:B=1', '-o', out], missing, out, offset=False,
+                   contains='cannot open: No such file or directory')
     # Usage errors (nothing opened, nothing written).
     for args in (['set'], ['set', base], ['set', base, 'NOEQUALS'],
                  ['set', base, 'NOCOLON=1'], ['set', base, ':PARAM=1'],
@@ -620,8 +633,8 @@ def check_cut(tool, src, dst, lo, hi, what):
             continue
         for x, y in zip(keep, b[1:]):
             if layout == 'wide':
-                # time counts from the new first frame
-                t = (int(x[0]) - lo) / rate
+                # capture time: a frame keeps its time, (frame - 1) / rate
+                t = (int(x[0]) - 1) / rate
                 if abs(float(y[1]) - t) > 1e-7 * max(1.0, t):
                     fail('%s: frame %s at time %s, wanted %.9g' % (what, y[0], y[1], t))
                     break
@@ -630,6 +643,8 @@ def check_cut(tool, src, dst, lo, hi, what):
                 fail('%s: points %s row %r, wanted %r' % (what, layout, y, x))
                 break
     # Analog: the samples of those frames, numbered from 0.
+    if int(info_of(tool, src)['analog_channels']) == 0:
+        return
     spf = int(info_of(tool, src)['samples_per_frame'])
     first = int(info_of(tool, src)['first_frame'])
     a = rows_of(text(tool, ['analog', src, '--raw']))
@@ -658,13 +673,15 @@ def test_cut(tool, mkexample, work):
         want = ex.points_long(range(2, 7)).split('\n')
         if text(tool, ['points', dst, '--layout', 'long']).split('\n') != want:
             fail('cut --frames 3:7: points differ from the example formulas')
-        # Header event RHS1 (frame 4) stays on frame 4; EVENT group events
-        # (capture-absolute times) keep their times and frames.
+        # Header event RHS1 (frame 4) stays on frame 4, so at its capture
+        # time 0.03 s (stored 0.01 s after the new first frame: --time trial);
+        # EVENT group events (capture-absolute times) keep times and frames.
         ev = rows_of(text(tool, ['events', dst]))
         orig = rows_of(ex.events())
+        trial = rows_of(text(tool, ['events', dst, '--time', 'trial']))
         if len(ev) != 4 or ev[2:] != orig[2:] or ev[1][:3] != orig[1][:3] or ev[1][4] != '4' \
-                or abs(float(ev[1][3]) - 0.01) > 1e-6:
-            fail('cut --frames 3:7: events %r' % ev)
+                or abs(float(ev[1][3]) - 0.03) > 1e-6 or abs(float(trial[1][3]) - 0.01) > 1e-6:
+            fail('cut --frames 3:7: events %r (--time trial %r)' % (ev, trial))
         # Frames the file does not hold, and usage errors.
         out = os.path.join(work, 'cut-refused.c3d')
         for spec in ('0:12', '11:12', '9:11', '11', '11:'):
@@ -719,6 +736,8 @@ def check_rename(tool, src, dst, point_map, channel_map, what):
     for args in (['analog'], ['analog', '--raw']):
         a = rows_of(text(tool, [args[0], src] + args[1:]))
         b = rows_of(text(tool, [args[0], dst] + args[1:]))
+        if not a and not b:  # no channels in either: an error in both
+            continue
         if not a or not b:
             fail('%s: no %s output' % (what, ' '.join(args)))
             return
@@ -745,9 +764,10 @@ def test_rename(tool, mkexample, work):
         check_rename(tool, src, dst, {'LASI': 'RASI', 'RASI': 'LASI'}, {}, 'rename swap')
         # Refused: unknown label, a label another point has, empty NEW.
         out = os.path.join(work, 'refused.c3d')
-        expect_refused(tool, ['rename', src, out, 'NOPE=X'], src, out, contains='NOPE')
+        expect_refused(tool, ['rename', src, out, 'NOPE=X'], src, out, contains='NOPE',
+                       offset=False)
         expect_refused(tool, ['rename', src, out, 'LASI=A', 'NOPE=X'], src, out,
-                       contains='NOPE')
+                       contains='NOPE', offset=False)
         expect_refused(tool, ['rename', src, out, 'LASI=rasi'], src, out, contains='rasi')
         expect_refused(tool, ['rename', src, out, 'FZ1=emg1'], src, out, contains='emg1')
         for args in (['rename', src, out], ['rename', src, out, 'LASI'],
@@ -838,9 +858,9 @@ def test_events(tool, mkexample, work):
         # Refused and usage errors: nothing written.
         out = os.path.join(work, 'refused.c3d')
         expect_refused(tool, ['events', src, '--remove', 'Nope', '-o', out], src, out,
-                       contains='Nope')
+                       contains="no event 'Nope'", offset=False)
         expect_refused(tool, ['events', src, '--add', 'X@1', '--remove', 'Nope', '-o', out],
-                       src, out)
+                       src, out, offset=False)
         expect_refused(tool, ['events', src, '--add', 'L' * 300 + '@1', '-o', out], src, out)
         for args in (['events', src, '--add', 'X@1'], ['events', src, '-o', out],
                      ['events', src, '--add', 'X', '-o', out],
@@ -856,7 +876,8 @@ def test_events(tool, mkexample, work):
                 fail('%s: wrote OUT' % describe(args))
                 os.unlink(out)
         missing = os.path.join(work, 'missing.c3d')
-        expect_refused(tool, ['events', missing, '--remove', 'X', '-o', out], missing, out)
+        expect_refused(tool, ['events', missing, '--remove', 'X', '-o', out], missing, out,
+                       offset=False, contains='cannot open: No such file or directory')
 
 
 # ---------------------------------------------------------------------------

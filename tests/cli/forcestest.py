@@ -26,7 +26,7 @@ import os
 import re
 import struct
 import sys
-from cliutil import FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, failures, run  # noqa: F401
+from cliutil import number, NO_SUCH_FILE, FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, failures, run  # noqa: F401
 
 NUMBER = re.compile(r'^-?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:e[-+][0-9]+)?$')
 LONG_HEADER = 'sample,plate,fx,fy,fz,mx,my,mz,copx,copy,copz,tz'
@@ -270,8 +270,8 @@ def cell(text):
 def check_number_format(rows, what, skip=0):
     for r in rows:
         for c in r[skip:]:
-            if c != '' and (not NUMBER.match(c) or '%.9g' % float(c) != c):
-                fail('%s: %r is not a %%.9g number' % (what, c))
+            if c != '' and (not NUMBER.match(c) or number(float(c)) != c):
+                fail('%s: %r is not in c3dtool\'s shortest number form' % (what, c))
                 return
 
 
@@ -354,8 +354,10 @@ def test_synth(tool, work):
     if wh != want_header:
         fail('forces wide: header %r' % ','.join(wh))
     check_number_format(wrows, 'forces wide')
+    # capture time: sample 0 is frame first_frame, at (first_frame - 1) / 100 s
+    origin = (first_frame - 1) / 100.0
     for s, r in enumerate(wrows):
-        if r[0] != str(s) or r[1] != '%.9g' % (s / 300.0):
+        if r[0] != str(s) or r[1] != number(origin + s / 300.0):
             fail('forces wide: row %d starts %r' % (s + 1, r[:2]))
             break
         for k in range(2):
@@ -373,7 +375,7 @@ def test_synth(tool, work):
     if h != ['sample', 'time'] + ['FP2_%s' % c for c in COLUMNS]:
         fail('forces --plate 2: header %r' % ','.join(h))
     if [r[0] for r in rows] != [str(first_frame + i) for i in range(frames)] or \
-            [r[1] for r in rows] != ['%.9g' % (i / 100.0) for i in range(frames)]:
+            [r[1] for r in rows] != [number(origin + i / 100.0) for i in range(frames)]:
         fail('forces --point-rate: sample/time columns %r' % [r[:2] for r in rows])
     # --point-rate = mean of the frame's samples (force and moment)
     per = [lrows[2 * s + 1][2:8] for s in range(frames * spf)]
@@ -395,7 +397,8 @@ def test_synth(tool, work):
                  ['--plate'], ['--layout', 'tall'], ['--bogus'], ['--si=yes']):
         expect_error(tool, ['forces', path] + args, 2)
     expect_error(tool, ['forces', path, '--plate', '3'], 1, contains='no force plate 3')
-    expect_error(tool, ['forces', os.path.join(work, 'missing.c3d')], 1)
+    expect_error(tool, ['forces', os.path.join(work, 'missing.c3d')], 1, contains=NO_SUCH_FILE,
+                 offset=False)
 
     bad = os.path.join(work, 'type5.c3d')
     make_file(bad, plates, synth_load, 2, 1, types=[2, 5])
@@ -430,10 +433,9 @@ def test_synth(tool, work):
     struct.pack_into('<h', data, i + 4 + 2 + 2, 0)   # name, next, type+dims -> value
     with open(none, 'wb') as fh:
         fh.write(data)
-    if expect_ok(tool, ['forces', none]) != 'sample,time\n':
-        fail('forces on a file without plates: wanted the header row only')
-    if expect_ok(tool, ['forces', none, '--layout', 'long']) != LONG_HEADER + '\n':
-        fail('forces --layout long without plates: wanted the header row only')
+    for extra in ([], ['--layout', 'long']):  # an empty selection: an error with its reason
+        expect_error(tool, ['forces', none] + extra, 1, offset=False,
+                     contains='no force plates (FORCE_PLATFORM:USED is 0)')
 
     test_info(tool, path, bad, plates)
     test_plate_repairs(tool, work)
@@ -690,7 +692,8 @@ def test_damaged(tool, path, work):
 
 
 def g9(v):
-    return '%.9g' % v
+    """c3dtool's number text (the shortest that reads back as float32)."""
+    return number(v)
 
 
 def test_info(tool, path, bad, plates):
@@ -758,7 +761,9 @@ def check_outcome(what, path, rc, err):
                        for l in err.splitlines()):
         return True
     lines = err.split('\n')
-    if (rc == 1 and len(lines) == 2 and lines[1] == '' and FILE_ERROR.match(lines[0]) and
+    if (rc == 1 and len(lines) == 2 and lines[1] == '' and
+            (FILE_ERROR.match(lines[0]) or lines[0].endswith(': no force plates '
+                                                              '(FORCE_PLATFORM:USED is 0)')) and
             lines[0].startswith('c3dtool: %s: ' % path)):
         return True
     fail('%s: status %d, stderr %r' % (what, rc, err[:500]))

@@ -23,6 +23,7 @@ import json
 import os
 import shutil
 import sqlite3
+import struct
 import subprocess
 import sys
 import time
@@ -127,8 +128,13 @@ def check_trial(tool, catalogue, path):
         want = want[:-2] + (diags, None)
     got = (proc, storage, frames, first, prate, arate, points, channels, plates, events, diags,
            error)
-    # rates are float32 values: compare as c3dtool prints them (%.9g)
-    got = tuple(float('%.9g' % v) if isinstance(v, float) else v for v in got)
+    # rates are float32 values: compare them as float32 (c3dtool prints the
+    # shortest text that reads back to the same float32)
+    def f32(v):
+        return struct.unpack('<f', struct.pack('<f', v))[0] if isinstance(v, float) else v
+    got = tuple(f32(v) for v in got)
+    want = tuple(f32(float(v)) if isinstance(v, (int, float)) and not isinstance(v, bool)
+                 and k in (4, 5) else v for k, v in enumerate(want))
     if got != want:
         fail('%s: trials row %r, c3dtool info says %r' % (path, got, want))
     msgs = set(r[0] for r in db_rows(catalogue, 'SELECT message FROM diagnostics WHERE trial = ?',
@@ -307,14 +313,17 @@ def test_query(tool, files, catalogue):
     if rc != 0 or out != 'x,y,z,7\n"a,b",,1.5,7\n':
         fail('query CSV: %r %r' % (out, err))
     before = db_rows(catalogue, 'SELECT count(*) FROM trials')
-    expect_error(tool, ['query', catalogue, 'DELETE FROM trials'], 1, 'readonly')
+    expect_error(tool, ['query', catalogue, 'DELETE FROM trials'], 1, 'readonly', offset=False)
     if db_rows(catalogue, 'SELECT count(*) FROM trials') != before:
         fail('query changed the catalogue')
-    expect_error(tool, ['query', catalogue, 'SELECT nope FROM trials'], 1, 'no such column')
+    expect_error(tool, ['query', catalogue, 'SELECT nope FROM trials'], 1, 'no such column',
+                 offset=False)
     expect_error(tool, ['query', catalogue, 'SELECT 1; SELECT 2'], 2, 'one SQL statement')
-    expect_error(tool, ['query', catalogue + '.missing', 'SELECT 1'], 1, 'cannot open')
+    expect_error(tool, ['query', catalogue + '.missing', 'SELECT 1'], 1, 'cannot open',
+                 offset=False)
     expect_error(tool, ['index', os.path.dirname(catalogue)], 2, '-o CATALOGUE')
-    expect_error(tool, ['index', catalogue + '.nodir', '-o', catalogue], 1, 'cannot open')
+    expect_error(tool, ['index', catalogue + '.nodir', '-o', catalogue], 1, 'cannot open',
+                 offset=False)
 
 
 def test_files(tool, mkexample, work):

@@ -348,10 +348,12 @@ def peak_rss_kb(tool, args):
     return int(p.stdout) if p.returncode == 0 else None
 
 
-def test_info_reads_no_data(tool, work):
-    """info (issue 16) decodes no data: on a 38 MB file it stays far below
-    the file's size, where audit (which needs every value) does not; a
-    short data section is still reported."""
+def test_info_lists_data_repairs(tool, work):
+    """info opens the data too (the warning line of a repaired file sends
+    the user to it, so the repairs found in data values must be listed) but
+    makes no derived array: on a 38 MB float file its peak stays within
+    issue 16's bound for an open without them (1.25 x the file + 16 MB);
+    a short data section is reported."""
     path = os.path.join(work, 'nodata.c3d')
     expect_ok(tool, ['synth', path, '--points', '200', '--frames', '6000',
                      '--analog', '200', '--samples', '4'])
@@ -361,7 +363,7 @@ def test_info_reads_no_data(tool, work):
     if info_kb is None or audit_kb is None:
         fail('info/audit on %s failed' % path)
         return
-    if info_kb * 1024 >= size / 2:
+    if info_kb * 1024 > 1.25 * size + 16 * 2**20:
         fail('info on a %d-byte file: peak RSS %d KB' % (size, info_kb))
     if audit_kb * 1024 < size:
         fail('audit peak RSS %d KB below the file: the probe measures nothing'
@@ -374,7 +376,9 @@ def test_info_reads_no_data(tool, work):
     short = os.path.join(work, 'nodata-short.c3d')
     with open(short, 'wb') as fh:
         fh.write(head)
-    text = expect_ok(tool, ['info', short])
+    rc, text, err = run(tool, ['info', short])
+    if rc != 0 or 'warning: 1 repair: data section holds' not in err:
+        fail('info of a short file: status %d, stderr %r' % (rc, err))
     d = info_dict(text)
     if d.get('frames_declared') != '6000' or not 0 < int(d.get('frames', '0')) < 6000:
         fail('info of a short file: frames %r of %r' % (d.get('frames'),
@@ -399,7 +403,7 @@ def main():
     test_many_as_info(tool, 'audit', names, 'findings')
     test_many_as_info(tool, 'params', names, None)
     test_events_many(tool, work, names)
-    test_info_reads_no_data(tool, work)
+    test_info_lists_data_repairs(tool, work)
     if failures:
         print('%d failure(s)' % len(failures))
         return 1

@@ -152,7 +152,8 @@ def test_filter(tool, work):
     expect_error(tool, ['filter', src, out, '--lowpass', 'x'], 2, '--lowpass')
     expect_error(tool, ['filter', src, out, '--lowpass', '6', '--order', '9'], 2, '--order')
     expect_error(tool, ['filter', src, out, '--lowpass', '50'], 1, 'Nyquist')
-    expect_error(tool, ['filter', src, out, '--lowpass', '6', '--points', 'NOPE'], 1, 'NOPE')
+    expect_error(tool, ['filter', src, out, '--lowpass', '6', '--points', 'NOPE'], 1, 'NOPE',
+                 offset=False)
     with open(out, 'rb') as fh:
         if fh.read() != kept:
             fail('a failed filter changed OUT')
