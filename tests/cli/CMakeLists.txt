@@ -76,6 +76,10 @@ add_test(NAME cli_perf
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/perftest.py
           $<TARGET_FILE:c3dtool> ${_cli_work}/perf)
 set_tests_properties(cli_perf PROPERTIES TIMEOUT 900)
+if(C3D_SANITIZE)
+  # memory bounds mean nothing under the sanitizers' shadow memory
+  set_tests_properties(cli_perf PROPERTIES ENVIRONMENT "C3D_SANITIZED=1")
+endif()
 
 # --- c3dtool export, text formats (TRC, MOT/STO, CSV, JSON): read back and
 # checked against the example's formulas and known plate loads; TRC and MOT

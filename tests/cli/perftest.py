@@ -363,7 +363,10 @@ def test_info_lists_data_repairs(tool, work):
     if info_kb is None or audit_kb is None:
         fail('info/audit on %s failed' % path)
         return
-    if info_kb * 1024 > 1.25 * size + 16 * 2**20:
+    if os.environ.get('C3D_SANITIZED'):
+        # AddressSanitizer's shadow memory and quarantine double the peak
+        print('SKIP (info memory bound): a sanitizer build (peak %d KB)' % info_kb)
+    elif info_kb * 1024 > 1.25 * size + 16 * 2**20:
         fail('info on a %d-byte file: peak RSS %d KB' % (size, info_kb))
     if audit_kb * 1024 < size:
         fail('audit peak RSS %d KB below the file: the probe measures nothing'
