@@ -82,8 +82,11 @@ static c3d_status make_point_arrays(c3d_file *f) {
     return C3D_OK;
 }
 
+/* Static, like every cloned loop: clang resolves a target_clones function
+ * only in its own file (a call from model.c to a cloned extern function
+ * did not link in the clang fuzz build). */
 C3D_WIDE_VECTORS
-void c3d__compute_physical(const c3d_file *f, double *out) {
+static void physical_rows(const c3d_file *f, double *out) {
     size_t a = f->info.analog_channels;
     double g = f->info.gen_scale;
     const double *restrict off = f->analog_offset, *restrict sc = f->analog_scale;
@@ -92,6 +95,10 @@ void c3d__compute_physical(const c3d_file *f, double *out) {
         double *restrict row = out + s * a;
         for (size_t c = 0; c < a; c++) row[c] = ((double)raw[c] - off[c]) * sc[c] * g;
     }
+}
+
+void c3d__compute_physical(const c3d_file *f, double *out) {
+    physical_rows(f, out);
 }
 
 static c3d_status make_physical(c3d_file *f) {
