@@ -9,13 +9,15 @@ Tests that need a missing piece are skipped.
 """
 import codecs
 import os
-import struct as _struct
+import sys as _sys
 import subprocess
 
 import pytest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
+_sys.path.insert(0, os.path.join(REPO, "tests", "golden"))
+import make_golden as _golden  # noqa: E402  (cli_number_text in Python)
 
 numpy = pytest.importorskip("numpy")
 libc3d = pytest.importorskip("libc3d")
@@ -128,32 +130,7 @@ def readable(path):
         return False
 
 
-def _f32(x):
-    return _struct.unpack('<f', _struct.pack('<f', x))[0]
-
-
 def cli_number(v):
-    """c3dtool's number text (tools/format.c, cli_number_text): the shortest
-    decimal that reads back to the same float32, in %g form with the integer
-    digits written out below 1e9."""
-    v = float(v)
-    if v != v or v in (float('inf'), float('-inf')):
-        return '%.9g' % v
-    if abs(v) > 3.4028234663852886e38:
-        return '%.17g' % v
-    f = _f32(v)
-
-    def ok(d):
-        return _f32(float('%.*e' % (d - 1, f))) == f
-    d = 6
-    if ok(d):
-        while d > 1 and ok(d - 1):
-            d -= 1
-    else:
-        while d < 9:
-            d += 1
-            if ok(d):
-                break
-    exponent = int(('%.*e' % (d - 1, f)).split('e')[1])
-    precision = exponent + 1 if d <= exponent < 9 else d
-    return '%.*g' % (precision, f)
+    """c3dtool's number text (tools/format.c, cli_number_text): the one
+    Python copy of the rule is tests/golden/make_golden.py's g9."""
+    return _golden.g9(v)

@@ -4,8 +4,12 @@ and the checks of the error-line contract (docs/cli.md: one line on stderr,
 Imported by the scripts beside it (their own folder is on sys.path)."""
 import json
 import re
-import struct as _struct
+import os as _os
 import subprocess
+import sys as _sys
+
+_sys.path.insert(0, _os.path.join(_os.path.dirname(_os.path.abspath(__file__)), '..', 'golden'))
+import make_golden as _golden  # noqa: E402  (cli_number_text in Python)
 
 FILE_ERROR = re.compile(r'^c3dtool: .+: .+ \(offset [0-9]+\)$')
 # An error no byte of the file locates (a path the system cannot open, a
@@ -114,35 +118,11 @@ def expect_error(tool, args, status, contains=None, offset=True):
     return err
 
 
-def _f32(x):
-    return _struct.unpack('<f', _struct.pack('<f', x))[0]
-
-
 def number(v):
-    """c3dtool's number text (tools/format.c, cli_number_text): the shortest
-    decimal that reads back to the same float32, in %g form with the integer
-    digits written out below 1e9."""
-    v = float(v)
-    if v != v or v in (float('inf'), float('-inf')):
-        return '%.9g' % v
-    if abs(v) > 3.4028234663852886e38:
-        return '%.17g' % v
-    f = _f32(v)
-
-    def ok(d):
-        return _f32(float('%.*e' % (d - 1, f))) == f
-    d = 6
-    if ok(d):
-        while d > 1 and ok(d - 1):
-            d -= 1
-    else:
-        while d < 9:
-            d += 1
-            if ok(d):
-                break
-    exponent = int(('%.*e' % (d - 1, f)).split('e')[1])
-    precision = exponent + 1 if d <= exponent < 9 else d
-    return '%.*g' % (precision, f)
+    """c3dtool's number text (tools/format.c, cli_number_text): the one
+    Python copy of the rule is make_golden.g9, which the golden files are
+    written with."""
+    return _golden.g9(v)
 
 
 def samples_dir(configured):
