@@ -32,7 +32,7 @@ int main(int argc, char **argv)
                                : c3d_open_path(&f, path, &o, &err);
         if (st != C3D_OK)
             bu_fail(path, st, &err);
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         c3d_close(f);
         t[i] = bu_now() - t0;
         ct[i] = bu_cpu() - c0;

@@ -63,7 +63,7 @@ int main(int argc, char **argv)
     if (st != C3D_OK)
         bu_fail(path, st, &err);
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     c3d_close(f);
     size_t arrays = (size_t)(bu_arrays_mb(&in, 1) * 1e6);
     size_t size = (size_t)bu_file_size(path), chunk = (size_t)1 << 20;

@@ -23,7 +23,7 @@ int main(int argc, char **argv)
     double *phys = malloc(((size_t)in.samples_per_frame * in.analog_channels + 1) * sizeof *phys);
     double sum = 0;
     for (uint32_t fr = 0; fr < in.frames; fr++) {
-        st = c3d_stream_read(s, fr, 1, NULL, 0, NULL, 0, xyz, res, phys);
+        st = c3d_stream_read(s, fr, 1, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = xyz, .residual = res, .analog_phys = phys});
         if (st != C3D_OK)
             bu_fail("read", st, NULL);
         if (in.analog_channels)

@@ -32,8 +32,8 @@ int main(int argc, char **argv)
         size_t n = channel ? (size_t)in.frames * in.samples_per_frame : (size_t)in.frames;
         float *xyz = channel ? NULL : malloc(n * 3 * sizeof *xyz + 1);
         double *phys = channel ? malloc(n * sizeof *phys + 1) : NULL;
-        st = channel ? c3d_stream_read(s, 0, in.frames, NULL, 0, &index, 1, NULL, NULL, phys)
-                     : c3d_stream_read(s, 0, in.frames, &index, 1, NULL, 0, xyz, NULL, NULL);
+        st = channel ? c3d_stream_read(s, 0, in.frames, NULL, 0, &index, 1, &(c3d_stream_out){.analog_phys = phys})
+                     : c3d_stream_read(s, 0, in.frames, &index, 1, NULL, 0, &(c3d_stream_out){.xyz = xyz});
         if (st != C3D_OK)
             bu_fail("stream read", st, NULL);
         c3d_stream_close(s);

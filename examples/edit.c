@@ -19,7 +19,7 @@ static void require(int ok, const char *what)
 static uint32_t used(const c3d_file *f, const char *name)
 {
     uint32_t n = 0;
-    require(c3d_param_get_uint(c3d_find_param(f, name), 0, &n) == C3D_OK, name);
+    require(c3d_param_uint(c3d_find_param(f, name), 0, &n) == C3D_OK, name);
     return n;
 }
 
@@ -104,15 +104,15 @@ int main(int argc, char **argv)
     /* Frames: keep frame indices 2..7, number them from 101, grow to 8. */
     require(c3d_cut_frames(f, 2, 6) == C3D_OK, "cut");
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     require(info.frames == 6 && info.first_frame == 3 && c3d_points(f)[0] == 102.0f, "cut frames");
     require(c3d_set_first_frame(f, 101) == C3D_OK && c3d_set_frame_count(f, 8) == C3D_OK, "grow");
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     require(info.frames == 8 && info.first_frame == 101 && info.last_frame == 108 &&
             used(f, "POINT:FRAMES") == 8 && isnan(c3d_points(f)[7 * 3 * 3]), "new frames");
     /* Rates: 200 Hz points; samples per frame stay (the file has samples). */
     require(c3d_set_rates(f, 200, 4) == C3D_OK, "rates");
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     require(info.point_rate == 200 && info.analog_rate == 800, "analog rate follows");
     require(c3d_remove_group(f, "SUBJECTS") == C3D_OK && c3d_find_group(f, "SUBJECTS") == NULL,
             "remove group");

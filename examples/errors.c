@@ -20,13 +20,13 @@ static void print_diagnostics(const c3d_file *f)
     for (size_t i = 0; i < c3d_diagnostic_count(f); i++) {
         c3d_diagnostic d;
         c3d_diagnostic_at(f, i, &d);
-        printf("  %s at byte %llu: %s\n", c3d_diag_name(d.code), (unsigned long long)d.offset,
+        printf("  %s at byte %llu: %s\n", c3d_diagnostic_name(d.code), (unsigned long long)d.offset,
                d.message);
     }
 }
 
 /* Does f report a diagnostic with this code? */
-static int has_diagnostic(const c3d_file *f, c3d_diag_code code)
+static int has_diagnostic(const c3d_file *f, c3d_diagnostic_code code)
 {
     for (size_t i = 0; i < c3d_diagnostic_count(f); i++) {
         c3d_diagnostic d;
@@ -75,7 +75,7 @@ int main(int argc, char **argv)
     bytes[2] = 5;
     require(c3d_open_memory(&f, bytes, size, NULL, &err) == C3D_OK, "lenient open");
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     printf("header point count 5:\n");
     print_diagnostics(f);
     require(info.points == 3 && has_diagnostic(f, C3D_DIAG_HEADER_MISMATCH), "mismatch");
@@ -105,7 +105,7 @@ int main(int argc, char **argv)
     print_diagnostics(g);
     require(strcmp(c3d_point_label(g, 1), "POINT2") == 0 &&
             has_diagnostic(g, C3D_DIAG_LABEL_GENERATED), "generated label");
-    require(strcmp(c3d_diag_name(C3D_DIAG_LABEL_GENERATED), "LABEL_GENERATED") == 0, "name");
+    require(strcmp(c3d_diagnostic_name(C3D_DIAG_LABEL_GENERATED), "LABEL_GENERATED") == 0, "name");
     c3d_close(g);
     c3d_free(f, saved);
     c3d_close(f);

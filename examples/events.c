@@ -66,7 +66,7 @@ int main(int argc, char **argv)
     require(c3d_add_event(f, &add, &index) == C3D_OK && c3d_event_count(f) == 4, "add");
     require(c3d_event_at(f, index, &e) == C3D_OK && e.frame == 6, "added event's frame");
     uint32_t used;
-    require(c3d_param_get_uint(c3d_find_param(f, "EVENT:USED"), 0, &used) == C3D_OK &&
+    require(c3d_param_uint(c3d_find_param(f, "EVENT:USED"), 0, &used) == C3D_OK &&
             used == 3, "EVENT:USED follows");
     add.time = 0.06; /* move it one frame later */
     require(c3d_set_event(f, index, &add) == C3D_OK && c3d_event_at(f, index, &e) == C3D_OK &&

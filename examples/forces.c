@@ -79,7 +79,7 @@ int main(void)
     c3d_error err;
     require(c3d_plate_count(f) == 1, "one plate");
     c3d_plate plate;
-    if (c3d_plate_get(f, 0, &plate, &err) != C3D_OK) {
+    if (c3d_plate_at(f, 0, &plate, &err) != C3D_OK) {
         fprintf(stderr, "plate 1: %s [%s]\n", err.message, err.param);
         return 1;
     }

@@ -54,8 +54,10 @@ int main(void)
     c3d_file *f = model_output();
     for (size_t p = 0; p < 4; p++) {
         long s = c3d_point_subject(f, p);
+        c3d_kind kind = C3D_KIND_OTHER;
+        c3d_point_kind(f, p, &kind);
         printf("%-16s %-7s %-4s subject %s, \"%s\"\n", c3d_point_label(f, p),
-               c3d_point_kind_name(f, p), c3d_point_unit(f, p),
+               c3d_kind_name(kind), c3d_point_unit(f, p),
                s < 0 ? "-" : c3d_subject_name(f, (size_t)s), c3d_point_label_unprefixed(f, p));
     }
     c3d_kind kinds[4], k;
@@ -80,7 +82,7 @@ int main(void)
 
     /* Units: mm -> m, N mm -> N m, angles kept. */
     double factor;
-    require(c3d_length_factor("mm", "in", &factor) == C3D_OK && near(factor, 1 / 25.4), "mm/in");
+    require(c3d_unit_factor(C3D_KIND_MARKER, "mm", "in", &factor) == C3D_OK && near(factor, 1 / 25.4), "mm/in");
     require(c3d_unit_factor(C3D_KIND_MOMENT, "Nmm", "N.m", &factor) == C3D_OK &&
             near(factor, 0.001), "Nmm/Nm");
     c3d_unit_target si = {0};

@@ -60,8 +60,8 @@ static int64_t stdio_size(void *ctx)
 static int same_points(const c3d_file *a, const c3d_file *b)
 {
     c3d_info ia, ib;
-    c3d_get_info(a, &ia);
-    c3d_get_info(b, &ib);
+    c3d_file_info(a, &ia);
+    c3d_file_info(b, &ib);
     size_t n = (size_t)ia.frames * ia.points * 3;
     return ia.frames == ib.frames && ia.points == ib.points &&
            memcmp(c3d_points(a), c3d_points(b), n * sizeof(float)) == 0;
@@ -81,8 +81,8 @@ int main(int argc, char **argv)
         return 1;
     }
     c3d_info info;
-    c3d_get_info(f, &info);
-    const c3d_header *h = c3d_get_header(f);
+    c3d_file_info(f, &info);
+    const c3d_header *h = c3d_file_header(f);
     printf("%u frames (%u..%u) at %g Hz, %u points, %u channels at %g Hz\n",
            info.frames, info.first_frame, info.last_frame, info.point_rate,
            info.points, info.analog_channels, info.analog_rate);
@@ -120,7 +120,7 @@ int main(int argc, char **argv)
     o.flags = C3D_OPEN_PARAMS_ONLY;
     require(c3d_open_path(&g, argv[1], &o, &err) == C3D_OK, "params-only open");
     c3d_info pinfo;
-    c3d_get_info(g, &pinfo);
+    c3d_file_info(g, &pinfo);
     require(pinfo.points == 3 && pinfo.frames_declared == 10, "params-only summary");
     require(c3d_points(g) == NULL && c3d_analog_physical(g) == NULL, "no data arrays");
     require(blocks > 0, "the allocator was used");

@@ -28,14 +28,14 @@ int main(int argc, char **argv)
         return 1;
     }
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     uint64_t samples = c3d_analog_samples(f);      /* frames x samples per frame */
     const float *raw = c3d_analog_raw(f);          /* [samples][channels] */
     const double *phys = c3d_analog_physical(f);   /* [samples][channels] */
     size_t nc = info.analog_channels;
     for (size_t c = 0; c < nc; c++) {
-        c3d_analog_scaling s;
-        c3d_analog_get_scaling(f, c, &s);
+        c3d_channel_scaling s;
+        c3d_analog_scaling(f, c, &s);
         printf("channel %zu %s (%s) in %s: (raw - %g) * %g * %g\n", c, c3d_analog_label(f, c),
                c3d_analog_description(f, c), c3d_analog_unit(f, c), s.offset, s.scale,
                s.gen_scale);

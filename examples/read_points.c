@@ -34,18 +34,18 @@ int main(int argc, char **argv)
         return 1;
     }
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     const float *xyz = c3d_points(f);         /* [frames][points][3] */
     const float *residual = c3d_residuals(f); /* [frames][points]    */
     const uint8_t *cameras = c3d_cameras(f);  /* bit k: camera k + 1 */
     const float *word4 = c3d_point_word4(f);  /* fourth word as stored */
     for (uint32_t p = 0; p < info.points; p++)
         printf("point %u %s (%s), %s\n", p, c3d_point_label(f, p),
-               c3d_point_description(f, p), c3d_point_units(f));
+               c3d_point_description(f, p), c3d_kind_units(f, C3D_KIND_MARKER));
 
     long lhee = c3d_point_index(f, "lhee"); /* case-insensitive */
     require(lhee == 2 && c3d_point_index(f, "RTOE") == -1, "point index");
-    require(strcmp(c3d_point_units(f), "mm") == 0, "units");
+    require(strcmp(c3d_kind_units(f, C3D_KIND_MARKER), "mm") == 0, "units");
     for (uint32_t i = 0; i < info.frames; i++) {
         double t = i / info.point_rate; /* seconds from the first stored frame */
         const float *at = xyz + ((size_t)i * info.points + (size_t)lhee) * 3;

@@ -71,7 +71,7 @@ int main(int argc, char **argv)
     c3d_file *g;
     require(c3d_open_path(&g, argv[2], NULL, &err) == C3D_OK, "reopen");
     c3d_info info;
-    c3d_get_info(g, &info);
+    c3d_file_info(g, &info);
     printf("%s: %u frames, %s, POINT:SCALE %g\n", argv[2], info.frames,
            info.processor == C3D_PROC_MIPS ? "MIPS" : "?", info.point_scale);
     require(info.frames == FRAMES && info.processor == C3D_PROC_MIPS &&

@@ -67,7 +67,7 @@ int main(int argc, char **argv)
     }
     size_t n = (size_t)c3d_analog_samples(f) * 2; /* 2 channels */
     c3d_channel_scaling cs;
-    require(c3d_analog_channel_scaling(f, 0, &cs) == C3D_OK, "scaling");
+    require(c3d_analog_scaling(f, 0, &cs) == C3D_OK, "scaling");
     printf("%s: %g %s per count, %d bits\n", cs.label, cs.factor, cs.unit, cs.bits);
     require(cs.factor == 1.0 && cs.bits == 16 && cs.format == C3D_ANALOG_SIGNED, "FZ1 scaling");
 
@@ -77,7 +77,7 @@ int main(int argc, char **argv)
     require(c3d_set_gen_scale(f, 0.25, C3D_SCALE_KEEP_PHYSICAL, &inexact) == C3D_OK &&
             inexact == 0, "gen scale");
     require(memcmp(before, c3d_analog_physical(f), n * sizeof *before) == 0, "kept");
-    c3d_analog_channel_scaling(f, 0, &cs);
+    c3d_analog_scaling(f, 0, &cs);
     require(cs.scale == 4.0 && cs.gen_scale == 0.25, "compensated SCALE");
 
     /* EMG1's OFFSET 2048 -> 2000: the raw counts move by -48. */

@@ -77,7 +77,7 @@ int main(int argc, char **argv)
         float xyz[3], residual;
         double emg_v[16];
         require(spf <= 16, "samples per frame");
-        require(c3d_stream_read(s, i, 1, &lasi, 1, &emg, 1, xyz, &residual, emg_v) == C3D_OK,
+        require(c3d_stream_read(s, i, 1, &lasi, 1, &emg, 1, &(c3d_stream_out){.xyz = xyz, .residual = &residual, .analog_phys = emg_v}) == C3D_OK,
                 "read");
         printf("frame %u: LASI x %.1f, EMG1 %.4f V\n", info.first_frame + i, xyz[0], emg_v[0]);
         require(fabs(xyz[0] - (100.0 + i)) < 1e-3, "LASI x = 100 + frame index"); /* EXAMPLE.md */
@@ -93,10 +93,10 @@ int main(int argc, char **argv)
     c3d_stream_out out = {0};
     out.cameras = cameras;
     out.analog_raw = raw;
-    require(c3d_stream_read_frames(s, 3, 4, NULL, 0, NULL, 0, &out) == C3D_OK, "read frames");
+    require(c3d_stream_read(s, 3, 4, NULL, 0, NULL, 0, &out) == C3D_OK, "read frames");
     require(memcmp(cameras, c3d_cameras(full) + 3 * np, 4 * np) == 0 &&
             same_floats(raw, c3d_analog_raw(full) + 3 * spf * nc, 4 * spf * nc), "cameras, raw");
-    require(c3d_stream_read_frames(s, info.frames, 1, NULL, 0, NULL, 0, &out) == C3D_ERR_RANGE,
+    require(c3d_stream_read(s, info.frames, 1, NULL, 0, NULL, 0, &out) == C3D_ERR_RANGE,
             "beyond the last frame");
     c3d_stream_close(s);
 
@@ -106,13 +106,13 @@ int main(int argc, char **argv)
     require(c3d_save_memory(full, NULL, &bytes, &size, &err) == C3D_OK, "bytes");
     float last[3];
     require(c3d_stream_open_memory(&s, bytes, size, NULL, &err) == C3D_OK &&
-            c3d_stream_read(s, 9, 1, &lasi, 1, NULL, 0, last, NULL, NULL) == C3D_OK &&
+            c3d_stream_read(s, 9, 1, &lasi, 1, NULL, 0, &(c3d_stream_out){.xyz = last}) == C3D_OK &&
             same_floats(last, c3d_points(full) + (9 * np + lasi) * 3, 3), "memory stream");
     c3d_stream_close(s);
     buffer_reader reader = {bytes, size, 0};
     c3d_io io = {buffer_read, buffer_seek, buffer_size, &reader};
     require(c3d_stream_open_io(&s, &io, NULL, &err) == C3D_OK &&
-            c3d_stream_read(s, 9, 1, &lasi, 1, NULL, 0, last, NULL, NULL) == C3D_OK &&
+            c3d_stream_read(s, 9, 1, &lasi, 1, NULL, 0, &(c3d_stream_out){.xyz = last}) == C3D_OK &&
             same_floats(last, c3d_points(full) + (9 * np + lasi) * 3, 3), "io stream");
     c3d_stream_close(s);
     c3d_free(full, bytes);

@@ -67,22 +67,22 @@ static void walk_numbers(const c3d_param *p, size_t n)
     size_t lim = n < FZ_MAX_ELEMENTS ? n : FZ_MAX_ELEMENTS;
     double *all = malloc((lim ? lim : 1) * sizeof *all);
     FZ_ASSERT(all != NULL);
-    FZ_ASSERT(c3d_param_get_doubles(p, all, lim) == C3D_OK);
+    FZ_ASSERT(c3d_param_doubles(p, all, lim) == C3D_OK);
     for (size_t i = 0; i < lim; i++) {
         double d;
         int32_t si;
         uint32_t u;
-        FZ_ASSERT(c3d_param_get_double(p, i, &d) == C3D_OK);
+        FZ_ASSERT(c3d_param_double(p, i, &d) == C3D_OK);
         FZ_ASSERT(memcmp(&d, &all[i], sizeof d) == 0 || (isnan(d) && isnan(all[i])));
-        c3d_status st = c3d_param_get_int(p, i, &si);
+        c3d_status st = c3d_param_int(p, i, &si);
         FZ_ASSERT(st == C3D_OK || st == C3D_ERR_RANGE);
-        st = c3d_param_get_uint(p, i, &u);
+        st = c3d_param_uint(p, i, &u);
         FZ_ASSERT(st == C3D_OK || st == C3D_ERR_RANGE);
         FZ_ASSERT(c3d_param_string(p, i) == NULL);
     }
     free(all);
     double d;
-    FZ_ASSERT(c3d_param_get_double(p, n, &d) == C3D_ERR_RANGE);
+    FZ_ASSERT(c3d_param_double(p, n, &d) == C3D_ERR_RANGE);
 }
 
 static void walk_strings(const c3d_param *p, size_t n)
@@ -96,8 +96,8 @@ static void walk_strings(const c3d_param *p, size_t n)
     }
     FZ_ASSERT(c3d_param_string(p, n) == NULL);
     double d;
-    FZ_ASSERT(c3d_param_get_double(p, 0, &d) == C3D_ERR_TYPE);
-    FZ_ASSERT(c3d_param_get_doubles(p, &d, 1) == C3D_ERR_TYPE);
+    FZ_ASSERT(c3d_param_double(p, 0, &d) == C3D_ERR_TYPE);
+    FZ_ASSERT(c3d_param_doubles(p, &d, 1) == C3D_ERR_TYPE);
 }
 
 static void walk_param(const c3d_file *f, const c3d_param *p)
@@ -107,7 +107,7 @@ static void walk_param(const c3d_file *f, const c3d_param *p)
     int gid = c3d_param_group_id(p);
     FZ_ASSERT(gid >= 1 && gid <= 127);
     c3d_info info;
-    FZ_ASSERT(c3d_get_info(f, &info) == C3D_OK);
+    FZ_ASSERT(c3d_file_info(f, &info) == C3D_OK);
     FZ_ASSERT(c3d_param_offset(p) < info.file_size || info.file_size == 0);
     c3d_type type = c3d_param_type(p);
     FZ_ASSERT(type == C3D_TYPE_CHAR || type == C3D_TYPE_BYTE || type == C3D_TYPE_INT16 ||
@@ -152,11 +152,11 @@ static void walk_param(const c3d_file *f, const c3d_param *p)
 void fz_walk_params(const c3d_file *f)
 {
     FZ_ASSERT(f != NULL);
-    const c3d_header *h = c3d_get_header(f);
+    const c3d_header *h = c3d_file_header(f);
     FZ_ASSERT(h != NULL && h->raw[1] == 0x50 && h->key == 0x50);
     FZ_ASSERT(h->event_count >= -32768);
     c3d_info info;
-    FZ_ASSERT(c3d_get_info(f, &info) == C3D_OK);
+    FZ_ASSERT(c3d_file_info(f, &info) == C3D_OK);
     FZ_ASSERT(info.processor == C3D_PROC_INTEL || info.processor == C3D_PROC_DEC ||
               info.processor == C3D_PROC_MIPS);
     FZ_ASSERT(info.storage == C3D_STORAGE_INT || info.storage == C3D_STORAGE_FLOAT);
@@ -205,7 +205,7 @@ void fz_walk_params(const c3d_file *f)
 
 static void walk_labels(const c3d_file *f, const c3d_info *info)
 {
-    FZ_ASSERT(c3d_point_units(f) != NULL);
+    FZ_ASSERT(c3d_kind_units(f, C3D_KIND_MARKER) != NULL);
     for (size_t i = 0; i < info->points; i++) {
         const char *l = c3d_point_label(f, i);
         FZ_ASSERT(l != NULL && c3d_point_description(f, i) != NULL);
@@ -219,15 +219,15 @@ static void walk_labels(const c3d_file *f, const c3d_info *info)
         FZ_ASSERT(c3d_analog_unit(f, i) != NULL);
         if (l[0] != '\0' && (i < FZ_MAX_LOOKUPS || i + 1 == info->analog_channels))
             FZ_ASSERT(c3d_analog_index(f, l) >= 0);
-        c3d_analog_scaling sc;
-        FZ_ASSERT(c3d_analog_get_scaling(f, i, &sc) == C3D_OK);
+        c3d_channel_scaling sc;
+        FZ_ASSERT(c3d_analog_scaling(f, i, &sc) == C3D_OK);
         c3d_channel_scaling cs;
-        FZ_ASSERT(c3d_analog_channel_scaling(f, i, &cs) == C3D_OK);
+        FZ_ASSERT(c3d_analog_scaling(f, i, &cs) == C3D_OK);
         FZ_ASSERT(cs.label != NULL && cs.unit != NULL);
     }
     FZ_ASSERT(c3d_analog_label(f, info->analog_channels) == NULL);
-    c3d_analog_scaling sc;
-    FZ_ASSERT(c3d_analog_get_scaling(f, info->analog_channels, &sc) != C3D_OK);
+    c3d_channel_scaling sc;
+    FZ_ASSERT(c3d_analog_scaling(f, info->analog_channels, &sc) != C3D_OK);
 }
 
 static void walk_events(const c3d_file *f, const c3d_info *info)
@@ -254,7 +254,7 @@ static void walk_diagnostics(const c3d_file *f, const c3d_info *info)
         c3d_diagnostic d;
         FZ_ASSERT(c3d_diagnostic_at(f, i, &d) == C3D_OK);
         FZ_ASSERT(d.message != NULL && strchr(d.message, '\n') == NULL);
-        FZ_ASSERT(c3d_diag_name(d.code) != NULL);
+        FZ_ASSERT(c3d_diagnostic_name(d.code) != NULL);
         FZ_ASSERT(d.code >= C3D_DIAG_HEADER_MISMATCH && d.code <= C3D_DIAG_DUPLICATE);
         /* a data section that starts beyond the end is reported where it
          * would start */
@@ -332,8 +332,8 @@ static void walk_analog(const c3d_file *f, const c3d_info *info)
         return;
     FZ_ASSERT(raw != NULL && phys != NULL);
     for (size_t c = 0; c < a; c++) {
-        c3d_analog_scaling sc;
-        FZ_ASSERT(c3d_analog_get_scaling(f, c, &sc) == C3D_OK);
+        c3d_channel_scaling sc;
+        FZ_ASSERT(c3d_analog_scaling(f, c, &sc) == C3D_OK);
         for (size_t s = 0; s < samples; s++) {
             double want = (((double)raw[s * a + c] - sc.offset) * sc.scale) * sc.gen_scale;
             FZ_ASSERT(same_double(phys[s * a + c], want));
@@ -402,7 +402,7 @@ static void walk_plates(const c3d_file *f, const c3d_info *info)
         c3d_plate pl;
         c3d_error err;
         memset(&err, 0, sizeof err);
-        c3d_status st = c3d_plate_get(f, i, &pl, &err);
+        c3d_status st = c3d_plate_at(f, i, &pl, &err);
         if (st != C3D_OK) {
             FZ_ASSERT(st < C3D_STATUS_COUNT && err.code == st && err.message != NULL);
             continue;
@@ -425,7 +425,7 @@ static void walk_plates(const c3d_file *f, const c3d_info *info)
         FZ_ASSERT(st < C3D_STATUS_COUNT);
     }
     c3d_plate pl;
-    FZ_ASSERT(c3d_plate_get(f, n, &pl, NULL) != C3D_OK);
+    FZ_ASSERT(c3d_plate_at(f, n, &pl, NULL) != C3D_OK);
 }
 #endif
 
@@ -433,7 +433,7 @@ void fz_walk_all(const c3d_file *f)
 {
     fz_walk_params(f);
     c3d_info info;
-    FZ_ASSERT(c3d_get_info(f, &info) == C3D_OK);
+    FZ_ASSERT(c3d_file_info(f, &info) == C3D_OK);
     walk_labels(f, &info);
     walk_events(f, &info);
     walk_diagnostics(f, &info);
@@ -448,7 +448,7 @@ void fz_walk_all(const c3d_file *f)
 void fz_same_data(const c3d_file *a, const c3d_file *b)
 {
     c3d_info ia, ib;
-    FZ_ASSERT(c3d_get_info(a, &ia) == C3D_OK && c3d_get_info(b, &ib) == C3D_OK);
+    FZ_ASSERT(c3d_file_info(a, &ia) == C3D_OK && c3d_file_info(b, &ib) == C3D_OK);
     FZ_ASSERT(ia.points == ib.points && ia.analog_channels == ib.analog_channels);
     FZ_ASSERT(ia.frames == ib.frames && ia.samples_per_frame == ib.samples_per_frame);
     FZ_ASSERT(ia.first_frame == ib.first_frame);

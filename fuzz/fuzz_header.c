@@ -3,7 +3,7 @@
  * replace block 1 of a fixed, valid file built with c3dgen (the example: a
  * parameter section at block 2 and a data section); byte 512, when present,
  * picks the example's encoding.  Whatever the header says, the open must
- * succeed or fail cleanly, and c3d_get_header must give back the block as
+ * succeed or fail cleanly, and c3d_file_header must give back the block as
  * stored with its words decoded in the file's processor format.
  */
 #include "fuzz_check.h"
@@ -52,10 +52,10 @@ int c3d_fuzz_header(const uint8_t *data, size_t size)
         free(file);
         return 0;
     }
-    const c3d_header *h = c3d_get_header(f);
+    const c3d_header *h = c3d_file_header(f);
     FZ_ASSERT(memcmp(h->raw, file, 512) == 0);
     c3d_info info;
-    FZ_ASSERT(c3d_get_info(f, &info) == C3D_OK);
+    FZ_ASSERT(c3d_file_info(f, &info) == C3D_OK);
     c3d_processor p = info.processor;
     FZ_ASSERT(h->parameter_block == file[0]);
     FZ_ASSERT(h->points == c3d_decode_u16(file + 2, p));

@@ -43,7 +43,7 @@ static c3d_file *save_and_reopen(const c3d_file *f, const c3d_save_options *o)
 static void same_counts(const c3d_file *a, const c3d_file *b)
 {
     c3d_info ia, ib;
-    FZ_ASSERT(c3d_get_info(a, &ia) == C3D_OK && c3d_get_info(b, &ib) == C3D_OK);
+    FZ_ASSERT(c3d_file_info(a, &ia) == C3D_OK && c3d_file_info(b, &ib) == C3D_OK);
     FZ_ASSERT(ia.points == ib.points && ia.analog_channels == ib.analog_channels);
     FZ_ASSERT(ia.frames == ib.frames && ia.samples_per_frame == ib.samples_per_frame);
     FZ_ASSERT(c3d_event_count(a) == c3d_event_count(b));
@@ -55,7 +55,7 @@ int c3d_fuzz_roundtrip(const uint8_t *data, size_t size)
     if (c3d_open_memory(&f, data, size, NULL, NULL) != C3D_OK)
         return 0;
     c3d_info info;
-    FZ_ASSERT(c3d_get_info(f, &info) == C3D_OK);
+    FZ_ASSERT(c3d_file_info(f, &info) == C3D_OK);
 
     /* lossless: the bytes read */
     void *out = NULL;

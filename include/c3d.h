@@ -162,7 +162,7 @@ typedef struct c3d_pool_stats {
 } c3d_pool_stats;
 c3d_pool *c3d_pool_new(size_t max_bytes);            /* NULL: out of memory */
 const c3d_allocator *c3d_pool_allocator(c3d_pool *pool); /* NULL for NULL */
-void c3d_pool_get_stats(c3d_pool *pool, c3d_pool_stats *out);
+void c3d_pool_info(c3d_pool *pool, c3d_pool_stats *out);
 void c3d_pool_free(c3d_pool *pool);                  /* NULL: nothing       */
 
 /* ------------------------------------------------------------------------ */
@@ -186,7 +186,7 @@ typedef enum c3d_analog_format {
 } c3d_analog_format;
 
 /* What a reader needs to know, resolved from parameters (the master copy)
- * with the header as fallback.  Filled by c3d_get_info. */
+ * with the header as fallback.  Filled by c3d_file_info. */
 typedef struct c3d_info {
     c3d_processor processor;
     c3d_storage storage;
@@ -210,7 +210,7 @@ typedef struct c3d_info {
     uint64_t file_size;          /* bytes                                   */
 } c3d_info;
 
-c3d_status c3d_get_info(const c3d_file *file, c3d_info *info);
+c3d_status c3d_file_info(const c3d_file *file, c3d_info *info);
 
 /* ------------------------------------------------------------------------ */
 /* Header block (block 1), every field                                      */
@@ -244,7 +244,7 @@ typedef struct c3d_header {
 } c3d_header;
 
 /* Pointer into the handle; never NULL for an open file. */
-const c3d_header *c3d_get_header(const c3d_file *file);
+const c3d_header *c3d_file_header(const c3d_file *file);
 
 /* ------------------------------------------------------------------------ */
 /* Parameter section                                                        */
@@ -305,11 +305,11 @@ size_t c3d_param_data_size(const c3d_param *param);
 size_t c3d_param_elements(const c3d_param *param);
 
 /* Element i as a number.  Bytes read unsigned, int16 signed; use
- * c3d_param_get_uint for counts stored as int16 (read as uint16).
+ * c3d_param_uint for counts stored as int16 (read as uint16).
  * Char parameters return C3D_ERR_TYPE. */
-c3d_status c3d_param_get_double(const c3d_param *param, size_t i, double *out);
-c3d_status c3d_param_get_int(const c3d_param *param, size_t i, int32_t *out);
-c3d_status c3d_param_get_uint(const c3d_param *param, size_t i, uint32_t *out);
+c3d_status c3d_param_double(const c3d_param *param, size_t i, double *out);
+c3d_status c3d_param_int(const c3d_param *param, size_t i, int32_t *out);
+c3d_status c3d_param_uint(const c3d_param *param, size_t i, uint32_t *out);
 
 /* String i of a char parameter, trailing spaces and NULs removed,
  * NUL-terminated, owned by the handle.  NULL if not char or out of range. */
@@ -317,7 +317,7 @@ const char *c3d_param_string(const c3d_param *param, size_t i);
 
 /* Whole array copied out, converted: n is the capacity of out; the number
  * of elements copied is min(n, elements).  Returns C3D_ERR_TYPE for char. */
-c3d_status c3d_param_get_doubles(const c3d_param *param, double *out, size_t n);
+c3d_status c3d_param_doubles(const c3d_param *param, double *out, size_t n);
 
 /* Value bytes converted to host order: int16_t[], float[], uint8_t[] or
  * char[] (not NUL-terminated).  Length c3d_param_data_size(). */
@@ -331,7 +331,6 @@ const void *c3d_param_data(const c3d_param *param);
  * "ANALOG3", 1-based) and reported as a diagnostic.  NULL if out of range. */
 const char *c3d_point_label(const c3d_file *file, size_t point);
 const char *c3d_point_description(const c3d_file *file, size_t point);
-const char *c3d_point_units(const c3d_file *file);          /* "" if none */
 const char *c3d_analog_label(const c3d_file *file, size_t channel);
 const char *c3d_analog_description(const c3d_file *file, size_t channel);
 const char *c3d_analog_unit(const c3d_file *file, size_t channel); /* "" */
@@ -346,15 +345,228 @@ long c3d_analog_index(const c3d_file *file, const char *label);
 c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
 c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
 
-/* Per-channel scaling as used for physical values. */
-typedef struct c3d_analog_scaling {
-    double offset;      /* ANALOG:OFFSET[c] (read unsigned for UNSIGNED data) */
-    double scale;       /* ANALOG:SCALE[c]                                     */
-    double gen_scale;   /* ANALOG:GEN_SCALE                                    */
-} c3d_analog_scaling;
+/* ------------------------------------------------------------------------ */
+/* Point kinds, their units, and subjects                                   */
+/* ------------------------------------------------------------------------ */
+/* Vicon and others store model outputs (joint angles, forces, moments,
+ * powers, scalars) as points and name them in POINT:ANGLES, FORCES,
+ * MOMENTS, POWERS and SCALARS (each with continuations NAME2, NAME3 ...);
+ * POINT:TYPE_GROUPS, when present, lists (list parameter, type name)
+ * pairs such as ("ANGLES", "ANGLE") and may add lists of other names.
+ *
+ * The rule: a point named in a list gets that list's kind (the type name
+ * ANGLE, FORCE, MOMENT, POWER, SCALAR or MARKER; TYPE_GROUPS decides over
+ * the standard meaning of a list name).  A point named in no list is a
+ * marker: residuals and camera masks are per frame and do not decide, so
+ * points a model computed as positions (joint centres, segment axes such
+ * as PELO) stay markers, lengths in POINT:UNITS.  A point is "other" when
+ * the only lists naming it have a type this library does not know, or
+ * when lists of two different kinds name it (ambiguous).  An entry names
+ * a point when it equals the label, or the label without its subject's
+ * prefix (case-insensitive, like labels).
+ *
+ * Units: markers in POINT:UNITS; the others in POINT:<TYPE>_UNITS
+ * (ANGLE_UNITS, FORCE_UNITS, MOMENT_UNITS, POWER_UNITS, SCALAR_UNITS);
+ * "" when the parameter is absent.
+ *
+ * Subjects come from SUBJECTS:NAMES, LABEL_PREFIXES and USES_PREFIXES
+ * (count: the NAMES entries, at most SUBJECTS:USED when present).  With
+ * prefixes in use (USES_PREFIXES non-zero; when absent, any non-blank
+ * prefix) a point belongs to the subject with the longest non-blank prefix
+ * its label starts with and is longer than (case-insensitive); other
+ * points belong to no subject.  Without prefixes every point belongs to
+ * the only subject when there is exactly one, else to none.
+ *
+ * Everything is derived from the parameters on each call, so it always
+ * agrees with them after edits.  c3d_point_kind and c3d_point_unit read
+ * the lists for one point; c3d_point_kinds and c3d_points_of_kind answer
+ * for every point in time linear in the points plus the list entries.
+ * Returned strings belong to the handle and stay valid until the next
+ * edit of the file.
+ *
+ * Edits keep the lists in step: c3d_set_point_label renames the point in
+ * every kind list (in the form the entry had, full or without prefix);
+ * c3d_remove_point removes its entries unless another point still answers
+ * to them.  c3d_add_point gives a marker unless a list already names the
+ * new label.  After C3D_ERR_NOMEM a list may hold one extra, stale entry,
+ * never one less. */
 
-c3d_status c3d_analog_get_scaling(const c3d_file *file, size_t channel,
-                                  c3d_analog_scaling *out);
+typedef enum c3d_kind {
+    C3D_KIND_ANY = -1,      /* c3d_points_of_kind: no filter on the kind   */
+    C3D_KIND_MARKER = 0,    /* positions in POINT:UNITS                    */
+    C3D_KIND_ANGLE,
+    C3D_KIND_FORCE,
+    C3D_KIND_MOMENT,
+    C3D_KIND_POWER,
+    C3D_KIND_SCALAR,
+    C3D_KIND_OTHER,
+    C3D_KIND_COUNT
+} c3d_kind;
+
+/* "marker", "angle", "force", "moment", "power", "scalar", "other";
+ * "unknown" for anything else.  Never NULL. */
+const char *c3d_kind_name(c3d_kind kind);
+/* The inverse, case-insensitive; C3D_ERR_NOT_FOUND for other names. */
+c3d_status c3d_kind_from_name(const char *name, c3d_kind *out);
+
+c3d_status c3d_point_kind(const c3d_file *file, size_t point, c3d_kind *out);
+/* The kinds of points [0, min(cap, points)). */
+c3d_status c3d_point_kinds(const c3d_file *file, c3d_kind *out, size_t cap);
+/* Indices of the points of `kind` (C3D_KIND_ANY: all) belonging to
+ * `subject` (a name, case-insensitive; NULL: any subject; "": points of no
+ * subject), in file order.  *count receives how many match; the first
+ * min(cap, *count) are written.  An unknown subject: C3D_ERR_NOT_FOUND. */
+c3d_status c3d_points_of_kind(const c3d_file *file, c3d_kind kind, const char *subject,
+                              uint32_t *out, size_t cap, size_t *count);
+
+/* The point's units (see above); NULL when point is out of range. */
+const char *c3d_point_unit(const c3d_file *file, size_t point);
+/* A kind's units parameter (C3D_KIND_OTHER: ""); NULL for a bad kind. */
+const char *c3d_kind_units(const c3d_file *file, c3d_kind kind);
+
+size_t c3d_subject_count(const c3d_file *file);
+/* SUBJECTS:NAMES[s] / LABEL_PREFIXES[s] ("" when missing); NULL beyond. */
+const char *c3d_subject_name(const c3d_file *file, size_t subject);
+const char *c3d_subject_prefix(const c3d_file *file, size_t subject);
+/* Index of a subject by name (case-insensitive), or -1. */
+long c3d_subject_index(const c3d_file *file, const char *name);
+/* The point's subject, or -1 (none, or point out of range).  Time linear
+ * in the subjects: for every point use c3d_point_subjects. */
+long c3d_point_subject(const c3d_file *file, size_t point);
+/* The subjects of points [0, min(cap, points)) (-1: none) into subjects
+ * and the lengths of their prefixes (what c3d_point_label_unprefixed
+ * skips) into prefix_lengths; either may be NULL.  Time linear in the
+ * points plus the subjects (a hash of the prefixes). */
+c3d_status c3d_point_subjects(const c3d_file *file, long *subjects, size_t *prefix_lengths,
+                              size_t cap);
+/* The label without its subject's prefix (a pointer into the label; the
+ * label itself when it has none); NULL when point is out of range. */
+const char *c3d_point_label_unprefixed(const c3d_file *file, size_t point);
+
+/* Unit conversion.  Understood (case-insensitive, blanks trimmed):
+ * lengths mm cm dm m in inch ft; forces N kN lbf; moments a force and a
+ * length with or without a separator (Nmm, N.mm, N*mm, N mm, N-mm, N·mm,
+ * Nm, kNm ...); powers W kW; any of these per the same denominator
+ * ("Nmm/kg" -> "Nm/kg").  *factor multiplies values in `from` to give
+ * values in `to`.  kind selects the table (C3D_KIND_MARKER: lengths);
+ * angles, scalars and other points are never converted
+ * (C3D_ERR_INVALID_ARG); a unit not understood, or different
+ * denominators, give C3D_ERR_UNSUPPORTED. */
+c3d_status c3d_unit_factor(c3d_kind kind, const char *from, const char *to, double *factor);
+
+/* Target units for converted copies: NULL or "" keeps a quantity as
+ * stored.  Angles, scalars and other points are always kept. */
+typedef struct c3d_unit_target {
+    const char *length;   /* markers (from POINT:UNITS) and residuals      */
+    const char *force;    /* force points (from POINT:FORCE_UNITS)         */
+    const char *moment;   /* moment points (from POINT:MOMENT_UNITS)       */
+    const char *power;    /* power points (from POINT:POWER_UNITS)         */
+} c3d_unit_target;
+
+/* The factor c3d_copy_points_converted applies to one point (1 when kept).
+ * A target not understood: C3D_ERR_INVALID_ARG; the file's unit missing or
+ * not convertible to it: C3D_ERR_UNSUPPORTED; err (may be NULL) names the
+ * units parameter. */
+c3d_status c3d_point_factor(const c3d_file *file, size_t point, const c3d_unit_target *to,
+                            double *factor, c3d_error *err);
+/* c3d_copy_points with each point's coordinates multiplied by its factor
+ * (NaN stays NaN) and residuals >= 0 by the length factor (residuals are
+ * lengths in POINT:UNITS for every kind; -1 stays).  Only the kinds of
+ * the selected points need convertible units; on failure nothing is
+ * written. */
+c3d_status c3d_copy_points_converted(const c3d_file *file, uint32_t first_index,
+                                     uint32_t nframes, const uint32_t *points, size_t npoints,
+                                     const c3d_unit_target *to, float *out_xyz,
+                                     float *out_residual, c3d_error *err);
+
+/* ------------------------------------------------------------------------ */
+/* Events: header events and the EVENT group behind one list                */
+/* ------------------------------------------------------------------------ */
+
+typedef enum c3d_event_source {
+    C3D_EVENT_HEADER = 0,   /* header block words 150-234     */
+    C3D_EVENT_PARAMETER = 1 /* EVENT group parameters         */
+} c3d_event_source;
+
+typedef struct c3d_event {
+    c3d_event_source source;
+    const char *label;        /* never NULL ("" if none) */
+    const char *context;      /* EVENT:CONTEXTS, "" for header events */
+    const char *description;
+    const char *subject;
+    double time;              /* seconds: header time, or 60*min + s */
+    /* Frame number in the file's own numbering.  Header event times count
+     * from the first stored frame (first_frame + round(t*rate)); EVENT group
+     * times are capture-absolute (round(t*rate) + 1). */
+    int64_t frame;
+    int32_t icon_id;          /* EVENT:ICON_IDS, 0 if none */
+    int status;               /* header display flag byte; 1 for EVENT group */
+} c3d_event;
+
+size_t c3d_event_count(const c3d_file *file);
+/* Strings in *out are owned by the handle. */
+c3d_status c3d_event_at(const c3d_file *file, size_t index, c3d_event *out);
+
+/* ------------------------------------------------------------------------ */
+/* One time base for frames, samples and events                             */
+/* ------------------------------------------------------------------------ */
+
+typedef enum c3d_time_base {
+    /* capture time: the frame numbered n is at (n - 1) / POINT:RATE, the base
+     * of EVENT:TIMES, so an event's time finds its frame in any output */
+    C3D_TIME_CAPTURE = 0,
+    /* trial time: seconds from the file's first frame */
+    C3D_TIME_TRIAL = 1
+} c3d_time_base;
+
+/* The time of the file's first frame (frame index 0, analog sample 0) in
+ * that base: (first_frame - 1) / POINT:RATE in capture time, 0 in trial
+ * time; NaN when POINT:RATE is not positive (or file is NULL).  Frame
+ * index i is at origin + i / point_rate, analog sample s (counted from 0
+ * over the file) at origin + s / analog_rate. */
+double c3d_time_origin(const c3d_file *file, c3d_time_base base);
+/* An event's time in that base: EVENT group times are capture times,
+ * header event times count from the first frame; NaN for NULL
+ * arguments or a point rate that is not positive. */
+double c3d_event_time(const c3d_file *file, const c3d_event *event, c3d_time_base base);
+
+/* ------------------------------------------------------------------------ */
+/* Diagnostics: everything the reader tolerated                             */
+/* ------------------------------------------------------------------------ */
+
+typedef enum c3d_diagnostic_code {
+    C3D_DIAG_HEADER_MISMATCH = 1,   /* header copy disagrees with parameter  */
+    C3D_DIAG_PARAM_BLOCKS,          /* records beyond the declared block count */
+    C3D_DIAG_PARAM_RECORD,          /* a malformed record was skipped/stopped */
+    C3D_DIAG_PARAM_ORPHAN,          /* parameter whose group id has no group */
+    C3D_DIAG_MISSING_PARAM,         /* required parameter missing, header used */
+    C3D_DIAG_BAD_VALUE,             /* parameter value unusable, fallback used */
+    C3D_DIAG_TRUNCATED_DATA,        /* data section shorter than the count   */
+    C3D_DIAG_LABEL_GENERATED,       /* missing or blank label replaced       */
+    C3D_DIAG_EVENTS,                /* header or EVENT group events anomaly  */
+    C3D_DIAG_DATA_VALUE,            /* non-finite or odd values in the data  */
+    C3D_DIAG_DUPLICATE              /* duplicate group, parameter or label   */
+} c3d_diagnostic_code;
+
+typedef struct c3d_diagnostic {
+    c3d_diagnostic_code code;
+    uint64_t offset;          /* file byte offset concerned */
+    const char *message;      /* owned by the handle, one line, no newline */
+} c3d_diagnostic;
+
+/* Stable upper-case name of a code ("HEADER_MISMATCH"); never NULL. */
+const char *c3d_diagnostic_name(c3d_diagnostic_code code);
+
+size_t c3d_diagnostic_count(const c3d_file *file);
+c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index,
+                             c3d_diagnostic *out);
+/* Index of the diagnostic that matters most to a reader of the data, the
+ * one a one-line warning should name: missing frames (TRUNCATED_DATA)
+ * first, then DATA_VALUE, LABEL_GENERATED, MISSING_PARAM, BAD_VALUE,
+ * HEADER_MISMATCH, EVENTS, PARAM_RECORD, DUPLICATE, PARAM_BLOCKS,
+ * PARAM_ORPHAN; the first in file order among equals.
+ * c3d_diagnostic_count(file) when there is none (0 for NULL). */
+size_t c3d_diagnostic_principal(const c3d_file *file);
 
 /* ------------------------------------------------------------------------ */
 /* Data arrays, owned by the handle, contiguous                             */
@@ -424,268 +636,47 @@ c3d_status c3d_copy_analog_raw(const c3d_file *file, uint64_t first_sample,
                                size_t nchannels, float *out);
 
 /* ------------------------------------------------------------------------ */
-/* Events: header events and the EVENT group behind one list                */
+/* Rotations: 6-DOF segment poses (ROTATION group, C-Motion 2019)           */
 /* ------------------------------------------------------------------------ */
+/* Per rotation frame and segment a 4x4 local-to-lab transform, stored
+ * column-major (m[0..3] = first column; m[12], m[13], m[14] = translation),
+ * and one reliability value.  Always float in the file, in its own block
+ * at ROTATION:DATA_START.  A pose is valid when its reliability is >= 0 and
+ * its 16 values are finite (writers mark missing poses with reliability
+ * -1, ezc3d also with NaN values).  Nothing is read with
+ * C3D_OPEN_PARAMS_ONLY; a block the file cannot hold is a diagnostic
+ * (strict open: the error).  Saves keep the block consistent with the
+ * point data: it follows the point/analog data, and ROTATION:USED, FRAMES,
+ * RATE, RATIO and DATA_START are written from what the handle holds. */
 
-typedef enum c3d_event_source {
-    C3D_EVENT_HEADER = 0,   /* header block words 150-234     */
-    C3D_EVENT_PARAMETER = 1 /* EVENT group parameters         */
-} c3d_event_source;
-
-typedef struct c3d_event {
-    c3d_event_source source;
-    const char *label;        /* never NULL ("" if none) */
-    const char *context;      /* EVENT:CONTEXTS, "" for header events */
-    const char *description;
-    const char *subject;
-    double time;              /* seconds: header time, or 60*min + s */
-    /* Frame number in the file's own numbering.  Header event times count
-     * from the first stored frame (first_frame + round(t*rate)); EVENT group
-     * times are capture-absolute (round(t*rate) + 1). */
-    int64_t frame;
-    int32_t icon_id;          /* EVENT:ICON_IDS, 0 if none */
-    int status;               /* header display flag byte; 1 for EVENT group */
-} c3d_event;
-
-size_t c3d_event_count(const c3d_file *file);
-/* Strings in *out are owned by the handle. */
-c3d_status c3d_event_at(const c3d_file *file, size_t index, c3d_event *out);
-
-/* ------------------------------------------------------------------------ */
-/* One time base for frames, samples and events                             */
-/* ------------------------------------------------------------------------ */
-
-typedef enum c3d_time_base {
-    /* capture time: the frame numbered n is at (n - 1) / POINT:RATE, the base
-     * of EVENT:TIMES, so an event's time finds its frame in any output */
-    C3D_TIME_CAPTURE = 0,
-    /* trial time: seconds from the file's first frame */
-    C3D_TIME_TRIAL = 1
-} c3d_time_base;
-
-/* The time of the file's first frame (frame index 0, analog sample 0) in
- * that base: (first_frame - 1) / POINT:RATE in capture time, 0 in trial
- * time; NaN when POINT:RATE is not positive (or file is NULL).  Frame
- * index i is at origin + i / point_rate, analog sample s (counted from 0
- * over the file) at origin + s / analog_rate. */
-double c3d_time_origin(const c3d_file *file, c3d_time_base base);
-/* An event's time in that base: EVENT group times are capture times,
- * header event times count from the first frame; NaN for NULL
- * arguments or a point rate that is not positive. */
-double c3d_event_time(const c3d_file *file, const c3d_event *event, c3d_time_base base);
-
-/* ------------------------------------------------------------------------ */
-/* Diagnostics: everything the reader tolerated                             */
-/* ------------------------------------------------------------------------ */
-
-typedef enum c3d_diag_code {
-    C3D_DIAG_HEADER_MISMATCH = 1,   /* header copy disagrees with parameter  */
-    C3D_DIAG_PARAM_BLOCKS,          /* records beyond the declared block count */
-    C3D_DIAG_PARAM_RECORD,          /* a malformed record was skipped/stopped */
-    C3D_DIAG_PARAM_ORPHAN,          /* parameter whose group id has no group */
-    C3D_DIAG_MISSING_PARAM,         /* required parameter missing, header used */
-    C3D_DIAG_BAD_VALUE,             /* parameter value unusable, fallback used */
-    C3D_DIAG_TRUNCATED_DATA,        /* data section shorter than the count   */
-    C3D_DIAG_LABEL_GENERATED,       /* missing or blank label replaced       */
-    C3D_DIAG_EVENTS,                /* header or EVENT group events anomaly  */
-    C3D_DIAG_DATA_VALUE,            /* non-finite or odd values in the data  */
-    C3D_DIAG_DUPLICATE              /* duplicate group, parameter or label   */
-} c3d_diag_code;
-
-typedef struct c3d_diagnostic {
-    c3d_diag_code code;
-    uint64_t offset;          /* file byte offset concerned */
-    const char *message;      /* owned by the handle, one line, no newline */
-} c3d_diagnostic;
-
-/* Stable upper-case name of a code ("HEADER_MISMATCH"); never NULL. */
-const char *c3d_diag_name(c3d_diag_code code);
-
-size_t c3d_diagnostic_count(const c3d_file *file);
-c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index,
-                             c3d_diagnostic *out);
-/* Index of the diagnostic that matters most to a reader of the data, the
- * one a one-line warning should name: missing frames (TRUNCATED_DATA)
- * first, then DATA_VALUE, LABEL_GENERATED, MISSING_PARAM, BAD_VALUE,
- * HEADER_MISMATCH, EVENTS, PARAM_RECORD, DUPLICATE, PARAM_BLOCKS,
- * PARAM_ORPHAN; the first in file order among equals.
- * c3d_diagnostic_count(file) when there is none (0 for NULL). */
-size_t c3d_diagnostic_principal(const c3d_file *file);
-
-/* ------------------------------------------------------------------------ */
-/* Creating and editing                                                     */
-/* ------------------------------------------------------------------------ */
-/* Parameters are the master copy: every edit below updates the parameters
- * it concerns at once (POINT:USED, LABELS, LABELS2..., EVENT:*), so lookups
- * and c3d_get_info always agree with what a save will write.  Parameters
- * that describe the layout (POINT:USED, FRAMES, DATA_START, SCALE,
- * LONG_FRAMES, ANALOG:USED, TRIAL:ACTUAL_START_FIELD/END_FIELD) change only
- * through the calls that change the layout; c3d_set_param refuses them with
- * C3D_ERR_MANAGED.  Lock flags are kept and are the caller's to respect. */
-
-typedef struct c3d_new_options {
-    const c3d_allocator *allocator; /* NULL: the C library's              */
-    c3d_processor processor;        /* 0: Intel                           */
-    c3d_storage storage;            /* 0: float                           */
-    double point_rate;              /* Hz, > 0                            */
-    uint32_t samples_per_frame;     /* analog samples per channel per frame */
-    double gen_scale;               /* 0: 1.0                             */
-    const char *point_units;        /* NULL: "mm"                         */
-} c3d_new_options;
-
-/* A file with no points, channels or frames and the minimum parameter set
- * (POINT, ANALOG, FORCE_PLATFORM groups). */
-c3d_status c3d_new(c3d_file **out, const c3d_new_options *options, c3d_error *err);
-
-/* Groups and parameters.  Names are "GROUP" / "GROUP:PARAM", 7-bit, stored
- * in upper case; a missing group is created by c3d_set_param. */
-c3d_status c3d_add_group(c3d_file *file, const char *name, const char *description);
-c3d_status c3d_remove_group(c3d_file *file, const char *name); /* and its parameters */
-/* data: host-order values like c3d_param_data (int16_t, float, uint8_t,
- * char), |type| x product(dims) bytes.  description NULL keeps the old one. */
-c3d_status c3d_set_param(c3d_file *file, const char *name, c3d_type type, int ndims,
-                         const int *dims, const void *data, const char *description);
-/* One-dimensional numbers (a scalar when n == 1), converted to `type`
- * (byte, int16 or float); C3D_ERR_ENCODE when a value does not fit,
- * C3D_ERR_RANGE for more than 255 values (array dimensions are bytes). */
-c3d_status c3d_set_param_numbers(c3d_file *file, const char *name, c3d_type type,
-                                 const double *values, size_t n);
-/* n strings as char (longest length, n); one string as char (length).
- * At most 255 strings of at most 255 characters, else C3D_ERR_RANGE. */
-c3d_status c3d_set_param_strings(c3d_file *file, const char *name,
-                                 const char *const *strings, size_t n);
-c3d_status c3d_set_param_string(c3d_file *file, const char *name, const char *s);
-c3d_status c3d_remove_param(c3d_file *file, const char *name);
-/* name is "GROUP" or "GROUP:PARAM". */
-c3d_status c3d_set_locked(c3d_file *file, const char *name, int locked);
-c3d_status c3d_set_description(c3d_file *file, const char *name, const char *description);
-
-/* Points and channels. */
-c3d_status c3d_set_point_label(c3d_file *file, size_t point, const char *label);
-c3d_status c3d_set_point_description(c3d_file *file, size_t point, const char *text);
-c3d_status c3d_set_analog_label(c3d_file *file, size_t channel, const char *label);
-c3d_status c3d_set_analog_description(c3d_file *file, size_t channel, const char *text);
-c3d_status c3d_set_analog_unit(c3d_file *file, size_t channel, const char *unit);
-/* A new point, invalid in every frame; *index (may be NULL) gets its index. */
-c3d_status c3d_add_point(c3d_file *file, const char *label, const char *description,
-                         size_t *index);
-c3d_status c3d_remove_point(c3d_file *file, size_t point);
-/* A new channel, raw samples 0, with its OFFSET and SCALE. */
-c3d_status c3d_add_analog(c3d_file *file, const char *label, const char *description,
-                          const char *unit, double offset, double scale, size_t *index);
-c3d_status c3d_remove_analog(c3d_file *file, size_t channel);
-
-/* Frames.  c3d_set_frame_count grows (new frames: invalid points, analog 0)
- * or shrinks the data; c3d_cut_frames keeps frame indices
- * [first_index, first_index + nframes) and renumbers the first frame. */
-c3d_status c3d_set_frame_count(c3d_file *file, uint32_t nframes);
-/* first_frame >= 1 (frame numbers start at 1), else C3D_ERR_INVALID_ARG. */
-c3d_status c3d_set_first_frame(c3d_file *file, uint32_t first_frame);
-c3d_status c3d_cut_frames(c3d_file *file, uint32_t first_index, uint32_t nframes);
-/* Point rate and analog samples per frame; the samples per frame change
- * only while the file has no analog samples. */
-c3d_status c3d_set_rates(c3d_file *file, double point_rate, uint32_t samples_per_frame);
-
-/* Replace data.  Same selection rules as the copy-out calls.  NaN in any of
- * x, y, z marks the point invalid; residual NULL means 0 (valid points),
- * cameras NULL means 0. */
-c3d_status c3d_set_point_data(c3d_file *file, uint32_t first_index, uint32_t nframes,
-                              const uint32_t *points, size_t npoints, const float *xyz,
-                              const float *residual, const uint8_t *cameras);
-c3d_status c3d_set_analog_raw(c3d_file *file, uint64_t first_sample, uint64_t nsamples,
-                              const uint32_t *channels, size_t nchannels, const float *raw);
-
-/* Events: the source field picks the list (header: label of at most 4
- * characters, at most 18 events).  The frame field is ignored (time rules).
- * A time that is not finite is C3D_ERR_INVALID_ARG; one a 32-bit float
- * cannot hold (|time| > FLT_MAX, e.g. 1e300) is C3D_ERR_RANGE. */
-c3d_status c3d_add_event(c3d_file *file, const c3d_event *event, size_t *index);
-c3d_status c3d_set_event(c3d_file *file, size_t index, const c3d_event *event);
-c3d_status c3d_remove_event(c3d_file *file, size_t index);
-
-/* ------------------------------------------------------------------------ */
-/* Saving                                                                   */
-/* ------------------------------------------------------------------------ */
-/* A file opened and saved with no edit and no change of encoding gives back
- * the original bytes.  Otherwise the output is consistent by construction:
- * header copies, parameter block count, DATA_START, next offsets, 512-byte
- * padding.  Saving never changes the handle. */
-
-/* Substitute file-system calls for c3d_save_path (tests inject failures
- * here); any NULL member uses the operating system's call. */
-typedef struct c3d_fs_ops {
-    int (*open_temp)(void *ctx, char *path_template); /* mkstemp; returns fd */
-    int64_t (*write)(void *ctx, int fd, const void *buf, size_t n);
-    int (*fsync)(void *ctx, int fd);
-    int (*close)(void *ctx, int fd);
-    int (*rename)(void *ctx, const char *from, const char *to);
-    int (*unlink)(void *ctx, const char *path);
-    void *ctx;
-} c3d_fs_ops;
-
-typedef struct c3d_save_options {
-    c3d_processor processor;   /* 0: the file's own                         */
-    c3d_storage storage;       /* 0: the file's own                         */
-    /* POINT:SCALE magnitude to use; 0 chooses: an integer file keeps its own
-     * scale while the data fit, float storage keeps the file's |scale|,
-     * otherwise max(max|coordinate| / 32000, max residual / 255) so that no
-     * coordinate and no residual byte clips.  A fixed scale too fine for the
-     * coordinates or residuals is refused with C3D_ERR_ENCODE. */
-    double point_scale;
-    const c3d_fs_ops *fs;      /* c3d_save_path only; NULL: the system's    */
-    unsigned flags;            /* c3d_save_path only: C3D_SAVE_* bits        */
-} c3d_save_options;
-
-/* Replace a target that has other hard links by a new file (the other
- * names keep the old contents); without it such a save is C3D_ERR_LINKED. */
-#define C3D_SAVE_BREAK_LINKS 1u
-/* c3d_replace_begin: a temporary named from the start (signals held back
- * meanwhile), for a library that opens the file by name several times and
- * cannot work through an unnamed file's /proc link (HDF5). */
-#define C3D_REPLACE_NAMED 2u
-
-/* Sequential writer for c3d_save_io: returns bytes written or < 0. */
-typedef struct c3d_writer {
-    int64_t (*write)(void *ctx, const void *buf, size_t n);
-    void *ctx;
-} c3d_writer;
-
-/* Atomic: writes a temporary file in the target's folder, flushes and
- * fsyncs it, then renames it over the target.  On any failure the target is
- * untouched and the temporary file removed.  What is replaced is the file
- * the path names once every symlink is followed (the link stays a link),
- * keeping its permissions and, where permitted, its owner.  A target that
- * exists and is no regular file (a device, FIFO or socket, or a descriptor
- * path such as /dev/stdout) is written straight to, never renamed over.  A
- * target with other hard links is refused (C3D_ERR_LINKED) unless
- * options->flags has C3D_SAVE_BREAK_LINKS.  On Linux the temporary file is
- * unnamed (O_TMPFILE) until the rename, so that nothing is left behind even
- * by SIGKILL; where it must be named from the start, SIGINT, SIGTERM and
- * SIGHUP are held back (in the calling thread) until it is renamed or
- * removed.  A temporary's name is the target's cut to fit NAME_MAX plus
- * ".tmp-XXXXXX". */
-c3d_status c3d_save_path(const c3d_file *file, const char *path,
-                         const c3d_save_options *options, c3d_error *err);
-
-/* The same replacement for a caller's own output (c3dtool's exports): write
- * the new contents to c3d_replace_fd (or open c3d_replace_write_path, a
- * path for libraries that insist on opening a name themselves; it stays
- * valid until commit or abort), then c3d_replace_commit (fsync, rename,
- * folder sync) or c3d_replace_abort (the target untouched, nothing left).
- * Both free the replacement and close the descriptor.  flags: C3D_SAVE_*. */
-typedef struct c3d_replacement c3d_replacement;
-c3d_status c3d_replace_begin(const char *path, unsigned flags, c3d_replacement **out,
-                             c3d_error *err);
-int c3d_replace_fd(const c3d_replacement *replacement);
-const char *c3d_replace_write_path(const c3d_replacement *replacement);
-c3d_status c3d_replace_commit(c3d_replacement *replacement, c3d_error *err);
-void c3d_replace_abort(c3d_replacement *replacement);
-/* *out is allocated with the file's allocator; release with c3d_free. */
-c3d_status c3d_save_memory(const c3d_file *file, const c3d_save_options *options,
-                           void **out, size_t *size, c3d_error *err);
-c3d_status c3d_save_io(const c3d_file *file, const c3d_writer *writer,
-                       const c3d_save_options *options, c3d_error *err);
-void c3d_free(const c3d_file *file, void *ptr);
+uint32_t c3d_rotation_count(const c3d_file *file);   /* segments (0: none) */
+uint32_t c3d_rotation_frames(const c3d_file *file);  /* rotation frames    */
+double c3d_rotation_rate(const c3d_file *file);      /* Hz                 */
+uint32_t c3d_rotation_ratio(const c3d_file *file);   /* RATE / POINT:RATE  */
+/* ROTATION:LABELS (+LABELS2...) entry i; "" when missing, NULL beyond. */
+const char *c3d_rotation_label(const c3d_file *file, size_t segment);
+/* float[frames][segments][16] column-major; NULL without rotations. */
+const float *c3d_rotations(const c3d_file *file);
+/* float[frames][segments]; NULL without rotations. */
+const float *c3d_rotation_reliability(const c3d_file *file);
+/* 1 when the pose is valid, 0 when invalid or out of range. */
+int c3d_rotation_valid(const c3d_file *file, uint32_t frame, uint32_t segment);
+/* Copy-out of rotation frames [first, first+nframes) and segments
+ * [seg0, seg0+nseg): out_poses holds nframes*nseg*16 floats, out_reliability
+ * nframes*nseg (either may be NULL). */
+c3d_status c3d_copy_rotations(const c3d_file *file, uint32_t first, uint32_t nframes,
+                              uint32_t seg0, uint32_t nseg, float *out_poses,
+                              float *out_reliability);
+/* Replaces the rotations: nseg labels (unique, 1..255 characters), frames
+ * rotation frames at rate Hz (rate / POINT:RATE must be a whole number, the
+ * RATIO), poses[frames][nseg][16] column-major, reliability[frames][nseg]
+ * (NULL: 0 for poses with finite values, -1 otherwise).  nseg 0 removes
+ * them.  On failure the handle is unchanged. */
+c3d_status c3d_set_rotations(c3d_file *file, const char *const *labels, uint32_t nseg,
+                             uint32_t frames, double rate, const float *poses,
+                             const float *reliability);
+/* Removes the rotations and the ROTATION group. */
+c3d_status c3d_remove_rotations(c3d_file *file);
 
 /* ------------------------------------------------------------------------ */
 /* Analog scaling                                                           */
@@ -707,8 +698,7 @@ typedef struct c3d_channel_scaling {
     int format_declared;      /* ANALOG:FORMAT present (else default/inferred)*/
 } c3d_channel_scaling;
 
-c3d_status c3d_analog_channel_scaling(const c3d_file *file, size_t channel,
-                                      c3d_channel_scaling *out);
+c3d_status c3d_analog_scaling(const c3d_file *file, size_t channel, c3d_channel_scaling *out);
 
 /* Physical values as float, same selection rules as c3d_copy_analog_physical. */
 c3d_status c3d_copy_analog_physical_f32(const c3d_file *file, uint64_t first_sample,
@@ -829,7 +819,7 @@ size_t c3d_plate_count(const c3d_file *file);
  * than a type needs, where the plates' outputs laid end to end fit
  * ANALOG:USED and the channel labels name the plates in that order, is
  * read as that layout; types 3, 6, 7 use |ORIGIN x| and |ORIGIN y|. */
-c3d_status c3d_plate_get(const c3d_file *file, size_t plate, c3d_plate *out, c3d_error *err);
+c3d_status c3d_plate_at(const c3d_file *file, size_t plate, c3d_plate *out, c3d_error *err);
 
 enum c3d_force_flags {
     C3D_FORCES_SI = 1u << 0,          /* metres and N m                      */
@@ -887,245 +877,95 @@ c3d_status c3d_plate_baseline(const c3d_file *file, size_t plate, const c3d_forc
                               c3d_plate_zero *out, c3d_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Speed and scale: streaming and partial reads                             */
+/* Creating and editing                                                     */
 /* ------------------------------------------------------------------------ */
-/* A stream reads the header and parameters once, then decodes any range of
- * frames, and any subset of points and channels, on request, reading only
- * the bytes those need: from a path with pread (never the whole file; a
- * read-ahead window of about 1 MiB makes frame-by-frame reading cheap),
- * from memory in place, or through c3d_io callbacks.  Memory use does not
- * grow with the file.  Values are exactly those of a full open: xyz as
- * c3d_points, residual as c3d_residuals, analog_phys as
- * c3d_analog_physical, and so on, for every door, range and selection.
- * Threaded decoding (c3d_open_options.threads) applies to c3d_open_* only.
- * A stream is one object: use it from one thread at a time. */
+/* Parameters are the master copy: every edit below updates the parameters
+ * it concerns at once (POINT:USED, LABELS, LABELS2..., EVENT:*), so lookups
+ * and c3d_file_info always agree with what a save will write.  Parameters
+ * that describe the layout (POINT:USED, FRAMES, DATA_START, SCALE,
+ * LONG_FRAMES, ANALOG:USED, TRIAL:ACTUAL_START_FIELD/END_FIELD) change only
+ * through the calls that change the layout; c3d_set_param refuses them with
+ * C3D_ERR_MANAGED.  Lock flags are kept and are the caller's to respect. */
 
-typedef struct c3d_stream c3d_stream;
+typedef struct c3d_new_options {
+    const c3d_allocator *allocator; /* NULL: the C library's              */
+    c3d_processor processor;        /* 0: Intel                           */
+    c3d_storage storage;            /* 0: float                           */
+    double point_rate;              /* Hz, > 0                            */
+    uint32_t samples_per_frame;     /* analog samples per channel per frame */
+    double gen_scale;               /* 0: 1.0                             */
+    const char *point_units;        /* NULL: "mm"                         */
+} c3d_new_options;
 
-/* options and err may be NULL; on failure *out is NULL.  The memory door
- * reads data in place: the buffer must stay valid and unchanged until
- * c3d_stream_close.  The io door calls the callbacks until close.  A path
- * that cannot be read with pread (a pipe) is read into memory whole. */
-c3d_status c3d_stream_open_path(c3d_stream **out, const char *path,
-                                const c3d_open_options *options, c3d_error *err);
-c3d_status c3d_stream_open_memory(c3d_stream **out, const void *data, size_t size,
-                                  const c3d_open_options *options, c3d_error *err);
-c3d_status c3d_stream_open_io(c3d_stream **out, const c3d_io *io,
-                              const c3d_open_options *options, c3d_error *err);
-void c3d_stream_close(c3d_stream *stream);   /* NULL: nothing */
+/* A file with no points, channels or frames and the minimum parameter set
+ * (POINT, ANALOG, FORCE_PLATFORM groups). */
+c3d_status c3d_new(c3d_file **out, const c3d_new_options *options, c3d_error *err);
 
-/* The summary (info.frames: the frames the data section holds). */
-c3d_status c3d_stream_info(const c3d_stream *stream, c3d_info *info);
-/* The stream's parameters-only handle: parameters, labels, scaling,
- * events, diagnostics of the header and parameters (the data arrays are
- * NULL).  Owned by the stream, valid until c3d_stream_close. */
-const c3d_file *c3d_stream_file(const c3d_stream *stream);
+/* Groups and parameters.  Names are "GROUP" / "GROUP:PARAM", 7-bit, stored
+ * in upper case; a missing group is created by c3d_set_param. */
+c3d_status c3d_add_group(c3d_file *file, const char *name, const char *description);
+c3d_status c3d_remove_group(c3d_file *file, const char *name); /* and its parameters */
+/* data: host-order values like c3d_param_data (int16_t, float, uint8_t,
+ * char), |type| x product(dims) bytes.  description NULL keeps the old one. */
+c3d_status c3d_set_param(c3d_file *file, const char *name, c3d_type type, int ndims,
+                         const int *dims, const void *data, const char *description);
+/* One-dimensional numbers (a scalar when n == 1), converted to `type`
+ * (byte, int16 or float); C3D_ERR_ENCODE when a value does not fit,
+ * C3D_ERR_RANGE for more than 255 values (array dimensions are bytes). */
+c3d_status c3d_set_param_numbers(c3d_file *file, const char *name, c3d_type type,
+                                 const double *values, size_t n);
+/* n strings as char (longest length, n); one string as char (length).
+ * At most 255 strings of at most 255 characters, else C3D_ERR_RANGE. */
+c3d_status c3d_set_param_strings(c3d_file *file, const char *name,
+                                 const char *const *strings, size_t n);
+c3d_status c3d_set_param_string(c3d_file *file, const char *name, const char *s);
+c3d_status c3d_remove_param(c3d_file *file, const char *name);
+/* name is "GROUP" or "GROUP:PARAM". */
+c3d_status c3d_set_locked(c3d_file *file, const char *name, int locked);
+c3d_status c3d_set_description(c3d_file *file, const char *name, const char *description);
 
-/* Outputs of c3d_stream_read_frames; any may be NULL (not read, and when
- * every point output is NULL no point record is read at all). */
-typedef struct c3d_stream_out {
-    float *xyz;          /* [nframes][npoints][3]; invalid points NaN      */
-    float *residual;     /* [nframes][npoints]; -1 for invalid points      */
-    uint8_t *cameras;    /* [nframes][npoints]                             */
-    float *word4;        /* [nframes][npoints]                             */
-    float *analog_raw;   /* [nframes * samples_per_frame][nchannels]       */
-    double *analog_phys; /* [nframes * samples_per_frame][nchannels]       */
-} c3d_stream_out;
+/* Points and channels. */
+c3d_status c3d_set_point_label(c3d_file *file, size_t point, const char *label);
+c3d_status c3d_set_point_description(c3d_file *file, size_t point, const char *text);
+c3d_status c3d_set_analog_label(c3d_file *file, size_t channel, const char *label);
+c3d_status c3d_set_analog_description(c3d_file *file, size_t channel, const char *text);
+c3d_status c3d_set_analog_unit(c3d_file *file, size_t channel, const char *unit);
+/* A new point, invalid in every frame; *index (may be NULL) gets its index. */
+c3d_status c3d_add_point(c3d_file *file, const char *label, const char *description,
+                         size_t *index);
+c3d_status c3d_remove_point(c3d_file *file, size_t point);
+/* A new channel, raw samples 0, with its OFFSET and SCALE. */
+c3d_status c3d_add_analog(c3d_file *file, const char *label, const char *description,
+                          const char *unit, double offset, double scale, size_t *index);
+c3d_status c3d_remove_analog(c3d_file *file, size_t channel);
 
-/* Frames [first_index, first_index + nframes), points (NULL: all, npoints
- * ignored) and channels (NULL: all, nchannels ignored), in the order given
- * (an index may repeat).  A range beyond info.frames or an index beyond
- * the counts is C3D_ERR_RANGE; a file that shrank since the open gives
- * C3D_ERR_TRUNCATED, a failed read C3D_ERR_IO. */
-c3d_status c3d_stream_read_frames(c3d_stream *stream, uint32_t first_index, uint32_t nframes,
-                                  const uint32_t *points, size_t npoints,
-                                  const uint32_t *channels, size_t nchannels,
-                                  const c3d_stream_out *out);
-/* The common case: coordinates, residuals and physical analog values. */
-c3d_status c3d_stream_read(c3d_stream *stream, uint32_t first_index, uint32_t nframes,
-                           const uint32_t *points, size_t npoints,
-                           const uint32_t *channels, size_t nchannels,
-                           float *xyz, float *residual, double *analog_phys);
+/* Frames.  c3d_set_frame_count grows (new frames: invalid points, analog 0)
+ * or shrinks the data; c3d_cut_frames keeps frame indices
+ * [first_index, first_index + nframes) and renumbers the first frame. */
+c3d_status c3d_set_frame_count(c3d_file *file, uint32_t nframes);
+/* first_frame >= 1 (frame numbers start at 1), else C3D_ERR_INVALID_ARG. */
+c3d_status c3d_set_first_frame(c3d_file *file, uint32_t first_frame);
+c3d_status c3d_cut_frames(c3d_file *file, uint32_t first_index, uint32_t nframes);
+/* Point rate and analog samples per frame; the samples per frame change
+ * only while the file has no analog samples. */
+c3d_status c3d_set_rates(c3d_file *file, double point_rate, uint32_t samples_per_frame);
 
-/* ------------------------------------------------------------------------ */
-/* Rotations: 6-DOF segment poses (ROTATION group, C-Motion 2019)           */
-/* ------------------------------------------------------------------------ */
-/* Per rotation frame and segment a 4x4 local-to-lab transform, stored
- * column-major (m[0..3] = first column; m[12], m[13], m[14] = translation),
- * and one reliability value.  Always float in the file, in its own block
- * at ROTATION:DATA_START.  A pose is valid when its reliability is >= 0 and
- * its 16 values are finite (writers mark missing poses with reliability
- * -1, ezc3d also with NaN values).  Nothing is read with
- * C3D_OPEN_PARAMS_ONLY; a block the file cannot hold is a diagnostic
- * (strict open: the error).  Saves keep the block consistent with the
- * point data: it follows the point/analog data, and ROTATION:USED, FRAMES,
- * RATE, RATIO and DATA_START are written from what the handle holds. */
+/* Replace data.  Same selection rules as the copy-out calls.  NaN in any of
+ * x, y, z marks the point invalid; residual NULL means 0 (valid points),
+ * cameras NULL means 0. */
+c3d_status c3d_set_point_data(c3d_file *file, uint32_t first_index, uint32_t nframes,
+                              const uint32_t *points, size_t npoints, const float *xyz,
+                              const float *residual, const uint8_t *cameras);
+c3d_status c3d_set_analog_raw(c3d_file *file, uint64_t first_sample, uint64_t nsamples,
+                              const uint32_t *channels, size_t nchannels, const float *raw);
 
-uint32_t c3d_rotation_count(const c3d_file *file);   /* segments (0: none) */
-uint32_t c3d_rotation_frames(const c3d_file *file);  /* rotation frames    */
-double c3d_rotation_rate(const c3d_file *file);      /* Hz                 */
-uint32_t c3d_rotation_ratio(const c3d_file *file);   /* RATE / POINT:RATE  */
-/* ROTATION:LABELS (+LABELS2...) entry i; "" when missing, NULL beyond. */
-const char *c3d_rotation_label(const c3d_file *file, size_t segment);
-/* float[frames][segments][16] column-major; NULL without rotations. */
-const float *c3d_rotations(const c3d_file *file);
-/* float[frames][segments]; NULL without rotations. */
-const float *c3d_rotation_reliability(const c3d_file *file);
-/* 1 when the pose is valid, 0 when invalid or out of range. */
-int c3d_rotation_valid(const c3d_file *file, uint32_t frame, uint32_t segment);
-/* Copy-out of rotation frames [first, first+nframes) and segments
- * [seg0, seg0+nseg): out_poses holds nframes*nseg*16 floats, out_reliability
- * nframes*nseg (either may be NULL). */
-c3d_status c3d_copy_rotations(const c3d_file *file, uint32_t first, uint32_t nframes,
-                              uint32_t seg0, uint32_t nseg, float *out_poses,
-                              float *out_reliability);
-/* Replaces the rotations: nseg labels (unique, 1..255 characters), frames
- * rotation frames at rate Hz (rate / POINT:RATE must be a whole number, the
- * RATIO), poses[frames][nseg][16] column-major, reliability[frames][nseg]
- * (NULL: 0 for poses with finite values, -1 otherwise).  nseg 0 removes
- * them.  On failure the handle is unchanged. */
-c3d_status c3d_set_rotations(c3d_file *file, const char *const *labels, uint32_t nseg,
-                             uint32_t frames, double rate, const float *poses,
-                             const float *reliability);
-/* Removes the rotations and the ROTATION group. */
-c3d_status c3d_remove_rotations(c3d_file *file);
-
-/* ------------------------------------------------------------------------ */
-/* Point kinds, their units, and subjects                                   */
-/* ------------------------------------------------------------------------ */
-/* Vicon and others store model outputs (joint angles, forces, moments,
- * powers, scalars) as points and name them in POINT:ANGLES, FORCES,
- * MOMENTS, POWERS and SCALARS (each with continuations NAME2, NAME3 ...);
- * POINT:TYPE_GROUPS, when present, lists (list parameter, type name)
- * pairs such as ("ANGLES", "ANGLE") and may add lists of other names.
- *
- * The rule: a point named in a list gets that list's kind (the type name
- * ANGLE, FORCE, MOMENT, POWER, SCALAR or MARKER; TYPE_GROUPS decides over
- * the standard meaning of a list name).  A point named in no list is a
- * marker: residuals and camera masks are per frame and do not decide, so
- * points a model computed as positions (joint centres, segment axes such
- * as PELO) stay markers, lengths in POINT:UNITS.  A point is "other" when
- * the only lists naming it have a type this library does not know, or
- * when lists of two different kinds name it (ambiguous).  An entry names
- * a point when it equals the label, or the label without its subject's
- * prefix (case-insensitive, like labels).
- *
- * Units: markers in POINT:UNITS; the others in POINT:<TYPE>_UNITS
- * (ANGLE_UNITS, FORCE_UNITS, MOMENT_UNITS, POWER_UNITS, SCALAR_UNITS);
- * "" when the parameter is absent.
- *
- * Subjects come from SUBJECTS:NAMES, LABEL_PREFIXES and USES_PREFIXES
- * (count: the NAMES entries, at most SUBJECTS:USED when present).  With
- * prefixes in use (USES_PREFIXES non-zero; when absent, any non-blank
- * prefix) a point belongs to the subject with the longest non-blank prefix
- * its label starts with and is longer than (case-insensitive); other
- * points belong to no subject.  Without prefixes every point belongs to
- * the only subject when there is exactly one, else to none.
- *
- * Everything is derived from the parameters on each call, so it always
- * agrees with them after edits.  c3d_point_kind and c3d_point_unit read
- * the lists for one point; c3d_point_kinds and c3d_points_of_kind answer
- * for every point in time linear in the points plus the list entries.
- * Returned strings belong to the handle and stay valid until the next
- * edit of the file.
- *
- * Edits keep the lists in step: c3d_set_point_label renames the point in
- * every kind list (in the form the entry had, full or without prefix);
- * c3d_remove_point removes its entries unless another point still answers
- * to them.  c3d_add_point gives a marker unless a list already names the
- * new label.  After C3D_ERR_NOMEM a list may hold one extra, stale entry,
- * never one less. */
-
-typedef enum c3d_kind {
-    C3D_KIND_ANY = -1,      /* c3d_points_of_kind: no filter on the kind   */
-    C3D_KIND_MARKER = 0,    /* positions in POINT:UNITS                    */
-    C3D_KIND_ANGLE,
-    C3D_KIND_FORCE,
-    C3D_KIND_MOMENT,
-    C3D_KIND_POWER,
-    C3D_KIND_SCALAR,
-    C3D_KIND_OTHER,
-    C3D_KIND_COUNT
-} c3d_kind;
-
-/* "marker", "angle", "force", "moment", "power", "scalar", "other";
- * "unknown" for anything else.  Never NULL. */
-const char *c3d_kind_name(c3d_kind kind);
-/* The inverse, case-insensitive; C3D_ERR_NOT_FOUND for other names. */
-c3d_status c3d_kind_from_name(const char *name, c3d_kind *out);
-
-c3d_status c3d_point_kind(const c3d_file *file, size_t point, c3d_kind *out);
-/* c3d_kind_name of the point's kind; NULL when point is out of range. */
-const char *c3d_point_kind_name(const c3d_file *file, size_t point);
-/* The kinds of points [0, min(cap, points)). */
-c3d_status c3d_point_kinds(const c3d_file *file, c3d_kind *out, size_t cap);
-/* Indices of the points of `kind` (C3D_KIND_ANY: all) belonging to
- * `subject` (a name, case-insensitive; NULL: any subject; "": points of no
- * subject), in file order.  *count receives how many match; the first
- * min(cap, *count) are written.  An unknown subject: C3D_ERR_NOT_FOUND. */
-c3d_status c3d_points_of_kind(const c3d_file *file, c3d_kind kind, const char *subject,
-                              uint32_t *out, size_t cap, size_t *count);
-
-/* The point's units (see above); NULL when point is out of range. */
-const char *c3d_point_unit(const c3d_file *file, size_t point);
-/* A kind's units parameter (C3D_KIND_OTHER: ""); NULL for a bad kind. */
-const char *c3d_kind_units(const c3d_file *file, c3d_kind kind);
-
-size_t c3d_subject_count(const c3d_file *file);
-/* SUBJECTS:NAMES[s] / LABEL_PREFIXES[s] ("" when missing); NULL beyond. */
-const char *c3d_subject_name(const c3d_file *file, size_t subject);
-const char *c3d_subject_prefix(const c3d_file *file, size_t subject);
-/* Index of a subject by name (case-insensitive), or -1. */
-long c3d_subject_index(const c3d_file *file, const char *name);
-/* The point's subject, or -1 (none, or point out of range).  Time linear
- * in the subjects: for every point use c3d_point_subjects. */
-long c3d_point_subject(const c3d_file *file, size_t point);
-/* The subjects of points [0, min(cap, points)) (-1: none) into subjects
- * and the lengths of their prefixes (what c3d_point_label_unprefixed
- * skips) into prefix_lengths; either may be NULL.  Time linear in the
- * points plus the subjects (a hash of the prefixes). */
-c3d_status c3d_point_subjects(const c3d_file *file, long *subjects, size_t *prefix_lengths,
-                              size_t cap);
-/* The label without its subject's prefix (a pointer into the label; the
- * label itself when it has none); NULL when point is out of range. */
-const char *c3d_point_label_unprefixed(const c3d_file *file, size_t point);
-
-/* Unit conversion.  Understood (case-insensitive, blanks trimmed):
- * lengths mm cm dm m in inch ft; forces N kN lbf; moments a force and a
- * length with or without a separator (Nmm, N.mm, N*mm, N mm, N-mm, N·mm,
- * Nm, kNm ...); powers W kW; any of these per the same denominator
- * ("Nmm/kg" -> "Nm/kg").  *factor multiplies values in `from` to give
- * values in `to`.  kind selects the table (C3D_KIND_MARKER: lengths);
- * angles, scalars and other points are never converted
- * (C3D_ERR_INVALID_ARG); a unit not understood, or different
- * denominators, give C3D_ERR_UNSUPPORTED. */
-c3d_status c3d_unit_factor(c3d_kind kind, const char *from, const char *to, double *factor);
-c3d_status c3d_length_factor(const char *from, const char *to, double *factor);
-
-/* Target units for converted copies: NULL or "" keeps a quantity as
- * stored.  Angles, scalars and other points are always kept. */
-typedef struct c3d_unit_target {
-    const char *length;   /* markers (from POINT:UNITS) and residuals      */
-    const char *force;    /* force points (from POINT:FORCE_UNITS)         */
-    const char *moment;   /* moment points (from POINT:MOMENT_UNITS)       */
-    const char *power;    /* power points (from POINT:POWER_UNITS)         */
-} c3d_unit_target;
-
-/* The factor c3d_copy_points_converted applies to one point (1 when kept).
- * A target not understood: C3D_ERR_INVALID_ARG; the file's unit missing or
- * not convertible to it: C3D_ERR_UNSUPPORTED; err (may be NULL) names the
- * units parameter. */
-c3d_status c3d_point_factor(const c3d_file *file, size_t point, const c3d_unit_target *to,
-                            double *factor, c3d_error *err);
-/* c3d_copy_points with each point's coordinates multiplied by its factor
- * (NaN stays NaN) and residuals >= 0 by the length factor (residuals are
- * lengths in POINT:UNITS for every kind; -1 stays).  Only the kinds of
- * the selected points need convertible units; on failure nothing is
- * written. */
-c3d_status c3d_copy_points_converted(const c3d_file *file, uint32_t first_index,
-                                     uint32_t nframes, const uint32_t *points, size_t npoints,
-                                     const c3d_unit_target *to, float *out_xyz,
-                                     float *out_residual, c3d_error *err);
+/* Events: the source field picks the list (header: label of at most 4
+ * characters, at most 18 events).  The frame field is ignored (time rules).
+ * A time that is not finite is C3D_ERR_INVALID_ARG; one a 32-bit float
+ * cannot hold (|time| > FLT_MAX, e.g. 1e300) is C3D_ERR_RANGE. */
+c3d_status c3d_add_event(c3d_file *file, const c3d_event *event, size_t *index);
+c3d_status c3d_set_event(c3d_file *file, size_t index, const c3d_event *event);
+c3d_status c3d_remove_event(c3d_file *file, size_t index);
 
 /* ------------------------------------------------------------------------ */
 /* Processing: gap filling and zero-lag filtering, as edits of the file     */
@@ -1231,7 +1071,147 @@ c3d_status c3d_detect_gait_events(const c3d_file *file, const c3d_gait_options *
                                   c3d_error *err);
 
 /* ------------------------------------------------------------------------ */
-/* Number formats (exposed for tools and tests)                             */
+/* Saving                                                                   */
+/* ------------------------------------------------------------------------ */
+/* A file opened and saved with no edit and no change of encoding gives back
+ * the original bytes.  Otherwise the output is consistent by construction:
+ * header copies, parameter block count, DATA_START, next offsets, 512-byte
+ * padding.  Saving never changes the handle. */
+
+/* Substitute file-system calls for c3d_save_path (tests inject failures
+ * here); any NULL member uses the operating system's call. */
+typedef struct c3d_fs_ops {
+    int (*open_temp)(void *ctx, char *path_template); /* mkstemp; returns fd */
+    int64_t (*write)(void *ctx, int fd, const void *buf, size_t n);
+    int (*fsync)(void *ctx, int fd);
+    int (*close)(void *ctx, int fd);
+    int (*rename)(void *ctx, const char *from, const char *to);
+    int (*unlink)(void *ctx, const char *path);
+    void *ctx;
+} c3d_fs_ops;
+
+typedef struct c3d_save_options {
+    c3d_processor processor;   /* 0: the file's own                         */
+    c3d_storage storage;       /* 0: the file's own                         */
+    /* POINT:SCALE magnitude to use; 0 chooses: an integer file keeps its own
+     * scale while the data fit, float storage keeps the file's |scale|,
+     * otherwise max(max|coordinate| / 32000, max residual / 255) so that no
+     * coordinate and no residual byte clips.  A fixed scale too fine for the
+     * coordinates or residuals is refused with C3D_ERR_ENCODE. */
+    double point_scale;
+    const c3d_fs_ops *fs;      /* c3d_save_path only; NULL: the system's    */
+    unsigned flags;            /* c3d_save_path only: C3D_SAVE_* bits        */
+} c3d_save_options;
+
+/* Replace a target that has other hard links by a new file (the other
+ * names keep the old contents); without it such a save is C3D_ERR_LINKED. */
+#define C3D_SAVE_BREAK_LINKS 1u
+/* c3d_replace_begin: a temporary named from the start (signals held back
+ * meanwhile), for a library that opens the file by name several times and
+ * cannot work through an unnamed file's /proc link (HDF5). */
+#define C3D_REPLACE_NAMED 2u
+
+/* Sequential writer for c3d_save_io: returns bytes written or < 0. */
+typedef struct c3d_writer {
+    int64_t (*write)(void *ctx, const void *buf, size_t n);
+    void *ctx;
+} c3d_writer;
+
+/* Atomic: writes a temporary file in the target's folder, flushes and
+ * fsyncs it, then renames it over the target.  On any failure the target is
+ * untouched and the temporary file removed.  What is replaced is the file
+ * the path names once every symlink is followed (the link stays a link),
+ * keeping its permissions and, where permitted, its owner.  A target that
+ * exists and is no regular file (a device, FIFO or socket, or a descriptor
+ * path such as /dev/stdout) is written straight to, never renamed over.  A
+ * target with other hard links is refused (C3D_ERR_LINKED) unless
+ * options->flags has C3D_SAVE_BREAK_LINKS.  On Linux the temporary file is
+ * unnamed (O_TMPFILE) until the rename, so that nothing is left behind even
+ * by SIGKILL; where it must be named from the start, SIGINT, SIGTERM and
+ * SIGHUP are held back (in the calling thread) until it is renamed or
+ * removed.  A temporary's name is the target's cut to fit NAME_MAX plus
+ * ".tmp-XXXXXX". */
+c3d_status c3d_save_path(const c3d_file *file, const char *path,
+                         const c3d_save_options *options, c3d_error *err);
+
+/* The same replacement for a caller's own output (c3dtool's exports): write
+ * the new contents to c3d_replace_fd (or open c3d_replace_write_path, a
+ * path for libraries that insist on opening a name themselves; it stays
+ * valid until commit or abort), then c3d_replace_commit (fsync, rename,
+ * folder sync) or c3d_replace_abort (the target untouched, nothing left).
+ * Both free the replacement and close the descriptor.  flags: C3D_SAVE_*. */
+typedef struct c3d_replacement c3d_replacement;
+c3d_status c3d_replace_begin(const char *path, unsigned flags, c3d_replacement **out,
+                             c3d_error *err);
+int c3d_replace_fd(const c3d_replacement *replacement);
+const char *c3d_replace_write_path(const c3d_replacement *replacement);
+c3d_status c3d_replace_commit(c3d_replacement *replacement, c3d_error *err);
+void c3d_replace_abort(c3d_replacement *replacement);
+/* *out is allocated with the file's allocator; release with c3d_free. */
+c3d_status c3d_save_memory(const c3d_file *file, const c3d_save_options *options,
+                           void **out, size_t *size, c3d_error *err);
+c3d_status c3d_save_io(const c3d_file *file, const c3d_writer *writer,
+                       const c3d_save_options *options, c3d_error *err);
+void c3d_free(const c3d_file *file, void *ptr);
+
+/* ------------------------------------------------------------------------ */
+/* Streaming and partial reads                                              */
+/* ------------------------------------------------------------------------ */
+/* A stream reads the header and parameters once, then decodes any range of
+ * frames, and any subset of points and channels, on request, reading only
+ * the bytes those need: from a path with pread (never the whole file; a
+ * read-ahead window of about 1 MiB makes frame-by-frame reading cheap),
+ * from memory in place, or through c3d_io callbacks.  Memory use does not
+ * grow with the file.  Values are exactly those of a full open: xyz as
+ * c3d_points, residual as c3d_residuals, analog_phys as
+ * c3d_analog_physical, and so on, for every door, range and selection.
+ * Threaded decoding (c3d_open_options.threads) applies to c3d_open_* only.
+ * A stream is one object: use it from one thread at a time. */
+
+typedef struct c3d_stream c3d_stream;
+
+/* options and err may be NULL; on failure *out is NULL.  The memory door
+ * reads data in place: the buffer must stay valid and unchanged until
+ * c3d_stream_close.  The io door calls the callbacks until close.  A path
+ * that cannot be read with pread (a pipe) is read into memory whole. */
+c3d_status c3d_stream_open_path(c3d_stream **out, const char *path,
+                                const c3d_open_options *options, c3d_error *err);
+c3d_status c3d_stream_open_memory(c3d_stream **out, const void *data, size_t size,
+                                  const c3d_open_options *options, c3d_error *err);
+c3d_status c3d_stream_open_io(c3d_stream **out, const c3d_io *io,
+                              const c3d_open_options *options, c3d_error *err);
+void c3d_stream_close(c3d_stream *stream);   /* NULL: nothing */
+
+/* The summary (info.frames: the frames the data section holds). */
+c3d_status c3d_stream_info(const c3d_stream *stream, c3d_info *info);
+/* The stream's parameters-only handle: parameters, labels, scaling,
+ * events, diagnostics of the header and parameters (the data arrays are
+ * NULL).  Owned by the stream, valid until c3d_stream_close. */
+const c3d_file *c3d_stream_file(const c3d_stream *stream);
+
+/* Outputs of c3d_stream_read; any may be NULL (not read, and when
+ * every point output is NULL no point record is read at all). */
+typedef struct c3d_stream_out {
+    float *xyz;          /* [nframes][npoints][3]; invalid points NaN      */
+    float *residual;     /* [nframes][npoints]; -1 for invalid points      */
+    uint8_t *cameras;    /* [nframes][npoints]                             */
+    float *word4;        /* [nframes][npoints]                             */
+    float *analog_raw;   /* [nframes * samples_per_frame][nchannels]       */
+    double *analog_phys; /* [nframes * samples_per_frame][nchannels]       */
+} c3d_stream_out;
+
+/* Frames [first_index, first_index + nframes), points (NULL: all, npoints
+ * ignored) and channels (NULL: all, nchannels ignored), in the order given
+ * (an index may repeat).  A range beyond info.frames or an index beyond
+ * the counts is C3D_ERR_RANGE; a file that shrank since the open gives
+ * C3D_ERR_TRUNCATED, a failed read C3D_ERR_IO. */
+c3d_status c3d_stream_read(c3d_stream *stream, uint32_t first_index, uint32_t nframes,
+                                  const uint32_t *points, size_t npoints,
+                                  const uint32_t *channels, size_t nchannels,
+                                  const c3d_stream_out *out);
+
+/* ------------------------------------------------------------------------ */
+/* Number formats                                                           */
 /* ------------------------------------------------------------------------ */
 
 /* Decode one stored value at p in the given processor format. */

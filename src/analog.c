@@ -9,7 +9,7 @@
 
 /* ---- the table ------------------------------------------------------------- */
 
-c3d_status c3d_analog_channel_scaling(const c3d_file *f, size_t ch, c3d_channel_scaling *out) {
+c3d_status c3d_analog_scaling(const c3d_file *f, size_t ch, c3d_channel_scaling *out) {
     if (!f || !out) return C3D_ERR_INVALID_ARG;
     if (ch >= f->info.analog_channels) return C3D_ERR_RANGE;
     out->offset = f->analog_offset[ch];
@@ -20,7 +20,7 @@ c3d_status c3d_analog_channel_scaling(const c3d_file *f, size_t ch, c3d_channel_
     out->unit = c3d_analog_unit(f, ch);
     uint32_t bits = 0;
     const c3d_param *b = c3d__param(f, "ANALOG", "BITS");
-    out->bits = b && c3d_param_get_uint(b, 0, &bits) == C3D_OK && bits <= 64 ? (int)bits : 0;
+    out->bits = b && c3d_param_uint(b, 0, &bits) == C3D_OK && bits <= 64 ? (int)bits : 0;
     out->format = f->info.analog_format;
     out->format_declared = c3d__param(f, "ANALOG", "FORMAT") != NULL;
     return C3D_OK;

@@ -317,7 +317,7 @@ static void check_file(auditor *au) {
      * parameter itself */
     double stored;
     const c3d_param *gp = c3d__param(f, "ANALOG", "GEN_SCALE");
-    if (gp && c3d_param_get_double(gp, 0, &stored) == C3D_OK && !isfinite(stored)) {
+    if (gp && c3d_param_double(gp, 0, &stored) == C3D_OK && !isfinite(stored)) {
         c3d_finding *x = add(au, C3D_AUDIT_NON_FINITE, -1, "ANALOG:GEN_SCALE is not finite");
         value(x, "gen_scale", stored);
         g = stored;
@@ -392,7 +392,7 @@ static bool plate_channel(const c3d_file *f, size_t c) {
     const c3d_param *p = c3d__param(f, "FORCE_PLATFORM", "CHANNEL");
     for (size_t i = 0; p && i < p->elements; i++) {
         uint32_t v;
-        if (c3d_param_get_uint(p, i, &v) == C3D_OK && v == c + 1) return true;
+        if (c3d_param_uint(p, i, &v) == C3D_OK && v == c + 1) return true;
     }
     return false;
 }
@@ -512,7 +512,7 @@ c3d_status c3d_audit(const c3d_file *f, c3d_finding **out, size_t *count) {
     auditor au = {f, {NULL, 0, 0}, C3D_OK, 0};
     uint32_t bits;
     const c3d_param *b = c3d__param(f, "ANALOG", "BITS");
-    if (b && c3d_param_get_uint(b, 0, &bits) == C3D_OK && bits >= 2 && bits <= 32) au.bits = (int)bits;
+    if (b && c3d_param_uint(b, 0, &bits) == C3D_OK && bits >= 2 && bits <= 32) au.bits = (int)bits;
     if (f->info.analog_channels) {
         check_file(&au);
         check_lists(&au);

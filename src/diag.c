@@ -4,7 +4,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 
-void c3d__diag(c3d_file *f, c3d_diag_code code, uint64_t offset, const char *fmt, ...) {
+void c3d__diag(c3d_file *f, c3d_diagnostic_code code, uint64_t offset, const char *fmt, ...) {
     char buf[256];
     va_list ap;
     if (f->quiet) return;
@@ -25,7 +25,7 @@ void c3d__diag(c3d_file *f, c3d_diag_code code, uint64_t offset, const char *fmt
     it->message = msg;
 }
 
-const char *c3d_diag_name(c3d_diag_code code) {
+const char *c3d_diagnostic_name(c3d_diagnostic_code code) {
     switch (code) {
     case C3D_DIAG_HEADER_MISMATCH: return "HEADER_MISMATCH";
     case C3D_DIAG_PARAM_BLOCKS: return "PARAM_BLOCKS";
@@ -58,7 +58,7 @@ c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index, c3d_diagnostic 
 /* How much a diagnostic changes what a reader of the data gets: lost frames
  * first, then values read differently, invented labels, parameters taken
  * from elsewhere, and last the bookkeeping of the parameter section. */
-static int diag_weight(c3d_diag_code code) {
+static int diag_weight(c3d_diagnostic_code code) {
     switch (code) {
     case C3D_DIAG_TRUNCATED_DATA: return 11;
     case C3D_DIAG_DATA_VALUE: return 10;

@@ -78,7 +78,7 @@ static c3d_status group_events(c3d_file *f) {
     const c3d_param *used = c3d__param(f, "EVENT", "USED");
     const c3d_param *times = c3d__param(f, "EVENT", "TIMES");
     uint32_t n;
-    if (!used || c3d_param_get_uint(used, 0, &n) != C3D_OK || n == 0) return C3D_OK;
+    if (!used || c3d_param_uint(used, 0, &n) != C3D_OK || n == 0) return C3D_OK;
     if (!times || times->type == C3D_TYPE_CHAR || times->elements < 2 * (size_t)n) {
         c3d__diag(f, C3D_DIAG_EVENTS, used->offset,
                   "EVENT:USED is %u but EVENT:TIMES does not hold %u times; EVENT group ignored", n, n);
@@ -93,8 +93,8 @@ static c3d_status group_events(c3d_file *f) {
     size_t bad = 0, first_bad = 0;
     for (uint32_t i = 0; i < n; i++) {
         double minutes = 0, seconds = 0;
-        c3d_param_get_double(times, 2 * (size_t)i, &minutes);
-        c3d_param_get_double(times, 2 * (size_t)i + 1, &seconds);
+        c3d_param_double(times, 2 * (size_t)i, &minutes);
+        c3d_param_double(times, 2 * (size_t)i + 1, &seconds);
         c3d_event ev = {0};
         ev.source = C3D_EVENT_PARAMETER;
         ev.time = 60.0 * minutes + seconds;
@@ -102,7 +102,7 @@ static c3d_status group_events(c3d_file *f) {
         ev.frame = frame_at(ev.time, f->info.point_rate, 1);
         ev.status = 1;
         int32_t icon = 0;
-        if (icons && c3d_param_get_int(icons, i, &icon) == C3D_OK) ev.icon_id = icon;
+        if (icons && c3d_param_int(icons, i, &icon) == C3D_OK) ev.icon_id = icon;
         const char *text[4] = {string_or_empty(labels, i), string_or_empty(contexts, i),
                                string_or_empty(descriptions, i), string_or_empty(subjects, i)};
         c3d_status st = push_event(f, &ev, text);
@@ -216,14 +216,14 @@ static void fill_strings(char **out, const c3d_param *p, size_t n) {
 
 static void fill_numbers(double *out, const c3d_param *p, size_t n) {
     for (size_t i = 0; i < n; i++)
-        if (!p || c3d_param_get_double(p, i, &out[i]) != C3D_OK) out[i] = 0;
+        if (!p || c3d_param_double(p, i, &out[i]) != C3D_OK) out[i] = 0;
 }
 
 /* Reads n = EVENT:USED events; room for one more. */
 static c3d_status table_read(c3d_file *f, event_table *t) {
     uint32_t used = 0;
     const c3d_param *u = c3d__param(f, "EVENT", "USED");
-    if (u) c3d_param_get_uint(u, 0, &used);
+    if (u) c3d_param_uint(u, 0, &used);
     const c3d_param *times = c3d__param(f, "EVENT", "TIMES");
     if (!times || times->type == C3D_TYPE_CHAR || times->elements < 2 * (size_t)used) used = 0;
     t->n = used;

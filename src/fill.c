@@ -265,7 +265,7 @@ c3d_status c3d_fill_gaps(c3d_file *f, uint32_t point, const c3d_fill_options *o,
     if (report) *report = rep;
     if (!f || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or options", 0, NULL);
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     c3d_status st = check_options(o, point, in.points, err);
     if (st != C3D_OK || in.frames == 0) return st;
     track t = {c3d_points(f), in.frames, in.points};

@@ -202,7 +202,7 @@ c3d_status c3d_filter_points(c3d_file *f, const uint32_t *points, size_t npoints
                              const c3d_filter_options *o, c3d_error *err) {
     if (!f || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or options", 0, NULL);
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     if (!points) npoints = in.points;
     c3d_status st = check_selection(points, npoints, in.points, err, "point index beyond POINT:USED");
     butter d;
@@ -256,7 +256,7 @@ c3d_status c3d_filter_analog(c3d_file *f, const uint32_t *channels, size_t nchan
                              const c3d_filter_options *o, c3d_error *err) {
     if (!f || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or options", 0, NULL);
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     if (!channels) nchannels = in.analog_channels;
     c3d_status st = check_selection(channels, nchannels, in.analog_channels, err,
                                     "channel index beyond ANALOG:USED");
@@ -282,7 +282,7 @@ c3d_status c3d_filter_analog(c3d_file *f, const uint32_t *channels, size_t nchan
     for (size_t k = 0; k < nchannels && st == C3D_OK; k++) {
         size_t c = channels ? channels[k] : k;
         c3d_channel_scaling s;
-        st = c3d_analog_channel_scaling(f, c, &s);
+        st = c3d_analog_scaling(f, c, &s);
         if (st == C3D_OK && (s.scale * s.gen_scale == 0.0 || !isfinite(s.scale * s.gen_scale)))
             st = c3d__fail(err, C3D_ERR_INVALID_ARG, "a channel's SCALE x GEN_SCALE is 0 or not finite:"
                            " its raw samples cannot be recomputed", 0, "ANALOG:SCALE");

@@ -140,7 +140,7 @@ static c3d_status plate_events(const c3d_file *f, const c3d_info *in, size_t pla
                                event_list *l, c3d_error *err) {
     c3d_plate p;
     c3d_status st = c3d_plate_forces(f, plate, NULL, 0, n, buf, err);
-    if (st != C3D_OK || c3d_plate_get(f, plate, &p, err) != C3D_OK) return st;
+    if (st != C3D_OK || c3d_plate_at(f, plate, &p, err) != C3D_OK) return st;
     for (size_t k = 0; k < n; k++) {
         const double *F = buf[k].force;
         normal[k] = fabs(F[0] * p.axes[2][0] + F[1] * p.axes[2][1] + F[2] * p.axes[2][2]);
@@ -183,7 +183,7 @@ static c3d_status from_forces(const c3d_file *f, const c3d_info *in, const c3d_g
     c3d_status st = (buf && normal) ? C3D_OK : c3d__fail(err, C3D_ERR_NOMEM, "out of memory", 0, NULL);
     for (size_t i = 0; st == C3D_OK && i < plates; i++) {
         c3d_plate p;
-        if (c3d_plate_get(f, i, &p, NULL) != C3D_OK) continue; /* an unusable plate: the others */
+        if (c3d_plate_at(f, i, &p, NULL) != C3D_OK) continue; /* an unusable plate: the others */
         usable++;
         st = plate_events(f, in, i, thr, hold, buf, normal, n, l, err);
     }
@@ -291,7 +291,7 @@ c3d_status c3d_detect_gait_events(const c3d_file *f, const c3d_gait_options *o, 
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file, options or count", 0, NULL);
     *count = 0;
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     if (!(in.point_rate > 0)) return c3d__fail(err, C3D_ERR_BAD_PARAMETERS, "no point rate", 0, "POINT:RATE");
     event_list l = {&f->al, NULL, 0, 0, false};
     c3d_status st = o->source == C3D_GAIT_MARKERS ? from_markers(f, &in, &l, err)

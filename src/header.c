@@ -33,6 +33,6 @@ void c3d__decode_header(c3d_header *h, const uint8_t *raw, c3d_processor proc) {
     }
 }
 
-const c3d_header *c3d_get_header(const c3d_file *file) {
+const c3d_header *c3d_file_header(const c3d_file *file) {
     return file ? &file->header : NULL;
 }

@@ -9,12 +9,12 @@
 
 static bool first_uint(const c3d_file *f, const char *g, const char *n, uint32_t *out) {
     const c3d_param *p = c3d__param(f, g, n);
-    return p && c3d_param_get_uint(p, 0, out) == C3D_OK;
+    return p && c3d_param_uint(p, 0, out) == C3D_OK;
 }
 
 static bool first_double(const c3d_file *f, const char *g, const char *n, double *out) {
     const c3d_param *p = c3d__param(f, g, n);
-    return p && c3d_param_get_double(p, 0, out) == C3D_OK && isfinite(*out);
+    return p && c3d_param_double(p, 0, out) == C3D_OK && isfinite(*out);
 }
 
 static uint64_t param_offset(const c3d_file *f, const char *g, const char *n) {
@@ -191,9 +191,9 @@ static c3d_status append_numbers(c3d_file *f, const c3d_param *p, void *vctx) {
         double v;
         if (ctx->unsigned16) {
             uint32_t u;
-            if (c3d_param_get_uint(p, i, &u) == C3D_OK) v = u;
-            else if (c3d_param_get_double(p, i, &v) != C3D_OK) return C3D_OK;
-        } else if (c3d_param_get_double(p, i, &v) != C3D_OK) {
+            if (c3d_param_uint(p, i, &u) == C3D_OK) v = u;
+            else if (c3d_param_double(p, i, &v) != C3D_OK) return C3D_OK;
+        } else if (c3d_param_double(p, i, &v) != C3D_OK) {
             return C3D_OK; /* char parameter: ignored, padded below */
         }
         ctx->out[ctx->count++] = v;
@@ -230,7 +230,7 @@ static c3d_status check_mid_scale(c3d_file *f, const c3d_param *p, void *vctx) {
     mid_ctx *ctx = vctx;
     for (size_t i = 0; i < p->elements; i++) {
         double v;
-        if (c3d_param_get_double(p, i, &v) != C3D_OK || fabs(v) < 16384.0) ctx->mid = false;
+        if (c3d_param_double(p, i, &v) != C3D_OK || fabs(v) < 16384.0) ctx->mid = false;
         ctx->count++;
     }
     return C3D_OK;
@@ -406,7 +406,7 @@ static bool trial_field(const c3d_file *f, const char *name, uint32_t *out) {
     const c3d_param *p = c3d__param(f, "TRIAL", name);
     uint32_t lo, hi;
     if (!p || p->type != C3D_TYPE_INT16 || p->elements < 2) return false;
-    if (c3d_param_get_uint(p, 0, &lo) != C3D_OK || c3d_param_get_uint(p, 1, &hi) != C3D_OK)
+    if (c3d_param_uint(p, 0, &lo) != C3D_OK || c3d_param_uint(p, 1, &hi) != C3D_OK)
         return false;
     *out = lo | (hi << 16);
     return true;
@@ -417,12 +417,12 @@ static bool long_frames(const c3d_file *f, double *out) {
     const c3d_param *p = c3d__param(f, "POINT", "LONG_FRAMES");
     uint32_t lo, hi;
     if (!p || p->type == C3D_TYPE_CHAR) return false;
-    if (p->type == C3D_TYPE_INT16 && p->elements >= 2 && c3d_param_get_uint(p, 0, &lo) == C3D_OK &&
-        c3d_param_get_uint(p, 1, &hi) == C3D_OK) {
+    if (p->type == C3D_TYPE_INT16 && p->elements >= 2 && c3d_param_uint(p, 0, &lo) == C3D_OK &&
+        c3d_param_uint(p, 1, &hi) == C3D_OK) {
         *out = (double)(lo | (hi << 16));
         return true;
     }
-    return c3d_param_get_double(p, 0, out) == C3D_OK && *out >= 0 && *out <= 4294967295.0;
+    return c3d_param_double(p, 0, out) == C3D_OK && *out >= 0 && *out <= 4294967295.0;
 }
 
 /* TRIAL:ACTUAL_START_FIELD / END_FIELD, when both are there, name the
@@ -490,7 +490,7 @@ static void note_nonfinite(c3d_file *f, const double *v, size_t n, const char *n
 static void check_bits(c3d_file *f) {
     const c3d_param *b = c3d__param(f, "ANALOG", "BITS");
     double bits;
-    if (!b || !f->info.analog_channels || c3d_param_get_double(b, 0, &bits) != C3D_OK) return;
+    if (!b || !f->info.analog_channels || c3d_param_double(b, 0, &bits) != C3D_OK) return;
     if (!(bits >= 2 && bits <= 32))
         c3d__diag(f, C3D_DIAG_BAD_VALUE, b->offset,
                   "ANALOG:BITS is %g, not an ADC resolution (2..32); ignored", bits);
@@ -757,7 +757,7 @@ c3d_status c3d__refresh_model(c3d_file *f) {
 
 /* ---- public accessors ------------------------------------------------------ */
 
-c3d_status c3d_get_info(const c3d_file *f, c3d_info *info) {
+c3d_status c3d_file_info(const c3d_file *f, c3d_info *info) {
     if (!f || !info) return C3D_ERR_INVALID_ARG;
     *info = f->info;
     return C3D_OK;
@@ -776,7 +776,7 @@ const char *c3d_point_label(const c3d_file *f, size_t i) {
 const char *c3d_point_description(const c3d_file *f, size_t i) {
     return f ? list_at(&f->point_descriptions, i, f->info.points) : NULL;
 }
-const char *c3d_point_units(const c3d_file *f) { return f ? (f->point_units ? f->point_units : "") : NULL; }
+const char *c3d__length_units(const c3d_file *f) { return f ? (f->point_units ? f->point_units : "") : NULL; }
 const char *c3d_analog_label(const c3d_file *f, size_t i) {
     return f ? list_at(&f->analog_labels, i, f->info.analog_channels) : NULL;
 }
@@ -856,11 +856,3 @@ c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *o
     return match_labels(file, &file->analog_labels, &other->analog_labels, out, cap);
 }
 
-c3d_status c3d_analog_get_scaling(const c3d_file *f, size_t ch, c3d_analog_scaling *out) {
-    if (!f || !out) return C3D_ERR_INVALID_ARG;
-    if (ch >= f->info.analog_channels) return C3D_ERR_RANGE;
-    out->offset = f->analog_offset[ch];
-    out->scale = f->analog_scale[ch];
-    out->gen_scale = f->info.gen_scale;
-    return C3D_OK;
-}

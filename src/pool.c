@@ -182,7 +182,7 @@ c3d_pool *c3d_pool_new(size_t max_bytes) {
 
 const c3d_allocator *c3d_pool_allocator(c3d_pool *pool) { return pool ? &pool->allocator : NULL; }
 
-void c3d_pool_get_stats(c3d_pool *pool, c3d_pool_stats *out) {
+void c3d_pool_info(c3d_pool *pool, c3d_pool_stats *out) {
     if (!out) return;
     memset(out, 0, sizeof *out);
     if (!pool) return;

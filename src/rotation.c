@@ -20,12 +20,12 @@
 
 static bool param_uint(const c3d_file *f, const char *name, uint32_t *out) {
     const c3d_param *p = c3d__param(f, "ROTATION", name);
-    return p && c3d_param_get_uint(p, 0, out) == C3D_OK;
+    return p && c3d_param_uint(p, 0, out) == C3D_OK;
 }
 
 static bool param_positive(const c3d_file *f, const char *name, double *out) {
     const c3d_param *p = c3d__param(f, "ROTATION", name);
-    return p && c3d_param_get_double(p, 0, out) == C3D_OK && isfinite(*out) && *out > 0;
+    return p && c3d_param_double(p, 0, out) == C3D_OK && isfinite(*out) && *out > 0;
 }
 
 static uint64_t param_at(const c3d_file *f, const char *name) {
@@ -49,7 +49,7 @@ static uint32_t resolve_ratio(const c3d_file *f) {
 
 /* Lenient: a diagnostic (the open goes on without rotations or with fewer
  * frames); strict: the error, with its static message. */
-static c3d_status problem(c3d_file *f, c3d_error *err, c3d_diag_code code, c3d_status st,
+static c3d_status problem(c3d_file *f, c3d_error *err, c3d_diagnostic_code code, c3d_status st,
                           uint64_t at, const char *param, const char *strict_msg,
                           const char *detail) {
     if (f->flags & C3D_OPEN_STRICT) return c3d__fail(err, st, strict_msg, at, param);
@@ -147,8 +147,8 @@ static uint32_t declared_frames(const c3d_file *f) {
     const c3d_param *p = c3d__param(f, "ROTATION", "FRAMES");
     double v;
     uint32_t u;
-    if (p && p->type == C3D_TYPE_INT16 && c3d_param_get_uint(p, 0, &u) == C3D_OK) return u;
-    if (p && c3d_param_get_double(p, 0, &v) == C3D_OK && v >= 0 && v <= 4294967295.0 && v == floor(v))
+    if (p && p->type == C3D_TYPE_INT16 && c3d_param_uint(p, 0, &u) == C3D_OK) return u;
+    if (p && c3d_param_double(p, 0, &v) == C3D_OK && v >= 0 && v <= 4294967295.0 && v == floor(v))
         return (uint32_t)v;
     uint64_t n = (uint64_t)f->info.frames * f->rot.ratio;
     return n > UINT32_MAX ? UINT32_MAX : (uint32_t)n;

@@ -148,7 +148,7 @@ c3d_status c3d_stream_open_path(c3d_stream **out, const char *path, const c3d_op
 
 c3d_status c3d_stream_info(const c3d_stream *s, c3d_info *info) {
     if (!s) return C3D_ERR_INVALID_ARG;
-    return c3d_get_info(s->file, info);
+    return c3d_file_info(s->file, info);
 }
 
 const c3d_file *c3d_stream_file(const c3d_stream *s) { return s ? s->file : NULL; }
@@ -240,7 +240,7 @@ static c3d_status read_spans(c3d_stream *s, uint64_t first, size_t n, size_t lo,
     return C3D_OK;
 }
 
-c3d_status c3d_stream_read_frames(c3d_stream *s, uint32_t first, uint32_t nframes,
+c3d_status c3d_stream_read(c3d_stream *s, uint32_t first, uint32_t nframes,
                                   const uint32_t *points, size_t npoints, const uint32_t *channels,
                                   size_t nchannels, const c3d_stream_out *out) {
     if (!s || !out) return C3D_ERR_INVALID_ARG;
@@ -270,11 +270,4 @@ c3d_status c3d_stream_read_frames(c3d_stream *s, uint32_t first, uint32_t nframe
     if (f->frame_bytes - (hi - lo) >= SKIP_GAP)
         return read_spans(s, first, nframes, lo, hi, &d, np, rows_nc);
     return read_through(s, first, nframes, lo, hi, &d, np, rows_nc);
-}
-
-c3d_status c3d_stream_read(c3d_stream *s, uint32_t first, uint32_t nframes, const uint32_t *points,
-                           size_t npoints, const uint32_t *channels, size_t nchannels, float *xyz,
-                           float *residual, double *analog_phys) {
-    c3d_stream_out o = {xyz, residual, NULL, NULL, NULL, analog_phys};
-    return c3d_stream_read_frames(s, first, nframes, points, npoints, channels, nchannels, &o);
 }

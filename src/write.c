@@ -406,9 +406,9 @@ static bool holds(const c3d_param *p, const override *o) {
     if (!p || p->type != o->type || p->ndims != 0) return false;
     if (o->type == C3D_TYPE_INT16) {
         uint32_t u;
-        return c3d_param_get_uint(p, 0, &u) == C3D_OK && u == (uint32_t)o->value;
+        return c3d_param_uint(p, 0, &u) == C3D_OK && u == (uint32_t)o->value;
     }
-    return c3d_param_get_double(p, 0, &v) == C3D_OK && (float)v == (float)o->value;
+    return c3d_param_double(p, 0, &v) == C3D_OK && (float)v == (float)o->value;
 }
 
 typedef struct emitter {

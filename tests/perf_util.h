@@ -392,8 +392,8 @@ static inline int pu_same(const void *a, const void *b, size_t n)
 static inline int pu_same_handles(const c3d_file *a, const c3d_file *b, char *why, size_t cap)
 {
     c3d_info ia, ib;
-    c3d_get_info(a, &ia);
-    c3d_get_info(b, &ib);
+    c3d_file_info(a, &ia);
+    c3d_file_info(b, &ib);
     if (memcmp(&ia, &ib, sizeof ia) != 0) {
         snprintf(why, cap, "info differs");
         return 0;

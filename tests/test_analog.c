@@ -311,7 +311,7 @@ static void test_scaling_table(test_ctx *t)
     c3d_file *f = synth_open(t, s);
     if (f != NULL) {
         c3d_channel_scaling cs;
-        CHECK_EQ_INT(c3d_analog_channel_scaling(f, 0, &cs), C3D_OK);
+        CHECK_EQ_INT(c3d_analog_scaling(f, 0, &cs), C3D_OK);
         CHECK_EQ_DBL(cs.offset, 32768.0);
         CHECK_EQ_DBL(cs.scale, 0.25);
         CHECK_EQ_DBL(cs.gen_scale, 0.5);
@@ -321,13 +321,13 @@ static void test_scaling_table(test_ctx *t)
         CHECK_EQ_INT(cs.bits, 16);
         CHECK_EQ_INT(cs.format, C3D_ANALOG_UNSIGNED);
         CHECK(cs.format_declared);
-        CHECK_EQ_INT(c3d_analog_channel_scaling(f, 1, &cs), C3D_OK);
+        CHECK_EQ_INT(c3d_analog_scaling(f, 1, &cs), C3D_OK);
         CHECK_EQ_DBL(cs.offset, 40000.0); /* 0x9C40 read unsigned */
         CHECK_EQ_DBL(cs.factor, -1.0);
         CHECK_EQ_STR(cs.unit, "mV");
-        CHECK_EQ_INT(c3d_analog_channel_scaling(f, 2, &cs), C3D_ERR_RANGE);
-        CHECK_EQ_INT(c3d_analog_channel_scaling(NULL, 0, &cs), C3D_ERR_INVALID_ARG);
-        CHECK_EQ_INT(c3d_analog_channel_scaling(f, 0, NULL), C3D_ERR_INVALID_ARG);
+        CHECK_EQ_INT(c3d_analog_scaling(f, 2, &cs), C3D_ERR_RANGE);
+        CHECK_EQ_INT(c3d_analog_scaling(NULL, 0, &cs), C3D_ERR_INVALID_ARG);
+        CHECK_EQ_INT(c3d_analog_scaling(f, 0, NULL), C3D_ERR_INVALID_ARG);
 
         /* raw and physical are two separate calls */
         const float *raw = c3d_analog_raw(f);
@@ -415,7 +415,7 @@ static void test_scaling_table_continuation(test_ctx *t)
     for (size_t i = 0; i < sizeof probe / sizeof probe[0]; i++) {
         size_t c = probe[i];
         c3d_channel_scaling cs;
-        CHECK_EQ_INT(c3d_analog_channel_scaling(f, c, &cs), C3D_OK);
+        CHECK_EQ_INT(c3d_analog_scaling(f, c, &cs), C3D_OK);
         CHECK_EQ_DBL(cs.offset, 1000.0 + (double)c);
         CHECK_EQ_DBL(cs.scale, 0.5 + (double)c);
         CHECK_EQ_DBL(cs.factor, (0.5 + (double)c) * 0.25);
@@ -435,7 +435,7 @@ static void test_scaling_table_continuation(test_ctx *t)
     CHECK_EQ_UINT(inexact, 0);
     for (size_t i = 0; i < sizeof probe / sizeof probe[0]; i++) {
         c3d_channel_scaling cs;
-        CHECK_EQ_INT(c3d_analog_channel_scaling(f, probe[i], &cs), C3D_OK);
+        CHECK_EQ_INT(c3d_analog_scaling(f, probe[i], &cs), C3D_OK);
         CHECK_EQ_DBL(cs.scale, 2 * (0.5 + (double)probe[i]));
     }
     const c3d_param *s2 = c3d_find_param(f, "ANALOG:SCALE2");
@@ -618,7 +618,7 @@ static void test_audit_16bit_unsigned(test_ctx *t)
         want_one(&must, C3D_AUDIT_UNSIGNED_OFFSETS, 0);
         audit_expect(t, "16-bit unsigned offsets without FORMAT", f, &must, NULL);
         c3d_channel_scaling cs;
-        CHECK_EQ_INT(c3d_analog_channel_scaling(f, 0, &cs), C3D_OK);
+        CHECK_EQ_INT(c3d_analog_scaling(f, 0, &cs), C3D_OK);
         CHECK_EQ_INT(cs.format, C3D_ANALOG_UNSIGNED);
         CHECK(!cs.format_declared);
         CHECK_EQ_DBL(cs.offset, 32768.0);
@@ -806,7 +806,7 @@ static void test_audit_short_lists(test_ctx *t)
         c3d_free(f, x);
         /* the padding the spec's readers use: SCALE 1.0, OFFSET 0 */
         c3d_channel_scaling cs;
-        CHECK_EQ_INT(c3d_analog_channel_scaling(f, 3, &cs), C3D_OK);
+        CHECK_EQ_INT(c3d_analog_scaling(f, 3, &cs), C3D_OK);
         CHECK_EQ_DBL(cs.scale, 1.0);
         CHECK_EQ_DBL(cs.offset, 0.0);
         c3d_close(f);
@@ -900,7 +900,7 @@ static void test_audit_prescaled_unipolar(test_ctx *t)
     CHECK_EQ_INT(c3d_reconstruct_raw(f, &rebuilt), C3D_OK);
     CHECK_EQ_UINT(rebuilt, 1);
     c3d_channel_scaling cs;
-    CHECK_EQ_INT(c3d_analog_channel_scaling(f, 0, &cs), C3D_OK);
+    CHECK_EQ_INT(c3d_analog_scaling(f, 0, &cs), C3D_OK);
     const float *r = c3d_analog_raw(f);
     const double *p = c3d_analog_physical(f);
     size_t wrong = 0;
@@ -989,7 +989,7 @@ static int take_snapshot(const c3d_file *f, snapshot *s)
 {
     c3d_info info;
     memset(s, 0, sizeof *s);
-    if (c3d_get_info(f, &info) != C3D_OK)
+    if (c3d_file_info(f, &info) != C3D_OK)
         return 0;
     s->a = info.analog_channels;
     s->n = c3d_analog_samples(f);
@@ -1004,7 +1004,7 @@ static int take_snapshot(const c3d_file *f, snapshot *s)
         abort();
     for (size_t c = 0; c < s->a; c++) {
         c3d_channel_scaling cs;
-        if (c3d_analog_channel_scaling(f, c, &cs) != C3D_OK)
+        if (c3d_analog_scaling(f, c, &cs) != C3D_OK)
             return 0;
         s->scale[c] = cs.scale;
         s->offset[c] = cs.offset;
@@ -1076,7 +1076,7 @@ static void gen_scale_on_file(test_ctx *t, const char *path, size_t *files, size
     CHECK_MSG(bad == 0, "%s: GEN_SCALE / 2 changed %zu channels (worst %g)", path, bad, worst);
     CHECK_MSG(raw_changes(f, &s) == 0, "%s: GEN_SCALE / 2 changed raw samples", path);
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     CHECK_MSG(info.gen_scale == g1, "%s: GEN_SCALE %.9g, want %.9g", path, info.gen_scale, g1);
     c3d_close(f);
 
@@ -1093,7 +1093,7 @@ static void gen_scale_on_file(test_ctx *t, const char *path, size_t *files, size
     *inexact_files += bad != 0;
     for (size_t c = 0; c < s.a; c++) {
         c3d_channel_scaling cs;
-        c3d_analog_channel_scaling(f, c, &cs);
+        c3d_analog_scaling(f, c, &cs);
         double want = s.scale[c] * s.g, got = cs.scale * cs.gen_scale;
         CHECK_MSG(cs.gen_scale == g2 && cs.scale == (float)cs.scale &&
                       fabs(got - want) <= ANALOG_REL_TOL * fabs(want),
@@ -1123,7 +1123,7 @@ static void gen_scale_on_file(test_ctx *t, const char *path, size_t *files, size
     size_t wrong = 0, off_ratio = 0;
     for (size_t c = 0; c < s.a; c++) {
         c3d_channel_scaling cs;
-        c3d_analog_channel_scaling(f, c, &cs);
+        c3d_analog_scaling(f, c, &cs);
         CHECK_MSG(cs.scale == s.scale[c] && cs.offset == s.offset[c], "%s: rescale changed channel %zu",
                   path, c + 1);
         for (uint64_t i = 0; i < s.n; i++) {
@@ -1196,12 +1196,12 @@ static void test_gen_scale_arguments(test_ctx *t)
     CHECK_EQ_INT(c3d_set_gen_scale(f, 1.0, (c3d_scale_mode)0, &n), C3D_ERR_INVALID_ARG);
     CHECK_EQ_INT(c3d_set_gen_scale(NULL, 1.0, C3D_SCALE_RESCALE, &n), C3D_ERR_INVALID_ARG);
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     CHECK_EQ_DBL(info.gen_scale, (float)GEN16_10V);
     /* NULL inexact is allowed */
     CHECK_EQ_INT(c3d_set_gen_scale(f, GEN16_5V, C3D_SCALE_KEEP_PHYSICAL, NULL), C3D_OK);
     c3d_channel_scaling cs;
-    CHECK_EQ_INT(c3d_analog_channel_scaling(f, 0, &cs), C3D_OK);
+    CHECK_EQ_INT(c3d_analog_scaling(f, 0, &cs), C3D_OK);
     CHECK_EQ_DBL(cs.scale, 2.0);
     CHECK_EQ_DBL(cs.gen_scale, GEN16_5V);
     c3d_close(f);
@@ -1305,7 +1305,7 @@ static void test_channel_edits_integer(test_ctx *t)
     CHECK_EQ_UINT(wrong, 0);
     CHECK_EQ_UINT(changed_channels(f, &s, &worst), 0);
     c3d_channel_scaling cs;
-    CHECK_EQ_INT(c3d_analog_channel_scaling(f, 0, &cs), C3D_OK);
+    CHECK_EQ_INT(c3d_analog_scaling(f, 0, &cs), C3D_OK);
     CHECK_EQ_DBL(cs.scale, 0.25);
     CHECK_EQ_DBL(cs.offset, 10.0);
     c3d_file *g = save_reopen(t, f, NULL);
@@ -1336,7 +1336,7 @@ static void test_channel_edits_integer(test_ctx *t)
         wrong += r[i * 3 + 1] != raw[i][1] + 10;
     CHECK_EQ_UINT(wrong, 0);
     CHECK_EQ_UINT(changed_channels(f, &s, &worst), 0);
-    CHECK_EQ_INT(c3d_analog_channel_scaling(f, 1, &cs), C3D_OK);
+    CHECK_EQ_INT(c3d_analog_scaling(f, 1, &cs), C3D_OK);
     CHECK_EQ_DBL(cs.offset, -10.0);
 
     /* C: OFFSET 0 -> 20000 would need counts up to 40000: refused */
@@ -1400,7 +1400,7 @@ static void test_channel_edits_float(test_ctx *t)
     CHECK_EQ_UINT(wrong_raw, 0);
     CHECK_EQ_UINT(far, 0);
     c3d_channel_scaling cs;
-    CHECK_EQ_INT(c3d_analog_channel_scaling(f, 0, &cs), C3D_OK);
+    CHECK_EQ_INT(c3d_analog_scaling(f, 0, &cs), C3D_OK);
     CHECK_EQ_DBL(cs.scale, s_new);
     free_snapshot(&s);
     c3d_close(f);
@@ -1421,7 +1421,7 @@ static void test_channel_offset_inferred_unsigned(test_ctx *t)
     c3d_file *f = synth_open(t, s);
     REQUIRE(f != NULL);
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     REQUIRE(info.analog_format == C3D_ANALOG_UNSIGNED);
     size_t inexact = 99;
     /* B: OFFSET 32768 -> 1000, rescale: only B's physical values change */
@@ -1441,7 +1441,7 @@ static void test_channel_offset_inferred_unsigned(test_ctx *t)
         CHECK_MSG(wrong_a == 0, "%s: %zu physical values of the untouched channel A changed", where, wrong_a);
         CHECK_MSG(wrong_b == 0, "%s: %zu physical values of B are not (raw - 1000) x factor", where, wrong_b);
         c3d_channel_scaling cs;
-        c3d_analog_channel_scaling(g, 0, &cs);
+        c3d_analog_scaling(g, 0, &cs);
         CHECK_MSG(cs.format == C3D_ANALOG_UNSIGNED && cs.offset == 32768,
                   "%s: channel A read %s with OFFSET %g", where,
                   cs.format == C3D_ANALOG_UNSIGNED ? "unsigned" : "signed", cs.offset);
@@ -1632,7 +1632,7 @@ static void test_int_analog_sample25_04(test_ctx *t)
     c3d_file *g = st == C3D_OK ? save_reopen(t, f, &so) : NULL;
     if (g != NULL) {
         c3d_info info;
-        c3d_get_info(g, &info);
+        c3d_file_info(g, &info);
         CHECK_EQ_INT(info.storage, C3D_STORAGE_INT);
         CHECK_EQ_INT(info.processor, C3D_PROC_DEC);
         const double *p = c3d_analog_physical(g);
@@ -1752,14 +1752,14 @@ static void test_reconstruct_synthetic(test_ctx *t)
     CHECK_EQ_UINT(free_moved, 0);
     CHECK_EQ_UINT(phys_moved, 0);
     c3d_channel_scaling cs;
-    CHECK_EQ_INT(c3d_analog_channel_scaling(f, 0, &cs), C3D_OK);
+    CHECK_EQ_INT(c3d_analog_scaling(f, 0, &cs), C3D_OK);
     CHECK_EQ_DBL(cs.scale, LSB12_10V);
     CHECK_EQ_DBL(cs.offset, 0);
-    CHECK_EQ_INT(c3d_analog_channel_scaling(f, 2, &cs), C3D_OK);
+    CHECK_EQ_INT(c3d_analog_scaling(f, 2, &cs), C3D_OK);
     CHECK_EQ_DBL(cs.scale, LSB14_5V);
-    CHECK_EQ_INT(c3d_analog_channel_scaling(f, 3, &cs), C3D_OK);
+    CHECK_EQ_INT(c3d_analog_scaling(f, 3, &cs), C3D_OK);
     CHECK_EQ_DBL(cs.scale, odd_step);
-    CHECK_EQ_INT(c3d_analog_channel_scaling(f, 1, &cs), C3D_OK);
+    CHECK_EQ_INT(c3d_analog_scaling(f, 1, &cs), C3D_OK);
     CHECK_EQ_DBL(cs.scale, 1.0);
     /* nothing left to rebuild */
     CHECK_EQ_INT(c3d_reconstruct_raw(f, &rebuilt), C3D_OK);
@@ -1850,7 +1850,7 @@ static void reconstruct_sample(test_ctx *t, const char *rel, int first, int last
     CHECK_EQ_UINT(others, 0);
     for (int c = first; c <= last; c++) {
         c3d_channel_scaling cs;
-        CHECK_EQ_INT(c3d_analog_channel_scaling(f, (size_t)c - 1, &cs), C3D_OK);
+        CHECK_EQ_INT(c3d_analog_scaling(f, (size_t)c - 1, &cs), C3D_OK);
         CHECK_MSG(cs.factor == lsb, "%s channel %d: factor %.9g, want the ADC step %.9g", rel, c,
                   cs.factor, lsb);
     }

@@ -68,19 +68,19 @@ static void check_example_analog(test_ctx *t, const c3d_file *f)
         CHECK_NEAR(phys[2 * s], (double)(r0 - 0) * 2.0 * 0.5, 1e-9);
         CHECK_NEAR(phys[2 * s + 1], (double)(r1 - 2048) * (double)0.001f * 0.5, 1e-9);
     }
-    c3d_analog_scaling sc;
-    CHECK_EQ_INT(c3d_analog_get_scaling(f, 1, &sc), C3D_OK);
+    c3d_channel_scaling sc;
+    CHECK_EQ_INT(c3d_analog_scaling(f, 1, &sc), C3D_OK);
     CHECK_EQ_DBL(sc.offset, 2048.0);
     CHECK_NEAR(sc.scale, 0.001, 1e-9);
     CHECK_EQ_DBL(sc.gen_scale, 0.5);
-    CHECK(c3d_analog_get_scaling(f, 2, &sc) != C3D_OK);
+    CHECK(c3d_analog_scaling(f, 2, &sc) != C3D_OK);
 }
 
 static void check_example_info(test_ctx *t, const c3d_file *f, int proc, int storage,
                                size_t size)
 {
     c3d_info info;
-    REQUIRE(c3d_get_info(f, &info) == C3D_OK);
+    REQUIRE(c3d_file_info(f, &info) == C3D_OK);
     CHECK_EQ_INT(info.processor, proc);
     CHECK_EQ_INT(info.storage, storage);
     CHECK_EQ_INT(info.analog_format, C3D_ANALOG_SIGNED);
@@ -110,7 +110,7 @@ static void check_example_labels(test_ctx *t, const c3d_file *f)
     CHECK(c3d_point_label(f, 3) == NULL);
     CHECK_EQ_STR(c3d_point_description(f, 1), "right asis");
     CHECK_EQ_STR(c3d_point_description(f, 2), "left heel");
-    CHECK_EQ_STR(c3d_point_units(f), "mm");
+    CHECK_EQ_STR(c3d_kind_units(f, C3D_KIND_MARKER), "mm");
     CHECK_EQ_STR(c3d_analog_label(f, 0), "FZ1");
     CHECK_EQ_STR(c3d_analog_label(f, 1), "EMG1");
     CHECK(c3d_analog_label(f, 2) == NULL);
@@ -352,7 +352,7 @@ static void test_nonfinite_points_invalid(test_ctx *t)
         c3d_error err;
         REQUIRE(c3d_stream_open_memory(&s, bytes, size, NULL, &err) == C3D_OK);
         float sx[2 * 3 * 3], sr[2 * 3];
-        REQUIRE(c3d_stream_read(s, 0, 2, NULL, 0, NULL, 0, sx, sr, NULL) == C3D_OK);
+        REQUIRE(c3d_stream_read(s, 0, 2, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = sx, .residual = sr}) == C3D_OK);
         CHECK(isnan(sx[1]) && isnan(sx[3]) && sr[0] == -1.0f && sr[1] == -1.0f);
         CHECK_EQ_DBL(sx[6], 4.0);
         c3d_stream_close(s);
@@ -462,14 +462,14 @@ static void test_analog_unsigned(test_ctx *t)
         if (f == NULL)
             continue;
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         CHECK_EQ_INT(info.analog_format, C3D_ANALOG_UNSIGNED);
         CHECK_EQ_UINT(info.points, 0);
         CHECK(c3d_points(f) == NULL);
-        c3d_analog_scaling sc;
-        CHECK_EQ_INT(c3d_analog_get_scaling(f, 0, &sc), C3D_OK);
+        c3d_channel_scaling sc;
+        CHECK_EQ_INT(c3d_analog_scaling(f, 0, &sc), C3D_OK);
         CHECK_EQ_DBL(sc.offset, 32768.0);
-        CHECK_EQ_INT(c3d_analog_get_scaling(f, 1, &sc), C3D_OK);
+        CHECK_EQ_INT(c3d_analog_scaling(f, 1, &sc), C3D_OK);
         CHECK_EQ_DBL(sc.offset, 40000.0);
         const float *raw = c3d_analog_raw(f);
         const double *phys = c3d_analog_physical(f);
@@ -503,7 +503,7 @@ static void test_analog_signed_float(test_ctx *t)
     c3dgen_free(g);
     REQUIRE(f != NULL);
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     CHECK_EQ_INT(info.analog_format, C3D_ANALOG_SIGNED);
     CHECK_EQ_UINT(info.samples_per_frame, 2);
     CHECK_EQ_UINT(c3d_analog_samples(f), 4);
@@ -598,11 +598,11 @@ static void test_continuation_parameters(test_ctx *t)
     CHECK_EQ_STR(c3d_analog_label(f, 259), "A260");
     CHECK_EQ_STR(c3d_analog_unit(f, 256), "u257");
     CHECK_EQ_INT(c3d_analog_index(f, "A256"), 255);
-    c3d_analog_scaling sc;
-    CHECK_EQ_INT(c3d_analog_get_scaling(f, 257, &sc), C3D_OK);
+    c3d_channel_scaling sc;
+    CHECK_EQ_INT(c3d_analog_scaling(f, 257, &sc), C3D_OK);
     CHECK_EQ_DBL(sc.scale, 1.5);
     CHECK_EQ_DBL(sc.offset, 30.0);
-    CHECK_EQ_INT(c3d_analog_get_scaling(f, 10, &sc), C3D_OK);
+    CHECK_EQ_INT(c3d_analog_scaling(f, 10, &sc), C3D_OK);
     CHECK_EQ_DBL(sc.scale, 1.0);
     const float *xyz = c3d_points(f);
     if (xyz != NULL) {
@@ -675,7 +675,7 @@ static void check_frames(test_ctx *t, c3dgen *g, uint32_t want, const char *what
         return;
     }
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     int before = t->failures;
     CHECK_EQ_UINT(info.frames, want);
     CHECK_EQ_UINT(info.frames_declared, want);
@@ -750,7 +750,7 @@ static void test_truncated_data(test_ctx *t)
     c3d_file *f = OPEN_MEM(bytes, cut, NULL);
     if (f != NULL) {
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         CHECK_EQ_UINT(info.frames, 6);
         CHECK_EQ_UINT(info.frames_declared, 10);
         CHECK_EQ_UINT(info.last_frame, 6);
@@ -768,7 +768,7 @@ static void test_truncated_data(test_ctx *t)
     f = OPEN_MEM(bytes, cut + 5, NULL);
     if (f != NULL) {
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         CHECK(info.frames == 6 || info.frames == 7);
         CHECK_DIAG(f, C3D_DIAG_TRUNCATED_DATA);
     }
@@ -777,7 +777,7 @@ static void test_truncated_data(test_ctx *t)
     f = OPEN_MEM(bytes, (size_t)L->data_offset, NULL);
     if (f != NULL) {
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         CHECK_EQ_UINT(info.frames, 0);
         CHECK(c3d_points(f) == NULL);
         CHECK(c3d_analog_raw(f) == NULL);
@@ -800,7 +800,7 @@ static void test_gap_blocks_before_data(test_ctx *t)
     c3d_file *f = OPEN_MEM(bytes, size, NULL);
     if (f != NULL) {
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         CHECK_EQ_UINT(info.data_start, 2 + 2 + 3);
         check_example_points(t, f);
         check_example_analog(t, f);
@@ -826,7 +826,7 @@ static void test_missing_data_start(test_ctx *t)
     c3d_file *f = OPEN_GEN(g);
     if (f != NULL) {
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         CHECK_EQ_UINT(info.data_start, 4);  /* header word 9 */
         CHECK_DIAG(f, C3D_DIAG_MISSING_PARAM);
         const float *xyz = c3d_points(f);
@@ -887,10 +887,10 @@ static void compare_files(test_ctx *t, const c3d_file *a, const c3d_file *b,
 {
     int before = t->failures;
     c3d_info ia, ib;
-    c3d_get_info(a, &ia);
-    c3d_get_info(b, &ib);
+    c3d_file_info(a, &ia);
+    c3d_file_info(b, &ib);
     CHECK_EQ_MEM(&ia, &ib, sizeof ia);
-    CHECK_EQ_MEM(c3d_get_header(a)->raw, c3d_get_header(b)->raw, 512);
+    CHECK_EQ_MEM(c3d_file_header(a)->raw, c3d_file_header(b)->raw, 512);
     CHECK_EQ_UINT(c3d_param_count(a), c3d_param_count(b));
     CHECK_EQ_UINT(c3d_group_count(a), c3d_group_count(b));
     CHECK_EQ_UINT(c3d_diagnostic_count(a), c3d_diagnostic_count(b));
@@ -1111,7 +1111,7 @@ static void test_close_null_and_bad_args(test_ctx *t)
 {
     c3d_close(NULL);
     c3d_info info;
-    CHECK_EQ_INT(c3d_get_info(NULL, &info), C3D_ERR_INVALID_ARG);
+    CHECK_EQ_INT(c3d_file_info(NULL, &info), C3D_ERR_INVALID_ARG);
     CHECK(c3d_points(NULL) == NULL);
     CHECK_EQ_UINT(c3d_diagnostic_count(NULL), 0);
     CHECK(c3d_find_param(NULL, "POINT:USED") == NULL);
@@ -1120,7 +1120,7 @@ static void test_close_null_and_bad_args(test_ctx *t)
     c3d_file *f = OPEN_MEM(bytes, size, NULL);
     free(bytes);
     REQUIRE(f != NULL);
-    CHECK_EQ_INT(c3d_get_info(f, NULL), C3D_ERR_INVALID_ARG);
+    CHECK_EQ_INT(c3d_file_info(f, NULL), C3D_ERR_INVALID_ARG);
     c3d_diagnostic d;
     CHECK(c3d_diagnostic_at(f, 0, &d) != C3D_OK); /* none in the example */
     CHECK(c3d_find_param(f, NULL) == NULL);

@@ -460,7 +460,7 @@ static void test_every_type(test_ctx *t)
         for (int k = 0; k < 2; k++) {
             c3d_plate m;
             c3d_error err;
-            REQUIRE(c3d_plate_get(f, (size_t)k, &m, &err) == C3D_OK);
+            REQUIRE(c3d_plate_at(f, (size_t)k, &m, &err) == C3D_OK);
             CHECK_EQ_INT(m.type, types[i]);
             CHECK_EQ_UINT(m.nchannels, outputs_of(types[i]));
             CHECK_EQ_INT(m.origin_repaired, 0);
@@ -517,7 +517,7 @@ static void test_origin_repair(test_ctx *t)
         c3d_file *f = build(t, &s);
         REQUIRE(f != NULL);
         c3d_plate m;
-        REQUIRE(c3d_plate_get(f, 0, &m, NULL) == C3D_OK);
+        REQUIRE(c3d_plate_at(f, 0, &m, NULL) == C3D_OK);
         CHECK_EQ_INT(m.origin_repaired, 1);
         CHECK_VEC(m.origin, p[0].origin, 1e-5, "origin", types[i], 0);
         check_plate(t, f, &p[0], 0, walk_load, 6, 0, 1.0);
@@ -548,7 +548,7 @@ static void test_baseline(test_ctx *t)
     c3d_file *f = build(t, &s);
     REQUIRE(f != NULL);
     c3d_plate m;
-    REQUIRE(c3d_plate_get(f, 1, &m, NULL) == C3D_OK);
+    REQUIRE(c3d_plate_at(f, 1, &m, NULL) == C3D_OK);
     CHECK_EQ_UINT(m.zero[0], 1);
     CHECK_EQ_UINT(m.zero[1], 2);
     check_plate(t, f, &p[0], 0, step_load, 24, 0, 1.0);
@@ -565,7 +565,7 @@ static void test_baseline(test_ctx *t)
     /* The analog data themselves are untouched, the EMG channel included. */
     const double *phys = c3d_analog_physical(f);
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     REQUIRE(phys != NULL);
     CHECK_NEAR(phys[0 * info.analog_channels + 0], p[0].bias[0], 1e-4);
     CHECK_NEAR(phys[5 * info.analog_channels + info.analog_channels - 1], 1005.0, 1e-9);
@@ -575,7 +575,7 @@ static void test_baseline(test_ctx *t)
     s.zero[0] = 0;
     f = build(t, &s);
     REQUIRE(f != NULL);
-    REQUIRE(c3d_plate_get(f, 0, &m, NULL) == C3D_OK);
+    REQUIRE(c3d_plate_at(f, 0, &m, NULL) == C3D_OK);
     CHECK_EQ_UINT(m.zero[0], 1);
     CHECK_EQ_UINT(m.zero[1], 2);
     check_plate(t, f, &p[0], 0, step_load, 24, 0, 1.0);
@@ -645,7 +645,7 @@ static void test_point_rate(test_ctx *t)
     CHECK_EQ_INT(c3d_plate_forces(f, 0, &o, 5, 1, fr, NULL), C3D_ERR_RANGE);
     CHECK_EQ_INT(c3d_plate_forces(f, 0, &o, 5, 0, fr, NULL), C3D_OK);
     c3d_plate m;
-    REQUIRE(c3d_plate_get(f, 0, &m, NULL) == C3D_OK);
+    REQUIRE(c3d_plate_at(f, 0, &m, NULL) == C3D_OK);
     double n[3] = {-m.axes[2][0], -m.axes[2][1], -m.axes[2][2]};
     for (int k = 0; k < 5; k++) {
         double F[3] = {0, 0, 0}, M[3] = {0, 0, 0}, ML[3] = {0, 0, 0};
@@ -703,7 +703,7 @@ static void test_channel_layout(test_ctx *t)
         c3d_plate m;
         c3d_error err;
         memset(&err, 0, sizeof err);
-        c3d_status st = c3d_plate_get(f, (size_t)k, &m, &err);
+        c3d_status st = c3d_plate_at(f, (size_t)k, &m, &err);
         CHECK_MSG(st == C3D_OK, "plate %d: %s", k + 1, err.message);
         if (st != C3D_OK) continue;
         CHECK_EQ_UINT(m.nchannels, outputs_of(types[k]));
@@ -724,13 +724,13 @@ static void test_channel_layout(test_ctx *t)
         c3d_plate m;
         c3d_error err;
         memset(&err, 0, sizeof err);
-        CHECK_EQ_INT(c3d_plate_get(f, k, &m, &err), C3D_ERR_BAD_PARAMETERS);
+        CHECK_EQ_INT(c3d_plate_at(f, k, &m, &err), C3D_ERR_BAD_PARAMETERS);
         CHECK_EQ_STR(err.param, "FORCE_PLATFORM:CHANNEL");
     }
     c3d_plate m;
-    REQUIRE(c3d_plate_get(f, 2, &m, NULL) == C3D_OK);
+    REQUIRE(c3d_plate_at(f, 2, &m, NULL) == C3D_OK);
     CHECK_EQ_UINT(m.channels[0], 12);
-    REQUIRE(c3d_plate_get(f, 3, &m, NULL) == C3D_OK);
+    REQUIRE(c3d_plate_at(f, 3, &m, NULL) == C3D_OK);
     CHECK_EQ_UINT(m.channels[0], 18);
     c3d_close(f);
 
@@ -739,9 +739,9 @@ static void test_channel_layout(test_ctx *t)
     f = build(t, &s);
     REQUIRE(f != NULL);
     REQUIRE(c3d_set_analog_label(f, 19, "P4C9") == C3D_OK);
-    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_ERR_BAD_PARAMETERS);
+    CHECK_EQ_INT(c3d_plate_at(f, 0, &m, NULL), C3D_ERR_BAD_PARAMETERS);
     REQUIRE(c3d_set_analog_label(f, 19, "P3C4") == C3D_OK);
-    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_OK);
+    CHECK_EQ_INT(c3d_plate_at(f, 0, &m, NULL), C3D_OK);
     c3d_close(f);
 }
 
@@ -763,7 +763,7 @@ static void test_sensor_offsets(test_ctx *t)
         CHECK_EQ_INT(diagnostics_with(f, "ORIGIN of plate 1"), 0);
         CHECK_EQ_INT(diagnostics_with(f, "negative sensor offset (a -121, b -209)"), 1);
         c3d_plate m;
-        REQUIRE(c3d_plate_get(f, 1, &m, NULL) == C3D_OK);
+        REQUIRE(c3d_plate_at(f, 1, &m, NULL) == C3D_OK);
         CHECK_NEAR(m.origin[0], 121.0, 1e-4);
         CHECK_NEAR(m.origin[1], 209.0, 1e-4);
         CHECK_EQ_INT(m.origin_repaired, 0);
@@ -778,7 +778,7 @@ static void test_sensor_offsets(test_ctx *t)
     c3d_file *f = build(t, &s2);
     REQUIRE(f != NULL);
     c3d_plate m;
-    REQUIRE(c3d_plate_get(f, 0, &m, NULL) == C3D_OK);
+    REQUIRE(c3d_plate_at(f, 0, &m, NULL) == C3D_OK);
     CHECK_NEAR(m.origin[1], -0.8, 1e-6);
     CHECK_EQ_INT(diagnostics_with(f, "negative sensor offset"), 0);
     c3d_close(f);
@@ -964,7 +964,7 @@ static c3d_file *one_plate_file(test_ctx *t, int type)
         c3d_plate m_;                                                                         \
         c3d_error e_;                                                                         \
         memset(&e_, 0, sizeof e_);                                                            \
-        c3d_status st_ = c3d_plate_get((f), 0, &m_, &e_);                                     \
+        c3d_status st_ = c3d_plate_at((f), 0, &m_, &e_);                                     \
         CHECK_EQ_INT(st_, (want_));                                                            \
         CHECK_EQ_INT(e_.code, (want_));                                                        \
         CHECK_EQ_STR(e_.param, (param_name));                                                 \
@@ -989,9 +989,9 @@ static void test_errors(test_ctx *t)
     c3d_error err;
     c3d_force_sample out[4];
     /* plate index */
-    CHECK_EQ_INT(c3d_plate_get(f, 1, &m, &err), C3D_ERR_RANGE);
-    CHECK_EQ_INT(c3d_plate_get(NULL, 0, &m, &err), C3D_ERR_INVALID_ARG);
-    CHECK_EQ_INT(c3d_plate_get(f, 0, NULL, &err), C3D_ERR_INVALID_ARG);
+    CHECK_EQ_INT(c3d_plate_at(f, 1, &m, &err), C3D_ERR_RANGE);
+    CHECK_EQ_INT(c3d_plate_at(NULL, 0, &m, &err), C3D_ERR_INVALID_ARG);
+    CHECK_EQ_INT(c3d_plate_at(f, 0, NULL, &err), C3D_ERR_INVALID_ARG);
     CHECK_EQ_INT(c3d_plate_forces(f, 0, NULL, 0, 1, NULL, NULL), C3D_ERR_INVALID_ARG);
     CHECK_EQ_INT(c3d_plate_forces(f, 0, NULL, 0, 5, out, NULL), C3D_ERR_RANGE);
     CHECK_EQ_INT(c3d_plate_forces(f, 0, NULL, 4, 1, out, NULL), C3D_ERR_RANGE);
@@ -1007,7 +1007,7 @@ static void test_errors(test_ctx *t)
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:CHANNEL");
     ch[2] = 7; /* the EMG channel: allowed (a plate may use any channel) */
     set_i16(t, f, "FORCE_PLATFORM:CHANNEL", 2, d2, ch);
-    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_OK);
+    CHECK_EQ_INT(c3d_plate_at(f, 0, &m, NULL), C3D_OK);
     /* too few rows; laid end to end from channel 2 the outputs would reach
      * the EMG channel, whose label names no plate: not repaired */
     ch[0] = 2;
@@ -1016,7 +1016,7 @@ static void test_errors(test_ctx *t)
     ch[0] = 1;
     ch[2] = 3;
     set_i16(t, f, "FORCE_PLATFORM:CHANNEL", 2, d2, ch);
-    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_OK);
+    CHECK_EQ_INT(c3d_plate_at(f, 0, &m, NULL), C3D_OK);
 
     /* CORNERS: wrong dimensions, degenerate, missing */
     float corners[12] = {0};
@@ -1049,7 +1049,7 @@ static void test_errors(test_ctx *t)
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:ZERO");
     z[0] = 30, z[1] = 40;
     set_i16(t, f, "FORCE_PLATFORM:ZERO", 1, dz, z);
-    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_OK);
+    CHECK_EQ_INT(c3d_plate_at(f, 0, &m, NULL), C3D_OK);
     memset(&err, 0, sizeof err);
     CHECK_EQ_INT(c3d_plate_forces(f, 0, NULL, 0, 1, out, &err), C3D_ERR_BAD_PARAMETERS);
     CHECK_EQ_STR(err.param, "FORCE_PLATFORM:ZERO");
@@ -1058,7 +1058,7 @@ static void test_errors(test_ctx *t)
     /* 1,0 and 0,0: no baseline */
     z[0] = 1, z[1] = 0;
     set_i16(t, f, "FORCE_PLATFORM:ZERO", 1, dz, z);
-    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_OK);
+    CHECK_EQ_INT(c3d_plate_at(f, 0, &m, NULL), C3D_OK);
     CHECK_EQ_UINT(m.zero[0], 0);
     CHECK_EQ_UINT(m.zero[1], 0);
 
@@ -1083,7 +1083,7 @@ static void test_errors(test_ctx *t)
         set_i16(t, f, "FORCE_PLATFORM:TYPE", 1, dt, &unsupported[i].type);
         CHECK_PLATE_ERR(f, C3D_ERR_UNSUPPORTED, "FORCE_PLATFORM:TYPE");
         memset(&err, 0, sizeof err);
-        c3d_plate_get(f, 0, &m, &err);
+        c3d_plate_at(f, 0, &m, &err);
         CHECK_EQ_STR(err.message, unsupported[i].message);
     }
     /* TYPE 4 needs CAL_MATRIX (6,6,USED) */
@@ -1096,12 +1096,12 @@ static void test_errors(test_ctx *t)
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:CAL_MATRIX");
     dc[1] = 6;
     CHECK(c3d_set_param(f, "FORCE_PLATFORM:CAL_MATRIX", C3D_TYPE_FLOAT, 3, dc, cal, NULL) == C3D_OK);
-    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_OK);
+    CHECK_EQ_INT(c3d_plate_at(f, 0, &m, NULL), C3D_OK);
     CHECK_EQ_UINT(m.cal_size, 6);
     CHECK(c3d_set_param_string(f, "FORCE_PLATFORM:MATRIX_STORE", "SIDEWAYS") == C3D_OK);
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:MATRIX_STORE");
     CHECK(c3d_set_param_string(f, "FORCE_PLATFORM:MATRIX_STORE", "bycolumn") == C3D_OK);
-    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_OK);
+    CHECK_EQ_INT(c3d_plate_at(f, 0, &m, NULL), C3D_OK);
     /* TYPE missing */
     CHECK(c3d_remove_param(f, "FORCE_PLATFORM:TYPE") == C3D_OK);
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:TYPE");
@@ -1113,7 +1113,7 @@ static void test_errors(test_ctx *t)
     double zero = 0;
     CHECK(c3d_set_param_numbers(f, "FORCE_PLATFORM:USED", C3D_TYPE_INT16, &zero, 1) == C3D_OK);
     CHECK_EQ_UINT(c3d_plate_count(f), 0);
-    CHECK_EQ_INT(c3d_plate_get(f, 0, &m, NULL), C3D_ERR_RANGE);
+    CHECK_EQ_INT(c3d_plate_at(f, 0, &m, NULL), C3D_ERR_RANGE);
     CHECK(c3d_remove_param(f, "FORCE_PLATFORM:USED") == C3D_OK);
     CHECK_EQ_UINT(c3d_plate_count(f), 0);
     c3d_close(f);
@@ -1137,7 +1137,7 @@ static void test_params_only(test_ctx *t)
     c3d_close(f);
     REQUIRE(g != NULL);
     c3d_plate m;
-    CHECK_EQ_INT(c3d_plate_get(g, 0, &m, NULL), C3D_OK);
+    CHECK_EQ_INT(c3d_plate_at(g, 0, &m, NULL), C3D_OK);
     c3d_force_sample out[1];
     CHECK_EQ_INT(c3d_plate_forces(g, 0, NULL, 0, 1, out, NULL), C3D_ERR_NO_DATA);
     c3d_close(g);
@@ -1303,7 +1303,7 @@ static void check_inside(test_ctx *t, const char *rel, double min_fz, double mar
     size_t np = c3d_plate_count(f);
     for (size_t k = 0; k < np; k++) {
         c3d_plate m;
-        REQUIRE(c3d_plate_get(f, k, &m, NULL) == C3D_OK);
+        REQUIRE(c3d_plate_at(f, k, &m, NULL) == C3D_OK);
         uint64_t n;
         c3d_force_sample *out = all_forces(t, f, k, &n);
         if (!out) continue;
@@ -1361,11 +1361,11 @@ static void compare_pair(test_ctx *t, const char *two, const char *four, double 
     if (a && b) {
         size_t np = c3d_plate_count(b);
         c3d_info info;
-        c3d_get_info(b, &info);
+        c3d_file_info(b, &info);
         const double *phys = c3d_analog_physical(b);
         for (size_t k = 0; k < np && phys; k++) {
             c3d_plate m;
-            REQUIRE(c3d_plate_get(b, k, &m, NULL) == C3D_OK);
+            REQUIRE(c3d_plate_at(b, k, &m, NULL) == C3D_OK);
             CHECK_EQ_INT(m.type, 4);
             uint64_t n, n2;
             c3d_force_sample *fa = all_forces(t, a, k, &n2), *fb = all_forces(t, b, k, &n);
@@ -1434,11 +1434,11 @@ static void test_sample_type2_type4(test_ctx *t)
         c3d_file *a = open_sample(t, pairs[i].two), *b = open_sample(t, pairs[i].four);
         if (a && b) {
             c3d_plate m;
-            REQUIRE(c3d_plate_get(b, 0, &m, NULL) == C3D_OK);
+            REQUIRE(c3d_plate_at(b, 0, &m, NULL) == C3D_OK);
             for (int j = 0; j < 6; j++) {
-                c3d_analog_scaling sa, sb;
-                REQUIRE(c3d_analog_get_scaling(a, m.channels[j], &sa) == C3D_OK);
-                REQUIRE(c3d_analog_get_scaling(b, m.channels[j], &sb) == C3D_OK);
+                c3d_channel_scaling sa, sb;
+                REQUIRE(c3d_analog_scaling(a, m.channels[j], &sa) == C3D_OK);
+                REQUIRE(c3d_analog_scaling(b, m.channels[j], &sb) == C3D_OK);
                 double ratio = (sa.scale * sa.gen_scale) /
                                (sb.scale * sb.gen_scale * m.cal_matrix[j * 6 + j]);
                 CHECK_MSG(ratio >= pairs[i].lo && ratio <= pairs[i].hi,
@@ -1458,13 +1458,13 @@ static void test_sample_models(test_ctx *t)
     c3d_file *f = open_sample(t, "sample_02/pc_int.c3d");
     if (f) {
         c3d_plate m;
-        REQUIRE(c3d_plate_get(f, 0, &m, NULL) == C3D_OK);
+        REQUIRE(c3d_plate_at(f, 0, &m, NULL) == C3D_OK);
         CHECK_EQ_INT(m.type, 2);
         CHECK_EQ_INT(m.origin_repaired, 1);
         CHECK_NEAR(m.origin[0], -4.4, 1e-5);
         CHECK_NEAR(m.origin[1], 1.9, 1e-5);
         CHECK_NEAR(m.origin[2], -21.6, 1e-5);
-        REQUIRE(c3d_plate_get(f, 1, &m, NULL) == C3D_OK);
+        REQUIRE(c3d_plate_at(f, 1, &m, NULL) == C3D_OK);
         CHECK_EQ_UINT(m.channels[0], 8);
         CHECK_EQ_UINT(m.channels[5], 13);
         c3d_close(f);
@@ -1472,7 +1472,7 @@ static void test_sample_models(test_ctx *t)
     f = open_sample(t, "sample_03/gait-pig.c3d");
     if (f) {
         c3d_plate m;
-        REQUIRE(c3d_plate_get(f, 0, &m, NULL) == C3D_OK);
+        REQUIRE(c3d_plate_at(f, 0, &m, NULL) == C3D_OK);
         static const uint32_t want[6] = {16, 18, 20, 17, 19, 21};
         for (int j = 0; j < 6; j++) CHECK_EQ_UINT(m.channels[j], want[j]);
         CHECK_EQ_INT(m.origin_repaired, 1);
@@ -1483,7 +1483,7 @@ static void test_sample_models(test_ctx *t)
     f = open_sample(t, "sample_10/TYPE-4.C3D");
     if (f) {
         c3d_plate m;
-        REQUIRE(c3d_plate_get(f, 0, &m, NULL) == C3D_OK);
+        REQUIRE(c3d_plate_at(f, 0, &m, NULL) == C3D_OK);
         CHECK_EQ_UINT(m.cal_size, 6);
         /* column-major in the file: CAL(4,1) is stored 4th, CAL(1,4) 19th */
         CHECK_NEAR(m.cal_matrix[3 * 6 + 0], -4.28399992, 1e-6);
@@ -1494,7 +1494,7 @@ static void test_sample_models(test_ctx *t)
     f = open_sample(t, "sample_28/type1.C3D");
     if (f) {
         c3d_plate m;
-        REQUIRE(c3d_plate_get(f, 0, &m, NULL) == C3D_OK);
+        REQUIRE(c3d_plate_at(f, 0, &m, NULL) == C3D_OK);
         CHECK_EQ_INT(m.type, 1);
         /* a Y-up lab: the plate's z axis (into the plate) is lab -Y */
         CHECK(m.axes[2][1] < -0.999);
@@ -1512,7 +1512,7 @@ static void test_sample_kyowa(test_ctx *t)
     if (!f) return;
     for (size_t k = 0; k < 3; k++) {
         c3d_plate m;
-        REQUIRE(c3d_plate_get(f, k, &m, NULL) == C3D_OK);
+        REQUIRE(c3d_plate_at(f, k, &m, NULL) == C3D_OK);
         CHECK_EQ_INT(m.type, 3);
         CHECK_EQ_INT(m.origin_repaired, 1);
         CHECK_NEAR(m.origin[0], 270, 1e-9);

@@ -52,7 +52,7 @@ static void check_header(test_ctx *t, int proc, int storage)
         c3dgen_free(g);
         return;
     }
-    const c3d_header *h = c3d_get_header(f);
+    const c3d_header *h = c3d_file_header(f);
     CHECK(h != NULL);
     if (h != NULL) {
         CHECK_EQ_UINT(h->parameter_block, 2);
@@ -80,7 +80,7 @@ static void check_header(test_ctx *t, int proc, int storage)
         CHECK_EQ_MEM(h->raw, bytes, 512);
     }
     c3d_info info;
-    CHECK_EQ_INT(c3d_get_info(f, &info), C3D_OK);
+    CHECK_EQ_INT(c3d_file_info(f, &info), C3D_OK);
     CHECK_EQ_UINT(info.first_frame, 500);
     CHECK_EQ_UINT(info.last_frame, 503);
     CHECK_EQ_UINT(info.frames, 4);
@@ -113,7 +113,7 @@ static void test_header_event_words(test_ctx *t)
     CHECK(bytes[298] == 0x30 && bytes[299] == 0x39); /* 12345 big-endian */
     c3d_file *f = OPEN_MEM(bytes, size, NULL);
     if (f != NULL) {
-        const c3d_header *h = c3d_get_header(f);
+        const c3d_header *h = c3d_file_header(f);
         CHECK_EQ_INT(h->event_count, 1);
         CHECK_EQ_DBL(h->event_times[0], 0.03f);
         CHECK_EQ_STR(h->event_labels[0], "RHS1");
@@ -139,11 +139,11 @@ static void test_wrong_header_copies(test_ctx *t)
     c3d_file *f = OPEN_MEM(bytes, size, NULL);
     if (f != NULL) {
         c3d_info info;
-        CHECK_EQ_INT(c3d_get_info(f, &info), C3D_OK);
+        CHECK_EQ_INT(c3d_file_info(f, &info), C3D_OK);
         CHECK_EQ_UINT(info.points, 2);
         CHECK_EQ_DBL(info.point_rate, 100.0);
         CHECK_EQ_UINT(info.frames, 3);
-        CHECK_EQ_UINT(c3d_get_header(f)->points, 7); /* header as stored */
+        CHECK_EQ_UINT(c3d_file_header(f)->points, 7); /* header as stored */
         CHECK_DIAG(f, C3D_DIAG_HEADER_MISMATCH);
     }
     c3d_close(f);
@@ -165,8 +165,8 @@ static void test_parameter_block_not_2(test_ctx *t)
     c3d_file *f = OPEN_MEM(bytes, size, NULL);
     if (f != NULL) {
         c3d_info info;
-        c3d_get_info(f, &info);
-        CHECK_EQ_UINT(c3d_get_header(f)->parameter_block, 4);
+        c3d_file_info(f, &info);
+        CHECK_EQ_UINT(c3d_file_header(f)->parameter_block, 4);
         CHECK_EQ_UINT(info.parameter_block, 4);
         CHECK_EQ_INT(info.processor, C3D_PROC_MIPS);
         CHECK_EQ_UINT(info.data_start, 5);

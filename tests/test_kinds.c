@@ -78,7 +78,7 @@ static int list_holds(const c3d_file *f, const char *name, const char *s)
 static void check_bulk_agrees(test_ctx *t, const c3d_file *f)
 {
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     c3d_kind *bulk = calloc(info.points + 1u, sizeof *bulk);
     REQUIRE(bulk != NULL);
     CHECK(c3d_point_kinds(f, bulk, info.points) == C3D_OK);
@@ -201,9 +201,9 @@ static void test_kinds_from_nothing(test_ctx *t)
     c3d_kind k;
     CHECK(c3d_point_kind(f, NGAIT, &k) == C3D_ERR_RANGE);
     CHECK(c3d_point_kind(f, 0, NULL) == C3D_ERR_INVALID_ARG);
-    CHECK(c3d_point_kind_name(f, NGAIT) == NULL);
     CHECK(c3d_point_unit(f, NGAIT) == NULL);
-    CHECK_EQ_STR(c3d_point_kind_name(f, 2), "angle");
+    CHECK(c3d_point_kind(f, 2, &k) == C3D_OK);
+    CHECK_EQ_STR(c3d_kind_name(k), "angle");
     size_t n;
     CHECK(c3d_points_of_kind(f, C3D_KIND_COUNT, NULL, NULL, 0, &n) == C3D_ERR_INVALID_ARG);
     CHECK(c3d_points_of_kind(f, C3D_KIND_ANY, NULL, NULL, 0, &n) == C3D_OK);
@@ -349,7 +349,7 @@ static void test_unit_factors(test_ctx *t)
     check_factor(t, C3D_KIND_MARKER, "ft", "in", 12.0);
     check_factor(t, C3D_KIND_MARKER, " MM ", "m", 1e-3);
     check_factor(t, C3D_KIND_MARKER, "mm", "mm", 1.0);
-    CHECK(c3d_length_factor("dm", "cm", &f) == C3D_OK && fabs(f - 10.0) < 1e-12);
+    CHECK(c3d_unit_factor(C3D_KIND_MARKER, "dm", "cm", &f) == C3D_OK && fabs(f - 10.0) < 1e-12);
     check_factor(t, C3D_KIND_FORCE, "N", "kN", 1e-3);
     check_factor(t, C3D_KIND_FORCE, "lbf", "N", 4.4482216152605);
     check_factor(t, C3D_KIND_MOMENT, "Nmm", "Nm", 1e-3);
@@ -369,7 +369,7 @@ static void test_unit_factors(test_ctx *t)
     CHECK(c3d_unit_factor(C3D_KIND_ANGLE, "deg", "deg", &f) == C3D_ERR_INVALID_ARG);
     CHECK(c3d_unit_factor(C3D_KIND_SCALAR, "mm", "m", &f) == C3D_ERR_INVALID_ARG);
     CHECK(c3d_unit_factor(C3D_KIND_OTHER, "N", "kN", &f) == C3D_ERR_INVALID_ARG);
-    CHECK(c3d_length_factor(NULL, "m", &f) == C3D_ERR_INVALID_ARG);
+    CHECK(c3d_unit_factor(C3D_KIND_MARKER, NULL, "m", &f) == C3D_ERR_INVALID_ARG);
 }
 
 #define CF 4
@@ -592,7 +592,7 @@ static void check_sample(test_ctx *t, const sample_expect *e)
     c3d_file *f = open_sample(t, e->path);
     if (!f) return;
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     CHECK_EQ_UINT(info.points, e->points);
     size_t per_kind[C3D_KIND_COUNT] = {0}, with_subject = 0;
     static const char *const unit_param[C3D_KIND_COUNT] = {

@@ -105,7 +105,7 @@ static int stream_values(const pu_file *pf, decoded *d)
     d->cam = malloc(d->npts + 1);
     d->phys = malloc(d->nana * sizeof *d->phys + 1);
     c3d_stream_out o = {NULL, d->res, d->cam, NULL, NULL, d->phys};
-    c3d_status st = c3d_stream_read_frames(s, 0, in.frames, NULL, 0, NULL, 0, &o);
+    c3d_status st = c3d_stream_read(s, 0, in.frames, NULL, 0, NULL, 0, &o);
     c3d_stream_close(s);
     return st == C3D_OK && d->res && d->cam && d->phys ? 0 : -1;
 }
@@ -143,7 +143,7 @@ static void test_open_holds_stored_values(test_ctx *t)
             c3d_file *f = NULL;
             REQUIRE(open_counted(&pf, &c, &f) == C3D_OK);
             c3d_info in;
-            c3d_get_info(f, &in);
+            c3d_file_info(f, &in);
             size_t npts = (size_t)in.frames * in.points;
             size_t nana = (size_t)in.frames * in.samples_per_frame * in.analog_channels;
             size_t stored = npts * 16 + nana * 4; /* xyz + fourth word, raw analog */
@@ -313,8 +313,8 @@ static void test_edits_after_lazy(test_ctx *t)
     uint32_t two = 2;
     CHECK_EQ_INT(c3d_set_analog_raw(early, 5, 1, &two, 1, &r), C3D_OK);
     CHECK_EQ_INT(c3d_set_analog_raw(late, 5, 1, &two, 1, &r), C3D_OK);
-    c3d_analog_scaling s2;
-    REQUIRE(c3d_analog_get_scaling(early, 2, &s2) == C3D_OK);
+    c3d_channel_scaling s2;
+    REQUIRE(c3d_analog_scaling(early, 2, &s2) == C3D_OK);
     CHECK_EQ_DBL(phys[5 * 40 + 2], ((1234.0 - s2.offset) * s2.scale) * s2.gen_scale);
     CHECK_EQ_INT(c3d_set_channel_scale(late, 0, 0.125, C3D_SCALE_RESCALE, NULL), C3D_OK);
     CHECK_EQ_INT(edit(early), C3D_OK);
@@ -322,7 +322,7 @@ static void test_edits_after_lazy(test_ctx *t)
     char why[256] = "";
     CHECK_MSG(pu_same_handles(early, late, why, sizeof why), "edited handles differ: %s", why);
     c3d_info in;
-    c3d_get_info(late, &in);
+    c3d_file_info(late, &in);
     const float *res = c3d_residuals(late), *raw = c3d_analog_raw(late);
     const uint8_t *cam = c3d_cameras(late);
     const double *ph = c3d_analog_physical(late);
@@ -336,8 +336,8 @@ static void test_edits_after_lazy(test_ctx *t)
     double off[64], sc[64];
     REQUIRE(a <= 64);
     for (size_t c = 0; c < a; c++) {
-        c3d_analog_scaling as;
-        REQUIRE(c3d_analog_get_scaling(late, c, &as) == C3D_OK);
+        c3d_channel_scaling as;
+        REQUIRE(c3d_analog_scaling(late, c, &as) == C3D_OK);
         off[c] = as.offset;
         sc[c] = as.scale;
     }

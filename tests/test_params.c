@@ -208,23 +208,23 @@ static void check_values(test_ctx *t, int proc)
     int32_t i32;
     uint32_t u32;
     double d;
-    CHECK_EQ_INT(c3d_param_get_int(first, 0, &i32), C3D_OK);
+    CHECK_EQ_INT(c3d_param_int(first, 0, &i32), C3D_OK);
     CHECK_EQ_INT(i32, 42);
 
     /* int16: signed by get_int/get_double, unsigned by get_uint */
     const c3d_param *neg = c3d_find_param(f, "EXTRA:NEG");
     REQUIRE(neg != NULL);
-    CHECK_EQ_INT(c3d_param_get_int(neg, 0, &i32), C3D_OK);
+    CHECK_EQ_INT(c3d_param_int(neg, 0, &i32), C3D_OK);
     CHECK_EQ_INT(i32, -1);
-    CHECK_EQ_INT(c3d_param_get_uint(neg, 0, &u32), C3D_OK);
+    CHECK_EQ_INT(c3d_param_uint(neg, 0, &u32), C3D_OK);
     CHECK_EQ_UINT(u32, 65535);
-    CHECK_EQ_INT(c3d_param_get_double(neg, 0, &d), C3D_OK);
+    CHECK_EQ_INT(c3d_param_double(neg, 0, &d), C3D_OK);
     CHECK_EQ_DBL(d, -1.0);
     CHECK_EQ_UINT(c3d_param_elements(neg), 1);
     CHECK_EQ_UINT(c3d_param_data_size(neg), 2);
     const int16_t *raw16 = c3d_param_data(neg);
     CHECK(raw16 != NULL && raw16[0] == -1);
-    CHECK_EQ_INT(c3d_param_get_int(neg, 1, &i32), C3D_ERR_RANGE);
+    CHECK_EQ_INT(c3d_param_int(neg, 1, &i32), C3D_ERR_RANGE);
 
     /* bytes read unsigned */
     const c3d_param *b = c3d_find_param(f, "EXTRA:BYTES");
@@ -233,15 +233,15 @@ static void check_values(test_ctx *t, int proc)
     CHECK_EQ_INT(c3d_param_dim(b, 0), 3);
     CHECK_EQ_INT(c3d_param_dim(b, 1), 0);
     CHECK_EQ_INT(c3d_param_dim(b, -1), 0);
-    CHECK_EQ_INT(c3d_param_get_int(b, 1, &i32), C3D_OK);
+    CHECK_EQ_INT(c3d_param_int(b, 1, &i32), C3D_OK);
     CHECK_EQ_INT(i32, 200);
-    CHECK_EQ_INT(c3d_param_get_uint(b, 2, &u32), C3D_OK);
+    CHECK_EQ_INT(c3d_param_uint(b, 2, &u32), C3D_OK);
     CHECK_EQ_UINT(u32, 255);
-    CHECK_EQ_INT(c3d_param_get_double(b, 2, &d), C3D_OK);
+    CHECK_EQ_INT(c3d_param_double(b, 2, &d), C3D_OK);
     CHECK_EQ_DBL(d, 255.0);
     const uint8_t *raw8 = c3d_param_data(b);
     CHECK(raw8 != NULL && raw8[0] == 0 && raw8[1] == 200 && raw8[2] == 255);
-    CHECK_EQ_INT(c3d_param_get_double(b, 3, &d), C3D_ERR_RANGE);
+    CHECK_EQ_INT(c3d_param_double(b, 3, &d), C3D_ERR_RANGE);
 
     /* floats, 2 x 3, column-major as stored */
     const c3d_param *fl = c3d_find_param(f, "EXTRA:FLOATS");
@@ -252,19 +252,19 @@ static void check_values(test_ctx *t, int proc)
     CHECK_EQ_INT(c3d_param_dim(fl, 1), 3);
     CHECK_EQ_STR(c3d_param_description(fl), "2 by 3");
     double all[8] = {9, 9, 9, 9, 9, 9, 9, 9};
-    CHECK_EQ_INT(c3d_param_get_doubles(fl, all, 8), C3D_OK);
+    CHECK_EQ_INT(c3d_param_doubles(fl, all, 8), C3D_OK);
     const double want[6] = {0.5, 1.5, 2.5, -3.5, 1e10, 0.0};
     for (int i = 0; i < 6; i++)
         CHECK_NEAR(all[i], want[i], fabs(want[i]) * 1e-7);
     CHECK_EQ_DBL(all[6], 9.0); /* capacity beyond elements untouched */
     double two[2] = {0, 0};
-    CHECK_EQ_INT(c3d_param_get_doubles(fl, two, 2), C3D_OK);
+    CHECK_EQ_INT(c3d_param_doubles(fl, two, 2), C3D_OK);
     CHECK_EQ_DBL(two[1], 1.5);
     const float *rawf = c3d_param_data(fl);
     CHECK(rawf != NULL && rawf[3] == -3.5f);
-    CHECK_EQ_INT(c3d_param_get_double(fl, 5, &d), C3D_OK);
-    CHECK_EQ_INT(c3d_param_get_double(fl, 6, &d), C3D_ERR_RANGE);
-    CHECK_EQ_INT(c3d_param_get_int(mixed, 0, &i32), C3D_OK);
+    CHECK_EQ_INT(c3d_param_double(fl, 5, &d), C3D_OK);
+    CHECK_EQ_INT(c3d_param_double(fl, 6, &d), C3D_ERR_RANGE);
+    CHECK_EQ_INT(c3d_param_int(mixed, 0, &i32), C3D_OK);
     CHECK_EQ_INT(i32, 3);
     CHECK(c3d_param_string(fl, 0) == NULL);
 
@@ -276,10 +276,10 @@ static void check_values(test_ctx *t, int proc)
     CHECK(c3d_param_string(s, 1) == NULL);
     CHECK_EQ_UINT(c3d_param_data_size(s), 8);
     CHECK_EQ_MEM(c3d_param_data(s), "abc \0 \0\0", 8);
-    CHECK_EQ_INT(c3d_param_get_double(s, 0, &d), C3D_ERR_TYPE);
-    CHECK_EQ_INT(c3d_param_get_int(s, 0, &i32), C3D_ERR_TYPE);
-    CHECK_EQ_INT(c3d_param_get_uint(s, 0, &u32), C3D_ERR_TYPE);
-    CHECK_EQ_INT(c3d_param_get_doubles(s, all, 8), C3D_ERR_TYPE);
+    CHECK_EQ_INT(c3d_param_double(s, 0, &d), C3D_ERR_TYPE);
+    CHECK_EQ_INT(c3d_param_int(s, 0, &i32), C3D_ERR_TYPE);
+    CHECK_EQ_INT(c3d_param_uint(s, 0, &u32), C3D_ERR_TYPE);
+    CHECK_EQ_INT(c3d_param_doubles(s, all, 8), C3D_ERR_TYPE);
     const c3d_param *ss = c3d_find_param(f, "EXTRA:STRS");
     REQUIRE(ss != NULL);
     CHECK_EQ_UINT(c3d_param_elements(ss), 3);
@@ -303,14 +303,14 @@ static void check_values(test_ctx *t, int proc)
     REQUIRE(e != NULL);
     CHECK_EQ_UINT(c3d_param_elements(e), 0);
     CHECK_EQ_UINT(c3d_param_data_size(e), 0);
-    CHECK_EQ_INT(c3d_param_get_double(e, 0, &d), C3D_ERR_RANGE);
+    CHECK_EQ_INT(c3d_param_double(e, 0, &d), C3D_ERR_RANGE);
     const c3d_param *seven = c3d_find_param(f, "EXTRA:SEVEN");
     REQUIRE(seven != NULL);
     CHECK_EQ_INT(c3d_param_ndims(seven), 7);
     CHECK_EQ_INT(c3d_param_dim(seven, 5), 2);
     CHECK_EQ_INT(c3d_param_dim(seven, 7), 0);
     CHECK_EQ_UINT(c3d_param_elements(seven), 8);
-    CHECK_EQ_INT(c3d_param_get_int(seven, 7, &i32), C3D_OK);
+    CHECK_EQ_INT(c3d_param_int(seven, 7, &i32), C3D_OK);
     CHECK_EQ_INT(i32, 8);
 
     /* orphan */
@@ -318,7 +318,7 @@ static void check_values(test_ctx *t, int proc)
     REQUIRE(lost != NULL);
     CHECK_EQ_STR(c3d_param_name(lost), "LOST");
     CHECK_EQ_STR(c3d_param_group_name(lost), "");
-    CHECK_EQ_INT(c3d_param_get_int(lost, 0, &i32), C3D_OK);
+    CHECK_EQ_INT(c3d_param_int(lost, 0, &i32), C3D_OK);
     CHECK_EQ_INT(i32, 5);
     c3d_close(f);
 }
@@ -355,13 +355,13 @@ static void test_understated_block_count(test_ctx *t)
         CHECK(last != NULL);
         int32_t v = 0;
         if (last != NULL) {
-            CHECK_EQ_INT(c3d_param_get_int(last, 0, &v), C3D_OK);
+            CHECK_EQ_INT(c3d_param_int(last, 0, &v), C3D_OK);
             CHECK_EQ_INT(v, 5900);
         }
         CHECK_EQ_UINT(c3d_param_count(f), 6 + 1 + 60);
         CHECK_DIAG(f, C3D_DIAG_PARAM_BLOCKS);
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         CHECK_EQ_UINT(info.parameter_blocks, 1);
         CHECK_EQ_UINT(info.frames, 2);
         const float *xyz = c3d_points(f);
@@ -409,7 +409,7 @@ static void test_params_only(test_ctx *t)
         float xyz[3];
         CHECK_EQ_INT(c3d_copy_points(f, 0, 1, NULL, 0, xyz, NULL), C3D_ERR_NO_DATA);
         c3d_info info;
-        CHECK_EQ_INT(c3d_get_info(f, &info), C3D_OK);
+        CHECK_EQ_INT(c3d_file_info(f, &info), C3D_OK);
         CHECK_EQ_UINT(info.frames_declared, 3);
     }
     c3d_close(f);

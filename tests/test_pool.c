@@ -35,7 +35,7 @@ static pu_file make_file(uint32_t frames, uint32_t points, unsigned seed)
 static c3d_pool_stats stats_of(c3d_pool *pool)
 {
     c3d_pool_stats s;
-    c3d_pool_get_stats(pool, &s);
+    c3d_pool_info(pool, &s);
     return s;
 }
 
@@ -150,7 +150,7 @@ static void test_free_while_open(test_ctx *t)
     CHECK(c3d_set_frame_count(a, 3500) == C3D_OK);
     CHECK(c3d_set_frame_count(b, 100) == C3D_OK);
     c3d_close(a);
-    CHECK(c3d_get_info(b, &(c3d_info){0}) == C3D_OK);
+    CHECK(c3d_file_info(b, &(c3d_info){0}) == C3D_OK);
     c3d_close(b);
     c3d_close(ref);
     c3d_pool_free(NULL);
@@ -201,7 +201,7 @@ static void *open_in_turn(void *arg)
             continue;
         }
         c3d_info in;
-        if (c3d_get_info(f, &in) != C3D_OK || in.frames != 6000) w->failures++;
+        if (c3d_file_info(f, &in) != C3D_OK || in.frames != 6000) w->failures++;
         c3d_close(f);
     }
     return NULL;

@@ -22,9 +22,9 @@ static double touch_all(const c3d_file *f)
 {
     double acc = 0;
     c3d_info info;
-    if (c3d_get_info(f, &info) != C3D_OK)
+    if (c3d_file_info(f, &info) != C3D_OK)
         return -1;
-    const c3d_header *h = c3d_get_header(f);
+    const c3d_header *h = c3d_file_header(f);
     acc += h ? h->raw[0] : 0;
     for (size_t i = 0; i < c3d_group_count(f); i++) {
         const c3d_group *g = c3d_group_at(f, i);
@@ -39,7 +39,7 @@ static double touch_all(const c3d_file *f)
             if (c3d_param_type(p) == C3D_TYPE_CHAR) {
                 const char *s = c3d_param_string(p, k);
                 acc += s ? (double)strlen(s) : 0;
-            } else if (c3d_param_get_double(p, k, &d) == C3D_OK && isfinite(d)) {
+            } else if (c3d_param_double(p, k, &d) == C3D_OK && isfinite(d)) {
                 acc += d * 1e-9;
             }
         }
@@ -55,8 +55,8 @@ static double touch_all(const c3d_file *f)
     for (size_t i = 0; i < info.analog_channels; i++) {
         const char *l = c3d_analog_label(f, i), *u = c3d_analog_unit(f, i);
         acc += (l ? (double)strlen(l) : 0) + (u ? (double)strlen(u) : 0);
-        c3d_analog_scaling sc;
-        if (c3d_analog_get_scaling(f, i, &sc) == C3D_OK && isfinite(sc.scale))
+        c3d_channel_scaling sc;
+        if (c3d_analog_scaling(f, i, &sc) == C3D_OK && isfinite(sc.scale))
             acc += sc.scale * 1e-9;
     }
     size_t np = (size_t)info.frames * info.points;

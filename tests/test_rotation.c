@@ -186,7 +186,7 @@ static uint32_t param_u(const c3d_file *f, const char *name)
 {
     const c3d_param *p = c3d_find_param(f, name);
     uint32_t v = 0;
-    if (!p || c3d_param_get_uint(p, 0, &v) != C3D_OK) return UINT32_MAX;
+    if (!p || c3d_param_uint(p, 0, &v) != C3D_OK) return UINT32_MAX;
     return v;
 }
 
@@ -196,7 +196,7 @@ static uint32_t param_u(const c3d_file *f, const char *name)
 static void check_layout(test_ctx *t, const uint8_t *bytes, size_t size, const c3d_file *g)
 {
     c3d_info in;
-    c3d_get_info(g, &in);
+    c3d_file_info(g, &in);
     uint32_t ds = c3d_decode_u16(bytes + 16, in.processor); /* header word 9 */
     size_t word = in.storage == C3D_STORAGE_FLOAT ? 4 : 2;
     size_t frame_bytes = ((size_t)in.points * 4 + (size_t)in.analog_channels * in.samples_per_frame) * word;
@@ -278,7 +278,7 @@ static void test_convert_every_encoding(test_ctx *t)
                     c3d_file *g = save_reopen(t, f, &o, NULL, NULL);
                     if (!g) continue;
                     c3d_info in;
-                    c3d_get_info(g, &in);
+                    c3d_file_info(g, &in);
                     CHECK_EQ_INT(in.processor, procs[j]);
                     check_poses(t, g, &sp, procs[i] == C3DGEN_DEC || procs[j] == C3DGEN_DEC);
                     c3d_close(g);
@@ -400,7 +400,7 @@ static void test_cut_frames(test_ctx *t)
         if (g) {
             check_poses_from(t, g, sp.segs, 4, 2, 8, dec);
             c3d_info in;
-            c3d_get_info(g, &in);
+            c3d_file_info(g, &in);
             CHECK_EQ_UINT(in.frames, 2);
             c3d_close(g);
         }
@@ -461,7 +461,7 @@ static void test_cut_transactional(test_ctx *t)
         } else {
             failed++;
             c3d_info in;
-            c3d_get_info(f, &in);
+            c3d_file_info(f, &in);
             CHECK_EQ_UINT(in.frames, sp.frames);
             check_poses(t, f, &sp, false);
         }
@@ -509,7 +509,7 @@ static void test_new_file(test_ctx *t)
                 check_poses(t, g, &sp, procs[i] == C3DGEN_DEC);
                 CHECK_EQ_UINT(param_u(g, "ROTATION:USED"), 3);
                 double rate = 0;
-                CHECK(c3d_param_get_double(c3d_find_param(g, "ROTATION:RATE"), 0, &rate) == C3D_OK);
+                CHECK(c3d_param_double(c3d_find_param(g, "ROTATION:RATE"), 0, &rate) == C3D_OK);
                 CHECK_EQ_DBL(rate, 300.0);
                 /* and that file saved unedited is itself */
                 void *again = NULL;
@@ -675,7 +675,7 @@ static void test_hostile_values(test_ctx *t)
     c3d_file *probe = OPEN_MEM(b.bytes, b.size, NULL);
     if (probe) {
         c3d_info in;
-        c3d_get_info(probe, &in);
+        c3d_file_info(probe, &in);
         patch_u16(&b, b.ds_value_at, in.data_start);
         c3d_close(probe);
         c3d_file *f = OPEN_MEM(b.bytes, b.size, NULL);

@@ -48,8 +48,8 @@ static void compare_set(test_ctx *t, const char *const *names, const int *is_int
         if (a == NULL || b == NULL)
             continue;
         c3d_info ia, ib;
-        c3d_get_info(a, &ia);
-        c3d_get_info(b, &ib);
+        c3d_file_info(a, &ia);
+        c3d_file_info(b, &ib);
         CHECK_EQ_UINT(ib.points, ia.points);
         CHECK_EQ_UINT(ib.frames, ia.frames);
         CHECK_EQ_UINT(ib.analog_channels, ia.analog_channels);
@@ -98,7 +98,7 @@ static void test_sample01_six_variants(test_ctx *t)
     c3d_file *f = open_sample(t, "sample_01/Eb015vr.c3d");
     if (f != NULL) {
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         CHECK_EQ_INT(info.processor, C3D_PROC_DEC);
         CHECK_EQ_INT(info.storage, C3D_STORAGE_FLOAT);
         c3d_close(f);
@@ -116,7 +116,7 @@ static void test_sample02_six_variants(test_ctx *t)
     c3d_file *f = open_sample(t, "sample_02/sgi_real.c3d");
     if (f != NULL) {
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         CHECK_EQ_INT(info.processor, C3D_PROC_MIPS);
         CHECK(info.events > 0); /* header events, per the README */
         c3d_close(f);
@@ -141,12 +141,12 @@ static void check_any(test_ctx *t, const char *path, int *opened)
     }
     (*opened)++;
     c3d_info info;
-    CHECK_EQ_INT(c3d_get_info(f, &info), C3D_OK);
+    CHECK_EQ_INT(c3d_file_info(f, &info), C3D_OK);
     const c3d_param *used = c3d_find_param(f, "POINT:USED");
     uint32_t u;
     /* the reader may prefer the header's count when POINT:USED does not fit
      * the data (sample_27), but then it must say so */
-    if (used != NULL && c3d_param_get_uint(used, 0, &u) == C3D_OK && u != info.points)
+    if (used != NULL && c3d_param_uint(used, 0, &u) == C3D_OK && u != info.points)
         CHECK_MSG(diag_count(f, C3D_DIAG_HEADER_MISMATCH) > 0,
                   "%s: POINT:USED %u, info.points %u, no diagnostic", path, u, info.points);
     CHECK_MSG(info.last_frame + 1 == info.first_frame + info.frames,

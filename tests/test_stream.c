@@ -81,7 +81,7 @@ static int check_read(test_ctx *t, const char *what, c3d_stream *s, const c3d_fi
                       const uint32_t *chs, size_t nchs, unsigned mask)
 {
     c3d_info in;
-    c3d_get_info(full, &in);
+    c3d_file_info(full, &in);
     size_t np = pts ? npts : in.points, nc = chs ? nchs : in.analog_channels;
     size_t spf = in.samples_per_frame;
     bufs b;
@@ -89,7 +89,7 @@ static int check_read(test_ctx *t, const char *what, c3d_stream *s, const c3d_fi
     c3d_stream_out o = {mask & 1 ? b.out.xyz : NULL,       mask & 2 ? b.out.residual : NULL,
                         mask & 4 ? b.out.cameras : NULL,   mask & 8 ? b.out.word4 : NULL,
                         mask & 16 ? b.out.analog_raw : NULL, mask & 32 ? b.out.analog_phys : NULL};
-    c3d_status st = c3d_stream_read_frames(s, first, n, pts, npts, chs, nchs, &o);
+    c3d_status st = c3d_stream_read(s, first, n, pts, npts, chs, nchs, &o);
     int ok = CHECK_MSG(st == C3D_OK, "%s: read %u+%u: %s", what, first, n, c3d_strerror(st));
     const float *P = c3d_points(full), *R = c3d_residuals(full), *W = c3d_point_word4(full);
     const uint8_t *C = c3d_cameras(full);
@@ -148,7 +148,7 @@ static void check_file_door(test_ctx *t, const pu_file *pf, door d, size_t io_ch
         return;
     }
     c3d_info a, b;
-    c3d_get_info(full, &a);
+    c3d_file_info(full, &a);
     c3d_stream_info(o.s, &b);
     CHECK_MSG(a.frames == b.frames && a.points == b.points &&
                   a.analog_channels == b.analog_channels &&
@@ -191,16 +191,16 @@ static void check_file_door(test_ctx *t, const pu_file *pf, door d, size_t io_ch
     }
     /* ranges and indices out of bounds; nothing to read */
     float dummy[8];
-    CHECK_EQ_INT(c3d_stream_read(o.s, a.frames, 1, NULL, 0, NULL, 0, dummy, NULL, NULL),
+    CHECK_EQ_INT(c3d_stream_read(o.s, a.frames, 1, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = dummy}),
                  C3D_ERR_RANGE);
-    CHECK_EQ_INT(c3d_stream_read(o.s, 0, a.frames + 1, NULL, 0, NULL, 0, dummy, NULL, NULL),
+    CHECK_EQ_INT(c3d_stream_read(o.s, 0, a.frames + 1, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = dummy}),
                  C3D_ERR_RANGE);
     uint32_t bad = a.points;
-    CHECK_EQ_INT(c3d_stream_read(o.s, 0, 0, &bad, 1, NULL, 0, dummy, NULL, NULL), C3D_ERR_RANGE);
+    CHECK_EQ_INT(c3d_stream_read(o.s, 0, 0, &bad, 1, NULL, 0, &(c3d_stream_out){.xyz = dummy}), C3D_ERR_RANGE);
     bad = a.analog_channels;
-    CHECK_EQ_INT(c3d_stream_read(o.s, 0, 0, NULL, 0, &bad, 1, NULL, NULL, NULL), C3D_ERR_RANGE);
-    CHECK_EQ_INT(c3d_stream_read(o.s, 0, a.frames, NULL, 0, NULL, 0, NULL, NULL, NULL), C3D_OK);
-    CHECK_EQ_INT(c3d_stream_read_frames(o.s, 0, 0, NULL, 0, NULL, 0, NULL), C3D_ERR_INVALID_ARG);
+    CHECK_EQ_INT(c3d_stream_read(o.s, 0, 0, NULL, 0, &bad, 1, &(c3d_stream_out){0}), C3D_ERR_RANGE);
+    CHECK_EQ_INT(c3d_stream_read(o.s, 0, a.frames, NULL, 0, NULL, 0, &(c3d_stream_out){0}), C3D_OK);
+    CHECK_EQ_INT(c3d_stream_read(o.s, 0, 0, NULL, 0, NULL, 0, NULL), C3D_ERR_INVALID_ARG);
     close_door(&o);
     c3d_close(full);
 }
@@ -297,7 +297,7 @@ static void test_errors(test_ctx *t)
     float *xyz = malloc(500 * 20 * 3 * sizeof *xyz);
     REQUIRE(xyz != NULL);
     REQUIRE(truncate(o.path, 4096) == 0);
-    CHECK_EQ_INT(c3d_stream_read(o.s, 0, 500, NULL, 0, NULL, 0, xyz, NULL, NULL),
+    CHECK_EQ_INT(c3d_stream_read(o.s, 0, 500, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = xyz}),
                  C3D_ERR_TRUNCATED);
     close_door(&o);
 
@@ -315,7 +315,7 @@ static void test_errors(test_ctx *t)
             continue;
         }
         opened_some = 1;
-        st = c3d_stream_read(s, 0, 500, NULL, 0, NULL, 0, xyz, NULL, NULL);
+        st = c3d_stream_read(s, 0, 500, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = xyz});
         if (st != C3D_OK) {
             CHECK_MSG(st == C3D_ERR_IO, "read failing: %s", c3d_strerror(st));
             failed_reads = 1;
@@ -363,7 +363,7 @@ static void test_pipe_path(test_ctx *t)
                 size_t n = 20 * 5 * 3;
                 float *xyz = malloc(n * sizeof *xyz);
                 REQUIRE(xyz != NULL);
-                CHECK_EQ_INT(c3d_stream_read(s, 0, 20, NULL, 0, NULL, 0, xyz, NULL, NULL), C3D_OK);
+                CHECK_EQ_INT(c3d_stream_read(s, 0, 20, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = xyz}), C3D_OK);
                 CHECK(pu_same(xyz, c3d_points(ref), n * sizeof *xyz));
                 free(xyz);
                 c3d_stream_close(s);

@@ -178,12 +178,12 @@ static void test_cache_bypassing_stores(test_ctx *t)
     REQUIRE(c3d_open_memory(&f, pf.bytes, pf.size, NULL, &err) == C3D_OK);
     REQUIRE(c3d_stream_open_memory(&s, pf.bytes, pf.size, NULL, &err) == C3D_OK);
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     size_t n = (size_t)c3d_analog_samples(f) * in.analog_channels;
     double *phys = malloc(n * sizeof *phys);
     float *xyz = malloc((size_t)in.frames * in.points * 3 * sizeof *xyz);
     REQUIRE(phys != NULL && xyz != NULL);
-    CHECK_EQ_INT(c3d_stream_read(s, 0, in.frames, NULL, 0, NULL, 0, xyz, NULL, phys), C3D_OK);
+    CHECK_EQ_INT(c3d_stream_read(s, 0, in.frames, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = xyz, .analog_phys = phys}), C3D_OK);
     CHECK(memcmp(phys, c3d_analog_physical(f), n * sizeof *phys) == 0);
     CHECK(memcmp(xyz, c3d_points(f), (size_t)in.frames * in.points * 12) == 0);
     free(phys);

@@ -69,7 +69,7 @@ static void facts_of(const c3d_file *f, source_facts *sf)
 {
     memset(sf, 0, sizeof *sf);
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     sf->analog_int = 1;
     sf->dec_ok = 1;
     const float *raw = c3d_analog_raw(f);
@@ -118,7 +118,7 @@ static void facts_of(const c3d_file *f, source_facts *sf)
             }
         }
     }
-    const c3d_header *h = c3d_get_header(f);
+    const c3d_header *h = c3d_file_header(f);
     for (int i = 0; i < C3D_HEADER_EVENTS; i++)
         if (!dec_ok(h->event_times[i]) && sf->dec_ok) {
             sf->dec_ok = 0;
@@ -136,8 +136,8 @@ static void compare_data(test_ctx *t, const c3d_file *a, const c3d_file *b, doub
                          double rtol, const char *what)
 {
     c3d_info ia, ib;
-    c3d_get_info(a, &ia);
-    c3d_get_info(b, &ib);
+    c3d_file_info(a, &ia);
+    c3d_file_info(b, &ib);
     size_t np = (size_t)ia.frames * ia.points;
     const float *xa = c3d_points(a), *xb = c3d_points(b);
     const float *ra = c3d_residuals(a), *rb = c3d_residuals(b);
@@ -208,7 +208,7 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
     snprintf(what, sizeof what, "%s -> %s %s", name, proc_names[pi],
              storage == C3D_STORAGE_INT ? "int" : "float");
     c3d_info ia;
-    c3d_get_info(a, &ia);
+    c3d_file_info(a, &ia);
     int from_ieee = ia.processor != C3D_PROC_DEC;
     int expect_int_refusal = storage == C3D_STORAGE_INT && !sf->analog_int;
     int expect_dec_refusal = procs[pi] == C3D_PROC_DEC && from_ieee && !sf->dec_ok;
@@ -327,7 +327,7 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
     st = c3d_open_memory(&b, nb, n, NULL, &err);
     if (CHECK_MSG(st == C3D_OK, "%s: reopen failed: %s", what, c3d_strerror(st))) {
         c3d_info ib;
-        c3d_get_info(b, &ib);
+        c3d_file_info(b, &ib);
         CHECK_MSG(ib.frames == ia.frames && ib.frames_declared == ia.frames,
                   "%s: %u frames (%u declared), source decoded %u", what, ib.frames,
                   ib.frames_declared, ia.frames);

@@ -83,8 +83,8 @@ static void same_points_at(test_ctx *t, const c3d_file *a, const c3d_file *b, co
                            const char *what)
 {
     c3d_info ia, ib;
-    c3d_get_info(a, &ia);
-    c3d_get_info(b, &ib);
+    c3d_file_info(a, &ia);
+    c3d_file_info(b, &ib);
     const float *xa = c3d_points(a), *xb = c3d_points(b);
     const float *ra = c3d_residuals(a), *rb = c3d_residuals(b);
     const uint8_t *ca = c3d_cameras(a), *cb = c3d_cameras(b);
@@ -120,8 +120,8 @@ static void same_analog_at(test_ctx *t, const c3d_file *a, const c3d_file *b, co
                            const char *what)
 {
     c3d_info ia, ib;
-    c3d_get_info(a, &ia);
-    c3d_get_info(b, &ib);
+    c3d_file_info(a, &ia);
+    c3d_file_info(b, &ib);
     const float *ra = c3d_analog_raw(a), *rb = c3d_analog_raw(b);
     if (nsamples == 0 || nb_ch == 0)
         return;
@@ -153,7 +153,7 @@ static void wg_points_are(test_ctx *t, const c3d_file *b, const int *gp, size_t 
                           const char *what)
 {
     c3d_info in;
-    c3d_get_info(b, &in);
+    c3d_file_info(b, &in);
     const float *x = c3d_points(b), *r = c3d_residuals(b);
     const uint8_t *c = c3d_cameras(b);
     if (!CHECK_MSG(x && r && c, "%s: no points", what))
@@ -180,7 +180,7 @@ static void wg_analog_is(test_ctx *t, const c3d_file *b, const int *gc, size_t n
                          const char *what)
 {
     c3d_info in;
-    c3d_get_info(b, &in);
+    c3d_file_info(b, &in);
     const float *raw = c3d_analog_raw(b);
     if (!CHECK_MSG(raw != NULL, "%s: no analog", what))
         return;
@@ -223,7 +223,7 @@ static void edit_set_param(test_ctx *t, const base *b)
     char full[128];
     snprintf(full, sizeof full, "%s", b->int_param);
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     const c3d_param *old = c3d_find_param(f, full);
     REQUIRE(old != NULL);
     char desc[256];
@@ -235,7 +235,7 @@ static void edit_set_param(test_ctx *t, const base *b)
     if (save_check(t, b, f, SKIP_LIST(full, "POINT:DATA_START"), "set param (same type)", &s)) {
         const c3d_param *p = c3d_find_param(s.f, full);
         int32_t got = 0;
-        CHECK(p && c3d_param_get_int(p, 0, &got) == C3D_OK && got == 4321);
+        CHECK(p && c3d_param_int(p, 0, &got) == C3D_OK && got == 4321);
         CHECK(p && c3d_param_type(p) == C3D_TYPE_INT16 && c3d_param_ndims(p) == 0);
         CHECK_MSG(p && !strcmp(c3d_param_description(p), desc),
                   "%s: description not kept (NULL keeps the old one)", b->name);
@@ -253,7 +253,7 @@ static void edit_set_param(test_ctx *t, const base *b)
             CHECK_EQ_INT(c3d_param_type(p), C3D_TYPE_FLOAT);
             CHECK(c3d_param_ndims(p) == 2 && c3d_param_dim(p, 0) == 2 && c3d_param_dim(p, 1) == 3);
             double got[6];
-            CHECK(c3d_param_get_doubles(p, got, 6) == C3D_OK);
+            CHECK(c3d_param_doubles(p, got, 6) == C3D_OK);
             for (int i = 0; i < 6; i++)
                 CHECK_EQ_DBL(got[i], (double)fv[i]);
             CHECK_EQ_STR(c3d_param_description(p), "now floats");
@@ -386,7 +386,7 @@ static void edit_groups(test_ctx *t, const base *b)
         const c3d_param *p = c3d_find_param(s.f, "NEWGRP:VALUES");
         if (CHECK(p != NULL)) {
             double got[3];
-            CHECK(c3d_param_get_doubles(p, got, 3) == C3D_OK && got[0] == 1.25 && got[1] == -2 &&
+            CHECK(c3d_param_doubles(p, got, 3) == C3D_OK && got[0] == 1.25 && got[1] == -2 &&
                   got[2] == 1e10);
             CHECK_EQ_INT(c3d_param_group_id(p), c3d_group_id(c3d_find_group(s.f, "NEWGRP")));
         }
@@ -395,7 +395,7 @@ static void edit_groups(test_ctx *t, const base *b)
         /* everything that was there is still there, in order, and the data */
         wt_compare_params(t, f, s.f, wt_layout_params, "add groups"); /* f holds the edit */
         c3d_info in;
-        c3d_get_info(f, &in);
+        c3d_file_info(f, &in);
         same_points(t, f, s.f, NULL, in.points, 0, in.frames, "add groups");
         saved_free(&s);
     }
@@ -535,7 +535,7 @@ static void edit_labels(test_ctx *t, const base *b)
     if (!f)
         return;
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     if (in.points < 3 || in.analog_channels < 2) {
         c3d_close(f);
         return;
@@ -589,7 +589,7 @@ static void edit_points(test_ctx *t, const base *b)
         return;
     }
     c3d_info in;
-    c3d_get_info(a, &in);
+    c3d_file_info(a, &in);
     size_t idx = 0;
     CHECK_EQ_INT(c3d_add_point(f, "NEWPT", "a new point", &idx), C3D_OK);
     CHECK_EQ_UINT(idx, in.points);
@@ -657,7 +657,7 @@ static void edit_channels(test_ctx *t, const base *b)
         return;
     }
     c3d_info in;
-    c3d_get_info(a, &in);
+    c3d_file_info(a, &in);
     if (in.analog_channels < 2) {
         c3d_close(a);
         c3d_close(f);
@@ -675,13 +675,13 @@ static void edit_channels(test_ctx *t, const base *b)
         CHECK_EQ_UINT(s.lay.analog, in.analog_channels + 1);
         CHECK_EQ_STR(c3d_analog_label(s.f, idx), "NEWCH");
         CHECK_EQ_STR(c3d_analog_unit(s.f, idx), "mV");
-        c3d_analog_scaling sc;
-        CHECK(c3d_analog_get_scaling(s.f, idx, &sc) == C3D_OK && sc.offset == 5 &&
+        c3d_channel_scaling sc;
+        CHECK(c3d_analog_scaling(s.f, idx, &sc) == C3D_OK && sc.offset == 5 &&
               sc.scale == 0.125);
         for (size_t c = 0; c < in.analog_channels; c++) {
-            c3d_analog_scaling x, y;
-            c3d_analog_get_scaling(a, c, &x);
-            c3d_analog_get_scaling(s.f, c, &y);
+            c3d_channel_scaling x, y;
+            c3d_analog_scaling(a, c, &x);
+            c3d_analog_scaling(s.f, c, &y);
             CHECK_MSG(x.offset == y.offset && x.scale == y.scale && x.gen_scale == y.gen_scale,
                       "%s: channel %zu scaling changed", b->name, c);
         }
@@ -710,7 +710,7 @@ static void edit_channels(test_ctx *t, const base *b)
         const c3d_param *pc = c3d_find_param(a, "FORCE_PLATFORM:CHANNEL");
         for (size_t i = 0; pc && i < c3d_param_elements(pc) && i < 64; i++) {
             int32_t v = 0;
-            c3d_param_get_int(pc, i, &v);
+            c3d_param_int(pc, i, &v);
             before[nb++] = v;
         }
         CHECK_EQ_INT(c3d_remove_analog(f, ch), C3D_OK);
@@ -727,9 +727,9 @@ static void edit_channels(test_ctx *t, const base *b)
             same_points(t, a, s.f, NULL, in.points, 0, in.frames, what);
             for (size_t j = 0; j < n; j++) {
                 CHECK_EQ_STR(c3d_analog_label(s.f, j), c3d_analog_label(a, (size_t)map[j]));
-                c3d_analog_scaling x, y;
-                c3d_analog_get_scaling(a, (size_t)map[j], &x);
-                c3d_analog_get_scaling(s.f, j, &y);
+                c3d_channel_scaling x, y;
+                c3d_analog_scaling(a, (size_t)map[j], &x);
+                c3d_analog_scaling(s.f, j, &y);
                 CHECK_MSG(x.offset == y.offset && x.scale == y.scale,
                           "%s: %s scaling of channel %zu wrong", b->name, what, j);
             }
@@ -777,7 +777,7 @@ static void edit_cut_frames(test_ctx *t, const base *b)
         return;
     }
     c3d_info in;
-    c3d_get_info(a, &in);
+    c3d_file_info(a, &in);
     uint32_t first = 3, n = in.frames > 10 ? in.frames / 2 : in.frames - 3;
     CHECK_EQ_INT(c3d_cut_frames(f, in.frames, 1), C3D_ERR_RANGE);
     CHECK_EQ_INT(c3d_cut_frames(f, first, in.frames), C3D_ERR_RANGE);
@@ -788,7 +788,7 @@ static void edit_cut_frames(test_ctx *t, const base *b)
                              "TRIAL:ACTUAL_START_FIELD", "TRIAL:ACTUAL_END_FIELD"),
                    "cut frames", &s)) {
         c3d_info out;
-        c3d_get_info(s.f, &out);
+        c3d_file_info(s.f, &out);
         CHECK_EQ_UINT(s.lay.frames, n);
         CHECK_EQ_UINT(out.frames, n);
         CHECK_EQ_UINT(out.first_frame, in.first_frame + first);
@@ -879,7 +879,7 @@ static void edit_data(test_ctx *t, const base *b)
         return;
     }
     c3d_info in;
-    c3d_get_info(a, &in);
+    c3d_file_info(a, &in);
     if (in.points < 4 || in.frames < 6) {
         c3d_close(a);
         c3d_close(f);
@@ -1194,7 +1194,7 @@ static void edit_grow_section(test_ctx *t, const base *b)
         return;
     }
     c3d_info in;
-    c3d_get_info(a, &in);
+    c3d_file_info(a, &in);
     char *text = malloc(200 * 200);
     REQUIRE(text != NULL);
     for (int i = 0; i < 200 * 200; i++)
@@ -1243,7 +1243,7 @@ static void edit_rates(test_ctx *t, const base *b)
     if (!f)
         return;
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     CHECK_EQ_INT(c3d_set_rates(f, 0, in.samples_per_frame), C3D_ERR_INVALID_ARG);
     CHECK_EQ_INT(c3d_set_rates(f, 125, in.samples_per_frame), C3D_OK);
     saved s;
@@ -1251,7 +1251,7 @@ static void edit_rates(test_ctx *t, const base *b)
                    "set rates", &s)) {
         CHECK_EQ_DBL(s.lay.rate, 125);
         c3d_info out;
-        c3d_get_info(s.f, &out);
+        c3d_file_info(s.f, &out);
         CHECK_EQ_DBL(out.point_rate, 125);
         if (in.analog_channels)
             CHECK_EQ_DBL(out.analog_rate, 125.0 * in.samples_per_frame);
@@ -1530,7 +1530,7 @@ static void test_save_keeps_handle(test_ctx *t)
     void *first = NULL, *again = NULL, *other = NULL;
     size_t n1 = 0, n2 = 0, n3 = 0;
     c3d_info before, after;
-    c3d_get_info(f, &before);
+    c3d_file_info(f, &before);
     REQUIRE(c3d_save_memory(f, NULL, &first, &n1, NULL) == C3D_OK);
     c3d_save_options o;
     memset(&o, 0, sizeof o);
@@ -1540,7 +1540,7 @@ static void test_save_keeps_handle(test_ctx *t)
     CHECK(c3d_save_memory(f, NULL, &again, &n2, NULL) == C3D_OK);
     CHECK_MSG(first && again && n1 == n2 && !memcmp(first, again, n1),
               "a save in another encoding changed what the next save writes");
-    c3d_get_info(f, &after);
+    c3d_file_info(f, &after);
     CHECK(after.processor == before.processor && after.storage == before.storage &&
           after.point_scale == before.point_scale && after.points == before.points &&
           after.frames == before.frames);

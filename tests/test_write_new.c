@@ -165,7 +165,7 @@ static void check_small_params(test_ctx *t, const c3d_file *b, const char *what)
         CHECK_EQ_INT(c3d_param_type(p), C3D_TYPE_INT16);
         CHECK_EQ_INT(c3d_param_ndims(p), 0);
         int32_t v = 0;
-        CHECK(c3d_param_get_int(p, 0, &v) == C3D_OK && v == 2);
+        CHECK(c3d_param_int(p, 0, &v) == C3D_OK && v == 2);
     }
     p = c3d_find_param(b, "SUBJECTS:NAMES");
     if (CHECK(p != NULL)) {
@@ -181,7 +181,7 @@ static void check_small_params(test_ctx *t, const c3d_file *b, const char *what)
     if (CHECK(p != NULL)) {
         double v[2] = {0, 0};
         CHECK_EQ_INT(c3d_param_type(p), C3D_TYPE_FLOAT);
-        CHECK(c3d_param_get_doubles(p, v, 2) == C3D_OK);
+        CHECK(c3d_param_doubles(p, v, 2) == C3D_OK);
         CHECK_EQ_DBL(v[0], 72.5);
         CHECK_EQ_DBL(v[1], 60.25);
     }
@@ -199,15 +199,15 @@ static void check_small_params(test_ctx *t, const c3d_file *b, const char *what)
         static const float want[8] = {1, -2, 3.5f, -4.25f, 1e-20f, 1e20f, 0, -0.125f};
         CHECK(c3d_param_ndims(p) == 3 && c3d_param_dim(p, 2) == 2);
         double v[8];
-        CHECK(c3d_param_get_doubles(p, v, 8) == C3D_OK);
+        CHECK(c3d_param_doubles(p, v, 8) == C3D_OK);
         for (int i = 0; i < 8; i++)
             CHECK_EQ_DBL(v[i], (double)want[i]);
     }
     p = c3d_find_param(b, "MYGRP:I16");
     if (CHECK(p != NULL)) {
         int32_t v;
-        CHECK(c3d_param_get_int(p, 0, &v) == C3D_OK && v == -32768);
-        CHECK(c3d_param_get_int(p, 2, &v) == C3D_OK && v == 32767);
+        CHECK(c3d_param_int(p, 0, &v) == C3D_OK && v == -32768);
+        CHECK(c3d_param_int(p, 2, &v) == C3D_OK && v == 32767);
     }
     p = c3d_find_param(b, "MANUFACTURER:SOFTWARE");
     if (CHECK(p != NULL))
@@ -229,7 +229,7 @@ static void check_small(test_ctx *t, const c3d_file *b, double coord_tol, double
                         const char *what)
 {
     c3d_info in;
-    CHECK(c3d_get_info(b, &in) == C3D_OK);
+    CHECK(c3d_file_info(b, &in) == C3D_OK);
     CHECK_EQ_UINT(in.points, NP);
     CHECK_EQ_UINT(in.analog_channels, NC);
     CHECK_EQ_UINT(in.samples_per_frame, SPF);
@@ -240,7 +240,7 @@ static void check_small(test_ctx *t, const c3d_file *b, double coord_tol, double
     CHECK_EQ_DBL(in.analog_rate, RATE * SPF);
     CHECK_EQ_DBL(in.gen_scale, GEN);
     CHECK_EQ_UINT(in.events, 4);
-    CHECK_EQ_STR(c3d_point_units(b), "cm");
+    CHECK_EQ_STR(c3d_kind_units(b, C3D_KIND_MARKER), "cm");
     for (int p = 0; p < NP; p++) {
         char label[16], desc[32];
         snprintf(label, sizeof label, "MK%d", p);
@@ -255,8 +255,8 @@ static void check_small(test_ctx *t, const c3d_file *b, double coord_tol, double
         CHECK_EQ_STR(c3d_analog_label(b, (size_t)c), label);
         CHECK_EQ_STR(c3d_analog_description(b, (size_t)c), desc);
         CHECK_EQ_STR(c3d_analog_unit(b, (size_t)c), ch_units[c]);
-        c3d_analog_scaling sc;
-        if (CHECK(c3d_analog_get_scaling(b, (size_t)c, &sc) == C3D_OK)) {
+        c3d_channel_scaling sc;
+        if (CHECK(c3d_analog_scaling(b, (size_t)c, &sc) == C3D_OK)) {
             CHECK_EQ_DBL(sc.offset, ch_offset[c]);
             CHECK_EQ_DBL(sc.scale, (double)(float)ch_scale[c]);
             CHECK_EQ_DBL(sc.gen_scale, GEN);
@@ -468,7 +468,7 @@ static void test_new_file_own_encoding(test_ctx *t)
             if (!CHECK(c3d_new(&f, &o, NULL) == C3D_OK))
                 continue;
             c3d_info in;
-            c3d_get_info(f, &in);
+            c3d_file_info(f, &in);
             CHECK_EQ_INT(in.processor, procs[pi]);
             CHECK_EQ_INT(in.storage, s);
             CHECK_EQ_UINT(in.points, 0);
@@ -501,7 +501,7 @@ static void test_new_file_own_encoding(test_ctx *t)
                     CHECK(isnan(p[6]) && r[2] < 0);
                     CHECK(r[0] == 0 && r[1] == 0);
                     CHECK_EQ_STR(c3d_point_label(b, 0), "A");
-                    CHECK_EQ_STR(c3d_point_units(b), "mm");
+                    CHECK_EQ_STR(c3d_kind_units(b, C3D_KIND_MARKER), "mm");
                     c3d_close(b);
                 }
                 c3d_free(f, out);
@@ -528,7 +528,7 @@ static void test_new_empty_file(test_ctx *t)
         c3d_file *b = OPEN_MEM(out, n, NULL);
         if (b) {
             c3d_info in;
-            c3d_get_info(b, &in);
+            c3d_file_info(b, &in);
             CHECK_EQ_UINT(in.frames, 0);
             CHECK_EQ_UINT(in.points, 0);
             CHECK_EQ_UINT(in.analog_channels, 0);
@@ -559,7 +559,7 @@ static void test_new_refusals(test_ctx *t)
     CHECK_EQ_INT(c3d_add_analog(f, "C3", NULL, NULL, 70000, 1, NULL), C3D_ERR_ENCODE);
     CHECK_EQ_UINT(c3d_find_param(f, "ANALOG:USED") != NULL, 1);
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     CHECK_EQ_UINT(in.analog_channels, 1);
     c3d_event e;
     make_event(&e, C3D_EVENT_HEADER, "TOOLONG", 0.1, 1);
@@ -654,7 +654,7 @@ static void test_new_70000_frames(test_ctx *t)
             c3d_file *back = OPEN_MEM(b, n, NULL);
             if (back) {
                 c3d_info in;
-                c3d_get_info(back, &in);
+                c3d_file_info(back, &in);
                 CHECK_EQ_UINT(in.frames, BIGF);
                 CHECK_EQ_UINT(in.frames_declared, BIGF);
                 CHECK_EQ_UINT(in.last_frame, BIGF);
@@ -822,8 +822,8 @@ static void test_new_300_points_and_channels(test_ctx *t)
                     bad += strcmp(c3d_analog_label(back, (size_t)i), l) != 0;
                     snprintf(u, sizeof u, "U%d", i);
                     bad += strcmp(c3d_analog_unit(back, (size_t)i), u) != 0;
-                    c3d_analog_scaling sc;
-                    bad += c3d_analog_get_scaling(back, (size_t)i, &sc) != C3D_OK ||
+                    c3d_channel_scaling sc;
+                    bad += c3d_analog_scaling(back, (size_t)i, &sc) != C3D_OK ||
                            sc.offset != many_offset(i) || sc.scale != many_scale(i);
                 }
                 const float *bx = c3d_points(back), *br = c3d_analog_raw(back);

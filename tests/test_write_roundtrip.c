@@ -89,7 +89,7 @@ static int roundtrip_bytes(test_ctx *t, const uint8_t *bytes, size_t size, const
 
     /* options naming the file's own encoding are still "no change" */
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     c3d_save_options so;
     memset(&so, 0, sizeof so);
     so.processor = info.processor;
@@ -381,8 +381,8 @@ static void test_shared_group_id(test_ctx *t)
         c3d_file *back = NULL;
         REQUIRE(c3d_open_memory(&back, out, n, NULL, &err) == C3D_OK);
         c3d_info a, z;
-        c3d_get_info(f, &a);
-        c3d_get_info(back, &z);
+        c3d_file_info(f, &a);
+        c3d_file_info(back, &z);
         CHECK_EQ_INT(z.points, a.points);
         CHECK_EQ_INT(z.analog_channels, 0);
         CHECK_EQ_INT(z.frames, a.frames);

@@ -46,7 +46,7 @@ static inline c3d_file *open_gen_(test_ctx *t, const char *file, int line, c3dge
 }
 
 /* Number of diagnostics with the given code. */
-static inline size_t diag_count(const c3d_file *f, c3d_diag_code code)
+static inline size_t diag_count(const c3d_file *f, c3d_diagnostic_code code)
 {
     size_t n = 0, total = c3d_diagnostic_count(f);
     for (size_t i = 0; i < total; i++) {

@@ -125,7 +125,7 @@ int cli_open(const cli_reading *reading, const char *path, unsigned flags,
  * for a command going through many files. */
 int cli_open_with(const cli_reading *reading, const char *path, unsigned flags,
                   const c3d_allocator *alloc, c3d_file **out);
-/* cli_open, then c3d_get_info into *info. */
+/* cli_open, then c3d_file_info into *info. */
 int cli_open_info(const cli_reading *reading, const char *path, unsigned flags,
                   c3d_file **out, c3d_info *info);
 /* The error line of a failed open: the system's reason for a path that

@@ -286,7 +286,7 @@ int cli_open_info(const cli_reading *reading, const char *path, unsigned flags,
     c3d_status st;
     if (cli_open(reading, path, flags, out) != CLI_OK)
         return CLI_FAIL;
-    st = c3d_get_info(*out, info);
+    st = c3d_file_info(*out, info);
     if (st != C3D_OK) {
         c3d_close(*out);
         *out = NULL;
@@ -379,7 +379,7 @@ int cli_layout(const char *value, int *wide)
 
 uint64_t cli_param_section_offset(const c3d_file *file)
 {
-    const c3d_header *h = c3d_get_header(file);
+    const c3d_header *h = c3d_file_header(file);
     if (h == NULL || h->parameter_block == 0)
         return 0;
     return (uint64_t)(h->parameter_block - 1u) * 512u;
@@ -568,7 +568,7 @@ int cli_no_label(const c3d_file *file, const char *path, const char *kind, const
     char hint[CLI_HINT_MAX];
     c3d_info info;
     int points = strcmp(kind, "point") == 0;
-    if (c3d_get_info(file, &info) != C3D_OK)
+    if (c3d_file_info(file, &info) != C3D_OK)
         memset(&info, 0, sizeof info);
     cli_suggest(name, points ? info.points : info.analog_channels,
                 points ? point_name_at : channel_name_at, file, hint, sizeof hint);

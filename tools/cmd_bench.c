@@ -336,11 +336,9 @@ static int run_stream(bench_run *b)
         for (fr = 0; fr < in.frames && st == C3D_OK; fr += (uint32_t)run) {
             uint32_t n = in.frames - fr < run ? in.frames - fr : (uint32_t)run;
             if (b->o->mode == M_STREAM)
-                st = c3d_stream_read(s, fr, n, NULL, 0, NULL, 0, xyz, res, phys);
+                st = c3d_stream_read(s, fr, n, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = xyz, .residual = res, .analog_phys = phys});
             else
-                st = c3d_stream_read(s, fr, n, b->points, b->npoints, b->channels,
-                                     b->nchannels, np ? xyz : NULL, np ? res : NULL,
-                                     nc ? phys : NULL);
+                st = c3d_stream_read(s, fr, n, b->points, b->npoints, b->channels, b->nchannels, &(c3d_stream_out){.xyz = np ? xyz : NULL, .residual = np ? res : NULL, .analog_phys = nc ? phys : NULL});
         }
         if (st != C3D_OK)
             rc = cli_file_error(b->path, 0, "stream read failed: %s", c3d_strerror(st));
@@ -401,7 +399,7 @@ static int resolve_subset(bench_run *b)
     int rc = CLI_OK;
     if (open_file(b, C3D_OPEN_PARAMS_ONLY, 0, &f) != CLI_OK)
         return CLI_FAIL;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     if (b->o->points) {
         rc = cli_select(f, b->path, b->o->points, in.points, "point", c3d_point_index,
                         "POINT:LABELS", &sel);
@@ -457,7 +455,7 @@ static double open_bytes(const bench_run *b)
     plain.alloc = NULL; /* (the --reuse pool is gone by now) */
     if (open_file(&plain, C3D_OPEN_PARAMS_ONLY, 0, &f) != CLI_OK)
         return 0.0;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     c3d_close(f);
     double samples = (double)in.frames * in.samples_per_frame * in.analog_channels;
     return (double)in.frames * in.points * 16.0 + samples * 12.0;

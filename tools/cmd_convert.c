@@ -60,14 +60,14 @@ static int int_analog(c3d_file *file, const char *in, const char *out,
     double limit = 0.0;
 
     *lossy = NULL;
-    if (c3d_get_info(file, &info) != C3D_OK || info.analog_channels == 0)
+    if (c3d_file_info(file, &info) != C3D_OK || info.analog_channels == 0)
         return CLI_OK;
     plan = calloc(info.analog_channels, sizeof *plan);
     if (plan == NULL)
         return cli_file_error(in, 0, "out of memory");
     st = c3d_plan_int_analog(file, plan);
     for (c = 0; st == C3D_OK && c < info.analog_channels; c++) {
-        st = c3d_analog_channel_scaling(file, c, &cs);
+        st = c3d_analog_scaling(file, c, &cs);
         if (st == C3D_OK && (cs.offset != plan[c].offset || cs.scale != plan[c].scale))
             changed++;
         if (!plan[c].exact) {
@@ -110,7 +110,7 @@ static void loss_notes(const c3d_file *file, const c3d_int_analog *plan)
 {
     c3d_info info;
     size_t c;
-    if (plan == NULL || c3d_get_info(file, &info) != C3D_OK)
+    if (plan == NULL || c3d_file_info(file, &info) != C3D_OK)
         return;
     for (c = 0; c < info.analog_channels; c++) {
         if (plan[c].exact)
@@ -167,7 +167,7 @@ static int run_convert(const cli_parsed *args, FILE *out)
         return CLI_FAIL;
     }
     rc = CLI_OK;
-    if (c3d_get_info(file, &info) == C3D_OK &&
+    if (c3d_file_info(file, &info) == C3D_OK &&
         (options.storage ? options.storage : info.storage) == C3D_STORAGE_INT)
         rc = int_analog(file, in, path,
                         cli_value(args, "--accept-loss") != NULL, &lossy);

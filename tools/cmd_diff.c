@@ -94,7 +94,7 @@ static const struct {
     { "free moment", "free_moment_max_abs", offsetof(c3d_force_sample, free_moment), 1 },
 };
 
-/* A plate one file cannot model (c3d_plate_get fails). */
+/* A plate one file cannot model (c3d_plate_at fails). */
 typedef struct plate_unusable {
     size_t plate;             /* 1-based */
     const char *message;      /* static (the library's) */
@@ -279,7 +279,7 @@ static double param_number(const c3d_file *file, const char *name)
 {
     const c3d_param *p = c3d_find_param(file, name);
     double v;
-    if (p == NULL || c3d_param_get_double(p, 0, &v) != C3D_OK)
+    if (p == NULL || c3d_param_double(p, 0, &v) != C3D_OK)
         return NAN;
     return v;
 }
@@ -288,7 +288,7 @@ static double param_number(const c3d_file *file, const char *name)
 static void compare_encoding(diff_report *r, const c3d_file *a, const c3d_info *ia,
                              const c3d_file *b, const c3d_info *ib)
 {
-    const c3d_header *ha = c3d_get_header(a), *hb = c3d_get_header(b);
+    const c3d_header *ha = c3d_file_header(a), *hb = c3d_file_header(b);
     string_field(r, &r->encoding, "processor", cli_processor_name(ia->processor),
                  cli_processor_name(ib->processor));
     string_field(r, &r->encoding, "storage", cli_storage_name(ia->storage),
@@ -311,7 +311,7 @@ static void compare_encoding(diff_report *r, const c3d_file *a, const c3d_info *
 static void compare_header(diff_report *r, const c3d_file *a, const c3d_info *ia,
                            const c3d_file *b, const c3d_info *ib)
 {
-    const c3d_header *ha = c3d_get_header(a), *hb = c3d_get_header(b);
+    const c3d_header *ha = c3d_file_header(a), *hb = c3d_file_header(b);
     list *l = &r->header;
     number_field(r, l, "frames", ia->frames, ib->frames);
     number_field(r, l, "points", ha->points, hb->points);
@@ -404,8 +404,8 @@ static int same_values(const c3d_param *x, const c3d_param *y, double tol,
     *max_abs = 0.0;
     for (i = 0; i < n; i++) {
         double u = NAN, v = NAN;
-        c3d_param_get_double(x, i, &u);
-        c3d_param_get_double(y, i, &v);
+        c3d_param_double(x, i, &u);
+        c3d_param_double(y, i, &v);
         if (!within(u, v, tol))
             same = 0;
         if (abs_diff(u, v) > *max_abs)
@@ -734,7 +734,7 @@ static const char *plate_problem(const c3d_file *file, size_t i)
     c3d_plate p;
     c3d_error err;
     memset(&err, 0, sizeof err);
-    if (c3d_plate_get(file, i, &p, &err) == C3D_OK)
+    if (c3d_plate_at(file, i, &p, &err) == C3D_OK)
         return NULL;
     return err.message ? err.message : "unusable plate";
 }

@@ -201,7 +201,7 @@ static int parse_rotation(const char *value, double m[3][3])
 /* POINT:UNITS as the file says it, "mm" (the C3D default) when absent. */
 static const char *file_length_unit(const c3d_file *file)
 {
-    const char *units = c3d_point_units(file);
+    const char *units = c3d_kind_units(file, C3D_KIND_MARKER);
     return units != NULL && units[0] != '\0' ? units : "mm";
 }
 

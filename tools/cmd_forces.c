@@ -293,7 +293,7 @@ void cli_plates_text(FILE *out, const c3d_file *file)
         int k;
         memset(&err, 0, sizeof err);
         fprintf(out, "plate: %zu ", i + 1u);
-        if (c3d_plate_get(file, i, &p, &err) != C3D_OK) {
+        if (c3d_plate_at(file, i, &p, &err) != C3D_OK) {
             fputs("unusable: ", out);
             text_one_line(out, err.message ? err.message : "unknown error");
             if (err.param[0] != '\0') {
@@ -331,7 +331,7 @@ void cli_plates_json(FILE *out, const c3d_file *file)
         int k;
         memset(&err, 0, sizeof err);
         fprintf(out, "%s{\"plate\":%zu,", i ? "," : "", i + 1u);
-        if (c3d_plate_get(file, i, &p, &err) != C3D_OK) {
+        if (c3d_plate_at(file, i, &p, &err) != C3D_OK) {
             fputs("\"error\":", out);
             json_string(out, err.message ? err.message : "unknown error");
             fputs(",\"param\":", out);

@@ -71,7 +71,7 @@ static void print_value(FILE *out, const c3d_param *p, size_t i, int style)
             text_one_line(out, s);
     } else {
         double v = 0.0;
-        if (c3d_param_get_double(p, i, &v) != C3D_OK)
+        if (c3d_param_double(p, i, &v) != C3D_OK)
             v = 0.0;
         if (style == 1)
             json_number(out, v);

@@ -412,7 +412,7 @@ static int add_points(plot *p, const cli_selection *sel)
 {
     static const char *const axes[3] = { " X", " Y", " Z" };
     const float *xyz = c3d_points(p->file);
-    const char *units = c3d_point_units(p->file);
+    const char *units = c3d_kind_units(p->file, C3D_KIND_MARKER);
     uint32_t np = p->info.points;
     size_t k;
 
@@ -835,7 +835,7 @@ static int run_plot(const cli_parsed *args, FILE *out)
                       PROGRESS_MIN_BYTES, &file) != CLI_OK)
         return CLI_FAIL;
     p.file = file;
-    if (c3d_get_info(file, &p.info) != C3D_OK) {
+    if (c3d_file_info(file, &p.info) != C3D_OK) {
         c3d_close(file);
         return cli_file_error(p.path, 0, "cannot read the file summary");
     }

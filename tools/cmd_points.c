@@ -82,7 +82,7 @@ static int filter_points(const c3d_file *file, const char *path, c3d_kind kind,
     if (subject != NULL && subject[0] != '\0' &&
         (want = c3d_subject_index(file, subject)) < 0)
         return no_subject(file, path, subject);
-    c3d_get_info(file, &info);
+    c3d_file_info(file, &info);
     kinds = malloc(((size_t)info.points + 1u) * sizeof *kinds);
     of = malloc(((size_t)info.points + 1u) * sizeof *of);
     if (kinds == NULL || of == NULL ||
@@ -292,7 +292,7 @@ static int count_kinds(const c3d_file *file, size_t per_kind[C3D_KIND_COUNT])
     c3d_kind *kinds;
     size_t i;
     memset(per_kind, 0, C3D_KIND_COUNT * sizeof *per_kind);
-    c3d_get_info(file, &info);
+    c3d_file_info(file, &info);
     kinds = malloc(((size_t)info.points + 1u) * sizeof *kinds);
     if (kinds == NULL || c3d_point_kinds(file, kinds, info.points) != C3D_OK) {
         free(kinds);
@@ -312,7 +312,7 @@ static size_t *count_subjects(const c3d_file *file, size_t count)
     long *of;
     if (n == NULL)
         return NULL;
-    c3d_get_info(file, &info);
+    c3d_file_info(file, &info);
     of = malloc(((size_t)info.points + 1u) * sizeof *of);
     if (of == NULL || c3d_point_subjects(file, of, NULL, info.points) != C3D_OK) {
         free(of);

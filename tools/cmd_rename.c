@@ -26,7 +26,7 @@ static const char *label_at(const void *vfile, size_t i)
 {
     const c3d_file *file = vfile;
     c3d_info info;
-    if (c3d_get_info(file, &info) != C3D_OK)
+    if (c3d_file_info(file, &info) != C3D_OK)
         return NULL;
     return i < info.points ? c3d_point_label(file, i) : c3d_analog_label(file, i - info.points);
 }
@@ -35,7 +35,7 @@ static int no_point_or_channel(const c3d_file *file, const char *path, const cha
 {
     char hint[CLI_HINT_MAX];
     c3d_info info;
-    if (c3d_get_info(file, &info) != C3D_OK)
+    if (c3d_file_info(file, &info) != C3D_OK)
         memset(&info, 0, sizeof info);
     cli_suggest(old, (size_t)info.points + info.analog_channels, label_at, file, hint,
                 sizeof hint);

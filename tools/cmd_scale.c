@@ -159,7 +159,7 @@ static int apply_edit(c3d_file *file, const char *path, scale_edit *e,
     const char *param;
     char what[160];
 
-    st = c3d_get_info(file, &info);
+    st = c3d_file_info(file, &info);
     if (st != C3D_OK)
         return cli_file_error(path, 0, "%s", c3d_strerror(st));
     e->inexact = 0;
@@ -170,14 +170,14 @@ static int apply_edit(c3d_file *file, const char *path, scale_edit *e,
         if (st != C3D_OK)
             return cli_edit_error(path, cli_param_offset(file, "ANALOG:GEN_SCALE"),
                                   st, "set GEN_SCALE");
-        if (c3d_get_info(file, &info) == C3D_OK)
+        if (c3d_file_info(file, &info) == C3D_OK)
             e->value = info.gen_scale; /* as stored (a float) */
         return CLI_OK;
     }
     if (resolve_channel(file, path, e->channel, info.analog_channels,
                         &e->index) != CLI_OK)
         return CLI_FAIL;
-    st = c3d_analog_channel_scaling(file, e->index, &cs);
+    st = c3d_analog_scaling(file, e->index, &cs);
     if (st != C3D_OK)
         return cli_file_error(path, 0, "%s", c3d_strerror(st));
     e->total = (size_t)c3d_analog_samples(file);
@@ -191,7 +191,7 @@ static int apply_edit(c3d_file *file, const char *path, scale_edit *e,
         st = c3d_set_channel_offset(file, e->index, e->value, mode, &e->inexact);
     }
     if (st == C3D_OK) {
-        if (c3d_analog_channel_scaling(file, e->index, &cs) == C3D_OK)
+        if (c3d_analog_scaling(file, e->index, &cs) == C3D_OK)
             e->value = e->kind == EDIT_SCALE ? cs.scale : cs.offset;
         return CLI_OK;
     }

@@ -130,7 +130,7 @@ int export_csv(const export_request *req)
     const double *physical;
     int rc = CLI_OK;
 
-    if (c3d_get_info(req->file, &info) != C3D_OK)
+    if (c3d_file_info(req->file, &info) != C3D_OK)
         return cli_file_error(req->in_path, 0, "cannot read the file summary");
     xyz = c3d_points(req->file);
     physical = c3d_analog_physical(req->file);

@@ -7,7 +7,7 @@
 static void write_metadata(FILE *out, const export_request *req,
                            const c3d_info *info)
 {
-    const char *units = c3d_point_units(req->file);
+    const char *units = c3d_kind_units(req->file, C3D_KIND_MARKER);
     fputs("\"metadata\":{\"processor\":", out);
     json_string(out, cli_processor_name(info->processor));
     fputs(",\"storage\":", out);
@@ -84,7 +84,7 @@ static void write_values(FILE *out, const c3d_param *p)
             fputc(',', out);
         if (c3d_param_type(p) == C3D_TYPE_CHAR) {
             json_string(out, c3d_param_string(p, i));
-        } else if (c3d_param_get_double(p, i, &v) == C3D_OK) {
+        } else if (c3d_param_double(p, i, &v) == C3D_OK) {
             json_number(out, v);
         } else {
             fputs("null", out);
@@ -148,7 +148,7 @@ int export_json(const export_request *req)
     c3d_info info;
     cli_output o;
 
-    if (c3d_get_info(req->file, &info) != C3D_OK)
+    if (c3d_file_info(req->file, &info) != C3D_OK)
         return cli_file_error(req->in_path, 0, "cannot read the file summary");
     if (cli_output_open(&o, req->out_path, req->save_flags) != CLI_OK)
         return CLI_FAIL;

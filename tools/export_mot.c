@@ -168,7 +168,7 @@ int export_mot(const export_request *req)
     c3d_info info;
     double rate;
 
-    if (c3d_get_info(req->file, &info) != C3D_OK)
+    if (c3d_file_info(req->file, &info) != C3D_OK)
         return cli_file_error(req->in_path, 0, "cannot read the file summary");
     rate = req->per_frame ? info.point_rate : info.analog_rate;
     if (!(rate > 0.0) || !isfinite(rate))

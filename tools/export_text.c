@@ -127,7 +127,7 @@ int export_plates_open(export_plates *p, const export_request *req,
         return cli_file_error(req->in_path, 0, "out of memory");
     }
     for (k = 0; k < p->nplates; k++) /* usable: checked by the set */
-        c3d_plate_get(req->file, p->number[k], &p->plates[k], NULL);
+        c3d_plate_at(req->file, p->number[k], &p->plates[k], NULL);
     return CLI_OK;
 }
 
@@ -197,7 +197,7 @@ unsigned char *export_position_flags(const export_request *req)
 {
     unsigned char *flags = malloc(req->points.count + 1u);
     c3d_info info;
-    size_t npoints = c3d_get_info(req->file, &info) == C3D_OK ? info.points : 0, k;
+    size_t npoints = c3d_file_info(req->file, &info) == C3D_OK ? info.points : 0, k;
     /* every point's kind in one pass over the lists (not one pass a point) */
     c3d_kind *kinds = malloc((npoints + 1u) * sizeof *kinds);
     int known;

@@ -80,7 +80,7 @@ int export_trc(const export_request *req)
     unsigned char *position;
     cli_output o;
 
-    if (c3d_get_info(req->file, &info) != C3D_OK)
+    if (c3d_file_info(req->file, &info) != C3D_OK)
         return cli_file_error(req->in_path, 0, "cannot read the file summary");
     if (!(info.point_rate > 0.0) || !isfinite(info.point_rate))
         return cli_file_error(req->in_path,

@@ -447,7 +447,7 @@ class File(_libc3d.File):
         return Params(self)
 
     def channel_scaling(self, channel):
-        """c3d_analog_channel_scaling of a channel (index or label)."""
+        """c3d_analog_scaling of a channel (index or label)."""
         return ChannelScaling(**super().channel_scaling(channel))
 
     def audit(self):

@@ -96,7 +96,7 @@ def read_metadata(paths, errors="raise"):
     analog_format, frames, frames_declared, first_frame, last_frame,
     point_rate, analog_rate, points, analog_channels, samples_per_frame,
     events, force_plates, point_scale, gen_scale, point_units, file_size,
-    diagnostics (count) — the fields of c3d_get_info.  Files are opened
+    diagnostics (count) — the fields of c3d_file_info.  Files are opened
     params_only (no data value is decoded, as by c3dtool info): errors and
     diagnostics are those of the header, parameters and the data section's
     extent."""

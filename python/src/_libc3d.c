@@ -388,7 +388,7 @@ static PyObject *mod_diag_name(PyObject *mod, PyObject *arg)
     long code = PyLong_AsLong(arg);
     if (code == -1 && PyErr_Occurred())
         return NULL;
-    return pyc3d_str(c3d_diag_name((c3d_diag_code)code));
+    return pyc3d_str(c3d_diagnostic_name((c3d_diagnostic_code)code));
 }
 
 static PyObject *mod_audit_name(PyObject *mod, PyObject *arg)
@@ -418,7 +418,7 @@ static PyMethodDef module_methods[] = {
     { "_set_error_class", mod_set_error_class, METH_O, "_set_error_class(cls)" },
     { "strerror", mod_strerror, METH_O, "strerror(code) -> c3d_strerror(code)" },
     { "status_name", mod_status_name, METH_O, "status_name(code) -> 'TRUNCATED', ..." },
-    { "diag_name", mod_diag_name, METH_O, "diag_name(code) -> c3d_diag_name(code)" },
+    { "diag_name", mod_diag_name, METH_O, "diag_name(code) -> c3d_diagnostic_name(code)" },
     { "audit_name", mod_audit_name, METH_O, "audit_name(code) -> c3d_audit_name(code)" },
     { "filtfilt", pyc3d_filtfilt, METH_VARARGS,
       "filtfilt(x, rate, cutoff, order) -> c3d_filtfilt of a 1-D array (a new array)" },

@@ -167,7 +167,7 @@ static PyObject *f_set_rates(FileObject *self, PyObject *args, PyObject *kw)
         return NULL;
     if (keep) {
         c3d_info info;
-        c3d_get_info(self->file, &info);
+        c3d_file_info(self->file, &info);
         spf = info.samples_per_frame;
     }
     return done_edit(self, c3d_set_rates(self->file, rate, spf), "set_rates");
@@ -270,7 +270,7 @@ static PyObject *f_set_points(FileObject *self, PyObject *args, PyObject *kw)
         }
     } else {
         c3d_info info;
-        c3d_get_info(self->file, &info);
+        c3d_file_info(self->file, &info);
         if (d[1] != (npy_intp)info.points) {
             pyc3d_leave(self);
             PyErr_Format(PyExc_ValueError, "xyz.shape[1] is %zd, the file has %u points "
@@ -322,7 +322,7 @@ static PyObject *f_set_analog_raw(FileObject *self, PyObject *args, PyObject *kw
         }
     } else {
         c3d_info info;
-        c3d_get_info(self->file, &info);
+        c3d_file_info(self->file, &info);
         if (d[1] != (npy_intp)info.analog_channels) {
             pyc3d_leave(self);
             PyErr_Format(PyExc_ValueError, "raw.shape[1] is %zd, the file has %u channels "
@@ -552,7 +552,7 @@ static PyObject *f_plan_int_analog(FileObject *self, PyObject *unused)
     if (pyc3d_enter(self) < 0)
         return NULL;
     c3d_info info;
-    c3d_get_info(self->file, &info);
+    c3d_file_info(self->file, &info);
     size_t n = info.analog_channels;
     c3d_int_analog *plan = PyMem_RawMalloc((n ? n : 1) * sizeof *plan);
     PyObject *list = NULL;

@@ -1,6 +1,6 @@
 /*
  * The File type: lifetime and locking of the handle, opening, the summary
- * (c3d_get_info, the header), zero-copy data arrays, labels, events and
+ * (c3d_file_info, the header), zero-copy data arrays, labels, events and
  * diagnostics.
  */
 #include "pyc3d.h"
@@ -338,7 +338,7 @@ static PyObject *file_get_freed(FileObject *self, void *closure)
     return PyBool_FromLong(self->file == NULL);
 }
 
-/* ---- summary: c3d_get_info ----------------------------------------------- */
+/* ---- summary: c3d_file_info ----------------------------------------------- */
 
 enum info_field {
     I_PROCESSOR, I_STORAGE, I_ANALOG_FORMAT, I_POINTS, I_CHANNELS, I_SPF, I_FRAMES,
@@ -388,10 +388,10 @@ static int get_info(FileObject *self, c3d_info *info)
 {
     if (pyc3d_enter(self) < 0)
         return -1;
-    c3d_status st = c3d_get_info(self->file, info);
+    c3d_status st = c3d_file_info(self->file, info);
     pyc3d_leave(self);
     if (st != C3D_OK) {
-        pyc3d_raise(st, "c3d_get_info", NULL, -1, NULL);
+        pyc3d_raise(st, "c3d_file_info", NULL, -1, NULL);
         return -1;
     }
     return 0;
@@ -437,7 +437,7 @@ static PyObject *file_header(FileObject *self, PyObject *unused)
     (void)unused;
     if (pyc3d_enter(self) < 0)
         return NULL;
-    c3d_header h = *c3d_get_header(self->file);
+    c3d_header h = *c3d_file_header(self->file);
     pyc3d_leave(self);
     PyObject *d = PyDict_New();
     if (d == NULL)
@@ -501,9 +501,9 @@ static int array_layout(FileObject *self, int kind, const void **data, int *nd, 
                         int *typenum)
 {
     c3d_info info;
-    c3d_status st = c3d_get_info(self->file, &info);
+    c3d_status st = c3d_file_info(self->file, &info);
     if (st != C3D_OK) {
-        pyc3d_raise(st, "c3d_get_info", NULL, -1, NULL);
+        pyc3d_raise(st, "c3d_file_info", NULL, -1, NULL);
         return -1;
     }
     npy_intp frames = (npy_intp)info.frames, points = (npy_intp)info.points;
@@ -636,11 +636,11 @@ static PyObject *file_analog_f32(FileObject *self, PyObject *args, PyObject *kw)
     PyObject *result = NULL;
     uint32_t *chans = NULL;
     c3d_info info;
-    c3d_status st = c3d_get_info(self->file, &info);
+    c3d_status st = c3d_file_info(self->file, &info);
     size_t nch = info.analog_channels;
     uint64_t samples = c3d_analog_samples(self->file);
     if (st != C3D_OK) {
-        pyc3d_raise(st, "c3d_get_info", NULL, -1, NULL);
+        pyc3d_raise(st, "c3d_file_info", NULL, -1, NULL);
         goto done;
     }
     if (seq != NULL) {
@@ -693,11 +693,11 @@ static PyObject *file_get_labels(FileObject *self, void *closure)
     if (pyc3d_enter(self) < 0)
         return NULL;
     c3d_info info;
-    c3d_status st = c3d_get_info(self->file, &info);
+    c3d_status st = c3d_file_info(self->file, &info);
     PyObject *list = NULL;
     c3d_kind *kinds = NULL; /* every point's kind in one pass over the lists */
     if (st != C3D_OK) {
-        pyc3d_raise(st, "c3d_get_info", NULL, -1, NULL);
+        pyc3d_raise(st, "c3d_file_info", NULL, -1, NULL);
         goto done;
     }
     size_t n = kind <= L_POINT_UNITS        ? info.points
@@ -749,7 +749,7 @@ static PyObject *file_get_units(FileObject *self, void *closure)
     (void)closure;
     if (pyc3d_enter(self) < 0)
         return NULL;
-    PyObject *u = pyc3d_str(c3d_point_units(self->file));
+    PyObject *u = pyc3d_str(c3d_kind_units(self->file, C3D_KIND_MARKER));
     pyc3d_leave(self);
     return u;
 }
@@ -776,7 +776,7 @@ static PyObject *file_get_subjects(FileObject *self, void *closure)
     if (pyc3d_enter(self) < 0)
         return NULL;
     c3d_info info;
-    c3d_get_info(self->file, &info);
+    c3d_file_info(self->file, &info);
     size_t n = c3d_subject_count(self->file);
     long *of = PyMem_Calloc((size_t)info.points + 1u, sizeof *of);
     PyObject **pts = PyMem_Calloc(n + 1u, sizeof *pts);
@@ -864,8 +864,8 @@ static PyObject *file_analog_scaling(FileObject *self, PyObject *arg)
     size_t c;
     PyObject *r = NULL;
     if (pyc3d_channel_arg(self, arg, &c) == 0) {
-        c3d_analog_scaling s;
-        c3d_status st = c3d_analog_get_scaling(self->file, c, &s);
+        c3d_channel_scaling s;
+        c3d_status st = c3d_analog_scaling(self->file, c, &s);
         if (st != C3D_OK)
             pyc3d_raise(st, "analog_scaling", NULL, -1, NULL);
         else
@@ -884,7 +884,7 @@ static PyObject *file_channel_scaling(FileObject *self, PyObject *arg)
     PyObject *r = NULL;
     if (pyc3d_channel_arg(self, arg, &c) == 0) {
         c3d_channel_scaling s;
-        c3d_status st = c3d_analog_channel_scaling(self->file, c, &s);
+        c3d_status st = c3d_analog_scaling(self->file, c, &s);
         if (st != C3D_OK) {
             pyc3d_raise(st, "channel_scaling", NULL, -1, NULL);
         } else {
@@ -959,7 +959,7 @@ static PyObject *file_diagnostics(FileObject *self, PyObject *unused)
         } else {
             PyObject *msg = pyc3d_str(dg.message);
             if (msg)
-                t = Py_BuildValue("(isKO)", (int)dg.code, c3d_diag_name(dg.code),
+                t = Py_BuildValue("(isKO)", (int)dg.code, c3d_diagnostic_name(dg.code),
                                   (unsigned long long)dg.offset, msg);
             Py_XDECREF(msg);
         }
@@ -1052,8 +1052,8 @@ PyMethodDef pyc3d_file_methods[] = {
       "close(): free the handle (deferred while numpy views of its data are alive)" },
     { "__enter__", (PyCFunction)file_enter_ctx, METH_NOARGS, NULL },
     { "__exit__", (PyCFunction)file_exit_ctx, METH_VARARGS, NULL },
-    { "info", (PyCFunction)file_info, METH_NOARGS, "info() -> dict (c3d_get_info)" },
-    { "header", (PyCFunction)file_header, METH_NOARGS, "header() -> dict (c3d_get_header)" },
+    { "info", (PyCFunction)file_info, METH_NOARGS, "info() -> dict (c3d_file_info)" },
+    { "header", (PyCFunction)file_header, METH_NOARGS, "header() -> dict (c3d_file_header)" },
     { "_address", (PyCFunction)file_address, METH_O, "_address(name) -> data pointer as int" },
     { "analog_f32", METH_KW(file_analog_f32), METH_VARARGS | METH_KEYWORDS,
       "analog_f32(first=0, count=None, channels=None) -> float32 copy of physical values" },
@@ -1062,7 +1062,7 @@ PyMethodDef pyc3d_file_methods[] = {
     { "analog_scaling", (PyCFunction)file_analog_scaling, METH_O,
       "analog_scaling(channel) -> (offset, scale, gen_scale)" },
     { "channel_scaling", (PyCFunction)file_channel_scaling, METH_O,
-      "channel_scaling(channel) -> dict (c3d_analog_channel_scaling)" },
+      "channel_scaling(channel) -> dict (c3d_analog_scaling)" },
     { "_events", (PyCFunction)file_events, METH_NOARGS, "_events() -> list of tuples" },
     { "_diagnostics", (PyCFunction)file_diagnostics, METH_NOARGS,
       "_diagnostics() -> list of (code, name, offset, message)" },

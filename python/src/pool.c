@@ -33,12 +33,12 @@ static PyObject *pool_new(PyTypeObject *type, PyObject *args, PyObject *kw)
     return (PyObject *)self;
 }
 
-/* stats() -> dict (c3d_pool_get_stats) */
+/* stats() -> dict (c3d_pool_info) */
 static PyObject *pool_stats(pyc3d_Pool *self, PyObject *unused)
 {
     (void)unused;
     c3d_pool_stats s;
-    c3d_pool_get_stats(self->pool, &s);
+    c3d_pool_info(self->pool, &s);
     return Py_BuildValue("{s:K,s:K,s:n,s:n,s:n}", "reused", (unsigned long long)s.reused,
                          "allocated", (unsigned long long)s.allocated, "kept_blocks",
                          (Py_ssize_t)s.kept_blocks, "kept_bytes", (Py_ssize_t)s.kept_bytes,

@@ -1,6 +1,6 @@
 /*
  * Saving (c3d_save_path, c3d_save_memory) and force platforms
- * (c3d_plate_get, c3d_plate_forces).  The GIL is released while the
+ * (c3d_plate_at, c3d_plate_forces).  The GIL is released while the
  * library writes or computes.
  */
 #include "pyc3d.h"
@@ -97,7 +97,7 @@ static PyObject *matrix(const double *v, int nd, npy_intp *dims)
     return a;
 }
 
-/* _plate(i) -> dict (c3d_plate_get) */
+/* _plate(i) -> dict (c3d_plate_at) */
 static PyObject *f_plate(FileObject *self, PyObject *arg)
 {
     size_t i;
@@ -106,7 +106,7 @@ static PyObject *f_plate(FileObject *self, PyObject *arg)
     c3d_plate p;
     c3d_error err;
     memset(&err, 0, sizeof err);
-    c3d_status st = c3d_plate_get(self->file, i, &p, &err);
+    c3d_status st = c3d_plate_at(self->file, i, &p, &err);
     pyc3d_leave(self);
     if (st != C3D_OK)
         return pyc3d_raise_err("plate", &err, st);
@@ -253,7 +253,7 @@ static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
     }
     if (count_o == Py_None) {
         c3d_info info;
-        c3d_get_info(self->file, &info);
+        c3d_file_info(self->file, &info);
         uint64_t total = (flags & C3D_FORCES_POINT_RATE) ? info.frames : c3d_analog_samples(self->file);
         count = first <= total ? total - first : 0;
     }
@@ -301,7 +301,7 @@ PyMethodDef pyc3d_save_methods[] = {
       "own; a path with other hard links raises C3DError ERR_LINKED unless break_links" },
     { "to_bytes", METH_KW(f_to_bytes), METH_VARARGS | METH_KEYWORDS,
       "to_bytes(processor=None, storage=None, point_scale=0.0) -> bytes (c3d_save_memory)" },
-    { "_plate", (PyCFunction)f_plate, METH_O, "_plate(i) -> dict (c3d_plate_get)" },
+    { "_plate", (PyCFunction)f_plate, METH_O, "_plate(i) -> dict (c3d_plate_at)" },
     { "_plate_count", (PyCFunction)f_plate_total, METH_NOARGS, "c3d_plate_count" },
     { "_plate_baseline", METH_KW(f_plate_baseline), METH_VARARGS | METH_KEYWORDS,
       "_plate_baseline(plate, flags=0, cop_threshold=0.0, zero=0, zero_first=0, zero_last=0)"

@@ -88,7 +88,7 @@ c3d_status corpus_open_memory(const uint8_t *bytes, size_t size, unsigned flags,
 c3d_status corpus_open_io(const uint8_t *bytes, size_t size, size_t chunk,
                           unsigned flags, c3d_file **out, c3d_error *err);
 
-size_t corpus_diag_count(const c3d_file *f, c3d_diag_code code);
+size_t corpus_diag_count(const c3d_file *f, c3d_diagnostic_code code);
 void corpus_print_diags(const c3d_file *f);
 const char *corpus_diag_name(int code);
 

@@ -127,10 +127,10 @@ static void cmp_labels(corpus_ctx *cx, const char *door, const c3d_file *a, cons
                       "%s: point %u label/description differs", door, p))
             return;
     for (uint32_t c = 0; c < in->analog_channels; c++) {
-        c3d_analog_scaling sa, sb;
+        c3d_channel_scaling sa, sb;
         memset(&sa, 0, sizeof sa);
         memset(&sb, 0, sizeof sb);
-        c3d_status s1 = c3d_analog_get_scaling(a, c, &sa), s2 = c3d_analog_get_scaling(b, c, &sb);
+        c3d_status s1 = c3d_analog_scaling(a, c, &sa), s2 = c3d_analog_scaling(b, c, &sb);
         if (!CX_CHECK(cx, same_str(c3d_analog_label(a, c), c3d_analog_label(b, c)) &&
                               same_str(c3d_analog_unit(a, c), c3d_analog_unit(b, c)) &&
                               s1 == s2 && sa.offset == sb.offset && sa.scale == sb.scale &&
@@ -138,7 +138,7 @@ static void cmp_labels(corpus_ctx *cx, const char *door, const c3d_file *a, cons
                       "%s: channel %u label/unit/scaling differs", door, c))
             return;
     }
-    CX_CHECK(cx, same_str(c3d_point_units(a), c3d_point_units(b)), "%s: point units differ", door);
+    CX_CHECK(cx, same_str(c3d_kind_units(a, C3D_KIND_MARKER), c3d_kind_units(b, C3D_KIND_MARKER)), "%s: point units differ", door);
 }
 
 static void cmp_block(corpus_ctx *cx, const char *door, const char *what, const void *a,
@@ -171,14 +171,14 @@ static void cmp_files(corpus_ctx *cx, const char *door, const c3d_file *ref, con
     c3d_info ia, ib;
     memset(&ia, 0, sizeof ia);
     memset(&ib, 0, sizeof ib);
-    if (!CX_CHECK(cx, c3d_get_info(ref, &ia) == C3D_OK && c3d_get_info(f, &ib) == C3D_OK,
-                  "%s: c3d_get_info", door))
+    if (!CX_CHECK(cx, c3d_file_info(ref, &ia) == C3D_OK && c3d_file_info(f, &ib) == C3D_OK,
+                  "%s: c3d_file_info", door))
         return;
     cmp_info(cx, door, &ia, &ib);
     CX_CHECK(cx, c3d_analog_samples(ref) == c3d_analog_samples(f),
              "%s: c3d_analog_samples %llu vs %llu from open_path", door,
              (unsigned long long)c3d_analog_samples(f), (unsigned long long)c3d_analog_samples(ref));
-    const c3d_header *ha = c3d_get_header(ref), *hb = c3d_get_header(f);
+    const c3d_header *ha = c3d_file_header(ref), *hb = c3d_file_header(f);
     if (CX_CHECK(cx, ha != NULL && hb != NULL, "%s: header NULL", door))
         CX_CHECK(cx, memcmp(ha->raw, hb->raw, sizeof ha->raw) == 0 &&
                          ha->event_count == hb->event_count && ha->scale == hb->scale &&
@@ -203,12 +203,12 @@ static void check_params_only(corpus_ctx *cx, const char *door, const c3d_file *
              "%s: params-only open has data arrays", door);
     c3d_info in;
     memset(&in, 0, sizeof in);
-    if (c3d_get_info(f, &in) == C3D_OK && in.frames > 0 && in.points > 0) {
+    if (c3d_file_info(f, &in) == C3D_OK && in.frames > 0 && in.points > 0) {
         float xyz[3];
         CX_EQ_I(cx, "params-only c3d_copy_points status",
                 c3d_copy_points(f, 0, 1, NULL, 0, xyz, NULL), C3D_ERR_NO_DATA);
     }
-    if (c3d_get_info(f, &in) == C3D_OK && in.frames > 0 && in.analog_channels > 0 &&
+    if (c3d_file_info(f, &in) == C3D_OK && in.frames > 0 && in.analog_channels > 0 &&
         in.samples_per_frame > 0) {
         uint32_t ch = 0;
         double v;

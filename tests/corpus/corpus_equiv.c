@@ -49,7 +49,7 @@ static int load(corpus_ctx *cx, const char *rel, loaded *l)
     l->f = corpus_open(cx, rel, 0);
     if (l->f == NULL)
         return 0;
-    if (!CX_CHECK(cx, c3d_get_info(l->f, &l->in) == C3D_OK, "c3d_get_info")) {
+    if (!CX_CHECK(cx, c3d_file_info(l->f, &l->in) == C3D_OK, "c3d_file_info")) {
         c3d_close(l->f);
         l->f = NULL;
         return 0;
@@ -192,8 +192,8 @@ static void cmp_param_sets(corpus_ctx *cx, const loaded *a, const loaded *b, siz
             }
         } else if (same && ne > 0) {
             double *va = calloc(ne, sizeof *va), *vb = calloc(ne, sizeof *vb);
-            same = va && vb && c3d_param_get_doubles(pa, va, ne) == C3D_OK &&
-                   c3d_param_get_doubles(pb, vb, ne) == C3D_OK &&
+            same = va && vb && c3d_param_doubles(pa, va, ne) == C3D_OK &&
+                   c3d_param_doubles(pb, vb, ne) == C3D_OK &&
                    memcmp(va, vb, ne * sizeof *va) == 0;
             free(va);
             free(vb);
@@ -205,7 +205,7 @@ static void cmp_param_sets(corpus_ctx *cx, const loaded *a, const loaded *b, siz
 static void check_header_events(corpus_ctx *cx, const loaded *l, const char *const *labels,
                                 size_t n)
 {
-    const c3d_header *h = c3d_get_header(l->f);
+    const c3d_header *h = c3d_file_header(l->f);
     corpus_set_file(cx, l->rel);
     CX_EQ_I(cx, "header.event_count", h->event_count, (long long)n);
     size_t got = 0;
@@ -270,7 +270,7 @@ void corpus_test_equiv_sample01(corpus_ctx *cx)
         cmp_param_sets(cx, pi, &l[i], 37, i >= 8 ? skip_scale_ds : skip_scale);
         const c3d_param *sc = c3d_find_param(l[i].f, "POINT:SCALE");
         double v = 0;
-        if (CX_CHECK(cx, sc && c3d_param_get_double(sc, 0, &v) == C3D_OK, "POINT:SCALE"))
+        if (CX_CHECK(cx, sc && c3d_param_double(sc, 0, &v) == C3D_OK, "POINT:SCALE"))
             CX_NEAR(cx, "POINT:SCALE", v, int_b ? (double)0.0833333358168602f
                                                 : (double)-0.0833333358168602f, 0.0);
         check_header_events(cx, &l[i], hev, 3);

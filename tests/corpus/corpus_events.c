@@ -123,7 +123,7 @@ static void check_header_events(corpus_ctx *cx, const char *rel, const header_ev
     c3d_file *f = corpus_open(cx, rel, 0);
     if (f == NULL)
         return;
-    const c3d_header *h = c3d_get_header(f);
+    const c3d_header *h = c3d_file_header(f);
     CX_EQ_U(cx, "header.event_label_key", h->event_label_key, 12345);
     CX_EQ_I(cx, "header.event_count", h->event_count, (long long)n);
     size_t k = 0;
@@ -210,7 +210,7 @@ void corpus_test_labels_params(corpus_ctx *cx)
         static const char *const pl[] = {"RFT1", "pv4"}, *const al[] = {"FX1", "CH16"};
         static const char *const au[] = {"nt", "d.u."};
         check_labels(cx, f, pi, pl, 2, ai, al, au, 2);
-        CX_EQ_STR(cx, "point units", c3d_point_units(f), "mm");
+        CX_EQ_STR(cx, "point units", c3d_kind_units(f, C3D_KIND_MARKER), "mm");
         CX_EQ_I(cx, "c3d_point_index(\"rft1\")", c3d_point_index(f, "rft1"), 0);
         CX_EQ_I(cx, "c3d_analog_index(\"ch16\")", c3d_analog_index(f, "ch16"), 15);
         CX_EQ_I(cx, "c3d_point_index(\"nosuch\")", c3d_point_index(f, "nosuch"), -1);
@@ -235,7 +235,7 @@ void corpus_test_labels_params(corpus_ctx *cx)
         static const char *const pl[] = {"POINT1", "M1", "M7"};
         static const char *const al[] = {"A8", "ANALOG9", "ANALOG16"};
         check_labels(cx, f, pi, pl, 3, ai, al, NULL, 3);
-        CX_EQ_STR(cx, "point units", c3d_point_units(f), "m");
+        CX_EQ_STR(cx, "point units", c3d_kind_units(f, C3D_KIND_MARKER), "m");
         c3d_close(f);
     }
 
@@ -247,7 +247,7 @@ void corpus_test_labels_params(corpus_ctx *cx)
         check_labels(cx, f, pi, pl, 2, NULL, NULL, NULL, 0);
         CX_EQ_U(cx, "group count", c3d_group_count(f), 0);
         CX_EQ_U(cx, "parameter count", c3d_param_count(f), 0);
-        CX_EQ_STR(cx, "point units", c3d_point_units(f), "");
+        CX_EQ_STR(cx, "point units", c3d_kind_units(f, C3D_KIND_MARKER), "");
         c3d_close(f);
     }
 
@@ -269,12 +269,12 @@ void corpus_test_labels_params(corpus_ctx *cx)
         static const char *const al[] = {"Vastus medialis", "Vastus lateralis", "Angle", "Torque"};
         static const char *const au[] = {"uV", "uV", "\xb0", "Nm"};
         check_labels(cx, f, NULL, NULL, 0, ai, al, au, 4);
-        CX_EQ_STR(cx, "point units", c3d_point_units(f), "");
+        CX_EQ_STR(cx, "point units", c3d_kind_units(f, C3D_KIND_MARKER), "");
         const c3d_param *p = c3d_find_param(f, "POINT:DATA_START");
         uint32_t v = 0;
         if (CX_CHECK(cx, p != NULL, "POINT:DATA_START missing")) {
             CX_EQ_I(cx, "POINT:DATA_START type", c3d_param_type(p), C3D_TYPE_BYTE);
-            CX_CHECK(cx, c3d_param_get_uint(p, 0, &v) == C3D_OK && v == 4,
+            CX_CHECK(cx, c3d_param_uint(p, 0, &v) == C3D_OK && v == 4,
                      "POINT:DATA_START value %u, expected 4", v);
         }
         CX_EQ_U(cx, "group count", c3d_group_count(f), 2);
@@ -309,7 +309,7 @@ void corpus_test_labels_params(corpus_ctx *cx)
             CX_EQ_STR(cx, "last parameter group", c3d_param_group_name(last), "PROCESSING");
             CX_EQ_U(cx, "last parameter offset", c3d_param_offset(last), 95644);
             CX_EQ_STR(cx, "parameter 1000", c3d_param_name(p1000), "LStaticOffsetFFXRot");
-            CX_CHECK(cx, c3d_param_get_double(p1000, 0, &v) == C3D_OK &&
+            CX_CHECK(cx, c3d_param_double(p1000, 0, &v) == C3D_OK &&
                              v == (double)-45.707298278808594f,
                      "parameter 1000 value %.17g", v);
         }
@@ -344,9 +344,9 @@ void corpus_test_labels_params(corpus_ctx *cx)
         const c3d_param *p = c3d_find_param(f, "ANALOG:OFFSET");
         if (CX_CHECK(cx, p != NULL, "ANALOG:OFFSET missing"))
             CX_EQ_I(cx, "ANALOG:OFFSET type", c3d_param_type(p), C3D_TYPE_FLOAT);
-        c3d_analog_scaling sc;
+        c3d_channel_scaling sc;
         memset(&sc, 0, sizeof sc);
-        if (CX_CHECK(cx, c3d_analog_get_scaling(f, 7, &sc) == C3D_OK, "scaling channel 7")) {
+        if (CX_CHECK(cx, c3d_analog_scaling(f, 7, &sc) == C3D_OK, "scaling channel 7")) {
             CX_NEAR(cx, "channel 7 offset", sc.offset, 0.0, 0.0);
             CX_NEAR(cx, "channel 7 gen_scale", sc.gen_scale, -1.0, 0.0);
         }

@@ -400,7 +400,7 @@ void corpus_test_spot_points(corpus_ctx *cx)
         corpus_set_file(cx, file);
         c3d_file *f = corpus_open(cx, file, 0);
         c3d_info in;
-        if (f != NULL && CX_CHECK(cx, c3d_get_info(f, &in) == C3D_OK, "c3d_get_info"))
+        if (f != NULL && CX_CHECK(cx, c3d_file_info(f, &in) == C3D_OK, "c3d_file_info"))
             for (size_t k = i; k < j; k++)
                 check_point_spot(cx, f, &in, &point_spots[k]);
         c3d_close(f);
@@ -453,7 +453,7 @@ void corpus_test_spot_analog(corpus_ctx *cx)
         corpus_set_file(cx, file);
         c3d_file *f = corpus_open(cx, file, 0);
         c3d_info in;
-        if (f != NULL && CX_CHECK(cx, c3d_get_info(f, &in) == C3D_OK, "c3d_get_info"))
+        if (f != NULL && CX_CHECK(cx, c3d_file_info(f, &in) == C3D_OK, "c3d_file_info"))
             for (size_t k = i; k < j; k++)
                 check_analog_spot(cx, f, &in, &analog_spots[k]);
         c3d_close(f);
@@ -470,14 +470,14 @@ void corpus_test_spot_analog(corpus_ctx *cx)
     corpus_set_file(cx, f07);
     c3d_file *f = corpus_open(cx, f07, 0);
     if (f != NULL) {
-        c3d_analog_scaling sc;
+        c3d_channel_scaling sc;
         memset(&sc, 0, sizeof sc);
-        if (CX_CHECK(cx, c3d_analog_get_scaling(f, 0, &sc) == C3D_OK, "scaling channel 0")) {
+        if (CX_CHECK(cx, c3d_analog_scaling(f, 0, &sc) == C3D_OK, "scaling channel 0")) {
             CX_NEAR(cx, "channel 0 offset", sc.offset, 32767.0, 0.0);
             CX_NEAR(cx, "channel 0 scale", sc.scale, (double)-0.011579999700188637f, 0.0);
             CX_NEAR(cx, "channel 0 gen_scale", sc.gen_scale, 1.0, 0.0);
         }
-        if (CX_CHECK(cx, c3d_analog_get_scaling(f, 32, &sc) == C3D_OK, "scaling channel 32")) {
+        if (CX_CHECK(cx, c3d_analog_scaling(f, 32, &sc) == C3D_OK, "scaling channel 32")) {
             /* stored int16 -32768 = 0x8000, read unsigned for offset-binary data */
             CX_NEAR(cx, "channel 32 offset (offset binary inferred)", sc.offset, 32768.0, 0.0);
             CX_NEAR(cx, "channel 32 scale", sc.scale, 1.0, 0.0);
@@ -488,7 +488,7 @@ void corpus_test_spot_analog(corpus_ctx *cx)
             CX_NEAR(cx, "sample 0 channel 34 raw", raw[34], 32768.0, 0.0);
             CX_NEAR(cx, "sample 0 channel 16 raw", raw[16], 21572.0, 0.0);
         }
-        CX_CHECK(cx, c3d_analog_get_scaling(f, 40, &sc) != C3D_OK,
+        CX_CHECK(cx, c3d_analog_scaling(f, 40, &sc) != C3D_OK,
                  "scaling of channel 40 (of 40) accepted");
         c3d_close(f);
     }

@@ -1,5 +1,5 @@
 /*
- * Every sample file: the summary libc3d must report (c3d_get_info), the
+ * Every sample file: the summary libc3d must report (c3d_file_info), the
  * header pointers, and the diagnostics it must (or must not) raise.
  *
  * How the numbers were checked (never by running libc3d):
@@ -274,14 +274,14 @@ static void check_diags(corpus_ctx *cx, const c3d_file *f, const row *r)
     for (int code = 1; code <= C3D_DIAG_DUPLICATE; code++) {
         if ((r->need_all & DG(code)) != 0) {
             cx->checks++;
-            if (corpus_diag_count(f, (c3d_diag_code)code) == 0)
+            if (corpus_diag_count(f, (c3d_diagnostic_code)code) == 0)
                 ok = CX_FAIL(cx, "expected a %s diagnostic", corpus_diag_name(code));
         }
     }
     if (r->need_any != 0) {
         int found = 0;
         for (int code = 1; code <= C3D_DIAG_DUPLICATE; code++)
-            if ((r->need_any & DG(code)) != 0 && corpus_diag_count(f, (c3d_diag_code)code) > 0)
+            if ((r->need_any & DG(code)) != 0 && corpus_diag_count(f, (c3d_diagnostic_code)code) > 0)
                 found = 1;
         cx->checks++;
         if (!found) {
@@ -321,7 +321,7 @@ static void check_row(corpus_ctx *cx, const row *r)
         return;
     c3d_info in;
     memset(&in, 0, sizeof in);
-    if (!CX_CHECK(cx, c3d_get_info(f, &in) == C3D_OK, "c3d_get_info")) {
+    if (!CX_CHECK(cx, c3d_file_info(f, &in) == C3D_OK, "c3d_file_info")) {
         c3d_close(f);
         return;
     }
@@ -354,8 +354,8 @@ static void check_row(corpus_ctx *cx, const row *r)
     }
     CX_EQ_U(cx, "file_size", in.file_size, r->file_size);
 
-    const c3d_header *h = c3d_get_header(f);
-    if (CX_CHECK(cx, h != NULL, "c3d_get_header returned NULL")) {
+    const c3d_header *h = c3d_file_header(f);
+    if (CX_CHECK(cx, h != NULL, "c3d_file_header returned NULL")) {
         CX_EQ_U(cx, "header.parameter_block", h->parameter_block, r->param_block);
         CX_EQ_U(cx, "header.key", h->key, 0x50);
         CX_EQ_U(cx, "header.raw[0]", h->raw[0], r->param_block);

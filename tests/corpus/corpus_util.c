@@ -213,7 +213,7 @@ c3d_file *corpus_open(corpus_ctx *cx, const char *rel, unsigned flags)
     return f;
 }
 
-size_t corpus_diag_count(const c3d_file *f, c3d_diag_code code)
+size_t corpus_diag_count(const c3d_file *f, c3d_diagnostic_code code)
 {
     size_t n = 0, total = c3d_diagnostic_count(f);
     for (size_t i = 0; i < total; i++) {

@@ -274,7 +274,7 @@ static void test_counts_beyond_16_bits(test_ctx *t)
     c3d_file *f = NULL;
     REQUIRE(c3d_open_memory(&f, c[k].bytes, c[k].size, NULL, NULL) == C3D_OK);
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     CHECK(in.points <= 65535 && in.analog_channels <= 65535);
     CHECK_EQ_UINT(in.force_plates, 0);
     CHECK_EQ_UINT(c3d_plate_count(f), 0);

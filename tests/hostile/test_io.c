@@ -52,7 +52,7 @@ static void check_same(test_ctx *t, const c3d_file *a, const c3d_file *b, int sa
                        const char *what)
 {
     fz_same_data(a, b);
-    CHECK_MSG(memcmp(c3d_get_header(a)->raw, c3d_get_header(b)->raw, 512) == 0, "%s: header",
+    CHECK_MSG(memcmp(c3d_file_header(a)->raw, c3d_file_header(b)->raw, 512) == 0, "%s: header",
               what);
     CHECK_MSG(c3d_record_count(a) == c3d_record_count(b), "%s: records", what);
     for (size_t i = 0; i < c3d_param_count(a) && i < c3d_param_count(b); i++) {

@@ -95,7 +95,7 @@ static void mutate_file(test_ctx *t, stats *s, const char *rel, uint32_t seed)
     c3d_file *f = NULL;
     if (c3d_open_memory(&f, bytes, size, NULL, NULL) == C3D_OK) {
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         if (info.data_start >= 2 && (size_t)(info.data_start - 1) * 512 < size)
             structure = (size_t)(info.data_start - 1) * 512;
     }

@@ -133,7 +133,7 @@ static c3d_status op_audit(c3d_file *f)
 static c3d_status op_plan_int(c3d_file *f)
 {
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     c3d_int_analog plan[64];
     if (info.analog_channels > 64)
         return C3D_OK;
@@ -179,7 +179,7 @@ static c3d_status op_add_analog(c3d_file *f)
 static c3d_status op_cut_frames(c3d_file *f)
 {
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     if (info.frames < 3)
         return c3d_cut_frames(f, 0, info.frames);
     return c3d_cut_frames(f, 1, info.frames - 2);
@@ -215,35 +215,35 @@ static c3d_status op_add_header_event(c3d_file *f)
 static c3d_status op_grow_frames(c3d_file *f)
 {
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     return c3d_set_frame_count(f, info.frames + 5);
 }
 
 static c3d_status op_remove_point(c3d_file *f)
 {
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     return info.points ? c3d_remove_point(f, 0) : C3D_OK;
 }
 
 static c3d_status op_rename_point(c3d_file *f)
 {
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     return info.points ? c3d_set_point_label(f, 0, "RENAMED") : C3D_OK;
 }
 
 static c3d_status op_rename_channel(c3d_file *f)
 {
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     return info.analog_channels ? c3d_set_analog_label(f, 0, "RENAMED") : C3D_OK;
 }
 
 static c3d_status op_set_unit(c3d_file *f)
 {
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     return info.analog_channels ? c3d_set_analog_unit(f, 0, "mV") : C3D_OK;
 }
 
@@ -255,7 +255,7 @@ static c3d_status op_gen_scale(c3d_file *f)
 static c3d_status op_channel_scale(c3d_file *f)
 {
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     return info.analog_channels ? c3d_set_channel_scale(f, 0, 0.5, C3D_SCALE_RESCALE, NULL)
                                 : C3D_OK;
 }
@@ -263,9 +263,9 @@ static c3d_status op_channel_scale(c3d_file *f)
 static c3d_status op_channel_offset_keep(c3d_file *f)
 {
     c3d_info info;
-    c3d_analog_scaling sc;
-    c3d_get_info(f, &info);
-    if (!info.analog_channels || c3d_analog_get_scaling(f, 0, &sc) != C3D_OK)
+    c3d_channel_scaling sc;
+    c3d_file_info(f, &info);
+    if (!info.analog_channels || c3d_analog_scaling(f, 0, &sc) != C3D_OK)
         return C3D_OK;
     /* raw samples re-expressed under a new OFFSET: the data arrays change too */
     c3d_status st = c3d_set_channel_offset(f, 0, sc.offset + 2.0, C3D_SCALE_KEEP_PHYSICAL, NULL);
@@ -282,7 +282,7 @@ static c3d_status op_set_rotations(c3d_file *f)
 {
     static const char *const labels[1] = {"PELVIS"};
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     float poses[16 * 4] = {0}, rel[4] = {0};
     for (int k = 0; k < 4; k++)
         poses[16 * k] = poses[16 * k + 5] = poses[16 * k + 10] = poses[16 * k + 15] = 1.0f;
@@ -364,7 +364,7 @@ static uint64_t data_print(const c3d_file *f)
 {
     c3d_info in;
     uint64_t h = 14695981039346656037ull;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     size_t k = (size_t)in.frames * in.points, v = (size_t)c3d_analog_samples(f) * in.analog_channels;
     h = fnv(h, &in, sizeof in);
     if (c3d_points(f))
@@ -380,8 +380,8 @@ static void check_usable(test_ctx *t, const c3d_file *f, const char *what)
 {
     /* the label promises first, as a test failure rather than a crash */
     c3d_info info;
-    c3d_get_info(f, &info);
-    int ok = c3d_point_units(f) != NULL;
+    c3d_file_info(f, &info);
+    int ok = c3d_kind_units(f, C3D_KIND_MARKER) != NULL;
     for (size_t i = 0; i < info.points; i++)
         ok &= c3d_point_label(f, i) != NULL && c3d_point_description(f, i) != NULL;
     for (size_t i = 0; i < info.analog_channels; i++)

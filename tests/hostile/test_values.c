@@ -110,7 +110,7 @@ static void show_diags(const c3d_file *f)
     for (size_t i = 0; i < c3d_diagnostic_count(f); i++) {
         c3d_diagnostic d;
         if (c3d_diagnostic_at(f, i, &d) == C3D_OK)
-            printf("    diagnostic: %s %s\n", c3d_diag_name(d.code), d.message);
+            printf("    diagnostic: %s %s\n", c3d_diagnostic_name(d.code), d.message);
     }
 }
 
@@ -123,7 +123,7 @@ static outcome open_spec(test_ctx *t, const spec *s)
     c3d_file *f = OPEN_MEM(b, size, NULL);
     if (f != NULL) {
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         o.point_rate = info.point_rate;
         o.analog_rate = info.analog_rate;
         o.frames = info.frames;
@@ -132,7 +132,7 @@ static outcome open_spec(test_ctx *t, const spec *s)
         o.events = diag_count(f, C3D_DIAG_EVENTS);
         o.gen_scale = info.gen_scale;
         c3d_channel_scaling cs;
-        if (c3d_analog_channel_scaling(f, 0, &cs) == C3D_OK)
+        if (c3d_analog_scaling(f, 0, &cs) == C3D_OK)
             o.scale = cs.scale;
         if (getenv("VALUES_VERBOSE"))
             show_diags(f);

@@ -19,7 +19,7 @@ int main(int argc, char **argv)
         return 1;
     }
     c3d_info info;
-    int ok = c3d_get_info(f, &info) == C3D_OK && info.points == 3 &&
+    int ok = c3d_file_info(f, &info) == C3D_OK && info.points == 3 &&
              info.frames == 10 && info.analog_channels == 2;
     const char *label = c3d_point_label(f, 0);
     ok = ok && label != NULL && strcmp(label, "LASI") == 0;
