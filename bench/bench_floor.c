@@ -57,7 +57,7 @@ int main(int argc, char **argv)
     c3d_file *f;
     c3d_error err;
     c3d_open_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.flags = C3D_OPEN_PARAMS_ONLY;
     c3d_status st = c3d_open_path(&f, path, &o, &err);
     if (st != C3D_OK)

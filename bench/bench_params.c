@@ -13,7 +13,7 @@ int main(int argc, char **argv)
     if (repeat < 1 || repeat > 64)
         repeat = 51;
     c3d_open_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.flags = C3D_OPEN_PARAMS_ONLY;
     double t[64];
     bu_reset_peak();

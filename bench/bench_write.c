@@ -17,7 +17,7 @@ int main(int argc, char **argv)
     if (repeat < 1 || repeat > 64)
         repeat = 5;
     c3d_save_options so;
-    memset(&so, 0, sizeof so);
+    memset(&so, 0, sizeof so); so.size = sizeof so;
     so.processor = strncmp(enc, "dec", 3) == 0 ? C3D_PROC_DEC
                    : strncmp(enc, "mips", 4) == 0 ? C3D_PROC_MIPS : C3D_PROC_INTEL;
     so.storage = strstr(enc, "-int") ? C3D_STORAGE_INT : C3D_STORAGE_FLOAT;
@@ -36,7 +36,7 @@ int main(int argc, char **argv)
         st = c3d_save_memory(f, &so, &buf, &size, &err);
         if (st != C3D_OK)
             bu_fail("save", st, &err);
-        c3d_free(f, buf);
+        c3d_free(buf);
         t[i] = bu_now() - t0;
         t0 = bu_now();
         st = c3d_save_path(f, out, &so, &err);

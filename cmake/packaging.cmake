@@ -1,6 +1,6 @@
 # make deb: Debian packages of the install components (CPack's DEB
 # generator), one package each:
-#   libc3d0        lib     the shared library
+#   libc3d1        lib     the shared library
 #   libc3d-dev     dev     header, static library, pkg-config and CMake files
 #   c3dtool        tools   the command-line tool, man pages, bash completion
 #   python3-libc3d python  the Python binding (when it is built)

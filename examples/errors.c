@@ -81,7 +81,7 @@ int main(int argc, char **argv)
     require(info.points == 3 && has_diagnostic(f, C3D_DIAG_HEADER_MISMATCH), "mismatch");
     c3d_close(f);
     /* A strict open refuses what the lenient one reported. */
-    c3d_open_options strict = {0};
+    c3d_open_options strict = C3D_OPEN_OPTIONS_INIT;
     strict.flags = C3D_OPEN_STRICT;
     st = c3d_open_memory(&f, bytes, size, &strict, &err);
     printf("strict: %s: %s\n", c3d_strerror(st), err.message);
@@ -107,7 +107,7 @@ int main(int argc, char **argv)
             has_diagnostic(g, C3D_DIAG_LABEL_GENERATED), "generated label");
     require(strcmp(c3d_diagnostic_name(C3D_DIAG_LABEL_GENERATED), "LABEL_GENERATED") == 0, "name");
     c3d_close(g);
-    c3d_free(f, saved);
+    c3d_free(saved);
     c3d_close(f);
     puts("errors: ok");
     return 0;

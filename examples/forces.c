@@ -51,7 +51,7 @@ static void describe_plate(c3d_file *f)
  * twist MZ = 2000 N mm about the plate's downward z. */
 static c3d_file *loaded_plate(void)
 {
-    c3d_new_options o = {0};
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.point_rate = 100;
     o.samples_per_frame = 1;
     c3d_file *f;
@@ -90,7 +90,7 @@ int main(void)
             near(plate.axes[1][1], -1) && near(plate.axes[2][2], -1), "plate frame");
 
     c3d_force_sample out[FRAMES];
-    c3d_force_options fo = {0};
+    c3d_force_options fo = C3D_FORCE_OPTIONS_INIT;
     fo.flags = C3D_FORCES_POINT_RATE; /* one value per frame; CoP above 10 N */
     require(c3d_plate_forces(f, 0, &fo, 0, FRAMES, out, &err) == C3D_OK, "forces");
     for (int i = 0; i < FRAMES; i++) {

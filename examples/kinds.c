@@ -25,7 +25,7 @@ static int near(double a, double b)
 /* Four points of two subjects: markers, a joint angle, a joint moment. */
 static c3d_file *model_output(void)
 {
-    c3d_new_options o = {0};
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.point_rate = 100;
     c3d_file *f;
     require(c3d_new(&f, &o, NULL) == C3D_OK, "new");

@@ -115,7 +115,7 @@ int main(int argc, char **argv)
     /* Header and parameters only, every block through our allocator. */
     long blocks = 0;
     c3d_allocator counting = {count_malloc, count_realloc, count_free, &blocks};
-    c3d_open_options o = {0};
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     o.allocator = &counting;
     o.flags = C3D_OPEN_PARAMS_ONLY;
     require(c3d_open_path(&g, argv[1], &o, &err) == C3D_OK, "params-only open");

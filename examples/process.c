@@ -27,7 +27,7 @@ static double heel_x(int frame)
 
 int main(int argc, char **argv)
 {
-    c3d_new_options o = {NULL, C3D_PROC_INTEL, C3D_STORAGE_FLOAT, RATE, 0, 0.0, NULL};
+    c3d_new_options o = {sizeof(c3d_new_options), NULL, C3D_PROC_INTEL, C3D_STORAGE_FLOAT, RATE, 0, 0.0, NULL};
     c3d_file *f;
     static float xyz[FRAMES][3];
     require(argc >= 2, "usage: process OUT.c3d");
@@ -43,7 +43,7 @@ int main(int argc, char **argv)
             "points");
 
     /* gaps of at most 10 frames, a spline through 10 valid frames each side */
-    c3d_fill_options fill = {C3D_FILL_SPLINE, 10, 0, NULL, 0};
+    c3d_fill_options fill = {sizeof(c3d_fill_options), C3D_FILL_SPLINE, 10, 0, NULL, 0};
     c3d_fill_report report;
     c3d_error err;
     require(c3d_fill_gaps(f, 0, &fill, &report, &err) == C3D_OK, "fill");
@@ -54,11 +54,11 @@ int main(int argc, char **argv)
     require(c3d_residuals(f)[93] == 0.0f, "filled frames are computed: residual 0");
 
     /* 6 Hz, order 2 each way: a 4th-order zero-lag filter */
-    c3d_filter_options lowpass = {6.0, 2};
+    c3d_filter_options lowpass = {sizeof(c3d_filter_options), 6.0, 2};
     require(c3d_filter_points(f, NULL, 0, &lowpass, &err) == C3D_OK, "filter");
     p = c3d_points(f);
     require(fabs(p[3 * 100] - heel_x(100)) < 1.0, "a 0.8 Hz motion passes unchanged");
-    c3d_filter_options too_high = {50.0, 2}; /* Nyquist of 100 Hz */
+    c3d_filter_options too_high = {sizeof(c3d_filter_options), 50.0, 2}; /* Nyquist of 100 Hz */
     require(c3d_filter_points(f, NULL, 0, &too_high, &err) == C3D_ERR_INVALID_ARG,
             "a cut-off at Nyquist is refused");
     printf("refused: %s\n", err.message);

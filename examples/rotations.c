@@ -37,7 +37,7 @@ static void pose(float m[16], double angle, float x, float y, float z)
 
 int main(void)
 {
-    c3d_new_options o = {0};
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.point_rate = 100;
     c3d_file *f;
     require(c3d_new(&f, &o, NULL) == C3D_OK && c3d_set_frame_count(f, FRAMES) == C3D_OK, "new");
@@ -58,7 +58,7 @@ int main(void)
     c3d_file *g;
     require(c3d_save_memory(f, NULL, &bytes, &size, NULL) == C3D_OK, "save");
     require(c3d_open_memory(&g, bytes, size, NULL, NULL) == C3D_OK, "reopen");
-    c3d_free(f, bytes);
+    c3d_free(bytes);
     printf("%u segments, %u frames at %g Hz (ratio %u): %s, %s\n", c3d_rotation_count(g),
            c3d_rotation_frames(g), c3d_rotation_rate(g), c3d_rotation_ratio(g),
            c3d_rotation_label(g, 0), c3d_rotation_label(g, 1));

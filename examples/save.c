@@ -29,7 +29,7 @@ static int64_t stdio_write(void *ctx, const void *buf, size_t n)
  * force channel ramping by one count per sample. */
 static c3d_file *new_trial(void)
 {
-    c3d_new_options o = {0};
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.point_rate = 100;
     o.samples_per_frame = SAMPLES_PER_FRAME; /* analog at 1000 Hz */
     c3d_file *f;
@@ -60,7 +60,7 @@ int main(int argc, char **argv)
     c3d_file *f = new_trial();
     /* Integer storage on a big-endian (SGI/MIPS) machine's layout; the
      * POINT:SCALE is chosen from the data (max |coordinate| / 32000). */
-    c3d_save_options so = {0};
+    c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
     so.processor = C3D_PROC_MIPS;
     so.storage = C3D_STORAGE_INT;
     c3d_error err;
@@ -99,7 +99,7 @@ int main(int argc, char **argv)
     c3d_writer w = {stdio_write, out};
     require(c3d_save_io(f, &w, &so, &err) == C3D_OK, "writer");
     require(ftell(out) == (long)size && fclose(out) == 0, "same size through the writer");
-    c3d_free(f, bytes);
+    c3d_free(bytes);
     c3d_close(f);
 
     /* Opened and saved with no edit: the very same bytes. */
@@ -111,7 +111,7 @@ int main(int argc, char **argv)
     require(c3d_open_memory(&f, original, n, NULL, &err) == C3D_OK, "open");
     require(c3d_save_memory(f, NULL, &bytes, &size, &err) == C3D_OK, "save unchanged");
     require(size == n && memcmp(bytes, original, n) == 0, "byte for byte");
-    c3d_free(f, bytes);
+    c3d_free(bytes);
     c3d_close(f);
     puts("save: ok");
     return 0;

@@ -29,14 +29,14 @@ static double *copy_physical(const c3d_file *f, size_t n)
  * (SCALE 1, OFFSET 0, GEN_SCALE 1): what many exporters write. */
 static c3d_file *prescaled_copy(const c3d_file *f, size_t n)
 {
-    c3d_save_options so = {0};
+    c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
     so.storage = C3D_STORAGE_FLOAT;
     void *bytes;
     size_t size;
     c3d_file *g;
     require(c3d_save_memory(f, &so, &bytes, &size, NULL) == C3D_OK, "save as float");
     require(c3d_open_memory(&g, bytes, size, NULL, NULL) == C3D_OK, "reopen");
-    c3d_free(f, bytes);
+    c3d_free(bytes);
     float *values = malloc(n * sizeof *values);
     require(values != NULL, "malloc");
     require(c3d_copy_analog_physical_f32(g, 0, c3d_analog_samples(g), NULL, 0, values) ==
@@ -108,7 +108,7 @@ int main(int argc, char **argv)
         prescaled |= findings[i].code == C3D_AUDIT_PRESCALED;
         recoverable |= findings[i].code == C3D_AUDIT_RAW_RECOVERABLE && findings[i].channel == 1;
     }
-    c3d_free(g, findings);
+    c3d_free(findings);
     require(prescaled && recoverable, "PRESCALED and EMG1 RAW_RECOVERABLE found");
     double *pre = copy_physical(g, n);
     size_t rebuilt;

@@ -115,7 +115,7 @@ int main(int argc, char **argv)
             c3d_stream_read(s, 9, 1, &lasi, 1, NULL, 0, &(c3d_stream_out){.xyz = last}) == C3D_OK &&
             same_floats(last, c3d_points(full) + (9 * np + lasi) * 3, 3), "io stream");
     c3d_stream_close(s);
-    c3d_free(full, bytes);
+    c3d_free(bytes);
     c3d_close(full);
     puts("stream: ok");
     return 0;

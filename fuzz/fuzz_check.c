@@ -383,7 +383,7 @@ static void walk_audit(const c3d_file *f, const c3d_info *info)
         for (size_t k = 0; k < fi[i].nvalues; k++)
             FZ_ASSERT(fi[i].value_names[k] != NULL);
     }
-    c3d_free(f, fi);
+    c3d_free(fi);
 
     if (info->analog_channels > 0) {
         c3d_int_analog *plan = malloc(info->analog_channels * sizeof *plan);
@@ -414,7 +414,7 @@ static void walk_plates(const c3d_file *f, const c3d_info *info)
         uint64_t samples = c3d_analog_samples(f);
         uint64_t ns = samples < FZ_FORCE_SAMPLES ? samples : FZ_FORCE_SAMPLES;
         c3d_force_sample out[FZ_FORCE_SAMPLES];
-        c3d_force_options o = {0, 0};
+        c3d_force_options o = {sizeof(c3d_force_options), 0, 0};
         st = c3d_plate_forces(f, i, &o, 0, ns, out, &err);
         FZ_ASSERT(st < C3D_STATUS_COUNT);
         if (st != C3D_OK)
@@ -466,7 +466,7 @@ void fz_same_data(const c3d_file *a, const c3d_file *b)
 
 void fz_check_strict(const uint8_t *data, size_t size, unsigned flags, const c3d_file *lenient)
 {
-    c3d_open_options o = {NULL, flags | C3D_OPEN_STRICT};
+    c3d_open_options o = {sizeof(c3d_open_options), NULL, flags | C3D_OPEN_STRICT};
     c3d_file *s = NULL;
     c3d_error err;
     memset(&err, 0, sizeof err);

@@ -10,7 +10,7 @@
 
 int c3d_fuzz_params(const uint8_t *data, size_t size)
 {
-    c3d_open_options o = {NULL, C3D_OPEN_PARAMS_ONLY};
+    c3d_open_options o = {sizeof(c3d_open_options), NULL, C3D_OPEN_PARAMS_ONLY};
     c3d_file *f = NULL;
     c3d_error err;
     memset(&err, 0, sizeof err);

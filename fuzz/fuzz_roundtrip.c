@@ -35,7 +35,7 @@ static c3d_file *save_and_reopen(const c3d_file *f, const c3d_save_options *o)
     c3d_file *g = NULL;
     memset(&err, 0, sizeof err);
     st = c3d_open_memory(&g, out, n, NULL, &err);
-    c3d_free(f, out);
+    c3d_free(out);
     FZ_ASSERT(st == C3D_OK);
     return g;
 }
@@ -62,12 +62,12 @@ int c3d_fuzz_roundtrip(const uint8_t *data, size_t size)
     size_t n = 0;
     FZ_ASSERT(c3d_save_memory(f, NULL, &out, &n, NULL) == C3D_OK);
     FZ_ASSERT(n == size && memcmp(out, data, size) == 0);
-    c3d_free(f, out);
+    c3d_free(out);
 
     /* another byte order, same storage: values kept bit for bit (DEC files
      * go to Intel, IEEE files swap byte order) */
     c3d_save_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.processor = info.processor == C3D_PROC_INTEL ? C3D_PROC_MIPS : C3D_PROC_INTEL;
     c3d_file *g = save_and_reopen(f, &o);
     if (g != NULL) {
@@ -77,7 +77,7 @@ int c3d_fuzz_roundtrip(const uint8_t *data, size_t size)
     }
 
     /* the other storage */
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.storage = info.storage == C3D_STORAGE_INT ? C3D_STORAGE_FLOAT : C3D_STORAGE_INT;
     if ((g = save_and_reopen(f, &o)) != NULL) {
         same_counts(f, g);
@@ -86,7 +86,7 @@ int c3d_fuzz_roundtrip(const uint8_t *data, size_t size)
 
     /* DEC (from IEEE files) */
     if (info.processor != C3D_PROC_DEC) {
-        memset(&o, 0, sizeof o);
+        memset(&o, 0, sizeof o); o.size = sizeof o;
         o.processor = C3D_PROC_DEC;
         if ((g = save_and_reopen(f, &o)) != NULL) {
             same_counts(f, g);

@@ -30,10 +30,19 @@
 extern "C" {
 #endif
 
-#define C3D_VERSION_MAJOR 0
-#define C3D_VERSION_MINOR 1
+/* What the shared library exports: the library is built with hidden
+ * visibility and C3D_BUILDING_LIBRARY, so only the functions declared here
+ * are in its dynamic symbol table. */
+#if defined(C3D_BUILDING_LIBRARY) && defined(__GNUC__)
+#define C3D_API __attribute__((visibility("default")))
+#else
+#define C3D_API
+#endif
+
+#define C3D_VERSION_MAJOR 1
+#define C3D_VERSION_MINOR 0
 #define C3D_VERSION_PATCH 0
-#define C3D_VERSION_STRING "0.1.0"
+#define C3D_VERSION_STRING "1.0.0"
 
 /* ------------------------------------------------------------------------ */
 /* Status codes and errors                                                  */
@@ -65,7 +74,10 @@ typedef enum c3d_status {
 } c3d_status;
 
 /* A static English description of a status code; never NULL. */
-const char *c3d_strerror(c3d_status code);
+C3D_API const char *c3d_strerror(c3d_status code);
+/* The code's identifier without C3D_ / C3D_ERR_ ("OK", "TRUNCATED", ...);
+ * "UNKNOWN" for other values.  Never NULL. */
+C3D_API const char *c3d_status_name(c3d_status code);
 
 /* Filled by a failed open: what went wrong and where. */
 typedef struct c3d_error {
@@ -110,7 +122,16 @@ enum c3d_open_flags {
     C3D_OPEN_STRICT = 1u << 1
 };
 
+/* Options structs (c3d_open_options, c3d_new_options, c3d_save_options,
+ * c3d_force_options, c3d_filter_options, c3d_fill_options,
+ * c3d_gait_options) begin with their size, so that a later version can add
+ * members at the end and still read a program built against this one.
+ * Start from the struct's C3D_*_OPTIONS_INIT (every other member 0, the
+ * documented default) and set what you need.  A struct whose size member
+ * is not one the library knows is refused with C3D_ERR_INVALID_ARG; NULL
+ * means every default. */
 typedef struct c3d_open_options {
+    size_t size;                    /* sizeof(c3d_open_options): C3D_OPEN_OPTIONS_INIT */
     const c3d_allocator *allocator; /* NULL: the C library's malloc family */
     unsigned flags;                 /* c3d_open_flags */
     /* Threads decoding the data section (0 and 1: the calling thread only;
@@ -121,6 +142,7 @@ typedef struct c3d_open_options {
      * call at a time. */
     unsigned threads;
 } c3d_open_options;
+#define C3D_OPEN_OPTIONS_INIT {sizeof(c3d_open_options)}
 
 /* ------------------------------------------------------------------------ */
 /* Opening and closing                                                      */
@@ -132,15 +154,15 @@ typedef struct c3d_file c3d_file;
  * *out is a new handle; on failure *out is NULL and err (if given) says why.
  * c3d_open_memory reads the buffer only during the call (the buffer is not
  * kept).  c3d_open_io uses the callbacks only during the call. */
-c3d_status c3d_open_path(c3d_file **out, const char *path,
+C3D_API c3d_status c3d_open_path(c3d_file **out, const char *path,
                          const c3d_open_options *options, c3d_error *err);
-c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
+C3D_API c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
                            const c3d_open_options *options, c3d_error *err);
-c3d_status c3d_open_io(c3d_file **out, const c3d_io *io,
+C3D_API c3d_status c3d_open_io(c3d_file **out, const c3d_io *io,
                        const c3d_open_options *options, c3d_error *err);
 
 /* Frees the handle and everything it owns.  c3d_close(NULL) does nothing. */
-void c3d_close(c3d_file *file);
+C3D_API void c3d_close(c3d_file *file);
 
 /* A pool for opening many files one after another.  An open allocates the
  * decoded arrays (about twice the file's size for float files); the system
@@ -160,10 +182,10 @@ typedef struct c3d_pool_stats {
     size_t kept_bytes;      /* ... and their bytes                        */
     size_t outstanding;     /* blocks of any size handed out, not freed   */
 } c3d_pool_stats;
-c3d_pool *c3d_pool_new(size_t max_bytes);            /* NULL: out of memory */
-const c3d_allocator *c3d_pool_allocator(c3d_pool *pool); /* NULL for NULL */
-void c3d_pool_info(c3d_pool *pool, c3d_pool_stats *out);
-void c3d_pool_free(c3d_pool *pool);                  /* NULL: nothing       */
+C3D_API c3d_pool *c3d_pool_new(size_t max_bytes);            /* NULL: out of memory */
+C3D_API const c3d_allocator *c3d_pool_allocator(c3d_pool *pool); /* NULL for NULL */
+C3D_API void c3d_pool_info(c3d_pool *pool, c3d_pool_stats *out);
+C3D_API void c3d_pool_free(c3d_pool *pool);                  /* NULL: nothing       */
 
 /* ------------------------------------------------------------------------ */
 /* File summary                                                             */
@@ -210,7 +232,14 @@ typedef struct c3d_info {
     uint64_t file_size;          /* bytes                                   */
 } c3d_info;
 
-c3d_status c3d_file_info(const c3d_file *file, c3d_info *info);
+C3D_API c3d_status c3d_file_info(const c3d_file *file, c3d_info *info);
+
+/* Names used by c3dtool and the bindings, for output and for parsing
+ * options: "intel" "dec" "mips"; "integer" "float"; "signed" "unsigned";
+ * "unknown" for any other value.  Never NULL. */
+C3D_API const char *c3d_processor_name(c3d_processor processor);
+C3D_API const char *c3d_storage_name(c3d_storage storage);
+C3D_API const char *c3d_analog_format_name(c3d_analog_format format);
 
 /* ------------------------------------------------------------------------ */
 /* Header block (block 1), every field                                      */
@@ -244,7 +273,7 @@ typedef struct c3d_header {
 } c3d_header;
 
 /* Pointer into the handle; never NULL for an open file. */
-const c3d_header *c3d_file_header(const c3d_file *file);
+C3D_API const c3d_header *c3d_file_header(const c3d_file *file);
 
 /* ------------------------------------------------------------------------ */
 /* Parameter section                                                        */
@@ -259,69 +288,72 @@ typedef enum c3d_type {
 
 #define C3D_MAX_DIMS 7
 
+/* "char", "byte", "int16", "float"; "unknown" otherwise.  Never NULL. */
+C3D_API const char *c3d_type_name(c3d_type type);
+
 typedef struct c3d_group c3d_group;
 typedef struct c3d_param c3d_param;
 
 /* Groups and parameters in file order (all of them, known or not). */
-size_t c3d_group_count(const c3d_file *file);
-const c3d_group *c3d_group_at(const c3d_file *file, size_t index);
-size_t c3d_param_count(const c3d_file *file);
-const c3d_param *c3d_param_at(const c3d_file *file, size_t index);
+C3D_API size_t c3d_group_count(const c3d_file *file);
+C3D_API const c3d_group *c3d_group_at(const c3d_file *file, size_t index);
+C3D_API size_t c3d_param_count(const c3d_file *file);
+C3D_API const c3d_param *c3d_param_at(const c3d_file *file, size_t index);
 
 /* Groups and parameters together in file order: record i is either a group
  * (*group set, *param NULL) or a parameter (the other way round). */
-size_t c3d_record_count(const c3d_file *file);
-c3d_status c3d_record_at(const c3d_file *file, size_t index, const c3d_group **group,
+C3D_API size_t c3d_record_count(const c3d_file *file);
+C3D_API c3d_status c3d_record_at(const c3d_file *file, size_t index, const c3d_group **group,
                          const c3d_param **param);
 
 /* Case-insensitive lookup.  "GROUP:PARAM" for parameters, "GROUP" for groups.
  * NULL when absent.  With duplicated groups the first match wins. */
-const c3d_param *c3d_find_param(const c3d_file *file, const char *name);
-const c3d_group *c3d_find_group(const c3d_file *file, const char *name);
+C3D_API const c3d_param *c3d_find_param(const c3d_file *file, const char *name);
+C3D_API const c3d_group *c3d_find_group(const c3d_file *file, const char *name);
 
-const char *c3d_group_name(const c3d_group *group);        /* as stored */
-const char *c3d_group_description(const c3d_group *group); /* "" if none */
-int c3d_group_id(const c3d_group *group);                  /* 1..127    */
-int c3d_group_locked(const c3d_group *group);
-uint64_t c3d_group_offset(const c3d_group *group);         /* file byte */
+C3D_API const char *c3d_group_name(const c3d_group *group);        /* as stored */
+C3D_API const char *c3d_group_description(const c3d_group *group); /* "" if none */
+C3D_API int c3d_group_id(const c3d_group *group);                  /* 1..127    */
+C3D_API int c3d_group_locked(const c3d_group *group);
+C3D_API uint64_t c3d_group_offset(const c3d_group *group);         /* file byte */
 
-const char *c3d_param_name(const c3d_param *param);        /* as stored */
+C3D_API const char *c3d_param_name(const c3d_param *param);        /* as stored */
 /* Name of the owning group, "" when no group record has the parameter's id. */
-const char *c3d_param_group_name(const c3d_param *param);
-const char *c3d_param_description(const c3d_param *param);
-int c3d_param_group_id(const c3d_param *param);            /* 1..127    */
-int c3d_param_locked(const c3d_param *param);
-uint64_t c3d_param_offset(const c3d_param *param);         /* file byte */
-c3d_type c3d_param_type(const c3d_param *param);
-int c3d_param_ndims(const c3d_param *param);               /* 0..7      */
-int c3d_param_dim(const c3d_param *param, int i);          /* 0 if i out of range */
+C3D_API const char *c3d_param_group_name(const c3d_param *param);
+C3D_API const char *c3d_param_description(const c3d_param *param);
+C3D_API int c3d_param_group_id(const c3d_param *param);            /* 1..127    */
+C3D_API int c3d_param_locked(const c3d_param *param);
+C3D_API uint64_t c3d_param_offset(const c3d_param *param);         /* file byte */
+C3D_API c3d_type c3d_param_type(const c3d_param *param);
+C3D_API int c3d_param_ndims(const c3d_param *param);               /* 0..7      */
+C3D_API int c3d_param_dim(const c3d_param *param, int i);          /* 0 if i out of range */
 /* Bytes of value data (|type| x product of dims). */
-size_t c3d_param_data_size(const c3d_param *param);
+C3D_API size_t c3d_param_data_size(const c3d_param *param);
 
 /* Elements: for char parameters, the strings (product of dims 2..D, or 1
  * when D <= 1; none when D >= 3 and the string length, dim 1, is 0: a
  * diagnostic says so); for other types, the numbers (product of all dims,
  * 1 for scalars). */
-size_t c3d_param_elements(const c3d_param *param);
+C3D_API size_t c3d_param_elements(const c3d_param *param);
 
 /* Element i as a number.  Bytes read unsigned, int16 signed; use
  * c3d_param_uint for counts stored as int16 (read as uint16).
  * Char parameters return C3D_ERR_TYPE. */
-c3d_status c3d_param_double(const c3d_param *param, size_t i, double *out);
-c3d_status c3d_param_int(const c3d_param *param, size_t i, int32_t *out);
-c3d_status c3d_param_uint(const c3d_param *param, size_t i, uint32_t *out);
+C3D_API c3d_status c3d_param_double(const c3d_param *param, size_t i, double *out);
+C3D_API c3d_status c3d_param_int(const c3d_param *param, size_t i, int32_t *out);
+C3D_API c3d_status c3d_param_uint(const c3d_param *param, size_t i, uint32_t *out);
 
 /* String i of a char parameter, trailing spaces and NULs removed,
  * NUL-terminated, owned by the handle.  NULL if not char or out of range. */
-const char *c3d_param_string(const c3d_param *param, size_t i);
+C3D_API const char *c3d_param_string(const c3d_param *param, size_t i);
 
 /* Whole array copied out, converted: n is the capacity of out; the number
  * of elements copied is min(n, elements).  Returns C3D_ERR_TYPE for char. */
-c3d_status c3d_param_doubles(const c3d_param *param, double *out, size_t n);
+C3D_API c3d_status c3d_param_doubles(const c3d_param *param, double *out, size_t n);
 
 /* Value bytes converted to host order: int16_t[], float[], uint8_t[] or
  * char[] (not NUL-terminated).  Length c3d_param_data_size(). */
-const void *c3d_param_data(const c3d_param *param);
+C3D_API const void *c3d_param_data(const c3d_param *param);
 
 /* ------------------------------------------------------------------------ */
 /* Labels resolved across continuation parameters (LABELS, LABELS2, ...)    */
@@ -329,21 +361,21 @@ const void *c3d_param_data(const c3d_param *param);
 
 /* Never NULL for a valid index: a missing label is generated ("POINT12",
  * "ANALOG3", 1-based) and reported as a diagnostic.  NULL if out of range. */
-const char *c3d_point_label(const c3d_file *file, size_t point);
-const char *c3d_point_description(const c3d_file *file, size_t point);
-const char *c3d_analog_label(const c3d_file *file, size_t channel);
-const char *c3d_analog_description(const c3d_file *file, size_t channel);
-const char *c3d_analog_unit(const c3d_file *file, size_t channel); /* "" */
+C3D_API const char *c3d_point_label(const c3d_file *file, size_t point);
+C3D_API const char *c3d_point_description(const c3d_file *file, size_t point);
+C3D_API const char *c3d_analog_label(const c3d_file *file, size_t channel);
+C3D_API const char *c3d_analog_description(const c3d_file *file, size_t channel);
+C3D_API const char *c3d_analog_unit(const c3d_file *file, size_t channel); /* "" */
 
 /* Index of a point / channel by label (case-insensitive, trimmed), or -1. */
-long c3d_point_index(const c3d_file *file, const char *label);
-long c3d_analog_index(const c3d_file *file, const char *label);
+C3D_API long c3d_point_index(const c3d_file *file, const char *label);
+C3D_API long c3d_analog_index(const c3d_file *file, const char *label);
 /* c3d_point_index (c3d_analog_index) in `file` of every point (channel)
  * label of `other`: out[i] for other's item i, i < min(cap, its count), -1
  * when file has no such label.  Time linear in both counts (file's labels
  * hashed), where a loop of c3d_point_index calls is quadratic. */
-c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
-c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
+C3D_API c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
+C3D_API c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
 
 /* ------------------------------------------------------------------------ */
 /* Point kinds, their units, and subjects                                   */
@@ -405,43 +437,43 @@ typedef enum c3d_kind {
 
 /* "marker", "angle", "force", "moment", "power", "scalar", "other";
  * "unknown" for anything else.  Never NULL. */
-const char *c3d_kind_name(c3d_kind kind);
+C3D_API const char *c3d_kind_name(c3d_kind kind);
 /* The inverse, case-insensitive; C3D_ERR_NOT_FOUND for other names. */
-c3d_status c3d_kind_from_name(const char *name, c3d_kind *out);
+C3D_API c3d_status c3d_kind_from_name(const char *name, c3d_kind *out);
 
-c3d_status c3d_point_kind(const c3d_file *file, size_t point, c3d_kind *out);
+C3D_API c3d_status c3d_point_kind(const c3d_file *file, size_t point, c3d_kind *out);
 /* The kinds of points [0, min(cap, points)). */
-c3d_status c3d_point_kinds(const c3d_file *file, c3d_kind *out, size_t cap);
+C3D_API c3d_status c3d_point_kinds(const c3d_file *file, c3d_kind *out, size_t cap);
 /* Indices of the points of `kind` (C3D_KIND_ANY: all) belonging to
  * `subject` (a name, case-insensitive; NULL: any subject; "": points of no
  * subject), in file order.  *count receives how many match; the first
  * min(cap, *count) are written.  An unknown subject: C3D_ERR_NOT_FOUND. */
-c3d_status c3d_points_of_kind(const c3d_file *file, c3d_kind kind, const char *subject,
+C3D_API c3d_status c3d_points_of_kind(const c3d_file *file, c3d_kind kind, const char *subject,
                               uint32_t *out, size_t cap, size_t *count);
 
 /* The point's units (see above); NULL when point is out of range. */
-const char *c3d_point_unit(const c3d_file *file, size_t point);
+C3D_API const char *c3d_point_unit(const c3d_file *file, size_t point);
 /* A kind's units parameter (C3D_KIND_OTHER: ""); NULL for a bad kind. */
-const char *c3d_kind_units(const c3d_file *file, c3d_kind kind);
+C3D_API const char *c3d_kind_units(const c3d_file *file, c3d_kind kind);
 
-size_t c3d_subject_count(const c3d_file *file);
+C3D_API size_t c3d_subject_count(const c3d_file *file);
 /* SUBJECTS:NAMES[s] / LABEL_PREFIXES[s] ("" when missing); NULL beyond. */
-const char *c3d_subject_name(const c3d_file *file, size_t subject);
-const char *c3d_subject_prefix(const c3d_file *file, size_t subject);
+C3D_API const char *c3d_subject_name(const c3d_file *file, size_t subject);
+C3D_API const char *c3d_subject_prefix(const c3d_file *file, size_t subject);
 /* Index of a subject by name (case-insensitive), or -1. */
-long c3d_subject_index(const c3d_file *file, const char *name);
+C3D_API long c3d_subject_index(const c3d_file *file, const char *name);
 /* The point's subject, or -1 (none, or point out of range).  Time linear
  * in the subjects: for every point use c3d_point_subjects. */
-long c3d_point_subject(const c3d_file *file, size_t point);
+C3D_API long c3d_point_subject(const c3d_file *file, size_t point);
 /* The subjects of points [0, min(cap, points)) (-1: none) into subjects
  * and the lengths of their prefixes (what c3d_point_label_unprefixed
  * skips) into prefix_lengths; either may be NULL.  Time linear in the
  * points plus the subjects (a hash of the prefixes). */
-c3d_status c3d_point_subjects(const c3d_file *file, long *subjects, size_t *prefix_lengths,
+C3D_API c3d_status c3d_point_subjects(const c3d_file *file, long *subjects, size_t *prefix_lengths,
                               size_t cap);
 /* The label without its subject's prefix (a pointer into the label; the
  * label itself when it has none); NULL when point is out of range. */
-const char *c3d_point_label_unprefixed(const c3d_file *file, size_t point);
+C3D_API const char *c3d_point_label_unprefixed(const c3d_file *file, size_t point);
 
 /* Unit conversion.  Understood (case-insensitive, blanks trimmed):
  * lengths mm cm dm m in inch ft; forces N kN lbf; moments a force and a
@@ -452,7 +484,7 @@ const char *c3d_point_label_unprefixed(const c3d_file *file, size_t point);
  * angles, scalars and other points are never converted
  * (C3D_ERR_INVALID_ARG); a unit not understood, or different
  * denominators, give C3D_ERR_UNSUPPORTED. */
-c3d_status c3d_unit_factor(c3d_kind kind, const char *from, const char *to, double *factor);
+C3D_API c3d_status c3d_unit_factor(c3d_kind kind, const char *from, const char *to, double *factor);
 
 /* Target units for converted copies: NULL or "" keeps a quantity as
  * stored.  Angles, scalars and other points are always kept. */
@@ -467,14 +499,14 @@ typedef struct c3d_unit_target {
  * A target not understood: C3D_ERR_INVALID_ARG; the file's unit missing or
  * not convertible to it: C3D_ERR_UNSUPPORTED; err (may be NULL) names the
  * units parameter. */
-c3d_status c3d_point_factor(const c3d_file *file, size_t point, const c3d_unit_target *to,
+C3D_API c3d_status c3d_point_factor(const c3d_file *file, size_t point, const c3d_unit_target *to,
                             double *factor, c3d_error *err);
 /* c3d_copy_points with each point's coordinates multiplied by its factor
  * (NaN stays NaN) and residuals >= 0 by the length factor (residuals are
  * lengths in POINT:UNITS for every kind; -1 stays).  Only the kinds of
  * the selected points need convertible units; on failure nothing is
  * written. */
-c3d_status c3d_copy_points_converted(const c3d_file *file, uint32_t first_index,
+C3D_API c3d_status c3d_copy_points_converted(const c3d_file *file, uint32_t first_index,
                                      uint32_t nframes, const uint32_t *points, size_t npoints,
                                      const c3d_unit_target *to, float *out_xyz,
                                      float *out_residual, c3d_error *err);
@@ -503,9 +535,12 @@ typedef struct c3d_event {
     int status;               /* header display flag byte; 1 for EVENT group */
 } c3d_event;
 
-size_t c3d_event_count(const c3d_file *file);
+/* "header", "parameter"; "unknown" otherwise.  Never NULL. */
+C3D_API const char *c3d_event_source_name(c3d_event_source source);
+
+C3D_API size_t c3d_event_count(const c3d_file *file);
 /* Strings in *out are owned by the handle. */
-c3d_status c3d_event_at(const c3d_file *file, size_t index, c3d_event *out);
+C3D_API c3d_status c3d_event_at(const c3d_file *file, size_t index, c3d_event *out);
 
 /* ------------------------------------------------------------------------ */
 /* One time base for frames, samples and events                             */
@@ -524,11 +559,11 @@ typedef enum c3d_time_base {
  * time; NaN when POINT:RATE is not positive (or file is NULL).  Frame
  * index i is at origin + i / point_rate, analog sample s (counted from 0
  * over the file) at origin + s / analog_rate. */
-double c3d_time_origin(const c3d_file *file, c3d_time_base base);
+C3D_API double c3d_time_origin(const c3d_file *file, c3d_time_base base);
 /* An event's time in that base: EVENT group times are capture times,
  * header event times count from the first frame; NaN for NULL
  * arguments or a point rate that is not positive. */
-double c3d_event_time(const c3d_file *file, const c3d_event *event, c3d_time_base base);
+C3D_API double c3d_event_time(const c3d_file *file, const c3d_event *event, c3d_time_base base);
 
 /* ------------------------------------------------------------------------ */
 /* Diagnostics: everything the reader tolerated                             */
@@ -555,10 +590,10 @@ typedef struct c3d_diagnostic {
 } c3d_diagnostic;
 
 /* Stable upper-case name of a code ("HEADER_MISMATCH"); never NULL. */
-const char *c3d_diagnostic_name(c3d_diagnostic_code code);
+C3D_API const char *c3d_diagnostic_name(c3d_diagnostic_code code);
 
-size_t c3d_diagnostic_count(const c3d_file *file);
-c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index,
+C3D_API size_t c3d_diagnostic_count(const c3d_file *file);
+C3D_API c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index,
                              c3d_diagnostic *out);
 /* Index of the diagnostic that matters most to a reader of the data, the
  * one a one-line warning should name: missing frames (TRUNCATED_DATA)
@@ -566,7 +601,7 @@ c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index,
  * HEADER_MISMATCH, EVENTS, PARAM_RECORD, DUPLICATE, PARAM_BLOCKS,
  * PARAM_ORPHAN; the first in file order among equals.
  * c3d_diagnostic_count(file) when there is none (0 for NULL). */
-size_t c3d_diagnostic_principal(const c3d_file *file);
+C3D_API size_t c3d_diagnostic_principal(const c3d_file *file);
 
 /* ------------------------------------------------------------------------ */
 /* Data arrays, owned by the handle, contiguous                             */
@@ -596,42 +631,42 @@ typedef enum c3d_derived {
  * not computed yet.  C3D_ERR_NOMEM (err filled) leaves the handle as it
  * was; C3D_ERR_INVALID_ARG for a NULL handle or unknown bits.  Thread-safe
  * like the getters. */
-c3d_status c3d_prepare(const c3d_file *file, unsigned what, c3d_error *err);
+C3D_API c3d_status c3d_prepare(const c3d_file *file, unsigned what, c3d_error *err);
 
 /* float[frames][points][3]; invalid points are NaN. */
-const float *c3d_points(const c3d_file *file);
+C3D_API const float *c3d_points(const c3d_file *file);
 /* float[frames][points]; residual in POINT:UNITS, -1 for invalid points
  * and for points whose coordinates are NaN or infinite (derived). */
-const float *c3d_residuals(const c3d_file *file);
+C3D_API const float *c3d_residuals(const c3d_file *file);
 /* uint8[frames][points]; bit k = camera k+1 (7 cameras), 0 for invalid
  * (derived, as residuals). */
-const uint8_t *c3d_cameras(const c3d_file *file);
+C3D_API const uint8_t *c3d_cameras(const c3d_file *file);
 /* float[frames][points]; the fourth word exactly as stored: the int16 value
  * in integer files, the float value in float files (e.g. 65535.0, -1.0). */
-const float *c3d_point_word4(const c3d_file *file);
+C3D_API const float *c3d_point_word4(const c3d_file *file);
 
 /* Total analog samples per channel = frames x samples_per_frame. */
-uint64_t c3d_analog_samples(const c3d_file *file);
+C3D_API uint64_t c3d_analog_samples(const c3d_file *file);
 /* float[samples][channels]: the samples as stored (int16, uint16 for
  * UNSIGNED data, or float), exactly representable in float. */
-const float *c3d_analog_raw(const c3d_file *file);
+C3D_API const float *c3d_analog_raw(const c3d_file *file);
 /* double[samples][channels]: (raw - OFFSET[c]) * SCALE[c] * GEN_SCALE
  * (derived). */
-const double *c3d_analog_physical(const c3d_file *file);
+C3D_API const double *c3d_analog_physical(const c3d_file *file);
 
 /* Copy-out for a range of frames and a subset of points (points == NULL:
  * all points, npoints ignored).  out_xyz holds nframes*npoints*3 floats,
  * out_residual nframes*npoints (either may be NULL). */
-c3d_status c3d_copy_points(const c3d_file *file, uint32_t first_index,
+C3D_API c3d_status c3d_copy_points(const c3d_file *file, uint32_t first_index,
                            uint32_t nframes, const uint32_t *points,
                            size_t npoints, float *out_xyz, float *out_residual);
 
 /* Copy-out of analog samples [first_sample, first_sample+nsamples) for a
  * subset of channels (channels == NULL: all).  out has nsamples*nchannels. */
-c3d_status c3d_copy_analog_physical(const c3d_file *file, uint64_t first_sample,
+C3D_API c3d_status c3d_copy_analog_physical(const c3d_file *file, uint64_t first_sample,
                                     uint64_t nsamples, const uint32_t *channels,
                                     size_t nchannels, double *out);
-c3d_status c3d_copy_analog_raw(const c3d_file *file, uint64_t first_sample,
+C3D_API c3d_status c3d_copy_analog_raw(const c3d_file *file, uint64_t first_sample,
                                uint64_t nsamples, const uint32_t *channels,
                                size_t nchannels, float *out);
 
@@ -649,22 +684,22 @@ c3d_status c3d_copy_analog_raw(const c3d_file *file, uint64_t first_sample,
  * point data: it follows the point/analog data, and ROTATION:USED, FRAMES,
  * RATE, RATIO and DATA_START are written from what the handle holds. */
 
-uint32_t c3d_rotation_count(const c3d_file *file);   /* segments (0: none) */
-uint32_t c3d_rotation_frames(const c3d_file *file);  /* rotation frames    */
-double c3d_rotation_rate(const c3d_file *file);      /* Hz                 */
-uint32_t c3d_rotation_ratio(const c3d_file *file);   /* RATE / POINT:RATE  */
+C3D_API uint32_t c3d_rotation_count(const c3d_file *file);   /* segments (0: none) */
+C3D_API uint32_t c3d_rotation_frames(const c3d_file *file);  /* rotation frames    */
+C3D_API double c3d_rotation_rate(const c3d_file *file);      /* Hz                 */
+C3D_API uint32_t c3d_rotation_ratio(const c3d_file *file);   /* RATE / POINT:RATE  */
 /* ROTATION:LABELS (+LABELS2...) entry i; "" when missing, NULL beyond. */
-const char *c3d_rotation_label(const c3d_file *file, size_t segment);
+C3D_API const char *c3d_rotation_label(const c3d_file *file, size_t segment);
 /* float[frames][segments][16] column-major; NULL without rotations. */
-const float *c3d_rotations(const c3d_file *file);
+C3D_API const float *c3d_rotations(const c3d_file *file);
 /* float[frames][segments]; NULL without rotations. */
-const float *c3d_rotation_reliability(const c3d_file *file);
+C3D_API const float *c3d_rotation_reliability(const c3d_file *file);
 /* 1 when the pose is valid, 0 when invalid or out of range. */
-int c3d_rotation_valid(const c3d_file *file, uint32_t frame, uint32_t segment);
+C3D_API int c3d_rotation_valid(const c3d_file *file, uint32_t frame, uint32_t segment);
 /* Copy-out of rotation frames [first, first+nframes) and segments
  * [seg0, seg0+nseg): out_poses holds nframes*nseg*16 floats, out_reliability
  * nframes*nseg (either may be NULL). */
-c3d_status c3d_copy_rotations(const c3d_file *file, uint32_t first, uint32_t nframes,
+C3D_API c3d_status c3d_copy_rotations(const c3d_file *file, uint32_t first, uint32_t nframes,
                               uint32_t seg0, uint32_t nseg, float *out_poses,
                               float *out_reliability);
 /* Replaces the rotations: nseg labels (unique, 1..255 characters), frames
@@ -672,11 +707,11 @@ c3d_status c3d_copy_rotations(const c3d_file *file, uint32_t first, uint32_t nfr
  * RATIO), poses[frames][nseg][16] column-major, reliability[frames][nseg]
  * (NULL: 0 for poses with finite values, -1 otherwise).  nseg 0 removes
  * them.  On failure the handle is unchanged. */
-c3d_status c3d_set_rotations(c3d_file *file, const char *const *labels, uint32_t nseg,
+C3D_API c3d_status c3d_set_rotations(c3d_file *file, const char *const *labels, uint32_t nseg,
                              uint32_t frames, double rate, const float *poses,
                              const float *reliability);
 /* Removes the rotations and the ROTATION group. */
-c3d_status c3d_remove_rotations(c3d_file *file);
+C3D_API c3d_status c3d_remove_rotations(c3d_file *file);
 
 /* ------------------------------------------------------------------------ */
 /* Analog scaling                                                           */
@@ -698,10 +733,10 @@ typedef struct c3d_channel_scaling {
     int format_declared;      /* ANALOG:FORMAT present (else default/inferred)*/
 } c3d_channel_scaling;
 
-c3d_status c3d_analog_scaling(const c3d_file *file, size_t channel, c3d_channel_scaling *out);
+C3D_API c3d_status c3d_analog_scaling(const c3d_file *file, size_t channel, c3d_channel_scaling *out);
 
 /* Physical values as float, same selection rules as c3d_copy_analog_physical. */
-c3d_status c3d_copy_analog_physical_f32(const c3d_file *file, uint64_t first_sample,
+C3D_API c3d_status c3d_copy_analog_physical_f32(const c3d_file *file, uint64_t first_sample,
                                         uint64_t nsamples, const uint32_t *channels,
                                         size_t nchannels, float *out);
 
@@ -717,15 +752,15 @@ typedef enum c3d_scale_mode {
  * always 0 for power-of-two ratios).  Values that change stay within 2^-22
  * relative (SCALE is a float).  RESCALE leaves SCALE and the raw samples
  * alone: physical values change by new / old. */
-c3d_status c3d_set_gen_scale(c3d_file *file, double gen_scale, c3d_scale_mode mode,
+C3D_API c3d_status c3d_set_gen_scale(c3d_file *file, double gen_scale, c3d_scale_mode mode,
                              size_t *inexact);
 /* One channel's SCALE / OFFSET.  KEEP_PHYSICAL re-expresses the raw samples
  * (raw' = offset' + (raw - offset) * scale / scale'); in integer storage
  * this must give integers in range or the call fails with C3D_ERR_INEXACT
  * and changes nothing.  *inexact counts samples not bit-identical. */
-c3d_status c3d_set_channel_scale(c3d_file *file, size_t channel, double scale,
+C3D_API c3d_status c3d_set_channel_scale(c3d_file *file, size_t channel, double scale,
                                  c3d_scale_mode mode, size_t *inexact);
-c3d_status c3d_set_channel_offset(c3d_file *file, size_t channel, double offset,
+C3D_API c3d_status c3d_set_channel_offset(c3d_file *file, size_t channel, double offset,
                                   c3d_scale_mode mode, size_t *inexact);
 
 /* Integer analog: per channel the OFFSET and SCALE that hold the current
@@ -738,11 +773,11 @@ typedef struct c3d_int_analog {
 } c3d_int_analog;
 
 /* out has one entry per channel. */
-c3d_status c3d_plan_int_analog(const c3d_file *file, c3d_int_analog *out);
+C3D_API c3d_status c3d_plan_int_analog(const c3d_file *file, c3d_int_analog *out);
 /* Applies the plan: raw samples become the integers, OFFSET/SCALE the
  * plan's.  Refused with C3D_ERR_INEXACT (nothing changed) when a channel
  * would lose more than max_error physical units (0: only exact plans). */
-c3d_status c3d_make_int_analog(c3d_file *file, double max_error, c3d_error *err);
+C3D_API c3d_status c3d_make_int_analog(c3d_file *file, double max_error, c3d_error *err);
 
 /* Audit of a file's analog scaling. */
 typedef enum c3d_audit_code {
@@ -775,13 +810,13 @@ typedef struct c3d_finding {
 } c3d_finding;
 
 /* "PRESCALED", "ADC_GRID", ... ; never NULL. */
-const char *c3d_audit_name(c3d_audit_code code);
+C3D_API const char *c3d_audit_name(c3d_audit_code code);
 /* *out is allocated with the file's allocator (release with c3d_free). */
-c3d_status c3d_audit(const c3d_file *file, c3d_finding **out, size_t *count);
+C3D_API c3d_status c3d_audit(const c3d_file *file, c3d_finding **out, size_t *count);
 /* Pre-scaled float data whose audit says RAW_RECOVERABLE become raw counts
  * with the recovered OFFSET/SCALE (physical values unchanged to the last
  * bit); *channels (may be NULL) receives how many channels were rebuilt. */
-c3d_status c3d_reconstruct_raw(c3d_file *file, size_t *channels);
+C3D_API c3d_status c3d_reconstruct_raw(c3d_file *file, size_t *channels);
 
 /* ------------------------------------------------------------------------ */
 /* Force platforms                                                          */
@@ -809,7 +844,7 @@ typedef struct c3d_plate {
 } c3d_plate;
 
 /* FORCE_PLATFORM:USED (0 when absent). */
-size_t c3d_plate_count(const c3d_file *file);
+C3D_API size_t c3d_plate_count(const c3d_file *file);
 /* Model of plate i.  Missing or inconsistent parameters (channel numbers
  * beyond ANALOG:USED, wrong dimensions) fail with C3D_ERR_BAD_PARAMETERS
  * naming the parameter in err; a type without a confirmed definition with
@@ -819,7 +854,7 @@ size_t c3d_plate_count(const c3d_file *file);
  * than a type needs, where the plates' outputs laid end to end fit
  * ANALOG:USED and the channel labels name the plates in that order, is
  * read as that layout; types 3, 6, 7 use |ORIGIN x| and |ORIGIN y|. */
-c3d_status c3d_plate_at(const c3d_file *file, size_t plate, c3d_plate *out, c3d_error *err);
+C3D_API c3d_status c3d_plate_at(const c3d_file *file, size_t plate, c3d_plate *out, c3d_error *err);
 
 enum c3d_force_flags {
     C3D_FORCES_SI = 1u << 0,          /* metres and N m                      */
@@ -836,11 +871,13 @@ enum c3d_zero_source {
 };
 
 typedef struct c3d_force_options {
+    size_t size;                    /* sizeof(c3d_force_options): C3D_FORCE_OPTIONS_INIT */
     unsigned flags;            /* c3d_force_flags */
     double cop_threshold;      /* N; |normal force| below it: CoP and free moment NaN; 0: 10 N */
     int zero;                  /* c3d_zero_source; 0 (zeroed struct): FORCE_PLATFORM:ZERO */
     uint64_t zero_frames[2];   /* C3D_ZERO_FRAMES: first and last frame index */
 } c3d_force_options;
+#define C3D_FORCE_OPTIONS_INIT {sizeof(c3d_force_options)}
 
 typedef struct c3d_force_sample {
     double force[3];           /* N                                          */
@@ -852,7 +889,7 @@ typedef struct c3d_force_sample {
 
 /* Samples [first, first + n) of plate i: analog samples, or frames with
  * C3D_FORCES_POINT_RATE.  options may be NULL. */
-c3d_status c3d_plate_forces(const c3d_file *file, size_t plate, const c3d_force_options *options,
+C3D_API c3d_status c3d_plate_forces(const c3d_file *file, size_t plate, const c3d_force_options *options,
                             uint64_t first, uint64_t n, c3d_force_sample *out, c3d_error *err);
 
 /* The baseline window of a plate (c3d_plate_baseline). */
@@ -873,7 +910,7 @@ typedef struct c3d_plate_zero {
  * 0.1 s auto window, C3D_ERR_NOT_FOUND for a plate loaded throughout).
  * C3D_ZERO_AUTO searches the whole trial on every call: for many calls
  * pass the window found here as C3D_ZERO_FRAMES. */
-c3d_status c3d_plate_baseline(const c3d_file *file, size_t plate, const c3d_force_options *options,
+C3D_API c3d_status c3d_plate_baseline(const c3d_file *file, size_t plate, const c3d_force_options *options,
                               c3d_plate_zero *out, c3d_error *err);
 
 /* ------------------------------------------------------------------------ */
@@ -888,6 +925,7 @@ c3d_status c3d_plate_baseline(const c3d_file *file, size_t plate, const c3d_forc
  * C3D_ERR_MANAGED.  Lock flags are kept and are the caller's to respect. */
 
 typedef struct c3d_new_options {
+    size_t size;                    /* sizeof(c3d_new_options): C3D_NEW_OPTIONS_INIT */
     const c3d_allocator *allocator; /* NULL: the C library's              */
     c3d_processor processor;        /* 0: Intel                           */
     c3d_storage storage;            /* 0: float                           */
@@ -896,76 +934,86 @@ typedef struct c3d_new_options {
     double gen_scale;               /* 0: 1.0                             */
     const char *point_units;        /* NULL: "mm"                         */
 } c3d_new_options;
+#define C3D_NEW_OPTIONS_INIT {sizeof(c3d_new_options)}
 
 /* A file with no points, channels or frames and the minimum parameter set
  * (POINT, ANALOG, FORCE_PLATFORM groups). */
-c3d_status c3d_new(c3d_file **out, const c3d_new_options *options, c3d_error *err);
+C3D_API c3d_status c3d_new(c3d_file **out, const c3d_new_options *options, c3d_error *err);
+
+/* Why the last edit of the file failed: every call below that changes a
+ * handle (those with a non-const c3d_file and no c3d_error argument) keeps
+ * its outcome here, code C3D_OK when it succeeded (or before any edit);
+ * message names the call and the parameter, param the parameter.  Valid
+ * until the next edit or c3d_close; NULL for NULL.  Calls that only read a
+ * handle keep nothing (many threads may read one handle at once): their
+ * status is the whole answer (RANGE, INVALID_ARG, NO_DATA, TYPE, ...). */
+C3D_API const c3d_error *c3d_last_error(const c3d_file *file);
 
 /* Groups and parameters.  Names are "GROUP" / "GROUP:PARAM", 7-bit, stored
  * in upper case; a missing group is created by c3d_set_param. */
-c3d_status c3d_add_group(c3d_file *file, const char *name, const char *description);
-c3d_status c3d_remove_group(c3d_file *file, const char *name); /* and its parameters */
+C3D_API c3d_status c3d_add_group(c3d_file *file, const char *name, const char *description);
+C3D_API c3d_status c3d_remove_group(c3d_file *file, const char *name); /* and its parameters */
 /* data: host-order values like c3d_param_data (int16_t, float, uint8_t,
  * char), |type| x product(dims) bytes.  description NULL keeps the old one. */
-c3d_status c3d_set_param(c3d_file *file, const char *name, c3d_type type, int ndims,
+C3D_API c3d_status c3d_set_param(c3d_file *file, const char *name, c3d_type type, int ndims,
                          const int *dims, const void *data, const char *description);
 /* One-dimensional numbers (a scalar when n == 1), converted to `type`
  * (byte, int16 or float); C3D_ERR_ENCODE when a value does not fit,
  * C3D_ERR_RANGE for more than 255 values (array dimensions are bytes). */
-c3d_status c3d_set_param_numbers(c3d_file *file, const char *name, c3d_type type,
+C3D_API c3d_status c3d_set_param_numbers(c3d_file *file, const char *name, c3d_type type,
                                  const double *values, size_t n);
 /* n strings as char (longest length, n); one string as char (length).
  * At most 255 strings of at most 255 characters, else C3D_ERR_RANGE. */
-c3d_status c3d_set_param_strings(c3d_file *file, const char *name,
+C3D_API c3d_status c3d_set_param_strings(c3d_file *file, const char *name,
                                  const char *const *strings, size_t n);
-c3d_status c3d_set_param_string(c3d_file *file, const char *name, const char *s);
-c3d_status c3d_remove_param(c3d_file *file, const char *name);
+C3D_API c3d_status c3d_set_param_string(c3d_file *file, const char *name, const char *s);
+C3D_API c3d_status c3d_remove_param(c3d_file *file, const char *name);
 /* name is "GROUP" or "GROUP:PARAM". */
-c3d_status c3d_set_locked(c3d_file *file, const char *name, int locked);
-c3d_status c3d_set_description(c3d_file *file, const char *name, const char *description);
+C3D_API c3d_status c3d_set_locked(c3d_file *file, const char *name, int locked);
+C3D_API c3d_status c3d_set_description(c3d_file *file, const char *name, const char *description);
 
 /* Points and channels. */
-c3d_status c3d_set_point_label(c3d_file *file, size_t point, const char *label);
-c3d_status c3d_set_point_description(c3d_file *file, size_t point, const char *text);
-c3d_status c3d_set_analog_label(c3d_file *file, size_t channel, const char *label);
-c3d_status c3d_set_analog_description(c3d_file *file, size_t channel, const char *text);
-c3d_status c3d_set_analog_unit(c3d_file *file, size_t channel, const char *unit);
+C3D_API c3d_status c3d_set_point_label(c3d_file *file, size_t point, const char *label);
+C3D_API c3d_status c3d_set_point_description(c3d_file *file, size_t point, const char *text);
+C3D_API c3d_status c3d_set_analog_label(c3d_file *file, size_t channel, const char *label);
+C3D_API c3d_status c3d_set_analog_description(c3d_file *file, size_t channel, const char *text);
+C3D_API c3d_status c3d_set_analog_unit(c3d_file *file, size_t channel, const char *unit);
 /* A new point, invalid in every frame; *index (may be NULL) gets its index. */
-c3d_status c3d_add_point(c3d_file *file, const char *label, const char *description,
+C3D_API c3d_status c3d_add_point(c3d_file *file, const char *label, const char *description,
                          size_t *index);
-c3d_status c3d_remove_point(c3d_file *file, size_t point);
+C3D_API c3d_status c3d_remove_point(c3d_file *file, size_t point);
 /* A new channel, raw samples 0, with its OFFSET and SCALE. */
-c3d_status c3d_add_analog(c3d_file *file, const char *label, const char *description,
+C3D_API c3d_status c3d_add_analog(c3d_file *file, const char *label, const char *description,
                           const char *unit, double offset, double scale, size_t *index);
-c3d_status c3d_remove_analog(c3d_file *file, size_t channel);
+C3D_API c3d_status c3d_remove_analog(c3d_file *file, size_t channel);
 
 /* Frames.  c3d_set_frame_count grows (new frames: invalid points, analog 0)
  * or shrinks the data; c3d_cut_frames keeps frame indices
  * [first_index, first_index + nframes) and renumbers the first frame. */
-c3d_status c3d_set_frame_count(c3d_file *file, uint32_t nframes);
+C3D_API c3d_status c3d_set_frame_count(c3d_file *file, uint32_t nframes);
 /* first_frame >= 1 (frame numbers start at 1), else C3D_ERR_INVALID_ARG. */
-c3d_status c3d_set_first_frame(c3d_file *file, uint32_t first_frame);
-c3d_status c3d_cut_frames(c3d_file *file, uint32_t first_index, uint32_t nframes);
+C3D_API c3d_status c3d_set_first_frame(c3d_file *file, uint32_t first_frame);
+C3D_API c3d_status c3d_cut_frames(c3d_file *file, uint32_t first_index, uint32_t nframes);
 /* Point rate and analog samples per frame; the samples per frame change
  * only while the file has no analog samples. */
-c3d_status c3d_set_rates(c3d_file *file, double point_rate, uint32_t samples_per_frame);
+C3D_API c3d_status c3d_set_rates(c3d_file *file, double point_rate, uint32_t samples_per_frame);
 
 /* Replace data.  Same selection rules as the copy-out calls.  NaN in any of
  * x, y, z marks the point invalid; residual NULL means 0 (valid points),
  * cameras NULL means 0. */
-c3d_status c3d_set_point_data(c3d_file *file, uint32_t first_index, uint32_t nframes,
+C3D_API c3d_status c3d_set_point_data(c3d_file *file, uint32_t first_index, uint32_t nframes,
                               const uint32_t *points, size_t npoints, const float *xyz,
                               const float *residual, const uint8_t *cameras);
-c3d_status c3d_set_analog_raw(c3d_file *file, uint64_t first_sample, uint64_t nsamples,
+C3D_API c3d_status c3d_set_analog_raw(c3d_file *file, uint64_t first_sample, uint64_t nsamples,
                               const uint32_t *channels, size_t nchannels, const float *raw);
 
 /* Events: the source field picks the list (header: label of at most 4
  * characters, at most 18 events).  The frame field is ignored (time rules).
  * A time that is not finite is C3D_ERR_INVALID_ARG; one a 32-bit float
  * cannot hold (|time| > FLT_MAX, e.g. 1e300) is C3D_ERR_RANGE. */
-c3d_status c3d_add_event(c3d_file *file, const c3d_event *event, size_t *index);
-c3d_status c3d_set_event(c3d_file *file, size_t index, const c3d_event *event);
-c3d_status c3d_remove_event(c3d_file *file, size_t index);
+C3D_API c3d_status c3d_add_event(c3d_file *file, const c3d_event *event, size_t *index);
+C3D_API c3d_status c3d_set_event(c3d_file *file, size_t index, const c3d_event *event);
+C3D_API c3d_status c3d_remove_event(c3d_file *file, size_t index);
 
 /* ------------------------------------------------------------------------ */
 /* Processing: gap filling and zero-lag filtering, as edits of the file     */
@@ -976,9 +1024,11 @@ c3d_status c3d_remove_event(c3d_file *file, size_t index);
  * camera mask 0).  Methods, references and limits: docs/processing.md. */
 
 typedef struct c3d_filter_options {
+    size_t size;                    /* sizeof(c3d_filter_options): C3D_FILTER_OPTIONS_INIT */
     double cutoff;  /* Hz, the cut-off of each pass's design (> 0, below Nyquist) */
     int order;      /* Butterworth order of each pass, 1..8; 0: 2 (4th order zero-lag) */
 } c3d_filter_options;
+#define C3D_FILTER_OPTIONS_INIT {sizeof(c3d_filter_options)}
 
 /* Zero-lag low-pass Butterworth of x[0..n) sampled at rate Hz into y (x == y
  * allowed): the digital design of order N (bilinear transform, cut-off
@@ -988,7 +1038,7 @@ typedef struct c3d_filter_options {
  * The same numbers as SciPy's filtfilt(*butter(N, cutoff / (rate / 2)), x).
  * C3D_ERR_INVALID_ARG for a cut-off at or above Nyquist, an order out of
  * range, a non-finite sample; C3D_ERR_NOMEM. */
-c3d_status c3d_filtfilt(const double *x, size_t n, double rate, const c3d_filter_options *options,
+C3D_API c3d_status c3d_filtfilt(const double *x, size_t n, double rate, const c3d_filter_options *options,
                         double *y, c3d_error *err);
 
 /* The points (NULL: all) filtered in place at POINT:RATE, each coordinate of
@@ -997,9 +1047,9 @@ c3d_status c3d_filtfilt(const double *x, size_t n, double rate, const c3d_filter
  * values, written back as raw samples raw = OFFSET + physical / (SCALE x
  * GEN_SCALE) (rounded to the nearest count, clamped to the ADC's range, in
  * integer storage).  On failure nothing is changed. */
-c3d_status c3d_filter_points(c3d_file *file, const uint32_t *points, size_t npoints,
+C3D_API c3d_status c3d_filter_points(c3d_file *file, const uint32_t *points, size_t npoints,
                              const c3d_filter_options *options, c3d_error *err);
-c3d_status c3d_filter_analog(c3d_file *file, const uint32_t *channels, size_t nchannels,
+C3D_API c3d_status c3d_filter_analog(c3d_file *file, const uint32_t *channels, size_t nchannels,
                              const c3d_filter_options *options, c3d_error *err);
 
 typedef enum c3d_fill_method {
@@ -1009,12 +1059,14 @@ typedef enum c3d_fill_method {
 } c3d_fill_method;
 
 typedef struct c3d_fill_options {
+    size_t size;                    /* sizeof(c3d_fill_options): C3D_FILL_OPTIONS_INIT */
     c3d_fill_method method;
     uint32_t max_gap;         /* longest gap filled, frames; 0: 10            */
     uint32_t donor;           /* C3D_FILL_PATTERN: the donor point (0-based)  */
     const uint32_t *segment;  /* C3D_FILL_RIGID: other markers of the segment */
     size_t nsegment;          /* at least 3                                   */
 } c3d_fill_options;
+#define C3D_FILL_OPTIONS_INIT {sizeof(c3d_fill_options)}
 
 typedef struct c3d_fill_report {
     uint32_t gaps;            /* runs of invalid frames between valid ones    */
@@ -1029,7 +1081,7 @@ typedef struct c3d_fill_report {
  * segment markers visible in the frame, fitted on the nearest frames where
  * all are visible).  Runs at the start or end of the trial stay invalid.
  * report may be NULL.  On failure nothing is changed. */
-c3d_status c3d_fill_gaps(c3d_file *file, uint32_t point, const c3d_fill_options *options,
+C3D_API c3d_status c3d_fill_gaps(c3d_file *file, uint32_t point, const c3d_fill_options *options,
                          c3d_fill_report *report, c3d_error *err);
 
 /* Gait events: foot strikes and foot offs found in the data (not edits:
@@ -1049,10 +1101,12 @@ typedef enum c3d_gait_source {
 } c3d_gait_source;
 
 typedef struct c3d_gait_options {
+    size_t size;                    /* sizeof(c3d_gait_options): C3D_GAIT_OPTIONS_INIT */
     c3d_gait_source source;
     double threshold;     /* N, forces: 0 means 20 N                          */
     double min_duration;  /* s, forces: a contact shorter is ignored; 0: 0.05 */
 } c3d_gait_options;
+#define C3D_GAIT_OPTIONS_INIT {sizeof(c3d_gait_options)}
 
 typedef struct c3d_gait_event {
     int strike;           /* 1: foot strike, 0: foot off                      */
@@ -1066,7 +1120,7 @@ typedef struct c3d_gait_event {
  * may be NULL to count them).  C3D_ERR_NO_DATA without the data needed,
  * C3D_ERR_NOT_FOUND when the markers (or, from forces, any usable plate)
  * are missing. */
-c3d_status c3d_detect_gait_events(const c3d_file *file, const c3d_gait_options *options,
+C3D_API c3d_status c3d_detect_gait_events(const c3d_file *file, const c3d_gait_options *options,
                                   c3d_gait_event *out, size_t cap, size_t *count,
                                   c3d_error *err);
 
@@ -1078,19 +1132,8 @@ c3d_status c3d_detect_gait_events(const c3d_file *file, const c3d_gait_options *
  * header copies, parameter block count, DATA_START, next offsets, 512-byte
  * padding.  Saving never changes the handle. */
 
-/* Substitute file-system calls for c3d_save_path (tests inject failures
- * here); any NULL member uses the operating system's call. */
-typedef struct c3d_fs_ops {
-    int (*open_temp)(void *ctx, char *path_template); /* mkstemp; returns fd */
-    int64_t (*write)(void *ctx, int fd, const void *buf, size_t n);
-    int (*fsync)(void *ctx, int fd);
-    int (*close)(void *ctx, int fd);
-    int (*rename)(void *ctx, const char *from, const char *to);
-    int (*unlink)(void *ctx, const char *path);
-    void *ctx;
-} c3d_fs_ops;
-
 typedef struct c3d_save_options {
+    size_t size;                    /* sizeof(c3d_save_options): C3D_SAVE_OPTIONS_INIT */
     c3d_processor processor;   /* 0: the file's own                         */
     c3d_storage storage;       /* 0: the file's own                         */
     /* POINT:SCALE magnitude to use; 0 chooses: an integer file keeps its own
@@ -1099,9 +1142,9 @@ typedef struct c3d_save_options {
      * coordinate and no residual byte clips.  A fixed scale too fine for the
      * coordinates or residuals is refused with C3D_ERR_ENCODE. */
     double point_scale;
-    const c3d_fs_ops *fs;      /* c3d_save_path only; NULL: the system's    */
     unsigned flags;            /* c3d_save_path only: C3D_SAVE_* bits        */
 } c3d_save_options;
+#define C3D_SAVE_OPTIONS_INIT {sizeof(c3d_save_options)}
 
 /* Replace a target that has other hard links by a new file (the other
  * names keep the old contents); without it such a save is C3D_ERR_LINKED. */
@@ -1131,7 +1174,7 @@ typedef struct c3d_writer {
  * SIGHUP are held back (in the calling thread) until it is renamed or
  * removed.  A temporary's name is the target's cut to fit NAME_MAX plus
  * ".tmp-XXXXXX". */
-c3d_status c3d_save_path(const c3d_file *file, const char *path,
+C3D_API c3d_status c3d_save_path(const c3d_file *file, const char *path,
                          const c3d_save_options *options, c3d_error *err);
 
 /* The same replacement for a caller's own output (c3dtool's exports): write
@@ -1141,18 +1184,21 @@ c3d_status c3d_save_path(const c3d_file *file, const char *path,
  * folder sync) or c3d_replace_abort (the target untouched, nothing left).
  * Both free the replacement and close the descriptor.  flags: C3D_SAVE_*. */
 typedef struct c3d_replacement c3d_replacement;
-c3d_status c3d_replace_begin(const char *path, unsigned flags, c3d_replacement **out,
+C3D_API c3d_status c3d_replace_begin(const char *path, unsigned flags, c3d_replacement **out,
                              c3d_error *err);
-int c3d_replace_fd(const c3d_replacement *replacement);
-const char *c3d_replace_write_path(const c3d_replacement *replacement);
-c3d_status c3d_replace_commit(c3d_replacement *replacement, c3d_error *err);
-void c3d_replace_abort(c3d_replacement *replacement);
+C3D_API int c3d_replace_fd(const c3d_replacement *replacement);
+C3D_API const char *c3d_replace_write_path(const c3d_replacement *replacement);
+C3D_API c3d_status c3d_replace_commit(c3d_replacement *replacement, c3d_error *err);
+C3D_API void c3d_replace_abort(c3d_replacement *replacement);
 /* *out is allocated with the file's allocator; release with c3d_free. */
-c3d_status c3d_save_memory(const c3d_file *file, const c3d_save_options *options,
+C3D_API c3d_status c3d_save_memory(const c3d_file *file, const c3d_save_options *options,
                            void **out, size_t *size, c3d_error *err);
-c3d_status c3d_save_io(const c3d_file *file, const c3d_writer *writer,
+C3D_API c3d_status c3d_save_io(const c3d_file *file, const c3d_writer *writer,
                        const c3d_save_options *options, c3d_error *err);
-void c3d_free(const c3d_file *file, void *ptr);
+/* Frees a block the library handed out (c3d_save_memory, c3d_audit) with
+ * the allocator that made it; the file need not be open any more.
+ * c3d_free(NULL) does nothing. */
+C3D_API void c3d_free(void *ptr);
 
 /* ------------------------------------------------------------------------ */
 /* Streaming and partial reads                                              */
@@ -1174,20 +1220,20 @@ typedef struct c3d_stream c3d_stream;
  * reads data in place: the buffer must stay valid and unchanged until
  * c3d_stream_close.  The io door calls the callbacks until close.  A path
  * that cannot be read with pread (a pipe) is read into memory whole. */
-c3d_status c3d_stream_open_path(c3d_stream **out, const char *path,
+C3D_API c3d_status c3d_stream_open_path(c3d_stream **out, const char *path,
                                 const c3d_open_options *options, c3d_error *err);
-c3d_status c3d_stream_open_memory(c3d_stream **out, const void *data, size_t size,
+C3D_API c3d_status c3d_stream_open_memory(c3d_stream **out, const void *data, size_t size,
                                   const c3d_open_options *options, c3d_error *err);
-c3d_status c3d_stream_open_io(c3d_stream **out, const c3d_io *io,
+C3D_API c3d_status c3d_stream_open_io(c3d_stream **out, const c3d_io *io,
                               const c3d_open_options *options, c3d_error *err);
-void c3d_stream_close(c3d_stream *stream);   /* NULL: nothing */
+C3D_API void c3d_stream_close(c3d_stream *stream);   /* NULL: nothing */
 
 /* The summary (info.frames: the frames the data section holds). */
-c3d_status c3d_stream_info(const c3d_stream *stream, c3d_info *info);
+C3D_API c3d_status c3d_stream_info(const c3d_stream *stream, c3d_info *info);
 /* The stream's parameters-only handle: parameters, labels, scaling,
  * events, diagnostics of the header and parameters (the data arrays are
  * NULL).  Owned by the stream, valid until c3d_stream_close. */
-const c3d_file *c3d_stream_file(const c3d_stream *stream);
+C3D_API const c3d_file *c3d_stream_file(const c3d_stream *stream);
 
 /* Outputs of c3d_stream_read; any may be NULL (not read, and when
  * every point output is NULL no point record is read at all). */
@@ -1205,7 +1251,7 @@ typedef struct c3d_stream_out {
  * (an index may repeat).  A range beyond info.frames or an index beyond
  * the counts is C3D_ERR_RANGE; a file that shrank since the open gives
  * C3D_ERR_TRUNCATED, a failed read C3D_ERR_IO. */
-c3d_status c3d_stream_read(c3d_stream *stream, uint32_t first_index, uint32_t nframes,
+C3D_API c3d_status c3d_stream_read(c3d_stream *stream, uint32_t first_index, uint32_t nframes,
                                   const uint32_t *points, size_t npoints,
                                   const uint32_t *channels, size_t nchannels,
                                   const c3d_stream_out *out);
@@ -1215,15 +1261,15 @@ c3d_status c3d_stream_read(c3d_stream *stream, uint32_t first_index, uint32_t nf
 /* ------------------------------------------------------------------------ */
 
 /* Decode one stored value at p in the given processor format. */
-int16_t c3d_decode_i16(const uint8_t *p, c3d_processor proc);
-uint16_t c3d_decode_u16(const uint8_t *p, c3d_processor proc);
-float c3d_decode_f32(const uint8_t *p, c3d_processor proc);
+C3D_API int16_t c3d_decode_i16(const uint8_t *p, c3d_processor proc);
+C3D_API uint16_t c3d_decode_u16(const uint8_t *p, c3d_processor proc);
+C3D_API float c3d_decode_f32(const uint8_t *p, c3d_processor proc);
 /* Encode; returns C3D_ERR_RANGE, writing nothing, for NaN and infinities
  * (in every format: C3D values are finite) and for values outside the DEC
  * range. */
-void c3d_encode_i16(uint8_t *p, int16_t v, c3d_processor proc);
-void c3d_encode_u16(uint8_t *p, uint16_t v, c3d_processor proc);
-c3d_status c3d_encode_f32(uint8_t *p, float v, c3d_processor proc);
+C3D_API void c3d_encode_i16(uint8_t *p, int16_t v, c3d_processor proc);
+C3D_API void c3d_encode_u16(uint8_t *p, uint16_t v, c3d_processor proc);
+C3D_API c3d_status c3d_encode_f32(uint8_t *p, float v, c3d_processor proc);
 
 #ifdef __cplusplus
 }

@@ -83,6 +83,35 @@ void c3d__free(const c3d_alloc *al, void *p) {
     if (p) al->a.free(al->a.ctx, p);
 }
 
+/* ---- blocks handed to the caller ------------------------------------------- */
+
+/* A block the caller frees with c3d_free (c3d_save_memory, c3d_audit)
+ * starts with a copy of the allocator that made it, so that freeing needs
+ * no handle and the block outlives c3d_close.  The head is 64 bytes, which
+ * keeps the caller's part as aligned as the allocator's own blocks. */
+typedef union handout_head {
+    c3d_allocator a;
+    unsigned char pad[64];
+} handout_head;
+
+void *c3d__handout_realloc(const c3d_alloc *al, void *p, size_t n) {
+    if (n > SIZE_MAX - sizeof(handout_head)) return NULL;
+    handout_head *h = p ? (handout_head *)p - 1 : NULL;
+    handout_head *g = c3d__realloc(al, h, sizeof *h + n);
+    if (!g) return NULL;
+    g->a = al->a;
+    return g + 1;
+}
+
+void c3d__handout_free(void *p) {
+    if (!p) return;
+    handout_head *h = (handout_head *)p - 1;
+    c3d_allocator a = h->a;
+    a.free(a.ctx, h);
+}
+
+void c3d_free(void *p) { c3d__handout_free(p); }
+
 char *c3d__strndup(const c3d_alloc *al, const char *s, size_t n) {
     char *d = c3d__malloc(al, n + 1);
     if (!d) return NULL;

@@ -84,7 +84,7 @@ static double compensated_scale(const c3d_file *f, size_t c, double g_new, size_
     return best;
 }
 
-c3d_status c3d_set_gen_scale(c3d_file *f, double g_new, c3d_scale_mode mode, size_t *inexact) {
+static c3d_status edit_set_gen_scale(c3d_file *f, double g_new, c3d_scale_mode mode, size_t *inexact) {
     if (!f || !isfinite(g_new) || g_new == 0 || (float)g_new == 0) return C3D_ERR_INVALID_ARG;
     if (mode != C3D_SCALE_KEEP_PHYSICAL && mode != C3D_SCALE_RESCALE) return C3D_ERR_INVALID_ARG;
     g_new = (float)g_new; /* the parameter is a float */
@@ -197,7 +197,7 @@ static c3d_status check_change(const c3d_file *f, size_t c, c3d_scale_mode mode)
     return C3D_OK;
 }
 
-c3d_status c3d_set_channel_scale(c3d_file *f, size_t c, double scale, c3d_scale_mode mode, size_t *inexact) {
+static c3d_status edit_set_channel_scale(c3d_file *f, size_t c, double scale, c3d_scale_mode mode, size_t *inexact) {
     c3d_status st = check_change(f, c, mode);
     if (st != C3D_OK) return st;
     if (!isfinite(scale) || (float)scale == 0) return C3D_ERR_INVALID_ARG;
@@ -205,12 +205,12 @@ c3d_status c3d_set_channel_scale(c3d_file *f, size_t c, double scale, c3d_scale_
     return apply_channel_change(f, &ch, inexact);
 }
 
-c3d_status c3d_set_channel_offset(c3d_file *f, size_t c, double offset, c3d_scale_mode mode, size_t *inexact) {
+static c3d_status edit_set_channel_offset(c3d_file *f, size_t c, double offset, c3d_scale_mode mode, size_t *inexact) {
     c3d_status st = check_change(f, c, mode);
     if (st != C3D_OK) return st;
     const c3d_param *op = c3d__param(f, "ANALOG", "OFFSET");
     bool float_param = op && op->type == C3D_TYPE_FLOAT;
-    if (!isfinite(offset) || (!float_param && (offset != floor(offset) || offset < -32768 || offset > 65535)))
+    if (!isfinite(offset) || (!float_param && (offset != floor(offset) || offset < INT16_MIN || offset > UINT16_MAX)))
         return C3D_ERR_ENCODE;
     channel_change ch = {c, offset, f->analog_scale[c], mode};
     return apply_channel_change(f, &ch, inexact);
@@ -379,4 +379,18 @@ c3d_status c3d_make_int_analog(c3d_file *f, double max_error, c3d_error *err) {
     c3d__free(&f->al, scales);
     c3d__free(&f->al, raw);
     return st;
+}
+
+/* ---- the public edits: each outcome kept for c3d_last_error ---------------- */
+
+c3d_status c3d_set_gen_scale(c3d_file *file, double gen_scale, c3d_scale_mode mode, size_t *inexact) {
+    return c3d__edited(file, edit_set_gen_scale(file, gen_scale, mode, inexact), "c3d_set_gen_scale", NULL);
+}
+
+c3d_status c3d_set_channel_scale(c3d_file *file, size_t channel, double scale, c3d_scale_mode mode, size_t *inexact) {
+    return c3d__edited(file, edit_set_channel_scale(file, channel, scale, mode, inexact), "c3d_set_channel_scale", NULL);
+}
+
+c3d_status c3d_set_channel_offset(c3d_file *file, size_t channel, double offset, c3d_scale_mode mode, size_t *inexact) {
+    return c3d__edited(file, edit_set_channel_offset(file, channel, offset, mode, inexact), "c3d_set_channel_offset", NULL);
 }

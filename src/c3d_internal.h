@@ -3,6 +3,7 @@
 #define C3D_INTERNAL_H
 
 #include "c3d.h"
+#include "c3d_testing.h"
 
 #include <pthread.h>
 #include <stdatomic.h>
@@ -14,6 +15,33 @@
 /* Counts (points, channels, plates) are 16-bit words in the spec, read
  * unsigned; a float parameter saying more is no count. */
 #define C3D_MAX_COUNT 65535u
+/* Byte 1 of the header and of the first parameter block (spec 2.1, 3.1). */
+#define C3D_KEY 0x50u
+/* Header words 148 and 150: a label/range section, and 4-character event
+ * labels (spec 10.7). */
+#define C3D_LABEL_KEY 12345u
+
+/* The header block's fields by their 1-based word number (spec 2.1), one
+ * table for decoding (header.c) and encoding (write.c). */
+#define WORD(n) (((n) - 1) * 2)
+enum c3d__header_word {
+    HW_POINTS = 2,            /* points per frame                       */
+    HW_ANALOG_WORDS = 3,      /* analog samples per frame, all channels  */
+    HW_FIRST_FRAME = 4,
+    HW_LAST_FRAME = 5,
+    HW_MAX_GAP = 6,
+    HW_SCALE = 7,             /* float, words 7-8                       */
+    HW_DATA_START = 9,
+    HW_ANALOG_PER_FRAME = 10, /* samples per channel per frame          */
+    HW_FRAME_RATE = 11,       /* float, words 11-12                     */
+    HW_LABEL_RANGE_KEY = 148,
+    HW_LABEL_RANGE_BLOCK = 149,
+    HW_EVENT_LABEL_KEY = 150,
+    HW_EVENT_COUNT = 151,
+    HW_EVENT_TIMES = 153,     /* 18 floats                              */
+    HW_EVENT_STATUS = 189,    /* 18 bytes                               */
+    HW_EVENT_LABELS = 199     /* 18 x 4 characters                      */
+};
 
 /* Bulk loops over values (scaling, byte swapping) are written plainly and
  * auto-vectorise.  On x86-64 Linux they are also built for AVX2, chosen at
@@ -48,6 +76,9 @@ void *c3d__malloc(const c3d_alloc *al, size_t n);
 void *c3d__calloc(const c3d_alloc *al, size_t count, size_t size);
 void *c3d__realloc(const c3d_alloc *al, void *p, size_t n);
 void c3d__free(const c3d_alloc *al, void *p);
+/* Blocks handed to the caller, freed by c3d_free(p) alone (alloc.c). */
+void *c3d__handout_realloc(const c3d_alloc *al, void *p, size_t n);
+void c3d__handout_free(void *p);
 char *c3d__strndup(const c3d_alloc *al, const char *s, size_t n);
 /* n bytes (rounded up to whole 2 MiB huge pages) from the C library,
  * aligned to a huge page, transparent huge pages asked for (Linux): for
@@ -82,7 +113,7 @@ void c3d__vec_free(const c3d_alloc *al, c3d_vec *v);
 /* Where the bytes come from.  A view is a pointer to bytes [off, off+n) of
  * the file, valid until the next fetch (callbacks) or the end of the open. */
 typedef struct c3d_source {
-    const uint8_t *mem;   /* whole file in memory (buffer or mmap), or NULL */
+    const uint8_t *mem;   /* whole file in memory (buffer or read whole), or NULL */
     uint64_t size;
     const c3d_io *io;     /* callbacks when mem is NULL and fd < 0 */
     uint8_t *scratch;     /* buffer for callback and file reads */
@@ -116,7 +147,6 @@ bool c3d__decode_f32_check(float *dst, const uint8_t *src, size_t n, c3d_process
 /* Bulk encoders: host 32-bit patterns (uint32_t or float) / 16-bit words to
  * file byte order. */
 void c3d__encode_bits32_array(uint8_t *dst, const void *src, size_t n, bool big_endian);
-void c3d__encode_u16_array(uint8_t *dst, const uint16_t *src, size_t n, bool big_endian);
 
 /* ---- diagnostics (diag.c) ------------------------------------------------ */
 
@@ -184,8 +214,18 @@ void c3d__free_params(c3d_file *f);
 
 /* Lookup by group and parameter name (case-insensitive). */
 const c3d_param *c3d__param(const c3d_file *f, const char *group, const char *name);
+/* String i of a char parameter, "" when p is NULL or has no such string. */
+const char *c3d__param_string_or_empty(const c3d_param *p, size_t i);
 /* POINT:UNITS, "" when absent (c3d_kind_units of markers). */
 const char *c3d__length_units(const c3d_file *f);
+
+/* A caller's options struct that is neither NULL nor of this version's
+ * layout (its size member not set from C3D_*_OPTIONS_INIT). */
+#define C3D__OPTIONS_BAD(o) ((o) != NULL && (o)->size != sizeof *(o))
+c3d_status c3d__options_error(c3d_error *err);
+/* The end of a public edit: its status st kept for c3d_last_error, with
+ * the call's name and the parameter (name, may be NULL) it concerned. */
+c3d_status c3d__edited(c3d_file *f, c3d_status st, const char *call, const char *name);
 /* Lists longer than 255 go on in NAME2, NAME3 ... (as LABELS2 does): the
  * k-th part's name (k = 1: NAME itself), and that part, or NULL when it is
  * absent or k is beyond C3D_MAX_CONTINUATIONS. */
@@ -319,7 +359,26 @@ c3d_status c3d__replace_commit(c3d_replacement *r, c3d_error *err);
 void c3d__replace_abort(c3d_replacement *r);
 c3d_status c3d__serialize(const c3d_file *f, const c3d_save_options *o, c3d_outbuf *out, c3d_error *err);
 
-/* ---- analog grid (audit.c) ---------------------------------------------- */
+/* ---- analog grid (reconstruct.c) ---------------------------------------- */
+
+typedef struct c3d_grid {
+    bool found;
+    double step;        /* physical units per count */
+    double base;        /* lowest value */
+    double levels;      /* counts from the lowest to the highest value + 1 */
+    bool through_zero;  /* 0 lies on the grid: an integer OFFSET exists */
+} c3d_grid;
+
+typedef struct c3d_rebuild {
+    double offset, scale;
+} c3d_rebuild;
+
+/* The quantisation grid of channel c's physical values (found false when
+ * there is none); C3D_ERR_NOMEM. */
+c3d_status c3d__find_grid(const c3d_file *f, size_t c, c3d_grid *out);
+/* Integer counts with OFFSET r->offset and float SCALE r->scale give every
+ * physical value of channel c back to the last bit. */
+bool c3d__recoverable(const c3d_file *f, size_t c, const c3d_grid *g, c3d_rebuild *r);
 
 /* Channel c's physical values lie exactly on an ADC grid through 0: the
  * OFFSET and SCALE that store them as counts to the last float32 bit. */
@@ -424,6 +483,8 @@ struct c3d_file {
 
     c3d_vec events;     /* c3d_event_item */
     c3d_vec diags;      /* c3d_diag_item */
+    c3d_error last_error;     /* the outcome of the last edit (c3d_last_error) */
+    char last_message[200];   /* its message */
     bool quiet;         /* drop diagnostics (model refresh after edits) */
     bool diag_oom;      /* a diagnostic could not be stored */
     bool inferred_unsigned; /* offset-binary data without ANALOG:FORMAT */

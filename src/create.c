@@ -37,9 +37,13 @@ static c3d_status minimum_parameters(c3d_file *f, const c3d_new_options *o) {
 }
 
 c3d_status c3d_new(c3d_file **out, const c3d_new_options *o, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(o)) {
+        if (out) *out = NULL;
+        return c3d__options_error(err);
+    }
     if (!out || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or options", 0, NULL);
     *out = NULL;
-    if (!(o->point_rate > 0) || !isfinite(o->point_rate) || o->samples_per_frame > 65535 ||
+    if (!(o->point_rate > 0) || !isfinite(o->point_rate) || o->samples_per_frame > C3D_MAX_COUNT ||
         (o->processor && (o->processor < C3D_PROC_INTEL || o->processor > C3D_PROC_MIPS)) ||
         (o->storage && o->storage != C3D_STORAGE_INT && o->storage != C3D_STORAGE_FLOAT) ||
         (o->point_units && strlen(o->point_units) > 255))
@@ -62,8 +66,8 @@ c3d_status c3d_new(c3d_file **out, const c3d_new_options *o, c3d_error *err) {
     in->first_frame = 1;
     in->parameter_block = 2;
     f->header.parameter_block = 2;
-    f->header.key = 0x50;
-    f->header.event_label_key = 12345; /* spec 10.7 */
+    f->header.key = C3D_KEY;
+    f->header.event_label_key = C3D_LABEL_KEY; /* spec 10.7 */
     f->header.frame_rate = (float)o->point_rate;
     f->header.first_frame = 1;
     for (int i = 0; i < C3D_HEADER_EVENTS; i++) memset(f->header.event_labels[i], ' ', 4);

@@ -52,7 +52,7 @@ static c3d_status set_list_entry(c3d_file *f, const char *group, const char *nam
 
 static bool text_ok(const char *s) { return s && strlen(s) <= 255; }
 
-c3d_status c3d_set_point_label(c3d_file *f, size_t i, const char *label) {
+static c3d_status edit_set_point_label(c3d_file *f, size_t i, const char *label) {
     if (!f || !text_ok(label) || !label[0]) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.points) return C3D_ERR_RANGE;
     if (label_taken(&f->point_labels, label, i)) return C3D_ERR_EXISTS;
@@ -68,26 +68,26 @@ c3d_status c3d_set_point_label(c3d_file *f, size_t i, const char *label) {
     return c3d__param_undo_finish(f, &u, st);
 }
 
-c3d_status c3d_set_point_description(c3d_file *f, size_t i, const char *text) {
+static c3d_status edit_set_point_description(c3d_file *f, size_t i, const char *text) {
     if (!f || !text_ok(text)) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.points) return C3D_ERR_RANGE;
     return set_list_entry(f, "POINT", "DESCRIPTIONS", &f->point_descriptions, i, text);
 }
 
-c3d_status c3d_set_analog_label(c3d_file *f, size_t i, const char *label) {
+static c3d_status edit_set_analog_label(c3d_file *f, size_t i, const char *label) {
     if (!f || !text_ok(label) || !label[0]) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.analog_channels) return C3D_ERR_RANGE;
     if (label_taken(&f->analog_labels, label, i)) return C3D_ERR_EXISTS;
     return set_list_entry(f, "ANALOG", "LABELS", &f->analog_labels, i, label);
 }
 
-c3d_status c3d_set_analog_description(c3d_file *f, size_t i, const char *text) {
+static c3d_status edit_set_analog_description(c3d_file *f, size_t i, const char *text) {
     if (!f || !text_ok(text)) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.analog_channels) return C3D_ERR_RANGE;
     return set_list_entry(f, "ANALOG", "DESCRIPTIONS", &f->analog_descriptions, i, text);
 }
 
-c3d_status c3d_set_analog_unit(c3d_file *f, size_t i, const char *unit) {
+static c3d_status edit_set_analog_unit(c3d_file *f, size_t i, const char *unit) {
     if (!f || !text_ok(unit)) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.analog_channels) return C3D_ERR_RANGE;
     return set_list_entry(f, "ANALOG", "UNITS", &f->analog_units, i, unit);
@@ -305,10 +305,10 @@ static c3d_status finish_layout(c3d_file *f, c3d_status st) {
     return st;
 }
 
-c3d_status c3d_add_point(c3d_file *f, const char *label, const char *description, size_t *index) {
+static c3d_status edit_add_point(c3d_file *f, const char *label, const char *description, size_t *index) {
     if (!f || !text_ok(label) || !label[0] || (description && !text_ok(description)))
         return C3D_ERR_INVALID_ARG;
-    if (f->info.points >= 65535) return C3D_ERR_TOO_LARGE;
+    if (f->info.points >= C3D_MAX_COUNT) return C3D_ERR_TOO_LARGE;
     if (label_taken(&f->point_labels, label, SIZE_MAX)) return C3D_ERR_EXISTS;
     size_t p = f->info.points;
     if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
@@ -336,10 +336,14 @@ c3d_status c3d_add_point(c3d_file *f, const char *label, const char *description
     return st;
 }
 
-static c3d_status remove_point_data(c3d_file *f, size_t point) {
+/* The point leaves the kind lists too (kinds.c), unless another point
+ * still answers to its entries: inside the undo, so all or nothing. */
+static c3d_status remove_point_data(c3d_file *f, size_t point, const char *label) {
     size_t p = f->info.points;
     if (point >= p) return C3D_ERR_RANGE;
     if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
+    c3d_status dropped = c3d__kinds_drop_renamed(f, label, point, NULL);
+    if (dropped != C3D_OK) return finish_layout(f, dropped);
     long *map = c3d__malloc(&f->al, p * sizeof *map);
     char **labels = copy_list(f, &f->point_labels, 0);
     char **descs = copy_list(f, &f->point_descriptions, 0);
@@ -365,15 +369,12 @@ static c3d_status remove_point_data(c3d_file *f, size_t point) {
     return finish_layout(f, st);
 }
 
-/* The point leaves the kind lists too (kinds.c), unless another point
- * still answers to its entries. */
-c3d_status c3d_remove_point(c3d_file *f, size_t point) {
+static c3d_status edit_remove_point(c3d_file *f, size_t point) {
     if (!f) return C3D_ERR_INVALID_ARG;
     const char *label = c3d_point_label(f, point);
     if (!label) return C3D_ERR_RANGE;
     char *gone = c3d__strndup(&f->al, label, strlen(label));
-    c3d_status st = gone ? remove_point_data(f, point) : C3D_ERR_NOMEM;
-    if (st == C3D_OK) st = c3d__kinds_drop_label(f, gone);
+    c3d_status st = gone ? remove_point_data(f, point, gone) : C3D_ERR_NOMEM;
     c3d__free(&f->al, gone);
     return st;
 }
@@ -419,14 +420,14 @@ static c3d_status write_channel_lists(c3d_file *f, const channel_lists *l, size_
     return st;
 }
 
-c3d_status c3d_add_analog(c3d_file *f, const char *label, const char *description, const char *unit,
+static c3d_status edit_add_analog(c3d_file *f, const char *label, const char *description, const char *unit,
                           double offset, double scale, size_t *index) {
     if (!f || !text_ok(label) || !label[0] || (description && !text_ok(description)) ||
         (unit && !text_ok(unit)) || !isfinite(scale))
         return C3D_ERR_INVALID_ARG;
-    if (offset != floor(offset) || offset < -32768 || offset > 65535) return C3D_ERR_ENCODE;
+    if (offset != floor(offset) || offset < INT16_MIN || offset > UINT16_MAX) return C3D_ERR_ENCODE;
     size_t a = f->info.analog_channels;
-    if (a >= 65535) return C3D_ERR_TOO_LARGE;
+    if (a >= C3D_MAX_COUNT) return C3D_ERR_TOO_LARGE;
     if (label_taken(&f->analog_labels, label, SIZE_MAX)) return C3D_ERR_EXISTS;
     channel_lists l = {0};
     if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
@@ -469,7 +470,7 @@ static c3d_status renumber_plate_channels(c3d_file *f, size_t removed) {
     return C3D_OK;
 }
 
-c3d_status c3d_remove_analog(c3d_file *f, size_t ch) {
+static c3d_status edit_remove_analog(c3d_file *f, size_t ch) {
     if (!f) return C3D_ERR_INVALID_ARG;
     size_t a = f->info.analog_channels;
     if (ch >= a) return C3D_ERR_RANGE;
@@ -510,16 +511,16 @@ static c3d_status put_trial_field(c3d_file *f, const char *name, uint32_t v) {
     return c3d__put_param(f, "TRIAL", name, C3D_TYPE_INT16, 1, dims, w, NULL);
 }
 
-/* Spec 6.2: FRAMES as uint16 below 65535, else as float, with LONG_FRAMES
+/* Spec 6.2: FRAMES as uint16 below C3D_MAX_COUNT, else as float, with LONG_FRAMES
  * and the TRIAL fields for readers that look there. */
 static c3d_status write_frame_params(c3d_file *f) {
     uint32_t n = f->info.frames;
-    c3d_status st = n < 65535 ? c3d__put_int16(f, "POINT", "FRAMES", (int32_t)n)
+    c3d_status st = n < C3D_MAX_COUNT ? c3d__put_int16(f, "POINT", "FRAMES", (int32_t)n)
                               : c3d__put_float(f, "POINT", "FRAMES", (float)n);
-    if (st == C3D_OK && (n >= 65535 || c3d__param(f, "POINT", "LONG_FRAMES")))
+    if (st == C3D_OK && (n >= C3D_MAX_COUNT || c3d__param(f, "POINT", "LONG_FRAMES")))
         st = c3d__put_float(f, "POINT", "LONG_FRAMES", (float)n);
     bool trial = c3d__param(f, "TRIAL", "ACTUAL_START_FIELD") || c3d__param(f, "TRIAL", "ACTUAL_END_FIELD");
-    if (st == C3D_OK && (n >= 65535 || trial)) {
+    if (st == C3D_OK && (n >= C3D_MAX_COUNT || trial)) {
         uint32_t first = f->info.first_frame;
         st = put_trial_field(f, "ACTUAL_START_FIELD", first);
         if (st == C3D_OK) st = put_trial_field(f, "ACTUAL_END_FIELD", n ? first + n - 1 : first);
@@ -541,7 +542,7 @@ static c3d_status reshape_frames(c3d_file *f, size_t frame0, uint32_t n) {
     return st;
 }
 
-c3d_status c3d_set_frame_count(c3d_file *f, uint32_t n) {
+static c3d_status edit_set_frame_count(c3d_file *f, uint32_t n) {
     if (!f) return C3D_ERR_INVALID_ARG;
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_ERR_NO_DATA;
     if ((uint64_t)f->info.first_frame + n > 0xFFFFFFFFull) return C3D_ERR_RANGE;
@@ -553,7 +554,7 @@ c3d_status c3d_set_frame_count(c3d_file *f, uint32_t n) {
     return finish_layout(f, write_frame_params(f));
 }
 
-c3d_status c3d_set_first_frame(c3d_file *f, uint32_t first) {
+static c3d_status edit_set_first_frame(c3d_file *f, uint32_t first) {
     if (!f || first == 0) return C3D_ERR_INVALID_ARG;
     if ((uint64_t)first + f->info.frames > 0xFFFFFFFFull) return C3D_ERR_RANGE;
     if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
@@ -562,7 +563,7 @@ c3d_status c3d_set_first_frame(c3d_file *f, uint32_t first) {
     return finish_layout(f, write_frame_params(f));
 }
 
-c3d_status c3d_cut_frames(c3d_file *f, uint32_t first_index, uint32_t n) {
+static c3d_status edit_cut_frames(c3d_file *f, uint32_t first_index, uint32_t n) {
     if (!f) return C3D_ERR_INVALID_ARG;
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_ERR_NO_DATA;
     if (first_index > f->info.frames || n > f->info.frames - first_index) return C3D_ERR_RANGE;
@@ -580,7 +581,7 @@ c3d_status c3d_cut_frames(c3d_file *f, uint32_t first_index, uint32_t n) {
     return finish_layout(f, write_frame_params(f));
 }
 
-c3d_status c3d_set_rates(c3d_file *f, double point_rate, uint32_t samples_per_frame) {
+static c3d_status edit_set_rates(c3d_file *f, double point_rate, uint32_t samples_per_frame) {
     if (!f || !(point_rate > 0) || !isfinite(point_rate)) return C3D_ERR_INVALID_ARG;
     if (samples_per_frame != f->info.samples_per_frame && f->analog_samples &&
         f->info.analog_channels)
@@ -614,7 +615,7 @@ static void drop_exceptions(c3d_file *f, uint64_t start, uint64_t len) {
 
 static size_t word_bytes(const c3d_file *f) { return f->info.storage == C3D_STORAGE_FLOAT ? 4 : 2; }
 
-c3d_status c3d_set_point_data(c3d_file *f, uint32_t first, uint32_t nframes, const uint32_t *points,
+static c3d_status edit_set_point_data(c3d_file *f, uint32_t first, uint32_t nframes, const uint32_t *points,
                               size_t npoints, const float *xyz, const float *residual,
                               const uint8_t *cameras) {
     if (!f || !xyz) return C3D_ERR_INVALID_ARG;
@@ -652,7 +653,7 @@ c3d_status c3d_set_point_data(c3d_file *f, uint32_t first, uint32_t nframes, con
     return C3D_OK;
 }
 
-c3d_status c3d_set_analog_raw(c3d_file *f, uint64_t first, uint64_t n, const uint32_t *ch, size_t nch,
+static c3d_status edit_set_analog_raw(c3d_file *f, uint64_t first, uint64_t n, const uint32_t *ch, size_t nch,
                               const float *raw) {
     if (!f || (!raw && n)) return C3D_ERR_INVALID_ARG;
     size_t a = f->info.analog_channels;
@@ -678,4 +679,66 @@ c3d_status c3d_set_analog_raw(c3d_file *f, uint64_t first, uint64_t n, const uin
     }
     f->edited_data = true;
     return C3D_OK;
+}
+
+/* ---- the public edits: each outcome kept for c3d_last_error ---------------- */
+
+c3d_status c3d_set_point_label(c3d_file *file, size_t point, const char *label) {
+    return c3d__edited(file, edit_set_point_label(file, point, label), "c3d_set_point_label", NULL);
+}
+
+c3d_status c3d_set_point_description(c3d_file *file, size_t point, const char *text) {
+    return c3d__edited(file, edit_set_point_description(file, point, text), "c3d_set_point_description", NULL);
+}
+
+c3d_status c3d_set_analog_label(c3d_file *file, size_t channel, const char *label) {
+    return c3d__edited(file, edit_set_analog_label(file, channel, label), "c3d_set_analog_label", NULL);
+}
+
+c3d_status c3d_set_analog_description(c3d_file *file, size_t channel, const char *text) {
+    return c3d__edited(file, edit_set_analog_description(file, channel, text), "c3d_set_analog_description", NULL);
+}
+
+c3d_status c3d_set_analog_unit(c3d_file *file, size_t channel, const char *unit) {
+    return c3d__edited(file, edit_set_analog_unit(file, channel, unit), "c3d_set_analog_unit", NULL);
+}
+
+c3d_status c3d_add_point(c3d_file *file, const char *label, const char *description, size_t *index) {
+    return c3d__edited(file, edit_add_point(file, label, description, index), "c3d_add_point", NULL);
+}
+
+c3d_status c3d_remove_point(c3d_file *file, size_t point) {
+    return c3d__edited(file, edit_remove_point(file, point), "c3d_remove_point", NULL);
+}
+
+c3d_status c3d_add_analog(c3d_file *file, const char *label, const char *description, const char *unit, double offset, double scale, size_t *index) {
+    return c3d__edited(file, edit_add_analog(file, label, description, unit, offset, scale, index), "c3d_add_analog", NULL);
+}
+
+c3d_status c3d_remove_analog(c3d_file *file, size_t channel) {
+    return c3d__edited(file, edit_remove_analog(file, channel), "c3d_remove_analog", NULL);
+}
+
+c3d_status c3d_set_frame_count(c3d_file *file, uint32_t nframes) {
+    return c3d__edited(file, edit_set_frame_count(file, nframes), "c3d_set_frame_count", NULL);
+}
+
+c3d_status c3d_set_first_frame(c3d_file *file, uint32_t first_frame) {
+    return c3d__edited(file, edit_set_first_frame(file, first_frame), "c3d_set_first_frame", NULL);
+}
+
+c3d_status c3d_cut_frames(c3d_file *file, uint32_t first_index, uint32_t nframes) {
+    return c3d__edited(file, edit_cut_frames(file, first_index, nframes), "c3d_cut_frames", NULL);
+}
+
+c3d_status c3d_set_rates(c3d_file *file, double point_rate, uint32_t samples_per_frame) {
+    return c3d__edited(file, edit_set_rates(file, point_rate, samples_per_frame), "c3d_set_rates", NULL);
+}
+
+c3d_status c3d_set_point_data(c3d_file *file, uint32_t first_index, uint32_t nframes, const uint32_t *points, size_t npoints, const float *xyz, const float *residual, const uint8_t *cameras) {
+    return c3d__edited(file, edit_set_point_data(file, first_index, nframes, points, npoints, xyz, residual, cameras), "c3d_set_point_data", NULL);
+}
+
+c3d_status c3d_set_analog_raw(c3d_file *file, uint64_t first_sample, uint64_t nsamples, const uint32_t *channels, size_t nchannels, const float *raw) {
+    return c3d__edited(file, edit_set_analog_raw(file, first_sample, nsamples, channels, nchannels, raw), "c3d_set_analog_raw", NULL);
 }

@@ -75,12 +75,13 @@ static c3d_status read_structure(c3d_file *f, c3d_source *src, c3d_error *err) {
     c3d_status st = c3d__source_view(src, 0, C3D_BLOCK, &view);
     if (st != C3D_OK) return c3d__fail(err, st, "cannot read the header", 0, NULL);
     memcpy(raw, view, sizeof raw);
-    if (raw[1] != 0x50)
+    if (raw[1] != C3D_KEY)
         return c3d__fail(err, C3D_ERR_NOT_C3D, "header byte 1 is not the C3D key 0x50", 1, NULL);
     st = c3d__parse_params(f, src, raw[0], err);
     if (st != C3D_OK) return st;
     c3d__decode_header(&f->header, raw, f->processor);
     st = c3d__build_model(f, err);
+    if (st == C3D_OK) c3d__plate_diagnostics(f); /* forces.c reads the model: after it */
     if (st == C3D_OK) st = c3d__read_data(f, src, err);
     if (st == C3D_OK) st = c3d__read_rotations(f, src, err);
     if (st == C3D_OK && (st = c3d__collect_events(f)) != C3D_OK) c3d__fail(err, st, NULL, 0, NULL);
@@ -134,7 +135,7 @@ static c3d_status open_core(c3d_file **out, c3d_source *src, const c3d_open_opti
 
 c3d_status c3d__open_params(c3d_file **out, c3d_source *src, const c3d_open_options *opt,
                             c3d_error *err) {
-    c3d_open_options o = {0};
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     if (opt) o = *opt;
     o.flags |= C3D_OPEN_PARAMS_ONLY;
     *out = NULL;
@@ -152,6 +153,10 @@ static bool start(c3d_file **out, c3d_alloc *al, const c3d_open_options *opt) {
 
 c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
                            const c3d_open_options *opt, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(opt)) {
+        if (out) *out = NULL;
+        return c3d__options_error(err);
+    }
     c3d_alloc al;
     if (!start(out, &al, opt) || (!data && size))
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or buffer", 0, NULL);
@@ -160,6 +165,10 @@ c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
 }
 
 c3d_status c3d_open_io(c3d_file **out, const c3d_io *io, const c3d_open_options *opt, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(opt)) {
+        if (out) *out = NULL;
+        return c3d__options_error(err);
+    }
     c3d_alloc al;
     if (!start(out, &al, opt) || !io || !io->read || !io->seek || !io->size)
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or incomplete callbacks", 0, NULL);
@@ -170,6 +179,10 @@ c3d_status c3d_open_io(c3d_file **out, const c3d_io *io, const c3d_open_options 
 }
 
 c3d_status c3d_open_path(c3d_file **out, const char *path, const c3d_open_options *opt, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(opt)) {
+        if (out) *out = NULL;
+        return c3d__options_error(err);
+    }
     c3d_alloc al;
     if (!start(out, &al, opt) || !path)
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or path", 0, NULL);

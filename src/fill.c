@@ -261,6 +261,7 @@ static bool fill_one(const track *t, uint32_t p, const c3d_fill_options *o, gap 
 
 c3d_status c3d_fill_gaps(c3d_file *f, uint32_t point, const c3d_fill_options *o,
                          c3d_fill_report *report, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     c3d_fill_report rep = {0};
     if (report) *report = rep;
     if (!f || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or options", 0, NULL);

@@ -152,6 +152,7 @@ static double *work_area(const c3d_alloc *al, size_t n, int order, c3d_error *er
 
 c3d_status c3d_filtfilt(const double *x, size_t n, double rate, const c3d_filter_options *o,
                         double *y, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if ((!x || !y) && n) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL samples", 0, NULL);
     if (!o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL filter options", 0, NULL);
     butter d;
@@ -200,6 +201,7 @@ static c3d_status check_selection(const uint32_t *sel, size_t nsel, uint32_t tot
 
 c3d_status c3d_filter_points(c3d_file *f, const uint32_t *points, size_t npoints,
                              const c3d_filter_options *o, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or options", 0, NULL);
     c3d_info in;
     c3d_file_info(f, &in);
@@ -245,7 +247,7 @@ static float raw_of(double v, const c3d_channel_scaling *s, bool integer) {
     double r = s->offset + v / (s->scale * s->gen_scale);
     if (integer) {
         double lo = s->format == C3D_ANALOG_UNSIGNED ? 0.0 : -32768.0;
-        double hi = s->format == C3D_ANALOG_UNSIGNED ? 65535.0 : 32767.0;
+        double hi = s->format == C3D_ANALOG_UNSIGNED ? (double)UINT16_MAX : (double)INT16_MAX;
         r = nearbyint(r);
         r = r < lo ? lo : r > hi ? hi : r;
     }
@@ -254,6 +256,7 @@ static float raw_of(double v, const c3d_channel_scaling *s, bool integer) {
 
 c3d_status c3d_filter_analog(c3d_file *f, const uint32_t *channels, size_t nchannels,
                              const c3d_filter_options *o, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or options", 0, NULL);
     c3d_info in;
     c3d_file_info(f, &in);

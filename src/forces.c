@@ -766,6 +766,7 @@ static bool has_samples(const c3d_file *f, const plate_setup *ps) {
 
 c3d_status c3d_plate_baseline(const c3d_file *f, size_t plate, const c3d_force_options *options,
                               c3d_plate_zero *out, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(options)) return c3d__options_error(err);
     if (!f || !out) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or output", 0, NULL);
     memset(out, 0, sizeof *out);
     plate_setup ps;
@@ -795,6 +796,7 @@ c3d_status c3d_plate_baseline(const c3d_file *f, size_t plate, const c3d_force_o
 
 c3d_status c3d_plate_forces(const c3d_file *f, size_t plate, const c3d_force_options *options,
                             uint64_t first, uint64_t n, c3d_force_sample *out, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(options)) return c3d__options_error(err);
     if (!f || (!out && n)) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or output", 0, NULL);
     plate_setup ps;
     c3d_status st = setup(f, plate, options, &ps, err);

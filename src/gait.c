@@ -287,6 +287,7 @@ static c3d_status from_markers(const c3d_file *f, const c3d_info *in, event_list
 
 c3d_status c3d_detect_gait_events(const c3d_file *f, const c3d_gait_options *o, c3d_gait_event *out,
                                   size_t cap, size_t *count, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !o || !count || (!out && cap))
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file, options or count", 0, NULL);
     *count = 0;

@@ -835,7 +835,8 @@ static c3d_status add_alias_in(c3d_file *f, const char *name, label_forms old, l
 }
 
 /* What is dropped: entries naming `gone` that no point answers to any
- * more, point `point` (SIZE_MAX: none) being labelled `now` already. */
+ * more, point `point` (SIZE_MAX: none) being labelled `now` already, or
+ * being removed when now is NULL. */
 typedef struct drop_ctx {
     label_forms gone;
     size_t point;
@@ -844,6 +845,7 @@ typedef struct drop_ctx {
 
 static bool named_by_some_point(const c3d_file *f, const char *entry, const drop_ctx *d) {
     for (size_t i = 0; i < f->info.points; i++) {
+        if (i == d->point && !d->now) continue;
         const char *label = i == d->point ? d->now : c3d_point_label(f, i);
         if (entry_names(entry, label, unprefixed(f, label))) return true;
     }
@@ -902,11 +904,6 @@ c3d_status c3d__kinds_add_alias(c3d_file *f, size_t point, const char *new_label
     const char *old = c3d_point_label(f, point); /* list writes leave labels alone */
     rename_ctx c = {{old, unprefixed(f, old)}, {new_label, unprefixed(f, new_label)}};
     return each_kind_list(f, alias_fn, &c);
-}
-
-c3d_status c3d__kinds_drop_label(c3d_file *f, const char *label) {
-    drop_ctx d = {{label, unprefixed(f, label)}, SIZE_MAX, NULL};
-    return each_kind_list(f, drop_fn, &d);
 }
 
 c3d_status c3d__kinds_drop_renamed(c3d_file *f, const char *label, size_t point, const char *now) {

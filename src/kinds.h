@@ -7,14 +7,12 @@
 
 /* Before point `point` is renamed to new_label: every kind-list entry that
  * names the point gets the new name inserted right after it (the old entry
- * stays until c3d__kinds_drop_label), so a failure half-way never changes
+ * stays until c3d__kinds_drop_renamed), so a failure half-way never changes
  * a point's kind. */
 c3d_status c3d__kinds_add_alias(c3d_file *f, size_t point, const char *new_label);
-/* After a point labelled `label` was renamed or removed: the kind-list
- * entries naming `label` that no remaining point matches are removed. */
-c3d_status c3d__kinds_drop_label(c3d_file *f, const char *label);
-/* The same while point `point` is being renamed from `label` to `now` (the
- * model does not know the new name yet). */
+/* While point `point` is renamed from `label` to `now`, or removed (now
+ * NULL), before the model knows: the kind-list entries naming `label` that
+ * no other point answers to are removed. */
 c3d_status c3d__kinds_drop_renamed(c3d_file *f, const char *label, size_t point, const char *now);
 
 #endif

@@ -55,7 +55,7 @@ static c3d_status append_strings(c3d_file *f, const c3d_param *p, void *vctx) {
 }
 
 /* A set of labels compared case-insensitively (open addressing): finding
- * repeats must stay linear, a file may declare 65535 labels. */
+ * repeats must stay linear, a file may declare C3D_MAX_COUNT labels. */
 typedef struct label_set {
     const char **slots;
     unsigned *next;     /* per slot: the next _k suffix to try for that label */
@@ -336,7 +336,7 @@ static uint32_t resolve_samples_per_frame(c3d_file *f, uint32_t channels) {
     if (channels && first_double(f, "ANALOG", "RATE", &ar) && first_double(f, "POINT", "RATE", &pr) &&
         pr > 0 && ar > 0) {
         double r = ar / pr, n = floor(r + 0.5);
-        if (n >= 1 && n <= 65535 && fabs(r - n) <= 1e-4 * n) {
+        if (n >= 1 && n <= C3D_MAX_COUNT && fabs(r - n) <= 1e-4 * n) {
             if ((uint32_t)n != from_header)
                 c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, param_offset(f, "ANALOG", "RATE"),
                           "ANALOG:RATE / POINT:RATE = %u samples per frame, header says %u; "
@@ -427,7 +427,7 @@ static bool long_frames(const c3d_file *f, double *out) {
 
 /* TRIAL:ACTUAL_START_FIELD / END_FIELD, when both are there, name the
  * frames first_frame..first_frame + frames - 1 (they decide only for
- * 65535 frames): frame 0, an end before the start or another range is
+ * C3D_MAX_COUNT frames): frame 0, an end before the start or another range is
  * diagnosed; the fields are then not used. */
 static void check_trial(c3d_file *f, uint32_t frames) {
     uint32_t start, end;
@@ -437,7 +437,7 @@ static void check_trial(c3d_file *f, uint32_t frames) {
     if (start == 0 || end < start)
         c3d__diag(f, C3D_DIAG_BAD_VALUE, at, "TRIAL:ACTUAL_START_FIELD..END_FIELD %u..%u is no frame "
                   "range; not used", start, end);
-    else if (frames != 65535 && (start != f->info.first_frame || end - start + 1 != frames))
+    else if (frames != C3D_MAX_COUNT && (start != f->info.first_frame || end - start + 1 != frames))
         c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, at, "TRIAL fields %u..%u disagree with frames %u..%u; "
                   "not used", start, end, f->info.first_frame,
                   (uint32_t)(f->info.first_frame + (frames ? frames - 1 : 0)));
@@ -454,7 +454,7 @@ static void resolve_frames(c3d_file *f) {
                   "POINT:FRAMES missing or unusable; header range %u..%u used", h->first_frame,
                   h->last_frame);
     }
-    if (frames == 65535) {
+    if (frames == C3D_MAX_COUNT) {
         bool have_trial = trial_field(f, "ACTUAL_START_FIELD", &start) &&
                           trial_field(f, "ACTUAL_END_FIELD", &end) && end >= start;
         if (long_frames(f, &lf)) {
@@ -585,7 +585,7 @@ static void arbitrate_frames(c3d_file *f) {
         return;
     }
     uint32_t range = h->last_frame - h->first_frame + 1;
-    if (declared >= range || declared == 65535 || f->info.first_frame != h->first_frame ||
+    if (declared >= range || declared == C3D_MAX_COUNT || f->info.first_frame != h->first_frame ||
         !c3d__param(f, "POINT", "FRAMES"))
         return;
     if (frames_that_fit(f, f->info.points) >= range) {
@@ -646,7 +646,7 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
     }
     in->samples_per_frame = resolve_samples_per_frame(f, in->analog_channels);
     if (in->analog_channels && (uint64_t)in->analog_channels * in->samples_per_frame != h->analog_words &&
-        (uint64_t)in->analog_channels * in->samples_per_frame <= 65535)
+        (uint64_t)in->analog_channels * in->samples_per_frame <= C3D_MAX_COUNT)
         c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, 4,
                   "header says %u analog samples per frame, parameters give %u x %u",
                   h->analog_words, in->analog_channels, in->samples_per_frame);
@@ -667,7 +667,6 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
     c3d_status st = resolve_analog(f);
     if (st == C3D_OK) st = resolve_labels(f);
     if (st != C3D_OK) return c3d__fail(err, st, NULL, 0, NULL);
-    c3d__plate_diagnostics(f);
     return compute_frame_bytes(f, err);
 }
 

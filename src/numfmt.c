@@ -190,15 +190,3 @@ void c3d__encode_bits32_array(uint8_t *restrict dst, const void *restrict src, s
         memcpy(dst + 4 * i, &u, sizeof u);
     }
 }
-
-void c3d__encode_u16_array(uint8_t *restrict dst, const uint16_t *restrict src, size_t n,
-                           bool big_endian) {
-    if (big_endian != host_little_endian()) {
-        if (n) memcpy(dst, src, n * 2);
-        return;
-    }
-    for (size_t i = 0; i < n; i++) {
-        uint16_t u = swap16(src[i]);
-        memcpy(dst + 2 * i, &u, sizeof u);
-    }
-}

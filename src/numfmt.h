@@ -47,11 +47,4 @@ static inline float c3d__dec_to_float(const uint8_t *p) {
     return c3d__dec_bits_to_float(c3d__dec_word_bits(p));
 }
 
-/* A DEC pattern decoding cannot give back: exponent 0 with other bits set
- * (read as 0), or exponents 1 and 2 (IEEE denormals). */
-static inline int c3d__dec_special(uint32_t u) {
-    uint32_t exp = (u >> 23) & 0xFFu;
-    return (exp == 0 && u != 0) || exp == 1 || exp == 2;
-}
-
 #endif

@@ -492,6 +492,11 @@ const c3d_group *c3d_find_group(const c3d_file *f, const char *name) {
     return NULL;
 }
 
+const char *c3d__param_string_or_empty(const c3d_param *p, size_t i) {
+    const char *s = p ? c3d_param_string(p, i) : NULL;
+    return s ? s : "";
+}
+
 const c3d_param *c3d__param(const c3d_file *f, const char *group, const char *name) {
     const c3d_param *p = f->params.items;
     for (size_t i = 0; i < f->params.count; i++)

@@ -221,7 +221,7 @@ static bool convert_number(c3d_type type, double v, void *out) {
     }
     if (v != floor(v)) return false;
     if (type == C3D_TYPE_INT16) {
-        if (v < -32768.0 || v > 65535.0) return false;
+        if (v < INT16_MIN || v > UINT16_MAX) return false;
         int16_t w = (int16_t)(uint16_t)((uint32_t)(int32_t)v & 0xFFFFu);
         memcpy(out, &w, sizeof w);
         return true;
@@ -298,14 +298,14 @@ static bool split_name(const char *full, char group[128], const char **param) {
  * derived again; when either fails the section is given back as it was
  * (c3d__param_undo_take / c3d__param_undo_finish). */
 
-c3d_status c3d_add_group(c3d_file *f, const char *name, const char *description) {
+static c3d_status edit_add_group(c3d_file *f, const char *name, const char *description) {
     if (!f || !name) return C3D_ERR_INVALID_ARG;
     c3d_status st;
     c3d__add_group(f, name, description, &st);
     return st;
 }
 
-c3d_status c3d_remove_group(c3d_file *f, const char *name) {
+static c3d_status edit_remove_group(c3d_file *f, const char *name) {
     if (!f || !name) return C3D_ERR_INVALID_ARG;
     c3d_group *g = c3d__group_mut(f, name);
     if (!g) return C3D_ERR_NOT_FOUND;
@@ -328,7 +328,7 @@ c3d_status c3d_remove_group(c3d_file *f, const char *name) {
     return c3d__refresh_model(f);
 }
 
-c3d_status c3d_set_param(c3d_file *f, const char *name, c3d_type type, int ndims, const int *dims,
+static c3d_status edit_set_param(c3d_file *f, const char *name, c3d_type type, int ndims, const int *dims,
                          const void *data, const char *description) {
     char group[128];
     const char *param;
@@ -339,7 +339,7 @@ c3d_status c3d_set_param(c3d_file *f, const char *name, c3d_type type, int ndims
     return c3d__param_undo_finish(f, &u, c3d__put_param(f, group, param, type, ndims, dims, data, description));
 }
 
-c3d_status c3d_set_param_numbers(c3d_file *f, const char *name, c3d_type type, const double *values,
+static c3d_status edit_set_param_numbers(c3d_file *f, const char *name, c3d_type type, const double *values,
                                  size_t n) {
     char group[128];
     const char *param;
@@ -351,7 +351,7 @@ c3d_status c3d_set_param_numbers(c3d_file *f, const char *name, c3d_type type, c
     return c3d__param_undo_finish(f, &u, put_numbers(f, group, param, type, n == 1 ? 0 : 1, values, n));
 }
 
-c3d_status c3d_set_param_strings(c3d_file *f, const char *name, const char *const *strings, size_t n) {
+static c3d_status edit_set_param_strings(c3d_file *f, const char *name, const char *const *strings, size_t n) {
     char group[128];
     const char *param;
     if (!f || !split_name(name, group, &param) || (!strings && n)) return C3D_ERR_INVALID_ARG;
@@ -379,7 +379,7 @@ c3d_status c3d_set_param_strings(c3d_file *f, const char *name, const char *cons
     return st;
 }
 
-c3d_status c3d_set_param_string(c3d_file *f, const char *name, const char *s) {
+static c3d_status edit_set_param_string(c3d_file *f, const char *name, const char *s) {
     char group[128];
     const char *param;
     if (!f || !s || !split_name(name, group, &param)) return C3D_ERR_INVALID_ARG;
@@ -392,7 +392,7 @@ c3d_status c3d_set_param_string(c3d_file *f, const char *name, const char *s) {
     return c3d__param_undo_finish(f, &u, c3d__put_param(f, group, param, C3D_TYPE_CHAR, 1, dims, s, NULL));
 }
 
-c3d_status c3d_remove_param(c3d_file *f, const char *name) {
+static c3d_status edit_remove_param(c3d_file *f, const char *name) {
     char group[128];
     const char *param;
     if (!f || !split_name(name, group, &param)) return C3D_ERR_INVALID_ARG;
@@ -402,7 +402,7 @@ c3d_status c3d_remove_param(c3d_file *f, const char *name) {
     return c3d__param_undo_finish(f, &u, c3d__remove_param(f, group, param));
 }
 
-c3d_status c3d_set_locked(c3d_file *f, const char *name, int locked) {
+static c3d_status edit_set_locked(c3d_file *f, const char *name, int locked) {
     char group[128];
     const char *param;
     if (!f || !name) return C3D_ERR_INVALID_ARG;
@@ -422,7 +422,7 @@ c3d_status c3d_set_locked(c3d_file *f, const char *name, int locked) {
     return C3D_OK;
 }
 
-c3d_status c3d_set_description(c3d_file *f, const char *name, const char *description) {
+static c3d_status edit_set_description(c3d_file *f, const char *name, const char *description) {
     char group[128];
     const char *param;
     if (!f || !name || !description) return C3D_ERR_INVALID_ARG;
@@ -560,4 +560,42 @@ c3d_status c3d__param_undo_finish(c3d_file *f, c3d_param_undo *u, c3d_status st)
     if (st == C3D_OK) c3d__param_undo_drop(f, u);
     else c3d__param_undo_restore(f, u);
     return st;
+}
+
+/* ---- the public edits: each outcome kept for c3d_last_error ---------------- */
+
+c3d_status c3d_add_group(c3d_file *file, const char *name, const char *description) {
+    return c3d__edited(file, edit_add_group(file, name, description), "c3d_add_group", name);
+}
+
+c3d_status c3d_remove_group(c3d_file *file, const char *name) {
+    return c3d__edited(file, edit_remove_group(file, name), "c3d_remove_group", name);
+}
+
+c3d_status c3d_set_param(c3d_file *file, const char *name, c3d_type type, int ndims, const int *dims, const void *data, const char *description) {
+    return c3d__edited(file, edit_set_param(file, name, type, ndims, dims, data, description), "c3d_set_param", name);
+}
+
+c3d_status c3d_set_param_numbers(c3d_file *file, const char *name, c3d_type type, const double *values, size_t n) {
+    return c3d__edited(file, edit_set_param_numbers(file, name, type, values, n), "c3d_set_param_numbers", name);
+}
+
+c3d_status c3d_set_param_strings(c3d_file *file, const char *name, const char *const *strings, size_t n) {
+    return c3d__edited(file, edit_set_param_strings(file, name, strings, n), "c3d_set_param_strings", name);
+}
+
+c3d_status c3d_set_param_string(c3d_file *file, const char *name, const char *s) {
+    return c3d__edited(file, edit_set_param_string(file, name, s), "c3d_set_param_string", name);
+}
+
+c3d_status c3d_remove_param(c3d_file *file, const char *name) {
+    return c3d__edited(file, edit_remove_param(file, name), "c3d_remove_param", name);
+}
+
+c3d_status c3d_set_locked(c3d_file *file, const char *name, int locked) {
+    return c3d__edited(file, edit_set_locked(file, name, locked), "c3d_set_locked", name);
+}
+
+c3d_status c3d_set_description(c3d_file *file, const char *name, const char *description) {
+    return c3d__edited(file, edit_set_description(file, name, description), "c3d_set_description", name);
 }

@@ -40,7 +40,7 @@ static uint32_t resolve_ratio(const c3d_file *f) {
     if (param_uint(f, "RATIO", &r) && r > 0) return r;
     if (param_positive(f, "RATE", &rate) && f->info.point_rate > 0) {
         double q = floor(rate / f->info.point_rate + 0.5);
-        if (q >= 1 && q <= 65535) return (uint32_t)q;
+        if (q >= 1 && q <= C3D_MAX_COUNT) return (uint32_t)q;
     }
     return 1;
 }
@@ -159,7 +159,7 @@ c3d_status c3d__read_rotations(c3d_file *f, c3d_source *src, c3d_error *err) {
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_OK;
     if (!param_uint(f, "USED", &used) || used == 0) return C3D_OK;
     f->rot.in_file = true;
-    if (used > 65535) /* an int16 count read unsigned cannot be more */
+    if (used > C3D_MAX_COUNT) /* an int16 count read unsigned cannot be more */
         return problem(f, err, C3D_DIAG_BAD_VALUE, C3D_ERR_BAD_PARAMETERS, param_at(f, "USED"),
                        "ROTATION:USED", "strict: ROTATION:USED is unusable",
                        "ROTATION:USED is out of range; rotations ignored");
@@ -296,7 +296,7 @@ c3d_status c3d_copy_rotations(const c3d_file *f, uint32_t first, uint32_t nframe
 c3d_status c3d__write_rotation_frames(c3d_file *f) {
     if (!f->rot.present) return C3D_OK;
     uint32_t n = f->rot.frames;
-    return n < 65535 ? c3d__put_int16(f, "ROTATION", "FRAMES", (int32_t)n)
+    return n < C3D_MAX_COUNT ? c3d__put_int16(f, "ROTATION", "FRAMES", (int32_t)n)
                      : c3d__put_float(f, "ROTATION", "FRAMES", (float)n);
 }
 
@@ -379,7 +379,7 @@ static c3d_status ratio_for(const c3d_file *f, double rate, uint32_t *ratio) {
         return C3D_OK;
     }
     double q = floor(rate / pr + 0.5);
-    if (q < 1 || q > 65535 || fabs(q * pr - rate) > 1e-6 * rate) return C3D_ERR_INVALID_ARG;
+    if (q < 1 || q > C3D_MAX_COUNT || fabs(q * pr - rate) > 1e-6 * rate) return C3D_ERR_INVALID_ARG;
     *ratio = (uint32_t)q;
     return C3D_OK;
 }
@@ -409,12 +409,12 @@ static void fill_poses(c3d_rotation_data *r, const float *poses, const float *re
         r->reliability[k] = rel ? rel[k] : pose_finite(poses + k * POSE_FLOATS) ? 0.0f : INVALID_RELIABILITY;
 }
 
-c3d_status c3d_set_rotations(c3d_file *f, const char *const *labels, uint32_t nseg, uint32_t frames,
+static c3d_status edit_set_rotations(c3d_file *f, const char *const *labels, uint32_t nseg, uint32_t frames,
                              double rate, const float *poses, const float *reliability) {
     if (!f) return C3D_ERR_INVALID_ARG;
     if (nseg == 0) return c3d_remove_rotations(f);
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_ERR_NO_DATA;
-    if (nseg > 65535) return C3D_ERR_TOO_LARGE;
+    if (nseg > C3D_MAX_COUNT) return C3D_ERR_TOO_LARGE;
     if (frames && !poses) return C3D_ERR_INVALID_ARG;
     c3d_rotation_data r = {0};
     c3d_status st = ratio_for(f, rate, &r.ratio);
@@ -448,7 +448,7 @@ c3d_status c3d_set_rotations(c3d_file *f, const char *const *labels, uint32_t ns
     return C3D_OK;
 }
 
-c3d_status c3d_remove_rotations(c3d_file *f) {
+static c3d_status edit_remove_rotations(c3d_file *f) {
     if (!f) return C3D_ERR_INVALID_ARG;
     if (c3d_find_group(f, "ROTATION")) {
         c3d_status st = c3d_remove_group(f, "ROTATION");
@@ -459,4 +459,14 @@ c3d_status c3d_remove_rotations(c3d_file *f) {
     memset(&f->rot, 0, sizeof f->rot);
     f->rot.in_file = in_file;
     return C3D_OK;
+}
+
+/* ---- the public edits: each outcome kept for c3d_last_error ---------------- */
+
+c3d_status c3d_set_rotations(c3d_file *file, const char *const *labels, uint32_t nseg, uint32_t frames, double rate, const float *poses, const float *reliability) {
+    return c3d__edited(file, edit_set_rotations(file, labels, nseg, frames, rate, poses, reliability), "c3d_set_rotations", NULL);
+}
+
+c3d_status c3d_remove_rotations(c3d_file *file) {
+    return c3d__edited(file, edit_remove_rotations(file), "c3d_remove_rotations", NULL);
 }

@@ -9,7 +9,7 @@ static c3d_status serialize(const c3d_file *f, const c3d_save_options *o, c3d_ou
     out->st = C3D_OK;
     c3d_status st = c3d__serialize(f, o, out, err);
     if (st != C3D_OK) {
-        c3d__free(&f->al, out->p);
+        c3d__handout_free(out->p);
         out->p = NULL;
     }
     return st;
@@ -17,6 +17,7 @@ static c3d_status serialize(const c3d_file *f, const c3d_save_options *o, c3d_ou
 
 c3d_status c3d_save_memory(const c3d_file *f, const c3d_save_options *o, void **out, size_t *size,
                            c3d_error *err) {
+    if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !out || !size) return c3d__fail(err, C3D_ERR_INVALID_ARG, NULL, 0, NULL);
     c3d_outbuf b = {0};
     c3d_status st = serialize(f, o, &b, err);
@@ -26,11 +27,8 @@ c3d_status c3d_save_memory(const c3d_file *f, const c3d_save_options *o, void **
     return C3D_OK;
 }
 
-void c3d_free(const c3d_file *f, void *p) {
-    if (f) c3d__free(&f->al, p);
-}
-
 c3d_status c3d_save_io(const c3d_file *f, const c3d_writer *w, const c3d_save_options *o, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !w || !w->write) return c3d__fail(err, C3D_ERR_INVALID_ARG, NULL, 0, NULL);
     c3d_outbuf b = {0};
     c3d_status st = serialize(f, o, &b, err);
@@ -41,7 +39,7 @@ c3d_status c3d_save_io(const c3d_file *f, const c3d_writer *w, const c3d_save_op
         if (r <= 0 || (uint64_t)r > b.len - done) st = c3d__fail(err, C3D_ERR_IO, "write callback failed", done, NULL);
         else done += (size_t)r;
     }
-    c3d__free(&f->al, b.p);
+    c3d__handout_free(b.p);
     return st;
 }
 
@@ -58,12 +56,18 @@ static c3d_status write_all(const c3d_fs_ops *fs, int fd, const uint8_t *p, size
 }
 
 c3d_status c3d_save_path(const c3d_file *f, const char *path, const c3d_save_options *o, c3d_error *err) {
+    return c3d__save_path_fs(f, path, o, NULL, err);
+}
+
+c3d_status c3d__save_path_fs(const c3d_file *f, const char *path, const c3d_save_options *o,
+                             const c3d_fs_ops *fs, c3d_error *err) {
+    if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !path || !path[0]) return c3d__fail(err, C3D_ERR_INVALID_ARG, NULL, 0, NULL);
     c3d_outbuf b = {0};
     c3d_status st = serialize(f, o, &b, err); /* encoding errors happen before any file is touched */
     if (st != C3D_OK) return st;
     c3d_replacement *r = NULL;
-    st = c3d__replace_begin(&f->al, o ? o->fs : NULL, path, o ? o->flags : 0u, &r, err);
+    st = c3d__replace_begin(&f->al, fs, path, o ? o->flags : 0u, &r, err);
     if (st == C3D_OK) {
         if (write_all(c3d__replace_fs(r), c3d__replace_fd(r), b.p, b.len) != C3D_OK) {
             c3d__replace_abort(r);
@@ -72,6 +76,6 @@ c3d_status c3d_save_path(const c3d_file *f, const char *path, const c3d_save_opt
             st = c3d__replace_commit(r, err);
         }
     }
-    c3d__free(&f->al, b.p);
+    c3d__handout_free(b.p);
     return st;
 }

@@ -1,4 +1,5 @@
-/* Byte sources: a memory span (buffer or mapped file) or caller callbacks.
+/* Byte sources: a memory span (a caller's buffer or a file read whole), a
+ * file read with pread, or caller callbacks.
  * The parser asks for views of byte ranges; every range is checked against
  * the file length before a byte is touched. */
 #include "c3d_internal.h"
@@ -69,7 +70,7 @@ void c3d__source_release(c3d_source *src) {
     src->scratch_cap = 0;
 }
 
-/* Reads a file that cannot be mapped or pread (a pipe) whole into memory. */
+/* Reads a file that cannot be pread (a pipe) whole into memory. */
 c3d_status c3d__slurp_fd(int fd, const c3d_alloc *al, uint8_t **buf, size_t *len) {
     size_t cap = (size_t)1 << 16, n = 0;
     uint8_t *b = c3d__malloc(al, cap);

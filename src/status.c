@@ -1,6 +1,7 @@
 /* Status codes: static messages and the error-filling helper. */
 #include "c3d_internal.h"
 
+#include <stdio.h>
 #include <string.h>
 
 static const char *const status_messages[C3D_STATUS_COUNT] = {
@@ -56,3 +57,22 @@ c3d_status c3d__fail_errno(c3d_error *err, const char *message, int sys_errno) {
     if (err) err->sys_errno = sys_errno;
     return C3D_ERR_IO;
 }
+
+c3d_status c3d__options_error(c3d_error *err) {
+    return c3d__fail(err, C3D_ERR_INVALID_ARG,
+                     "options struct of unknown size (start from its C3D_*_OPTIONS_INIT)", 0, NULL);
+}
+
+c3d_status c3d__edited(c3d_file *f, c3d_status st, const char *call, const char *name) {
+    if (!f) return st;
+    c3d_error *e = &f->last_error;
+    c3d__fail(e, st, NULL, 0, name);
+    if (st != C3D_OK) {
+        snprintf(f->last_message, sizeof f->last_message, "%s%s%s: %s", call, name ? " " : "",
+                 name ? name : "", c3d_strerror(st));
+        e->message = f->last_message;
+    }
+    return st;
+}
+
+const c3d_error *c3d_last_error(const c3d_file *f) { return f ? &f->last_error : NULL; }

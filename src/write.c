@@ -9,8 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define WORD(n) (((n) - 1) * 2)
-
 /* ---- output buffer --------------------------------------------------------- */
 
 static bool ob_reserve(c3d_outbuf *o, size_t extra) {
@@ -23,7 +21,7 @@ static bool ob_reserve(c3d_outbuf *o, size_t extra) {
     if (need <= o->cap) return true;
     size_t cap = o->cap ? o->cap : 4096;
     while (cap < need) cap = cap > SIZE_MAX / 2 ? need : cap * 2;
-    uint8_t *p = c3d__realloc(o->al, o->p, cap);
+    uint8_t *p = c3d__handout_realloc(o->al, o->p, cap); /* c3d_save_memory hands it out */
     if (!p) {
         o->st = C3D_ERR_NOMEM;
         return false;
@@ -299,7 +297,7 @@ static c3d_status encode_analog(data_ctx *c, uint8_t *b, size_t fr) {
     if (n == 0) return C3D_OK; /* channels declared, no samples: analog_raw is NULL */
     const float *raw = f->analog_raw + fr * n;
     bool uns = f->info.analog_format == C3D_ANALOG_UNSIGNED;
-    double lo = uns ? 0.0 : -32768.0, hi = uns ? 65535.0 : 32767.0;
+    double lo = uns ? 0.0 : (double)INT16_MIN, hi = uns ? (double)UINT16_MAX : (double)INT16_MAX;
     for (size_t i = 0; i < n; i++) {
         if (pl->storage == C3D_STORAGE_INT) {
             double v = raw[i];
@@ -381,7 +379,7 @@ static size_t make_overrides(const c3d_file *f, const plan *pl, override *ov) {
     ov[n++] = (override){"POINT", "SCALE", C3D_TYPE_FLOAT, pl->scale};
     ov[n++] = (override){"POINT", "DATA_START", C3D_TYPE_INT16, pl->data_start};
     ov[n++] = (override){"POINT", "RATE", C3D_TYPE_FLOAT, in->point_rate};
-    ov[n++] = (override){"POINT", "FRAMES", in->frames < 65535 ? C3D_TYPE_INT16 : C3D_TYPE_FLOAT,
+    ov[n++] = (override){"POINT", "FRAMES", in->frames < C3D_MAX_COUNT ? C3D_TYPE_INT16 : C3D_TYPE_FLOAT,
                          in->frames};
     ov[n++] = (override){"ANALOG", "USED", C3D_TYPE_INT16, in->analog_channels};
     if (in->analog_channels)
@@ -390,7 +388,7 @@ static size_t make_overrides(const c3d_file *f, const plan *pl, override *ov) {
     if (r->present) {
         ov[n++] = (override){"ROTATION", "USED", C3D_TYPE_INT16, r->segments};
         ov[n++] = (override){"ROTATION", "DATA_START", C3D_TYPE_INT16, pl->rotation_start};
-        ov[n++] = (override){"ROTATION", "FRAMES", r->frames < 65535 ? C3D_TYPE_INT16 : C3D_TYPE_FLOAT,
+        ov[n++] = (override){"ROTATION", "FRAMES", r->frames < C3D_MAX_COUNT ? C3D_TYPE_INT16 : C3D_TYPE_FLOAT,
                              r->frames};
         ov[n++] = (override){"ROTATION", "RATE", C3D_TYPE_FLOAT, r->rate};
         ov[n++] = (override){"ROTATION", "RATIO", C3D_TYPE_INT16, r->ratio};
@@ -512,7 +510,7 @@ static c3d_status emit_override(emitter *e, const override *ov, int id, bool loc
     int16_t w = 0;
     float v = (float)ov->value;
     if (ov->type == C3D_TYPE_INT16) {
-        if (!(ov->value >= 0 && ov->value <= 65535))
+        if (!(ov->value >= 0 && ov->value <= C3D_MAX_COUNT))
             return fail(e->err, C3D_ERR_TOO_LARGE, "value does not fit its int16 parameter", ov->name);
         w = (int16_t)(uint16_t)(uint32_t)ov->value;
     }
@@ -646,7 +644,7 @@ static c3d_status emit_record_list(emitter *e, const override *ov, size_t nov) {
 static c3d_status build_params(const c3d_file *f, plan *pl, c3d_outbuf *sec, c3d_error *err) {
     override ov[16];
     size_t nov = make_overrides(f, pl, ov);
-    uint8_t head[4] = {0x01, 0x50, 0, (uint8_t)pl->proc};
+    uint8_t head[4] = {0x01, C3D_KEY, 0, (uint8_t)pl->proc};
     if (f->param_image && f->param_image_len >= 2) memcpy(head, f->param_image, 2); /* spec: keep bytes 0-1 */
     ob_put(sec, head, 4);
     emitter e = {f, pl, sec, 0, false, err, NULL};
@@ -699,24 +697,24 @@ static c3d_status build_header(const c3d_file *f, const plan *pl, uint8_t *h, c3
     if (f->has_original) memcpy(h, src->raw, C3D_BLOCK); /* reserved words kept */
     else memset(h, 0, C3D_BLOCK);
     h[0] = (uint8_t)pl->param_block;
-    h[1] = 0x50;
+    h[1] = C3D_KEY;
     uint64_t analog_words = (uint64_t)in->analog_channels * in->samples_per_frame;
-    c3d_encode_u16(h + WORD(2), (uint16_t)in->points, p);
-    c3d_encode_u16(h + WORD(3), (uint16_t)(analog_words > 65535 ? 65535 : analog_words), p);
-    c3d_encode_u16(h + WORD(4), (uint16_t)(in->first_frame > 65535 ? 65535 : in->first_frame), p);
-    c3d_encode_u16(h + WORD(5), (uint16_t)(in->last_frame > 65535 ? 65535 : in->last_frame), p);
-    c3d_encode_u16(h + WORD(6), src->max_gap, p);
-    c3d_encode_u16(h + WORD(9), (uint16_t)pl->data_start, p);
-    c3d_encode_u16(h + WORD(10), (uint16_t)in->samples_per_frame, p);
-    c3d_encode_u16(h + WORD(148), src->label_range_key, p);
-    c3d_encode_u16(h + WORD(149), src->label_range_block, p);
-    c3d_encode_u16(h + WORD(150), src->event_label_key, p);
-    c3d_encode_i16(h + WORD(151), src->event_count, p);
-    bool ok = put_f32(h + WORD(7), (float)pl->scale, p) && put_f32(h + WORD(11), (float)in->point_rate, p);
+    c3d_encode_u16(h + WORD(HW_POINTS), (uint16_t)in->points, p);
+    c3d_encode_u16(h + WORD(HW_ANALOG_WORDS), (uint16_t)(analog_words > C3D_MAX_COUNT ? C3D_MAX_COUNT : analog_words), p);
+    c3d_encode_u16(h + WORD(HW_FIRST_FRAME), (uint16_t)(in->first_frame > C3D_MAX_COUNT ? C3D_MAX_COUNT : in->first_frame), p);
+    c3d_encode_u16(h + WORD(HW_LAST_FRAME), (uint16_t)(in->last_frame > C3D_MAX_COUNT ? C3D_MAX_COUNT : in->last_frame), p);
+    c3d_encode_u16(h + WORD(HW_MAX_GAP), src->max_gap, p);
+    c3d_encode_u16(h + WORD(HW_DATA_START), (uint16_t)pl->data_start, p);
+    c3d_encode_u16(h + WORD(HW_ANALOG_PER_FRAME), (uint16_t)in->samples_per_frame, p);
+    c3d_encode_u16(h + WORD(HW_LABEL_RANGE_KEY), src->label_range_key, p);
+    c3d_encode_u16(h + WORD(HW_LABEL_RANGE_BLOCK), src->label_range_block, p);
+    c3d_encode_u16(h + WORD(HW_EVENT_LABEL_KEY), src->event_label_key, p);
+    c3d_encode_i16(h + WORD(HW_EVENT_COUNT), src->event_count, p);
+    bool ok = put_f32(h + WORD(HW_SCALE), (float)pl->scale, p) && put_f32(h + WORD(HW_FRAME_RATE), (float)in->point_rate, p);
     for (int i = 0; i < C3D_HEADER_EVENTS; i++) {
-        ok = ok && put_f32(h + WORD(153) + 4 * i, src->event_times[i], p);
-        h[WORD(189) + i] = src->event_status[i];
-        memcpy(h + WORD(199) + 4 * i, src->event_labels[i], 4);
+        ok = ok && put_f32(h + WORD(HW_EVENT_TIMES) + 4 * i, src->event_times[i], p);
+        h[WORD(HW_EVENT_STATUS) + i] = src->event_status[i];
+        memcpy(h + WORD(HW_EVENT_LABELS) + 4 * i, src->event_labels[i], 4);
     }
     return ok ? C3D_OK : fail(err, C3D_ERR_ENCODE, "a header value cannot be stored in this float format", NULL);
 }
@@ -776,12 +774,12 @@ c3d_status c3d__serialize(const c3d_file *f, const c3d_save_options *o, c3d_outb
     st = build_params(f, &pl, &sec, err);
     if (st == C3D_OK) {
         size_t start = pl.param_block + sec.len / C3D_BLOCK + (g.after_len + C3D_BLOCK - 1) / C3D_BLOCK;
-        if (start > 65535) st = fail(err, C3D_ERR_TOO_LARGE, "data would start beyond block 65535", "POINT:DATA_START");
+        if (start > C3D_MAX_COUNT) st = fail(err, C3D_ERR_TOO_LARGE, "data would start beyond block 65535", "POINT:DATA_START");
         pl.data_start = (uint32_t)start;
         size_t data_bytes;
         if (st == C3D_OK && f->rot.present &&
             (!c3d__mul_size(f->info.frames, pl.frame_bytes, &data_bytes) ||
-             start + (data_bytes + C3D_BLOCK - 1) / C3D_BLOCK > 65535))
+             start + (data_bytes + C3D_BLOCK - 1) / C3D_BLOCK > C3D_MAX_COUNT))
             st = fail(err, C3D_ERR_TOO_LARGE, "rotation data would start beyond block 65535",
                       "ROTATION:DATA_START");
         else if (st == C3D_OK && f->rot.present)
@@ -800,7 +798,7 @@ c3d_status c3d__serialize(const c3d_file *f, const c3d_save_options *o, c3d_outb
         ob_pad_block(out);
         st = out->st;
     }
-    c3d__free(&f->al, sec.p);
+    c3d__handout_free(sec.p);
     if (st != C3D_OK) return err && err->code == st ? st : fail(err, st, NULL, NULL);
     st = data_into(f, &pl, out, err);
     if (st != C3D_OK) return st;

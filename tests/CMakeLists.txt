@@ -14,7 +14,19 @@ target_link_libraries(mkexample PRIVATE c3dgen)
 set_target_properties(mkexample PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # --- unit tests ------------------------------------------------------------
+# c3d_add_test(NAME [LABELS label...]): the unit tests are labelled
+# "valgrind" (.ci/valgrind runs every test of that label under memcheck)
+# unless NO_VALGRIND is given; "tsan" marks the tests that run the library
+# on several threads (.ci/tsan builds and runs them under ThreadSanitizer).
 function(c3d_add_test name)
+  cmake_parse_arguments(T "NO_VALGRIND;TSAN" "" "" ${ARGN})
+  set(labels unit)
+  if(NOT T_NO_VALGRIND)
+    list(APPEND labels valgrind)
+  endif()
+  if(T_TSAN)
+    list(APPEND labels tsan)
+  endif()
   add_executable(${name} ${name}.c)
   target_compile_options(${name} PRIVATE ${C3D_WARNINGS})
   target_compile_definitions(${name} PRIVATE
@@ -23,7 +35,7 @@ function(c3d_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE c3d_static c3dgen m)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS "${labels}")
 endfunction()
 
 # The builder checked byte by byte against the spec, without the library.
@@ -32,10 +44,13 @@ target_compile_options(test_c3dgen PRIVATE ${C3D_WARNINGS})
 target_include_directories(test_c3dgen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_c3dgen PRIVATE c3dgen)
 add_test(NAME test_c3dgen COMMAND test_c3dgen)
+set_tests_properties(test_c3dgen PROPERTIES LABELS "unit;valgrind")
 
-foreach(t test_numfmt test_header test_params test_data test_robust test_samples)
+foreach(t test_numfmt test_header test_params test_data test_samples)
   c3d_add_test(${t})
 endforeach()
+# thousands of mutated files: natively and under ASan only
+c3d_add_test(test_robust NO_VALGRIND)
 
 # --- the example generator's command line ----------------------------------
 add_test(NAME mkexample_variants
@@ -96,10 +111,11 @@ foreach(t test_write_roundtrip test_write_convert test_write_new test_write_edit
     target_compile_definitions(${t} PRIVATE
       _POSIX_C_SOURCE=200809L
       C3D_SAMPLES_DIR="${C3D_SAMPLES_DIR}")
-    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+      ${PROJECT_SOURCE_DIR}/src) # c3d_testing.h
     target_link_libraries(${t} PRIVATE c3d_static c3dgen m)
     add_test(NAME ${t} COMMAND ${t})
-    set_tests_properties(${t} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+    set_tests_properties(${t} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "unit;valgrind")
   endif()
 endforeach()
 
@@ -129,14 +145,40 @@ c3d_add_test(test_rotation)
 # Streams and partial reads against the full open (all doors, ranges,
 # subsets, six encodings, samples); threaded decoding bit-identical to one
 # thread.  Correctness only: nothing here is timed.
-foreach(t test_stream test_threads)
-  c3d_add_test(${t})
+c3d_add_test(test_stream NO_VALGRIND)
+foreach(t test_threads)
+  c3d_add_test(${t} TSAN NO_VALGRIND)
   set_tests_properties(${t} PROPERTIES TIMEOUT 900)
 endforeach()
 # c3d_pool: reuse, fit, limit, freed under open handles, two threads.
-c3d_add_test(test_pool)
+c3d_add_test(test_pool TSAN)
+c3d_add_test(test_api)
 # processing: zero-lag filter and gap filling (docs/processing.md)
 c3d_add_test(test_process)
 # Derived arrays made on first request: once under concurrent first calls,
 # NOMEM with a usable handle, edits before and after, non-finite points.
-c3d_add_test(test_lazy)
+c3d_add_test(test_lazy TSAN NO_VALGRIND)
+
+# --- the ABI: exported symbols against the header, abidiff against the ---
+# --- recorded ABI (abi/libc3d.abi, updated on purpose: tools/api/abi.sh) ---
+add_test(NAME abi_exports
+  COMMAND ${C3D_SH} ${CMAKE_CURRENT_SOURCE_DIR}/abi/exports.sh $<TARGET_FILE:c3d_shared>
+          ${PROJECT_SOURCE_DIR}/include/c3d.h)
+set_tests_properties(abi_exports PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+add_test(NAME abi_check
+  COMMAND ${C3D_SH} ${PROJECT_SOURCE_DIR}/tools/api/abi.sh check $<TARGET_FILE:c3d_shared>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(abi_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# --- the module graph of src/: data flows one way (docs/ARCHITECTURE.md) ---
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME module_graph
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/api/modgraph.py
+            ${PROJECT_SOURCE_DIR}/src)
+endif()
+
+# --- one C dialect: every C source as .clang-format writes it ---------------
+add_test(NAME format_check
+  COMMAND ${C3D_SH} ${PROJECT_SOURCE_DIR}/tools/api/format.sh check ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -177,7 +177,7 @@ static inline uint8_t *pu_written(c3d_processor proc, c3d_storage storage, uint3
                                   uint64_t seed, size_t *size)
 {
     c3d_new_options no;
-    memset(&no, 0, sizeof no);
+    memset(&no, 0, sizeof no); no.size = sizeof no;
     no.processor = proc;
     no.storage = storage;
     no.point_rate = 120.0;
@@ -226,7 +226,7 @@ static inline uint8_t *pu_written(c3d_processor proc, c3d_storage storage, uint3
         (ns && channels && c3d_set_analog_raw(f, 0, ns, NULL, 0, raw) != C3D_OK))
         abort();
     c3d_save_options so;
-    memset(&so, 0, sizeof so);
+    memset(&so, 0, sizeof so); so.size = sizeof so;
     so.processor = proc;
     so.storage = storage;
     void *out = NULL;
@@ -239,7 +239,7 @@ static inline uint8_t *pu_written(c3d_processor proc, c3d_storage storage, uint3
     if (!copy)
         abort();
     memcpy(copy, out, *size);
-    c3d_free(f, out);
+    c3d_free(out);
     c3d_close(f);
     free(xyz);
     free(res);

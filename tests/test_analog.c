@@ -121,7 +121,7 @@ static c3d_file *save_reopen(test_ctx *t, const c3d_file *f, const c3d_save_opti
     if (st != C3D_OK)
         return NULL;
     c3d_file *g = OPEN_MEM(bytes, size, NULL);
-    c3d_free(f, bytes);
+    c3d_free(bytes);
     return g;
 }
 
@@ -291,7 +291,7 @@ static void audit_expect(test_ctx *t, const char *what, const c3d_file *f, const
     if (st != C3D_OK)
         return;
     check_findings(t, what, x, n, must, may);
-    c3d_free(f, x);
+    c3d_free(x);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -445,7 +445,7 @@ static void test_scaling_table_continuation(test_ctx *t)
     size_t n = 0;
     CHECK_EQ_INT(c3d_audit(f, &x, &n), C3D_OK);
     CHECK(find_finding(x, n, C3D_AUDIT_SHORT_SCALE_LIST, 0) == NULL);
-    c3d_free(f, x);
+    c3d_free(x);
     c3d_close(f);
 }
 
@@ -491,7 +491,7 @@ static void test_audit_clean_16bit(test_ctx *t)
         const c3d_finding *k = find_finding(x, n, C3D_AUDIT_GEN_SCALE_KNOWN, 0);
         CHECK(k != NULL && finding_value(k, "gen_scale", &g) && g == (double)(float)GEN16_10V);
         CHECK(k == NULL || k->channel == -1);
-        c3d_free(f, x);
+        c3d_free(x);
         c3d_close(f);
     }
     /* the same without ANALOG:BITS */
@@ -533,7 +533,7 @@ static void test_audit_12bit_offset_binary(test_ctx *t)
         const c3d_finding *k = find_finding(x, n, C3D_AUDIT_CLIPPED, 3);
         CHECK_MSG(k == NULL || (finding_value(k, "samples", &v) && v == (double)at_rails),
                   "CLIPPED samples: want %zu", at_rails);
-        c3d_free(f, x);
+        c3d_free(x);
         c3d_close(f);
     }
     free(s);
@@ -576,7 +576,7 @@ static void test_audit_14bit_dead_and_clipped(test_ctx *t)
                   "CLIPPED samples: want %zu", at_rails);
         k = find_finding(x, n, C3D_AUDIT_DEAD_CHANNEL, 4);
         CHECK_MSG(k == NULL || (finding_value(k, "value", &v) && v == 123.0), "constant 123");
-        c3d_free(f, x);
+        c3d_free(x);
         c3d_close(f);
     }
     free(s);
@@ -650,7 +650,7 @@ static void test_audit_bits_and_offsets(test_ctx *t)
         const c3d_finding *k = find_finding(x, n, C3D_AUDIT_BITS_EXCEEDED, 1);
         CHECK(k == NULL || (finding_value(k, "low", &lo) && finding_value(k, "high", &hi) &&
                             finding_value(k, "bits", &b) && lo == -20000 && hi == 20000 && b == 12));
-        c3d_free(f, x);
+        c3d_free(x);
         c3d_close(f);
     }
     free(s);
@@ -740,7 +740,7 @@ static void test_audit_non_finite(test_ctx *t)
         CHECK_EQ_INT(c3d_audit(f, &x, &n), C3D_OK);
         const c3d_finding *k = find_finding(x, n, C3D_AUDIT_NON_FINITE, 1);
         CHECK(k == NULL || (finding_value(k, "samples", &v) && v == 5.0));
-        c3d_free(f, x);
+        c3d_free(x);
         c3d_close(f);
     }
     free(s);
@@ -803,7 +803,7 @@ static void test_audit_short_lists(test_ctx *t)
         }
         CHECK_EQ_UINT(lists, 2); /* SCALE (2 of 4) and OFFSET (3 of 4) */
         CHECK(seen2 && seen3);
-        c3d_free(f, x);
+        c3d_free(x);
         /* the padding the spec's readers use: SCALE 1.0, OFFSET 0 */
         c3d_channel_scaling cs;
         CHECK_EQ_INT(c3d_analog_scaling(f, 3, &cs), C3D_OK);
@@ -866,7 +866,7 @@ static void test_audit_prescaled(test_ctx *t)
         CHECK(k == NULL || (finding_value(k, "offset", &v) && v == 0));
         k = find_finding(x, n, C3D_AUDIT_RAW_RECOVERABLE, 3);
         CHECK(k == NULL || (finding_value(k, "scale", &v) && v == LSB14_5V));
-        c3d_free(f, x);
+        c3d_free(x);
         c3d_close(f);
     }
     free(s);
@@ -923,7 +923,7 @@ static void test_audit_prescaled_unipolar(test_ctx *t)
 static void test_no_channels(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.point_rate = 50;
     o.samples_per_frame = 1;
     c3d_file *f = NULL;
@@ -932,7 +932,7 @@ static void test_no_channels(test_ctx *t)
     size_t n = 99;
     CHECK_EQ_INT(c3d_audit(f, &x, &n), C3D_OK);
     CHECK_EQ_UINT(n, 0);
-    c3d_free(f, x);
+    c3d_free(x);
     size_t inexact = 99;
     CHECK_EQ_INT(c3d_set_gen_scale(f, 0.5, C3D_SCALE_KEEP_PHYSICAL, &inexact), C3D_OK);
     CHECK_EQ_UINT(inexact, 0);
@@ -1218,7 +1218,7 @@ enum { CH_FRAMES = 50, CH_SPF = 4, CH_N = CH_FRAMES * CH_SPF };
 static c3d_file *channel_file(test_ctx *t, c3d_storage storage, float raw[CH_N][3])
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.storage = storage;
     o.point_rate = 100;
     o.samples_per_frame = CH_SPF;
@@ -1626,7 +1626,7 @@ static void test_int_analog_sample25_04(test_ctx *t)
     c3d_status st = c3d_make_int_analog(f, accept, &err);
     CHECK_MSG(st == C3D_OK, "make_int_analog(%.9g): %s", accept, c3d_strerror(st));
     c3d_save_options so;
-    memset(&so, 0, sizeof so);
+    memset(&so, 0, sizeof so); so.size = sizeof so;
     so.processor = C3D_PROC_DEC;
     so.storage = C3D_STORAGE_INT;
     c3d_file *g = st == C3D_OK ? save_reopen(t, f, &so) : NULL;
@@ -1693,7 +1693,7 @@ static void test_int_analog_exact_grid(test_ctx *t)
     c3d_status st = c3d_make_int_analog(f, plan[1].max_error, NULL);
     CHECK_MSG(st == C3D_OK, "make_int_analog accepting FREE's loss: %s", c3d_strerror(st));
     c3d_save_options so;
-    memset(&so, 0, sizeof so);
+    memset(&so, 0, sizeof so); so.size = sizeof so;
     so.storage = C3D_STORAGE_INT;
     c3d_file *g = st == C3D_OK ? save_reopen(t, f, &so) : NULL;
     if (g != NULL) {
@@ -1784,7 +1784,7 @@ static void test_reconstruct_then_integer(test_ctx *t)
     CHECK_EQ_INT(c3d_reconstruct_raw(f, &rebuilt), C3D_OK);
     CHECK_EQ_UINT(rebuilt, 1);
     c3d_save_options so;
-    memset(&so, 0, sizeof so);
+    memset(&so, 0, sizeof so); so.size = sizeof so;
     so.storage = C3D_STORAGE_INT;
     c3d_file *g = save_reopen(t, f, &so);
     if (g != NULL) {
@@ -1827,7 +1827,7 @@ static void reconstruct_sample(test_ctx *t, const char *rel, int first, int last
             recoverable++;
             is_rec[x[i].channel] = 1;
         }
-    c3d_free(f, x);
+    c3d_free(x);
     for (int c = first; c <= last; c++)
         CHECK_MSG(is_rec[c - 1], "%s: channel %d not RAW_RECOVERABLE", rel, c);
     size_t rebuilt = 0;

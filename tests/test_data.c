@@ -362,10 +362,10 @@ static void test_nonfinite_points_invalid(test_ctx *t)
         size_t n = 0;
         REQUIRE(c3d_save_memory(f, NULL, &out, &n, &err) == C3D_OK);
         CHECK(n == size && memcmp(out, bytes, n) == 0);
-        c3d_free(f, out);
+        c3d_free(out);
         /* another processor: invalid points */
         c3d_save_options so;
-        memset(&so, 0, sizeof so);
+        memset(&so, 0, sizeof so); so.size = sizeof so;
         so.processor = proc == C3DGEN_INTEL ? C3D_PROC_MIPS : C3D_PROC_INTEL;
         REQUIRE(c3d_save_memory(f, &so, &out, &n, &err) == C3D_OK);
         c3d_file *back = OPEN_MEM(out, n, NULL);
@@ -377,7 +377,7 @@ static void test_nonfinite_points_invalid(test_ctx *t)
             CHECK_EQ_UINT(c3d_diagnostic_count(back), 0);
             c3d_close(back);
         }
-        c3d_free(f, out);
+        c3d_free(out);
         c3d_close(f);
         free(bytes);
     }
@@ -1070,7 +1070,7 @@ static void test_custom_allocator(test_ctx *t)
     uint8_t *bytes = example_bytes(C3DGEN_DEC, C3DGEN_FLOAT, &size);
     counting_alloc a = {0, 0, 0, 0};
     c3d_allocator al = {ca_malloc, ca_realloc, ca_free, &a};
-    c3d_open_options opt = {&al, 0};
+    c3d_open_options opt = {sizeof(c3d_open_options), &al, 0};
     c3d_file *f = OPEN_MEM(bytes, size, &opt);
     CHECK(a.calls > 0);
     CHECK(a.live > 0);
@@ -1087,7 +1087,7 @@ static void test_custom_allocator(test_ctx *t)
     for (long n = 1; n <= needed; n++) {
         counting_alloc b = {0, 0, n, 0};
         c3d_allocator bl = {ca_malloc, ca_realloc, ca_free, &b};
-        c3d_open_options bopt = {&bl, 0};
+        c3d_open_options bopt = {sizeof(c3d_open_options), &bl, 0};
         c3d_file *g = NULL;
         c3d_error err;
         c3d_status st = c3d_open_memory(&g, bytes, size, &bopt, &err);

@@ -240,7 +240,7 @@ typedef struct synth_file {
 static c3d_file *build(test_ctx *t, const synth_file *s)
 {
     c3d_new_options no;
-    memset(&no, 0, sizeof no);
+    memset(&no, 0, sizeof no); no.size = sizeof no;
     no.point_rate = 50;
     no.samples_per_frame = s->spf;
     no.storage = C3D_STORAGE_FLOAT;
@@ -347,7 +347,7 @@ static c3d_file *build(test_ctx *t, const synth_file *s)
     c3d_file *g = NULL;
     if (CHECK(c3d_save_memory(f, NULL, &bytes, &size, NULL) == C3D_OK))
         g = OPEN_MEM(bytes, size, NULL);
-    c3d_free(f, bytes);
+    c3d_free(bytes);
     c3d_close(f);
     return g;
 }
@@ -414,7 +414,7 @@ static void check_plate(test_ctx *t, c3d_file *f, synth_plate *p, int k, load_fn
                         uint64_t samples, unsigned flags, double length)
 {
     c3d_force_sample *out = calloc(samples, sizeof *out);
-    c3d_force_options o = {flags, 0};
+    c3d_force_options o = {sizeof(c3d_force_options), flags, 0};
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_status st = c3d_plate_forces(f, (size_t)k, &o, 0, samples, out, &err);
@@ -556,7 +556,7 @@ static void test_baseline(test_ctx *t)
 
     /* Without the baseline the bias shows (plate 1, type 2: F = R bias). */
     c3d_force_sample out[24];
-    c3d_force_options o = {C3D_FORCES_NO_BASELINE, 0};
+    c3d_force_options o = {sizeof(c3d_force_options), C3D_FORCES_NO_BASELINE, 0};
     REQUIRE(c3d_plate_forces(f, 0, &o, 0, 24, out, NULL) == C3D_OK);
     double want[3];
     r_apply(p[0].R, p[0].bias, want);
@@ -615,7 +615,7 @@ static void test_threshold(test_ctx *t)
         }
     }
     /* with a 1 N threshold the light samples have a CoP */
-    c3d_force_options o = {0, 1.0};
+    c3d_force_options o = {sizeof(c3d_force_options), 0, 1.0};
     REQUIRE(c3d_plate_forces(f, 0, &o, 0, 8, out, NULL) == C3D_OK);
     load l;
     c3d_force_sample e;
@@ -638,7 +638,7 @@ static void test_point_rate(test_ctx *t)
     c3d_file *f = build(t, &s);
     REQUIRE(f != NULL);
     c3d_force_sample per[20], fr[5];
-    c3d_force_options o = {C3D_FORCES_POINT_RATE, 0};
+    c3d_force_options o = {sizeof(c3d_force_options), C3D_FORCES_POINT_RATE, 0};
     REQUIRE(c3d_plate_forces(f, 0, NULL, 0, 20, per, NULL) == C3D_OK);
     REQUIRE(c3d_plate_forces(f, 0, &o, 0, 5, fr, NULL) == C3D_OK);
     CHECK_EQ_INT(c3d_plate_forces(f, 0, &o, 0, 6, fr, NULL), C3D_ERR_RANGE);
@@ -826,7 +826,7 @@ static void test_zero_options(test_ctx *t)
     c3d_plate_zero z;
 
     /* ZERO 0,0: no baseline; the offset shows in every sample */
-    c3d_force_options o = {0, 0, C3D_ZERO_FILE, {0, 0}};
+    c3d_force_options o = {sizeof(c3d_force_options), 0, 0, C3D_ZERO_FILE, {0, 0}};
     REQUIRE(c3d_plate_baseline(f, 0, &o, &z, NULL) == C3D_OK);
     CHECK_EQ_INT(z.has_window, 0);
     REQUIRE(c3d_plate_forces(f, 0, &o, 0, 120, out, NULL) == C3D_OK);
@@ -855,7 +855,7 @@ static void test_zero_options(test_ctx *t)
         if (i >= 80) CHECK(isnan(out[i].cop[0]) && isnan(out[i].free_moment));
     }
     /* the same as the window given explicitly */
-    c3d_force_options ex = {0, 0, C3D_ZERO_FRAMES, {z.frames[0], z.frames[1]}};
+    c3d_force_options ex = {sizeof(c3d_force_options), 0, 0, C3D_ZERO_FRAMES, {z.frames[0], z.frames[1]}};
     REQUIRE(c3d_plate_forces(f, 0, &ex, 0, 120, ref, NULL) == C3D_OK);
     CHECK(memcmp(out, ref, sizeof out) == 0);
 
@@ -884,7 +884,7 @@ static void test_zero_options(test_ctx *t)
     ex.zero = 7;
     CHECK_EQ_INT(c3d_plate_baseline(f, 0, &ex, &z, NULL), C3D_ERR_INVALID_ARG);
     /* C3D_FORCES_NO_BASELINE wins over any source */
-    c3d_force_options nb = {C3D_FORCES_NO_BASELINE, 0, C3D_ZERO_AUTO, {0, 0}};
+    c3d_force_options nb = {sizeof(c3d_force_options), C3D_FORCES_NO_BASELINE, 0, C3D_ZERO_AUTO, {0, 0}};
     REQUIRE(c3d_plate_baseline(f, 0, &nb, &z, NULL) == C3D_OK);
     CHECK_EQ_INT(z.has_window, 0);
     c3d_close(f);
@@ -1053,7 +1053,7 @@ static void test_errors(test_ctx *t)
     memset(&err, 0, sizeof err);
     CHECK_EQ_INT(c3d_plate_forces(f, 0, NULL, 0, 1, out, &err), C3D_ERR_BAD_PARAMETERS);
     CHECK_EQ_STR(err.param, "FORCE_PLATFORM:ZERO");
-    c3d_force_options nb = {C3D_FORCES_NO_BASELINE, 0};
+    c3d_force_options nb = {sizeof(c3d_force_options), C3D_FORCES_NO_BASELINE, 0};
     CHECK_EQ_INT(c3d_plate_forces(f, 0, &nb, 0, 1, out, NULL), C3D_OK);
     /* 1,0 and 0,0: no baseline */
     z[0] = 1, z[1] = 0;
@@ -1064,7 +1064,7 @@ static void test_errors(test_ctx *t)
 
     /* SI needs a known length unit */
     CHECK(c3d_set_param_string(f, "POINT:UNITS", "furlong") == C3D_OK);
-    c3d_force_options si = {C3D_FORCES_SI, 0};
+    c3d_force_options si = {sizeof(c3d_force_options), C3D_FORCES_SI, 0};
     memset(&err, 0, sizeof err);
     CHECK_EQ_INT(c3d_plate_forces(f, 0, &si, 0, 1, out, &err), C3D_ERR_UNSUPPORTED);
     CHECK_EQ_STR(err.param, "POINT:UNITS");
@@ -1131,9 +1131,9 @@ static void test_params_only(test_ctx *t)
     void *bytes = NULL;
     size_t size = 0;
     REQUIRE(c3d_save_memory(f, NULL, &bytes, &size, NULL) == C3D_OK);
-    c3d_open_options oo = {NULL, C3D_OPEN_PARAMS_ONLY};
+    c3d_open_options oo = {sizeof(c3d_open_options), NULL, C3D_OPEN_PARAMS_ONLY};
     c3d_file *g = OPEN_MEM(bytes, size, &oo);
-    c3d_free(f, bytes);
+    c3d_free(bytes);
     c3d_close(f);
     REQUIRE(g != NULL);
     c3d_plate m;

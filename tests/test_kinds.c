@@ -15,7 +15,7 @@
 static c3d_file *new_file(test_ctx *t, const char *units)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.point_rate = 100.0;
     o.point_units = units;
     c3d_file *f = NULL;
@@ -97,7 +97,7 @@ static c3d_file *reopen(test_ctx *t, const c3d_file *f)
     size_t n = 0;
     if (!CHECK(c3d_save_memory(f, NULL, &bytes, &n, NULL) == C3D_OK)) return NULL;
     c3d_file *g = OPEN_MEM(bytes, n, NULL);
-    c3d_free(f, bytes);
+    c3d_free(bytes);
     return g;
 }
 

@@ -68,7 +68,7 @@ static void *count_realloc(void *ctx, void *ptr, size_t n)
 static c3d_status open_counted(const pu_file *pf, counting *c, c3d_file **out)
 {
     c3d_open_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     c3d_allocator al = {count_malloc, count_realloc, count_free, c};
     o.allocator = &al;
     return c3d_open_memory(out, pf->bytes, pf->size, &o, NULL);
@@ -264,7 +264,7 @@ static void test_nomem_on_lazy_getter(test_ctx *t)
     size_t n = 0;
     CHECK_EQ_INT(c3d_save_memory(f, NULL, &out, &n, NULL), C3D_OK);
     CHECK(n == pf.size && out && memcmp(out, pf.bytes, n) == 0);
-    c3d_free(f, out);
+    c3d_free(out);
     CHECK_EQ_INT(c3d_prepare(f, C3D_DERIVED_ALL, &err), C3D_OK);
     CHECK(same_as_decoder(f, &d));
     c3d_close(f);
@@ -395,7 +395,7 @@ static void test_nonfinite_points_invalid(test_ctx *t)
     size_t n = 0;
     CHECK_EQ_INT(c3d_save_memory(f, NULL, &out, &n, NULL), C3D_OK);
     CHECK(n == pf.size && out && memcmp(out, pf.bytes, n) == 0);
-    c3d_free(f, out);
+    c3d_free(out);
     free_decoded(&d);
     c3d_close(f);
     free(pf.bytes);

@@ -400,7 +400,7 @@ static void test_params_only(test_ctx *t)
     c3dgen_set_data(g, 3, 1, 0, 0);
     size_t size;
     uint8_t *bytes = c3dgen_build(g, &size);
-    c3d_open_options opt = {NULL, C3D_OPEN_PARAMS_ONLY};
+    c3d_open_options opt = {sizeof(c3d_open_options), NULL, C3D_OPEN_PARAMS_ONLY};
     c3d_file *f = OPEN_MEM(bytes, size, &opt);
     if (f != NULL) {
         CHECK(c3d_find_param(f, "POINT:FRAMES") != NULL);
@@ -461,7 +461,7 @@ static void test_zero_length_strings(test_ctx *t)
         size_t n = 0;
         if (CHECK(c3d_save_memory(f, NULL, &out, &n, NULL) == C3D_OK)) {
             CHECK(n == size && memcmp(out, bytes, n) == 0); /* dims kept as stored */
-            c3d_free(f, out);
+            c3d_free(out);
         }
     }
     c3d_close(f);

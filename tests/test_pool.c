@@ -15,7 +15,7 @@
 static c3d_status open_pooled(const pu_file *pf, c3d_pool *pool, c3d_file **out)
 {
     c3d_open_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.allocator = c3d_pool_allocator(pool);
     c3d_status st = c3d_open_memory(out, pf->bytes, pf->size, &o, NULL);
     /* the derived arrays too, so that every array of the handle is made */
@@ -177,8 +177,8 @@ static void test_grow(test_ctx *t)
     CHECK(c3d_save_memory(f, NULL, &a, &na, NULL) == C3D_OK);
     CHECK(c3d_save_memory(ref, NULL, &b, &nb, NULL) == C3D_OK);
     CHECK(na == nb && a && b && memcmp(a, b, na) == 0);
-    c3d_free(f, a);
-    c3d_free(ref, b);
+    c3d_free(a);
+    c3d_free(b);
     c3d_close(f);
     c3d_close(ref);
     c3d_pool_free(pool);

@@ -36,7 +36,7 @@ static void body(uint32_t frame, uint32_t p, float out[3])
 
 static c3d_file *make_file(test_ctx *t)
 {
-    c3d_new_options o = {NULL, C3D_PROC_INTEL, C3D_STORAGE_FLOAT, RATE, 2, 1.0, NULL};
+    c3d_new_options o = {sizeof(c3d_new_options), NULL, C3D_PROC_INTEL, C3D_STORAGE_FLOAT, RATE, 2, 1.0, NULL};
     c3d_file *f = NULL;
     static const char *labels[5] = {"T", "S1", "S2", "S3", "D"};
     float *xyz = malloc(FRAMES * 5 * 3 * sizeof *xyz), *res = malloc(FRAMES * 5 * sizeof *res);
@@ -88,7 +88,7 @@ static double err_mm(const c3d_file *f, uint32_t fr, uint32_t p)
 static void test_filtfilt(test_ctx *t)
 {
     double x[300], y[300];
-    c3d_filter_options o = {6.0, 2};
+    c3d_filter_options o = {sizeof(c3d_filter_options), 6.0, 2};
     for (int i = 0; i < 300; i++) x[i] = 42.5;
     CHECK(c3d_filtfilt(x, 300, RATE, &o, y, NULL) == C3D_OK);
     for (int i = 0; i < 300; i++) CHECK_NEAR(y[i], 42.5, 1e-9); /* DC gain 1, steady start */
@@ -101,7 +101,7 @@ static void test_filtfilt(test_ctx *t)
     c3d_error err;
     static const double bad[][2] = {{50.0, 2}, {0.0, 2}, {-3, 2}, {6.0, 9}, {6.0, -1}};
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
-        c3d_filter_options b = {bad[k][0], (int)bad[k][1]};
+        c3d_filter_options b = {sizeof(c3d_filter_options), bad[k][0], (int)bad[k][1]};
         memset(&err, 0, sizeof err);
         CHECK(c3d_filtfilt(x, 300, RATE, &b, y, &err) == C3D_ERR_INVALID_ARG);
         CHECK(err.message != NULL);
@@ -119,7 +119,7 @@ static void test_filter_points(test_ctx *t)
     cut(t, f, 4, 100, 110);
     float before[FRAMES * 5 * 3];
     memcpy(before, c3d_points(f), sizeof before);
-    c3d_filter_options o = {5.0, 2};
+    c3d_filter_options o = {sizeof(c3d_filter_options), 5.0, 2};
     uint32_t which = 4;
     CHECK(c3d_filter_points(f, &which, 1, &o, NULL) == C3D_OK);
     /* the run before the gap is the filter of that run alone */
@@ -135,7 +135,7 @@ static void test_filter_points(test_ctx *t)
     CHECK(memcmp(pt(f, 10, 0), before + 3 * (10 * 5), 3 * sizeof(float)) == 0); /* others kept */
     CHECK(c3d_residuals(f)[10 * 5] == 0.75f);
     /* refused: nothing changes */
-    c3d_filter_options bad = {60.0, 2};
+    c3d_filter_options bad = {sizeof(c3d_filter_options), 60.0, 2};
     memcpy(before, c3d_points(f), sizeof before);
     CHECK(c3d_filter_points(f, NULL, 0, &bad, NULL) == C3D_ERR_INVALID_ARG);
     CHECK(memcmp(c3d_points(f), before, sizeof before) == 0);
@@ -150,11 +150,11 @@ static void test_filter_analog(test_ctx *t)
     REQUIRE(f != NULL);
     double phys[FRAMES * 2], y[FRAMES * 2];
     memcpy(phys, c3d_analog_physical(f), sizeof phys);
-    c3d_filter_options o = {20.0, 2};
+    c3d_filter_options o = {sizeof(c3d_filter_options), 20.0, 2};
     CHECK(c3d_filter_analog(f, NULL, 0, &o, NULL) == C3D_OK);
     CHECK(c3d_filtfilt(phys, FRAMES * 2, 2 * RATE, &o, y, NULL) == C3D_OK);
     for (size_t i = 0; i < FRAMES * 2; i++) CHECK_NEAR(c3d_analog_physical(f)[i], y[i], 1e-4);
-    c3d_filter_options nyq = {100.0, 2}; /* analog Nyquist */
+    c3d_filter_options nyq = {sizeof(c3d_filter_options), 100.0, 2}; /* analog Nyquist */
     CHECK(c3d_filter_analog(f, NULL, 0, &nyq, NULL) == C3D_ERR_INVALID_ARG);
     c3d_close(f);
 }
@@ -170,7 +170,7 @@ static void test_fill_spline(test_ctx *t)
     float before[FRAMES * 5 * 3], res[FRAMES * 5];
     memcpy(before, c3d_points(f), sizeof before);
     memcpy(res, c3d_residuals(f), sizeof res);
-    c3d_fill_options o = {C3D_FILL_SPLINE, 10, 0, NULL, 0};
+    c3d_fill_options o = {sizeof(c3d_fill_options), C3D_FILL_SPLINE, 10, 0, NULL, 0};
     c3d_fill_report r;
     CHECK(c3d_fill_gaps(f, 0, &o, &r, NULL) == C3D_OK);
     CHECK_EQ_UINT(r.gaps, 2);
@@ -196,7 +196,7 @@ static void test_fill_rigid_and_pattern(test_ctx *t)
     REQUIRE(f != NULL);
     cut(t, f, 0, 80, 90);
     uint32_t seg[3] = {1, 2, 3};
-    c3d_fill_options o = {C3D_FILL_RIGID, 10, 0, seg, 3};
+    c3d_fill_options o = {sizeof(c3d_fill_options), C3D_FILL_RIGID, 10, 0, seg, 3};
     c3d_fill_report r;
     CHECK(c3d_fill_gaps(f, 0, &o, &r, NULL) == C3D_OK);
     CHECK_EQ_UINT(r.gaps_filled, 1);
@@ -205,7 +205,7 @@ static void test_fill_rigid_and_pattern(test_ctx *t)
     /* pattern: marker 1 follows marker 0's motion plus an offset that drifts
      * linearly: exact */
     cut(t, f, 1, 150, 158);
-    c3d_fill_options p = {C3D_FILL_PATTERN, 10, 2, NULL, 0};
+    c3d_fill_options p = {sizeof(c3d_fill_options), C3D_FILL_PATTERN, 10, 2, NULL, 0};
     CHECK(c3d_fill_gaps(f, 1, &p, &r, NULL) == C3D_OK);
     CHECK_EQ_UINT(r.frames_filled, 8);
     for (uint32_t fr = 150; fr < 158; fr++) CHECK(!isnan(pt(f, fr, 1)[0]));
@@ -217,9 +217,9 @@ static void test_fill_rigid_and_pattern(test_ctx *t)
     CHECK(c3d_fill_gaps(f, 0, &o, &r, NULL) == C3D_OK);
     CHECK_EQ_UINT(r.gaps_filled, 0);
     CHECK(isnan(pt(f, 200, 0)[0]));
-    c3d_fill_options self = {C3D_FILL_PATTERN, 10, 0, NULL, 0};
+    c3d_fill_options self = {sizeof(c3d_fill_options), C3D_FILL_PATTERN, 10, 0, NULL, 0};
     CHECK(c3d_fill_gaps(f, 0, &self, &r, NULL) == C3D_ERR_INVALID_ARG);
-    c3d_fill_options few = {C3D_FILL_RIGID, 10, 0, seg, 2};
+    c3d_fill_options few = {sizeof(c3d_fill_options), C3D_FILL_RIGID, 10, 0, seg, 2};
     CHECK(c3d_fill_gaps(f, 0, &few, &r, NULL) == C3D_ERR_INVALID_ARG);
     c3d_close(f);
 }

@@ -231,7 +231,7 @@ static c3d_file *save_reopen(test_ctx *t, const c3d_file *f, const c3d_save_opti
         memcpy(*out, mem, n);
         *out_size = n;
     }
-    c3d_free(f, mem);
+    c3d_free(mem);
     return g;
 }
 
@@ -254,7 +254,7 @@ static void test_read_every_encoding(test_ctx *t)
                 CHECK(c3d_save_memory(f, NULL, &mem, &n, NULL) == C3D_OK);
                 CHECK_EQ_UINT(n, b.size);
                 if (n == b.size) CHECK_EQ_MEM(mem, b.bytes, n);
-                c3d_free(f, mem);
+                c3d_free(mem);
                 c3d_close(f);
             }
             free(b.bytes);
@@ -272,7 +272,7 @@ static void test_convert_every_encoding(test_ctx *t)
             c3d_file *f = OPEN_MEM(b.bytes, b.size, NULL);
             for (int j = 0; f && j < 3; j++)
                 for (int ts = C3D_STORAGE_INT; ts <= C3D_STORAGE_FLOAT; ts++) {
-                    c3d_save_options o = {0};
+                    c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
                     o.processor = (c3d_processor)procs[j];
                     o.storage = (c3d_storage)ts;
                     c3d_file *g = save_reopen(t, f, &o, NULL, NULL);
@@ -292,7 +292,7 @@ static void test_params_only(test_ctx *t)
 {
     spec sp = default_spec(C3DGEN_INTEL, C3DGEN_FLOAT);
     built b = build_file(&sp);
-    c3d_open_options o = {0};
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     o.flags = C3D_OPEN_PARAMS_ONLY;
     c3d_file *f = OPEN_MEM(b.bytes, b.size, &o);
     if (f) {
@@ -448,7 +448,7 @@ static void test_cut_transactional(test_ctx *t)
     for (long k = 0; k < 400 && !done; k++) {
         budget bud = {1000000};
         c3d_allocator al = {b_malloc, b_realloc, b_free, &bud};
-        c3d_open_options o = {0};
+        c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
         o.allocator = &al;
         c3d_file *f = OPEN_MEM(b.bytes, b.size, &o);
         if (!f) break;
@@ -488,7 +488,7 @@ static void test_new_file(test_ctx *t)
 {
     for (int i = 0; i < 3; i++)
         for (int storage = C3D_STORAGE_INT; storage <= C3D_STORAGE_FLOAT; storage++) {
-            c3d_new_options o = {0};
+            c3d_new_options o = C3D_NEW_OPTIONS_INIT;
             o.processor = (c3d_processor)procs[i];
             o.storage = (c3d_storage)storage;
             o.point_rate = POINT_RATE;
@@ -516,7 +516,7 @@ static void test_new_file(test_ctx *t)
                 size_t m2 = 0;
                 CHECK(c3d_save_memory(g, NULL, &again, &m2, NULL) == C3D_OK);
                 CHECK(m2 == n && memcmp(again, out, n) == 0);
-                c3d_free(g, again);
+                c3d_free(again);
                 c3d_close(g);
             }
             free(out);
@@ -566,7 +566,7 @@ static void test_set_refusals(test_ctx *t)
 
 static c3d_status open_strict(const uint8_t *bytes, size_t size, c3d_error *err)
 {
-    c3d_open_options o = {0};
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     o.flags = C3D_OPEN_STRICT;
     c3d_file *f = NULL;
     c3d_status st = c3d_open_memory(&f, bytes, size, &o, err);
@@ -578,7 +578,7 @@ static c3d_status open_strict(const uint8_t *bytes, size_t size, c3d_error *err)
  * reopens without complaint about the rotations. */
 static void check_saves(test_ctx *t, const c3d_file *f)
 {
-    c3d_save_options o = {0};
+    c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
     o.processor = C3D_PROC_MIPS;
     void *mem = NULL;
     size_t n = 0;
@@ -590,7 +590,7 @@ static void check_saves(test_ctx *t, const c3d_file *f)
         CHECK_EQ_UINT(c3d_rotation_frames(g), c3d_rotation_frames(f));
         c3d_close(g);
     }
-    c3d_free(f, mem);
+    c3d_free(mem);
 }
 
 static void test_truncated_block(test_ctx *t)
@@ -636,7 +636,7 @@ static void test_hostile_values(test_ctx *t)
             CHECK_EQ_UINT(c3d_rotation_count(f), 0);
             CHECK(c3d_rotations(f) == NULL);
             /* saved anew: no block, ROTATION:USED 0 */
-            c3d_save_options o = {0};
+            c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
             o.processor = C3D_PROC_DEC;
             c3d_file *g = save_reopen(t, f, &o, NULL, NULL);
             if (g) {

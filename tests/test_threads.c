@@ -15,7 +15,7 @@ static c3d_status open_with(door d, const pu_file *pf, const char *path, unsigne
                             unsigned long fail_at, c3d_file **out, c3d_error *err)
 {
     c3d_open_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.threads = threads;
     memset(err, 0, sizeof *err);
     if (d == DOOR_MEMORY)
@@ -34,8 +34,8 @@ static int same_saves(const c3d_file *a, const c3d_file *b)
     c3d_status sa = c3d_save_memory(a, NULL, &x, &nx, NULL);
     c3d_status sb = c3d_save_memory(b, NULL, &y, &ny, NULL);
     int ok = sa == sb && (sa != C3D_OK || (nx == ny && memcmp(x, y, nx) == 0));
-    c3d_free(a, x);
-    c3d_free(b, y);
+    c3d_free(x);
+    c3d_free(y);
     return ok;
 }
 
@@ -51,7 +51,7 @@ static void check_threads(test_ctx *t, const pu_file *pf, const unsigned *counts
     if (c3d_save_memory(ref, NULL, &saved, &nsaved, NULL) == C3D_OK)
         CHECK_MSG(nsaved == pf->size && memcmp(saved, pf->bytes, nsaved) == 0,
                   "%s: lossless save differs from the file", pf->name);
-    c3d_free(ref, saved);
+    c3d_free(saved);
     char path[512];
     REQUIRE(pu_temp_file(pf->bytes, pf->size, path, sizeof path) == 0);
     for (int d = 0; d < DOOR_COUNT; d++)

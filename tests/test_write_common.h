@@ -10,6 +10,7 @@
 #define C3D_TEST_WRITE_COMMON_H
 
 #include "testutil.h"
+#include "c3d_testing.h" /* c3d__save_path_fs: the file-system hooks */
 
 #include <stddef.h>
 #include <stdint.h>

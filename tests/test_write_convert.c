@@ -214,7 +214,7 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
     int expect_dec_refusal = procs[pi] == C3D_PROC_DEC && from_ieee && !sf->dec_ok;
 
     c3d_save_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.processor = procs[pi];
     o.storage = storage;
     void *out = NULL;
@@ -227,7 +227,7 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
                   expect_int_refusal ? "analog samples not 16-bit integers" : sf->dec_why,
                   c3d_strerror(st));
         if (st == C3D_OK)
-            c3d_free(a, out);
+            c3d_free(out);
         if (expect_int_refusal) {
             tl->refused_int++;
             if (st == C3D_ERR_ENCODE)
@@ -246,7 +246,7 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
         /* no change of encoding: the original bytes, damaged or not */
         CHECK_MSG(n == size && memcmp(nb, bytes, size) == 0,
                   "%s: saving in the file's own encoding changed the bytes", what);
-        c3d_free(a, out);
+        c3d_free(out);
         return;
     }
     wt_layout lay;
@@ -353,7 +353,7 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
         wt_compare_events(t, a, b, what);
         c3d_close(b);
     }
-    c3d_free(a, out);
+    c3d_free(out);
 }
 
 static void test_convert_every_sample(test_ctx *t)
@@ -426,7 +426,7 @@ static void test_convert_generated(test_ctx *t)
                     snprintf(what, sizeof what, "wg %s/%d -> %s/%d", proc_names[sp], ss,
                              proc_names[tp], ts);
                     c3d_save_options o;
-                    memset(&o, 0, sizeof o);
+                    memset(&o, 0, sizeof o); o.size = sizeof o;
                     o.processor = procs[tp];
                     o.storage = (c3d_storage)ts;
                     o.point_scale = WG_SCALE;
@@ -467,7 +467,7 @@ static void test_convert_generated(test_ctx *t)
                         wt_compare_events(t, a, b, what);
                         c3d_close(b);
                     }
-                    c3d_free(a, out);
+                    c3d_free(out);
                 }
             c3d_close(a);
             free(bytes);

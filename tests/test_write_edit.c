@@ -64,7 +64,7 @@ static int save_check(test_ctx *t, const base *b, const c3d_file *f, const char 
     if (s->bytes)
         memcpy(s->bytes, out, n);
     s->n = n;
-    c3d_free(f, out);
+    c3d_free(out);
     if (s->bytes == NULL)
         return 0;
     char label[256];
@@ -335,7 +335,7 @@ static void edit_managed(test_ctx *t, const base *b)
     if (CHECK(c3d_save_memory(f, NULL, &out, &n, NULL) == C3D_OK)) {
         CHECK_MSG(n == b->size && !memcmp(out, b->bytes, n),
                   "%s: refused edits changed the saved bytes", b->name);
-        c3d_free(f, out);
+        c3d_free(out);
     }
     /* malformed names */
     CHECK_EQ_INT(c3d_set_param(f, "NOCOLON", C3D_TYPE_INT16, 0, NULL, &v, NULL),
@@ -1229,7 +1229,7 @@ static void edit_grow_section(test_ctx *t, const base *b)
     CHECK_MSG(st != C3D_OK, "%s: a 160000-byte parameter section (> 255 blocks) was saved",
               b->name);
     if (st == C3D_OK)
-        c3d_free(f, out);
+        c3d_free(out);
     free(text);
     c3d_close(f);
     c3d_close(a);
@@ -1272,7 +1272,7 @@ static void edit_then_convert(test_ctx *t, const base *b)
     static const c3d_processor procs[3] = {C3D_PROC_INTEL, C3D_PROC_DEC, C3D_PROC_MIPS};
     for (int pi = 0; pi < 3; pi++) {
         c3d_save_options o;
-        memset(&o, 0, sizeof o);
+        memset(&o, 0, sizeof o); o.size = sizeof o;
         o.processor = procs[pi];
         void *out = NULL;
         size_t n = 0;
@@ -1289,7 +1289,7 @@ static void edit_then_convert(test_ctx *t, const base *b)
                          "edited then converted");
             c3d_close(g);
         }
-        c3d_free(f, out);
+        c3d_free(out);
     }
     c3d_close(f);
 }
@@ -1319,7 +1319,7 @@ static void test_int_scale_choice(test_ctx *t)
             CHECK(x && x[0] == 100.25f && x[1] == -8000.0f && x[2] == 8191.75f);
             c3d_close(g);
         }
-        c3d_free(f, out);
+        c3d_free(out);
     }
     /* data that no longer fit: max|coordinate| / 32000 */
     xyz[1] = -10000.0f;
@@ -1341,7 +1341,7 @@ static void test_int_scale_choice(test_ctx *t)
             }
             c3d_close(g);
         }
-        c3d_free(f, out);
+        c3d_free(out);
     }
     c3d_close(f);
     free(bytes);
@@ -1367,7 +1367,7 @@ static void test_int_refusals_leave_target(test_ctx *t)
         }
         /* max |coordinate| is 1234.75 + ...: at a fixed 0.01 it needs > 32767 */
         c3d_save_options o;
-        memset(&o, 0, sizeof o);
+        memset(&o, 0, sizeof o); o.size = sizeof o;
         o.storage = C3D_STORAGE_INT;
         o.point_scale = 0.01;
         c3d_error err;
@@ -1399,7 +1399,7 @@ static void test_int_refusals_leave_target(test_ctx *t)
 
     /* the int16 boundary at a fixed scale of 0.1 */
     c3d_new_options no;
-    memset(&no, 0, sizeof no);
+    memset(&no, 0, sizeof no); no.size = sizeof no;
     no.point_rate = 10;
     no.storage = C3D_STORAGE_INT;
     c3d_file *f = NULL;
@@ -1407,7 +1407,7 @@ static void test_int_refusals_leave_target(test_ctx *t)
     CHECK(c3d_add_point(f, "B", NULL, NULL) == C3D_OK);
     CHECK(c3d_set_frame_count(f, 1) == C3D_OK);
     c3d_save_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.point_scale = 0.1;
     float fit[3] = {3276.7f, -3276.8f, 0};
     CHECK(c3d_set_point_data(f, 0, 1, NULL, 0, fit, NULL, NULL) == C3D_OK);
@@ -1423,7 +1423,7 @@ static void test_int_refusals_leave_target(test_ctx *t)
             CHECK_EQ_INT(wt_i16(d, lay.proc), 32767);
             CHECK_EQ_INT(wt_i16(d + 2, lay.proc), -32768);
         }
-        c3d_free(f, out);
+        c3d_free(out);
     }
     float over[3] = {3276.8f, 0, 0};
     CHECK(c3d_set_point_data(f, 0, 1, NULL, 0, over, NULL, NULL) == C3D_OK);
@@ -1433,7 +1433,7 @@ static void test_int_refusals_leave_target(test_ctx *t)
     /* with the scale left to the library the same data are stored */
     o.point_scale = 0;
     if (CHECK(c3d_save_memory(f, &o, &out, &n, NULL) == C3D_OK))
-        c3d_free(f, out);
+        c3d_free(out);
     /* residuals: the byte holds residual / SCALE up to 255; a caller's scale
      * too fine for them is refused, never clipped */
     float small[3] = {1.0f, -1.0f, 0.5f}, res[1] = {10.0f};
@@ -1462,7 +1462,7 @@ static void test_int_refusals_leave_target(test_ctx *t)
                 CHECK_NEAR(r[0], 10.0, 10.0 / 255.0);
             c3d_close(g);
         }
-        c3d_free(f, out);
+        c3d_free(out);
     }
     c3d_close(f);
     wt_remove_dir(dir);
@@ -1494,7 +1494,7 @@ static void test_header_words_kept(test_ctx *t)
     static const c3d_processor procs[3] = {C3D_PROC_INTEL, C3D_PROC_DEC, C3D_PROC_MIPS};
     for (int pi = 0; pi < 3; pi++) {
         c3d_save_options o;
-        memset(&o, 0, sizeof o);
+        memset(&o, 0, sizeof o); o.size = sizeof o;
         o.processor = procs[pi];
         void *out = NULL;
         size_t n = 0;
@@ -1512,7 +1512,7 @@ static void test_header_words_kept(test_ctx *t)
         CHECK_MSG(wt_hword(b, 148, tp) == 12345 && wt_hword(b, 149, tp) == 77,
                   "processor %d: words 148/149 = %u/%u", tp, wt_hword(b, 148, tp),
                   wt_hword(b, 149, tp));
-        c3d_free(f, out);
+        c3d_free(out);
     }
     c3d_close(f);
     free(bytes);
@@ -1533,7 +1533,7 @@ static void test_save_keeps_handle(test_ctx *t)
     c3d_file_info(f, &before);
     REQUIRE(c3d_save_memory(f, NULL, &first, &n1, NULL) == C3D_OK);
     c3d_save_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.processor = C3D_PROC_MIPS;
     o.storage = C3D_STORAGE_INT;
     CHECK(c3d_save_memory(f, &o, &other, &n3, NULL) == C3D_OK);
@@ -1544,13 +1544,13 @@ static void test_save_keeps_handle(test_ctx *t)
     CHECK(after.processor == before.processor && after.storage == before.storage &&
           after.point_scale == before.point_scale && after.points == before.points &&
           after.frames == before.frames);
-    c3d_free(f, first);
-    c3d_free(f, again);
-    c3d_free(f, other);
-    c3d_free(f, NULL);
+    c3d_free(first);
+    c3d_free(again);
+    c3d_free(other);
+    c3d_free(NULL);
     c3d_close(f);
 
-    c3d_open_options po = {NULL, C3D_OPEN_PARAMS_ONLY};
+    c3d_open_options po = {sizeof(c3d_open_options), NULL, C3D_OPEN_PARAMS_ONLY};
     f = OPEN_MEM(bytes, size, &po);
     REQUIRE(f != NULL);
     CHECK_EQ_INT(c3d_save_memory(f, NULL, &first, &n1, NULL), C3D_ERR_NO_DATA);

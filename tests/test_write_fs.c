@@ -1,6 +1,6 @@
 /*
  * Writer, failures: the atomic save through injected file-system calls
- * (c3d_save_options.fs) failing at every write / fsync / close / rename /
+ * (c3d__save_path_fs, c3d_testing.h) failing at every write / fsync / close / rename /
  * temporary-file creation in turn — the target stays byte-identical and no
  * temporary file remains — and the caller's allocator: every block freed,
  * and an allocator failing the Nth allocation (N = 1, 2, ... until the
@@ -163,11 +163,10 @@ static void test_fault_injection(test_ctx *t)
             fl.chunk = 1000; /* several writes per save */
             c3d_fs_ops fs = ops_for(&fl);
             c3d_save_options o;
-            memset(&o, 0, sizeof o);
-            o.fs = &fs;
+            memset(&o, 0, sizeof o); o.size = sizeof o;
             c3d_error err;
             memset(&err, 0, sizeof err);
-            c3d_status st = c3d_save_path(f, target, &o, &err);
+            c3d_status st = c3d__save_path_fs(f, target, &o, &fs, &err);
             char listing[2048];
             size_t entries = wt_list_dir(dir, listing, sizeof listing);
             if (fl.injected) {
@@ -232,7 +231,7 @@ static void test_fault_injection(test_ctx *t)
     CHECK_EQ_INT(c3d_save_path(NULL, target, NULL, NULL), C3D_ERR_INVALID_ARG);
     CHECK_EQ_INT(c3d_save_memory(f, NULL, NULL, NULL, NULL), C3D_ERR_INVALID_ARG);
 
-    c3d_free(f, want);
+    c3d_free(want);
     c3d_close(f);
     wt_remove_dir(dir);
     free(dir);
@@ -323,7 +322,7 @@ static void test_allocator_sees_everything(test_ctx *t)
     wt_alloc a;
     memset(&a, 0, sizeof a);
     c3d_allocator al = wt_allocator(&a);
-    c3d_open_options oo = {&al, 0};
+    c3d_open_options oo = {sizeof(c3d_open_options), &al, 0};
     c3d_file *f = NULL;
     REQUIRE(c3d_open_memory(&f, bytes, size, &oo, NULL) == C3D_OK);
     CHECK(a.calls > 0 && a.live > 0);
@@ -335,7 +334,7 @@ static void test_allocator_sees_everything(test_ctx *t)
     CHECK_MSG(a.live == live + 1, "save_memory's buffer not from the allocator (%zu -> %zu live)",
               live, a.live);
     WT_CHECK_LAYOUT(out, n, "after the edit sequence", NULL);
-    c3d_free(f, out);
+    c3d_free(out);
     CHECK_EQ_UINT(a.live, live);
     CHECK_EQ_INT(c3d_save_path(f, path, NULL, NULL), C3D_OK);
     CHECK_EQ_UINT(a.live, live);
@@ -349,7 +348,7 @@ static void test_allocator_sees_everything(test_ctx *t)
     c3d_close(f);
     CHECK_EQ_UINT(a.live, 0);
     c3d_new_options no;
-    memset(&no, 0, sizeof no);
+    memset(&no, 0, sizeof no); no.size = sizeof no;
     no.allocator = &al;
     no.point_rate = 100;
     no.samples_per_frame = 2;
@@ -358,7 +357,7 @@ static void test_allocator_sees_everything(test_ctx *t)
     CHECK(c3d_add_analog(f, "A", NULL, NULL, 0, 1, NULL) == C3D_OK);
     CHECK(c3d_set_frame_count(f, 5) == C3D_OK);
     if (CHECK(c3d_save_memory(f, NULL, &out, &n, NULL) == C3D_OK))
-        c3d_free(f, out);
+        c3d_free(out);
     c3d_close(f);
     CHECK_EQ_UINT(a.live, 0);
     CHECK_EQ_UINT(a.bad_frees, 0);
@@ -377,7 +376,7 @@ static int nomem_run(test_ctx *t, const uint8_t *bytes, size_t size, const char 
     memset(&a, 0, sizeof a);
     a.fail_at = nth;
     c3d_allocator al = wt_allocator(&a);
-    c3d_open_options oo = {&al, 0};
+    c3d_open_options oo = {sizeof(c3d_open_options), &al, 0};
     c3d_file *f = NULL;
     c3d_error err;
     memset(&err, 0, sizeof err);
@@ -398,7 +397,7 @@ static int nomem_run(test_ctx *t, const uint8_t *bytes, size_t size, const char 
             size_t n = 0;
             st = c3d_save_memory(f, NULL, &out, &n, &err);
             if (st == C3D_OK) {
-                c3d_free(f, out);
+                c3d_free(out);
                 stage = 3;
                 st = c3d_save_path(f, path, NULL, &err);
                 if (st != C3D_OK) {
@@ -468,7 +467,7 @@ static void test_allocator_failing_new(test_ctx *t)
         a.fail_at = nth;
         c3d_allocator al = wt_allocator(&a);
         c3d_new_options no;
-        memset(&no, 0, sizeof no);
+        memset(&no, 0, sizeof no); no.size = sizeof no;
         no.allocator = &al;
         no.point_rate = 50;
         no.samples_per_frame = 2;
@@ -491,7 +490,7 @@ static void test_allocator_failing_new(test_ctx *t)
                 size_t n = 0;
                 st = c3d_save_memory(f, NULL, &out, &n, NULL);
                 if (st == C3D_OK)
-                    c3d_free(f, out);
+                    c3d_free(out);
             }
             c3d_close(f);
         } else {

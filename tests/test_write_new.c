@@ -51,7 +51,7 @@ static void make_event(c3d_event *e, c3d_event_source src, const char *label, do
 static c3d_file *make_small(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.point_rate = RATE;
     o.samples_per_frame = SPF;
     o.gen_scale = GEN;
@@ -411,7 +411,7 @@ static void test_new_small_all_encodings(test_ctx *t)
                 snprintf(what, sizeof what, "new file %s %s scale %s", proc_names[pi],
                          s == 1 ? "int" : "float", fixed ? "0.25" : "auto");
                 c3d_save_options o;
-                memset(&o, 0, sizeof o);
+                memset(&o, 0, sizeof o); o.size = sizeof o;
                 o.processor = procs[pi];
                 o.storage = (c3d_storage)s;
                 o.point_scale = fixed ? 0.25 : 0;
@@ -448,7 +448,7 @@ static void test_new_small_all_encodings(test_ctx *t)
                     check_small(t, b, ct, rt, what);
                     c3d_close(b);
                 }
-                c3d_free(f, out);
+                c3d_free(out);
             }
     c3d_close(f);
 }
@@ -460,7 +460,7 @@ static void test_new_file_own_encoding(test_ctx *t)
     for (int pi = 0; pi < 3; pi++)
         for (int s = 1; s <= 2; s++) {
             c3d_new_options o;
-            memset(&o, 0, sizeof o);
+            memset(&o, 0, sizeof o); o.size = sizeof o;
             o.point_rate = 60;
             o.processor = procs[pi];
             o.storage = (c3d_storage)s;
@@ -504,7 +504,7 @@ static void test_new_file_own_encoding(test_ctx *t)
                     CHECK_EQ_STR(c3d_kind_units(b, C3D_KIND_MARKER), "mm");
                     c3d_close(b);
                 }
-                c3d_free(f, out);
+                c3d_free(out);
             }
             c3d_close(f);
         }
@@ -513,7 +513,7 @@ static void test_new_file_own_encoding(test_ctx *t)
 static void test_new_empty_file(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.point_rate = 120;
     c3d_file *f = NULL;
     REQUIRE(c3d_new(&f, &o, NULL) == C3D_OK);
@@ -535,7 +535,7 @@ static void test_new_empty_file(test_ctx *t)
             CHECK_EQ_UINT(c3d_event_count(b), 0);
             c3d_close(b);
         }
-        c3d_free(f, out);
+        c3d_free(out);
     }
     c3d_close(f);
 }
@@ -543,7 +543,7 @@ static void test_new_empty_file(test_ctx *t)
 static void test_new_refusals(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     c3d_file *f = (c3d_file *)&o;
     CHECK_EQ_INT(c3d_new(&f, &o, NULL), C3D_ERR_INVALID_ARG); /* rate 0 */
     CHECK(f == NULL);
@@ -587,7 +587,7 @@ static void test_new_refusals(test_ctx *t)
 static void test_new_70000_frames(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.point_rate = 1000;
     o.samples_per_frame = 1;
     c3d_file *f = NULL;
@@ -616,7 +616,7 @@ static void test_new_70000_frames(test_ctx *t)
             snprintf(what, sizeof what, "70000 frames %s %s", proc_names[pi],
                      s == 1 ? "int" : "float");
             c3d_save_options so;
-            memset(&so, 0, sizeof so);
+            memset(&so, 0, sizeof so); so.size = sizeof so;
             so.processor = procs[pi];
             so.storage = (c3d_storage)s;
             so.point_scale = 0.5;
@@ -669,7 +669,7 @@ static void test_new_70000_frames(test_ctx *t)
                 CHECK_MSG(bad == 0, "%s: %zu values differ", what, bad);
                 c3d_close(back);
             }
-            c3d_free(f, out);
+            c3d_free(out);
         }
     /* back below the limit: FRAMES an int16 again */
     CHECK(c3d_set_frame_count(f, 65534) == C3D_OK);
@@ -680,7 +680,7 @@ static void test_new_70000_frames(test_ctx *t)
         WT_CHECK_LAYOUT(out, n, "65534 frames", &lay);
         CHECK_EQ_UINT(lay.frames, 65534);
         CHECK_EQ_UINT(lay.last_frame, 65534);
-        c3d_free(f, out);
+        c3d_free(out);
     }
     /* exactly 65535: float (spec 10.5: uint16 only below 65535) */
     CHECK(c3d_set_frame_count(f, 65535) == C3D_OK);
@@ -694,7 +694,7 @@ static void test_new_70000_frames(test_ctx *t)
             CHECK_MSG(r && r->type == 4, "65535 frames: POINT:FRAMES not float");
         }
         wt_params_free(&p);
-        c3d_free(f, out);
+        c3d_free(out);
     }
     free(xyz);
     free(raw);
@@ -753,7 +753,7 @@ static double many_scale(int c) { return (double)(float)(0.001 * (c + 1)); }
 static void test_new_300_points_and_channels(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.point_rate = 100;
     o.samples_per_frame = 1;
     c3d_file *f = NULL;
@@ -785,7 +785,7 @@ static void test_new_300_points_and_channels(test_ctx *t)
             char what[64];
             snprintf(what, sizeof what, "300x300 %s %s", proc_names[pi], s == 1 ? "int" : "float");
             c3d_save_options so;
-            memset(&so, 0, sizeof so);
+            memset(&so, 0, sizeof so); so.size = sizeof so;
             so.processor = procs[pi];
             so.storage = (c3d_storage)s;
             so.point_scale = 0.5;
@@ -835,7 +835,7 @@ static void test_new_300_points_and_channels(test_ctx *t)
                 CHECK_MSG(bad == 0, "%s: %zu labels, units, scalings or values wrong", what, bad);
                 c3d_close(back);
             }
-            c3d_free(f, out);
+            c3d_free(out);
         }
     /* down to 255: the continuation parameters go (LABELS full, no LABELS2) */
     for (int i = 0; i < MANY - 255; i++) {
@@ -865,7 +865,7 @@ static void test_new_300_points_and_channels(test_ctx *t)
             }
         }
         wt_params_free(&p);
-        c3d_free(f, out);
+        c3d_free(out);
     }
     c3d_close(f);
 }

@@ -84,14 +84,14 @@ static int roundtrip_bytes(test_ctx *t, const uint8_t *bytes, size_t size, const
     if (st == C3D_OK) {
         CHECK_SAME_BYTES(bytes, size, (const uint8_t *)out, n,
                          "%s: save_memory(NULL options) differs from the original", name);
-        c3d_free(f, out);
+        c3d_free(out);
     }
 
     /* options naming the file's own encoding are still "no change" */
     c3d_info info;
     c3d_file_info(f, &info);
     c3d_save_options so;
-    memset(&so, 0, sizeof so);
+    memset(&so, 0, sizeof so); so.size = sizeof so;
     so.processor = info.processor;
     so.storage = info.storage;
     st = c3d_save_memory(f, &so, &out, &n, &err);
@@ -99,7 +99,7 @@ static int roundtrip_bytes(test_ctx *t, const uint8_t *bytes, size_t size, const
     if (st == C3D_OK) {
         CHECK_SAME_BYTES(bytes, size, (const uint8_t *)out, n,
                          "%s: save_memory(own processor and storage) differs", name);
-        c3d_free(f, out);
+        c3d_free(out);
     }
 
     collect c = {NULL, 0, 0, 0};
@@ -120,9 +120,8 @@ static int roundtrip_bytes(test_ctx *t, const uint8_t *bytes, size_t size, const
         memset(&fs, 0, sizeof fs);
         fs.fsync = no_fsync;
         c3d_save_options po;
-        memset(&po, 0, sizeof po);
-        po.fs = &fs;
-        st = c3d_save_path(f, path, quick ? &po : NULL, &err);
+        memset(&po, 0, sizeof po); po.size = sizeof po;
+        st = c3d__save_path_fs(f, path, quick ? &po : NULL, quick ? &fs : NULL, &err);
         CHECK_MSG(st == C3D_OK, "%s: save_path: %s (%s)", name, c3d_strerror(st),
                   err.message ? err.message : "");
         size_t rn = 0;
@@ -196,7 +195,7 @@ static void test_roundtrip_every_sample(test_ctx *t)
                 if (!CHECK_MSG(on == size && memcmp(out, again, size) == 0,
                                "%s: opened from its path, saved bytes differ", list[i]))
                     ok = 0;
-                c3d_free(f, out);
+                c3d_free(out);
             }
             free(again);
             c3d_close(f);
@@ -373,7 +372,7 @@ static void test_shared_group_id(test_ctx *t)
     static const c3d_processor to[2] = {C3D_PROC_MIPS, C3D_PROC_DEC};
     for (int k = 0; k < 2; k++) {
         c3d_save_options so;
-        memset(&so, 0, sizeof so);
+        memset(&so, 0, sizeof so); so.size = sizeof so;
         so.processor = to[k];
         void *out = NULL;
         size_t n = 0;
@@ -388,7 +387,7 @@ static void test_shared_group_id(test_ctx *t)
         CHECK_EQ_INT(z.frames, a.frames);
         CHECK(memcmp(c3d_points(back), c3d_points(f), 4 * 3 * 3 * sizeof(float)) == 0);
         c3d_close(back);
-        c3d_free(f, out);
+        c3d_free(out);
     }
     c3d_close(f);
     free(b);
@@ -434,7 +433,7 @@ static void test_overflowing_scale(test_ctx *t)
     CHECK(c3d_point_word4(f)[0] == 0.0f);
     CHECK(c3d_residuals(f)[1] == 0.0f && isfinite(c3d_points(f)[4]));
     c3d_save_options so;
-    memset(&so, 0, sizeof so);
+    memset(&so, 0, sizeof so); so.size = sizeof so;
     so.processor = C3D_PROC_MIPS;
     void *out = NULL;
     size_t n = 0;
@@ -447,7 +446,7 @@ static void test_overflowing_scale(test_ctx *t)
         CHECK(c3d_points(back)[6 * fr + 4] == c3d_points(f)[6 * fr + 4]);
     }
     c3d_close(back);
-    c3d_free(f, out);
+    c3d_free(out);
     c3d_close(f);
     free(b);
     c3dgen_free(g);

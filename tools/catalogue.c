@@ -460,8 +460,8 @@ static int put_trial_row(cat_writer *w, const char *path, const cat_stamp *stamp
         c3d_info in;
         int64_t field;
         c3d_file_info(f, &in);
-        bind_text(w, s, 7, cli_processor_name(in.processor));
-        bind_text(w, s, 8, cli_storage_name(in.storage));
+        bind_text(w, s, 7, c3d_processor_name(in.processor));
+        bind_text(w, s, 8, c3d_storage_name(in.storage));
         sqlite3_bind_int64(s, 9, in.frames);
         sqlite3_bind_int64(s, 10, in.frames_declared);
         sqlite3_bind_int64(s, 11, in.first_frame);
@@ -583,7 +583,7 @@ static void json_triples(strbuf *b, const double *v, size_t n)
 static const char *plate_loads(cat_writer *w, const c3d_file *f, const c3d_info *in, size_t i,
                                int64_t *loaded_frames)
 {
-    c3d_force_options o = {C3D_FORCES_POINT_RATE, 0.0};
+    c3d_force_options o = {sizeof(c3d_force_options), C3D_FORCES_POINT_RATE, 0.0};
     uint32_t k, run_start = 0;
     int in_run = 0, first = 1;
     *loaded_frames = 0;
@@ -717,7 +717,7 @@ static int put_parameters(cat_writer *w, int64_t id, const c3d_file *f)
         sqlite3_bind_int64(s, 1, id);
         bind_text(w, s, 2, c3d_param_group_name(p));
         bind_text(w, s, 3, c3d_param_name(p));
-        bind_text(w, s, 4, cli_type_name(c3d_param_type(p)));
+        bind_text(w, s, 4, c3d_type_name(c3d_param_type(p)));
         bind_text(w, s, 5, dims);
         bind_text(w, s, 6, param_json(&w->text, p));
         bind_text(w, s, 7, c3d_param_description(p));

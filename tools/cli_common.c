@@ -268,7 +268,7 @@ int cli_open_with(const cli_reading *reading, const char *path, unsigned flags,
     c3d_error err;
     c3d_status st;
 
-    memset(&options, 0, sizeof options);
+    memset(&options, 0, sizeof options); options.size = sizeof options;
     memset(&err, 0, sizeof err);
     options.flags = flags;
     options.allocator = alloc;

@@ -19,11 +19,9 @@ unsigned cli_save_flags(const cli_parsed *args)
 int cli_save_for(const cli_parsed *args, const c3d_file *file,
                  const char *path, const c3d_save_options *options)
 {
-    c3d_save_options o;
+    c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
     if (options != NULL)
         o = *options;
-    else
-        memset(&o, 0, sizeof o);
     o.flags |= cli_save_flags(args);
     return cli_save(file, path, &o);
 }

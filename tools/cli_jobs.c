@@ -184,7 +184,7 @@ static void write_slot(job_runner *r, size_t i, FILE *out, int shared, progress_
         *worst = r->slots[i].rc;
 }
 
-int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
+int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs,
                     cli_job_fn each, void *ctx, FILE *out, const char *label,
                     int quiet)
 {
@@ -260,7 +260,7 @@ int cli_each_file(const cli_parsed *args, cli_job_fn each, FILE *out, const char
         if (pooled && (b.pool = c3d_pool_new(0)) == NULL)
             return cli_usage_error("out of memory");
     }
-    rc = cli_run_jobs_ex((const char *const *)args->positional, args->npositional, jobs,
+    rc = cli_run_jobs((const char *const *)args->positional, args->npositional, jobs,
                          each, &b, out, label, cli_value(args, "--quiet") != NULL);
     c3d_pool_free(b.pool);
     return rc;

@@ -144,7 +144,7 @@ static int audit_file(const char *path, FILE *out, void *vctx)
     }
     list = malloc((n ? n : 1u) * sizeof *list);
     if (list == NULL) {
-        c3d_free(file, findings);
+        c3d_free(findings);
         c3d_close(file);
         return cli_file_error(path, 0, "out of memory");
     }
@@ -161,7 +161,7 @@ static int audit_file(const char *path, FILE *out, void *vctx)
         print_text(out, file, list, n);
     }
     free(list);
-    c3d_free(file, findings);
+    c3d_free(findings);
     c3d_close(file);
     return CLI_OK;
 }

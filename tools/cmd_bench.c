@@ -254,7 +254,7 @@ static int open_file(const bench_run *b, unsigned flags, unsigned threads, c3d_f
     c3d_open_options oo;
     c3d_error err;
     c3d_status st;
-    memset(&oo, 0, sizeof oo);
+    memset(&oo, 0, sizeof oo); oo.size = sizeof oo;
     memset(&err, 0, sizeof err);
     oo.flags = flags;
     oo.threads = threads;
@@ -280,7 +280,7 @@ static int open_stream(const bench_run *b, c3d_stream **s, int *fd)
     c3d_status st;
     c3d_open_options oo;
     memset(&err, 0, sizeof err);
-    memset(&oo, 0, sizeof oo);
+    memset(&oo, 0, sizeof oo); oo.size = sizeof oo;
     oo.allocator = b->alloc;
     *fd = -1;
     if (b->o->door == D_MEMORY) {
@@ -384,7 +384,7 @@ static int run_once(bench_run *b)
                                   b->o->encoding,
                                   err.message ? err.message : c3d_strerror(st));
         b->written = size;
-        c3d_free(b->opened, out);
+        c3d_free(out);
         return CLI_OK;
     }
     return CLI_FAIL;
@@ -653,6 +653,7 @@ static int parse_encoding(const char *v, c3d_save_options *so)
     const char *dash = v ? strchr(v, '-') : NULL;
     size_t n = dash ? (size_t)(dash - v) : 0;
     memset(so, 0, sizeof *so);
+    so->size = sizeof *so;
     if (dash && n == 5 && strncmp(v, "intel", 5) == 0)
         so->processor = C3D_PROC_INTEL;
     else if (dash && n == 3 && strncmp(v, "dec", 3) == 0)
@@ -729,7 +730,7 @@ static int run_bench(const cli_parsed *args, FILE *out)
     if (modes > 1)
         return cli_usage_error("--params-only, --stream, --points/--channels and --write "
                                "exclude each other");
-    return cli_run_jobs_ex((const char *const *)args->positional, args->npositional,
+    return cli_run_jobs((const char *const *)args->positional, args->npositional,
                            jobs, bench_file, &o, out, "bench",
                            cli_value(args, "--quiet") != NULL);
 }

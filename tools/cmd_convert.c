@@ -137,7 +137,7 @@ static int run_convert(const cli_parsed *args, FILE *out)
     int rc, integer;
 
     (void)out;
-    memset(&options, 0, sizeof options);
+    memset(&options, 0, sizeof options); options.size = sizeof options;
     if (processor != NULL) {
         if (strcmp(processor, "intel") == 0)
             options.processor = C3D_PROC_INTEL;

@@ -289,10 +289,10 @@ static void compare_encoding(diff_report *r, const c3d_file *a, const c3d_info *
                              const c3d_file *b, const c3d_info *ib)
 {
     const c3d_header *ha = c3d_file_header(a), *hb = c3d_file_header(b);
-    string_field(r, &r->encoding, "processor", cli_processor_name(ia->processor),
-                 cli_processor_name(ib->processor));
-    string_field(r, &r->encoding, "storage", cli_storage_name(ia->storage),
-                 cli_storage_name(ib->storage));
+    string_field(r, &r->encoding, "processor", c3d_processor_name(ia->processor),
+                 c3d_processor_name(ib->processor));
+    string_field(r, &r->encoding, "storage", c3d_storage_name(ia->storage),
+                 c3d_storage_name(ib->storage));
     number_field(r, &r->encoding, "POINT:SCALE", param_number(a, "POINT:SCALE"),
                  param_number(b, "POINT:SCALE"));
     number_field(r, &r->encoding, "POINT:DATA_START",

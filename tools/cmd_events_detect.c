@@ -78,7 +78,7 @@ int cli_events_detect(const cli_parsed *args, FILE *out)
 {
     const char *from = cli_value(args, "--from"), *thr = cli_value(args, "--threshold");
     const char *in, *path;
-    c3d_gait_options o = {C3D_GAIT_FORCES, 0.0, 0.0};
+    c3d_gait_options o = {sizeof(c3d_gait_options), C3D_GAIT_FORCES, 0.0, 0.0};
     c3d_gait_event *ev = NULL;
     size_t n = 0, got = 0;
     c3d_file *file;

@@ -93,7 +93,7 @@ static int run_fill(const cli_parsed *args, FILE *out)
     size_t i;
 
     (void)out;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     if (parse_method(cli_value(args, "--method"), &o.method) != CLI_OK)
         return CLI_USAGE;
     if (gap && (cli_parse_u64(gap, strlen(gap), &max_gap) != 0 || max_gap == 0 ||

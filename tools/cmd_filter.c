@@ -46,7 +46,7 @@ static int run_filter(const cli_parsed *args, FILE *out)
     const char *in = args->positional[0], *path = args->positional[1];
     const char *lowpass = cli_value(args, "--lowpass"), *order = cli_value(args, "--order");
     const char *points = cli_value(args, "--points"), *analog = cli_value(args, "--analog");
-    c3d_filter_options o = {0.0, 2};
+    c3d_filter_options o = {sizeof(c3d_filter_options), 0.0, 2};
     cli_selection ps = {0}, cs = {0};
     c3d_file *file;
     c3d_info info;

@@ -203,7 +203,7 @@ static int run_forces(const cli_parsed *args, FILE *out)
         c3d_close(file);
         return CLI_FAIL;
     }
-    memset(&base, 0, sizeof base);
+    memset(&base, 0, sizeof base); base.size = sizeof base;
     if (cli_value(args, "--si"))
         base.flags |= C3D_FORCES_SI;
     if (cli_value(args, "--point-rate"))

@@ -192,7 +192,7 @@ static void set_open_error(job *j, c3d_status st, const c3d_error *err)
  * them) from bytes in memory, or from its path when bytes is NULL. */
 static void open_trial(job *j, const uint8_t *bytes)
 {
-    c3d_open_options o = {NULL, j->full ? 0u : C3D_OPEN_PARAMS_ONLY, 0};
+    c3d_open_options o = {sizeof(c3d_open_options), NULL, j->full ? 0u : C3D_OPEN_PARAMS_ONLY, 0};
     c3d_error err;
     c3d_status st;
     memset(&err, 0, sizeof err);

@@ -83,8 +83,8 @@ static void fill_fields(const c3d_file *file, const c3d_info *in,
 #define FS(k, v) (f[n].key = (k), f[n].kind = F_STRING, f[n].s = (v), n++)
 #define FU(k, v) (f[n].key = (k), f[n].kind = F_UINT, f[n].u = (v), n++)
 #define FD(k, v) (f[n].key = (k), f[n].kind = F_REAL, f[n].d = (v), n++)
-    FS("processor", cli_processor_name(in->processor));
-    FS("storage", cli_storage_name(in->storage));
+    FS("processor", c3d_processor_name(in->processor));
+    FS("storage", c3d_storage_name(in->storage));
     FS("analog_format", format_name(in->analog_format));
     FU("frames", in->frames);
     FU("frames_declared", in->frames_declared);

@@ -101,7 +101,7 @@ static void text_param(FILE *out, const c3d_param *p)
 {
     size_t i, n = c3d_param_elements(p);
     print_param_name(out, p, 0);
-    fprintf(out, " %s ", cli_type_name(c3d_param_type(p)));
+    fprintf(out, " %s ", c3d_type_name(c3d_param_type(p)));
     print_dims(out, p, '(', ')');
     fprintf(out, " %s ", c3d_param_locked(p) ? "locked" : "unlocked");
     text_quoted(out, c3d_param_description(p));
@@ -155,7 +155,7 @@ static void json_param(FILE *out, const c3d_param *p)
     fputs(",\"parameter\":", out);
     json_string(out, c3d_param_name(p));
     fprintf(out, ",\"group_id\":%d,\"type\":\"%s\",\"dimensions\":",
-            c3d_param_group_id(p), cli_type_name(c3d_param_type(p)));
+            c3d_param_group_id(p), c3d_type_name(c3d_param_type(p)));
     print_dims(out, p, '[', ']');
     fprintf(out, ",\"locked\":%s,\"description\":",
             c3d_param_locked(p) ? "true" : "false");

@@ -396,7 +396,7 @@ static int add_forces(plot *p, const cli_zero *zero)
     if (!rate_ok(p->info.analog_rate))
         return cli_file_error(p->path, cli_param_offset(p->file, "ANALOG:RATE"),
                               "cannot plot forces: the analog rate is not positive");
-    memset(&base, 0, sizeof base);
+    memset(&base, 0, sizeof base); base.size = sizeof base;
     if (cli_plate_set_open(&set, p->path, p->file, &base, zero, NULL) != CLI_OK)
         return CLI_FAIL;
     buf = malloc(FORCE_CHUNK * sizeof *buf);

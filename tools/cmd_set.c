@@ -198,7 +198,7 @@ static int apply(c3d_file *file, const char *path, const char *assignment,
                                  &integer) != 0) {
                 rc = cli_file_error(path, offset,
                                     "%s is %s: '%s' is not a number", name,
-                                    cli_type_name(type), v.items[i]);
+                                    c3d_type_name(type), v.items[i]);
                 goto done;
             }
         }
@@ -207,7 +207,7 @@ static int apply(c3d_file *file, const char *path, const char *assignment,
     }
     if (st == C3D_ERR_ENCODE)
         rc = cli_file_error(path, offset, "cannot set %s: a value does not "
-                            "fit its type %s", name, cli_type_name(type));
+                            "fit its type %s", name, c3d_type_name(type));
     else if (st != C3D_OK) {
         char what[300];
         snprintf(what, sizeof what, "set %s", name);

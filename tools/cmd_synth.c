@@ -306,7 +306,7 @@ static int run_synth(const cli_parsed *args, FILE *out)
     memset(&b, 0, sizeof b);
     r.s = o.seed;
     cycle = 0.9 + 0.2 * rng_unit(&r); /* Hz: one step cycle */
-    memset(&no, 0, sizeof no);
+    memset(&no, 0, sizeof no); no.size = sizeof no;
     no.processor = o.processor;
     no.storage = o.storage;
     no.point_rate = o.rate;
@@ -366,7 +366,7 @@ static int run_synth(const cli_parsed *args, FILE *out)
                 return synth_fail(path, st, "set the analog samples", f, &b);
         }
     }
-    memset(&so, 0, sizeof so);
+    memset(&so, 0, sizeof so); so.size = sizeof so;
     so.processor = o.processor;
     so.storage = o.storage;
     rc = cli_save(f, path, &so);

@@ -77,6 +77,8 @@ bash:have_cmd bash:bash:the completion tests
 man:have_cmd man:man-db:the man page lint
 groff:have_cmd groff:groff-base:the man page lint
 dpkg-shlibdeps:have_cmd dpkg-shlibdeps:dpkg-dev:make deb and its test (package dependencies)
+abidiff:have_cmd abidiff:abigail-tools:the ABI check against abi/libc3d.abi (abi_check)
+clang-format:have_cmd clang-format:clang-format:the format check (format_check)
 '
 parts_ci='
 clang:have_fuzzer:clang libclang-rt-14-dev:the fuzz targets (make fuzz)

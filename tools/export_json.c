@@ -9,9 +9,9 @@ static void write_metadata(FILE *out, const export_request *req,
 {
     const char *units = c3d_kind_units(req->file, C3D_KIND_MARKER);
     fputs("\"metadata\":{\"processor\":", out);
-    json_string(out, cli_processor_name(info->processor));
+    json_string(out, c3d_processor_name(info->processor));
     fputs(",\"storage\":", out);
-    json_string(out, cli_storage_name(info->storage));
+    json_string(out, c3d_storage_name(info->storage));
     fprintf(out, ",\"frames\":%" PRIu32 ",\"first_frame\":%" PRIu32
                  ",\"last_frame\":%" PRIu32 ",\"point_rate\":",
             info->frames, info->first_frame, info->last_frame);
@@ -105,7 +105,7 @@ static void write_parameters(FILE *out, const c3d_file *file)
         fputs(",\"name\":", out);
         json_string(out, c3d_param_name(p));
         fputs(",\"type\":", out);
-        json_string(out, cli_type_name(c3d_param_type(p)));
+        json_string(out, c3d_type_name(c3d_param_type(p)));
         fputs(",\"dimensions\":[", out);
         for (d = 0; d < nd; d++)
             fprintf(out, "%s%d", d ? "," : "", c3d_param_dim(p, d));

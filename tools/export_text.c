@@ -18,48 +18,12 @@ void export_rotate(const export_request *req, const double v[3], double out[3])
                  req->axes[i][2] * v[2];
 }
 
-typedef struct unit_length {
-    const char *name;
-    double metres;
-} unit_length;
-
-/* The units C3D_FORCES_SI knows (docs/forces.md), so that --units and the
- * library's SI outputs agree. */
-static const unit_length unit_lengths[] = {
-    { "mm", 0.001 }, { "cm", 0.01 }, { "dm", 0.1 }, { "m", 1.0 },
-    { "in", 0.0254 }, { "ft", 0.3048 }
-};
-
+/* Metres per `unit`, by the library's length table (c3d_unit_factor), so
+ * that --units and the library's SI outputs agree; 0 when not a length. */
 int export_unit_metres(const char *unit, double *metres)
 {
-    size_t i, len;
-    if (unit == NULL)
-        return 0;
-    while (*unit == ' ' || *unit == '\t')
-        unit++;
-    len = strlen(unit);
-    while (len > 0 && (unit[len - 1] == ' ' || unit[len - 1] == '\t'))
-        len--;
-    for (i = 0; i < sizeof unit_lengths / sizeof unit_lengths[0]; i++) {
-        const char *name = unit_lengths[i].name;
-        size_t k;
-        if (strlen(name) != len)
-            continue;
-        for (k = 0; k < len; k++) {
-            char c = unit[k];
-            if (c >= 'A' && c <= 'Z')
-                c = (char)(c - 'A' + 'a');
-            if (c != name[k])
-                break;
-        }
-        if (k == len) {
-            *metres = unit_lengths[i].metres;
-            return 1;
-        }
-    }
-    return 0;
+    return unit != NULL && c3d_unit_factor(C3D_KIND_MARKER, unit, "m", metres) == C3D_OK;
 }
-
 
 /* ---- rows of analog samples and plate outputs -------------------------- */
 
@@ -110,7 +74,7 @@ int export_plates_open(export_plates *p, const export_request *req,
     memset(p, 0, sizeof *p);
     p->req = req;
     export_rows(req, info, &p->rows);
-    memset(&base, 0, sizeof base);
+    memset(&base, 0, sizeof base); base.size = sizeof base;
     if (req->per_frame)
         base.flags |= C3D_FORCES_POINT_RATE;
     base.cop_threshold = req->threshold;

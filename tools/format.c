@@ -261,32 +261,3 @@ void text_number(FILE *out, double v)
     cli_put_number(out, v);
 }
 
-const char *cli_processor_name(c3d_processor p)
-{
-    switch (p) {
-    case C3D_PROC_INTEL: return "intel";
-    case C3D_PROC_DEC: return "dec";
-    case C3D_PROC_MIPS: return "mips";
-    }
-    return "unknown";
-}
-
-const char *cli_storage_name(c3d_storage s)
-{
-    switch (s) {
-    case C3D_STORAGE_INT: return "integer";
-    case C3D_STORAGE_FLOAT: return "float";
-    }
-    return "unknown";
-}
-
-const char *cli_type_name(c3d_type t)
-{
-    switch (t) {
-    case C3D_TYPE_CHAR: return "char";
-    case C3D_TYPE_BYTE: return "byte";
-    case C3D_TYPE_INT16: return "int16";
-    case C3D_TYPE_FLOAT: return "float";
-    }
-    return "unknown";
-}

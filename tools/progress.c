@@ -186,7 +186,7 @@ int progress_open(const cli_reading *reading, const char *path, unsigned flags,
         return cli_open(reading, path, flags, out);
     }
     progress_begin(&bar, 1, label, PROGRESS_BYTES, NULL, reader.size);
-    memset(&options, 0, sizeof options);
+    memset(&options, 0, sizeof options); options.size = sizeof options;
     memset(&err, 0, sizeof err);
     options.flags = flags;
     st = c3d_open_io(out, &io, &options, &err);

@@ -34,7 +34,7 @@ from . import _libc3d
 __all__ = [
     "open", "new", "File", "C3DError", "Event", "Diagnostic", "Finding", "Parameter",
     "Group", "Params", "Plate", "PlateBaseline", "IntAnalogPlan", "ChannelScaling",
-    "C3D_VERSION", "strerror", "status_name", "diag_name", "audit_name", "Pool", "catalogue",
+    "C3D_VERSION", "strerror", "status_name", "diagnostic_name", "audit_name", "Pool", "catalogue",
     "filter", "fill_gaps", "FillReport", "detect_events", "GaitEvent", "C3DWarning",
     "C3DFileNotFoundError", "C3DIsADirectoryError", "C3DPermissionError", "C3DOSError",
 ]
@@ -43,7 +43,7 @@ C3D_VERSION = _libc3d.C3D_VERSION
 __version__ = C3D_VERSION
 strerror = _libc3d.strerror
 status_name = _libc3d.status_name
-diag_name = _libc3d.diag_name
+diagnostic_name = _libc3d.diagnostic_name
 audit_name = _libc3d.audit_name
 # Pool(max_bytes=0): for many files opened in turn, open(..., pool=p) decodes
 # into the arrays of files already freed (c3d_pool); p.stats() says how many
@@ -728,7 +728,7 @@ def _warn_repairs(f, name):
 def new(point_rate, samples_per_frame=0, *, processor=None, storage=None, gen_scale=0.0,
         point_units=None):
     """A new file with no points, channels or frames (c3d_new): processor
-    'intel' (default), 'dec' or 'mips'; storage 'float' (default) or 'int';
+    'intel' (default), 'dec' or 'mips'; storage 'float' (default) or 'integer' ('int' is accepted);
     analog rate = point_rate x samples_per_frame; gen_scale 0: 1.0;
     point_units None: 'mm'."""
     return File._new(point_rate, samples_per_frame, processor, storage, gen_scale, point_units)

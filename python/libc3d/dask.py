@@ -416,7 +416,7 @@ def _catalogue_one(path, tid):
             info = _catalogue_rows(f, tid, rows)
             trial.update({
                 "processor": info["processor"],
-                "storage": "integer" if info["storage"] == "int" else info["storage"],
+                "storage": info["storage"],
                 "frames": info["frames"], "frames_declared": info["frames_declared"],
                 "first_frame": info["first_frame"], "last_frame": info["last_frame"],
                 "point_rate": info["point_rate"], "analog_rate": info["analog_rate"],

@@ -22,23 +22,6 @@ const c3d_allocator pyc3d_allocator = { raw_malloc, raw_realloc, raw_free, NULL 
 
 /* ---- status names --------------------------------------------------------- */
 
-/* The enum identifiers of c3d.h without the C3D_ERR_ prefix. */
-static const char *const status_names[] = {
-    "OK", "INVALID_ARG", "IO", "NOMEM", "TOO_LARGE", "TRUNCATED", "NOT_C3D",
-    "BAD_PROCESSOR", "BAD_HEADER", "BAD_PARAMETERS", "BAD_DATA", "NOT_FOUND",
-    "TYPE", "RANGE", "NO_DATA", "EXISTS", "MANAGED", "ENCODE", "UNSUPPORTED",
-    "INEXACT", "LINKED",
-};
-_Static_assert(sizeof status_names / sizeof status_names[0] == C3D_STATUS_COUNT,
-               "status_names must follow c3d_status");
-
-const char *pyc3d_status_name(c3d_status code)
-{
-    if ((int)code >= 0 && (int)code < C3D_STATUS_COUNT)
-        return status_names[code];
-    return "UNKNOWN";
-}
-
 /* ---- errors -------------------------------------------------------------- */
 
 PyObject *pyc3d_raise(c3d_status code, const char *what, const char *message,
@@ -286,25 +269,6 @@ int pyc3d_parse_scale_mode(PyObject *obj, c3d_scale_mode *out)
     return 0;
 }
 
-const char *pyc3d_processor_name(c3d_processor p)
-{
-    switch (p) {
-    case C3D_PROC_INTEL: return "intel";
-    case C3D_PROC_DEC: return "dec";
-    case C3D_PROC_MIPS: return "mips";
-    }
-    return "unknown";
-}
-
-const char *pyc3d_storage_name(c3d_storage s)
-{
-    switch (s) {
-    case C3D_STORAGE_INT: return "int";
-    case C3D_STORAGE_FLOAT: return "float";
-    }
-    return "unknown";
-}
-
 /* ---- integers ------------------------------------------------------------- */
 
 int pyc3d_as_u64(PyObject *obj, uint64_t *out, const char *what)
@@ -379,7 +343,7 @@ static PyObject *mod_status_name(PyObject *mod, PyObject *arg)
     long code = PyLong_AsLong(arg);
     if (code == -1 && PyErr_Occurred())
         return NULL;
-    return PyUnicode_FromString(pyc3d_status_name((c3d_status)code));
+    return PyUnicode_FromString(c3d_status_name((c3d_status)code));
 }
 
 static PyObject *mod_diag_name(PyObject *mod, PyObject *arg)
@@ -418,7 +382,7 @@ static PyMethodDef module_methods[] = {
     { "_set_error_class", mod_set_error_class, METH_O, "_set_error_class(cls)" },
     { "strerror", mod_strerror, METH_O, "strerror(code) -> c3d_strerror(code)" },
     { "status_name", mod_status_name, METH_O, "status_name(code) -> 'TRUNCATED', ..." },
-    { "diag_name", mod_diag_name, METH_O, "diag_name(code) -> c3d_diagnostic_name(code)" },
+    { "diagnostic_name", mod_diag_name, METH_O, "diagnostic_name(code) -> c3d_diagnostic_name(code)" },
     { "audit_name", mod_audit_name, METH_O, "audit_name(code) -> c3d_audit_name(code)" },
     { "filtfilt", pyc3d_filtfilt, METH_VARARGS,
       "filtfilt(x, rate, cutoff, order) -> c3d_filtfilt of a 1-D array (a new array)" },
@@ -485,7 +449,7 @@ PyMODINIT_FUNC PyInit__libc3d(void)
         goto fail;
     for (int i = 0; i < C3D_STATUS_COUNT; i++) {
         char name[40];
-        PyOS_snprintf(name, sizeof name, "%s%s", i ? "ERR_" : "", status_names[i]);
+        PyOS_snprintf(name, sizeof name, "%s%s", i ? "ERR_" : "", c3d_status_name((c3d_status)i));
         if (PyModule_AddIntConstant(m, name, i) < 0)
             goto fail;
     }

@@ -660,7 +660,7 @@ static PyObject *f_audit(FileObject *self, PyObject *unused)
     }
 done:
     if (findings != NULL)
-        c3d_free(self->file, findings);
+        c3d_free(findings);
     pyc3d_leave(self);
     return list;
 }

@@ -210,7 +210,7 @@ static PyObject *file_open_path(PyTypeObject *type, PyObject *args, PyObject *kw
     if (!PyArg_ParseTupleAndKeywords(args, kw, "O&|ppO:_open_path", kwlist, PyUnicode_FSConverter,
                                      &path, &params_only, &strict, &pool))
         return NULL;
-    c3d_open_options o = { pyc3d_pool_allocator(pool), open_flags(params_only, strict) };
+    c3d_open_options o = { sizeof(c3d_open_options), pyc3d_pool_allocator(pool), open_flags(params_only, strict) };
     if (o.allocator == NULL) {
         Py_DECREF(path);
         return NULL;
@@ -242,7 +242,7 @@ static PyObject *file_open_memory(PyTypeObject *type, PyObject *args, PyObject *
     if (!PyArg_ParseTupleAndKeywords(args, kw, "y*|ppO:_open_memory", kwlist, &view, &params_only,
                                      &strict, &pool))
         return NULL;
-    c3d_open_options o = { pyc3d_pool_allocator(pool), open_flags(params_only, strict) };
+    c3d_open_options o = { sizeof(c3d_open_options), pyc3d_pool_allocator(pool), open_flags(params_only, strict) };
     if (o.allocator == NULL) {
         PyBuffer_Release(&view);
         return NULL;
@@ -272,7 +272,7 @@ static PyObject *file_new(PyTypeObject *type, PyObject *args, PyObject *kw)
                                      &storage, &gen_scale, &units))
         return NULL;
     c3d_new_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.allocator = &pyc3d_allocator;
     o.point_rate = rate;
     o.gen_scale = gen_scale;
@@ -357,8 +357,8 @@ static const char *const info_keys[I_COUNT] = {
 static PyObject *info_value(const c3d_info *in, int field)
 {
     switch (field) {
-    case I_PROCESSOR: return PyUnicode_FromString(pyc3d_processor_name(in->processor));
-    case I_STORAGE: return PyUnicode_FromString(pyc3d_storage_name(in->storage));
+    case I_PROCESSOR: return PyUnicode_FromString(c3d_processor_name(in->processor));
+    case I_STORAGE: return PyUnicode_FromString(c3d_storage_name(in->storage));
     case I_ANALOG_FORMAT:
         return PyUnicode_FromString(in->analog_format == C3D_ANALOG_UNSIGNED ? "unsigned"
                                                                              : "signed");

@@ -7,17 +7,6 @@
 
 #include <string.h>
 
-static const char *type_name(c3d_type t)
-{
-    switch (t) {
-    case C3D_TYPE_CHAR: return "char";
-    case C3D_TYPE_BYTE: return "byte";
-    case C3D_TYPE_INT16: return "int16";
-    case C3D_TYPE_FLOAT: return "float";
-    }
-    return "unknown";
-}
-
 static int parse_type(PyObject *obj, c3d_type *out)
 {
     if (PyUnicode_Check(obj)) {
@@ -98,7 +87,7 @@ static PyObject *param_tuple(const c3d_param *p)
     PyObject *g = pyc3d_str(c3d_param_group_name(p)), *n = pyc3d_str(c3d_param_name(p)),
              *desc = pyc3d_str(c3d_param_description(p)), *v = param_value(p), *r = NULL;
     if (dims && g && n && desc && v)
-        r = Py_BuildValue("(OOsOOOKiO)", g, n, type_name(c3d_param_type(p)), dims, desc,
+        r = Py_BuildValue("(OOsOOOKiO)", g, n, c3d_type_name(c3d_param_type(p)), dims, desc,
                           c3d_param_locked(p) ? Py_True : Py_False,
                           (unsigned long long)c3d_param_offset(p), c3d_param_group_id(p), v);
     Py_XDECREF(dims);
@@ -162,8 +151,7 @@ static PyObject *file_records(FileObject *self, PyObject *unused)
     return list;
 }
 
-/* _param_names() -> ["GROUP:PARAM", ...] of c3d_param_at order, groups
- * named as c3d_param_group_name ("" for orphans) */
+/* _param_count() -> c3d_param_count */
 static PyObject *file_param_count(FileObject *self, PyObject *unused)
 {
     (void)unused;

@@ -58,7 +58,7 @@ static PyObject *f_filter(FileObject *self, PyObject *args)
         free(sel);
         return NULL;
     }
-    c3d_filter_options o = {cutoff, order};
+    c3d_filter_options o = {sizeof(c3d_filter_options), cutoff, order};
     c3d_error err = {0};
     c3d_status st;
     Py_BEGIN_ALLOW_THREADS
@@ -87,7 +87,7 @@ static PyObject *f_fill_gaps(FileObject *self, PyObject *args)
         free(seg);
         return NULL;
     }
-    c3d_fill_options o = {(c3d_fill_method)method, max_gap, donor, seg, nseg};
+    c3d_fill_options o = {sizeof(c3d_fill_options), (c3d_fill_method)method, max_gap, donor, seg, nseg};
     c3d_fill_report r;
     c3d_error err = {0};
     c3d_status st;
@@ -111,7 +111,7 @@ static PyObject *f_detect_gait_events(FileObject *self, PyObject *args)
         return NULL;
     if (pyc3d_enter(self) < 0)
         return NULL;
-    c3d_gait_options o = {markers ? C3D_GAIT_MARKERS : C3D_GAIT_FORCES, threshold, min_duration};
+    c3d_gait_options o = {sizeof(c3d_gait_options), markers ? C3D_GAIT_MARKERS : C3D_GAIT_FORCES, threshold, min_duration};
     c3d_error err = {0};
     c3d_gait_event *ev = NULL;
     size_t n = 0, got = 0;
@@ -173,7 +173,7 @@ PyObject *pyc3d_filtfilt(PyObject *mod, PyObject *args)
         Py_DECREF(x);
         return NULL;
     }
-    c3d_filter_options o = {cutoff, order};
+    c3d_filter_options o = {sizeof(c3d_filter_options), cutoff, order};
     c3d_error err = {0};
     c3d_status st;
     Py_BEGIN_ALLOW_THREADS

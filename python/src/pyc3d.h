@@ -8,6 +8,8 @@
  *   params.c   parameters: read and edit
  *   edit.c     points, channels, frames, data, events; analog scaling, audit
  *   save.c     save, to_bytes, force platforms
+ *   pool.c     the Pool type (c3d_pool for many opens)
+ *   process.c  gap filling, filtering, gait events
  *
  * The binding holds no C3D logic: every value comes from a library call
  * and every edit is one.
@@ -72,8 +74,6 @@ PyObject *pyc3d_raise(c3d_status code, const char *what, const char *message,
                       long long offset, const char *param);
 /* From a filled c3d_error. */
 PyObject *pyc3d_raise_err(const char *what, const c3d_error *err, c3d_status code);
-/* Upper-case enum name of a status ("TRUNCATED"), "OK" for 0. */
-const char *pyc3d_status_name(c3d_status code);
 
 /* A library string as str: valid UTF-8 passes, any other byte is read as
  * Latin-1 (the rule c3dtool's JSON output follows).  NULL gives "". */
@@ -88,8 +88,6 @@ const char *pyc3d_utf8(PyObject *obj, const char *what);
 int pyc3d_parse_processor(PyObject *obj, c3d_processor *out);
 int pyc3d_parse_storage(PyObject *obj, c3d_storage *out);
 int pyc3d_parse_scale_mode(PyObject *obj, c3d_scale_mode *out);
-const char *pyc3d_processor_name(c3d_processor p);
-const char *pyc3d_storage_name(c3d_storage s);
 
 /* Non-negative integer argument that fits the target. */
 int pyc3d_as_size(PyObject *obj, size_t *out, const char *what);

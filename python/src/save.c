@@ -12,6 +12,7 @@
 static int save_options(PyObject *proc, PyObject *storage, double scale, c3d_save_options *o)
 {
     memset(o, 0, sizeof *o);
+    o->size = sizeof *o;
     if (pyc3d_parse_processor(proc, &o->processor) < 0 || pyc3d_parse_storage(storage, &o->storage) < 0)
         return -1;
     o->point_scale = scale;
@@ -76,7 +77,7 @@ static PyObject *f_to_bytes(FileObject *self, PyObject *args, PyObject *kw)
     else
         r = PyBytes_FromStringAndSize(out, (Py_ssize_t)size);
     if (out != NULL)
-        c3d_free(self->file, out);
+        c3d_free(out);
     pyc3d_leave(self);
     return r;
 }
@@ -201,7 +202,7 @@ static PyObject *f_plate_baseline(FileObject *self, PyObject *args, PyObject *kw
     if (!PyArg_ParseTupleAndKeywords(args, kw, "O|IdiOO:_plate_baseline", kwlist, &plate_o,
                                      &flags, &threshold, &zero, &zf_o, &zl_o))
         return NULL;
-    c3d_force_options o = { flags, threshold, 0, { 0, 0 } };
+    c3d_force_options o = {sizeof(c3d_force_options), flags, threshold, 0, { 0, 0 } };
     if (pyc3d_as_size(plate_o, &plate, "plate") < 0 || zero_options(zero, zf_o, zl_o, &o) < 0 ||
         pyc3d_enter(self) < 0)
         return NULL;
@@ -238,7 +239,7 @@ static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
         return NULL;
     size_t plate;
     uint64_t first = 0, count = 0;
-    c3d_force_options o = { flags, threshold, 0, { 0, 0 } };
+    c3d_force_options o = {sizeof(c3d_force_options), flags, threshold, 0, { 0, 0 } };
     if (pyc3d_as_size(plate_o, &plate, "plate") < 0 ||
         (first_o && pyc3d_as_u64(first_o, &first, "first") < 0) ||
         (count_o != Py_None && pyc3d_as_u64(count_o, &count, "count") < 0) ||

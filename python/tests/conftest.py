@@ -93,7 +93,7 @@ def mkexample():
     return tool
 
 
-EXAMPLE_VARIANTS = [(p, s) for p in ("intel", "dec", "mips") for s in ("int", "float")]
+EXAMPLE_VARIANTS = [(p, s) for p in ("intel", "dec", "mips") for s in ("integer", "float")]
 
 
 @pytest.fixture(scope="session")
@@ -111,7 +111,7 @@ def example_files(mkexample, tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def example(example_files):
-    return example_files[("intel", "int")]
+    return example_files[("intel", "integer")]
 
 
 @pytest.fixture(scope="session")

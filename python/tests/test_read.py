@@ -60,7 +60,7 @@ def test_example_values(example_files, variant):
         assert [e.label for e in f.events] == ["RHS1", "Foot Strike", "Foot Off"]
         assert f.events[0].source == "header" and f.events[1].source == "event"
         assert f.diagnostics == []
-        assert f.info()["file_size"] == (2048 if variant[1] == "int" else 2560)
+        assert f.info()["file_size"] == (2048 if variant[1] == "integer" else 2560)
 
 
 def test_open_sources(example):
@@ -170,9 +170,8 @@ def cli_json(run_c3dtool, *args):
 def check_info(f, run_c3dtool, path):
     j = cli_json(run_c3dtool, "info", path, "--json")
     info = f.info()
-    storage = {"int": "integer", "float": "float"}
     assert j["processor"] == info["processor"]
-    assert j["storage"] == storage[info["storage"]]
+    assert j["storage"] == info["storage"]  # one spelling: c3d_storage_name
     assert j["analog_format"] == info["analog_format"]
     for k in ("frames", "frames_declared", "first_frame", "last_frame", "points",
               "analog_channels", "samples_per_frame", "events", "force_plates"):

@@ -8,7 +8,7 @@ import pytest
 import libc3d
 from conftest import SAMPLES, readable, sample_id
 
-ENCODINGS = [(p, s) for p in ("intel", "dec", "mips") for s in ("int", "float")]
+ENCODINGS = [(p, s) for p in ("intel", "dec", "mips") for s in ("integer", "float")]
 
 
 def build(frames=20, spf=4):

@@ -123,7 +123,7 @@ c3d_status corpus_open_path(const char *path, unsigned flags, c3d_file **out,
                             c3d_error *err)
 {
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
+    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
     opt.flags = flags;
     memset(err, 0, sizeof *err);
     *out = NULL;
@@ -134,7 +134,7 @@ c3d_status corpus_open_memory(const uint8_t *bytes, size_t size, unsigned flags,
                               c3d_file **out, c3d_error *err)
 {
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
+    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
     opt.flags = flags;
     memset(err, 0, sizeof *err);
     *out = NULL;
@@ -188,7 +188,7 @@ c3d_status corpus_open_io(const uint8_t *bytes, size_t size, size_t chunk,
     io.size = mem_size;
     io.ctx = &m;
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
+    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
     opt.flags = flags;
     memset(err, 0, sizeof *err);
     *out = NULL;

@@ -177,7 +177,7 @@ static void test_peak_bounded_by_input(test_ctx *t)
         hz_alloc a;
         memset(&a, 0, sizeof a);
         c3d_allocator al = hz_allocator(&a);
-        c3d_open_options o = {&al, 0};
+        c3d_open_options o = {sizeof(c3d_open_options), &al, 0};
         c3d_file *f = NULL;
         c3d_error err;
         memset(&err, 0, sizeof err);
@@ -222,7 +222,7 @@ static void cap_sweep(test_ctx *t, const char *name, const uint8_t *bytes, size_
         memset(&a, 0, sizeof a);
         a.cap = cap;
         c3d_allocator al = hz_allocator(&a);
-        c3d_open_options o = {&al, 0};
+        c3d_open_options o = {sizeof(c3d_open_options), &al, 0};
         c3d_file *f = NULL;
         c3d_error err;
         memset(&err, 0, sizeof err);
@@ -287,7 +287,7 @@ static void test_counts_beyond_16_bits(test_ctx *t)
     }
     CHECK_MSG(bad == 3, "%d diagnostics for the three counts", bad);
     c3d_close(f);
-    c3d_open_options o = {NULL, C3D_OPEN_STRICT, 0};
+    c3d_open_options o = {sizeof(c3d_open_options), NULL, C3D_OPEN_STRICT, 0};
     f = NULL;
     CHECK(c3d_open_memory(&f, c[k].bytes, c[k].size, &o, NULL) != C3D_OK && f == NULL);
     for (size_t i = 0; i < n; i++)

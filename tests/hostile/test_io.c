@@ -80,8 +80,8 @@ static void check_same(test_ctx *t, const c3d_file *a, const c3d_file *b, int sa
     if (CHECK(c3d_save_memory(a, NULL, &sa, &na, NULL) == C3D_OK) &&
         CHECK(c3d_save_memory(b, NULL, &sb, &nb, NULL) == C3D_OK))
         CHECK_MSG(na == nb && memcmp(sa, sb, na) == 0, "%s: saved bytes differ", what);
-    c3d_free(a, sa);
-    c3d_free(b, sb);
+    c3d_free(sa);
+    c3d_free(sb);
 }
 
 static void test_short_reads(test_ctx *t)
@@ -91,7 +91,7 @@ static void test_short_reads(test_ctx *t)
     for (size_t i = 0; i < n; i++) {
         static const unsigned flags[2] = {0, C3D_OPEN_PARAMS_ONLY};
         for (int k = 0; k < 2; k++) {
-            c3d_open_options o = {NULL, flags[k]};
+            c3d_open_options o = {sizeof(c3d_open_options), NULL, flags[k]};
             c3d_file *a = NULL, *b = NULL;
             c3d_status sa = c3d_open_memory(&a, in[i].bytes, in[i].size, &o, NULL);
             fz_mem_io m;
@@ -129,7 +129,7 @@ static void test_failing_calls(test_ctx *t)
             hz_alloc a;
             memset(&a, 0, sizeof a);
             c3d_allocator al = hz_allocator(&a);
-            c3d_open_options o = {&al, 0};
+            c3d_open_options o = {sizeof(c3d_open_options), &al, 0};
             fz_mem_io m;
             c3d_io io = fz_mem_io_init(&m, in[i].bytes, in[i].size, chunk);
             m.fail_at = nth;

@@ -19,6 +19,29 @@ typedef struct input {
     size_t size;
 } input;
 
+/* The example with its first point named in POINT:ANGLES and a second
+ * point in POINT:MOMENTS: c3d_remove_point then edits the kind lists too,
+ * and must be all or nothing with them. */
+static uint8_t *with_kind_lists(const uint8_t *bytes, size_t size, size_t *out_size)
+{
+    c3d_file *f = NULL;
+    void *out = NULL;
+    uint8_t *copy = NULL;
+    if (c3d_open_memory(&f, bytes, size, NULL, NULL) != C3D_OK)
+        return NULL;
+    const char *angle = c3d_point_label(f, 0), *moment = c3d_point_label(f, 1);
+    if (angle && moment && c3d_set_param_strings(f, "POINT:ANGLES", &angle, 1) == C3D_OK &&
+        c3d_set_param_strings(f, "POINT:MOMENTS", &moment, 1) == C3D_OK &&
+        c3d_save_memory(f, NULL, &out, out_size, NULL) == C3D_OK) {
+        copy = malloc(*out_size);
+        if (copy)
+            memcpy(copy, out, *out_size);
+    }
+    c3d_free(out);
+    c3d_close(f);
+    return copy;
+}
+
 static size_t load_inputs(input *in, size_t cap)
 {
     size_t n = 0;
@@ -30,6 +53,8 @@ static size_t load_inputs(input *in, size_t cap)
         in[n].bytes = c3dgen_build(g, &in[n].size);
         c3dgen_free(g);
     }
+    if (n < cap && (in[n].bytes = with_kind_lists(in[0].bytes, in[0].size, &in[n].size)) != NULL)
+        in[n++].name = "example with kind lists";
     /* small real files when present: many parameters, force plates */
     static const char *const samples[] = {"sample_16/basketball.c3d", "sample_10/TYPE-2.C3D"};
     for (size_t i = 0; i < 2 && n < cap && hz_have_samples() && !hz_quick(); i++) {
@@ -56,7 +81,7 @@ static c3d_status open_door(enum door d, const input *in, hz_alloc *a, c3d_file 
                             c3d_error *err)
 {
     c3d_allocator al = hz_allocator(a);
-    c3d_open_options o = {&al, 0};
+    c3d_open_options o = {sizeof(c3d_open_options), &al, 0};
     if (d == DOOR_PARAMS_ONLY)
         o.flags = C3D_OPEN_PARAMS_ONLY;
     if (d == DOOR_STRICT)
@@ -71,8 +96,8 @@ static c3d_status open_door(enum door d, const input *in, hz_alloc *a, c3d_file 
 
 static void test_open_nomem(test_ctx *t)
 {
-    input in[4];
-    size_t n = load_inputs(in, 4);
+    input in[5];
+    size_t n = load_inputs(in, 5);
     for (size_t i = 0; i < n; i++) {
         for (int d = DOOR_MEMORY; d <= DOOR_STRICT; d++) {
             size_t nth, failures = 0;
@@ -126,7 +151,7 @@ static c3d_status op_audit(c3d_file *f)
     size_t n = 0;
     c3d_status st = c3d_audit(f, &fi, &n);
     if (st == C3D_OK)
-        c3d_free(f, fi);
+        c3d_free(fi);
     return st;
 }
 
@@ -406,14 +431,14 @@ static void check_usable(test_ctx *t, const c3d_file *f, const char *what)
         st = c3d_open_memory(&g, out, n, NULL, NULL);
         CHECK_MSG(st == C3D_OK, "%s: saved file does not reopen: %s", what, c3d_strerror(st));
         c3d_close(g);
-        c3d_free(f, out);
+        c3d_free(out);
     }
 }
 
 static void test_operations_nomem(test_ctx *t)
 {
-    input in[4];
-    size_t n = load_inputs(in, 4);
+    input in[5];
+    size_t n = load_inputs(in, 5);
     for (size_t i = 0; i < n; i++) {
         for (size_t k = 0; k < sizeof operations / sizeof operations[0]; k++) {
             size_t nth, failures = 0;
@@ -422,7 +447,7 @@ static void test_operations_nomem(test_ctx *t)
                 hz_alloc a;
                 memset(&a, 0, sizeof a);
                 c3d_allocator al = hz_allocator(&a);
-                c3d_open_options o = {&al, 0};
+                c3d_open_options o = {sizeof(c3d_open_options), &al, 0};
                 c3d_file *f = NULL;
                 if (!CHECK(c3d_open_memory(&f, in[i].bytes, in[i].size, &o, NULL) == C3D_OK))
                     break;

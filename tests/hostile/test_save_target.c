@@ -52,7 +52,7 @@ static void teardown(fixture *fx)
         wt_remove_dir(fx->dir);
         free(fx->dir);
     }
-    c3d_free(fx->file, fx->want);
+    c3d_free(fx->want);
     c3d_close(fx->file);
     free(fx->source);
 }
@@ -75,7 +75,7 @@ static int is_link(const char *path)
 static c3d_status save(const fixture *fx, const char *path, unsigned flags)
 {
     c3d_save_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.flags = flags;
     c3d_error err;
     memset(&err, 0, sizeof err);
@@ -165,7 +165,7 @@ static void test_hard_links_refused(test_ctx *t)
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_save_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     CHECK_EQ_INT(c3d_save_path(fx.file, a, &o, &err), C3D_ERR_LINKED);
     CHECK_EQ_INT(err.code, C3D_ERR_LINKED);
     CHECK_MSG(holds(a, before, sizeof before) && holds(b, before, sizeof before),
@@ -229,9 +229,8 @@ static int save_in_child(const fixture *fx, const char *path, int sig)
         fs.write = write_then_signal;
         fs.ctx = &k;
         c3d_save_options o;
-        memset(&o, 0, sizeof o);
-        o.fs = &fs;
-        c3d_status st = c3d_save_path(fx->file, path, &o, NULL);
+        memset(&o, 0, sizeof o); o.size = sizeof o;
+        c3d_status st = c3d__save_path_fs(fx->file, path, &o, &fs, NULL);
         _exit(st == C3D_OK ? 0 : 3);
     }
     int status = 0;

@@ -15,7 +15,7 @@ typedef struct tally {
 static void check_file(test_ctx *t, tally *ty, const char *name, const uint8_t *bytes,
                        size_t size, unsigned flags)
 {
-    c3d_open_options lo = {NULL, flags}, so = {NULL, flags | C3D_OPEN_STRICT};
+    c3d_open_options lo = {sizeof(c3d_open_options), NULL, flags}, so = {sizeof(c3d_open_options), NULL, flags | C3D_OPEN_STRICT};
     c3d_file *lenient = NULL, *strict = NULL;
     c3d_error err;
     memset(&err, 0, sizeof err);

@@ -139,7 +139,7 @@ static outcome open_spec(test_ctx *t, const spec *s)
         c3d_close(f);
     }
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
+    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
     opt.flags = C3D_OPEN_STRICT;
     c3d_file *sf = NULL;
     o.strict_refuses = c3d_open_memory(&sf, b, size, &opt, NULL) != C3D_OK;

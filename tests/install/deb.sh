@@ -1,7 +1,7 @@
 #!/bin/sh
 # make deb, then the packages unpacked into a scratch root (dpkg-deb -x, as
 # dpkg would install them) and used from there: a program built against
-# libc3d-dev with pkg-config and run against libc3d0, the c3dtool package's
+# libc3d-dev with pkg-config and run against libc3d1, the c3dtool package's
 # tool, man pages and completion, the python3-libc3d package imported.
 #
 # deb.sh SOURCE_DIR WORK_DIR CC EXAMPLE MKEXAMPLE CONSUMER_MAIN PYTHON
@@ -21,11 +21,11 @@ step "make deb"
 make -s -C "$srcdir" deb DEB_BUILD="$work/build" DEPS=0 >"$work/deb.log" 2>&1 \
   || { tail -30 "$work/deb.log"; fail "make deb"; }
 pkgs=$work/build/packages
-for p in libc3d0 libc3d-dev c3dtool; do
+for p in libc3d1 libc3d-dev c3dtool; do
   ls "$pkgs/${p}_"*.deb >/dev/null 2>&1 || fail "no $p package in $pkgs"
 done
 dep=$(dpkg-deb -f "$pkgs"/libc3d-dev_*.deb Depends)
-case $dep in *libc3d0*) ;; *) fail "libc3d-dev does not depend on libc3d0 ($dep)" ;; esac
+case $dep in *libc3d1*) ;; *) fail "libc3d-dev does not depend on libc3d1 ($dep)" ;; esac
 
 step "unpack into a scratch root"
 root=$work/root
@@ -44,7 +44,7 @@ libs=$(PKG_CONFIG_SYSROOT_DIR=$root PKG_CONFIG_LIBDIR=$(dirname "$pc") pkg-confi
 # shellcheck disable=SC2086
 "$cc" -std=c11 -Wall -Werror $cflags "$consumer" -o "$work/prog" $libs || fail "compile ($cflags $libs)"
 "$mkexample" "$example" || fail mkexample
-LD_LIBRARY_PATH=$libdir "$work/prog" "$example" || fail "program against libc3d0"
+LD_LIBRARY_PATH=$libdir "$work/prog" "$example" || fail "program against libc3d1"
 
 step "c3dtool package"
 "$root/usr/bin/c3dtool" info "$example" | grep -q '^frames: ' || fail "c3dtool info"

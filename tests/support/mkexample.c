@@ -34,7 +34,7 @@ int main(int argc, char **argv)
                 return usage();
         } else if (strcmp(a, "--storage") == 0 && i + 1 < argc) {
             const char *v = argv[++i];
-            if (strcmp(v, "int") == 0)
+            if (strcmp(v, "int") == 0 || strcmp(v, "integer") == 0)
                 storage = C3DGEN_INT;
             else if (strcmp(v, "float") == 0)
                 storage = C3DGEN_FLOAT;

@@ -1,0 +1,26 @@
+#!/bin/sh
+# The one C dialect (.clang-format) over the project's C sources.
+#   tools/api/format.sh check [SRCDIR]   lists the files that differ; exit 1
+#   tools/api/format.sh apply [SRCDIR]   rewrites them
+set -u
+mode=${1:-check}; src=${2:-$(dirname "$0")/../..}
+command -v clang-format >/dev/null 2>&1 || { echo "SKIP: clang-format not found (apt-get install clang-format)"; exit 77; }
+cd "$src" || exit 1
+files=$(git ls-files 'src/*.[ch]' 'include/*.h' 'tools/*.[ch]' 'python/src/*.[ch]' 'fuzz/*.[ch]' \
+        'bench/*.[ch]' 'examples/*.[ch]' 'tests/*.[ch]' 'matlab/*.[ch]' 'viewer/*.[ch]' 2>/dev/null)
+[ -n "$files" ] || files=$(find src include tools python/src fuzz bench examples tests -name '*.[ch]' 2>/dev/null)
+case $mode in
+  apply)
+    # shellcheck disable=SC2086
+    clang-format -i --style=file $files && echo "formatted $(echo $files | wc -w) files" ;;
+  check)
+    bad=0
+    for f in $files; do
+      if ! clang-format --style=file "$f" | cmp -s - "$f"; then
+        echo "not formatted: $f"; bad=$((bad + 1))
+      fi
+    done
+    [ $bad -eq 0 ] || { echo "FAIL: $bad files differ from .clang-format (tools/api/format.sh apply)"; exit 1; }
+    echo "ok: $(echo $files | wc -w) files in the project's format" ;;
+  *) echo "usage: format.sh check|apply [SRCDIR]" >&2; exit 2 ;;
+esac
