@@ -59,7 +59,7 @@ test: deps-test
 	  echo "== not tested:"; sh $(CURDIR)/tools/test-summary.sh .; exit $$status
 
 asan:
-	$(MAKE) test BUILD=$(ASAN_BUILD) BUILD_TYPE=Debug \
+	$(MAKE) test BUILD=$(ASAN_BUILD) BUILD_TYPE=RelWithDebInfo \
 	  CMAKE_FLAGS="$(CMAKE_FLAGS) -DC3D_SANITIZE=address,undefined"
 
 # Every object gets coverage hooks and ASan + UBSan; see fuzz/run.sh.

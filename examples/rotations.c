@@ -59,7 +59,7 @@ int main(void)
     require(c3d_save_memory(f, NULL, &bytes, &size, NULL) == C3D_OK, "save");
     require(c3d_open_memory(&g, bytes, size, NULL, NULL) == C3D_OK, "reopen");
     c3d_free(bytes);
-    printf("%u segments, %u frames at %g Hz (ratio %u): %s, %s\n", c3d_rotation_count(g),
+    printf("%zu segments, %u frames at %g Hz (ratio %u): %s, %s\n", c3d_rotation_count(g),
            c3d_rotation_frames(g), c3d_rotation_rate(g), c3d_rotation_ratio(g),
            c3d_rotation_label(g, 0), c3d_rotation_label(g, 1));
     require(c3d_rotation_count(g) == SEGMENTS && c3d_rotation_frames(g) == FRAMES &&

@@ -684,7 +684,7 @@ C3D_API c3d_status c3d_copy_analog_raw(const c3d_file *file, uint64_t first_samp
  * point data: it follows the point/analog data, and ROTATION:USED, FRAMES,
  * RATE, RATIO and DATA_START are written from what the handle holds. */
 
-C3D_API uint32_t c3d_rotation_count(const c3d_file *file);   /* segments (0: none) */
+C3D_API size_t c3d_rotation_count(const c3d_file *file);     /* segments (0: none) */
 C3D_API uint32_t c3d_rotation_frames(const c3d_file *file);  /* rotation frames    */
 C3D_API double c3d_rotation_rate(const c3d_file *file);      /* Hz                 */
 C3D_API uint32_t c3d_rotation_ratio(const c3d_file *file);   /* RATE / POINT:RATE  */
@@ -695,19 +695,19 @@ C3D_API const float *c3d_rotations(const c3d_file *file);
 /* float[frames][segments]; NULL without rotations. */
 C3D_API const float *c3d_rotation_reliability(const c3d_file *file);
 /* 1 when the pose is valid, 0 when invalid or out of range. */
-C3D_API int c3d_rotation_valid(const c3d_file *file, uint32_t frame, uint32_t segment);
+C3D_API int c3d_rotation_valid(const c3d_file *file, uint32_t frame, size_t segment);
 /* Copy-out of rotation frames [first, first+nframes) and segments
  * [seg0, seg0+nseg): out_poses holds nframes*nseg*16 floats, out_reliability
  * nframes*nseg (either may be NULL). */
 C3D_API c3d_status c3d_copy_rotations(const c3d_file *file, uint32_t first, uint32_t nframes,
-                              uint32_t seg0, uint32_t nseg, float *out_poses,
+                              size_t seg0, size_t nseg, float *out_poses,
                               float *out_reliability);
 /* Replaces the rotations: nseg labels (unique, 1..255 characters), frames
  * rotation frames at rate Hz (rate / POINT:RATE must be a whole number, the
  * RATIO), poses[frames][nseg][16] column-major, reliability[frames][nseg]
  * (NULL: 0 for poses with finite values, -1 otherwise).  nseg 0 removes
  * them.  On failure the handle is unchanged. */
-C3D_API c3d_status c3d_set_rotations(c3d_file *file, const char *const *labels, uint32_t nseg,
+C3D_API c3d_status c3d_set_rotations(c3d_file *file, const char *const *labels, size_t nseg,
                              uint32_t frames, double rate, const float *poses,
                              const float *reliability);
 /* Removes the rotations and the ROTATION group. */
@@ -1062,7 +1062,7 @@ typedef struct c3d_fill_options {
     size_t size;                    /* sizeof(c3d_fill_options): C3D_FILL_OPTIONS_INIT */
     c3d_fill_method method;
     uint32_t max_gap;         /* longest gap filled, frames; 0: 10            */
-    uint32_t donor;           /* C3D_FILL_PATTERN: the donor point (0-based)  */
+    size_t donor;             /* C3D_FILL_PATTERN: the donor point (0-based)  */
     const uint32_t *segment;  /* C3D_FILL_RIGID: other markers of the segment */
     size_t nsegment;          /* at least 3                                   */
 } c3d_fill_options;
@@ -1081,7 +1081,7 @@ typedef struct c3d_fill_report {
  * segment markers visible in the frame, fitted on the nearest frames where
  * all are visible).  Runs at the start or end of the trial stay invalid.
  * report may be NULL.  On failure nothing is changed. */
-C3D_API c3d_status c3d_fill_gaps(c3d_file *file, uint32_t point, const c3d_fill_options *options,
+C3D_API c3d_status c3d_fill_gaps(c3d_file *file, size_t point, const c3d_fill_options *options,
                          c3d_fill_report *report, c3d_error *err);
 
 /* Gait events: foot strikes and foot offs found in the data (not edits:

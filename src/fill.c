@@ -225,7 +225,7 @@ typedef struct gap {
     uint32_t first, count;
 } gap;
 
-static c3d_status check_options(const c3d_fill_options *o, uint32_t point, uint32_t points,
+static c3d_status check_options(const c3d_fill_options *o, size_t point, uint32_t points,
                                 c3d_error *err) {
     if (point >= points) return c3d__fail(err, C3D_ERR_INVALID_ARG, "point index beyond POINT:USED", 0, NULL);
     switch (o->method) {
@@ -250,7 +250,7 @@ static c3d_status check_options(const c3d_fill_options *o, uint32_t point, uint3
 static bool fill_one(const track *t, uint32_t p, const c3d_fill_options *o, gap g, float *out) {
     uint32_t g1 = g.first + g.count - 1;
     switch (o->method) {
-    case C3D_FILL_PATTERN: return fill_pattern(t, p, o->donor, g.first, g1, out);
+    case C3D_FILL_PATTERN: return fill_pattern(t, p, (uint32_t)o->donor, g.first, g1, out); /* checked */
     case C3D_FILL_RIGID: {
         segment seg = {o->segment, o->nsegment};
         return fill_rigid(t, p, &seg, g.first, g1, out);
@@ -259,7 +259,7 @@ static bool fill_one(const track *t, uint32_t p, const c3d_fill_options *o, gap 
     }
 }
 
-c3d_status c3d_fill_gaps(c3d_file *f, uint32_t point, const c3d_fill_options *o,
+c3d_status c3d_fill_gaps(c3d_file *f, size_t index, const c3d_fill_options *o,
                          c3d_fill_report *report, c3d_error *err) {
     if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     c3d_fill_report rep = {0};
@@ -267,8 +267,9 @@ c3d_status c3d_fill_gaps(c3d_file *f, uint32_t point, const c3d_fill_options *o,
     if (!f || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or options", 0, NULL);
     c3d_info in;
     c3d_file_info(f, &in);
-    c3d_status st = check_options(o, point, in.points, err);
+    c3d_status st = check_options(o, index, in.points, err);
     if (st != C3D_OK || in.frames == 0) return st;
+    uint32_t point = (uint32_t)index; /* below POINT:USED */
     track t = {c3d_points(f), in.frames, in.points};
     if (!t.xyz) return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no point data", 0, NULL);
     uint32_t max_gap = o->max_gap ? o->max_gap : FILL_DEFAULT_MAX_GAP;

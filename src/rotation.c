@@ -246,7 +246,7 @@ c3d_status c3d__encode_rotations(const c3d_file *f, c3d_processor proc, uint8_t 
 
 /* ---- accessors --------------------------------------------------------------- */
 
-uint32_t c3d_rotation_count(const c3d_file *f) { return f && f->rot.present ? f->rot.segments : 0; }
+size_t c3d_rotation_count(const c3d_file *f) { return f && f->rot.present ? f->rot.segments : 0; }
 uint32_t c3d_rotation_frames(const c3d_file *f) { return f && f->rot.present ? f->rot.frames : 0; }
 double c3d_rotation_rate(const c3d_file *f) { return f && f->rot.present ? f->rot.rate : 0.0; }
 uint32_t c3d_rotation_ratio(const c3d_file *f) { return f && f->rot.present ? f->rot.ratio : 0; }
@@ -269,16 +269,17 @@ const char *c3d_rotation_label(const c3d_file *f, size_t i) {
     return "";
 }
 
-int c3d_rotation_valid(const c3d_file *f, uint32_t frame, uint32_t seg) {
+int c3d_rotation_valid(const c3d_file *f, uint32_t frame, size_t seg) {
     if (!f || !f->rot.present || frame >= f->rot.frames || seg >= f->rot.segments) return 0;
     size_t k = (size_t)frame * f->rot.segments + seg;
     return pose_valid(f->rot.reliability[k], f->rot.poses + k * POSE_FLOATS);
 }
 
-c3d_status c3d_copy_rotations(const c3d_file *f, uint32_t first, uint32_t nframes, uint32_t seg0,
-                              uint32_t nseg, float *out_poses, float *out_rel) {
+c3d_status c3d_copy_rotations(const c3d_file *f, uint32_t first, uint32_t nframes, size_t seg0,
+                              size_t nseg, float *out_poses, float *out_rel) {
     if (!f) return C3D_ERR_INVALID_ARG;
-    uint32_t frames = c3d_rotation_frames(f), segs = c3d_rotation_count(f);
+    uint32_t frames = c3d_rotation_frames(f);
+    size_t segs = c3d_rotation_count(f);
     if (first > frames || nframes > frames - first || seg0 > segs || nseg > segs - seg0) return C3D_ERR_RANGE;
     for (size_t fr = 0; fr < nframes; fr++) {
         size_t k = (size_t)(first + fr) * segs + seg0, o = fr * nseg;
@@ -409,12 +410,14 @@ static void fill_poses(c3d_rotation_data *r, const float *poses, const float *re
         r->reliability[k] = rel ? rel[k] : pose_finite(poses + k * POSE_FLOATS) ? 0.0f : INVALID_RELIABILITY;
 }
 
-static c3d_status edit_set_rotations(c3d_file *f, const char *const *labels, uint32_t nseg, uint32_t frames,
-                             double rate, const float *poses, const float *reliability) {
+static c3d_status edit_set_rotations(c3d_file *f, const char *const *labels, size_t count,
+                                     uint32_t frames, double rate, const float *poses,
+                                     const float *reliability) {
     if (!f) return C3D_ERR_INVALID_ARG;
-    if (nseg == 0) return c3d_remove_rotations(f);
+    if (count == 0) return c3d_remove_rotations(f);
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_ERR_NO_DATA;
-    if (nseg > C3D_MAX_COUNT) return C3D_ERR_TOO_LARGE;
+    if (count > C3D_MAX_COUNT) return C3D_ERR_TOO_LARGE;
+    uint32_t nseg = (uint32_t)count;
     if (frames && !poses) return C3D_ERR_INVALID_ARG;
     c3d_rotation_data r = {0};
     c3d_status st = ratio_for(f, rate, &r.ratio);
@@ -463,7 +466,7 @@ static c3d_status edit_remove_rotations(c3d_file *f) {
 
 /* ---- the public edits: each outcome kept for c3d_last_error ---------------- */
 
-c3d_status c3d_set_rotations(c3d_file *file, const char *const *labels, uint32_t nseg, uint32_t frames, double rate, const float *poses, const float *reliability) {
+c3d_status c3d_set_rotations(c3d_file *file, const char *const *labels, size_t nseg, uint32_t frames, double rate, const float *poses, const float *reliability) {
     return c3d__edited(file, edit_set_rotations(file, labels, nseg, frames, rate, poses, reliability), "c3d_set_rotations", NULL);
 }
 

@@ -111,7 +111,7 @@ static int run_rotations(const cli_parsed *args, FILE *out)
     v.file = file;
     v.poses = c3d_rotations(file);
     v.reliability = c3d_rotation_reliability(file);
-    v.segments = c3d_rotation_count(file);
+    v.segments = (uint32_t)c3d_rotation_count(file); /* at most 65535 */
     v.first_number = (uint64_t)(info.first_frame ? info.first_frame - 1u : 0u) * c3d_rotation_ratio(file) + 1u;
     /* Rows [row_lo, row_end) are the rotation frames numbered in [lo, hi]. */
     row_end = v.poses ? c3d_rotation_frames(file) : 0;
@@ -150,7 +150,7 @@ const cli_command cmd_rotations = {
 
 void cli_rotations_text(FILE *out, const c3d_file *file)
 {
-    uint32_t s, n = c3d_rotation_count(file);
+    uint32_t s, n = (uint32_t)c3d_rotation_count(file); /* at most 65535 */
     if (n == 0)
         return;
     fprintf(out, "rotation_segments: %" PRIu32 "\nrotation_rate: ", n);
@@ -166,7 +166,7 @@ void cli_rotations_text(FILE *out, const c3d_file *file)
 
 void cli_rotations_json(FILE *out, const c3d_file *file)
 {
-    uint32_t s, n = c3d_rotation_count(file);
+    uint32_t s, n = (uint32_t)c3d_rotation_count(file); /* at most 65535 */
     if (n == 0)
         return;
     fprintf(out, ",\"rotations\":{\"segments\":%" PRIu32 ",\"rate\":", n);

@@ -223,3 +223,11 @@ add_test(NAME cli_trust_time
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trusttest.py time
           $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust-time)
 set_tests_properties(cli_trust_time PROPERTIES TIMEOUT 600)
+
+# Under the sanitizers the sample sweeps take every 4th sample file
+# (cliutil.sample_files): test_samples and the corpus tests still walk
+# every file through the library there, and the native run sweeps all.
+if(C3D_SANITIZE)
+  get_property(_cli_tests DIRECTORY PROPERTY TESTS)
+  set_property(TEST ${_cli_tests} APPEND PROPERTY ENVIRONMENT "C3D_SAMPLE_STRIDE=4")
+endif()

@@ -513,12 +513,7 @@ def test_samples(tool, samples):
     if not os.path.isdir(samples):
         print('SKIP: no sample directory %s (set C3D_SAMPLES)' % samples)
         sys.exit(77)
-    paths = []
-    for root, _, names in os.walk(samples):
-        for n in names:
-            if n.lower().endswith('.c3d'):
-                paths.append(os.path.join(root, n))
-    paths.sort()
+    paths = cliutil.sample_files(samples)
     if not paths:
         print('SKIP: no .c3d files under %s' % samples)
         sys.exit(77)

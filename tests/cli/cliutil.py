@@ -125,6 +125,18 @@ def number(v):
     return _golden.g9(v)
 
 
+def sample_files(folder):
+    """Every .c3d file under folder, sorted: the one walk of the sample
+    folder the CLI tests share.  C3D_SAMPLE_STRIDE=n (set for sanitizer
+    builds, where the library's own tests already walk every sample) keeps
+    every n-th file, always the first."""
+    import os
+    paths = sorted(os.path.join(r, n) for r, _, names in os.walk(folder)
+                   for n in names if n.lower().endswith('.c3d'))
+    stride = int(os.environ.get('C3D_SAMPLE_STRIDE') or 1)
+    return paths[::max(stride, 1)]
+
+
 def samples_dir(configured):
     """The sample folder a test reads: C3D_SAMPLES from the environment when
     set (it overrides the configured one, as for every test), else the

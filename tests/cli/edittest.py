@@ -45,6 +45,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, '..', 'golden'))
 
 import clitest  # noqa: E402  (run, expect_*, fail, parallel)
+import cliutil  # noqa: E402  (sample_files)
 import make_golden as ex  # noqa: E402  (the example's formulas)
 
 from clitest import (ENCODINGS, describe, expect_file_error, expect_ok,  # noqa: E402
@@ -892,12 +893,7 @@ FEW = ['sample_02/dec_int.c3d', 'sample_02/sgi_real.c3d', 'sample_01/Eb015pi.c3d
 
 
 def sample_paths(samples):
-    paths = []
-    for root, _, names in os.walk(samples):
-        for n in names:
-            if n.lower().endswith('.c3d'):
-                paths.append(os.path.join(root, n))
-    return sorted(paths)
+    return cliutil.sample_files(samples)
 
 
 def test_samples(tool, samples, work):

@@ -26,6 +26,7 @@ import os
 import re
 import struct
 import sys
+import cliutil  # noqa: E402
 from cliutil import number, NO_SUCH_FILE, FILE_ERROR, USAGE_ERROR, expect_error, expect_ok, fail, failures, run  # noqa: F401
 
 NUMBER = re.compile(r'^-?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:e[-+][0-9]+)?$')
@@ -774,8 +775,7 @@ def test_samples(tool, samples):
     if not os.path.isdir(samples):
         print('SKIP: no sample directory %s (set C3D_SAMPLES)' % samples)
         sys.exit(77)
-    paths = sorted(os.path.join(r, n) for r, _, names in os.walk(samples)
-                   for n in names if n.lower().endswith('.c3d'))
+    paths = cliutil.sample_files(samples)
     runs = 0
     for path in paths:
         rc, out, err = run(tool, ['info', path, '--json'])

@@ -37,6 +37,7 @@ import struct
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
+import cliutil  # noqa: E402
 from cliutil import fail, failures, run_bytes as run  # noqa: F401
 
 NS = '{http://www.w3.org/2000/svg}'
@@ -543,8 +544,7 @@ def test_samples(tool, samples, work):
 def sweep(tool, samples, work):
     """Every sample file, three selections: an SVG the XML parser reads,
     or exactly one error line (status 1); never a crash."""
-    paths = sorted(os.path.join(r, n) for r, _, names in os.walk(samples)
-                   for n in names if n.lower().endswith('.c3d'))
+    paths = cliutil.sample_files(samples)
     out = os.path.join(work, 'sweep.svg')
     drawn = 0
     for path in paths:
