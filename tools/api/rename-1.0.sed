@@ -17,3 +17,9 @@ s/\bc3d_length_factor\(/c3d_unit_factor(C3D_KIND_MARKER, /g
 s/\bc3d_diag_name\b/c3d_diagnostic_name/g
 s/\bc3d_diag_code\b/c3d_diagnostic_code/g
 s/\bc3d_stream_read_frames\b/c3d_stream_read/g
+s/\bc3d_free\(([^,()]+|[a-z_]+\([^()]*\)), /c3d_free(/g
+s/\bcli_run_jobs_ex\b/cli_run_jobs/g
+s/\bcli_processor_name\b|\bpyc3d_processor_name\b/c3d_processor_name/g
+s/\bcli_storage_name\b|\bpyc3d_storage_name\b/c3d_storage_name/g
+s/\bcli_type_name\b/c3d_type_name/g
+s/\bpyc3d_status_name\b/c3d_status_name/g
