@@ -60,6 +60,9 @@ if(C3D_PYTHON_BUILD)
   add_subdirectory(python)
 endif()
 
+# MATLAB / GNU Octave binding (matlab/ -> build/matlab), when mkoctfile is there.
+add_subdirectory(matlab)
+
 # ---------------------------------------------------------------------------
 # Install: header, both libraries, pkg-config file, CMake package
 # ---------------------------------------------------------------------------

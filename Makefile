@@ -9,6 +9,7 @@
 #   make uninstall  remove what the last make install installed
 #   make deb        Debian packages in build/deb/packages (CPack)
 #   make fuzz       libFuzzer targets (clang) in build-fuzz, FUZZ_SECONDS each
+#   make octave     the MATLAB/GNU Octave binding in build/matlab (mkoctfile)
 #   make bench      bench/ programs and c3dtool bench on synth files (one of
 #                   >= 1 GB, made and deleted); numbers only, not a test
 #
@@ -33,7 +34,7 @@ FUZZ_CC ?= clang
 DEPS ?= 1
 DEB_BUILD ?= build/deb
 
-.PHONY: all configure run test asan fuzz bench install uninstall deb clean deps-run deps-test
+.PHONY: all configure run test asan fuzz bench install uninstall deb clean deps-run deps-test octave
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -70,6 +71,12 @@ fuzz:
 	fi
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target mkseeds fuzz_header fuzz_params fuzz_open fuzz_roundtrip
 	sh fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+# c3dread.mex, c3dforces.mex, c3dwrite.mex and their help files:
+# addpath('$(BUILD)/matlab') in Octave (matlab/build_mex.m for MATLAB)
+octave: deps-test
+	@$(MAKE) --no-print-directory configure
+	cmake --build $(BUILD) -j $(JOBS) --target octave
 
 bench: all
 	sh bench/run.sh $(BUILD)

@@ -39,6 +39,7 @@ have_pyheaders() {
   have_cmd "$py" && "$py" -c "import os, sys, sysconfig; sys.exit(0 if os.path.isfile(os.path.join(sysconfig.get_paths()['include'], 'Python.h')) else 1)" 2>/dev/null
 }
 have_libc_headers() { have_cmd cc && printf '#include <stdio.h>\n' | cc -E - >/dev/null 2>&1; }
+have_octave() { have_cmd octave-cli && have_cmd mkoctfile; }
 have_fuzzer() {
   have_cmd clang || return 1
   t=$(mktemp -d) || return 1
@@ -77,6 +78,7 @@ bash:have_cmd bash:bash:the completion tests
 man:have_cmd man:man-db:the man page lint
 groff:have_cmd groff:groff-base:the man page lint
 dpkg-shlibdeps:have_cmd dpkg-shlibdeps:dpkg-dev:make deb and its test (package dependencies)
+octave:have_octave:octave liboctave-dev:the MATLAB/Octave binding (make octave) and its tests
 '
 parts_ci='
 clang:have_fuzzer:clang libclang-rt-14-dev:the fuzz targets (make fuzz)
