@@ -29,7 +29,7 @@ endif()
 if(_mex_why STREQUAL "")
   # The project's warnings (and -Werror under C3D_WERROR) for our sources;
   # mkoctfile takes the compiler flags from CFLAGS.
-  string(REPLACE ";" " " _mex_cflags "-std=c11 -O2 -g ${C3D_WARNINGS} -D_POSIX_C_SOURCE=200809L")
+  string(REPLACE ";" " " _mex_cflags "-std=c11 -O2 -g ${C3D_WARNINGS} -D_POSIX_C_SOURCE=200809L -DC3DMEX_OCTAVE")
   set(_mex_objects "")
   foreach(src ${_mex_functions} ${_mex_common})
     set(_obj ${C3D_MEX_OUT}/obj/${src}.o)

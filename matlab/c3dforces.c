@@ -78,10 +78,10 @@ static void plate_geometry(mxArray *s, mwIndex i, const c3d_plate *pl) {
 /* The plate's outputs; the library's message in *msg on failure. */
 static c3d_status plate_outputs(const c3d_file *f, size_t plate, const request *rq, uint64_t n,
                                 mxArray *s, mwIndex i, c3d_error *err) {
-    mxArray *force = mxCreateDoubleMatrix((mwSize)n, 3, mxREAL);
-    mxArray *moment = mxCreateDoubleMatrix((mwSize)n, 3, mxREAL);
-    mxArray *cop = mxCreateDoubleMatrix((mwSize)n, 3, mxREAL);
-    mxArray *tz = mxCreateDoubleMatrix((mwSize)n, 1, mxREAL);
+    mxArray *force = c3dmex_matrix((size_t)n, 3, mxDOUBLE_CLASS);
+    mxArray *moment = c3dmex_matrix((size_t)n, 3, mxDOUBLE_CLASS);
+    mxArray *cop = c3dmex_matrix((size_t)n, 3, mxDOUBLE_CLASS);
+    mxArray *tz = c3dmex_matrix((size_t)n, 1, mxDOUBLE_CLASS);
     c3d_force_sample *buf = mxMalloc(CHUNK * sizeof *buf);
     c3d_status st = C3D_OK;
     for (uint64_t s0 = 0; s0 < n && st == C3D_OK; s0 += CHUNK) {
@@ -123,7 +123,7 @@ static mxArray *time_column(const c3d_file *f, const c3d_info *in, const request
     int frames = (rq->options.flags & C3D_FORCES_POINT_RATE) != 0;
     double rate = frames ? in->point_rate : in->analog_rate;
     double origin = c3d_time_origin(f, rq->base);
-    mxArray *a = mxCreateDoubleMatrix((mwSize)n, 1, mxREAL);
+    mxArray *a = c3dmex_matrix((size_t)n, 1, mxDOUBLE_CLASS);
     double *t = mxGetData(a);
     for (uint64_t i = 0; i < n; i++) t[i] = rate > 0 ? origin + (double)i / rate : NAN;
     return a;
@@ -191,7 +191,7 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[]) {
         memcpy(path, "(struct)", 9);
     } else {
         path = c3dmex_string_arg(prhs[0], fn, "the path or struct");
-        f = c3dmex_open(fn, path, 0);
+        f = c3dmex_open(fn, path, 0, 0);
     }
     plhs[0] = forces(f, path, &rq);
     c3d_close(f);

@@ -111,13 +111,14 @@ c3d_time_base c3dmex_time_base(const mxArray *a, const char *fn) {
     return base;
 }
 
-c3d_file *c3dmex_open(const char *fn, const char *path, int strict) {
+c3d_file *c3dmex_open(const char *fn, const char *path, int strict, unsigned threads) {
     c3d_open_options options;
     c3d_error err;
     c3d_file *f = NULL;
     memset(&options, 0, sizeof options);
     memset(&err, 0, sizeof err);
     options.flags = strict ? C3D_OPEN_STRICT : 0u;
+    options.threads = threads;
     c3d_status st = c3d_open_path(&f, path, &options, &err);
     if (st == C3D_OK) return f;
     if (strict && st != C3D_ERR_IO && st != C3D_ERR_NOMEM) {
@@ -146,6 +147,41 @@ void c3dmex_field_name(const char *name, char *out, size_t size) {
 
 mxArray *c3dmex_double(double v) {
     return mxCreateDoubleScalar(v);
+}
+
+static const char *class_name(mxClassID cls) {
+    switch (cls) {
+    case mxSINGLE_CLASS: return "single";
+    case mxUINT8_CLASS: return "uint8";
+    case mxINT16_CLASS: return "int16";
+    default: return "double";
+    }
+}
+
+mxArray *c3dmex_numeric(mwSize ndims, const mwSize *dims, mxClassID cls) {
+#if defined(C3DMEX_OCTAVE)
+    size_t n = 1;
+    for (mwSize i = 0; i < ndims; i++) n *= (size_t)dims[i];
+    /* small arrays: the copy costs nothing, the interpreter call does */
+    if (n >= ((size_t)1 << 16) && ndims <= 7) {
+        mxArray *args[8];
+        int nargs = 0;
+        for (mwSize i = 0; i < ndims; i++) args[nargs++] = mxCreateDoubleScalar((double)dims[i]);
+        args[nargs++] = mxCreateString(class_name(cls));
+        mxArray *out = NULL;
+        int failed = mexCallMATLAB(1, &out, nargs, args, "zeros");
+        for (int i = 0; i < nargs; i++) mxDestroyArray(args[i]);
+        if (!failed && out && mxGetClassID(out) == cls && mxGetData(out)) return out;
+        if (out) mxDestroyArray(out);
+    }
+#endif
+    (void)class_name;
+    return mxCreateNumericArray(ndims, dims, cls, mxREAL);
+}
+
+mxArray *c3dmex_matrix(size_t rows, size_t cols, mxClassID cls) {
+    mwSize dims[2] = {(mwSize)rows, (mwSize)cols};
+    return c3dmex_numeric(2, dims, cls);
 }
 
 mxArray *c3dmex_cellstr(size_t n) {

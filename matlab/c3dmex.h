@@ -57,7 +57,7 @@ c3d_time_base c3dmex_time_base(const mxArray *a, const char *fn);
 
 /* A c3d_open_path that raises the error (libc3d:strict for a file a
  * lenient open reads but the strict open refuses). */
-c3d_file *c3dmex_open(const char *fn, const char *path, int strict);
+c3d_file *c3dmex_open(const char *fn, const char *path, int strict, unsigned threads);
 
 /* ---- building outputs --------------------------------------------------- */
 
@@ -66,6 +66,13 @@ c3d_file *c3dmex_open(const char *fn, const char *path, int strict);
  * out holds at least 64 bytes (MATLAB's limit is 63 characters). */
 void c3dmex_field_name(const char *name, char *out, size_t size);
 mxArray *c3dmex_double(double v);
+/* A zeroed real numeric array for a large output.  Octave copies the data
+ * of an mxArray made by mxCreate* into its own array when the MEX function
+ * returns (twice the memory, and the time of a copy); an array Octave made
+ * itself (zeros through mexCallMATLAB) is handed back as it is.  Built
+ * with C3DMEX_OCTAVE (matlab/CMakeLists.txt); MATLAB keeps mxCreate*. */
+mxArray *c3dmex_numeric(mwSize ndims, const mwSize *dims, mxClassID cls);
+mxArray *c3dmex_matrix(size_t rows, size_t cols, mxClassID cls);
 /* n x 1 cell array of strings. */
 mxArray *c3dmex_cellstr(size_t n);
 /* The string of element i of a cell, "" when absent or not char (an

@@ -7,6 +7,18 @@
 #include <math.h>
 #include <string.h>
 
+#if defined(C3DMEX_PROFILE)
+#include <time.h>
+static double profile_ms(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec / 1e6;
+}
+#define PROFILE(what) mexPrintf("%-12s %8.1f ms\n", what, profile_ms())
+#else
+#define PROFILE(what) ((void)0)
+#endif
+
 enum { BLOCK = 256 };  /* frames or samples per transposed block */
 
 static const char *processor_name(c3d_processor p) {
@@ -48,7 +60,7 @@ static mxArray *info_struct(const c3d_file *f, const c3d_info *in) {
 static mxArray *points_array(const c3d_info *in, const float *xyz) {
     size_t nf = xyz ? in->frames : 0, np = xyz ? in->points : 0;
     mwSize dims[3] = {(mwSize)nf, (mwSize)in->points, 3};
-    mxArray *a = mxCreateNumericArray(3, dims, mxDOUBLE_CLASS, mxREAL);
+    mxArray *a = c3dmex_numeric(3, dims, mxDOUBLE_CLASS);
     double *out = mxGetData(a);
     for (size_t f0 = 0; f0 < nf; f0 += BLOCK) {
         size_t f1 = f0 + BLOCK < nf ? f0 + BLOCK : nf;
@@ -64,7 +76,7 @@ static mxArray *points_array(const c3d_info *in, const float *xyz) {
 
 /* rows x cols of `cls` from row-major float[rows][cols] (NULL: zeros). */
 static mxArray *float_matrix(size_t rows, size_t cols, const float *src, mxClassID cls) {
-    mxArray *a = mxCreateNumericMatrix((mwSize)rows, (mwSize)cols, cls, mxREAL);
+    mxArray *a = c3dmex_matrix(rows, cols, cls);
     if (!src) return a;
     for (size_t r0 = 0; r0 < rows; r0 += BLOCK) {
         size_t r1 = r0 + BLOCK < rows ? r0 + BLOCK : rows;
@@ -82,7 +94,7 @@ static mxArray *float_matrix(size_t rows, size_t cols, const float *src, mxClass
 }
 
 static mxArray *cameras_matrix(size_t rows, size_t cols, const uint8_t *src) {
-    mxArray *a = mxCreateNumericMatrix((mwSize)rows, (mwSize)cols, mxUINT8_CLASS, mxREAL);
+    mxArray *a = c3dmex_matrix(rows, cols, mxUINT8_CLASS);
     uint8_t *out = mxGetData(a);
     for (size_t r = 0; src && r < rows; r++)
         for (size_t c = 0; c < cols; c++) out[rows * c + r] = src[r * cols + c];
@@ -91,7 +103,7 @@ static mxArray *cameras_matrix(size_t rows, size_t cols, const uint8_t *src) {
 
 /* samples x channels physical values, copied out a block at a time. */
 static mxArray *analog_physical(const c3d_file *f, uint64_t samples, size_t nch, int *failed) {
-    mxArray *a = mxCreateDoubleMatrix((mwSize)samples, (mwSize)nch, mxREAL);
+    mxArray *a = c3dmex_matrix((size_t)samples, nch, mxDOUBLE_CLASS);
     double *out = mxGetData(a);
     double *block = nch ? mxMalloc(BLOCK * nch * sizeof *block) : NULL;
     *failed = 0;
@@ -241,7 +253,7 @@ static mxArray *parameters_struct(const c3d_file *f) {
 }
 
 static mxArray *time_vector(uint64_t n, double origin, double rate) {
-    mxArray *a = mxCreateDoubleMatrix((mwSize)n, 1, mxREAL);
+    mxArray *a = c3dmex_matrix((size_t)n, 1, mxDOUBLE_CLASS);
     double *t = mxGetData(a);
     for (uint64_t i = 0; i < n; i++) t[i] = rate > 0 ? origin + (double)i / rate : NAN;
     return a;
@@ -276,22 +288,28 @@ mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base) {
     mxArray *t = mxCreateStructMatrix(1, 1, (int)(sizeof fields / sizeof fields[0]), fields);
     mxSetField(t, 0, "file", mxCreateString(path));
     mxSetField(t, 0, "info", info_struct(f, &in));
+    PROFILE("start");
     mxSetField(t, 0, "points", points_array(&in, xyz));
+    PROFILE("points");
     const float *res = xyz ? c3d_residuals(f) : NULL;
     const uint8_t *cam = xyz ? c3d_cameras(f) : NULL;
     if (xyz && (!res || !cam))
         c3dmex_fail(f, NULL, "libc3d:nomem", "%s: out of memory (residuals)", path);
     mxSetField(t, 0, "residuals", float_matrix(xyz ? in.frames : 0, np, res, mxDOUBLE_CLASS));
     mxSetField(t, 0, "cameras", cameras_matrix(xyz ? in.frames : 0, np, cam));
+    PROFILE("res+cam");
     mxSetField(t, 0, "point_labels", strings_of(f, np, c3d_point_label));
     mxSetField(t, 0, "point_descriptions", strings_of(f, np, c3d_point_description));
     mxSetField(t, 0, "point_kinds", strings_of(f, np, kind_of));
     mxSetField(t, 0, "point_units", strings_of(f, np, c3d_point_unit));
+    PROFILE("labels");
     int failed = 0;
     mxSetField(t, 0, "analog", analog_physical(f, nch ? samples : 0, nch, &failed));
     if (failed) c3dmex_fail(f, NULL, "libc3d:error", "%s: analog values could not be copied", path);
+    PROFILE("physical");
     mxSetField(t, 0, "analog_raw",
                float_matrix(nch ? samples : 0, nch, c3d_analog_raw(f), mxSINGLE_CLASS));
+    PROFILE("analog");
     mxSetField(t, 0, "analog_labels", strings_of(f, in.analog_channels, c3d_analog_label));
     mxSetField(t, 0, "analog_descriptions",
                strings_of(f, in.analog_channels, c3d_analog_description));
@@ -300,5 +318,6 @@ mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base) {
     mxSetField(t, 0, "parameters", parameters_struct(f));
     mxSetField(t, 0, "diagnostics", diagnostics_struct(f));
     mxSetField(t, 0, "time", time_struct(f, &in, base));
+    PROFILE("rest");
     return t;
 }

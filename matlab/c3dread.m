@@ -35,6 +35,8 @@
 %   times from the first frame instead of capture time (frame n at
 %   (n - 1) / point_rate, the base of EVENT:TIMES and of c3dtool).
 %
+%   C3DREAD(PATH, 'threads', N) decodes the data on N threads (same values).
+%
 %   Errors carry identifiers: libc3d:open (the system cannot open the
 %   path), libc3d:format (not a C3D file, or one that cannot be read),
 %   libc3d:strict, libc3d:args, libc3d:nomem.
