@@ -41,7 +41,14 @@ void c3dmex_fail(c3d_file *a, c3d_file *b, const char *id, const char *fmt, ...)
     va_end(ap);
     c3d_close(a);
     c3d_close(b);
-    mexErrMsgIdAndTxt(id, "%s", msg);
+    const char *text = msg;
+#if defined(C3DMEX_OCTAVE)
+    /* Octave puts "NAME: " in front of a MEX function's error itself */
+    const char *name = mexFunctionName();
+    size_t n = name ? strlen(name) : 0;
+    if (n && strncmp(msg, name, n) == 0 && msg[n] == ':' && msg[n + 1] == ' ') text = msg + n + 2;
+#endif
+    mexErrMsgIdAndTxt(id, "%s", text);
     /* not reached: mexErrMsgIdAndTxt returns to the interpreter */
     for (;;) {}
 }
