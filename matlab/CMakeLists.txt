@@ -21,7 +21,7 @@ set(_mex_help c3dread.m c3dforces.m c3dwrite.m)
 set(_mex_why "")
 if(NOT C3D_MKOCTFILE)
   set(_mex_why "mkoctfile not found (apt-get install liboctave-dev)")
-elseif(C3D_SANITIZE)
+elseif(C3D_SANITIZE OR CMAKE_C_FLAGS MATCHES "-fsanitize")
   # an instrumented libc3d.a cannot be loaded into an uninstrumented Octave
   set(_mex_why "not built with C3D_SANITIZE (Octave itself is not instrumented)")
 endif()

@@ -176,9 +176,14 @@ mxArray *c3dmex_numeric(mwSize ndims, const mwSize *dims, mxClassID cls) {
         for (mwSize i = 0; i < ndims; i++) args[nargs++] = mxCreateDoubleScalar((double)dims[i]);
         args[nargs++] = mxCreateString(class_name(cls));
         mxArray *out = NULL;
-        int failed = mexCallMATLAB(1, &out, nargs, args, "zeros");
+        /* trapped: out of memory falls back to mxCreate* (and its error) */
+        mxArray *exception = mexCallMATLABWithTrap(1, &out, nargs, args, "zeros");
         for (int i = 0; i < nargs; i++) mxDestroyArray(args[i]);
-        if (!failed && out && mxGetClassID(out) == cls && mxGetData(out)) return out;
+        if (exception) {
+            mxDestroyArray(exception);
+            out = NULL;
+        }
+        if (out && mxGetClassID(out) == cls && mxGetData(out)) return out;
         if (out) mxDestroyArray(out);
     }
 #endif
