@@ -169,21 +169,42 @@ static void read_layout(builder *b, const c3d_info *base) {
 
 typedef const char *(*label_of)(const c3d_file *, size_t);
 
-/* With the counts equal, t's item i is the file's item i (a relabel);
- * otherwise the file's items whose label t lacks are removed and t's new
- * labels added at the end. */
+/* t's labels are the file's in the same places, but for new names: a
+ * relabel, t's item i is the file's item i. */
+static int renames_only(const builder *b, char **want, size_t n, size_t have, label_of get) {
+    if (n != have) return 0;
+    for (size_t i = 0; i < n; i++) {
+        const char *now = get(b->f, i);
+        if (now && c3dmex_strieq(want[i], now)) continue;
+        for (size_t j = 0; j < have; j++) {
+            const char *other = get(b->f, j);
+            if (other && c3dmex_strieq(want[i], other)) return 0;  /* moved, not renamed */
+        }
+    }
+    return 1;
+}
+
+/* A relabel keeps the places; otherwise the file's items whose label t
+ * lacks are removed and t's new labels added at the end (the others keep
+ * the file's order). */
 static uint32_t *match_items(builder *b, const mxArray *labels, size_t n, size_t have,
                              label_of get, c3d_status (*remove)(c3d_file *, size_t),
-                             void (*add)(builder *, size_t)) {
+                             void (*add)(builder *, size_t), int *relaid) {
+    *relaid = 0;
     uint32_t *map = mxMalloc((n ? n : 1) * sizeof *map);
-    if (n == have || !labels) {
-        for (size_t i = 0; i < n; i++) map[i] = (uint32_t)i;
+    char **want = mxMalloc((n ? n : 1) * sizeof *want);
+    for (size_t i = 0; i < n; i++) want[i] = c3dmex_cell_string(labels, i);
+    if (!labels || renames_only(b, want, n, have, get)) {
+        for (size_t i = 0; i < n; i++) {
+            map[i] = (uint32_t)i;
+            mxFree(want[i]);
+        }
+        mxFree(want);
         return map;
     }
-    char **want = mxMalloc((n ? n : 1) * sizeof *want);
+    *relaid = 1;
     long *match = mxMalloc((have ? have : 1) * sizeof *match);  /* file item -> t item */
     unsigned char *used = mxCalloc(n ? n : 1, 1);
-    for (size_t i = 0; i < n; i++) want[i] = c3dmex_cell_string(labels, i);
     for (size_t j = 0; j < have; j++) {
         match[j] = -1;
         const char *label = get(b->f, j);
@@ -258,10 +279,12 @@ static void apply_layout(builder *b) {
             check_status(b, c3d_set_frame_count(b->f, 0), "changing the samples per frame");
         check_status(b, c3d_set_rates(b->f, rate, (uint32_t)b->spf), "setting the rates");
     }
-    b->pmap = match_items(b, b->labels, b->np, in.points, c3d_point_label, c3d_remove_point, add_point);
+    int points_relaid;
+    b->pmap = match_items(b, b->labels, b->np, in.points, c3d_point_label, c3d_remove_point, add_point,
+                          &points_relaid);
     b->cmap = match_items(b, b->analog_labels, b->nch, in.analog_channels, c3d_analog_label,
-                          c3d_remove_analog, add_channel);
-    b->channels_changed = b->nch != in.analog_channels;
+                          c3d_remove_analog, add_channel, &b->channels_changed);
+    b->channels_changed |= b->nch != in.analog_channels;
     c3d_get_info(b->f, &in);
     if (b->nf != in.frames) check_status(b, c3d_set_frame_count(b->f, (uint32_t)b->nf), "setting the frames");
 }

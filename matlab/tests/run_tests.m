@@ -258,6 +258,55 @@ function s = ifelse_text(ok)
   if ok, s = 'ok'; else, s = 'FAILED'; end
 end
 
+% Points and channels removed and added by label: the file's values are
+% the struct's, in c3dtool's output too.
+function check_layout_edit(path, t)
+  global work
+  if size(t.points, 2) < 3 || t.info.frames == 0, return; end
+  u = t;
+  gone = u.point_labels{2};
+  per_point = {'residuals', 'cameras'};
+  u.points(:, 2, :) = [];
+  for k = 1:numel(per_point), u.(per_point{k})(:, 2) = []; end
+  for name = {'point_labels', 'point_descriptions', 'point_kinds', 'point_units'}
+    u.(name{1})(2) = [];
+  end
+  nf = size(u.points, 1);
+  u.points(:, end + 1, :) = reshape([1:nf; 2 * (1:nf); 3 * (1:nf)]', nf, 1, 3);
+  u.residuals(:, end + 1) = 0.5; u.cameras(:, end + 1) = uint8(3);
+  u.point_labels{end + 1} = 'MATLAB_NEW'; u.point_descriptions{end + 1} = 'added';
+  if ~isempty(u.analog)
+    u.analog(:, end + 1) = sin((1:size(u.analog, 1))' / 10) * 100;
+    u.analog_raw(:, end + 1) = 0;
+    u.analog_labels{end + 1} = 'MATLAB_CH'; u.analog_units{end + 1} = 'N';
+    u.analog_descriptions{end + 1} = 'added channel';
+  end
+  out = fullfile(work, 'layout.c3d');
+  c3dwrite(u, out);
+  v = c3dread(out);
+  check(isequal(v.point_labels, u.point_labels), '%s: labels after removing %s and adding one', path, gone);
+  % integer storage holds coordinates in steps of POINT:SCALE, and every
+  % file the residual as a byte times |POINT:SCALE|
+  step = abs(v.info.point_scale);
+  if strcmp(v.info.storage, 'float'), tol = 0; else, tol = step / 2; end
+  check(isequaln(single(v.points(:, 1:end - 1, :)), single(u.points(:, 1:end - 1, :))), ...
+        '%s: kept points after a layout edit', path);
+  d = abs(v.points(:, end, :) - u.points(:, end, :));
+  check(all(d(:) <= tol * (1 + 1e-6)), '%s: the new point (max error %g, step %g)', path, max(d(:)), step);
+  check(isequal(v.cameras(:, end), u.cameras(:, end)) && all(abs(v.residuals(:, end) - 0.5) <= step), ...
+        '%s: new point residuals and cameras', path);
+  m = csv_numbers(run_tool('points', out, '--points', 'MATLAB_NEW'));
+  check(same_single(m(:, 3:5), squeeze(v.points(:, end, :))), '%s: c3dtool reads the new point', path);
+  if ~isempty(u.analog)
+    check(strcmp(v.analog_labels{end}, 'MATLAB_CH') && strcmp(v.analog_units{end}, 'N'), ...
+          '%s: new channel label and unit', path);
+    scale = double(v.parameters.ANALOG.SCALE(end)) * v.info.gen_scale;
+    check(max(abs(v.analog(:, end) - u.analog(:, end))) <= abs(scale) / 2 + 1e-9, ...
+          '%s: new channel values (scale %g)', path, scale);
+    check(isequal(v.analog(:, 1:end - 1), t.analog), '%s: the other channels unchanged', path);
+  end
+end
+
 function s = tool_cmd()
   global tool
   s = tool;
@@ -318,6 +367,7 @@ function check_file(path)
   check_forces(path, t);
   check_roundtrip(path, t);
   check_cut(path, t);
+  check_layout_edit(path, t);
 end
 
 % ---- main ----------------------------------------------------------------
