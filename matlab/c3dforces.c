@@ -148,7 +148,6 @@ static mxArray *forces(c3d_file *f, const char *path, const request *rq_in) {
     uint64_t n = (rq.options.flags & C3D_FORCES_POINT_RATE) ? in.frames : c3d_analog_samples(f);
     mxArray *s = mxCreateStructMatrix(1, (mwSize)plates, (int)(sizeof fields / sizeof fields[0]),
                                       fields);
-    size_t usable = 0;
     for (size_t p = 0; p < plates; p++) {
         mwIndex i = (mwIndex)p;
         c3d_plate pl;
@@ -161,7 +160,6 @@ static mxArray *forces(c3d_file *f, const char *path, const request *rq_in) {
         if (st == C3D_OK) {
             mxSetField(s, i, "time", time_column(f, &in, &rq, n));
             mxSetField(s, i, "error", mxCreateString(""));
-            usable++;
             continue;
         }
         char msg[256];
@@ -169,9 +167,13 @@ static mxArray *forces(c3d_file *f, const char *path, const request *rq_in) {
         if (err.param[0]) snprintf(msg, sizeof msg, "%s [%.*s]", m, (int)sizeof err.param, err.param);
         else snprintf(msg, sizeof msg, "%s", m);
         mxSetField(s, i, "error", mxCreateString(msg));
+#if defined(C3DMEX_OCTAVE)
+        /* Octave names the function in front of a MEX warning itself */
+        mexWarnMsgIdAndTxt("libc3d:plate", "%s: plate %zu skipped: %s", path, p + 1, msg);
+#else
         mexWarnMsgIdAndTxt("libc3d:plate", "%s: %s: plate %zu skipped: %s", fn, path, p + 1, msg);
+#endif
     }
-    (void)usable;
     return s;
 }
 

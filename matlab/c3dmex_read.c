@@ -7,18 +7,6 @@
 #include <math.h>
 #include <string.h>
 
-#if defined(C3DMEX_PROFILE)
-#include <time.h>
-static double profile_ms(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec / 1e6;
-}
-#define PROFILE(what) mexPrintf("%-12s %8.1f ms\n", what, profile_ms())
-#else
-#define PROFILE(what) ((void)0)
-#endif
-
 enum { BLOCK = 256 };  /* frames or samples per transposed block */
 
 static const char *processor_name(c3d_processor p) {
@@ -288,28 +276,22 @@ mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base) {
     mxArray *t = mxCreateStructMatrix(1, 1, (int)(sizeof fields / sizeof fields[0]), fields);
     mxSetField(t, 0, "file", mxCreateString(path));
     mxSetField(t, 0, "info", info_struct(f, &in));
-    PROFILE("start");
     mxSetField(t, 0, "points", points_array(&in, xyz));
-    PROFILE("points");
     const float *res = xyz ? c3d_residuals(f) : NULL;
     const uint8_t *cam = xyz ? c3d_cameras(f) : NULL;
     if (xyz && (!res || !cam))
         c3dmex_fail(f, NULL, "libc3d:nomem", "%s: out of memory (residuals)", path);
     mxSetField(t, 0, "residuals", float_matrix(xyz ? in.frames : 0, np, res, mxDOUBLE_CLASS));
     mxSetField(t, 0, "cameras", cameras_matrix(xyz ? in.frames : 0, np, cam));
-    PROFILE("res+cam");
     mxSetField(t, 0, "point_labels", strings_of(f, np, c3d_point_label));
     mxSetField(t, 0, "point_descriptions", strings_of(f, np, c3d_point_description));
     mxSetField(t, 0, "point_kinds", strings_of(f, np, kind_of));
     mxSetField(t, 0, "point_units", strings_of(f, np, c3d_point_unit));
-    PROFILE("labels");
     int failed = 0;
     mxSetField(t, 0, "analog", analog_physical(f, nch ? samples : 0, nch, &failed));
     if (failed) c3dmex_fail(f, NULL, "libc3d:error", "%s: analog values could not be copied", path);
-    PROFILE("physical");
     mxSetField(t, 0, "analog_raw",
                float_matrix(nch ? samples : 0, nch, c3d_analog_raw(f), mxSINGLE_CLASS));
-    PROFILE("analog");
     mxSetField(t, 0, "analog_labels", strings_of(f, in.analog_channels, c3d_analog_label));
     mxSetField(t, 0, "analog_descriptions",
                strings_of(f, in.analog_channels, c3d_analog_description));
@@ -318,6 +300,5 @@ mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base) {
     mxSetField(t, 0, "parameters", parameters_struct(f));
     mxSetField(t, 0, "diagnostics", diagnostics_struct(f));
     mxSetField(t, 0, "time", time_struct(f, &in, base));
-    PROFILE("rest");
     return t;
 }

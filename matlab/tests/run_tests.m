@@ -162,6 +162,18 @@ function check_forces(path, t)
     check(isequaln(p.force, g(usable(k)).force) && isequaln(p.cop, g(usable(k)).cop), ...
           '%s: plate %d: c3dforces(t) differs from c3dforces(path)', path, p.plate);
   end
+  % one row per frame, metres and N m
+  % (POINT:UNITS not a length SI knows: no usable plate for either)
+  warning('off', 'libc3d:plate');
+  r = c3dforces(path, 'point_rate', true, 'si', true);
+  warning('on', 'libc3d:plate');
+  si = find(cellfun(@isempty, {r.error}));
+  if ~isempty(si)
+    m = csv_numbers(run_tool('forces', path, '--point-rate', '--si'));
+    p = r(si(1));
+    check(same_single(m(:, 3:12), [p.force p.moment p.cop p.tz]), '%s: forces --point-rate --si', path);
+    check(max(abs(m(:, 2) - p.time)) < 1e-6 * max(1, max(abs(m(:, 2)))), '%s: forces frame times', path);
+  end
   % the baseline window of c3dtool forces --zero A:B
   a = t.info.first_frame; b = min(t.info.last_frame, a + 9);
   z = c3dforces(path, 'zero', [a b]);
