@@ -73,8 +73,9 @@ fuzz:
 	sh fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 # c3dread.mex, c3dforces.mex, c3dwrite.mex and their help files:
-# addpath('$(BUILD)/matlab') in Octave (matlab/build_mex.m for MATLAB)
-octave: deps-test
+# addpath('$(BUILD)/matlab') in Octave (matlab/build_mex.m for MATLAB).
+# Needs mkoctfile (liboctave-dev; make test installs it with the rest).
+octave:
 	@$(MAKE) --no-print-directory configure
 	cmake --build $(BUILD) -j $(JOBS) --target octave
 
