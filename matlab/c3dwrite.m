@@ -8,8 +8,10 @@
 %   Edits taken from T:
 %     points, residuals, cameras  frames x points (x 3); NaN marks a point
 %                    invalid; the number of rows sets the frame count
-%     point_labels   with the count unchanged, renames; otherwise points
-%                    whose label is gone are removed and new labels added
+%     point_labels   with the count unchanged and only new names, renames
+%                    in place; otherwise points are matched by label: those
+%                    whose label is gone are removed, new labels added at
+%                    the end (the others keep the file's order)
 %     analog         physical values, stored as raw samples
 %                    OFFSET + value / (SCALE * GEN_SCALE) (rounded in
 %                    integer storage); samples still equal to what
