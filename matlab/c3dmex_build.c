@@ -253,7 +253,13 @@ static double new_channel_scale(builder *b, size_t i) {
                                          : ((const float *)mxGetData(b->analog))[rows * i + r];
         if (isfinite(v) && fabs(v) > peak) peak = fabs(v);
     }
-    double g = in.gen_scale != 0 ? in.gen_scale : 1.0;
+    /* the GEN_SCALE the file has once t.parameters is applied */
+    double g = in.gen_scale;
+    const mxArray *params = field(b->t, "parameters");
+    const mxArray *analog = params && mxIsStruct(params) ? field(params, "ANALOG") : NULL;
+    const mxArray *gen = analog && mxIsStruct(analog) ? field(analog, "GEN_SCALE") : NULL;
+    if (gen && mxGetNumberOfElements(gen) == 1 && mxIsNumeric(gen)) g = mxGetScalar(gen);
+    if (!(g != 0 && isfinite(g))) g = 1.0;
     return peak > 0 ? peak / (32000.0 * fabs(g)) : 1.0;
 }
 

@@ -417,6 +417,8 @@ check(isequaln(single(u.points), single(t.points)), 'struct-only write: points')
 check(max(abs(u.analog(:) - t.analog(:))) <= max(abs(t.analog(:))) / 32000, 'struct-only write: analog');
 check(isequal(u.point_labels, t.point_labels) && isequal(u.analog_labels, t.analog_labels), ...
       'struct-only write: labels');
+check(numel(u.events) == numel(t.events) && isequal(u.parameters.ANALOG.GEN_SCALE, t.parameters.ANALOG.GEN_SCALE), ...
+      'struct-only write: events and parameters');
 
 samples = getenv('C3D_SAMPLES');
 if isempty(samples), samples = getenv('C3D_SAMPLES_DEFAULT'); end
@@ -436,6 +438,13 @@ if have_samples
     check_file(path);
     printf('%-40s %s\n', files{k}, ifelse_text(numel(failures) == n));
   end
+  % a sample written from its struct alone (integer storage, GEN_SCALE
+  % not 1): its forces within the new quantisation
+  t = c3dread(fullfile(samples, 'sample_01/Eb015pi.c3d'));
+  t.file = '';
+  c3dwrite(t, made);
+  f = c3dforces(made); g = c3dforces(fullfile(samples, 'sample_01/Eb015pi.c3d'));
+  check(max(abs(f(1).force(:) - g(1).force(:))) < 0.1, 'Eb015pi from its struct alone: forces');
   t = c3dread(fullfile(samples, files{1}));
   check(t.info.diagnostics > 0, 'TYPE-2.C3D has a repair');
   check_error('libc3d:strict', @c3dread, fullfile(samples, files{1}), 'strict', true);
