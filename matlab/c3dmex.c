@@ -143,6 +143,15 @@ c3d_file *c3dmex_open(const char *fn, const char *path, int strict, unsigned thr
     c3dmex_fail_status(NULL, NULL, fn, path, st, &err, NULL);
 }
 
+c3d_stream *c3dmex_open_stream(const char *fn, const char *path) {
+    c3d_error err;
+    c3d_stream *s = NULL;
+    memset(&err, 0, sizeof err);
+    c3d_status st = c3d_stream_open_path(&s, path, NULL, &err);
+    if (st != C3D_OK) c3dmex_fail_status(NULL, NULL, fn, path, st, &err, NULL);
+    return s;
+}
+
 void c3dmex_field_name(const char *name, char *out, size_t size) {
     size_t n = 0;
     if (size < 2) return;

@@ -59,6 +59,9 @@ c3d_time_base c3dmex_time_base(const mxArray *a, const char *fn);
  * lenient open reads but the strict open refuses). */
 c3d_file *c3dmex_open(const char *fn, const char *path, int strict, unsigned threads);
 
+/* c3d_stream_open_path, raising the error as c3dmex_open does. */
+c3d_stream *c3dmex_open_stream(const char *fn, const char *path);
+
 /* ---- building outputs --------------------------------------------------- */
 
 /* A valid struct field name from a C3D name: letters, digits and '_'
@@ -83,6 +86,10 @@ char *c3dmex_cell_string(const mxArray *cell, size_t i);
 
 /* The c3dread struct of an open file (fields in docs/matlab.md). */
 mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base);
+/* The same struct read through a stream, a block of frames at a time: the
+ * library holds no array of the whole file.  Its diagnostics are the
+ * stream's: those of the header and parameters.  Closes s on failure. */
+mxArray *c3dmex_stream_struct(c3d_stream *s, const char *path, c3d_time_base base);
 /* A parameter's value as c3dread gives it. */
 mxArray *c3dmex_param_value(const c3d_param *p);
 

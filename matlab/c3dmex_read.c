@@ -261,6 +261,120 @@ static const char *kind_of(const c3d_file *f, size_t i) {
     return c3d_point_kind_name(f, i);
 }
 
+/* The data arrays of a stream into t, a block of about 1 MiB of frames at
+ * a time: the library holds no array of the whole file. */
+static c3d_status stream_arrays(c3d_stream *s, const c3d_info *in, mxArray *t) {
+    size_t nf = in->frames, np = in->points, nch = in->analog_channels, spf = in->samples_per_frame;
+    size_t samples = nf * spf;
+    if (nch == 0 || spf == 0) nch = 0;
+    mwSize pd[3] = {(mwSize)nf, (mwSize)np, 3};
+    mxArray *pts = c3dmex_numeric(3, pd, mxDOUBLE_CLASS);
+    mxArray *res = c3dmex_matrix(nf, np, mxDOUBLE_CLASS);
+    mxArray *cam = c3dmex_matrix(nf, np, mxUINT8_CLASS);
+    mxArray *phys = c3dmex_matrix(nch ? samples : 0, nch, mxDOUBLE_CLASS);
+    mxArray *raw = c3dmex_matrix(nch ? samples : 0, nch, mxSINGLE_CLASS);
+    mxSetField(t, 0, "points", pts);
+    mxSetField(t, 0, "residuals", res);
+    mxSetField(t, 0, "cameras", cam);
+    mxSetField(t, 0, "analog", phys);
+    mxSetField(t, 0, "analog_raw", raw);
+    size_t per_frame = np * (12 + 4 + 1) + nch * spf * (4 + 8);
+    if (nf == 0 || per_frame == 0) return C3D_OK;
+    size_t block = ((size_t)1 << 20) / per_frame;
+    if (block == 0) block = 1;
+    if (block > nf) block = nf;
+    c3d_stream_out out;
+    memset(&out, 0, sizeof out);
+    if (np) {
+        out.xyz = mxMalloc(block * np * 3 * sizeof(float));
+        out.residual = mxMalloc(block * np * sizeof(float));
+        out.cameras = mxMalloc(block * np);
+    }
+    if (nch) {
+        out.analog_raw = mxMalloc(block * spf * nch * sizeof(float));
+        out.analog_phys = mxMalloc(block * spf * nch * sizeof(double));
+    }
+    double *P = mxGetData(pts), *R = mxGetData(res), *A = mxGetData(phys);
+    uint8_t *C = mxGetData(cam);
+    float *W = mxGetData(raw);
+    c3d_status st = C3D_OK;
+    for (size_t f0 = 0; f0 < nf && st == C3D_OK; f0 += block) {
+        size_t n = nf - f0 < block ? nf - f0 : block;
+        st = c3d_stream_read_frames(s, (uint32_t)f0, (uint32_t)n, NULL, 0, NULL, 0, &out);
+        if (st != C3D_OK) break;
+        for (size_t p = 0; p < np; p++) {
+            for (size_t k = 0; k < 3; k++) {
+                double *col = P + nf * (p + np * k) + f0;
+                const float *src = out.xyz + 3 * p + k;
+                for (size_t r = 0; r < n; r++) col[r] = src[3 * np * r];
+            }
+            for (size_t r = 0; r < n; r++) {
+                R[nf * p + f0 + r] = out.residual[r * np + p];
+                C[nf * p + f0 + r] = out.cameras[r * np + p];
+            }
+        }
+        if (nch) {
+            size_t s0 = f0 * spf, m = n * spf;
+            for (size_t c = 0; c < nch; c++)
+                for (size_t r = 0; r < m; r++) {
+                    A[samples * c + s0 + r] = out.analog_phys[r * nch + c];
+                    W[samples * c + s0 + r] = out.analog_raw[r * nch + c];
+                }
+        }
+    }
+    if (out.xyz) mxFree(out.xyz);
+    if (out.residual) mxFree(out.residual);
+    if (out.cameras) mxFree(out.cameras);
+    if (out.analog_raw) mxFree(out.analog_raw);
+    if (out.analog_phys) mxFree(out.analog_phys);
+    return st;
+}
+
+static void metadata_fields(mxArray *t, const c3d_file *f, const c3d_info *in, const char *path,
+                            c3d_time_base base);
+
+mxArray *c3dmex_stream_struct(c3d_stream *s, const char *path, c3d_time_base base) {
+    static const char *fields[] = {
+        "file",         "info",          "points",         "residuals",    "cameras",
+        "point_labels", "point_descriptions", "point_kinds", "point_units", "analog",
+        "analog_raw",   "analog_labels", "analog_descriptions", "analog_units", "events",
+        "parameters",   "diagnostics",   "time"};
+    c3d_info in;
+    c3d_stream_info(s, &in);
+    mxArray *t = mxCreateStructMatrix(1, 1, (int)(sizeof fields / sizeof fields[0]), fields);
+    c3d_status st = stream_arrays(s, &in, t);
+    if (st != C3D_OK) {
+        c3d_stream_close(s);
+        c3dmex_fail(NULL, NULL, c3dmex_status_id(st), "%s: %s: %s", "c3dread", path, c3d_strerror(st));
+    }
+    metadata_fields(t, c3d_stream_file(s), &in, path, base);
+    return t;
+}
+
+static void metadata_fields(mxArray *t, const c3d_file *f, const c3d_info *in, const char *path,
+                            c3d_time_base base) {
+    size_t np = in->points;
+    mxSetField(t, 0, "file", mxCreateString(path));
+    mxSetField(t, 0, "info", info_struct(f, in));
+    mxSetField(t, 0, "point_labels", strings_of(f, np, c3d_point_label));
+    mxSetField(t, 0, "point_descriptions", strings_of(f, np, c3d_point_description));
+    mxSetField(t, 0, "point_kinds", strings_of(f, np, kind_of));
+    mxSetField(t, 0, "point_units", strings_of(f, np, c3d_point_unit));
+    mxSetField(t, 0, "analog_labels", strings_of(f, in->analog_channels, c3d_analog_label));
+    mxSetField(t, 0, "analog_descriptions", strings_of(f, in->analog_channels, c3d_analog_description));
+    mxSetField(t, 0, "analog_units", strings_of(f, in->analog_channels, c3d_analog_unit));
+    mxSetField(t, 0, "events", events_struct(f, base));
+    mxSetField(t, 0, "parameters", parameters_struct(f));
+    mxSetField(t, 0, "diagnostics", diagnostics_struct(f));
+    static const char *tf[] = {"points", "analog", "base"};
+    mxArray *ts = mxCreateStructMatrix(1, 1, 3, tf);
+    double origin = c3d_time_origin(f, base);
+    mxSetField(ts, 0, "points", time_vector(in->frames, origin, in->point_rate));
+    mxSetField(ts, 0, "analog", time_vector((uint64_t)in->frames * in->samples_per_frame, origin, in->analog_rate));
+    mxSetField(ts, 0, "base", mxCreateString(base == C3D_TIME_TRIAL ? "trial" : "capture"));
+    mxSetField(t, 0, "time", ts);
+}
+
 mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base) {
     static const char *fields[] = {
         "file",         "info",          "points",         "residuals",    "cameras",

@@ -36,6 +36,10 @@
 %   (n - 1) / point_rate, the base of EVENT:TIMES and of c3dtool).
 %
 %   C3DREAD(PATH, 'threads', N) decodes the data on N threads (same values).
+%   C3DREAD(PATH, 'stream', true) reads through a stream a block of frames
+%   at a time: the same arrays, faster and with less memory for large
+%   files, but DIAGNOSTICS then lists only the header's and parameters'
+%   repairs (not those of the data values, e.g. non-finite coordinates).
 %
 %   Errors carry identifiers: libc3d:open (the system cannot open the
 %   path), libc3d:format (not a C3D file, or one that cannot be read),

@@ -372,6 +372,14 @@ end
 
 function check_file(path)
   t = c3dread(path);
+  % read through a stream: the same struct, but for the diagnostics the
+  % data values give (DATA_VALUE), which only the full open decodes
+  s = c3dread(path, 'stream', true);
+  a = rmfield(t, 'diagnostics'); b = rmfield(s, 'diagnostics');
+  a.info = rmfield(a.info, 'diagnostics'); b.info = rmfield(b.info, 'diagnostics');
+  check(isequaln(a, b), '%s: stream and full open differ', path);
+  names = {t.diagnostics.name};
+  check(numel(s.diagnostics) == sum(~strcmp(names, 'DATA_VALUE')), '%s: stream diagnostics', path);
   check_info(path, t);
   check_points(path, t);
   check_analog(path, t);
