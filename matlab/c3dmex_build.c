@@ -356,6 +356,16 @@ static int same_value(const mxArray *a, const mxArray *stored) {
 static int numeric_dims(const mxArray *v, const c3d_param *old, int *dims) {
     size_t nd = mxGetNumberOfDimensions(v), n = mxGetNumberOfElements(v);
     const mwSize *d = mxGetDimensions(v);
+    if (old && c3d_param_type(old) != C3D_TYPE_CHAR && c3d_param_ndims(old) > 0) {
+        /* as many values as stored: the stored shape (ORIGIN 3 x 1 stays
+         * two-dimensional) */
+        size_t count = 1;
+        for (int i = 0; i < c3d_param_ndims(old); i++) count *= (size_t)c3d_param_dim(old, i);
+        if (count == n) {
+            for (int i = 0; i < c3d_param_ndims(old); i++) dims[i] = c3d_param_dim(old, i);
+            return c3d_param_ndims(old);
+        }
+    }
     if (n == 1 && (!old || c3d_param_ndims(old) == 0)) return 0;
     if (nd == 2 && (d[0] == 1 || d[1] == 1)) {
         dims[0] = (int)n;

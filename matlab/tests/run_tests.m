@@ -223,6 +223,10 @@ function check_roundtrip(path, t)
       'description', 'added by run_tests.m', 'subject', '', 'time', u.time.points(end), ...
       'frame', 0, 'icon_id', 0, 'status', 1);
   u.parameters.SUBJECTS.MATLAB_NOTE = 'edited';
+  if isfield(u.parameters, 'FORCE_PLATFORM') && isfield(u.parameters.FORCE_PLATFORM, 'ORIGIN')
+    origin = u.parameters.FORCE_PLATFORM.ORIGIN;
+    u.parameters.FORCE_PLATFORM.ORIGIN = origin + single(0.5);  % keeps its shape
+  end
   c3dwrite(u, out, 'processor', 'intel', 'storage', 'float');
   v = c3dread(out);
   check(strcmp(v.info.processor, 'intel') && strcmp(v.info.storage, 'float'), '%s: encoding options', path);
@@ -235,6 +239,10 @@ function check_roundtrip(path, t)
         strcmp(v.events(end).context, 'Left') && single(v.events(end).time) == single(u.time.points(end)), ...
         '%s: added event', path);
   check(strcmp(v.parameters.SUBJECTS.MATLAB_NOTE, 'edited'), '%s: added parameter', path);
+  if isfield(u.parameters, 'FORCE_PLATFORM') && isfield(u.parameters.FORCE_PLATFORM, 'ORIGIN')
+    check(isequal(v.parameters.FORCE_PLATFORM.ORIGIN, u.parameters.FORCE_PLATFORM.ORIGIN), ...
+          '%s: edited FORCE_PLATFORM:ORIGIN (shape and values)', path);
+  end
   if ~isempty(u.analog)
     check(max(abs(v.analog(:) - u.analog(:))) <= 1e-5 * max(1, max(abs(u.analog(:)))), ...
           '%s: analog after conversion to float', path);
