@@ -1,6 +1,6 @@
 /* f = c3dforces(path_or_struct [, 'zero', [a b] | 'auto'] [, 'si', true]
  *               [, 'point_rate', true] [, 'time', 'capture'|'trial'])
- * One struct per plate: c3d_plate_get and c3d_plate_forces, lab frame. */
+ * One struct per plate: c3d_plate_at and c3d_plate_forces, lab frame. */
 #include "c3dmex.h"
 
 #include <math.h>
@@ -110,7 +110,7 @@ static c3d_status plate_outputs(const c3d_file *f, size_t plate, const request *
     c3d_error zerr;
     if (c3d_plate_baseline(f, plate, &rq->options, &zero, &zerr) == C3D_OK && zero.has_window) {
         c3d_info in;
-        c3d_get_info(f, &in);
+        c3d_file_info(f, &in);
         mxArray *w = mxCreateDoubleMatrix(1, 2, mxREAL);
         ((double *)mxGetData(w))[0] = (double)zero.frames[0] + in.first_frame;
         ((double *)mxGetData(w))[1] = (double)zero.frames[1] + in.first_frame;
@@ -132,7 +132,7 @@ static mxArray *time_column(const c3d_file *f, const c3d_info *in, const request
 static mxArray *forces(c3d_file *f, const char *path, const request *rq_in) {
     request rq = *rq_in;
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     size_t plates = c3d_plate_count(f);
     if (plates == 0)
         c3dmex_fail(f, NULL, "libc3d:notfound",
@@ -154,7 +154,7 @@ static mxArray *forces(c3d_file *f, const char *path, const request *rq_in) {
         c3d_error err;
         memset(&err, 0, sizeof err);
         mxSetField(s, i, "plate", c3dmex_double((double)p + 1));
-        c3d_status st = c3d_plate_get(f, p, &pl, &err);
+        c3d_status st = c3d_plate_at(f, p, &pl, &err);
         if (st == C3D_OK) plate_geometry(s, i, &pl);
         if (st == C3D_OK) st = plate_outputs(f, p, &rq, n, s, i, &err);
         if (st == C3D_OK) {

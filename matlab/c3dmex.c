@@ -122,7 +122,7 @@ c3d_file *c3dmex_open(const char *fn, const char *path, int strict, unsigned thr
     c3d_open_options options;
     c3d_error err;
     c3d_file *f = NULL;
-    memset(&options, 0, sizeof options);
+    memset(&options, 0, sizeof options); options.size = sizeof options;
     memset(&err, 0, sizeof err);
     options.flags = strict ? C3D_OPEN_STRICT : 0u;
     options.threads = threads;

@@ -70,7 +70,7 @@ static c3d_file *open_base(const mxArray *t) {
 
 static c3d_file *new_base(builder *b) {
     c3d_new_options o;
-    memset(&o, 0, sizeof o);
+    memset(&o, 0, sizeof o); o.size = sizeof o;
     o.processor = info_is(b->t, "processor", "dec")    ? C3D_PROC_DEC
                   : info_is(b->t, "processor", "mips") ? C3D_PROC_MIPS
                                                        : C3D_PROC_INTEL;
@@ -244,7 +244,7 @@ static void add_point(builder *b, size_t i) {
  * counts of the largest physical value stay within 16 bits. */
 static double new_channel_scale(builder *b, size_t i) {
     c3d_info in;
-    c3d_get_info(b->f, &in);
+    c3d_file_info(b->f, &in);
     if (in.storage != C3D_STORAGE_INT || !b->analog) return 1.0;
     size_t rows = dim(b->analog, 0);
     double peak = 0;
@@ -277,7 +277,7 @@ static void add_channel(builder *b, size_t i) {
 
 static void apply_layout(builder *b) {
     c3d_info in;
-    c3d_get_info(b->f, &in);
+    c3d_file_info(b->f, &in);
     double rate = info_number(b->t, "point_rate", in.point_rate);
     if (b->spf != in.samples_per_frame || rate != in.point_rate) {
         /* the samples per frame change only without analog samples */
@@ -291,7 +291,7 @@ static void apply_layout(builder *b) {
     b->cmap = match_items(b, b->analog_labels, b->nch, in.analog_channels, c3d_analog_label,
                           c3d_remove_analog, add_channel, &b->channels_changed);
     b->channels_changed |= b->nch != in.analog_channels;
-    c3d_get_info(b->f, &in);
+    c3d_file_info(b->f, &in);
     if (b->nf != in.frames) check_status(b, c3d_set_frame_count(b->f, (uint32_t)b->nf), "setting the frames");
 }
 
@@ -667,7 +667,7 @@ static void apply_points(builder *b) {
         const uint8_t *now_cam = c3d_cameras(b->f);
         int same = now && now_res && now_cam;
         c3d_info in;
-        c3d_get_info(b->f, &in);
+        c3d_file_info(b->f, &in);
         size_t P = in.points;
         for (size_t r = 0; same && r < n; r++)
             for (size_t p = 0; same && p < np; p++) {
@@ -689,13 +689,13 @@ static void apply_points(builder *b) {
 static void apply_analog(builder *b) {
     if (!(b->analog || b->analog_raw) || b->nch == 0) return;
     c3d_info in;
-    c3d_get_info(b->f, &in);
+    c3d_file_info(b->f, &in);
     uint64_t rows = (uint64_t)b->nf * b->spf;
     size_t nch = b->nch, A = in.analog_channels;
     int integer = in.storage == C3D_STORAGE_INT;
-    c3d_analog_scaling *sc = mxMalloc(nch * sizeof *sc);
+    c3d_channel_scaling *sc = mxMalloc(nch * sizeof *sc);
     for (size_t c = 0; c < nch; c++)
-        check_status(b, c3d_analog_get_scaling(b->f, b->cmap[c], &sc[c]), "reading the scaling");
+        check_status(b, c3d_analog_scaling(b->f, b->cmap[c], &sc[c]), "reading the scaling");
     size_t chunk = CHUNK_VALUES / nch ? CHUNK_VALUES / nch : 1;
     float *raw = mxMalloc(chunk * nch * sizeof *raw);
     for (uint64_t s0 = 0; s0 < rows; s0 += chunk) {
@@ -740,7 +740,7 @@ static void apply_analog(builder *b) {
 
 static void apply_first_frame(builder *b) {
     c3d_info in;
-    c3d_get_info(b->f, &in);
+    c3d_file_info(b->f, &in);
     double first = info_number(b->t, "first_frame", in.first_frame);
     if (!(first >= 1 && first <= UINT32_MAX && first == floor(first)))
         FAIL(b, "libc3d:args", "%s: info.first_frame must be a whole number >= 1", b->fn);
@@ -851,7 +851,7 @@ c3d_file *c3dmex_build(const mxArray *t, const c3dmex_build_options *opts) {
     b.base = struct_time_base(t);
     b.f = open_base(t);
     c3d_info in;
-    if (b.f) c3d_get_info(b.f, &in);
+    if (b.f) c3d_file_info(b.f, &in);
     read_layout(&b, b.f ? &in : NULL);
     if (!b.f) b.f = new_base(&b);
     apply_layout(&b);

@@ -9,10 +9,6 @@
 
 enum { BLOCK = 256 };  /* frames or samples per transposed block */
 
-static const char *processor_name(c3d_processor p) {
-    return p == C3D_PROC_DEC ? "dec" : p == C3D_PROC_MIPS ? "mips" : "intel";
-}
-
 static mxArray *info_struct(const c3d_file *f, const c3d_info *in) {
     static const char *fields[] = {
         "processor", "storage", "analog_format", "frames", "frames_declared", "first_frame",
@@ -20,11 +16,9 @@ static mxArray *info_struct(const c3d_file *f, const c3d_info *in) {
         "samples_per_frame", "events", "force_plates", "point_scale", "gen_scale",
         "point_units", "diagnostics", "file_size"};
     mxArray *s = mxCreateStructMatrix(1, 1, (int)(sizeof fields / sizeof fields[0]), fields);
-    mxSetField(s, 0, "processor", mxCreateString(processor_name(in->processor)));
-    mxSetField(s, 0, "storage",
-               mxCreateString(in->storage == C3D_STORAGE_INT ? "integer" : "float"));
-    mxSetField(s, 0, "analog_format",
-               mxCreateString(in->analog_format == C3D_ANALOG_UNSIGNED ? "unsigned" : "signed"));
+    mxSetField(s, 0, "processor", mxCreateString(c3d_processor_name(in->processor)));
+    mxSetField(s, 0, "storage", mxCreateString(c3d_storage_name(in->storage)));
+    mxSetField(s, 0, "analog_format", mxCreateString(c3d_analog_format_name(in->analog_format)));
     mxSetField(s, 0, "frames", c3dmex_double(in->frames));
     mxSetField(s, 0, "frames_declared", c3dmex_double(in->frames_declared));
     mxSetField(s, 0, "first_frame", c3dmex_double(in->first_frame));
@@ -38,7 +32,7 @@ static mxArray *info_struct(const c3d_file *f, const c3d_info *in) {
     mxSetField(s, 0, "force_plates", c3dmex_double(in->force_plates));
     mxSetField(s, 0, "point_scale", c3dmex_double(in->point_scale));
     mxSetField(s, 0, "gen_scale", c3dmex_double(in->gen_scale));
-    mxSetField(s, 0, "point_units", mxCreateString(c3d_point_units(f)));
+    mxSetField(s, 0, "point_units", mxCreateString(c3d_kind_units(f, C3D_KIND_MARKER)));
     mxSetField(s, 0, "diagnostics", c3dmex_double((double)c3d_diagnostic_count(f)));
     mxSetField(s, 0, "file_size", c3dmex_double((double)in->file_size));
     return s;
@@ -152,7 +146,7 @@ static mxArray *diagnostics_struct(const c3d_file *f) {
         if (c3d_diagnostic_at(f, i, &d) != C3D_OK) continue;
         mwIndex k = (mwIndex)i;
         mxSetField(s, k, "code", c3dmex_double(d.code));
-        mxSetField(s, k, "name", mxCreateString(c3d_diag_name(d.code)));
+        mxSetField(s, k, "name", mxCreateString(c3d_diagnostic_name(d.code)));
         mxSetField(s, k, "offset", c3dmex_double((double)d.offset));
         mxSetField(s, k, "message", mxCreateString(d.message ? d.message : ""));
     }
@@ -300,7 +294,7 @@ static c3d_status stream_arrays(c3d_stream *s, const c3d_info *in, mxArray *t) {
     c3d_status st = C3D_OK;
     for (size_t f0 = 0; f0 < nf && st == C3D_OK; f0 += block) {
         size_t n = nf - f0 < block ? nf - f0 : block;
-        st = c3d_stream_read_frames(s, (uint32_t)f0, (uint32_t)n, NULL, 0, NULL, 0, &out);
+        st = c3d_stream_read(s, (uint32_t)f0, (uint32_t)n, NULL, 0, NULL, 0, &out);
         if (st != C3D_OK) break;
         for (size_t p = 0; p < np; p++) {
             for (size_t k = 0; k < 3; k++) {
@@ -382,7 +376,7 @@ mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base) {
         "analog_raw",   "analog_labels", "analog_descriptions", "analog_units", "events",
         "parameters",   "diagnostics",   "time"};
     c3d_info in;
-    c3d_get_info(f, &in);
+    c3d_file_info(f, &in);
     uint64_t samples = c3d_analog_samples(f);
     size_t nch = c3d_analog_raw(f) ? in.analog_channels : 0;
     size_t np = in.points;
