@@ -252,7 +252,8 @@ static mxArray *time_struct(const c3d_file *f, const c3d_info *in, c3d_time_base
 }
 
 static const char *kind_of(const c3d_file *f, size_t i) {
-    return c3d_point_kind_name(f, i);
+    c3d_kind k;
+    return c3d_point_kind(f, i, &k) == C3D_OK ? c3d_kind_name(k) : NULL;
 }
 
 /* The data arrays of a stream into t, a block of about 1 MiB of frames at
