@@ -14,13 +14,14 @@ case $mode in
     # shellcheck disable=SC2086
     clang-format -i --style=file $files && echo "formatted $(echo $files | wc -w) files" ;;
   check)
-    bad=0
-    for f in $files; do
-      if ! clang-format --style=file "$f" | cmp -s - "$f"; then
-        echo "not formatted: $f"; bad=$((bad + 1))
-      fi
-    done
-    [ $bad -eq 0 ] || { echo "FAIL: $bad files differ from .clang-format (tools/api/format.sh apply)"; exit 1; }
+    # one clang-format process over every file; each file that would change
+    # is named in its diagnostics
+    # shellcheck disable=SC2086
+    out=$(clang-format --dry-run --Werror --style=file $files 2>&1)
+    if [ $? -ne 0 ]; then
+      echo "$out" | sed -n 's/^\([^: ]*\):[0-9]*:[0-9]*: error: code should be clang-formatted.*/not formatted: \1/p' | sort -u
+      echo "FAIL: files differ from .clang-format (tools/api/format.sh apply)"; exit 1
+    fi
     echo "ok: $(echo $files | wc -w) files in the project's format" ;;
   *) echo "usage: format.sh check|apply [SRCDIR]" >&2; exit 2 ;;
 esac
