@@ -29,8 +29,12 @@ static uint8_t *with_kind_lists(const uint8_t *bytes, size_t size, size_t *out_s
     uint8_t *copy = NULL;
     if (c3d_open_memory(&f, bytes, size, NULL, NULL) != C3D_OK)
         return NULL;
-    const char *angle = c3d_point_label(f, 0), *moment = c3d_point_label(f, 1);
-    if (angle && moment && c3d_set_param_strings(f, "POINT:ANGLES", &angle, 1) == C3D_OK &&
+    /* copies: an edit frees the labels the handle handed out */
+    char a0[64] = "", a1[64] = "";
+    const char *angle = a0, *moment = a1;
+    snprintf(a0, sizeof a0, "%s", c3d_point_label(f, 0) ? c3d_point_label(f, 0) : "");
+    snprintf(a1, sizeof a1, "%s", c3d_point_label(f, 1) ? c3d_point_label(f, 1) : "");
+    if (a0[0] && a1[0] && c3d_set_param_strings(f, "POINT:ANGLES", &angle, 1) == C3D_OK &&
         c3d_set_param_strings(f, "POINT:MOMENTS", &moment, 1) == C3D_OK &&
         c3d_save_memory(f, NULL, &out, out_size, NULL) == C3D_OK) {
         copy = malloc(*out_size);
