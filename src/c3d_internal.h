@@ -184,6 +184,18 @@ void c3d__free_params(c3d_file *f);
 
 /* Lookup by group and parameter name (case-insensitive). */
 const c3d_param *c3d__param(const c3d_file *f, const char *group, const char *name);
+/* The same, also counting the slots it looked at (*probes, may be NULL): the
+ * tests of the time bounds check the lookups stay O(1) on average. */
+const c3d_param *c3d__param_probed(const c3d_file *f, const char *group, const char *name,
+                                   size_t *probes);
+/* The lookup tables of the parameters and groups (hashed by name), made
+ * at open and after an edit that adds, removes or reorders records.  Only
+ * growth allocates (C3D_ERR_NOMEM: the caller undoes the push); a table
+ * made for another count is not used (lookups are then a pass over the
+ * list).  _pushed: one record was appended. */
+c3d_status c3d__params_reindex(c3d_file *f);
+c3d_status c3d__params_pushed(c3d_file *f);
+c3d_status c3d__groups_pushed(c3d_file *f);
 /* Lists longer than 255 go on in NAME2, NAME3 ... (as LABELS2 does): the
  * k-th part's name (k = 1: NAME itself), and that part, or NULL when it is
  * absent or k is beyond C3D_MAX_CONTINUATIONS. */
@@ -193,6 +205,14 @@ const c3d_param *c3d__continuation(const c3d_file *f, const char *group, const c
 c3d_param *c3d__param_mut(c3d_file *f, const char *group, const char *name);
 c3d_group *c3d__group_mut(c3d_file *f, const char *name);
 void c3d__free_param(const c3d_alloc *al, c3d_param *p);
+
+/* Slots of a name table: index + 1 into the list, 0 free; `count` is the
+ * list length the table was made for (another length: not used). */
+typedef struct c3d_name_index {
+    uint32_t *slots;
+    size_t mask;
+    size_t count;
+} c3d_name_index;
 
 /* ---- parameter edits (params_edit.c) -------------------------------------- */
 
@@ -394,6 +414,7 @@ struct c3d_file {
 
     c3d_vec groups;     /* c3d_group */
     c3d_vec params;     /* c3d_param */
+    c3d_name_index param_index, group_index; /* by name (params.c) */
 
     /* resolved model */
     c3d_info info;

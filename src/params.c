@@ -31,6 +31,8 @@ void c3d__free_param(const c3d_alloc *al, c3d_param *p) {
     }
 }
 
+static void index_free(c3d_file *f, c3d_name_index *ix);
+
 void c3d__free_params(c3d_file *f) {
     c3d_group *g = f->groups.items;
     for (size_t i = 0; i < f->groups.count; i++) {
@@ -43,6 +45,8 @@ void c3d__free_params(c3d_file *f) {
     c3d__vec_free(&f->al, &f->params);
     c3d__free(&f->al, f->param_image);
     f->param_image = NULL;
+    index_free(f, &f->param_index);
+    index_free(f, &f->group_index);
 }
 
 /* Right-trims spaces and NULs; a NUL inside the name also ends it. */
@@ -320,14 +324,13 @@ static c3d_status parse_records(c3d_file *f, const cursor *c, size_t declared_by
 static void attach_groups(c3d_file *f) {
     c3d_param *p = f->params.items;
     const c3d_group *g = f->groups.items;
+    const char *name_of_id[128] = {NULL}; /* the first group record with the id */
     bool reported[129] = {false};
+    for (size_t j = f->groups.count; j-- > 0;)
+        if (g[j].id > 0 && g[j].id < 128) name_of_id[g[j].id] = g[j].name;
     for (size_t i = 0; i < f->params.count; i++) {
-        for (size_t j = 0; j < f->groups.count; j++) {
-            if (g[j].id == p[i].group_id) {
-                p[i].group_name = g[j].name;
-                break;
-            }
-        }
+        if (p[i].group_id > 0 && p[i].group_id < 128 && name_of_id[p[i].group_id])
+            p[i].group_name = name_of_id[p[i].group_id];
         if (!p[i].group_name[0] && !reported[p[i].group_id]) {
             reported[p[i].group_id] = true;
             c3d__diag(f, C3D_DIAG_PARAM_ORPHAN, p[i].offset,
@@ -357,22 +360,23 @@ static int by_group_and_name(const void *x, const void *y) {
  * Parameters are sorted by group and name so that this stays n log n. */
 static void report_duplicates(c3d_file *f) {
     const c3d_group *g = f->groups.items;
-    for (size_t i = 0; i < f->groups.count; i++) /* at most 127 ids: pairwise is fine */
-        for (size_t j = 0; j < i; j++)
-            if (c3d__strcaseeq(g[i].name, g[j].name)) {
-                c3d__diag(f, C3D_DIAG_DUPLICATE, g[i].offset,
-                          "group %s appears again (ids %d and %d); both kept, lookups find the first",
-                          g[i].name, g[j].id, g[i].id);
-                break;
-            }
-    for (size_t i = 0; i < f->groups.count; i++)
-        for (size_t j = 0; j < i; j++)
-            if (g[i].id == g[j].id && !c3d__strcaseeq(g[i].name, g[j].name)) {
-                c3d__diag(f, C3D_DIAG_DUPLICATE, g[i].offset,
-                          "group %s has the id %d of group %s; the id's parameters go with %s",
-                          g[i].name, g[i].id, g[j].name, g[j].name);
-                break;
-            }
+    const c3d_group *first_of_id[128] = {NULL};
+    for (size_t i = 0; i < f->groups.count; i++) {
+        const c3d_group *same = c3d_find_group(f, g[i].name); /* the first of the name */
+        if (same && same != &g[i])
+            c3d__diag(f, C3D_DIAG_DUPLICATE, g[i].offset,
+                      "group %s appears again (ids %d and %d); both kept, lookups find the first",
+                      g[i].name, same->id, g[i].id);
+    }
+    for (size_t i = 0; i < f->groups.count; i++) {
+        if (g[i].id <= 0 || g[i].id >= 128) continue;
+        const c3d_group *first = first_of_id[g[i].id];
+        if (!first) first_of_id[g[i].id] = &g[i];
+        else if (!c3d__strcaseeq(g[i].name, first->name))
+            c3d__diag(f, C3D_DIAG_DUPLICATE, g[i].offset,
+                      "group %s has the id %d of group %s; the id's parameters go with %s",
+                      g[i].name, g[i].id, first->name, first->name);
+    }
     size_t n = f->params.count;
     const c3d_param **order = c3d__calloc(&f->al, n ? n : 1, sizeof *order);
     if (!order) {
@@ -426,6 +430,8 @@ c3d_status c3d__parse_params(c3d_file *f, c3d_source *src, uint32_t block, c3d_e
     st = parse_records(f, &c, (size_t)f->parameter_blocks * C3D_BLOCK);
     if (st != C3D_OK) return c3d__fail(err, st, NULL, base, NULL);
     attach_groups(f);
+    st = c3d__params_reindex(f);
+    if (st != C3D_OK) return c3d__fail(err, st, NULL, base, NULL);
     report_duplicates(f);
     return C3D_OK;
 }
@@ -484,19 +490,152 @@ c3d_status c3d_record_at(const c3d_file *f, size_t index, const c3d_group **grou
     }
 }
 
+/* ---- lookup tables ---------------------------------------------------------- */
+
+/* Lookups by name are hashed: a file holds up to about 10 000 records in
+ * its 255 parameter blocks, and passes over the list per lookup made
+ * pairing or the kind lists quadratic in that count. */
+
+static uint64_t hash_more(uint64_t h, const char *s) {
+    for (; *s; s++) {
+        unsigned c = (unsigned char)*s;
+        if (c >= 'a' && c <= 'z') c -= 32;
+        h = (h ^ c) * 1099511628211u;
+    }
+    return h;
+}
+
+static uint64_t param_key(const char *group, const char *name) {
+    uint64_t h = hash_more(1469598103934665603u, group);
+    return hash_more((h ^ 0x100u) * 1099511628211u, name); /* a byte no name holds */
+}
+
+static uint64_t group_key(const char *name) { return hash_more(1469598103934665603u, name); }
+
+static void index_free(c3d_file *f, c3d_name_index *ix) {
+    c3d__free(&f->al, ix->slots);
+    memset(ix, 0, sizeof *ix);
+}
+
+/* Slot i + 1 into the first free slot from the key's: equal names are
+ * met along a probe path in the order they were put, so the first record
+ * of a name (the one lookups find) is put first. */
+static void index_put(c3d_name_index *ix, uint64_t key, size_t i) {
+    size_t s = (size_t)key & ix->mask;
+    while (ix->slots[s]) s = (s + 1) & ix->mask;
+    ix->slots[s] = (uint32_t)(i + 1);
+    ix->count = i + 1;
+}
+
+/* An empty table for n records at most half full: the one there is when
+ * it is large enough (no allocation: removals and undo cannot fail here),
+ * else a new one; out of memory leaves the old table as it was. */
+static c3d_status index_fit(c3d_file *f, c3d_name_index *ix, size_t n) {
+    size_t cap = 16;
+    if (n >= UINT32_MAX / 4) return C3D_ERR_TOO_LARGE;
+    if (ix->slots && 2 * n + 2 <= ix->mask + 1) {
+        memset(ix->slots, 0, (ix->mask + 1) * sizeof *ix->slots);
+        ix->count = 0;
+        return C3D_OK;
+    }
+    while (cap < 2 * n + 2) cap *= 2;
+    uint32_t *slots = c3d__calloc(&f->al, cap, sizeof *slots);
+    if (!slots) return C3D_ERR_NOMEM;
+    index_free(f, ix);
+    ix->slots = slots;
+    ix->mask = cap - 1;
+    return C3D_OK;
+}
+
+static c3d_status params_index_build(c3d_file *f) {
+    const c3d_param *p = f->params.items;
+    c3d_status st = index_fit(f, &f->param_index, f->params.count);
+    if (st != C3D_OK) return st;
+    for (size_t i = 0; i < f->params.count; i++)
+        index_put(&f->param_index, param_key(p[i].group_name, p[i].name), i);
+    f->param_index.count = f->params.count;
+    return C3D_OK;
+}
+
+static c3d_status groups_index_build(c3d_file *f) {
+    const c3d_group *g = f->groups.items;
+    c3d_status st = index_fit(f, &f->group_index, f->groups.count);
+    if (st != C3D_OK) return st;
+    for (size_t i = 0; i < f->groups.count; i++) index_put(&f->group_index, group_key(g[i].name), i);
+    f->group_index.count = f->groups.count;
+    return C3D_OK;
+}
+
+c3d_status c3d__params_reindex(c3d_file *f) {
+    c3d_status st = params_index_build(f);
+    c3d_status sg = groups_index_build(f);
+    return st != C3D_OK ? st : sg;
+}
+
+/* Whether a table made for count - 1 records takes one more. */
+static bool index_takes_one(const c3d_name_index *ix, size_t count) {
+    return ix->slots && ix->count + 1 == count && 2 * count + 2 <= ix->mask + 1;
+}
+
+c3d_status c3d__params_pushed(c3d_file *f) {
+    const c3d_param *p = (const c3d_param *)f->params.items + (f->params.count - 1);
+    if (!index_takes_one(&f->param_index, f->params.count)) return params_index_build(f);
+    index_put(&f->param_index, param_key(p->group_name, p->name), f->params.count - 1);
+    return C3D_OK;
+}
+
+c3d_status c3d__groups_pushed(c3d_file *f) {
+    const c3d_group *g = (const c3d_group *)f->groups.items + (f->groups.count - 1);
+    if (!index_takes_one(&f->group_index, f->groups.count)) return groups_index_build(f);
+    index_put(&f->group_index, group_key(g->name), f->groups.count - 1);
+    return C3D_OK;
+}
+
+static bool index_usable(const c3d_name_index *ix, size_t count) {
+    return ix->slots && ix->count == count;
+}
+
 const c3d_group *c3d_find_group(const c3d_file *f, const char *name) {
     if (!f || !name) return NULL;
     const c3d_group *g = f->groups.items;
+    const c3d_name_index *ix = &f->group_index;
+    if (index_usable(ix, f->groups.count)) {
+        for (size_t s = (size_t)group_key(name) & ix->mask; ix->slots[s]; s = (s + 1) & ix->mask)
+            if (c3d__strcaseeq(g[ix->slots[s] - 1].name, name)) return &g[ix->slots[s] - 1];
+        return NULL;
+    }
     for (size_t i = 0; i < f->groups.count; i++)
         if (c3d__strcaseeq(g[i].name, name)) return &g[i];
     return NULL;
 }
 
-const c3d_param *c3d__param(const c3d_file *f, const char *group, const char *name) {
+const c3d_param *c3d__param_probed(const c3d_file *f, const char *group, const char *name,
+                                   size_t *probes) {
     const c3d_param *p = f->params.items;
-    for (size_t i = 0; i < f->params.count; i++)
-        if (c3d__strcaseeq(p[i].name, name) && c3d__strcaseeq(p[i].group_name, group)) return &p[i];
-    return NULL;
+    const c3d_name_index *ix = &f->param_index;
+    size_t n = 0;
+    const c3d_param *found = NULL;
+    if (index_usable(ix, f->params.count)) {
+        for (size_t s = (size_t)param_key(group, name) & ix->mask; ix->slots[s];
+             s = (s + 1) & ix->mask) {
+            const c3d_param *q = &p[ix->slots[s] - 1];
+            n++;
+            if (c3d__strcaseeq(q->name, name) && c3d__strcaseeq(q->group_name, group)) {
+                found = q;
+                break;
+            }
+        }
+    } else {
+        for (size_t i = 0; i < f->params.count && !found; i++, n++)
+            if (c3d__strcaseeq(p[i].name, name) && c3d__strcaseeq(p[i].group_name, group))
+                found = &p[i];
+    }
+    if (probes) *probes = n;
+    return found;
+}
+
+const c3d_param *c3d__param(const c3d_file *f, const char *group, const char *name) {
+    return c3d__param_probed(f, group, name, NULL);
 }
 
 void c3d__continuation_name(char *buf, size_t cap, const char *name, size_t k) {

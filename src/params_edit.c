@@ -63,6 +63,14 @@ c3d_group *c3d__add_group(c3d_file *f, const char *name, const char *description
     g->description = d;
     g->id = id;
     g->seq = f->next_seq++;
+    if (c3d__groups_pushed(f) != C3D_OK) {
+        f->groups.count--;
+        f->next_seq--;
+        c3d__free(&f->al, n);
+        c3d__free(&f->al, d);
+        *st = C3D_ERR_NOMEM;
+        return NULL;
+    }
     f->edited_params = true;
     *st = C3D_OK;
     return g;
@@ -144,6 +152,12 @@ c3d_status c3d__put_param(c3d_file *f, const char *group, const char *name, c3d_
         np.group_name = g->name;
         np.seq = f->next_seq++;
         *slot = np;
+        if (c3d__params_pushed(f) != C3D_OK) {
+            c3d__free_param(&f->al, slot);
+            f->params.count--;
+            f->next_seq--;
+            return C3D_ERR_NOMEM;
+        }
     }
     f->edited_params = true;
     return C3D_OK;
@@ -166,6 +180,7 @@ c3d_status c3d__remove_param(c3d_file *f, const char *group, const char *name) {
     c3d__free_param(&f->al, p);
     memmove(items + i, items + i + 1, (f->params.count - i - 1) * sizeof *items);
     f->params.count--;
+    (void)c3d__params_reindex(f); /* fewer records: the table takes them */
     f->edited_params = true;
     return C3D_OK;
 }
@@ -324,6 +339,7 @@ c3d_status c3d_remove_group(c3d_file *f, const char *name) {
     c3d__free(&f->al, g->description);
     memmove(items + i, items + i + 1, (f->groups.count - i - 1) * sizeof *items);
     f->groups.count--;
+    (void)c3d__params_reindex(f); /* fewer records: the table takes them */
     f->edited_params = true;
     return c3d__refresh_model(f);
 }
@@ -548,6 +564,8 @@ void c3d__param_undo_restore(c3d_file *f, c3d_param_undo *u) {
     f->edited_params = u->edited_params;
     f->edited_header = u->edited_header;
     memset(u, 0, sizeof *u);
+    /* the count before the edit, which the tables held: no allocation */
+    (void)c3d__params_reindex(f);
 }
 
 void c3d__param_undo_drop(c3d_file *f, c3d_param_undo *u) {

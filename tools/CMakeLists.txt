@@ -4,7 +4,7 @@ add_executable(c3dtool
   cmd_info.c cmd_params.c cmd_points.c cmd_analog.c cmd_events.c
   cmd_forces.c cli_plates.c
   cmd_convert.c cmd_set.c cmd_cut.c cmd_rename.c
-  cmd_scale.c cmd_audit.c cmd_diff.c
+  cmd_scale.c cmd_audit.c cmd_diff.c param_pairs.c
   cmd_synth.c cmd_bench.c cli_jobs.c progress.c cmd_plot.c plot_png.c svg.c
   cmd_export.c export_text.c export_trc.c export_mot.c export_csv.c
   export_json.c export_mat.c cmd_rotations.c cli_output.c cli_edit.c

@@ -1,5 +1,6 @@
 /* c3dtool diff: what differs between two C3D files, within a tolerance. */
 #include "cli.h"
+#include "param_pairs.h"
 
 #include <inttypes.h>
 #include <math.h>
@@ -335,30 +336,6 @@ static int is_encoding_param(const c3d_param *p)
             cli_strcaseeq(c3d_param_name(p), "DATA_START"));
 }
 
-static int same_param_name(const c3d_param *x, const c3d_param *y)
-{
-    return cli_strcaseeq(c3d_param_group_name(x), c3d_param_group_name(y)) &&
-           cli_strcaseeq(c3d_param_name(x), c3d_param_name(y));
-}
-
-/* The parameter of `file` with p's GROUP:NAME and p's rank among the
- * parameters of that name in its own file (duplicates pair in order). */
-static const c3d_param *matching_param(const c3d_file *own, size_t index,
-                                       const c3d_file *file)
-{
-    const c3d_param *p = c3d_param_at(own, index);
-    size_t i, rank = 0, n = c3d_param_count(file);
-    for (i = 0; i < index; i++)
-        if (same_param_name(c3d_param_at(own, i), p))
-            rank++;
-    for (i = 0; i < n; i++) {
-        const c3d_param *q = c3d_param_at(file, i);
-        if (same_param_name(q, p) && rank-- == 0)
-            return q;
-    }
-    return NULL;
-}
-
 static char *param_full_name(const c3d_param *p)
 {
     const char *g = c3d_param_group_name(p), *n = c3d_param_name(p);
@@ -437,15 +414,14 @@ static void compare_param(diff_report *r, const c3d_param *x, const c3d_param *y
     }
 }
 
-/* Parameters of `own` that `other` lacks go to `only`. */
-static void params_missing(diff_report *r, const c3d_file *own,
-                           const c3d_file *other, list *only)
+/* Parameters of `own` with no partner (partner[i] < 0) go to `only`. */
+static void params_missing(diff_report *r, const c3d_file *own, const long *partner,
+                           list *only)
 {
     size_t i, n = c3d_param_count(own);
     for (i = 0; i < n; i++) {
         char *name;
-        if (matching_param(own, i, other) != NULL ||
-            is_encoding_param(c3d_param_at(own, i)))
+        if (partner[i] >= 0 || is_encoding_param(c3d_param_at(own, i)))
             continue;
         name = param_full_name(c3d_param_at(own, i));
         if (name == NULL || list_push(r, only, &name) != 0) {
@@ -466,19 +442,30 @@ static void groups_missing(diff_report *r, const c3d_file *own,
     }
 }
 
+/* Parameters pair by GROUP:NAME, duplicates in order (param_pairs.c:
+ * sorted, not a pass over b per parameter of a). */
 static void compare_params(diff_report *r, const c3d_file *a, const c3d_file *b)
 {
     size_t i, n = c3d_param_count(a);
+    long *a_to_b = malloc((n + 1u) * sizeof *a_to_b);
+    long *b_to_a = malloc((c3d_param_count(b) + 1u) * sizeof *b_to_a);
     groups_missing(r, a, b, &r->groups_a);
     groups_missing(r, b, a, &r->groups_b);
-    params_missing(r, a, b, &r->params_a);
-    params_missing(r, b, a, &r->params_b);
+    if (a_to_b == NULL || b_to_a == NULL || cli_pair_params(a, b, a_to_b, b_to_a, NULL) != 0) {
+        r->failed = 1;
+        free(a_to_b);
+        free(b_to_a);
+        return;
+    }
+    params_missing(r, a, a_to_b, &r->params_a);
+    params_missing(r, b, b_to_a, &r->params_b);
     for (i = 0; i < n; i++) {
         const c3d_param *x = c3d_param_at(a, i);
-        const c3d_param *y = matching_param(a, i, b);
-        if (y != NULL && !is_encoding_param(x))
-            compare_param(r, x, y);
+        if (a_to_b[i] >= 0 && !is_encoding_param(x))
+            compare_param(r, x, c3d_param_at(b, (size_t)a_to_b[i]));
     }
+    free(a_to_b);
+    free(b_to_a);
 }
 
 /* ---- labels -------------------------------------------------------------- */

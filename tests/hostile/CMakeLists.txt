@@ -43,11 +43,13 @@ endif()
 
 # Time bounded by the input's size, as work counted on the handle
 # (c3d__work_done, internal header): many subjects over many points.
-add_executable(test_time_bounds test_time_bounds.c)
+# Parameter lookups hashed, and c3dtool diff's parameter pairing
+# (tools/param_pairs.c, built in) sorted.
+add_executable(test_time_bounds test_time_bounds.c ${PROJECT_SOURCE_DIR}/tools/param_pairs.c)
 target_compile_options(test_time_bounds PRIVATE ${C3D_WARNINGS})
 target_compile_definitions(test_time_bounds PRIVATE _POSIX_C_SOURCE=200809L)
 target_include_directories(test_time_bounds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..
-  ${PROJECT_SOURCE_DIR}/src)
+  ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(test_time_bounds PRIVATE c3d_static c3dgen m)
 add_test(NAME test_time_bounds COMMAND test_time_bounds)
 set_tests_properties(test_time_bounds PROPERTIES TIMEOUT 120 LABELS hostile)

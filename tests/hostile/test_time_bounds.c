@@ -9,9 +9,17 @@
  * is at most a small constant times (points + subjects), and grows 4-fold
  * (not 16- or 64-fold) when both counts do.  The answers agree with the
  * one-point calls.
+ *
+ * Parameter lookups (c3d__param, c3d_find_param, c3d_find_group) were a
+ * pass over the list; they are hashed, made at open and kept by edits: a
+ * few slots per lookup (c3d__param_probed).  c3dtool diff paired
+ * parameters with a pass over the other file per parameter (5.8 s for
+ * `diff A A` on a 126 KB file of 9000 parameters); it sorts them
+ * (tools/param_pairs.c, comparisons counted).
  */
 #include "c3d_internal.h"
 #include "c3dgen.h"
+#include "param_pairs.h"
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -152,9 +160,134 @@ static void test_label_match_linear(test_ctx *t)
               (double)work[1] / (double)work[0]);
 }
 
+/* A file of n parameters TEST:P0 .. TEST:P<n-1> (int16 i), every tenth
+ * repeated (a duplicate record: lookups find the first). */
+static uint8_t *many_params(size_t n, size_t *size)
+{
+    c3dgen *g = c3dgen_new(C3DGEN_INTEL, C3DGEN_FLOAT);
+    c3dgen_group(g, 1, "POINT", "");
+    c3dgen_group(g, 2, "TEST", "");
+    c3dgen_param_int(g, "POINT", "USED", 0);
+    c3dgen_param_float(g, "POINT", "SCALE", -1.0);
+    c3dgen_param_float(g, "POINT", "RATE", 100.0);
+    c3dgen_param_int(g, "POINT", "FRAMES", 1);
+    c3dgen_param_data_start(g);
+    for (size_t i = 0; i < n; i++) {
+        char name[32];
+        snprintf(name, sizeof name, "P%zu", i);
+        c3dgen_param_int(g, "TEST", name, (long)i);
+        if (i % 10 == 0) c3dgen_param_int(g, "TEST", name, -1);
+    }
+    c3dgen_set_data(g, 1, 0, 0, 1);
+    uint8_t *bytes = c3dgen_build(g, size);
+    c3dgen_free(g);
+    return bytes;
+}
+
+/* Probes of looking every parameter up by name; checks each answer. */
+static uint64_t lookup_probes(test_ctx *t, const c3d_file *f, size_t n, const char *group)
+{
+    uint64_t total = 0;
+    size_t wrong = 0;
+    for (size_t i = 0; i < n; i++) {
+        char name[32];
+        size_t probes = 0;
+        int32_t v = -2;
+        snprintf(name, sizeof name, (i & 1) ? "p%zu" : "P%zu", i); /* case does not matter */
+        const c3d_param *p = c3d__param_probed(f, group, name, &probes);
+        if (!p || c3d_param_get_int(p, 0, &v) != C3D_OK || v != (int32_t)i) wrong++;
+        total += probes;
+    }
+    CHECK_MSG(wrong == 0, "%zu of %zu lookups found the wrong parameter", wrong, n);
+    CHECK(c3d__param(f, group, "NOPE") == NULL);
+    return total;
+}
+
+static void test_param_lookup_hashed(test_ctx *t)
+{
+    size_t counts[2] = {1000, 4000};
+    uint64_t probes[2];
+    for (int k = 0; k < 2; k++) {
+        size_t n = counts[k], size = 0;
+        uint8_t *bytes = many_params(n, &size);
+        c3d_file *f = OPEN_MEM(bytes, size, NULL);
+        REQUIRE(f != NULL);
+        CHECK_EQ_UINT(c3d_param_count(f), 5u + n + (n + 9) / 10);
+        probes[k] = lookup_probes(t, f, n, "test");
+        CHECK(c3d_find_group(f, "Test") == c3d_group_at(f, 1));
+        CHECK(c3d_find_param(f, "TEST:P7") == c3d__param(f, "TEST", "P7"));
+        if (k == 1) {
+            /* edits keep the table: added, replaced, removed, and a failed
+             * multi-parameter edit given back */
+            int16_t v = 5;
+            CHECK(c3d_set_param(f, "NEW:Q1", C3D_TYPE_INT16, 0, NULL, &v, NULL) == C3D_OK);
+            CHECK(c3d_find_param(f, "new:q1") != NULL);
+            CHECK(c3d_find_group(f, "NEW") != NULL);
+            CHECK(c3d_remove_param(f, "TEST:P3") == C3D_OK);
+            CHECK(c3d_find_param(f, "TEST:P3") == NULL);
+            CHECK(c3d_find_param(f, "TEST:P3999") != NULL);
+            CHECK(c3d_remove_param(f, "TEST:P0") == C3D_OK); /* the duplicate is found now */
+            const c3d_param *dup = c3d_find_param(f, "TEST:P0");
+            int32_t dv = 0;
+            CHECK(dup != NULL && c3d_param_get_int(dup, 0, &dv) == C3D_OK && dv == -1);
+            CHECK(c3d_remove_group(f, "NEW") == C3D_OK);
+            CHECK(c3d_find_param(f, "NEW:Q1") == NULL && c3d_find_group(f, "NEW") == NULL);
+            size_t before = 0;
+            CHECK(c3d__param_probed(f, "TEST", "P3998", &before) != NULL && before <= 8);
+        }
+        c3d_close(f);
+        free(bytes);
+    }
+    printf("    probes: %llu to look up 1000 parameters, %llu for 4000\n",
+           (unsigned long long)probes[0], (unsigned long long)probes[1]);
+    /* a pass over the list took n^2 / 2 (8 000 000 for 4000) */
+    CHECK_MSG(probes[1] <= 4u * 4000u, "%llu probes for 4000 lookups", (unsigned long long)probes[1]);
+    CHECK_MSG(probes[1] <= 6u * probes[0], "probes grew %.1f-fold for 4-fold counts",
+              (double)probes[1] / (double)probes[0]);
+}
+
+/* c3dtool diff's pairing: every parameter with its namesake, duplicates in
+ * order, in about n log n comparisons. */
+static void test_param_pairing_sorted(test_ctx *t)
+{
+    size_t counts[2] = {1000, 4000};
+    uint64_t work[2];
+    for (int k = 0; k < 2; k++) {
+        size_t n = counts[k], size = 0, wrong = 0;
+        uint8_t *bytes = many_params(n, &size);
+        c3d_file *a = OPEN_MEM(bytes, size, NULL), *b = OPEN_MEM(bytes, size, NULL);
+        REQUIRE(a != NULL && b != NULL);
+        int16_t v = 1;
+        CHECK(c3d_set_param(b, "EXTRA:ONLY_B", C3D_TYPE_INT16, 0, NULL, &v, NULL) == C3D_OK);
+        size_t na = c3d_param_count(a), nb = c3d_param_count(b);
+        long *ab = malloc(na * sizeof *ab), *ba = malloc(nb * sizeof *ba);
+        work[k] = 0;
+        REQUIRE(cli_pair_params(a, b, ab, ba, &work[k]) == 0);
+        for (size_t i = 0; i < na; i++)
+            if (ab[i] != (long)i || ba[i] != (long)i) wrong++;
+        CHECK_MSG(wrong == 0, "%zu of %zu parameters paired wrongly", wrong, na);
+        CHECK(ba[nb - 1] == -1);
+        free(ab);
+        free(ba);
+        c3d_close(a);
+        c3d_close(b);
+        free(bytes);
+    }
+    printf("    comparisons: %llu to pair 1000 parameters, %llu for 4000\n",
+           (unsigned long long)work[0], (unsigned long long)work[1]);
+    /* 2n items: 2n log2(2n) is about 103 000 for 4000 (a pass per
+     * parameter: 8 000 000) */
+    CHECK_MSG(work[1] <= 2u * 8800u * 14u, "%llu comparisons for 4000 parameters",
+              (unsigned long long)work[1]);
+    CHECK_MSG(work[1] <= 6u * work[0], "comparisons grew %.1f-fold for 4-fold counts",
+              (double)work[1] / (double)work[0]);
+}
+
 int main(void)
 {
     test_ctx t = TEST_INIT;
+    TEST_RUN(&t, test_param_lookup_hashed);
+    TEST_RUN(&t, test_param_pairing_sorted);
     TEST_RUN(&t, test_subjects_linear);
     TEST_RUN(&t, test_label_match_linear);
     return test_finish(&t);
