@@ -107,37 +107,68 @@ static const c3d_param *type_groups(const c3d_file *f) {
     return p && p->type == C3D_TYPE_CHAR ? p : NULL;
 }
 
-/* How many kind lists kind_list_at may describe: the TYPE_GROUPS pairs,
- * then the standard lists. */
-static size_t kind_list_slots(const c3d_file *f) {
-    const c3d_param *tg = type_groups(f);
-    return (tg ? tg->elements / 2 : 0) + NSTANDARD;
+/* The kind lists of a file, each once: the TYPE_GROUPS pairs with a name
+ * (the first pair naming a list decides its type, and TYPE_GROUPS decides
+ * over the standard meaning of ANGLES and the rest), then the standard
+ * lists no pair names.  The names are hashed: a 3-dimensional TYPE_GROUPS
+ * holds up to 32 512 pairs, and checking each against the pairs before it
+ * was quadratic. */
+typedef struct kind_lists {
+    kind_list *items;
+    size_t count;
+} kind_lists;
+
+static void kind_lists_free(const c3d_file *f, kind_lists *l) {
+    c3d__free(&f->al, l->items);
+    l->items = NULL;
+    l->count = 0;
 }
 
-static bool named_by_type_groups(const c3d_param *tg, const char *list, size_t before) {
-    for (size_t k = 0; tg && k < tg->elements / 2 && k < before; k++)
-        if (c3d__strcaseeq(tg->strings[2 * k], list)) return true;
-    return false;
-}
+static void count_work(const c3d_file *f, uint64_t n);
 
-/* Slot k: false when it holds no list (blank name, or one named before:
- * the first pair naming a list decides its type; TYPE_GROUPS decides over
- * the standard meaning of ANGLES and the rest). */
-static bool kind_list_at(const c3d_file *f, size_t k, kind_list *out) {
-    const c3d_param *tg = type_groups(f);
-    size_t pairs = tg ? tg->elements / 2 : 0;
-    if (k < pairs) {
-        out->name = tg->strings[2 * k];
-        out->type = tg->strings[2 * k + 1];
-        out->kind = kind_of_type(out->type);
-        return out->name[0] && !named_by_type_groups(tg, out->name, k);
+/* Whether `name` is in the table already (then false), else put. */
+static bool put_new_name(const c3d_file *f, const char **slots, size_t mask, const char *name) {
+    size_t i = (size_t)c3d__hash_nocase(name) & mask, probes = 1;
+    while (slots[i] && !c3d__strcaseeq(slots[i], name)) {
+        i = (i + 1) & mask;
+        probes++;
     }
-    k -= pairs;
-    if (k >= NSTANDARD) return false;
-    out->name = standard_lists[k].list;
-    out->kind = standard_lists[k].kind;
-    out->type = type_names[out->kind];
-    return !named_by_type_groups(tg, out->name, pairs);
+    count_work(f, probes);
+    if (slots[i]) return false;
+    slots[i] = name;
+    return true;
+}
+
+static c3d_status kind_lists_make(const c3d_file *f, kind_lists *out) {
+    const c3d_param *tg = type_groups(f);
+    size_t pairs = tg ? tg->elements / 2 : 0, cap = 16;
+    out->items = NULL;
+    out->count = 0;
+    while (cap < 2 * (pairs + NSTANDARD) + 2) cap *= 2;
+    const char **names = c3d__calloc(&f->al, cap, sizeof *names);
+    out->items = c3d__calloc(&f->al, pairs + NSTANDARD, sizeof *out->items);
+    if (!names || !out->items) {
+        c3d__free(&f->al, names);
+        kind_lists_free(f, out);
+        return C3D_ERR_NOMEM;
+    }
+    for (size_t k = 0; k < pairs; k++) {
+        const char *name = tg->strings[2 * k];
+        if (!name[0] || !put_new_name(f, names, cap - 1, name)) continue;
+        kind_list *l = &out->items[out->count++];
+        l->name = name;
+        l->type = tg->strings[2 * k + 1];
+        l->kind = kind_of_type(l->type);
+    }
+    for (size_t k = 0; k < NSTANDARD; k++) {
+        if (!put_new_name(f, names, cap - 1, standard_lists[k].list)) continue;
+        kind_list *l = &out->items[out->count++];
+        l->name = standard_lists[k].list;
+        l->kind = standard_lists[k].kind;
+        l->type = type_names[l->kind];
+    }
+    c3d__free(&f->al, names);
+    return C3D_OK;
 }
 
 /* ---- subjects ------------------------------------------------------------------ */
@@ -390,30 +421,34 @@ static void vote(kind_vote *v, c3d_kind kind, const char *type) {
     if (v->type && (!type || !c3d__strcaseeq(v->type, type))) v->type = NULL;
 }
 
-static kind_vote label_kind(const c3d_file *f, const char *label) {
-    kind_vote v = {false, C3D_KIND_MARKER, NULL};
+static c3d_status label_kind(const c3d_file *f, const char *label, kind_vote *v) {
+    kind_lists lists;
+    c3d_status st = kind_lists_make(f, &lists);
+    *v = (kind_vote){false, C3D_KIND_MARKER, NULL};
+    if (st != C3D_OK) return st;
     const char *bare = unprefixed(f, label);
-    size_t slots = kind_list_slots(f);
-    for (size_t k = 0; k < slots; k++) {
-        kind_list l;
-        if (!kind_list_at(f, k, &l)) continue;
+    for (size_t k = 0; k < lists.count; k++) {
+        const kind_list *l = &lists.items[k];
         entry_iter it;
         const char *e;
-        iter_start(&it, f, "POINT", l.name);
+        iter_start(&it, f, "POINT", l->name);
         while ((e = iter_next(&it)) != NULL)
             if (entry_names(e, label, bare)) {
-                vote(&v, l.kind, l.type);
+                vote(v, l->kind, l->type);
                 break;
             }
     }
-    return v;
+    kind_lists_free(f, &lists);
+    return C3D_OK;
 }
 
 c3d_status c3d_point_kind(const c3d_file *f, size_t point, c3d_kind *out) {
     if (!f || !out) return C3D_ERR_INVALID_ARG;
     if (point >= f->info.points) return C3D_ERR_RANGE;
-    *out = label_kind(f, c3d_point_label(f, point)).kind;
-    return C3D_OK;
+    kind_vote v;
+    c3d_status st = label_kind(f, c3d_point_label(f, point), &v);
+    if (st == C3D_OK) *out = v.kind;
+    return st;
 }
 
 const char *c3d_point_kind_name(const c3d_file *f, size_t point) {
@@ -439,7 +474,8 @@ const char *c3d_kind_units(const c3d_file *f, c3d_kind kind) {
 
 const char *c3d_point_unit(const c3d_file *f, size_t point) {
     if (!f || point >= f->info.points) return NULL;
-    kind_vote v = label_kind(f, c3d_point_label(f, point));
+    kind_vote v;
+    if (label_kind(f, c3d_point_label(f, point), &v) != C3D_OK) return NULL;
     if (v.kind == C3D_KIND_MARKER) return c3d_point_units(f);
     /* a list typed MARKER in TYPE_GROUPS still holds lengths */
     return v.kind == C3D_KIND_OTHER ? type_units(f, v.type) : c3d_kind_units(f, v.kind);
@@ -463,17 +499,14 @@ static entry_slot *table_find(const entry_table *t, const char *key) {
     return &t->slots[i];
 }
 
-static size_t total_entries(const c3d_file *f) {
-    size_t n = 0, slots = kind_list_slots(f);
-    for (size_t k = 0; k < slots; k++) {
-        kind_list l;
-        if (kind_list_at(f, k, &l)) n += list_length(f, "POINT", l.name);
-    }
+static size_t total_entries(const c3d_file *f, const kind_lists *lists) {
+    size_t n = 0;
+    for (size_t k = 0; k < lists->count; k++) n += list_length(f, "POINT", lists->items[k].name);
     return n;
 }
 
-static c3d_status table_build(const c3d_file *f, entry_table *t) {
-    size_t n = total_entries(f), cap = 16, bytes;
+static c3d_status table_fill(const c3d_file *f, entry_table *t, const kind_lists *lists) {
+    size_t n = total_entries(f, lists), cap = 16, bytes;
     while (cap < n * 2 + 1) {
         if (cap > SIZE_MAX / 4) return C3D_ERR_TOO_LARGE;
         cap *= 2;
@@ -482,24 +515,31 @@ static c3d_status table_build(const c3d_file *f, entry_table *t) {
     t->slots = c3d__calloc(&f->al, cap, sizeof *t->slots);
     if (!t->slots) return C3D_ERR_NOMEM;
     t->mask = cap - 1;
-    size_t slots = kind_list_slots(f);
-    for (size_t k = 0; k < slots; k++) {
-        kind_list l;
-        if (!kind_list_at(f, k, &l)) continue;
+    for (size_t k = 0; k < lists->count; k++) {
+        const kind_list *l = &lists->items[k];
         entry_iter it;
         const char *e;
-        iter_start(&it, f, "POINT", l.name);
+        iter_start(&it, f, "POINT", l->name);
         while ((e = iter_next(&it)) != NULL) {
             entry_slot *s = table_find(t, e);
             if (!s->key) {
                 s->key = e;
-                s->kind = l.kind;
-            } else if (s->kind != l.kind) {
+                s->kind = l->kind;
+            } else if (s->kind != l->kind) {
                 s->kind = C3D_KIND_OTHER;
             }
         }
     }
     return C3D_OK;
+}
+
+static c3d_status table_build(const c3d_file *f, entry_table *t) {
+    kind_lists lists;
+    c3d_status st = kind_lists_make(f, &lists);
+    t->slots = NULL;
+    if (st == C3D_OK) st = table_fill(f, t, &lists);
+    kind_lists_free(f, &lists);
+    return st;
 }
 
 static c3d_kind table_kind(const c3d_file *f, const entry_table *t, const subject_index *ix,
@@ -844,19 +884,40 @@ static c3d_status add_alias_in(c3d_file *f, const char *name, label_forms old, l
 }
 
 /* What is dropped: entries naming `gone` that no point answers to any
- * more, point `point` (SIZE_MAX: none) being labelled `now` already. */
+ * more, point `point` (SIZE_MAX: none) being labelled `now` already.
+ * Whether some point answers to each form is found once, with the subject
+ * index (an entry per point per subject was points x subjects per entry). */
 typedef struct drop_ctx {
     label_forms gone;
     size_t point;
     const char *now;
+    bool label_answered, bare_answered;
 } drop_ctx;
 
-static bool named_by_some_point(const c3d_file *f, const char *entry, const drop_ctx *d) {
-    for (size_t i = 0; i < f->info.points; i++) {
+static bool answers(const char *form, const char *label, const char *bare) {
+    return entry_names(form, label, bare);
+}
+
+static c3d_status find_answers(const c3d_file *f, drop_ctx *d) {
+    subject_index ix;
+    c3d_status st = subject_index_build(f, &ix);
+    d->label_answered = d->bare_answered = false;
+    for (size_t i = 0; st == C3D_OK && i < f->info.points; i++) {
         const char *label = i == d->point ? d->now : c3d_point_label(f, i);
-        if (entry_names(entry, label, unprefixed(f, label))) return true;
+        size_t len;
+        indexed_subject(f, &ix, label, &len);
+        const char *bare = label ? label + len : label;
+        if (!label) continue;
+        d->label_answered = d->label_answered || answers(d->gone.label, label, bare);
+        d->bare_answered = d->bare_answered || answers(d->gone.bare, label, bare);
     }
-    return false;
+    subject_index_free(f, &ix);
+    return st;
+}
+
+/* Entry names a form of `gone` (drop_in): whether a point answers to it. */
+static bool named_by_some_point(const char *entry, const drop_ctx *d) {
+    return c3d__strcaseeq(entry, d->gone.label) ? d->label_answered : d->bare_answered;
 }
 
 static c3d_status drop_in(c3d_file *f, const char *name, const drop_ctx *d) {
@@ -867,7 +928,7 @@ static c3d_status drop_in(c3d_file *f, const char *name, const drop_ctx *d) {
     c3d_status st = C3D_OK;
     iter_start(&it, f, "POINT", name);
     while (st == C3D_OK && (e = iter_next(&it)) != NULL) {
-        if (entry_names(e, d->gone.label, d->gone.bare) && !named_by_some_point(f, e, d)) {
+        if (entry_names(e, d->gone.label, d->gone.bare) && !named_by_some_point(e, d)) {
             changed = true;
             continue;
         }
@@ -881,15 +942,21 @@ static c3d_status drop_in(c3d_file *f, const char *name, const drop_ctx *d) {
 typedef c3d_status (*list_fn)(c3d_file *f, const char *name, const void *ctx);
 
 static c3d_status each_kind_list(c3d_file *f, list_fn fn, const void *ctx) {
-    size_t slots = kind_list_slots(f);
-    c3d_status st = C3D_OK;
-    for (size_t k = 0; st == C3D_OK && k < slots; k++) {
-        kind_list l;
-        char name[160];
-        if (!kind_list_at(f, k, &l)) continue;
-        snprintf(name, sizeof name, "%s", l.name);
-        st = fn(f, name, ctx);
+    kind_lists lists;
+    c3d_status st = kind_lists_make(f, &lists);
+    if (st != C3D_OK) return st;
+    size_t bytes = 0, at = 0;
+    for (size_t k = 0; k < lists.count; k++) bytes += strlen(lists.items[k].name) + 1;
+    char *names = c3d__malloc(&f->al, bytes ? bytes : 1);
+    if (!names) st = C3D_ERR_NOMEM;
+    for (size_t k = 0; st == C3D_OK && k < lists.count; k++) {
+        size_t n = strlen(lists.items[k].name) + 1;
+        memcpy(names + at, lists.items[k].name, n);
+        at += n;
     }
+    kind_lists_free(f, &lists);
+    for (at = 0; st == C3D_OK && at < bytes; at += strlen(names + at) + 1) st = fn(f, names + at, ctx);
+    c3d__free(&f->al, names);
     return st;
 }
 
@@ -914,11 +981,13 @@ c3d_status c3d__kinds_add_alias(c3d_file *f, size_t point, const char *new_label
 }
 
 c3d_status c3d__kinds_drop_label(c3d_file *f, const char *label) {
-    drop_ctx d = {{label, unprefixed(f, label)}, SIZE_MAX, NULL};
-    return each_kind_list(f, drop_fn, &d);
+    drop_ctx d = {{label, unprefixed(f, label)}, SIZE_MAX, NULL, false, false};
+    c3d_status st = find_answers(f, &d);
+    return st == C3D_OK ? each_kind_list(f, drop_fn, &d) : st;
 }
 
 c3d_status c3d__kinds_drop_renamed(c3d_file *f, const char *label, size_t point, const char *now) {
-    drop_ctx d = {{label, unprefixed(f, label)}, point, now};
-    return each_kind_list(f, drop_fn, &d);
+    drop_ctx d = {{label, unprefixed(f, label)}, point, now, false, false};
+    c3d_status st = find_answers(f, &d);
+    return st == C3D_OK ? each_kind_list(f, drop_fn, &d) : st;
 }

@@ -16,6 +16,13 @@
  * parameters with a pass over the other file per parameter (5.8 s for
  * `diff A A` on a 126 KB file of 9000 parameters); it sorts them
  * (tools/param_pairs.c, comparisons counted).
+ *
+ * The kind lists POINT:TYPE_GROUPS names were each checked against the
+ * pairs before them (pairs^2 / 2 comparisons, a 3-dimensional TYPE_GROUPS
+ * holds 32 512 pairs); one hash of the names now, each probe counted.
+ * Renaming or removing a point asked, for every list entry naming it,
+ * every point's subject (entries x points x subjects steps): whether some
+ * point still answers to the old name is found once.
  */
 #include "c3d_internal.h"
 #include "c3dgen.h"
@@ -283,9 +290,123 @@ static void test_param_pairing_sorted(test_ctx *t)
               (double)work[1] / (double)work[0]);
 }
 
+/* Three points; POINT:TYPE_GROUPS of `pairs` pairs (a char array
+ * 8 x 255 x m) naming lists L0 .. L<pairs/2 - 1> twice each, type ANGLE
+ * then FORCE (the first pair decides); POINT:L0 names point 0. */
+static uint8_t *many_type_groups(size_t pairs, size_t *size)
+{
+    c3dgen *g = c3dgen_new(C3DGEN_INTEL, C3DGEN_FLOAT);
+    const int width = 8;
+    size_t n = 2 * pairs;
+    char *tg = malloc(n * (size_t)width);
+    for (size_t k = 0; k < pairs; k++) {
+        char name[32];
+        snprintf(name, sizeof name, "L%zu", k % (pairs / 2));
+        memset(tg + 2 * k * (size_t)width, ' ', 2 * (size_t)width);
+        memcpy(tg + 2 * k * (size_t)width, name, strlen(name));
+        memcpy(tg + (2 * k + 1) * (size_t)width, k < pairs / 2 ? "ANGLE" : "FORCE", 5);
+    }
+    int dims[3] = {width, 255, (int)(n / 255)};
+    const char *labels[3] = {"A", "B", "C"};
+    const char *l0[1] = {"A"};
+    c3dgen_group(g, 1, "POINT", "");
+    c3dgen_param_int(g, "POINT", "USED", 3);
+    c3dgen_param_float(g, "POINT", "SCALE", -1.0);
+    c3dgen_param_float(g, "POINT", "RATE", 100.0);
+    c3dgen_param_int(g, "POINT", "FRAMES", 1);
+    c3dgen_param_data_start(g);
+    c3dgen_param_strings(g, "POINT", "LABELS", 3, labels, 0);
+    c3dgen_param_raw(g, 1, "TYPE_GROUPS", C3DGEN_CHAR, 3, dims, NULL, tg, "");
+    c3dgen_param_strings(g, "POINT", "L0", 1, l0, 0);
+    c3dgen_set_data(g, 1, 3, 0, 1);
+    uint8_t *bytes = c3dgen_build(g, size);
+    c3dgen_free(g);
+    free(tg);
+    return bytes;
+}
+
+static void test_type_groups_linear(test_ctx *t)
+{
+    size_t counts[2] = {510, 2040};
+    uint64_t work[2];
+    for (int k = 0; k < 2; k++) {
+        size_t size = 0;
+        uint8_t *bytes = many_type_groups(counts[k], &size);
+        c3d_file *f = OPEN_MEM(bytes, size, NULL);
+        REQUIRE(f != NULL);
+        c3d_kind kinds[3] = {C3D_KIND_OTHER, C3D_KIND_OTHER, C3D_KIND_OTHER}, one = C3D_KIND_OTHER;
+        uint64_t before = c3d__work_done(f);
+        CHECK(c3d_point_kinds(f, kinds, 3) == C3D_OK);
+        CHECK(c3d_point_kind(f, 0, &one) == C3D_OK);
+        work[k] = c3d__work_done(f) - before;
+        CHECK(kinds[0] == C3D_KIND_ANGLE && one == C3D_KIND_ANGLE); /* the first pair decides */
+        CHECK(kinds[1] == C3D_KIND_MARKER && kinds[2] == C3D_KIND_MARKER);
+        c3d_close(f);
+        free(bytes);
+    }
+    printf("    work: %llu steps for 510 TYPE_GROUPS pairs, %llu for 2040\n",
+           (unsigned long long)work[0], (unsigned long long)work[1]);
+    /* two calls, each a probe or two per pair, every one counted
+     * (pairwise: 2 x 2 080 000 comparisons, uncounted) */
+    CHECK_MSG(work[0] >= 2u * 510u, "%llu steps counted for 510 pairs", (unsigned long long)work[0]);
+    CHECK_MSG(work[1] <= 2u * 4u * 2040u + 200u, "%llu steps for 2040 pairs",
+              (unsigned long long)work[1]);
+    CHECK_MSG(work[1] <= 6u * work[0], "work grew %.1f-fold for 4-fold counts",
+              (double)work[1] / (double)work[0]);
+}
+
+/* Renaming a point that a list names 255 times, among n points and n
+ * subjects (many_subjects; POINT:ANGLES added). */
+static uint64_t rename_work(test_ctx *t, size_t n)
+{
+    size_t size = 0;
+    uint8_t *bytes = many_subjects(n, &size);
+    c3d_file *f = OPEN_MEM(bytes, size, NULL);
+    free(bytes);
+    if (f == NULL) return UINT64_MAX;
+    const char *first = c3d_point_label(f, 0);
+    char **entries = malloc(255 * sizeof *entries);
+    for (size_t i = 0; i < 255; i++) entries[i] = (char *)(uintptr_t)first;
+    uint64_t work = UINT64_MAX;
+    char *old = strdup(first);
+    if (c3d__put_string_list(f, "POINT", "ANGLES", entries, 255) == C3D_OK) {
+        c3d_kind k = C3D_KIND_OTHER;
+        uint64_t before = c3d__work_done(f);
+        CHECK(c3d_set_point_label(f, 0, "Renamed") == C3D_OK);
+        work = c3d__work_done(f) - before;
+        CHECK(c3d_point_kind(f, 0, &k) == C3D_OK && k == C3D_KIND_ANGLE);
+        /* the old name went: no point answers to it */
+        const c3d_param *angles = c3d_find_param(f, "POINT:ANGLES");
+        size_t renamed = 0, stale = 0;
+        for (size_t i = 0; angles && i < c3d_param_elements(angles); i++) {
+            renamed += strcmp(c3d_param_string(angles, i), "Renamed") == 0;
+            stale += strcmp(c3d_param_string(angles, i), old) == 0;
+        }
+        CHECK_MSG(renamed == 1 && stale == 0, "ANGLES: %zu renamed, %zu old entries", renamed, stale);
+    }
+    free(old);
+    free(entries);
+    c3d_close(f);
+    return work;
+}
+
+static void test_rename_linear(test_ctx *t)
+{
+    uint64_t small = rename_work(t, 510), large = rename_work(t, 2040);
+    REQUIRE(small != UINT64_MAX && large != UINT64_MAX);
+    printf("    work: %llu steps to rename among 510 points x 510 subjects, %llu for 2040\n",
+           (unsigned long long)small, (unsigned long long)large);
+    /* 255 entries x points x subjects was 1 061 000 000 steps for 2040 */
+    CHECK_MSG(large <= 64u * 2040u, "%llu steps for 2040", (unsigned long long)large);
+    CHECK_MSG(large <= 6u * small, "work grew %.1f-fold for 4-fold counts",
+              (double)large / (double)small);
+}
+
 int main(void)
 {
     test_ctx t = TEST_INIT;
+    TEST_RUN(&t, test_type_groups_linear);
+    TEST_RUN(&t, test_rename_linear);
     TEST_RUN(&t, test_param_lookup_hashed);
     TEST_RUN(&t, test_param_pairing_sorted);
     TEST_RUN(&t, test_subjects_linear);
