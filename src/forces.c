@@ -405,8 +405,74 @@ static void diagnose_sensor_offsets(c3d_file *f) {
     }
 }
 
+/* Plates whose CHANNEL names channel 0 (or one beyond ANALOG:USED) for an
+ * output of their type: c3d_plate_get refuses them; said once at open for
+ * all of them (a file may declare 65535 plates). */
+static void diagnose_channel_numbers(c3d_file *f) {
+    const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:CHANNEL");
+    const c3d_param *types = c3d_find_param(f, "FORCE_PLATFORM:TYPE");
+    if (!p || !types || c3d_param_type(p) == C3D_TYPE_CHAR || c3d_param_type(types) == C3D_TYPE_CHAR)
+        return;
+    size_t rows = c3d_param_ndims(p) >= 1 ? (size_t)c3d_param_dim(p, 0) : 1;
+    if (rows == 0 || laid_end_to_end(f, p, rows, 0, NULL, NULL)) return; /* that repair is used */
+    size_t n = c3d_plate_count(f), columns = c3d_param_elements(p) / rows, bad = 0, first = 0;
+    uint32_t first_row = 0;
+    int32_t first_value = 0;
+    for (size_t k = 0; k < n && k < columns && k < c3d_param_elements(types); k++) {
+        uint32_t outputs = plate_outputs(types, k);
+        if (outputs > rows) continue; /* refused for its short first dimension */
+        for (uint32_t j = 0; j < outputs; j++) {
+            int32_t c = 0;
+            if (c3d_param_get_int(p, k * rows + j, &c) == C3D_OK && c >= 1 &&
+                (uint32_t)c <= f->info.analog_channels)
+                continue;
+            if (bad++ == 0) {
+                first = k;
+                first_row = j;
+                first_value = c;
+            }
+            break;
+        }
+    }
+    if (bad)
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, c3d_param_offset(p),
+                  "FORCE_PLATFORM:CHANNEL names channel %d for output %u of plate %zu (0 or beyond "
+                  "ANALOG:USED %u); %zu plate(s) so are not modelled (c3d_plate_get fails), the "
+                  "others are",
+                  (int)first_value, first_row + 1u, first + 1u, f->info.analog_channels, bad);
+}
+
+/* Plates with a corner coordinate that is not a finite number: refused by
+ * c3d_plate_get, said once at open. */
+static void diagnose_corners(c3d_file *f) {
+    const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:CORNERS");
+    if (!p || c3d_param_type(p) != C3D_TYPE_FLOAT || c3d_param_ndims(p) < 1 ||
+        c3d_param_dim(p, 0) != 3 || (c3d_param_ndims(p) >= 2 && c3d_param_dim(p, 1) != 4))
+        return;
+    size_t n = c3d_plate_count(f), bad = 0, first = 0;
+    double first_value = 0;
+    for (size_t k = 0; k < n && k < c3d_param_elements(p) / 12; k++)
+        for (size_t i = 0; i < 12; i++) {
+            double v = 0;
+            if (finite_at(p, 12 * k + i, &v)) continue;
+            c3d_param_get_double(p, 12 * k + i, &v);
+            if (bad++ == 0) {
+                first = k;
+                first_value = v;
+            }
+            break;
+        }
+    if (bad)
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, c3d_param_offset(p),
+                  "FORCE_PLATFORM:CORNERS of plate %zu holds %g, not a finite coordinate; %zu "
+                  "plate(s) so are not modelled (c3d_plate_get fails), the others are",
+                  first + 1u, first_value, bad);
+}
+
 void c3d__plate_diagnostics(c3d_file *f) {
     diagnose_channels(f);
+    diagnose_channel_numbers(f);
+    diagnose_corners(f);
     diagnose_sensor_offsets(f);
 }
 

@@ -9,6 +9,10 @@
  *   header first frame after its last frame   -> BAD_VALUE
  *   POINT:FRAMES 1 while the header says 1..89 and the data hold 89
  *   frames                                    -> HEADER_MISMATCH, 89 read
+ *   FORCE_PLATFORM:CHANNEL 0 (or beyond ANALOG:USED) for a plate output,
+ *   a CORNERS coordinate NaN                  -> BAD_VALUE, one for all the
+ *                                               plates so named; those plates
+ *                                               are not modelled, the others are
  * Event times beyond a float are refused by c3d_add_event (C3D_ERR_RANGE).
  */
 #include "c3dgen.h"
@@ -283,6 +287,111 @@ static void test_event_time_beyond_float(test_ctx *t)
     free(b);
 }
 
+/* n type-2 plates (6 channels each, ANALOG:USED 12 for the first two,
+ * later plates reuse them); bad_channel: plate 2's third channel number
+ * (0: as made; 13 is beyond ANALOG:USED), nan_corner: plate 1's first coordinate NaN;
+ * all_bad: every plate's first channel 0. */
+static uint8_t *build_plates(size_t n, int bad_channel, int nan_corner, int all_bad, size_t *size)
+{
+    c3dgen *g = c3dgen_new(C3DGEN_INTEL, C3DGEN_FLOAT);
+    c3dgen_group(g, 1, "POINT", "");
+    c3dgen_group(g, 2, "ANALOG", "");
+    c3dgen_group(g, 3, "FORCE_PLATFORM", "");
+    c3dgen_param_int(g, "POINT", "USED", 0);
+    c3dgen_param_float(g, "POINT", "SCALE", -0.1);
+    c3dgen_param_float(g, "POINT", "RATE", 100.0);
+    c3dgen_param_int(g, "POINT", "FRAMES", 4);
+    c3dgen_param_data_start(g);
+    c3dgen_param_int(g, "ANALOG", "USED", 12);
+    c3dgen_param_float(g, "ANALOG", "RATE", 100.0);
+    c3dgen_param_float(g, "ANALOG", "GEN_SCALE", 1.0);
+    double ones[12], zeros[12];
+    for (int i = 0; i < 12; i++) ones[i] = 1.0, zeros[i] = 0.0;
+    c3dgen_param_floats(g, "ANALOG", "SCALE", 12, ones);
+    c3dgen_param_ints(g, "ANALOG", "OFFSET", 12, zeros);
+    static const char *const labels[12] = {"F1X", "F1Y", "F1Z", "M1X", "M1Y", "M1Z",
+                                           "F2X", "F2Y", "F2Z", "M2X", "M2Y", "M2Z"};
+    c3dgen_param_strings(g, "ANALOG", "LABELS", 12, labels, 0);
+    double *types = malloc(n * sizeof *types), *chan = malloc(6 * n * sizeof *chan),
+           *corners = malloc(12 * n * sizeof *corners), *origin = malloc(3 * n * sizeof *origin);
+    static const double unit[12] = {1, 1, 0, -1, 1, 0, -1, -1, 0, 1, -1, 0};
+    for (size_t k = 0; k < n; k++) {
+        types[k] = 2;
+        for (int j = 0; j < 6; j++) chan[6 * k + (size_t)j] = (double)((k % 2) * 6 + (size_t)j + 1);
+        if (all_bad) chan[6 * k] = 0;
+        for (int i = 0; i < 12; i++) corners[12 * k + (size_t)i] = 100.0 * unit[i] + 300.0 * (double)k;
+        origin[3 * k] = origin[3 * k + 1] = 0.0;
+        origin[3 * k + 2] = -40.0;
+    }
+    if (bad_channel) chan[6 + 2] = bad_channel;
+    if (nan_corner) corners[0] = NAN;
+    int cdims[2] = {6, (int)n}, kdims[3] = {3, 4, (int)n}, odims[2] = {3, (int)n}, tdims[1] = {(int)n};
+    c3dgen_param_int(g, "FORCE_PLATFORM", "USED", (long)n);
+    c3dgen_param_raw(g, 3, "TYPE", C3DGEN_INT16, 1, tdims, types, NULL, "");
+    c3dgen_param_raw(g, 3, "CHANNEL", C3DGEN_INT16, 2, cdims, chan, NULL, "");
+    c3dgen_param_raw(g, 3, "CORNERS", C3DGEN_FLOAT32, 3, kdims, corners, NULL, "");
+    c3dgen_param_raw(g, 3, "ORIGIN", C3DGEN_FLOAT32, 2, odims, origin, NULL, "");
+    c3dgen_set_data(g, 4, 0, 12, 1);
+    uint8_t *b = c3dgen_build(g, size);
+    c3dgen_free(g);
+    free(types);
+    free(chan);
+    free(corners);
+    free(origin);
+    return b;
+}
+
+typedef struct plate_outcome {
+    size_t bad_value, usable;
+    int strict_refuses;
+} plate_outcome;
+
+static plate_outcome open_plates(test_ctx *t, size_t n, int bad_channel, int nan_corner, int all_bad)
+{
+    plate_outcome o = {0, 0, 0};
+    size_t size = 0;
+    uint8_t *b = build_plates(n, bad_channel, nan_corner, all_bad, &size);
+    c3d_file *f = OPEN_MEM(b, size, NULL);
+    if (f != NULL) {
+        o.bad_value = diag_count(f, C3D_DIAG_BAD_VALUE);
+        for (size_t k = 0; k < c3d_plate_count(f); k++) {
+            c3d_plate p;
+            o.usable += c3d_plate_get(f, k, &p, NULL) == C3D_OK;
+        }
+        if (getenv("VALUES_VERBOSE"))
+            show_diags(f);
+        c3d_close(f);
+    }
+    c3d_open_options opt;
+    memset(&opt, 0, sizeof opt);
+    opt.flags = C3D_OPEN_STRICT;
+    c3d_file *sf = NULL;
+    o.strict_refuses = c3d_open_memory(&sf, b, size, &opt, NULL) != C3D_OK;
+    c3d_close(sf);
+    free(b);
+    return o;
+}
+
+static void test_plate_values(test_ctx *t)
+{
+    plate_outcome o = open_plates(t, 2, 0, 0, 0);
+    CHECK_MSG(o.bad_value == 0 && o.usable == 2 && !o.strict_refuses,
+              "good plates: %zu BAD_VALUE, %zu usable", o.bad_value, o.usable);
+    o = open_plates(t, 2, 13, 0, 0);
+    CHECK_MSG(o.bad_value == 1 && o.usable == 1 && o.strict_refuses,
+              "CHANNEL 13 of 12: %zu BAD_VALUE, %zu usable", o.bad_value, o.usable);
+    o = open_plates(t, 2, 0, 1, 0);
+    CHECK_MSG(o.bad_value == 1 && o.usable == 1 && o.strict_refuses,
+              "CORNERS NaN: %zu BAD_VALUE, %zu usable", o.bad_value, o.usable);
+    /* 200 plates, every one naming channel 0: one diagnostic for all */
+    o = open_plates(t, 200, 0, 0, 1);
+    CHECK_MSG(o.bad_value == 1 && o.usable == 0 && o.strict_refuses,
+              "CHANNEL 0 on 200 plates: %zu BAD_VALUE, %zu usable", o.bad_value, o.usable);
+    o = open_plates(t, 200, 0, 0, 0);
+    CHECK_MSG(o.bad_value == 0 && o.usable == 200, "200 good plates: %zu BAD_VALUE, %zu usable",
+              o.bad_value, o.usable);
+}
+
 int main(void)
 {
     test_ctx t = TEST_INIT;
@@ -294,5 +403,6 @@ int main(void)
     TEST_RUN(&t, test_event_times);
     TEST_RUN(&t, test_trial_fields);
     TEST_RUN(&t, test_event_time_beyond_float);
+    TEST_RUN(&t, test_plate_values);
     return test_finish(&t);
 }
