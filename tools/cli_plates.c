@@ -233,6 +233,10 @@ static int none_usable(const char *path, const cli_selection *wanted, const c3d_
                           line);
 }
 
+/* Warning lines for at most this many skipped plates, then one counting
+ * the rest (a file can declare 65535 plates). */
+#define SKIPPED_PLATES_SHOWN 10u
+
 int cli_plate_set_open(cli_plate_set *set, const char *path, const c3d_file *file,
                        const c3d_force_options *base, const cli_zero *zero,
                        const cli_selection *wanted)
@@ -243,7 +247,7 @@ int cli_plate_set_open(cli_plate_set *set, const char *path, const c3d_file *fil
     c3d_status *sts = NULL;
     c3d_info info;
     uint64_t frames[2] = { 0, 0 };
-    size_t k;
+    size_t k, skipped = 0;
     int rc = CLI_OK;
 
     memset(set, 0, sizeof *set);
@@ -283,12 +287,15 @@ int cli_plate_set_open(cli_plate_set *set, const char *path, const c3d_file *fil
     if (rc == CLI_OK && set->count == 0 && w->count > 0)
         rc = none_usable(path, w, errs, sts);
     for (k = 0; k < w->count && rc == CLI_OK; k++)
-        if (sts[k] != C3D_OK) {
+        if (sts[k] != C3D_OK && skipped++ < SKIPPED_PLATES_SHOWN) {
             char param[80];
             rc = cli_plate_warning(path, "plate %" PRIu32 " skipped: %s%s", w->index[k] + 1u,
                                    reason(&errs[k], sts[k]),
                                    param_suffix(&errs[k], param, sizeof param));
         }
+    if (rc == CLI_OK && skipped > SKIPPED_PLATES_SHOWN)
+        rc = cli_plate_warning(path, "%zu more plates skipped (c3dtool info lists them)",
+                               skipped - SKIPPED_PLATES_SHOWN);
     free(errs);
     free(sts);
     free(all.index);

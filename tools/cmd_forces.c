@@ -283,18 +283,24 @@ static void put_triple_json(FILE *out, const double v[3])
     fputc(']', out);
 }
 
+/* Text output shows at most this many unusable plates, then counts the
+ * rest on one 'plates_not_shown: N unusable' line (a 2 KB file can declare
+ * 65535 plates: 5.3 MB of lines); --json lists them all. */
+#define UNUSABLE_PLATES_SHOWN 10u
+
 void cli_plates_text(FILE *out, const c3d_file *file)
 {
-    size_t i, n = c3d_plate_count(file);
+    size_t i, n = c3d_plate_count(file), unusable = 0;
     for (i = 0; i < n; i++) {
         c3d_plate p;
         c3d_error err;
         uint32_t j;
         int k;
         memset(&err, 0, sizeof err);
-        fprintf(out, "plate: %zu ", i + 1u);
         if (c3d_plate_get(file, i, &p, &err) != C3D_OK) {
-            fputs("unusable: ", out);
+            if (unusable++ >= UNUSABLE_PLATES_SHOWN)
+                continue;
+            fprintf(out, "plate: %zu unusable: ", i + 1u);
             text_one_line(out, err.message ? err.message : "unknown error");
             if (err.param[0] != '\0') {
                 fputs(" [", out);
@@ -304,7 +310,7 @@ void cli_plates_text(FILE *out, const c3d_file *file)
             fputc('\n', out);
             continue;
         }
-        fprintf(out, "type %d channels ", p.type);
+        fprintf(out, "plate: %zu type %d channels ", i + 1u, p.type);
         for (j = 0; j < p.nchannels; j++)
             fprintf(out, "%s%" PRIu32, j ? "," : "", p.channels[j] + 1u);
         fputs(" corners", out);
@@ -318,6 +324,8 @@ void cli_plates_text(FILE *out, const c3d_file *file)
             fputs(" origin_repaired", out);
         fputc('\n', out);
     }
+    if (unusable > UNUSABLE_PLATES_SHOWN)
+        fprintf(out, "plates_not_shown: %zu unusable\n", unusable - UNUSABLE_PLATES_SHOWN);
 }
 
 void cli_plates_json(FILE *out, const c3d_file *file)

@@ -258,6 +258,7 @@ typedef struct mat_view {
     uint64_t first_sample; /* analog samples of those frames      */
     uint64_t samples;
     int identity;          /* req->axes is the identity           */
+    size_t points_left_out, channels_left_out; /* a file without frames */
 } mat_view;
 
 static void rotate(const mat_view *v, const double in[3], double out[3])
@@ -466,9 +467,10 @@ static int plate_samples(const mat_view *v, size_t p, plate_arrays *a,
     return 0;
 }
 
-/* Element p of the forces struct array: force, moment, cop (samples x 3),
- * free_moment (samples x 1), error ("" or why the plate has no values). */
-static int build_plate(const mat_view *v, matvar_t *forces, size_t p)
+/* Element `slot` of the forces struct array, for plate p: plate (its
+ * 1-based number), force, moment, cop (samples x 3), free_moment
+ * (samples x 1), error ("" or why the plate has no values). */
+static int build_plate(const mat_view *v, matvar_t *forces, size_t slot, size_t p)
 {
     size_t n = (size_t)v->samples, rows;
     plate_arrays a;
@@ -476,6 +478,11 @@ static int build_plate(const mat_view *v, matvar_t *forces, size_t p)
     c3d_plate plate;
     c3d_error err;
     int rc = 0;
+    memset(&err, 0, sizeof err);
+    if (c3d_plate_get(v->req->file, p, &plate, &err) != C3D_OK) {
+        message = err.message ? err.message : "unusable plate";
+        n = 0; /* no arrays for a plate without values */
+    }
     a.force = alloc_doubles(n, 3, 1);
     a.moment = alloc_doubles(n, 3, 1);
     a.cop = alloc_doubles(n, 3, 1);
@@ -484,41 +491,67 @@ static int build_plate(const mat_view *v, matvar_t *forces, size_t p)
         free_plate_arrays(&a);
         return -1;
     }
-    memset(&err, 0, sizeof err);
-    if (c3d_plate_get(v->req->file, p, &plate, &err) != C3D_OK)
-        message = err.message ? err.message : "unusable plate";
-    else if (plate_samples(v, p, &a, &message) != 0)
+    if (message[0] == '\0' && plate_samples(v, p, &a, &message) != 0)
         rc = -1;
     rows = message[0] == '\0' ? n : 0;
     if (rc == 0) {
-        rc |= set_field(forces, "force", p, mat_matrix(rows, 3, a.force));
-        rc |= set_field(forces, "moment", p, mat_matrix(rows, 3, a.moment));
-        rc |= set_field(forces, "cop", p, mat_matrix(rows, 3, a.cop));
-        rc |= set_field(forces, "free_moment", p,
+        rc |= set_field(forces, "plate", slot, mat_scalar((double)p + 1.0));
+        rc |= set_field(forces, "force", slot, mat_matrix(rows, 3, a.force));
+        rc |= set_field(forces, "moment", slot, mat_matrix(rows, 3, a.moment));
+        rc |= set_field(forces, "cop", slot, mat_matrix(rows, 3, a.cop));
+        rc |= set_field(forces, "free_moment", slot,
                         mat_matrix(rows, 1, a.free_moment));
-        rc |= set_field(forces, "error", p, mat_string(message));
+        rc |= set_field(forces, "error", slot, mat_string(message));
     }
     free_plate_arrays(&a);
     return rc;
 }
 
-static matvar_t *build_forces(const mat_view *v)
+/* The forces struct array holds every usable plate and at most this many
+ * unusable ones (in plate order); the others are counted in
+ * c3d.forces_not_shown.  A 31 KB file declaring 65535 plates took over
+ * 120 s for v7.3 with an element each. */
+#define UNUSABLE_PLATES_WRITTEN 10u
+
+/* The plates to write (*count of them), and how many are left out. */
+static size_t *plates_to_write(const c3d_file *file, size_t *count, size_t *left_out)
+{
+    size_t n = c3d_plate_count(file), p, unusable = 0;
+    size_t *which = malloc((n + 1u) * sizeof *which);
+    *count = *left_out = 0;
+    if (which == NULL)
+        return NULL;
+    for (p = 0; p < n; p++) {
+        c3d_plate plate;
+        if (c3d_plate_get(file, p, &plate, NULL) != C3D_OK &&
+            unusable++ >= UNUSABLE_PLATES_WRITTEN) {
+            (*left_out)++;
+            continue;
+        }
+        which[(*count)++] = p;
+    }
+    return which;
+}
+
+static matvar_t *build_forces(const mat_view *v, size_t *left_out)
 {
     static const char *const fields[] = {
-        "force", "moment", "cop", "free_moment", "error", NULL
+        "plate", "force", "moment", "cop", "free_moment", "error", NULL
     };
-    size_t n = c3d_plate_count(v->req->file), p, dims[2];
+    size_t n, k, dims[2];
+    size_t *which = plates_to_write(v->req->file, &n, left_out);
     matvar_t *forces;
+    if (which == NULL)
+        return NULL;
     dims[0] = 1;
     dims[1] = n;
     forces = Mat_VarCreateStruct2(NULL, 2, dims, fields);
-    if (forces == NULL)
-        return NULL;
-    for (p = 0; p < n; p++)
-        if (build_plate(v, forces, p) != 0) {
+    for (k = 0; forces != NULL && k < n; k++)
+        if (build_plate(v, forces, k, which[k]) != 0) {
             Mat_VarFree(forces);
-            return NULL;
+            forces = NULL;
         }
+    free(which);
     return forces;
 }
 
@@ -669,6 +702,7 @@ static matvar_t *build_c3d(const mat_view *v)
     const export_request *req = v->req;
     const c3d_file *file = req->file;
     matvar_t *s = mat_named_struct("c3d");
+    size_t plates_left_out = 0;
     int rc = 0;
     if (s == NULL)
         return NULL;
@@ -694,7 +728,14 @@ static matvar_t *build_c3d(const mat_view *v)
                                 req->channels.count));
     rc |= set_field(s, "analog_rate", 0, mat_scalar(v->info.analog_rate));
     rc |= set_field(s, "events", 0, build_events(file, req->time_base));
-    rc |= set_field(s, "forces", 0, build_forces(v));
+    rc |= set_field(s, "forces", 0, build_forces(v, &plates_left_out));
+    if (plates_left_out > 0)
+        rc |= set_field(s, "forces_not_shown", 0, mat_scalar((double)plates_left_out));
+    if (v->points_left_out > 0)
+        rc |= set_field(s, "points_not_shown", 0, mat_scalar((double)v->points_left_out));
+    if (v->channels_left_out > 0)
+        rc |= set_field(s, "analog_channels_not_shown", 0,
+                        mat_scalar((double)v->channels_left_out));
     rc |= set_field(s, "parameters", 0, build_parameters(file));
     if (rc != 0) {
         Mat_VarFree(s);
@@ -740,8 +781,24 @@ static int check_data(const export_request *req, const c3d_info *info)
     return CLI_OK;
 }
 
-int export_mat(const export_request *req)
+/* A file without frames holds no point or channel values: its declared
+ * points and channels (65535 each in a few hundred bytes) get no column
+ * and no label cell, only a count (their labels stay in parameters). */
+static void leave_out_declared(export_request *local, mat_view *v)
 {
+    v->points_left_out = v->channels_left_out = 0;
+    if (v->rows > 0)
+        return;
+    v->points_left_out = local->points.count;
+    v->channels_left_out = local->channels.count;
+    local->points.count = 0;
+    local->channels.count = 0;
+}
+
+int export_mat(const export_request *in)
+{
+    export_request local = *in;
+    const export_request *req = &local;
     mat_view v;
     matvar_t *var;
     c3d_replacement *r = NULL;
@@ -766,6 +823,7 @@ int export_mat(const export_request *req)
     v.first_sample = req->frame_lo * v.info.samples_per_frame;
     v.samples = v.rows * v.info.samples_per_frame;
     v.identity = axes_are_identity(req->axes);
+    leave_out_declared(&local, &v);
     if (v.rows > SIZE_MAX / 4u || v.samples > SIZE_MAX / 4u)
         return cli_file_error(req->in_path, 0, "too many frames for memory");
     Mat_LogInitFunc("c3dtool", quiet_matio_log);

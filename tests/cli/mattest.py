@@ -265,6 +265,8 @@ def check_forces(name, c3d, exp, samples, axes, factor):
         rows[(int(line['sample']), int(line['plate']))] = line
     bad = 0
     for p, plate in enumerate(plates):
+        if int(np.asarray(plate['plate']).ravel()[0]) != p + 1:
+            fail('%s: forces element %d is plate %r' % (name, p + 1, plate['plate']))
         if plate['error'] != '':
             continue
         for key, cols, scale in (('force', ('fx', 'fy', 'fz'), 1.0),

@@ -6,6 +6,15 @@ file with 28 orphan groups shows 10 of those diagnostics and counts the
 rest on one diagnostics_not_shown line (--json lists them all).  diff A A
 --forces is equal when both have the same unusable plates.
 
+Outputs sized by what the file holds, not by what it declares: a 2 KB
+file declaring FORCE_PLATFORM:USED 65535 gave 5.3 MB of info lines (now 10
+plate lines and a plates_not_shown count) and a MAT file with an element
+per plate (v5 253 KB in 1.4 s, v7.3 still running after 9 minutes; now
+the same size as for 11 declared plates, forces_not_shown counting the
+rest).  A 1 KB file declaring 32767 channels and no frames took 47 s for
+MAT v7.3 (a label cell each); a file without frames now has no channel or
+point columns, analog_channels_not_shown / points_not_shown count them.
+
 usage: valuestest.py C3DTOOL MKEXAMPLE WORKDIR
 """
 import csv
@@ -19,6 +28,9 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                 '..', 'cli'))
 from cliutil import fail, failures, run, expect_silent, expect_error  # noqa: E402
+from forcestest import Param, write_c3d  # noqa: E402
+
+NO_MATIO = 'MAT export needs libmatio'
 
 
 def orphan_every_parameter(src, dst):
@@ -83,6 +95,118 @@ def check_diff_unusable_plates(tool, ex, work):
         fail('diff --json A A --forces: %s' % e)
 
 
+def declared_plates(tool, ex, work, n):
+    path = os.path.join(work, 'plates%d.c3d' % n)
+    expect_silent(tool, ['set', ex, 'FORCE_PLATFORM:USED=%d' % n, '-o', path])
+    return path
+
+
+def check_info_plates(tool, ex, work):
+    """info shows 10 unusable plates and counts the rest."""
+    path = declared_plates(tool, ex, work, 65535)
+    rc, text, err = run(tool, ['info', path])
+    lines = text.splitlines()
+    plates = [x for x in lines if x.startswith('plate: ')]
+    rest = [x for x in lines if x.startswith('plates_not_shown: ')]
+    if rc != 0 or len(plates) != 10 or rest != ['plates_not_shown: 65525 unusable'] \
+            or len(text) > 4096:
+        fail('info on 65535 unusable plates: %d bytes, %d plate lines, %r'
+             % (len(text), len(plates), rest))
+    rc, text, err = run(tool, ['info', path, '--json'])
+    try:
+        if len(json.loads(text)['plates']) != 65535:
+            fail('info --json does not list the 65535 plates')
+    except (ValueError, KeyError) as e:
+        fail('info --json: %s' % e)
+
+
+def mat_export(tool, path, out, version):
+    """(status, size of OUT, stderr); status None when it took over 60 s."""
+    try:
+        rc, text, err = run(tool, ['export', path, out, '--mat-version', version],
+                            timeout=60)
+    except subprocess.TimeoutExpired:
+        return None, 0, 'timed out'
+    return rc, os.path.getsize(out) if os.path.exists(out) else 0, err
+
+
+def read_mat(path, version):
+    """The c3d struct's forces (list of plate numbers) and
+    forces_not_shown, or None when no reader is installed."""
+    try:
+        if version == '5':
+            import scipy.io
+            c3d = scipy.io.loadmat(path)['c3d'][0, 0]
+            forces = c3d['forces']
+            plates = [int(forces[0, k]['plate'][0, 0]) for k in range(forces.shape[1])]
+            return plates, int(c3d['forces_not_shown'][0, 0])
+        import h5py
+        with h5py.File(path, 'r') as f:
+            c3d = f['c3d']
+            refs = c3d['forces']['plate'][()].ravel()
+            plates = [int(f[r][()].ravel()[0]) for r in refs]
+            return plates, int(c3d['forces_not_shown'][()].ravel()[0])
+    except ImportError:
+        return None
+
+
+def check_mat_plates(tool, ex, work):
+    """MAT files as large for 65535 declared unusable plates as for 11."""
+    many, few = declared_plates(tool, ex, work, 65535), declared_plates(tool, ex, work, 11)
+    for version in ('5', '7.3'):
+        tag = version.replace('.', '')
+        rc, big, err = mat_export(tool, many, os.path.join(work, 'many%s.mat' % tag), version)
+        if rc != 0 and NO_MATIO in err:
+            print('SKIP: MAT export (c3dtool built without libmatio)')
+            return
+        rc2, small, err2 = mat_export(tool, few, os.path.join(work, 'few%s.mat' % tag), version)
+        if rc != 0 or rc2 != 0 or big > small * 1.1 + 4096:
+            fail('mat v%s: 65535 declared plates: status %r, %d bytes (11 plates: %d bytes); %s'
+                 % (version, rc, big, small, err))
+            continue
+        got = read_mat(os.path.join(work, 'many%s.mat' % tag), version)
+        if got is not None and got != (list(range(1, 11)), 65525):
+            fail('mat v%s: forces %r, want plates 1..10 and 65525 not shown' % (version, got))
+        print('mat v%s: %d bytes for 65535 declared plates, %d for 11' % (version, big, small))
+
+
+def no_frames_file(path, channels, points):
+    """A file declaring channels and points but holding no frame."""
+    ds = Param('DATA_START', 'int16', [], [0])
+    point = [Param('USED', 'int16', [], [points]), Param('SCALE', 'float', [], [-1.0]),
+             Param('RATE', 'float', [], [100.0]), ds, Param('FRAMES', 'int16', [], [0])]
+    analog = [Param('USED', 'int16', [], [channels]), Param('RATE', 'float', [], [100.0]),
+              Param('GEN_SCALE', 'float', [], [1.0])]
+    write_c3d(path, [('POINT', point), ('ANALOG', analog)], ds, 0, 1, 100.0, 1, [[]])
+
+
+def check_mat_no_frames(tool, work):
+    """No label cell per declared channel or point of a file without frames."""
+    path = os.path.join(work, 'noframes.c3d')
+    no_frames_file(path, 32767, 32767)
+    for version in ('5', '7.3'):
+        out = os.path.join(work, 'noframes%s.mat' % version.replace('.', ''))
+        rc, size, err = mat_export(tool, path, out, version)
+        if rc != 0 and NO_MATIO in err:
+            return
+        if rc != 0 or size > 256 * 1024:
+            fail('mat v%s of 32767 declared channels and points, no frames: status %r, '
+                 '%d bytes; %s' % (version, rc, size, err))
+            continue
+        try:
+            if version == '5':
+                import scipy.io
+                c3d = scipy.io.loadmat(out)['c3d'][0, 0]
+                counts = (int(c3d['analog_channels_not_shown'][0, 0]),
+                          int(c3d['points_not_shown'][0, 0]), c3d['analog_labels'].size)
+                if counts != (32767, 32767, 0):
+                    fail('mat v5 without frames: not shown / labels %r' % (counts,))
+        except ImportError:
+            pass
+        print('mat v%s: %d bytes for 32767 declared channels and points, no frames'
+              % (version, size))
+
+
 def main():
     tool, mkexample, work = sys.argv[1:4]
     shutil.rmtree(work, ignore_errors=True)
@@ -102,6 +226,9 @@ def main():
         fail('events --add Big@3e38: read back %r (status %d, %r)' % (rows, rc, err))
     check_info_summary(tool, ex, work)
     check_diff_unusable_plates(tool, ex, work)
+    check_info_plates(tool, ex, work)
+    check_mat_plates(tool, ex, work)
+    check_mat_no_frames(tool, work)
     if failures:
         print('%d failure(s)' % len(failures))
         return 1
