@@ -17,10 +17,13 @@ static const char diff_help[] =
     "raw samples) and events (label, context, time), over the frames both\n"
     "files number alike.  Without --json a line per kind of difference, with\n"
     "counts and at most 5 names each; nothing when the files are equal\n"
-    "(but for the encoding note).\n"
+    "(but for the notes).\n"
     "The encoding (processor, storage, POINT:SCALE, POINT:DATA_START and the\n"
     "header's copies of them) is reported on a 'note:' line only: it is how\n"
-    "the values are stored, not what they are.\n"
+    "the values are stored, not what they are.  So is the layout the writer\n"
+    "repairs (POINT:USED, FRAMES, RATE, ANALOG:USED, RATE, FORMAT, ... and\n"
+    "the header's points, analog_words, analog_per_frame, frame_rate): what\n"
+    "it means (frames, points, analog_channels, rates) is compared in header.\n"
     "\n"
     "  --tolerance X  largest absolute difference still equal (default 0),\n"
     "                 in each quantity's own unit: POINT:UNITS for points\n"
@@ -116,6 +119,7 @@ typedef struct diff_report {
     double tol;
     int failed;                          /* out of memory */
     list encoding, header;               /* field_diff   */
+    list layout;                         /* field_diff: notes, not differences */
     list groups_a, groups_b;             /* const char * */
     list params_a, params_b;             /* char *, owned */
     list params;                         /* param_diff   */
@@ -173,6 +177,7 @@ static void report_init(diff_report *r, double tol)
     r->tol = tol;
     list_init(&r->encoding, sizeof(field_diff));
     list_init(&r->header, sizeof(field_diff));
+    list_init(&r->layout, sizeof(field_diff));
     list_init(&r->groups_a, sizeof(const char *));
     list_init(&r->groups_b, sizeof(const char *));
     list_init(&r->params_a, sizeof(char *));
@@ -203,7 +208,7 @@ static void free_owned_strings(list *l)
 static void report_free(diff_report *r)
 {
     size_t i;
-    list *all[] = { &r->encoding, &r->header, &r->groups_a, &r->groups_b,
+    list *all[] = { &r->encoding, &r->header, &r->layout, &r->groups_a, &r->groups_b,
                     &r->params_a, &r->params_b, &r->params, &r->points_a,
                     &r->points_b, &r->points, &r->channels_a, &r->channels_b,
                     &r->channels, &r->events_a, &r->events_b, &r->plates,
@@ -216,7 +221,7 @@ static void report_free(diff_report *r)
         free(all[i]->items);
 }
 
-/* Everything but the encoding notes counts as a difference. */
+/* Everything but the encoding and layout notes counts as a difference. */
 static int report_differs(const diff_report *r)
 {
     return r->header.count || r->groups_a.count || r->groups_b.count ||
@@ -254,7 +259,7 @@ static void number_field(diff_report *r, list *l, const char *field, double a,
                          double b)
 {
     field_diff d;
-    if (within(a, b, l == &r->encoding ? 0.0 : r->tol))
+    if (within(a, b, l == &r->header ? r->tol : 0.0))
         return;
     d.field = field;
     d.a = a;
@@ -309,25 +314,112 @@ static void compare_encoding(diff_report *r, const c3d_file *a, const c3d_info *
                  hb->label_range_block);
 }
 
+static const char *format_name(c3d_analog_format f)
+{
+    return f == C3D_ANALOG_UNSIGNED ? "unsigned" : "signed";
+}
+
+/* What the layout means (the model's counts and rates) is compared; the
+ * header words that store it are layout notes (the writer repairs them:
+ * analog_words 16 -> 112 when ANALOG:USED says 112 channels). */
 static void compare_header(diff_report *r, const c3d_file *a, const c3d_info *ia,
                            const c3d_file *b, const c3d_info *ib)
 {
     const c3d_header *ha = c3d_get_header(a), *hb = c3d_get_header(b);
     list *l = &r->header;
     number_field(r, l, "frames", ia->frames, ib->frames);
-    number_field(r, l, "points", ha->points, hb->points);
-    number_field(r, l, "analog_words", ha->analog_words, hb->analog_words);
+    number_field(r, l, "points", ia->points, ib->points);
+    number_field(r, l, "analog_channels", ia->analog_channels, ib->analog_channels);
+    number_field(r, l, "samples_per_frame", ia->samples_per_frame, ib->samples_per_frame);
+    number_field(r, l, "point_rate", ia->point_rate, ib->point_rate);
+    number_field(r, l, "analog_rate", ia->analog_rate, ib->analog_rate);
+    string_field(r, l, "analog_format", format_name(ia->analog_format),
+                 format_name(ib->analog_format));
     number_field(r, l, "first_frame", ha->first_frame, hb->first_frame);
     number_field(r, l, "last_frame", ha->last_frame, hb->last_frame);
     number_field(r, l, "max_gap", ha->max_gap, hb->max_gap);
-    number_field(r, l, "analog_per_frame", ha->analog_per_frame, hb->analog_per_frame);
-    number_field(r, l, "frame_rate", (double)ha->frame_rate, (double)hb->frame_rate);
     number_field(r, l, "label_range_key", ha->label_range_key, hb->label_range_key);
     number_field(r, l, "event_label_key", ha->event_label_key, hb->event_label_key);
     number_field(r, l, "event_count", ha->event_count, hb->event_count);
+    l = &r->layout;
+    number_field(r, l, "header.points", ha->points, hb->points);
+    number_field(r, l, "header.analog_words", ha->analog_words, hb->analog_words);
+    number_field(r, l, "header.analog_per_frame", ha->analog_per_frame, hb->analog_per_frame);
+    number_field(r, l, "header.frame_rate", (double)ha->frame_rate, (double)hb->frame_rate);
 }
 
 /* ---- parameters ---------------------------------------------------------- */
+
+/* Parameters that describe the data section's layout.  The writer
+ * repairs them (POINT:FRAMES to the frames it writes, ANALOG:FORMAT and
+ * POINT:RATE added, a scalar for a 1-element RATE): what they mean is
+ * compared as the header's frames, points, analog_channels, rates and
+ * analog_format, and a difference in them is a layout note. */
+static const char *const layout_params[] = {
+    "POINT:USED", "POINT:FRAMES", "POINT:RATE", "POINT:LONG_FRAMES",
+    "ANALOG:USED", "ANALOG:RATE", "ANALOG:FORMAT",
+    "TRIAL:ACTUAL_START_FIELD", "TRIAL:ACTUAL_END_FIELD"
+};
+
+/* The layout parameter p is (a static name), or NULL. */
+static const char *layout_name(const c3d_param *p)
+{
+    size_t i, glen = strlen(c3d_param_group_name(p));
+    for (i = 0; i < sizeof layout_params / sizeof layout_params[0]; i++) {
+        const char *full = layout_params[i];
+        char group[16];
+        size_t len = (size_t)(strchr(full, ':') - full);
+        if (len != glen || len >= sizeof group)
+            continue;
+        memcpy(group, full, len);
+        group[len] = '\0';
+        if (cli_strcaseeq(group, c3d_param_group_name(p)) &&
+            cli_strcaseeq(full + len + 1, c3d_param_name(p)))
+            return full;
+    }
+    return NULL;
+}
+
+/* A layout parameter's note: its first value in each file ("absent",
+ * text as text). */
+static void layout_note(diff_report *r, const char *name, const c3d_param *x,
+                        const c3d_param *y)
+{
+    field_diff d;
+    const c3d_param *side[2];
+    int k;
+    side[0] = x;
+    side[1] = y;
+    d.field = name;
+    d.a = d.b = NAN;
+    d.sa = d.sb = NULL;
+    for (k = 0; k < 2; k++) {
+        const c3d_param *p = side[k];
+        const char *text = NULL;
+        double v = NAN;
+        if (p == NULL)
+            text = "absent";
+        else if (c3d_param_type(p) == C3D_TYPE_CHAR)
+            text = c3d_param_string(p, 0) ? c3d_param_string(p, 0) : "";
+        else
+            c3d_param_get_double(p, 0, &v);
+        if (k == 0) {
+            d.a = v;
+            d.sa = text;
+        } else {
+            d.b = v;
+            d.sb = text;
+        }
+    }
+    /* a number and a text: both as text */
+    if ((d.sa == NULL) != (d.sb == NULL)) {
+        if (d.sa == NULL)
+            d.sa = "a number";
+        else
+            d.sb = "a number";
+    }
+    list_push(r, &r->layout, &d);
+}
 
 static int is_encoding_param(const c3d_param *p)
 {
@@ -407,6 +499,10 @@ static void compare_param(diff_report *r, const c3d_param *x, const c3d_param *y
         d.what |= PARAM_DESCRIPTION;
     if (d.what == 0)
         return;
+    if (layout_name(x) != NULL) {
+        layout_note(r, layout_name(x), x, y);
+        return;
+    }
     d.name = param_full_name(x);
     if (d.name == NULL || list_push(r, &r->params, &d) != 0) {
         free(d.name);
@@ -414,15 +510,21 @@ static void compare_param(diff_report *r, const c3d_param *x, const c3d_param *y
     }
 }
 
-/* Parameters of `own` with no partner (partner[i] < 0) go to `only`. */
+/* Parameters of `own` with no partner (partner[i] < 0) go to `only`
+ * (layout parameters to the layout notes; own_is_a: which side). */
 static void params_missing(diff_report *r, const c3d_file *own, const long *partner,
-                           list *only)
+                           list *only, int own_is_a)
 {
     size_t i, n = c3d_param_count(own);
     for (i = 0; i < n; i++) {
+        const c3d_param *p = c3d_param_at(own, i);
         char *name;
-        if (partner[i] >= 0 || is_encoding_param(c3d_param_at(own, i)))
+        if (partner[i] >= 0 || is_encoding_param(p))
             continue;
+        if (layout_name(p) != NULL) {
+            layout_note(r, layout_name(p), own_is_a ? p : NULL, own_is_a ? NULL : p);
+            continue;
+        }
         name = param_full_name(c3d_param_at(own, i));
         if (name == NULL || list_push(r, only, &name) != 0) {
             free(name);
@@ -431,14 +533,27 @@ static void params_missing(diff_report *r, const c3d_file *own, const long *part
     }
 }
 
+/* Groups of `own` that `other` lacks go to `only`; POINT and ANALOG, which
+ * the writer adds to a file without them, to the layout notes (their
+ * parameters are compared one by one). */
 static void groups_missing(diff_report *r, const c3d_file *own,
-                           const c3d_file *other, list *only)
+                           const c3d_file *other, list *only, int own_is_a)
 {
     size_t i, n = c3d_group_count(own);
     for (i = 0; i < n; i++) {
         const char *name = c3d_group_name(c3d_group_at(own, i));
-        if (c3d_find_group(other, name) == NULL)
-            list_push(r, only, &name);
+        if (c3d_find_group(other, name) != NULL)
+            continue;
+        if (cli_strcaseeq(name, "POINT") || cli_strcaseeq(name, "ANALOG")) {
+            field_diff d;
+            d.field = cli_strcaseeq(name, "POINT") ? "group POINT" : "group ANALOG";
+            d.a = d.b = NAN;
+            d.sa = own_is_a ? "present" : "absent";
+            d.sb = own_is_a ? "absent" : "present";
+            list_push(r, &r->layout, &d);
+            continue;
+        }
+        list_push(r, only, &name);
     }
 }
 
@@ -449,16 +564,16 @@ static void compare_params(diff_report *r, const c3d_file *a, const c3d_file *b)
     size_t i, n = c3d_param_count(a);
     long *a_to_b = malloc((n + 1u) * sizeof *a_to_b);
     long *b_to_a = malloc((c3d_param_count(b) + 1u) * sizeof *b_to_a);
-    groups_missing(r, a, b, &r->groups_a);
-    groups_missing(r, b, a, &r->groups_b);
+    groups_missing(r, a, b, &r->groups_a, 1);
+    groups_missing(r, b, a, &r->groups_b, 0);
     if (a_to_b == NULL || b_to_a == NULL || cli_pair_params(a, b, a_to_b, b_to_a, NULL) != 0) {
         r->failed = 1;
         free(a_to_b);
         free(b_to_a);
         return;
     }
-    params_missing(r, a, a_to_b, &r->params_a);
-    params_missing(r, b, b_to_a, &r->params_b);
+    params_missing(r, a, a_to_b, &r->params_a, 1);
+    params_missing(r, b, b_to_a, &r->params_b, 0);
     for (i = 0; i < n; i++) {
         const c3d_param *x = c3d_param_at(a, i);
         if (a_to_b[i] >= 0 && !is_encoding_param(x))
@@ -1020,6 +1135,9 @@ static void print_text(FILE *out, const diff_report *r)
     /* how the values are stored: said, but not a difference */
     if (r->encoding.count > 0)
         text_fields(out, "note: encoding", &r->encoding, "field");
+    /* layout parameters the writer repairs, their meaning compared above */
+    if (r->layout.count > 0)
+        text_fields(out, "note: layout", &r->layout, "field");
 }
 
 /* ---- JSON output --------------------------------------------------------- */
@@ -1199,6 +1317,8 @@ static void print_json(FILE *out, const diff_report *r, const char *pa, const ch
     json_number(out, r->tol);
     fputs(",\"encoding\":", out);
     json_fields(out, &r->encoding);
+    fputs(",\"layout\":", out);
+    json_fields(out, &r->layout);
     fputs(",\"header\":", out);
     json_fields(out, &r->header);
     fputs(",\"parameters\":", out);

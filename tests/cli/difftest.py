@@ -56,14 +56,14 @@ def diff(tool, a, b, status, tol=None):
 
 
 def check_schema(r, status):
-    keys = ['a', 'b', 'equal', 'tolerance', 'encoding', 'header', 'parameters',
+    keys = ['a', 'b', 'equal', 'tolerance', 'encoding', 'layout', 'header', 'parameters',
             'points', 'analog', 'events']
     if list(r.keys()) != keys:
         fail('JSON keys %r' % list(r.keys()))
         return
     if r['equal'] != (status == 0):
         fail('JSON equal %r with status %d' % (r['equal'], status))
-    for f in r['encoding'] + r['header']:
+    for f in r['encoding'] + r['layout'] + r['header']:
         if sorted(f.keys()) != ['a', 'b', 'field']:
             fail('JSON field entry %r' % f)
     p = r['parameters']
@@ -100,8 +100,9 @@ def check_schema(r, status):
 
 
 def kinds(text):
-    """The kinds of the text report's lines ("points", "note: encoding")."""
-    return [line.split(':')[0] if not line.startswith('note:') else 'note'
+    """The kinds of the text report's lines ("points", "note: encoding",
+    "note: layout")."""
+    return [':'.join(line.split(':')[:2 if line.startswith('note:') else 1])
             for line in text.splitlines()]
 
 
@@ -196,7 +197,7 @@ def files(tool, mkexample, work):
         copy = os.path.join(work, 'example-%s.c3d' % proc)
         expect_ok(tool, ['convert', example, copy, '--processor', proc])
         text, r = diff(tool, example, copy, 0)
-        if kinds(text) != ['note']:
+        if kinds(text) != ['note: encoding']:
             fail('%s copy: text report %r' % (proc, text))
         if r and {'field': 'processor', 'a': 'intel', 'b': proc} not in r['encoding']:
             fail('%s copy: encoding %r' % (proc, r['encoding']))
@@ -341,9 +342,46 @@ def samples(tool, samples_dir, work):
         copy = os.path.join(work, os.path.basename(path) + '-mips.c3d')
         expect_ok(tool, ['convert', path, copy, '--processor', 'mips'])
         text, r = diff(tool, path, copy, 0)
-        if kinds(text) != ['note']:
+        if kinds(text) != ['note: encoding']:
             fail('%s in mips: %r' % (path, text))
+    every_sample_converted(tool, samples_dir, work)
     return 0
+
+
+def every_sample_converted(tool, samples_dir, work):
+    """Every sample file equals its convert --processor mips copy: the
+    layout parameters the writer repairs (POINT:FRAMES 500 -> 499 on a
+    file holding 499 frames, ANALOG:FORMAT and POINT:RATE added, header
+    analog_words 16 -> 112) are layout notes, their meaning compared (14
+    of 61 files were reported different)."""
+    copy = os.path.join(work, 'converted.c3d')
+    n, noted = 0, []
+    for folder in sorted(os.listdir(samples_dir)):
+        d = os.path.join(samples_dir, folder)
+        if not os.path.isdir(d):
+            continue
+        for name in sorted(os.listdir(d)):
+            if not name.lower().endswith('.c3d'):
+                continue
+            path = os.path.join(d, name)
+            rc, text, err = run(tool, ['convert', path, copy, '--processor', 'mips'])
+            if rc != 0:
+                continue  # a file convert refuses is convert's test
+            n += 1
+            rc, text, err = run(tool, ['diff', path, copy])
+            if rc != 0 or set(kinds(text)) - {'note: encoding', 'note: layout'}:
+                fail('%s/%s and its mips copy: status %d, %r' % (folder, name, rc, text))
+            if 'note: layout' in text:
+                noted.append('%s/%s' % (folder, name))
+    dance = os.path.join(samples_dir, 'sample_13', 'Dance.c3d')
+    if os.path.exists(dance):
+        run(tool, ['convert', dance, copy, '--processor', 'mips'])
+        text, r = diff(tool, dance, copy, 0)
+        if r and {'field': 'POINT:FRAMES', 'a': 500, 'b': 499} not in r['layout']:
+            fail('Dance.c3d and its copy: layout %r' % r['layout'])
+    print('%d sample files equal their mips copies (%d with layout notes)' % (n, len(noted)))
+    if n and not noted:
+        fail('no sample file has a layout note (the repairs are not listed)')
 
 
 FORCES_KEYS = ['compared', 'compared_values', 'changed', 'only_a', 'only_b', 'unusable_a',
