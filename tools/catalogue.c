@@ -489,23 +489,40 @@ static int put_trial_row(cat_writer *w, const char *path, const cat_stamp *stamp
     return step_done(w, ST_TRIAL, "cannot add a trial");
 }
 
+/* Subjects and kinds of every point at once (hashed: a file can declare
+ * thousands of subjects over thousands of points, and a call per point
+ * walked the subjects each time); a point of no single kind asks for its
+ * unit on its own. */
 static int put_points(cat_writer *w, int64_t id, const c3d_file *f, uint32_t n)
 {
     sqlite3_stmt *s = w->st[ST_POINT];
     uint32_t i;
-    for (i = 0; i < n; i++) {
-        long subject = c3d_point_subject(f, i);
+    int rc = 0;
+    long *subjects = malloc(((size_t)n + 1u) * sizeof *subjects);
+    c3d_kind *kinds = malloc(((size_t)n + 1u) * sizeof *kinds);
+    if (subjects == NULL || kinds == NULL || c3d_point_subjects(f, subjects, NULL, n) != C3D_OK ||
+        c3d_point_kinds(f, kinds, n) != C3D_OK) {
+        free(subjects);
+        free(kinds);
+        snprintf(w->message, sizeof w->message, "out of memory");
+        return -1;
+    }
+    for (i = 0; i < n && rc == 0; i++) {
+        const char *unit = kinds[i] == C3D_KIND_OTHER ? c3d_point_unit(f, i)
+                                                     : c3d_kind_units(f, kinds[i]);
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int64(s, 2, i + 1);
         bind_text(w, s, 3, c3d_point_label(f, i));
         bind_text(w, s, 4, c3d_point_description(f, i));
-        bind_text(w, s, 5, c3d_point_kind_name(f, i));
-        bind_text(w, s, 6, c3d_point_unit(f, i));
-        bind_text(w, s, 7, subject >= 0 ? c3d_subject_name(f, (size_t)subject) : NULL);
+        bind_text(w, s, 5, c3d_kind_name(kinds[i]));
+        bind_text(w, s, 6, unit);
+        bind_text(w, s, 7, subjects[i] >= 0 ? c3d_subject_name(f, (size_t)subjects[i]) : NULL);
         if (step_done(w, ST_POINT, "cannot add a point") != 0)
-            return -1;
+            rc = -1;
     }
-    return 0;
+    free(subjects);
+    free(kinds);
+    return rc;
 }
 
 static int put_channels(cat_writer *w, int64_t id, const c3d_file *f, uint32_t n)
