@@ -421,34 +421,68 @@ static void vote(kind_vote *v, c3d_kind kind, const char *type) {
     if (v->type && (!type || !c3d__strcaseeq(v->type, type))) v->type = NULL;
 }
 
-static c3d_status label_kind(const c3d_file *f, const char *label, kind_vote *v) {
-    kind_lists lists;
-    c3d_status st = kind_lists_make(f, &lists);
-    *v = (kind_vote){false, C3D_KIND_MARKER, NULL};
-    if (st != C3D_OK) return st;
-    const char *bare = unprefixed(f, label);
-    for (size_t k = 0; k < lists.count; k++) {
-        const kind_list *l = &lists.items[k];
-        entry_iter it;
-        const char *e;
-        iter_start(&it, f, "POINT", l->name);
-        while ((e = iter_next(&it)) != NULL)
-            if (entry_names(e, label, bare)) {
-                vote(v, l->kind, l->type);
-                break;
-            }
+/* Votes of the lists naming `label`, or `bare` (its unprefixed form). */
+static void vote_list(const c3d_file *f, const kind_list *l, const char *label, const char *bare,
+                      kind_vote *v) {
+    entry_iter it;
+    const char *e;
+    iter_start(&it, f, "POINT", l->name);
+    while ((e = iter_next(&it)) != NULL)
+        if (entry_names(e, label, bare)) {
+            vote(v, l->kind, l->type);
+            return;
+        }
+}
+
+/* Whether a TYPE_GROUPS pair before `before` names `list`. */
+static bool named_before(const c3d_param *tg, const char *list, size_t before) {
+    for (size_t k = 0; tg && k < tg->elements / 2 && k < before; k++)
+        if (c3d__strcaseeq(tg->strings[2 * k], list)) return true;
+    return false;
+}
+
+/* The lists without their hash (no memory for it): each pair checked
+ * against the pairs before it, pairs^2 steps, but the one-point calls
+ * still answer. */
+static void label_kind_unhashed(const c3d_file *f, const char *label, const char *bare,
+                                kind_vote *v) {
+    const c3d_param *tg = type_groups(f);
+    size_t pairs = tg ? tg->elements / 2 : 0;
+    for (size_t k = 0; k < pairs + NSTANDARD; k++) {
+        kind_list l;
+        if (k < pairs) {
+            l.name = tg->strings[2 * k];
+            l.type = tg->strings[2 * k + 1];
+            l.kind = kind_of_type(l.type);
+            if (!l.name[0] || named_before(tg, l.name, k)) continue;
+        } else {
+            l.name = standard_lists[k - pairs].list;
+            l.kind = standard_lists[k - pairs].kind;
+            l.type = type_names[l.kind];
+            if (named_before(tg, l.name, pairs)) continue;
+        }
+        vote_list(f, &l, label, bare, v);
     }
+}
+
+static kind_vote label_kind(const c3d_file *f, const char *label) {
+    kind_vote v = {false, C3D_KIND_MARKER, NULL};
+    const char *bare = unprefixed(f, label);
+    kind_lists lists;
+    if (kind_lists_make(f, &lists) != C3D_OK) {
+        label_kind_unhashed(f, label, bare, &v);
+        return v;
+    }
+    for (size_t k = 0; k < lists.count; k++) vote_list(f, &lists.items[k], label, bare, &v);
     kind_lists_free(f, &lists);
-    return C3D_OK;
+    return v;
 }
 
 c3d_status c3d_point_kind(const c3d_file *f, size_t point, c3d_kind *out) {
     if (!f || !out) return C3D_ERR_INVALID_ARG;
     if (point >= f->info.points) return C3D_ERR_RANGE;
-    kind_vote v;
-    c3d_status st = label_kind(f, c3d_point_label(f, point), &v);
-    if (st == C3D_OK) *out = v.kind;
-    return st;
+    *out = label_kind(f, c3d_point_label(f, point)).kind;
+    return C3D_OK;
 }
 
 const char *c3d_point_kind_name(const c3d_file *f, size_t point) {
@@ -474,8 +508,7 @@ const char *c3d_kind_units(const c3d_file *f, c3d_kind kind) {
 
 const char *c3d_point_unit(const c3d_file *f, size_t point) {
     if (!f || point >= f->info.points) return NULL;
-    kind_vote v;
-    if (label_kind(f, c3d_point_label(f, point), &v) != C3D_OK) return NULL;
+    kind_vote v = label_kind(f, c3d_point_label(f, point));
     if (v.kind == C3D_KIND_MARKER) return c3d_point_units(f);
     /* a list typed MARKER in TYPE_GROUPS still holds lengths */
     return v.kind == C3D_KIND_OTHER ? type_units(f, v.type) : c3d_kind_units(f, v.kind);

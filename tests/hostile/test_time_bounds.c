@@ -325,6 +325,41 @@ static uint8_t *many_type_groups(size_t pairs, size_t *size)
     return bytes;
 }
 
+/* An allocator that refuses everything once *refuse is set. */
+static void *refusing_malloc(void *ctx, size_t n) { return *(int *)ctx ? NULL : malloc(n); }
+static void *refusing_realloc(void *ctx, void *p, size_t n)
+{
+    return *(int *)ctx ? NULL : realloc(p, n);
+}
+static void plain_free(void *ctx, void *p)
+{
+    (void)ctx;
+    free(p);
+}
+
+/* Without memory for the hash the one-point calls still answer (the
+ * pairs checked against the pairs before them). */
+static void test_type_groups_without_memory(test_ctx *t)
+{
+    size_t size = 0;
+    int refuse = 0;
+    uint8_t *bytes = many_type_groups(510, &size);
+    c3d_allocator al = {refusing_malloc, refusing_realloc, plain_free, &refuse};
+    c3d_open_options opt;
+    memset(&opt, 0, sizeof opt);
+    opt.allocator = &al;
+    c3d_file *f = NULL;
+    REQUIRE(c3d_open_memory(&f, bytes, size, &opt, NULL) == C3D_OK);
+    c3d_kind k = C3D_KIND_OTHER, all[3];
+    refuse = 1;
+    CHECK(c3d_point_kind(f, 0, &k) == C3D_OK && k == C3D_KIND_ANGLE);
+    CHECK(c3d_point_unit(f, 0) != NULL);
+    CHECK(c3d_point_kinds(f, all, 3) == C3D_ERR_NOMEM);
+    refuse = 0;
+    c3d_close(f);
+    free(bytes);
+}
+
 static void test_type_groups_linear(test_ctx *t)
 {
     size_t counts[2] = {510, 2040};
@@ -406,6 +441,7 @@ int main(void)
 {
     test_ctx t = TEST_INIT;
     TEST_RUN(&t, test_type_groups_linear);
+    TEST_RUN(&t, test_type_groups_without_memory);
     TEST_RUN(&t, test_rename_linear);
     TEST_RUN(&t, test_param_lookup_hashed);
     TEST_RUN(&t, test_param_pairing_sorted);
