@@ -114,12 +114,13 @@ static const c3d_param *type_groups(const c3d_file *f) {
  * holds up to 32 512 pairs, and checking each against the pairs before it
  * was quadratic. */
 typedef struct kind_lists {
-    kind_list *items;
+    kind_list *items;        /* `standard` without TYPE_GROUPS, else allocated */
     size_t count;
+    kind_list standard[NSTANDARD];
 } kind_lists;
 
 static void kind_lists_free(const c3d_file *f, kind_lists *l) {
-    c3d__free(&f->al, l->items);
+    if (l->items != l->standard) c3d__free(&f->al, l->items);
     l->items = NULL;
     l->count = 0;
 }
@@ -144,6 +145,16 @@ static c3d_status kind_lists_make(const c3d_file *f, kind_lists *out) {
     size_t pairs = tg ? tg->elements / 2 : 0, cap = 16;
     out->items = NULL;
     out->count = 0;
+    if (pairs == 0) { /* the standard lists, distinct: no allocation */
+        out->items = out->standard;
+        for (size_t k = 0; k < NSTANDARD; k++) {
+            kind_list *l = &out->items[out->count++];
+            l->name = standard_lists[k].list;
+            l->kind = standard_lists[k].kind;
+            l->type = type_names[l->kind];
+        }
+        return C3D_OK;
+    }
     while (cap < 2 * (pairs + NSTANDARD) + 2) cap *= 2;
     const char **names = c3d__calloc(&f->al, cap, sizeof *names);
     out->items = c3d__calloc(&f->al, pairs + NSTANDARD, sizeof *out->items);
@@ -924,27 +935,29 @@ typedef struct drop_ctx {
     label_forms gone;
     size_t point;
     const char *now;
-    bool label_answered, bare_answered;
+    bool answers_found, label_answered, bare_answered;
 } drop_ctx;
 
 static bool answers(const char *form, const char *label, const char *bare) {
     return entry_names(form, label, bare);
 }
 
+/* Found when an entry first names `gone` (a file with no such entry
+ * allocates nothing here). */
 static c3d_status find_answers(const c3d_file *f, drop_ctx *d) {
     subject_index ix;
     c3d_status st = subject_index_build(f, &ix);
     d->label_answered = d->bare_answered = false;
     for (size_t i = 0; st == C3D_OK && i < f->info.points; i++) {
         const char *label = i == d->point ? d->now : c3d_point_label(f, i);
-        size_t len;
-        indexed_subject(f, &ix, label, &len);
-        const char *bare = label ? label + len : label;
+        size_t len = 0;
         if (!label) continue;
-        d->label_answered = d->label_answered || answers(d->gone.label, label, bare);
-        d->bare_answered = d->bare_answered || answers(d->gone.bare, label, bare);
+        indexed_subject(f, &ix, label, &len);
+        d->label_answered = d->label_answered || answers(d->gone.label, label, label + len);
+        d->bare_answered = d->bare_answered || answers(d->gone.bare, label, label + len);
     }
     subject_index_free(f, &ix);
+    if (st == C3D_OK) d->answers_found = true;
     return st;
 }
 
@@ -953,7 +966,7 @@ static bool named_by_some_point(const char *entry, const drop_ctx *d) {
     return c3d__strcaseeq(entry, d->gone.label) ? d->label_answered : d->bare_answered;
 }
 
-static c3d_status drop_in(c3d_file *f, const char *name, const drop_ctx *d) {
+static c3d_status drop_in(c3d_file *f, const char *name, drop_ctx *d) {
     list_copy l = {NULL, 0, 0};
     entry_iter it;
     const char *e;
@@ -961,7 +974,9 @@ static c3d_status drop_in(c3d_file *f, const char *name, const drop_ctx *d) {
     c3d_status st = C3D_OK;
     iter_start(&it, f, "POINT", name);
     while (st == C3D_OK && (e = iter_next(&it)) != NULL) {
-        if (entry_names(e, d->gone.label, d->gone.bare) && !named_by_some_point(e, d)) {
+        bool names_gone = entry_names(e, d->gone.label, d->gone.bare);
+        if (names_gone && !d->answers_found && (st = find_answers(f, d)) != C3D_OK) break;
+        if (names_gone && !named_by_some_point(e, d)) {
             changed = true;
             continue;
         }
@@ -974,20 +989,26 @@ static c3d_status drop_in(c3d_file *f, const char *name, const drop_ctx *d) {
  * the next name points into. */
 typedef c3d_status (*list_fn)(c3d_file *f, const char *name, const void *ctx);
 
+/* The names are copied first when TYPE_GROUPS gives them: rewriting a
+ * list may replace the parameter they point into. */
 static c3d_status each_kind_list(c3d_file *f, list_fn fn, const void *ctx) {
     kind_lists lists;
     c3d_status st = kind_lists_make(f, &lists);
     if (st != C3D_OK) return st;
+    if (lists.items == lists.standard) {
+        for (size_t k = 0; st == C3D_OK && k < lists.count; k++) st = fn(f, lists.items[k].name, ctx);
+        return st;
+    }
     size_t bytes = 0, at = 0;
     for (size_t k = 0; k < lists.count; k++) bytes += strlen(lists.items[k].name) + 1;
     char *names = c3d__malloc(&f->al, bytes ? bytes : 1);
-    if (!names) st = C3D_ERR_NOMEM;
-    for (size_t k = 0; st == C3D_OK && k < lists.count; k++) {
+    for (size_t k = 0; names && k < lists.count; k++) {
         size_t n = strlen(lists.items[k].name) + 1;
         memcpy(names + at, lists.items[k].name, n);
         at += n;
     }
     kind_lists_free(f, &lists);
+    if (!names) return C3D_ERR_NOMEM;
     for (at = 0; st == C3D_OK && at < bytes; at += strlen(names + at) + 1) st = fn(f, names + at, ctx);
     c3d__free(&f->al, names);
     return st;
@@ -1003,7 +1024,7 @@ static c3d_status alias_fn(c3d_file *f, const char *name, const void *vctx) {
 }
 
 static c3d_status drop_fn(c3d_file *f, const char *name, const void *vctx) {
-    return drop_in(f, name, vctx);
+    return drop_in(f, name, (drop_ctx *)(uintptr_t)vctx); /* the answers, once */
 }
 
 c3d_status c3d__kinds_add_alias(c3d_file *f, size_t point, const char *new_label) {
@@ -1014,13 +1035,11 @@ c3d_status c3d__kinds_add_alias(c3d_file *f, size_t point, const char *new_label
 }
 
 c3d_status c3d__kinds_drop_label(c3d_file *f, const char *label) {
-    drop_ctx d = {{label, unprefixed(f, label)}, SIZE_MAX, NULL, false, false};
-    c3d_status st = find_answers(f, &d);
-    return st == C3D_OK ? each_kind_list(f, drop_fn, &d) : st;
+    drop_ctx d = {{label, unprefixed(f, label)}, SIZE_MAX, NULL, false, false, false};
+    return each_kind_list(f, drop_fn, &d);
 }
 
 c3d_status c3d__kinds_drop_renamed(c3d_file *f, const char *label, size_t point, const char *now) {
-    drop_ctx d = {{label, unprefixed(f, label)}, point, now, false, false};
-    c3d_status st = find_answers(f, &d);
-    return st == C3D_OK ? each_kind_list(f, drop_fn, &d) : st;
+    drop_ctx d = {{label, unprefixed(f, label)}, point, now, false, false, false};
+    return each_kind_list(f, drop_fn, &d);
 }
