@@ -196,20 +196,54 @@ static void drop_continuations(c3d_file *f, const char *group, const char *name,
 
 static size_t chunks_for(size_t n) { return n == 0 ? 1 : (n + LIST_MAX - 1) / LIST_MAX; }
 
+/* The strings copied into one block: items may point into NAME itself,
+ * which the first part's write replaces before the later parts are
+ * written (a list growing past 255 entries). */
+static char **copy_strings(const c3d_alloc *al, char *const *items, size_t n) {
+    size_t total = 0, at = 0, bytes;
+    for (size_t i = 0; i < n; i++)
+        if (!c3d__add_size(total, strlen(items[i]) + 1, &total)) return NULL;
+    if (!c3d__mul_size(n, sizeof(char *), &bytes) || !c3d__add_size(bytes, total + 1, &bytes))
+        return NULL;
+    char **copy = c3d__malloc(al, bytes);
+    if (!copy) return NULL;
+    char *pool = (char *)(copy + n);
+    for (size_t i = 0; i < n; i++) {
+        size_t len = strlen(items[i]) + 1;
+        memcpy(pool + at, items[i], len);
+        copy[i] = pool + at;
+        at += len;
+    }
+    return copy;
+}
+
 c3d_status c3d__put_string_list(c3d_file *f, const char *group, const char *name,
                                 char *const *items, size_t n) {
     char pname[160];
     size_t chunks = chunks_for(n);
-    for (size_t k = 0; k < chunks; k++) {
+    char **copy = NULL;
+    if (chunks > 1) {
+        copy = copy_strings(&f->al, items, n);
+        if (!copy) return C3D_ERR_NOMEM;
+        items = copy;
+    }
+    c3d_status st = C3D_OK;
+    for (size_t k = 0; k < chunks && st == C3D_OK; k++) {
         size_t first = k * LIST_MAX, count = n - first < LIST_MAX ? n - first : LIST_MAX;
         size_t len = 1;
         for (size_t i = 0; i < count; i++) {
             size_t l = strlen(items[first + i]);
             if (l > len) len = l;
         }
-        if (len > 255) return C3D_ERR_RANGE;
+        if (len > 255) {
+            st = C3D_ERR_RANGE;
+            break;
+        }
         char *buf = c3d__malloc(&f->al, len * count);
-        if (!buf) return C3D_ERR_NOMEM;
+        if (!buf) {
+            st = C3D_ERR_NOMEM;
+            break;
+        }
         memset(buf, ' ', len * count);
         for (size_t i = 0; i < count; i++) {
             const char *s = items[first + i];
@@ -217,10 +251,11 @@ c3d_status c3d__put_string_list(c3d_file *f, const char *group, const char *name
         }
         int dims[2] = {(int)len, (int)count};
         c3d__continuation_name(pname, sizeof pname, name, k + 1);
-        c3d_status st = c3d__put_param(f, group, pname, C3D_TYPE_CHAR, 2, dims, buf, NULL);
+        st = c3d__put_param(f, group, pname, C3D_TYPE_CHAR, 2, dims, buf, NULL);
         c3d__free(&f->al, buf);
-        if (st != C3D_OK) return st;
     }
+    c3d__free(&f->al, copy);
+    if (st != C3D_OK) return st;
     drop_continuations(f, group, name, chunks + 1);
     return C3D_OK;
 }
