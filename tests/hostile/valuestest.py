@@ -11,7 +11,7 @@ file declaring FORCE_PLATFORM:USED 65535 gave 5.3 MB of info lines (now 10
 plate lines and a plates_not_shown count) and a MAT file with an element
 per plate (v5 253 KB in 1.4 s, v7.3 still running after 9 minutes; now
 the same size as for 11 declared plates, forces_not_shown counting the
-rest).  A 1 KB file declaring 32767 channels and no frames took 47 s for
+rest).  A 1 KB file declaring 32767 channels and no frames took 44 s (26 MB) for
 MAT v7.3 (a label cell each); a file without frames now has no channel or
 point columns, analog_channels_not_shown / points_not_shown count them.
 
