@@ -231,14 +231,74 @@ static void matlab_base_name(const char *in, char out[MAT_NAME_MAX + 1])
     out[n] = '\0';
 }
 
-static void matlab_unique_name(const matvar_t *s, const char *in,
-                               char out[MAT_NAME_MAX + 1])
+/* The names taken in one struct, hashed, each with the next suffix to
+ * try when it is taken again: names that differ only in characters that
+ * become '_' ("A-+", "A.*", ...) probed _2, _3, ... through a pass over
+ * the fields each (4000 such parameters: 30 s). */
+typedef struct name_entry {
+    char name[MAT_NAME_MAX + 1]; /* "" = free */
+    unsigned next;
+} name_entry;
+
+typedef struct name_set {
+    name_entry *e;
+    size_t cap, count;
+} name_set;
+
+static size_t name_slot(const name_set *t, const char *name)
+{
+    uint64_t h = 1469598103934665603u;
+    const unsigned char *p;
+    size_t i;
+    for (p = (const unsigned char *)name; *p; p++)
+        h = (h ^ *p) * 1099511628211u;
+    for (i = (size_t)h & (t->cap - 1); t->e[i].name[0] != '\0' && strcmp(t->e[i].name, name) != 0;
+         i = (i + 1) & (t->cap - 1))
+        ;
+    return i;
+}
+
+static int name_add(name_set *t, const char *name)
+{
+    if (2 * (t->count + 1) > t->cap) {
+        name_set bigger;
+        size_t i;
+        bigger.cap = t->cap ? 2 * t->cap : 64;
+        bigger.count = t->count;
+        bigger.e = calloc(bigger.cap, sizeof *bigger.e);
+        if (bigger.e == NULL)
+            return -1;
+        for (i = 0; i < t->cap; i++)
+            if (t->e[i].name[0] != '\0')
+                bigger.e[name_slot(&bigger, t->e[i].name)] = t->e[i];
+        free(t->e);
+        *t = bigger;
+    }
+    {
+        name_entry *e = &t->e[name_slot(t, name)];
+        strcpy(e->name, name);
+        e->next = 2;
+        t->count++;
+    }
+    return 0;
+}
+
+static int name_taken(const name_set *t, const char *name)
+{
+    return t->cap > 0 && t->e[name_slot(t, name)].name[0] != '\0';
+}
+
+/* out: in as a MATLAB name not yet in `taken` (then added); -1 when out of
+ * memory.  A suffix tried once stays taken: the next one starts after it. */
+static int matlab_unique_name(name_set *taken, const char *in, char out[MAT_NAME_MAX + 1])
 {
     char base[MAT_NAME_MAX + 1];
     unsigned k;
     matlab_base_name(in, base);
     strcpy(out, base);
-    for (k = 2; Mat_VarGetStructFieldByName((matvar_t *)(uintptr_t)s, out, 0) != NULL; k++) {
+    if (!name_taken(taken, base))
+        return name_add(taken, out);
+    for (k = taken->e[name_slot(taken, base)].next; name_taken(taken, out); k++) {
         char suffix[16];
         int len = snprintf(suffix, sizeof suffix, "_%u", k);
         size_t keep = strlen(base);
@@ -247,6 +307,27 @@ static void matlab_unique_name(const matvar_t *s, const char *in,
         memcpy(out, base, keep);
         memcpy(out + keep, suffix, (size_t)len + 1u);
     }
+    taken->e[name_slot(taken, base)].next = k;
+    return name_add(taken, out);
+}
+
+/* A field known to be new (its name from matlab_unique_name): no search
+ * of the fields by name. */
+static int add_new_field(matvar_t *s, const char *name, matvar_t *value)
+{
+    if (value == NULL)
+        return -1;
+    if (Mat_VarAddStructField(s, name) != 0) {
+        Mat_VarFree(value);
+        return -1;
+    }
+    /* returns the field's previous value (none): check that it is set */
+    Mat_VarSetStructFieldByIndex(s, Mat_VarGetNumberOfFields(s) - 1u, 0, value);
+    if (Mat_VarGetStructFieldByIndex(s, Mat_VarGetNumberOfFields(s) - 1u, 0) != value) {
+        Mat_VarFree(value);
+        return -1;
+    }
+    return 0;
 }
 
 /* ---- the selection ------------------------------------------------------- */
@@ -625,7 +706,9 @@ static matvar_t *param_strings(const c3d_param *param)
 static int add_group_params(const c3d_file *file, int id, matvar_t *group)
 {
     size_t i, n = c3d_param_count(file);
-    for (i = 0; i < n; i++) {
+    name_set taken = { NULL, 0, 0 };
+    int rc = 0;
+    for (i = 0; i < n && rc == 0; i++) {
         const c3d_param *param = c3d_param_at(file, i);
         char name[MAT_NAME_MAX + 1];
         matvar_t *value;
@@ -633,18 +716,28 @@ static int add_group_params(const c3d_file *file, int id, matvar_t *group)
             continue;
         value = c3d_param_type(param) == C3D_TYPE_CHAR ? param_strings(param)
                                                        : param_numbers(param);
-        matlab_unique_name(group, c3d_param_name(param), name);
-        if (set_field(group, name, 0, value) != 0)
-            return -1;
+        if (matlab_unique_name(&taken, c3d_param_name(param), name) != 0) {
+            Mat_VarFree(value);
+            rc = -1;
+        } else {
+            rc = add_new_field(group, name, value);
+        }
     }
-    return 0;
+    free(taken.e);
+    return rc;
 }
 
 /* A group whose id an earlier group record has already is not repeated:
- * the parameters are under the first (as c3d_find_group resolves it). */
-static int group_id_seen(const c3d_file *file, size_t g, int id)
+ * the parameters are under the first (as c3d_find_group resolves it).
+ * Ids are a signed byte negated (1..128); seen[] marks them. */
+static int group_id_seen(const c3d_file *file, size_t g, int id, unsigned char seen[256])
 {
     size_t i;
+    if (id >= 0 && id < 256) {
+        int was = seen[id];
+        seen[id] = 1;
+        return was;
+    }
     for (i = 0; i < g; i++)
         if (c3d_group_id(c3d_group_at(file, i)) == id)
             return 1;
@@ -655,28 +748,30 @@ static matvar_t *build_parameters(const c3d_file *file)
 {
     size_t g, n = c3d_group_count(file);
     matvar_t *all = mat_struct();
+    name_set taken = { NULL, 0, 0 };
+    unsigned char seen[256] = { 0 };
     if (all == NULL)
         return NULL;
-    for (g = 0; g < n; g++) {
+    for (g = 0; g < n && all != NULL; g++) {
         const c3d_group *group = c3d_group_at(file, g);
         int id = c3d_group_id(group);
         char name[MAT_NAME_MAX + 1];
         matvar_t *s;
-        if (group_id_seen(file, g, id))
+        if (group_id_seen(file, g, id, seen))
             continue;
         s = mat_struct();
-        if (s == NULL || add_group_params(file, id, s) != 0) {
+        if (s == NULL || add_group_params(file, id, s) != 0 ||
+            matlab_unique_name(&taken, c3d_group_name(group), name) != 0) {
             if (s)
                 Mat_VarFree(s);
             Mat_VarFree(all);
-            return NULL;
-        }
-        matlab_unique_name(all, c3d_group_name(group), name);
-        if (set_field(all, name, 0, s) != 0) {
+            all = NULL;
+        } else if (add_new_field(all, name, s) != 0) {
             Mat_VarFree(all);
-            return NULL;
+            all = NULL;
         }
     }
+    free(taken.e);
     return all;
 }
 

@@ -14,6 +14,8 @@ the same size as for 11 declared plates, forces_not_shown counting the
 rest).  A 1 KB file declaring 32767 channels and no frames took 44 s (26 MB) for
 MAT v7.3 (a label cell each); a file without frames now has no channel or
 point columns, analog_channels_not_shown / points_not_shown count them.
+8000 parameter names that become one MATLAB name (A-+*, A.,! ...) took
+minutes (4000: 30 s): the suffixes are found through a hash now.
 
 usage: valuestest.py C3DTOOL MKEXAMPLE WORKDIR
 """
@@ -207,6 +209,46 @@ def check_mat_no_frames(tool, work):
               % (version, size))
 
 
+def colliding_names_file(path, n):
+    """n parameters TEST:A<three punctuation characters>: all become the
+    MATLAB name A___ and take suffixes _2, _3, ..."""
+    punct = [chr(c) for c in range(33, 127) if not chr(c).isalnum() and chr(c) not in ':_']
+    names = ['A' + a + b + c for a in punct for b in punct for c in punct][:n]
+    ds = Param('DATA_START', 'int16', [], [0])
+    point = [Param('USED', 'int16', [], [0]), Param('SCALE', 'float', [], [-1.0]),
+             Param('RATE', 'float', [], [100.0]), ds, Param('FRAMES', 'int16', [], [1])]
+    analog = [Param('USED', 'int16', [], [0]), Param('RATE', 'float', [], [100.0])]
+    test = [Param(nm, 'int16', [], [i]) for i, nm in enumerate(names)]
+    write_c3d(path, [('POINT', point), ('ANALOG', analog), ('TEST', test)], ds, 1, 1, 100.0, 1,
+              [[]])
+
+
+def check_mat_colliding_names(tool, work):
+    """8000 parameter names that become one MATLAB name: each probed the
+    suffixes through a pass over the fields (4000: 30 s, 8000: minutes);
+    a hash of the names taken now.  The names are as before: A___,
+    A____2, A____3, ... in file order (the time bound is 60 s, a 100-fold
+    margin over the 0.2 s it takes)."""
+    path = os.path.join(work, 'colliding.c3d')
+    colliding_names_file(path, 8000)
+    out = os.path.join(work, 'colliding.mat')
+    rc, size, err = mat_export(tool, path, out, '5')
+    if rc != 0 and NO_MATIO in err:
+        return
+    if rc != 0:
+        fail('mat of 8000 colliding parameter names: status %r; %s' % (rc, err))
+        return
+    try:
+        import scipy.io
+        test = scipy.io.loadmat(out)['c3d'][0, 0]['parameters'][0, 0]['TEST'][0, 0]
+        names = test.dtype.names
+        want = ['A___'] + ['A____%d' % k for k in range(2, 8001)]
+        if list(names) != want or int(test['A____8000'][0, 0]) != 7999:
+            fail('mat colliding names: %r ... (%d)' % (names[:4], len(names)))
+    except ImportError:
+        pass
+
+
 def main():
     tool, mkexample, work = sys.argv[1:4]
     shutil.rmtree(work, ignore_errors=True)
@@ -229,6 +271,7 @@ def main():
     check_info_plates(tool, ex, work)
     check_mat_plates(tool, ex, work)
     check_mat_no_frames(tool, work)
+    check_mat_colliding_names(tool, work)
     if failures:
         print('%d failure(s)' % len(failures))
         return 1
