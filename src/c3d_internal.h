@@ -121,13 +121,13 @@ void c3d__encode_u16_array(uint8_t *dst, const uint16_t *src, size_t n, bool big
 /* ---- diagnostics (diag.c) ------------------------------------------------ */
 
 typedef struct c3d_diag_item {
-    c3d_diag_code code;
+    c3d_diagnostic_code code;
     uint64_t offset;
     char *message;
 } c3d_diag_item;
 
 /* printf-style; a diagnostic that cannot be stored sets f->diag_oom. */
-void c3d__diag(c3d_file *f, c3d_diag_code code, uint64_t offset, const char *fmt, ...)
+void c3d__diag(c3d_file *f, c3d_diagnostic_code code, uint64_t offset, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
@@ -262,7 +262,7 @@ typedef struct c3d_labels {
     size_t count;
 } c3d_labels;
 
-/* The force plate repairs c3d_plate_get makes, as diagnostics (forces.c). */
+/* The force plate repairs c3d_plate_at makes, as diagnostics (forces.c). */
 void c3d__plate_diagnostics(c3d_file *f);
 c3d_status c3d__build_model(c3d_file *f, c3d_error *err);
 void c3d__free_model(c3d_file *f);

@@ -79,7 +79,7 @@ static void to_lab(const double axes[3][3], const double v[3], double out[3]) {
 /* ---- parameter access ------------------------------------------------------ */
 
 static uint64_t section_offset(const c3d_file *f) {
-    const c3d_header *h = c3d_get_header(f);
+    const c3d_header *h = c3d_file_header(f);
     return h && h->parameter_block ? (uint64_t)(h->parameter_block - 1u) * C3D_BLOCK : 0;
 }
 
@@ -108,7 +108,7 @@ static const c3d_param *numeric(const c3d_file *f, c3d_error *err, const char *n
 
 /* Element i as a finite double. */
 static bool finite_at(const c3d_param *p, size_t i, double *out) {
-    return c3d_param_get_double(p, i, out) == C3D_OK && isfinite(*out);
+    return c3d_param_double(p, i, out) == C3D_OK && isfinite(*out);
 }
 
 /* ---- the plate model ------------------------------------------------------- */
@@ -117,8 +117,8 @@ size_t c3d_plate_count(const c3d_file *f) {
     if (!f) return 0;
     const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:USED");
     uint32_t n;
-    if (!p || c3d_param_type(p) == C3D_TYPE_CHAR || c3d_param_get_uint(p, 0, &n) != C3D_OK) return 0;
-    return n <= C3D_MAX_COUNT ? n : 0; /* as c3d_get_info's force_plates */
+    if (!p || c3d_param_type(p) == C3D_TYPE_CHAR || c3d_param_uint(p, 0, &n) != C3D_OK) return 0;
+    return n <= C3D_MAX_COUNT ? n : 0; /* as c3d_file_info's force_plates */
 }
 
 static c3d_status read_type(const c3d_file *f, size_t plate, int32_t *type, c3d_error *err) {
@@ -127,7 +127,7 @@ static c3d_status read_type(const c3d_file *f, size_t plate, int32_t *type, c3d_
     if (!p) return st;
     if (c3d_param_elements(p) <= plate)
         return bad_param(f, err, "FORCE_PLATFORM:TYPE", p, "fewer plate types than FORCE_PLATFORM:USED");
-    if (c3d_param_get_int(p, plate, type) != C3D_OK)
+    if (c3d_param_int(p, plate, type) != C3D_OK)
         return bad_param(f, err, "FORCE_PLATFORM:TYPE", p, "plate type cannot be read");
     return C3D_OK;
 }
@@ -150,7 +150,7 @@ static long first_number(const char *s) {
 static uint32_t plate_outputs(const c3d_param *types, size_t k) {
     int32_t type;
     uint32_t n, cal;
-    if (c3d_param_get_int(types, k, &type) != C3D_OK) return 0;
+    if (c3d_param_int(types, k, &type) != C3D_OK) return 0;
     type_layout(type, &n, &cal);
     return n;
 }
@@ -168,10 +168,10 @@ static bool laid_end_to_end(const c3d_file *f, const c3d_param *chan, size_t row
     size_t nplates = c3d_plate_count(f);
     int32_t c;
     if (!types || c3d_param_type(types) == C3D_TYPE_CHAR || c3d_param_elements(types) < nplates ||
-        c3d_param_get_int(chan, 0, &c) != C3D_OK || c < 1)
+        c3d_param_int(chan, 0, &c) != C3D_OK || c < 1)
         return false;
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     bool short_rows = false;
     uint64_t next = (uint64_t)c;
     for (size_t k = 0; k < nplates; k++) {
@@ -205,10 +205,10 @@ static c3d_status read_channels(const c3d_file *f, size_t plate, c3d_plate *out,
     if (c3d_param_elements(p) / rows <= plate)
         return bad_param(f, err, name, p, "fewer channel columns than FORCE_PLATFORM:USED");
     c3d_info info;
-    c3d_get_info(f, &info);
+    c3d_file_info(f, &info);
     for (uint32_t j = 0; j < out->nchannels; j++) {
         int32_t c;
-        if (c3d_param_get_int(p, plate * rows + j, &c) != C3D_OK || c < 1 ||
+        if (c3d_param_int(p, plate * rows + j, &c) != C3D_OK || c < 1 ||
             (uint32_t)c > info.analog_channels)
             return bad_param(f, err, name, p, "a plate output's channel number is 0 or beyond ANALOG:USED");
         out->channels[j] = (uint32_t)c - 1u;
@@ -332,7 +332,7 @@ static c3d_status read_zero(const c3d_file *f, c3d_plate *out, c3d_error *err) {
     if (!p) return C3D_OK; /* no baseline */
     int32_t z0, z1;
     if (c3d_param_type(p) == C3D_TYPE_CHAR || c3d_param_elements(p) < 2 ||
-        c3d_param_get_int(p, 0, &z0) != C3D_OK || c3d_param_get_int(p, 1, &z1) != C3D_OK)
+        c3d_param_int(p, 0, &z0) != C3D_OK || c3d_param_int(p, 1, &z1) != C3D_OK)
         return bad_param(f, err, name, p, "is not two frame numbers");
     if (z0 < 0 || z1 < 0 || (z1 > 0 && z0 > z1))
         return bad_param(f, err, name, p, "baseline frames are negative or end before they start");
@@ -342,7 +342,7 @@ static c3d_status read_zero(const c3d_file *f, c3d_plate *out, c3d_error *err) {
     return C3D_OK;
 }
 
-c3d_status c3d_plate_get(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err) {
+c3d_status c3d_plate_at(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err) {
     if (!f || !out) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or output", 0, NULL);
     memset(out, 0, sizeof *out);
     if (plate >= c3d_plate_count(f)) {
@@ -396,7 +396,7 @@ static void diagnose_sensor_offsets(c3d_file *f) {
     for (size_t k = 0; k < n && k < c3d_param_elements(types); k++) {
         int32_t type;
         double a, b;
-        if (c3d_param_get_int(types, k, &type) != C3D_OK || !uses_sensors((int)type) ||
+        if (c3d_param_int(types, k, &type) != C3D_OK || !uses_sensors((int)type) ||
             !finite_at(origin, 3 * k, &a) || !finite_at(origin, 3 * k + 1, &b) || (a >= 0 && b >= 0))
             continue;
         c3d__diag(f, C3D_DIAG_BAD_VALUE, c3d_param_offset(origin),
@@ -406,7 +406,7 @@ static void diagnose_sensor_offsets(c3d_file *f) {
 }
 
 /* Plates whose CHANNEL names channel 0 (or one beyond ANALOG:USED) for an
- * output of their type: c3d_plate_get refuses them; said once at open for
+ * output of their type: c3d_plate_at refuses them; said once at open for
  * all of them (a file may declare 65535 plates). */
 static void diagnose_channel_numbers(c3d_file *f) {
     const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:CHANNEL");
@@ -423,7 +423,7 @@ static void diagnose_channel_numbers(c3d_file *f) {
         if (outputs > rows) continue; /* refused for its short first dimension */
         for (uint32_t j = 0; j < outputs; j++) {
             int32_t c = 0;
-            if (c3d_param_get_int(p, k * rows + j, &c) == C3D_OK && c >= 1 &&
+            if (c3d_param_int(p, k * rows + j, &c) == C3D_OK && c >= 1 &&
                 (uint32_t)c <= f->info.analog_channels)
                 continue;
             if (bad++ == 0) {
@@ -437,13 +437,13 @@ static void diagnose_channel_numbers(c3d_file *f) {
     if (bad)
         c3d__diag(f, C3D_DIAG_BAD_VALUE, c3d_param_offset(p),
                   "FORCE_PLATFORM:CHANNEL names channel %d for output %u of plate %zu (0 or beyond "
-                  "ANALOG:USED %u); %zu plate(s) so are not modelled (c3d_plate_get fails), the "
+                  "ANALOG:USED %u); %zu plate(s) so are not modelled (c3d_plate_at fails), the "
                   "others are",
                   (int)first_value, first_row + 1u, first + 1u, f->info.analog_channels, bad);
 }
 
 /* Plates with a corner coordinate that is not a finite number: refused by
- * c3d_plate_get, said once at open. */
+ * c3d_plate_at, said once at open. */
 static void diagnose_corners(c3d_file *f) {
     const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:CORNERS");
     if (!p || c3d_param_type(p) != C3D_TYPE_FLOAT || c3d_param_ndims(p) < 1 ||
@@ -455,7 +455,7 @@ static void diagnose_corners(c3d_file *f) {
         for (size_t i = 0; i < 12; i++) {
             double v = 0;
             if (finite_at(p, 12 * k + i, &v)) continue;
-            c3d_param_get_double(p, 12 * k + i, &v);
+            c3d_param_double(p, 12 * k + i, &v);
             if (bad++ == 0) {
                 first = k;
                 first_value = v;
@@ -465,7 +465,7 @@ static void diagnose_corners(c3d_file *f) {
     if (bad)
         c3d__diag(f, C3D_DIAG_BAD_VALUE, c3d_param_offset(p),
                   "FORCE_PLATFORM:CORNERS of plate %zu holds %g, not a finite coordinate; %zu "
-                  "plate(s) so are not modelled (c3d_plate_get fails), the others are",
+                  "plate(s) so are not modelled (c3d_plate_at fails), the others are",
                   first + 1u, first_value, bad);
 }
 
@@ -483,7 +483,7 @@ static c3d_status length_factor(const c3d_file *f, double *factor, c3d_error *er
     static const struct { const char *unit; double metres; } units[] = {
         {"MM", 0.001}, {"CM", 0.01}, {"DM", 0.1}, {"M", 1.0}, {"IN", 0.0254}, {"FT", 0.3048}
     };
-    const char *u = c3d_point_units(f);
+    const char *u = c3d_kind_units(f, C3D_KIND_MARKER);
     for (size_t i = 0; u && i < sizeof units / sizeof units[0]; i++)
         if (same_word(u, units[i].unit)) {
             *factor = units[i].metres;
@@ -809,9 +809,9 @@ static c3d_status setup(const c3d_file *f, size_t plate, const c3d_force_options
     if (!(ps->threshold >= 0) || !isfinite(ps->threshold))
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "force threshold is negative or not finite", 0, NULL);
     if (ps->threshold == 0) ps->threshold = 10.0;
-    c3d_status st = c3d_plate_get(f, plate, &ps->plate, err);
+    c3d_status st = c3d_plate_at(f, plate, &ps->plate, err);
     if (st != C3D_OK) return st;
-    c3d_get_info(f, &ps->info);
+    c3d_file_info(f, &ps->info);
     /* physical values are made on first request: NOMEM is reported as such */
     if ((st = c3d_prepare(f, C3D_DERIVED_ANALOG_PHYSICAL, err)) != C3D_OK) return st;
     ps->sv.phys = c3d_analog_physical(f);

@@ -189,7 +189,7 @@ size_t c3d_subject_count(const c3d_file *f) {
     size_t names = list_length(f, "SUBJECTS", "NAMES");
     uint32_t used;
     const c3d_param *u = c3d__param(f, "SUBJECTS", "USED");
-    if (u && c3d_param_get_uint(u, 0, &used) == C3D_OK && used < names) return used;
+    if (u && c3d_param_uint(u, 0, &used) == C3D_OK && used < names) return used;
     return names;
 }
 
@@ -285,7 +285,7 @@ static c3d_status subject_index_build(const c3d_file *f, subject_index *ix) {
     ix->count = c3d_subject_count(f);
     int32_t v;
     const c3d_param *up = c3d__param(f, "SUBJECTS", "USES_PREFIXES");
-    bool told = up && c3d_param_get_int(up, 0, &v) == C3D_OK;
+    bool told = up && c3d_param_int(up, 0, &v) == C3D_OK;
     size_t cap = 16, bytes;
     while (cap < ix->count * 2 + 1) {
         if (cap > SIZE_MAX / 4) return C3D_ERR_TOO_LARGE;
@@ -355,7 +355,7 @@ static long subject_of_label(const c3d_file *f, const char *label, size_t *prefi
     if (!label) return -1;
     int32_t v;
     const c3d_param *up = c3d__param(f, "SUBJECTS", "USES_PREFIXES");
-    bool told = up && c3d_param_get_int(up, 0, &v) == C3D_OK, any = false;
+    bool told = up && c3d_param_int(up, 0, &v) == C3D_OK, any = false;
     if (told && v == 0) return n == 1 ? 0 : -1;
     len = strlen(label);
     entry_iter it;
@@ -513,14 +513,14 @@ static const char *type_units(const c3d_file *f, const char *type) {
 
 const char *c3d_kind_units(const c3d_file *f, c3d_kind kind) {
     if (!f || kind < 0 || kind >= C3D_KIND_COUNT) return NULL;
-    if (kind == C3D_KIND_MARKER) return c3d_point_units(f);
+    if (kind == C3D_KIND_MARKER) return c3d_kind_units(f, C3D_KIND_MARKER);
     return type_units(f, type_names[kind]);
 }
 
 const char *c3d_point_unit(const c3d_file *f, size_t point) {
     if (!f || point >= f->info.points) return NULL;
     kind_vote v = label_kind(f, c3d_point_label(f, point));
-    if (v.kind == C3D_KIND_MARKER) return c3d_point_units(f);
+    if (v.kind == C3D_KIND_MARKER) return c3d_kind_units(f, C3D_KIND_MARKER);
     /* a list typed MARKER in TYPE_GROUPS still holds lengths */
     return v.kind == C3D_KIND_OTHER ? type_units(f, v.type) : c3d_kind_units(f, v.kind);
 }
@@ -753,7 +753,7 @@ c3d_status c3d_unit_factor(c3d_kind kind, const char *from, const char *to, doub
     return C3D_OK;
 }
 
-c3d_status c3d_length_factor(const char *from, const char *to, double *factor) {
+c3d_status c3d_unit_factor(C3D_KIND_MARKER, const char *from, const char *to, double *factor) {
     return c3d_unit_factor(C3D_KIND_MARKER, from, to, factor);
 }
 

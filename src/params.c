@@ -711,11 +711,11 @@ static c3d_status element(const c3d_param *p, size_t i, bool unsigned16, double 
     return C3D_OK;
 }
 
-c3d_status c3d_param_get_double(const c3d_param *p, size_t i, double *out) {
+c3d_status c3d_param_double(const c3d_param *p, size_t i, double *out) {
     return element(p, i, false, out);
 }
 
-c3d_status c3d_param_get_int(const c3d_param *p, size_t i, int32_t *out) {
+c3d_status c3d_param_int(const c3d_param *p, size_t i, int32_t *out) {
     double v;
     c3d_status st = element(p, i, false, &v);
     if (st != C3D_OK) return st;
@@ -725,7 +725,7 @@ c3d_status c3d_param_get_int(const c3d_param *p, size_t i, int32_t *out) {
     return C3D_OK;
 }
 
-c3d_status c3d_param_get_uint(const c3d_param *p, size_t i, uint32_t *out) {
+c3d_status c3d_param_uint(const c3d_param *p, size_t i, uint32_t *out) {
     double v;
     c3d_status st = element(p, i, true, &v);
     if (st != C3D_OK) return st;
@@ -735,7 +735,7 @@ c3d_status c3d_param_get_uint(const c3d_param *p, size_t i, uint32_t *out) {
     return C3D_OK;
 }
 
-c3d_status c3d_param_get_doubles(const c3d_param *p, double *out, size_t n) {
+c3d_status c3d_param_doubles(const c3d_param *p, double *out, size_t n) {
     if (!p || (!out && n)) return C3D_ERR_INVALID_ARG;
     if (p->type == C3D_TYPE_CHAR) return C3D_ERR_TYPE;
     size_t m = n < p->elements ? n : p->elements;

@@ -410,7 +410,7 @@ static const char *param_text(cat_writer *w, const c3d_file *f, const char *name
             sb_add(&w->text, s ? s : "", s ? strlen(s) : 0);
         } else {
             double v = 0.0;
-            c3d_param_get_double(p, i, &v);
+            c3d_param_double(p, i, &v);
             if (i)
                 sb_add(&w->text, ",", 1);
             sb_printf(&w->text, "%.9g", v);
@@ -428,10 +428,10 @@ static int64_t trial_field(const c3d_file *f, const char *name)
     if (p == NULL || c3d_param_type(p) == C3D_TYPE_CHAR || c3d_param_elements(p) == 0)
         return -1;
     int32_t v;
-    if (c3d_param_get_int(p, 0, &v) != C3D_OK)
+    if (c3d_param_int(p, 0, &v) != C3D_OK)
         return -1;
     lo = (uint32_t)v & 0xffffu;
-    if (c3d_param_elements(p) > 1 && c3d_param_get_int(p, 1, &v) == C3D_OK)
+    if (c3d_param_elements(p) > 1 && c3d_param_int(p, 1, &v) == C3D_OK)
         hi = (uint32_t)v & 0xffffu;
     return (int64_t)lo + 65536 * (int64_t)hi;
 }
@@ -459,9 +459,9 @@ static int put_trial_row(cat_writer *w, const char *path, const cat_stamp *stamp
     if (f != NULL) {
         c3d_info in;
         int64_t field;
-        c3d_get_info(f, &in);
-        bind_text(w, s, 7, cli_processor_name(in.processor));
-        bind_text(w, s, 8, cli_storage_name(in.storage));
+        c3d_file_info(f, &in);
+        bind_text(w, s, 7, c3d_processor_name(in.processor));
+        bind_text(w, s, 8, c3d_storage_name(in.storage));
         sqlite3_bind_int64(s, 9, in.frames);
         sqlite3_bind_int64(s, 10, in.frames_declared);
         sqlite3_bind_int64(s, 11, in.first_frame);
@@ -475,7 +475,7 @@ static int put_trial_row(cat_writer *w, const char *path, const cat_stamp *stamp
         sqlite3_bind_int64(s, 19, in.events);
         sqlite3_bind_int64(s, 20, (sqlite3_int64)c3d_subject_count(f));
         sqlite3_bind_int64(s, 21, (sqlite3_int64)c3d_diagnostic_count(f));
-        bind_text(w, s, 22, c3d_point_units(f));
+        bind_text(w, s, 22, c3d_kind_units(f, C3D_KIND_MARKER));
         bind_text(w, s, 23, param_text(w, f, "MANUFACTURER:COMPANY"));
         bind_text(w, s, 24, param_text(w, f, "MANUFACTURER:SOFTWARE"));
         bind_text(w, s, 25, param_text(w, f, "MANUFACTURER:VERSION"));
@@ -530,13 +530,13 @@ static int put_channels(cat_writer *w, int64_t id, const c3d_file *f, uint32_t n
     sqlite3_stmt *s = w->st[ST_CHANNEL];
     uint32_t i;
     for (i = 0; i < n; i++) {
-        c3d_analog_scaling sc;
+        c3d_channel_scaling sc;
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int64(s, 2, i + 1);
         bind_text(w, s, 3, c3d_analog_label(f, i));
         bind_text(w, s, 4, c3d_analog_description(f, i));
         bind_text(w, s, 5, c3d_analog_unit(f, i));
-        if (c3d_analog_get_scaling(f, i, &sc) == C3D_OK) {
+        if (c3d_analog_scaling(f, i, &sc) == C3D_OK) {
             bind_real(s, 6, sc.scale);
             bind_real(s, 7, sc.offset);
             bind_real(s, 8, sc.gen_scale);
@@ -599,7 +599,7 @@ static void json_triples(strbuf *b, const double *v, size_t n)
 static const char *plate_loads(cat_writer *w, const c3d_file *f, const c3d_info *in, size_t i,
                                int64_t *loaded_frames)
 {
-    c3d_force_options o = {C3D_FORCES_POINT_RATE, 0.0};
+    c3d_force_options o = {sizeof(c3d_force_options), C3D_FORCES_POINT_RATE, 0.0};
     uint32_t k, run_start = 0;
     int in_run = 0, first = 1;
     *loaded_frames = 0;
@@ -644,7 +644,7 @@ static int put_plates(cat_writer *w, int64_t id, const c3d_file *f, const c3d_in
         memset(&err, 0, sizeof err);
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int64(s, 2, (sqlite3_int64)i + 1);
-        if (c3d_plate_get(f, i, &p, &err) == C3D_OK) {
+        if (c3d_plate_at(f, i, &p, &err) == C3D_OK) {
             int64_t frames = 0;
             const char *loads;
             sqlite3_bind_int(s, 3, p.type);
@@ -659,7 +659,7 @@ static int put_plates(cat_writer *w, int64_t id, const c3d_file *f, const c3d_in
         } else {
             const c3d_param *t = c3d_find_param(f, "FORCE_PLATFORM:TYPE");
             int32_t type;
-            if (t != NULL && c3d_param_get_int(t, i, &type) == C3D_OK)
+            if (t != NULL && c3d_param_int(t, i, &type) == C3D_OK)
                 sqlite3_bind_int(s, 3, type);
             bind_text(w, s, 8, err.message && err.message[0] ? err.message : "plate cannot be modelled");
         }
@@ -679,7 +679,7 @@ static int put_diagnostics(cat_writer *w, int64_t id, const c3d_file *f)
             continue;
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int64(s, 2, (sqlite3_int64)i + 1);
-        bind_text(w, s, 3, c3d_diag_name(d.code));
+        bind_text(w, s, 3, c3d_diagnostic_name(d.code));
         sqlite3_bind_int64(s, 4, (sqlite3_int64)d.offset);
         bind_text(w, s, 5, d.message);
         if (step_done(w, ST_DIAG, "cannot add a diagnostic") != 0)
@@ -705,7 +705,7 @@ static const char *param_json(strbuf *b, const c3d_param *p)
             sb_json_string(b, c3d_param_string(p, i));
         } else {
             double v = 0.0;
-            c3d_param_get_double(p, i, &v);
+            c3d_param_double(p, i, &v);
             sb_json_number(b, v);
         }
     }
@@ -733,7 +733,7 @@ static int put_parameters(cat_writer *w, int64_t id, const c3d_file *f)
         sqlite3_bind_int64(s, 1, id);
         bind_text(w, s, 2, c3d_param_group_name(p));
         bind_text(w, s, 3, c3d_param_name(p));
-        bind_text(w, s, 4, cli_type_name(c3d_param_type(p)));
+        bind_text(w, s, 4, c3d_type_name(c3d_param_type(p)));
         bind_text(w, s, 5, dims);
         bind_text(w, s, 6, param_json(&w->text, p));
         bind_text(w, s, 7, c3d_param_description(p));
@@ -754,7 +754,7 @@ int cat_put_trial(cat_writer *w, const char *path, const cat_stamp *stamp,
     if (file == NULL)
         return 0;
     id = sqlite3_last_insert_rowid(w->db);
-    c3d_get_info(file, &in);
+    c3d_file_info(file, &in);
     if (put_points(w, id, file, in.points) != 0 ||
         put_channels(w, id, file, in.analog_channels) != 0 || put_events(w, id, file, &in) != 0 ||
         put_plates(w, id, file, &in) != 0 || put_diagnostics(w, id, file) != 0 ||

@@ -153,8 +153,8 @@ static int check_unbaselined(const char *path, const c3d_file *file, size_t plat
     if (c3d_plate_baseline(file, plate, &probe, &z, NULL) != C3D_OK || !z.has_window ||
         !(fabs(z.normal_force) > threshold))
         return CLI_OK;
-    if (zp != NULL && c3d_param_get_int(zp, 0, &z0) == C3D_OK &&
-        c3d_param_get_int(zp, 1, &z1) == C3D_OK)
+    if (zp != NULL && c3d_param_int(zp, 0, &z0) == C3D_OK &&
+        c3d_param_int(zp, 1, &z1) == C3D_OK)
         snprintf(zero_text, sizeof zero_text, "FORCE_PLATFORM:ZERO is %" PRId32 ",%" PRId32,
                  z0, z1);
     else
@@ -208,7 +208,7 @@ static c3d_status probe_plate(const c3d_file *file, size_t plate, const c3d_forc
     c3d_plate model;
     c3d_force_sample one;
     uint64_t rows = (o->flags & C3D_FORCES_POINT_RATE) ? info->frames : c3d_analog_samples(file);
-    c3d_status st = c3d_plate_get(file, plate, &model, err);
+    c3d_status st = c3d_plate_at(file, plate, &model, err);
     if (st != C3D_OK || info->analog_channels == 0 || info->samples_per_frame == 0)
         return st;
     return c3d_plate_forces(file, plate, o, 0, rows > 0 ? 1u : 0u, &one, err);
@@ -251,7 +251,7 @@ int cli_plate_set_open(cli_plate_set *set, const char *path, const c3d_file *fil
     int rc = CLI_OK;
 
     memset(set, 0, sizeof *set);
-    c3d_get_info(file, &info);
+    c3d_file_info(file, &info);
     if (zero->source == C3D_ZERO_FRAMES && zero_indices(path, &info, zero, frames) != CLI_OK)
         return CLI_FAIL;
     if (w == NULL || w->index == NULL) {
@@ -273,7 +273,7 @@ int cli_plate_set_open(cli_plate_set *set, const char *path, const c3d_file *fil
         size_t plate = w->index[k];
         c3d_force_options o = *base;
         c3d_plate model;
-        sts[k] = c3d_plate_get(file, plate, &model, &errs[k]);
+        sts[k] = c3d_plate_at(file, plate, &model, &errs[k]);
         if (sts[k] == C3D_OK)
             sts[k] = settle_baseline(path, file, plate, zero, frames, &info, &o, &errs[k], &rc);
         if (sts[k] == C3D_OK && rc == CLI_OK)

@@ -98,7 +98,7 @@ static const struct {
     { "free moment", "free_moment_max_abs", offsetof(c3d_force_sample, free_moment), 1 },
 };
 
-/* A plate one file cannot model (c3d_plate_get fails). */
+/* A plate one file cannot model (c3d_plate_at fails). */
 typedef struct plate_unusable {
     size_t plate;             /* 1-based */
     const char *message;      /* static (the library's) */
@@ -285,7 +285,7 @@ static double param_number(const c3d_file *file, const char *name)
 {
     const c3d_param *p = c3d_find_param(file, name);
     double v;
-    if (p == NULL || c3d_param_get_double(p, 0, &v) != C3D_OK)
+    if (p == NULL || c3d_param_double(p, 0, &v) != C3D_OK)
         return NAN;
     return v;
 }
@@ -294,11 +294,11 @@ static double param_number(const c3d_file *file, const char *name)
 static void compare_encoding(diff_report *r, const c3d_file *a, const c3d_info *ia,
                              const c3d_file *b, const c3d_info *ib)
 {
-    const c3d_header *ha = c3d_get_header(a), *hb = c3d_get_header(b);
-    string_field(r, &r->encoding, "processor", cli_processor_name(ia->processor),
-                 cli_processor_name(ib->processor));
-    string_field(r, &r->encoding, "storage", cli_storage_name(ia->storage),
-                 cli_storage_name(ib->storage));
+    const c3d_header *ha = c3d_file_header(a), *hb = c3d_file_header(b);
+    string_field(r, &r->encoding, "processor", c3d_processor_name(ia->processor),
+                 c3d_processor_name(ib->processor));
+    string_field(r, &r->encoding, "storage", c3d_storage_name(ia->storage),
+                 c3d_storage_name(ib->storage));
     number_field(r, &r->encoding, "POINT:SCALE", param_number(a, "POINT:SCALE"),
                  param_number(b, "POINT:SCALE"));
     number_field(r, &r->encoding, "POINT:DATA_START",
@@ -325,7 +325,7 @@ static const char *format_name(c3d_analog_format f)
 static void compare_header(diff_report *r, const c3d_file *a, const c3d_info *ia,
                            const c3d_file *b, const c3d_info *ib)
 {
-    const c3d_header *ha = c3d_get_header(a), *hb = c3d_get_header(b);
+    const c3d_header *ha = c3d_file_header(a), *hb = c3d_file_header(b);
     list *l = &r->header;
     number_field(r, l, "frames", ia->frames, ib->frames);
     number_field(r, l, "points", ia->points, ib->points);
@@ -402,7 +402,7 @@ static void layout_note(diff_report *r, const char *name, const c3d_param *x,
         else if (c3d_param_type(p) == C3D_TYPE_CHAR)
             text = c3d_param_string(p, 0) ? c3d_param_string(p, 0) : "";
         else
-            c3d_param_get_double(p, 0, &v);
+            c3d_param_double(p, 0, &v);
         if (k == 0) {
             d.a = v;
             d.sa = text;
@@ -473,8 +473,8 @@ static int same_values(const c3d_param *x, const c3d_param *y, double tol,
     *max_abs = 0.0;
     for (i = 0; i < n; i++) {
         double u = NAN, v = NAN;
-        c3d_param_get_double(x, i, &u);
-        c3d_param_get_double(y, i, &v);
+        c3d_param_double(x, i, &u);
+        c3d_param_double(y, i, &v);
         if (!within(u, v, tol))
             same = 0;
         if (abs_diff(u, v) > *max_abs)
@@ -836,7 +836,7 @@ static const char *plate_problem(const c3d_file *file, size_t i)
     c3d_plate p;
     c3d_error err;
     memset(&err, 0, sizeof err);
-    if (c3d_plate_get(file, i, &p, &err) == C3D_OK)
+    if (c3d_plate_at(file, i, &p, &err) == C3D_OK)
         return NULL;
     return err.message ? err.message : "unusable plate";
 }

@@ -203,7 +203,7 @@ static int run_forces(const cli_parsed *args, FILE *out)
         c3d_close(file);
         return CLI_FAIL;
     }
-    memset(&base, 0, sizeof base);
+    memset(&base, 0, sizeof base); base.size = sizeof base;
     if (cli_value(args, "--si"))
         base.flags |= C3D_FORCES_SI;
     if (cli_value(args, "--point-rate"))
@@ -297,7 +297,7 @@ void cli_plates_text(FILE *out, const c3d_file *file)
         uint32_t j;
         int k;
         memset(&err, 0, sizeof err);
-        if (c3d_plate_get(file, i, &p, &err) != C3D_OK) {
+        if (c3d_plate_at(file, i, &p, &err) != C3D_OK) {
             if (unusable++ >= UNUSABLE_PLATES_SHOWN)
                 continue;
             fprintf(out, "plate: %zu unusable: ", i + 1u);
@@ -339,7 +339,7 @@ void cli_plates_json(FILE *out, const c3d_file *file)
         int k;
         memset(&err, 0, sizeof err);
         fprintf(out, "%s{\"plate\":%zu,", i ? "," : "", i + 1u);
-        if (c3d_plate_get(file, i, &p, &err) != C3D_OK) {
+        if (c3d_plate_at(file, i, &p, &err) != C3D_OK) {
             fputs("\"error\":", out);
             json_string(out, err.message ? err.message : "unknown error");
             fputs(",\"param\":", out);

@@ -1,4 +1,4 @@
-/* c3dtool info: the file summary (c3d_get_info) and its diagnostics. */
+/* c3dtool info: the file summary (c3d_file_info) and its diagnostics. */
 #include "cli.h"
 
 #include <inttypes.h>
@@ -50,9 +50,9 @@ static const cli_option info_options[] = {
 };
 
 /* The library's stable name, in lower case (the output contract). */
-static const char *diag_name(c3d_diag_code code, char *buf, size_t cap)
+static const char *diag_name(c3d_diagnostic_code code, char *buf, size_t cap)
 {
-    const char *name = c3d_diag_name(code);
+    const char *name = c3d_diagnostic_name(code);
     size_t i = 0;
     for (; name[i] && i + 1 < cap; i++)
         buf[i] = (char)(name[i] >= 'A' && name[i] <= 'Z' ? name[i] + 32 : name[i]);
@@ -84,8 +84,8 @@ static void fill_fields(const c3d_file *file, const c3d_info *in,
 #define FS(k, v) (f[n].key = (k), f[n].kind = F_STRING, f[n].s = (v), n++)
 #define FU(k, v) (f[n].key = (k), f[n].kind = F_UINT, f[n].u = (v), n++)
 #define FD(k, v) (f[n].key = (k), f[n].kind = F_REAL, f[n].d = (v), n++)
-    FS("processor", cli_processor_name(in->processor));
-    FS("storage", cli_storage_name(in->storage));
+    FS("processor", c3d_processor_name(in->processor));
+    FS("storage", c3d_storage_name(in->storage));
     FS("analog_format", format_name(in->analog_format));
     FU("frames", in->frames);
     FU("frames_declared", in->frames_declared);
@@ -100,7 +100,7 @@ static void fill_fields(const c3d_file *file, const c3d_info *in,
     FU("force_plates", in->force_plates);
     FD("point_scale", in->point_scale);
     FD("gen_scale", in->gen_scale);
-    FS("point_units", c3d_point_units(file));
+    FS("point_units", c3d_kind_units(file, C3D_KIND_MARKER));
     FU("diagnostics", c3d_diagnostic_count(file));
 #undef FS
 #undef FU
@@ -134,7 +134,7 @@ static void print_diagnostics_text(FILE *out, const c3d_file *file)
         char name[32];
         if (seen[code] > DIAGS_SHOWN_PER_CODE)
             fprintf(out, "diagnostics_not_shown: %d %s %zu\n", code,
-                    diag_name((c3d_diag_code)code, name, sizeof name),
+                    diag_name((c3d_diagnostic_code)code, name, sizeof name),
                     seen[code] - DIAGS_SHOWN_PER_CODE);
     }
 }
@@ -217,7 +217,7 @@ static int info_file(const char *path, FILE *out, void *vctx)
      * values must be listed too; the derived arrays are not made */
     if (cli_open_with(ctx->reading, path, 0, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
         return CLI_FAIL;
-    st = c3d_get_info(file, &info);
+    st = c3d_file_info(file, &info);
     if (st != C3D_OK) {
         c3d_close(file);
         return cli_file_error(path, 0, "%s", c3d_strerror(st));

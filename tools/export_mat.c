@@ -560,7 +560,7 @@ static int build_plate(const mat_view *v, matvar_t *forces, size_t slot, size_t 
     c3d_error err;
     int rc = 0;
     memset(&err, 0, sizeof err);
-    if (c3d_plate_get(v->req->file, p, &plate, &err) != C3D_OK) {
+    if (c3d_plate_at(v->req->file, p, &plate, &err) != C3D_OK) {
         message = err.message ? err.message : "unusable plate";
         n = 0; /* no arrays for a plate without values */
     }
@@ -604,7 +604,7 @@ static size_t *plates_to_write(const c3d_file *file, size_t *count, size_t *left
         return NULL;
     for (p = 0; p < n; p++) {
         c3d_plate plate;
-        if (c3d_plate_get(file, p, &plate, NULL) != C3D_OK &&
+        if (c3d_plate_at(file, p, &plate, NULL) != C3D_OK &&
             unusable++ >= UNUSABLE_PLATES_WRITTEN) {
             (*left_out)++;
             continue;
@@ -665,7 +665,7 @@ static matvar_t *param_numbers(const c3d_param *param)
     matvar_t *var = NULL;
     if (values == NULL)
         return NULL;
-    if (n == 0 || c3d_param_get_doubles(param, values, n) == C3D_OK)
+    if (n == 0 || c3d_param_doubles(param, values, n) == C3D_OK)
         var = mat_doubles(rank, dims, values);
     free(values);
     return var;
@@ -808,7 +808,7 @@ static matvar_t *build_c3d(const mat_view *v)
                                 req->points.count));
     rc |= set_field(s, "point_units", 0,
                     mat_string(req->length_unit ? req->length_unit
-                                                : c3d_point_units(file)));
+                                                : c3d_kind_units(file, C3D_KIND_MARKER)));
     rc |= set_field(s, "point_rate", 0, mat_scalar(v->info.point_rate));
     rc |= set_field(s, "first_frame", 0,
                     mat_scalar((double)v->info.first_frame +
@@ -908,7 +908,7 @@ int export_mat(const export_request *in)
     if (req->per_frame)
         return cli_usage_error("--rate point is not for mat (analog and forces "
                                "are kept at the analog rate)");
-    st = c3d_get_info(req->file, &v.info);
+    st = c3d_file_info(req->file, &v.info);
     if (st != C3D_OK)
         return cli_file_error(req->in_path, 0, "%s", c3d_strerror(st));
     if (check_data(req, &v.info) != CLI_OK)

@@ -202,7 +202,7 @@ static uint64_t lookup_probes(test_ctx *t, const c3d_file *f, size_t n, const ch
         int32_t v = -2;
         snprintf(name, sizeof name, (i & 1) ? "p%zu" : "P%zu", i); /* case does not matter */
         const c3d_param *p = c3d__param_probed(f, group, name, &probes);
-        if (!p || c3d_param_get_int(p, 0, &v) != C3D_OK || v != (int32_t)i) wrong++;
+        if (!p || c3d_param_int(p, 0, &v) != C3D_OK || v != (int32_t)i) wrong++;
         total += probes;
     }
     CHECK_MSG(wrong == 0, "%zu of %zu lookups found the wrong parameter", wrong, n);
@@ -236,7 +236,7 @@ static void test_param_lookup_hashed(test_ctx *t)
             CHECK(c3d_remove_param(f, "TEST:P0") == C3D_OK); /* the duplicate is found now */
             const c3d_param *dup = c3d_find_param(f, "TEST:P0");
             int32_t dv = 0;
-            CHECK(dup != NULL && c3d_param_get_int(dup, 0, &dv) == C3D_OK && dv == -1);
+            CHECK(dup != NULL && c3d_param_int(dup, 0, &dv) == C3D_OK && dv == -1);
             CHECK(c3d_remove_group(f, "NEW") == C3D_OK);
             CHECK(c3d_find_param(f, "NEW:Q1") == NULL && c3d_find_group(f, "NEW") == NULL);
             size_t before = 0;
@@ -346,7 +346,7 @@ static void test_type_groups_without_memory(test_ctx *t)
     uint8_t *bytes = many_type_groups(510, &size);
     c3d_allocator al = {refusing_malloc, refusing_realloc, plain_free, &refuse};
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
+    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
     opt.allocator = &al;
     c3d_file *f = NULL;
     REQUIRE(c3d_open_memory(&f, bytes, size, &opt, NULL) == C3D_OK);

@@ -114,7 +114,7 @@ static void show_diags(const c3d_file *f)
     for (size_t i = 0; i < c3d_diagnostic_count(f); i++) {
         c3d_diagnostic d;
         if (c3d_diagnostic_at(f, i, &d) == C3D_OK)
-            printf("    diagnostic: %s %s\n", c3d_diag_name(d.code), d.message);
+            printf("    diagnostic: %s %s\n", c3d_diagnostic_name(d.code), d.message);
     }
 }
 
@@ -127,7 +127,7 @@ static outcome open_spec(test_ctx *t, const spec *s)
     c3d_file *f = OPEN_MEM(b, size, NULL);
     if (f != NULL) {
         c3d_info info;
-        c3d_get_info(f, &info);
+        c3d_file_info(f, &info);
         o.point_rate = info.point_rate;
         o.analog_rate = info.analog_rate;
         o.frames = info.frames;
@@ -136,14 +136,14 @@ static outcome open_spec(test_ctx *t, const spec *s)
         o.events = diag_count(f, C3D_DIAG_EVENTS);
         o.gen_scale = info.gen_scale;
         c3d_channel_scaling cs;
-        if (c3d_analog_channel_scaling(f, 0, &cs) == C3D_OK)
+        if (c3d_analog_scaling(f, 0, &cs) == C3D_OK)
             o.scale = cs.scale;
         if (getenv("VALUES_VERBOSE"))
             show_diags(f);
         c3d_close(f);
     }
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
+    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
     opt.flags = C3D_OPEN_STRICT;
     c3d_file *sf = NULL;
     o.strict_refuses = c3d_open_memory(&sf, b, size, &opt, NULL) != C3D_OK;
@@ -356,14 +356,14 @@ static plate_outcome open_plates(test_ctx *t, size_t n, int bad_channel, int nan
         o.bad_value = diag_count(f, C3D_DIAG_BAD_VALUE);
         for (size_t k = 0; k < c3d_plate_count(f); k++) {
             c3d_plate p;
-            o.usable += c3d_plate_get(f, k, &p, NULL) == C3D_OK;
+            o.usable += c3d_plate_at(f, k, &p, NULL) == C3D_OK;
         }
         if (getenv("VALUES_VERBOSE"))
             show_diags(f);
         c3d_close(f);
     }
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
+    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
     opt.flags = C3D_OPEN_STRICT;
     c3d_file *sf = NULL;
     o.strict_refuses = c3d_open_memory(&sf, b, size, &opt, NULL) != C3D_OK;
