@@ -231,14 +231,74 @@ static void matlab_base_name(const char *in, char out[MAT_NAME_MAX + 1])
     out[n] = '\0';
 }
 
-static void matlab_unique_name(const matvar_t *s, const char *in,
-                               char out[MAT_NAME_MAX + 1])
+/* The names taken in one struct, hashed, each with the next suffix to
+ * try when it is taken again: names that differ only in characters that
+ * become '_' ("A-+", "A.*", ...) probed _2, _3, ... through a pass over
+ * the fields each (4000 such parameters: 30 s). */
+typedef struct name_entry {
+    char name[MAT_NAME_MAX + 1]; /* "" = free */
+    unsigned next;
+} name_entry;
+
+typedef struct name_set {
+    name_entry *e;
+    size_t cap, count;
+} name_set;
+
+static size_t name_slot(const name_set *t, const char *name)
+{
+    uint64_t h = 1469598103934665603u;
+    const unsigned char *p;
+    size_t i;
+    for (p = (const unsigned char *)name; *p; p++)
+        h = (h ^ *p) * 1099511628211u;
+    for (i = (size_t)h & (t->cap - 1); t->e[i].name[0] != '\0' && strcmp(t->e[i].name, name) != 0;
+         i = (i + 1) & (t->cap - 1))
+        ;
+    return i;
+}
+
+static int name_add(name_set *t, const char *name)
+{
+    if (2 * (t->count + 1) > t->cap) {
+        name_set bigger;
+        size_t i;
+        bigger.cap = t->cap ? 2 * t->cap : 64;
+        bigger.count = t->count;
+        bigger.e = calloc(bigger.cap, sizeof *bigger.e);
+        if (bigger.e == NULL)
+            return -1;
+        for (i = 0; i < t->cap; i++)
+            if (t->e[i].name[0] != '\0')
+                bigger.e[name_slot(&bigger, t->e[i].name)] = t->e[i];
+        free(t->e);
+        *t = bigger;
+    }
+    {
+        name_entry *e = &t->e[name_slot(t, name)];
+        strcpy(e->name, name);
+        e->next = 2;
+        t->count++;
+    }
+    return 0;
+}
+
+static int name_taken(const name_set *t, const char *name)
+{
+    return t->cap > 0 && t->e[name_slot(t, name)].name[0] != '\0';
+}
+
+/* out: in as a MATLAB name not yet in `taken` (then added); -1 when out of
+ * memory.  A suffix tried once stays taken: the next one starts after it. */
+static int matlab_unique_name(name_set *taken, const char *in, char out[MAT_NAME_MAX + 1])
 {
     char base[MAT_NAME_MAX + 1];
     unsigned k;
     matlab_base_name(in, base);
     strcpy(out, base);
-    for (k = 2; Mat_VarGetStructFieldByName((matvar_t *)(uintptr_t)s, out, 0) != NULL; k++) {
+    if (!name_taken(taken, base))
+        return name_add(taken, out);
+    for (k = taken->e[name_slot(taken, base)].next; name_taken(taken, out); k++) {
         char suffix[16];
         int len = snprintf(suffix, sizeof suffix, "_%u", k);
         size_t keep = strlen(base);
@@ -247,6 +307,27 @@ static void matlab_unique_name(const matvar_t *s, const char *in,
         memcpy(out, base, keep);
         memcpy(out + keep, suffix, (size_t)len + 1u);
     }
+    taken->e[name_slot(taken, base)].next = k;
+    return name_add(taken, out);
+}
+
+/* A field known to be new (its name from matlab_unique_name): no search
+ * of the fields by name. */
+static int add_new_field(matvar_t *s, const char *name, matvar_t *value)
+{
+    if (value == NULL)
+        return -1;
+    if (Mat_VarAddStructField(s, name) != 0) {
+        Mat_VarFree(value);
+        return -1;
+    }
+    /* returns the field's previous value (none): check that it is set */
+    Mat_VarSetStructFieldByIndex(s, Mat_VarGetNumberOfFields(s) - 1u, 0, value);
+    if (Mat_VarGetStructFieldByIndex(s, Mat_VarGetNumberOfFields(s) - 1u, 0) != value) {
+        Mat_VarFree(value);
+        return -1;
+    }
+    return 0;
 }
 
 /* ---- the selection ------------------------------------------------------- */
@@ -258,6 +339,7 @@ typedef struct mat_view {
     uint64_t first_sample; /* analog samples of those frames      */
     uint64_t samples;
     int identity;          /* req->axes is the identity           */
+    size_t points_left_out, channels_left_out; /* a file without frames */
 } mat_view;
 
 static void rotate(const mat_view *v, const double in[3], double out[3])
@@ -466,9 +548,10 @@ static int plate_samples(const mat_view *v, size_t p, plate_arrays *a,
     return 0;
 }
 
-/* Element p of the forces struct array: force, moment, cop (samples x 3),
- * free_moment (samples x 1), error ("" or why the plate has no values). */
-static int build_plate(const mat_view *v, matvar_t *forces, size_t p)
+/* Element `slot` of the forces struct array, for plate p: plate (its
+ * 1-based number), force, moment, cop (samples x 3), free_moment
+ * (samples x 1), error ("" or why the plate has no values). */
+static int build_plate(const mat_view *v, matvar_t *forces, size_t slot, size_t p)
 {
     size_t n = (size_t)v->samples, rows;
     plate_arrays a;
@@ -476,6 +559,11 @@ static int build_plate(const mat_view *v, matvar_t *forces, size_t p)
     c3d_plate plate;
     c3d_error err;
     int rc = 0;
+    memset(&err, 0, sizeof err);
+    if (c3d_plate_at(v->req->file, p, &plate, &err) != C3D_OK) {
+        message = err.message ? err.message : "unusable plate";
+        n = 0; /* no arrays for a plate without values */
+    }
     a.force = alloc_doubles(n, 3, 1);
     a.moment = alloc_doubles(n, 3, 1);
     a.cop = alloc_doubles(n, 3, 1);
@@ -484,41 +572,67 @@ static int build_plate(const mat_view *v, matvar_t *forces, size_t p)
         free_plate_arrays(&a);
         return -1;
     }
-    memset(&err, 0, sizeof err);
-    if (c3d_plate_at(v->req->file, p, &plate, &err) != C3D_OK)
-        message = err.message ? err.message : "unusable plate";
-    else if (plate_samples(v, p, &a, &message) != 0)
+    if (message[0] == '\0' && plate_samples(v, p, &a, &message) != 0)
         rc = -1;
     rows = message[0] == '\0' ? n : 0;
     if (rc == 0) {
-        rc |= set_field(forces, "force", p, mat_matrix(rows, 3, a.force));
-        rc |= set_field(forces, "moment", p, mat_matrix(rows, 3, a.moment));
-        rc |= set_field(forces, "cop", p, mat_matrix(rows, 3, a.cop));
-        rc |= set_field(forces, "free_moment", p,
+        rc |= set_field(forces, "plate", slot, mat_scalar((double)p + 1.0));
+        rc |= set_field(forces, "force", slot, mat_matrix(rows, 3, a.force));
+        rc |= set_field(forces, "moment", slot, mat_matrix(rows, 3, a.moment));
+        rc |= set_field(forces, "cop", slot, mat_matrix(rows, 3, a.cop));
+        rc |= set_field(forces, "free_moment", slot,
                         mat_matrix(rows, 1, a.free_moment));
-        rc |= set_field(forces, "error", p, mat_string(message));
+        rc |= set_field(forces, "error", slot, mat_string(message));
     }
     free_plate_arrays(&a);
     return rc;
 }
 
-static matvar_t *build_forces(const mat_view *v)
+/* The forces struct array holds every usable plate and at most this many
+ * unusable ones (in plate order); the others are counted in
+ * c3d.forces_not_shown.  A 31 KB file declaring 65535 plates took over
+ * 120 s for v7.3 with an element each. */
+#define UNUSABLE_PLATES_WRITTEN 10u
+
+/* The plates to write (*count of them), and how many are left out. */
+static size_t *plates_to_write(const c3d_file *file, size_t *count, size_t *left_out)
+{
+    size_t n = c3d_plate_count(file), p, unusable = 0;
+    size_t *which = malloc((n + 1u) * sizeof *which);
+    *count = *left_out = 0;
+    if (which == NULL)
+        return NULL;
+    for (p = 0; p < n; p++) {
+        c3d_plate plate;
+        if (c3d_plate_at(file, p, &plate, NULL) != C3D_OK &&
+            unusable++ >= UNUSABLE_PLATES_WRITTEN) {
+            (*left_out)++;
+            continue;
+        }
+        which[(*count)++] = p;
+    }
+    return which;
+}
+
+static matvar_t *build_forces(const mat_view *v, size_t *left_out)
 {
     static const char *const fields[] = {
-        "force", "moment", "cop", "free_moment", "error", NULL
+        "plate", "force", "moment", "cop", "free_moment", "error", NULL
     };
-    size_t n = c3d_plate_count(v->req->file), p, dims[2];
+    size_t n, k, dims[2];
+    size_t *which = plates_to_write(v->req->file, &n, left_out);
     matvar_t *forces;
+    if (which == NULL)
+        return NULL;
     dims[0] = 1;
     dims[1] = n;
     forces = Mat_VarCreateStruct2(NULL, 2, dims, fields);
-    if (forces == NULL)
-        return NULL;
-    for (p = 0; p < n; p++)
-        if (build_plate(v, forces, p) != 0) {
+    for (k = 0; forces != NULL && k < n; k++)
+        if (build_plate(v, forces, k, which[k]) != 0) {
             Mat_VarFree(forces);
-            return NULL;
+            forces = NULL;
         }
+    free(which);
     return forces;
 }
 
@@ -592,7 +706,9 @@ static matvar_t *param_strings(const c3d_param *param)
 static int add_group_params(const c3d_file *file, int id, matvar_t *group)
 {
     size_t i, n = c3d_param_count(file);
-    for (i = 0; i < n; i++) {
+    name_set taken = { NULL, 0, 0 };
+    int rc = 0;
+    for (i = 0; i < n && rc == 0; i++) {
         const c3d_param *param = c3d_param_at(file, i);
         char name[MAT_NAME_MAX + 1];
         matvar_t *value;
@@ -600,18 +716,28 @@ static int add_group_params(const c3d_file *file, int id, matvar_t *group)
             continue;
         value = c3d_param_type(param) == C3D_TYPE_CHAR ? param_strings(param)
                                                        : param_numbers(param);
-        matlab_unique_name(group, c3d_param_name(param), name);
-        if (set_field(group, name, 0, value) != 0)
-            return -1;
+        if (matlab_unique_name(&taken, c3d_param_name(param), name) != 0) {
+            Mat_VarFree(value);
+            rc = -1;
+        } else {
+            rc = add_new_field(group, name, value);
+        }
     }
-    return 0;
+    free(taken.e);
+    return rc;
 }
 
 /* A group whose id an earlier group record has already is not repeated:
- * the parameters are under the first (as c3d_find_group resolves it). */
-static int group_id_seen(const c3d_file *file, size_t g, int id)
+ * the parameters are under the first (as c3d_find_group resolves it).
+ * Ids are a signed byte negated (1..128); seen[] marks them. */
+static int group_id_seen(const c3d_file *file, size_t g, int id, unsigned char seen[256])
 {
     size_t i;
+    if (id >= 0 && id < 256) {
+        int was = seen[id];
+        seen[id] = 1;
+        return was;
+    }
     for (i = 0; i < g; i++)
         if (c3d_group_id(c3d_group_at(file, i)) == id)
             return 1;
@@ -622,28 +748,30 @@ static matvar_t *build_parameters(const c3d_file *file)
 {
     size_t g, n = c3d_group_count(file);
     matvar_t *all = mat_struct();
+    name_set taken = { NULL, 0, 0 };
+    unsigned char seen[256] = { 0 };
     if (all == NULL)
         return NULL;
-    for (g = 0; g < n; g++) {
+    for (g = 0; g < n && all != NULL; g++) {
         const c3d_group *group = c3d_group_at(file, g);
         int id = c3d_group_id(group);
         char name[MAT_NAME_MAX + 1];
         matvar_t *s;
-        if (group_id_seen(file, g, id))
+        if (group_id_seen(file, g, id, seen))
             continue;
         s = mat_struct();
-        if (s == NULL || add_group_params(file, id, s) != 0) {
+        if (s == NULL || add_group_params(file, id, s) != 0 ||
+            matlab_unique_name(&taken, c3d_group_name(group), name) != 0) {
             if (s)
                 Mat_VarFree(s);
             Mat_VarFree(all);
-            return NULL;
-        }
-        matlab_unique_name(all, c3d_group_name(group), name);
-        if (set_field(all, name, 0, s) != 0) {
+            all = NULL;
+        } else if (add_new_field(all, name, s) != 0) {
             Mat_VarFree(all);
-            return NULL;
+            all = NULL;
         }
     }
+    free(taken.e);
     return all;
 }
 
@@ -669,6 +797,7 @@ static matvar_t *build_c3d(const mat_view *v)
     const export_request *req = v->req;
     const c3d_file *file = req->file;
     matvar_t *s = mat_named_struct("c3d");
+    size_t plates_left_out = 0;
     int rc = 0;
     if (s == NULL)
         return NULL;
@@ -694,7 +823,14 @@ static matvar_t *build_c3d(const mat_view *v)
                                 req->channels.count));
     rc |= set_field(s, "analog_rate", 0, mat_scalar(v->info.analog_rate));
     rc |= set_field(s, "events", 0, build_events(file, req->time_base));
-    rc |= set_field(s, "forces", 0, build_forces(v));
+    rc |= set_field(s, "forces", 0, build_forces(v, &plates_left_out));
+    if (plates_left_out > 0)
+        rc |= set_field(s, "forces_not_shown", 0, mat_scalar((double)plates_left_out));
+    if (v->points_left_out > 0)
+        rc |= set_field(s, "points_not_shown", 0, mat_scalar((double)v->points_left_out));
+    if (v->channels_left_out > 0)
+        rc |= set_field(s, "analog_channels_not_shown", 0,
+                        mat_scalar((double)v->channels_left_out));
     rc |= set_field(s, "parameters", 0, build_parameters(file));
     if (rc != 0) {
         Mat_VarFree(s);
@@ -740,8 +876,24 @@ static int check_data(const export_request *req, const c3d_info *info)
     return CLI_OK;
 }
 
-int export_mat(const export_request *req)
+/* A file without frames holds no point or channel values: its declared
+ * points and channels (65535 each in a few hundred bytes) get no column
+ * and no label cell, only a count (their labels stay in parameters). */
+static void leave_out_declared(export_request *local, mat_view *v)
 {
+    v->points_left_out = v->channels_left_out = 0;
+    if (v->rows > 0)
+        return;
+    v->points_left_out = local->points.count;
+    v->channels_left_out = local->channels.count;
+    local->points.count = 0;
+    local->channels.count = 0;
+}
+
+int export_mat(const export_request *in)
+{
+    export_request local = *in;
+    const export_request *req = &local;
     mat_view v;
     matvar_t *var;
     c3d_replacement *r = NULL;
@@ -766,6 +918,7 @@ int export_mat(const export_request *req)
     v.first_sample = req->frame_lo * v.info.samples_per_frame;
     v.samples = v.rows * v.info.samples_per_frame;
     v.identity = axes_are_identity(req->axes);
+    leave_out_declared(&local, &v);
     if (v.rows > SIZE_MAX / 4u || v.samples > SIZE_MAX / 4u)
         return cli_file_error(req->in_path, 0, "too many frames for memory");
     Mat_LogInitFunc("c3dtool", quiet_matio_log);
