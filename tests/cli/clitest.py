@@ -32,6 +32,9 @@ import cliutil  # noqa: E402
 from cliutil import strip_repair_warnings  # noqa: E402
 
 ENCODINGS = [(p, s) for p in ('intel', 'dec', 'mips') for s in ('int', 'float')]
+if os.environ.get('C3D_QUICK') == '1':
+    # sanitizer builds: every processor and both storages, in three encodings
+    ENCODINGS = [('intel', 'int'), ('dec', 'float'), ('mips', 'int')]
 STORAGE_NAME = {'int': 'integer', 'float': 'float'}
 
 FILE_ERROR = re.compile(r'^c3dtool: .+: .+ \(offset [0-9]+\)$')
