@@ -11,6 +11,8 @@
 #   make fuzz       libFuzzer targets (clang) in build-fuzz, FUZZ_SECONDS each
 #   make bench      bench/ programs and c3dtool bench on synth files (one of
 #                   >= 1 GB, made and deleted); numbers only, not a test
+#   make viewer     the browser viewer and the JS package in BUILD/viewer
+#                   (emscripten, node, npm; see docs/viewer.md)
 #
 # run and test first check what they need (tools/deps.sh): as root with
 # apt-get they install what is missing, otherwise they name the packages
@@ -33,7 +35,7 @@ FUZZ_CC ?= clang
 DEPS ?= 1
 DEB_BUILD ?= build/deb
 
-.PHONY: all configure run test asan fuzz bench install uninstall deb clean deps-run deps-test
+.PHONY: all configure run test asan fuzz bench install uninstall deb clean deps-run deps-test viewer
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -73,6 +75,12 @@ fuzz:
 
 bench: all
 	sh bench/run.sh $(BUILD)
+
+# libc3d in WebAssembly, the page (index.html, self-contained) and the npm
+# package; c3dtool view of the same BUILD finds the page there
+viewer:
+	@if [ "$(DEPS)" = 1 ]; then sh tools/deps.sh viewer; fi
+	sh viewer/build.sh $(BUILD)/viewer
 
 # install_manifest.txt is rewritten by every cmake --install (the install
 # test's too): make install keeps its own copy for make uninstall

@@ -8,7 +8,13 @@ add_executable(c3dtool
   cmd_synth.c cmd_bench.c cli_jobs.c progress.c cmd_plot.c plot_png.c svg.c
   cmd_export.c export_text.c export_trc.c export_mot.c export_csv.c
   export_json.c export_mat.c cmd_rotations.c cli_output.c cli_edit.c
-  cmd_fill.c cmd_filter.c cmd_events_detect.c)
+  cmd_fill.c cmd_filter.c cmd_events_detect.c cmd_view.c)
+# c3dtool view takes the viewer page (make viewer: BUILD/viewer/index.html)
+# from the build tree, else from the installed share folder
+include(GNUInstallDirs)
+target_compile_definitions(c3dtool PRIVATE
+  C3D_VIEWER_BUILD_DIR="${PROJECT_BINARY_DIR}/viewer"
+  C3D_VIEWER_SHARE_DIR="${CMAKE_INSTALL_FULL_DATADIR}/libc3d/viewer")
 find_package(Threads REQUIRED)
 target_link_libraries(c3dtool PRIVATE c3d_static m Threads::Threads)
 target_compile_options(c3dtool PRIVATE ${C3D_WARNINGS})
@@ -71,5 +77,8 @@ install(FILES ${_c3dtool_command_pages}
 install(FILES ${PROJECT_SOURCE_DIR}/completion/c3dtool.bash
   DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
   RENAME c3dtool COMPONENT tools)
+# the viewer page of c3dtool view, when make viewer built it
+install(FILES ${PROJECT_BINARY_DIR}/viewer/index.html
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/libc3d/viewer COMPONENT tools OPTIONAL)
 
 # The CLI's tests are in tests/cli/CMakeLists.txt (added by tests/).

@@ -10,7 +10,7 @@ static const cli_command *const commands[] = {
     &cmd_forces, &cmd_rotations,
     &cmd_convert, &cmd_set, &cmd_cut, &cmd_rename,
     &cmd_scale, &cmd_audit, &cmd_diff,
-    &cmd_export, &cmd_plot,
+    &cmd_export, &cmd_plot, &cmd_view,
     &cmd_fill, &cmd_filter,
     &cmd_index, &cmd_query,
     &cmd_synth, &cmd_bench

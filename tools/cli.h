@@ -439,6 +439,7 @@ extern const cli_command cmd_scale;
 extern const cli_command cmd_audit;
 extern const cli_command cmd_diff;
 extern const cli_command cmd_plot;
+extern const cli_command cmd_view;    /* cmd_view.c: the browser viewer page */
 extern const cli_command cmd_rotations;
 extern const cli_command cmd_synth;
 extern const cli_command cmd_bench;

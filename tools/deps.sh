@@ -4,7 +4,10 @@
 #   tools/deps.sh run          what `make run` needs: compiler, make, CMake,
 #                              and what c3dtool's optional formats link with
 #   tools/deps.sh test         run's, plus the Python binding and every test's
-#   tools/deps.sh ci           test's, plus the sanitizer, fuzz and valgrind runs
+#   tools/deps.sh ci           test's and viewer's, plus the sanitizer, fuzz and
+#                              valgrind runs
+#   tools/deps.sh viewer       what `make viewer` and its browser tests need:
+#                              emscripten, node, npm, chromium
 #   tools/deps.sh fingerprint  one line naming the optional parts present
 #                              (the Makefile re-configures when it changes)
 #
@@ -20,8 +23,8 @@ set -u
 
 target=${1:-test}
 case $target in
-  run|test|ci|fingerprint) ;;
-  *) echo "usage: tools/deps.sh run|test|ci|fingerprint" >&2; exit 2 ;;
+  run|test|ci|viewer|fingerprint) ;;
+  *) echo "usage: tools/deps.sh run|test|ci|viewer|fingerprint" >&2; exit 2 ;;
 esac
 
 if [ -n "${C3D_PYTHON:-}" ]; then
@@ -78,6 +81,12 @@ man:have_cmd man:man-db:the man page lint
 groff:have_cmd groff:groff-base:the man page lint
 dpkg-shlibdeps:have_cmd dpkg-shlibdeps:dpkg-dev:make deb and its test (package dependencies)
 '
+parts_viewer='
+emcc:have_cmd emcc:emscripten:the WebAssembly build (make viewer)
+node:have_cmd node:nodejs:the viewer build and its JS tests (make viewer)
+npm:have_cmd npm:npm:the viewer'"'"'s npm dependencies (make viewer)
+chromium:have_cmd chromium:chromium:the viewer'"'"'s headless browser tests
+'
 parts_ci='
 clang:have_fuzzer:clang libclang-rt-14-dev:the fuzz targets (make fuzz)
 valgrind:have_cmd valgrind:valgrind:the valgrind run
@@ -86,7 +95,8 @@ valgrind:have_cmd valgrind:valgrind:the valgrind run
 case $target in
   run) parts="$parts_required$parts_run" ;;
   test|fingerprint) parts="$parts_required$parts_run$parts_test" ;;
-  ci) parts="$parts_required$parts_run$parts_test$parts_ci" ;;
+  viewer) parts="$parts_required$parts_viewer" ;;
+  ci) parts="$parts_required$parts_run$parts_test$parts_viewer$parts_ci" ;;
 esac
 
 # Probes every part; sets missing_names, missing_packages, missing_required.
