@@ -53,6 +53,7 @@ if(C3D_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(fuzz)    # fuzz targets, replayed over tests/regressions
   add_subdirectory(examples) # the programs of docs/API.md, built and run
+  add_subdirectory(viewer)  # the browser viewer's tests (make viewer builds it)
 endif()
 
 # Python binding (python/ -> build/python), detected above.

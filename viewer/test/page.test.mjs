@@ -1,0 +1,142 @@
+// c3dtool view's page in headless Chromium (SwiftShader WebGL), for
+// several sample files: the c3d-state summary against c3dtool info and
+// points, marker pixels drawn where c3dtool's coordinates project with
+// the page's camera, #frame=N honoured, no network request and no
+// console error.
+//   C3DTOOL=build/c3dtool C3D_SAMPLES=../shared/c3d-samples \
+//   CHROMIUM=/usr/bin/chromium node --test viewer/test/page.test.mjs
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, rmSync, existsSync } from 'node:fs';
+import { join } from 'node:path';
+import { tmpdir } from 'node:os';
+import { pathToFileURL } from 'node:url';
+import { launch } from './browser.mjs';
+
+const tool = process.env.C3DTOOL;
+const samples = process.env.C3D_SAMPLES;
+
+// [sample file, frame to show (file numbering; null: the middle frame)]
+const TRIALS = [
+  ['sample_01/Eb015pi.c3d', 137],        // Z up, 2 plates, header events
+  ['sample_03/gait-pig.c3d', null],      // Plug-in Gait, model outputs, EVENT group
+  ['sample_02/sgi_real.c3d', 20],        // big-endian floats
+  ['sample_13/Dance.c3d', null],         // Y up (POINT:Y_SCREEN), no plates
+  ['sample_10/TYPE-4.C3D', null],        // type-4 plates
+];
+
+function c3dtool(args) {
+  return execFileSync(tool, args, { encoding: 'utf8', maxBuffer: 1 << 28, env: { ...process.env, C3D_NO_BROWSER: '1' } });
+}
+
+function csvRows(text) {
+  return text.trimEnd().split('\n').map((l) => l.split(','));
+}
+
+let browser, work;
+before(async () => {
+  work = mkdtempSync(join(tmpdir(), 'c3d-viewer-test-'));
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+  if (work) rmSync(work, { recursive: true, force: true });
+});
+
+// Opens the page and collects requests, console errors and page errors.
+async function openPage(html, frame) {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1200, height: 800 });
+  const seen = { requests: [], errors: [] };
+  page.on('request', (r) => seen.requests.push(r.url()));
+  page.on('console', (m) => { if (m.type() === 'error') seen.errors.push(m.text()); });
+  page.on('pageerror', (e) => seen.errors.push(String(e)));
+  const url = pathToFileURL(html).href + (frame !== null ? `#frame=${frame}` : '');
+  await page.goto(url, { waitUntil: 'load' });
+  await page.waitForFunction(() => window.c3dViewer && window.c3dViewer.ready, { timeout: 60000 });
+  return { page, seen, url };
+}
+
+function project(vp, w, h, p) {
+  const [x, y, z] = p;
+  const cx = vp[0] * x + vp[4] * y + vp[8] * z + vp[12];
+  const cy = vp[1] * x + vp[5] * y + vp[9] * z + vp[13];
+  const cw = vp[3] * x + vp[7] * y + vp[11] * z + vp[15];
+  if (!(cw > 0)) return null;
+  return [((cx / cw + 1) / 2) * w, ((1 - cy / cw) / 2) * h];
+}
+
+for (const [rel, wanted] of TRIALS) {
+  const path = join(samples, rel);
+  test(rel, { skip: !existsSync(path) && `${path} absent` }, async () => {
+    const info = JSON.parse(c3dtool(['info', '--json', '--no-warnings', path]));
+    const html = join(work, rel.replace(/\//g, '_') + '.html');
+    c3dtool(['view', path, '-o', html, '--no-warnings']);
+    const frame = wanted ?? info.first_frame + Math.floor(info.frames / 2);
+    const { page, seen, url } = await openPage(html, frame);
+
+    // the summary element against c3dtool info and points' header
+    const state = JSON.parse(await page.$eval('#c3d-state', (e) => e.textContent));
+    const head = csvRows(c3dtool(['points', path, '--frames', String(frame), '--no-warnings']));
+    const labels = head[0].slice(2).filter((_, k) => k % 3 === 0).map((h) => h.slice(0, -2));
+    assert.equal(state.frames, info.frames);
+    assert.equal(state.first_frame, info.first_frame);
+    assert.equal(state.points, info.points);
+    assert.equal(state.plates, info.force_plates);
+    assert.equal(state.events, info.events);
+    assert.deepEqual(state.labels, labels);
+    assert.equal(state.frame, frame, '#frame=N shows frame N');
+
+    // marker pixels: c3dtool's coordinates of that frame through the page's camera
+    const markers = csvRows(c3dtool(['points', path, '--frames', String(frame), '--kind', 'marker', '--no-warnings']));
+    const row = markers[1].slice(2);
+    const xyz = [];
+    for (let k = 0; k + 2 < row.length; k += 3) {
+      if (row[k] !== '') xyz.push([Number(row[k]), Number(row[k + 1]), Number(row[k + 2])]);
+    }
+    const probe = await page.evaluate(() => {
+      const c = document.querySelector('#scene canvas');
+      return { vp: window.c3dViewer.viewProjection(), w: c.clientWidth, h: c.clientHeight };
+    });
+    const at = xyz.map((p) => project(probe.vp, probe.w, probe.h, p))
+      .filter((q) => q && q[0] >= 2 && q[1] >= 2 && q[0] < probe.w - 2 && q[1] < probe.h - 2)
+      .map((q) => [Math.round(q[0]), Math.round(q[1])]);
+    assert.ok(at.length >= Math.min(3, xyz.length), `${at.length} of ${xyz.length} markers in view`);
+    const pixels = await page.evaluate((points) => {
+      const c = document.querySelector('#scene canvas');
+      const off = document.createElement('canvas');
+      off.width = c.width;
+      off.height = c.height;
+      const ctx = off.getContext('2d');
+      ctx.drawImage(c, 0, 0);
+      const sx = c.width / c.clientWidth, sy = c.height / c.clientHeight;
+      return points.map(([x, y]) => Array.from(ctx.getImageData(Math.floor(x * sx), Math.floor(y * sy), 1, 1).data));
+    }, at);
+    // the marker colour of viewer/src/scene.js (unlit), #ff8c1a
+    const isMarker = ([r, g, b]) => Math.abs(r - 0xff) < 40 && Math.abs(g - 0x8c) < 40 && Math.abs(b - 0x1a) < 40;
+    const hits = pixels.filter(isMarker).length;
+    assert.ok(hits >= 0.8 * at.length, `marker colour at ${hits} of ${at.length} projected markers (${JSON.stringify(pixels.slice(0, 5))})`);
+    // and not everywhere: a corner of the view is background
+    const corner = await page.evaluate(() => {
+      const c = document.querySelector('#scene canvas');
+      const off = document.createElement('canvas');
+      off.width = c.width;
+      off.height = c.height;
+      const ctx = off.getContext('2d');
+      ctx.drawImage(c, 0, 0);
+      return Array.from(ctx.getImageData(1, 1, 1, 1).data);
+    });
+    assert.ok(!isMarker(corner), `background at the corner: ${corner}`);
+
+    // the state follows the frame
+    await page.evaluate(() => window.c3dViewer.setFrame(0));
+    const moved = JSON.parse(await page.$eval('#c3d-state', (e) => e.textContent));
+    assert.equal(moved.frame, info.first_frame);
+
+    const foreign = seen.requests.filter((u) => u !== url && u !== url.split('#')[0] && !u.startsWith('data:') && !u.startsWith('blob:'));
+    assert.deepEqual(foreign, [], 'no request beyond the page itself');
+    assert.deepEqual(seen.errors, [], 'no console error');
+    await page.close();
+  });
+}
