@@ -126,23 +126,18 @@ export class Charts {
       }))],
       axes: [{ stroke: '#aaa', grid: { stroke: '#333' } }, { stroke: '#aaa', grid: { stroke: '#333' }, label: src.unit }],
       hooks: {
-        draw: [(u) => {
-          const x = u.valToPos(self.time, 'x', true);
-          const ctx = u.ctx;
-          ctx.save();
-          ctx.strokeStyle = '#ff8c1a';
-          ctx.lineWidth = 1.5;
-          ctx.beginPath();
-          ctx.moveTo(x, u.bbox.top);
-          ctx.lineTo(x, u.bbox.top + u.bbox.height);
-          ctx.stroke();
-          ctx.restore();
-        }],
+        // zoom and resize move the time cursor too
+        setScale: [() => self.placeCursor(chart)],
       },
     };
     // NaN (invalid samples) as gaps
     const data = [times, ...cols.map((c) => Array.from(c, (v) => (Number.isNaN(v) ? null : v)))];
     chart.plot = new uPlot(opts, data, chart.plotBox);
+    // the time cursor: a line over the plot moved without redrawing it
+    chart.cursor = document.createElement('div');
+    chart.cursor.className = 'time-cursor';
+    chart.plot.over.appendChild(chart.cursor);
+    this.placeCursor(chart);
     chart.plot.over.addEventListener('click', (e) => {
       if (e.detail > 1) return;
       const v = chart.plot.posToVal(e.offsetX, 'x');
@@ -150,9 +145,16 @@ export class Charts {
     });
   }
 
+  placeCursor(chart) {
+    if (!chart.plot || !chart.cursor) return;
+    const x = chart.plot.valToPos(this.time, 'x');
+    chart.cursor.style.display = x >= 0 && x <= chart.plot.over.clientWidth ? '' : 'none';
+    chart.cursor.style.transform = `translateX(${x}px)`;
+  }
+
   // Moves the cursor line to time (seconds, capture base).
   setTime(time) {
     this.time = time;
-    for (const c of this.charts) c.plot?.redraw(false, false);
+    for (const c of this.charts) this.placeCursor(c);
   }
 }

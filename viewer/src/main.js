@@ -17,6 +17,7 @@ const app = {
   openMs: 0,
 };
 window.c3dViewer = app;
+app.scriptStartMs = performance.now(); // the page parsed (the trial's text with it)
 
 function status(text) { $('status').textContent = text; }
 
@@ -26,9 +27,9 @@ function fail(err) {
 }
 
 function base64ToBytes(text) {
-  const clean = text.replace(/\s+/g, '');
-  if (Uint8Array.fromBase64) return Uint8Array.fromBase64(clean);
-  const bin = atob(clean);
+  // fromBase64 skips the line breaks itself; atob needs them removed
+  if (Uint8Array.fromBase64) return Uint8Array.fromBase64(text);
+  const bin = atob(text.replace(/\s+/g, ''));
   const out = new Uint8Array(bin.length);
   for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
   return out;
@@ -67,6 +68,7 @@ function show(trial, name) {
   app.index = 0;
   app.pointsShown = n;
   setFrame(frameFromHash() ?? 0);
+  drawPlateNumbers();
 }
 
 function frameFromHash() {
@@ -274,7 +276,7 @@ function drawPlateNumbers() {
 
 function wire() {
   app.scene = new Scene($('scene'));
-  app.scene.onRender = drawPlateNumbers;
+  app.scene.onCamera = drawPlateNumbers;
   app.charts = new Charts($('chart-list'), (time) => {
     const t = app.trial;
     setFrame((time - t.timeOrigin.capture) * t.info.pointRate);

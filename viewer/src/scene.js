@@ -45,6 +45,31 @@ export function unitsPerMetre(unit) {
   return 1000;
 }
 
+// Line segments whose vertex buffer is reused from frame to frame (grown
+// when a frame needs more vertices).
+function lineBuffer(vertices) {
+  const g = new THREE.BufferGeometry();
+  const a = new THREE.BufferAttribute(new Float32Array(Math.max(vertices, 2) * 3), 3);
+  a.setUsage(THREE.DynamicDrawUsage);
+  g.setAttribute('position', a);
+  g.setDrawRange(0, 0);
+  return g;
+}
+
+function setLines(lines, pos) {
+  let a = lines.geometry.getAttribute('position');
+  if (a.array.length < pos.length) {
+    lines.geometry.dispose();
+    lines.geometry = lineBuffer(pos.length / 3 * 2);
+    a = lines.geometry.getAttribute('position');
+  }
+  a.array.set(pos);
+  a.clearUpdateRanges?.();
+  a.addUpdateRange?.(0, pos.length);
+  a.needsUpdate = true;
+  lines.geometry.setDrawRange(0, pos.length / 3);
+}
+
 export class Scene {
   constructor(container) {
     this.container = container;
@@ -55,7 +80,7 @@ export class Scene {
     this.scene = new THREE.Scene();
     this.camera = new THREE.PerspectiveCamera(40, 1, 1, 1e6);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
-    this.controls.addEventListener('change', () => this.render());
+    this.controls.addEventListener('change', () => { this.render(); this.onCamera?.(); });
     this.raycaster = new THREE.Raycaster();
     this.root = new THREE.Group();
     this.scene.add(this.root);
@@ -70,6 +95,7 @@ export class Scene {
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
     this.render();
+    this.onCamera?.();
   }
 
   clear() {
@@ -102,11 +128,11 @@ export class Scene {
     }
     this.root.add(this.markers);
 
-    this.sticks = new THREE.LineSegments(new THREE.BufferGeometry(),
+    this.sticks = new THREE.LineSegments(lineBuffer(2 * Math.max(n, 1) * 4),
       new THREE.LineBasicMaterial({ color: 0xcccccc }));
     this.sticks.frustumCulled = false;
     this.root.add(this.sticks);
-    this.trails = new THREE.LineSegments(new THREE.BufferGeometry(),
+    this.trails = new THREE.LineSegments(lineBuffer(0),
       new THREE.LineBasicMaterial({ color: SELECTED_COLOUR, transparent: true, opacity: 0.7 }));
     this.trails.frustumCulled = false;
     this.root.add(this.trails);
@@ -226,7 +252,7 @@ export class Scene {
         pos.push(d[oa], d[oa + 1], d[oa + 2], d[ob], d[ob + 1], d[ob + 2]);
       }
     }
-    this.sticks.geometry.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
+    setLines(this.sticks, pos);
   }
 
   updateTrails(f, view) {
@@ -240,7 +266,7 @@ export class Scene {
         pos.push(d[oa], d[oa + 1], d[oa + 2], d[ob], d[ob + 1], d[ob + 2]);
       }
     }
-    this.trails.geometry.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
+    setLines(this.trails, pos);
   }
 
   updatePlates(f, view) {
@@ -264,7 +290,6 @@ export class Scene {
 
   render() {
     this.renderer.render(this.scene, this.camera);
-    if (this.onRender) this.onRender();
   }
 
   // Screen position (CSS pixels in the canvas) of a lab point; null behind the camera.

@@ -11,6 +11,7 @@ export function launch() {
       '--ignore-gpu-blocklist', '--no-first-run', '--no-default-browser-check',
       '--disable-background-networking', '--disable-component-update',
       '--disable-sync', '--allow-file-access-from-files',
+      ...(process.env.C3D_BROWSER_FLAGS ? process.env.C3D_BROWSER_FLAGS.split(' ') : []),
     ],
   });
 }
