@@ -151,6 +151,10 @@ export interface OpenOptions {
   strict?: boolean;
   /** rate of the plate outputs, or false for none (default 'analog') */
   forces?: 'analog' | 'point' | false;
+  /** false: points.residuals left empty */
+  residuals?: boolean;
+  /** false: analog.raw left empty (physical values still there) */
+  analogRaw?: boolean;
 }
 
 export class C3DError extends Error {

@@ -75,6 +75,8 @@ class Library {
    * options.strict: refuse files the library would repair.
    * options.forces: 'analog' (default, one sample per analog sample),
    * 'point' (one per frame) or false (plate geometry only).
+   * options.residuals / options.analogRaw: false leaves those arrays
+   * empty (less memory and time for a large file).
    */
   open(bytes, options = {}) {
     const m = this.m;
@@ -106,8 +108,8 @@ class Library {
       header: this.header(h),
       groups,
       parameters,
-      points: this.points(h, info),
-      analog: this.analog(h, info),
+      points: this.points(h, info, options.residuals !== false),
+      analog: this.analog(h, info, options.analogRaw !== false),
       events: this.events(h),
       timeOrigin: { capture: this.m._c3dw_time_origin(h, 0), trial: this.m._c3dw_time_origin(h, 1) },
       diagnostics: this.diagnostics(h),
@@ -188,7 +190,7 @@ class Library {
     return out;
   }
 
-  points(h, info) {
+  points(h, info, withResiduals) {
     const m = this.m;
     const n = info.points;
     const labels = [], descriptions = [], kinds = [], units = [];
@@ -200,7 +202,7 @@ class Library {
     }
     const count = info.frames * n;
     const xyz = m._c3dw_points(h);
-    const res = xyz ? m._c3dw_residuals(h) : 0;
+    const res = xyz && withResiduals ? m._c3dw_residuals(h) : 0;
     return {
       labels, descriptions, kinds, units,
       unit: this.str(m._c3dw_point_units(h)),
@@ -211,7 +213,7 @@ class Library {
     };
   }
 
-  analog(h, info) {
+  analog(h, info, withRaw) {
     const m = this.m;
     const n = info.analogChannels;
     const labels = [], descriptions = [], units = [];
@@ -221,8 +223,9 @@ class Library {
       units.push(this.str(m._c3dw_analog_unit(h, i)));
     }
     const samples = m._c3dw_analog_samples(h);
-    const raw = m._c3dw_analog_raw(h);
-    const phys = raw ? m._c3dw_analog_physical(h) : 0;
+    const stored = m._c3dw_analog_raw(h);
+    const raw = withRaw ? stored : 0;
+    const phys = stored ? m._c3dw_analog_physical(h) : 0;
     return {
       labels, descriptions, units, samples,
       // [sample][channel]

@@ -38,7 +38,7 @@ function base64ToBytes(text) {
 async function openBytes(bytes, name) {
   const lib = await init();
   const t0 = performance.now();
-  const trial = lib.open(bytes, { forces: 'point' });
+  const trial = lib.open(bytes, { forces: 'point', residuals: false, analogRaw: false });
   app.openMs = performance.now() - t0;
   show(trial, name);
   app.loadMs = performance.now() - t0;

@@ -183,3 +183,33 @@ test('open(bytes) accepts an ArrayBuffer and a Buffer alike', async () => {
   const b = await lib.open(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.length));
   assert.deepEqual(a.points.data, b.points.data);
 });
+
+test('open(bytes, {residuals: false, analogRaw: false}) leaves those two empty only', async () => {
+  const path = files.find((f) => /Eb015pi/.test(f)) || files[0];
+  const full = await lib.open(readFileSync(path));
+  const lean = await lib.open(readFileSync(path), { residuals: false, analogRaw: false });
+  assert.equal(lean.points.residuals.length, 0);
+  assert.equal(lean.analog.raw.length, 0);
+  assert.ok(full.points.residuals.length > 0 && full.analog.raw.length > 0);
+  assert.deepEqual(lean.points.data, full.points.data);
+  assert.deepEqual(lean.analog.physical, full.analog.physical);
+});
+
+// the npm pack tarball make viewer wrote, installed offline (it has no
+// dependency) into a new folder and used from there
+test('the npm tarball installs and opens a file', { skip: !process.env.C3D_TARBALL && 'no C3D_TARBALL' }, async () => {
+  const { mkdtempSync, writeFileSync, rmSync } = await import('node:fs');
+  const { tmpdir } = await import('node:os');
+  const dir = mkdtempSync(join(tmpdir(), 'c3d-npm-'));
+  try {
+    writeFileSync(join(dir, 'package.json'), '{"name":"t","version":"1.0.0","type":"module"}');
+    execFileSync('npm', ['install', '--offline', '--no-audit', '--no-fund', process.env.C3D_TARBALL], { cwd: dir, stdio: 'ignore' });
+    writeFileSync(join(dir, 't.mjs'), `import { open } from 'libc3d';\nimport { readFileSync } from 'node:fs';\n` +
+      `const t = await open(readFileSync(process.argv[2]));\nconsole.log(JSON.stringify([t.info.frames, t.points.labels.length]));\n`);
+    const out = JSON.parse(execFileSync('node', ['t.mjs', files[0]], { cwd: dir, encoding: 'utf8' }));
+    const ref = JSON.parse(run(['info', '--json', '--no-warnings', files[0]]).out);
+    assert.deepEqual(out, [ref.frames, ref.points]);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+});

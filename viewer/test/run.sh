@@ -11,6 +11,8 @@ command -v node >/dev/null 2>&1 || skip "node not found (tools/deps.sh viewer)"
 [ -f "$built/index.html" ] && [ -f "$built/package/c3d.js" ] || skip "viewer not built in $built (make viewer)"
 [ -d "$samples" ] || skip "no sample files at $samples (set C3D_SAMPLES)"
 export C3DTOOL=$tool C3D_SAMPLES=$samples C3D_JS=$built/package/c3d.js C3D_VIEWER_DIR=$built
+tarball=$(ls "$built"/libc3d-*.tgz 2>/dev/null | head -1)
+if [ -n "$tarball" ] && command -v npm >/dev/null 2>&1; then export C3D_TARBALL=$tarball; fi
 case $kind in
   page)
     CHROMIUM=${CHROMIUM:-$(command -v chromium || true)}
