@@ -128,6 +128,7 @@ export class Charts {
       hooks: {
         // zoom and resize move the time cursor too
         setScale: [() => self.placeCursor(chart)],
+        draw: [() => self.placeCursor(chart)], // after the axes settled their size
       },
     };
     // NaN (invalid samples) as gaps
@@ -148,7 +149,8 @@ export class Charts {
   placeCursor(chart) {
     if (!chart.plot || !chart.cursor) return;
     const x = chart.plot.valToPos(this.time, 'x');
-    chart.cursor.style.display = x >= 0 && x <= chart.plot.over.clientWidth ? '' : 'none';
+    const width = chart.plot.bbox.width / uPlot.pxRatio;
+    chart.cursor.style.display = x >= 0 && x <= width ? '' : 'none';
     chart.cursor.style.transform = `translateX(${x}px)`;
   }
 

@@ -139,11 +139,17 @@ function drawEvents() {
   if (!t || t.info.frames < 2) return;
   const span = t.info.frames - 1;
   ctx.font = '10px sans-serif';
-  app.eventMarks = t.events.map((e) => {
-    const x = 8 + (eventIndex(e) / span) * (w - 16);
+  // labels in two rows when a neighbour's label would overlap
+  const ends = [-Infinity, -Infinity];
+  const order = t.events.map((e, k) => [8 + (eventIndex(e) / span) * (w - 16), k]).sort((a, b) => a[0] - b[0]);
+  app.eventMarks = order.map(([x, k]) => {
+    const e = t.events[k];
     ctx.fillStyle = eventColour(e);
     ctx.fillRect(x - 1, 0, 2, h);
-    ctx.fillText(e.label, x + 3, h - 4);
+    const label = (e.context ? e.context[0] + ' ' : '') + e.label;
+    const row = ends[0] < x ? 0 : ends[1] < x ? 1 : 0;
+    ctx.fillText(label, x + 3, row === 0 ? 8 : h - 1);
+    ends[row] = x + 3 + ctx.measureText(label).width + 4;
     return { x, e };
   });
 }

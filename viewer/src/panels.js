@@ -8,6 +8,19 @@ function el(tag, text, cls) {
   return e;
 }
 
+// The shortest text that reads back to the same float32 (c3dtool's rule
+// for numbers); integers and doubles that are no float as they are.
+export function numberText(v) {
+  if (typeof v !== 'number' || !Number.isFinite(v) || Number.isInteger(v)) return String(v);
+  const f = Math.fround(v);
+  if (f !== v) return String(v);
+  for (let d = 1; d <= 9; d++) {
+    const t = Number(f.toPrecision(d));
+    if (Math.fround(t) === f) return String(t);
+  }
+  return String(v);
+}
+
 export function fillSummary(table, trial, name) {
   const i = trial.info;
   const rows = [
@@ -22,14 +35,14 @@ export function fillSummary(table, trial, name) {
   ];
   table.replaceChildren(...rows.map(([k, v]) => {
     const tr = el('tr');
-    tr.append(el('td', k), el('td', String(v)));
+    tr.append(el('td', k), el('td', numberText(v)));
     return tr;
   }));
 }
 
 function valueText(p) {
   if (p.type === 'char') return p.values.map((s) => JSON.stringify(s)).join(', ');
-  const shown = p.values.slice(0, 400).map((v) => String(Math.fround(v) === v ? Number(v.toPrecision(9)) : v));
+  const shown = p.values.slice(0, 400).map(numberText);
   return shown.join(', ') + (p.values.length > 400 ? `, … (${p.values.length} values)` : '');
 }
 

@@ -45,6 +45,21 @@ export function unitsPerMetre(unit) {
   return 1000;
 }
 
+const Y_AXIS = new THREE.Vector3(0, 1, 0);
+
+// A solid arrow along +Y of unit length (scaled along Y to the force):
+// shaft and head, the head a fixed share of the length.
+function forceArrow(metre) {
+  const material = new THREE.MeshBasicMaterial({ color: FORCE_COLOUR });
+  const shaft = new THREE.Mesh(new THREE.CylinderGeometry(0.006 * metre, 0.006 * metre, 0.85, 8), material);
+  shaft.position.y = 0.425;
+  const head = new THREE.Mesh(new THREE.ConeGeometry(0.018 * metre, 0.15, 12), material);
+  head.position.y = 0.925;
+  const g = new THREE.Group();
+  g.add(shaft, head);
+  return g;
+}
+
 // Line segments whose vertex buffer is reused from frame to frame (grown
 // when a frame needs more vertices).
 function lineBuffer(vertices) {
@@ -116,7 +131,7 @@ export class Scene {
     this.metre = unitsPerMetre(trial.points.unit);
     const n = trial.info.points;
     this.nPoints = n;
-    this.radius = 0.012 * this.metre;
+    this.radius = 0.014 * this.metre;
 
     const sphere = new THREE.SphereGeometry(1, 12, 8);
     this.markers = new THREE.InstancedMesh(sphere, new THREE.MeshBasicMaterial(), Math.max(n, 1));
@@ -185,8 +200,7 @@ export class Scene {
       const outline = new THREE.LineLoop(new THREE.BufferGeometry().setFromPoints(pts),
         new THREE.LineBasicMaterial({ color: PLATE_COLOUR }));
       this.root.add(outline);
-      const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 1, FORCE_COLOUR,
-        0.06 * this.metre, 0.03 * this.metre);
+      const arrow = forceArrow(this.metre);
       arrow.visible = false;
       this.root.add(arrow);
       this.plateArrows.push(arrow);
@@ -207,7 +221,7 @@ export class Scene {
     dir.addScaledVector(this.up, 0.45).normalize();
     this.camera.near = size / 1000;
     this.camera.far = size * 100;
-    this.camera.position.copy(centre).addScaledVector(dir, size * 1.2);
+    this.camera.position.copy(centre).addScaledVector(dir, size * 0.9);
     this.controls.target.copy(centre);
     this.camera.updateProjectionMatrix();
     this.controls.update();
@@ -283,8 +297,8 @@ export class Scene {
       if (Number.isNaN(cop[0]) || !(len > 0)) { arrow.visible = false; return; }
       arrow.visible = true;
       arrow.position.set(...cop);
-      arrow.setDirection(force.clone().normalize());
-      arrow.setLength(Math.max(len * scale, 0.02 * this.metre), 0.06 * this.metre, 0.03 * this.metre);
+      arrow.quaternion.setFromUnitVectors(Y_AXIS, force.clone().normalize());
+      arrow.scale.set(1, Math.max(len * scale, 0.02 * this.metre), 1);
     });
   }
 

@@ -129,6 +129,15 @@ for (const [rel, wanted] of TRIALS) {
     });
     assert.ok(!isMarker(corner), `background at the corner: ${corner}`);
 
+    // the chart's time cursor at the frame's capture time ((n - 1) / rate, c3dtool's base)
+    const cursor = await page.evaluate((t) => {
+      const ch = window.c3dViewer.charts.charts[0];
+      if (!ch) return null;
+      return { x: ch.cursor.getBoundingClientRect().left - ch.plot.over.getBoundingClientRect().left, want: ch.plot.valToPos(t, 'x') };
+    }, (frame - 1) / info.point_rate);
+    assert.ok(cursor, 'a chart is shown');
+    assert.ok(Math.abs(cursor.x - cursor.want) < 1.5, `chart cursor at ${cursor.x}px, the frame's time at ${cursor.want}px`);
+
     // the state follows the frame
     await page.evaluate(() => window.c3dViewer.setFrame(0));
     const moved = JSON.parse(await page.$eval('#c3d-state', (e) => e.textContent));

@@ -1,4 +1,5 @@
 // A PNG of a viewer page (docs/img): node screenshot.mjs PAGE.html OUT.png [FRAME] [WIDTH HEIGHT]
+// C3D_SHOT_CHARTS=id,id,... adds charts first (ids of viewer/src/charts.js: p0, a3, f1force).
 import { pathToFileURL } from 'node:url';
 import { launch } from './browser.mjs';
 
@@ -9,6 +10,8 @@ try {
   await page.setViewport({ width: Number(width), height: Number(height) });
   await page.goto(pathToFileURL(html).href + (frame ? `#frame=${frame}` : ''), { waitUntil: 'load' });
   await page.waitForFunction(() => window.c3dViewer && window.c3dViewer.ready, { timeout: 60000 });
+  const charts = (process.env.C3D_SHOT_CHARTS || '').split(',').filter(Boolean);
+  await page.evaluate((ids) => { for (const id of ids) window.c3dViewer.charts.add(id); }, charts);
   await new Promise((r) => setTimeout(r, 300));
   await page.screenshot({ path: out });
 } finally {
