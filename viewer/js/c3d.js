@@ -81,6 +81,7 @@ class Library {
   open(bytes, options = {}) {
     const m = this.m;
     const data = toUint8Array(bytes);
+    this.reserve(data.length);
     const buf = m._c3dw_alloc(data.length);
     if (!buf) throw new C3DError('out of memory', 'NOMEM', 0, '');
     m.HEAPU8.set(data, buf);
@@ -97,6 +98,17 @@ class Library {
     } finally {
       m._c3dw_close(h);
     }
+  }
+
+  // Grows the module's memory once to what an open of n bytes uses (the
+  // bytes, the decoded arrays, about 4 n in all) instead of in many steps
+  // during the open: each step costs a copy (900 ms for a 107 MB file).
+  reserve(n) {
+    const m = this.m;
+    const want = Math.min(4 * n + (16 << 20), 2 ** 31 - (64 << 20));
+    if (m.HEAPU8.length >= want) return;
+    const p = m._c3dw_alloc(want);
+    if (p) m._c3dw_dealloc(p);
   }
 
   read(h, options) {
