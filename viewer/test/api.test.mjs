@@ -213,3 +213,29 @@ test('the npm tarball installs and opens a file', { skip: !process.env.C3D_TARBA
     rmSync(dir, { recursive: true, force: true });
   }
 });
+
+// c3dtool view without -o: a new folder in $TMPDIR, the path on stdout,
+// the trial's exact bytes inside the page; a file the library cannot
+// read gives the error line and no page.
+test('c3dtool view writes the trial into a temporary page', async () => {
+  const { mkdtempSync, readdirSync: ls, rmSync, writeFileSync } = await import('node:fs');
+  const { tmpdir } = await import('node:os');
+  const dir = mkdtempSync(join(tmpdir(), 'c3d-view-'));
+  try {
+    const env = { ...process.env, TMPDIR: dir, C3D_NO_BROWSER: '1' };
+    const out = execFileSync(tool, ['view', files[0], '--no-warnings'], { env, encoding: 'utf8' }).trim();
+    assert.ok(out.startsWith(dir + '/c3dtool-view-') && out.endsWith('.html'), out);
+    const page = readFileSync(out, 'latin1');
+    const m = /<script id="c3d-trial" type="application\/x-c3d-base64" data-name="([^"]*)">([^<]*)<\/script>/.exec(page);
+    assert.ok(m, 'the trial element');
+    assert.equal(m[1], files[0].split('/').pop());
+    assert.deepEqual(Buffer.from(m[2].replace(/\s+/g, ''), 'base64'), readFileSync(files[0]));
+    const bad = join(dir, 'not.c3d');
+    writeFileSync(bad, Buffer.alloc(600));
+    const before = ls(dir).length;
+    assert.throws(() => execFileSync(tool, ['view', bad], { env, stdio: 'pipe' }), (e) => e.status === 1 && /c3dtool: /.test(String(e.stderr)));
+    assert.equal(ls(dir).length, before, 'no page for a file that cannot be read');
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+});

@@ -149,3 +149,22 @@ for (const [rel, wanted] of TRIALS) {
     await page.close();
   });
 }
+
+// the page opens another file from its file picker (read locally)
+test('the file picker opens another trial', { skip: !existsSync(join(samples, 'sample_01/Eb015pi.c3d')) && 'samples absent' }, async () => {
+  const first = join(samples, 'sample_01/Eb015pi.c3d');
+  const second = join(samples, 'sample_03/gait-pig.c3d');
+  const html = join(work, 'picker.html');
+  c3dtool(['view', first, '-o', html, '--no-warnings']);
+  const { page, seen, url } = await openPage(html, null);
+  const input = await page.$('#file-input');
+  await input.uploadFile(second);
+  await page.waitForFunction(() => document.getElementById('file-name').textContent === 'gait-pig.c3d', { timeout: 60000 });
+  const state = JSON.parse(await page.$eval('#c3d-state', (e) => e.textContent));
+  const info = JSON.parse(c3dtool(['info', '--json', '--no-warnings', second]));
+  assert.deepEqual([state.frames, state.points, state.plates, state.events, state.frame],
+    [info.frames, info.points, info.force_plates, info.events, info.first_frame]);
+  assert.deepEqual(seen.requests.filter((u) => !u.startsWith(url.split('#')[0]) && !u.startsWith('data:') && !u.startsWith('blob:')), []);
+  assert.deepEqual(seen.errors, []);
+  await page.close();
+});
