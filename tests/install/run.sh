@@ -77,6 +77,14 @@ step "installed c3dtool"
 if [ -x "$prefix/bin/c3dtool" ]; then
   "$prefix/bin/c3dtool" info "$example" | grep -q '^frames: ' || fail "installed c3dtool info"
   [ -f "$prefix/share/bash-completion/completions/c3dtool" ] || fail "no bash completion installed"
+  # the viewer page of c3dtool view, when make viewer built it
+  if [ -f "$build/viewer/index.html" ]; then
+    cmp -s "$build/viewer/index.html" "$prefix/share/libc3d/viewer/index.html" \
+      || fail "viewer built but share/libc3d/viewer/index.html not installed"
+    C3D_VIEWER_DIR=$prefix/share/libc3d/viewer "$prefix/bin/c3dtool" view "$example" -o "$work/view.html" \
+      || fail "installed c3dtool view"
+    grep -q 'id="c3d-trial"' "$work/view.html" || fail "view wrote no viewer page"
+  fi
 fi
 
 pkgdir=$(find "$prefix/lib" -path '*-packages/libc3d/__init__.py' 2>/dev/null | head -n 1)
