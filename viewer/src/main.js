@@ -60,6 +60,8 @@ function show(trial, name) {
   fillSummary($('summary'), trial, name);
   fillParameters($('params'), trial);
   fillDiagnostics($('diagnostics'), $('diag-count'), trial);
+  // what the library repaired is shown, not hidden in a closed panel
+  $('diagnostics').parentElement.open = trial.diagnostics.length > 0;
   fillDisplay(trial);
   setupTimebar(trial);
   app.charts.load(trial);
@@ -103,7 +105,22 @@ function setFrame(index) {
   const time = timeOf(app.index);
   $('frame-label').textContent = `frame ${t.info.firstFrame + app.index} (${t.info.firstFrame}–${t.info.lastFrame})  t = ${time.toFixed(3)} s`;
   app.charts.setTime(time);
+  drawSelectedLabel();
   writeState();
+}
+
+// The clicked marker's label, kept beside it while the frames change.
+function drawSelectedLabel() {
+  const tag = $('selected-label');
+  const t = app.trial, i = app.view.selected;
+  const o = (app.index * t.info.points + i) * 3;
+  const d = t.points.data;
+  const xy = i >= 0 && !Number.isNaN(d[o]) ? app.scene.project(d[o], d[o + 1], d[o + 2]) : null;
+  tag.hidden = !xy;
+  if (!xy) return;
+  tag.textContent = t.points.labels[i];
+  tag.style.left = `${xy[0] + 10}px`;
+  tag.style.top = `${xy[1] - 18}px`;
 }
 
 // ---- time bar ----
@@ -257,6 +274,7 @@ function onPointer(ev, click) {
   }
   if (click) {
     app.view.selected = i;
+    app.scene.highlight(i);
     setFrame(app.index);
   }
 }
@@ -282,7 +300,7 @@ function drawPlateNumbers() {
 
 function wire() {
   app.scene = new Scene($('scene'));
-  app.scene.onCamera = drawPlateNumbers;
+  app.scene.onCamera = () => { drawPlateNumbers(); if (app.trial) drawSelectedLabel(); };
   app.charts = new Charts($('chart-list'), (time) => {
     const t = app.trial;
     setFrame((time - t.timeOrigin.capture) * t.info.pointRate);

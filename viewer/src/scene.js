@@ -142,6 +142,7 @@ export class Scene {
       this.markers.setColorAt(i, new THREE.Color(colour));
     }
     this.root.add(this.markers);
+    this.highlighted = -1;
 
     this.sticks = new THREE.LineSegments(lineBuffer(2 * Math.max(n, 1) * 4),
       new THREE.LineBasicMaterial({ color: 0xcccccc }));
@@ -225,6 +226,16 @@ export class Scene {
     this.controls.target.copy(centre);
     this.camera.updateProjectionMatrix();
     this.controls.update();
+  }
+
+  // Colours point i as selected (-1: none), the previous one back to its kind's.
+  highlight(i) {
+    const kinds = this.trial.points.kinds;
+    const colour = (k) => new THREE.Color(kinds[k] === 'marker' ? MARKER_COLOUR : OTHER_COLOUR);
+    if (this.highlighted >= 0) this.markers.setColorAt(this.highlighted, colour(this.highlighted));
+    if (i >= 0) this.markers.setColorAt(i, new THREE.Color(SELECTED_COLOUR));
+    this.highlighted = i;
+    if (this.markers.instanceColor) this.markers.instanceColor.needsUpdate = true;
   }
 
   // Draws frame index f (0-based) of the loaded trial.
