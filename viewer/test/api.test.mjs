@@ -230,6 +230,18 @@ test('c3dtool view writes the trial into a temporary page', async () => {
     assert.ok(m, 'the trial element');
     assert.equal(m[1], files[0].split('/').pop());
     assert.deepEqual(Buffer.from(m[2].replace(/\s+/g, ''), 'base64'), readFileSync(files[0]));
+    // base64 padding: sizes of 3k + 1 and 3k + 2 bytes (bytes after the data are ignored by readers)
+    for (const extra of [1, 2]) {
+      const copy = join(dir, `pad${extra}.c3d`);
+      const original = readFileSync(files[0]);
+      const bytes = Buffer.concat([original, Buffer.alloc((3 - (original.length % 3)) % 3 + extra, 7)]);
+      assert.equal(bytes.length % 3, extra);
+      writeFileSync(copy, bytes);
+      const html = join(dir, `pad${extra}.html`);
+      execFileSync(tool, ['view', copy, '-o', html, '--no-warnings'], { env, stdio: 'pipe' });
+      const b64 = /data-name="[^"]*">([^<]*)<\/script>/.exec(readFileSync(html, 'latin1'))[1];
+      assert.deepEqual(Buffer.from(b64.replace(/\s+/g, ''), 'base64'), bytes, `${bytes.length} bytes`);
+    }
     const bad = join(dir, 'not.c3d');
     writeFileSync(bad, Buffer.alloc(600));
     const before = ls(dir).length;
