@@ -5,7 +5,8 @@
 #   OUT/index.html     the page, self-contained: its script and style
 #                      inline, no request to any network (c3dtool view
 #                      copies it with a trial inside)
-#   OUT/package/       the JS library as an npm package, and
+#   OUT/package/       the JS library as an npm package (c3d.js for node
+#                      and bundlers, c3d.browser.js one ES module), and
 #   OUT/libc3d-VERSION.tgz  made from it by npm pack
 # Needs emcc (Debian's emscripten), node and npm; the npm dependencies are
 # installed from viewer/package-lock.json by npm ci (once).
@@ -63,5 +64,9 @@ rm -rf "$pkg"
 mkdir -p "$pkg"
 cp js/c3d.js js/c3d.d.ts js/package.json js/README.md "$pkg/"
 cp "$wasm" "$pkg/c3d_wasm.cjs"
+# for browsers without a bundler (<script type="module">): one ES module
+# with the module inside; node takes c3d.js (package.json "exports")
+./node_modules/.bin/esbuild js/c3d.js --bundle --format=esm --platform=browser \
+  --target=es2020 --external:fs --external:path --outfile="$pkg/c3d.browser.js" --log-level=warning
 (cd "$out" && npm pack ./package --silent >/dev/null)
 echo "viewer: built $out (index.html, $(cd "$out" && ls libc3d-*.tgz))"

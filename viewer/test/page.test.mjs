@@ -168,3 +168,29 @@ test('the file picker opens another trial', { skip: !existsSync(join(samples, 's
   assert.deepEqual(seen.errors, []);
   await page.close();
 });
+
+// the npm package's c3d.browser.js as a <script type="module"> in a blank
+// page: the same values as c3dtool
+test('c3d.browser.js opens a file in the browser', { skip: !existsSync(join(samples, 'sample_01/Eb015pi.c3d')) && 'samples absent' }, async () => {
+  const { readFileSync } = await import('node:fs');
+  const path = join(samples, 'sample_01/Eb015pi.c3d');
+  const lib = readFileSync(join(process.env.C3D_VIEWER_DIR, 'package', 'c3d.browser.js'), 'utf8');
+  const page = await browser.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await page.setContent('<!DOCTYPE html><title>t</title>');
+  await page.addScriptTag({ type: 'module', content: `${lib}\nwindow.c3dOpen = open;` });
+  await page.waitForFunction(() => typeof window.c3dOpen === 'function');
+  const got = await page.evaluate(async (bytes) => {
+    const t = await window.c3dOpen(new Uint8Array(bytes));
+    return { frames: t.info.frames, labels: t.points.labels, first: Array.from(t.points.data.slice(0, 3)) };
+  }, Array.from(readFileSync(path)));
+  const rows = csvRows(c3dtool(['points', path, '--frames', '1', '--no-warnings']));
+  const info = JSON.parse(c3dtool(['info', '--json', '--no-warnings', path]));
+  assert.equal(got.frames, info.frames);
+  assert.deepEqual(got.labels, rows[0].slice(2).filter((_, k) => k % 3 === 0).map((h) => h.slice(0, -2)));
+  got.first.forEach((v, a) => assert.ok(Math.fround(v) === Math.fround(Number(rows[1][2 + a])), `${v} vs ${rows[1][2 + a]}`));
+  assert.deepEqual(errors, []);
+  await page.close();
+});
