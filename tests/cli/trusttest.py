@@ -69,9 +69,21 @@ def info_json(tool, path):
     return json.loads(out)
 
 
+def fake_viewer(work):
+    """A stand-in for the built viewer page (make viewer) that c3dtool view
+    copies the trial into: only its trial marker matters here."""
+    folder = os.path.join(work, 'viewer-page')
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, 'index.html'), 'w') as fh:
+        fh.write('<!DOCTYPE html><script id="c3d-trial" type="application/x-c3d-base64" '
+                 'data-name=""></script>\n')
+    os.environ['C3D_VIEWER_DIR'] = folder
+
+
 def reading_commands(path, work):
     """Every command that reads a C3D file, as (args, output file or None)."""
     out = lambda name: os.path.join(work, name)  # noqa: E731
+    fake_viewer(work)
     return [
         (['info', path], None), (['info', path, '--json'], None), (['params', path], None),
         (['get', path, 'POINT:RATE'], None), (['points', path], None),
@@ -80,6 +92,7 @@ def reading_commands(path, work):
         (['export', path, out('x.trc')], out('x.trc')),
         (['export', path, out('x.csv'), '--analog'], out('x.csv')),
         (['plot', path, '-o', out('x.svg')], out('x.svg')),
+        (['view', path, '-o', out('x.html')], out('x.html')),
         (['convert', path, out('x.c3d')], out('x.c3d')),
         (['set', path, 'SUBJECTS:NAMES=Ann', '-o', out('set.c3d')], out('set.c3d')),
         (['cut', path, out('cut.c3d'), '--frames', '1:2'], out('cut.c3d')),
