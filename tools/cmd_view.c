@@ -32,9 +32,10 @@ static const char view_help[] =
     "display ($DISPLAY or $WAYLAND_DISPLAY; C3D_NO_BROWSER=1: never).\n"
     "\n"
     "The viewer is built by `make viewer` (emscripten, node and npm); view\n"
-    "takes its page from the first of: $C3D_VIEWER_DIR/index.html, the\n"
-    "index.html of the viewer/ folder in c3dtool's build tree, the installed\n"
-    "one (PREFIX/share/libc3d/viewer).  See docs/viewer.md.\n"
+    "takes its page from $C3D_VIEWER_DIR/index.html when that variable is\n"
+    "set, else from the first of: the index.html of the viewer/ folder in\n"
+    "c3dtool's build tree, the installed one (PREFIX/share/libc3d/viewer).\n"
+    "See docs/viewer.md.\n"
     "\n"
     "  -o OUT.html    the page to write ('-' for standard output).\n"
     "  --break-links  replace OUT even when it has other hard links.\n";
@@ -83,17 +84,19 @@ static int is_file(const char *path)
     return path[0] != '\0' && stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
-/* The first viewer page found (see view_help), in buf; NULL when none. */
-static const char *find_page(char *buf, size_t cap)
+/* The viewer page (see view_help) in buf; NULL when there is none.
+ * $C3D_VIEWER_DIR, when set, is the only place looked at. */
+static const char *find_page(char *buf, size_t cap, const char *chosen)
 {
-    const char *dirs[3];
+    const char *dirs[2] = { C3D_VIEWER_BUILD_DIR, C3D_VIEWER_SHARE_DIR };
     size_t k;
-    dirs[0] = getenv("C3D_VIEWER_DIR");
-    dirs[1] = C3D_VIEWER_BUILD_DIR;
-    dirs[2] = C3D_VIEWER_SHARE_DIR;
-    for (k = 0; k < 3; k++) {
+    if (chosen != NULL) {
+        int n = snprintf(buf, cap, "%s/index.html", chosen);
+        return n > 0 && (size_t)n < cap && is_file(buf) ? buf : NULL;
+    }
+    for (k = 0; k < 2; k++) {
         int n;
-        if (dirs[k] == NULL || dirs[k][0] == '\0') continue;
+        if (dirs[k][0] == '\0') continue;
         n = snprintf(buf, cap, "%s/index.html", dirs[k]);
         if (n > 0 && (size_t)n < cap && is_file(buf)) return buf;
     }
@@ -228,7 +231,8 @@ static int run_view(const cli_parsed *args, FILE *out)
     const char *path = args->positional[0];
     const char *out_path = cli_value(args, "-o");
     char where[4096];
-    const char *page_path = find_page(where, sizeof where);
+    const char *chosen = getenv("C3D_VIEWER_DIR");
+    const char *page_path;
     bytes page, trial;
     c3d_file *file = NULL;
     size_t split;
@@ -236,6 +240,11 @@ static int run_view(const cli_parsed *args, FILE *out)
 
     if (out_path != NULL && out_path[0] == '\0')
         return cli_usage_error("-o needs a file name");
+    if (chosen != NULL && chosen[0] == '\0') chosen = NULL;
+    page_path = find_page(where, sizeof where, chosen);
+    if (page_path == NULL && chosen != NULL)
+        return cli_error(path, "no viewer page %s/index.html (C3D_VIEWER_DIR): `make viewer` "
+                         "builds it in BUILD/viewer", chosen);
     if (page_path == NULL)
         return cli_error(path, "the viewer is not built: run `make viewer` in the libc3d "
                          "source tree (needs emscripten, nodejs and npm; docs/viewer.md), "

@@ -295,9 +295,27 @@ def check_png(tool, path, work):
         fail('plot -o .png: a blank image')
 
 
+def check_view_errors(tool, late, out):
+    """c3dtool view without a viewer page: the folder of C3D_VIEWER_DIR
+    named, or how to build the viewer when there is none anywhere."""
+    missing = os.path.join(os.path.dirname(out), 'no-viewer')
+    os.environ['C3D_VIEWER_DIR'] = missing
+    expect_plain_error(tool, ['view', late, '-o', out + '.html'],
+                       'no viewer page %s/index.html (C3D_VIEWER_DIR): `make viewer` builds it '
+                       'in BUILD/viewer' % missing, out + '.html')
+    del os.environ['C3D_VIEWER_DIR']
+    built = os.path.join(os.path.dirname(os.path.abspath(tool)), 'viewer', 'index.html')
+    if not os.path.exists(built) and not os.path.exists('/usr/local/share/libc3d/viewer/index.html'):
+        expect_plain_error(tool, ['view', late, '-o', out + '.html'],
+                           'the viewer is not built: run `make viewer` in the libc3d source tree '
+                           '(needs emscripten, nodejs and npm; docs/viewer.md), or set '
+                           'C3D_VIEWER_DIR to a folder holding its index.html', out + '.html')
+
+
 def check_errors(tool, mkexample, work):
     late = late_trial(tool, work)
     out = os.path.join(work, 'never.out')
+    check_view_errors(tool, late, out)
     held = 'the file holds frames 705 to 1044'
     expect_plain_error(tool, ['points', late, '--frames', '1:3'], 'no frame in 1:3: ' + held)
     expect_plain_error(tool, ['points', late, '--frames', '2000:'],
