@@ -251,3 +251,17 @@ test('c3dtool view writes the trial into a temporary page', async () => {
     rmSync(dir, { recursive: true, force: true });
   }
 });
+
+// the TypeScript types: a typical use (test/types/use.ts) compiles under --strict
+test('c3d.d.ts: a typed use compiles', async () => {
+  const { fileURLToPath } = await import('node:url');
+  const here = fileURLToPath(new URL('.', import.meta.url));
+  const tsc = join(here, '..', 'node_modules', '.bin', 'tsc');
+  const { existsSync } = await import('node:fs');
+  if (!existsSync(tsc)) {
+    console.log('SKIP: typescript not installed (make viewer runs npm ci)');
+    return;
+  }
+  execFileSync(tsc, ['--noEmit', '--strict', '--target', 'es2020', '--module', 'nodenext',
+    '--moduleResolution', 'nodenext', join(here, 'types', 'use.ts')], { stdio: 'pipe' });
+});
