@@ -242,6 +242,8 @@ function togglePlay() {
   if (app.playing) {
     app.last = performance.now();
     app.position = app.index;
+    app.shown = 0;
+    app.shownSince = app.last;
     requestAnimationFrame(tick);
   }
 }
@@ -253,6 +255,13 @@ function tick(now) {
   app.last = now;
   if (app.position > t.info.frames - 1) app.position = 0;
   setFrame(Math.floor(app.position));
+  // the drawing rate, once a second
+  app.shown++;
+  if (now - app.shownSince >= 1000) {
+    status(`playing: ${(app.shown * 1000 / (now - app.shownSince)).toFixed(0)} frames/s drawn`);
+    app.shown = 0;
+    app.shownSince = now;
+  }
   requestAnimationFrame(tick);
 }
 
@@ -326,6 +335,8 @@ function wire() {
     if (e.key === ' ') { e.preventDefault(); togglePlay(); }
     if (e.key === 'ArrowLeft') setFrame(app.index - 1);
     if (e.key === 'ArrowRight') setFrame(app.index + 1);
+    if (e.key === 'Home') setFrame(0);
+    if (e.key === 'End' && app.trial) setFrame(app.trial.info.frames - 1);
   });
   $('file-input').onchange = (e) => {
     const file = e.target.files[0];
