@@ -55,9 +55,10 @@ export function chartSources(trial) {
 }
 
 export class Charts {
-  constructor(container, onSeek) {
+  constructor(container, onSeek, origin) {
     this.container = container;
     this.onSeek = onSeek;
+    this.origin = origin; // the time of frame index 0 in the page's time base
     this.charts = [];
   }
 
@@ -116,7 +117,8 @@ export class Charts {
     const rate = src.rate === 'analog' ? t.info.analogRate : t.info.pointRate;
     const cols = src.columns();
     const times = new Float64Array(cols[0].length);
-    for (let i = 0; i < times.length; i++) times[i] = t.timeOrigin.capture + i / rate;
+    const t0 = this.origin();
+    for (let i = 0; i < times.length; i++) times[i] = t0 + i / rate;
     const self = this;
     const opts = {
       width: Math.max(300, this.container.clientWidth - 20), height: 170,
@@ -144,6 +146,11 @@ export class Charts {
       const v = chart.plot.posToVal(e.offsetX, 'x');
       self.onSeek(v);
     });
+  }
+
+  // Every chart again (after a change of time base).
+  redrawAll() {
+    for (const c of this.charts) this.show(c, c.select.value);
   }
 
   placeCursor(chart) {

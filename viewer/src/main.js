@@ -12,7 +12,7 @@ import { PLUG_IN_GAIT, resolveLinks, parseLinkList } from './sticks.js';
 const $ = (id) => document.getElementById(id);
 
 const app = {
-  trial: null, name: '', index: 0, playing: false, speed: 1,
+  trial: null, name: '', index: 0, playing: false, speed: 1, timeBase: 'capture',
   view: { visible: [], selected: -1, links: [], showSticks: true, showForces: true, trailed: [], trailLength: 20 },
   openMs: 0,
 };
@@ -79,9 +79,14 @@ function frameFromHash() {
   return Number(m[1]) - app.trial.info.firstFrame;
 }
 
+// c3dtool's two time bases: capture (frame n at (n - 1) / rate, the
+// default) or trial (0 at the first frame)
+function origin() {
+  return app.timeBase === 'trial' ? app.trial.timeOrigin.trial : app.trial.timeOrigin.capture;
+}
+
 function timeOf(index) {
-  const t = app.trial;
-  return t.timeOrigin.capture + index / t.info.pointRate;
+  return origin() + index / app.trial.info.pointRate;
 }
 
 function writeState() {
@@ -311,9 +316,14 @@ function wire() {
   app.scene = new Scene($('scene'));
   app.scene.onCamera = () => { drawPlateNumbers(); if (app.trial) drawSelectedLabel(); };
   app.charts = new Charts($('chart-list'), (time) => {
-    const t = app.trial;
-    setFrame((time - t.timeOrigin.capture) * t.info.pointRate);
-  });
+    setFrame((time - origin()) * app.trial.info.pointRate);
+  }, () => origin());
+  $('time-base').onchange = (e) => {
+    app.timeBase = e.target.value;
+    if (!app.trial) return;
+    app.charts.redrawAll();
+    setFrame(app.index);
+  };
   $('scrub').oninput = (e) => setFrame(Number(e.target.value));
   $('play').onclick = togglePlay;
   $('step-back').onclick = () => setFrame(app.index - 1);

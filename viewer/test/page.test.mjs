@@ -194,3 +194,32 @@ test('c3d.browser.js opens a file in the browser', { skip: !existsSync(join(samp
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+// capture and trial time on a file whose first frame is not 1: the label
+// and the chart's cursor follow the base chosen
+test('time bases on gait-pig-nz.c3d (first frame 300)', { skip: !existsSync(join(samples, 'sample_03/gait-pig-nz.c3d')) && 'samples absent' }, async () => {
+  const path = join(samples, 'sample_03/gait-pig-nz.c3d');
+  const info = JSON.parse(c3dtool(['info', '--json', '--no-warnings', path]));
+  const html = join(work, 'nz.html');
+  c3dtool(['view', path, '-o', html, '--no-warnings']);
+  const frame = info.first_frame + 50;
+  const { page, seen } = await openPage(html, frame);
+  const where = () => page.evaluate(() => {
+    const ch = window.c3dViewer.charts.charts[0];
+    return { label: document.getElementById('frame-label').textContent,
+      x: ch.cursor.getBoundingClientRect().left - ch.plot.over.getBoundingClientRect().left,
+      xmin: ch.plot.scales.x.min };
+  });
+  const expected = async (t) => page.evaluate((v) => window.c3dViewer.charts.charts[0].plot.valToPos(v, 'x'), t);
+  const capture = (frame - 1) / info.point_rate, trial = (frame - info.first_frame) / info.point_rate;
+  let w = await where();
+  assert.ok(w.label.includes(`t = ${capture.toFixed(3)} s`), w.label);
+  assert.ok(Math.abs(w.x - await expected(capture)) < 1.5);
+  await page.select('#time-base', 'trial');
+  w = await where();
+  assert.ok(w.label.includes(`t = ${trial.toFixed(3)} s`), w.label);
+  assert.ok(Math.abs(w.xmin) < 1e-9, `trial time starts at 0, not ${w.xmin}`);
+  assert.ok(Math.abs(w.x - await expected(trial)) < 1.5);
+  assert.deepEqual(seen.errors, []);
+  await page.close();
+});
