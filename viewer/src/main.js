@@ -369,6 +369,7 @@ app.setFrame = (i) => setFrame(i);
 app.frameTimes = () => app.scene.frameTimes.slice();
 
 async function main() {
+  const loading = init(); // the module compiles off the main thread meanwhile
   wire();
   const embedded = $('c3d-trial');
   const text = embedded ? embedded.textContent : '';
@@ -380,7 +381,7 @@ async function main() {
     embedded.textContent = ''; // the base64 text is no longer needed
     await openBytes(bytes, embedded.dataset.name || 'trial.c3d');
   } else {
-    await init();
+    await loading;
     status('ready');
   }
   app.ready = true;
