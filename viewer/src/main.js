@@ -289,6 +289,12 @@ function onPointer(ev, click) {
   if (click) {
     app.view.selected = i;
     app.scene.highlight(i);
+    // the first chart follows the clicked point
+    const first = app.charts.charts[0];
+    if (i >= 0 && first) {
+      first.select.value = `p${i}`;
+      app.charts.show(first, first.select.value);
+    }
     setFrame(app.index);
   }
 }

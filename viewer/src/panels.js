@@ -46,27 +46,51 @@ function valueText(p) {
   return shown.join(', ') + (p.values.length > 400 ? `, … (${p.values.length} values)` : '');
 }
 
+// The lines of one group's parameters, added the first time they are needed
+// (a file may hold thousands of values).
+function fillGroup(d, g) {
+  if (d.dataset.filled) return;
+  d.dataset.filled = '1';
+  for (const p of g.parameters) {
+    const line = el('div', undefined, 'p');
+    line.dataset.key = `${g.name}:${p.name} ${p.description}`.toUpperCase();
+    const name = el('b', `${p.name}`);
+    name.title = p.description;
+    const dims = p.dims.length ? `[${p.dims.join('×')}]` : '';
+    line.append(name, ` ${p.type}${dims} = `, valueText(p));
+    d.append(line);
+  }
+}
+
 export function fillParameters(box, trial) {
   const groups = trial.groups.map((g) => {
     const d = el('details');
     const s = el('summary', `${g.name} (${g.parameters.length})`);
     if (g.description) s.title = g.description;
     d.append(s);
-    // filled when opened: thousands of values otherwise
-    d.addEventListener('toggle', () => {
-      if (!d.open || d.dataset.filled) return;
-      d.dataset.filled = '1';
-      for (const p of g.parameters) {
-        const line = el('div', undefined, 'p');
-        const name = el('b', `${p.name}`);
-        name.title = p.description;
-        const dims = p.dims.length ? `[${p.dims.join('×')}]` : '';
-        line.append(name, ` ${p.type}${dims} = `, valueText(p));
-        d.append(line);
-      }
-    });
+    d.addEventListener('toggle', () => { if (d.open) fillGroup(d, g); });
     return d;
   });
+  // a filter over GROUP:NAME and descriptions: the groups holding a match
+  // open with only the matching lines
+  const filter = el('input');
+  filter.type = 'search';
+  filter.placeholder = 'filter: RATE, FORCE_PLATFORM:, …';
+  filter.style.width = '100%';
+  filter.oninput = () => {
+    const q = filter.value.trim().toUpperCase();
+    trial.groups.forEach((g, k) => {
+      const d = groups[k];
+      const hit = !q || g.parameters.some((p) => `${g.name}:${p.name} ${p.description}`.toUpperCase().includes(q));
+      d.hidden = !hit;
+      if (!q) return d.querySelectorAll('.p').forEach((line) => { line.hidden = false; });
+      if (!hit) return undefined;
+      fillGroup(d, g);
+      d.open = true;
+      d.querySelectorAll('.p').forEach((line) => { line.hidden = !line.dataset.key.includes(q); });
+      return undefined;
+    });
+  };
   const orphans = trial.parameters.filter((p) => !trial.groups.some((g) => g.id === p.groupId));
   if (orphans.length) {
     const d = el('details');
@@ -74,7 +98,7 @@ export function fillParameters(box, trial) {
     for (const p of orphans) d.append(el('div', `${p.name} = ${valueText(p)}`, 'p'));
     groups.push(d);
   }
-  box.replaceChildren(...groups);
+  box.replaceChildren(filter, ...groups);
 }
 
 export function fillDiagnostics(list, count, trial) {

@@ -259,6 +259,9 @@ export class Scene {
     }
     this.markers.count = n;
     this.markers.instanceMatrix.needsUpdate = true;
+    // picking tests the instances' bounds first: computed again when needed
+    this.markers.boundingSphere = null;
+    this.markers.boundingBox = null;
     this.updateSticks(f, view);
     this.updateTrails(f, view);
     this.updatePlates(f, view);

@@ -223,3 +223,44 @@ test('time bases on gait-pig-nz.c3d (first frame 300)', { skip: !existsSync(join
   assert.deepEqual(seen.errors, []);
   await page.close();
 });
+
+// hover and click on a marker: its label (c3dtool's) in the tooltip and
+// beside it, and the first chart shows it
+test('a click on a marker selects it', { skip: !existsSync(join(samples, 'sample_03/gait-pig.c3d')) && 'samples absent' }, async () => {
+  const path = join(samples, 'sample_03/gait-pig.c3d');
+  const html = join(work, 'click.html');
+  c3dtool(['view', path, '-o', html, '--no-warnings']);
+  const frame = 60;
+  const { page, seen } = await openPage(html, frame);
+  const rows = csvRows(c3dtool(['points', path, '--frames', String(frame), '--kind', 'marker', '--no-warnings']));
+  const probe = await page.evaluate(() => {
+    const c = document.querySelector('#scene canvas');
+    const r = c.getBoundingClientRect();
+    return { vp: window.c3dViewer.viewProjection(), w: c.clientWidth, h: c.clientHeight, left: r.left, top: r.top };
+  });
+  // the marker farthest (on screen) from every other one
+  const marks = [];
+  for (let k = 2; k + 2 < rows[1].length; k += 3) {
+    if (rows[1][k] === '') continue;
+    const q = project(probe.vp, probe.w, probe.h, [Number(rows[1][k]), Number(rows[1][k + 1]), Number(rows[1][k + 2])]);
+    if (q) marks.push({ label: rows[0][k].slice(0, -2), q });
+  }
+  let best = null, bestGap = -1;
+  for (const m of marks) {
+    const gap = Math.min(...marks.filter((o) => o !== m).map((o) => Math.hypot(o.q[0] - m.q[0], o.q[1] - m.q[1])));
+    if (gap > bestGap) { best = m; bestGap = gap; }
+  }
+  assert.ok(best && bestGap > 6, `a marker alone on screen (${bestGap} px)`);
+  await page.mouse.move(probe.left + best.q[0], probe.top + best.q[1]);
+  const tip = await page.$eval('#tooltip', (e) => (e.hidden ? '' : e.textContent));
+  assert.ok(tip.startsWith(best.label + ' '), `tooltip ${tip}, wanted ${best.label}`);
+  await page.mouse.click(probe.left + best.q[0], probe.top + best.q[1]);
+  const got = await page.evaluate(() => {
+    const ch = window.c3dViewer.charts.charts[0];
+    return { label: document.getElementById('selected-label').textContent, chart: ch.select.selectedOptions[0].textContent };
+  });
+  assert.equal(got.label, best.label);
+  assert.ok(got.chart.startsWith(best.label + ' '), got.chart);
+  assert.deepEqual(seen.errors, []);
+  await page.close();
+});
