@@ -88,7 +88,7 @@ function setLines(lines, pos) {
 export class Scene {
   constructor(container) {
     this.container = container;
-    this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+    this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: false });
     this.renderer.setPixelRatio(1);
     this.renderer.setClearColor(0x1d2025);
     container.appendChild(this.renderer.domElement);

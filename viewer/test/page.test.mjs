@@ -109,6 +109,7 @@ for (const [rel, wanted] of TRIALS) {
       off.width = c.width;
       off.height = c.height;
       const ctx = off.getContext('2d');
+      window.c3dViewer.scene.render(); // the drawing buffer is kept only until composited
       ctx.drawImage(c, 0, 0);
       const sx = c.width / c.clientWidth, sy = c.height / c.clientHeight;
       return points.map(([x, y]) => Array.from(ctx.getImageData(Math.floor(x * sx), Math.floor(y * sy), 1, 1).data));
@@ -124,6 +125,7 @@ for (const [rel, wanted] of TRIALS) {
       off.width = c.width;
       off.height = c.height;
       const ctx = off.getContext('2d');
+      window.c3dViewer.scene.render(); // the drawing buffer is kept only until composited
       ctx.drawImage(c, 0, 0);
       return Array.from(ctx.getImageData(1, 1, 1, 1).data);
     });
