@@ -125,7 +125,7 @@ int cli_open(const cli_reading *reading, const char *path, unsigned flags,
  * for a command going through many files. */
 int cli_open_with(const cli_reading *reading, const char *path, unsigned flags,
                   const c3d_allocator *alloc, c3d_file **out);
-/* cli_open, then c3d_get_info into *info. */
+/* cli_open, then c3d_file_info into *info. */
 int cli_open_info(const cli_reading *reading, const char *path, unsigned flags,
                   c3d_file **out, c3d_info *info);
 /* The error line of a failed open: the system's reason for a path that
@@ -347,9 +347,9 @@ void text_quoted(FILE *out, const char *s);
 void text_number(FILE *out, double v);
 
 /* ---- Names of enumerations (presentation) ------------------------------ */
-const char *cli_processor_name(c3d_processor p);
-const char *cli_storage_name(c3d_storage s);
-const char *cli_type_name(c3d_type t);
+const char *c3d_processor_name(c3d_processor p);
+const char *c3d_storage_name(c3d_storage s);
+const char *c3d_type_name(c3d_type t);
 
 /* ---- Force platforms (cli_plates.c) ---------------------------------- */
 
@@ -466,7 +466,7 @@ void cli_reuse_freed_memory(void);
 /* The files through each, with a progress bar (tools/progress.h) labelled
  * `label` on stderr while several files are worked through, unless quiet or
  * stderr is not a terminal. */
-int cli_run_jobs_ex(const char *const *paths, size_t n, unsigned jobs,
+int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs,
                     cli_job_fn each, void *ctx, FILE *out, const char *label,
                     int quiet);
 /* What a command over FILE... tells each file's call (its ctx). */
@@ -477,7 +477,7 @@ typedef struct cli_batch {
     c3d_pool *pool;  /* several files, full opens: the arrays of a file done
                       * go to the next (NULL: the library's allocator) */
 } cli_batch;
-/* A command's FILE... arguments through cli_run_jobs_ex with its --jobs and
+/* A command's FILE... arguments through cli_run_jobs with its --jobs and
  * --quiet options (the bar labelled with the command's name), each call
  * given a cli_batch; pooled: make b.pool for several files. */
 int cli_each_file(const cli_parsed *args, cli_job_fn each, FILE *out, const char *label,

@@ -35,7 +35,7 @@ C3DW_EXPORT void c3dw_dealloc(void *p) { free(p); }
 C3DW_EXPORT c3dw *c3dw_open(const void *data, size_t size, unsigned strict) {
     c3dw *h = calloc(1, sizeof *h);
     if (!h) return NULL;
-    c3d_open_options opt = {0};
+    c3d_open_options opt = C3D_OPEN_OPTIONS_INIT;
     opt.flags = strict ? C3D_OPEN_STRICT : 0;
     h->status = c3d_open_memory(&h->file, data, size, &opt, &h->err);
     return h;
@@ -61,7 +61,7 @@ C3DW_EXPORT const char *c3dw_error_param(const c3dw *h) { return h->err.param; }
  * parameter_blocks, data_start, force_plates, events, file_size. */
 C3DW_EXPORT int c3dw_info(const c3dw *h, double *out) {
     c3d_info i;
-    c3d_status s = c3d_get_info(h->file, &i);
+    c3d_status s = c3d_file_info(h->file, &i);
     if (s != C3D_OK) return (int)s;
     const double v[20] = {
         i.processor, i.storage, i.analog_format, i.points, i.analog_channels,
@@ -76,7 +76,7 @@ C3DW_EXPORT int c3dw_info(const c3dw *h, double *out) {
  * last_frame, max_gap, scale, data_start, analog_per_frame, frame_rate,
  * label_range_key, label_range_block, event_label_key, event_count. */
 C3DW_EXPORT void c3dw_header(const c3dw *h, double *out) {
-    const c3d_header *r = c3d_get_header(h->file);
+    const c3d_header *r = c3d_file_header(h->file);
     const double v[15] = {
         r->parameter_block, r->key, r->points, r->analog_words, r->first_frame,
         r->last_frame, r->max_gap, r->scale, r->data_start, r->analog_per_frame,
@@ -127,7 +127,7 @@ C3DW_EXPORT size_t c3dw_param_elements(const c3dw *h, size_t i) {
 }
 /* Numbers of a numeric parameter into out (capacity n); -1 for char. */
 C3DW_EXPORT int c3dw_param_numbers(const c3dw *h, size_t i, double *out, size_t n) {
-    return c3d_param_get_doubles(c3d_param_at(h->file, i), out, n) == C3D_OK ? 0 : -1;
+    return c3d_param_doubles(c3d_param_at(h->file, i), out, n) == C3D_OK ? 0 : -1;
 }
 C3DW_EXPORT const char *c3dw_param_string(const c3dw *h, size_t i, size_t k) {
     const char *s = c3d_param_string(c3d_param_at(h->file, i), k);
@@ -142,14 +142,14 @@ C3DW_EXPORT const char *c3dw_point_label(const c3dw *h, size_t i) {
 C3DW_EXPORT const char *c3dw_point_description(const c3dw *h, size_t i) {
     return c3d_point_description(h->file, i);
 }
-C3DW_EXPORT const char *c3dw_point_units(const c3dw *h) { return c3d_point_units(h->file); }
+C3DW_EXPORT const char *c3dw_point_units(const c3dw *h) { return c3d_kind_units(h->file, C3D_KIND_MARKER); }
 C3DW_EXPORT const char *c3dw_point_unit(const c3dw *h, size_t i) {
     const char *u = c3d_point_unit(h->file, i);
     return u ? u : "";
 }
 C3DW_EXPORT const char *c3dw_point_kind(const c3dw *h, size_t i) {
-    const char *k = c3d_point_kind_name(h->file, i);
-    return k ? k : "";
+    c3d_kind k;
+    return c3d_point_kind(h->file, i, &k) == C3D_OK ? c3d_kind_name(k) : "";
 }
 C3DW_EXPORT const char *c3dw_analog_label(const c3dw *h, size_t i) {
     return c3d_analog_label(h->file, i);
@@ -213,7 +213,7 @@ C3DW_EXPORT int c3dw_diagnostic(const c3dw *h, size_t i, double *out, const char
     out[0] = d.code;
     out[1] = (double)d.offset;
     *message = d.message;
-    *name = c3d_diag_name(d.code);
+    *name = c3d_diagnostic_name(d.code);
     return 0;
 }
 
@@ -230,7 +230,7 @@ C3DW_EXPORT const char *c3dw_plate_error(const c3dw *h) {
 C3DW_EXPORT int c3dw_plate(c3dw *h, size_t plate, double *out) {
     c3d_plate p;
     memset(&h->plate_err, 0, sizeof h->plate_err);
-    c3d_status s = c3d_plate_get(h->file, plate, &p, &h->plate_err);
+    c3d_status s = c3d_plate_at(h->file, plate, &p, &h->plate_err);
     if (s != C3D_OK) return (int)s;
     size_t k = 0;
     out[k++] = p.type;
@@ -251,7 +251,7 @@ C3DW_EXPORT int c3dw_plate(c3dw *h, size_t plate, double *out) {
  * per frame (C3D_FORCES_POINT_RATE).  The status is returned. */
 C3DW_EXPORT int c3dw_plate_forces(c3dw *h, size_t plate, int point_rate, double first,
                                   double n, double *out) {
-    c3d_force_options opt = {0};
+    c3d_force_options opt = C3D_FORCE_OPTIONS_INIT;
     opt.flags = point_rate ? C3D_FORCES_POINT_RATE : 0;
     uint64_t count = (uint64_t)n;
     c3d_force_sample *tmp = malloc((count ? count : 1) * sizeof *tmp);
