@@ -69,9 +69,21 @@ def info_json(tool, path):
     return json.loads(out)
 
 
+def fake_viewer(work):
+    """A stand-in for the built viewer page (make viewer) that c3dtool view
+    copies the trial into: only its trial marker matters here."""
+    folder = os.path.join(work, 'viewer-page')
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, 'index.html'), 'w') as fh:
+        fh.write('<!DOCTYPE html><script id="c3d-trial" type="application/x-c3d-base64" '
+                 'data-name=""></script>\n')
+    os.environ['C3D_VIEWER_DIR'] = folder
+
+
 def reading_commands(path, work):
     """Every command that reads a C3D file, as (args, output file or None)."""
     out = lambda name: os.path.join(work, name)  # noqa: E731
+    fake_viewer(work)
     return [
         (['info', path], None), (['info', path, '--json'], None), (['params', path], None),
         (['get', path, 'POINT:RATE'], None), (['points', path], None),
@@ -80,6 +92,7 @@ def reading_commands(path, work):
         (['export', path, out('x.trc')], out('x.trc')),
         (['export', path, out('x.csv'), '--analog'], out('x.csv')),
         (['plot', path, '-o', out('x.svg')], out('x.svg')),
+        (['view', path, '-o', out('x.html')], out('x.html')),
         (['convert', path, out('x.c3d')], out('x.c3d')),
         (['set', path, 'SUBJECTS:NAMES=Ann', '-o', out('set.c3d')], out('set.c3d')),
         (['cut', path, out('cut.c3d'), '--frames', '1:2'], out('cut.c3d')),
@@ -282,9 +295,27 @@ def check_png(tool, path, work):
         fail('plot -o .png: a blank image')
 
 
+def check_view_errors(tool, late, out):
+    """c3dtool view without a viewer page: the folder of C3D_VIEWER_DIR
+    named, or how to build the viewer when there is none anywhere."""
+    missing = os.path.join(os.path.dirname(out), 'no-viewer')
+    os.environ['C3D_VIEWER_DIR'] = missing
+    expect_plain_error(tool, ['view', late, '-o', out + '.html'],
+                       'no viewer page %s/index.html (C3D_VIEWER_DIR): `make viewer` builds it '
+                       'in BUILD/viewer' % missing, out + '.html')
+    del os.environ['C3D_VIEWER_DIR']
+    built = os.path.join(os.path.dirname(os.path.abspath(tool)), 'viewer', 'index.html')
+    if not os.path.exists(built) and not os.path.exists('/usr/local/share/libc3d/viewer/index.html'):
+        expect_plain_error(tool, ['view', late, '-o', out + '.html'],
+                           'the viewer is not built: run `make viewer` in the libc3d source tree '
+                           '(needs emscripten, nodejs and npm; docs/viewer.md), or set '
+                           'C3D_VIEWER_DIR to a folder holding its index.html', out + '.html')
+
+
 def check_errors(tool, mkexample, work):
     late = late_trial(tool, work)
     out = os.path.join(work, 'never.out')
+    check_view_errors(tool, late, out)
     held = 'the file holds frames 705 to 1044'
     expect_plain_error(tool, ['points', late, '--frames', '1:3'], 'no frame in 1:3: ' + held)
     expect_plain_error(tool, ['points', late, '--frames', '2000:'],
