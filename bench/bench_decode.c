@@ -14,12 +14,12 @@ int main(int argc, char **argv)
     int repeat = argc > 2 ? atoi(argv[2]) : 5;
     unsigned threads = argc > 3 ? (unsigned)atoi(argv[3]) : 1;
     int memory = argc > 4 && strcmp(argv[4], "memory") == 0;
-    if (repeat < 1 || repeat > 64)
-        repeat = 5;
+    if (repeat < 1 || repeat > 64) repeat = 5;
     size_t size = (size_t)bu_file_size(path);
     uint8_t *bytes = memory ? bu_load(path, &size) : NULL;
     c3d_open_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.threads = threads;
     double t[64], ct[64];
     c3d_info info;
@@ -28,10 +28,9 @@ int main(int argc, char **argv)
         c3d_file *f;
         c3d_error err;
         double t0 = bu_now(), c0 = bu_cpu();
-        c3d_status st = memory ? c3d_open_memory(&f, bytes, size, &o, &err)
-                               : c3d_open_path(&f, path, &o, &err);
-        if (st != C3D_OK)
-            bu_fail(path, st, &err);
+        c3d_status st =
+            memory ? c3d_open_memory(&f, bytes, size, &o, &err) : c3d_open_path(&f, path, &o, &err);
+        if (st != C3D_OK) bu_fail(path, st, &err);
         c3d_file_info(f, &info);
         c3d_close(f);
         t[i] = bu_now() - t0;

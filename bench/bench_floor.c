@@ -52,16 +52,15 @@ int main(int argc, char **argv)
     }
     const char *path = argv[1];
     int repeat = argc > 2 ? atoi(argv[2]) : 5;
-    if (repeat < 1 || repeat > 64)
-        repeat = 5;
+    if (repeat < 1 || repeat > 64) repeat = 5;
     c3d_file *f;
     c3d_error err;
     c3d_open_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.flags = C3D_OPEN_PARAMS_ONLY;
     c3d_status st = c3d_open_path(&f, path, &o, &err);
-    if (st != C3D_OK)
-        bu_fail(path, st, &err);
+    if (st != C3D_OK) bu_fail(path, st, &err);
     c3d_info in;
     c3d_file_info(f, &in);
     c3d_close(f);
@@ -94,8 +93,7 @@ int main(int argc, char **argv)
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
         madvise(p, whole ? whole : huge, MADV_HUGEPAGE);
 #endif
-        for (size_t k = 0; k < arrays; k += 4096)
-            ((volatile uint8_t *)p)[k] = 1;
+        for (size_t k = 0; k < arrays; k += 4096) ((volatile uint8_t *)p)[k] = 1;
         free(p);
         tz[i] = bu_now() - t0;
     }
@@ -108,9 +106,10 @@ int main(int argc, char **argv)
     free(big);
     printf("memset_1_thread_ms %.3f\nmemset_2_threads_ms %.3f\nmemset_speedup %.3f\n", m1, m2,
            m2 > 0 ? m1 / m2 : 0.0);
-    printf("file %s\nbytes %zu\npread_ms %.3f\npread_MBps %.1f\narrays_MB %.1f\nfresh_arrays_ms %.3f\n"
-           "fresh_MBps %.1f\nmemcpy_ms %.3f\nfloor_ratio_to_memcpy %.4f\n",
-           path, size, r, (double)size / r / 1e3, (double)arrays / 1e6, z, (double)arrays / z / 1e3,
-           c, c / (r + z));
+    printf(
+        "file %s\nbytes %zu\npread_ms %.3f\npread_MBps %.1f\narrays_MB %.1f\nfresh_arrays_ms %.3f\n"
+        "fresh_MBps %.1f\nmemcpy_ms %.3f\nfloor_ratio_to_memcpy %.4f\n",
+        path, size, r, (double)size / r / 1e3, (double)arrays / 1e6, z, (double)arrays / z / 1e3, c,
+        c / (r + z));
     return 0;
 }

@@ -10,10 +10,10 @@ int main(int argc, char **argv)
         return 2;
     }
     int repeat = argc > 2 ? atoi(argv[2]) : 51;
-    if (repeat < 1 || repeat > 64)
-        repeat = 51;
+    if (repeat < 1 || repeat > 64) repeat = 51;
     c3d_open_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.flags = C3D_OPEN_PARAMS_ONLY;
     double t[64];
     bu_reset_peak();
@@ -22,8 +22,7 @@ int main(int argc, char **argv)
         c3d_error err;
         double t0 = bu_now();
         c3d_status st = c3d_open_path(&f, argv[1], &o, &err);
-        if (st != C3D_OK)
-            bu_fail(argv[1], st, &err);
+        if (st != C3D_OK) bu_fail(argv[1], st, &err);
         c3d_close(f);
         t[i] = bu_now() - t0;
     }

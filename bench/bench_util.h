@@ -89,8 +89,7 @@ static inline void *bu_buffer(size_t n)
     const size_t huge = (size_t)2 << 20;
     size_t whole = (n + huge - 1) / huge * huge;
     void *p = NULL;
-    if (posix_memalign(&p, huge, whole ? whole : huge) != 0)
-        return NULL;
+    if (posix_memalign(&p, huge, whole ? whole : huge) != 0) return NULL;
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     madvise(p, whole ? whole : huge, MADV_HUGEPAGE);
 #endif
@@ -147,12 +146,14 @@ static inline double bu_memcpy_cpu(size_t n, int repeat, double *cpu)
     (void)sink;
     free(a);
     free(b);
-    if (cpu)
-        *cpu = bu_median(c, repeat < 64 ? repeat : 64);
+    if (cpu) *cpu = bu_median(c, repeat < 64 ? repeat : 64);
     return bu_median(t, repeat < 64 ? repeat : 64);
 }
 
-static inline double bu_memcpy_s(size_t n, int repeat) { return bu_memcpy_cpu(n, repeat, NULL); }
+static inline double bu_memcpy_s(size_t n, int repeat)
+{
+    return bu_memcpy_cpu(n, repeat, NULL);
+}
 
 static inline void bu_fail(const char *what, c3d_status st, const c3d_error *err)
 {

@@ -14,18 +14,18 @@ int main(int argc, char **argv)
     }
     const char *path = argv[1], *enc = argv[2];
     int repeat = argc > 3 ? atoi(argv[3]) : 5;
-    if (repeat < 1 || repeat > 64)
-        repeat = 5;
+    if (repeat < 1 || repeat > 64) repeat = 5;
     c3d_save_options so;
-    memset(&so, 0, sizeof so); so.size = sizeof so;
-    so.processor = strncmp(enc, "dec", 3) == 0 ? C3D_PROC_DEC
-                   : strncmp(enc, "mips", 4) == 0 ? C3D_PROC_MIPS : C3D_PROC_INTEL;
+    memset(&so, 0, sizeof so);
+    so.size = sizeof so;
+    so.processor = strncmp(enc, "dec", 3) == 0    ? C3D_PROC_DEC
+                   : strncmp(enc, "mips", 4) == 0 ? C3D_PROC_MIPS
+                                                  : C3D_PROC_INTEL;
     so.storage = strstr(enc, "-int") ? C3D_STORAGE_INT : C3D_STORAGE_FLOAT;
     c3d_file *f;
     c3d_error err;
     c3d_status st = c3d_open_path(&f, path, NULL, &err);
-    if (st != C3D_OK)
-        bu_fail(path, st, &err);
+    if (st != C3D_OK) bu_fail(path, st, &err);
     double t[64], tp[64];
     size_t size = 0;
     char out[4096];
@@ -34,14 +34,12 @@ int main(int argc, char **argv)
         void *buf;
         double t0 = bu_now();
         st = c3d_save_memory(f, &so, &buf, &size, &err);
-        if (st != C3D_OK)
-            bu_fail("save", st, &err);
+        if (st != C3D_OK) bu_fail("save", st, &err);
         c3d_free(buf);
         t[i] = bu_now() - t0;
         t0 = bu_now();
         st = c3d_save_path(f, out, &so, &err);
-        if (st != C3D_OK)
-            bu_fail("save_path", st, &err);
+        if (st != C3D_OK) bu_fail("save_path", st, &err);
         tp[i] = bu_now() - t0;
     }
     unlink(out);

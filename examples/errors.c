@@ -91,8 +91,9 @@ int main(int argc, char **argv)
     bytes[2] = 3;
     require(c3d_open_memory(&f, bytes, size, NULL, &err) == C3D_OK, "open");
     require(c3d_set_point_label(f, 7, "X") == C3D_ERR_RANGE &&
-            c3d_set_param_string(f, "POINT:LABELS", NULL) == C3D_ERR_INVALID_ARG &&
-            c3d_remove_param(f, "POINT:NOPE") == C3D_ERR_NOT_FOUND, "edit errors");
+                c3d_set_param_string(f, "POINT:LABELS", NULL) == C3D_ERR_INVALID_ARG &&
+                c3d_remove_param(f, "POINT:NOPE") == C3D_ERR_NOT_FOUND,
+            "edit errors");
     /* A blank label is generated ("POINT2", 1-based) and reported. */
     const char *labels[3] = {"LASI", "", "LHEE"};
     require(c3d_set_param_strings(f, "POINT:LABELS", labels, 3) == C3D_OK, "blank label");
@@ -104,7 +105,8 @@ int main(int argc, char **argv)
     printf("blank label:\n");
     print_diagnostics(g);
     require(strcmp(c3d_point_label(g, 1), "POINT2") == 0 &&
-            has_diagnostic(g, C3D_DIAG_LABEL_GENERATED), "generated label");
+                has_diagnostic(g, C3D_DIAG_LABEL_GENERATED),
+            "generated label");
     require(strcmp(c3d_diagnostic_name(C3D_DIAG_LABEL_GENERATED), "LABEL_GENERATED") == 0, "name");
     c3d_close(g);
     c3d_free(saved);

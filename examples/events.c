@@ -47,12 +47,14 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < 3; i++) {
         c3d_event e;
         require(c3d_event_at(f, i, &e) == C3D_OK && strcmp(e.label, labels[i]) == 0 &&
-                e.frame == frames[i], "event");
+                    e.frame == frames[i],
+                "event");
     }
     c3d_event e;
     c3d_event_at(f, 2, &e);
     require(strcmp(e.context, "Left") == 0 && strcmp(e.subject, "Ex") == 0 && e.icon_id == 2 &&
-            e.source == C3D_EVENT_PARAMETER, "Foot Off fields");
+                e.source == C3D_EVENT_PARAMETER,
+            "Foot Off fields");
 
     /* A new EVENT-group event at 0.05 s (frame round(5) + 1 = 6). */
     c3d_event add = {0};
@@ -66,11 +68,12 @@ int main(int argc, char **argv)
     require(c3d_add_event(f, &add, &index) == C3D_OK && c3d_event_count(f) == 4, "add");
     require(c3d_event_at(f, index, &e) == C3D_OK && e.frame == 6, "added event's frame");
     uint32_t used;
-    require(c3d_param_uint(c3d_find_param(f, "EVENT:USED"), 0, &used) == C3D_OK &&
-            used == 3, "EVENT:USED follows");
+    require(c3d_param_uint(c3d_find_param(f, "EVENT:USED"), 0, &used) == C3D_OK && used == 3,
+            "EVENT:USED follows");
     add.time = 0.06; /* move it one frame later */
     require(c3d_set_event(f, index, &add) == C3D_OK && c3d_event_at(f, index, &e) == C3D_OK &&
-            e.frame == 7, "set");
+                e.frame == 7,
+            "set");
     require(c3d_remove_event(f, 0) == C3D_OK && c3d_event_count(f) == 3, "remove RHS1");
     require(c3d_event_at(f, 0, &e) == C3D_OK && e.source == C3D_EVENT_PARAMETER, "RHS1 gone");
     /* A header event label holds at most four characters. */

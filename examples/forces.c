@@ -34,14 +34,14 @@ static void describe_plate(c3d_file *f)
     double one = 1;
     int d_channel[2] = {6, 1}, d_corners[3] = {3, 4, 1}, d_origin[2] = {3, 1}, d_type[1] = {1};
     require(c3d_set_param_numbers(f, "FORCE_PLATFORM:USED", C3D_TYPE_INT16, &one, 1) == C3D_OK &&
-            c3d_set_param(f, "FORCE_PLATFORM:TYPE", C3D_TYPE_INT16, 1, d_type, &type, NULL) ==
-                C3D_OK &&
-            c3d_set_param(f, "FORCE_PLATFORM:CHANNEL", C3D_TYPE_INT16, 2, d_channel, channels,
-                          NULL) == C3D_OK &&
-            c3d_set_param(f, "FORCE_PLATFORM:CORNERS", C3D_TYPE_FLOAT, 3, d_corners, corners,
-                          NULL) == C3D_OK &&
-            c3d_set_param(f, "FORCE_PLATFORM:ORIGIN", C3D_TYPE_FLOAT, 2, d_origin, origin,
-                          NULL) == C3D_OK,
+                c3d_set_param(f, "FORCE_PLATFORM:TYPE", C3D_TYPE_INT16, 1, d_type, &type, NULL) ==
+                    C3D_OK &&
+                c3d_set_param(f, "FORCE_PLATFORM:CHANNEL", C3D_TYPE_INT16, 2, d_channel, channels,
+                              NULL) == C3D_OK &&
+                c3d_set_param(f, "FORCE_PLATFORM:CORNERS", C3D_TYPE_FLOAT, 3, d_corners, corners,
+                              NULL) == C3D_OK &&
+                c3d_set_param(f, "FORCE_PLATFORM:ORIGIN", C3D_TYPE_FLOAT, 2, d_origin, origin,
+                              NULL) == C3D_OK,
             "FORCE_PLATFORM parameters");
 }
 
@@ -87,7 +87,8 @@ int main(void)
            plate.centre[1], plate.centre[2], plate.axes[2][0], plate.axes[2][1], plate.axes[2][2]);
     require(plate.type == 2 && plate.nchannels == 6 && plate.channels[5] == 5, "model");
     require(near(plate.centre[0], 300) && near(plate.centre[1], 200) && near(plate.axes[0][0], 1) &&
-            near(plate.axes[1][1], -1) && near(plate.axes[2][2], -1), "plate frame");
+                near(plate.axes[1][1], -1) && near(plate.axes[2][2], -1),
+            "plate frame");
 
     c3d_force_sample out[FRAMES];
     c3d_force_options fo = C3D_FORCE_OPTIONS_INIT;
@@ -109,13 +110,15 @@ int main(void)
         require(near(s->cop[0], 400) && near(s->cop[1], 150) && near(s->cop[2], 0), "CoP");
         require(near(s->free_moment, -2000), "free moment");
         require(near(s->moment_lab[0], 150 * fz) && near(s->moment_lab[1], -400 * fz) &&
-                near(s->moment_lab[2], -2000), "moment about the lab origin");
+                    near(s->moment_lab[2], -2000),
+                "moment about the lab origin");
     }
     /* In SI: CoP in metres, moments in N m. */
     fo.flags |= C3D_FORCES_SI;
     require(c3d_plate_forces(f, 0, &fo, 9, 1, out, &err) == C3D_OK, "SI");
     require(near(out[0].cop[0], 0.4) && near(out[0].moment_lab[0], 150 * 900 / 1000.0) &&
-            near(out[0].free_moment, -2.0), "SI");
+                near(out[0].free_moment, -2.0),
+            "SI");
     c3d_close(f);
     puts("forces: ok");
     return 0;

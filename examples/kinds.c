@@ -39,13 +39,14 @@ static c3d_file *model_output(void)
     const char *names[2] = {"Ann", "Bo"}, *prefixes[2] = {"Ann:", "Bo:"};
     double yes = 1;
     require(c3d_set_param_strings(f, "POINT:ANGLES", angles, 1) == C3D_OK &&
-            c3d_set_param_strings(f, "POINT:MOMENTS", moments, 1) == C3D_OK &&
-            c3d_set_param_string(f, "POINT:ANGLE_UNITS", "deg") == C3D_OK &&
-            c3d_set_param_string(f, "POINT:MOMENT_UNITS", "Nmm") == C3D_OK &&
-            c3d_set_param_strings(f, "SUBJECTS:NAMES", names, 2) == C3D_OK &&
-            c3d_set_param_strings(f, "SUBJECTS:LABEL_PREFIXES", prefixes, 2) == C3D_OK &&
-            c3d_set_param_numbers(f, "SUBJECTS:USES_PREFIXES", C3D_TYPE_INT16, &yes, 1) ==
-                C3D_OK, "kind lists and subjects");
+                c3d_set_param_strings(f, "POINT:MOMENTS", moments, 1) == C3D_OK &&
+                c3d_set_param_string(f, "POINT:ANGLE_UNITS", "deg") == C3D_OK &&
+                c3d_set_param_string(f, "POINT:MOMENT_UNITS", "Nmm") == C3D_OK &&
+                c3d_set_param_strings(f, "SUBJECTS:NAMES", names, 2) == C3D_OK &&
+                c3d_set_param_strings(f, "SUBJECTS:LABEL_PREFIXES", prefixes, 2) == C3D_OK &&
+                c3d_set_param_numbers(f, "SUBJECTS:USES_PREFIXES", C3D_TYPE_INT16, &yes, 1) ==
+                    C3D_OK,
+            "kind lists and subjects");
     return f;
 }
 
@@ -56,35 +57,43 @@ int main(void)
         long s = c3d_point_subject(f, p);
         c3d_kind kind = C3D_KIND_OTHER;
         c3d_point_kind(f, p, &kind);
-        printf("%-16s %-7s %-4s subject %s, \"%s\"\n", c3d_point_label(f, p),
-               c3d_kind_name(kind), c3d_point_unit(f, p),
-               s < 0 ? "-" : c3d_subject_name(f, (size_t)s), c3d_point_label_unprefixed(f, p));
+        printf("%-16s %-7s %-4s subject %s, \"%s\"\n", c3d_point_label(f, p), c3d_kind_name(kind),
+               c3d_point_unit(f, p), s < 0 ? "-" : c3d_subject_name(f, (size_t)s),
+               c3d_point_label_unprefixed(f, p));
     }
     c3d_kind kinds[4], k;
     require(c3d_point_kinds(f, kinds, 4) == C3D_OK && kinds[0] == C3D_KIND_MARKER &&
-            kinds[1] == C3D_KIND_ANGLE && kinds[2] == C3D_KIND_MARKER &&
-            kinds[3] == C3D_KIND_MOMENT, "kinds");
+                kinds[1] == C3D_KIND_ANGLE && kinds[2] == C3D_KIND_MARKER &&
+                kinds[3] == C3D_KIND_MOMENT,
+            "kinds");
     require(c3d_point_kind(f, 1, &k) == C3D_OK && k == C3D_KIND_ANGLE &&
-            strcmp(c3d_kind_name(k), "angle") == 0, "one kind");
+                strcmp(c3d_kind_name(k), "angle") == 0,
+            "one kind");
     require(c3d_kind_from_name("MOMENT", &k) == C3D_OK && k == C3D_KIND_MOMENT, "by name");
     require(strcmp(c3d_point_unit(f, 3), "Nmm") == 0 &&
-            strcmp(c3d_kind_units(f, C3D_KIND_ANGLE), "deg") == 0, "units");
+                strcmp(c3d_kind_units(f, C3D_KIND_ANGLE), "deg") == 0,
+            "units");
 
     /* Subjects by the longest prefix a label starts with. */
     require(c3d_subject_count(f) == 2 && c3d_subject_index(f, "bo") == 1 &&
-            strcmp(c3d_subject_prefix(f, 1), "Bo:") == 0, "subjects");
+                strcmp(c3d_subject_prefix(f, 1), "Bo:") == 0,
+            "subjects");
     require(c3d_point_subject(f, 2) == 1 && c3d_point_subject(f, 3) == 0, "whose");
     require(strcmp(c3d_point_label_unprefixed(f, 2), "RASI") == 0, "unprefixed");
     uint32_t ann_markers[4];
     size_t n;
-    require(c3d_points_of_kind(f, C3D_KIND_MARKER, "Ann", ann_markers, 4, &n) == C3D_OK &&
-            n == 1 && ann_markers[0] == 0, "Ann's markers");
+    require(c3d_points_of_kind(f, C3D_KIND_MARKER, "Ann", ann_markers, 4, &n) == C3D_OK && n == 1 &&
+                ann_markers[0] == 0,
+            "Ann's markers");
 
     /* Units: mm -> m, N mm -> N m, angles kept. */
     double factor;
-    require(c3d_unit_factor(C3D_KIND_MARKER, "mm", "in", &factor) == C3D_OK && near(factor, 1 / 25.4), "mm/in");
+    require(c3d_unit_factor(C3D_KIND_MARKER, "mm", "in", &factor) == C3D_OK &&
+                near(factor, 1 / 25.4),
+            "mm/in");
     require(c3d_unit_factor(C3D_KIND_MOMENT, "Nmm", "N.m", &factor) == C3D_OK &&
-            near(factor, 0.001), "Nmm/Nm");
+                near(factor, 0.001),
+            "Nmm/Nm");
     c3d_unit_target si = {0};
     si.length = "m";
     si.moment = "Nm";

@@ -83,15 +83,15 @@ int main(int argc, char **argv)
     c3d_info info;
     c3d_file_info(f, &info);
     const c3d_header *h = c3d_file_header(f);
-    printf("%u frames (%u..%u) at %g Hz, %u points, %u channels at %g Hz\n",
-           info.frames, info.first_frame, info.last_frame, info.point_rate,
-           info.points, info.analog_channels, info.analog_rate);
-    printf("processor %d, %s storage, header key 0x%02X, %llu bytes\n",
-           (int)info.processor, info.storage == C3D_STORAGE_INT ? "integer" : "float",
-           h->key, (unsigned long long)info.file_size);
+    printf("%u frames (%u..%u) at %g Hz, %u points, %u channels at %g Hz\n", info.frames,
+           info.first_frame, info.last_frame, info.point_rate, info.points, info.analog_channels,
+           info.analog_rate);
+    printf("processor %d, %s storage, header key 0x%02X, %llu bytes\n", (int)info.processor,
+           info.storage == C3D_STORAGE_INT ? "integer" : "float", h->key,
+           (unsigned long long)info.file_size);
     require(info.frames == 10 && info.first_frame == 1 && info.last_frame == 10 &&
-            info.points == 3 && info.analog_channels == 2 && info.samples_per_frame == 4 &&
-            info.point_rate == 100 && info.analog_rate == 400 && info.events == 3,
+                info.points == 3 && info.analog_channels == 2 && info.samples_per_frame == 4 &&
+                info.point_rate == 100 && info.analog_rate == 400 && info.events == 3,
             "summary");
     require(h->key == 0x50 && h->first_frame == 1 && h->last_frame == 10, "header");
 

@@ -71,15 +71,15 @@ int main(int argc, char **argv)
     /* Numbers: POINT:RATE is a float, ANALOG:OFFSET int16 values. */
     const c3d_param *rate = c3d_find_param(f, "point:rate");
     double hz;
-    require(rate != NULL && c3d_param_double(rate, 0, &hz) == C3D_OK && hz == 100.0,
-            "POINT:RATE");
+    require(rate != NULL && c3d_param_double(rate, 0, &hz) == C3D_OK && hz == 100.0, "POINT:RATE");
     const c3d_param *offset = c3d_find_param(f, "ANALOG:OFFSET");
     int32_t off1;
     uint32_t used;
     require(c3d_param_type(offset) == C3D_TYPE_INT16 && c3d_param_elements(offset) == 2 &&
-            c3d_param_int(offset, 1, &off1) == C3D_OK && off1 == 2048, "ANALOG:OFFSET");
-    require(c3d_param_uint(c3d_find_param(f, "POINT:USED"), 0, &used) == C3D_OK &&
-            used == 3, "POINT:USED");
+                c3d_param_int(offset, 1, &off1) == C3D_OK && off1 == 2048,
+            "ANALOG:OFFSET");
+    require(c3d_param_uint(c3d_find_param(f, "POINT:USED"), 0, &used) == C3D_OK && used == 3,
+            "POINT:USED");
     double scales[4];
     require(c3d_param_doubles(c3d_find_param(f, "ANALOG:SCALE"), scales, 4) == C3D_OK,
             "ANALOG:SCALE");
@@ -90,9 +90,10 @@ int main(int argc, char **argv)
     /* Strings: POINT:LABELS is char (4, 3): three strings of four bytes. */
     const c3d_param *labels = c3d_find_param(f, "POINT:LABELS");
     require(c3d_param_ndims(labels) == 2 && c3d_param_dim(labels, 0) == 4 &&
-            c3d_param_dim(labels, 1) == 3 && c3d_param_data_size(labels) == 12, "LABELS dims");
-    require(strcmp(c3d_param_string(labels, 2), "LHEE") == 0 &&
-            c3d_param_string(labels, 3) == NULL, "LABELS strings");
+                c3d_param_dim(labels, 1) == 3 && c3d_param_data_size(labels) == 12,
+            "LABELS dims");
+    require(strcmp(c3d_param_string(labels, 2), "LHEE") == 0 && c3d_param_string(labels, 3) == NULL,
+            "LABELS strings");
     require(c3d_param_double(labels, 0, &hz) == C3D_ERR_TYPE, "char is not a number");
     require(c3d_find_param(f, "POINT:NOPE") == NULL, "absent parameter");
     c3d_close(f);

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 
 #define FRAMES 200
-#define RATE 100.0
+#define RATE   100.0
 
 static void require(int ok, const char *what)
 {
@@ -27,7 +27,8 @@ static double heel_x(int frame)
 
 int main(int argc, char **argv)
 {
-    c3d_new_options o = {sizeof(c3d_new_options), NULL, C3D_PROC_INTEL, C3D_STORAGE_FLOAT, RATE, 0, 0.0, NULL};
+    c3d_new_options o = {
+        sizeof(c3d_new_options), NULL, C3D_PROC_INTEL, C3D_STORAGE_FLOAT, RATE, 0, 0.0, NULL};
     c3d_file *f;
     static float xyz[FRAMES][3];
     require(argc >= 2, "usage: process OUT.c3d");
@@ -39,8 +40,7 @@ int main(int argc, char **argv)
         xyz[i][1] = 100.0f;
         xyz[i][2] = (i >= 90 && i < 96) ? NAN : 50.0f; /* frames 91-96 lost */
     }
-    require(c3d_set_point_data(f, 0, FRAMES, NULL, 0, &xyz[0][0], NULL, NULL) == C3D_OK,
-            "points");
+    require(c3d_set_point_data(f, 0, FRAMES, NULL, 0, &xyz[0][0], NULL, NULL) == C3D_OK, "points");
 
     /* gaps of at most 10 frames, a spline through 10 valid frames each side */
     c3d_fill_options fill = {sizeof(c3d_fill_options), C3D_FILL_SPLINE, 10, 0, NULL, 0};

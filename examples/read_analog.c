@@ -29,20 +29,18 @@ int main(int argc, char **argv)
     }
     c3d_info info;
     c3d_file_info(f, &info);
-    uint64_t samples = c3d_analog_samples(f);      /* frames x samples per frame */
-    const float *raw = c3d_analog_raw(f);          /* [samples][channels] */
-    const double *phys = c3d_analog_physical(f);   /* [samples][channels] */
+    uint64_t samples = c3d_analog_samples(f);    /* frames x samples per frame */
+    const float *raw = c3d_analog_raw(f);        /* [samples][channels] */
+    const double *phys = c3d_analog_physical(f); /* [samples][channels] */
     size_t nc = info.analog_channels;
     for (size_t c = 0; c < nc; c++) {
         c3d_channel_scaling s;
         c3d_analog_scaling(f, c, &s);
         printf("channel %zu %s (%s) in %s: (raw - %g) * %g * %g\n", c, c3d_analog_label(f, c),
-               c3d_analog_description(f, c), c3d_analog_unit(f, c), s.offset, s.scale,
-               s.gen_scale);
+               c3d_analog_description(f, c), c3d_analog_unit(f, c), s.offset, s.scale, s.gen_scale);
     }
     long fz = c3d_analog_index(f, "FZ1");
-    require(samples == 40 && nc == 2 && fz == 0 && c3d_analog_index(f, "FZ9") == -1,
-            "channels");
+    require(samples == 40 && nc == 2 && fz == 0 && c3d_analog_index(f, "FZ9") == -1, "channels");
     require(strcmp(c3d_analog_unit(f, 1), "V") == 0, "unit");
     printf("FZ1 at %.4f s: %g N\n", 5 / info.analog_rate, phys[5 * nc + (size_t)fz]);
 
@@ -62,11 +60,13 @@ int main(int argc, char **argv)
     double part[4];
     float part_raw[4], part_f32[4];
     require(c3d_copy_analog_physical(f, 8, 4, &emg, 1, part) == C3D_OK &&
-            c3d_copy_analog_raw(f, 8, 4, &emg, 1, part_raw) == C3D_OK &&
-            c3d_copy_analog_physical_f32(f, 8, 4, &emg, 1, part_f32) == C3D_OK, "copies");
+                c3d_copy_analog_raw(f, 8, 4, &emg, 1, part_raw) == C3D_OK &&
+                c3d_copy_analog_physical_f32(f, 8, 4, &emg, 1, part_f32) == C3D_OK,
+            "copies");
     for (size_t i = 0; i < 4; i++)
         require(part[i] == phys[(8 + i) * nc + 1] && part_raw[i] == raw[(8 + i) * nc + 1] &&
-                part_f32[i] == (float)part[i], "copies equal the arrays");
+                    part_f32[i] == (float)part[i],
+                "copies equal the arrays");
     require(c3d_copy_analog_raw(f, 38, 4, &emg, 1, part_raw) == C3D_ERR_RANGE, "range");
     c3d_close(f);
     puts("read_analog: ok");

@@ -40,8 +40,8 @@ int main(int argc, char **argv)
     const uint8_t *cameras = c3d_cameras(f);  /* bit k: camera k + 1 */
     const float *word4 = c3d_point_word4(f);  /* fourth word as stored */
     for (uint32_t p = 0; p < info.points; p++)
-        printf("point %u %s (%s), %s\n", p, c3d_point_label(f, p),
-               c3d_point_description(f, p), c3d_kind_units(f, C3D_KIND_MARKER));
+        printf("point %u %s (%s), %s\n", p, c3d_point_label(f, p), c3d_point_description(f, p),
+               c3d_kind_units(f, C3D_KIND_MARKER));
 
     long lhee = c3d_point_index(f, "lhee"); /* case-insensitive */
     require(lhee == 2 && c3d_point_index(f, "RTOE") == -1, "point index");
@@ -61,13 +61,14 @@ int main(int argc, char **argv)
         for (uint32_t p = 0; p < info.points; p++) {
             size_t k = (size_t)i * info.points + p;
             if (p == 2 && (i == 3 || i == 4)) {
-                require(isnan(xyz[3 * k]) && residual[k] == -1 && cameras[k] == 0 &&
-                        word4[k] == -1, "invalid point");
+                require(isnan(xyz[3 * k]) && residual[k] == -1 && cameras[k] == 0 && word4[k] == -1,
+                        "invalid point");
                 continue;
             }
             require(near(xyz[3 * k], 100.0 * (p + 1) + i) &&
-                    near(xyz[3 * k + 1], 200 + 10.0 * p - 0.5 * i) &&
-                    near(xyz[3 * k + 2], 1000 + 2.5 * i), "coordinates");
+                        near(xyz[3 * k + 1], 200 + 10.0 * p - 0.5 * i) &&
+                        near(xyz[3 * k + 2], 1000 + 2.5 * i),
+                    "coordinates");
             require(near(residual[k], (10 + p) * 0.1), "residual");
             require(cameras[k] == (0x05u << p), "cameras");
             require(word4[k] == (float)((0x05u << p) << 8 | (10 + p)), "fourth word");
@@ -81,7 +82,7 @@ int main(int argc, char **argv)
         for (uint32_t j = 0; j < 2; j++) {
             size_t k = (size_t)(i + 2) * info.points + pick[j];
             require(memcmp(&part[(i * 2 + j) * 3], &xyz[3 * k], 3 * sizeof(float)) == 0 &&
-                    memcmp(&part_res[i * 2 + j], &residual[k], sizeof(float)) == 0,
+                        memcmp(&part_res[i * 2 + j], &residual[k], sizeof(float)) == 0,
                     "copy equals the arrays");
         }
     require(c3d_copy_points(f, 9, 2, pick, 2, part, NULL) == C3D_ERR_RANGE, "range");

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define FRAMES 5
+#define FRAMES   5
 #define SEGMENTS 2
 
 static void require(int ok, const char *what)
@@ -50,7 +50,8 @@ int main(void)
     reliability[3][1] = -1; /* the thigh is not tracked in frame index 3 */
     const char *labels[SEGMENTS] = {"PELVIS", "RTHIGH"};
     require(c3d_set_rotations(f, labels, SEGMENTS, FRAMES, 100, &poses[0][0][0],
-                              &reliability[0][0]) == C3D_OK, "set");
+                              &reliability[0][0]) == C3D_OK,
+            "set");
 
     /* Saved and opened again: the block follows the point data. */
     void *bytes;
@@ -63,20 +64,24 @@ int main(void)
            c3d_rotation_frames(g), c3d_rotation_rate(g), c3d_rotation_ratio(g),
            c3d_rotation_label(g, 0), c3d_rotation_label(g, 1));
     require(c3d_rotation_count(g) == SEGMENTS && c3d_rotation_frames(g) == FRAMES &&
-            c3d_rotation_rate(g) == 100 && c3d_rotation_ratio(g) == 1, "counts");
+                c3d_rotation_rate(g) == 100 && c3d_rotation_ratio(g) == 1,
+            "counts");
     require(strcmp(c3d_rotation_label(g, 1), "RTHIGH") == 0 && c3d_rotation_label(g, 2) == NULL,
             "labels");
     /* Poses are stored as floats: read back bit for bit. */
     require(memcmp(c3d_rotations(g), poses, sizeof poses) == 0 &&
-            memcmp(c3d_rotation_reliability(g), reliability, sizeof reliability) == 0, "poses");
+                memcmp(c3d_rotation_reliability(g), reliability, sizeof reliability) == 0,
+            "poses");
     require(c3d_rotation_valid(g, 2, 1) && !c3d_rotation_valid(g, 3, 1) &&
-            !c3d_rotation_valid(g, FRAMES, 0), "validity");
+                !c3d_rotation_valid(g, FRAMES, 0),
+            "validity");
     /* The thigh's origin in frames 1..3: the translation column. */
     float part[3][16];
     require(c3d_copy_rotations(g, 1, 3, 1, 1, &part[0][0], NULL) == C3D_OK, "copy");
     for (int i = 0; i < 3; i++) require(part[i][12] == 100.0f * (float)(i + 1), "translation");
     require(c3d_remove_rotations(g) == C3D_OK && c3d_rotation_count(g) == 0 &&
-            c3d_rotations(g) == NULL && c3d_find_group(g, "ROTATION") == NULL, "remove");
+                c3d_rotations(g) == NULL && c3d_find_group(g, "ROTATION") == NULL,
+            "remove");
     c3d_close(g);
     c3d_close(f);
     puts("rotations: ok");

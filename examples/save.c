@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define FRAMES 200
+#define FRAMES            200
 #define SAMPLES_PER_FRAME 10
 
 static void require(int ok, const char *what)
@@ -75,13 +75,15 @@ int main(int argc, char **argv)
     printf("%s: %u frames, %s, POINT:SCALE %g\n", argv[2], info.frames,
            info.processor == C3D_PROC_MIPS ? "MIPS" : "?", info.point_scale);
     require(info.frames == FRAMES && info.processor == C3D_PROC_MIPS &&
-            info.storage == C3D_STORAGE_INT && info.analog_rate == 1000, "saved layout");
+                info.storage == C3D_STORAGE_INT && info.analog_rate == 1000,
+            "saved layout");
     require(fabs(info.point_scale - 1000.0 / 32000) < 1e-6, "scale from the data");
     /* Each coordinate within half a scale step of what was set. */
     for (size_t k = 0; k < FRAMES * 3; k++)
         require(fabs(c3d_points(g)[k] - c3d_points(f)[k]) <= info.point_scale / 2, "xyz");
     require(memcmp(c3d_analog_raw(g), c3d_analog_raw(f),
-                   FRAMES * SAMPLES_PER_FRAME * sizeof(float)) == 0, "raw samples exact");
+                   FRAMES * SAMPLES_PER_FRAME * sizeof(float)) == 0,
+            "raw samples exact");
     c3d_close(g);
 
     /* Float storage into memory, and the same through a writer. */

@@ -39,16 +39,15 @@ static c3d_file *prescaled_copy(const c3d_file *f, size_t n)
     c3d_free(bytes);
     float *values = malloc(n * sizeof *values);
     require(values != NULL, "malloc");
-    require(c3d_copy_analog_physical_f32(g, 0, c3d_analog_samples(g), NULL, 0, values) ==
-            C3D_OK, "physical values");
+    require(c3d_copy_analog_physical_f32(g, 0, c3d_analog_samples(g), NULL, 0, values) == C3D_OK,
+            "physical values");
     for (size_t c = 0; c < 2; c++) {
         require(c3d_set_channel_scale(g, c, 1.0, C3D_SCALE_RESCALE, NULL) == C3D_OK &&
-                c3d_set_channel_offset(g, c, 0.0, C3D_SCALE_RESCALE, NULL) == C3D_OK,
+                    c3d_set_channel_offset(g, c, 0.0, C3D_SCALE_RESCALE, NULL) == C3D_OK,
                 "unit scale");
     }
     require(c3d_set_gen_scale(g, 1.0, C3D_SCALE_RESCALE, NULL) == C3D_OK, "GEN_SCALE 1");
-    require(c3d_set_analog_raw(g, 0, c3d_analog_samples(g), NULL, 0, values) == C3D_OK,
-            "samples");
+    require(c3d_set_analog_raw(g, 0, c3d_analog_samples(g), NULL, 0, values) == C3D_OK, "samples");
     free(values);
     return g;
 }
@@ -74,15 +73,16 @@ int main(int argc, char **argv)
     /* GEN_SCALE 0.5 -> 0.25 keeping every physical value: SCALE doubles. */
     double *before = copy_physical(f, n);
     size_t inexact;
-    require(c3d_set_gen_scale(f, 0.25, C3D_SCALE_KEEP_PHYSICAL, &inexact) == C3D_OK &&
-            inexact == 0, "gen scale");
+    require(c3d_set_gen_scale(f, 0.25, C3D_SCALE_KEEP_PHYSICAL, &inexact) == C3D_OK && inexact == 0,
+            "gen scale");
     require(memcmp(before, c3d_analog_physical(f), n * sizeof *before) == 0, "kept");
     c3d_analog_scaling(f, 0, &cs);
     require(cs.scale == 4.0 && cs.gen_scale == 0.25, "compensated SCALE");
 
     /* EMG1's OFFSET 2048 -> 2000: the raw counts move by -48. */
     require(c3d_set_channel_offset(f, 1, 2000, C3D_SCALE_KEEP_PHYSICAL, &inexact) == C3D_OK &&
-            inexact == 0, "offset");
+                inexact == 0,
+            "offset");
     for (size_t s = 0; s < n / 2; s++)
         require(c3d_analog_raw(f)[2 * s + 1] == 2048 + 3.0f * (float)(s % 7) - 48, "moved");
     require(memcmp(before, c3d_analog_physical(f), n * sizeof *before) == 0, "kept");

@@ -77,12 +77,16 @@ int main(int argc, char **argv)
         float xyz[3], residual;
         double emg_v[16];
         require(spf <= 16, "samples per frame");
-        require(c3d_stream_read(s, i, 1, &lasi, 1, &emg, 1, &(c3d_stream_out){.xyz = xyz, .residual = &residual, .analog_phys = emg_v}) == C3D_OK,
+        require(c3d_stream_read(
+                    s, i, 1, &lasi, 1, &emg, 1,
+                    &(c3d_stream_out){.xyz = xyz, .residual = &residual, .analog_phys = emg_v}) ==
+                    C3D_OK,
                 "read");
         printf("frame %u: LASI x %.1f, EMG1 %.4f V\n", info.first_frame + i, xyz[0], emg_v[0]);
         require(fabs(xyz[0] - (100.0 + i)) < 1e-3, "LASI x = 100 + frame index"); /* EXAMPLE.md */
         require(same_floats(xyz, c3d_points(full) + (i * np + lasi) * 3, 3) &&
-                residual == c3d_residuals(full)[i * np + lasi], "points equal the full open's");
+                    residual == c3d_residuals(full)[i * np + lasi],
+                "points equal the full open's");
         for (size_t k = 0; k < spf; k++)
             require(emg_v[k] == c3d_analog_physical(full)[(i * spf + k) * nc + emg], "analog");
     }
@@ -95,7 +99,8 @@ int main(int argc, char **argv)
     out.analog_raw = raw;
     require(c3d_stream_read(s, 3, 4, NULL, 0, NULL, 0, &out) == C3D_OK, "read frames");
     require(memcmp(cameras, c3d_cameras(full) + 3 * np, 4 * np) == 0 &&
-            same_floats(raw, c3d_analog_raw(full) + 3 * spf * nc, 4 * spf * nc), "cameras, raw");
+                same_floats(raw, c3d_analog_raw(full) + 3 * spf * nc, 4 * spf * nc),
+            "cameras, raw");
     require(c3d_stream_read(s, info.frames, 1, NULL, 0, NULL, 0, &out) == C3D_ERR_RANGE,
             "beyond the last frame");
     c3d_stream_close(s);
@@ -106,14 +111,18 @@ int main(int argc, char **argv)
     require(c3d_save_memory(full, NULL, &bytes, &size, &err) == C3D_OK, "bytes");
     float last[3];
     require(c3d_stream_open_memory(&s, bytes, size, NULL, &err) == C3D_OK &&
-            c3d_stream_read(s, 9, 1, &lasi, 1, NULL, 0, &(c3d_stream_out){.xyz = last}) == C3D_OK &&
-            same_floats(last, c3d_points(full) + (9 * np + lasi) * 3, 3), "memory stream");
+                c3d_stream_read(s, 9, 1, &lasi, 1, NULL, 0, &(c3d_stream_out){.xyz = last}) ==
+                    C3D_OK &&
+                same_floats(last, c3d_points(full) + (9 * np + lasi) * 3, 3),
+            "memory stream");
     c3d_stream_close(s);
     buffer_reader reader = {bytes, size, 0};
     c3d_io io = {buffer_read, buffer_seek, buffer_size, &reader};
     require(c3d_stream_open_io(&s, &io, NULL, &err) == C3D_OK &&
-            c3d_stream_read(s, 9, 1, &lasi, 1, NULL, 0, &(c3d_stream_out){.xyz = last}) == C3D_OK &&
-            same_floats(last, c3d_points(full) + (9 * np + lasi) * 3, 3), "io stream");
+                c3d_stream_read(s, 9, 1, &lasi, 1, NULL, 0, &(c3d_stream_out){.xyz = last}) ==
+                    C3D_OK &&
+                same_floats(last, c3d_points(full) + (9 * np + lasi) * 3, 3),
+            "io stream");
     c3d_stream_close(s);
     c3d_free(bytes);
     c3d_close(full);

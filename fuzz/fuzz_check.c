@@ -14,8 +14,8 @@
 
 /* Per-parameter element walk limit: every element of small parameters, the
  * first ones of big arrays (the getters are O(1) each). */
-#define FZ_MAX_ELEMENTS 4096u
-#define FZ_MAX_PLATES 8u
+#define FZ_MAX_ELEMENTS  4096u
+#define FZ_MAX_PLATES    8u
 #define FZ_FORCE_SAMPLES 16u
 /* Label lookups are linear: check the first ones and the last. */
 #define FZ_MAX_LOOKUPS 64u
@@ -32,15 +32,13 @@ void fz_fail(const char *file, int line, const char *what)
     fprintf(stderr, "%s:%d: broken promise: %s%s%s\n", file, line, what,
             fz_context[0] ? " -- in " : "", fz_context);
     fflush(stderr);
-    if (getenv("FZ_KEEP_GOING") == NULL)
-        abort();
+    if (getenv("FZ_KEEP_GOING") == NULL) abort();
 }
 
 static size_t bounded_strlen(const char *s, size_t cap)
 {
     size_t n = 0;
-    while (n < cap && s[n] != '\0')
-        n++;
+    while (n < cap && s[n] != '\0') n++;
     return n;
 }
 
@@ -119,8 +117,7 @@ static void walk_param(const c3d_file *f, const c3d_param *p)
         int d = c3d_param_dim(p, i);
         FZ_ASSERT(d >= 0 && d <= 255);
         product *= (size_t)d;
-        if (i > 0)
-            tail *= (size_t)d;
+        if (i > 0) tail *= (size_t)d;
     }
     FZ_ASSERT(c3d_param_dim(p, -1) == 0 && c3d_param_dim(p, nd) == 0);
     size_t width = type == C3D_TYPE_CHAR ? 1 : (size_t)type;
@@ -240,8 +237,7 @@ static void walk_events(const c3d_file *f, const c3d_info *info)
         FZ_ASSERT(e.label != NULL && e.context != NULL && e.description != NULL &&
                   e.subject != NULL);
         FZ_ASSERT(e.source == C3D_EVENT_HEADER || e.source == C3D_EVENT_PARAMETER);
-        if (e.source == C3D_EVENT_HEADER)
-            FZ_ASSERT(strlen(e.label) <= 4);
+        if (e.source == C3D_EVENT_HEADER) FZ_ASSERT(strlen(e.label) <= 4);
     }
     c3d_event e;
     FZ_ASSERT(c3d_event_at(f, n, &e) == C3D_ERR_RANGE);
@@ -290,8 +286,9 @@ static void walk_points(const c3d_file *f, const c3d_info *info)
     for (size_t k = 0; k < n; k++) {
         /* invalid: NaN coordinates, or NaN or infinite ones kept as stored */
         if (res[k] == -1.0f)
-            FZ_ASSERT(!(isfinite(xyz[3 * k]) && isfinite(xyz[3 * k + 1]) && isfinite(xyz[3 * k + 2])) &&
-                      cam[k] == 0);
+            FZ_ASSERT(
+                !(isfinite(xyz[3 * k]) && isfinite(xyz[3 * k + 1]) && isfinite(xyz[3 * k + 2])) &&
+                cam[k] == 0);
         FZ_ASSERT(cam[k] < 0x80);
         volatile float last = w4[k];
         (void)last;
@@ -306,8 +303,7 @@ static void walk_points(const c3d_file *f, const c3d_info *info)
     /* a subset in reverse order, one frame from the end */
     uint32_t sel[3];
     size_t ns = info->points < 3 ? info->points : 3;
-    for (size_t i = 0; i < ns; i++)
-        sel[i] = info->points - 1 - (uint32_t)i;
+    for (size_t i = 0; i < ns; i++) sel[i] = info->points - 1 - (uint32_t)i;
     float sx[9], sr[3];
     uint32_t fr = info->frames - 1;
     FZ_ASSERT(c3d_copy_points(f, fr, 1, sel, ns, sx, sr) == C3D_OK);
@@ -328,8 +324,7 @@ static void walk_analog(const c3d_file *f, const c3d_info *info)
     size_t a = info->analog_channels, n = (size_t)samples * a;
     const float *raw = c3d_analog_raw(f);
     const double *phys = c3d_analog_physical(f);
-    if (n == 0)
-        return;
+    if (n == 0) return;
     FZ_ASSERT(raw != NULL && phys != NULL);
     for (size_t c = 0; c < a; c++) {
         c3d_channel_scaling sc;
@@ -345,12 +340,10 @@ static void walk_analog(const c3d_file *f, const c3d_info *info)
     FZ_ASSERT(c3d_copy_analog_raw(f, 0, samples, NULL, 0, cr) == C3D_OK);
     FZ_ASSERT(memcmp(cr, raw, n * sizeof *cr) == 0);
     FZ_ASSERT(c3d_copy_analog_physical(f, 0, samples, NULL, 0, cp) == C3D_OK);
-    for (size_t k = 0; k < n; k++)
-        FZ_ASSERT(same_double(cp[k], phys[k]));
+    for (size_t k = 0; k < n; k++) FZ_ASSERT(same_double(cp[k], phys[k]));
     FZ_ASSERT(c3d_copy_analog_physical_f32(f, 0, samples, NULL, 0, cf) == C3D_OK);
     for (size_t k = 0; k < n; k++)
-        if (fabs(phys[k]) <= FLT_MAX)
-            FZ_ASSERT(same_float(cf[k], (float)phys[k]));
+        if (fabs(phys[k]) <= FLT_MAX) FZ_ASSERT(same_float(cf[k], (float)phys[k]));
     free(cr);
     free(cf);
     free(cp);
@@ -380,8 +373,7 @@ static void walk_audit(const c3d_file *f, const c3d_info *info)
         FZ_ASSERT(fi[i].channel >= -1 && fi[i].channel < (long)info->analog_channels);
         FZ_ASSERT(bounded_strlen(fi[i].message, sizeof fi[i].message) < sizeof fi[i].message);
         FZ_ASSERT(fi[i].nvalues <= C3D_AUDIT_MAX_VALUES);
-        for (size_t k = 0; k < fi[i].nvalues; k++)
-            FZ_ASSERT(fi[i].value_names[k] != NULL);
+        for (size_t k = 0; k < fi[i].nvalues; k++) FZ_ASSERT(fi[i].value_names[k] != NULL);
     }
     c3d_free(fi);
 
@@ -417,8 +409,7 @@ static void walk_plates(const c3d_file *f, const c3d_info *info)
         c3d_force_options o = {sizeof(c3d_force_options), 0, 0};
         st = c3d_plate_forces(f, i, &o, 0, ns, out, &err);
         FZ_ASSERT(st < C3D_STATUS_COUNT);
-        if (st != C3D_OK)
-            FZ_ASSERT(err.code == st && err.message != NULL);
+        if (st != C3D_OK) FZ_ASSERT(err.code == st && err.message != NULL);
         o.flags = C3D_FORCES_SI | C3D_FORCES_POINT_RATE | C3D_FORCES_NO_BASELINE;
         uint64_t nf = info->frames < FZ_FORCE_SAMPLES ? info->frames : FZ_FORCE_SAMPLES;
         st = c3d_plate_forces(f, i, &o, 0, nf, out, &err);
@@ -455,13 +446,11 @@ void fz_same_data(const c3d_file *a, const c3d_file *b)
     size_t n = (size_t)ia.frames * ia.points * 3;
     const float *pa = c3d_points(a), *pb = c3d_points(b);
     FZ_ASSERT((pa == NULL) == (pb == NULL));
-    for (size_t k = 0; pa != NULL && k < n; k++)
-        FZ_ASSERT(same_float(pa[k], pb[k]));
+    for (size_t k = 0; pa != NULL && k < n; k++) FZ_ASSERT(same_float(pa[k], pb[k]));
     size_t m = (size_t)c3d_analog_samples(a) * ia.analog_channels;
     const float *ra = c3d_analog_raw(a), *rb = c3d_analog_raw(b);
     FZ_ASSERT((ra == NULL) == (rb == NULL));
-    for (size_t k = 0; ra != NULL && k < m; k++)
-        FZ_ASSERT(same_float(ra[k], rb[k]));
+    for (size_t k = 0; ra != NULL && k < m; k++) FZ_ASSERT(same_float(ra[k], rb[k]));
 }
 
 void fz_check_strict(const uint8_t *data, size_t size, unsigned flags, const c3d_file *lenient)
@@ -497,15 +486,11 @@ static int mem_fails(fz_mem_io *m)
 static int64_t mem_read(void *ctx, void *buf, size_t n)
 {
     fz_mem_io *m = ctx;
-    if (mem_fails(m))
-        return -1;
+    if (mem_fails(m)) return -1;
     size_t left = m->pos < m->size ? m->size - m->pos : 0;
-    if (n > left)
-        n = left;
-    if (n > m->chunk)
-        n = m->chunk;
-    if (n > 0)
-        memcpy(buf, m->data + m->pos, n);
+    if (n > left) n = left;
+    if (n > m->chunk) n = m->chunk;
+    if (n > 0) memcpy(buf, m->data + m->pos, n);
     m->pos += n;
     return (int64_t)n;
 }
@@ -513,8 +498,7 @@ static int64_t mem_read(void *ctx, void *buf, size_t n)
 static int mem_seek(void *ctx, uint64_t offset)
 {
     fz_mem_io *m = ctx;
-    if (mem_fails(m) || offset > m->size)
-        return -1;
+    if (mem_fails(m) || offset > m->size) return -1;
     m->pos = (size_t)offset;
     return 0;
 }

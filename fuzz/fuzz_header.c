@@ -26,8 +26,8 @@ static const fz_template *template_for(unsigned which)
     static const int procs[3] = {C3DGEN_INTEL, C3DGEN_DEC, C3DGEN_MIPS};
     fz_template *e = &t[which % FZ_TEMPLATES];
     if (e->bytes == NULL) {
-        c3dgen *g = example_new(procs[which % 3], which % FZ_TEMPLATES < 3 ? C3DGEN_INT
-                                                                          : C3DGEN_FLOAT);
+        c3dgen *g =
+            example_new(procs[which % 3], which % FZ_TEMPLATES < 3 ? C3DGEN_INT : C3DGEN_FLOAT);
         e->bytes = c3dgen_build(g, &e->size);
         c3dgen_free(g);
     }

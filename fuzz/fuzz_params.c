@@ -22,10 +22,8 @@ int c3d_fuzz_params(const uint8_t *data, size_t size)
     fz_walk_params(f);
     c3d_info info;
     FZ_ASSERT(c3d_file_info(f, &info) == C3D_OK);
-    FZ_ASSERT(c3d_points(f) == NULL && c3d_analog_raw(f) == NULL &&
-              c3d_analog_physical(f) == NULL);
-    for (size_t i = 0; i < info.points; i++)
-        FZ_ASSERT(c3d_point_label(f, i) != NULL);
+    FZ_ASSERT(c3d_points(f) == NULL && c3d_analog_raw(f) == NULL && c3d_analog_physical(f) == NULL);
+    for (size_t i = 0; i < info.points; i++) FZ_ASSERT(c3d_point_label(f, i) != NULL);
     for (size_t i = 0; i < info.analog_channels; i++)
         FZ_ASSERT(c3d_analog_label(f, i) != NULL && c3d_analog_unit(f, i) != NULL);
     for (size_t i = 0; i < c3d_event_count(f); i++) {

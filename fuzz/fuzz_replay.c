@@ -64,11 +64,9 @@ static int replay_file(const char *path)
             return -1;
         }
         n += fread(buf + n, 1, cap - n, fp);
-        if (n < cap)
-            break;
+        if (n < cap) break;
         uint8_t *nb = realloc(buf, cap * 2);
-        if (nb == NULL)
-            free(buf);
+        if (nb == NULL) free(buf);
         buf = nb;
         cap *= 2;
     }
@@ -110,34 +108,28 @@ static int replay_path(const char *path)
         fprintf(stderr, "no such file or folder: %s\n", path);
         return -1;
     }
-    if (!S_ISDIR(st.st_mode))
-        return replay_file(path);
+    if (!S_ISDIR(st.st_mode)) return replay_file(path);
     DIR *d = opendir(path);
-    if (d == NULL)
-        return -1;
+    if (d == NULL) return -1;
     char **names = NULL;
     size_t count = 0, cap = 0;
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
-        if (is_skipped(e->d_name))
-            continue;
+        if (is_skipped(e->d_name)) continue;
         if (count == cap) {
             cap = cap ? cap * 2 : 64;
             char **nn = realloc(names, cap * sizeof *nn);
-            if (nn == NULL)
-                break;
+            if (nn == NULL) break;
             names = nn;
         }
         size_t len = strlen(path) + strlen(e->d_name) + 2;
         names[count] = malloc(len);
-        if (names[count] == NULL)
-            break;
+        if (names[count] == NULL) break;
         snprintf(names[count], len, "%s/%s", path, e->d_name);
         count++;
     }
     closedir(d);
-    if (count > 0)
-        qsort(names, count, sizeof *names, cmp_names);
+    if (count > 0) qsort(names, count, sizeof *names, cmp_names);
     int total = 0;
     for (size_t i = 0; i < count; i++) {
         int r = replay_path(names[i]);
@@ -158,14 +150,12 @@ int main(int argc, char **argv)
         return 2;
     }
     const char *env = getenv("FUZZ_REPLAY_TIMEOUT");
-    if (env != NULL && atoi(env) > 0)
-        timeout_seconds = (unsigned)atoi(env);
+    if (env != NULL && atoi(env) > 0) timeout_seconds = (unsigned)atoi(env);
     signal(SIGALRM, on_alarm);
     int total = 0;
     for (int i = 1; i < argc; i++) {
         int r = replay_path(argv[i]);
-        if (r < 0)
-            return 1;
+        if (r < 0) return 1;
         total += r;
     }
     printf("%d inputs replayed through %zu fuzz targets: no crash, every promise kept\n", total,

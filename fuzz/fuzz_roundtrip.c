@@ -52,8 +52,7 @@ static void same_counts(const c3d_file *a, const c3d_file *b)
 int c3d_fuzz_roundtrip(const uint8_t *data, size_t size)
 {
     c3d_file *f = NULL;
-    if (c3d_open_memory(&f, data, size, NULL, NULL) != C3D_OK)
-        return 0;
+    if (c3d_open_memory(&f, data, size, NULL, NULL) != C3D_OK) return 0;
     c3d_info info;
     FZ_ASSERT(c3d_file_info(f, &info) == C3D_OK);
 
@@ -67,7 +66,8 @@ int c3d_fuzz_roundtrip(const uint8_t *data, size_t size)
     /* another byte order, same storage: values kept bit for bit (DEC files
      * go to Intel, IEEE files swap byte order) */
     c3d_save_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.processor = info.processor == C3D_PROC_INTEL ? C3D_PROC_MIPS : C3D_PROC_INTEL;
     c3d_file *g = save_and_reopen(f, &o);
     if (g != NULL) {
@@ -77,7 +77,8 @@ int c3d_fuzz_roundtrip(const uint8_t *data, size_t size)
     }
 
     /* the other storage */
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.storage = info.storage == C3D_STORAGE_INT ? C3D_STORAGE_FLOAT : C3D_STORAGE_INT;
     if ((g = save_and_reopen(f, &o)) != NULL) {
         same_counts(f, g);
@@ -86,7 +87,8 @@ int c3d_fuzz_roundtrip(const uint8_t *data, size_t size)
 
     /* DEC (from IEEE files) */
     if (info.processor != C3D_PROC_DEC) {
-        memset(&o, 0, sizeof o); o.size = sizeof o;
+        memset(&o, 0, sizeof o);
+        o.size = sizeof o;
         o.processor = C3D_PROC_DEC;
         if ((g = save_and_reopen(f, &o)) != NULL) {
             same_counts(f, g);

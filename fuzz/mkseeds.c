@@ -20,8 +20,7 @@ static int write_seed(const char *dir, const char *name, c3dgen *g)
     char path[4096];
     snprintf(path, sizeof path, "%s/%s", dir, name);
     int r = c3dgen_write_file(path, bytes, n);
-    if (r != 0)
-        fprintf(stderr, "mkseeds: cannot write %s\n", path);
+    if (r != 0) fprintf(stderr, "mkseeds: cannot write %s\n", path);
     free(bytes);
     c3dgen_free(g);
     return r;
@@ -54,10 +53,8 @@ static c3dgen *plates(void)
     }
     for (int i = 0; i < 24; i++)
         corners[i] = (i % 3 == 2) ? 0 : ((i / 3) % 2 ? 500 : -500) + 1000 * (i / 12);
-    for (int i = 0; i < 6; i++)
-        origin[i] = i % 3 == 2 ? -40 : 1;
-    for (int i = 0; i < 36; i++)
-        cal[i] = i % 7 == 0 ? 1 : 0.01;
+    for (int i = 0; i < 6; i++) origin[i] = i % 3 == 2 ? -40 : 1;
+    for (int i = 0; i < 36; i++) cal[i] = i % 7 == 0 ? 1 : 0.01;
     c3dgen_param_floats(g, "ANALOG", "SCALE", 12, scale);
     c3dgen_param_ints(g, "ANALOG", "OFFSET", 12, offset);
     c3dgen_group(g, 3, "FORCE_PLATFORM", "");
@@ -74,8 +71,7 @@ static c3dgen *plates(void)
     for (uint32_t f = 0; f < 4; f++) {
         c3dgen_point(g, f, 0, f, 2.0 * f, 3.0 * f, 0);
         for (uint32_t s = 0; s < 2; s++)
-            for (uint32_t c = 0; c < 12; c++)
-                c3dgen_analog(g, f, s, c, (double)(c * 10 + f + s));
+            for (uint32_t c = 0; c < 12; c++) c3dgen_analog(g, f, s, c, (double)(c * 10 + f + s));
     }
     return g;
 }

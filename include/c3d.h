@@ -39,9 +39,9 @@ extern "C" {
 #define C3D_API
 #endif
 
-#define C3D_VERSION_MAJOR 1
-#define C3D_VERSION_MINOR 0
-#define C3D_VERSION_PATCH 0
+#define C3D_VERSION_MAJOR  1
+#define C3D_VERSION_MINOR  0
+#define C3D_VERSION_PATCH  0
 #define C3D_VERSION_STRING "1.0.0"
 
 /* ------------------------------------------------------------------------ */
@@ -50,26 +50,26 @@ extern "C" {
 
 typedef enum c3d_status {
     C3D_OK = 0,
-    C3D_ERR_INVALID_ARG,     /* NULL or out-of-range argument from the caller */
-    C3D_ERR_IO,              /* the operating system or a callback failed      */
-    C3D_ERR_NOMEM,           /* the allocator returned NULL                    */
-    C3D_ERR_TOO_LARGE,       /* a size computed from the file overflows        */
-    C3D_ERR_TRUNCATED,       /* the file ends inside a structure it needs      */
-    C3D_ERR_NOT_C3D,         /* header key byte is not 0x50                    */
-    C3D_ERR_BAD_PROCESSOR,   /* parameter processor byte is not 84, 85 or 86   */
-    C3D_ERR_BAD_HEADER,      /* header fields that cannot be used              */
-    C3D_ERR_BAD_PARAMETERS,  /* parameter section that cannot be parsed        */
-    C3D_ERR_BAD_DATA,        /* data section that cannot be located or decoded */
-    C3D_ERR_NOT_FOUND,       /* no such parameter, group, point or channel     */
-    C3D_ERR_TYPE,            /* parameter has a type the call cannot convert   */
-    C3D_ERR_RANGE,           /* element index beyond the parameter's elements  */
-    C3D_ERR_NO_DATA,         /* data arrays were not decoded (params-only open)*/
-    C3D_ERR_EXISTS,          /* a group, parameter or label of that name exists */
-    C3D_ERR_MANAGED,         /* parameter kept by the library; use its own call */
-    C3D_ERR_ENCODE,          /* a value cannot be stored in the chosen encoding */
-    C3D_ERR_UNSUPPORTED,     /* a documented feature this version cannot do  */
-    C3D_ERR_INEXACT,         /* the change would lose information; not done  */
-    C3D_ERR_LINKED,          /* the save target has other hard links         */
+    C3D_ERR_INVALID_ARG,    /* NULL or out-of-range argument from the caller */
+    C3D_ERR_IO,             /* the operating system or a callback failed      */
+    C3D_ERR_NOMEM,          /* the allocator returned NULL                    */
+    C3D_ERR_TOO_LARGE,      /* a size computed from the file overflows        */
+    C3D_ERR_TRUNCATED,      /* the file ends inside a structure it needs      */
+    C3D_ERR_NOT_C3D,        /* header key byte is not 0x50                    */
+    C3D_ERR_BAD_PROCESSOR,  /* parameter processor byte is not 84, 85 or 86   */
+    C3D_ERR_BAD_HEADER,     /* header fields that cannot be used              */
+    C3D_ERR_BAD_PARAMETERS, /* parameter section that cannot be parsed        */
+    C3D_ERR_BAD_DATA,       /* data section that cannot be located or decoded */
+    C3D_ERR_NOT_FOUND,      /* no such parameter, group, point or channel     */
+    C3D_ERR_TYPE,           /* parameter has a type the call cannot convert   */
+    C3D_ERR_RANGE,          /* element index beyond the parameter's elements  */
+    C3D_ERR_NO_DATA,        /* data arrays were not decoded (params-only open)*/
+    C3D_ERR_EXISTS,         /* a group, parameter or label of that name exists */
+    C3D_ERR_MANAGED,        /* parameter kept by the library; use its own call */
+    C3D_ERR_ENCODE,         /* a value cannot be stored in the chosen encoding */
+    C3D_ERR_UNSUPPORTED,    /* a documented feature this version cannot do  */
+    C3D_ERR_INEXACT,        /* the change would lose information; not done  */
+    C3D_ERR_LINKED,         /* the save target has other hard links         */
     C3D_STATUS_COUNT
 } c3d_status;
 
@@ -82,9 +82,9 @@ C3D_API const char *c3d_status_name(c3d_status code);
 /* Filled by a failed open: what went wrong and where. */
 typedef struct c3d_error {
     c3d_status code;
-    const char *message;   /* static string, never NULL after a failed open */
-    uint64_t offset;       /* byte offset in the file where the problem lies */
-    char param[64];        /* "GROUP:PARAMETER" involved, or "" */
+    const char *message; /* static string, never NULL after a failed open */
+    uint64_t offset;     /* byte offset in the file where the problem lies */
+    char param[64];      /* "GROUP:PARAMETER" involved, or "" */
     /* errno of the system call that failed (C3D_ERR_IO from c3d_open_path or
      * c3d_save_path: ENOENT, EISDIR, EACCES, ...), 0 otherwise. */
     int sys_errno;
@@ -142,7 +142,10 @@ typedef struct c3d_open_options {
      * call at a time. */
     unsigned threads;
 } c3d_open_options;
-#define C3D_OPEN_OPTIONS_INIT {sizeof(c3d_open_options)}
+#define C3D_OPEN_OPTIONS_INIT                                                                      \
+    {                                                                                              \
+        sizeof(c3d_open_options)                                                                   \
+    }
 
 /* ------------------------------------------------------------------------ */
 /* Opening and closing                                                      */
@@ -154,12 +157,12 @@ typedef struct c3d_file c3d_file;
  * *out is a new handle; on failure *out is NULL and err (if given) says why.
  * c3d_open_memory reads the buffer only during the call (the buffer is not
  * kept).  c3d_open_io uses the callbacks only during the call. */
-C3D_API c3d_status c3d_open_path(c3d_file **out, const char *path,
-                         const c3d_open_options *options, c3d_error *err);
+C3D_API c3d_status c3d_open_path(c3d_file **out, const char *path, const c3d_open_options *options,
+                                 c3d_error *err);
 C3D_API c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
-                           const c3d_open_options *options, c3d_error *err);
-C3D_API c3d_status c3d_open_io(c3d_file **out, const c3d_io *io,
-                       const c3d_open_options *options, c3d_error *err);
+                                   const c3d_open_options *options, c3d_error *err);
+C3D_API c3d_status c3d_open_io(c3d_file **out, const c3d_io *io, const c3d_open_options *options,
+                               c3d_error *err);
 
 /* Frees the handle and everything it owns.  c3d_close(NULL) does nothing. */
 C3D_API void c3d_close(c3d_file *file);
@@ -176,35 +179,35 @@ C3D_API void c3d_close(c3d_file *file);
  * released when they close, the pool itself with the last of them. */
 typedef struct c3d_pool c3d_pool;
 typedef struct c3d_pool_stats {
-    uint64_t reused;        /* large blocks handed out again              */
-    uint64_t allocated;     /* large blocks taken from the system         */
-    size_t kept_blocks;     /* free large blocks kept now                 */
-    size_t kept_bytes;      /* ... and their bytes                        */
-    size_t outstanding;     /* blocks of any size handed out, not freed   */
+    uint64_t reused;    /* large blocks handed out again              */
+    uint64_t allocated; /* large blocks taken from the system         */
+    size_t kept_blocks; /* free large blocks kept now                 */
+    size_t kept_bytes;  /* ... and their bytes                        */
+    size_t outstanding; /* blocks of any size handed out, not freed   */
 } c3d_pool_stats;
-C3D_API c3d_pool *c3d_pool_new(size_t max_bytes);            /* NULL: out of memory */
+C3D_API c3d_pool *c3d_pool_new(size_t max_bytes);                /* NULL: out of memory */
 C3D_API const c3d_allocator *c3d_pool_allocator(c3d_pool *pool); /* NULL for NULL */
 C3D_API void c3d_pool_info(c3d_pool *pool, c3d_pool_stats *out);
-C3D_API void c3d_pool_free(c3d_pool *pool);                  /* NULL: nothing       */
+C3D_API void c3d_pool_free(c3d_pool *pool); /* NULL: nothing       */
 
 /* ------------------------------------------------------------------------ */
 /* File summary                                                             */
 /* ------------------------------------------------------------------------ */
 
 typedef enum c3d_processor {
-    C3D_PROC_INTEL = 84,  /* little-endian integers, IEEE floats          */
-    C3D_PROC_DEC = 85,    /* little-endian integers, VAX F-floating floats */
-    C3D_PROC_MIPS = 86    /* big-endian integers and IEEE floats           */
+    C3D_PROC_INTEL = 84, /* little-endian integers, IEEE floats          */
+    C3D_PROC_DEC = 85,   /* little-endian integers, VAX F-floating floats */
+    C3D_PROC_MIPS = 86   /* big-endian integers and IEEE floats           */
 } c3d_processor;
 
 typedef enum c3d_storage {
-    C3D_STORAGE_INT = 1,   /* POINT:SCALE > 0: every data value is int16   */
-    C3D_STORAGE_FLOAT = 2  /* POINT:SCALE < 0: every data value is float32 */
+    C3D_STORAGE_INT = 1,  /* POINT:SCALE > 0: every data value is int16   */
+    C3D_STORAGE_FLOAT = 2 /* POINT:SCALE < 0: every data value is float32 */
 } c3d_storage;
 
 typedef enum c3d_analog_format {
-    C3D_ANALOG_SIGNED = 0,   /* two's complement samples (default)       */
-    C3D_ANALOG_UNSIGNED = 1  /* ANALOG:FORMAT "UNSIGNED": offset binary   */
+    C3D_ANALOG_SIGNED = 0,  /* two's complement samples (default)       */
+    C3D_ANALOG_UNSIGNED = 1 /* ANALOG:FORMAT "UNSIGNED": offset binary   */
 } c3d_analog_format;
 
 /* What a reader needs to know, resolved from parameters (the master copy)
@@ -213,23 +216,23 @@ typedef struct c3d_info {
     c3d_processor processor;
     c3d_storage storage;
     c3d_analog_format analog_format;
-    uint32_t points;             /* POINT:USED                              */
-    uint32_t analog_channels;    /* ANALOG:USED                             */
-    uint32_t samples_per_frame;  /* analog samples per channel per frame    */
-    uint32_t frames;             /* frames decoded (what the file holds)    */
-    uint32_t frames_declared;    /* frame count the parameters declare      */
-    uint32_t first_frame;        /* file's own number of its first frame    */
-    uint32_t last_frame;         /* first_frame + frames - 1 (or first - 1) */
-    double point_rate;           /* Hz                                      */
-    double analog_rate;          /* Hz                                      */
-    double point_scale;          /* POINT:SCALE as stored (sign = storage)  */
-    double gen_scale;            /* ANALOG:GEN_SCALE (1.0 when absent)      */
-    uint32_t parameter_block;    /* 1-based first parameter block           */
-    uint32_t parameter_blocks;   /* block count declared in the parameters  */
-    uint32_t data_start;         /* 1-based first data block used           */
-    uint32_t force_plates;       /* FORCE_PLATFORM:USED (0 when absent)     */
-    uint32_t events;             /* header events + EVENT group events      */
-    uint64_t file_size;          /* bytes                                   */
+    uint32_t points;            /* POINT:USED                              */
+    uint32_t analog_channels;   /* ANALOG:USED                             */
+    uint32_t samples_per_frame; /* analog samples per channel per frame    */
+    uint32_t frames;            /* frames decoded (what the file holds)    */
+    uint32_t frames_declared;   /* frame count the parameters declare      */
+    uint32_t first_frame;       /* file's own number of its first frame    */
+    uint32_t last_frame;        /* first_frame + frames - 1 (or first - 1) */
+    double point_rate;          /* Hz                                      */
+    double analog_rate;         /* Hz                                      */
+    double point_scale;         /* POINT:SCALE as stored (sign = storage)  */
+    double gen_scale;           /* ANALOG:GEN_SCALE (1.0 when absent)      */
+    uint32_t parameter_block;   /* 1-based first parameter block           */
+    uint32_t parameter_blocks;  /* block count declared in the parameters  */
+    uint32_t data_start;        /* 1-based first data block used           */
+    uint32_t force_plates;      /* FORCE_PLATFORM:USED (0 when absent)     */
+    uint32_t events;            /* header events + EVENT group events      */
+    uint64_t file_size;         /* bytes                                   */
 } c3d_info;
 
 C3D_API c3d_status c3d_file_info(const c3d_file *file, c3d_info *info);
@@ -248,24 +251,24 @@ C3D_API const char *c3d_analog_format_name(c3d_analog_format format);
 #define C3D_HEADER_EVENTS 18
 
 typedef struct c3d_header {
-    uint8_t parameter_block;     /* byte 0: first parameter block (1-based) */
-    uint8_t key;                 /* byte 1: 0x50                            */
-    uint16_t points;             /* word 2                                  */
-    uint16_t analog_words;       /* word 3: channels x samples per frame    */
-    uint16_t first_frame;        /* word 4                                  */
-    uint16_t last_frame;         /* word 5                                  */
-    uint16_t max_gap;            /* word 6: max interpolation gap           */
-    float scale;                 /* words 7-8: POINT:SCALE copy             */
-    uint16_t data_start;         /* word 9                                  */
-    uint16_t analog_per_frame;   /* word 10: samples per channel per frame  */
-    float frame_rate;            /* words 11-12                             */
-    uint16_t label_range_key;    /* word 148: 12345 if a label/range section*/
-    uint16_t label_range_block;  /* word 149                                */
-    uint16_t event_label_key;    /* word 150: 12345 = 4-character labels    */
-    int16_t event_count;         /* word 151: 0..18 in a valid file         */
-    float event_times[C3D_HEADER_EVENTS];     /* words 153-188, seconds     */
-    uint8_t event_status[C3D_HEADER_EVENTS];  /* words 189-197, 1 = shown   */
-    char event_labels[C3D_HEADER_EVENTS][5];  /* words 199-234: the 4 bytes as
+    uint8_t parameter_block;                 /* byte 0: first parameter block (1-based) */
+    uint8_t key;                             /* byte 1: 0x50                            */
+    uint16_t points;                         /* word 2                                  */
+    uint16_t analog_words;                   /* word 3: channels x samples per frame    */
+    uint16_t first_frame;                    /* word 4                                  */
+    uint16_t last_frame;                     /* word 5                                  */
+    uint16_t max_gap;                        /* word 6: max interpolation gap           */
+    float scale;                             /* words 7-8: POINT:SCALE copy             */
+    uint16_t data_start;                     /* word 9                                  */
+    uint16_t analog_per_frame;               /* word 10: samples per channel per frame  */
+    float frame_rate;                        /* words 11-12                             */
+    uint16_t label_range_key;                /* word 148: 12345 if a label/range section*/
+    uint16_t label_range_block;              /* word 149                                */
+    uint16_t event_label_key;                /* word 150: 12345 = 4-character labels    */
+    int16_t event_count;                     /* word 151: 0..18 in a valid file         */
+    float event_times[C3D_HEADER_EVENTS];    /* words 153-188, seconds     */
+    uint8_t event_status[C3D_HEADER_EVENTS]; /* words 189-197, 1 = shown   */
+    char event_labels[C3D_HEADER_EVENTS][5]; /* words 199-234: the 4 bytes as
                                                * stored (spaces kept), NUL added */
     /* The block exactly as stored.  Reserved words (13-147, 152, 198,
      * 235-256) are kept here: bytes 24-293, 302-303, 394-395, 468-511. */
@@ -304,7 +307,7 @@ C3D_API const c3d_param *c3d_param_at(const c3d_file *file, size_t index);
  * (*group set, *param NULL) or a parameter (the other way round). */
 C3D_API size_t c3d_record_count(const c3d_file *file);
 C3D_API c3d_status c3d_record_at(const c3d_file *file, size_t index, const c3d_group **group,
-                         const c3d_param **param);
+                                 const c3d_param **param);
 
 /* Case-insensitive lookup.  "GROUP:PARAM" for parameters, "GROUP" for groups.
  * NULL when absent.  With duplicated groups the first match wins. */
@@ -315,18 +318,18 @@ C3D_API const char *c3d_group_name(const c3d_group *group);        /* as stored 
 C3D_API const char *c3d_group_description(const c3d_group *group); /* "" if none */
 C3D_API int c3d_group_id(const c3d_group *group);                  /* 1..127    */
 C3D_API int c3d_group_locked(const c3d_group *group);
-C3D_API uint64_t c3d_group_offset(const c3d_group *group);         /* file byte */
+C3D_API uint64_t c3d_group_offset(const c3d_group *group); /* file byte */
 
-C3D_API const char *c3d_param_name(const c3d_param *param);        /* as stored */
+C3D_API const char *c3d_param_name(const c3d_param *param); /* as stored */
 /* Name of the owning group, "" when no group record has the parameter's id. */
 C3D_API const char *c3d_param_group_name(const c3d_param *param);
 C3D_API const char *c3d_param_description(const c3d_param *param);
-C3D_API int c3d_param_group_id(const c3d_param *param);            /* 1..127    */
+C3D_API int c3d_param_group_id(const c3d_param *param); /* 1..127    */
 C3D_API int c3d_param_locked(const c3d_param *param);
-C3D_API uint64_t c3d_param_offset(const c3d_param *param);         /* file byte */
+C3D_API uint64_t c3d_param_offset(const c3d_param *param); /* file byte */
 C3D_API c3d_type c3d_param_type(const c3d_param *param);
-C3D_API int c3d_param_ndims(const c3d_param *param);               /* 0..7      */
-C3D_API int c3d_param_dim(const c3d_param *param, int i);          /* 0 if i out of range */
+C3D_API int c3d_param_ndims(const c3d_param *param);      /* 0..7      */
+C3D_API int c3d_param_dim(const c3d_param *param, int i); /* 0 if i out of range */
 /* Bytes of value data (|type| x product of dims). */
 C3D_API size_t c3d_param_data_size(const c3d_param *param);
 
@@ -374,8 +377,10 @@ C3D_API long c3d_analog_index(const c3d_file *file, const char *label);
  * label of `other`: out[i] for other's item i, i < min(cap, its count), -1
  * when file has no such label.  Time linear in both counts (file's labels
  * hashed), where a loop of c3d_point_index calls is quadratic. */
-C3D_API c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
-C3D_API c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap);
+C3D_API c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out,
+                                   size_t cap);
+C3D_API c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out,
+                                    size_t cap);
 
 /* ------------------------------------------------------------------------ */
 /* Point kinds, their units, and subjects                                   */
@@ -424,8 +429,8 @@ C3D_API c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other,
  * never one less. */
 
 typedef enum c3d_kind {
-    C3D_KIND_ANY = -1,      /* c3d_points_of_kind: no filter on the kind   */
-    C3D_KIND_MARKER = 0,    /* positions in POINT:UNITS                    */
+    C3D_KIND_ANY = -1,   /* c3d_points_of_kind: no filter on the kind   */
+    C3D_KIND_MARKER = 0, /* positions in POINT:UNITS                    */
     C3D_KIND_ANGLE,
     C3D_KIND_FORCE,
     C3D_KIND_MOMENT,
@@ -449,7 +454,7 @@ C3D_API c3d_status c3d_point_kinds(const c3d_file *file, c3d_kind *out, size_t c
  * subject), in file order.  *count receives how many match; the first
  * min(cap, *count) are written.  An unknown subject: C3D_ERR_NOT_FOUND. */
 C3D_API c3d_status c3d_points_of_kind(const c3d_file *file, c3d_kind kind, const char *subject,
-                              uint32_t *out, size_t cap, size_t *count);
+                                      uint32_t *out, size_t cap, size_t *count);
 
 /* The point's units (see above); NULL when point is out of range. */
 C3D_API const char *c3d_point_unit(const c3d_file *file, size_t point);
@@ -470,7 +475,7 @@ C3D_API long c3d_point_subject(const c3d_file *file, size_t point);
  * skips) into prefix_lengths; either may be NULL.  Time linear in the
  * points plus the subjects (a hash of the prefixes). */
 C3D_API c3d_status c3d_point_subjects(const c3d_file *file, long *subjects, size_t *prefix_lengths,
-                              size_t cap);
+                                      size_t cap);
 /* The label without its subject's prefix (a pointer into the label; the
  * label itself when it has none); NULL when point is out of range. */
 C3D_API const char *c3d_point_label_unprefixed(const c3d_file *file, size_t point);
@@ -489,10 +494,10 @@ C3D_API c3d_status c3d_unit_factor(c3d_kind kind, const char *from, const char *
 /* Target units for converted copies: NULL or "" keeps a quantity as
  * stored.  Angles, scalars and other points are always kept. */
 typedef struct c3d_unit_target {
-    const char *length;   /* markers (from POINT:UNITS) and residuals      */
-    const char *force;    /* force points (from POINT:FORCE_UNITS)         */
-    const char *moment;   /* moment points (from POINT:MOMENT_UNITS)       */
-    const char *power;    /* power points (from POINT:POWER_UNITS)         */
+    const char *length; /* markers (from POINT:UNITS) and residuals      */
+    const char *force;  /* force points (from POINT:FORCE_UNITS)         */
+    const char *moment; /* moment points (from POINT:MOMENT_UNITS)       */
+    const char *power;  /* power points (from POINT:POWER_UNITS)         */
 } c3d_unit_target;
 
 /* The factor c3d_copy_points_converted applies to one point (1 when kept).
@@ -500,16 +505,16 @@ typedef struct c3d_unit_target {
  * not convertible to it: C3D_ERR_UNSUPPORTED; err (may be NULL) names the
  * units parameter. */
 C3D_API c3d_status c3d_point_factor(const c3d_file *file, size_t point, const c3d_unit_target *to,
-                            double *factor, c3d_error *err);
+                                    double *factor, c3d_error *err);
 /* c3d_copy_points with each point's coordinates multiplied by its factor
  * (NaN stays NaN) and residuals >= 0 by the length factor (residuals are
  * lengths in POINT:UNITS for every kind; -1 stays).  Only the kinds of
  * the selected points need convertible units; on failure nothing is
  * written. */
 C3D_API c3d_status c3d_copy_points_converted(const c3d_file *file, uint32_t first_index,
-                                     uint32_t nframes, const uint32_t *points, size_t npoints,
-                                     const c3d_unit_target *to, float *out_xyz,
-                                     float *out_residual, c3d_error *err);
+                                             uint32_t nframes, const uint32_t *points,
+                                             size_t npoints, const c3d_unit_target *to,
+                                             float *out_xyz, float *out_residual, c3d_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Events: header events and the EVENT group behind one list                */
@@ -522,17 +527,17 @@ typedef enum c3d_event_source {
 
 typedef struct c3d_event {
     c3d_event_source source;
-    const char *label;        /* never NULL ("" if none) */
-    const char *context;      /* EVENT:CONTEXTS, "" for header events */
+    const char *label;   /* never NULL ("" if none) */
+    const char *context; /* EVENT:CONTEXTS, "" for header events */
     const char *description;
     const char *subject;
-    double time;              /* seconds: header time, or 60*min + s */
+    double time; /* seconds: header time, or 60*min + s */
     /* Frame number in the file's own numbering.  Header event times count
      * from the first stored frame (first_frame + round(t*rate)); EVENT group
      * times are capture-absolute (round(t*rate) + 1). */
     int64_t frame;
-    int32_t icon_id;          /* EVENT:ICON_IDS, 0 if none */
-    int status;               /* header display flag byte; 1 for EVENT group */
+    int32_t icon_id; /* EVENT:ICON_IDS, 0 if none */
+    int status;      /* header display flag byte; 1 for EVENT group */
 } c3d_event;
 
 /* "header", "parameter"; "unknown" otherwise.  Never NULL. */
@@ -570,31 +575,30 @@ C3D_API double c3d_event_time(const c3d_file *file, const c3d_event *event, c3d_
 /* ------------------------------------------------------------------------ */
 
 typedef enum c3d_diagnostic_code {
-    C3D_DIAG_HEADER_MISMATCH = 1,   /* header copy disagrees with parameter  */
-    C3D_DIAG_PARAM_BLOCKS,          /* records beyond the declared block count */
-    C3D_DIAG_PARAM_RECORD,          /* a malformed record was skipped/stopped */
-    C3D_DIAG_PARAM_ORPHAN,          /* parameter whose group id has no group */
-    C3D_DIAG_MISSING_PARAM,         /* required parameter missing, header used */
-    C3D_DIAG_BAD_VALUE,             /* parameter value unusable, fallback used */
-    C3D_DIAG_TRUNCATED_DATA,        /* data section shorter than the count   */
-    C3D_DIAG_LABEL_GENERATED,       /* missing or blank label replaced       */
-    C3D_DIAG_EVENTS,                /* header or EVENT group events anomaly  */
-    C3D_DIAG_DATA_VALUE,            /* non-finite or odd values in the data  */
-    C3D_DIAG_DUPLICATE              /* duplicate group, parameter or label   */
+    C3D_DIAG_HEADER_MISMATCH = 1, /* header copy disagrees with parameter  */
+    C3D_DIAG_PARAM_BLOCKS,        /* records beyond the declared block count */
+    C3D_DIAG_PARAM_RECORD,        /* a malformed record was skipped/stopped */
+    C3D_DIAG_PARAM_ORPHAN,        /* parameter whose group id has no group */
+    C3D_DIAG_MISSING_PARAM,       /* required parameter missing, header used */
+    C3D_DIAG_BAD_VALUE,           /* parameter value unusable, fallback used */
+    C3D_DIAG_TRUNCATED_DATA,      /* data section shorter than the count   */
+    C3D_DIAG_LABEL_GENERATED,     /* missing or blank label replaced       */
+    C3D_DIAG_EVENTS,              /* header or EVENT group events anomaly  */
+    C3D_DIAG_DATA_VALUE,          /* non-finite or odd values in the data  */
+    C3D_DIAG_DUPLICATE            /* duplicate group, parameter or label   */
 } c3d_diagnostic_code;
 
 typedef struct c3d_diagnostic {
     c3d_diagnostic_code code;
-    uint64_t offset;          /* file byte offset concerned */
-    const char *message;      /* owned by the handle, one line, no newline */
+    uint64_t offset;     /* file byte offset concerned */
+    const char *message; /* owned by the handle, one line, no newline */
 } c3d_diagnostic;
 
 /* Stable upper-case name of a code ("HEADER_MISMATCH"); never NULL. */
 C3D_API const char *c3d_diagnostic_name(c3d_diagnostic_code code);
 
 C3D_API size_t c3d_diagnostic_count(const c3d_file *file);
-C3D_API c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index,
-                             c3d_diagnostic *out);
+C3D_API c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index, c3d_diagnostic *out);
 /* Index of the diagnostic that matters most to a reader of the data, the
  * one a one-line warning should name: missing frames (TRUNCATED_DATA)
  * first, then DATA_VALUE, LABEL_GENERATED, MISSING_PARAM, BAD_VALUE,
@@ -621,9 +625,9 @@ C3D_API size_t c3d_diagnostic_principal(const c3d_file *file);
 
 /* Derived arrays, for c3d_prepare. */
 typedef enum c3d_derived {
-    C3D_DERIVED_RESIDUALS = 1u << 0,          /* c3d_residuals            */
-    C3D_DERIVED_CAMERAS = 1u << 1,            /* c3d_cameras              */
-    C3D_DERIVED_ANALOG_PHYSICAL = 1u << 2,    /* c3d_analog_physical      */
+    C3D_DERIVED_RESIDUALS = 1u << 0,       /* c3d_residuals            */
+    C3D_DERIVED_CAMERAS = 1u << 1,         /* c3d_cameras              */
+    C3D_DERIVED_ANALOG_PHYSICAL = 1u << 2, /* c3d_analog_physical      */
     C3D_DERIVED_ALL = (1u << 3) - 1u
 } c3d_derived;
 
@@ -657,18 +661,18 @@ C3D_API const double *c3d_analog_physical(const c3d_file *file);
 /* Copy-out for a range of frames and a subset of points (points == NULL:
  * all points, npoints ignored).  out_xyz holds nframes*npoints*3 floats,
  * out_residual nframes*npoints (either may be NULL). */
-C3D_API c3d_status c3d_copy_points(const c3d_file *file, uint32_t first_index,
-                           uint32_t nframes, const uint32_t *points,
-                           size_t npoints, float *out_xyz, float *out_residual);
+C3D_API c3d_status c3d_copy_points(const c3d_file *file, uint32_t first_index, uint32_t nframes,
+                                   const uint32_t *points, size_t npoints, float *out_xyz,
+                                   float *out_residual);
 
 /* Copy-out of analog samples [first_sample, first_sample+nsamples) for a
  * subset of channels (channels == NULL: all).  out has nsamples*nchannels. */
 C3D_API c3d_status c3d_copy_analog_physical(const c3d_file *file, uint64_t first_sample,
-                                    uint64_t nsamples, const uint32_t *channels,
-                                    size_t nchannels, double *out);
+                                            uint64_t nsamples, const uint32_t *channels,
+                                            size_t nchannels, double *out);
 C3D_API c3d_status c3d_copy_analog_raw(const c3d_file *file, uint64_t first_sample,
-                               uint64_t nsamples, const uint32_t *channels,
-                               size_t nchannels, float *out);
+                                       uint64_t nsamples, const uint32_t *channels,
+                                       size_t nchannels, float *out);
 
 /* ------------------------------------------------------------------------ */
 /* Rotations: 6-DOF segment poses (ROTATION group, C-Motion 2019)           */
@@ -684,10 +688,10 @@ C3D_API c3d_status c3d_copy_analog_raw(const c3d_file *file, uint64_t first_samp
  * point data: it follows the point/analog data, and ROTATION:USED, FRAMES,
  * RATE, RATIO and DATA_START are written from what the handle holds. */
 
-C3D_API size_t c3d_rotation_count(const c3d_file *file);     /* segments (0: none) */
-C3D_API uint32_t c3d_rotation_frames(const c3d_file *file);  /* rotation frames    */
-C3D_API double c3d_rotation_rate(const c3d_file *file);      /* Hz                 */
-C3D_API uint32_t c3d_rotation_ratio(const c3d_file *file);   /* RATE / POINT:RATE  */
+C3D_API size_t c3d_rotation_count(const c3d_file *file);    /* segments (0: none) */
+C3D_API uint32_t c3d_rotation_frames(const c3d_file *file); /* rotation frames    */
+C3D_API double c3d_rotation_rate(const c3d_file *file);     /* Hz                 */
+C3D_API uint32_t c3d_rotation_ratio(const c3d_file *file);  /* RATE / POINT:RATE  */
 /* ROTATION:LABELS (+LABELS2...) entry i; "" when missing, NULL beyond. */
 C3D_API const char *c3d_rotation_label(const c3d_file *file, size_t segment);
 /* float[frames][segments][16] column-major; NULL without rotations. */
@@ -700,16 +704,16 @@ C3D_API int c3d_rotation_valid(const c3d_file *file, uint32_t frame, size_t segm
  * [seg0, seg0+nseg): out_poses holds nframes*nseg*16 floats, out_reliability
  * nframes*nseg (either may be NULL). */
 C3D_API c3d_status c3d_copy_rotations(const c3d_file *file, uint32_t first, uint32_t nframes,
-                              size_t seg0, size_t nseg, float *out_poses,
-                              float *out_reliability);
+                                      size_t seg0, size_t nseg, float *out_poses,
+                                      float *out_reliability);
 /* Replaces the rotations: nseg labels (unique, 1..255 characters), frames
  * rotation frames at rate Hz (rate / POINT:RATE must be a whole number, the
  * RATIO), poses[frames][nseg][16] column-major, reliability[frames][nseg]
  * (NULL: 0 for poses with finite values, -1 otherwise).  nseg 0 removes
  * them.  On failure the handle is unchanged. */
 C3D_API c3d_status c3d_set_rotations(c3d_file *file, const char *const *labels, size_t nseg,
-                             uint32_t frames, double rate, const float *poses,
-                             const float *reliability);
+                                     uint32_t frames, double rate, const float *poses,
+                                     const float *reliability);
 /* Removes the rotations and the ROTATION group. */
 C3D_API c3d_status c3d_remove_rotations(c3d_file *file);
 
@@ -733,12 +737,13 @@ typedef struct c3d_channel_scaling {
     int format_declared;      /* ANALOG:FORMAT present (else default/inferred)*/
 } c3d_channel_scaling;
 
-C3D_API c3d_status c3d_analog_scaling(const c3d_file *file, size_t channel, c3d_channel_scaling *out);
+C3D_API c3d_status c3d_analog_scaling(const c3d_file *file, size_t channel,
+                                      c3d_channel_scaling *out);
 
 /* Physical values as float, same selection rules as c3d_copy_analog_physical. */
 C3D_API c3d_status c3d_copy_analog_physical_f32(const c3d_file *file, uint64_t first_sample,
-                                        uint64_t nsamples, const uint32_t *channels,
-                                        size_t nchannels, float *out);
+                                                uint64_t nsamples, const uint32_t *channels,
+                                                size_t nchannels, float *out);
 
 typedef enum c3d_scale_mode {
     C3D_SCALE_KEEP_PHYSICAL = 1, /* compensate so every physical value stays  */
@@ -753,23 +758,23 @@ typedef enum c3d_scale_mode {
  * relative (SCALE is a float).  RESCALE leaves SCALE and the raw samples
  * alone: physical values change by new / old. */
 C3D_API c3d_status c3d_set_gen_scale(c3d_file *file, double gen_scale, c3d_scale_mode mode,
-                             size_t *inexact);
+                                     size_t *inexact);
 /* One channel's SCALE / OFFSET.  KEEP_PHYSICAL re-expresses the raw samples
  * (raw' = offset' + (raw - offset) * scale / scale'); in integer storage
  * this must give integers in range or the call fails with C3D_ERR_INEXACT
  * and changes nothing.  *inexact counts samples not bit-identical. */
 C3D_API c3d_status c3d_set_channel_scale(c3d_file *file, size_t channel, double scale,
-                                 c3d_scale_mode mode, size_t *inexact);
+                                         c3d_scale_mode mode, size_t *inexact);
 C3D_API c3d_status c3d_set_channel_offset(c3d_file *file, size_t channel, double offset,
-                                  c3d_scale_mode mode, size_t *inexact);
+                                          c3d_scale_mode mode, size_t *inexact);
 
 /* Integer analog: per channel the OFFSET and SCALE that hold the current
  * physical values in 16-bit counts with no clipping and the least loss. */
 typedef struct c3d_int_analog {
-    double offset;            /* new ANALOG:OFFSET                            */
-    double scale;             /* new ANALOG:SCALE (GEN_SCALE kept)            */
-    double max_error;         /* largest |physical change|, channel units     */
-    int exact;                /* every physical value kept to the last bit    */
+    double offset;    /* new ANALOG:OFFSET                            */
+    double scale;     /* new ANALOG:SCALE (GEN_SCALE kept)            */
+    double max_error; /* largest |physical change|, channel units     */
+    int exact;        /* every physical value kept to the last bit    */
 } c3d_int_analog;
 
 /* out has one entry per channel. */
@@ -781,20 +786,20 @@ C3D_API c3d_status c3d_make_int_analog(c3d_file *file, double max_error, c3d_err
 
 /* Audit of a file's analog scaling. */
 typedef enum c3d_audit_code {
-    C3D_AUDIT_PRESCALED = 1,   /* GEN_SCALE and every SCALE 1.0 in float data */
-    C3D_AUDIT_ADC_GRID,        /* samples lie on a quantisation grid          */
-    C3D_AUDIT_RAW_RECOVERABLE, /* raw integers can be rebuilt exactly         */
-    C3D_AUDIT_GEN_SCALE_KNOWN, /* GEN_SCALE matches a known ADC               */
+    C3D_AUDIT_PRESCALED = 1,     /* GEN_SCALE and every SCALE 1.0 in float data */
+    C3D_AUDIT_ADC_GRID,          /* samples lie on a quantisation grid          */
+    C3D_AUDIT_RAW_RECOVERABLE,   /* raw integers can be rebuilt exactly         */
+    C3D_AUDIT_GEN_SCALE_KNOWN,   /* GEN_SCALE matches a known ADC               */
     C3D_AUDIT_IMPLAUSIBLE_SCALE, /* factor implies a range beyond any ADC      */
-    C3D_AUDIT_BITS_MISSING,    /* ANALOG:BITS absent                          */
-    C3D_AUDIT_BITS_EXCEEDED,   /* samples beyond 2^BITS                       */
-    C3D_AUDIT_UNSIGNED_OFFSETS,/* offsets say unsigned, FORMAT does not       */
-    C3D_AUDIT_OFFSET_RANGE,    /* OFFSET outside the ADC range                */
-    C3D_AUDIT_CLIPPED,         /* runs of samples at the ADC rails            */
-    C3D_AUDIT_DEAD_CHANNEL,    /* constant, or noise with no sensor           */
-    C3D_AUDIT_SCALE_ZERO,      /* SCALE 0: every physical value is 0          */
-    C3D_AUDIT_NON_FINITE,      /* NaN or infinite samples or factors          */
-    C3D_AUDIT_SHORT_SCALE_LIST,/* fewer SCALE/OFFSET values than ANALOG:USED  */
+    C3D_AUDIT_BITS_MISSING,      /* ANALOG:BITS absent                          */
+    C3D_AUDIT_BITS_EXCEEDED,     /* samples beyond 2^BITS                       */
+    C3D_AUDIT_UNSIGNED_OFFSETS,  /* offsets say unsigned, FORMAT does not       */
+    C3D_AUDIT_OFFSET_RANGE,      /* OFFSET outside the ADC range                */
+    C3D_AUDIT_CLIPPED,           /* runs of samples at the ADC rails            */
+    C3D_AUDIT_DEAD_CHANNEL,      /* constant, or noise with no sensor           */
+    C3D_AUDIT_SCALE_ZERO,        /* SCALE 0: every physical value is 0          */
+    C3D_AUDIT_NON_FINITE,        /* NaN or infinite samples or factors          */
+    C3D_AUDIT_SHORT_SCALE_LIST,  /* fewer SCALE/OFFSET values than ANALOG:USED  */
     C3D_AUDIT_CODE_COUNT
 } c3d_audit_code;
 
@@ -802,7 +807,7 @@ typedef enum c3d_audit_code {
 
 typedef struct c3d_finding {
     c3d_audit_code code;
-    long channel;                  /* 0-based, -1 for the whole file        */
+    long channel; /* 0-based, -1 for the whole file        */
     char message[200];
     size_t nvalues;
     const char *value_names[C3D_AUDIT_MAX_VALUES]; /* static strings         */
@@ -830,17 +835,17 @@ C3D_API c3d_status c3d_reconstruct_raw(c3d_file *file, size_t *channels);
 #define C3D_PLATE_MAX_CHANNELS 12
 
 typedef struct c3d_plate {
-    int type;                          /* FORCE_PLATFORM:TYPE                 */
-    uint32_t nchannels;                /* outputs of this type (6, 8 or 12)   */
+    int type;                                  /* FORCE_PLATFORM:TYPE                 */
+    uint32_t nchannels;                        /* outputs of this type (6, 8 or 12)   */
     uint32_t channels[C3D_PLATE_MAX_CHANNELS]; /* 0-based analog channels     */
-    double corners[4][3];              /* lab, POINT:UNITS (CORNERS order)    */
-    double origin[3];                  /* plate frame, after sign repair      */
-    int origin_repaired;               /* stored ORIGIN z was > 0: negated    */
-    uint32_t cal_size;                 /* n of the n x n CAL_MATRIX, 0: none  */
+    double corners[4][3];                      /* lab, POINT:UNITS (CORNERS order)    */
+    double origin[3];                          /* plate frame, after sign repair      */
+    int origin_repaired;                       /* stored ORIGIN z was > 0: negated    */
+    uint32_t cal_size;                         /* n of the n x n CAL_MATRIX, 0: none  */
     double cal_matrix[C3D_PLATE_MAX_CHANNELS * C3D_PLATE_MAX_CHANNELS]; /* row-major */
-    uint32_t zero[2];                  /* baseline frames (ZERO); 0,0: none   */
-    double centre[3];                  /* lab: centre of the working surface  */
-    double axes[3][3];                 /* axes[k]: plate axis k in lab, unit  */
+    uint32_t zero[2];  /* baseline frames (ZERO); 0,0: none   */
+    double centre[3];  /* lab: centre of the working surface  */
+    double axes[3][3]; /* axes[k]: plate axis k in lab, unit  */
 } c3d_plate;
 
 /* FORCE_PLATFORM:USED (0 when absent). */
@@ -865,39 +870,43 @@ enum c3d_force_flags {
 /* Where a plate's baseline comes from (c3d_force_options.zero); none of
  * them edits the file.  C3D_FORCES_NO_BASELINE overrides all three. */
 enum c3d_zero_source {
-    C3D_ZERO_FILE = 0,  /* FORCE_PLATFORM:ZERO; none when absent, 0,0 or n,0 */
-    C3D_ZERO_FRAMES,    /* frame indices zero_frames[0]..zero_frames[1] (0-based, inclusive) */
-    C3D_ZERO_AUTO       /* the quietest unloaded window of >= 0.1 s (docs/forces.md) */
+    C3D_ZERO_FILE = 0, /* FORCE_PLATFORM:ZERO; none when absent, 0,0 or n,0 */
+    C3D_ZERO_FRAMES,   /* frame indices zero_frames[0]..zero_frames[1] (0-based, inclusive) */
+    C3D_ZERO_AUTO      /* the quietest unloaded window of >= 0.1 s (docs/forces.md) */
 };
 
 typedef struct c3d_force_options {
-    size_t size;                    /* sizeof(c3d_force_options): C3D_FORCE_OPTIONS_INIT */
-    unsigned flags;            /* c3d_force_flags */
-    double cop_threshold;      /* N; |normal force| below it: CoP and free moment NaN; 0: 10 N */
-    int zero;                  /* c3d_zero_source; 0 (zeroed struct): FORCE_PLATFORM:ZERO */
-    uint64_t zero_frames[2];   /* C3D_ZERO_FRAMES: first and last frame index */
+    size_t size;             /* sizeof(c3d_force_options): C3D_FORCE_OPTIONS_INIT */
+    unsigned flags;          /* c3d_force_flags */
+    double cop_threshold;    /* N; |normal force| below it: CoP and free moment NaN; 0: 10 N */
+    int zero;                /* c3d_zero_source; 0 (zeroed struct): FORCE_PLATFORM:ZERO */
+    uint64_t zero_frames[2]; /* C3D_ZERO_FRAMES: first and last frame index */
 } c3d_force_options;
-#define C3D_FORCE_OPTIONS_INIT {sizeof(c3d_force_options)}
+#define C3D_FORCE_OPTIONS_INIT                                                                     \
+    {                                                                                              \
+        sizeof(c3d_force_options)                                                                  \
+    }
 
 typedef struct c3d_force_sample {
-    double force[3];           /* N                                          */
-    double moment[3];          /* about the plate origin (lab axes)          */
-    double moment_lab[3];      /* about the lab origin                       */
-    double cop[3];             /* centre of pressure on the surface; NaN if unloaded */
-    double free_moment;        /* about the plate normal through the CoP     */
+    double force[3];      /* N                                          */
+    double moment[3];     /* about the plate origin (lab axes)          */
+    double moment_lab[3]; /* about the lab origin                       */
+    double cop[3];        /* centre of pressure on the surface; NaN if unloaded */
+    double free_moment;   /* about the plate normal through the CoP     */
 } c3d_force_sample;
 
 /* Samples [first, first + n) of plate i: analog samples, or frames with
  * C3D_FORCES_POINT_RATE.  options may be NULL. */
-C3D_API c3d_status c3d_plate_forces(const c3d_file *file, size_t plate, const c3d_force_options *options,
-                            uint64_t first, uint64_t n, c3d_force_sample *out, c3d_error *err);
+C3D_API c3d_status c3d_plate_forces(const c3d_file *file, size_t plate,
+                                    const c3d_force_options *options, uint64_t first, uint64_t n,
+                                    c3d_force_sample *out, c3d_error *err);
 
 /* The baseline window of a plate (c3d_plate_baseline). */
 typedef struct c3d_plate_zero {
-    int has_window;            /* 0: no baseline is removed (frames and force unset) */
-    uint64_t frames[2];        /* first and last frame index of the window (0-based) */
-    double force[3];           /* lab, N: mean plate force over the window, no baseline */
-    double normal_force;       /* its component along the outward normal, N */
+    int has_window;      /* 0: no baseline is removed (frames and force unset) */
+    uint64_t frames[2];  /* first and last frame index of the window (0-based) */
+    double force[3];     /* lab, N: mean plate force over the window, no baseline */
+    double normal_force; /* its component along the outward normal, N */
 } c3d_plate_zero;
 
 /* The window whose mean c3d_plate_forces removes from plate i with these
@@ -910,8 +919,9 @@ typedef struct c3d_plate_zero {
  * 0.1 s auto window, C3D_ERR_NOT_FOUND for a plate loaded throughout).
  * C3D_ZERO_AUTO searches the whole trial on every call: for many calls
  * pass the window found here as C3D_ZERO_FRAMES. */
-C3D_API c3d_status c3d_plate_baseline(const c3d_file *file, size_t plate, const c3d_force_options *options,
-                              c3d_plate_zero *out, c3d_error *err);
+C3D_API c3d_status c3d_plate_baseline(const c3d_file *file, size_t plate,
+                                      const c3d_force_options *options, c3d_plate_zero *out,
+                                      c3d_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Creating and editing                                                     */
@@ -934,7 +944,10 @@ typedef struct c3d_new_options {
     double gen_scale;               /* 0: 1.0                             */
     const char *point_units;        /* NULL: "mm"                         */
 } c3d_new_options;
-#define C3D_NEW_OPTIONS_INIT {sizeof(c3d_new_options)}
+#define C3D_NEW_OPTIONS_INIT                                                                       \
+    {                                                                                              \
+        sizeof(c3d_new_options)                                                                    \
+    }
 
 /* A file with no points, channels or frames and the minimum parameter set
  * (POINT, ANALOG, FORCE_PLATFORM groups). */
@@ -956,16 +969,16 @@ C3D_API c3d_status c3d_remove_group(c3d_file *file, const char *name); /* and it
 /* data: host-order values like c3d_param_data (int16_t, float, uint8_t,
  * char), |type| x product(dims) bytes.  description NULL keeps the old one. */
 C3D_API c3d_status c3d_set_param(c3d_file *file, const char *name, c3d_type type, int ndims,
-                         const int *dims, const void *data, const char *description);
+                                 const int *dims, const void *data, const char *description);
 /* One-dimensional numbers (a scalar when n == 1), converted to `type`
  * (byte, int16 or float); C3D_ERR_ENCODE when a value does not fit,
  * C3D_ERR_RANGE for more than 255 values (array dimensions are bytes). */
 C3D_API c3d_status c3d_set_param_numbers(c3d_file *file, const char *name, c3d_type type,
-                                 const double *values, size_t n);
+                                         const double *values, size_t n);
 /* n strings as char (longest length, n); one string as char (length).
  * At most 255 strings of at most 255 characters, else C3D_ERR_RANGE. */
 C3D_API c3d_status c3d_set_param_strings(c3d_file *file, const char *name,
-                                 const char *const *strings, size_t n);
+                                         const char *const *strings, size_t n);
 C3D_API c3d_status c3d_set_param_string(c3d_file *file, const char *name, const char *s);
 C3D_API c3d_status c3d_remove_param(c3d_file *file, const char *name);
 /* name is "GROUP" or "GROUP:PARAM". */
@@ -980,11 +993,11 @@ C3D_API c3d_status c3d_set_analog_description(c3d_file *file, size_t channel, co
 C3D_API c3d_status c3d_set_analog_unit(c3d_file *file, size_t channel, const char *unit);
 /* A new point, invalid in every frame; *index (may be NULL) gets its index. */
 C3D_API c3d_status c3d_add_point(c3d_file *file, const char *label, const char *description,
-                         size_t *index);
+                                 size_t *index);
 C3D_API c3d_status c3d_remove_point(c3d_file *file, size_t point);
 /* A new channel, raw samples 0, with its OFFSET and SCALE. */
 C3D_API c3d_status c3d_add_analog(c3d_file *file, const char *label, const char *description,
-                          const char *unit, double offset, double scale, size_t *index);
+                                  const char *unit, double offset, double scale, size_t *index);
 C3D_API c3d_status c3d_remove_analog(c3d_file *file, size_t channel);
 
 /* Frames.  c3d_set_frame_count grows (new frames: invalid points, analog 0)
@@ -1002,10 +1015,10 @@ C3D_API c3d_status c3d_set_rates(c3d_file *file, double point_rate, uint32_t sam
  * x, y, z marks the point invalid; residual NULL means 0 (valid points),
  * cameras NULL means 0. */
 C3D_API c3d_status c3d_set_point_data(c3d_file *file, uint32_t first_index, uint32_t nframes,
-                              const uint32_t *points, size_t npoints, const float *xyz,
-                              const float *residual, const uint8_t *cameras);
+                                      const uint32_t *points, size_t npoints, const float *xyz,
+                                      const float *residual, const uint8_t *cameras);
 C3D_API c3d_status c3d_set_analog_raw(c3d_file *file, uint64_t first_sample, uint64_t nsamples,
-                              const uint32_t *channels, size_t nchannels, const float *raw);
+                                      const uint32_t *channels, size_t nchannels, const float *raw);
 
 /* Events: the source field picks the list (header: label of at most 4
  * characters, at most 18 events).  The frame field is ignored (time rules).
@@ -1024,11 +1037,14 @@ C3D_API c3d_status c3d_remove_event(c3d_file *file, size_t index);
  * camera mask 0).  Methods, references and limits: docs/processing.md. */
 
 typedef struct c3d_filter_options {
-    size_t size;                    /* sizeof(c3d_filter_options): C3D_FILTER_OPTIONS_INIT */
-    double cutoff;  /* Hz, the cut-off of each pass's design (> 0, below Nyquist) */
-    int order;      /* Butterworth order of each pass, 1..8; 0: 2 (4th order zero-lag) */
+    size_t size;   /* sizeof(c3d_filter_options): C3D_FILTER_OPTIONS_INIT */
+    double cutoff; /* Hz, the cut-off of each pass's design (> 0, below Nyquist) */
+    int order;     /* Butterworth order of each pass, 1..8; 0: 2 (4th order zero-lag) */
 } c3d_filter_options;
-#define C3D_FILTER_OPTIONS_INIT {sizeof(c3d_filter_options)}
+#define C3D_FILTER_OPTIONS_INIT                                                                    \
+    {                                                                                              \
+        sizeof(c3d_filter_options)                                                                 \
+    }
 
 /* Zero-lag low-pass Butterworth of x[0..n) sampled at rate Hz into y (x == y
  * allowed): the digital design of order N (bilinear transform, cut-off
@@ -1038,8 +1054,8 @@ typedef struct c3d_filter_options {
  * The same numbers as SciPy's filtfilt(*butter(N, cutoff / (rate / 2)), x).
  * C3D_ERR_INVALID_ARG for a cut-off at or above Nyquist, an order out of
  * range, a non-finite sample; C3D_ERR_NOMEM. */
-C3D_API c3d_status c3d_filtfilt(const double *x, size_t n, double rate, const c3d_filter_options *options,
-                        double *y, c3d_error *err);
+C3D_API c3d_status c3d_filtfilt(const double *x, size_t n, double rate,
+                                const c3d_filter_options *options, double *y, c3d_error *err);
 
 /* The points (NULL: all) filtered in place at POINT:RATE, each coordinate of
  * each run of valid frames on its own; filtered samples get residual 0 and
@@ -1048,9 +1064,9 @@ C3D_API c3d_status c3d_filtfilt(const double *x, size_t n, double rate, const c3
  * GEN_SCALE) (rounded to the nearest count, clamped to the ADC's range, in
  * integer storage).  On failure nothing is changed. */
 C3D_API c3d_status c3d_filter_points(c3d_file *file, const uint32_t *points, size_t npoints,
-                             const c3d_filter_options *options, c3d_error *err);
+                                     const c3d_filter_options *options, c3d_error *err);
 C3D_API c3d_status c3d_filter_analog(c3d_file *file, const uint32_t *channels, size_t nchannels,
-                             const c3d_filter_options *options, c3d_error *err);
+                                     const c3d_filter_options *options, c3d_error *err);
 
 typedef enum c3d_fill_method {
     C3D_FILL_SPLINE = 0,  /* cubic spline through the valid frames around the gap */
@@ -1059,20 +1075,23 @@ typedef enum c3d_fill_method {
 } c3d_fill_method;
 
 typedef struct c3d_fill_options {
-    size_t size;                    /* sizeof(c3d_fill_options): C3D_FILL_OPTIONS_INIT */
+    size_t size; /* sizeof(c3d_fill_options): C3D_FILL_OPTIONS_INIT */
     c3d_fill_method method;
-    uint32_t max_gap;         /* longest gap filled, frames; 0: 10            */
-    size_t donor;             /* C3D_FILL_PATTERN: the donor point (0-based)  */
-    const uint32_t *segment;  /* C3D_FILL_RIGID: other markers of the segment */
-    size_t nsegment;          /* at least 3                                   */
+    uint32_t max_gap;        /* longest gap filled, frames; 0: 10            */
+    size_t donor;            /* C3D_FILL_PATTERN: the donor point (0-based)  */
+    const uint32_t *segment; /* C3D_FILL_RIGID: other markers of the segment */
+    size_t nsegment;         /* at least 3                                   */
 } c3d_fill_options;
-#define C3D_FILL_OPTIONS_INIT {sizeof(c3d_fill_options)}
+#define C3D_FILL_OPTIONS_INIT                                                                      \
+    {                                                                                              \
+        sizeof(c3d_fill_options)                                                                   \
+    }
 
 typedef struct c3d_fill_report {
-    uint32_t gaps;            /* runs of invalid frames between valid ones    */
+    uint32_t gaps; /* runs of invalid frames between valid ones    */
     uint32_t gaps_filled;
     uint32_t frames_filled;
-    uint32_t longest_left;    /* frames of the longest gap left invalid, 0: none */
+    uint32_t longest_left; /* frames of the longest gap left invalid, 0: none */
 } c3d_fill_report;
 
 /* Fills the gaps of one point: every run of invalid frames with valid frames
@@ -1082,7 +1101,7 @@ typedef struct c3d_fill_report {
  * all are visible).  Runs at the start or end of the trial stay invalid.
  * report may be NULL.  On failure nothing is changed. */
 C3D_API c3d_status c3d_fill_gaps(c3d_file *file, size_t point, const c3d_fill_options *options,
-                         c3d_fill_report *report, c3d_error *err);
+                                 c3d_fill_report *report, c3d_error *err);
 
 /* Gait events: foot strikes and foot offs found in the data (not edits:
  * c3d_add_event stores them).  From forces: where a plate's force normal to
@@ -1095,25 +1114,25 @@ C3D_API c3d_status c3d_fill_gaps(c3d_file *file, size_t point, const c3d_fill_op
  * trial).  Markers are found by their labels, prefixes and case ignored:
  * LHEE/RHEE, LTOE/RTOE, SACR (or the mean of LPSI and RPSI), with common
  * spellings (docs/processing.md). */
-typedef enum c3d_gait_source {
-    C3D_GAIT_FORCES = 0,
-    C3D_GAIT_MARKERS = 1
-} c3d_gait_source;
+typedef enum c3d_gait_source { C3D_GAIT_FORCES = 0, C3D_GAIT_MARKERS = 1 } c3d_gait_source;
 
 typedef struct c3d_gait_options {
-    size_t size;                    /* sizeof(c3d_gait_options): C3D_GAIT_OPTIONS_INIT */
+    size_t size; /* sizeof(c3d_gait_options): C3D_GAIT_OPTIONS_INIT */
     c3d_gait_source source;
-    double threshold;     /* N, forces: 0 means 20 N                          */
-    double min_duration;  /* s, forces: a contact shorter is ignored; 0: 0.05 */
+    double threshold;    /* N, forces: 0 means 20 N                          */
+    double min_duration; /* s, forces: a contact shorter is ignored; 0: 0.05 */
 } c3d_gait_options;
-#define C3D_GAIT_OPTIONS_INIT {sizeof(c3d_gait_options)}
+#define C3D_GAIT_OPTIONS_INIT                                                                      \
+    {                                                                                              \
+        sizeof(c3d_gait_options)                                                                   \
+    }
 
 typedef struct c3d_gait_event {
-    int strike;           /* 1: foot strike, 0: foot off                      */
-    int side;             /* 'L', 'R', or 0 when the foot is not known        */
-    double frame;         /* in the file's numbering, fractional (analog rate) */
-    double time;          /* capture seconds: (frame - 1) / POINT:RATE        */
-    uint32_t plate;       /* 1-based plate (forces), 0 (markers)              */
+    int strike;     /* 1: foot strike, 0: foot off                      */
+    int side;       /* 'L', 'R', or 0 when the foot is not known        */
+    double frame;   /* in the file's numbering, fractional (analog rate) */
+    double time;    /* capture seconds: (frame - 1) / POINT:RATE        */
+    uint32_t plate; /* 1-based plate (forces), 0 (markers)              */
 } c3d_gait_event;
 
 /* The events in time order into out[0..cap), their number in *count (out
@@ -1121,8 +1140,8 @@ typedef struct c3d_gait_event {
  * C3D_ERR_NOT_FOUND when the markers (or, from forces, any usable plate)
  * are missing. */
 C3D_API c3d_status c3d_detect_gait_events(const c3d_file *file, const c3d_gait_options *options,
-                                  c3d_gait_event *out, size_t cap, size_t *count,
-                                  c3d_error *err);
+                                          c3d_gait_event *out, size_t cap, size_t *count,
+                                          c3d_error *err);
 
 /* ------------------------------------------------------------------------ */
 /* Saving                                                                   */
@@ -1133,18 +1152,21 @@ C3D_API c3d_status c3d_detect_gait_events(const c3d_file *file, const c3d_gait_o
  * padding.  Saving never changes the handle. */
 
 typedef struct c3d_save_options {
-    size_t size;                    /* sizeof(c3d_save_options): C3D_SAVE_OPTIONS_INIT */
-    c3d_processor processor;   /* 0: the file's own                         */
-    c3d_storage storage;       /* 0: the file's own                         */
+    size_t size;             /* sizeof(c3d_save_options): C3D_SAVE_OPTIONS_INIT */
+    c3d_processor processor; /* 0: the file's own                         */
+    c3d_storage storage;     /* 0: the file's own                         */
     /* POINT:SCALE magnitude to use; 0 chooses: an integer file keeps its own
      * scale while the data fit, float storage keeps the file's |scale|,
      * otherwise max(max|coordinate| / 32000, max residual / 255) so that no
      * coordinate and no residual byte clips.  A fixed scale too fine for the
      * coordinates or residuals is refused with C3D_ERR_ENCODE. */
     double point_scale;
-    unsigned flags;            /* c3d_save_path only: C3D_SAVE_* bits        */
+    unsigned flags; /* c3d_save_path only: C3D_SAVE_* bits        */
 } c3d_save_options;
-#define C3D_SAVE_OPTIONS_INIT {sizeof(c3d_save_options)}
+#define C3D_SAVE_OPTIONS_INIT                                                                      \
+    {                                                                                              \
+        sizeof(c3d_save_options)                                                                   \
+    }
 
 /* Replace a target that has other hard links by a new file (the other
  * names keep the old contents); without it such a save is C3D_ERR_LINKED. */
@@ -1175,7 +1197,7 @@ typedef struct c3d_writer {
  * removed.  A temporary's name is the target's cut to fit NAME_MAX plus
  * ".tmp-XXXXXX". */
 C3D_API c3d_status c3d_save_path(const c3d_file *file, const char *path,
-                         const c3d_save_options *options, c3d_error *err);
+                                 const c3d_save_options *options, c3d_error *err);
 
 /* The same replacement for a caller's own output (c3dtool's exports): write
  * the new contents to c3d_replace_fd (or open c3d_replace_write_path, a
@@ -1185,16 +1207,16 @@ C3D_API c3d_status c3d_save_path(const c3d_file *file, const char *path,
  * Both free the replacement and close the descriptor.  flags: C3D_SAVE_*. */
 typedef struct c3d_replacement c3d_replacement;
 C3D_API c3d_status c3d_replace_begin(const char *path, unsigned flags, c3d_replacement **out,
-                             c3d_error *err);
+                                     c3d_error *err);
 C3D_API int c3d_replace_fd(const c3d_replacement *replacement);
 C3D_API const char *c3d_replace_write_path(const c3d_replacement *replacement);
 C3D_API c3d_status c3d_replace_commit(c3d_replacement *replacement, c3d_error *err);
 C3D_API void c3d_replace_abort(c3d_replacement *replacement);
 /* *out is allocated with the file's allocator; release with c3d_free. */
 C3D_API c3d_status c3d_save_memory(const c3d_file *file, const c3d_save_options *options,
-                           void **out, size_t *size, c3d_error *err);
+                                   void **out, size_t *size, c3d_error *err);
 C3D_API c3d_status c3d_save_io(const c3d_file *file, const c3d_writer *writer,
-                       const c3d_save_options *options, c3d_error *err);
+                               const c3d_save_options *options, c3d_error *err);
 /* Frees a block the library handed out (c3d_save_memory, c3d_audit) with
  * the allocator that made it; the file need not be open any more.
  * c3d_free(NULL) does nothing. */
@@ -1221,12 +1243,12 @@ typedef struct c3d_stream c3d_stream;
  * c3d_stream_close.  The io door calls the callbacks until close.  A path
  * that cannot be read with pread (a pipe) is read into memory whole. */
 C3D_API c3d_status c3d_stream_open_path(c3d_stream **out, const char *path,
-                                const c3d_open_options *options, c3d_error *err);
+                                        const c3d_open_options *options, c3d_error *err);
 C3D_API c3d_status c3d_stream_open_memory(c3d_stream **out, const void *data, size_t size,
-                                  const c3d_open_options *options, c3d_error *err);
+                                          const c3d_open_options *options, c3d_error *err);
 C3D_API c3d_status c3d_stream_open_io(c3d_stream **out, const c3d_io *io,
-                              const c3d_open_options *options, c3d_error *err);
-C3D_API void c3d_stream_close(c3d_stream *stream);   /* NULL: nothing */
+                                      const c3d_open_options *options, c3d_error *err);
+C3D_API void c3d_stream_close(c3d_stream *stream); /* NULL: nothing */
 
 /* The summary (info.frames: the frames the data section holds). */
 C3D_API c3d_status c3d_stream_info(const c3d_stream *stream, c3d_info *info);
@@ -1252,9 +1274,8 @@ typedef struct c3d_stream_out {
  * the counts is C3D_ERR_RANGE; a file that shrank since the open gives
  * C3D_ERR_TRUNCATED, a failed read C3D_ERR_IO. */
 C3D_API c3d_status c3d_stream_read(c3d_stream *stream, uint32_t first_index, uint32_t nframes,
-                                  const uint32_t *points, size_t npoints,
-                                  const uint32_t *channels, size_t nchannels,
-                                  const c3d_stream_out *out);
+                                   const uint32_t *points, size_t npoints, const uint32_t *channels,
+                                   size_t nchannels, const c3d_stream_out *out);
 
 /* ------------------------------------------------------------------------ */
 /* Number formats                                                           */

@@ -9,20 +9,20 @@
 
 static const char fn[] = "c3dforces";
 
-enum { CHUNK = 4096 };  /* samples computed per library call */
+enum { CHUNK = 4096 }; /* samples computed per library call */
 
-static const char *fields[] = {"plate",  "type",   "channels", "corners", "origin",
-                               "force",  "moment", "cop",      "tz",      "time",
-                               "zero",   "error"};
+static const char *fields[] = {"plate",  "type", "channels", "corners", "origin", "force",
+                               "moment", "cop",  "tz",       "time",    "zero",   "error"};
 
 typedef struct request {
     c3d_force_options options;
     c3d_time_base base;
     int has_zero_frames;
-    double zero[2];  /* frame numbers, the file's numbering */
+    double zero[2]; /* frame numbers, the file's numbering */
 } request;
 
-static void parse(int nrhs, const mxArray *prhs[], request *rq) {
+static void parse(int nrhs, const mxArray *prhs[], request *rq)
+{
     c3dmex_option opts[] = {{"zero", NULL}, {"si", NULL}, {"point_rate", NULL}, {"time", NULL}};
     c3dmex_options(nrhs, prhs, 1, opts, 4, fn);
     memset(rq, 0, sizeof *rq);
@@ -30,15 +30,18 @@ static void parse(int nrhs, const mxArray *prhs[], request *rq) {
         const mxArray *z = opts[0].value;
         if (mxIsChar(z)) {
             char *s = c3dmex_string_arg(z, fn, "'zero'");
-            if (c3dmex_strieq(s, "auto")) rq->options.zero = C3D_ZERO_AUTO;
-            else if (c3dmex_strieq(s, "none")) rq->options.flags |= C3D_FORCES_NO_BASELINE;
+            if (c3dmex_strieq(s, "auto"))
+                rq->options.zero = C3D_ZERO_AUTO;
+            else if (c3dmex_strieq(s, "none"))
+                rq->options.flags |= C3D_FORCES_NO_BASELINE;
             else if (!c3dmex_strieq(s, "file"))
                 c3dmex_fail(NULL, NULL, "libc3d:args",
                             "%s: 'zero' must be [first last] frames, 'auto', 'file' or 'none'", fn);
             mxFree(s);
         } else {
             if (!mxIsDouble(z) || mxIsComplex(z) || mxGetNumberOfElements(z) != 2)
-                c3dmex_fail(NULL, NULL, "libc3d:args", "%s: 'zero' must be [first last] frames", fn);
+                c3dmex_fail(NULL, NULL, "libc3d:args", "%s: 'zero' must be [first last] frames",
+                            fn);
             const double *v = mxGetData(z);
             if (!(v[0] >= 1 && v[1] >= v[0] && v[0] == floor(v[0]) && v[1] == floor(v[1])))
                 c3dmex_fail(NULL, NULL, "libc3d:args",
@@ -57,14 +60,17 @@ static void parse(int nrhs, const mxArray *prhs[], request *rq) {
 }
 
 /* n x 3 columns of one of the vectors of c3d_force_sample. */
-static void put3(double *col, size_t n, size_t row, const double v[3]) {
+static void put3(double *col, size_t n, size_t row, const double v[3])
+{
     for (int k = 0; k < 3; k++) col[row + n * (size_t)k] = v[k];
 }
 
-static void plate_geometry(mxArray *s, mwIndex i, const c3d_plate *pl) {
+static void plate_geometry(mxArray *s, mwIndex i, const c3d_plate *pl)
+{
     mxArray *ch = mxCreateDoubleMatrix(1, pl->nchannels, mxREAL);
-    for (uint32_t k = 0; k < pl->nchannels; k++) ((double *)mxGetData(ch))[k] = pl->channels[k] + 1.0;
-    mxArray *corners = mxCreateDoubleMatrix(4, 3, mxREAL);  /* row k: corner k */
+    for (uint32_t k = 0; k < pl->nchannels; k++)
+        ((double *)mxGetData(ch))[k] = pl->channels[k] + 1.0;
+    mxArray *corners = mxCreateDoubleMatrix(4, 3, mxREAL); /* row k: corner k */
     for (int r = 0; r < 4; r++)
         for (int c = 0; c < 3; c++) ((double *)mxGetData(corners))[r + 4 * c] = pl->corners[r][c];
     mxArray *origin = mxCreateDoubleMatrix(1, 3, mxREAL);
@@ -77,7 +83,8 @@ static void plate_geometry(mxArray *s, mwIndex i, const c3d_plate *pl) {
 
 /* The plate's outputs; the library's message in *msg on failure. */
 static c3d_status plate_outputs(const c3d_file *f, size_t plate, const request *rq, uint64_t n,
-                                mxArray *s, mwIndex i, c3d_error *err) {
+                                mxArray *s, mwIndex i, c3d_error *err)
+{
     mxArray *force = c3dmex_matrix((size_t)n, 3, mxDOUBLE_CLASS);
     mxArray *moment = c3dmex_matrix((size_t)n, 3, mxDOUBLE_CLASS);
     mxArray *cop = c3dmex_matrix((size_t)n, 3, mxDOUBLE_CLASS);
@@ -119,7 +126,8 @@ static c3d_status plate_outputs(const c3d_file *f, size_t plate, const request *
     return C3D_OK;
 }
 
-static mxArray *time_column(const c3d_file *f, const c3d_info *in, const request *rq, uint64_t n) {
+static mxArray *time_column(const c3d_file *f, const c3d_info *in, const request *rq, uint64_t n)
+{
     int frames = (rq->options.flags & C3D_FORCES_POINT_RATE) != 0;
     double rate = frames ? in->point_rate : in->analog_rate;
     double origin = c3d_time_origin(f, rq->base);
@@ -129,7 +137,8 @@ static mxArray *time_column(const c3d_file *f, const c3d_info *in, const request
     return a;
 }
 
-static mxArray *forces(c3d_file *f, const char *path, const request *rq_in) {
+static mxArray *forces(c3d_file *f, const char *path, const request *rq_in)
+{
     request rq = *rq_in;
     c3d_info in;
     c3d_file_info(f, &in);
@@ -139,15 +148,15 @@ static mxArray *forces(c3d_file *f, const char *path, const request *rq_in) {
                     "%s: %s: no force plates (FORCE_PLATFORM:USED is 0)", fn, path);
     if (rq.has_zero_frames) {
         if (rq.zero[0] < in.first_frame || rq.zero[1] > (double)in.first_frame + in.frames - 1)
-            c3dmex_fail(f, NULL, "libc3d:args", "%s: %s: 'zero' frames %g:%g outside the file (%u to %u)",
-                        fn, path, rq.zero[0], rq.zero[1], in.first_frame,
-                        in.first_frame + in.frames - 1);
+            c3dmex_fail(f, NULL, "libc3d:args",
+                        "%s: %s: 'zero' frames %g:%g outside the file (%u to %u)", fn, path,
+                        rq.zero[0], rq.zero[1], in.first_frame, in.first_frame + in.frames - 1);
         rq.options.zero_frames[0] = (uint64_t)(rq.zero[0] - in.first_frame);
         rq.options.zero_frames[1] = (uint64_t)(rq.zero[1] - in.first_frame);
     }
     uint64_t n = (rq.options.flags & C3D_FORCES_POINT_RATE) ? in.frames : c3d_analog_samples(f);
-    mxArray *s = mxCreateStructMatrix(1, (mwSize)plates, (int)(sizeof fields / sizeof fields[0]),
-                                      fields);
+    mxArray *s =
+        mxCreateStructMatrix(1, (mwSize)plates, (int)(sizeof fields / sizeof fields[0]), fields);
     for (size_t p = 0; p < plates; p++) {
         mwIndex i = (mwIndex)p;
         c3d_plate pl;
@@ -164,8 +173,10 @@ static mxArray *forces(c3d_file *f, const char *path, const request *rq_in) {
         }
         char msg[256];
         const char *m = err.message ? err.message : c3d_strerror(st);
-        if (err.param[0]) snprintf(msg, sizeof msg, "%s [%.*s]", m, (int)sizeof err.param, err.param);
-        else snprintf(msg, sizeof msg, "%s", m);
+        if (err.param[0])
+            snprintf(msg, sizeof msg, "%s [%.*s]", m, (int)sizeof err.param, err.param);
+        else
+            snprintf(msg, sizeof msg, "%s", m);
         mxSetField(s, i, "error", mxCreateString(msg));
 #if defined(C3DMEX_OCTAVE)
         /* Octave names the function in front of a MEX warning itself */
@@ -177,7 +188,8 @@ static mxArray *forces(c3d_file *f, const char *path, const request *rq_in) {
     return s;
 }
 
-void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[]) {
+void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
+{
     (void)nlhs;
     if (nrhs < 1)
         c3dmex_fail(NULL, NULL, "libc3d:args",

@@ -7,7 +7,8 @@
 #include <stdio.h>
 #include <string.h>
 
-const char *c3dmex_status_id(c3d_status st) {
+const char *c3dmex_status_id(c3d_status st)
+{
     switch (st) {
     case C3D_ERR_IO: return "libc3d:open";
     case C3D_ERR_NOMEM: return "libc3d:nomem";
@@ -33,7 +34,8 @@ const char *c3dmex_status_id(c3d_status st) {
     }
 }
 
-void c3dmex_fail(c3d_file *a, c3d_file *b, const char *id, const char *fmt, ...) {
+void c3dmex_fail(c3d_file *a, c3d_file *b, const char *id, const char *fmt, ...)
+{
     char msg[1024];
     va_list ap;
     va_start(ap, fmt);
@@ -53,16 +55,17 @@ void c3dmex_fail(c3d_file *a, c3d_file *b, const char *id, const char *fmt, ...)
     for (;;) {}
 }
 
-void c3dmex_fail_status(c3d_file *a, c3d_file *b, const char *fn, const char *path,
-                        c3d_status st, const c3d_error *err, const char *what) {
+void c3dmex_fail_status(c3d_file *a, c3d_file *b, const char *fn, const char *path, c3d_status st,
+                        const c3d_error *err, const char *what)
+{
     char where[64] = "";
     char param[80] = "";
     const char *message = err && err->message ? err->message : c3d_strerror(st);
     const char *id = c3dmex_status_id(st);
     if (!what) what = "";
     if (st == C3D_ERR_IO && err && err->sys_errno != 0)
-        c3dmex_fail(a, b, id, "%s: %s: %s%s", fn, path, *what ? what : "cannot open: ",
-                    strerror(err->sys_errno));
+        c3dmex_fail(a, b, id, "%s: %s: %s%s", fn, path,
+                    *what ? what : "cannot open: ", strerror(err->sys_errno));
     if (err && err->param[0])
         snprintf(param, sizeof param, " [%.*s]", (int)sizeof err->param, err->param);
     if (err && err->offset)
@@ -70,7 +73,8 @@ void c3dmex_fail_status(c3d_file *a, c3d_file *b, const char *fn, const char *pa
     c3dmex_fail(a, b, id, "%s: %s: %s%s%s%s", fn, path, what, message, param, where);
 }
 
-char *c3dmex_string_arg(const mxArray *a, const char *fn, const char *what) {
+char *c3dmex_string_arg(const mxArray *a, const char *fn, const char *what)
+{
     if (!a || !mxIsChar(a) || (mxGetM(a) > 1))
         c3dmex_fail(NULL, NULL, "libc3d:args", "%s: %s must be a character row vector", fn, what);
     char *s = mxArrayToString(a);
@@ -78,21 +82,24 @@ char *c3dmex_string_arg(const mxArray *a, const char *fn, const char *what) {
     return s;
 }
 
-double c3dmex_scalar_arg(const mxArray *a, const char *fn, const char *what) {
+double c3dmex_scalar_arg(const mxArray *a, const char *fn, const char *what)
+{
     if (!a || mxGetNumberOfElements(a) != 1 || mxIsComplex(a) ||
         !(mxIsNumeric(a) || mxIsLogical(a)))
         c3dmex_fail(NULL, NULL, "libc3d:args", "%s: %s must be a real scalar", fn, what);
     return mxGetScalar(a);
 }
 
-int c3dmex_strieq(const char *a, const char *b) {
+int c3dmex_strieq(const char *a, const char *b)
+{
     for (; *a && *b; a++, b++)
         if (tolower((unsigned char)*a) != tolower((unsigned char)*b)) return 0;
     return *a == *b;
 }
 
-void c3dmex_options(int nrhs, const mxArray *prhs[], int first, c3dmex_option *opts,
-                    size_t nopts, const char *fn) {
+void c3dmex_options(int nrhs, const mxArray *prhs[], int first, c3dmex_option *opts, size_t nopts,
+                    const char *fn)
+{
     for (size_t k = 0; k < nopts; k++) opts[k].value = NULL;
     if ((nrhs - first) % 2 != 0)
         c3dmex_fail(NULL, NULL, "libc3d:args", "%s: options come in name/value pairs", fn);
@@ -100,29 +107,32 @@ void c3dmex_options(int nrhs, const mxArray *prhs[], int first, c3dmex_option *o
         char *name = c3dmex_string_arg(prhs[i], fn, "an option name");
         size_t k = 0;
         while (k < nopts && !c3dmex_strieq(name, opts[k].name)) k++;
-        if (k == nopts)
-            c3dmex_fail(NULL, NULL, "libc3d:args", "%s: unknown option '%s'", fn, name);
+        if (k == nopts) c3dmex_fail(NULL, NULL, "libc3d:args", "%s: unknown option '%s'", fn, name);
         opts[k].value = prhs[i + 1];
         mxFree(name);
     }
 }
 
-c3d_time_base c3dmex_time_base(const mxArray *a, const char *fn) {
+c3d_time_base c3dmex_time_base(const mxArray *a, const char *fn)
+{
     if (!a) return C3D_TIME_CAPTURE;
     char *s = c3dmex_string_arg(a, fn, "'time'");
     c3d_time_base base = C3D_TIME_CAPTURE;
-    if (c3dmex_strieq(s, "trial")) base = C3D_TIME_TRIAL;
+    if (c3dmex_strieq(s, "trial"))
+        base = C3D_TIME_TRIAL;
     else if (!c3dmex_strieq(s, "capture"))
         c3dmex_fail(NULL, NULL, "libc3d:args", "%s: 'time' must be 'capture' or 'trial'", fn);
     mxFree(s);
     return base;
 }
 
-c3d_file *c3dmex_open(const char *fn, const char *path, int strict, unsigned threads) {
+c3d_file *c3dmex_open(const char *fn, const char *path, int strict, unsigned threads)
+{
     c3d_open_options options;
     c3d_error err;
     c3d_file *f = NULL;
-    memset(&options, 0, sizeof options); options.size = sizeof options;
+    memset(&options, 0, sizeof options);
+    options.size = sizeof options;
     memset(&err, 0, sizeof err);
     options.flags = strict ? C3D_OPEN_STRICT : 0u;
     options.threads = threads;
@@ -143,7 +153,8 @@ c3d_file *c3dmex_open(const char *fn, const char *path, int strict, unsigned thr
     c3dmex_fail_status(NULL, NULL, fn, path, st, &err, NULL);
 }
 
-c3d_stream *c3dmex_open_stream(const char *fn, const char *path) {
+c3d_stream *c3dmex_open_stream(const char *fn, const char *path)
+{
     c3d_error err;
     c3d_stream *s = NULL;
     memset(&err, 0, sizeof err);
@@ -152,7 +163,8 @@ c3d_stream *c3dmex_open_stream(const char *fn, const char *path) {
     return s;
 }
 
-void c3dmex_field_name(const char *name, char *out, size_t size) {
+void c3dmex_field_name(const char *name, char *out, size_t size)
+{
     size_t n = 0;
     if (size < 2) return;
     if (!isalpha((unsigned char)name[0])) out[n++] = 'x';
@@ -161,11 +173,13 @@ void c3dmex_field_name(const char *name, char *out, size_t size) {
     out[n] = '\0';
 }
 
-mxArray *c3dmex_double(double v) {
+mxArray *c3dmex_double(double v)
+{
     return mxCreateDoubleScalar(v);
 }
 
-static const char *class_name(mxClassID cls) {
+static const char *class_name(mxClassID cls)
+{
     switch (cls) {
     case mxSINGLE_CLASS: return "single";
     case mxUINT8_CLASS: return "uint8";
@@ -174,7 +188,8 @@ static const char *class_name(mxClassID cls) {
     }
 }
 
-mxArray *c3dmex_numeric(mwSize ndims, const mwSize *dims, mxClassID cls) {
+mxArray *c3dmex_numeric(mwSize ndims, const mwSize *dims, mxClassID cls)
+{
 #if defined(C3DMEX_OCTAVE)
     size_t n = 1;
     for (mwSize i = 0; i < ndims; i++) n *= (size_t)dims[i];
@@ -200,16 +215,19 @@ mxArray *c3dmex_numeric(mwSize ndims, const mwSize *dims, mxClassID cls) {
     return mxCreateNumericArray(ndims, dims, cls, mxREAL);
 }
 
-mxArray *c3dmex_matrix(size_t rows, size_t cols, mxClassID cls) {
+mxArray *c3dmex_matrix(size_t rows, size_t cols, mxClassID cls)
+{
     mwSize dims[2] = {(mwSize)rows, (mwSize)cols};
     return c3dmex_numeric(2, dims, cls);
 }
 
-mxArray *c3dmex_cellstr(size_t n) {
+mxArray *c3dmex_cellstr(size_t n)
+{
     return mxCreateCellMatrix((mwSize)n, 1);
 }
 
-char *c3dmex_cell_string(const mxArray *cell, size_t i) {
+char *c3dmex_cell_string(const mxArray *cell, size_t i)
+{
     const mxArray *e = NULL;
     if (cell && mxIsCell(cell) && i < mxGetNumberOfElements(cell)) e = mxGetCell(cell, (mwIndex)i);
     if (!e && cell && mxIsChar(cell) && i == 0) e = cell;

@@ -27,8 +27,8 @@ void c3dmex_fail(c3d_file *a, c3d_file *b, const char *id, const char *fmt, ...)
 
 /* The error of a failed library call on `path`: "FN: PATH: message
  * [GROUP:PARAM] (offset N)", identifier from the status. */
-void c3dmex_fail_status(c3d_file *a, c3d_file *b, const char *fn, const char *path,
-                        c3d_status st, const c3d_error *err, const char *what)
+void c3dmex_fail_status(c3d_file *a, c3d_file *b, const char *fn, const char *path, c3d_status st,
+                        const c3d_error *err, const char *what)
 #if defined(__GNUC__)
     __attribute__((noreturn))
 #endif
@@ -47,8 +47,8 @@ typedef struct c3dmex_option {
     const char *name;
     const mxArray *value;
 } c3dmex_option;
-void c3dmex_options(int nrhs, const mxArray *prhs[], int first, c3dmex_option *opts,
-                    size_t nopts, const char *fn);
+void c3dmex_options(int nrhs, const mxArray *prhs[], int first, c3dmex_option *opts, size_t nopts,
+                    const char *fn);
 
 int c3dmex_strieq(const char *a, const char *b);
 
@@ -94,7 +94,7 @@ mxArray *c3dmex_stream_struct(c3d_stream *s, const char *path, c3d_time_base bas
 mxArray *c3dmex_param_value(const c3d_param *p);
 
 typedef struct c3dmex_build_options {
-    const char *fn;         /* the caller's name, for messages             */
+    const char *fn; /* the caller's name, for messages             */
 } c3dmex_build_options;
 /* A handle holding what struct t describes: t.file reopened as the base
  * when it reads (everything t does not hold, header fields, rotations,

@@ -12,7 +12,7 @@
 #include <stdio.h>
 #include <string.h>
 
-enum { CHUNK_VALUES = 1 << 18 };  /* floats per converted block */
+enum { CHUNK_VALUES = 1 << 18 }; /* floats per converted block */
 
 typedef struct builder {
     const char *fn;
@@ -23,22 +23,24 @@ typedef struct builder {
     size_t np, nch, nf, spf;
     const mxArray *labels, *points, *residuals, *cameras;
     const mxArray *analog_labels, *analog, *analog_raw;
-    uint32_t *pmap, *cmap;  /* t's point / channel i -> the file's index */
+    uint32_t *pmap, *cmap; /* t's point / channel i -> the file's index */
     int channels_changed;
 } builder;
 
 #define FAIL(b, id, ...) c3dmex_fail((b)->f, NULL, id, __VA_ARGS__)
 
-static const mxArray *field(const mxArray *t, const char *name) {
+static const mxArray *field(const mxArray *t, const char *name)
+{
     return mxGetField(t, 0, name);
 }
 
-static void check_status(builder *b, c3d_status st, const char *what) {
-    if (st != C3D_OK)
-        FAIL(b, c3dmex_status_id(st), "%s: %s: %s", b->fn, what, c3d_strerror(st));
+static void check_status(builder *b, c3d_status st, const char *what)
+{
+    if (st != C3D_OK) FAIL(b, c3dmex_status_id(st), "%s: %s: %s", b->fn, what, c3d_strerror(st));
 }
 
-static double info_number(const mxArray *t, const char *name, double fallback) {
+static double info_number(const mxArray *t, const char *name, double fallback)
+{
     const mxArray *info = field(t, "info");
     const mxArray *v = info && mxIsStruct(info) ? field(info, name) : NULL;
     if (!v || mxGetNumberOfElements(v) != 1 || !(mxIsNumeric(v) || mxIsLogical(v))) return fallback;
@@ -46,7 +48,8 @@ static double info_number(const mxArray *t, const char *name, double fallback) {
 }
 
 /* info.NAME as a string compared with `value`; 0 when absent. */
-static int info_is(const mxArray *t, const char *name, const char *value) {
+static int info_is(const mxArray *t, const char *name, const char *value)
+{
     const mxArray *info = field(t, "info");
     const mxArray *v = info && mxIsStruct(info) ? field(info, name) : NULL;
     if (!v || !mxIsChar(v)) return 0;
@@ -58,7 +61,8 @@ static int info_is(const mxArray *t, const char *name, const char *value) {
 
 /* ---- base ---------------------------------------------------------------- */
 
-static c3d_file *open_base(const mxArray *t) {
+static c3d_file *open_base(const mxArray *t)
+{
     const mxArray *file = field(t, "file");
     if (!file || !mxIsChar(file) || mxGetNumberOfElements(file) == 0) return NULL;
     char *path = mxArrayToString(file);
@@ -68,9 +72,11 @@ static c3d_file *open_base(const mxArray *t) {
     return f;
 }
 
-static c3d_file *new_base(builder *b) {
+static c3d_file *new_base(builder *b)
+{
     c3d_new_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.processor = info_is(b->t, "processor", "dec")    ? C3D_PROC_DEC
                   : info_is(b->t, "processor", "mips") ? C3D_PROC_MIPS
                                                        : C3D_PROC_INTEL;
@@ -95,21 +101,25 @@ static c3d_file *new_base(builder *b) {
 
 /* ---- the struct's layout ------------------------------------------------- */
 
-static int is_real_float(const mxArray *a) {
+static int is_real_float(const mxArray *a)
+{
     return a && (mxIsDouble(a) || mxIsSingle(a)) && !mxIsComplex(a);
 }
 
-static size_t dim(const mxArray *a, size_t i) {
+static size_t dim(const mxArray *a, size_t i)
+{
     if (!a || i >= (size_t)mxGetNumberOfDimensions(a)) return 1;
     return (size_t)mxGetDimensions(a)[i];
 }
 
-static const mxArray *optional(builder *b, const char *name) {
+static const mxArray *optional(builder *b, const char *name)
+{
     const mxArray *a = field(b->t, name);
     return a && !mxIsEmpty(a) ? a : NULL;
 }
 
-static void read_layout(builder *b, const c3d_info *base) {
+static void read_layout(builder *b, const c3d_info *base)
+{
     b->labels = field(b->t, "point_labels");
     b->points = optional(b, "points");
     b->residuals = optional(b, "residuals");
@@ -124,24 +134,29 @@ static void read_layout(builder *b, const c3d_info *base) {
     if (b->points && (!is_real_float(b->points) || mxGetNumberOfDimensions(b->points) > 3 ||
                       dim(b->points, 2) != 3))
         FAIL(b, "libc3d:args", "%s: points must be a real frames x points x 3 array", b->fn);
-    b->np = b->labels ? mxGetNumberOfElements(b->labels)
-            : b->points ? dim(b->points, 1) : (base ? base->points : 0);
+    b->np = b->labels   ? mxGetNumberOfElements(b->labels)
+            : b->points ? dim(b->points, 1)
+                        : (base ? base->points : 0);
     b->nch = b->analog_labels ? mxGetNumberOfElements(b->analog_labels)
-             : b->analog ? dim(b->analog, 1)
-             : b->analog_raw ? dim(b->analog_raw, 1) : (base ? base->analog_channels : 0);
+             : b->analog      ? dim(b->analog, 1)
+             : b->analog_raw  ? dim(b->analog_raw, 1)
+                              : (base ? base->analog_channels : 0);
     if (b->points && dim(b->points, 1) != b->np)
         FAIL(b, "libc3d:args", "%s: points has %zu columns for %zu point labels", b->fn,
              dim(b->points, 1), b->np);
     size_t rows = b->analog ? dim(b->analog, 0) : b->analog_raw ? dim(b->analog_raw, 0) : 0;
-    if (b->points) b->nf = dim(b->points, 0);
+    if (b->points)
+        b->nf = dim(b->points, 0);
     else if (b->np == 0 && b->nch && rows && base && base->samples_per_frame)
         b->nf = rows / base->samples_per_frame;
-    else b->nf = (size_t)info_number(b->t, "frames", base ? base->frames : 0);
+    else
+        b->nf = (size_t)info_number(b->t, "frames", base ? base->frames : 0);
     b->spf = base ? base->samples_per_frame : (size_t)info_number(b->t, "samples_per_frame", 0);
     if (b->nch && b->nf && rows) {
         if (rows % b->nf != 0)
-            FAIL(b, "libc3d:args", "%s: %zu analog rows are not a whole number per frame (%zu frames)",
-                 b->fn, rows, b->nf);
+            FAIL(b, "libc3d:args",
+                 "%s: %zu analog rows are not a whole number per frame (%zu frames)", b->fn, rows,
+                 b->nf);
         b->spf = rows / b->nf;
     }
     if (b->nch && b->nf && !rows)
@@ -157,9 +172,10 @@ static void read_layout(builder *b, const c3d_info *base) {
     }
     if (b->residuals && (!is_real_float(b->residuals) || dim(b->residuals, 0) != b->nf ||
                          dim(b->residuals, 1) != b->np))
-        FAIL(b, "libc3d:args", "%s: residuals must be a real %zu x %zu matrix", b->fn, b->nf, b->np);
-    if (b->cameras && (!mxIsUint8(b->cameras) || dim(b->cameras, 0) != b->nf ||
-                       dim(b->cameras, 1) != b->np))
+        FAIL(b, "libc3d:args", "%s: residuals must be a real %zu x %zu matrix", b->fn, b->nf,
+             b->np);
+    if (b->cameras &&
+        (!mxIsUint8(b->cameras) || dim(b->cameras, 0) != b->nf || dim(b->cameras, 1) != b->np))
         FAIL(b, "libc3d:args", "%s: cameras must be a uint8 %zu x %zu matrix", b->fn, b->nf, b->np);
     if (b->nf > UINT32_MAX || b->np > UINT32_MAX || b->nch > UINT32_MAX || b->spf > UINT32_MAX)
         FAIL(b, "libc3d:args", "%s: the arrays are too large for a C3D file", b->fn);
@@ -171,14 +187,15 @@ typedef const char *(*label_of)(const c3d_file *, size_t);
 
 /* t's labels are the file's in the same places, but for new names: a
  * relabel, t's item i is the file's item i. */
-static int renames_only(const builder *b, char **want, size_t n, size_t have, label_of get) {
+static int renames_only(const builder *b, char **want, size_t n, size_t have, label_of get)
+{
     if (n != have) return 0;
     for (size_t i = 0; i < n; i++) {
         const char *now = get(b->f, i);
         if (now && c3dmex_strieq(want[i], now)) continue;
         for (size_t j = 0; j < have; j++) {
             const char *other = get(b->f, j);
-            if (other && c3dmex_strieq(want[i], other)) return 0;  /* moved, not renamed */
+            if (other && c3dmex_strieq(want[i], other)) return 0; /* moved, not renamed */
         }
     }
     return 1;
@@ -187,9 +204,10 @@ static int renames_only(const builder *b, char **want, size_t n, size_t have, la
 /* A relabel keeps the places; otherwise the file's items whose label t
  * lacks are removed and t's new labels added at the end (the others keep
  * the file's order). */
-static uint32_t *match_items(builder *b, const mxArray *labels, size_t n, size_t have,
-                             label_of get, c3d_status (*remove)(c3d_file *, size_t),
-                             void (*add)(builder *, size_t), int *relaid) {
+static uint32_t *match_items(builder *b, const mxArray *labels, size_t n, size_t have, label_of get,
+                             c3d_status (*remove)(c3d_file *, size_t),
+                             void (*add)(builder *, size_t), int *relaid)
+{
     *relaid = 0;
     uint32_t *map = mxMalloc((n ? n : 1) * sizeof *map);
     char **want = mxMalloc((n ? n : 1) * sizeof *want);
@@ -203,7 +221,7 @@ static uint32_t *match_items(builder *b, const mxArray *labels, size_t n, size_t
         return map;
     }
     *relaid = 1;
-    long *match = mxMalloc((have ? have : 1) * sizeof *match);  /* file item -> t item */
+    long *match = mxMalloc((have ? have : 1) * sizeof *match); /* file item -> t item */
     unsigned char *used = mxCalloc(n ? n : 1, 1);
     for (size_t j = 0; j < have; j++) {
         match[j] = -1;
@@ -231,18 +249,21 @@ static uint32_t *match_items(builder *b, const mxArray *labels, size_t n, size_t
     return map;
 }
 
-static void add_point(builder *b, size_t i) {
+static void add_point(builder *b, size_t i)
+{
     char *label = c3dmex_cell_string(b->labels, i);
     char *desc = c3dmex_cell_string(field(b->t, "point_descriptions"), i);
     c3d_status st = c3d_add_point(b->f, label, desc, NULL);
-    if (st != C3D_OK) FAIL(b, c3dmex_status_id(st), "%s: adding point '%s': %s", b->fn, label, c3d_strerror(st));
+    if (st != C3D_OK)
+        FAIL(b, c3dmex_status_id(st), "%s: adding point '%s': %s", b->fn, label, c3d_strerror(st));
     mxFree(label);
     mxFree(desc);
 }
 
 /* A new channel's SCALE: 1 in float storage; in integer storage the
  * counts of the largest physical value stay within 16 bits. */
-static double new_channel_scale(builder *b, size_t i) {
+static double new_channel_scale(builder *b, size_t i)
+{
     c3d_info in;
     c3d_file_info(b->f, &in);
     if (in.storage != C3D_STORAGE_INT || !b->analog) return 1.0;
@@ -263,19 +284,22 @@ static double new_channel_scale(builder *b, size_t i) {
     return peak > 0 ? peak / (32000.0 * fabs(g)) : 1.0;
 }
 
-static void add_channel(builder *b, size_t i) {
+static void add_channel(builder *b, size_t i)
+{
     char *label = c3dmex_cell_string(b->analog_labels, i);
     char *desc = c3dmex_cell_string(field(b->t, "analog_descriptions"), i);
     char *unit = c3dmex_cell_string(field(b->t, "analog_units"), i);
     c3d_status st = c3d_add_analog(b->f, label, desc, unit, 0.0, new_channel_scale(b, i), NULL);
     if (st != C3D_OK)
-        FAIL(b, c3dmex_status_id(st), "%s: adding channel '%s': %s", b->fn, label, c3d_strerror(st));
+        FAIL(b, c3dmex_status_id(st), "%s: adding channel '%s': %s", b->fn, label,
+             c3d_strerror(st));
     mxFree(label);
     mxFree(desc);
     mxFree(unit);
 }
 
-static void apply_layout(builder *b) {
+static void apply_layout(builder *b)
+{
     c3d_info in;
     c3d_file_info(b->f, &in);
     double rate = info_number(b->t, "point_rate", in.point_rate);
@@ -286,30 +310,33 @@ static void apply_layout(builder *b) {
         check_status(b, c3d_set_rates(b->f, rate, (uint32_t)b->spf), "setting the rates");
     }
     int points_relaid;
-    b->pmap = match_items(b, b->labels, b->np, in.points, c3d_point_label, c3d_remove_point, add_point,
-                          &points_relaid);
+    b->pmap = match_items(b, b->labels, b->np, in.points, c3d_point_label, c3d_remove_point,
+                          add_point, &points_relaid);
     b->cmap = match_items(b, b->analog_labels, b->nch, in.analog_channels, c3d_analog_label,
                           c3d_remove_analog, add_channel, &b->channels_changed);
     b->channels_changed |= b->nch != in.analog_channels;
     c3d_file_info(b->f, &in);
-    if (b->nf != in.frames) check_status(b, c3d_set_frame_count(b->f, (uint32_t)b->nf), "setting the frames");
+    if (b->nf != in.frames)
+        check_status(b, c3d_set_frame_count(b->f, (uint32_t)b->nf), "setting the frames");
 }
 
 /* ---- parameters ---------------------------------------------------------- */
 
 /* Parameters the struct's arrays stand for: taken from them, not from
  * t.parameters (a stale copy would undo an edit of the arrays). */
-static int name_is(const char *name, const char *stem) {
+static int name_is(const char *name, const char *stem)
+{
     size_t n = strlen(stem);
     if (strlen(name) < n) return 0;
     for (size_t i = 0; i < n; i++)
         if ((name[i] | 32) != (stem[i] | 32)) return 0;
     for (const char *p = name + n; *p; p++)
-        if (*p < '0' || *p > '9') return 0;  /* continuations: LABELS2, ... */
+        if (*p < '0' || *p > '9') return 0; /* continuations: LABELS2, ... */
     return 1;
 }
 
-static int owned(const builder *b, const char *group, const char *name) {
+static int owned(const builder *b, const char *group, const char *name)
+{
     if (c3dmex_strieq(group, "EVENT")) return field(b->t, "events") != NULL;
     if (c3dmex_strieq(group, "POINT"))
         return name_is(name, "LABELS") || name_is(name, "DESCRIPTIONS");
@@ -319,7 +346,8 @@ static int owned(const builder *b, const char *group, const char *name) {
     return 0;
 }
 
-static int same_strings(const mxArray *a, const mxArray *b) {
+static int same_strings(const mxArray *a, const mxArray *b)
+{
     size_t n = mxIsCell(a) ? mxGetNumberOfElements(a) : 1;
     if ((mxIsCell(b) ? mxGetNumberOfElements(b) : 1) != n) return 0;
     int same = 1;
@@ -333,7 +361,8 @@ static int same_strings(const mxArray *a, const mxArray *b) {
 }
 
 /* The value in t equals the value c3dread gives for the stored one. */
-static int same_value(const mxArray *a, const mxArray *stored) {
+static int same_value(const mxArray *a, const mxArray *stored)
+{
     if (mxIsChar(stored) || mxIsCell(stored)) {
         if (!(mxIsChar(a) || mxIsCell(a)) || mxIsCell(a) != mxIsCell(stored)) return 0;
         if (mxGetNumberOfDimensions(a) != mxGetNumberOfDimensions(stored)) return 0;
@@ -353,7 +382,8 @@ static int same_value(const mxArray *a, const mxArray *stored) {
 
 /* C3D dims of a numeric value: a scalar none (or one when the stored
  * parameter had one), a vector one, else MATLAB's. */
-static int numeric_dims(const mxArray *v, const c3d_param *old, int *dims) {
+static int numeric_dims(const mxArray *v, const c3d_param *old, int *dims)
+{
     size_t nd = mxGetNumberOfDimensions(v), n = mxGetNumberOfElements(v);
     const mwSize *d = mxGetDimensions(v);
     if (old && c3d_param_type(old) != C3D_TYPE_CHAR && c3d_param_ndims(old) > 0) {
@@ -376,7 +406,8 @@ static int numeric_dims(const mxArray *v, const c3d_param *old, int *dims) {
     return (int)nd;
 }
 
-static c3d_type numeric_type(const mxArray *v, const c3d_param *old) {
+static c3d_type numeric_type(const mxArray *v, const c3d_param *old)
+{
     if (mxIsInt16(v)) return C3D_TYPE_INT16;
     if (mxIsUint8(v) || mxIsLogical(v)) return C3D_TYPE_BYTE;
     if (mxIsSingle(v)) return C3D_TYPE_FLOAT;
@@ -386,18 +417,25 @@ static c3d_type numeric_type(const mxArray *v, const c3d_param *old) {
 
 /* The value as the bytes c3d_set_param takes; NULL (message in msg) when
  * a number does not fit the type. */
-static void *numeric_data(const mxArray *v, c3d_type type, char *msg, size_t size) {
+static void *numeric_data(const mxArray *v, c3d_type type, char *msg, size_t size)
+{
     size_t n = mxGetNumberOfElements(v);
     size_t w = type == C3D_TYPE_INT16 ? 2 : type == C3D_TYPE_BYTE ? 1 : 4;
     unsigned char *out = mxMalloc(n * w + 1);
     for (size_t i = 0; i < n; i++) {
         double x;
-        if (mxIsDouble(v)) x = ((const double *)mxGetData(v))[i];
-        else if (mxIsSingle(v)) x = ((const float *)mxGetData(v))[i];
-        else if (mxIsInt16(v)) x = ((const int16_t *)mxGetData(v))[i];
-        else if (mxIsUint8(v) || mxIsLogical(v)) x = ((const uint8_t *)mxGetData(v))[i];
-        else if (mxIsInt32(v)) x = ((const int32_t *)mxGetData(v))[i];
-        else if (mxIsUint16(v)) x = ((const uint16_t *)mxGetData(v))[i];
+        if (mxIsDouble(v))
+            x = ((const double *)mxGetData(v))[i];
+        else if (mxIsSingle(v))
+            x = ((const float *)mxGetData(v))[i];
+        else if (mxIsInt16(v))
+            x = ((const int16_t *)mxGetData(v))[i];
+        else if (mxIsUint8(v) || mxIsLogical(v))
+            x = ((const uint8_t *)mxGetData(v))[i];
+        else if (mxIsInt32(v))
+            x = ((const int32_t *)mxGetData(v))[i];
+        else if (mxIsUint16(v))
+            x = ((const uint16_t *)mxGetData(v))[i];
         else {
             snprintf(msg, size, "unsupported class %s", mxGetClassName(v));
             return NULL;
@@ -429,7 +467,8 @@ static void *numeric_data(const mxArray *v, c3d_type type, char *msg, size_t siz
 
 /* Strings (a char row, a char matrix's rows or a cell's strings) as a C3D
  * char array: dims {longest, shape...}. */
-static char *char_data(const mxArray *v, int *dims, int *nd) {
+static char *char_data(const mxArray *v, int *dims, int *nd)
+{
     size_t n, longest = 0;
     char **s;
     if (mxIsCell(v)) {
@@ -480,7 +519,8 @@ static char *char_data(const mxArray *v, int *dims, int *nd) {
     return out;
 }
 
-static void set_param(builder *b, const char *name, const mxArray *v, const c3d_param *old) {
+static void set_param(builder *b, const char *name, const mxArray *v, const c3d_param *old)
+{
     int dims[C3D_MAX_DIMS + 1] = {0};
     int nd;
     c3d_type type;
@@ -509,7 +549,8 @@ static void set_param(builder *b, const char *name, const mxArray *v, const c3d_
 
 /* The stored parameter t's field pair (group, param) stands for: the first
  * whose sanitized names match. */
-static const c3d_param *stored_param(const c3d_file *f, const char *gfield, const char *pfield) {
+static const c3d_param *stored_param(const c3d_file *f, const char *gfield, const char *pfield)
+{
     char g[64], p[64];
     for (size_t i = 0; i < c3d_param_count(f); i++) {
         const c3d_param *q = c3d_param_at(f, i);
@@ -520,7 +561,8 @@ static const c3d_param *stored_param(const c3d_file *f, const char *gfield, cons
     return NULL;
 }
 
-static const c3d_group *stored_group(const c3d_file *f, const char *gfield) {
+static const c3d_group *stored_group(const c3d_file *f, const char *gfield)
+{
     char g[64];
     for (size_t i = 0; i < c3d_group_count(f); i++) {
         c3dmex_field_name(c3d_group_name(c3d_group_at(f, i)), g, sizeof g);
@@ -530,7 +572,8 @@ static const c3d_group *stored_group(const c3d_file *f, const char *gfield) {
 }
 
 /* Stored parameters and groups t.parameters no longer has are removed. */
-static void remove_dropped(builder *b, const mxArray *params) {
+static void remove_dropped(builder *b, const mxArray *params)
+{
     char g[64], p[64], name[300];
     for (size_t i = c3d_param_count(b->f); i-- > 0;) {
         const c3d_param *q = c3d_param_at(b->f, i);
@@ -540,7 +583,7 @@ static void remove_dropped(builder *b, const mxArray *params) {
         c3dmex_field_name(c3d_param_name(q), p, sizeof p);
         const mxArray *group = mxGetField(params, 0, g);
         if (!group || !mxIsStruct(group) || mxGetFieldNumber(group, p) >= 0) continue;
-        if (stored_param(b->f, g, p) != q) continue;  /* a duplicate: left alone */
+        if (stored_param(b->f, g, p) != q) continue; /* a duplicate: left alone */
         snprintf(name, sizeof name, "%s:%s", gname, c3d_param_name(q));
         c3d_status st = c3d_remove_param(b->f, name);
         if (st != C3D_OK && st != C3D_ERR_MANAGED && st != C3D_ERR_NOT_FOUND)
@@ -554,11 +597,13 @@ static void remove_dropped(builder *b, const mxArray *params) {
         snprintf(name, sizeof name, "%s", c3d_group_name(gr));
         c3d_status st = c3d_remove_group(b->f, name);
         if (st != C3D_OK && st != C3D_ERR_MANAGED && st != C3D_ERR_NOT_FOUND)
-            FAIL(b, c3dmex_status_id(st), "%s: removing group %s: %s", b->fn, name, c3d_strerror(st));
+            FAIL(b, c3dmex_status_id(st), "%s: removing group %s: %s", b->fn, name,
+                 c3d_strerror(st));
     }
 }
 
-static void apply_parameters(builder *b) {
+static void apply_parameters(builder *b)
+{
     const mxArray *params = field(b->t, "parameters");
     if (!params) return;
     if (!mxIsStruct(params) || mxGetNumberOfElements(params) != 1)
@@ -569,7 +614,8 @@ static void apply_parameters(builder *b) {
         const char *gfield = mxGetFieldNameByNumber(params, gi);
         const mxArray *group = mxGetFieldByNumber(params, 0, gi);
         if (!group || !mxIsStruct(group) || mxGetNumberOfElements(group) != 1)
-            FAIL(b, "libc3d:args", "%s: parameters.%s must be a struct of parameters", b->fn, gfield);
+            FAIL(b, "libc3d:args", "%s: parameters.%s must be a struct of parameters", b->fn,
+                 gfield);
         const c3d_group *g = stored_group(b->f, gfield);
         const char *gname = g ? c3d_group_name(g) : gfield;
         if (!g && mxGetNumberOfFields(group) == 0) {
@@ -600,7 +646,8 @@ static void apply_parameters(builder *b) {
 typedef c3d_status (*set_string)(c3d_file *, size_t, const char *);
 
 static void apply_strings(builder *b, const char *fieldname, const uint32_t *map, size_t n,
-                          label_of get, set_string set) {
+                          label_of get, set_string set)
+{
     const mxArray *cell = field(b->t, fieldname);
     if (!cell || !mxIsCell(cell) || mxGetNumberOfElements(cell) != n) return;
     for (size_t i = 0; i < n; i++) {
@@ -616,7 +663,8 @@ static void apply_strings(builder *b, const char *fieldname, const uint32_t *map
     }
 }
 
-static void apply_labels(builder *b) {
+static void apply_labels(builder *b)
+{
     apply_strings(b, "point_labels", b->pmap, b->np, c3d_point_label, c3d_set_point_label);
     apply_strings(b, "point_descriptions", b->pmap, b->np, c3d_point_description,
                   c3d_set_point_description);
@@ -628,15 +676,18 @@ static void apply_labels(builder *b) {
 
 /* ---- data ---------------------------------------------------------------- */
 
-static double element(const mxArray *a, size_t i) {
+static double element(const mxArray *a, size_t i)
+{
     return mxIsDouble(a) ? ((const double *)mxGetData(a))[i] : ((const float *)mxGetData(a))[i];
 }
 
-static int same_float(float a, float b) {
+static int same_float(float a, float b)
+{
     return a == b || (isnan(a) && isnan(b));
 }
 
-static void apply_points(builder *b) {
+static void apply_points(builder *b)
+{
     if (!b->points || b->np == 0 || b->nf == 0) return;
     size_t np = b->np, nf = b->nf;
     size_t chunk = CHUNK_VALUES / (3 * np) ? CHUNK_VALUES / (3 * np) : 1;
@@ -661,7 +712,8 @@ static void apply_points(builder *b) {
                 double rv = b->residuals ? element(b->residuals, f + nf * p) : 0.0;
                 /* a valid point has a residual >= 0 (0: computed) */
                 res[o] = valid ? (float)(rv >= 0 && isfinite(rv) ? rv : 0.0) : -1.0f;
-                cam[o] = valid && b->cameras ? ((const uint8_t *)mxGetData(b->cameras))[f + nf * p] : 0;
+                cam[o] =
+                    valid && b->cameras ? ((const uint8_t *)mxGetData(b->cameras))[f + nf * p] : 0;
             }
         const float *now = c3d_points(b->f), *now_res = c3d_residuals(b->f);
         const uint8_t *now_cam = c3d_cameras(b->f);
@@ -672,12 +724,14 @@ static void apply_points(builder *b) {
         for (size_t r = 0; same && r < n; r++)
             for (size_t p = 0; same && p < np; p++) {
                 size_t o = r * np + p, s = (f0 + r) * P + b->pmap[p];
-                same = same_float(xyz[3 * o], now[3 * s]) && same_float(xyz[3 * o + 1], now[3 * s + 1]) &&
-                       same_float(xyz[3 * o + 2], now[3 * s + 2]) && same_float(res[o], now_res[s]) &&
-                       cam[o] == now_cam[s];
+                same = same_float(xyz[3 * o], now[3 * s]) &&
+                       same_float(xyz[3 * o + 1], now[3 * s + 1]) &&
+                       same_float(xyz[3 * o + 2], now[3 * s + 2]) &&
+                       same_float(res[o], now_res[s]) && cam[o] == now_cam[s];
             }
         if (same) continue;
-        c3d_status st = c3d_set_point_data(b->f, (uint32_t)f0, (uint32_t)n, b->pmap, np, xyz, res, cam);
+        c3d_status st =
+            c3d_set_point_data(b->f, (uint32_t)f0, (uint32_t)n, b->pmap, np, xyz, res, cam);
         if (st != C3D_OK)
             FAIL(b, c3dmex_status_id(st), "%s: setting the points: %s", b->fn, c3d_strerror(st));
     }
@@ -686,7 +740,8 @@ static void apply_points(builder *b) {
     mxFree(cam);
 }
 
-static void apply_analog(builder *b) {
+static void apply_analog(builder *b)
+{
     if (!(b->analog || b->analog_raw) || b->nch == 0) return;
     c3d_info in;
     c3d_file_info(b->f, &in);
@@ -711,7 +766,8 @@ static void apply_analog(builder *b) {
                     /* the stored raw sample where it gives this physical value
                      * (the library's own expression, bit for bit) */
                     double from_raw = (kept - sc[c].offset) * sc[c].scale * sc[c].gen_scale;
-                    int unchanged = b->analog_raw && (from_raw == phys || (isnan(from_raw) && isnan(phys)));
+                    int unchanged =
+                        b->analog_raw && (from_raw == phys || (isnan(from_raw) && isnan(phys)));
                     if (!unchanged && factor != 0 && isfinite(factor))
                         v = sc[c].offset + phys / factor;
                     if (!unchanged && integer) v = nearbyint(v);
@@ -730,7 +786,8 @@ static void apply_analog(builder *b) {
         if (same) continue;
         c3d_status st = c3d_set_analog_raw(b->f, s0, n, b->cmap, nch, raw);
         if (st != C3D_OK)
-            FAIL(b, c3dmex_status_id(st), "%s: setting the analog samples: %s", b->fn, c3d_strerror(st));
+            FAIL(b, c3dmex_status_id(st), "%s: setting the analog samples: %s", b->fn,
+                 c3d_strerror(st));
     }
     mxFree(raw);
     mxFree(sc);
@@ -738,7 +795,8 @@ static void apply_analog(builder *b) {
 
 /* ---- first frame and events ---------------------------------------------- */
 
-static void apply_first_frame(builder *b) {
+static void apply_first_frame(builder *b)
+{
     c3d_info in;
     c3d_file_info(b->f, &in);
     double first = info_number(b->t, "first_frame", in.first_frame);
@@ -748,7 +806,8 @@ static void apply_first_frame(builder *b) {
         check_status(b, c3d_set_first_frame(b->f, (uint32_t)first), "setting the first frame");
 }
 
-static c3d_time_base struct_time_base(const mxArray *t) {
+static c3d_time_base struct_time_base(const mxArray *t)
+{
     const mxArray *time = field(t, "time");
     const mxArray *base = time && mxIsStruct(time) ? field(time, "base") : NULL;
     if (!base || !mxIsChar(base)) return C3D_TIME_CAPTURE;
@@ -760,16 +819,18 @@ static c3d_time_base struct_time_base(const mxArray *t) {
 
 typedef struct wanted_event {
     c3d_event ev;
-    double time;  /* in the struct's time base */
+    double time; /* in the struct's time base */
     char *strings[4];
 } wanted_event;
 
-static char *event_string(const mxArray *ev, mwIndex i, const char *name) {
+static char *event_string(const mxArray *ev, mwIndex i, const char *name)
+{
     const mxArray *v = mxGetField(ev, i, name);
     return c3dmex_cell_string(v && mxIsChar(v) ? v : NULL, 0);
 }
 
-static double event_number(builder *b, const mxArray *ev, mwIndex i, const char *name, double dflt) {
+static double event_number(builder *b, const mxArray *ev, mwIndex i, const char *name, double dflt)
+{
     const mxArray *v = mxGetField(ev, i, name);
     if (!v) return dflt;
     if (mxGetNumberOfElements(v) != 1 || !(mxIsNumeric(v) || mxIsLogical(v)))
@@ -777,7 +838,8 @@ static double event_number(builder *b, const mxArray *ev, mwIndex i, const char 
     return mxGetScalar(v);
 }
 
-static void read_event(builder *b, const mxArray *evs, mwIndex i, wanted_event *w) {
+static void read_event(builder *b, const mxArray *evs, mwIndex i, wanted_event *w)
+{
     memset(w, 0, sizeof *w);
     char *source = event_string(evs, i, "source");
     w->ev.source = c3dmex_strieq(source, "header") ? C3D_EVENT_HEADER : C3D_EVENT_PARAMETER;
@@ -794,11 +856,13 @@ static void read_event(builder *b, const mxArray *evs, mwIndex i, wanted_event *
     w->ev.icon_id = (int32_t)event_number(b, evs, i, "icon_id", 0);
     w->ev.status = (int)event_number(b, evs, i, "status", 1);
     if (!isfinite(w->time))
-        FAIL(b, "libc3d:args", "%s: events(%zu).time must be a finite number", b->fn, (size_t)i + 1);
+        FAIL(b, "libc3d:args", "%s: events(%zu).time must be a finite number", b->fn,
+             (size_t)i + 1);
 }
 
 static int same_event(const c3d_file *f, const c3d_event *now, const wanted_event *w,
-                      c3d_time_base base) {
+                      c3d_time_base base)
+{
     return now->source == w->ev.source && strcmp(now->label, w->ev.label) == 0 &&
            strcmp(now->context ? now->context : "", w->ev.context) == 0 &&
            strcmp(now->description ? now->description : "", w->ev.description) == 0 &&
@@ -807,7 +871,8 @@ static int same_event(const c3d_file *f, const c3d_event *now, const wanted_even
            now->status == w->ev.status;
 }
 
-static void apply_events(builder *b) {
+static void apply_events(builder *b)
+{
     const mxArray *evs = field(b->t, "events");
     if (!evs) return;
     if (!mxIsStruct(evs) && !mxIsEmpty(evs))
@@ -832,8 +897,8 @@ static void apply_events(builder *b) {
                                                               : w[i].time - origin + capture;
             c3d_status st = c3d_add_event(b->f, &w[i].ev, NULL);
             if (st != C3D_OK)
-                FAIL(b, c3dmex_status_id(st), "%s: events(%zu) '%s': %s", b->fn, i + 1, w[i].ev.label,
-                     c3d_strerror(st));
+                FAIL(b, c3dmex_status_id(st), "%s: events(%zu) '%s': %s", b->fn, i + 1,
+                     w[i].ev.label, c3d_strerror(st));
         }
     }
     for (size_t i = 0; i < n; i++)
@@ -841,7 +906,8 @@ static void apply_events(builder *b) {
     mxFree(w);
 }
 
-c3d_file *c3dmex_build(const mxArray *t, const c3dmex_build_options *opts) {
+c3d_file *c3dmex_build(const mxArray *t, const c3dmex_build_options *opts)
+{
     builder b;
     memset(&b, 0, sizeof b);
     b.fn = opts->fn;

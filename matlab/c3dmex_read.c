@@ -7,14 +7,15 @@
 #include <math.h>
 #include <string.h>
 
-enum { BLOCK = 256 };  /* frames or samples per transposed block */
+enum { BLOCK = 256 }; /* frames or samples per transposed block */
 
-static mxArray *info_struct(const c3d_file *f, const c3d_info *in) {
+static mxArray *info_struct(const c3d_file *f, const c3d_info *in)
+{
     static const char *fields[] = {
-        "processor", "storage", "analog_format", "frames", "frames_declared", "first_frame",
-        "last_frame", "point_rate", "analog_rate", "points", "analog_channels",
-        "samples_per_frame", "events", "force_plates", "point_scale", "gen_scale",
-        "point_units", "diagnostics", "file_size"};
+        "processor",       "storage",           "analog_format", "frames",       "frames_declared",
+        "first_frame",     "last_frame",        "point_rate",    "analog_rate",  "points",
+        "analog_channels", "samples_per_frame", "events",        "force_plates", "point_scale",
+        "gen_scale",       "point_units",       "diagnostics",   "file_size"};
     mxArray *s = mxCreateStructMatrix(1, 1, (int)(sizeof fields / sizeof fields[0]), fields);
     mxSetField(s, 0, "processor", mxCreateString(c3d_processor_name(in->processor)));
     mxSetField(s, 0, "storage", mxCreateString(c3d_storage_name(in->storage)));
@@ -39,7 +40,8 @@ static mxArray *info_struct(const c3d_file *f, const c3d_info *in) {
 }
 
 /* frames x points x 3 double from float[frames][points][3]. */
-static mxArray *points_array(const c3d_info *in, const float *xyz) {
+static mxArray *points_array(const c3d_info *in, const float *xyz)
+{
     size_t nf = xyz ? in->frames : 0, np = xyz ? in->points : 0;
     mwSize dims[3] = {(mwSize)nf, (mwSize)in->points, 3};
     mxArray *a = c3dmex_numeric(3, dims, mxDOUBLE_CLASS);
@@ -57,7 +59,8 @@ static mxArray *points_array(const c3d_info *in, const float *xyz) {
 }
 
 /* rows x cols of `cls` from row-major float[rows][cols] (NULL: zeros). */
-static mxArray *float_matrix(size_t rows, size_t cols, const float *src, mxClassID cls) {
+static mxArray *float_matrix(size_t rows, size_t cols, const float *src, mxClassID cls)
+{
     mxArray *a = c3dmex_matrix(rows, cols, cls);
     if (!src) return a;
     for (size_t r0 = 0; r0 < rows; r0 += BLOCK) {
@@ -75,7 +78,8 @@ static mxArray *float_matrix(size_t rows, size_t cols, const float *src, mxClass
     return a;
 }
 
-static mxArray *cameras_matrix(size_t rows, size_t cols, const uint8_t *src) {
+static mxArray *cameras_matrix(size_t rows, size_t cols, const uint8_t *src)
+{
     mxArray *a = c3dmex_matrix(rows, cols, mxUINT8_CLASS);
     uint8_t *out = mxGetData(a);
     for (size_t r = 0; src && r < rows; r++)
@@ -84,7 +88,8 @@ static mxArray *cameras_matrix(size_t rows, size_t cols, const uint8_t *src) {
 }
 
 /* samples x channels physical values, copied out a block at a time. */
-static mxArray *analog_physical(const c3d_file *f, uint64_t samples, size_t nch, int *failed) {
+static mxArray *analog_physical(const c3d_file *f, uint64_t samples, size_t nch, int *failed)
+{
     mxArray *a = c3dmex_matrix((size_t)samples, nch, mxDOUBLE_CLASS);
     double *out = mxGetData(a);
     double *block = nch ? mxMalloc(BLOCK * nch * sizeof *block) : NULL;
@@ -106,7 +111,8 @@ static mxArray *analog_physical(const c3d_file *f, uint64_t samples, size_t nch,
 
 typedef const char *(*indexed_string)(const c3d_file *, size_t);
 
-static mxArray *strings_of(const c3d_file *f, size_t n, indexed_string get) {
+static mxArray *strings_of(const c3d_file *f, size_t n, indexed_string get)
+{
     mxArray *c = c3dmex_cellstr(n);
     for (size_t i = 0; i < n; i++) {
         const char *s = get(f, i);
@@ -115,16 +121,18 @@ static mxArray *strings_of(const c3d_file *f, size_t n, indexed_string get) {
     return c;
 }
 
-static mxArray *events_struct(const c3d_file *f, c3d_time_base base) {
-    static const char *fields[] = {"source",  "label", "context", "description", "subject",
-                                   "time",    "frame", "icon_id", "status"};
+static mxArray *events_struct(const c3d_file *f, c3d_time_base base)
+{
+    static const char *fields[] = {"source", "label", "context", "description", "subject",
+                                   "time",   "frame", "icon_id", "status"};
     size_t n = c3d_event_count(f);
     mxArray *s = mxCreateStructMatrix((mwSize)n, 1, 9, fields);
     for (size_t i = 0; i < n; i++) {
         c3d_event ev;
         if (c3d_event_at(f, i, &ev) != C3D_OK) continue;
         mwIndex k = (mwIndex)i;
-        mxSetField(s, k, "source", mxCreateString(ev.source == C3D_EVENT_HEADER ? "header" : "event"));
+        mxSetField(s, k, "source",
+                   mxCreateString(ev.source == C3D_EVENT_HEADER ? "header" : "event"));
         mxSetField(s, k, "label", mxCreateString(ev.label));
         mxSetField(s, k, "context", mxCreateString(ev.context ? ev.context : ""));
         mxSetField(s, k, "description", mxCreateString(ev.description ? ev.description : ""));
@@ -137,7 +145,8 @@ static mxArray *events_struct(const c3d_file *f, c3d_time_base base) {
     return s;
 }
 
-static mxArray *diagnostics_struct(const c3d_file *f) {
+static mxArray *diagnostics_struct(const c3d_file *f)
+{
     static const char *fields[] = {"code", "name", "offset", "message"};
     size_t n = c3d_diagnostic_count(f);
     mxArray *s = mxCreateStructMatrix((mwSize)n, 1, 4, fields);
@@ -156,7 +165,8 @@ static mxArray *diagnostics_struct(const c3d_file *f) {
 /* MATLAB dims of a parameter: C3D's first dimension varies fastest, as
  * MATLAB's does, so the values keep their order.  A scalar is 1 x 1, one
  * dimension a row. */
-static void param_dims(const c3d_param *p, int first, mwSize *dims, mwSize *ndims) {
+static void param_dims(const c3d_param *p, int first, mwSize *dims, mwSize *ndims)
+{
     int nd = c3d_param_ndims(p);
     *ndims = 0;
     if (nd - first <= 0) {
@@ -176,7 +186,8 @@ static void param_dims(const c3d_param *p, int first, mwSize *dims, mwSize *ndim
 /* A parameter's value typed as stored: char as a string (one dimension or
  * none) or a cell of strings (shaped by dimensions 2..D), bytes uint8,
  * int16 int16, floats single. */
-mxArray *c3dmex_param_value(const c3d_param *p) {
+mxArray *c3dmex_param_value(const c3d_param *p)
+{
     mwSize dims[C3D_MAX_DIMS + 1], nd;
     c3d_type type = c3d_param_type(p);
     if (type == C3D_TYPE_CHAR) {
@@ -197,7 +208,7 @@ mxArray *c3dmex_param_value(const c3d_param *p) {
         }
         return c;
     }
-    mxClassID cls = type == C3D_TYPE_BYTE ? mxUINT8_CLASS
+    mxClassID cls = type == C3D_TYPE_BYTE    ? mxUINT8_CLASS
                     : type == C3D_TYPE_INT16 ? mxINT16_CLASS
                                              : mxSINGLE_CLASS;
     param_dims(p, 0, dims, &nd);
@@ -209,7 +220,8 @@ mxArray *c3dmex_param_value(const c3d_param *p) {
 }
 
 /* struct GROUP -> struct PARAM -> value; the first of duplicated names. */
-static mxArray *parameters_struct(const c3d_file *f) {
+static mxArray *parameters_struct(const c3d_file *f)
+{
     mxArray *s = mxCreateStructMatrix(1, 1, 0, NULL);
     char field[64];
     for (size_t g = 0; g < c3d_group_count(f); g++) {
@@ -222,7 +234,7 @@ static mxArray *parameters_struct(const c3d_file *f) {
     for (size_t i = 0; i < c3d_param_count(f); i++) {
         const c3d_param *p = c3d_param_at(f, i);
         const char *gname = c3d_param_group_name(p);
-        if (!gname || !gname[0]) continue;  /* orphan: no group to put it in */
+        if (!gname || !gname[0]) continue; /* orphan: no group to put it in */
         c3dmex_field_name(gname, field, sizeof field);
         mxArray *group = mxGetField(s, 0, field);
         if (!group) continue;
@@ -234,14 +246,16 @@ static mxArray *parameters_struct(const c3d_file *f) {
     return s;
 }
 
-static mxArray *time_vector(uint64_t n, double origin, double rate) {
+static mxArray *time_vector(uint64_t n, double origin, double rate)
+{
     mxArray *a = c3dmex_matrix((size_t)n, 1, mxDOUBLE_CLASS);
     double *t = mxGetData(a);
     for (uint64_t i = 0; i < n; i++) t[i] = rate > 0 ? origin + (double)i / rate : NAN;
     return a;
 }
 
-static mxArray *time_struct(const c3d_file *f, const c3d_info *in, c3d_time_base base) {
+static mxArray *time_struct(const c3d_file *f, const c3d_info *in, c3d_time_base base)
+{
     static const char *fields[] = {"points", "analog", "base"};
     mxArray *s = mxCreateStructMatrix(1, 1, 3, fields);
     double origin = c3d_time_origin(f, base);
@@ -251,14 +265,16 @@ static mxArray *time_struct(const c3d_file *f, const c3d_info *in, c3d_time_base
     return s;
 }
 
-static const char *kind_of(const c3d_file *f, size_t i) {
+static const char *kind_of(const c3d_file *f, size_t i)
+{
     c3d_kind k;
     return c3d_point_kind(f, i, &k) == C3D_OK ? c3d_kind_name(k) : NULL;
 }
 
 /* The data arrays of a stream into t, a block of about 1 MiB of frames at
  * a time: the library holds no array of the whole file. */
-static c3d_status stream_arrays(c3d_stream *s, const c3d_info *in, mxArray *t) {
+static c3d_status stream_arrays(c3d_stream *s, const c3d_info *in, mxArray *t)
+{
     size_t nf = in->frames, np = in->points, nch = in->analog_channels, spf = in->samples_per_frame;
     size_t samples = nf * spf;
     if (nch == 0 || spf == 0) nch = 0;
@@ -328,26 +344,42 @@ static c3d_status stream_arrays(c3d_stream *s, const c3d_info *in, mxArray *t) {
 static void metadata_fields(mxArray *t, const c3d_file *f, const c3d_info *in, const char *path,
                             c3d_time_base base);
 
-mxArray *c3dmex_stream_struct(c3d_stream *s, const char *path, c3d_time_base base) {
-    static const char *fields[] = {
-        "file",         "info",          "points",         "residuals",    "cameras",
-        "point_labels", "point_descriptions", "point_kinds", "point_units", "analog",
-        "analog_raw",   "analog_labels", "analog_descriptions", "analog_units", "events",
-        "parameters",   "diagnostics",   "time"};
+mxArray *c3dmex_stream_struct(c3d_stream *s, const char *path, c3d_time_base base)
+{
+    static const char *fields[] = {"file",
+                                   "info",
+                                   "points",
+                                   "residuals",
+                                   "cameras",
+                                   "point_labels",
+                                   "point_descriptions",
+                                   "point_kinds",
+                                   "point_units",
+                                   "analog",
+                                   "analog_raw",
+                                   "analog_labels",
+                                   "analog_descriptions",
+                                   "analog_units",
+                                   "events",
+                                   "parameters",
+                                   "diagnostics",
+                                   "time"};
     c3d_info in;
     c3d_stream_info(s, &in);
     mxArray *t = mxCreateStructMatrix(1, 1, (int)(sizeof fields / sizeof fields[0]), fields);
     c3d_status st = stream_arrays(s, &in, t);
     if (st != C3D_OK) {
         c3d_stream_close(s);
-        c3dmex_fail(NULL, NULL, c3dmex_status_id(st), "%s: %s: %s", "c3dread", path, c3d_strerror(st));
+        c3dmex_fail(NULL, NULL, c3dmex_status_id(st), "%s: %s: %s", "c3dread", path,
+                    c3d_strerror(st));
     }
     metadata_fields(t, c3d_stream_file(s), &in, path, base);
     return t;
 }
 
 static void metadata_fields(mxArray *t, const c3d_file *f, const c3d_info *in, const char *path,
-                            c3d_time_base base) {
+                            c3d_time_base base)
+{
     size_t np = in->points;
     mxSetField(t, 0, "file", mxCreateString(path));
     mxSetField(t, 0, "info", info_struct(f, in));
@@ -356,7 +388,8 @@ static void metadata_fields(mxArray *t, const c3d_file *f, const c3d_info *in, c
     mxSetField(t, 0, "point_kinds", strings_of(f, np, kind_of));
     mxSetField(t, 0, "point_units", strings_of(f, np, c3d_point_unit));
     mxSetField(t, 0, "analog_labels", strings_of(f, in->analog_channels, c3d_analog_label));
-    mxSetField(t, 0, "analog_descriptions", strings_of(f, in->analog_channels, c3d_analog_description));
+    mxSetField(t, 0, "analog_descriptions",
+               strings_of(f, in->analog_channels, c3d_analog_description));
     mxSetField(t, 0, "analog_units", strings_of(f, in->analog_channels, c3d_analog_unit));
     mxSetField(t, 0, "events", events_struct(f, base));
     mxSetField(t, 0, "parameters", parameters_struct(f));
@@ -365,17 +398,32 @@ static void metadata_fields(mxArray *t, const c3d_file *f, const c3d_info *in, c
     mxArray *ts = mxCreateStructMatrix(1, 1, 3, tf);
     double origin = c3d_time_origin(f, base);
     mxSetField(ts, 0, "points", time_vector(in->frames, origin, in->point_rate));
-    mxSetField(ts, 0, "analog", time_vector((uint64_t)in->frames * in->samples_per_frame, origin, in->analog_rate));
+    mxSetField(ts, 0, "analog",
+               time_vector((uint64_t)in->frames * in->samples_per_frame, origin, in->analog_rate));
     mxSetField(ts, 0, "base", mxCreateString(base == C3D_TIME_TRIAL ? "trial" : "capture"));
     mxSetField(t, 0, "time", ts);
 }
 
-mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base) {
-    static const char *fields[] = {
-        "file",         "info",          "points",         "residuals",    "cameras",
-        "point_labels", "point_descriptions", "point_kinds", "point_units", "analog",
-        "analog_raw",   "analog_labels", "analog_descriptions", "analog_units", "events",
-        "parameters",   "diagnostics",   "time"};
+mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base)
+{
+    static const char *fields[] = {"file",
+                                   "info",
+                                   "points",
+                                   "residuals",
+                                   "cameras",
+                                   "point_labels",
+                                   "point_descriptions",
+                                   "point_kinds",
+                                   "point_units",
+                                   "analog",
+                                   "analog_raw",
+                                   "analog_labels",
+                                   "analog_descriptions",
+                                   "analog_units",
+                                   "events",
+                                   "parameters",
+                                   "diagnostics",
+                                   "time"};
     c3d_info in;
     c3d_file_info(f, &in);
     uint64_t samples = c3d_analog_samples(f);

@@ -2,12 +2,14 @@
  *             [, 'threads', n]) */
 #include "c3dmex.h"
 
-void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[]) {
+void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
+{
     static const char fn[] = "c3dread";
     c3dmex_option opts[] = {{"strict", NULL}, {"time", NULL}, {"threads", NULL}, {"stream", NULL}};
     (void)nlhs;
     if (nrhs < 1)
-        c3dmex_fail(NULL, NULL, "libc3d:args", "%s: usage: t = c3dread(path [, 'strict', true])", fn);
+        c3dmex_fail(NULL, NULL, "libc3d:args", "%s: usage: t = c3dread(path [, 'strict', true])",
+                    fn);
     char *path = c3dmex_string_arg(prhs[0], fn, "the path");
     c3dmex_options(nrhs, prhs, 1, opts, 4, fn);
     int strict = opts[0].value ? c3dmex_scalar_arg(opts[0].value, fn, "'strict'") != 0 : 0;

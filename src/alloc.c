@@ -15,10 +15,11 @@
  * asking for transparent huge pages (where the system offers them on
  * request) makes that 512 times fewer.  Only the library's own default
  * allocator does this; a caller's allocator is left alone. */
-#define HUGE_MIN (4u << 20)
+#define HUGE_MIN  (4u << 20)
 #define HUGE_PAGE ((size_t)2 << 20)
 
-static void *advise_huge(void *p, size_t n) {
+static void *advise_huge(void *p, size_t n)
+{
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     if (p && n >= HUGE_PAGE) {
         uintptr_t a = ((uintptr_t)p + 4095u) & ~(uintptr_t)4095u;
@@ -33,7 +34,8 @@ static void *advise_huge(void *p, size_t n) {
 
 /* Large blocks start on a huge-page boundary and fill their last huge
  * page: a block that straddles boundaries keeps 4 KiB pages at both ends. */
-void *c3d__alloc_huge(size_t n) {
+void *c3d__alloc_huge(size_t n)
+{
     if (n > SIZE_MAX - HUGE_PAGE) return NULL;
     void *p = NULL;
     size_t whole = (n + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
@@ -41,18 +43,25 @@ void *c3d__alloc_huge(size_t n) {
     return advise_huge(p, whole);
 }
 
-static void *std_malloc(void *ctx, size_t n) {
+static void *std_malloc(void *ctx, size_t n)
+{
     (void)ctx;
     return n < HUGE_MIN ? malloc(n) : c3d__alloc_huge(n);
 }
-static void *std_realloc(void *ctx, void *p, size_t n) {
+static void *std_realloc(void *ctx, void *p, size_t n)
+{
     if (!p) return std_malloc(ctx, n);
     (void)ctx;
     return n < HUGE_MIN ? realloc(p, n) : advise_huge(realloc(p, n), n);
 }
-static void std_free(void *ctx, void *p) { (void)ctx; free(p); }
+static void std_free(void *ctx, void *p)
+{
+    (void)ctx;
+    free(p);
+}
 
-void c3d__alloc_init(c3d_alloc *al, const c3d_allocator *user) {
+void c3d__alloc_init(c3d_alloc *al, const c3d_allocator *user)
+{
     if (user && user->malloc && user->realloc && user->free) {
         al->a = *user;
     } else {
@@ -63,11 +72,13 @@ void c3d__alloc_init(c3d_alloc *al, const c3d_allocator *user) {
     }
 }
 
-void *c3d__malloc(const c3d_alloc *al, size_t n) {
+void *c3d__malloc(const c3d_alloc *al, size_t n)
+{
     return al->a.malloc(al->a.ctx, n ? n : 1);
 }
 
-void *c3d__calloc(const c3d_alloc *al, size_t count, size_t size) {
+void *c3d__calloc(const c3d_alloc *al, size_t count, size_t size)
+{
     size_t n;
     if (!c3d__mul_size(count, size, &n)) return NULL;
     void *p = c3d__malloc(al, n);
@@ -75,11 +86,13 @@ void *c3d__calloc(const c3d_alloc *al, size_t count, size_t size) {
     return p;
 }
 
-void *c3d__realloc(const c3d_alloc *al, void *p, size_t n) {
+void *c3d__realloc(const c3d_alloc *al, void *p, size_t n)
+{
     return al->a.realloc(al->a.ctx, p, n ? n : 1);
 }
 
-void c3d__free(const c3d_alloc *al, void *p) {
+void c3d__free(const c3d_alloc *al, void *p)
+{
     if (p) al->a.free(al->a.ctx, p);
 }
 
@@ -94,7 +107,8 @@ typedef union handout_head {
     unsigned char pad[64];
 } handout_head;
 
-void *c3d__handout_realloc(const c3d_alloc *al, void *p, size_t n) {
+void *c3d__handout_realloc(const c3d_alloc *al, void *p, size_t n)
+{
     if (n > SIZE_MAX - sizeof(handout_head)) return NULL;
     handout_head *h = p ? (handout_head *)p - 1 : NULL;
     handout_head *g = c3d__realloc(al, h, sizeof *h + n);
@@ -103,16 +117,21 @@ void *c3d__handout_realloc(const c3d_alloc *al, void *p, size_t n) {
     return g + 1;
 }
 
-void c3d__handout_free(void *p) {
+void c3d__handout_free(void *p)
+{
     if (!p) return;
     handout_head *h = (handout_head *)p - 1;
     c3d_allocator a = h->a;
     a.free(a.ctx, h);
 }
 
-void c3d_free(void *p) { c3d__handout_free(p); }
+void c3d_free(void *p)
+{
+    c3d__handout_free(p);
+}
 
-char *c3d__strndup(const c3d_alloc *al, const char *s, size_t n) {
+char *c3d__strndup(const c3d_alloc *al, const char *s, size_t n)
+{
     char *d = c3d__malloc(al, n + 1);
     if (!d) return NULL;
     if (n) memcpy(d, s, n);
@@ -120,7 +139,8 @@ char *c3d__strndup(const c3d_alloc *al, const char *s, size_t n) {
     return d;
 }
 
-void *c3d__vec_push(const c3d_alloc *al, c3d_vec *v, size_t item_size) {
+void *c3d__vec_push(const c3d_alloc *al, c3d_vec *v, size_t item_size)
+{
     if (v->count == v->cap) {
         size_t cap = v->cap ? v->cap * 2 : 16, bytes;
         if (!c3d__mul_size(cap, item_size, &bytes)) return NULL;
@@ -135,7 +155,8 @@ void *c3d__vec_push(const c3d_alloc *al, c3d_vec *v, size_t item_size) {
     return slot;
 }
 
-void c3d__vec_free(const c3d_alloc *al, c3d_vec *v) {
+void c3d__vec_free(const c3d_alloc *al, c3d_vec *v)
+{
     c3d__free(al, v->items);
     v->items = NULL;
     v->count = v->cap = 0;

@@ -9,7 +9,8 @@
 
 /* ---- the table ------------------------------------------------------------- */
 
-c3d_status c3d_analog_scaling(const c3d_file *f, size_t ch, c3d_channel_scaling *out) {
+c3d_status c3d_analog_scaling(const c3d_file *f, size_t ch, c3d_channel_scaling *out)
+{
     if (!f || !out) return C3D_ERR_INVALID_ARG;
     if (ch >= f->info.analog_channels) return C3D_ERR_RANGE;
     out->offset = f->analog_offset[ch];
@@ -28,13 +29,15 @@ c3d_status c3d_analog_scaling(const c3d_file *f, size_t ch, c3d_channel_scaling 
 
 /* ---- helpers ----------------------------------------------------------------- */
 
-static double physical(double raw, double offset, double scale, double gen) {
+static double physical(double raw, double offset, double scale, double gen)
+{
     return ((raw - offset) * scale) * gen; /* the one formula, left to right */
 }
 
 /* Samples of channel c whose physical value would not stay bit-identical
  * with factors (offset, scale, gen) and the raw samples as they are. */
-static size_t mismatches(const c3d_file *f, size_t c, double offset, double scale, double gen) {
+static size_t mismatches(const c3d_file *f, size_t c, double offset, double scale, double gen)
+{
     size_t a = f->info.analog_channels, n = 0;
     for (uint64_t s = 0; f->analog_raw && s < f->analog_samples; s++) {
         double v = physical(f->analog_raw[s * a + c], offset, scale, gen);
@@ -43,17 +46,21 @@ static size_t mismatches(const c3d_file *f, size_t c, double offset, double scal
     return n;
 }
 
-static c3d_status put_scales(c3d_file *f, const double *scales) {
-    return c3d__put_number_list(f, "ANALOG", "SCALE", C3D_TYPE_FLOAT, scales, f->info.analog_channels);
+static c3d_status put_scales(c3d_file *f, const double *scales)
+{
+    return c3d__put_number_list(f, "ANALOG", "SCALE", C3D_TYPE_FLOAT, scales,
+                                f->info.analog_channels);
 }
 
-static c3d_status put_offsets(c3d_file *f, const double *offsets) {
+static c3d_status put_offsets(c3d_file *f, const double *offsets)
+{
     const c3d_param *op = c3d__param(f, "ANALOG", "OFFSET");
     c3d_type t = op && op->type == C3D_TYPE_FLOAT ? C3D_TYPE_FLOAT : C3D_TYPE_INT16;
     return c3d__put_number_list(f, "ANALOG", "OFFSET", t, offsets, f->info.analog_channels);
 }
 
-static double *copy_doubles(c3d_file *f, const double *v, size_t n) {
+static double *copy_doubles(c3d_file *f, const double *v, size_t n)
+{
     double *d = c3d__calloc(&f->al, n ? n : 1, sizeof *d);
     if (d && n) memcpy(d, v, n * sizeof *d);
     return d;
@@ -63,7 +70,8 @@ static double *copy_doubles(c3d_file *f, const double *v, size_t n) {
 
 /* The float SCALE' that keeps channel c's physical values: s*g/g' rounded,
  * or one of its float neighbours when that matches more samples. */
-static double compensated_scale(const c3d_file *f, size_t c, double g_new, size_t *bad) {
+static double compensated_scale(const c3d_file *f, size_t c, double g_new, size_t *bad)
+{
     double s = f->analog_scale[c], g = f->info.gen_scale;
     float best = (float)(s * g / g_new);
     if (!f->analog_raw) {
@@ -84,7 +92,9 @@ static double compensated_scale(const c3d_file *f, size_t c, double g_new, size_
     return best;
 }
 
-static c3d_status edit_set_gen_scale(c3d_file *f, double g_new, c3d_scale_mode mode, size_t *inexact) {
+static c3d_status edit_set_gen_scale(c3d_file *f, double g_new, c3d_scale_mode mode,
+                                     size_t *inexact)
+{
     if (!f || !isfinite(g_new) || g_new == 0 || (float)g_new == 0) return C3D_ERR_INVALID_ARG;
     if (mode != C3D_SCALE_KEEP_PHYSICAL && mode != C3D_SCALE_RESCALE) return C3D_ERR_INVALID_ARG;
     g_new = (float)g_new; /* the parameter is a float */
@@ -111,9 +121,13 @@ static c3d_status edit_set_gen_scale(c3d_file *f, double g_new, c3d_scale_mode m
 
 /* ---- one channel's SCALE or OFFSET -------------------------------------------- */
 
-static bool integer_storage(const c3d_file *f) { return f->info.storage == C3D_STORAGE_INT; }
+static bool integer_storage(const c3d_file *f)
+{
+    return f->info.storage == C3D_STORAGE_INT;
+}
 
-static void raw_limits(const c3d_file *f, double *lo, double *hi) {
+static void raw_limits(const c3d_file *f, double *lo, double *hi)
+{
     bool uns = f->info.analog_format == C3D_ANALOG_UNSIGNED;
     *lo = uns ? 0.0 : -32768.0;
     *hi = uns ? 65535.0 : 32767.0;
@@ -122,7 +136,8 @@ static void raw_limits(const c3d_file *f, double *lo, double *hi) {
 /* New raw samples of channel c: offset' + (raw - offset) * ratio.  In
  * integer storage they must be integers in range, else C3D_ERR_INEXACT. */
 static c3d_status rebuilt_raw(const c3d_file *f, size_t c, double offset, double ratio,
-                              double new_offset, float *out) {
+                              double new_offset, float *out)
+{
     size_t a = f->info.analog_channels;
     double lo, hi;
     raw_limits(f, &lo, &hi);
@@ -137,11 +152,12 @@ static c3d_status rebuilt_raw(const c3d_file *f, size_t c, double offset, double
 
 typedef struct channel_change {
     size_t c;
-    double offset, scale;     /* new values */
+    double offset, scale; /* new values */
     c3d_scale_mode mode;
 } channel_change;
 
-static c3d_status apply_channel_change(c3d_file *f, const channel_change *ch, size_t *inexact) {
+static c3d_status apply_channel_change(c3d_file *f, const channel_change *ch, size_t *inexact)
+{
     size_t a = f->info.analog_channels, c = ch->c;
     double old_off = f->analog_offset[c], old_scale = f->analog_scale[c], g = f->info.gen_scale;
     float *raw = NULL, *old_raw = NULL;
@@ -166,7 +182,8 @@ static c3d_status apply_channel_change(c3d_file *f, const channel_change *ch, si
         if (st == C3D_OK) st = c3d_set_analog_raw(f, 0, f->analog_samples, &sel, 1, raw);
         raw_set = st == C3D_OK;
     }
-    double *offsets = copy_doubles(f, f->analog_offset, a), *scales = copy_doubles(f, f->analog_scale, a);
+    double *offsets = copy_doubles(f, f->analog_offset, a),
+           *scales = copy_doubles(f, f->analog_scale, a);
     if (st == C3D_OK && (!offsets || !scales)) st = C3D_ERR_NOMEM;
     if (st == C3D_OK) {
         offsets[c] = ch->offset;
@@ -177,7 +194,8 @@ static c3d_status apply_channel_change(c3d_file *f, const channel_change *ch, si
     st = c3d__param_undo_finish(f, &u, st);
     /* (on failure the model kept the old factors: the old raw samples give
      * the old physical values back exactly) */
-    if (st != C3D_OK && raw_set) (void)c3d_set_analog_raw(f, 0, f->analog_samples, &sel, 1, old_raw);
+    if (st != C3D_OK && raw_set)
+        (void)c3d_set_analog_raw(f, 0, f->analog_samples, &sel, 1, old_raw);
     for (uint64_t s = 0; st == C3D_OK && before && s < f->analog_samples; s++)
         if (c3d__physical_at(f, s, c) != before[s]) bad++;
     (void)g;
@@ -190,14 +208,17 @@ static c3d_status apply_channel_change(c3d_file *f, const channel_change *ch, si
     return st;
 }
 
-static c3d_status check_change(const c3d_file *f, size_t c, c3d_scale_mode mode) {
+static c3d_status check_change(const c3d_file *f, size_t c, c3d_scale_mode mode)
+{
     if (!f) return C3D_ERR_INVALID_ARG;
     if (mode != C3D_SCALE_KEEP_PHYSICAL && mode != C3D_SCALE_RESCALE) return C3D_ERR_INVALID_ARG;
     if (c >= f->info.analog_channels) return C3D_ERR_RANGE;
     return C3D_OK;
 }
 
-static c3d_status edit_set_channel_scale(c3d_file *f, size_t c, double scale, c3d_scale_mode mode, size_t *inexact) {
+static c3d_status edit_set_channel_scale(c3d_file *f, size_t c, double scale, c3d_scale_mode mode,
+                                         size_t *inexact)
+{
     c3d_status st = check_change(f, c, mode);
     if (st != C3D_OK) return st;
     if (!isfinite(scale) || (float)scale == 0) return C3D_ERR_INVALID_ARG;
@@ -205,12 +226,15 @@ static c3d_status edit_set_channel_scale(c3d_file *f, size_t c, double scale, c3
     return apply_channel_change(f, &ch, inexact);
 }
 
-static c3d_status edit_set_channel_offset(c3d_file *f, size_t c, double offset, c3d_scale_mode mode, size_t *inexact) {
+static c3d_status edit_set_channel_offset(c3d_file *f, size_t c, double offset, c3d_scale_mode mode,
+                                          size_t *inexact)
+{
     c3d_status st = check_change(f, c, mode);
     if (st != C3D_OK) return st;
     const c3d_param *op = c3d__param(f, "ANALOG", "OFFSET");
     bool float_param = op && op->type == C3D_TYPE_FLOAT;
-    if (!isfinite(offset) || (!float_param && (offset != floor(offset) || offset < INT16_MIN || offset > UINT16_MAX)))
+    if (!isfinite(offset) ||
+        (!float_param && (offset != floor(offset) || offset < INT16_MIN || offset > UINT16_MAX)))
         return C3D_ERR_ENCODE;
     channel_change ch = {c, offset, f->analog_scale[c], mode};
     return apply_channel_change(f, &ch, inexact);
@@ -218,7 +242,8 @@ static c3d_status edit_set_channel_offset(c3d_file *f, size_t c, double offset, 
 
 /* ---- integer plan ------------------------------------------------------------ */
 
-static bool all_integers_in_range(const c3d_file *f, size_t c) {
+static bool all_integers_in_range(const c3d_file *f, size_t c)
+{
     size_t a = f->info.analog_channels;
     double lo, hi;
     raw_limits(f, &lo, &hi);
@@ -231,7 +256,8 @@ static bool all_integers_in_range(const c3d_file *f, size_t c) {
 
 /* Largest |physical change| of channel c with the plan applied (infinite
  * when a count would fall outside the 16-bit range). */
-static double plan_error(const c3d_file *f, size_t c, const c3d_int_analog *p, bool *exact) {
+static double plan_error(const c3d_file *f, size_t c, const c3d_int_analog *p, bool *exact)
+{
     double g = f->info.gen_scale, worst = 0, lo, hi;
     raw_limits(f, &lo, &hi);
     *exact = true;
@@ -252,7 +278,8 @@ static double plan_error(const c3d_file *f, size_t c, const c3d_int_analog *p, b
 
 /* The OFFSET nearest 0 that puts counts [kbase, ktop] inside the raw
  * range, within what an OFFSET can hold (int16, or its uint16 reading). */
-static bool offset_for(const c3d_file *f, double kbase, double ktop, double *offset) {
+static bool offset_for(const c3d_file *f, double kbase, double ktop, double *offset)
+{
     double lo, hi;
     raw_limits(f, &lo, &hi);
     double omin = lo - kbase, omax = hi - ktop;
@@ -273,7 +300,8 @@ static bool offset_for(const c3d_file *f, double kbase, double ktop, double *off
  * [lo, hi] fit the 16-bit range with an OFFSET that fits too.  Values far
  * from 0 against their spread need a step of about max|v| / 65536, since
  * OFFSET itself is 16-bit. */
-static void spread_plan(const c3d_file *f, size_t c, c3d_int_analog *p) {
+static void spread_plan(const c3d_file *f, size_t c, c3d_int_analog *p)
+{
     double lo = INFINITY, hi = -INFINITY, g = f->info.gen_scale;
     for (uint64_t s = 0; s < f->analog_samples; s++) {
         double v = c3d__physical_at(f, s, c);
@@ -294,7 +322,8 @@ static void spread_plan(const c3d_file *f, size_t c, c3d_int_analog *p) {
     }
 }
 
-c3d_status c3d_plan_int_analog(const c3d_file *f, c3d_int_analog *out) {
+c3d_status c3d_plan_int_analog(const c3d_file *f, c3d_int_analog *out)
+{
     if (!f || (!out && f->info.analog_channels)) return C3D_ERR_INVALID_ARG;
     if (f->info.analog_channels && f->analog_samples && !f->analog_raw) return C3D_ERR_NO_DATA;
     for (size_t c = 0; c < f->info.analog_channels; c++) {
@@ -317,7 +346,8 @@ c3d_status c3d_plan_int_analog(const c3d_file *f, c3d_int_analog *out) {
         }
         if (st != C3D_OK) return st;
         spread_plan(f, c, p);
-        if ((double)p->scale * f->info.gen_scale == 0 || !isfinite((double)p->scale * f->info.gen_scale)) {
+        if ((double)p->scale * f->info.gen_scale == 0 ||
+            !isfinite((double)p->scale * f->info.gen_scale)) {
             /* a zero factor: every physical value is 0 whatever the counts */
             p->offset = 0;
             p->max_error = 0;
@@ -331,7 +361,8 @@ c3d_status c3d_plan_int_analog(const c3d_file *f, c3d_int_analog *out) {
     return C3D_OK;
 }
 
-c3d_status c3d_make_int_analog(c3d_file *f, double max_error, c3d_error *err) {
+c3d_status c3d_make_int_analog(c3d_file *f, double max_error, c3d_error *err)
+{
     if (!f) return c3d__fail(err, C3D_ERR_INVALID_ARG, NULL, 0, NULL);
     size_t a = f->info.analog_channels;
     if (!a) return C3D_OK;
@@ -343,7 +374,8 @@ c3d_status c3d_make_int_analog(c3d_file *f, double max_error, c3d_error *err) {
             char where[96];
             snprintf(where, sizeof where, "ANALOG:LABELS %s", c3d_analog_label(f, c));
             st = c3d__fail(err, C3D_ERR_INEXACT,
-                           "integer analog would change physical values by more than accepted", 0, where);
+                           "integer analog would change physical values by more than accepted", 0,
+                           where);
         }
     double *offsets = NULL, *scales = NULL;
     float *raw = NULL;
@@ -362,11 +394,14 @@ c3d_status c3d_make_int_analog(c3d_file *f, double max_error, c3d_error *err) {
         for (uint64_t s = 0; s < f->analog_samples; s++)
             for (size_t c = 0; c < a; c++) {
                 size_t i = (size_t)s * a + c;
-                bool keep = plan[c].offset == f->analog_offset[c] && plan[c].scale == f->analog_scale[c];
+                bool keep =
+                    plan[c].offset == f->analog_offset[c] && plan[c].scale == f->analog_scale[c];
                 double step = (double)plan[c].scale * g;
-                raw[i] = keep ? f->analog_raw[i]
-                         : step == 0 ? 0.0f
-                                     : (float)floor(c3d__physical_at(f, s, c) / step + plan[c].offset + 0.5);
+                raw[i] =
+                    keep ? f->analog_raw[i]
+                    : step == 0
+                        ? 0.0f
+                        : (float)floor(c3d__physical_at(f, s, c) / step + plan[c].offset + 0.5);
             }
         st = c3d_set_analog_raw(f, 0, f->analog_samples, NULL, 0, raw);
         if (st == C3D_OK) st = put_offsets(f, offsets);
@@ -383,14 +418,22 @@ c3d_status c3d_make_int_analog(c3d_file *f, double max_error, c3d_error *err) {
 
 /* ---- the public edits: each outcome kept for c3d_last_error ---------------- */
 
-c3d_status c3d_set_gen_scale(c3d_file *file, double gen_scale, c3d_scale_mode mode, size_t *inexact) {
-    return c3d__edited(file, edit_set_gen_scale(file, gen_scale, mode, inexact), "c3d_set_gen_scale", NULL);
+c3d_status c3d_set_gen_scale(c3d_file *file, double gen_scale, c3d_scale_mode mode, size_t *inexact)
+{
+    return c3d__edited(file, edit_set_gen_scale(file, gen_scale, mode, inexact),
+                       "c3d_set_gen_scale", NULL);
 }
 
-c3d_status c3d_set_channel_scale(c3d_file *file, size_t channel, double scale, c3d_scale_mode mode, size_t *inexact) {
-    return c3d__edited(file, edit_set_channel_scale(file, channel, scale, mode, inexact), "c3d_set_channel_scale", NULL);
+c3d_status c3d_set_channel_scale(c3d_file *file, size_t channel, double scale, c3d_scale_mode mode,
+                                 size_t *inexact)
+{
+    return c3d__edited(file, edit_set_channel_scale(file, channel, scale, mode, inexact),
+                       "c3d_set_channel_scale", NULL);
 }
 
-c3d_status c3d_set_channel_offset(c3d_file *file, size_t channel, double offset, c3d_scale_mode mode, size_t *inexact) {
-    return c3d__edited(file, edit_set_channel_offset(file, channel, offset, mode, inexact), "c3d_set_channel_offset", NULL);
+c3d_status c3d_set_channel_offset(c3d_file *file, size_t channel, double offset,
+                                  c3d_scale_mode mode, size_t *inexact)
+{
+    return c3d__edited(file, edit_set_channel_offset(file, channel, offset, mode, inexact),
+                       "c3d_set_channel_offset", NULL);
 }

@@ -8,7 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-const char *c3d_audit_name(c3d_audit_code code) {
+const char *c3d_audit_name(c3d_audit_code code)
+{
     static const char *const names[C3D_AUDIT_CODE_COUNT] = {
         [C3D_AUDIT_PRESCALED] = "PRESCALED",
         [C3D_AUDIT_ADC_GRID] = "ADC_GRID",
@@ -33,9 +34,9 @@ const char *c3d_audit_name(c3d_audit_code code) {
 
 typedef struct auditor {
     const c3d_file *f;
-    c3d_vec out;        /* c3d_finding */
+    c3d_vec out; /* c3d_finding */
     c3d_status st;
-    int bits;           /* ANALOG:BITS, 0 when absent */
+    int bits; /* ANALOG:BITS, 0 when absent */
 } auditor;
 
 static c3d_finding *add(auditor *au, c3d_audit_code code, long channel, const char *fmt, ...)
@@ -44,7 +45,8 @@ static c3d_finding *add(auditor *au, c3d_audit_code code, long channel, const ch
 #endif
     ;
 
-static c3d_finding *add(auditor *au, c3d_audit_code code, long channel, const char *fmt, ...) {
+static c3d_finding *add(auditor *au, c3d_audit_code code, long channel, const char *fmt, ...)
+{
     if (au->st != C3D_OK) return NULL;
     c3d_finding *x = c3d__vec_push(&au->f->al, &au->out, sizeof *x);
     if (!x) {
@@ -60,7 +62,8 @@ static c3d_finding *add(auditor *au, c3d_audit_code code, long channel, const ch
     return x;
 }
 
-static void value(c3d_finding *x, const char *name, double v) {
+static void value(c3d_finding *x, const char *name, double v)
+{
     if (x && x->nvalues < C3D_AUDIT_MAX_VALUES) {
         x->value_names[x->nvalues] = name;
         x->values[x->nvalues++] = v;
@@ -70,21 +73,23 @@ static void value(c3d_finding *x, const char *name, double v) {
 /* ---- per-channel statistics --------------------------------------------------- */
 
 typedef struct stats {
-    double lo, hi;          /* raw range over finite samples */
+    double lo, hi; /* raw range over finite samples */
     size_t non_finite;
-    bool integral;          /* every finite raw sample an integer */
-    double lag1;            /* lag-1 autocorrelation of raw */
-    size_t clipped;         /* samples in runs >= 3 at a rail */
+    bool integral;  /* every finite raw sample an integer */
+    double lag1;    /* lag-1 autocorrelation of raw */
+    size_t clipped; /* samples in runs >= 3 at a rail */
 } stats;
 
-static float raw_at(const c3d_file *f, uint64_t s, size_t c) {
+static float raw_at(const c3d_file *f, uint64_t s, size_t c)
+{
     return f->analog_raw[s * f->info.analog_channels + c];
 }
 
 /* A value at an ADC limit, far from the channel's zero (OFFSET): both the
  * two's complement and the offset-binary limits of the ADC count, for
  * ANALOG:BITS or, when absent, for 12-, 14- and 16-bit ADCs. */
-static bool at_rail(const auditor *au, size_t c, double v) {
+static bool at_rail(const auditor *au, size_t c, double v)
+{
     int widths[3] = {au->bits, 0, 0}, n = 1;
     if (au->bits <= 0 || au->bits > 16) {
         widths[0] = 12;
@@ -104,7 +109,8 @@ static bool at_rail(const auditor *au, size_t c, double v) {
 
 /* Samples inside runs of 3 or more equal samples at the channel's own
  * extreme, where that extreme is an ADC rail or the int16 limit. */
-static size_t clipped_samples(const auditor *au, size_t c, double lo, double hi) {
+static size_t clipped_samples(const auditor *au, size_t c, double lo, double hi)
+{
     const c3d_file *f = au->f;
     size_t total = 0, run = 0;
     double prev = NAN;
@@ -121,7 +127,8 @@ static size_t clipped_samples(const auditor *au, size_t c, double lo, double hi)
     return total;
 }
 
-static stats channel_stats(const auditor *au, size_t c) {
+static stats channel_stats(const auditor *au, size_t c)
+{
     const c3d_file *f = au->f;
     stats st = {INFINITY, -INFINITY, 0, true, 0, 0};
     double sum = 0, n = 0;
@@ -148,24 +155,34 @@ static stats channel_stats(const auditor *au, size_t c) {
         }
         st.lag1 = den > 0 ? num / den : 1.0;
     }
-    st.clipped = st.integral || fabs(st.hi) >= 32767 || fabs(st.lo) >= 32767 ? clipped_samples(au, c, st.lo, st.hi) : 0;
+    st.clipped = st.integral || fabs(st.hi) >= 32767 || fabs(st.lo) >= 32767
+                     ? clipped_samples(au, c, st.lo, st.hi)
+                     : 0;
     return st;
 }
 
 /* ---- the checks ------------------------------------------------------------- */
 
-static bool all_scales_one(const c3d_file *f) {
+static bool all_scales_one(const c3d_file *f)
+{
     for (size_t c = 0; c < f->info.analog_channels; c++)
         if (f->analog_scale[c] != 1.0) return false;
     return true;
 }
 
-static bool is_float_data(const c3d_file *f) { return f->info.storage == C3D_STORAGE_FLOAT; }
+static bool is_float_data(const c3d_file *f)
+{
+    return f->info.storage == C3D_STORAGE_FLOAT;
+}
 
-static void check_file(auditor *au) {
+static void check_file(auditor *au)
+{
     const c3d_file *f = au->f;
     double g = f->info.gen_scale;
-    static const struct { double value; const char *meaning; } known[] = {
+    static const struct {
+        double value;
+        const char *meaning;
+    } known[] = {
         {1.0, "1.0: no common factor; each SCALE carries the whole conversion"},
         {0.0003052, "0.0003052: one bit of a 16-bit ADC over +/-10 V"},
         {0.00030517578125, "0.00030518: one bit of a 16-bit ADC over +/-10 V"},
@@ -185,7 +202,8 @@ static void check_file(auditor *au) {
     }
     for (size_t i = 0; i < sizeof known / sizeof known[0]; i++)
         if (fabs(g - known[i].value) <= 1e-4 * known[i].value) {
-            c3d_finding *x = add(au, C3D_AUDIT_GEN_SCALE_KNOWN, -1, "ANALOG:GEN_SCALE %s", known[i].meaning);
+            c3d_finding *x =
+                add(au, C3D_AUDIT_GEN_SCALE_KNOWN, -1, "ANALOG:GEN_SCALE %s", known[i].meaning);
             value(x, "gen_scale", g);
             break;
         }
@@ -195,13 +213,16 @@ static void check_file(auditor *au) {
             "the raw ADC counts cannot be recovered from the parameters");
     if (!c3d__param(f, "ANALOG", "BITS"))
         add(au, C3D_AUDIT_BITS_MISSING, -1, "ANALOG:BITS is missing (the spec says to assume 12)");
-    if (f->inferred_unsigned || (!c3d__param(f, "ANALOG", "FORMAT") && f->info.analog_format == C3D_ANALOG_UNSIGNED))
+    if (f->inferred_unsigned ||
+        (!c3d__param(f, "ANALOG", "FORMAT") && f->info.analog_format == C3D_ANALOG_UNSIGNED))
         add(au, C3D_AUDIT_UNSIGNED_OFFSETS, -1,
-            "ANALOG:FORMAT is missing but the offsets sit at 16-bit mid-scale (0x8000): the data are "
+            "ANALOG:FORMAT is missing but the offsets sit at 16-bit mid-scale (0x8000): the data "
+            "are "
             "offset binary (read as UNSIGNED)");
 }
 
-static size_t list_length(const c3d_file *f, const char *name) {
+static size_t list_length(const c3d_file *f, const char *name)
+{
     size_t n = 0;
     for (size_t k = 1; k <= C3D_MAX_CONTINUATIONS; k++) {
         const c3d_param *p = c3d__continuation(f, "ANALOG", name, k);
@@ -211,7 +232,8 @@ static size_t list_length(const c3d_file *f, const char *name) {
     return n;
 }
 
-static void check_lists(auditor *au) {
+static void check_lists(auditor *au)
+{
     const c3d_file *f = au->f;
     size_t a = f->info.analog_channels;
     const char *names[2] = {"SCALE", "OFFSET"};
@@ -219,8 +241,8 @@ static void check_lists(auditor *au) {
         size_t n = list_length(f, names[i]);
         if (n >= a) continue;
         c3d_finding *x = add(au, C3D_AUDIT_SHORT_SCALE_LIST, -1,
-                             "ANALOG:%s holds %zu values for %zu channels; the rest read as %s", names[i], n,
-                             a, i == 0 ? "1.0" : "0");
+                             "ANALOG:%s holds %zu values for %zu channels; the rest read as %s",
+                             names[i], n, a, i == 0 ? "1.0" : "0");
         value(x, "values", (double)n);
         value(x, "channels", (double)a);
     }
@@ -228,9 +250,13 @@ static void check_lists(auditor *au) {
 
 /* Full-scale range a factor implies, against what any sensor in that unit
  * could produce. */
-static double plausible_limit(const char *unit) {
-    static const struct { const char *unit; double limit; } table[] = {
-        {"V", 1e3}, {"mV", 1e6}, {"uV", 1e9}, {"N", 1e6}, {"Nm", 1e6}, {"N.m", 1e6},
+static double plausible_limit(const char *unit)
+{
+    static const struct {
+        const char *unit;
+        double limit;
+    } table[] = {
+        {"V", 1e3},   {"mV", 1e6},   {"uV", 1e9}, {"N", 1e6}, {"Nm", 1e6},  {"N.m", 1e6},
         {"Nmm", 1e9}, {"N.mm", 1e9}, {"mm", 1e7}, {"m", 1e4}, {"deg", 1e6}, {"g", 1e5},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
@@ -239,7 +265,8 @@ static double plausible_limit(const char *unit) {
 }
 
 /* Integer storage, or float samples that are all whole numbers. */
-static bool holds_counts(const c3d_file *f, size_t c) {
+static bool holds_counts(const c3d_file *f, size_t c)
+{
     if (f->info.storage == C3D_STORAGE_INT) return true;
     for (uint64_t s = 0; f->analog_raw && s < f->analog_samples; s++) {
         float v = raw_at(f, s, c);
@@ -249,7 +276,8 @@ static bool holds_counts(const c3d_file *f, size_t c) {
 }
 
 /* Channel c (0-based) is one of FORCE_PLATFORM:CHANNEL's entries. */
-static bool plate_channel(const c3d_file *f, size_t c) {
+static bool plate_channel(const c3d_file *f, size_t c)
+{
     const c3d_param *p = c3d__param(f, "FORCE_PLATFORM", "CHANNEL");
     for (size_t i = 0; p && i < p->elements; i++) {
         uint32_t v;
@@ -259,7 +287,8 @@ static bool plate_channel(const c3d_file *f, size_t c) {
 }
 
 /* Correlation of channel c with channel c - 1 over the raw samples. */
-static double neighbour_correlation(const c3d_file *f, size_t c) {
+static double neighbour_correlation(const c3d_file *f, size_t c)
+{
     double ma = 0, mb = 0, sab = 0, saa = 0, sbb = 0, n = (double)f->analog_samples;
     for (uint64_t s = 0; s < f->analog_samples; s++) {
         ma += raw_at(f, s, c);
@@ -276,47 +305,56 @@ static double neighbour_correlation(const c3d_file *f, size_t c) {
     return saa > 0 && sbb > 0 ? sab / sqrt(saa * sbb) : 0.0;
 }
 
-static void check_factors(auditor *au, size_t c, bool counts) {
+static void check_factors(auditor *au, size_t c, bool counts)
+{
     const c3d_file *f = au->f;
     double s = f->analog_scale[c], factor = s * f->info.gen_scale;
-    if (s == 0) add(au, C3D_AUDIT_SCALE_ZERO, (long)c, "ANALOG:SCALE is 0: every physical value is 0");
+    if (s == 0)
+        add(au, C3D_AUDIT_SCALE_ZERO, (long)c, "ANALOG:SCALE is 0: every physical value is 0");
     if (!isfinite(s) || !isfinite(f->analog_offset[c])) {
-        c3d_finding *x = add(au, C3D_AUDIT_NON_FINITE, (long)c, "ANALOG:SCALE or OFFSET is not finite");
+        c3d_finding *x =
+            add(au, C3D_AUDIT_NON_FINITE, (long)c, "ANALOG:SCALE or OFFSET is not finite");
         value(x, "scale", s);
     }
     int b = au->bits > 0 && au->bits <= 32 ? au->bits : 16;
     double range = fabs(factor) * ldexp(1, b);
     const char *unit = c3d_analog_unit(f, c);
     /* the factor converts counts: meaningless for pre-scaled float samples */
-    if (counts && isfinite(factor) && factor != 0 && (range > plausible_limit(unit) || range < 1e-12)) {
+    if (counts && isfinite(factor) && factor != 0 &&
+        (range > plausible_limit(unit) || range < 1e-12)) {
         c3d_finding *x = add(au, C3D_AUDIT_IMPLAUSIBLE_SCALE, (long)c,
-                             "SCALE x GEN_SCALE = %g %s per count spans %g %s over %d bits", factor, unit,
-                             range, unit, b);
+                             "SCALE x GEN_SCALE = %g %s per count spans %g %s over %d bits", factor,
+                             unit, range, unit, b);
         value(x, "factor", factor);
         value(x, "full_range", range);
     }
     double lo = -ldexp(1, b - 1), hi = ldexp(1, b) - 1, o = f->analog_offset[c];
     if (isfinite(o) && (o < lo || o > hi)) {
-        c3d_finding *x = add(au, C3D_AUDIT_OFFSET_RANGE, (long)c, "ANALOG:OFFSET %g lies outside a %d-bit ADC", o, b);
+        c3d_finding *x = add(au, C3D_AUDIT_OFFSET_RANGE, (long)c,
+                             "ANALOG:OFFSET %g lies outside a %d-bit ADC", o, b);
         value(x, "offset", o);
     }
 }
 
-static void check_samples(auditor *au, size_t c) {
+static void check_samples(auditor *au, size_t c)
+{
     const c3d_file *f = au->f;
     if (!f->analog_raw || !f->analog_samples) return;
     stats st = channel_stats(au, c);
     if (st.non_finite) {
-        c3d_finding *x = add(au, C3D_AUDIT_NON_FINITE, (long)c, "%zu samples are NaN or infinite", st.non_finite);
+        c3d_finding *x = add(au, C3D_AUDIT_NON_FINITE, (long)c, "%zu samples are NaN or infinite",
+                             st.non_finite);
         value(x, "samples", (double)st.non_finite);
     }
     if (st.lo == st.hi) {
-        c3d_finding *x = add(au, C3D_AUDIT_DEAD_CHANNEL, (long)c, "constant: every sample is %g", st.lo);
+        c3d_finding *x =
+            add(au, C3D_AUDIT_DEAD_CHANNEL, (long)c, "constant: every sample is %g", st.lo);
         value(x, "value", st.lo);
     } else if (st.integral && st.hi - st.lo <= 16 && st.lag1 < 0.3) {
-        c3d_finding *x = add(au, C3D_AUDIT_DEAD_CHANNEL, (long)c,
-                             "noise only: %g counts wide, lag-1 autocorrelation %.2f (no sensor connected?)",
-                             st.hi - st.lo, st.lag1);
+        c3d_finding *x =
+            add(au, C3D_AUDIT_DEAD_CHANNEL, (long)c,
+                "noise only: %g counts wide, lag-1 autocorrelation %.2f (no sensor connected?)",
+                st.hi - st.lo, st.lag1);
         value(x, "range", st.hi - st.lo);
         value(x, "lag1", st.lag1);
     }
@@ -327,15 +365,17 @@ static void check_samples(auditor *au, size_t c) {
     if (corr >= 0.95) {
         /* a multiplexed ADC leaves the previous channel's charge on an open
          * input: the channel follows its neighbour ("ghost" signal) */
-        c3d_finding *x = add(au, C3D_AUDIT_DEAD_CHANNEL, (long)c,
-                             "ghost: follows channel %zu (%s) with correlation %.3f; no sensor connected?", c,
-                             c3d_analog_label(f, c - 1), corr);
+        c3d_finding *x =
+            add(au, C3D_AUDIT_DEAD_CHANNEL, (long)c,
+                "ghost: follows channel %zu (%s) with correlation %.3f; no sensor connected?", c,
+                c3d_analog_label(f, c - 1), corr);
         value(x, "follows", (double)c);
         value(x, "correlation", corr);
     }
     if (st.clipped) {
-        c3d_finding *x = add(au, C3D_AUDIT_CLIPPED, (long)c, "%zu samples sit in runs at the ADC limit (%g or %g)",
-                             st.clipped, st.lo, st.hi);
+        c3d_finding *x =
+            add(au, C3D_AUDIT_CLIPPED, (long)c,
+                "%zu samples sit in runs at the ADC limit (%g or %g)", st.clipped, st.lo, st.hi);
         value(x, "samples", (double)st.clipped);
         value(x, "low", st.lo);
         value(x, "high", st.hi);
@@ -343,8 +383,9 @@ static void check_samples(auditor *au, size_t c) {
     if (au->bits > 0 && au->bits < 32 && st.integral && st.lo <= st.hi) {
         double lo = -ldexp(1, au->bits - 1), hi = ldexp(1, au->bits) - 1;
         if (st.lo < lo || st.hi > hi) {
-            c3d_finding *x = add(au, C3D_AUDIT_BITS_EXCEEDED, (long)c,
-                                 "samples from %g to %g do not fit ANALOG:BITS = %d", st.lo, st.hi, au->bits);
+            c3d_finding *x =
+                add(au, C3D_AUDIT_BITS_EXCEEDED, (long)c,
+                    "samples from %g to %g do not fit ANALOG:BITS = %d", st.lo, st.hi, au->bits);
             value(x, "low", st.lo);
             value(x, "high", st.hi);
             value(x, "bits", au->bits);
@@ -353,9 +394,9 @@ static void check_samples(auditor *au, size_t c) {
     if (st.integral || st.lo == st.hi) return; /* counts already, or nothing to learn */
     c3d_grid g;
     if ((au->st = c3d__find_grid(f, c, &g)) != C3D_OK || !g.found) return;
-    c3d_finding *x = add(au, C3D_AUDIT_ADC_GRID, (long)c,
-                         "samples lie on a grid of step %.9g %s (%.0f levels, %s)", g.step, c3d_analog_unit(f, c),
-                         g.levels, g.through_zero ? "through 0" : "offset from 0");
+    c3d_finding *x = add(
+        au, C3D_AUDIT_ADC_GRID, (long)c, "samples lie on a grid of step %.9g %s (%.0f levels, %s)",
+        g.step, c3d_analog_unit(f, c), g.levels, g.through_zero ? "through 0" : "offset from 0");
     value(x, "step", g.step);
     value(x, "levels", g.levels);
     value(x, "bits", ceil(log2(g.levels)));
@@ -368,7 +409,8 @@ static void check_samples(auditor *au, size_t c) {
     }
 }
 
-c3d_status c3d_audit(const c3d_file *f, c3d_finding **out, size_t *count) {
+c3d_status c3d_audit(const c3d_file *f, c3d_finding **out, size_t *count)
+{
     if (!f || !out || !count) return C3D_ERR_INVALID_ARG;
     auditor au = {f, {NULL, 0, 0}, C3D_OK, 0};
     uint32_t bits;

@@ -23,14 +23,14 @@
 
 /* The header block's fields by their 1-based word number (spec 2.1), one
  * table for decoding (header.c) and encoding (write.c). */
-#define WORD(n) (((n) - 1) * 2)
+#define WORD(n) (((n)-1) * 2)
 enum c3d__header_word {
-    HW_POINTS = 2,            /* points per frame                       */
-    HW_ANALOG_WORDS = 3,      /* analog samples per frame, all channels  */
+    HW_POINTS = 2,       /* points per frame                       */
+    HW_ANALOG_WORDS = 3, /* analog samples per frame, all channels  */
     HW_FIRST_FRAME = 4,
     HW_LAST_FRAME = 5,
     HW_MAX_GAP = 6,
-    HW_SCALE = 7,             /* float, words 7-8                       */
+    HW_SCALE = 7, /* float, words 7-8                       */
     HW_DATA_START = 9,
     HW_ANALOG_PER_FRAME = 10, /* samples per channel per frame          */
     HW_FRAME_RATE = 11,       /* float, words 11-12                     */
@@ -38,9 +38,9 @@ enum c3d__header_word {
     HW_LABEL_RANGE_BLOCK = 149,
     HW_EVENT_LABEL_KEY = 150,
     HW_EVENT_COUNT = 151,
-    HW_EVENT_TIMES = 153,     /* 18 floats                              */
-    HW_EVENT_STATUS = 189,    /* 18 bytes                               */
-    HW_EVENT_LABELS = 199     /* 18 x 4 characters                      */
+    HW_EVENT_TIMES = 153,  /* 18 floats                              */
+    HW_EVENT_STATUS = 189, /* 18 bytes                               */
+    HW_EVENT_LABELS = 199  /* 18 x 4 characters                      */
 };
 
 /* Bulk loops over values (scaling, byte swapping) are written plainly and
@@ -55,7 +55,7 @@ enum c3d__header_word {
 #if defined(__SANITIZE_THREAD__)
 #define C3D_NO_IFUNC 1
 #endif
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && defined(__has_attribute) && \
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && defined(__has_attribute) &&  \
     !defined(C3D_NO_IFUNC)
 #if __has_attribute(target_clones)
 #define C3D_WIDE_VECTORS __attribute__((target_clones("avx2", "default")))
@@ -86,12 +86,14 @@ char *c3d__strndup(const c3d_alloc *al, const char *s, size_t n);
 void *c3d__alloc_huge(size_t n);
 
 /* Overflow-checked size arithmetic: return false on overflow. */
-static inline bool c3d__mul_size(size_t a, size_t b, size_t *out) {
+static inline bool c3d__mul_size(size_t a, size_t b, size_t *out)
+{
     if (b != 0 && a > SIZE_MAX / b) return false;
     *out = a * b;
     return true;
 }
-static inline bool c3d__add_size(size_t a, size_t b, size_t *out) {
+static inline bool c3d__add_size(size_t a, size_t b, size_t *out)
+{
     if (a > SIZE_MAX - b) return false;
     *out = a + b;
     return true;
@@ -113,14 +115,14 @@ void c3d__vec_free(const c3d_alloc *al, c3d_vec *v);
 /* Where the bytes come from.  A view is a pointer to bytes [off, off+n) of
  * the file, valid until the next fetch (callbacks) or the end of the open. */
 typedef struct c3d_source {
-    const uint8_t *mem;   /* whole file in memory (buffer or read whole), or NULL */
+    const uint8_t *mem; /* whole file in memory (buffer or read whole), or NULL */
     uint64_t size;
-    const c3d_io *io;     /* callbacks when mem is NULL and fd < 0 */
-    uint8_t *scratch;     /* buffer for callback and file reads */
+    const c3d_io *io; /* callbacks when mem is NULL and fd < 0 */
+    uint8_t *scratch; /* buffer for callback and file reads */
     size_t scratch_cap;
     const c3d_alloc *al;
-    int fd;               /* >= 0: a file read with pread (mem is NULL) */
-    unsigned threads;     /* decode threads asked for (0 and 1: none) */
+    int fd;           /* >= 0: a file read with pread (mem is NULL) */
+    unsigned threads; /* decode threads asked for (0 and 1: none) */
 } c3d_source;
 
 /* Makes bytes [off, off+n) available; fails with C3D_ERR_TRUNCATED when the
@@ -166,8 +168,8 @@ void c3d__diag(c3d_file *f, c3d_diagnostic_code code, uint64_t offset, const cha
 /* ---- errors (status.c) --------------------------------------------------- */
 
 /* Fills err (may be NULL) and returns code. */
-c3d_status c3d__fail(c3d_error *err, c3d_status code, const char *message,
-                     uint64_t offset, const char *param);
+c3d_status c3d__fail(c3d_error *err, c3d_status code, const char *message, uint64_t offset,
+                     const char *param);
 /* C3D_ERR_IO for a failed system call, keeping its errno in err->sys_errno. */
 c3d_status c3d__fail_errno(c3d_error *err, const char *message, int sys_errno);
 
@@ -180,9 +182,9 @@ c3d_status c3d__fail_errno(c3d_error *err, const char *message, int sys_errno);
 struct c3d_group {
     char *name;
     char *description;
-    int id;             /* 1..127 (the record stores -id) */
+    int id; /* 1..127 (the record stores -id) */
     bool locked;
-    uint64_t offset;    /* file offset of the record */
+    uint64_t offset; /* file offset of the record */
     uint32_t seq;
     const uint8_t *raw;
     size_t raw_len;
@@ -191,7 +193,7 @@ struct c3d_group {
 struct c3d_param {
     char *name;
     char *description;
-    const char *group_name;  /* points into the group, or "" */
+    const char *group_name; /* points into the group, or "" */
     int group_id;
     bool locked;
     c3d_type type;
@@ -199,11 +201,11 @@ struct c3d_param {
     int dims[C3D_MAX_DIMS];
     size_t elements;
     size_t data_size;
-    void *data;              /* host-order values */
-    char **strings;          /* char params: trimmed strings, `elements` of them */
+    void *data;     /* host-order values */
+    char **strings; /* char params: trimmed strings, `elements` of them */
     uint64_t offset;
     uint32_t seq;
-    const uint8_t *raw;      /* NULL when created or edited */
+    const uint8_t *raw; /* NULL when created or edited */
     size_t raw_len;
 };
 
@@ -243,7 +245,8 @@ c3d_status c3d__groups_pushed(c3d_file *f);
  * absent or k is beyond C3D_MAX_CONTINUATIONS. */
 #define C3D_MAX_CONTINUATIONS 256
 void c3d__continuation_name(char *buf, size_t cap, const char *name, size_t k);
-const c3d_param *c3d__continuation(const c3d_file *f, const char *group, const char *name, size_t k);
+const c3d_param *c3d__continuation(const c3d_file *f, const char *group, const char *name,
+                                   size_t k);
 c3d_param *c3d__param_mut(c3d_file *f, const char *group, const char *name);
 c3d_group *c3d__group_mut(c3d_file *f, const char *name);
 void c3d__free_param(const c3d_alloc *al, c3d_param *p);
@@ -300,7 +303,7 @@ void c3d__decode_header(c3d_header *h, const uint8_t *raw, c3d_processor proc);
 /* ---- model: counts, rates, labels, scaling (model.c) ----------------------- */
 
 typedef struct c3d_labels {
-    char **items;     /* count entries, each NUL-terminated, owned */
+    char **items; /* count entries, each NUL-terminated, owned */
     size_t count;
 } c3d_labels;
 
@@ -326,8 +329,8 @@ void c3d__compute_physical(const c3d_file *f, double *out);
  * stored values on first request, once per handle (f->derived says which
  * are made; C3D_DERIVED_* bits).  Edits run on one thread by contract and
  * may change the arrays and the bits directly. */
-void c3d__derived_init(c3d_file *f);   /* at handle creation */
-void c3d__derived_free(c3d_file *f);   /* at close, after the arrays */
+void c3d__derived_init(c3d_file *f); /* at handle creation */
+void c3d__derived_free(c3d_file *f); /* at close, after the arrays */
 bool c3d__has_derived(const c3d_file *f, unsigned what);
 /* Computes those of what not made yet: C3D_ERR_NOMEM leaves them as they were. */
 c3d_status c3d__derive(const c3d_file *f, unsigned what);
@@ -343,9 +346,9 @@ int16_t c3d__fourth_word(const c3d_file *f, float word4, const uint8_t *stored);
  * points, DEC zero or denormal patterns): restored when the data are saved
  * in the original layout and encoding. */
 typedef struct c3d_exception {
-    uint64_t offset;     /* from the start of the data section */
+    uint64_t offset; /* from the start of the data section */
     uint8_t len;
-    uint8_t bytes[16];   /* up to a whole float point record */
+    uint8_t bytes[16]; /* up to a whole float point record */
 } c3d_exception;
 
 /* Whether a fourth point word (as c3d_point_word4 gives it) says "valid"
@@ -353,7 +356,8 @@ typedef struct c3d_exception {
  * is truncated to 16 bits first).  A float word outside the int16/uint16
  * range (an int16 some writers put in the float's first half) gives -1:
  * unknown from the value alone. */
-static inline int c3d__word4_says_valid(float word4, c3d_storage storage) {
+static inline int c3d__word4_says_valid(float word4, c3d_storage storage)
+{
     if (!(word4 >= -32768.0f && word4 < 65536.0f)) return -1;
     if (storage == C3D_STORAGE_INT) return word4 >= 0.0f;
     return (int16_t)(uint16_t)((uint32_t)(int32_t)word4 & 0xFFFFu) >= 0;
@@ -365,7 +369,7 @@ typedef struct c3d_outbuf {
     uint8_t *p;
     size_t len, cap;
     const c3d_alloc *al;
-    c3d_status st;       /* first failure; later appends do nothing */
+    c3d_status st; /* first failure; later appends do nothing */
 } c3d_outbuf;
 
 /* The whole file as bytes in out (allocated with the handle's allocator). */
@@ -377,16 +381,17 @@ int c3d__replace_fd(const c3d_replacement *r);
 const c3d_fs_ops *c3d__replace_fs(const c3d_replacement *r);
 c3d_status c3d__replace_commit(c3d_replacement *r, c3d_error *err);
 void c3d__replace_abort(c3d_replacement *r);
-c3d_status c3d__serialize(const c3d_file *f, const c3d_save_options *o, c3d_outbuf *out, c3d_error *err);
+c3d_status c3d__serialize(const c3d_file *f, const c3d_save_options *o, c3d_outbuf *out,
+                          c3d_error *err);
 
 /* ---- analog grid (reconstruct.c) ---------------------------------------- */
 
 typedef struct c3d_grid {
     bool found;
-    double step;        /* physical units per count */
-    double base;        /* lowest value */
-    double levels;      /* counts from the lowest to the highest value + 1 */
-    bool through_zero;  /* 0 lies on the grid: an integer OFFSET exists */
+    double step;       /* physical units per count */
+    double base;       /* lowest value */
+    double levels;     /* counts from the lowest to the highest value + 1 */
+    bool through_zero; /* 0 lies on the grid: an integer OFFSET exists */
 } c3d_grid;
 
 typedef struct c3d_rebuild {
@@ -407,8 +412,8 @@ bool c3d__grid_counts(const c3d_file *f, size_t c, double *offset, double *scale
 /* ---- events (events.c) --------------------------------------------------- */
 
 typedef struct c3d_event_item {
-    c3d_event ev;     /* strings point into owned storage below */
-    char *owned[4];   /* label, context, description, subject */
+    c3d_event ev;   /* strings point into owned storage below */
+    char *owned[4]; /* label, context, description, subject */
 } c3d_event_item;
 
 c3d_status c3d__collect_events(c3d_file *f);
@@ -418,12 +423,12 @@ void c3d__free_events(c3d_file *f);
 
 /* The ROTATION block as the handle holds it. */
 typedef struct c3d_rotation_data {
-    bool present;          /* poses held (read from the file or set)        */
-    bool in_file;          /* the file read had a block (it is in the tail)  */
+    bool present; /* poses held (read from the file or set)        */
+    bool in_file; /* the file read had a block (it is in the tail)  */
     uint32_t segments, frames, ratio;
     double rate;
-    float *poses;          /* [frames][segments][16], column-major           */
-    float *reliability;    /* [frames][segments]                             */
+    float *poses;       /* [frames][segments][16], column-major           */
+    float *reliability; /* [frames][segments]                             */
 } c3d_rotation_data;
 
 /* After the point data: reads the block ROTATION:USED > 0 declares. */
@@ -457,7 +462,7 @@ typedef struct layout_undo {
     uint8_t *cameras;
     float *analog_raw;
     double *analog_phys;
-    unsigned derived;           /* f->derived when the arrays were saved */
+    unsigned derived; /* f->derived when the arrays were saved */
     uint64_t analog_samples;
     c3d_info info;
     size_t frame_bytes;
@@ -473,19 +478,19 @@ struct c3d_file {
     c3d_processor processor;
     uint32_t parameter_blocks;
 
-    c3d_vec groups;     /* c3d_group */
-    c3d_vec params;     /* c3d_param */
+    c3d_vec groups;                          /* c3d_group */
+    c3d_vec params;                          /* c3d_param */
     c3d_name_index param_index, group_index; /* by name (params.c) */
 
     /* resolved model */
     c3d_info info;
-    uint64_t data_offset;       /* byte offset of frame 1 */
+    uint64_t data_offset; /* byte offset of frame 1 */
     size_t frame_bytes;
     c3d_labels point_labels, point_descriptions;
     c3d_labels analog_labels, analog_descriptions, analog_units;
     char *point_units;
-    double *analog_offset;      /* per channel */
-    double *analog_scale;       /* per channel */
+    double *analog_offset; /* per channel */
+    double *analog_scale;  /* per channel */
 
     /* decoded data */
     float *points;
@@ -502,44 +507,48 @@ struct c3d_file {
 
     c3d_rotation_data rot;
 
-    c3d_vec events;     /* c3d_event_item */
-    c3d_vec diags;      /* c3d_diag_item */
-    c3d_error last_error;     /* the outcome of the last edit (c3d_last_error) */
-    char last_message[200];   /* its message */
-    bool quiet;         /* drop diagnostics (model refresh after edits) */
-    bool diag_oom;      /* a diagnostic could not be stored */
-    bool inferred_unsigned; /* offset-binary data without ANALOG:FORMAT */
-    bool format_decided;    /* the inference above is made once, on open */
+    c3d_vec events;            /* c3d_event_item */
+    c3d_vec diags;             /* c3d_diag_item */
+    c3d_error last_error;      /* the outcome of the last edit (c3d_last_error) */
+    char last_message[200];    /* its message */
+    bool quiet;                /* drop diagnostics (model refresh after edits) */
+    bool diag_oom;             /* a diagnostic could not be stored */
+    bool inferred_unsigned;    /* offset-binary data without ANALOG:FORMAT */
+    bool format_decided;       /* the inference above is made once, on open */
     uint64_t nonfinite_points; /* valid points with NaN/Inf coordinates */
 
     /* what a lossless save needs */
-    bool has_original;          /* opened from a file (not c3d_new) */
+    bool has_original; /* opened from a file (not c3d_new) */
     c3d_processor orig_processor;
     c3d_storage orig_storage;
     double orig_scale;
-    uint8_t *param_image;       /* parameter section bytes as read */
+    uint8_t *param_image; /* parameter section bytes as read */
     size_t param_image_len;
-    size_t param_span;          /* bytes the records really occupy */
-    uint8_t *pre_data;          /* file bytes [512, data_offset) */
+    size_t param_span; /* bytes the records really occupy */
+    uint8_t *pre_data; /* file bytes [512, data_offset) */
     size_t pre_data_len;
-    uint8_t *tail;              /* bytes after the last frame */
+    uint8_t *tail; /* bytes after the last frame */
     size_t tail_len;
-    c3d_vec exceptions;         /* c3d_exception */
+    c3d_vec exceptions; /* c3d_exception */
     uint32_t next_seq;
     bool edited_params, edited_header, edited_layout, edited_data;
-    double word4_scale;         /* |POINT:SCALE| the word4 array was made with */
+    double word4_scale; /* |POINT:SCALE| the word4 array was made with */
     layout_undo undo;
-    uint64_t work;              /* steps of the label lookups (c3d__work_done) */
+    uint64_t work; /* steps of the label lookups (c3d__work_done) */
 };
 
 /* Steps (list entries visited, comparisons, hash probes) the subject and
  * prefix lookups of kinds.c have taken on this handle: the tests of the
  * time bounds check it against the input's size. */
-static inline uint64_t c3d__work_done(const c3d_file *f) { return f->work; }
+static inline uint64_t c3d__work_done(const c3d_file *f)
+{
+    return f->work;
+}
 
 /* Channel c's physical value of raw sample s: the one formula, left to
  * right in double; the analog_phys array holds exactly these values. */
-static inline double c3d__physical_at(const c3d_file *f, uint64_t s, size_t c) {
+static inline double c3d__physical_at(const c3d_file *f, uint64_t s, size_t c)
+{
     double raw = f->analog_raw[s * f->info.analog_channels + c];
     return ((raw - f->analog_offset[c]) * f->analog_scale[c]) * f->info.gen_scale;
 }

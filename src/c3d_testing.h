@@ -21,7 +21,6 @@ typedef struct c3d_fs_ops {
 
 /* c3d_save_path through those calls (fs NULL: the system's). */
 c3d_status c3d__save_path_fs(const c3d_file *file, const char *path,
-                             const c3d_save_options *options, const c3d_fs_ops *fs,
-                             c3d_error *err);
+                             const c3d_save_options *options, const c3d_fs_ops *fs, c3d_error *err);
 
 #endif

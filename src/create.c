@@ -4,11 +4,13 @@
 #include <math.h>
 #include <string.h>
 
-static c3d_status empty_list(c3d_file *f, const char *group, const char *name) {
+static c3d_status empty_list(c3d_file *f, const char *group, const char *name)
+{
     return c3d__put_string_list(f, group, name, NULL, 0);
 }
 
-static c3d_status minimum_parameters(c3d_file *f, const c3d_new_options *o) {
+static c3d_status minimum_parameters(c3d_file *f, const c3d_new_options *o)
+{
     double rate = o->point_rate;
     const char *units = o->point_units ? o->point_units : "mm";
     int ulen[1] = {(int)strlen(units)};
@@ -25,7 +27,8 @@ static c3d_status minimum_parameters(c3d_file *f, const c3d_new_options *o) {
     if (st == C3D_OK) st = empty_list(f, "POINT", "DESCRIPTIONS");
     if (st == C3D_OK) st = c3d__put_param(f, "POINT", "UNITS", C3D_TYPE_CHAR, 1, ulen, units, NULL);
     if (st == C3D_OK) st = c3d__put_int16(f, "ANALOG", "USED", 0);
-    if (st == C3D_OK) st = c3d__put_float(f, "ANALOG", "RATE", (float)(rate * o->samples_per_frame));
+    if (st == C3D_OK)
+        st = c3d__put_float(f, "ANALOG", "RATE", (float)(rate * o->samples_per_frame));
     if (st == C3D_OK) st = c3d__put_float(f, "ANALOG", "GEN_SCALE", (float)f->info.gen_scale);
     if (st == C3D_OK) st = c3d__put_number_list(f, "ANALOG", "SCALE", C3D_TYPE_FLOAT, NULL, 0);
     if (st == C3D_OK) st = c3d__put_number_list(f, "ANALOG", "OFFSET", C3D_TYPE_INT16, NULL, 0);
@@ -36,12 +39,14 @@ static c3d_status minimum_parameters(c3d_file *f, const c3d_new_options *o) {
     return st;
 }
 
-c3d_status c3d_new(c3d_file **out, const c3d_new_options *o, c3d_error *err) {
+c3d_status c3d_new(c3d_file **out, const c3d_new_options *o, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(o)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
-    if (!out || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or options", 0, NULL);
+    if (!out || !o)
+        return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or options", 0, NULL);
     *out = NULL;
     if (!(o->point_rate > 0) || !isfinite(o->point_rate) || o->samples_per_frame > C3D_MAX_COUNT ||
         (o->processor && (o->processor < C3D_PROC_INTEL || o->processor > C3D_PROC_MIPS)) ||

@@ -13,13 +13,15 @@
  * they give. */
 #define MIN_THREAD_BYTES (1u << 20)
 
-static bool all_zero(const uint8_t *b, size_t n) {
+static bool all_zero(const uint8_t *b, size_t n)
+{
     for (size_t i = 0; i < n; i++)
         if (b[i]) return false;
     return true;
 }
 
-static c3d_status add_exception(c3d_file *f, uint64_t offset, const uint8_t *b, uint8_t len) {
+static c3d_status add_exception(c3d_file *f, uint64_t offset, const uint8_t *b, uint8_t len)
+{
     c3d_exception *e = c3d__vec_push(&f->al, &f->exceptions, sizeof *e);
     if (!e) return C3D_ERR_NOMEM;
     e->offset = offset;
@@ -31,7 +33,8 @@ static c3d_status add_exception(c3d_file *f, uint64_t offset, const uint8_t *b, 
 /* Whether point record r (as stored) says "valid": its fourth word, from
  * the decoded value or, for a float word out of range, from the int16 in
  * its first half (as the decoder reads it). */
-static bool stored_valid(const c3d_file *f, const uint8_t *r, float word4) {
+static bool stored_valid(const c3d_file *f, const uint8_t *r, float word4)
+{
     int says = c3d__word4_says_valid(word4, f->info.storage);
     if (says >= 0) return says != 0;
     uint16_t w = f->processor == C3D_PROC_MIPS ? c3d__be16(r + 12) : c3d__le16(r + 12);
@@ -43,7 +46,8 @@ static bool stored_valid(const c3d_file *f, const uint8_t *r, float word4) {
  * of points stored valid with NaN or infinite coordinates (read invalid)
  * and, in DEC files, non-zero patterns with exponent 0 and the two
  * exponents that map to IEEE denormals. */
-static c3d_status note_exceptions(c3d_file *f, const uint8_t *b, size_t first, size_t n) {
+static c3d_status note_exceptions(c3d_file *f, const uint8_t *b, size_t first, size_t n)
+{
     size_t word = f->info.storage == C3D_STORAGE_FLOAT ? 4 : 2;
     uint32_t np = f->info.points;
     c3d_status st = C3D_OK;
@@ -75,7 +79,8 @@ static c3d_status note_exceptions(c3d_file *f, const uint8_t *b, size_t first, s
     return st;
 }
 
-static c3d_status allocate(c3d_file *f, size_t frames) {
+static c3d_status allocate(c3d_file *f, size_t frames)
+{
     size_t pts, samples, vals;
     if (!c3d__mul_size(frames, f->info.points, &pts) ||
         !c3d__mul_size(frames, f->info.samples_per_frame, &samples) ||
@@ -96,15 +101,16 @@ static c3d_status allocate(c3d_file *f, size_t frames) {
 }
 
 /* Frames the data section really holds, reporting a short section. */
-static size_t available_frames(c3d_file *f) {
+static size_t available_frames(c3d_file *f)
+{
     uint32_t declared = f->info.frames_declared;
     if (f->frame_bytes == 0) return declared;
     uint64_t have = f->file_size > f->data_offset ? f->file_size - f->data_offset : 0;
     uint64_t fit = have / f->frame_bytes;
     if (fit >= declared) return declared;
     c3d__diag(f, C3D_DIAG_TRUNCATED_DATA, f->data_offset + fit * f->frame_bytes,
-              "data section holds %llu of %u frames; the rest is missing",
-              (unsigned long long)fit, declared);
+              "data section holds %llu of %u frames; the rest is missing", (unsigned long long)fit,
+              declared);
     return (size_t)fit;
 }
 
@@ -113,9 +119,9 @@ static size_t available_frames(c3d_file *f) {
 /* One thread's share: frames [first, first + count). */
 typedef struct part {
     size_t first, count;
-    uint8_t *scratch;        /* c3d__decode_scratch_size bytes          */
-    uint8_t *buf;            /* read buffer, NULL for memory sources    */
-    bool *irregular;         /* per chunk, when exceptions are deferred */
+    uint8_t *scratch; /* c3d__decode_scratch_size bytes          */
+    uint8_t *buf;     /* read buffer, NULL for memory sources    */
+    bool *irregular;  /* per chunk, when exceptions are deferred */
     uint64_t bad_word4;
     c3d_status st;
     uint64_t fail_offset;
@@ -125,14 +131,16 @@ typedef struct job {
     c3d_file *f;
     const c3d_source *src;
     const c3d_codec *codec;
-    size_t per_chunk;        /* frames per read */
-    c3d_lock *io_lock;       /* callbacks are never called from two threads at once */
+    size_t per_chunk;  /* frames per read */
+    c3d_lock *io_lock; /* callbacks are never called from two threads at once */
     part *parts;
     size_t nparts;
 } job;
 
-static c3d_frames_dst rows_from(c3d_file *f, size_t frame) {
-    size_t k = frame * f->info.points, a = (size_t)f->info.analog_channels * f->info.samples_per_frame;
+static c3d_frames_dst rows_from(c3d_file *f, size_t frame)
+{
+    size_t k = frame * f->info.points,
+           a = (size_t)f->info.analog_channels * f->info.samples_per_frame;
     c3d_frames_dst d = {0};
     if (f->points) {
         d.xyz = f->points + 3 * k;
@@ -146,7 +154,8 @@ static c3d_frames_dst rows_from(c3d_file *f, size_t frame) {
     return d;
 }
 
-static void run_part(void *ctx, size_t index) {
+static void run_part(void *ctx, size_t index)
+{
     job *j = ctx;
     part *p = &j->parts[index];
     c3d_file *f = j->f;
@@ -179,7 +188,8 @@ static void run_part(void *ctx, size_t index) {
     }
 }
 
-static void free_parts(c3d_file *f, part *parts, size_t n) {
+static void free_parts(c3d_file *f, part *parts, size_t n)
+{
     for (size_t i = 0; parts && i < n; i++) {
         c3d__free(&f->al, parts[i].scratch);
         c3d__free(&f->al, parts[i].buf);
@@ -189,7 +199,8 @@ static void free_parts(c3d_file *f, part *parts, size_t n) {
 }
 
 /* Number of threads worth starting for this much data. */
-static size_t thread_count(const c3d_source *src, size_t frames, size_t frame_bytes) {
+static size_t thread_count(const c3d_source *src, size_t frames, size_t frame_bytes)
+{
     size_t want = src->threads > 1 ? src->threads : 1;
     uint64_t bytes = (uint64_t)frames * frame_bytes;
     uint64_t most = bytes / MIN_THREAD_BYTES;
@@ -200,7 +211,8 @@ static size_t thread_count(const c3d_source *src, size_t frames, size_t frame_by
 }
 
 /* Exceptions of the chunks the threads found irregular, in file order. */
-static c3d_status note_deferred(job *j, c3d_error *err) {
+static c3d_status note_deferred(job *j, c3d_error *err)
+{
     c3d_file *f = j->f;
     size_t fb = f->frame_bytes;
     for (size_t i = 0; i < j->nparts; i++) {
@@ -221,7 +233,8 @@ static c3d_status note_deferred(job *j, c3d_error *err) {
 }
 
 static c3d_status decode_all(c3d_file *f, const c3d_source *src, size_t frames, uint64_t *bad,
-                             c3d_error *err) {
+                             c3d_error *err)
+{
     c3d_codec codec;
     c3d__codec_init(&codec, f);
     codec.want_irregular = true;
@@ -249,20 +262,24 @@ static c3d_status decode_all(c3d_file *f, const c3d_source *src, size_t frames, 
             !(p->irregular = c3d__calloc(&f->al, p->count / j.per_chunk + 1, sizeof(bool))))
             st = C3D_ERR_NOMEM;
     }
-    if (st == C3D_OK && j.nparts > 1 && !src->mem && src->fd < 0 && !(j.io_lock = c3d__lock_new(&f->al)))
+    if (st == C3D_OK && j.nparts > 1 && !src->mem && src->fd < 0 &&
+        !(j.io_lock = c3d__lock_new(&f->al)))
         st = C3D_ERR_NOMEM;
     if (st != C3D_OK) {
         free_parts(f, j.parts, j.nparts);
         return c3d__fail(err, st, NULL, 0, NULL);
     }
-    if (j.nparts > 1) c3d__run_tasks(j.nparts, run_part, &j);
-    else run_part(&j, 0);
+    if (j.nparts > 1)
+        c3d__run_tasks(j.nparts, run_part, &j);
+    else
+        run_part(&j, 0);
     c3d__lock_free(&f->al, j.io_lock);
     uint64_t bad_word4 = 0;
     for (size_t i = 0; i < j.nparts && st == C3D_OK; i++) {
         part *p = &j.parts[i];
         bad_word4 += p->bad_word4;
-        if (p->st == C3D_ERR_NOMEM) st = c3d__fail(err, p->st, NULL, p->fail_offset, NULL);
+        if (p->st == C3D_ERR_NOMEM)
+            st = c3d__fail(err, p->st, NULL, p->fail_offset, NULL);
         else if (p->st != C3D_OK)
             st = c3d__fail(err, p->st, "cannot read the data section", p->fail_offset, NULL);
     }
@@ -276,7 +293,8 @@ static c3d_status decode_all(c3d_file *f, const c3d_source *src, size_t frames, 
  * quirk): their residuals and cameras come from the stored bytes, so the
  * frames are decoded again with those arrays, made now. */
 static c3d_status decode_with_stored_words(c3d_file *f, const c3d_source *src, size_t frames,
-                                           c3d_error *err) {
+                                           c3d_error *err)
+{
     size_t n = frames * f->info.points;
     f->residuals = c3d__malloc(&f->al, n * sizeof(float));
     f->cameras = c3d__malloc(&f->al, n);
@@ -289,7 +307,8 @@ static c3d_status decode_with_stored_words(c3d_file *f, const c3d_source *src, s
     return st;
 }
 
-c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err) {
+c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err)
+{
     size_t frames = available_frames(f);
     f->info.frames = (uint32_t)frames;
     f->info.last_frame = frames ? f->info.first_frame + f->info.frames - 1
@@ -299,12 +318,14 @@ c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err) {
     c3d_status st = allocate(f, frames);
     if (st != C3D_OK) return c3d__fail(err, st, NULL, f->data_offset, NULL);
     uint64_t bad_word4 = 0;
-    if (frames && f->frame_bytes && (st = decode_all(f, src, frames, &bad_word4, err)) != C3D_OK) return st;
+    if (frames && f->frame_bytes && (st = decode_all(f, src, frames, &bad_word4, err)) != C3D_OK)
+        return st;
     if (bad_word4 && f->points && (st = decode_with_stored_words(f, src, frames, err)) != C3D_OK)
         return st;
     if (bad_word4)
         c3d__diag(f, C3D_DIAG_DATA_VALUE, f->data_offset,
-                  "%llu float fourth point words hold an int16 word instead of a number; read as that word",
+                  "%llu float fourth point words hold an int16 word instead of a number; read as "
+                  "that word",
                   (unsigned long long)bad_word4);
     if (f->nonfinite_points)
         c3d__diag(f, C3D_DIAG_DATA_VALUE, f->data_offset,
@@ -316,19 +337,34 @@ c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err) {
 
 /* ---- public accessors ------------------------------------------------------ */
 
-const float *c3d_points(const c3d_file *f) { return f ? f->points : NULL; }
-const float *c3d_point_word4(const c3d_file *f) { return f ? f->word4 : NULL; }
-uint64_t c3d_analog_samples(const c3d_file *f) { return f ? f->analog_samples : 0; }
-const float *c3d_analog_raw(const c3d_file *f) { return f ? f->analog_raw : NULL; }
+const float *c3d_points(const c3d_file *f)
+{
+    return f ? f->points : NULL;
+}
+const float *c3d_point_word4(const c3d_file *f)
+{
+    return f ? f->word4 : NULL;
+}
+uint64_t c3d_analog_samples(const c3d_file *f)
+{
+    return f ? f->analog_samples : 0;
+}
+const float *c3d_analog_raw(const c3d_file *f)
+{
+    return f ? f->analog_raw : NULL;
+}
 
-static bool valid_selection(const uint32_t *idx, size_t n, uint32_t limit) {
+static bool valid_selection(const uint32_t *idx, size_t n, uint32_t limit)
+{
     for (size_t i = 0; i < n; i++)
         if (idx[i] >= limit) return false;
     return true;
 }
 
-c3d_status c3d_copy_points(const c3d_file *f, uint32_t first, uint32_t nframes, const uint32_t *points,
-                           size_t npoints, float *out_xyz, float *out_residual) {
+c3d_status c3d_copy_points(const c3d_file *f, uint32_t first, uint32_t nframes,
+                           const uint32_t *points, size_t npoints, float *out_xyz,
+                           float *out_residual)
+{
     if (!f) return C3D_ERR_INVALID_ARG;
     uint32_t p = f->info.points;
     if (!points) npoints = p;
@@ -351,7 +387,8 @@ c3d_status c3d_copy_points(const c3d_file *f, uint32_t first, uint32_t nframes, 
 /* The arguments every analog copy-out takes: *nch becomes the channel
  * count of the selection (all channels when ch is NULL). */
 static c3d_status check_analog_copy(const c3d_file *f, uint64_t first, uint64_t n,
-                                    const uint32_t *ch, size_t *nch, const void *out) {
+                                    const uint32_t *ch, size_t *nch, const void *out)
+{
     if (!f || (!out && n)) return C3D_ERR_INVALID_ARG;
     if (!ch) *nch = f->info.analog_channels;
     if (first > f->analog_samples || n > f->analog_samples - first) return C3D_ERR_RANGE;
@@ -361,7 +398,8 @@ static c3d_status check_analog_copy(const c3d_file *f, uint64_t first, uint64_t 
 }
 
 c3d_status c3d_copy_analog_physical(const c3d_file *f, uint64_t first, uint64_t n,
-                                    const uint32_t *ch, size_t nch, double *out) {
+                                    const uint32_t *ch, size_t nch, double *out)
+{
     c3d_status st = check_analog_copy(f, first, n, ch, &nch, out);
     if (st != C3D_OK) return st;
     for (uint64_t s = 0; s < n; s++)
@@ -372,7 +410,8 @@ c3d_status c3d_copy_analog_physical(const c3d_file *f, uint64_t first, uint64_t 
 
 /* Physical values as float: the stored doubles rounded once. */
 c3d_status c3d_copy_analog_physical_f32(const c3d_file *f, uint64_t first, uint64_t n,
-                                        const uint32_t *ch, size_t nch, float *out) {
+                                        const uint32_t *ch, size_t nch, float *out)
+{
     c3d_status st = check_analog_copy(f, first, n, ch, &nch, out);
     if (st != C3D_OK) return st;
     for (uint64_t s = 0; s < n; s++)
@@ -381,8 +420,9 @@ c3d_status c3d_copy_analog_physical_f32(const c3d_file *f, uint64_t first, uint6
     return C3D_OK;
 }
 
-c3d_status c3d_copy_analog_raw(const c3d_file *f, uint64_t first, uint64_t n,
-                               const uint32_t *ch, size_t nch, float *out) {
+c3d_status c3d_copy_analog_raw(const c3d_file *f, uint64_t first, uint64_t n, const uint32_t *ch,
+                               size_t nch, float *out)
+{
     c3d_status st = check_analog_copy(f, first, n, ch, &nch, out);
     if (st != C3D_OK) return st;
     size_t a = f->info.analog_channels;

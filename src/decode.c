@@ -13,14 +13,16 @@
 #define C3D_SSE2 1
 #endif
 
-static bool host_little_endian(void) {
+static bool host_little_endian(void)
+{
     const uint16_t one = 1;
     uint8_t b;
     memcpy(&b, &one, 1);
     return b == 1;
 }
 
-void c3d__codec_init(c3d_codec *c, const c3d_file *f) {
+void c3d__codec_init(c3d_codec *c, const c3d_file *f)
+{
     memset(c, 0, sizeof *c);
     c->proc = f->processor;
     c->is_float = f->info.storage == C3D_STORAGE_FLOAT;
@@ -57,18 +59,19 @@ void c3d__codec_init(c3d_codec *c, const c3d_file *f) {
 #define ALIGN_UP(n) (((n) + 63u) & ~(size_t)63u)
 
 typedef struct scratch_map {
-    uint8_t *words;          /* one frame converted to host words */
+    uint8_t *words; /* one frame converted to host words */
     float *xyz, *residual, *word4, *raw;
     uint8_t *cameras;
     double *phys;
 } scratch_map;
 
-static size_t scratch_layout(const c3d_codec *c, uint8_t *base, scratch_map *m) {
+static size_t scratch_layout(const c3d_codec *c, uint8_t *base, scratch_map *m)
+{
     size_t np = c->points, na = c->analog_values, off = 0;
-#define TAKE(field, type, count)                                          \
-    do {                                                                  \
-        if (m) m->field = (type *)(void *)(base + off);                    \
-        off += ALIGN_UP((count) * sizeof(type));                          \
+#define TAKE(field, type, count)                                                                   \
+    do {                                                                                           \
+        if (m) m->field = (type *)(void *)(base + off);                                            \
+        off += ALIGN_UP((count) * sizeof(type));                                                   \
     } while (0)
     TAKE(words, uint8_t, c->frame_bytes);
     TAKE(xyz, float, 3 * np);
@@ -81,27 +84,39 @@ static size_t scratch_layout(const c3d_codec *c, uint8_t *base, scratch_map *m) 
     return off + 64;
 }
 
-size_t c3d__decode_scratch_size(const c3d_codec *c) { return scratch_layout(c, NULL, NULL); }
+size_t c3d__decode_scratch_size(const c3d_codec *c)
+{
+    return scratch_layout(c, NULL, NULL);
+}
 
 /* ---- one value ------------------------------------------------------------ */
 
-static inline float load_f32(const uint8_t *p) {
+static inline float load_f32(const uint8_t *p)
+{
     float v;
     memcpy(&v, p, sizeof v);
     return v;
 }
 
-static inline int16_t load_i16(const uint8_t *p) {
+static inline int16_t load_i16(const uint8_t *p)
+{
     int16_t v;
     memcpy(&v, p, sizeof v);
     return v;
 }
 
-static inline uint32_t bits(float v) { return c3d__float_to_bits(v); }
+static inline uint32_t bits(float v)
+{
+    return c3d__float_to_bits(v);
+}
 
-static inline uint32_t nonfinite(float v) { return (bits(v) & 0x7F800000u) == 0x7F800000u; }
+static inline uint32_t nonfinite(float v)
+{
+    return (bits(v) & 0x7F800000u) == 0x7F800000u;
+}
 
-static inline float stored_f32(const uint8_t *p, c3d_processor proc) {
+static inline float stored_f32(const uint8_t *p, c3d_processor proc)
+{
     switch (proc) {
     case C3D_PROC_DEC: return c3d__dec_to_float(p);
     case C3D_PROC_MIPS: return c3d__bits_to_float(c3d__be32(p));
@@ -109,7 +124,8 @@ static inline float stored_f32(const uint8_t *p, c3d_processor proc) {
     }
 }
 
-static inline int16_t stored_i16(const uint8_t *p, c3d_processor proc) {
+static inline int16_t stored_i16(const uint8_t *p, c3d_processor proc)
+{
     return (int16_t)(proc == C3D_PROC_MIPS ? c3d__be16(p) : c3d__le16(p));
 }
 
@@ -117,12 +133,16 @@ static inline int16_t stored_i16(const uint8_t *p, c3d_processor proc) {
  * (spec 4.3): truncate, take 16 bits, so 65535.0 and -1.0 both give -1.  A
  * value outside the int16/uint16 range is an int16 word some writers put in
  * the first half of the float: read that way (the caller counts it). */
-static inline int16_t word4_in_range(float q) {
+static inline int16_t word4_in_range(float q)
+{
     int32_t i = (int32_t)q;
     return (int16_t)(uint16_t)((uint32_t)i & 0xFFFFu);
 }
 
-static inline bool word4_ok(float q) { return q >= -32768.0f && q < 65536.0f; }
+static inline bool word4_ok(float q)
+{
+    return q >= -32768.0f && q < 65536.0f;
+}
 
 /* ---- whole frames: all points ----------------------------------------------- */
 
@@ -135,7 +155,8 @@ typedef struct point_out {
 
 /* One point from its coordinates (already scaled) and fourth word. */
 static inline void put_point(const c3d_codec *c, const point_out *o, size_t p, float x, float y,
-                             float z, int16_t w, float w4) {
+                             float z, int16_t w, float w4)
+{
     /* a point stored valid with NaN or infinite coordinates has no position:
      * it reads invalid (its stored words are kept for a lossless save) */
     bool inv = w < 0 || (nonfinite(x) | nonfinite(y) | nonfinite(z));
@@ -156,19 +177,20 @@ static inline void put_point(const c3d_codec *c, const point_out *o, size_t p, f
  * written over right after (the last point of a frame with 12 bytes, never
  * past the frame).  Returns the lanes that make the frame irregular. */
 static inline int put4(const c3d_codec *c, const point_out *o, size_t p, size_t np, __m128 x,
-                       __m128 y, __m128 z, __m128 q, __m128i iw) {
+                       __m128 y, __m128 z, __m128 q, __m128i iw)
+{
     const __m128i zero = _mm_setzero_si128();
     __m128 inv = _mm_castsi128_ps(_mm_cmplt_epi32(iw, zero));
     __m128 nan = _mm_set1_ps(NAN);
     /* irregular: invalid with stored coordinates, or valid and not finite */
-    __m128i any = _mm_or_si128(_mm_or_si128(_mm_castps_si128(x), _mm_castps_si128(y)),
-                               _mm_castps_si128(z));
+    __m128i any =
+        _mm_or_si128(_mm_or_si128(_mm_castps_si128(x), _mm_castps_si128(y)), _mm_castps_si128(z));
     __m128i nz = _mm_andnot_si128(_mm_cmpeq_epi32(any, zero), _mm_set1_epi32(-1));
     const __m128i expo = _mm_set1_epi32(0x7F800000);
-    __m128i nf = _mm_or_si128(
-        _mm_or_si128(_mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(x), expo), expo),
-                     _mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(y), expo), expo)),
-        _mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(z), expo), expo));
+    __m128i nf =
+        _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(x), expo), expo),
+                                  _mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(y), expo), expo)),
+                     _mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(z), expo), expo));
     __m128i invi = _mm_castps_si128(inv);
     int irregular = _mm_movemask_ps(
         _mm_castsi128_ps(_mm_or_si128(_mm_and_si128(invi, nz), _mm_andnot_si128(invi, nf))));
@@ -182,7 +204,8 @@ static inline int put4(const c3d_codec *c, const point_out *o, size_t p, size_t 
                             _mm_set1_ps(c->abs_scale_f));
     res = _mm_or_ps(_mm_andnot_ps(gone, res), _mm_and_ps(gone, _mm_set1_ps(-1.0f)));
     _mm_storeu_ps(o->residual + p, res);
-    __m128i cam = _mm_andnot_si128(gonei, _mm_and_si128(_mm_srai_epi32(iw, 8), _mm_set1_epi32(0x7F)));
+    __m128i cam =
+        _mm_andnot_si128(gonei, _mm_and_si128(_mm_srai_epi32(iw, 8), _mm_set1_epi32(0x7F)));
     cam = _mm_packs_epi32(cam, cam);
     cam = _mm_packus_epi16(cam, cam);
     int cams = _mm_cvtsi128_si32(cam);
@@ -207,14 +230,15 @@ static inline int put4(const c3d_codec *c, const point_out *o, size_t p, size_t 
 
 /* Float records of points p..p+3 (x y z q each). */
 static inline int float4(const c3d_codec *c, const uint8_t *w, const point_out *o, size_t p,
-                         size_t np, uint32_t *bad) {
+                         size_t np, uint32_t *bad)
+{
     __m128 x = _mm_loadu_ps((const float *)(const void *)(w + 16 * p));
     __m128 y = _mm_loadu_ps((const float *)(const void *)(w + 16 * p + 16));
     __m128 z = _mm_loadu_ps((const float *)(const void *)(w + 16 * p + 32));
     __m128 q = _mm_loadu_ps((const float *)(const void *)(w + 16 * p + 48));
     _MM_TRANSPOSE4_PS(x, y, z, q);
-    __m128 ok = _mm_and_ps(_mm_cmpge_ps(q, _mm_set1_ps(-32768.0f)),
-                           _mm_cmplt_ps(q, _mm_set1_ps(65536.0f)));
+    __m128 ok =
+        _mm_and_ps(_mm_cmpge_ps(q, _mm_set1_ps(-32768.0f)), _mm_cmplt_ps(q, _mm_set1_ps(65536.0f)));
     int okm = _mm_movemask_ps(ok);
     *bad += (uint32_t)(4 - ((okm & 1) + ((okm >> 1) & 1) + ((okm >> 2) & 1) + ((okm >> 3) & 1)));
     __m128i i = _mm_cvttps_epi32(_mm_and_ps(q, ok));
@@ -224,7 +248,8 @@ static inline int float4(const c3d_codec *c, const uint8_t *w, const point_out *
 
 /* Integer records of points p..p+3 (a b d q int16 each). */
 static inline int int4(const c3d_codec *c, const uint8_t *w, const point_out *o, size_t p,
-                       size_t np) {
+                       size_t np)
+{
     __m128i v0 = _mm_loadu_si128((const __m128i *)(const void *)(w + 8 * p));
     __m128i v1 = _mm_loadu_si128((const __m128i *)(const void *)(w + 8 * p + 16));
     __m128i t0 = _mm_unpacklo_epi16(v0, v1), t1 = _mm_unpackhi_epi16(v0, v1);
@@ -249,7 +274,8 @@ static inline int int4(const c3d_codec *c, const uint8_t *w, const point_out *o,
 /* Float points from host words w; stored are the bytes as in the file (for
  * the fourth-word quirk).  Returns whether the frame is irregular. */
 static bool float_points(const c3d_codec *c, const uint8_t *restrict w, const uint8_t *stored,
-                         const point_out *o, c3d_tally *t) {
+                         const point_out *o, c3d_tally *t)
+{
     size_t np = c->points, p = 0;
     uint32_t bad = 0, irregular = 0;
 #if C3D_SSE2
@@ -285,7 +311,8 @@ static bool float_points(const c3d_codec *c, const uint8_t *restrict w, const ui
     return irregular != 0;
 }
 
-static bool int_points(const c3d_codec *c, const uint8_t *restrict w, const point_out *o) {
+static bool int_points(const c3d_codec *c, const uint8_t *restrict w, const point_out *o)
+{
     size_t np = c->points, p = 0;
     uint32_t irregular = 0;
     if (c->float_scale) {
@@ -322,7 +349,8 @@ static bool int_points(const c3d_codec *c, const uint8_t *restrict w, const poin
 
 /* Point record r into entry i of the outputs the caller gave (any NULL). */
 static void one_point(const c3d_codec *c, const uint8_t *r, const point_out *o, size_t i,
-                      c3d_tally *t) {
+                      c3d_tally *t)
+{
     float x, y, z, w4;
     int16_t w;
     if (c->is_float) {
@@ -369,7 +397,8 @@ static void one_point(const c3d_codec *c, const uint8_t *r, const point_out *o, 
  * in double, left to right. */
 C3D_WIDE_VECTORS
 static void phys_row(const float *restrict raw, size_t n, const double *restrict off,
-                     const double *restrict sc, double g, double *restrict out) {
+                     const double *restrict sc, double g, double *restrict out)
+{
     for (size_t i = 0; i < n; i++) out[i] = ((double)raw[i] - off[i]) * sc[i] * g;
 }
 
@@ -377,7 +406,8 @@ static void phys_row(const float *restrict raw, size_t n, const double *restrict
 /* The same with stores that bypass the cache (arrays larger than it: no
  * read of the destination lines first), two values a store. */
 static void phys_row_nt(const float *restrict raw, size_t n, const double *restrict off,
-                        const double *restrict sc, double g, double *restrict out) {
+                        const double *restrict sc, double g, double *restrict out)
+{
     size_t i = 0;
     if (((uintptr_t)out & 15u) && n) {
         out[0] = ((double)raw[0] - off[0]) * sc[0] * g;
@@ -385,15 +415,18 @@ static void phys_row_nt(const float *restrict raw, size_t n, const double *restr
     }
     __m128d gg = _mm_set1_pd(g);
     for (; i + 2 <= n; i += 2) {
-        __m128d r = _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd((const double *)(const void *)(raw + i))));
-        __m128d v = _mm_mul_pd(_mm_mul_pd(_mm_sub_pd(r, _mm_loadu_pd(off + i)), _mm_loadu_pd(sc + i)), gg);
+        __m128d r =
+            _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd((const double *)(const void *)(raw + i))));
+        __m128d v =
+            _mm_mul_pd(_mm_mul_pd(_mm_sub_pd(r, _mm_loadu_pd(off + i)), _mm_loadu_pd(sc + i)), gg);
         _mm_stream_pd(out + i, v);
     }
     for (; i < n; i++) out[i] = ((double)raw[i] - off[i]) * sc[i] * g;
 }
 #endif
 
-static void phys_rows(const c3d_codec *c, const float *restrict raw, double *restrict out) {
+static void phys_rows(const c3d_codec *c, const float *restrict raw, double *restrict out)
+{
     size_t a = c->channels;
 #if C3D_SSE2
     if (c->stream_stores) {
@@ -407,14 +440,16 @@ static void phys_rows(const c3d_codec *c, const float *restrict raw, double *res
 }
 
 C3D_WIDE_VECTORS
-static void raw_int(const uint8_t *restrict w, size_t n, bool uns, float *restrict raw) {
+static void raw_int(const uint8_t *restrict w, size_t n, bool uns, float *restrict raw)
+{
     if (uns)
         for (size_t i = 0; i < n; i++) raw[i] = (float)(uint16_t)load_i16(w + 2 * i);
     else
         for (size_t i = 0; i < n; i++) raw[i] = (float)load_i16(w + 2 * i);
 }
 
-static float one_sample(const c3d_codec *c, const uint8_t *p) {
+static float one_sample(const c3d_codec *c, const uint8_t *p)
+{
     if (c->is_float) return stored_f32(p, c->proc);
     int16_t v = stored_i16(p, c->proc);
     return c->unsigned_analog ? (float)(uint16_t)v : (float)v;
@@ -425,7 +460,8 @@ static float one_sample(const c3d_codec *c, const uint8_t *p) {
 /* Frames in memory far larger than the caches (an open from memory): the
  * frame after next is fetched while this one decodes; the hardware's own
  * prefetch, following the input and five output streams, falls behind. */
-static inline void prefetch_frame(const uint8_t *frame, size_t len) {
+static inline void prefetch_frame(const uint8_t *frame, size_t len)
+{
 #if defined(__GNUC__)
     for (size_t o = 0; o < len; o += 64) __builtin_prefetch(frame + o);
 #else
@@ -434,12 +470,13 @@ static inline void prefetch_frame(const uint8_t *frame, size_t len) {
 #endif
 }
 
-void c3d__frame_span(const c3d_codec *c, const c3d_frames_dst *d, size_t *lo, size_t *hi) {
+void c3d__frame_span(const c3d_codec *c, const c3d_frames_dst *d, size_t *lo, size_t *hi)
+{
     size_t a = SIZE_MAX, b = 0, rec = 4 * c->word;
     bool pts = (d->xyz || d->residual || d->cameras || d->word4) && c->points &&
                (!d->points || d->npoints);
-    bool ana = (d->analog_raw || d->analog_phys) && c->analog_values &&
-               (!d->channels || d->nchannels);
+    bool ana =
+        (d->analog_raw || d->analog_phys) && c->analog_values && (!d->channels || d->nchannels);
     if (pts) {
         if (!d->points) {
             a = 0;
@@ -463,7 +500,8 @@ void c3d__frame_span(const c3d_codec *c, const c3d_frames_dst *d, size_t *lo, si
                 if (d->channels[i] > cmax) cmax = d->channels[i];
             }
             size_t first = c->point_bytes + (size_t)cmin * c->word;
-            size_t last = c->point_bytes + ((size_t)(c->samples - 1) * c->channels + cmax + 1) * c->word;
+            size_t last =
+                c->point_bytes + ((size_t)(c->samples - 1) * c->channels + cmax + 1) * c->word;
             if (first < a) a = first;
             if (last > b) b = last;
         }
@@ -474,7 +512,8 @@ void c3d__frame_span(const c3d_codec *c, const c3d_frames_dst *d, size_t *lo, si
 }
 
 void c3d__decode_frames(const c3d_codec *c, const uint8_t *bytes, size_t n, size_t stride,
-                        size_t base, const c3d_frames_dst *d, c3d_tally *t, uint8_t *scratch) {
+                        size_t base, const c3d_frames_dst *d, c3d_tally *t, uint8_t *scratch)
+{
     scratch_map m;
     uint8_t *aligned = scratch + ((64 - ((uintptr_t)scratch & 63u)) & 63u);
     scratch_layout(c, aligned, &m);
@@ -487,7 +526,8 @@ void c3d__decode_frames(const c3d_codec *c, const uint8_t *bytes, size_t n, size
         const uint8_t *fb = bytes + k * stride;
         bool irregular = false;
         /* (k + 3 < n: the bytes up to the next frame's start are the caller's) */
-        if (k + 3 < n && !d->points && !d->channels) prefetch_frame(bytes + (k + 2) * stride, stride);
+        if (k + 3 < n && !d->points && !d->channels)
+            prefetch_frame(bytes + (k + 2) * stride, stride);
         if (pts) {
             /* arrays the caller did not ask for go to scratch, row after row */
             point_out o = {d->xyz ? d->xyz + 3 * k * np : m.xyz,
@@ -495,10 +535,9 @@ void c3d__decode_frames(const c3d_codec *c, const uint8_t *bytes, size_t n, size
                            d->cameras ? d->cameras + k * np : m.cameras,
                            d->word4 ? d->word4 + k * np : m.word4};
             if (d->points) {
-                point_out sel = {d->xyz ? d->xyz + 3 * k * np : NULL,
-                                 d->residual ? d->residual + k * np : NULL,
-                                 d->cameras ? d->cameras + k * np : NULL,
-                                 d->word4 ? d->word4 + k * np : NULL};
+                point_out sel = {
+                    d->xyz ? d->xyz + 3 * k * np : NULL, d->residual ? d->residual + k * np : NULL,
+                    d->cameras ? d->cameras + k * np : NULL, d->word4 ? d->word4 + k * np : NULL};
                 for (size_t i = 0; i < np; i++)
                     one_point(c, fb + (d->points[i] * 4 * c->word - base), &sel, i, t);
             } else {

@@ -11,22 +11,22 @@ typedef struct c3d_codec {
     c3d_processor proc;
     bool is_float;
     bool unsigned_analog;
-    bool host_words;        /* stored words read as host words (no conversion) */
-    bool float_scale;       /* |POINT:SCALE| is exactly a float: float arithmetic */
-    bool want_irregular;    /* report frames a lossless save must patch       */
-    bool stream_stores;     /* outputs far larger than the caches: stores that
+    bool host_words;     /* stored words read as host words (no conversion) */
+    bool float_scale;    /* |POINT:SCALE| is exactly a float: float arithmetic */
+    bool want_irregular; /* report frames a lossless save must patch       */
+    bool stream_stores;  /* outputs far larger than the caches: stores that
                              * bypass them where the layout allows            */
     uint32_t points, channels, samples;
-    size_t word;            /* 2 or 4 bytes                                   */
-    size_t point_bytes;     /* points x 4 words                               */
-    size_t analog_values;   /* channels x samples                             */
+    size_t word;          /* 2 or 4 bytes                                   */
+    size_t point_bytes;   /* points x 4 words                               */
+    size_t analog_values; /* channels x samples                             */
     size_t frame_bytes;
     double scale, abs_scale;
     float scale_f, abs_scale_f;
     float residual_lut[256]; /* byte x |scale| as the double path rounds it  */
-    bool residual_mul;      /* ... and as float arithmetic gives it           */
-    const double *offset;   /* per channel */
-    const double *ascale;   /* per channel */
+    bool residual_mul;       /* ... and as float arithmetic gives it           */
+    const double *offset;    /* per channel */
+    const double *ascale;    /* per channel */
     double gen_scale;
 } c3d_codec;
 
@@ -37,12 +37,12 @@ void c3d__codec_init(c3d_codec *c, const c3d_file *f);
  * channels is NULL); any array may be NULL.  Row 0 is the first frame
  * decoded. */
 typedef struct c3d_frames_dst {
-    float *xyz;           /* [frame][point][3] */
-    float *residual;      /* [frame][point]    */
-    uint8_t *cameras;     /* [frame][point]    */
-    float *word4;         /* [frame][point]    */
-    float *analog_raw;    /* [sample][channel] */
-    double *analog_phys;  /* [sample][channel] */
+    float *xyz;          /* [frame][point][3] */
+    float *residual;     /* [frame][point]    */
+    uint8_t *cameras;    /* [frame][point]    */
+    float *word4;        /* [frame][point]    */
+    float *analog_raw;   /* [sample][channel] */
+    double *analog_phys; /* [sample][channel] */
     const uint32_t *points;
     size_t npoints;
     const uint32_t *channels;
@@ -51,8 +51,8 @@ typedef struct c3d_frames_dst {
 
 /* What a decode saw. */
 typedef struct c3d_tally {
-    uint64_t bad_word4;   /* float fourth words out of the int16 range       */
-    bool irregular;       /* (want_irregular) a frame a lossless save patches */
+    uint64_t bad_word4; /* float fourth words out of the int16 range       */
+    bool irregular;     /* (want_irregular) a frame a lossless save patches */
 } c3d_tally;
 
 /* Bytes of scratch c3d__decode_frames needs. */

@@ -4,7 +4,8 @@
 #include <stdarg.h>
 #include <stdio.h>
 
-void c3d__diag(c3d_file *f, c3d_diagnostic_code code, uint64_t offset, const char *fmt, ...) {
+void c3d__diag(c3d_file *f, c3d_diagnostic_code code, uint64_t offset, const char *fmt, ...)
+{
     char buf[256];
     va_list ap;
     if (f->quiet) return;
@@ -25,7 +26,8 @@ void c3d__diag(c3d_file *f, c3d_diagnostic_code code, uint64_t offset, const cha
     it->message = msg;
 }
 
-const char *c3d_diagnostic_name(c3d_diagnostic_code code) {
+const char *c3d_diagnostic_name(c3d_diagnostic_code code)
+{
     switch (code) {
     case C3D_DIAG_HEADER_MISMATCH: return "HEADER_MISMATCH";
     case C3D_DIAG_PARAM_BLOCKS: return "PARAM_BLOCKS";
@@ -42,11 +44,13 @@ const char *c3d_diagnostic_name(c3d_diagnostic_code code) {
     return "UNKNOWN";
 }
 
-size_t c3d_diagnostic_count(const c3d_file *file) {
+size_t c3d_diagnostic_count(const c3d_file *file)
+{
     return file ? file->diags.count : 0;
 }
 
-c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index, c3d_diagnostic *out) {
+c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index, c3d_diagnostic *out)
+{
     if (!file || !out || index >= file->diags.count) return C3D_ERR_INVALID_ARG;
     const c3d_diag_item *it = (const c3d_diag_item *)file->diags.items + index;
     out->code = it->code;
@@ -58,7 +62,8 @@ c3d_status c3d_diagnostic_at(const c3d_file *file, size_t index, c3d_diagnostic 
 /* How much a diagnostic changes what a reader of the data gets: lost frames
  * first, then values read differently, invented labels, parameters taken
  * from elsewhere, and last the bookkeeping of the parameter section. */
-static int diag_weight(c3d_diagnostic_code code) {
+static int diag_weight(c3d_diagnostic_code code)
+{
     switch (code) {
     case C3D_DIAG_TRUNCATED_DATA: return 11;
     case C3D_DIAG_DATA_VALUE: return 10;
@@ -75,7 +80,8 @@ static int diag_weight(c3d_diagnostic_code code) {
     return 0;
 }
 
-size_t c3d_diagnostic_principal(const c3d_file *file) {
+size_t c3d_diagnostic_principal(const c3d_file *file)
+{
     if (!file) return 0;
     const c3d_diag_item *d = file->diags.items;
     size_t best = file->diags.count;

@@ -8,23 +8,29 @@
 
 /* ---- helpers --------------------------------------------------------------- */
 
-static float invalid_word4(void) { return -1.0f; }
+static float invalid_word4(void)
+{
+    return -1.0f;
+}
 
 /* The fourth word for a valid point, in the form the word4 array holds. */
-static float make_word4(const c3d_file *f, float residual, uint8_t cameras) {
+static float make_word4(const c3d_file *f, float residual, uint8_t cameras)
+{
     double s = f->word4_scale > 0 ? f->word4_scale : 1.0;
     double r = residual > 0 ? floor(residual / s + 0.5) : 0.0;
     if (r > 255) r = 255;
     return (float)(((cameras & 0x7F) << 8) | (int)r);
 }
 
-static char **copy_list(c3d_file *f, const c3d_labels *l, size_t extra) {
+static char **copy_list(c3d_file *f, const c3d_labels *l, size_t extra)
+{
     char **items = c3d__calloc(&f->al, l->count + extra + 1, sizeof *items);
     if (items) memcpy(items, l->items, l->count * sizeof *items);
     return items; /* strings still owned by the model */
 }
 
-static bool label_taken(const c3d_labels *l, const char *label, size_t except) {
+static bool label_taken(const c3d_labels *l, const char *label, size_t except)
+{
     for (size_t i = 0; i < l->count; i++)
         if (i != except && c3d__strcaseeq(l->items[i], label)) return true;
     return false;
@@ -33,7 +39,8 @@ static bool label_taken(const c3d_labels *l, const char *label, size_t except) {
 /* Writes one entry of a POINT or ANALOG string list, keeping the others
  * (the model is derived again by the caller). */
 static c3d_status put_list_entry(c3d_file *f, const char *group, const char *name,
-                                 const c3d_labels *l, size_t index, const char *value) {
+                                 const c3d_labels *l, size_t index, const char *value)
+{
     char **items = copy_list(f, l, 0);
     if (!items) return C3D_ERR_NOMEM;
     items[index] = (char *)(uintptr_t)value;
@@ -44,15 +51,20 @@ static c3d_status put_list_entry(c3d_file *f, const char *group, const char *nam
 
 /* The same as a whole edit: all of it, or (out of memory) none of it. */
 static c3d_status set_list_entry(c3d_file *f, const char *group, const char *name,
-                                 const c3d_labels *l, size_t index, const char *value) {
+                                 const c3d_labels *l, size_t index, const char *value)
+{
     c3d_param_undo u;
     if (c3d__param_undo_take(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
     return c3d__param_undo_finish(f, &u, put_list_entry(f, group, name, l, index, value));
 }
 
-static bool text_ok(const char *s) { return s && strlen(s) <= 255; }
+static bool text_ok(const char *s)
+{
+    return s && strlen(s) <= 255;
+}
 
-static c3d_status edit_set_point_label(c3d_file *f, size_t i, const char *label) {
+static c3d_status edit_set_point_label(c3d_file *f, size_t i, const char *label)
+{
     if (!f || !text_ok(label) || !label[0]) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.points) return C3D_ERR_RANGE;
     if (label_taken(&f->point_labels, label, i)) return C3D_ERR_EXISTS;
@@ -68,26 +80,30 @@ static c3d_status edit_set_point_label(c3d_file *f, size_t i, const char *label)
     return c3d__param_undo_finish(f, &u, st);
 }
 
-static c3d_status edit_set_point_description(c3d_file *f, size_t i, const char *text) {
+static c3d_status edit_set_point_description(c3d_file *f, size_t i, const char *text)
+{
     if (!f || !text_ok(text)) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.points) return C3D_ERR_RANGE;
     return set_list_entry(f, "POINT", "DESCRIPTIONS", &f->point_descriptions, i, text);
 }
 
-static c3d_status edit_set_analog_label(c3d_file *f, size_t i, const char *label) {
+static c3d_status edit_set_analog_label(c3d_file *f, size_t i, const char *label)
+{
     if (!f || !text_ok(label) || !label[0]) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.analog_channels) return C3D_ERR_RANGE;
     if (label_taken(&f->analog_labels, label, i)) return C3D_ERR_EXISTS;
     return set_list_entry(f, "ANALOG", "LABELS", &f->analog_labels, i, label);
 }
 
-static c3d_status edit_set_analog_description(c3d_file *f, size_t i, const char *text) {
+static c3d_status edit_set_analog_description(c3d_file *f, size_t i, const char *text)
+{
     if (!f || !text_ok(text)) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.analog_channels) return C3D_ERR_RANGE;
     return set_list_entry(f, "ANALOG", "DESCRIPTIONS", &f->analog_descriptions, i, text);
 }
 
-static c3d_status edit_set_analog_unit(c3d_file *f, size_t i, const char *unit) {
+static c3d_status edit_set_analog_unit(c3d_file *f, size_t i, const char *unit)
+{
     if (!f || !text_ok(unit)) return C3D_ERR_INVALID_ARG;
     if (i >= f->info.analog_channels) return C3D_ERR_RANGE;
     return set_list_entry(f, "ANALOG", "UNITS", &f->analog_units, i, unit);
@@ -101,7 +117,8 @@ typedef struct point_arrays {
 } point_arrays;
 
 /* The stored-value arrays, and the derived ones when derived is true. */
-static c3d_status alloc_points(c3d_file *f, size_t n, bool derived, point_arrays *a) {
+static c3d_status alloc_points(c3d_file *f, size_t n, bool derived, point_arrays *a)
+{
     a->xyz = c3d__malloc(&f->al, n * 3 * sizeof(float));
     a->w4 = c3d__malloc(&f->al, n * sizeof(float));
     if (derived) {
@@ -121,7 +138,8 @@ static c3d_status alloc_points(c3d_file *f, size_t n, bool derived, point_arrays
  * refreshes the model; when any of that fails, the arrays and counts the
  * handle had come back, so that counts, arrays and model always agree. */
 
-static void free_points_of(c3d_file *f, float *xyz, float *res, float *w4, uint8_t *cam) {
+static void free_points_of(c3d_file *f, float *xyz, float *res, float *w4, uint8_t *cam)
+{
     c3d__free(&f->al, xyz);
     c3d__free(&f->al, res);
     c3d__free(&f->al, w4);
@@ -130,7 +148,8 @@ static void free_points_of(c3d_file *f, float *xyz, float *res, float *w4, uint8
 
 /* (the parameter section and header are copied first: the only step that
  * may fail, before anything has changed) */
-static c3d_status arm_undo(c3d_file *f) {
+static c3d_status arm_undo(c3d_file *f)
+{
     layout_undo *u = &f->undo;
     memset(u, 0, sizeof *u);
     if (c3d__param_undo_take(f, &u->params) != C3D_OK) return C3D_ERR_NOMEM;
@@ -142,7 +161,8 @@ static c3d_status arm_undo(c3d_file *f) {
     return C3D_OK;
 }
 
-static void commit_undo(c3d_file *f) {
+static void commit_undo(c3d_file *f)
+{
     layout_undo *u = &f->undo;
     c3d__param_undo_drop(f, &u->params);
     if (u->points_saved) free_points_of(f, u->points, u->residuals, u->word4, u->cameras);
@@ -157,7 +177,8 @@ static void commit_undo(c3d_file *f) {
     memset(u, 0, sizeof *u);
 }
 
-static void roll_back(c3d_file *f) {
+static void roll_back(c3d_file *f)
+{
     layout_undo *u = &f->undo;
     c3d__param_undo_restore(f, &u->params);
     if (u->points_saved) {
@@ -184,7 +205,8 @@ static void roll_back(c3d_file *f) {
     memset(u, 0, sizeof *u);
 }
 
-static void install_points(c3d_file *f, point_arrays *a) {
+static void install_points(c3d_file *f, point_arrays *a)
+{
     layout_undo *u = &f->undo;
     if (u->armed && !u->points_saved) { /* keep the first arrays for a roll-back */
         u->points = f->points;
@@ -205,7 +227,8 @@ static void install_points(c3d_file *f, point_arrays *a) {
  * frame0 + fr and old point map[j] (map NULL: j), or is invalid when
  * map[j] < 0 or the old frame does not exist. */
 static c3d_status reshape_points(c3d_file *f, size_t nframes, size_t npoints, size_t frame0,
-                                 const long *map) {
+                                 const long *map)
+{
     size_t total, oldp = f->info.points, oldf = f->info.frames;
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_ERR_NO_DATA;
     if (!c3d__mul_size(nframes, npoints, &total) || total > SIZE_MAX / 12) return C3D_ERR_TOO_LARGE;
@@ -248,7 +271,8 @@ static c3d_status reshape_points(c3d_file *f, size_t nframes, size_t npoints, si
 
 /* Same for analog: nsamples_per_frame fixed; channel map as above. */
 static c3d_status reshape_analog(c3d_file *f, size_t nframes, size_t nch, size_t frame0,
-                                 const long *map) {
+                                 const long *map)
+{
     size_t n = f->info.samples_per_frame, oldc = f->info.analog_channels;
     uint64_t old_samples = f->analog_samples;
     size_t samples, total;
@@ -282,7 +306,8 @@ static c3d_status reshape_analog(c3d_file *f, size_t nframes, size_t nch, size_t
     return C3D_OK;
 }
 
-static void layout_changed(c3d_file *f) {
+static void layout_changed(c3d_file *f)
+{
     f->edited_layout = true;
     f->edited_data = true;
     c3d__vec_free(&f->al, &f->exceptions);
@@ -290,22 +315,28 @@ static void layout_changed(c3d_file *f) {
 
 /* ---- points and channels ------------------------------------------------- */
 
-static c3d_status write_point_lists(c3d_file *f, char **labels, char **descriptions, size_t n) {
+static c3d_status write_point_lists(c3d_file *f, char **labels, char **descriptions, size_t n)
+{
     c3d_status st = c3d__put_int16(f, "POINT", "USED", (int32_t)n);
     if (st == C3D_OK) st = c3d__put_string_list(f, "POINT", "LABELS", labels, n);
     if (st == C3D_OK) st = c3d__put_string_list(f, "POINT", "DESCRIPTIONS", descriptions, n);
     return st;
 }
 
-static c3d_status finish_layout(c3d_file *f, c3d_status st) {
+static c3d_status finish_layout(c3d_file *f, c3d_status st)
+{
     if (st == C3D_OK) st = c3d__update_frame_bytes(f);
     if (st == C3D_OK) st = c3d__refresh_model(f);
-    if (st == C3D_OK) commit_undo(f);
-    else if (f->undo.armed) roll_back(f); /* the model kept its old state too */
+    if (st == C3D_OK)
+        commit_undo(f);
+    else if (f->undo.armed)
+        roll_back(f); /* the model kept its old state too */
     return st;
 }
 
-static c3d_status edit_add_point(c3d_file *f, const char *label, const char *description, size_t *index) {
+static c3d_status edit_add_point(c3d_file *f, const char *label, const char *description,
+                                 size_t *index)
+{
     if (!f || !text_ok(label) || !label[0] || (description && !text_ok(description)))
         return C3D_ERR_INVALID_ARG;
     if (f->info.points >= C3D_MAX_COUNT) return C3D_ERR_TOO_LARGE;
@@ -338,7 +369,8 @@ static c3d_status edit_add_point(c3d_file *f, const char *label, const char *des
 
 /* The point leaves the kind lists too (kinds.c), unless another point
  * still answers to its entries: inside the undo, so all or nothing. */
-static c3d_status remove_point_data(c3d_file *f, size_t point, const char *label) {
+static c3d_status remove_point_data(c3d_file *f, size_t point, const char *label)
+{
     size_t p = f->info.points;
     if (point >= p) return C3D_ERR_RANGE;
     if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
@@ -369,7 +401,8 @@ static c3d_status remove_point_data(c3d_file *f, size_t point, const char *label
     return finish_layout(f, st);
 }
 
-static c3d_status edit_remove_point(c3d_file *f, size_t point) {
+static c3d_status edit_remove_point(c3d_file *f, size_t point)
+{
     if (!f) return C3D_ERR_INVALID_ARG;
     const char *label = c3d_point_label(f, point);
     if (!label) return C3D_ERR_RANGE;
@@ -384,7 +417,8 @@ typedef struct channel_lists {
     double *offset, *scale;
 } channel_lists;
 
-static c3d_status channel_lists_alloc(c3d_file *f, channel_lists *l, size_t extra) {
+static c3d_status channel_lists_alloc(c3d_file *f, channel_lists *l, size_t extra)
+{
     size_t a = f->info.analog_channels;
     l->labels = copy_list(f, &f->analog_labels, extra);
     l->descs = copy_list(f, &f->analog_descriptions, extra);
@@ -397,7 +431,8 @@ static c3d_status channel_lists_alloc(c3d_file *f, channel_lists *l, size_t extr
     return C3D_OK;
 }
 
-static void channel_lists_free(c3d_file *f, channel_lists *l) {
+static void channel_lists_free(c3d_file *f, channel_lists *l)
+{
     c3d__free(&f->al, l->labels);
     c3d__free(&f->al, l->descs);
     c3d__free(&f->al, l->units);
@@ -405,7 +440,8 @@ static void channel_lists_free(c3d_file *f, channel_lists *l) {
     c3d__free(&f->al, l->scale);
 }
 
-static c3d_status write_channel_lists(c3d_file *f, const channel_lists *l, size_t n) {
+static c3d_status write_channel_lists(c3d_file *f, const channel_lists *l, size_t n)
+{
     c3d_status st = c3d__put_int16(f, "ANALOG", "USED", (int32_t)n);
     if (st == C3D_OK) st = c3d__put_string_list(f, "ANALOG", "LABELS", l->labels, n);
     if (st == C3D_OK) st = c3d__put_string_list(f, "ANALOG", "DESCRIPTIONS", l->descs, n);
@@ -420,8 +456,9 @@ static c3d_status write_channel_lists(c3d_file *f, const channel_lists *l, size_
     return st;
 }
 
-static c3d_status edit_add_analog(c3d_file *f, const char *label, const char *description, const char *unit,
-                          double offset, double scale, size_t *index) {
+static c3d_status edit_add_analog(c3d_file *f, const char *label, const char *description,
+                                  const char *unit, double offset, double scale, size_t *index)
+{
     if (!f || !text_ok(label) || !label[0] || (description && !text_ok(description)) ||
         (unit && !text_ok(unit)) || !isfinite(scale))
         return C3D_ERR_INVALID_ARG;
@@ -456,21 +493,25 @@ static c3d_status edit_add_analog(c3d_file *f, const char *label, const char *de
 }
 
 /* FORCE_PLATFORM:CHANNEL numbers (1-based) follow a removed channel. */
-static c3d_status renumber_plate_channels(c3d_file *f, size_t removed) {
+static c3d_status renumber_plate_channels(c3d_file *f, size_t removed)
+{
     c3d_param *p = c3d__param_mut(f, "FORCE_PLATFORM", "CHANNEL");
     if (!p || p->type != C3D_TYPE_INT16) return C3D_OK;
     int16_t *v = p->data;
     long gone = (long)removed + 1;
     for (size_t i = 0; i < p->elements; i++) {
         long c = (uint16_t)v[i];
-        if (c == gone) v[i] = 0;
-        else if (c > gone) v[i] = (int16_t)(c - 1);
+        if (c == gone)
+            v[i] = 0;
+        else if (c > gone)
+            v[i] = (int16_t)(c - 1);
     }
     p->raw = NULL;
     return C3D_OK;
 }
 
-static c3d_status edit_remove_analog(c3d_file *f, size_t ch) {
+static c3d_status edit_remove_analog(c3d_file *f, size_t ch)
+{
     if (!f) return C3D_ERR_INVALID_ARG;
     size_t a = f->info.analog_channels;
     if (ch >= a) return C3D_ERR_RANGE;
@@ -505,7 +546,8 @@ static c3d_status edit_remove_analog(c3d_file *f, size_t ch) {
 /* ---- frames ---------------------------------------------------------------- */
 
 /* TRIAL:ACTUAL_*_FIELD: a uint32 frame number as two int16 words, low first. */
-static c3d_status put_trial_field(c3d_file *f, const char *name, uint32_t v) {
+static c3d_status put_trial_field(c3d_file *f, const char *name, uint32_t v)
+{
     int16_t w[2] = {(int16_t)(uint16_t)(v & 0xFFFFu), (int16_t)(uint16_t)(v >> 16)};
     int dims[1] = {2};
     return c3d__put_param(f, "TRIAL", name, C3D_TYPE_INT16, 1, dims, w, NULL);
@@ -513,13 +555,15 @@ static c3d_status put_trial_field(c3d_file *f, const char *name, uint32_t v) {
 
 /* Spec 6.2: FRAMES as uint16 below C3D_MAX_COUNT, else as float, with LONG_FRAMES
  * and the TRIAL fields for readers that look there. */
-static c3d_status write_frame_params(c3d_file *f) {
+static c3d_status write_frame_params(c3d_file *f)
+{
     uint32_t n = f->info.frames;
     c3d_status st = n < C3D_MAX_COUNT ? c3d__put_int16(f, "POINT", "FRAMES", (int32_t)n)
-                              : c3d__put_float(f, "POINT", "FRAMES", (float)n);
+                                      : c3d__put_float(f, "POINT", "FRAMES", (float)n);
     if (st == C3D_OK && (n >= C3D_MAX_COUNT || c3d__param(f, "POINT", "LONG_FRAMES")))
         st = c3d__put_float(f, "POINT", "LONG_FRAMES", (float)n);
-    bool trial = c3d__param(f, "TRIAL", "ACTUAL_START_FIELD") || c3d__param(f, "TRIAL", "ACTUAL_END_FIELD");
+    bool trial =
+        c3d__param(f, "TRIAL", "ACTUAL_START_FIELD") || c3d__param(f, "TRIAL", "ACTUAL_END_FIELD");
     if (st == C3D_OK && (n >= C3D_MAX_COUNT || trial)) {
         uint32_t first = f->info.first_frame;
         st = put_trial_field(f, "ACTUAL_START_FIELD", first);
@@ -529,20 +573,23 @@ static c3d_status write_frame_params(c3d_file *f) {
     return st;
 }
 
-static void set_frame_numbers(c3d_file *f, uint32_t first, uint32_t n) {
+static void set_frame_numbers(c3d_file *f, uint32_t first, uint32_t n)
+{
     f->info.first_frame = first;
     f->info.frames = f->info.frames_declared = n;
     f->info.last_frame = n ? first + n - 1 : (first ? first - 1 : 0);
 }
 
-static c3d_status reshape_frames(c3d_file *f, size_t frame0, uint32_t n) {
+static c3d_status reshape_frames(c3d_file *f, size_t frame0, uint32_t n)
+{
     c3d_status st = reshape_points(f, n, f->info.points, frame0, NULL);
     if (st == C3D_OK) st = reshape_analog(f, n, f->info.analog_channels, frame0, NULL);
     if (st == C3D_OK) st = c3d__reshape_rotations(f, frame0, n); /* frames x RATIO */
     return st;
 }
 
-static c3d_status edit_set_frame_count(c3d_file *f, uint32_t n) {
+static c3d_status edit_set_frame_count(c3d_file *f, uint32_t n)
+{
     if (!f) return C3D_ERR_INVALID_ARG;
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_ERR_NO_DATA;
     if ((uint64_t)f->info.first_frame + n > 0xFFFFFFFFull) return C3D_ERR_RANGE;
@@ -554,7 +601,8 @@ static c3d_status edit_set_frame_count(c3d_file *f, uint32_t n) {
     return finish_layout(f, write_frame_params(f));
 }
 
-static c3d_status edit_set_first_frame(c3d_file *f, uint32_t first) {
+static c3d_status edit_set_first_frame(c3d_file *f, uint32_t first)
+{
     if (!f || first == 0) return C3D_ERR_INVALID_ARG;
     if ((uint64_t)first + f->info.frames > 0xFFFFFFFFull) return C3D_ERR_RANGE;
     if (arm_undo(f) != C3D_OK) return C3D_ERR_NOMEM;
@@ -563,7 +611,8 @@ static c3d_status edit_set_first_frame(c3d_file *f, uint32_t first) {
     return finish_layout(f, write_frame_params(f));
 }
 
-static c3d_status edit_cut_frames(c3d_file *f, uint32_t first_index, uint32_t n) {
+static c3d_status edit_cut_frames(c3d_file *f, uint32_t first_index, uint32_t n)
+{
     if (!f) return C3D_ERR_INVALID_ARG;
     if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_ERR_NO_DATA;
     if (first_index > f->info.frames || n > f->info.frames - first_index) return C3D_ERR_RANGE;
@@ -581,7 +630,8 @@ static c3d_status edit_cut_frames(c3d_file *f, uint32_t first_index, uint32_t n)
     return finish_layout(f, write_frame_params(f));
 }
 
-static c3d_status edit_set_rates(c3d_file *f, double point_rate, uint32_t samples_per_frame) {
+static c3d_status edit_set_rates(c3d_file *f, double point_rate, uint32_t samples_per_frame)
+{
     if (!f || !(point_rate > 0) || !isfinite(point_rate)) return C3D_ERR_INVALID_ARG;
     if (samples_per_frame != f->info.samples_per_frame && f->analog_samples &&
         f->info.analog_channels)
@@ -595,7 +645,8 @@ static c3d_status edit_set_rates(c3d_file *f, double point_rate, uint32_t sample
         f->info.samples_per_frame = samples_per_frame;
         f->analog_samples = (uint64_t)f->info.frames * samples_per_frame;
         layout_changed(f);
-        if (f->info.analog_channels) st = reshape_analog(f, f->info.frames, f->info.analog_channels, 0, NULL);
+        if (f->info.analog_channels)
+            st = reshape_analog(f, f->info.frames, f->info.analog_channels, 0, NULL);
     }
     f->edited_header = true;
     return finish_layout(f, st);
@@ -605,7 +656,8 @@ static c3d_status edit_set_rates(c3d_file *f, double point_rate, uint32_t sample
 
 /* Removes the stored-byte exceptions inside [start, start + len) of the data
  * section: the caller replaced those values. */
-static void drop_exceptions(c3d_file *f, uint64_t start, uint64_t len) {
+static void drop_exceptions(c3d_file *f, uint64_t start, uint64_t len)
+{
     c3d_exception *e = f->exceptions.items;
     size_t keep = 0;
     for (size_t i = 0; i < f->exceptions.count; i++)
@@ -613,11 +665,15 @@ static void drop_exceptions(c3d_file *f, uint64_t start, uint64_t len) {
     f->exceptions.count = keep;
 }
 
-static size_t word_bytes(const c3d_file *f) { return f->info.storage == C3D_STORAGE_FLOAT ? 4 : 2; }
+static size_t word_bytes(const c3d_file *f)
+{
+    return f->info.storage == C3D_STORAGE_FLOAT ? 4 : 2;
+}
 
-static c3d_status edit_set_point_data(c3d_file *f, uint32_t first, uint32_t nframes, const uint32_t *points,
-                              size_t npoints, const float *xyz, const float *residual,
-                              const uint8_t *cameras) {
+static c3d_status edit_set_point_data(c3d_file *f, uint32_t first, uint32_t nframes,
+                                      const uint32_t *points, size_t npoints, const float *xyz,
+                                      const float *residual, const uint8_t *cameras)
+{
     if (!f || !xyz) return C3D_ERR_INVALID_ARG;
     uint32_t p = f->info.points;
     if (!points) npoints = p;
@@ -653,8 +709,9 @@ static c3d_status edit_set_point_data(c3d_file *f, uint32_t first, uint32_t nfra
     return C3D_OK;
 }
 
-static c3d_status edit_set_analog_raw(c3d_file *f, uint64_t first, uint64_t n, const uint32_t *ch, size_t nch,
-                              const float *raw) {
+static c3d_status edit_set_analog_raw(c3d_file *f, uint64_t first, uint64_t n, const uint32_t *ch,
+                                      size_t nch, const float *raw)
+{
     if (!f || (!raw && n)) return C3D_ERR_INVALID_ARG;
     size_t a = f->info.analog_channels;
     if (!ch) nch = a;
@@ -683,62 +740,93 @@ static c3d_status edit_set_analog_raw(c3d_file *f, uint64_t first, uint64_t n, c
 
 /* ---- the public edits: each outcome kept for c3d_last_error ---------------- */
 
-c3d_status c3d_set_point_label(c3d_file *file, size_t point, const char *label) {
+c3d_status c3d_set_point_label(c3d_file *file, size_t point, const char *label)
+{
     return c3d__edited(file, edit_set_point_label(file, point, label), "c3d_set_point_label", NULL);
 }
 
-c3d_status c3d_set_point_description(c3d_file *file, size_t point, const char *text) {
-    return c3d__edited(file, edit_set_point_description(file, point, text), "c3d_set_point_description", NULL);
+c3d_status c3d_set_point_description(c3d_file *file, size_t point, const char *text)
+{
+    return c3d__edited(file, edit_set_point_description(file, point, text),
+                       "c3d_set_point_description", NULL);
 }
 
-c3d_status c3d_set_analog_label(c3d_file *file, size_t channel, const char *label) {
-    return c3d__edited(file, edit_set_analog_label(file, channel, label), "c3d_set_analog_label", NULL);
+c3d_status c3d_set_analog_label(c3d_file *file, size_t channel, const char *label)
+{
+    return c3d__edited(file, edit_set_analog_label(file, channel, label), "c3d_set_analog_label",
+                       NULL);
 }
 
-c3d_status c3d_set_analog_description(c3d_file *file, size_t channel, const char *text) {
-    return c3d__edited(file, edit_set_analog_description(file, channel, text), "c3d_set_analog_description", NULL);
+c3d_status c3d_set_analog_description(c3d_file *file, size_t channel, const char *text)
+{
+    return c3d__edited(file, edit_set_analog_description(file, channel, text),
+                       "c3d_set_analog_description", NULL);
 }
 
-c3d_status c3d_set_analog_unit(c3d_file *file, size_t channel, const char *unit) {
-    return c3d__edited(file, edit_set_analog_unit(file, channel, unit), "c3d_set_analog_unit", NULL);
+c3d_status c3d_set_analog_unit(c3d_file *file, size_t channel, const char *unit)
+{
+    return c3d__edited(file, edit_set_analog_unit(file, channel, unit), "c3d_set_analog_unit",
+                       NULL);
 }
 
-c3d_status c3d_add_point(c3d_file *file, const char *label, const char *description, size_t *index) {
-    return c3d__edited(file, edit_add_point(file, label, description, index), "c3d_add_point", NULL);
+c3d_status c3d_add_point(c3d_file *file, const char *label, const char *description, size_t *index)
+{
+    return c3d__edited(file, edit_add_point(file, label, description, index), "c3d_add_point",
+                       NULL);
 }
 
-c3d_status c3d_remove_point(c3d_file *file, size_t point) {
+c3d_status c3d_remove_point(c3d_file *file, size_t point)
+{
     return c3d__edited(file, edit_remove_point(file, point), "c3d_remove_point", NULL);
 }
 
-c3d_status c3d_add_analog(c3d_file *file, const char *label, const char *description, const char *unit, double offset, double scale, size_t *index) {
-    return c3d__edited(file, edit_add_analog(file, label, description, unit, offset, scale, index), "c3d_add_analog", NULL);
+c3d_status c3d_add_analog(c3d_file *file, const char *label, const char *description,
+                          const char *unit, double offset, double scale, size_t *index)
+{
+    return c3d__edited(file, edit_add_analog(file, label, description, unit, offset, scale, index),
+                       "c3d_add_analog", NULL);
 }
 
-c3d_status c3d_remove_analog(c3d_file *file, size_t channel) {
+c3d_status c3d_remove_analog(c3d_file *file, size_t channel)
+{
     return c3d__edited(file, edit_remove_analog(file, channel), "c3d_remove_analog", NULL);
 }
 
-c3d_status c3d_set_frame_count(c3d_file *file, uint32_t nframes) {
+c3d_status c3d_set_frame_count(c3d_file *file, uint32_t nframes)
+{
     return c3d__edited(file, edit_set_frame_count(file, nframes), "c3d_set_frame_count", NULL);
 }
 
-c3d_status c3d_set_first_frame(c3d_file *file, uint32_t first_frame) {
+c3d_status c3d_set_first_frame(c3d_file *file, uint32_t first_frame)
+{
     return c3d__edited(file, edit_set_first_frame(file, first_frame), "c3d_set_first_frame", NULL);
 }
 
-c3d_status c3d_cut_frames(c3d_file *file, uint32_t first_index, uint32_t nframes) {
+c3d_status c3d_cut_frames(c3d_file *file, uint32_t first_index, uint32_t nframes)
+{
     return c3d__edited(file, edit_cut_frames(file, first_index, nframes), "c3d_cut_frames", NULL);
 }
 
-c3d_status c3d_set_rates(c3d_file *file, double point_rate, uint32_t samples_per_frame) {
-    return c3d__edited(file, edit_set_rates(file, point_rate, samples_per_frame), "c3d_set_rates", NULL);
+c3d_status c3d_set_rates(c3d_file *file, double point_rate, uint32_t samples_per_frame)
+{
+    return c3d__edited(file, edit_set_rates(file, point_rate, samples_per_frame), "c3d_set_rates",
+                       NULL);
 }
 
-c3d_status c3d_set_point_data(c3d_file *file, uint32_t first_index, uint32_t nframes, const uint32_t *points, size_t npoints, const float *xyz, const float *residual, const uint8_t *cameras) {
-    return c3d__edited(file, edit_set_point_data(file, first_index, nframes, points, npoints, xyz, residual, cameras), "c3d_set_point_data", NULL);
+c3d_status c3d_set_point_data(c3d_file *file, uint32_t first_index, uint32_t nframes,
+                              const uint32_t *points, size_t npoints, const float *xyz,
+                              const float *residual, const uint8_t *cameras)
+{
+    return c3d__edited(
+        file,
+        edit_set_point_data(file, first_index, nframes, points, npoints, xyz, residual, cameras),
+        "c3d_set_point_data", NULL);
 }
 
-c3d_status c3d_set_analog_raw(c3d_file *file, uint64_t first_sample, uint64_t nsamples, const uint32_t *channels, size_t nchannels, const float *raw) {
-    return c3d__edited(file, edit_set_analog_raw(file, first_sample, nsamples, channels, nchannels, raw), "c3d_set_analog_raw", NULL);
+c3d_status c3d_set_analog_raw(c3d_file *file, uint64_t first_sample, uint64_t nsamples,
+                              const uint32_t *channels, size_t nchannels, const float *raw)
+{
+    return c3d__edited(file,
+                       edit_set_analog_raw(file, first_sample, nsamples, channels, nchannels, raw),
+                       "c3d_set_analog_raw", NULL);
 }

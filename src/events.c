@@ -5,7 +5,8 @@
 #include <math.h>
 #include <string.h>
 
-static c3d_status push_event(c3d_file *f, const c3d_event *ev, const char *text[4]) {
+static c3d_status push_event(c3d_file *f, const c3d_event *ev, const char *text[4])
+{
     c3d_event_item *it = c3d__vec_push(&f->al, &f->events, sizeof *it);
     if (!it) return C3D_ERR_NOMEM;
     for (int k = 0; k < 4; k++) {
@@ -20,7 +21,8 @@ static c3d_status push_event(c3d_file *f, const c3d_event *ev, const char *text[
     return C3D_OK;
 }
 
-static int64_t frame_at(double t, double rate, int64_t frame_of_zero) {
+static int64_t frame_at(double t, double rate, int64_t frame_of_zero)
+{
     if (!(rate > 0) || !isfinite(t) || fabs(t * rate) > 9.0e15) return frame_of_zero;
     return (int64_t)llround(t * rate) + frame_of_zero;
 }
@@ -28,20 +30,24 @@ static int64_t frame_at(double t, double rate, int64_t frame_of_zero) {
 /* Times that are NaN or infinite place an event nowhere: one diagnostic
  * per list; the events are kept with the time as stored and the frame of
  * time 0. */
-static void note_nonfinite(c3d_file *f, size_t bad, size_t first, const char *list, uint64_t at) {
+static void note_nonfinite(c3d_file *f, size_t bad, size_t first, const char *list, uint64_t at)
+{
     if (bad)
         c3d__diag(f, C3D_DIAG_EVENTS, at,
                   "%zu %s event time(s) are not finite numbers (first: event %zu); kept at the "
-                  "frame of time 0", bad, list, first + 1);
+                  "frame of time 0",
+                  bad, list, first + 1);
 }
 
 /* Header times count from the first stored frame (time 0.0). */
-static c3d_status header_events(c3d_file *f) {
+static c3d_status header_events(c3d_file *f)
+{
     const c3d_header *h = &f->header;
     int n = h->event_count;
     if (n == 0) return C3D_OK;
     if (n < 0 || n > C3D_HEADER_EVENTS) {
-        c3d__diag(f, C3D_DIAG_EVENTS, 300, "header event count %d is outside 0..18; header events ignored", n);
+        c3d__diag(f, C3D_DIAG_EVENTS, 300,
+                  "header event count %d is outside 0..18; header events ignored", n);
         return C3D_OK;
     }
     if (h->event_label_key != C3D_LABEL_KEY)
@@ -69,14 +75,16 @@ static c3d_status header_events(c3d_file *f) {
 
 /* EVENT:TIMES (2, USED): minutes then seconds; capture-absolute, so frame 1
  * is time 0 whatever the first stored frame is. */
-static c3d_status group_events(c3d_file *f) {
+static c3d_status group_events(c3d_file *f)
+{
     const c3d_param *used = c3d__param(f, "EVENT", "USED");
     const c3d_param *times = c3d__param(f, "EVENT", "TIMES");
     uint32_t n;
     if (!used || c3d_param_uint(used, 0, &n) != C3D_OK || n == 0) return C3D_OK;
     if (!times || times->type == C3D_TYPE_CHAR || times->elements < 2 * (size_t)n) {
         c3d__diag(f, C3D_DIAG_EVENTS, used->offset,
-                  "EVENT:USED is %u but EVENT:TIMES does not hold %u times; EVENT group ignored", n, n);
+                  "EVENT:USED is %u but EVENT:TIMES does not hold %u times; EVENT group ignored", n,
+                  n);
         return C3D_OK;
     }
     const c3d_param *labels = c3d__param(f, "EVENT", "LABELS");
@@ -98,8 +106,9 @@ static c3d_status group_events(c3d_file *f) {
         ev.status = 1;
         int32_t icon = 0;
         if (icons && c3d_param_int(icons, i, &icon) == C3D_OK) ev.icon_id = icon;
-        const char *text[4] = {c3d__param_string_or_empty(labels, i), c3d__param_string_or_empty(contexts, i),
-                               c3d__param_string_or_empty(descriptions, i), c3d__param_string_or_empty(subjects, i)};
+        const char *text[4] = {
+            c3d__param_string_or_empty(labels, i), c3d__param_string_or_empty(contexts, i),
+            c3d__param_string_or_empty(descriptions, i), c3d__param_string_or_empty(subjects, i)};
         c3d_status st = push_event(f, &ev, text);
         if (st != C3D_OK) return st;
     }
@@ -107,23 +116,29 @@ static c3d_status group_events(c3d_file *f) {
     return C3D_OK;
 }
 
-void c3d__free_events(c3d_file *f) {
+void c3d__free_events(c3d_file *f)
+{
     c3d_event_item *ev = f->events.items;
     for (size_t i = 0; i < f->events.count; i++)
         for (int k = 0; k < 4; k++) c3d__free(&f->al, ev[i].owned[k]);
     c3d__vec_free(&f->al, &f->events);
 }
 
-c3d_status c3d__collect_events(c3d_file *f) {
+c3d_status c3d__collect_events(c3d_file *f)
+{
     c3d_status st = header_events(f);
     if (st == C3D_OK) st = group_events(f);
     f->info.events = (uint32_t)f->events.count;
     return st;
 }
 
-size_t c3d_event_count(const c3d_file *f) { return f ? f->events.count : 0; }
+size_t c3d_event_count(const c3d_file *f)
+{
+    return f ? f->events.count : 0;
+}
 
-c3d_status c3d_event_at(const c3d_file *f, size_t i, c3d_event *out) {
+c3d_status c3d_event_at(const c3d_file *f, size_t i, c3d_event *out)
+{
     if (!f || !out) return C3D_ERR_INVALID_ARG;
     if (i >= f->events.count) return C3D_ERR_RANGE;
     *out = ((const c3d_event_item *)f->events.items)[i].ev;

@@ -7,13 +7,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-static void free_diags(c3d_file *f) {
+static void free_diags(c3d_file *f)
+{
     c3d_diag_item *d = f->diags.items;
     for (size_t i = 0; i < f->diags.count; i++) c3d__free(&f->al, d[i].message);
     c3d__vec_free(&f->al, &f->diags);
 }
 
-void c3d_close(c3d_file *f) {
+void c3d_close(c3d_file *f)
+{
     if (!f) return;
     c3d__free_params(f);
     c3d__free_model(f);
@@ -36,7 +38,8 @@ void c3d_close(c3d_file *f) {
 
 /* Copies [off, off+n) of the file (clamped to its end) into *out. */
 static c3d_status copy_range(c3d_file *f, c3d_source *src, uint64_t off, uint64_t end,
-                             uint8_t **out, size_t *len) {
+                             uint8_t **out, size_t *len)
+{
     if (end > f->file_size) end = f->file_size;
     *len = 0;
     if (off >= end) return C3D_OK;
@@ -53,7 +56,8 @@ static c3d_status copy_range(c3d_file *f, c3d_source *src, uint64_t off, uint64_
 
 /* What a byte-exact save needs besides the decoded values: the bytes between
  * the header and the data, and those after the last frame. */
-static c3d_status keep_original(c3d_file *f, c3d_source *src) {
+static c3d_status keep_original(c3d_file *f, c3d_source *src)
+{
     f->has_original = true;
     f->orig_processor = f->processor;
     f->orig_storage = f->info.storage;
@@ -66,7 +70,8 @@ static c3d_status keep_original(c3d_file *f, c3d_source *src) {
     return copy_range(f, src, end, f->file_size, &f->tail, &f->tail_len);
 }
 
-static c3d_status read_structure(c3d_file *f, c3d_source *src, c3d_error *err) {
+static c3d_status read_structure(c3d_file *f, c3d_source *src, c3d_error *err)
+{
     const uint8_t *view;
     uint8_t raw[C3D_BLOCK];
     if (src->size < C3D_BLOCK)
@@ -90,29 +95,41 @@ static c3d_status read_structure(c3d_file *f, c3d_source *src, c3d_error *err) {
 }
 
 /* Strict mode: the first thing a lenient open tolerated is the error. */
-static c3d_status strict_refusal(const c3d_file *f, c3d_error *err) {
+static c3d_status strict_refusal(const c3d_file *f, c3d_error *err)
+{
     const c3d_diag_item *d = f->diags.items;
-    static const struct { c3d_status st; const char *msg; } map[] = {
-        [C3D_DIAG_HEADER_MISMATCH] = {C3D_ERR_BAD_HEADER, "strict: a header copy disagrees with the parameters"},
-        [C3D_DIAG_PARAM_BLOCKS] = {C3D_ERR_BAD_PARAMETERS, "strict: parameter records run past the declared block count"},
+    static const struct {
+        c3d_status st;
+        const char *msg;
+    } map[] = {
+        [C3D_DIAG_HEADER_MISMATCH] = {C3D_ERR_BAD_HEADER,
+                                      "strict: a header copy disagrees with the parameters"},
+        [C3D_DIAG_PARAM_BLOCKS] = {C3D_ERR_BAD_PARAMETERS,
+                                   "strict: parameter records run past the declared block count"},
         [C3D_DIAG_PARAM_RECORD] = {C3D_ERR_BAD_PARAMETERS, "strict: malformed parameter record"},
         [C3D_DIAG_PARAM_ORPHAN] = {C3D_ERR_BAD_PARAMETERS, "strict: parameter without its group"},
-        [C3D_DIAG_MISSING_PARAM] = {C3D_ERR_BAD_PARAMETERS, "strict: a required parameter is missing"},
+        [C3D_DIAG_MISSING_PARAM] = {C3D_ERR_BAD_PARAMETERS,
+                                    "strict: a required parameter is missing"},
         [C3D_DIAG_BAD_VALUE] = {C3D_ERR_BAD_PARAMETERS, "strict: a parameter value is unusable"},
-        [C3D_DIAG_TRUNCATED_DATA] = {C3D_ERR_TRUNCATED, "strict: data section shorter than the frame count"},
+        [C3D_DIAG_TRUNCATED_DATA] = {C3D_ERR_TRUNCATED,
+                                     "strict: data section shorter than the frame count"},
         [C3D_DIAG_LABEL_GENERATED] = {C3D_ERR_BAD_PARAMETERS, "strict: missing or blank labels"},
         [C3D_DIAG_EVENTS] = {C3D_ERR_BAD_PARAMETERS, "strict: inconsistent events"},
-        [C3D_DIAG_DATA_VALUE] = {C3D_ERR_BAD_DATA, "strict: values in the data section outside the spec"},
-        [C3D_DIAG_DUPLICATE] = {C3D_ERR_BAD_PARAMETERS, "strict: duplicate group, parameter or label"},
+        [C3D_DIAG_DATA_VALUE] = {C3D_ERR_BAD_DATA,
+                                 "strict: values in the data section outside the spec"},
+        [C3D_DIAG_DUPLICATE] = {C3D_ERR_BAD_PARAMETERS,
+                                "strict: duplicate group, parameter or label"},
     };
     size_t k = (size_t)d[0].code;
     if (k >= sizeof map / sizeof map[0] || !map[k].msg)
-        return c3d__fail(err, C3D_ERR_BAD_PARAMETERS, "strict: the file deviates from the spec", d[0].offset, NULL);
+        return c3d__fail(err, C3D_ERR_BAD_PARAMETERS, "strict: the file deviates from the spec",
+                         d[0].offset, NULL);
     return c3d__fail(err, map[k].st, map[k].msg, d[0].offset, NULL);
 }
 
 static c3d_status open_core(c3d_file **out, c3d_source *src, const c3d_open_options *opt,
-                            c3d_alloc *al, c3d_error *err) {
+                            c3d_alloc *al, c3d_error *err)
+{
     c3d_file *f = c3d__calloc(al, 1, sizeof *f);
     if (!f) return c3d__fail(err, C3D_ERR_NOMEM, NULL, 0, NULL);
     f->al = *al;
@@ -134,7 +151,8 @@ static c3d_status open_core(c3d_file **out, c3d_source *src, const c3d_open_opti
 }
 
 c3d_status c3d__open_params(c3d_file **out, c3d_source *src, const c3d_open_options *opt,
-                            c3d_error *err) {
+                            c3d_error *err)
+{
     c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     if (opt) o = *opt;
     o.flags |= C3D_OPEN_PARAMS_ONLY;
@@ -144,7 +162,8 @@ c3d_status c3d__open_params(c3d_file **out, c3d_source *src, const c3d_open_opti
     return open_core(out, src, &o, &al, err);
 }
 
-static bool start(c3d_file **out, c3d_alloc *al, const c3d_open_options *opt) {
+static bool start(c3d_file **out, c3d_alloc *al, const c3d_open_options *opt)
+{
     if (!out) return false;
     *out = NULL;
     c3d__alloc_init(al, opt ? opt->allocator : NULL);
@@ -152,7 +171,8 @@ static bool start(c3d_file **out, c3d_alloc *al, const c3d_open_options *opt) {
 }
 
 c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
-                           const c3d_open_options *opt, c3d_error *err) {
+                           const c3d_open_options *opt, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
@@ -164,21 +184,26 @@ c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
     return open_core(out, &src, opt, &al, err);
 }
 
-c3d_status c3d_open_io(c3d_file **out, const c3d_io *io, const c3d_open_options *opt, c3d_error *err) {
+c3d_status c3d_open_io(c3d_file **out, const c3d_io *io, const c3d_open_options *opt,
+                       c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
     c3d_alloc al;
     if (!start(out, &al, opt) || !io || !io->read || !io->seek || !io->size)
-        return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or incomplete callbacks", 0, NULL);
+        return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or incomplete callbacks", 0,
+                         NULL);
     int64_t size = io->size(io->ctx);
     if (size < 0) return c3d__fail(err, C3D_ERR_IO, "size callback failed", 0, NULL);
     c3d_source src = {.size = (uint64_t)size, .io = io, .al = &al, .fd = -1};
     return open_core(out, &src, opt, &al, err);
 }
 
-c3d_status c3d_open_path(c3d_file **out, const char *path, const c3d_open_options *opt, c3d_error *err) {
+c3d_status c3d_open_path(c3d_file **out, const char *path, const c3d_open_options *opt,
+                         c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);

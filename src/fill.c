@@ -20,18 +20,20 @@
 #include <string.h>
 
 #define FILL_DEFAULT_MAX_GAP 10
-#define SPLINE_SIDE 10
+#define SPLINE_SIDE          10
 
 typedef struct track {
-    const float *xyz;  /* c3d_points: [frames][points][3] */
+    const float *xyz; /* c3d_points: [frames][points][3] */
     uint32_t frames, points;
 } track;
 
-static const float *at(const track *t, uint32_t frame, uint32_t point) {
+static const float *at(const track *t, uint32_t frame, uint32_t point)
+{
     return t->xyz + 3 * ((size_t)frame * t->points + point);
 }
 
-static bool valid(const track *t, uint32_t frame, uint32_t point) {
+static bool valid(const track *t, uint32_t frame, uint32_t point)
+{
     const float *v = at(t, frame, point);
     return !isnan(v[0]) && !isnan(v[1]) && !isnan(v[2]);
 }
@@ -39,16 +41,19 @@ static bool valid(const track *t, uint32_t frame, uint32_t point) {
 /* ---- spline ------------------------------------------------------------------------ */
 
 /* Natural cubic spline through (x[i], y[i]), i < n (x increasing), at u. */
-static double spline_at(const double *x, const double *y, const double *m, size_t n, double u) {
+static double spline_at(const double *x, const double *y, const double *m, size_t n, double u)
+{
     size_t k = 0;
     while (k + 2 < n && u > x[k + 1]) k++;
     double h = x[k + 1] - x[k], a = (x[k + 1] - u) / h, b = (u - x[k]) / h;
-    return a * y[k] + b * y[k + 1] + ((a * a * a - a) * m[k] + (b * b * b - b) * m[k + 1]) * h * h / 6.0;
+    return a * y[k] + b * y[k + 1] +
+           ((a * a * a - a) * m[k] + (b * b * b - b) * m[k + 1]) * h * h / 6.0;
 }
 
 /* Second derivatives m[0..n) of the natural spline (m[0] = m[n-1] = 0), by
  * the tridiagonal (Thomas) solve; work has n doubles. */
-static void spline_moments(const double *x, const double *y, size_t n, double *m, double *work) {
+static void spline_moments(const double *x, const double *y, size_t n, double *m, double *work)
+{
     m[0] = m[n - 1] = 0.0;
     if (n < 3) return;
     work[0] = 0.0;
@@ -62,7 +67,8 @@ static void spline_moments(const double *x, const double *y, size_t n, double *m
     for (size_t i = n - 2; i >= 1; i--) m[i] -= work[i] * m[i + 1];
 }
 
-static bool fill_spline(const track *t, uint32_t p, uint32_t g0, uint32_t g1, float *out) {
+static bool fill_spline(const track *t, uint32_t p, uint32_t g0, uint32_t g1, float *out)
+{
     double x[2 * SPLINE_SIDE], y[2 * SPLINE_SIDE], m[2 * SPLINE_SIDE], w[2 * SPLINE_SIDE];
     uint32_t lo = g0, hi = g1;
     size_t n = 0;
@@ -82,7 +88,8 @@ static bool fill_spline(const track *t, uint32_t p, uint32_t g0, uint32_t g1, fl
 /* ---- pattern ------------------------------------------------------------------------ */
 
 static bool fill_pattern(const track *t, uint32_t p, uint32_t donor, uint32_t g0, uint32_t g1,
-                         float *out) {
+                         float *out)
+{
     uint32_t a = g0 - 1, b = g1 + 1;
     for (uint32_t f = a; f <= b; f++)
         if (!valid(t, f, donor)) return false;
@@ -91,7 +98,8 @@ static bool fill_pattern(const track *t, uint32_t p, uint32_t donor, uint32_t g0
         double o1 = (double)at(t, b, p)[k] - at(t, b, donor)[k];
         for (uint32_t f = g0; f <= g1; f++) {
             double w = (double)(f - a) / (double)(b - a);
-            out[3 * (size_t)(f - g0) + (size_t)k] = (float)(at(t, f, donor)[k] + o0 + (o1 - o0) * w);
+            out[3 * (size_t)(f - g0) + (size_t)k] =
+                (float)(at(t, f, donor)[k] + o0 + (o1 - o0) * w);
         }
     }
     return true;
@@ -100,7 +108,8 @@ static bool fill_pattern(const track *t, uint32_t p, uint32_t donor, uint32_t g0
 /* ---- rigid ------------------------------------------------------------------------------ */
 
 /* Largest eigenvalue's eigenvector of a symmetric 4 x 4 matrix (Jacobi). */
-static void top_eigenvector(double a[4][4], double v[4]) {
+static void top_eigenvector(double a[4][4], double v[4])
+{
     double e[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
     for (int sweep = 0; sweep < 60; sweep++) {
         double off = 0.0;
@@ -136,7 +145,8 @@ static void top_eigenvector(double a[4][4], double v[4]) {
 /* The rotation r and centroids ca, cb that best take points a[] onto b[]
  * (n >= 3): b ~ r (a - ca) + cb. */
 static void rigid_fit(const double (*a)[3], const double (*b)[3], size_t n, double r[3][3],
-                      double ca[3], double cb[3]) {
+                      double ca[3], double cb[3])
+{
     double s[3][3] = {{0}};
     for (int k = 0; k < 3; k++) {
         ca[k] = cb[k] = 0.0;
@@ -153,9 +163,12 @@ static void rigid_fit(const double (*a)[3], const double (*b)[3], size_t n, doub
     double q[4];
     top_eigenvector(m, q);
     double w = q[0], x = q[1], y = q[2], z = q[3];
-    r[0][0] = w * w + x * x - y * y - z * z, r[0][1] = 2 * (x * y - w * z), r[0][2] = 2 * (x * z + w * y);
-    r[1][0] = 2 * (x * y + w * z), r[1][1] = w * w - x * x + y * y - z * z, r[1][2] = 2 * (y * z - w * x);
-    r[2][0] = 2 * (x * z - w * y), r[2][1] = 2 * (y * z + w * x), r[2][2] = w * w - x * x - y * y + z * z;
+    r[0][0] = w * w + x * x - y * y - z * z, r[0][1] = 2 * (x * y - w * z),
+    r[0][2] = 2 * (x * z + w * y);
+    r[1][0] = 2 * (x * y + w * z), r[1][1] = w * w - x * x + y * y - z * z,
+    r[1][2] = 2 * (y * z - w * x);
+    r[2][0] = 2 * (x * z - w * y), r[2][1] = 2 * (y * z + w * x),
+    r[2][2] = w * w - x * x - y * y + z * z;
 }
 
 typedef struct segment {
@@ -166,12 +179,14 @@ typedef struct segment {
 /* The nearest frame from `from` stepping by `dir` (until the trial's edge)
  * where p and every marker visible in `frame` are valid; -1 if none. */
 static long reference_frame(const track *t, uint32_t p, const segment *seg, uint32_t frame,
-                            long from, int dir) {
+                            long from, int dir)
+{
     for (long r = from; r >= 0 && r < (long)t->frames; r += dir) {
         if (!valid(t, (uint32_t)r, p)) continue;
         bool all = true;
         for (size_t i = 0; i < seg->n && all; i++)
-            if (valid(t, frame, seg->markers[i]) && !valid(t, (uint32_t)r, seg->markers[i])) all = false;
+            if (valid(t, frame, seg->markers[i]) && !valid(t, (uint32_t)r, seg->markers[i]))
+                all = false;
         if (all) return r;
     }
     return -1;
@@ -180,7 +195,8 @@ static long reference_frame(const track *t, uint32_t p, const segment *seg, uint
 /* p at `frame` from reference frame r: the visible markers' rigid motion
  * from r to frame applied to p at r. */
 static bool predict(const track *t, uint32_t p, const segment *seg, uint32_t frame, uint32_t r,
-                    double out[3]) {
+                    double out[3])
+{
     double a[64][3], b[64][3], rot[3][3], ca[3], cb[3];
     size_t n = 0;
     for (size_t i = 0; i < seg->n && n < 64; i++) {
@@ -200,7 +216,8 @@ static bool predict(const track *t, uint32_t p, const segment *seg, uint32_t fra
 }
 
 static bool fill_rigid(const track *t, uint32_t p, const segment *seg, uint32_t g0, uint32_t g1,
-                       float *out) {
+                       float *out)
+{
     for (uint32_t f = g0; f <= g1; f++) {
         size_t seen = 0;
         for (size_t i = 0; i < seg->n; i++) seen += valid(t, f, seg->markers[i]);
@@ -226,18 +243,21 @@ typedef struct gap {
 } gap;
 
 static c3d_status check_options(const c3d_fill_options *o, size_t point, uint32_t points,
-                                c3d_error *err) {
-    if (point >= points) return c3d__fail(err, C3D_ERR_INVALID_ARG, "point index beyond POINT:USED", 0, NULL);
+                                c3d_error *err)
+{
+    if (point >= points)
+        return c3d__fail(err, C3D_ERR_INVALID_ARG, "point index beyond POINT:USED", 0, NULL);
     switch (o->method) {
     case C3D_FILL_SPLINE: return C3D_OK;
     case C3D_FILL_PATTERN:
         if (o->donor >= points || o->donor == point)
-            return c3d__fail(err, C3D_ERR_INVALID_ARG, "the donor must be another point of the file", 0, NULL);
+            return c3d__fail(err, C3D_ERR_INVALID_ARG,
+                             "the donor must be another point of the file", 0, NULL);
         return C3D_OK;
     case C3D_FILL_RIGID:
         if (!o->segment || o->nsegment < 3)
-            return c3d__fail(err, C3D_ERR_INVALID_ARG, "a rigid fill needs three other markers of the segment",
-                             0, NULL);
+            return c3d__fail(err, C3D_ERR_INVALID_ARG,
+                             "a rigid fill needs three other markers of the segment", 0, NULL);
         for (size_t i = 0; i < o->nsegment; i++)
             if (o->segment[i] >= points || o->segment[i] == point)
                 return c3d__fail(err, C3D_ERR_INVALID_ARG,
@@ -247,10 +267,12 @@ static c3d_status check_options(const c3d_fill_options *o, size_t point, uint32_
     return c3d__fail(err, C3D_ERR_INVALID_ARG, "unknown fill method", 0, NULL);
 }
 
-static bool fill_one(const track *t, uint32_t p, const c3d_fill_options *o, gap g, float *out) {
+static bool fill_one(const track *t, uint32_t p, const c3d_fill_options *o, gap g, float *out)
+{
     uint32_t g1 = g.first + g.count - 1;
     switch (o->method) {
-    case C3D_FILL_PATTERN: return fill_pattern(t, p, (uint32_t)o->donor, g.first, g1, out); /* checked */
+    case C3D_FILL_PATTERN:
+        return fill_pattern(t, p, (uint32_t)o->donor, g.first, g1, out); /* checked */
     case C3D_FILL_RIGID: {
         segment seg = {o->segment, o->nsegment};
         return fill_rigid(t, p, &seg, g.first, g1, out);
@@ -260,7 +282,8 @@ static bool fill_one(const track *t, uint32_t p, const c3d_fill_options *o, gap 
 }
 
 c3d_status c3d_fill_gaps(c3d_file *f, size_t index, const c3d_fill_options *o,
-                         c3d_fill_report *report, c3d_error *err) {
+                         c3d_fill_report *report, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     c3d_fill_report rep = {0};
     if (report) *report = rep;
@@ -277,7 +300,8 @@ c3d_status c3d_fill_gaps(c3d_file *f, size_t index, const c3d_fill_options *o,
     float *filled = NULL; /* the filled frames of every gap, in order */
     gap *gaps = NULL;
     size_t ngaps = 0, nfilled = 0;
-    if (!c3d__mul_size(in.frames, 3 * sizeof *filled, &bytes) || !(filled = c3d__malloc(&f->al, bytes)) ||
+    if (!c3d__mul_size(in.frames, 3 * sizeof *filled, &bytes) ||
+        !(filled = c3d__malloc(&f->al, bytes)) ||
         !(gaps = c3d__malloc(&f->al, ((size_t)in.frames / 2 + 1) * sizeof *gaps))) {
         c3d__free(&f->al, filled);
         return c3d__fail(err, C3D_ERR_NOMEM, "out of memory for the fill", 0, NULL);
@@ -306,7 +330,8 @@ c3d_status c3d_fill_gaps(c3d_file *f, size_t index, const c3d_fill_options *o,
     /* the gap frames only: residual 0 and camera mask 0 (computed points) */
     size_t done = 0;
     for (size_t i = 0; i < ngaps && st == C3D_OK; i++) {
-        st = c3d_set_point_data(f, gaps[i].first, gaps[i].count, &point, 1, filled + 3 * done, NULL, NULL);
+        st = c3d_set_point_data(f, gaps[i].first, gaps[i].count, &point, 1, filled + 3 * done, NULL,
+                                NULL);
         done += gaps[i].count;
     }
     c3d__free(&f->al, filled);

@@ -11,14 +11,14 @@
 #include <math.h>
 #include <string.h>
 
-#define FILTER_MAX_ORDER 8
+#define FILTER_MAX_ORDER     8
 #define FILTER_DEFAULT_ORDER 2
 
 typedef struct butter {
-    int n;                            /* order: n + 1 coefficients */
+    int n; /* order: n + 1 coefficients */
     double b[FILTER_MAX_ORDER + 1];
-    double a[FILTER_MAX_ORDER + 1];   /* a[0] = 1 */
-    double zi[FILTER_MAX_ORDER];      /* steady state for a unit step */
+    double a[FILTER_MAX_ORDER + 1]; /* a[0] = 1 */
+    double zi[FILTER_MAX_ORDER];    /* steady state for a unit step */
 } butter;
 
 /* ---- design ---------------------------------------------------------------- */
@@ -27,16 +27,21 @@ typedef struct cplx {
     double re, im;
 } cplx;
 
-static cplx c_mul(cplx x, cplx y) { return (cplx){x.re * y.re - x.im * y.im, x.re * y.im + x.im * y.re}; }
+static cplx c_mul(cplx x, cplx y)
+{
+    return (cplx){x.re * y.re - x.im * y.im, x.re * y.im + x.im * y.re};
+}
 
-static cplx c_div(cplx x, cplx y) {
+static cplx c_div(cplx x, cplx y)
+{
     double d = y.re * y.re + y.im * y.im;
     return (cplx){(x.re * y.re + x.im * y.im) / d, (x.im * y.re - x.re * y.im) / d};
 }
 
 /* zi of lfilter_zi: (I - companion(a)^T) zi = b[1:] - a[1:] b[0], solved by
  * Gaussian elimination with partial pivoting (n <= 8 unknowns). */
-static bool steady_state(butter *d) {
+static bool steady_state(butter *d)
+{
     int n = d->n, i, j, k;
     double m[FILTER_MAX_ORDER][FILTER_MAX_ORDER + 1];
     for (i = 0; i < n; i++) {
@@ -68,16 +73,19 @@ static bool steady_state(butter *d) {
     return true;
 }
 
-static c3d_status design(double cutoff, double rate, int order, butter *d, c3d_error *err) {
+static c3d_status design(double cutoff, double rate, int order, butter *d, c3d_error *err)
+{
     if (order == 0) order = FILTER_DEFAULT_ORDER;
     if (order < 1 || order > FILTER_MAX_ORDER)
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "filter order must be 1 to 8", 0, NULL);
     if (!(rate > 0) || !isfinite(rate))
-        return c3d__fail(err, C3D_ERR_INVALID_ARG, "sampling rate is not a positive number", 0, NULL);
+        return c3d__fail(err, C3D_ERR_INVALID_ARG, "sampling rate is not a positive number", 0,
+                         NULL);
     double wn = cutoff / (rate / 2.0);
     if (!(wn > 0.0) || !(wn < 1.0))
         return c3d__fail(err, C3D_ERR_INVALID_ARG,
-                         "cut-off must be above 0 and below the Nyquist frequency (rate / 2)", 0, NULL);
+                         "cut-off must be above 0 and below the Nyquist frequency (rate / 2)", 0,
+                         NULL);
     const double pi = 3.14159265358979323846;
     double warped = 4.0 * tan(pi * wn / 2.0); /* 2 fs tan(pi Wn / fs), fs = 2 */
     cplx poly[FILTER_MAX_ORDER + 1] = {{1.0, 0.0}};
@@ -112,7 +120,8 @@ static c3d_status design(double cutoff, double rate, int order, butter *d, c3d_e
 
 /* One pass (direct form II transposed) over v[0..n) in the given direction,
  * started from zi scaled by the first sample it meets. */
-static void one_pass(const butter *d, double *v, size_t n, bool backward) {
+static void one_pass(const butter *d, double *v, size_t n, bool backward)
+{
     double z[FILTER_MAX_ORDER];
     int order = d->n;
     double first = backward ? v[n - 1] : v[0];
@@ -128,7 +137,8 @@ static void one_pass(const butter *d, double *v, size_t n, bool backward) {
 
 /* x[0..n) through the filter into y, with ext (n + 2 edge doubles) as the
  * padded work area. */
-static void run_filtfilt(const butter *d, const double *x, size_t n, double *ext, double *y) {
+static void run_filtfilt(const butter *d, const double *x, size_t n, double *ext, double *y)
+{
     size_t edge = (size_t)(3 * (d->n + 1));
     if (n <= edge) edge = n - 1; /* short runs: as much reflection as they have */
     for (size_t i = 0; i < edge; i++) {
@@ -142,7 +152,8 @@ static void run_filtfilt(const butter *d, const double *x, size_t n, double *ext
 }
 
 /* Room for n samples and the longest padding at each end. */
-static double *work_area(const c3d_alloc *al, size_t n, int order, c3d_error *err) {
+static double *work_area(const c3d_alloc *al, size_t n, int order, c3d_error *err)
+{
     size_t bytes, len = n + 2 * (size_t)(3 * (order + 1));
     double *w = NULL;
     if (len < n || !c3d__mul_size(len, sizeof *w, &bytes) || (w = c3d__malloc(al, bytes)) == NULL)
@@ -151,7 +162,8 @@ static double *work_area(const c3d_alloc *al, size_t n, int order, c3d_error *er
 }
 
 c3d_status c3d_filtfilt(const double *x, size_t n, double rate, const c3d_filter_options *o,
-                        double *y, c3d_error *err) {
+                        double *y, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if ((!x || !y) && n) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL samples", 0, NULL);
     if (!o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL filter options", 0, NULL);
@@ -159,7 +171,8 @@ c3d_status c3d_filtfilt(const double *x, size_t n, double rate, const c3d_filter
     c3d_status st = design(o->cutoff, rate, o->order, &d, err);
     if (st != C3D_OK || n == 0) return st;
     for (size_t i = 0; i < n; i++)
-        if (!isfinite(x[i])) return c3d__fail(err, C3D_ERR_INVALID_ARG, "a sample is not finite", 0, NULL);
+        if (!isfinite(x[i]))
+            return c3d__fail(err, C3D_ERR_INVALID_ARG, "a sample is not finite", 0, NULL);
     c3d_alloc al;
     c3d__alloc_init(&al, NULL);
     double *ext = work_area(&al, n, d.n, err);
@@ -173,7 +186,8 @@ c3d_status c3d_filtfilt(const double *x, size_t n, double rate, const c3d_filter
 
 /* Coordinate k of one point over every frame, each valid run filtered on its
  * own (a run is frames whose xyz is not NaN). */
-static void filter_point(const butter *d, float *xyz, uint32_t frames, double *x, double *ext) {
+static void filter_point(const butter *d, float *xyz, uint32_t frames, double *x, double *ext)
+{
     uint32_t f = 0;
     while (f < frames) {
         if (isnan(xyz[3 * (size_t)f])) {
@@ -193,30 +207,36 @@ static void filter_point(const butter *d, float *xyz, uint32_t frames, double *x
 }
 
 static c3d_status check_selection(const uint32_t *sel, size_t nsel, uint32_t total, c3d_error *err,
-                                  const char *what) {
+                                  const char *what)
+{
     for (size_t i = 0; sel && i < nsel; i++)
         if (sel[i] >= total) return c3d__fail(err, C3D_ERR_INVALID_ARG, what, 0, NULL);
     return C3D_OK;
 }
 
 c3d_status c3d_filter_points(c3d_file *f, const uint32_t *points, size_t npoints,
-                             const c3d_filter_options *o, c3d_error *err) {
+                             const c3d_filter_options *o, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or options", 0, NULL);
     c3d_info in;
     c3d_file_info(f, &in);
     if (!points) npoints = in.points;
-    c3d_status st = check_selection(points, npoints, in.points, err, "point index beyond POINT:USED");
+    c3d_status st =
+        check_selection(points, npoints, in.points, err, "point index beyond POINT:USED");
     butter d;
     if (st == C3D_OK) st = design(o->cutoff, in.point_rate, o->order, &d, err);
     if (st != C3D_OK || npoints == 0 || in.frames == 0) return st;
-    if (!c3d_points(f)) return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no point data", 0, NULL);
+    if (!c3d_points(f))
+        return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no point data", 0, NULL);
     size_t cells, bytes, frames = in.frames;
     float *xyz = NULL, *one = NULL; /* every selected point; one point's frames */
     double *x = NULL, *ext = NULL;
     if (!c3d__mul_size(frames, npoints, &cells) || !c3d__mul_size(cells, 3 * sizeof *xyz, &bytes) ||
-        !(xyz = c3d__malloc(&f->al, bytes)) || !(one = c3d__malloc(&f->al, frames * 3 * sizeof *one)) ||
-        !(x = c3d__malloc(&f->al, frames * sizeof *x)) || !(ext = work_area(&f->al, frames, d.n, err))) {
+        !(xyz = c3d__malloc(&f->al, bytes)) ||
+        !(one = c3d__malloc(&f->al, frames * 3 * sizeof *one)) ||
+        !(x = c3d__malloc(&f->al, frames * sizeof *x)) ||
+        !(ext = work_area(&f->al, frames, d.n, err))) {
         c3d__free(&f->al, xyz);
         c3d__free(&f->al, one);
         c3d__free(&f->al, x);
@@ -243,7 +263,8 @@ c3d_status c3d_filter_points(c3d_file *f, const uint32_t *points, size_t npoints
 
 /* Raw sample for a physical value: OFFSET + v / (SCALE x GEN_SCALE), as a
  * count within the ADC's range in integer storage. */
-static float raw_of(double v, const c3d_channel_scaling *s, bool integer) {
+static float raw_of(double v, const c3d_channel_scaling *s, bool integer)
+{
     double r = s->offset + v / (s->scale * s->gen_scale);
     if (integer) {
         double lo = s->format == C3D_ANALOG_UNSIGNED ? 0.0 : -32768.0;
@@ -255,7 +276,8 @@ static float raw_of(double v, const c3d_channel_scaling *s, bool integer) {
 }
 
 c3d_status c3d_filter_analog(c3d_file *f, const uint32_t *channels, size_t nchannels,
-                             const c3d_filter_options *o, c3d_error *err) {
+                             const c3d_filter_options *o, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !o) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or options", 0, NULL);
     c3d_info in;
@@ -270,7 +292,8 @@ c3d_status c3d_filter_analog(c3d_file *f, const uint32_t *channels, size_t nchan
     if ((st = c3d_prepare(f, C3D_DERIVED_ANALOG_PHYSICAL, err)) != C3D_OK) return st;
     const double *phys = c3d_analog_physical(f);
     if (!phys) return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no analog samples", 0, NULL);
-    if (samples > SIZE_MAX / 8) return c3d__fail(err, C3D_ERR_TOO_LARGE, "too many samples", 0, NULL);
+    if (samples > SIZE_MAX / 8)
+        return c3d__fail(err, C3D_ERR_TOO_LARGE, "too many samples", 0, NULL);
     size_t n = (size_t)samples, cells, bytes;
     float *raw = NULL;
     double *x = NULL, *ext = NULL;
@@ -287,12 +310,15 @@ c3d_status c3d_filter_analog(c3d_file *f, const uint32_t *channels, size_t nchan
         c3d_channel_scaling s;
         st = c3d_analog_scaling(f, c, &s);
         if (st == C3D_OK && (s.scale * s.gen_scale == 0.0 || !isfinite(s.scale * s.gen_scale)))
-            st = c3d__fail(err, C3D_ERR_INVALID_ARG, "a channel's SCALE x GEN_SCALE is 0 or not finite:"
-                           " its raw samples cannot be recomputed", 0, "ANALOG:SCALE");
+            st = c3d__fail(err, C3D_ERR_INVALID_ARG,
+                           "a channel's SCALE x GEN_SCALE is 0 or not finite:"
+                           " its raw samples cannot be recomputed",
+                           0, "ANALOG:SCALE");
         for (size_t i = 0; st == C3D_OK && i < n; i++) {
             x[i] = phys[i * in.analog_channels + c];
             if (!isfinite(x[i]))
-                st = c3d__fail(err, C3D_ERR_BAD_DATA, "a physical analog value is not finite", 0, NULL);
+                st = c3d__fail(err, C3D_ERR_BAD_DATA, "a physical analog value is not finite", 0,
+                               NULL);
         }
         if (st != C3D_OK) break;
         run_filtfilt(&d, x, n, ext, x);

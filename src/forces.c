@@ -22,45 +22,59 @@
 /* ---- plate types ----------------------------------------------------------- */
 
 /* Outputs and CAL_MATRIX size of each supported type; 0 outputs: not supported. */
-static void type_layout(int type, uint32_t *outputs, uint32_t *cal) {
+static void type_layout(int type, uint32_t *outputs, uint32_t *cal)
+{
     *outputs = 0;
     *cal = 0;
     switch (type) {
-    case 1: case 2: *outputs = 6; break;
+    case 1:
+    case 2: *outputs = 6; break;
     case 3: *outputs = 8; break;
-    case 4: *outputs = 6; *cal = 6; break;
-    case 6: *outputs = 12; *cal = 12; break;
-    case 7: *outputs = 8; *cal = 8; break;
+    case 4:
+        *outputs = 6;
+        *cal = 6;
+        break;
+    case 6:
+        *outputs = 12;
+        *cal = 12;
+        break;
+    case 7:
+        *outputs = 8;
+        *cal = 8;
+        break;
     default: break;
     }
 }
 
 #define UNSUPPORTED_(n) "plate type " #n " is not supported"
 static const char *const unsupported_messages[] = {
-    UNSUPPORTED_(0),  UNSUPPORTED_(1),  UNSUPPORTED_(2),  UNSUPPORTED_(3),
-    UNSUPPORTED_(4),  UNSUPPORTED_(5),  UNSUPPORTED_(6),  UNSUPPORTED_(7),
-    UNSUPPORTED_(8),  UNSUPPORTED_(9),  UNSUPPORTED_(10), UNSUPPORTED_(11),
-    UNSUPPORTED_(12), UNSUPPORTED_(13), UNSUPPORTED_(14), UNSUPPORTED_(15),
-    UNSUPPORTED_(16), UNSUPPORTED_(17), UNSUPPORTED_(18), UNSUPPORTED_(19),
-    UNSUPPORTED_(20), UNSUPPORTED_(21), UNSUPPORTED_(22), UNSUPPORTED_(23),
-    UNSUPPORTED_(24), UNSUPPORTED_(25), UNSUPPORTED_(26), UNSUPPORTED_(27),
-    UNSUPPORTED_(28), UNSUPPORTED_(29), UNSUPPORTED_(30), UNSUPPORTED_(31)
-};
+    UNSUPPORTED_(0),  UNSUPPORTED_(1),  UNSUPPORTED_(2),  UNSUPPORTED_(3),  UNSUPPORTED_(4),
+    UNSUPPORTED_(5),  UNSUPPORTED_(6),  UNSUPPORTED_(7),  UNSUPPORTED_(8),  UNSUPPORTED_(9),
+    UNSUPPORTED_(10), UNSUPPORTED_(11), UNSUPPORTED_(12), UNSUPPORTED_(13), UNSUPPORTED_(14),
+    UNSUPPORTED_(15), UNSUPPORTED_(16), UNSUPPORTED_(17), UNSUPPORTED_(18), UNSUPPORTED_(19),
+    UNSUPPORTED_(20), UNSUPPORTED_(21), UNSUPPORTED_(22), UNSUPPORTED_(23), UNSUPPORTED_(24),
+    UNSUPPORTED_(25), UNSUPPORTED_(26), UNSUPPORTED_(27), UNSUPPORTED_(28), UNSUPPORTED_(29),
+    UNSUPPORTED_(30), UNSUPPORTED_(31)};
 #undef UNSUPPORTED_
 
 /* "plate type N is not supported" for 0 <= N < 32, else without N. */
-static const char *unsupported_message(int32_t type) {
+static const char *unsupported_message(int32_t type)
+{
     size_t n = sizeof unsupported_messages / sizeof unsupported_messages[0];
     if (type >= 0 && (size_t)type < n) return unsupported_messages[type];
     return "plate type is not supported";
 }
 
 /* Types 3, 6, 7: four sensors at (+-a, +-b), a, b from ORIGIN x, y. */
-static bool uses_sensors(int type) { return type == 3 || type == 6 || type == 7; }
+static bool uses_sensors(int type)
+{
+    return type == 3 || type == 6 || type == 7;
+}
 
 /* ---- small vector helpers ------------------------------------------------- */
 
-static void cross3(const double a[3], const double b[3], double out[3]) {
+static void cross3(const double a[3], const double b[3], double out[3])
+{
     double x = a[1] * b[2] - a[2] * b[1];
     double y = a[2] * b[0] - a[0] * b[2];
     double z = a[0] * b[1] - a[1] * b[0];
@@ -69,30 +83,37 @@ static void cross3(const double a[3], const double b[3], double out[3]) {
     out[2] = z;
 }
 
-static double norm3(const double a[3]) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+static double norm3(const double a[3])
+{
+    return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
 
 /* out = sum_k axes[k] * v[k]: plate-frame vector v in the lab. */
-static void to_lab(const double axes[3][3], const double v[3], double out[3]) {
+static void to_lab(const double axes[3][3], const double v[3], double out[3])
+{
     for (int i = 0; i < 3; i++) out[i] = axes[0][i] * v[0] + axes[1][i] * v[1] + axes[2][i] * v[2];
 }
 
 /* ---- parameter access ------------------------------------------------------ */
 
-static uint64_t section_offset(const c3d_file *f) {
+static uint64_t section_offset(const c3d_file *f)
+{
     const c3d_header *h = c3d_file_header(f);
     return h && h->parameter_block ? (uint64_t)(h->parameter_block - 1u) * C3D_BLOCK : 0;
 }
 
 /* C3D_ERR_BAD_PARAMETERS naming `name`, at the parameter's offset (or the
  * parameter section's when it is missing). */
-static c3d_status bad_param(const c3d_file *f, c3d_error *err, const char *name,
-                            const c3d_param *p, const char *message) {
-    return c3d__fail(err, C3D_ERR_BAD_PARAMETERS, message, p ? c3d_param_offset(p) : section_offset(f),
-                     name);
+static c3d_status bad_param(const c3d_file *f, c3d_error *err, const char *name, const c3d_param *p,
+                            const char *message)
+{
+    return c3d__fail(err, C3D_ERR_BAD_PARAMETERS, message,
+                     p ? c3d_param_offset(p) : section_offset(f), name);
 }
 
 /* A numeric parameter, or NULL with the error filled in. */
-static const c3d_param *numeric(const c3d_file *f, c3d_error *err, const char *name, c3d_status *st) {
+static const c3d_param *numeric(const c3d_file *f, c3d_error *err, const char *name, c3d_status *st)
+{
     const c3d_param *p = c3d_find_param(f, name);
     if (!p) {
         *st = bad_param(f, err, name, NULL, "force platform parameter is missing");
@@ -107,13 +128,15 @@ static const c3d_param *numeric(const c3d_file *f, c3d_error *err, const char *n
 }
 
 /* Element i as a finite double. */
-static bool finite_at(const c3d_param *p, size_t i, double *out) {
+static bool finite_at(const c3d_param *p, size_t i, double *out)
+{
     return c3d_param_double(p, i, out) == C3D_OK && isfinite(*out);
 }
 
 /* ---- the plate model ------------------------------------------------------- */
 
-size_t c3d_plate_count(const c3d_file *f) {
+size_t c3d_plate_count(const c3d_file *f)
+{
     if (!f) return 0;
     const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:USED");
     uint32_t n;
@@ -121,12 +144,14 @@ size_t c3d_plate_count(const c3d_file *f) {
     return n <= C3D_MAX_COUNT ? n : 0; /* as c3d_file_info's force_plates */
 }
 
-static c3d_status read_type(const c3d_file *f, size_t plate, int32_t *type, c3d_error *err) {
+static c3d_status read_type(const c3d_file *f, size_t plate, int32_t *type, c3d_error *err)
+{
     c3d_status st;
     const c3d_param *p = numeric(f, err, "FORCE_PLATFORM:TYPE", &st);
     if (!p) return st;
     if (c3d_param_elements(p) <= plate)
-        return bad_param(f, err, "FORCE_PLATFORM:TYPE", p, "fewer plate types than FORCE_PLATFORM:USED");
+        return bad_param(f, err, "FORCE_PLATFORM:TYPE", p,
+                         "fewer plate types than FORCE_PLATFORM:USED");
     if (c3d_param_int(p, plate, type) != C3D_OK)
         return bad_param(f, err, "FORCE_PLATFORM:TYPE", p, "plate type cannot be read");
     return C3D_OK;
@@ -135,7 +160,8 @@ static c3d_status read_type(const c3d_file *f, size_t plate, int32_t *type, c3d_
 /* ---- CHANNEL laid end to end ---------------------------------------------- */
 
 /* The first run of decimal digits in s as a number; -1 when none (or huge). */
-static long first_number(const char *s) {
+static long first_number(const char *s)
+{
     while (*s && (*s < '0' || *s > '9')) s++;
     if (!*s) return -1;
     long v = 0;
@@ -147,7 +173,8 @@ static long first_number(const char *s) {
 }
 
 /* Outputs of plate k's type; 0 when the type cannot be read or is not supported. */
-static uint32_t plate_outputs(const c3d_param *types, size_t k) {
+static uint32_t plate_outputs(const c3d_param *types, size_t k)
+{
     int32_t type;
     uint32_t n, cal;
     if (c3d_param_int(types, k, &type) != C3D_OK) return 0;
@@ -163,7 +190,8 @@ static uint32_t plate_outputs(const c3d_param *types, size_t k) {
  * receives the 1-based first channel of plate `plate`, *total the channels
  * the layout spans. */
 static bool laid_end_to_end(const c3d_file *f, const c3d_param *chan, size_t rows, size_t plate,
-                            uint32_t *start, uint32_t *total) {
+                            uint32_t *start, uint32_t *total)
+{
     const c3d_param *types = c3d_find_param(f, "FORCE_PLATFORM:TYPE");
     size_t nplates = c3d_plate_count(f);
     int32_t c;
@@ -189,7 +217,8 @@ static bool laid_end_to_end(const c3d_file *f, const c3d_param *chan, size_t row
     return short_rows;
 }
 
-static c3d_status read_channels(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err) {
+static c3d_status read_channels(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err)
+{
     static const char name[] = "FORCE_PLATFORM:CHANNEL";
     c3d_status st;
     const c3d_param *p = numeric(f, err, name, &st);
@@ -201,7 +230,8 @@ static c3d_status read_channels(const c3d_file *f, size_t plate, c3d_plate *out,
         return C3D_OK;
     }
     if (rows < out->nchannels)
-        return bad_param(f, err, name, p, "first dimension is smaller than the plate type's output count");
+        return bad_param(f, err, name, p,
+                         "first dimension is smaller than the plate type's output count");
     if (c3d_param_elements(p) / rows <= plate)
         return bad_param(f, err, name, p, "fewer channel columns than FORCE_PLATFORM:USED");
     c3d_info info;
@@ -210,13 +240,15 @@ static c3d_status read_channels(const c3d_file *f, size_t plate, c3d_plate *out,
         int32_t c;
         if (c3d_param_int(p, plate * rows + j, &c) != C3D_OK || c < 1 ||
             (uint32_t)c > info.analog_channels)
-            return bad_param(f, err, name, p, "a plate output's channel number is 0 or beyond ANALOG:USED");
+            return bad_param(f, err, name, p,
+                             "a plate output's channel number is 0 or beyond ANALOG:USED");
         out->channels[j] = (uint32_t)c - 1u;
     }
     return C3D_OK;
 }
 
-static c3d_status read_corners(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err) {
+static c3d_status read_corners(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err)
+{
     static const char name[] = "FORCE_PLATFORM:CORNERS";
     c3d_status st;
     const c3d_param *p = numeric(f, err, name, &st);
@@ -231,7 +263,7 @@ static c3d_status read_corners(const c3d_file *f, size_t plate, c3d_plate *out, 
                 return bad_param(f, err, name, p, "a corner coordinate is not a finite number");
     /* Plate x: from the -x edge (corners 2, 3) to the +x edge (1, 4); y' from
      * the -y edge (3, 4) to the +y edge (1, 2); z = x cross y'; y = z cross x. */
-    double (*c)[3] = out->corners, x[3], y[3], z[3];
+    double(*c)[3] = out->corners, x[3], y[3], z[3];
     for (int i = 0; i < 3; i++) {
         x[i] = (c[0][i] + c[3][i]) - (c[1][i] + c[2][i]);
         y[i] = (c[0][i] + c[1][i]) - (c[2][i] + c[3][i]);
@@ -250,7 +282,8 @@ static c3d_status read_corners(const c3d_file *f, size_t plate, c3d_plate *out, 
     return C3D_OK;
 }
 
-static c3d_status read_origin(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err) {
+static c3d_status read_origin(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err)
+{
     static const char name[] = "FORCE_PLATFORM:ORIGIN";
     c3d_status st;
     const c3d_param *p = numeric(f, err, name, &st);
@@ -284,7 +317,8 @@ static c3d_status read_origin(const c3d_file *f, size_t plate, c3d_plate *out, c
 }
 
 /* ASCII case-insensitive equality of a trimmed string. */
-static bool same_word(const char *s, const char *word) {
+static bool same_word(const char *s, const char *word)
+{
     size_t n = strlen(word);
     for (size_t i = 0; i < n; i++) {
         int a = (unsigned char)s[i], b = (unsigned char)word[i];
@@ -294,7 +328,9 @@ static bool same_word(const char *s, const char *word) {
     return s[n] == '\0';
 }
 
-static c3d_status read_cal(const c3d_file *f, size_t plate, c3d_plate *out, uint32_t n, c3d_error *err) {
+static c3d_status read_cal(const c3d_file *f, size_t plate, c3d_plate *out, uint32_t n,
+                           c3d_error *err)
+{
     static const char name[] = "FORCE_PLATFORM:CAL_MATRIX";
     static const char store_name[] = "FORCE_PLATFORM:MATRIX_STORE";
     c3d_status st;
@@ -311,7 +347,8 @@ static c3d_status read_cal(const c3d_file *f, size_t plate, c3d_plate *out, uint
     const c3d_param *store = c3d_find_param(f, store_name);
     if (store) {
         const char *s = c3d_param_type(store) == C3D_TYPE_CHAR ? c3d_param_string(store, 0) : NULL;
-        if (s && same_word(s, "BYROW")) by_row = true;
+        if (s && same_word(s, "BYROW"))
+            by_row = true;
         else if (!s || !same_word(s, "BYCOLUMN"))
             return bad_param(f, err, store_name, store, "is neither BYROW nor BYCOLUMN");
     }
@@ -319,13 +356,15 @@ static c3d_status read_cal(const c3d_file *f, size_t plate, c3d_plate *out, uint
         for (uint32_t c = 0; c < n; c++) {
             size_t at = plate * nn + (by_row ? (size_t)r * n + c : (size_t)c * n + r);
             if (!finite_at(p, at, &out->cal_matrix[r * n + c]))
-                return bad_param(f, err, name, p, "a calibration matrix entry is not a finite number");
+                return bad_param(f, err, name, p,
+                                 "a calibration matrix entry is not a finite number");
         }
     out->cal_size = n;
     return C3D_OK;
 }
 
-static c3d_status read_zero(const c3d_file *f, c3d_plate *out, c3d_error *err) {
+static c3d_status read_zero(const c3d_file *f, c3d_plate *out, c3d_error *err)
+{
     static const char name[] = "FORCE_PLATFORM:ZERO";
     const c3d_param *p = c3d_find_param(f, name);
     out->zero[0] = out->zero[1] = 0;
@@ -342,7 +381,8 @@ static c3d_status read_zero(const c3d_file *f, c3d_plate *out, c3d_error *err) {
     return C3D_OK;
 }
 
-c3d_status c3d_plate_at(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err) {
+c3d_status c3d_plate_at(const c3d_file *f, size_t plate, c3d_plate *out, c3d_error *err)
+{
     if (!f || !out) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or output", 0, NULL);
     memset(out, 0, sizeof *out);
     if (plate >= c3d_plate_count(f)) {
@@ -371,7 +411,8 @@ c3d_status c3d_plate_at(const c3d_file *f, size_t plate, c3d_plate *out, c3d_err
 /* ---- diagnostics at open --------------------------------------------------- */
 
 /* The CHANNEL layout repair, once for the file. */
-static void diagnose_channels(c3d_file *f) {
+static void diagnose_channels(c3d_file *f)
+{
     const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:CHANNEL");
     if (!p || c3d_param_type(p) == C3D_TYPE_CHAR || c3d_plate_count(f) == 0) return;
     size_t rows = c3d_param_ndims(p) >= 1 ? (size_t)c3d_param_dim(p, 0) : 1;
@@ -385,7 +426,8 @@ static void diagnose_channels(c3d_file *f) {
 }
 
 /* Types 3, 6, 7 stored with a negative sensor offset a or b. */
-static void diagnose_sensor_offsets(c3d_file *f) {
+static void diagnose_sensor_offsets(c3d_file *f)
+{
     const c3d_param *types = c3d_find_param(f, "FORCE_PLATFORM:TYPE");
     const c3d_param *origin = c3d_find_param(f, "FORCE_PLATFORM:ORIGIN");
     if (!types || !origin || c3d_param_type(types) == C3D_TYPE_CHAR ||
@@ -397,21 +439,25 @@ static void diagnose_sensor_offsets(c3d_file *f) {
         int32_t type;
         double a, b;
         if (c3d_param_int(types, k, &type) != C3D_OK || !uses_sensors((int)type) ||
-            !finite_at(origin, 3 * k, &a) || !finite_at(origin, 3 * k + 1, &b) || (a >= 0 && b >= 0))
+            !finite_at(origin, 3 * k, &a) || !finite_at(origin, 3 * k + 1, &b) ||
+            (a >= 0 && b >= 0))
             continue;
         c3d__diag(f, C3D_DIAG_BAD_VALUE, c3d_param_offset(origin),
                   "FORCE_PLATFORM:ORIGIN of plate %zu (type %d) has a negative sensor offset "
-                  "(a %g, b %g); |a| %g, |b| %g used", k + 1u, (int)type, a, b, fabs(a), fabs(b));
+                  "(a %g, b %g); |a| %g, |b| %g used",
+                  k + 1u, (int)type, a, b, fabs(a), fabs(b));
     }
 }
 
 /* Plates whose CHANNEL names channel 0 (or one beyond ANALOG:USED) for an
  * output of their type: c3d_plate_at refuses them; said once at open for
  * all of them (a file may declare 65535 plates). */
-static void diagnose_channel_numbers(c3d_file *f) {
+static void diagnose_channel_numbers(c3d_file *f)
+{
     const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:CHANNEL");
     const c3d_param *types = c3d_find_param(f, "FORCE_PLATFORM:TYPE");
-    if (!p || !types || c3d_param_type(p) == C3D_TYPE_CHAR || c3d_param_type(types) == C3D_TYPE_CHAR)
+    if (!p || !types || c3d_param_type(p) == C3D_TYPE_CHAR ||
+        c3d_param_type(types) == C3D_TYPE_CHAR)
         return;
     size_t rows = c3d_param_ndims(p) >= 1 ? (size_t)c3d_param_dim(p, 0) : 1;
     if (rows == 0 || laid_end_to_end(f, p, rows, 0, NULL, NULL)) return; /* that repair is used */
@@ -444,7 +490,8 @@ static void diagnose_channel_numbers(c3d_file *f) {
 
 /* Plates with a corner coordinate that is not a finite number: refused by
  * c3d_plate_at, said once at open. */
-static void diagnose_corners(c3d_file *f) {
+static void diagnose_corners(c3d_file *f)
+{
     const c3d_param *p = c3d_find_param(f, "FORCE_PLATFORM:CORNERS");
     if (!p || c3d_param_type(p) != C3D_TYPE_FLOAT || c3d_param_ndims(p) < 1 ||
         c3d_param_dim(p, 0) != 3 || (c3d_param_ndims(p) >= 2 && c3d_param_dim(p, 1) != 4))
@@ -469,7 +516,8 @@ static void diagnose_corners(c3d_file *f) {
                   first + 1u, first_value, bad);
 }
 
-void c3d__plate_diagnostics(c3d_file *f) {
+void c3d__plate_diagnostics(c3d_file *f)
+{
     diagnose_channels(f);
     diagnose_channel_numbers(f);
     diagnose_corners(f);
@@ -479,10 +527,13 @@ void c3d__plate_diagnostics(c3d_file *f) {
 /* ---- forces ---------------------------------------------------------------- */
 
 /* Metres per POINT:UNITS, for C3D_FORCES_SI. */
-static c3d_status length_factor(const c3d_file *f, double *factor, c3d_error *err) {
-    static const struct { const char *unit; double metres; } units[] = {
-        {"MM", 0.001}, {"CM", 0.01}, {"DM", 0.1}, {"M", 1.0}, {"IN", 0.0254}, {"FT", 0.3048}
-    };
+static c3d_status length_factor(const c3d_file *f, double *factor, c3d_error *err)
+{
+    static const struct {
+        const char *unit;
+        double metres;
+    } units[] = {{"MM", 0.001}, {"CM", 0.01},   {"DM", 0.1},
+                 {"M", 1.0},    {"IN", 0.0254}, {"FT", 0.3048}};
     const char *u = c3d_kind_units(f, C3D_KIND_MARKER);
     for (size_t i = 0; u && i < sizeof units / sizeof units[0]; i++)
         if (same_word(u, units[i].unit)) {
@@ -496,7 +547,8 @@ static c3d_status length_factor(const c3d_file *f, double *factor, c3d_error *er
 }
 
 /* out = CAL v (n x n, row-major). */
-static void apply_cal(const c3d_plate *p, const double *v, double *out) {
+static void apply_cal(const c3d_plate *p, const double *v, double *out)
+{
     uint32_t n = p->cal_size;
     for (uint32_t r = 0; r < n; r++) {
         double s = 0;
@@ -506,7 +558,8 @@ static void apply_cal(const c3d_plate *p, const double *v, double *out) {
 }
 
 /* Vector from the plate origin to the surface centre, plate frame. */
-static void origin_to_centre(const c3d_plate *p, double r[3]) {
+static void origin_to_centre(const c3d_plate *p, double r[3])
+{
     bool sensors = uses_sensors(p->type);
     r[0] = sensors ? 0.0 : p->origin[0];
     r[1] = sensors ? 0.0 : p->origin[1];
@@ -515,7 +568,8 @@ static void origin_to_centre(const c3d_plate *p, double r[3]) {
 
 /* One sample of the plate's outputs (baseline removed) as force and moment
  * about the plate origin, plate frame. */
-static void plate_load(const c3d_plate *p, const double *v, double F[3], double M[3]) {
+static void plate_load(const c3d_plate *p, const double *v, double F[3], double M[3])
+{
     double w[C3D_PLATE_MAX_CHANNELS];
     if (p->cal_size) {
         apply_cal(p, v, w);
@@ -530,10 +584,12 @@ static void plate_load(const c3d_plate *p, const double *v, double F[3], double 
         M[2] += v[5];
         break;
     }
-    case 2: case 4: /* FX FY FZ MX MY MZ */
+    case 2:
+    case 4: /* FX FY FZ MX MY MZ */
         for (int i = 0; i < 3; i++) F[i] = v[i], M[i] = v[3 + i];
         break;
-    case 3: case 7: { /* FX12 FX34 FY14 FY23 FZ1 FZ2 FZ3 FZ4; sensor k at quadrant k */
+    case 3:
+    case 7: { /* FX12 FX34 FY14 FY23 FZ1 FZ2 FZ3 FZ4; sensor k at quadrant k */
         double fx12 = v[0], fx34 = v[1], fy14 = v[2], fy23 = v[3];
         double fz1 = v[4], fz2 = v[5], fz3 = v[6], fz4 = v[7];
         F[0] = fx12 + fx34;
@@ -557,15 +613,14 @@ static void plate_load(const c3d_plate *p, const double *v, double F[3], double 
         }
         break;
     }
-    default:
-        F[0] = F[1] = F[2] = M[0] = M[1] = M[2] = NAN;
-        break;
+    default: F[0] = F[1] = F[2] = M[0] = M[1] = M[2] = NAN; break;
     }
 }
 
 /* Plate-frame force and moment about the origin to the lab outputs. */
 static void finish(const c3d_plate *p, const double F[3], const double M[3], double threshold,
-                   double length, c3d_force_sample *out) {
+                   double length, c3d_force_sample *out)
+{
     double r[3], Fr[3], Mc[3], olab[3], rl[3], om[3];
     origin_to_centre(p, r);
     cross3(F, r, Fr);
@@ -604,9 +659,9 @@ static void finish(const c3d_plate *p, const double F[3], const double M[3], dou
 
 /* Where the analog samples are and how they are grouped in frames. */
 typedef struct sample_view {
-    const double *phys;     /* c3d_analog_physical */
-    size_t stride;          /* ANALOG:USED */
-    uint64_t spf;           /* samples per frame */
+    const double *phys; /* c3d_analog_physical */
+    size_t stride;      /* ANALOG:USED */
+    uint64_t spf;       /* samples per frame */
     uint64_t frames;
     double point_rate;
 } sample_view;
@@ -618,7 +673,8 @@ typedef struct zero_window {
 } zero_window;
 
 /* Mean plate-frame force of frame `frame`, no baseline. */
-static void frame_force(const c3d_plate *p, const sample_view *sv, uint64_t frame, double F[3]) {
+static void frame_force(const c3d_plate *p, const sample_view *sv, uint64_t frame, double F[3])
+{
     F[0] = F[1] = F[2] = 0;
     for (uint64_t k = 0; k < sv->spf; k++) {
         double v[C3D_PLATE_MAX_CHANNELS], Fk[3], Mk[3];
@@ -636,7 +692,8 @@ typedef struct window_sums {
     double ref[3], s1[3], s2[3];
 } window_sums;
 
-static void window_add(window_sums *w, const double F[3], double sign) {
+static void window_add(window_sums *w, const double F[3], double sign)
+{
     for (int c = 0; c < 3; c++) {
         double d = F[c] - w->ref[c];
         w->s1[c] += sign * d;
@@ -647,7 +704,8 @@ static void window_add(window_sums *w, const double F[3], double sign) {
 /* Slides a window of n frames over the trial; calls visit(ctx, first
  * frame, sums) for every complete window. */
 static void slide(const c3d_plate *p, const sample_view *sv, uint64_t n,
-                  void (*visit)(void *ctx, uint64_t first, const window_sums *w), void *ctx) {
+                  void (*visit)(void *ctx, uint64_t first, const window_sums *w), void *ctx)
+{
     window_sums w;
     memset(&w, 0, sizeof w);
     frame_force(p, sv, 0, w.ref);
@@ -664,31 +722,37 @@ static void slide(const c3d_plate *p, const sample_view *sv, uint64_t n,
 }
 
 typedef struct auto_search {
-    double n;               /* frames per window */
-    double threshold;       /* N */
-    double least;           /* the least |mean normal force| of a steady window */
-    double least_mean;      /* that window's mean (signed) */
-    double most;            /* the largest |mean| of any window */
-    double lo, hi;          /* the lowest and highest mean normal force */
-    double best_var;        /* the quietest unloaded window so far */
+    double n;          /* frames per window */
+    double threshold;  /* N */
+    double least;      /* the least |mean normal force| of a steady window */
+    double least_mean; /* that window's mean (signed) */
+    double most;       /* the largest |mean| of any window */
+    double lo, hi;     /* the lowest and highest mean normal force */
+    double best_var;   /* the quietest unloaded window so far */
     uint64_t best;
 } auto_search;
 
-static double window_mean(const window_sums *w, double n, int c) { return w->ref[c] + w->s1[c] / n; }
+static double window_mean(const window_sums *w, double n, int c)
+{
+    return w->ref[c] + w->s1[c] / n;
+}
 
-static double window_var(const window_sums *w, double n, int c) {
+static double window_var(const window_sums *w, double n, int c)
+{
     double m = w->s1[c] / n, v = w->s2[c] / n - m * m;
     return v > 0 ? v : 0;
 }
 
 /* An offset is steady: a normal force varying by at most a quarter of the
  * threshold (standard deviation).  A window across a load's onset is not. */
-static bool steady(const auto_search *a, const window_sums *w) {
+static bool steady(const auto_search *a, const window_sums *w)
+{
     double quiet = a->threshold / 4;
     return window_var(w, a->n, 2) <= quiet * quiet;
 }
 
-static void visit_least(void *ctx, uint64_t first, const window_sums *w) {
+static void visit_least(void *ctx, uint64_t first, const window_sums *w)
+{
     auto_search *a = ctx;
     double z = window_mean(w, a->n, 2), m = fabs(z);
     (void)first;
@@ -701,7 +765,8 @@ static void visit_least(void *ctx, uint64_t first, const window_sums *w) {
     if (z > a->hi) a->hi = z;
 }
 
-static void visit_quietest(void *ctx, uint64_t first, const window_sums *w) {
+static void visit_quietest(void *ctx, uint64_t first, const window_sums *w)
+{
     auto_search *a = ctx;
     if (!steady(a, w) || fabs(window_mean(w, a->n, 2) - a->least_mean) > a->threshold) return;
     double var = window_var(w, a->n, 0) + window_var(w, a->n, 1) + window_var(w, a->n, 2);
@@ -721,12 +786,13 @@ static void visit_quietest(void *ctx, uint64_t first, const window_sums *w) {
  * one; or one that changes less and reads more than ten times the
  * threshold everywhere. */
 static c3d_status auto_window(const c3d_plate *p, const sample_view *sv, double threshold,
-                              zero_window *out, c3d_error *err) {
+                              zero_window *out, c3d_error *err)
+{
     double want = ceil(0.1 * sv->point_rate);
     if (!(want >= 1)) want = 1; /* also a NaN rate */
     if (want > (double)sv->frames)
-        return c3d__fail(err, C3D_ERR_NO_DATA, "the trial is shorter than the 0.1 s baseline window",
-                         0, NULL);
+        return c3d__fail(err, C3D_ERR_NO_DATA,
+                         "the trial is shorter than the 0.1 s baseline window", 0, NULL);
     uint64_t n = (uint64_t)want;
     auto_search a = {want, threshold, INFINITY, 0, 0, INFINITY, -INFINITY, INFINITY, 0};
     slide(p, sv, n, visit_least, &a);
@@ -747,14 +813,16 @@ static c3d_status auto_window(const c3d_plate *p, const sample_view *sv, double 
 /* The window the options select (see c3d_force_options.zero). */
 static c3d_status choose_window(const c3d_file *f, const c3d_plate *p, unsigned flags, int zero,
                                 const uint64_t frames[2], double threshold, const sample_view *sv,
-                                zero_window *out, c3d_error *err) {
+                                zero_window *out, c3d_error *err)
+{
     out->has = false;
     out->first = out->last = 0;
     if (flags & C3D_FORCES_NO_BASELINE) return C3D_OK;
     switch (zero) {
     case C3D_ZERO_FILE: {
         if (p->zero[1] == 0) return C3D_OK;
-        uint64_t last = p->zero[1] < sv->frames ? p->zero[1] : sv->frames; /* 1-based, cut at the data */
+        uint64_t last =
+            p->zero[1] < sv->frames ? p->zero[1] : sv->frames; /* 1-based, cut at the data */
         if (p->zero[0] > last) {
             const c3d_param *z = c3d_find_param(f, "FORCE_PLATFORM:ZERO");
             return c3d__fail(err, C3D_ERR_BAD_PARAMETERS, "baseline frames lie beyond the data",
@@ -767,24 +835,25 @@ static c3d_status choose_window(const c3d_file *f, const c3d_plate *p, unsigned 
     }
     case C3D_ZERO_FRAMES:
         if (frames[0] > frames[1])
-            return c3d__fail(err, C3D_ERR_INVALID_ARG, "baseline frames end before they start", 0, NULL);
+            return c3d__fail(err, C3D_ERR_INVALID_ARG, "baseline frames end before they start", 0,
+                             NULL);
         if (frames[1] >= sv->frames)
             return c3d__fail(err, C3D_ERR_RANGE, "baseline frames beyond the data", 0, NULL);
         out->has = true;
         out->first = frames[0];
         out->last = frames[1];
         return C3D_OK;
-    case C3D_ZERO_AUTO:
-        return auto_window(p, sv, threshold, out, err);
+    case C3D_ZERO_AUTO: return auto_window(p, sv, threshold, out, err);
     default:
-        return c3d__fail(err, C3D_ERR_INVALID_ARG, "unknown baseline source (c3d_force_options.zero)", 0,
-                         NULL);
+        return c3d__fail(err, C3D_ERR_INVALID_ARG,
+                         "unknown baseline source (c3d_force_options.zero)", 0, NULL);
     }
 }
 
 /* Each plate channel's mean over the window's samples (before CAL_MATRIX). */
 static void channel_means(const c3d_plate *p, const sample_view *sv, const zero_window *w,
-                          double base[C3D_PLATE_MAX_CHANNELS]) {
+                          double base[C3D_PLATE_MAX_CHANNELS])
+{
     uint64_t s0 = w->first * sv->spf, s1 = (w->last + 1u) * sv->spf;
     for (uint32_t j = 0; j < p->nchannels; j++) {
         double s = 0;
@@ -803,11 +872,13 @@ typedef struct plate_setup {
 } plate_setup;
 
 static c3d_status setup(const c3d_file *f, size_t plate, const c3d_force_options *options,
-                        plate_setup *ps, c3d_error *err) {
+                        plate_setup *ps, c3d_error *err)
+{
     ps->flags = options ? options->flags : 0;
     ps->threshold = options ? options->cop_threshold : 0.0;
     if (!(ps->threshold >= 0) || !isfinite(ps->threshold))
-        return c3d__fail(err, C3D_ERR_INVALID_ARG, "force threshold is negative or not finite", 0, NULL);
+        return c3d__fail(err, C3D_ERR_INVALID_ARG, "force threshold is negative or not finite", 0,
+                         NULL);
     if (ps->threshold == 0) ps->threshold = 10.0;
     c3d_status st = c3d_plate_at(f, plate, &ps->plate, err);
     if (st != C3D_OK) return st;
@@ -822,16 +893,19 @@ static c3d_status setup(const c3d_file *f, size_t plate, const c3d_force_options
     return C3D_OK;
 }
 
-static c3d_status no_samples(c3d_error *err) {
+static c3d_status no_samples(c3d_error *err)
+{
     return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no analog samples", 0, NULL);
 }
 
-static bool has_samples(const c3d_file *f, const plate_setup *ps) {
+static bool has_samples(const c3d_file *f, const plate_setup *ps)
+{
     return ps->sv.phys && ps->sv.spf > 0 && c3d_analog_samples(f) > 0;
 }
 
 c3d_status c3d_plate_baseline(const c3d_file *f, size_t plate, const c3d_force_options *options,
-                              c3d_plate_zero *out, c3d_error *err) {
+                              c3d_plate_zero *out, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(options)) return c3d__options_error(err);
     if (!f || !out) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or output", 0, NULL);
     memset(out, 0, sizeof *out);
@@ -861,9 +935,11 @@ c3d_status c3d_plate_baseline(const c3d_file *f, size_t plate, const c3d_force_o
 }
 
 c3d_status c3d_plate_forces(const c3d_file *f, size_t plate, const c3d_force_options *options,
-                            uint64_t first, uint64_t n, c3d_force_sample *out, c3d_error *err) {
+                            uint64_t first, uint64_t n, c3d_force_sample *out, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(options)) return c3d__options_error(err);
-    if (!f || (!out && n)) return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or output", 0, NULL);
+    if (!f || (!out && n))
+        return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file or output", 0, NULL);
     plate_setup ps;
     c3d_status st = setup(f, plate, options, &ps, err);
     if (st != C3D_OK) return st;

@@ -12,9 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define GAIT_DEFAULT_THRESHOLD 20.0   /* N */
+#define GAIT_DEFAULT_THRESHOLD    20.0 /* N */
 #define GAIT_DEFAULT_MIN_DURATION 0.05 /* s */
-#define ZENI_HALF_WINDOW 0.25          /* s: an extremum is one within +-0.25 s */
+#define ZENI_HALF_WINDOW          0.25 /* s: an extremum is one within +-0.25 s */
 
 /* ---- markers by label -------------------------------------------------------- */
 
@@ -28,7 +28,8 @@ static const char *const right_psis[] = {"RPSI", "RPSIS", NULL};
 
 /* label without its subject prefix (up to the last ':'), spaces, '_' and
  * '-', in upper case, compared with names. */
-static bool label_matches(const char *label, const char *const *names) {
+static bool label_matches(const char *label, const char *const *names)
+{
     char key[64];
     size_t n = 0;
     const char *colon = strrchr(label, ':');
@@ -40,7 +41,8 @@ static bool label_matches(const char *label, const char *const *names) {
     return false;
 }
 
-static long find_marker(const c3d_file *f, uint32_t points, const char *const *names) {
+static long find_marker(const c3d_file *f, uint32_t points, const char *const *names)
+{
     for (uint32_t p = 0; p < points; p++)
         if (label_matches(c3d_point_label(f, p), names)) return (long)p;
     return -1;
@@ -55,7 +57,8 @@ typedef struct event_list {
     bool failed;
 } event_list;
 
-static void push(event_list *l, int strike, int side, double frame, double rate, uint32_t plate) {
+static void push(event_list *l, int strike, int side, double frame, double rate, uint32_t plate)
+{
     if (l->failed) return;
     if (l->n == l->cap) {
         size_t cap = l->cap ? 2 * l->cap : 32;
@@ -69,7 +72,8 @@ static void push(event_list *l, int strike, int side, double frame, double rate,
     l->v[l->n++] = (c3d_gait_event){strike, side, frame, (frame - 1.0) / rate, plate};
 }
 
-static int by_frame(const void *a, const void *b) {
+static int by_frame(const void *a, const void *b)
+{
     const c3d_gait_event *x = a, *y = b;
     return (x->frame > y->frame) - (x->frame < y->frame);
 }
@@ -78,7 +82,8 @@ static int by_frame(const void *a, const void *b) {
  * few samples: one event of the kind and foot within MERGE_S is kept, the
  * first strike and the last off.  The list is in time order. */
 #define MERGE_S 0.1
-static void merge_doubles(event_list *l, double rate) {
+static void merge_doubles(event_list *l, double rate)
+{
     size_t kept = 0;
     for (size_t i = 0; i < l->n; i++) {
         c3d_gait_event e = l->v[i];
@@ -98,14 +103,16 @@ static void merge_doubles(event_list *l, double rate) {
 
 /* ---- from forces ------------------------------------------------------------------- */
 
-static double dist2(const double *a, const float *b) {
+static double dist2(const double *a, const float *b)
+{
     double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
     return dx * dx + dy * dy + dz * dz;
 }
 
 /* 'L' or 'R': the foot whose heel (else toe) marker is nearest cop in frame
  * index fr; 0 when neither is visible. */
-static int foot_on(const c3d_file *f, const c3d_info *in, uint32_t fr, const double cop[3]) {
+static int foot_on(const c3d_file *f, const c3d_info *in, uint32_t fr, const double cop[3])
+{
     const float *xyz = c3d_points(f);
     if (!xyz || fr >= in->frames || isnan(cop[0])) return 0;
     const char *const *sets[2][2] = {{left_heel, right_heel}, {left_toe, right_toe}};
@@ -123,13 +130,15 @@ static int foot_on(const c3d_file *f, const c3d_info *in, uint32_t fr, const dou
 }
 
 /* Sample position (fractional) where v crosses thr between k - 1 and k. */
-static double crossing(const double *v, size_t k, double thr) {
+static double crossing(const double *v, size_t k, double thr)
+{
     double a = v[k - 1], b = v[k];
     return (double)(k - 1) + (a == b ? 1.0 : (thr - a) / (b - a));
 }
 
 /* Whether v stays on the same side of thr as v[k] for `hold` samples. */
-static bool holds(const double *v, size_t n, size_t k, size_t hold, double thr, bool above) {
+static bool holds(const double *v, size_t n, size_t k, size_t hold, double thr, bool above)
+{
     for (size_t i = k; i < n && i < k + hold; i++)
         if ((v[i] >= thr) != above) return false;
     return true;
@@ -137,7 +146,8 @@ static bool holds(const double *v, size_t n, size_t k, size_t hold, double thr, 
 
 static c3d_status plate_events(const c3d_file *f, const c3d_info *in, size_t plate, double thr,
                                size_t hold, c3d_force_sample *buf, double *normal, size_t n,
-                               event_list *l, c3d_error *err) {
+                               event_list *l, c3d_error *err)
+{
     c3d_plate p;
     c3d_status st = c3d_plate_forces(f, plate, NULL, 0, n, buf, err);
     if (st != C3D_OK || c3d_plate_at(f, plate, &p, err) != C3D_OK) return st;
@@ -163,10 +173,12 @@ static c3d_status plate_events(const c3d_file *f, const c3d_info *in, size_t pla
 }
 
 static c3d_status from_forces(const c3d_file *f, const c3d_info *in, const c3d_gait_options *o,
-                              event_list *l, c3d_error *err) {
+                              event_list *l, c3d_error *err)
+{
     size_t plates = c3d_plate_count(f), usable = 0;
     uint64_t samples = c3d_analog_samples(f);
-    if (plates == 0) return c3d__fail(err, C3D_ERR_NOT_FOUND, "the file has no force plate", 0, NULL);
+    if (plates == 0)
+        return c3d__fail(err, C3D_ERR_NOT_FOUND, "the file has no force plate", 0, NULL);
     c3d_status pst = c3d_prepare(f, C3D_DERIVED_ANALOG_PHYSICAL, err);
     if (pst != C3D_OK) return pst;
     if (samples < 2 || !c3d_analog_physical(f) || in->samples_per_frame == 0)
@@ -180,7 +192,8 @@ static c3d_status from_forces(const c3d_file *f, const c3d_info *in, const c3d_g
     if (hold < 1) hold = 1;
     c3d_force_sample *buf = c3d__malloc(&f->al, n * sizeof *buf);
     double *normal = c3d__malloc(&f->al, n * sizeof *normal);
-    c3d_status st = (buf && normal) ? C3D_OK : c3d__fail(err, C3D_ERR_NOMEM, "out of memory", 0, NULL);
+    c3d_status st =
+        (buf && normal) ? C3D_OK : c3d__fail(err, C3D_ERR_NOMEM, "out of memory", 0, NULL);
     for (size_t i = 0; st == C3D_OK && i < plates; i++) {
         c3d_plate p;
         if (c3d_plate_at(f, i, &p, NULL) != C3D_OK) continue; /* an unusable plate: the others */
@@ -190,7 +203,8 @@ static c3d_status from_forces(const c3d_file *f, const c3d_info *in, const c3d_g
     c3d__free(&f->al, buf);
     c3d__free(&f->al, normal);
     if (st == C3D_OK && usable == 0)
-        return c3d__fail(err, C3D_ERR_NOT_FOUND, "no force plate can be modelled", 0, "FORCE_PLATFORM:TYPE");
+        return c3d__fail(err, C3D_ERR_NOT_FOUND, "no force plate can be modelled", 0,
+                         "FORCE_PLATFORM:TYPE");
     return st;
 }
 
@@ -201,7 +215,8 @@ typedef struct pelvis {
 } pelvis;
 
 static bool sacrum_at(const c3d_file *f, const c3d_info *in, const pelvis *pv, uint32_t fr,
-                      double out[3]) {
+                      double out[3])
+{
     const float *xyz = c3d_points(f);
     const float *a = xyz + 3 * ((size_t)fr * in->points);
     if (pv->sacr >= 0) {
@@ -218,7 +233,8 @@ static bool sacrum_at(const c3d_file *f, const c3d_info *in, const pelvis *pv, u
 
 /* The walking direction: the sacrum's displacement from its first to its
  * last valid frame, as a unit vector; false when it does not move. */
-static bool walking_direction(const c3d_file *f, const c3d_info *in, const pelvis *pv, double d[3]) {
+static bool walking_direction(const c3d_file *f, const c3d_info *in, const pelvis *pv, double d[3])
+{
     double a[3], b[3];
     uint32_t i = 0, j = in->frames;
     while (i < in->frames && !sacrum_at(f, in, pv, i, a)) i++;
@@ -234,7 +250,8 @@ static bool walking_direction(const c3d_file *f, const c3d_info *in, const pelvi
 /* Extrema of (marker - sacrum) . d: the maxima (want_max) or minima, each
  * the extreme of the valid frames within +-w. */
 static void extrema(const c3d_file *f, const c3d_info *in, const pelvis *pv, long marker,
-                    const double d[3], bool want_max, int side, double *s, event_list *l) {
+                    const double d[3], bool want_max, int side, double *s, event_list *l)
+{
     const float *xyz = c3d_points(f);
     uint32_t w = (uint32_t)lround(ZENI_HALF_WINDOW * in->point_rate);
     if (w < 1) w = 1;
@@ -257,7 +274,8 @@ static void extrema(const c3d_file *f, const c3d_info *in, const pelvis *pv, lon
     }
 }
 
-static c3d_status from_markers(const c3d_file *f, const c3d_info *in, event_list *l, c3d_error *err) {
+static c3d_status from_markers(const c3d_file *f, const c3d_info *in, event_list *l, c3d_error *err)
+{
     if (!c3d_points(f) || in->frames == 0)
         return c3d__fail(err, C3D_ERR_NO_DATA, "the file holds no point data", 0, NULL);
     pelvis pv = {find_marker(f, in->points, sacrum), find_marker(f, in->points, left_psis),
@@ -265,14 +283,16 @@ static c3d_status from_markers(const c3d_file *f, const c3d_info *in, event_list
     if (pv.sacr < 0 && (pv.lpsi < 0 || pv.rpsi < 0))
         return c3d__fail(err, C3D_ERR_NOT_FOUND, "no sacrum marker (SACR, or LPSI and RPSI)", 0,
                          "POINT:LABELS");
-    long feet[2][2] = {{find_marker(f, in->points, left_heel), find_marker(f, in->points, left_toe)},
-                       {find_marker(f, in->points, right_heel), find_marker(f, in->points, right_toe)}};
+    long feet[2][2] = {
+        {find_marker(f, in->points, left_heel), find_marker(f, in->points, left_toe)},
+        {find_marker(f, in->points, right_heel), find_marker(f, in->points, right_toe)}};
     if ((feet[0][0] < 0 || feet[0][1] < 0) && (feet[1][0] < 0 || feet[1][1] < 0))
-        return c3d__fail(err, C3D_ERR_NOT_FOUND, "no heel and toe markers (LHEE/LTOE or RHEE/RTOE)", 0,
-                         "POINT:LABELS");
+        return c3d__fail(err, C3D_ERR_NOT_FOUND, "no heel and toe markers (LHEE/LTOE or RHEE/RTOE)",
+                         0, "POINT:LABELS");
     double d[3];
     if (!walking_direction(f, in, &pv, d))
-        return c3d__fail(err, C3D_ERR_NOT_FOUND, "the sacrum does not move: no walking direction", 0, NULL);
+        return c3d__fail(err, C3D_ERR_NOT_FOUND, "the sacrum does not move: no walking direction",
+                         0, NULL);
     double *s = c3d__malloc(&f->al, (size_t)in->frames * sizeof *s);
     if (!s) return c3d__fail(err, C3D_ERR_NOMEM, "out of memory", 0, NULL);
     for (int side = 0; side < 2; side++) {
@@ -286,18 +306,21 @@ static c3d_status from_markers(const c3d_file *f, const c3d_info *in, event_list
 }
 
 c3d_status c3d_detect_gait_events(const c3d_file *f, const c3d_gait_options *o, c3d_gait_event *out,
-                                  size_t cap, size_t *count, c3d_error *err) {
+                                  size_t cap, size_t *count, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !o || !count || (!out && cap))
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL file, options or count", 0, NULL);
     *count = 0;
     c3d_info in;
     c3d_file_info(f, &in);
-    if (!(in.point_rate > 0)) return c3d__fail(err, C3D_ERR_BAD_PARAMETERS, "no point rate", 0, "POINT:RATE");
+    if (!(in.point_rate > 0))
+        return c3d__fail(err, C3D_ERR_BAD_PARAMETERS, "no point rate", 0, "POINT:RATE");
     event_list l = {&f->al, NULL, 0, 0, false};
     c3d_status st = o->source == C3D_GAIT_MARKERS ? from_markers(f, &in, &l, err)
-                    : o->source == C3D_GAIT_FORCES ? from_forces(f, &in, o, &l, err)
-                    : c3d__fail(err, C3D_ERR_INVALID_ARG, "unknown event source", 0, NULL);
+                    : o->source == C3D_GAIT_FORCES
+                        ? from_forces(f, &in, o, &l, err)
+                        : c3d__fail(err, C3D_ERR_INVALID_ARG, "unknown event source", 0, NULL);
     if (st == C3D_OK && l.failed) st = c3d__fail(err, C3D_ERR_NOMEM, "out of memory", 0, NULL);
     if (st == C3D_OK) {
         qsort(l.v, l.n, sizeof *l.v, by_frame);

@@ -4,7 +4,8 @@
 
 #include <string.h>
 
-void c3d__decode_header(c3d_header *h, const uint8_t *raw, c3d_processor proc) {
+void c3d__decode_header(c3d_header *h, const uint8_t *raw, c3d_processor proc)
+{
     memset(h, 0, sizeof *h);
     memcpy(h->raw, raw, sizeof h->raw);
     h->parameter_block = raw[0];
@@ -30,6 +31,7 @@ void c3d__decode_header(c3d_header *h, const uint8_t *raw, c3d_processor proc) {
     }
 }
 
-const c3d_header *c3d_file_header(const c3d_file *file) {
+const c3d_header *c3d_file_header(const c3d_file *file)
+{
     return file ? &file->header : NULL;
 }

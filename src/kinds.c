@@ -12,26 +12,27 @@
 #include <stdio.h>
 #include <string.h>
 
-
 /* ---- string lists across continuations ------------------------------------ */
 
 /* Walks the strings of GROUP:NAME, NAME2, NAME3 ... in order. */
 typedef struct entry_iter {
     const c3d_file *f;
     const char *group, *name;
-    int part;             /* 1-based continuation being read */
+    int part; /* 1-based continuation being read */
     const c3d_param *p;
-    size_t i;             /* next string of p */
+    size_t i; /* next string of p */
 } entry_iter;
 
-static void iter_start(entry_iter *it, const c3d_file *f, const char *group, const char *name) {
+static void iter_start(entry_iter *it, const c3d_file *f, const char *group, const char *name)
+{
     memset(it, 0, sizeof *it);
     it->f = f;
     it->group = group;
     it->name = name;
 }
 
-static const char *iter_next(entry_iter *it) {
+static const char *iter_next(entry_iter *it)
+{
     for (;;) {
         if (it->p && it->i < it->p->elements && it->p->type == C3D_TYPE_CHAR)
             return it->p->strings[it->i++];
@@ -41,7 +42,8 @@ static const char *iter_next(entry_iter *it) {
     }
 }
 
-static size_t list_length(const c3d_file *f, const char *group, const char *name) {
+static size_t list_length(const c3d_file *f, const char *group, const char *name)
+{
     entry_iter it;
     size_t n = 0;
     iter_start(&it, f, group, name);
@@ -51,7 +53,8 @@ static size_t list_length(const c3d_file *f, const char *group, const char *name
 
 /* Entry k, a whole parameter (continuation) at a time: looping over the
  * entries of a list stays linear. */
-static const char *list_entry(const c3d_file *f, const char *group, const char *name, size_t k) {
+static const char *list_entry(const c3d_file *f, const char *group, const char *name, size_t k)
+{
     for (size_t part = 1;; part++) {
         const c3d_param *p = c3d__continuation(f, group, name, part);
         if (!p) return NULL;
@@ -63,22 +66,29 @@ static const char *list_entry(const c3d_file *f, const char *group, const char *
 
 /* ---- kind names ------------------------------------------------------------ */
 
-static const char *const kind_names[C3D_KIND_COUNT] = {
-    "marker", "angle", "force", "moment", "power", "scalar", "other"};
+static const char *const kind_names[C3D_KIND_COUNT] = {"marker", "angle",  "force", "moment",
+                                                       "power",  "scalar", "other"};
 /* The type names of TYPE_GROUPS, which also name the units parameters. */
-static const char *const type_names[C3D_KIND_COUNT] = {
-    "MARKER", "ANGLE", "FORCE", "MOMENT", "POWER", "SCALAR", NULL};
+static const char *const type_names[C3D_KIND_COUNT] = {"MARKER", "ANGLE",  "FORCE", "MOMENT",
+                                                       "POWER",  "SCALAR", NULL};
 /* The lists a file may hold without TYPE_GROUPS, and their kinds. */
-static const struct { const char *list; c3d_kind kind; } standard_lists[] = {
-    {"ANGLES", C3D_KIND_ANGLE}, {"FORCES", C3D_KIND_FORCE}, {"MOMENTS", C3D_KIND_MOMENT},
-    {"POWERS", C3D_KIND_POWER}, {"SCALARS", C3D_KIND_SCALAR}};
+static const struct {
+    const char *list;
+    c3d_kind kind;
+} standard_lists[] = {{"ANGLES", C3D_KIND_ANGLE},
+                      {"FORCES", C3D_KIND_FORCE},
+                      {"MOMENTS", C3D_KIND_MOMENT},
+                      {"POWERS", C3D_KIND_POWER},
+                      {"SCALARS", C3D_KIND_SCALAR}};
 #define NSTANDARD (sizeof standard_lists / sizeof standard_lists[0])
 
-const char *c3d_kind_name(c3d_kind kind) {
+const char *c3d_kind_name(c3d_kind kind)
+{
     return kind >= 0 && kind < C3D_KIND_COUNT ? kind_names[kind] : "unknown";
 }
 
-c3d_status c3d_kind_from_name(const char *name, c3d_kind *out) {
+c3d_status c3d_kind_from_name(const char *name, c3d_kind *out)
+{
     if (!name || !out) return C3D_ERR_INVALID_ARG;
     for (int k = 0; k < C3D_KIND_COUNT; k++)
         if (c3d__strcaseeq(name, kind_names[k])) {
@@ -88,7 +98,8 @@ c3d_status c3d_kind_from_name(const char *name, c3d_kind *out) {
     return C3D_ERR_NOT_FOUND;
 }
 
-static c3d_kind kind_of_type(const char *type) {
+static c3d_kind kind_of_type(const char *type)
+{
     for (int k = 0; k < C3D_KIND_OTHER; k++)
         if (c3d__strcaseeq(type, type_names[k])) return (c3d_kind)k;
     return C3D_KIND_OTHER;
@@ -97,12 +108,13 @@ static c3d_kind kind_of_type(const char *type) {
 /* ---- the kind lists ---------------------------------------------------------- */
 
 typedef struct kind_list {
-    const char *name;  /* POINT parameter holding the labels */
-    const char *type;  /* type name (units: POINT:<type>_UNITS), NULL if none */
+    const char *name; /* POINT parameter holding the labels */
+    const char *type; /* type name (units: POINT:<type>_UNITS), NULL if none */
     c3d_kind kind;
 } kind_list;
 
-static const c3d_param *type_groups(const c3d_file *f) {
+static const c3d_param *type_groups(const c3d_file *f)
+{
     const c3d_param *p = c3d__param(f, "POINT", "TYPE_GROUPS");
     return p && p->type == C3D_TYPE_CHAR ? p : NULL;
 }
@@ -114,12 +126,13 @@ static const c3d_param *type_groups(const c3d_file *f) {
  * holds up to 32 512 pairs, and checking each against the pairs before it
  * was quadratic. */
 typedef struct kind_lists {
-    kind_list *items;        /* `standard` without TYPE_GROUPS, else allocated */
+    kind_list *items; /* `standard` without TYPE_GROUPS, else allocated */
     size_t count;
     kind_list standard[NSTANDARD];
 } kind_lists;
 
-static void kind_lists_free(const c3d_file *f, kind_lists *l) {
+static void kind_lists_free(const c3d_file *f, kind_lists *l)
+{
     if (l->items != l->standard) c3d__free(&f->al, l->items);
     l->items = NULL;
     l->count = 0;
@@ -128,7 +141,8 @@ static void kind_lists_free(const c3d_file *f, kind_lists *l) {
 static void count_work(const c3d_file *f, uint64_t n);
 
 /* Whether `name` is in the table already (then false), else put. */
-static bool put_new_name(const c3d_file *f, const char **slots, size_t mask, const char *name) {
+static bool put_new_name(const c3d_file *f, const char **slots, size_t mask, const char *name)
+{
     size_t i = (size_t)c3d__hash_nocase(name) & mask, probes = 1;
     while (slots[i] && !c3d__strcaseeq(slots[i], name)) {
         i = (i + 1) & mask;
@@ -140,7 +154,8 @@ static bool put_new_name(const c3d_file *f, const char **slots, size_t mask, con
     return true;
 }
 
-static c3d_status kind_lists_make(const c3d_file *f, kind_lists *out) {
+static c3d_status kind_lists_make(const c3d_file *f, kind_lists *out)
+{
     const c3d_param *tg = type_groups(f);
     size_t pairs = tg ? tg->elements / 2 : 0, cap = 16;
     out->items = NULL;
@@ -184,7 +199,8 @@ static c3d_status kind_lists_make(const c3d_file *f, kind_lists *out) {
 
 /* ---- subjects ------------------------------------------------------------------ */
 
-size_t c3d_subject_count(const c3d_file *f) {
+size_t c3d_subject_count(const c3d_file *f)
+{
     if (!f) return 0;
     size_t names = list_length(f, "SUBJECTS", "NAMES");
     uint32_t used;
@@ -193,18 +209,21 @@ size_t c3d_subject_count(const c3d_file *f) {
     return names;
 }
 
-const char *c3d_subject_name(const c3d_file *f, size_t s) {
+const char *c3d_subject_name(const c3d_file *f, size_t s)
+{
     if (!f || s >= c3d_subject_count(f)) return NULL;
     return list_entry(f, "SUBJECTS", "NAMES", s);
 }
 
-const char *c3d_subject_prefix(const c3d_file *f, size_t s) {
+const char *c3d_subject_prefix(const c3d_file *f, size_t s)
+{
     if (!f || s >= c3d_subject_count(f)) return NULL;
     const char *p = list_entry(f, "SUBJECTS", "LABEL_PREFIXES", s);
     return p ? p : "";
 }
 
-long c3d_subject_index(const c3d_file *f, const char *name) {
+long c3d_subject_index(const c3d_file *f, const char *name)
+{
     size_t n = c3d_subject_count(f);
     entry_iter it;
     const char *e;
@@ -219,7 +238,8 @@ long c3d_subject_index(const c3d_file *f, const char *name) {
 /* Work of the lookups below (list entries visited, prefix comparisons,
  * hash probes), counted on the handle for the tests of the time bounds
  * (c3d__work_done).  A handle is used by one thread at a time. */
-static void count_work(const c3d_file *f, uint64_t n) {
+static void count_work(const c3d_file *f, uint64_t n)
+{
     ((c3d_file *)(uintptr_t)f)->work += n;
 }
 
@@ -229,7 +249,7 @@ static void count_work(const c3d_file *f, uint64_t n) {
 typedef struct prefix_slot {
     const char *prefix; /* NULL: free */
     size_t len;
-    long subject;       /* the first subject with this prefix */
+    long subject; /* the first subject with this prefix */
 } prefix_slot;
 
 typedef struct subject_index {
@@ -242,7 +262,8 @@ typedef struct subject_index {
                           * element holds at most 255 bytes) */
 } subject_index;
 
-static uint64_t hash_span(const char *s, size_t n) {
+static uint64_t hash_span(const char *s, size_t n)
+{
     uint64_t h = 1469598103934665603ull;
     for (size_t i = 0; i < n; i++) {
         unsigned c = (unsigned char)s[i];
@@ -252,7 +273,8 @@ static uint64_t hash_span(const char *s, size_t n) {
     return h;
 }
 
-static bool span_eq_nocase(const char *a, const char *b, size_t n) {
+static bool span_eq_nocase(const char *a, const char *b, size_t n)
+{
     for (size_t i = 0; i < n; i++) {
         int x = (unsigned char)a[i], y = (unsigned char)b[i];
         if (x >= 'a' && x <= 'z') x -= 32;
@@ -262,7 +284,8 @@ static bool span_eq_nocase(const char *a, const char *b, size_t n) {
     return true;
 }
 
-static prefix_slot *prefix_find(const c3d_file *f, const subject_index *ix, const char *s, size_t n) {
+static prefix_slot *prefix_find(const c3d_file *f, const subject_index *ix, const char *s, size_t n)
+{
     size_t i = (size_t)hash_span(s, n) & ix->mask, probes = 1;
     while (ix->slots[i].prefix &&
            !(ix->slots[i].len == n && span_eq_nocase(ix->slots[i].prefix, s, n))) {
@@ -273,14 +296,16 @@ static prefix_slot *prefix_find(const c3d_file *f, const subject_index *ix, cons
     return &ix->slots[i];
 }
 
-static void subject_index_free(const c3d_file *f, subject_index *ix) {
+static void subject_index_free(const c3d_file *f, subject_index *ix)
+{
     c3d__free(&f->al, ix->slots);
     ix->slots = NULL;
 }
 
 /* SUBJECTS:USES_PREFIXES when present; otherwise whether any subject has
  * a non-blank prefix. */
-static c3d_status subject_index_build(const c3d_file *f, subject_index *ix) {
+static c3d_status subject_index_build(const c3d_file *f, subject_index *ix)
+{
     memset(ix, 0, sizeof *ix);
     ix->count = c3d_subject_count(f);
     int32_t v;
@@ -319,7 +344,8 @@ static c3d_status subject_index_build(const c3d_file *f, subject_index *ix) {
  * with and is longer than (the first such subject).  Without: the only
  * subject, when there is one. */
 static long indexed_subject(const c3d_file *f, const subject_index *ix, const char *label,
-                            size_t *prefix_len) {
+                            size_t *prefix_len)
+{
     *prefix_len = 0;
     if (!label) return -1;
     if (!ix->uses_prefixes) return ix->count == 1 ? 0 : -1;
@@ -336,7 +362,8 @@ static long indexed_subject(const c3d_file *f, const subject_index *ix, const ch
     return -1;
 }
 
-static bool starts_with_nocase(const char *s, const char *prefix) {
+static bool starts_with_nocase(const char *s, const char *prefix)
+{
     for (; *prefix; s++, prefix++) {
         int a = (unsigned char)*s, b = (unsigned char)*prefix;
         if (a >= 'a' && a <= 'z') a -= 32;
@@ -348,7 +375,8 @@ static bool starts_with_nocase(const char *s, const char *prefix) {
 
 /* The same for one label without an index: one pass over the subjects
  * (no allocation), for the one-point calls. */
-static long subject_of_label(const c3d_file *f, const char *label, size_t *prefix_len) {
+static long subject_of_label(const c3d_file *f, const char *label, size_t *prefix_len)
+{
     size_t n = c3d_subject_count(f), best_len = 0, len;
     long best = -1;
     *prefix_len = 0;
@@ -375,13 +403,14 @@ static long subject_of_label(const c3d_file *f, const char *label, size_t *prefi
     return best;
 }
 
-long c3d_point_subject(const c3d_file *f, size_t point) {
+long c3d_point_subject(const c3d_file *f, size_t point)
+{
     size_t len;
     return f && point < f->info.points ? subject_of_label(f, c3d_point_label(f, point), &len) : -1;
 }
 
-c3d_status c3d_point_subjects(const c3d_file *f, long *subjects, size_t *prefix_lengths,
-                              size_t cap) {
+c3d_status c3d_point_subjects(const c3d_file *f, long *subjects, size_t *prefix_lengths, size_t cap)
+{
     if (!f || (!subjects && !prefix_lengths && cap)) return C3D_ERR_INVALID_ARG;
     subject_index ix;
     c3d_status st = subject_index_build(f, &ix);
@@ -395,13 +424,15 @@ c3d_status c3d_point_subjects(const c3d_file *f, long *subjects, size_t *prefix_
     return st;
 }
 
-static const char *unprefixed(const c3d_file *f, const char *label) {
+static const char *unprefixed(const c3d_file *f, const char *label)
+{
     size_t len;
     subject_of_label(f, label, &len);
     return label + len;
 }
 
-const char *c3d_point_label_unprefixed(const c3d_file *f, size_t point) {
+const char *c3d_point_label_unprefixed(const c3d_file *f, size_t point)
+{
     if (!f || point >= f->info.points) return NULL;
     return unprefixed(f, c3d_point_label(f, point));
 }
@@ -410,7 +441,8 @@ const char *c3d_point_label_unprefixed(const c3d_file *f, size_t point) {
 
 /* A list entry names a point when it equals the label, or the label
  * without its subject's prefix (lists written either way are read). */
-static bool entry_names(const char *entry, const char *label, const char *bare) {
+static bool entry_names(const char *entry, const char *label, const char *bare)
+{
     return c3d__strcaseeq(entry, label) || (bare != label && c3d__strcaseeq(entry, bare));
 }
 
@@ -418,10 +450,11 @@ static bool entry_names(const char *entry, const char *label, const char *bare) 
 typedef struct kind_vote {
     bool listed;
     c3d_kind kind;
-    const char *type;  /* NULL when lists of different types name the point */
+    const char *type; /* NULL when lists of different types name the point */
 } kind_vote;
 
-static void vote(kind_vote *v, c3d_kind kind, const char *type) {
+static void vote(kind_vote *v, c3d_kind kind, const char *type)
+{
     if (!v->listed) {
         v->listed = true;
         v->kind = kind;
@@ -434,7 +467,8 @@ static void vote(kind_vote *v, c3d_kind kind, const char *type) {
 
 /* Votes of the lists naming `label`, or `bare` (its unprefixed form). */
 static void vote_list(const c3d_file *f, const kind_list *l, const char *label, const char *bare,
-                      kind_vote *v) {
+                      kind_vote *v)
+{
     entry_iter it;
     const char *e;
     iter_start(&it, f, "POINT", l->name);
@@ -446,7 +480,8 @@ static void vote_list(const c3d_file *f, const kind_list *l, const char *label, 
 }
 
 /* Whether a TYPE_GROUPS pair before `before` names `list`. */
-static bool named_before(const c3d_param *tg, const char *list, size_t before) {
+static bool named_before(const c3d_param *tg, const char *list, size_t before)
+{
     for (size_t k = 0; tg && k < tg->elements / 2 && k < before; k++)
         if (c3d__strcaseeq(tg->strings[2 * k], list)) return true;
     return false;
@@ -456,7 +491,8 @@ static bool named_before(const c3d_param *tg, const char *list, size_t before) {
  * against the pairs before it, pairs^2 steps, but the one-point calls
  * still answer. */
 static void label_kind_unhashed(const c3d_file *f, const char *label, const char *bare,
-                                kind_vote *v) {
+                                kind_vote *v)
+{
     const c3d_param *tg = type_groups(f);
     size_t pairs = tg ? tg->elements / 2 : 0;
     for (size_t k = 0; k < pairs + NSTANDARD; k++) {
@@ -476,7 +512,8 @@ static void label_kind_unhashed(const c3d_file *f, const char *label, const char
     }
 }
 
-static kind_vote label_kind(const c3d_file *f, const char *label) {
+static kind_vote label_kind(const c3d_file *f, const char *label)
+{
     kind_vote v = {false, C3D_KIND_MARKER, NULL};
     const char *bare = unprefixed(f, label);
     kind_lists lists;
@@ -489,7 +526,8 @@ static kind_vote label_kind(const c3d_file *f, const char *label) {
     return v;
 }
 
-c3d_status c3d_point_kind(const c3d_file *f, size_t point, c3d_kind *out) {
+c3d_status c3d_point_kind(const c3d_file *f, size_t point, c3d_kind *out)
+{
     if (!f || !out) return C3D_ERR_INVALID_ARG;
     if (point >= f->info.points) return C3D_ERR_RANGE;
     *out = label_kind(f, c3d_point_label(f, point)).kind;
@@ -497,7 +535,8 @@ c3d_status c3d_point_kind(const c3d_file *f, size_t point, c3d_kind *out) {
 }
 
 /* POINT:<type>_UNITS, "" when absent or not text. */
-static const char *type_units(const c3d_file *f, const char *type) {
+static const char *type_units(const c3d_file *f, const char *type)
+{
     char name[160];
     if (!type || !type[0]) return "";
     snprintf(name, sizeof name, "%s_UNITS", type);
@@ -506,13 +545,15 @@ static const char *type_units(const c3d_file *f, const char *type) {
     return s ? s : "";
 }
 
-const char *c3d_kind_units(const c3d_file *f, c3d_kind kind) {
+const char *c3d_kind_units(const c3d_file *f, c3d_kind kind)
+{
     if (!f || kind < 0 || kind >= C3D_KIND_COUNT) return NULL;
     if (kind == C3D_KIND_MARKER) return c3d__length_units(f);
     return type_units(f, type_names[kind]);
 }
 
-const char *c3d_point_unit(const c3d_file *f, size_t point) {
+const char *c3d_point_unit(const c3d_file *f, size_t point)
+{
     if (!f || point >= f->info.points) return NULL;
     kind_vote v = label_kind(f, c3d_point_label(f, point));
     if (v.kind == C3D_KIND_MARKER) return c3d__length_units(f);
@@ -523,7 +564,7 @@ const char *c3d_point_unit(const c3d_file *f, size_t point) {
 /* ---- every point at once: a table of list entries ------------------------------ */
 
 typedef struct entry_slot {
-    const char *key;   /* the entry as stored (not owned) */
+    const char *key; /* the entry as stored (not owned) */
     c3d_kind kind;
 } entry_slot;
 
@@ -532,19 +573,22 @@ typedef struct entry_table {
     size_t mask;
 } entry_table;
 
-static entry_slot *table_find(const entry_table *t, const char *key) {
+static entry_slot *table_find(const entry_table *t, const char *key)
+{
     size_t i = (size_t)c3d__hash_nocase(key) & t->mask;
     while (t->slots[i].key && !c3d__strcaseeq(t->slots[i].key, key)) i = (i + 1) & t->mask;
     return &t->slots[i];
 }
 
-static size_t total_entries(const c3d_file *f, const kind_lists *lists) {
+static size_t total_entries(const c3d_file *f, const kind_lists *lists)
+{
     size_t n = 0;
     for (size_t k = 0; k < lists->count; k++) n += list_length(f, "POINT", lists->items[k].name);
     return n;
 }
 
-static c3d_status table_fill(const c3d_file *f, entry_table *t, const kind_lists *lists) {
+static c3d_status table_fill(const c3d_file *f, entry_table *t, const kind_lists *lists)
+{
     size_t n = total_entries(f, lists), cap = 16, bytes;
     while (cap < n * 2 + 1) {
         if (cap > SIZE_MAX / 4) return C3D_ERR_TOO_LARGE;
@@ -572,7 +616,8 @@ static c3d_status table_fill(const c3d_file *f, entry_table *t, const kind_lists
     return C3D_OK;
 }
 
-static c3d_status table_build(const c3d_file *f, entry_table *t) {
+static c3d_status table_build(const c3d_file *f, entry_table *t)
+{
     kind_lists lists;
     c3d_status st = kind_lists_make(f, &lists);
     t->slots = NULL;
@@ -582,7 +627,8 @@ static c3d_status table_build(const c3d_file *f, entry_table *t) {
 }
 
 static c3d_kind table_kind(const c3d_file *f, const entry_table *t, const subject_index *ix,
-                           const char *label) {
+                           const char *label)
+{
     kind_vote v = {false, C3D_KIND_MARKER, NULL};
     size_t len;
     indexed_subject(f, ix, label, &len);
@@ -593,7 +639,8 @@ static c3d_kind table_kind(const c3d_file *f, const entry_table *t, const subjec
     return v.kind;
 }
 
-c3d_status c3d_point_kinds(const c3d_file *f, c3d_kind *out, size_t cap) {
+c3d_status c3d_point_kinds(const c3d_file *f, c3d_kind *out, size_t cap)
+{
     if (!f || (!out && cap)) return C3D_ERR_INVALID_ARG;
     entry_table t;
     subject_index ix;
@@ -607,8 +654,9 @@ c3d_status c3d_point_kinds(const c3d_file *f, c3d_kind *out, size_t cap) {
     return st;
 }
 
-c3d_status c3d_points_of_kind(const c3d_file *f, c3d_kind kind, const char *subject,
-                              uint32_t *out, size_t cap, size_t *count) {
+c3d_status c3d_points_of_kind(const c3d_file *f, c3d_kind kind, const char *subject, uint32_t *out,
+                              size_t cap, size_t *count)
+{
     if (!f || !count || (!out && cap) || kind < C3D_KIND_ANY || kind >= C3D_KIND_COUNT)
         return C3D_ERR_INVALID_ARG;
     long want = -1;
@@ -638,21 +686,21 @@ c3d_status c3d_points_of_kind(const c3d_file *f, c3d_kind kind, const char *subj
 
 typedef struct unit_def {
     const char *name;
-    double factor;     /* in the SI unit */
+    double factor; /* in the SI unit */
 } unit_def;
 
 /* Unit names are compared without regard to case ("MM" and "M" appear in
  * old files); the tables hold no pair that differs only in case. */
-static const unit_def length_units[] = {
-    {"mm", 1e-3}, {"cm", 1e-2}, {"dm", 1e-1}, {"m", 1.0},
-    {"in", 0.0254}, {"inch", 0.0254}, {"ft", 0.3048}};
+static const unit_def length_units[] = {{"mm", 1e-3},   {"cm", 1e-2},     {"dm", 1e-1},  {"m", 1.0},
+                                        {"in", 0.0254}, {"inch", 0.0254}, {"ft", 0.3048}};
 static const unit_def force_units[] = {{"N", 1.0}, {"kN", 1e3}, {"lbf", 4.4482216152605}};
 static const unit_def power_units[] = {{"W", 1.0}, {"kW", 1e3}};
 
 #define NUNITS(t) (sizeof t / sizeof t[0])
 
 /* Trimmed [s, s+len) compared with a table entry. */
-static bool span_eq(const char *s, size_t len, const char *name) {
+static bool span_eq(const char *s, size_t len, const char *name)
+{
     size_t n = strlen(name);
     if (n != len) return false;
     for (size_t i = 0; i < n; i++) {
@@ -664,7 +712,8 @@ static bool span_eq(const char *s, size_t len, const char *name) {
     return true;
 }
 
-static bool lookup(const unit_def *table, size_t n, const char *s, size_t len, double *out) {
+static bool lookup(const unit_def *table, size_t n, const char *s, size_t len, double *out)
+{
     for (size_t i = 0; i < n; i++)
         if (span_eq(s, len, table[i].name)) {
             *out = table[i].factor;
@@ -673,7 +722,8 @@ static bool lookup(const unit_def *table, size_t n, const char *s, size_t len, d
     return false;
 }
 
-static size_t separator_len(const char *s, size_t len) {
+static size_t separator_len(const char *s, size_t len)
+{
     if (len >= 1 && (s[0] == '.' || s[0] == '*' || s[0] == ' ' || s[0] == '-')) return 1;
     if (len >= 2 && (unsigned char)s[0] == 0xC2 && (unsigned char)s[1] == 0xB7) return 2; /* · */
     if (len >= 3 && (unsigned char)s[0] == 0xE2 && (unsigned char)s[1] == 0x8B &&
@@ -684,7 +734,8 @@ static size_t separator_len(const char *s, size_t len) {
 
 /* A force unit followed by a length unit, with or without a separator:
  * "Nmm", "N.mm", "N·m", "N m", "kNm". */
-static bool moment_factor(const char *s, size_t len, double *out) {
+static bool moment_factor(const char *s, size_t len, double *out)
+{
     for (size_t i = 0; i < NUNITS(force_units); i++) {
         size_t fl = strlen(force_units[i].name);
         if (fl >= len || !span_eq(s, fl, force_units[i].name)) continue;
@@ -698,7 +749,8 @@ static bool moment_factor(const char *s, size_t len, double *out) {
     return false;
 }
 
-static bool unit_si(c3d_kind kind, const char *s, size_t len, double *out) {
+static bool unit_si(c3d_kind kind, const char *s, size_t len, double *out)
+{
     switch (kind) {
     case C3D_KIND_MARKER: return lookup(length_units, NUNITS(length_units), s, len, out);
     case C3D_KIND_FORCE: return lookup(force_units, NUNITS(force_units), s, len, out);
@@ -714,12 +766,14 @@ typedef struct unit_parts {
     size_t num_len, den_len;
 } unit_parts;
 
-static void trim(const char **s, size_t *len) {
+static void trim(const char **s, size_t *len)
+{
     while (*len && (**s == ' ' || **s == '\t')) (*s)++, (*len)--;
     while (*len && ((*s)[*len - 1] == ' ' || (*s)[*len - 1] == '\t')) (*len)--;
 }
 
-static unit_parts split_unit(const char *u) {
+static unit_parts split_unit(const char *u)
+{
     unit_parts p = {u, "", strlen(u), 0};
     const char *slash = strchr(u, '/');
     if (slash) {
@@ -732,7 +786,8 @@ static unit_parts split_unit(const char *u) {
     return p;
 }
 
-c3d_status c3d_unit_factor(c3d_kind kind, const char *from, const char *to, double *factor) {
+c3d_status c3d_unit_factor(c3d_kind kind, const char *from, const char *to, double *factor)
+{
     if (!from || !to || !factor) return C3D_ERR_INVALID_ARG;
     /* angles, scalars and unknown types are never converted */
     if (kind != C3D_KIND_MARKER && kind != C3D_KIND_FORCE && kind != C3D_KIND_MOMENT &&
@@ -741,7 +796,7 @@ c3d_status c3d_unit_factor(c3d_kind kind, const char *from, const char *to, doub
     unit_parts a = split_unit(from), b = split_unit(to);
     double fa, fb;
     /* a per-mass (or per-anything) unit converts only to the same denominator */
-    if (a.den_len != b.den_len || (a.den_len && !span_eq(a.den, a.den_len, b.den) ) ||
+    if (a.den_len != b.den_len || (a.den_len && !span_eq(a.den, a.den_len, b.den)) ||
         !unit_si(kind, a.num, a.num_len, &fa) || !unit_si(kind, b.num, b.num_len, &fb))
         return C3D_ERR_UNSUPPORTED;
     *factor = fa == fb ? 1.0 : fa / fb;
@@ -750,7 +805,8 @@ c3d_status c3d_unit_factor(c3d_kind kind, const char *from, const char *to, doub
 
 /* ---- converted point data ------------------------------------------------------ */
 
-static const char *target_for(const c3d_unit_target *to, c3d_kind kind) {
+static const char *target_for(const c3d_unit_target *to, c3d_kind kind)
+{
     switch (kind) {
     case C3D_KIND_MARKER: return to->length;
     case C3D_KIND_FORCE: return to->force;
@@ -761,13 +817,17 @@ static const char *target_for(const c3d_unit_target *to, c3d_kind kind) {
 }
 
 /* The parameter holding a kind's units, for error reports. */
-static void units_param(c3d_kind kind, char *buf, size_t cap) {
-    if (kind == C3D_KIND_MARKER) snprintf(buf, cap, "POINT:UNITS");
-    else snprintf(buf, cap, "POINT:%s_UNITS", type_names[kind]);
+static void units_param(c3d_kind kind, char *buf, size_t cap)
+{
+    if (kind == C3D_KIND_MARKER)
+        snprintf(buf, cap, "POINT:UNITS");
+    else
+        snprintf(buf, cap, "POINT:%s_UNITS", type_names[kind]);
 }
 
 static c3d_status kind_factor(const c3d_file *f, c3d_kind kind, const c3d_unit_target *to,
-                              double *factor, c3d_error *err) {
+                              double *factor, c3d_error *err)
+{
     const char *target = to ? target_for(to, kind) : NULL;
     *factor = 1.0;
     if (!target || !target[0]) return C3D_OK; /* kept as stored */
@@ -779,14 +839,16 @@ static c3d_status kind_factor(const c3d_file *f, c3d_kind kind, const c3d_unit_t
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "target unit not understood", 0, param);
     c3d_status st = c3d_unit_factor(kind, from, target, factor);
     if (st != C3D_OK)
-        return c3d__fail(err, st, from[0] ? "the file's unit cannot be converted to the target"
-                                          : "the file gives no unit to convert from",
+        return c3d__fail(err, st,
+                         from[0] ? "the file's unit cannot be converted to the target"
+                                 : "the file gives no unit to convert from",
                          0, param);
     return C3D_OK;
 }
 
 c3d_status c3d_point_factor(const c3d_file *f, size_t point, const c3d_unit_target *to,
-                            double *factor, c3d_error *err) {
+                            double *factor, c3d_error *err)
+{
     c3d_kind kind;
     if (!factor) return C3D_ERR_INVALID_ARG;
     c3d_status st = c3d_point_kind(f, point, &kind);
@@ -797,7 +859,8 @@ c3d_status c3d_point_factor(const c3d_file *f, size_t point, const c3d_unit_targ
 static c3d_status selection_factors(const c3d_file *f, const c3d_kind *kinds,
                                     const uint32_t *points, size_t n, bool residuals,
                                     const c3d_unit_target *to, double kf[C3D_KIND_COUNT],
-                                    c3d_error *err) {
+                                    c3d_error *err)
+{
     c3d_status st = C3D_OK;
     for (int k = 0; st == C3D_OK && k < C3D_KIND_COUNT; k++) {
         bool used = false;
@@ -812,8 +875,9 @@ static c3d_status selection_factors(const c3d_file *f, const c3d_kind *kinds,
 
 c3d_status c3d_copy_points_converted(const c3d_file *f, uint32_t first_index, uint32_t nframes,
                                      const uint32_t *points, size_t npoints,
-                                     const c3d_unit_target *to, float *out_xyz,
-                                     float *out_residual, c3d_error *err) {
+                                     const c3d_unit_target *to, float *out_xyz, float *out_residual,
+                                     c3d_error *err)
+{
     if (!f) return C3D_ERR_INVALID_ARG;
     size_t n = points ? npoints : f->info.points;
     /* the checks of c3d_copy_points first: its errors before ours */
@@ -854,7 +918,8 @@ typedef struct list_copy {
     size_t n, cap;
 } list_copy;
 
-static c3d_status list_push(const c3d_file *f, list_copy *l, const char *s) {
+static c3d_status list_push(const c3d_file *f, list_copy *l, const char *s)
+{
     if (l->n == l->cap) {
         size_t cap = l->cap ? l->cap * 2 : 16, bytes;
         if (!c3d__mul_size(cap, sizeof *l->items, &bytes)) return C3D_ERR_TOO_LARGE;
@@ -867,7 +932,8 @@ static c3d_status list_push(const c3d_file *f, list_copy *l, const char *s) {
     return C3D_OK;
 }
 
-static bool list_has(const c3d_file *f, const char *name, const char *s) {
+static bool list_has(const c3d_file *f, const char *name, const char *s)
+{
     entry_iter it;
     const char *e;
     iter_start(&it, f, "POINT", name);
@@ -877,7 +943,8 @@ static bool list_has(const c3d_file *f, const char *name, const char *s) {
 }
 
 static c3d_status write_if_changed(c3d_file *f, const char *name, list_copy *l, bool changed,
-                                   c3d_status st) {
+                                   c3d_status st)
+{
     if (st == C3D_OK && changed) st = c3d__put_string_list(f, "POINT", name, l->items, l->n);
     c3d__free(&f->al, l->items);
     return st;
@@ -891,7 +958,8 @@ typedef struct label_forms {
 
 /* After each entry naming `old`, the new name in the same form, unless the
  * list has it already. */
-static c3d_status add_alias_in(c3d_file *f, const char *name, label_forms old, label_forms new_) {
+static c3d_status add_alias_in(c3d_file *f, const char *name, label_forms old, label_forms new_)
+{
     list_copy l = {NULL, 0, 0};
     entry_iter it;
     const char *e;
@@ -930,13 +998,15 @@ typedef struct drop_ctx {
     bool answers_found, label_answered, bare_answered;
 } drop_ctx;
 
-static bool answers(const char *form, const char *label, const char *bare) {
+static bool answers(const char *form, const char *label, const char *bare)
+{
     return entry_names(form, label, bare);
 }
 
 /* Found when an entry first names `gone` (a file with no such entry
  * allocates nothing here). */
-static c3d_status find_answers(const c3d_file *f, drop_ctx *d) {
+static c3d_status find_answers(const c3d_file *f, drop_ctx *d)
+{
     subject_index ix;
     c3d_status st = subject_index_build(f, &ix);
     d->label_answered = d->bare_answered = false;
@@ -954,11 +1024,13 @@ static c3d_status find_answers(const c3d_file *f, drop_ctx *d) {
 }
 
 /* Entry names a form of `gone` (drop_in): whether a point answers to it. */
-static bool named_by_some_point(const char *entry, const drop_ctx *d) {
+static bool named_by_some_point(const char *entry, const drop_ctx *d)
+{
     return c3d__strcaseeq(entry, d->gone.label) ? d->label_answered : d->bare_answered;
 }
 
-static c3d_status drop_in(c3d_file *f, const char *name, drop_ctx *d) {
+static c3d_status drop_in(c3d_file *f, const char *name, drop_ctx *d)
+{
     list_copy l = {NULL, 0, 0};
     entry_iter it;
     const char *e;
@@ -983,12 +1055,14 @@ typedef c3d_status (*list_fn)(c3d_file *f, const char *name, const void *ctx);
 
 /* The names are copied first when TYPE_GROUPS gives them: rewriting a
  * list may replace the parameter they point into. */
-static c3d_status each_kind_list(c3d_file *f, list_fn fn, const void *ctx) {
+static c3d_status each_kind_list(c3d_file *f, list_fn fn, const void *ctx)
+{
     kind_lists lists;
     c3d_status st = kind_lists_make(f, &lists);
     if (st != C3D_OK) return st;
     if (lists.items == lists.standard) {
-        for (size_t k = 0; st == C3D_OK && k < lists.count; k++) st = fn(f, lists.items[k].name, ctx);
+        for (size_t k = 0; st == C3D_OK && k < lists.count; k++)
+            st = fn(f, lists.items[k].name, ctx);
         return st;
     }
     size_t bytes = 0, at = 0;
@@ -1001,7 +1075,8 @@ static c3d_status each_kind_list(c3d_file *f, list_fn fn, const void *ctx) {
     }
     kind_lists_free(f, &lists);
     if (!names) return C3D_ERR_NOMEM;
-    for (at = 0; st == C3D_OK && at < bytes; at += strlen(names + at) + 1) st = fn(f, names + at, ctx);
+    for (at = 0; st == C3D_OK && at < bytes; at += strlen(names + at) + 1)
+        st = fn(f, names + at, ctx);
     c3d__free(&f->al, names);
     return st;
 }
@@ -1010,23 +1085,27 @@ typedef struct rename_ctx {
     label_forms old, new_;
 } rename_ctx;
 
-static c3d_status alias_fn(c3d_file *f, const char *name, const void *vctx) {
+static c3d_status alias_fn(c3d_file *f, const char *name, const void *vctx)
+{
     const rename_ctx *c = vctx;
     return add_alias_in(f, name, c->old, c->new_);
 }
 
-static c3d_status drop_fn(c3d_file *f, const char *name, const void *vctx) {
+static c3d_status drop_fn(c3d_file *f, const char *name, const void *vctx)
+{
     return drop_in(f, name, (drop_ctx *)(uintptr_t)vctx); /* the answers, once */
 }
 
-c3d_status c3d__kinds_add_alias(c3d_file *f, size_t point, const char *new_label) {
+c3d_status c3d__kinds_add_alias(c3d_file *f, size_t point, const char *new_label)
+{
     if (point >= f->info.points) return C3D_ERR_RANGE;
     const char *old = c3d_point_label(f, point); /* list writes leave labels alone */
     rename_ctx c = {{old, unprefixed(f, old)}, {new_label, unprefixed(f, new_label)}};
     return each_kind_list(f, alias_fn, &c);
 }
 
-c3d_status c3d__kinds_drop_renamed(c3d_file *f, const char *label, size_t point, const char *now) {
+c3d_status c3d__kinds_drop_renamed(c3d_file *f, const char *label, size_t point, const char *now)
+{
     drop_ctx d = {{label, unprefixed(f, label)}, point, now, false, false, false};
     return each_kind_list(f, drop_fn, &d);
 }

@@ -6,18 +6,20 @@
 #include <stdio.h>
 #include <string.h>
 
-
-static bool first_uint(const c3d_file *f, const char *g, const char *n, uint32_t *out) {
+static bool first_uint(const c3d_file *f, const char *g, const char *n, uint32_t *out)
+{
     const c3d_param *p = c3d__param(f, g, n);
     return p && c3d_param_uint(p, 0, out) == C3D_OK;
 }
 
-static bool first_double(const c3d_file *f, const char *g, const char *n, double *out) {
+static bool first_double(const c3d_file *f, const char *g, const char *n, double *out)
+{
     const c3d_param *p = c3d__param(f, g, n);
     return p && c3d_param_double(p, 0, out) == C3D_OK && isfinite(*out);
 }
 
-static uint64_t param_offset(const c3d_file *f, const char *g, const char *n) {
+static uint64_t param_offset(const c3d_file *f, const char *g, const char *n)
+{
     const c3d_param *p = c3d__param(f, g, n);
     return p ? p->offset : 0;
 }
@@ -26,7 +28,8 @@ static uint64_t param_offset(const c3d_file *f, const char *g, const char *n) {
 typedef c3d_status (*continuation_fn)(c3d_file *f, const c3d_param *p, void *ctx);
 
 static c3d_status each_continuation(c3d_file *f, const char *group, const char *name,
-                                    continuation_fn fn, void *ctx) {
+                                    continuation_fn fn, void *ctx)
+{
     for (size_t k = 1; k <= C3D_MAX_CONTINUATIONS; k++) {
         const c3d_param *p = c3d__continuation(f, group, name, k);
         if (!p) break;
@@ -43,11 +46,13 @@ typedef struct list_ctx {
     size_t want;
 } list_ctx;
 
-static c3d_status append_strings(c3d_file *f, const c3d_param *p, void *vctx) {
+static c3d_status append_strings(c3d_file *f, const c3d_param *p, void *vctx)
+{
     list_ctx *ctx = vctx;
     if (p->type != C3D_TYPE_CHAR) return C3D_OK;
     for (size_t i = 0; i < p->elements && ctx->out->count < ctx->want; i++) {
-        ctx->out->items[ctx->out->count] = c3d__strndup(&f->al, p->strings[i], strlen(p->strings[i]));
+        ctx->out->items[ctx->out->count] =
+            c3d__strndup(&f->al, p->strings[i], strlen(p->strings[i]));
         if (!ctx->out->items[ctx->out->count]) return C3D_ERR_NOMEM;
         ctx->out->count++;
     }
@@ -58,12 +63,13 @@ static c3d_status append_strings(c3d_file *f, const c3d_param *p, void *vctx) {
  * repeats must stay linear, a file may declare C3D_MAX_COUNT labels. */
 typedef struct label_set {
     const char **slots;
-    unsigned *next;     /* per slot: the next _k suffix to try for that label */
+    unsigned *next; /* per slot: the next _k suffix to try for that label */
     size_t cap;
 } label_set;
 
 /* Adds s; false when an equal label is already there. */
-static bool set_add(label_set *set, const char *s) {
+static bool set_add(label_set *set, const char *s)
+{
     size_t i = (size_t)(c3d__hash_nocase(s) & (set->cap - 1));
     while (set->slots[i]) {
         if (c3d__strcaseeq(set->slots[i], s)) return false;
@@ -74,7 +80,8 @@ static bool set_add(label_set *set, const char *s) {
 }
 
 /* Slot of s, or cap when absent. */
-static size_t set_find(const label_set *set, const char *s) {
+static size_t set_find(const label_set *set, const char *s)
+{
     size_t i = (size_t)(c3d__hash_nocase(s) & (set->cap - 1));
     for (; set->slots[i]; i = (i + 1) & (set->cap - 1))
         if (c3d__strcaseeq(set->slots[i], s)) return i;
@@ -82,7 +89,8 @@ static size_t set_find(const label_set *set, const char *s) {
 }
 
 /* A label equal to an earlier one becomes LABEL_2, LABEL_3... */
-static c3d_status suffix_duplicates(c3d_file *f, c3d_labels *l, const char *group, const char *name) {
+static c3d_status suffix_duplicates(c3d_file *f, c3d_labels *l, const char *group, const char *name)
+{
     label_set set = {NULL, NULL, 16};
     while (set.cap < 2 * l->count + 2) set.cap *= 2;
     set.slots = c3d__calloc(&f->al, set.cap, sizeof *set.slots);
@@ -138,7 +146,8 @@ static c3d_status suffix_duplicates(c3d_file *f, c3d_labels *l, const char *grou
 /* Joins GROUP:NAME, NAME2... into exactly `want` strings; missing ones get
  * `fallback` (NULL: ""), numbered from 1. Returns the count found in file. */
 static c3d_status build_list(c3d_file *f, c3d_labels *out, const char *group, const char *name,
-                             size_t want, const char *fallback, size_t *found) {
+                             size_t want, const char *fallback, size_t *found)
+{
     out->items = c3d__calloc(&f->al, want ? want : 1, sizeof *out->items);
     if (!out->items) return C3D_ERR_NOMEM;
     out->count = 0;
@@ -163,12 +172,13 @@ static c3d_status build_list(c3d_file *f, c3d_labels *out, const char *group, co
     }
     if (generated)
         c3d__diag(f, C3D_DIAG_LABEL_GENERATED, param_offset(f, group, name),
-                  "%s:%s: %zu of %zu labels missing or blank; named %s<n>", group, name,
-                  generated, want, fallback);
+                  "%s:%s: %zu of %zu labels missing or blank; named %s<n>", group, name, generated,
+                  want, fallback);
     return C3D_OK;
 }
 
-static void free_list(const c3d_alloc *al, c3d_labels *l) {
+static void free_list(const c3d_alloc *al, c3d_labels *l)
+{
     if (l->items)
         for (size_t i = 0; i < l->count; i++) c3d__free(al, l->items[i]);
     c3d__free(al, l->items);
@@ -184,15 +194,18 @@ typedef struct num_ctx {
     bool unsigned16;
 } num_ctx;
 
-static c3d_status append_numbers(c3d_file *f, const c3d_param *p, void *vctx) {
+static c3d_status append_numbers(c3d_file *f, const c3d_param *p, void *vctx)
+{
     (void)f;
     num_ctx *ctx = vctx;
     for (size_t i = 0; i < p->elements && ctx->count < ctx->want; i++) {
         double v;
         if (ctx->unsigned16) {
             uint32_t u;
-            if (c3d_param_uint(p, i, &u) == C3D_OK) v = u;
-            else if (c3d_param_double(p, i, &v) != C3D_OK) return C3D_OK;
+            if (c3d_param_uint(p, i, &u) == C3D_OK)
+                v = u;
+            else if (c3d_param_double(p, i, &v) != C3D_OK)
+                return C3D_OK;
         } else if (c3d_param_double(p, i, &v) != C3D_OK) {
             return C3D_OK; /* char parameter: ignored, padded below */
         }
@@ -202,7 +215,8 @@ static c3d_status append_numbers(c3d_file *f, const c3d_param *p, void *vctx) {
 }
 
 static c3d_status build_numbers(c3d_file *f, double **out, const char *name, size_t want,
-                                double pad, bool unsigned16) {
+                                double pad, bool unsigned16)
+{
     *out = c3d__calloc(&f->al, want ? want : 1, sizeof **out);
     if (!*out) return C3D_ERR_NOMEM;
     num_ctx ctx = {*out, 0, want, unsigned16};
@@ -210,8 +224,8 @@ static c3d_status build_numbers(c3d_file *f, double **out, const char *name, siz
     if (st != C3D_OK) return st;
     if (ctx.count < want) {
         c3d__diag(f, C3D_DIAG_MISSING_PARAM, param_offset(f, "ANALOG", name),
-                  "ANALOG:%s has %zu of %zu channel values; the rest taken as %g", name,
-                  ctx.count, want, pad);
+                  "ANALOG:%s has %zu of %zu channel values; the rest taken as %g", name, ctx.count,
+                  want, pad);
         for (size_t i = ctx.count; i < want; i++) (*out)[i] = pad;
     }
     return C3D_OK;
@@ -225,7 +239,8 @@ typedef struct mid_ctx {
     bool mid;
 } mid_ctx;
 
-static c3d_status check_mid_scale(c3d_file *f, const c3d_param *p, void *vctx) {
+static c3d_status check_mid_scale(c3d_file *f, const c3d_param *p, void *vctx)
+{
     (void)f;
     mid_ctx *ctx = vctx;
     for (size_t i = 0; i < p->elements; i++) {
@@ -236,7 +251,8 @@ static c3d_status check_mid_scale(c3d_file *f, const c3d_param *p, void *vctx) {
     return C3D_OK;
 }
 
-static bool offsets_mid_scale(c3d_file *f) {
+static bool offsets_mid_scale(c3d_file *f)
+{
     size_t a = f->info.analog_channels;
     if (!a || !c3d__param(f, "ANALOG", "OFFSET")) return false;
     mid_ctx ctx = {0, true};
@@ -249,7 +265,8 @@ static bool offsets_mid_scale(c3d_file *f) {
 /* (C3D_MAX_COUNT: beyond it, the per-point and per-channel state would
  * follow a count no file of this format holds) */
 static uint32_t resolve_u16(c3d_file *f, const char *g, const char *n, uint32_t header_value,
-                            const char *what, uint64_t header_offset) {
+                            const char *what, uint64_t header_offset)
+{
     uint32_t v;
     bool have = first_uint(f, g, n, &v);
     if (have && v > C3D_MAX_COUNT) {
@@ -270,7 +287,8 @@ static uint32_t resolve_u16(c3d_file *f, const char *g, const char *n, uint32_t 
     return header_value;
 }
 
-static void resolve_scale(c3d_file *f) {
+static void resolve_scale(c3d_file *f)
+{
     double s;
     double h = f->header.scale;
     if (first_double(f, "POINT", "SCALE", &s) && s != 0.0) {
@@ -292,15 +310,18 @@ static void resolve_scale(c3d_file *f) {
 }
 
 /* A usable data start lies after the parameter block and inside the file. */
-static bool data_start_ok(const c3d_file *f, uint32_t ds) {
+static bool data_start_ok(const c3d_file *f, uint32_t ds)
+{
     return ds > f->header.parameter_block && (uint64_t)(ds - 1) * C3D_BLOCK <= f->file_size;
 }
 
-static void resolve_data_start(c3d_file *f) {
+static void resolve_data_start(c3d_file *f)
+{
     uint32_t ds = 0, hs = f->header.data_start;
     uint64_t at = param_offset(f, "POINT", "DATA_START");
     if (!first_uint(f, "POINT", "DATA_START", &ds)) {
-        c3d__diag(f, C3D_DIAG_MISSING_PARAM, 16, "POINT:DATA_START missing; header value %u used", hs);
+        c3d__diag(f, C3D_DIAG_MISSING_PARAM, 16, "POINT:DATA_START missing; header value %u used",
+                  hs);
         ds = hs;
     } else if (ds == 0) {
         c3d__diag(f, C3D_DIAG_BAD_VALUE, at, "POINT:DATA_START is 0; header value %u used", hs);
@@ -318,7 +339,8 @@ static void resolve_data_start(c3d_file *f) {
     if (ds <= f->header.parameter_block) {
         /* neither copy can be the data block (0, or the header itself): the
          * data would follow the parameter section */
-        uint32_t after = f->header.parameter_block + (f->parameter_blocks ? f->parameter_blocks : 1);
+        uint32_t after =
+            f->header.parameter_block + (f->parameter_blocks ? f->parameter_blocks : 1);
         c3d__diag(f, C3D_DIAG_BAD_VALUE, at ? at : 16,
                   "data start block %u is not after the parameters; block %u used", ds, after);
         ds = after;
@@ -328,24 +350,27 @@ static void resolve_data_start(c3d_file *f) {
 
 /* Samples per channel per frame: ANALOG:RATE / POINT:RATE when integral,
  * else the header's word 10, else header word 3 / channels. */
-static uint32_t resolve_samples_per_frame(c3d_file *f, uint32_t channels) {
+static uint32_t resolve_samples_per_frame(c3d_file *f, uint32_t channels)
+{
     const c3d_header *h = &f->header;
     uint32_t from_header = h->analog_per_frame;
     if (!from_header && channels) from_header = h->analog_words / channels;
     double ar, pr;
-    if (channels && first_double(f, "ANALOG", "RATE", &ar) && first_double(f, "POINT", "RATE", &pr) &&
-        pr > 0 && ar > 0) {
+    if (channels && first_double(f, "ANALOG", "RATE", &ar) &&
+        first_double(f, "POINT", "RATE", &pr) && pr > 0 && ar > 0) {
         double r = ar / pr, n = floor(r + 0.5);
         if (n >= 1 && n <= C3D_MAX_COUNT && fabs(r - n) <= 1e-4 * n) {
             if ((uint32_t)n != from_header)
                 c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, param_offset(f, "ANALOG", "RATE"),
                           "ANALOG:RATE / POINT:RATE = %u samples per frame, header says %u; "
-                          "parameters used", (unsigned)n, from_header);
+                          "parameters used",
+                          (unsigned)n, from_header);
             return (uint32_t)n;
         }
-        c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, "ANALOG", "RATE"),
-                  "ANALOG:RATE / POINT:RATE = %g is not an integer; header's %u samples per frame used",
-                  r, from_header);
+        c3d__diag(
+            f, C3D_DIAG_BAD_VALUE, param_offset(f, "ANALOG", "RATE"),
+            "ANALOG:RATE / POINT:RATE = %g is not an integer; header's %u samples per frame used",
+            r, from_header);
     }
     return from_header;
 }
@@ -353,16 +378,21 @@ static uint32_t resolve_samples_per_frame(c3d_file *f, uint32_t channels) {
 /* A rate a capture can have.  The spec names no limits; 1e-3..1e6 Hz
  * spans slow sensors to fast analog boards, and keeps 0, negative and
  * absurd values (1e-30, 1e30) from placing events and times. */
-static bool plausible_rate(double r) { return isfinite(r) && r >= 1e-3 && r <= 1e6; }
+static bool plausible_rate(double r)
+{
+    return isfinite(r) && r >= 1e-3 && r <= 1e6;
+}
 
 /* POINT:RATE, checked against its header copy (word 11-12, a float). */
-static void resolve_point_rate(c3d_file *f) {
+static void resolve_point_rate(c3d_file *f)
+{
     double r, h = (double)f->header.frame_rate;
     uint64_t at = param_offset(f, "POINT", "RATE");
     if (!first_double(f, "POINT", "RATE", &r)) {
         f->info.point_rate = h;
         if (at)
-            c3d__diag(f, C3D_DIAG_BAD_VALUE, at, "POINT:RATE is not a finite number; header rate %g used", h);
+            c3d__diag(f, C3D_DIAG_BAD_VALUE, at,
+                      "POINT:RATE is not a finite number; header rate %g used", h);
         else
             c3d__diag(f, C3D_DIAG_MISSING_PARAM, 20, "POINT:RATE missing; header rate %g used", h);
         if (!plausible_rate(h))
@@ -373,9 +403,10 @@ static void resolve_point_rate(c3d_file *f) {
     if (!plausible_rate(r)) {
         if (plausible_rate(h)) f->info.point_rate = h;
         c3d__diag(f, C3D_DIAG_BAD_VALUE, at,
-                  plausible_rate(h) ? "POINT:RATE is %g Hz, not a usable rate; header rate %g used"
-                                    : "POINT:RATE is %g Hz and the header rate %g; neither is a usable "
-                                      "rate, POINT:RATE kept",
+                  plausible_rate(h)
+                      ? "POINT:RATE is %g Hz, not a usable rate; header rate %g used"
+                      : "POINT:RATE is %g Hz and the header rate %g; neither is a usable "
+                        "rate, POINT:RATE kept",
                   r, h);
     } else if ((float)r != f->header.frame_rate) {
         c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, 20,
@@ -383,7 +414,8 @@ static void resolve_point_rate(c3d_file *f) {
     }
 }
 
-static void resolve_rates(c3d_file *f) {
+static void resolve_rates(c3d_file *f)
+{
     double r;
     resolve_point_rate(f);
     if (first_double(f, "ANALOG", "RATE", &r) && (plausible_rate(r) || !f->info.analog_channels)) {
@@ -396,24 +428,25 @@ static void resolve_rates(c3d_file *f) {
     } else {
         f->info.analog_rate = f->info.point_rate * f->info.samples_per_frame;
         if (f->info.analog_channels)
-            c3d__diag(f, C3D_DIAG_MISSING_PARAM, 0, "ANALOG:RATE missing; %g Hz from the point rate used",
-                      f->info.analog_rate);
+            c3d__diag(f, C3D_DIAG_MISSING_PARAM, 0,
+                      "ANALOG:RATE missing; %g Hz from the point rate used", f->info.analog_rate);
     }
 }
 
 /* TRIAL:ACTUAL_*_FIELD: two int16 words, low word first, one uint32. */
-static bool trial_field(const c3d_file *f, const char *name, uint32_t *out) {
+static bool trial_field(const c3d_file *f, const char *name, uint32_t *out)
+{
     const c3d_param *p = c3d__param(f, "TRIAL", name);
     uint32_t lo, hi;
     if (!p || p->type != C3D_TYPE_INT16 || p->elements < 2) return false;
-    if (c3d_param_uint(p, 0, &lo) != C3D_OK || c3d_param_uint(p, 1, &hi) != C3D_OK)
-        return false;
+    if (c3d_param_uint(p, 0, &lo) != C3D_OK || c3d_param_uint(p, 1, &hi) != C3D_OK) return false;
     *out = lo | (hi << 16);
     return true;
 }
 
 /* POINT:LONG_FRAMES: a float (C-Motion), or two int16 words forming a uint32. */
-static bool long_frames(const c3d_file *f, double *out) {
+static bool long_frames(const c3d_file *f, double *out)
+{
     const c3d_param *p = c3d__param(f, "POINT", "LONG_FRAMES");
     uint32_t lo, hi;
     if (!p || p->type == C3D_TYPE_CHAR) return false;
@@ -429,28 +462,36 @@ static bool long_frames(const c3d_file *f, double *out) {
  * frames first_frame..first_frame + frames - 1 (they decide only for
  * C3D_MAX_COUNT frames): frame 0, an end before the start or another range is
  * diagnosed; the fields are then not used. */
-static void check_trial(c3d_file *f, uint32_t frames) {
+static void check_trial(c3d_file *f, uint32_t frames)
+{
     uint32_t start, end;
     if (!trial_field(f, "ACTUAL_START_FIELD", &start) || !trial_field(f, "ACTUAL_END_FIELD", &end))
         return;
     uint64_t at = param_offset(f, "TRIAL", "ACTUAL_START_FIELD");
     if (start == 0 || end < start)
-        c3d__diag(f, C3D_DIAG_BAD_VALUE, at, "TRIAL:ACTUAL_START_FIELD..END_FIELD %u..%u is no frame "
-                  "range; not used", start, end);
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, at,
+                  "TRIAL:ACTUAL_START_FIELD..END_FIELD %u..%u is no frame "
+                  "range; not used",
+                  start, end);
     else if (frames != C3D_MAX_COUNT && (start != f->info.first_frame || end - start + 1 != frames))
-        c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, at, "TRIAL fields %u..%u disagree with frames %u..%u; "
-                  "not used", start, end, f->info.first_frame,
+        c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, at,
+                  "TRIAL fields %u..%u disagree with frames %u..%u; "
+                  "not used",
+                  start, end, f->info.first_frame,
                   (uint32_t)(f->info.first_frame + (frames ? frames - 1 : 0)));
 }
 
-static void resolve_frames(c3d_file *f) {
+static void resolve_frames(c3d_file *f)
+{
     const c3d_header *h = &f->header;
     uint32_t frames, start = 0, end = 0;
     double lf;
     f->info.first_frame = h->first_frame;
     if (!first_uint(f, "POINT", "FRAMES", &frames)) {
-        frames = h->last_frame >= h->first_frame ? (uint32_t)(h->last_frame - h->first_frame + 1) : 0;
-        c3d__diag(f, C3D_DIAG_MISSING_PARAM, param_offset(f, "POINT", "FRAMES") ? param_offset(f, "POINT", "FRAMES") : 6,
+        frames =
+            h->last_frame >= h->first_frame ? (uint32_t)(h->last_frame - h->first_frame + 1) : 0;
+        c3d__diag(f, C3D_DIAG_MISSING_PARAM,
+                  param_offset(f, "POINT", "FRAMES") ? param_offset(f, "POINT", "FRAMES") : 6,
                   "POINT:FRAMES missing or unusable; header range %u..%u used", h->first_frame,
                   h->last_frame);
     }
@@ -475,19 +516,22 @@ static void resolve_frames(c3d_file *f) {
 /* A NaN or infinite OFFSET or SCALE makes every physical value of its
  * channel NaN: diagnosed once per parameter; the value is kept as stored
  * (the raw samples stay readable, c3d_audit names the channels). */
-static void note_nonfinite(c3d_file *f, const double *v, size_t n, const char *name) {
+static void note_nonfinite(c3d_file *f, const double *v, size_t n, const char *name)
+{
     size_t bad = 0, first = 0;
     for (size_t i = 0; i < n; i++)
         if (!isfinite(v[i]) && bad++ == 0) first = i;
     if (bad)
         c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, "ANALOG", name),
                   "ANALOG:%s has %zu value(s) that are not finite numbers (first: channel %zu); "
-                  "their physical values are NaN", name, bad, first + 1);
+                  "their physical values are NaN",
+                  name, bad, first + 1);
 }
 
 /* ANALOG:BITS is an ADC's resolution: 0, 1 or more than 32 bits is none
  * (the audit then works as without BITS). */
-static void check_bits(c3d_file *f) {
+static void check_bits(c3d_file *f)
+{
     const c3d_param *b = c3d__param(f, "ANALOG", "BITS");
     double bits;
     if (!b || !f->info.analog_channels || c3d_param_double(b, 0, &bits) != C3D_OK) return;
@@ -496,7 +540,8 @@ static void check_bits(c3d_file *f) {
                   "ANALOG:BITS is %g, not an ADC resolution (2..32); ignored", bits);
 }
 
-static c3d_status resolve_analog(c3d_file *f) {
+static c3d_status resolve_analog(c3d_file *f)
+{
     const char *fmt = NULL;
     const c3d_param *p = c3d__param(f, "ANALOG", "FORMAT");
     if (p) fmt = c3d_param_string(p, 0);
@@ -507,10 +552,12 @@ static c3d_status resolve_analog(c3d_file *f) {
     f->format_decided = true;
     if (first_time) f->inferred_unsigned = !p && offsets_mid_scale(f);
     if (first_time && f->inferred_unsigned)
-        c3d__diag(f, C3D_DIAG_BAD_VALUE, param_offset(f, "ANALOG", "OFFSET"),
-                  "ANALOG:FORMAT missing; every ANALOG:OFFSET sits at 16-bit mid-scale, so the data "
-                  "are taken as UNSIGNED (offset binary) and OFFSET read unsigned");
-    f->info.analog_format = declared || f->inferred_unsigned ? C3D_ANALOG_UNSIGNED : C3D_ANALOG_SIGNED;
+        c3d__diag(
+            f, C3D_DIAG_BAD_VALUE, param_offset(f, "ANALOG", "OFFSET"),
+            "ANALOG:FORMAT missing; every ANALOG:OFFSET sits at 16-bit mid-scale, so the data "
+            "are taken as UNSIGNED (offset binary) and OFFSET read unsigned");
+    f->info.analog_format =
+        declared || f->inferred_unsigned ? C3D_ANALOG_UNSIGNED : C3D_ANALOG_SIGNED;
     double g;
     const c3d_param *gp = c3d__param(f, "ANALOG", "GEN_SCALE");
     f->info.gen_scale = 1.0;
@@ -521,7 +568,8 @@ static c3d_status resolve_analog(c3d_file *f) {
         c3d__diag(f, C3D_DIAG_BAD_VALUE, gp->offset,
                   "ANALOG:GEN_SCALE is 0: every physical value would be 0; 1.0 used");
     else if (gp)
-        c3d__diag(f, C3D_DIAG_BAD_VALUE, gp->offset, "ANALOG:GEN_SCALE is not a finite number; 1.0 used");
+        c3d__diag(f, C3D_DIAG_BAD_VALUE, gp->offset,
+                  "ANALOG:GEN_SCALE is not a finite number; 1.0 used");
     else if (f->info.analog_channels)
         c3d__diag(f, C3D_DIAG_MISSING_PARAM, 0, "ANALOG:GEN_SCALE missing; 1.0 used");
     size_t a = f->info.analog_channels;
@@ -543,12 +591,16 @@ static c3d_status resolve_analog(c3d_file *f) {
     return st;
 }
 
-static c3d_status resolve_labels(c3d_file *f) {
+static c3d_status resolve_labels(c3d_file *f)
+{
     size_t found, p = f->info.points, a = f->info.analog_channels;
     c3d_status st = build_list(f, &f->point_labels, "POINT", "LABELS", p, "POINT", &found);
-    if (st == C3D_OK) st = build_list(f, &f->point_descriptions, "POINT", "DESCRIPTIONS", p, NULL, &found);
-    if (st == C3D_OK) st = build_list(f, &f->analog_labels, "ANALOG", "LABELS", a, "ANALOG", &found);
-    if (st == C3D_OK) st = build_list(f, &f->analog_descriptions, "ANALOG", "DESCRIPTIONS", a, NULL, &found);
+    if (st == C3D_OK)
+        st = build_list(f, &f->point_descriptions, "POINT", "DESCRIPTIONS", p, NULL, &found);
+    if (st == C3D_OK)
+        st = build_list(f, &f->analog_labels, "ANALOG", "LABELS", a, "ANALOG", &found);
+    if (st == C3D_OK)
+        st = build_list(f, &f->analog_descriptions, "ANALOG", "DESCRIPTIONS", a, NULL, &found);
     if (st == C3D_OK) st = build_list(f, &f->analog_units, "ANALOG", "UNITS", a, NULL, &found);
     if (st != C3D_OK) return st;
     const c3d_param *u = c3d__param(f, "POINT", "UNITS");
@@ -557,14 +609,16 @@ static c3d_status resolve_labels(c3d_file *f) {
     return f->point_units ? C3D_OK : C3D_ERR_NOMEM;
 }
 
-static bool frame_size(const c3d_file *f, uint32_t points, size_t *bytes) {
+static bool frame_size(const c3d_file *f, uint32_t points, size_t *bytes)
+{
     size_t words, analog;
     size_t word = f->info.storage == C3D_STORAGE_FLOAT ? 4 : 2;
     return c3d__mul_size(f->info.analog_channels, f->info.samples_per_frame, &analog) &&
            c3d__add_size((size_t)points * 4, analog, &words) && c3d__mul_size(words, word, bytes);
 }
 
-static uint64_t frames_that_fit(const c3d_file *f, uint32_t points) {
+static uint64_t frames_that_fit(const c3d_file *f, uint32_t points)
+{
     size_t bytes;
     uint64_t off = (uint64_t)(f->info.data_start ? f->info.data_start - 1 : 0) * C3D_BLOCK;
     if (!frame_size(f, points, &bytes) || bytes == 0 || off > f->file_size) return 0;
@@ -576,7 +630,8 @@ static uint64_t frames_that_fit(const c3d_file *f, uint32_t points) {
  * POINT:FRAMES below the header's range while the data section holds the
  * whole range would drop frames that are there (a writer that did not
  * update it): the range is taken, as the point count is arbitrated. */
-static void arbitrate_frames(c3d_file *f) {
+static void arbitrate_frames(c3d_file *f)
+{
     const c3d_header *h = &f->header;
     uint32_t declared = f->info.frames_declared;
     if (h->last_frame < h->first_frame) {
@@ -599,7 +654,8 @@ static void arbitrate_frames(c3d_file *f) {
 
 /* POINT:USED and header word 2 disagree: take the one the data section
  * length supports (parameters first). */
-static void arbitrate_points(c3d_file *f) {
+static void arbitrate_points(c3d_file *f)
+{
     uint32_t param = f->info.points, header = f->header.points;
     uint32_t frames = f->info.frames_declared;
     if (param == header || !c3d__param(f, "POINT", "USED")) return;
@@ -611,18 +667,21 @@ static void arbitrate_points(c3d_file *f) {
     }
 }
 
-c3d_status c3d__update_frame_bytes(c3d_file *f) {
+c3d_status c3d__update_frame_bytes(c3d_file *f)
+{
     return frame_size(f, f->info.points, &f->frame_bytes) ? C3D_OK : C3D_ERR_TOO_LARGE;
 }
 
-static c3d_status compute_frame_bytes(c3d_file *f, c3d_error *err) {
+static c3d_status compute_frame_bytes(c3d_file *f, c3d_error *err)
+{
     if (!frame_size(f, f->info.points, &f->frame_bytes))
         return c3d__fail(err, C3D_ERR_TOO_LARGE, "frame size overflows", 0, NULL);
     f->data_offset = (uint64_t)(f->info.data_start ? f->info.data_start - 1 : 0) * C3D_BLOCK;
     return C3D_OK;
 }
 
-c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
+c3d_status c3d__build_model(c3d_file *f, c3d_error *err)
+{
     const c3d_header *h = &f->header;
     c3d_info *in = &f->info;
     in->processor = f->processor;
@@ -641,11 +700,12 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
                       "ANALOG:USED is %u, more than a 16-bit count; %u channels from the header",
                       channels, in->analog_channels);
         else
-            c3d__diag(f, C3D_DIAG_MISSING_PARAM, 4, "ANALOG:USED missing; %u channels from the header",
-                      in->analog_channels);
+            c3d__diag(f, C3D_DIAG_MISSING_PARAM, 4,
+                      "ANALOG:USED missing; %u channels from the header", in->analog_channels);
     }
     in->samples_per_frame = resolve_samples_per_frame(f, in->analog_channels);
-    if (in->analog_channels && (uint64_t)in->analog_channels * in->samples_per_frame != h->analog_words &&
+    if (in->analog_channels &&
+        (uint64_t)in->analog_channels * in->samples_per_frame != h->analog_words &&
         (uint64_t)in->analog_channels * in->samples_per_frame <= C3D_MAX_COUNT)
         c3d__diag(f, C3D_DIAG_HEADER_MISMATCH, 4,
                   "header says %u analog samples per frame, parameters give %u x %u",
@@ -670,7 +730,8 @@ c3d_status c3d__build_model(c3d_file *f, c3d_error *err) {
     return compute_frame_bytes(f, err);
 }
 
-void c3d__free_model(c3d_file *f) {
+void c3d__free_model(c3d_file *f)
+{
     free_list(&f->al, &f->point_labels);
     free_list(&f->al, &f->point_descriptions);
     free_list(&f->al, &f->analog_labels);
@@ -693,7 +754,8 @@ typedef struct model_state {
     c3d_vec events;
 } model_state;
 
-static void take_model(c3d_file *f, model_state *m) {
+static void take_model(c3d_file *f, model_state *m)
+{
     m->point_labels = f->point_labels;
     m->point_descriptions = f->point_descriptions;
     m->analog_labels = f->analog_labels;
@@ -714,7 +776,8 @@ static void take_model(c3d_file *f, model_state *m) {
     memset(&f->events, 0, sizeof f->events);
 }
 
-static void put_model(c3d_file *f, model_state *m) {
+static void put_model(c3d_file *f, model_state *m)
+{
     f->point_labels = m->point_labels;
     f->point_descriptions = m->point_descriptions;
     f->analog_labels = m->analog_labels;
@@ -727,7 +790,8 @@ static void put_model(c3d_file *f, model_state *m) {
     f->events = m->events;
 }
 
-c3d_status c3d__refresh_model(c3d_file *f) {
+c3d_status c3d__refresh_model(c3d_file *f)
+{
     model_state old;
     take_model(f, &old);
     f->quiet = true;
@@ -756,7 +820,8 @@ c3d_status c3d__refresh_model(c3d_file *f) {
 
 /* ---- public accessors ------------------------------------------------------ */
 
-c3d_status c3d_file_info(const c3d_file *f, c3d_info *info) {
+c3d_status c3d_file_info(const c3d_file *f, c3d_info *info)
+{
     if (!f || !info) return C3D_ERR_INVALID_ARG;
     *info = f->info;
     return C3D_OK;
@@ -764,29 +829,39 @@ c3d_status c3d_file_info(const c3d_file *f, c3d_info *info) {
 
 /* Entry i of a list for `count` items.  After an edit that ran out of
  * memory the list may be shorter than the count; those entries read "". */
-static const char *list_at(const c3d_labels *l, size_t i, size_t count) {
+static const char *list_at(const c3d_labels *l, size_t i, size_t count)
+{
     if (i < l->count && l->items[i]) return l->items[i];
     return i < count ? "" : NULL;
 }
 
-const char *c3d_point_label(const c3d_file *f, size_t i) {
+const char *c3d_point_label(const c3d_file *f, size_t i)
+{
     return f ? list_at(&f->point_labels, i, f->info.points) : NULL;
 }
-const char *c3d_point_description(const c3d_file *f, size_t i) {
+const char *c3d_point_description(const c3d_file *f, size_t i)
+{
     return f ? list_at(&f->point_descriptions, i, f->info.points) : NULL;
 }
-const char *c3d__length_units(const c3d_file *f) { return f ? (f->point_units ? f->point_units : "") : NULL; }
-const char *c3d_analog_label(const c3d_file *f, size_t i) {
+const char *c3d__length_units(const c3d_file *f)
+{
+    return f ? (f->point_units ? f->point_units : "") : NULL;
+}
+const char *c3d_analog_label(const c3d_file *f, size_t i)
+{
     return f ? list_at(&f->analog_labels, i, f->info.analog_channels) : NULL;
 }
-const char *c3d_analog_description(const c3d_file *f, size_t i) {
+const char *c3d_analog_description(const c3d_file *f, size_t i)
+{
     return f ? list_at(&f->analog_descriptions, i, f->info.analog_channels) : NULL;
 }
-const char *c3d_analog_unit(const c3d_file *f, size_t i) {
+const char *c3d_analog_unit(const c3d_file *f, size_t i)
+{
     return f ? list_at(&f->analog_units, i, f->info.analog_channels) : NULL;
 }
 
-static long index_of(const c3d_labels *l, const char *label) {
+static long index_of(const c3d_labels *l, const char *label)
+{
     if (!label) return -1;
     size_t n = strlen(label);
     while (n > 0 && label[n - 1] == ' ') n--;
@@ -806,14 +881,21 @@ static long index_of(const c3d_labels *l, const char *label) {
     return -1;
 }
 
-long c3d_point_index(const c3d_file *f, const char *label) { return f ? index_of(&f->point_labels, label) : -1; }
-long c3d_analog_index(const c3d_file *f, const char *label) { return f ? index_of(&f->analog_labels, label) : -1; }
+long c3d_point_index(const c3d_file *f, const char *label)
+{
+    return f ? index_of(&f->point_labels, label) : -1;
+}
+long c3d_analog_index(const c3d_file *f, const char *label)
+{
+    return f ? index_of(&f->analog_labels, label) : -1;
+}
 
 /* index_of for every label of `want` at once: file's labels hashed (first
  * of equal ones kept), one probe sequence per label.  Steps are counted on
  * `file` (c3d__work_done). */
 static c3d_status match_labels(const c3d_file *file, const c3d_labels *have, const c3d_labels *want,
-                               long *out, size_t cap) {
+                               long *out, size_t cap)
+{
     size_t slots = 16, n = cap < want->count ? cap : want->count;
     while (slots < 2 * have->count + 2) {
         if (slots > SIZE_MAX / 4) return C3D_ERR_TOO_LARGE;
@@ -845,13 +927,14 @@ static c3d_status match_labels(const c3d_file *file, const c3d_labels *have, con
     return C3D_OK;
 }
 
-c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap) {
+c3d_status c3d_point_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap)
+{
     if (!file || !other || (!out && cap)) return C3D_ERR_INVALID_ARG;
     return match_labels(file, &file->point_labels, &other->point_labels, out, cap);
 }
 
-c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap) {
+c3d_status c3d_analog_match(const c3d_file *file, const c3d_file *other, long *out, size_t cap)
+{
     if (!file || !other || (!out && cap)) return C3D_ERR_INVALID_ARG;
     return match_labels(file, &file->analog_labels, &other->analog_labels, out, cap);
 }
-

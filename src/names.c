@@ -27,12 +27,14 @@ static const char *const status_names[C3D_STATUS_COUNT] = {
     [C3D_ERR_LINKED] = "LINKED",
 };
 
-const char *c3d_status_name(c3d_status code) {
+const char *c3d_status_name(c3d_status code)
+{
     if ((int)code < 0 || code >= C3D_STATUS_COUNT || !status_names[code]) return "UNKNOWN";
     return status_names[code];
 }
 
-const char *c3d_processor_name(c3d_processor processor) {
+const char *c3d_processor_name(c3d_processor processor)
+{
     switch (processor) {
     case C3D_PROC_INTEL: return "intel";
     case C3D_PROC_DEC: return "dec";
@@ -41,7 +43,8 @@ const char *c3d_processor_name(c3d_processor processor) {
     return "unknown";
 }
 
-const char *c3d_storage_name(c3d_storage storage) {
+const char *c3d_storage_name(c3d_storage storage)
+{
     switch (storage) {
     case C3D_STORAGE_INT: return "integer";
     case C3D_STORAGE_FLOAT: return "float";
@@ -49,7 +52,8 @@ const char *c3d_storage_name(c3d_storage storage) {
     return "unknown";
 }
 
-const char *c3d_analog_format_name(c3d_analog_format format) {
+const char *c3d_analog_format_name(c3d_analog_format format)
+{
     switch (format) {
     case C3D_ANALOG_SIGNED: return "signed";
     case C3D_ANALOG_UNSIGNED: return "unsigned";
@@ -57,7 +61,8 @@ const char *c3d_analog_format_name(c3d_analog_format format) {
     return "unknown";
 }
 
-const char *c3d_type_name(c3d_type type) {
+const char *c3d_type_name(c3d_type type)
+{
     switch (type) {
     case C3D_TYPE_CHAR: return "char";
     case C3D_TYPE_BYTE: return "byte";
@@ -67,7 +72,8 @@ const char *c3d_type_name(c3d_type type) {
     return "unknown";
 }
 
-const char *c3d_event_source_name(c3d_event_source source) {
+const char *c3d_event_source_name(c3d_event_source source)
+{
     switch (source) {
     case C3D_EVENT_HEADER: return "header";
     case C3D_EVENT_PARAMETER: return "parameter";

@@ -6,10 +6,11 @@
 #include <stdio.h>
 #include <string.h>
 
-#define LIST_MAX 255u  /* array dimensions are bytes */
+#define LIST_MAX 255u /* array dimensions are bytes */
 
 /* Spec 2.2: 7-bit names; ':' separates group and parameter. */
-static bool valid_name(const char *s) {
+static bool valid_name(const char *s)
+{
     size_t n = strlen(s);
     if (n == 0 || n > 127) return false;
     for (size_t i = 0; i < n; i++)
@@ -17,7 +18,8 @@ static bool valid_name(const char *s) {
     return true;
 }
 
-static char *upper_dup(const c3d_alloc *al, const char *s) {
+static char *upper_dup(const c3d_alloc *al, const char *s)
+{
     char *d = c3d__strndup(al, s, strlen(s));
     if (d)
         for (char *c = d; *c; c++)
@@ -25,7 +27,8 @@ static char *upper_dup(const c3d_alloc *al, const char *s) {
     return d;
 }
 
-static bool id_in_use(const c3d_file *f, int id) {
+static bool id_in_use(const c3d_file *f, int id)
+{
     const c3d_group *g = f->groups.items;
     const c3d_param *p = f->params.items;
     for (size_t i = 0; i < f->groups.count; i++)
@@ -35,7 +38,8 @@ static bool id_in_use(const c3d_file *f, int id) {
     return false;
 }
 
-c3d_group *c3d__add_group(c3d_file *f, const char *name, const char *description, c3d_status *st) {
+c3d_group *c3d__add_group(c3d_file *f, const char *name, const char *description, c3d_status *st)
+{
     if (!valid_name(name)) {
         *st = C3D_ERR_INVALID_ARG;
         return NULL;
@@ -51,7 +55,8 @@ c3d_group *c3d__add_group(c3d_file *f, const char *name, const char *description
         return NULL;
     }
     char *n = upper_dup(&f->al, name);
-    char *d = c3d__strndup(&f->al, description ? description : "", description ? strlen(description) : 0);
+    char *d =
+        c3d__strndup(&f->al, description ? description : "", description ? strlen(description) : 0);
     c3d_group *g = n && d ? c3d__vec_push(&f->al, &f->groups, sizeof *g) : NULL;
     if (!g) {
         c3d__free(&f->al, n);
@@ -76,11 +81,15 @@ c3d_group *c3d__add_group(c3d_file *f, const char *name, const char *description
     return g;
 }
 
-static size_t type_bytes(c3d_type t) { return t == C3D_TYPE_CHAR ? 1u : (size_t)t; }
+static size_t type_bytes(c3d_type t)
+{
+    return t == C3D_TYPE_CHAR ? 1u : (size_t)t;
+}
 
 /* Fills the value fields of p (data, sizes, strings) from host-order data. */
 static c3d_status set_values(c3d_file *f, c3d_param *p, c3d_type type, int ndims, const int *dims,
-                             const void *data) {
+                             const void *data)
+{
     if (type != C3D_TYPE_CHAR && type != C3D_TYPE_BYTE && type != C3D_TYPE_INT16 &&
         type != C3D_TYPE_FLOAT)
         return C3D_ERR_INVALID_ARG;
@@ -117,7 +126,8 @@ static c3d_status set_values(c3d_file *f, c3d_param *p, c3d_type type, int ndims
 }
 
 c3d_status c3d__put_param(c3d_file *f, const char *group, const char *name, c3d_type type,
-                          int ndims, const int *dims, const void *data, const char *description) {
+                          int ndims, const int *dims, const void *data, const char *description)
+{
     if (!valid_name(group) || !valid_name(name)) return C3D_ERR_INVALID_ARG;
     c3d_status st = C3D_OK;
     c3d_group *g = c3d__group_mut(f, group);
@@ -163,16 +173,19 @@ c3d_status c3d__put_param(c3d_file *f, const char *group, const char *name, c3d_
     return C3D_OK;
 }
 
-c3d_status c3d__put_int16(c3d_file *f, const char *group, const char *name, int32_t v) {
+c3d_status c3d__put_int16(c3d_file *f, const char *group, const char *name, int32_t v)
+{
     int16_t w = (int16_t)(uint16_t)((uint32_t)v & 0xFFFFu);
     return c3d__put_param(f, group, name, C3D_TYPE_INT16, 0, NULL, &w, NULL);
 }
 
-c3d_status c3d__put_float(c3d_file *f, const char *group, const char *name, float v) {
+c3d_status c3d__put_float(c3d_file *f, const char *group, const char *name, float v)
+{
     return c3d__put_param(f, group, name, C3D_TYPE_FLOAT, 0, NULL, &v, NULL);
 }
 
-c3d_status c3d__remove_param(c3d_file *f, const char *group, const char *name) {
+c3d_status c3d__remove_param(c3d_file *f, const char *group, const char *name)
+{
     c3d_param *p = c3d__param_mut(f, group, name);
     if (!p) return C3D_ERR_NOT_FOUND;
     c3d_param *items = f->params.items;
@@ -186,7 +199,8 @@ c3d_status c3d__remove_param(c3d_file *f, const char *group, const char *name) {
 }
 
 /* Removes NAME<k>, NAME<k+1>... that a shorter list no longer uses. */
-static void drop_continuations(c3d_file *f, const char *group, const char *name, size_t from) {
+static void drop_continuations(c3d_file *f, const char *group, const char *name, size_t from)
+{
     char buf[160];
     for (size_t k = from;; k++) {
         c3d__continuation_name(buf, sizeof buf, name, k);
@@ -194,12 +208,16 @@ static void drop_continuations(c3d_file *f, const char *group, const char *name,
     }
 }
 
-static size_t chunks_for(size_t n) { return n == 0 ? 1 : (n + LIST_MAX - 1) / LIST_MAX; }
+static size_t chunks_for(size_t n)
+{
+    return n == 0 ? 1 : (n + LIST_MAX - 1) / LIST_MAX;
+}
 
 /* The strings copied into one block: items may point into NAME itself,
  * which the first part's write replaces before the later parts are
  * written (a list growing past 255 entries). */
-static char **copy_strings(const c3d_alloc *al, char *const *items, size_t n) {
+static char **copy_strings(const c3d_alloc *al, char *const *items, size_t n)
+{
     size_t total = 0, at = 0, bytes;
     for (size_t i = 0; i < n; i++)
         if (!c3d__add_size(total, strlen(items[i]) + 1, &total)) return NULL;
@@ -218,7 +236,8 @@ static char **copy_strings(const c3d_alloc *al, char *const *items, size_t n) {
 }
 
 c3d_status c3d__put_string_list(c3d_file *f, const char *group, const char *name,
-                                char *const *items, size_t n) {
+                                char *const *items, size_t n)
+{
     char pname[160];
     size_t chunks = chunks_for(n);
     char **copy = NULL;
@@ -262,7 +281,8 @@ c3d_status c3d__put_string_list(c3d_file *f, const char *group, const char *name
 
 /* Converts a number to the stored type; int16 takes -32768..65535 (values
  * above 32767 are unsigned patterns, as in ANALOG:OFFSET of UNSIGNED data). */
-static bool convert_number(c3d_type type, double v, void *out) {
+static bool convert_number(c3d_type type, double v, void *out)
+{
     if (type == C3D_TYPE_FLOAT) {
         if (isnan(v) || fabs(v) > 3.4028234663852886e38) return false;
         float fv = (float)v;
@@ -286,7 +306,8 @@ static bool convert_number(c3d_type type, double v, void *out) {
 }
 
 static c3d_status put_numbers(c3d_file *f, const char *group, const char *name, c3d_type type,
-                              int ndims, const double *values, size_t n) {
+                              int ndims, const double *values, size_t n)
+{
     size_t size = type_bytes(type);
     if (type == C3D_TYPE_CHAR) return C3D_ERR_TYPE;
     uint8_t *buf = c3d__malloc(&f->al, size * n);
@@ -304,7 +325,8 @@ static c3d_status put_numbers(c3d_file *f, const char *group, const char *name, 
 }
 
 c3d_status c3d__put_number_list(c3d_file *f, const char *group, const char *name, c3d_type type,
-                                const double *values, size_t n) {
+                                const double *values, size_t n)
+{
     char pname[160];
     size_t chunks = chunks_for(n);
     for (size_t k = 0; k < chunks; k++) {
@@ -320,13 +342,23 @@ c3d_status c3d__put_number_list(c3d_file *f, const char *group, const char *name
 /* ---- public calls ---------------------------------------------------------- */
 
 /* Parameters that describe the layout change only with the layout. */
-static bool managed(const char *group, const char *name) {
+static bool managed(const char *group, const char *name)
+{
     static const char *const list[][2] = {
-        {"POINT", "USED"}, {"POINT", "FRAMES"}, {"POINT", "DATA_START"}, {"POINT", "SCALE"},
-        {"POINT", "LONG_FRAMES"}, {"POINT", "RATE"}, {"ANALOG", "USED"}, {"ANALOG", "RATE"},
-        {"TRIAL", "ACTUAL_START_FIELD"}, {"TRIAL", "ACTUAL_END_FIELD"},
+        {"POINT", "USED"},
+        {"POINT", "FRAMES"},
+        {"POINT", "DATA_START"},
+        {"POINT", "SCALE"},
+        {"POINT", "LONG_FRAMES"},
+        {"POINT", "RATE"},
+        {"ANALOG", "USED"},
+        {"ANALOG", "RATE"},
+        {"TRIAL", "ACTUAL_START_FIELD"},
+        {"TRIAL", "ACTUAL_END_FIELD"},
         /* the rotation block's shape: c3d_set_rotations */
-        {"ROTATION", "USED"}, {"ROTATION", "FRAMES"}, {"ROTATION", "DATA_START"},
+        {"ROTATION", "USED"},
+        {"ROTATION", "FRAMES"},
+        {"ROTATION", "DATA_START"},
         {"ROTATION", "RATIO"},
     };
     for (size_t i = 0; i < sizeof list / sizeof list[0]; i++)
@@ -335,7 +367,8 @@ static bool managed(const char *group, const char *name) {
 }
 
 /* Splits "GROUP:PARAM"; false when malformed. */
-static bool split_name(const char *full, char group[128], const char **param) {
+static bool split_name(const char *full, char group[128], const char **param)
+{
     const char *colon = full ? strchr(full, ':') : NULL;
     if (!colon || colon == full || (size_t)(colon - full) > 127 || !colon[1]) return false;
     memcpy(group, full, (size_t)(colon - full));
@@ -348,24 +381,29 @@ static bool split_name(const char *full, char group[128], const char **param) {
  * derived again; when either fails the section is given back as it was
  * (c3d__param_undo_take / c3d__param_undo_finish). */
 
-static c3d_status edit_add_group(c3d_file *f, const char *name, const char *description) {
+static c3d_status edit_add_group(c3d_file *f, const char *name, const char *description)
+{
     if (!f || !name) return C3D_ERR_INVALID_ARG;
     c3d_status st;
     c3d__add_group(f, name, description, &st);
     return st;
 }
 
-static c3d_status edit_remove_group(c3d_file *f, const char *name) {
+static c3d_status edit_remove_group(c3d_file *f, const char *name)
+{
     if (!f || !name) return C3D_ERR_INVALID_ARG;
     c3d_group *g = c3d__group_mut(f, name);
     if (!g) return C3D_ERR_NOT_FOUND;
-    if (c3d__strcaseeq(g->name, "POINT") || c3d__strcaseeq(g->name, "ANALOG")) return C3D_ERR_MANAGED;
+    if (c3d__strcaseeq(g->name, "POINT") || c3d__strcaseeq(g->name, "ANALOG"))
+        return C3D_ERR_MANAGED;
     int id = g->id;
     c3d_param *p = f->params.items;
     size_t keep = 0;
     for (size_t i = 0; i < f->params.count; i++) {
-        if (p[i].group_id == id) c3d__free_param(&f->al, &p[i]);
-        else p[keep++] = p[i];
+        if (p[i].group_id == id)
+            c3d__free_param(&f->al, &p[i]);
+        else
+            p[keep++] = p[i];
     }
     f->params.count = keep;
     c3d_group *items = f->groups.items;
@@ -379,19 +417,22 @@ static c3d_status edit_remove_group(c3d_file *f, const char *name) {
     return c3d__refresh_model(f);
 }
 
-static c3d_status edit_set_param(c3d_file *f, const char *name, c3d_type type, int ndims, const int *dims,
-                         const void *data, const char *description) {
+static c3d_status edit_set_param(c3d_file *f, const char *name, c3d_type type, int ndims,
+                                 const int *dims, const void *data, const char *description)
+{
     char group[128];
     const char *param;
     if (!f || !split_name(name, group, &param)) return C3D_ERR_INVALID_ARG;
     if (managed(group, param)) return C3D_ERR_MANAGED;
     c3d_param_undo u;
     if (c3d__param_undo_take(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
-    return c3d__param_undo_finish(f, &u, c3d__put_param(f, group, param, type, ndims, dims, data, description));
+    return c3d__param_undo_finish(
+        f, &u, c3d__put_param(f, group, param, type, ndims, dims, data, description));
 }
 
-static c3d_status edit_set_param_numbers(c3d_file *f, const char *name, c3d_type type, const double *values,
-                                 size_t n) {
+static c3d_status edit_set_param_numbers(c3d_file *f, const char *name, c3d_type type,
+                                         const double *values, size_t n)
+{
     char group[128];
     const char *param;
     if (!f || !split_name(name, group, &param) || (!values && n)) return C3D_ERR_INVALID_ARG;
@@ -399,10 +440,13 @@ static c3d_status edit_set_param_numbers(c3d_file *f, const char *name, c3d_type
     if (managed(group, param)) return C3D_ERR_MANAGED;
     c3d_param_undo u;
     if (c3d__param_undo_take(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
-    return c3d__param_undo_finish(f, &u, put_numbers(f, group, param, type, n == 1 ? 0 : 1, values, n));
+    return c3d__param_undo_finish(f, &u,
+                                  put_numbers(f, group, param, type, n == 1 ? 0 : 1, values, n));
 }
 
-static c3d_status edit_set_param_strings(c3d_file *f, const char *name, const char *const *strings, size_t n) {
+static c3d_status edit_set_param_strings(c3d_file *f, const char *name, const char *const *strings,
+                                         size_t n)
+{
     char group[128];
     const char *param;
     if (!f || !split_name(name, group, &param) || (!strings && n)) return C3D_ERR_INVALID_ARG;
@@ -430,7 +474,8 @@ static c3d_status edit_set_param_strings(c3d_file *f, const char *name, const ch
     return st;
 }
 
-static c3d_status edit_set_param_string(c3d_file *f, const char *name, const char *s) {
+static c3d_status edit_set_param_string(c3d_file *f, const char *name, const char *s)
+{
     char group[128];
     const char *param;
     if (!f || !s || !split_name(name, group, &param)) return C3D_ERR_INVALID_ARG;
@@ -440,10 +485,12 @@ static c3d_status edit_set_param_string(c3d_file *f, const char *name, const cha
     int dims[1] = {(int)len};
     c3d_param_undo u;
     if (c3d__param_undo_take(f, &u) != C3D_OK) return C3D_ERR_NOMEM;
-    return c3d__param_undo_finish(f, &u, c3d__put_param(f, group, param, C3D_TYPE_CHAR, 1, dims, s, NULL));
+    return c3d__param_undo_finish(f, &u,
+                                  c3d__put_param(f, group, param, C3D_TYPE_CHAR, 1, dims, s, NULL));
 }
 
-static c3d_status edit_remove_param(c3d_file *f, const char *name) {
+static c3d_status edit_remove_param(c3d_file *f, const char *name)
+{
     char group[128];
     const char *param;
     if (!f || !split_name(name, group, &param)) return C3D_ERR_INVALID_ARG;
@@ -453,7 +500,8 @@ static c3d_status edit_remove_param(c3d_file *f, const char *name) {
     return c3d__param_undo_finish(f, &u, c3d__remove_param(f, group, param));
 }
 
-static c3d_status edit_set_locked(c3d_file *f, const char *name, int locked) {
+static c3d_status edit_set_locked(c3d_file *f, const char *name, int locked)
+{
     char group[128];
     const char *param;
     if (!f || !name) return C3D_ERR_INVALID_ARG;
@@ -473,7 +521,8 @@ static c3d_status edit_set_locked(c3d_file *f, const char *name, int locked) {
     return C3D_OK;
 }
 
-static c3d_status edit_set_description(c3d_file *f, const char *name, const char *description) {
+static c3d_status edit_set_description(c3d_file *f, const char *name, const char *description)
+{
     char group[128];
     const char *param;
     if (!f || !name || !description) return C3D_ERR_INVALID_ARG;
@@ -505,7 +554,8 @@ static c3d_status edit_set_description(c3d_file *f, const char *name, const char
 
 /* ---- undo of multi-parameter edits ------------------------------------------- */
 
-static void free_groups_params(const c3d_alloc *al, c3d_vec *groups, c3d_vec *params) {
+static void free_groups_params(const c3d_alloc *al, c3d_vec *groups, c3d_vec *params)
+{
     c3d_group *g = groups->items;
     for (size_t i = 0; i < groups->count; i++) {
         c3d__free(al, g[i].name);
@@ -517,7 +567,8 @@ static void free_groups_params(const c3d_alloc *al, c3d_vec *groups, c3d_vec *pa
     c3d__vec_free(al, params);
 }
 
-static void *dup_bytes(const c3d_alloc *al, const void *src, size_t n, bool *ok) {
+static void *dup_bytes(const c3d_alloc *al, const void *src, size_t n, bool *ok)
+{
     if (!src) return NULL;
     void *d = c3d__malloc(al, n);
     if (d && n) memcpy(d, src, n);
@@ -527,7 +578,8 @@ static void *dup_bytes(const c3d_alloc *al, const void *src, size_t n, bool *ok)
 
 /* A deep copy of p whose group_name points into the copied groups. */
 static bool copy_param(const c3d_alloc *al, const c3d_param *p, const c3d_vec *from_groups,
-                       const c3d_vec *to_groups, c3d_param *out) {
+                       const c3d_vec *to_groups, c3d_param *out)
+{
     bool ok = true;
     *out = *p;
     out->name = dup_bytes(al, p->name, strlen(p->name) + 1, &ok);
@@ -550,7 +602,8 @@ static bool copy_param(const c3d_alloc *al, const c3d_param *p, const c3d_vec *f
     return ok;
 }
 
-c3d_status c3d__param_undo_take(c3d_file *f, c3d_param_undo *u) {
+c3d_status c3d__param_undo_take(c3d_file *f, c3d_param_undo *u)
+{
     memset(u, 0, sizeof *u);
     const c3d_group *g = f->groups.items;
     const c3d_param *p = f->params.items;
@@ -573,7 +626,8 @@ c3d_status c3d__param_undo_take(c3d_file *f, c3d_param_undo *u) {
         if (!(u->params.items = c3d__calloc(&f->al, f->params.count, sizeof *p))) ok = false;
         u->params.cap = f->params.count;
         for (size_t i = 0; ok && i < f->params.count; i++) {
-            ok = copy_param(&f->al, &p[i], &f->groups, &u->groups, (c3d_param *)u->params.items + i);
+            ok =
+                copy_param(&f->al, &p[i], &f->groups, &u->groups, (c3d_param *)u->params.items + i);
             if (ok) u->params.count = i + 1;
         }
     }
@@ -589,7 +643,8 @@ c3d_status c3d__param_undo_take(c3d_file *f, c3d_param_undo *u) {
     return C3D_OK;
 }
 
-void c3d__param_undo_restore(c3d_file *f, c3d_param_undo *u) {
+void c3d__param_undo_restore(c3d_file *f, c3d_param_undo *u)
+{
     if (!u->taken) return;
     free_groups_params(&f->al, &f->groups, &f->params);
     f->groups = u->groups;
@@ -603,52 +658,72 @@ void c3d__param_undo_restore(c3d_file *f, c3d_param_undo *u) {
     (void)c3d__params_reindex(f);
 }
 
-void c3d__param_undo_drop(c3d_file *f, c3d_param_undo *u) {
+void c3d__param_undo_drop(c3d_file *f, c3d_param_undo *u)
+{
     if (u->taken) free_groups_params(&f->al, &u->groups, &u->params);
     memset(u, 0, sizeof *u);
 }
 
-c3d_status c3d__param_undo_finish(c3d_file *f, c3d_param_undo *u, c3d_status st) {
+c3d_status c3d__param_undo_finish(c3d_file *f, c3d_param_undo *u, c3d_status st)
+{
     if (st == C3D_OK) st = c3d__refresh_model(f);
-    if (st == C3D_OK) c3d__param_undo_drop(f, u);
-    else c3d__param_undo_restore(f, u);
+    if (st == C3D_OK)
+        c3d__param_undo_drop(f, u);
+    else
+        c3d__param_undo_restore(f, u);
     return st;
 }
 
 /* ---- the public edits: each outcome kept for c3d_last_error ---------------- */
 
-c3d_status c3d_add_group(c3d_file *file, const char *name, const char *description) {
+c3d_status c3d_add_group(c3d_file *file, const char *name, const char *description)
+{
     return c3d__edited(file, edit_add_group(file, name, description), "c3d_add_group", name);
 }
 
-c3d_status c3d_remove_group(c3d_file *file, const char *name) {
+c3d_status c3d_remove_group(c3d_file *file, const char *name)
+{
     return c3d__edited(file, edit_remove_group(file, name), "c3d_remove_group", name);
 }
 
-c3d_status c3d_set_param(c3d_file *file, const char *name, c3d_type type, int ndims, const int *dims, const void *data, const char *description) {
-    return c3d__edited(file, edit_set_param(file, name, type, ndims, dims, data, description), "c3d_set_param", name);
+c3d_status c3d_set_param(c3d_file *file, const char *name, c3d_type type, int ndims,
+                         const int *dims, const void *data, const char *description)
+{
+    return c3d__edited(file, edit_set_param(file, name, type, ndims, dims, data, description),
+                       "c3d_set_param", name);
 }
 
-c3d_status c3d_set_param_numbers(c3d_file *file, const char *name, c3d_type type, const double *values, size_t n) {
-    return c3d__edited(file, edit_set_param_numbers(file, name, type, values, n), "c3d_set_param_numbers", name);
+c3d_status c3d_set_param_numbers(c3d_file *file, const char *name, c3d_type type,
+                                 const double *values, size_t n)
+{
+    return c3d__edited(file, edit_set_param_numbers(file, name, type, values, n),
+                       "c3d_set_param_numbers", name);
 }
 
-c3d_status c3d_set_param_strings(c3d_file *file, const char *name, const char *const *strings, size_t n) {
-    return c3d__edited(file, edit_set_param_strings(file, name, strings, n), "c3d_set_param_strings", name);
+c3d_status c3d_set_param_strings(c3d_file *file, const char *name, const char *const *strings,
+                                 size_t n)
+{
+    return c3d__edited(file, edit_set_param_strings(file, name, strings, n),
+                       "c3d_set_param_strings", name);
 }
 
-c3d_status c3d_set_param_string(c3d_file *file, const char *name, const char *s) {
+c3d_status c3d_set_param_string(c3d_file *file, const char *name, const char *s)
+{
     return c3d__edited(file, edit_set_param_string(file, name, s), "c3d_set_param_string", name);
 }
 
-c3d_status c3d_remove_param(c3d_file *file, const char *name) {
+c3d_status c3d_remove_param(c3d_file *file, const char *name)
+{
     return c3d__edited(file, edit_remove_param(file, name), "c3d_remove_param", name);
 }
 
-c3d_status c3d_set_locked(c3d_file *file, const char *name, int locked) {
+c3d_status c3d_set_locked(c3d_file *file, const char *name, int locked)
+{
     return c3d__edited(file, edit_set_locked(file, name, locked), "c3d_set_locked", name);
 }
 
-c3d_status c3d_set_description(c3d_file *file, const char *name, const char *description) {
-    return c3d__edited(file, edit_set_description(file, name, description), "c3d_set_description", name);
+c3d_status c3d_set_description(c3d_file *file, const char *name, const char *description)
+{
+    return c3d__edited(file, edit_set_description(file, name, description), "c3d_set_description",
+                       name);
 }

@@ -9,15 +9,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define POOL_MIN ((size_t)1 << 20)      /* smaller blocks go to malloc     */
-#define POOL_GRAIN ((size_t)2 << 20)    /* large blocks: whole huge pages  */
+#define POOL_MIN          ((size_t)1 << 20) /* smaller blocks go to malloc     */
+#define POOL_GRAIN        ((size_t)2 << 20) /* large blocks: whole huge pages  */
 #define POOL_DEFAULT_KEEP ((size_t)1 << 30)
-#define HEAD 64u                        /* keeps the caller's alignment    */
+#define HEAD              64u /* keeps the caller's alignment    */
 
 /* In front of every block the pool hands out. */
 typedef struct block_head {
-    size_t cap;        /* bytes after the head */
-    bool pooled;       /* a large block: goes back to the free list */
+    size_t cap;  /* bytes after the head */
+    bool pooled; /* a large block: goes back to the free list */
 } block_head;
 
 typedef struct free_block {
@@ -26,26 +26,33 @@ typedef struct free_block {
 } free_block;
 
 struct c3d_pool {
-    c3d_allocator allocator;   /* what c3d_pool_allocator hands out */
-    c3d_alloc al;              /* the C library's, for the pool itself */
+    c3d_allocator allocator; /* what c3d_pool_allocator hands out */
+    c3d_alloc al;            /* the C library's, for the pool itself */
     c3d_lock *lock;
     free_block *kept;
     size_t nkept, cap_kept, kept_bytes, max_bytes;
     uint64_t reused, allocated;
-    bool closing;              /* c3d_pool_free called: keep nothing more */
+    bool closing; /* c3d_pool_free called: keep nothing more */
     /* 1 (the pool's own, given up by c3d_pool_free) + the blocks handed out
      * and not yet freed: whoever takes it to 0 frees the pool.  Atomic, so
      * that small blocks never take the lock. */
     atomic_size_t refs;
 };
 
-static void *data_of(block_head *h) { return (uint8_t *)h + HEAD; }
+static void *data_of(block_head *h)
+{
+    return (uint8_t *)h + HEAD;
+}
 
-static block_head *head_of(void *p) { return (block_head *)(void *)((uint8_t *)p - HEAD); }
+static block_head *head_of(void *p)
+{
+    return (block_head *)(void *)((uint8_t *)p - HEAD);
+}
 
 /* Index of the smallest kept block of n bytes or more, at most twice n
  * (a much larger one stays for a larger file); nkept when none fits. */
-static size_t best_fit(const c3d_pool *pl, size_t n) {
+static size_t best_fit(const c3d_pool *pl, size_t n)
+{
     size_t best = pl->nkept;
     for (size_t i = 0; i < pl->nkept; i++) {
         size_t c = pl->kept[i].cap;
@@ -54,7 +61,8 @@ static size_t best_fit(const c3d_pool *pl, size_t n) {
     return best;
 }
 
-static void destroy(c3d_pool *pl) {
+static void destroy(c3d_pool *pl)
+{
     for (size_t i = 0; i < pl->nkept; i++) free(pl->kept[i].head);
     c3d__free(&pl->al, pl->kept);
     c3d__lock_free(&pl->al, pl->lock);
@@ -63,7 +71,8 @@ static void destroy(c3d_pool *pl) {
 }
 
 /* The kept block best_fit chooses, taken off the list; NULL when none. */
-static block_head *take_kept(c3d_pool *pl, size_t n) {
+static block_head *take_kept(c3d_pool *pl, size_t n)
+{
     size_t i = best_fit(pl, n);
     if (i == pl->nkept) return NULL;
     block_head *h = pl->kept[i].head;
@@ -73,7 +82,8 @@ static block_head *take_kept(c3d_pool *pl, size_t n) {
     return h;
 }
 
-static void *pool_malloc(void *ctx, size_t n) {
+static void *pool_malloc(void *ctx, size_t n)
+{
     c3d_pool *pl = ctx;
     if (n > SIZE_MAX - HEAD - POOL_GRAIN) return NULL;
     bool large = n >= POOL_MIN;
@@ -101,13 +111,15 @@ static void *pool_malloc(void *ctx, size_t n) {
 }
 
 /* Gives up one reference; the last one frees the pool. */
-static void release(c3d_pool *pl) {
+static void release(c3d_pool *pl)
+{
     if (atomic_fetch_sub(&pl->refs, 1) == 1) destroy(pl);
 }
 
 /* Keeps h for a later open, making room under max_bytes by releasing the
  * oldest kept blocks; a block larger than max_bytes is released. */
-static void keep(c3d_pool *pl, block_head *h) {
+static void keep(c3d_pool *pl, block_head *h)
+{
     if (pl->closing || h->cap > pl->max_bytes) {
         free(h);
         return;
@@ -119,7 +131,8 @@ static void keep(c3d_pool *pl, block_head *h) {
     }
     if (pl->nkept == pl->cap_kept) {
         size_t cap = pl->cap_kept ? 2 * pl->cap_kept : 16, bytes;
-        free_block *k = c3d__mul_size(cap, sizeof *k, &bytes) ? c3d__realloc(&pl->al, pl->kept, bytes) : NULL;
+        free_block *k =
+            c3d__mul_size(cap, sizeof *k, &bytes) ? c3d__realloc(&pl->al, pl->kept, bytes) : NULL;
         if (!k) {
             free(h); /* nowhere to note it: back to the system */
             return;
@@ -131,7 +144,8 @@ static void keep(c3d_pool *pl, block_head *h) {
     pl->kept_bytes += h->cap;
 }
 
-static void pool_free(void *ctx, void *p) {
+static void pool_free(void *ctx, void *p)
+{
     c3d_pool *pl = ctx;
     if (!p) return;
     block_head *h = head_of(p);
@@ -145,7 +159,8 @@ static void pool_free(void *ctx, void *p) {
     release(pl);
 }
 
-static void *pool_realloc(void *ctx, void *p, size_t n) {
+static void *pool_realloc(void *ctx, void *p, size_t n)
+{
     if (!p) return pool_malloc(ctx, n);
     block_head *h = head_of(p);
     if (h->cap >= n) return p;
@@ -163,7 +178,8 @@ static void *pool_realloc(void *ctx, void *p, size_t n) {
     return q;
 }
 
-c3d_pool *c3d_pool_new(size_t max_bytes) {
+c3d_pool *c3d_pool_new(size_t max_bytes)
+{
     c3d_alloc al;
     c3d__alloc_init(&al, NULL);
     c3d_pool *pl = c3d__calloc(&al, 1, sizeof *pl);
@@ -180,9 +196,13 @@ c3d_pool *c3d_pool_new(size_t max_bytes) {
     return pl;
 }
 
-const c3d_allocator *c3d_pool_allocator(c3d_pool *pool) { return pool ? &pool->allocator : NULL; }
+const c3d_allocator *c3d_pool_allocator(c3d_pool *pool)
+{
+    return pool ? &pool->allocator : NULL;
+}
 
-void c3d_pool_info(c3d_pool *pool, c3d_pool_stats *out) {
+void c3d_pool_info(c3d_pool *pool, c3d_pool_stats *out)
+{
     if (!out) return;
     memset(out, 0, sizeof *out);
     if (!pool) return;
@@ -195,7 +215,8 @@ void c3d_pool_info(c3d_pool *pool, c3d_pool_stats *out) {
     out->outstanding = atomic_load(&pool->refs) - 1; /* (the pool's own reference) */
 }
 
-void c3d_pool_free(c3d_pool *pool) {
+void c3d_pool_free(c3d_pool *pool)
+{
     if (!pool) return;
     c3d__lock(pool->lock);
     for (size_t i = 0; i < pool->nkept; i++) free(pool->kept[i].head);

@@ -7,19 +7,22 @@
 #include <math.h>
 #include <stdlib.h>
 
-static float raw_at(const c3d_file *f, uint64_t s, size_t c) {
+static float raw_at(const c3d_file *f, uint64_t s, size_t c)
+{
     return f->analog_raw[s * f->info.analog_channels + c];
 }
 
 /* ---- the grid ---------------------------------------------- */
 
-static int cmp_double(const void *a, const void *b) {
+static int cmp_double(const void *a, const void *b)
+{
     double x = *(const double *)a, y = *(const double *)b;
     return x < y ? -1 : x > y;
 }
 
 /* Least-squares step over the levels within `span` of the lowest value. */
-static double refine_step(const double *u, size_t m, double q, double span) {
+static double refine_step(const double *u, size_t m, double q, double span)
+{
     double sxy = 0, sxx = 0;
     for (size_t j = 0; j < m && u[j] - u[0] <= span; j++) {
         double k = floor((u[j] - u[0]) / q + 0.5);
@@ -32,7 +35,8 @@ static double refine_step(const double *u, size_t m, double q, double span) {
 /* Steps tried: the smallest gap between distinct values, divided by 1..8.
  * The step is refined over a window of levels that grows eightfold at a
  * time, so the level numbers stay right across the whole range. */
-static bool fit_step(const double *u, size_t m, double gap, double tol, c3d_grid *g) {
+static bool fit_step(const double *u, size_t m, double gap, double tol, c3d_grid *g)
+{
     double range = u[m - 1] - u[0];
     for (int div = 1; div <= 8; div++) {
         double q = gap / div;
@@ -61,7 +65,8 @@ static bool fit_step(const double *u, size_t m, double gap, double tol, c3d_grid
     return false;
 }
 
-c3d_status c3d__find_grid(const c3d_file *f, size_t c, c3d_grid *out) {
+c3d_status c3d__find_grid(const c3d_file *f, size_t c, c3d_grid *out)
+{
     c3d_grid g = {false, 0, 0, 0, false};
     *out = g;
     size_t n = (size_t)f->analog_samples;
@@ -95,9 +100,11 @@ c3d_status c3d__find_grid(const c3d_file *f, size_t c, c3d_grid *out) {
  * last float32 bit, or false. */
 /* The OFFSET nearest 0 that puts counts [kbase, ktop] inside [lo, hi],
  * within the range an OFFSET can hold; false when none does. */
-static bool offset_for(double kbase, double ktop, double lo, double hi, bool uns, double *offset) {
+static bool offset_for(double kbase, double ktop, double lo, double hi, bool uns, double *offset)
+{
     double omin = lo - kbase, omax = hi - ktop;
-    double plo = uns ? 0 : INT16_MIN, phi = uns ? UINT16_MAX : INT16_MAX; /* int16 OFFSET, or its uint16 reading */
+    double plo = uns ? 0 : INT16_MIN,
+           phi = uns ? UINT16_MAX : INT16_MAX; /* int16 OFFSET, or its uint16 reading */
     if (omin < plo) omin = plo;
     if (omax > phi) omax = phi;
     omin = ceil(omin);
@@ -107,12 +114,14 @@ static bool offset_for(double kbase, double ktop, double lo, double hi, bool uns
     return true;
 }
 
-bool c3d__recoverable(const c3d_file *f, size_t c, const c3d_grid *g, c3d_rebuild *r) {
+bool c3d__recoverable(const c3d_file *f, size_t c, const c3d_grid *g, c3d_rebuild *r)
+{
     double gen = f->info.gen_scale, lo, hi;
     bool uns = f->info.analog_format == C3D_ANALOG_UNSIGNED;
     lo = uns ? 0 : -32768;
     hi = uns ? UINT16_MAX : INT16_MAX;
-    if (!g->found || !g->through_zero || g->levels > hi - lo + 1 || gen == 0 || !isfinite(gen)) return false;
+    if (!g->found || !g->through_zero || g->levels > hi - lo + 1 || gen == 0 || !isfinite(gen))
+        return false;
     r->scale = (float)(g->step / gen);
     double step = r->scale * gen;
     double kbase = floor(g->base / step + 0.5), ktop = kbase + g->levels - 1;
@@ -128,7 +137,8 @@ bool c3d__recoverable(const c3d_file *f, size_t c, const c3d_grid *g, c3d_rebuil
     return true;
 }
 
-bool c3d__grid_counts(const c3d_file *f, size_t c, double *offset, double *scale, c3d_status *st) {
+bool c3d__grid_counts(const c3d_file *f, size_t c, double *offset, double *scale, c3d_status *st)
+{
     c3d_grid g;
     c3d_rebuild r;
     *st = c3d__find_grid(f, c, &g);
@@ -140,7 +150,8 @@ bool c3d__grid_counts(const c3d_file *f, size_t c, double *offset, double *scale
 
 /* ---- the rebuild ---------------------------------------------------------------- */
 
-static c3d_status edit_reconstruct_raw(c3d_file *f, size_t *channels) {
+static c3d_status edit_reconstruct_raw(c3d_file *f, size_t *channels)
+{
     if (!f) return C3D_ERR_INVALID_ARG;
     size_t a = f->info.analog_channels, done = 0;
     if (channels) *channels = 0;
@@ -154,7 +165,8 @@ static c3d_status edit_reconstruct_raw(c3d_file *f, size_t *channels) {
         offsets[c] = f->analog_offset[c];
         scales[c] = f->analog_scale[c];
         bool integral = true;
-        for (uint64_t s = 0; s < f->analog_samples && integral; s++) integral = raw_at(f, s, c) == floor(raw_at(f, s, c));
+        for (uint64_t s = 0; s < f->analog_samples && integral; s++)
+            integral = raw_at(f, s, c) == floor(raw_at(f, s, c));
         if (integral) continue;
         c3d_grid g;
         c3d_rebuild r;
@@ -173,7 +185,8 @@ static c3d_status edit_reconstruct_raw(c3d_file *f, size_t *channels) {
         const c3d_param *op = c3d__param(f, "ANALOG", "OFFSET");
         c3d_type t = op && op->type == C3D_TYPE_FLOAT ? C3D_TYPE_FLOAT : C3D_TYPE_INT16;
         st = c3d__put_number_list(f, "ANALOG", "OFFSET", t, offsets, a);
-        if (st == C3D_OK) st = c3d__put_number_list(f, "ANALOG", "SCALE", C3D_TYPE_FLOAT, scales, a);
+        if (st == C3D_OK)
+            st = c3d__put_number_list(f, "ANALOG", "SCALE", C3D_TYPE_FLOAT, scales, a);
         if (st == C3D_OK) st = c3d__refresh_model(f);
     }
     c3d__free(&f->al, offsets);
@@ -185,6 +198,7 @@ static c3d_status edit_reconstruct_raw(c3d_file *f, size_t *channels) {
 
 /* ---- the public edits: each outcome kept for c3d_last_error ---------------- */
 
-c3d_status c3d_reconstruct_raw(c3d_file *file, size_t *channels) {
+c3d_status c3d_reconstruct_raw(c3d_file *file, size_t *channels)
+{
     return c3d__edited(file, edit_reconstruct_raw(file, channels), "c3d_reconstruct_raw", NULL);
 }

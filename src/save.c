@@ -4,7 +4,8 @@
 #include <string.h>
 
 static c3d_status serialize(const c3d_file *f, const c3d_save_options *o, c3d_outbuf *out,
-                            c3d_error *err) {
+                            c3d_error *err)
+{
     out->al = &f->al;
     out->st = C3D_OK;
     c3d_status st = c3d__serialize(f, o, out, err);
@@ -16,7 +17,8 @@ static c3d_status serialize(const c3d_file *f, const c3d_save_options *o, c3d_ou
 }
 
 c3d_status c3d_save_memory(const c3d_file *f, const c3d_save_options *o, void **out, size_t *size,
-                           c3d_error *err) {
+                           c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !out || !size) return c3d__fail(err, C3D_ERR_INVALID_ARG, NULL, 0, NULL);
     c3d_outbuf b = {0};
@@ -27,7 +29,9 @@ c3d_status c3d_save_memory(const c3d_file *f, const c3d_save_options *o, void **
     return C3D_OK;
 }
 
-c3d_status c3d_save_io(const c3d_file *f, const c3d_writer *w, const c3d_save_options *o, c3d_error *err) {
+c3d_status c3d_save_io(const c3d_file *f, const c3d_writer *w, const c3d_save_options *o,
+                       c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !w || !w->write) return c3d__fail(err, C3D_ERR_INVALID_ARG, NULL, 0, NULL);
     c3d_outbuf b = {0};
@@ -36,8 +40,10 @@ c3d_status c3d_save_io(const c3d_file *f, const c3d_writer *w, const c3d_save_op
     size_t done = 0;
     while (done < b.len && st == C3D_OK) {
         int64_t r = w->write(w->ctx, b.p + done, b.len - done);
-        if (r <= 0 || (uint64_t)r > b.len - done) st = c3d__fail(err, C3D_ERR_IO, "write callback failed", done, NULL);
-        else done += (size_t)r;
+        if (r <= 0 || (uint64_t)r > b.len - done)
+            st = c3d__fail(err, C3D_ERR_IO, "write callback failed", done, NULL);
+        else
+            done += (size_t)r;
     }
     c3d__handout_free(b.p);
     return st;
@@ -45,7 +51,8 @@ c3d_status c3d_save_io(const c3d_file *f, const c3d_writer *w, const c3d_save_op
 
 /* ---- to a path: replace.c does the file system's part ------------------ */
 
-static c3d_status write_all(const c3d_fs_ops *fs, int fd, const uint8_t *p, size_t n) {
+static c3d_status write_all(const c3d_fs_ops *fs, int fd, const uint8_t *p, size_t n)
+{
     while (n) {
         int64_t r = fs->write(fs->ctx, fd, p, n);
         if (r <= 0 || (uint64_t)r > n) return C3D_ERR_IO;
@@ -55,16 +62,20 @@ static c3d_status write_all(const c3d_fs_ops *fs, int fd, const uint8_t *p, size
     return C3D_OK;
 }
 
-c3d_status c3d_save_path(const c3d_file *f, const char *path, const c3d_save_options *o, c3d_error *err) {
+c3d_status c3d_save_path(const c3d_file *f, const char *path, const c3d_save_options *o,
+                         c3d_error *err)
+{
     return c3d__save_path_fs(f, path, o, NULL, err);
 }
 
 c3d_status c3d__save_path_fs(const c3d_file *f, const char *path, const c3d_save_options *o,
-                             const c3d_fs_ops *fs, c3d_error *err) {
+                             const c3d_fs_ops *fs, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(o)) return c3d__options_error(err);
     if (!f || !path || !path[0]) return c3d__fail(err, C3D_ERR_INVALID_ARG, NULL, 0, NULL);
     c3d_outbuf b = {0};
-    c3d_status st = serialize(f, o, &b, err); /* encoding errors happen before any file is touched */
+    c3d_status st =
+        serialize(f, o, &b, err); /* encoding errors happen before any file is touched */
     if (st != C3D_OK) return st;
     c3d_replacement *r = NULL;
     st = c3d__replace_begin(&f->al, fs, path, o ? o->flags : 0u, &r, err);

@@ -9,7 +9,8 @@
 #include <sys/types.h>
 #include <unistd.h>
 
-static c3d_status read_exact(const c3d_io *io, uint64_t off, uint8_t *buf, size_t n) {
+static c3d_status read_exact(const c3d_io *io, uint64_t off, uint8_t *buf, size_t n)
+{
     if (io->seek(io->ctx, off) != 0) return C3D_ERR_IO;
     size_t got = 0;
     while (got < n) {
@@ -23,7 +24,8 @@ static c3d_status read_exact(const c3d_io *io, uint64_t off, uint8_t *buf, size_
 }
 
 /* pread until n bytes came or the file ends (it may have shrunk). */
-static c3d_status pread_exact(int fd, uint64_t off, uint8_t *buf, size_t n) {
+static c3d_status pread_exact(int fd, uint64_t off, uint8_t *buf, size_t n)
+{
     size_t got = 0;
     while (got < n) {
         if (off + got > (uint64_t)INT64_MAX) return C3D_ERR_IO;
@@ -37,19 +39,22 @@ static c3d_status pread_exact(int fd, uint64_t off, uint8_t *buf, size_t n) {
 }
 
 c3d_status c3d__source_read(const c3d_source *src, uint64_t off, size_t n, uint8_t *buf,
-                            const uint8_t **out) {
+                            const uint8_t **out)
+{
     if (off > src->size || n > src->size - off) return C3D_ERR_TRUNCATED;
     if (src->mem) {
         *out = src->mem + off;
         return C3D_OK;
     }
-    c3d_status st = src->fd >= 0 ? pread_exact(src->fd, off, buf, n) : read_exact(src->io, off, buf, n);
+    c3d_status st =
+        src->fd >= 0 ? pread_exact(src->fd, off, buf, n) : read_exact(src->io, off, buf, n);
     if (st != C3D_OK) return st;
     *out = buf;
     return C3D_OK;
 }
 
-c3d_status c3d__source_view(c3d_source *src, uint64_t off, size_t n, const uint8_t **out) {
+c3d_status c3d__source_view(c3d_source *src, uint64_t off, size_t n, const uint8_t **out)
+{
     if (off > src->size || n > src->size - off) return C3D_ERR_TRUNCATED;
     if (src->mem) {
         *out = src->mem + off;
@@ -64,14 +69,16 @@ c3d_status c3d__source_view(c3d_source *src, uint64_t off, size_t n, const uint8
     return c3d__source_read(src, off, n, src->scratch, out);
 }
 
-void c3d__source_release(c3d_source *src) {
+void c3d__source_release(c3d_source *src)
+{
     c3d__free(src->al, src->scratch);
     src->scratch = NULL;
     src->scratch_cap = 0;
 }
 
 /* Reads a file that cannot be pread (a pipe) whole into memory. */
-c3d_status c3d__slurp_fd(int fd, const c3d_alloc *al, uint8_t **buf, size_t *len) {
+c3d_status c3d__slurp_fd(int fd, const c3d_alloc *al, uint8_t **buf, size_t *len)
+{
     size_t cap = (size_t)1 << 16, n = 0;
     uint8_t *b = c3d__malloc(al, cap);
     if (!b) return C3D_ERR_NOMEM;

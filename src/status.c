@@ -28,14 +28,16 @@ static const char *const status_messages[C3D_STATUS_COUNT] = {
     [C3D_ERR_LINKED] = "the target has other hard links; replacing it would split them",
 };
 
-const char *c3d_strerror(c3d_status code) {
+const char *c3d_strerror(c3d_status code)
+{
     if ((int)code < 0 || code >= C3D_STATUS_COUNT || !status_messages[code])
         return "unknown status code";
     return status_messages[code];
 }
 
-c3d_status c3d__fail(c3d_error *err, c3d_status code, const char *message,
-                     uint64_t offset, const char *param) {
+c3d_status c3d__fail(c3d_error *err, c3d_status code, const char *message, uint64_t offset,
+                     const char *param)
+{
     if (err) {
         err->code = code;
         err->message = message ? message : c3d_strerror(code);
@@ -52,18 +54,21 @@ c3d_status c3d__fail(c3d_error *err, c3d_status code, const char *message,
     return code;
 }
 
-c3d_status c3d__fail_errno(c3d_error *err, const char *message, int sys_errno) {
+c3d_status c3d__fail_errno(c3d_error *err, const char *message, int sys_errno)
+{
     c3d__fail(err, C3D_ERR_IO, message, 0, NULL);
     if (err) err->sys_errno = sys_errno;
     return C3D_ERR_IO;
 }
 
-c3d_status c3d__options_error(c3d_error *err) {
+c3d_status c3d__options_error(c3d_error *err)
+{
     return c3d__fail(err, C3D_ERR_INVALID_ARG,
                      "options struct of unknown size (start from its C3D_*_OPTIONS_INIT)", 0, NULL);
 }
 
-c3d_status c3d__edited(c3d_file *f, c3d_status st, const char *call, const char *name) {
+c3d_status c3d__edited(c3d_file *f, c3d_status st, const char *call, const char *name)
+{
     if (!f) return st;
     c3d_error *e = &f->last_error;
     c3d__fail(e, st, NULL, 0, name);
@@ -75,4 +80,7 @@ c3d_status c3d__edited(c3d_file *f, c3d_status st, const char *call, const char 
     return st;
 }
 
-const c3d_error *c3d_last_error(const c3d_file *f) { return f ? &f->last_error : NULL; }
+const c3d_error *c3d_last_error(const c3d_file *f)
+{
+    return f ? &f->last_error : NULL;
+}

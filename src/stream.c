@@ -19,21 +19,22 @@
 
 struct c3d_stream {
     c3d_alloc al;
-    c3d_file *file;          /* parameters-only handle */
+    c3d_file *file; /* parameters-only handle */
     c3d_source src;
-    c3d_io io;               /* the caller's callbacks, kept */
-    int fd;                  /* owned (path door), or -1 */
-    uint8_t *owned;          /* a pipe read whole (path door), or NULL */
+    c3d_io io;      /* the caller's callbacks, kept */
+    int fd;         /* owned (path door), or -1 */
+    uint8_t *owned; /* a pipe read whole (path door), or NULL */
     c3d_codec codec;
     uint8_t *scratch;
     size_t scratch_cap;
     uint8_t *window;
     size_t window_cap;
-    uint64_t win_off;        /* file bytes [win_off, win_off + win_len) */
+    uint64_t win_off; /* file bytes [win_off, win_off + win_len) */
     size_t win_len;
 };
 
-static void stream_free(c3d_stream *s) {
+static void stream_free(c3d_stream *s)
+{
     c3d_alloc al = s->al;
     c3d_close(s->file);
     if (s->fd >= 0) close(s->fd);
@@ -43,11 +44,13 @@ static void stream_free(c3d_stream *s) {
     c3d__free(&al, s);
 }
 
-void c3d_stream_close(c3d_stream *s) {
+void c3d_stream_close(c3d_stream *s)
+{
     if (s) stream_free(s);
 }
 
-static c3d_stream *stream_new(const c3d_open_options *opt) {
+static c3d_stream *stream_new(const c3d_open_options *opt)
+{
     c3d_alloc al;
     c3d__alloc_init(&al, opt ? opt->allocator : NULL);
     c3d_stream *s = c3d__calloc(&al, 1, sizeof *s);
@@ -61,7 +64,8 @@ static c3d_stream *stream_new(const c3d_open_options *opt) {
 
 /* Parses the header and parameters from s->src and sets up the decoder. */
 static c3d_status stream_start(c3d_stream **out, c3d_stream *s, const c3d_open_options *opt,
-                               c3d_error *err) {
+                               c3d_error *err)
+{
     c3d_status st = c3d__open_params(&s->file, &s->src, opt, err);
     if (st != C3D_OK) {
         stream_free(s);
@@ -80,7 +84,8 @@ static c3d_status stream_start(c3d_stream **out, c3d_stream *s, const c3d_open_o
 }
 
 c3d_status c3d_stream_open_memory(c3d_stream **out, const void *data, size_t size,
-                                  const c3d_open_options *opt, c3d_error *err) {
+                                  const c3d_open_options *opt, c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
@@ -96,7 +101,8 @@ c3d_status c3d_stream_open_memory(c3d_stream **out, const void *data, size_t siz
 }
 
 c3d_status c3d_stream_open_io(c3d_stream **out, const c3d_io *io, const c3d_open_options *opt,
-                              c3d_error *err) {
+                              c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
@@ -116,7 +122,8 @@ c3d_status c3d_stream_open_io(c3d_stream **out, const c3d_io *io, const c3d_open
 }
 
 c3d_status c3d_stream_open_path(c3d_stream **out, const char *path, const c3d_open_options *opt,
-                                c3d_error *err) {
+                                c3d_error *err)
+{
     if (C3D__OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
@@ -158,23 +165,29 @@ c3d_status c3d_stream_open_path(c3d_stream **out, const char *path, const c3d_op
     return stream_start(out, s, opt, err);
 }
 
-c3d_status c3d_stream_info(const c3d_stream *s, c3d_info *info) {
+c3d_status c3d_stream_info(const c3d_stream *s, c3d_info *info)
+{
     if (!s) return C3D_ERR_INVALID_ARG;
     return c3d_file_info(s->file, info);
 }
 
-const c3d_file *c3d_stream_file(const c3d_stream *s) { return s ? s->file : NULL; }
+const c3d_file *c3d_stream_file(const c3d_stream *s)
+{
+    return s ? s->file : NULL;
+}
 
 /* ---- reading ---------------------------------------------------------------- */
 
-static bool in_range(const uint32_t *idx, size_t n, uint32_t limit) {
+static bool in_range(const uint32_t *idx, size_t n, uint32_t limit)
+{
     for (size_t i = 0; i < n; i++)
         if (idx[i] >= limit) return false;
     return true;
 }
 
 /* dst advanced by k frames. */
-static c3d_frames_dst advance(const c3d_frames_dst *d, size_t k, size_t np, size_t rows_nc) {
+static c3d_frames_dst advance(const c3d_frames_dst *d, size_t k, size_t np, size_t rows_nc)
+{
     c3d_frames_dst a = *d;
     if (a.xyz) a.xyz += 3 * k * np;
     if (a.residual) a.residual += k * np;
@@ -185,7 +198,8 @@ static c3d_frames_dst advance(const c3d_frames_dst *d, size_t k, size_t np, size
     return a;
 }
 
-static c3d_status ensure_window(c3d_stream *s, size_t need) {
+static c3d_status ensure_window(c3d_stream *s, size_t need)
+{
     if (s->window_cap >= need) return C3D_OK;
     size_t cap = need > WINDOW_BYTES ? need : WINDOW_BYTES;
     uint8_t *w = c3d__realloc(&s->al, s->window, cap);
@@ -199,7 +213,8 @@ static c3d_status ensure_window(c3d_stream *s, size_t need) {
 /* Reading through (the gaps are small): whole runs of frames through the
  * read-ahead window, which serves frame-by-frame reading from memory. */
 static c3d_status read_through(c3d_stream *s, uint64_t first, size_t n, size_t lo, size_t hi,
-                               const c3d_frames_dst *d, size_t np, size_t rows_nc) {
+                               const c3d_frames_dst *d, size_t np, size_t rows_nc)
+{
     const c3d_file *f = s->file;
     size_t fb = f->frame_bytes;
     uint64_t data_end = f->data_offset + (uint64_t)f->info.frames * fb;
@@ -208,7 +223,8 @@ static c3d_status read_through(c3d_stream *s, uint64_t first, size_t n, size_t l
     for (size_t k = 0; k < n;) {
         uint64_t start = f->data_offset + (first + k) * fb + lo;
         if (!(start >= s->win_off && start + (hi - lo) <= s->win_off + s->win_len)) {
-            size_t len = data_end - start < s->window_cap ? (size_t)(data_end - start) : s->window_cap;
+            size_t len =
+                data_end - start < s->window_cap ? (size_t)(data_end - start) : s->window_cap;
             const uint8_t *b;
             s->win_len = 0;
             st = c3d__source_read(&s->src, start, len, s->window, &b);
@@ -231,7 +247,8 @@ static c3d_status read_through(c3d_stream *s, uint64_t first, size_t n, size_t l
 
 /* Skipping the gaps: each frame's span read on its own. */
 static c3d_status read_spans(c3d_stream *s, uint64_t first, size_t n, size_t lo, size_t hi,
-                             const c3d_frames_dst *d, size_t np, size_t rows_nc) {
+                             const c3d_frames_dst *d, size_t np, size_t rows_nc)
+{
     const c3d_file *f = s->file;
     size_t span = hi - lo, per = WINDOW_BYTES / span ? WINDOW_BYTES / span : 1;
     c3d_status st = ensure_window(s, per * span);
@@ -252,18 +269,20 @@ static c3d_status read_spans(c3d_stream *s, uint64_t first, size_t n, size_t lo,
     return C3D_OK;
 }
 
-c3d_status c3d_stream_read(c3d_stream *s, uint32_t first, uint32_t nframes,
-                                  const uint32_t *points, size_t npoints, const uint32_t *channels,
-                                  size_t nchannels, const c3d_stream_out *out) {
+c3d_status c3d_stream_read(c3d_stream *s, uint32_t first, uint32_t nframes, const uint32_t *points,
+                           size_t npoints, const uint32_t *channels, size_t nchannels,
+                           const c3d_stream_out *out)
+{
     if (!s || !out) return C3D_ERR_INVALID_ARG;
     const c3d_file *f = s->file;
     const c3d_info *in = &f->info;
     if (first > in->frames || nframes > in->frames - first) return C3D_ERR_RANGE;
     if (points && !in_range(points, npoints, in->points)) return C3D_ERR_RANGE;
     if (channels && !in_range(channels, nchannels, in->analog_channels)) return C3D_ERR_RANGE;
-    c3d_frames_dst d = {out->xyz, out->residual, out->cameras, out->word4,
-                        out->analog_raw, out->analog_phys,
-                        points, points ? npoints : 0, channels, channels ? nchannels : 0};
+    c3d_frames_dst d = {
+        out->xyz,        out->residual,           out->cameras, out->word4,
+        out->analog_raw, out->analog_phys,        points,       points ? npoints : 0,
+        channels,        channels ? nchannels : 0};
     size_t np = points ? npoints : in->points, nc = channels ? nchannels : in->analog_channels;
     size_t rows_nc = (size_t)in->samples_per_frame * nc;
     size_t lo, hi;

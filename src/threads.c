@@ -12,7 +12,8 @@ typedef struct task_slot {
     bool started;
 } task_slot;
 
-static void *task_main(void *arg) {
+static void *task_main(void *arg)
+{
     task_slot *s = arg;
     s->fn(s->ctx, s->index);
     return NULL;
@@ -20,7 +21,8 @@ static void *task_main(void *arg) {
 
 #define MAX_SLOTS 64u
 
-void c3d__run_tasks(size_t n, c3d__task_fn fn, void *ctx) {
+void c3d__run_tasks(size_t n, c3d__task_fn fn, void *ctx)
+{
     task_slot slots[MAX_SLOTS];
     size_t first = 0;
     while (first < n) {
@@ -35,8 +37,10 @@ void c3d__run_tasks(size_t n, c3d__task_fn fn, void *ctx) {
         }
         fn(ctx, first);
         for (size_t i = 1; i < batch; i++) {
-            if (slots[i].started) pthread_join(slots[i].thread, NULL);
-            else fn(ctx, first + i); /* no thread to be had: run it here */
+            if (slots[i].started)
+                pthread_join(slots[i].thread, NULL);
+            else
+                fn(ctx, first + i); /* no thread to be had: run it here */
         }
         first += batch;
     }
@@ -46,7 +50,8 @@ struct c3d_lock {
     pthread_mutex_t m;
 };
 
-c3d_lock *c3d__lock_new(const c3d_alloc *al) {
+c3d_lock *c3d__lock_new(const c3d_alloc *al)
+{
     c3d_lock *l = c3d__malloc(al, sizeof *l);
     if (l && pthread_mutex_init(&l->m, NULL) != 0) {
         c3d__free(al, l);
@@ -55,16 +60,19 @@ c3d_lock *c3d__lock_new(const c3d_alloc *al) {
     return l;
 }
 
-void c3d__lock_free(const c3d_alloc *al, c3d_lock *l) {
+void c3d__lock_free(const c3d_alloc *al, c3d_lock *l)
+{
     if (!l) return;
     pthread_mutex_destroy(&l->m);
     c3d__free(al, l);
 }
 
-void c3d__lock(c3d_lock *l) {
+void c3d__lock(c3d_lock *l)
+{
     if (l) pthread_mutex_lock(&l->m);
 }
 
-void c3d__unlock(c3d_lock *l) {
+void c3d__unlock(c3d_lock *l)
+{
     if (l) pthread_mutex_unlock(&l->m);
 }

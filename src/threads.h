@@ -14,9 +14,9 @@ void c3d__run_tasks(size_t n, c3d__task_fn fn, void *ctx);
 
 typedef struct c3d_lock c3d_lock;
 
-c3d_lock *c3d__lock_new(const c3d_alloc *al);   /* NULL when out of memory */
+c3d_lock *c3d__lock_new(const c3d_alloc *al); /* NULL when out of memory */
 void c3d__lock_free(const c3d_alloc *al, c3d_lock *l);
-void c3d__lock(c3d_lock *l);                    /* NULL: nothing */
+void c3d__lock(c3d_lock *l); /* NULL: nothing */
 void c3d__unlock(c3d_lock *l);
 
 #endif

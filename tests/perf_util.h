@@ -43,8 +43,7 @@ static inline void pu_add(pu_files *fs, const char *name, uint8_t *bytes, size_t
     if (fs->count == fs->cap) {
         fs->cap = fs->cap ? 2 * fs->cap : 16;
         fs->items = realloc(fs->items, fs->cap * sizeof *fs->items);
-        if (fs->items == NULL)
-            abort();
+        if (fs->items == NULL) abort();
     }
     pu_file *f = &fs->items[fs->count++];
     size_t len = strlen(name) < sizeof f->name - 1 ? strlen(name) : sizeof f->name - 1;
@@ -56,25 +55,24 @@ static inline void pu_add(pu_files *fs, const char *name, uint8_t *bytes, size_t
 
 static inline void pu_free_files(pu_files *fs)
 {
-    for (size_t i = 0; i < fs->count; i++)
-        free(fs->items[i].bytes);
+    for (size_t i = 0; i < fs->count; i++) free(fs->items[i].bytes);
     free(fs->items);
     memset(fs, 0, sizeof *fs);
 }
 
 enum {
-    PU_QUIRK_INVALID_COORDS = 1,  /* invalid points with non-zero coordinates   */
-    PU_QUIRK_WORD4 = 2,           /* float fourth words holding an int16 word   */
-    PU_QUIRK_DEC_PATTERNS = 4,    /* DEC floats with exponents 0 (non-zero), 1, 2 */
-    PU_QUIRK_NAN = 8,             /* a valid point with a NaN coordinate        */
-    PU_QUIRK_UNSIGNED = 16,       /* ANALOG:FORMAT UNSIGNED                      */
-    PU_QUIRK_TRUNCATED = 32       /* the data section ends early               */
+    PU_QUIRK_INVALID_COORDS = 1, /* invalid points with non-zero coordinates   */
+    PU_QUIRK_WORD4 = 2,          /* float fourth words holding an int16 word   */
+    PU_QUIRK_DEC_PATTERNS = 4,   /* DEC floats with exponents 0 (non-zero), 1, 2 */
+    PU_QUIRK_NAN = 8,            /* a valid point with a NaN coordinate        */
+    PU_QUIRK_UNSIGNED = 16,      /* ANALOG:FORMAT UNSIGNED                      */
+    PU_QUIRK_TRUNCATED = 32      /* the data section ends early               */
 };
 
 /* A c3dgen file of the given shape; values from seed; quirks as above. */
 static inline uint8_t *pu_build(int proc, int storage, uint32_t frames, uint32_t points,
-                                uint32_t channels, uint32_t spf, unsigned quirks,
-                                uint64_t seed, size_t *size)
+                                uint32_t channels, uint32_t spf, unsigned quirks, uint64_t seed,
+                                size_t *size)
 {
     c3dgen *g = c3dgen_new(proc, storage);
     int is_float = storage == C3DGEN_FLOAT;
@@ -93,8 +91,7 @@ static inline uint8_t *pu_build(int proc, int storage, uint32_t frames, uint32_t
     c3dgen_param_float(g, "ANALOG", "GEN_SCALE", 0.5);
     if (channels) {
         double *sc = malloc(channels * sizeof *sc), *off = malloc(channels * sizeof *off);
-        if (!sc || !off)
-            abort();
+        if (!sc || !off) abort();
         for (uint32_t c = 0; c < channels; c++) {
             sc[c] = 0.001 * (double)(c + 1) + (c % 3 ? 0.0 : 1.0 / 3.0);
             off[c] = (quirks & PU_QUIRK_UNSIGNED) ? 32768.0 + c : (double)((int)(c % 7) - 3);
@@ -104,8 +101,7 @@ static inline uint8_t *pu_build(int proc, int storage, uint32_t frames, uint32_t
         free(sc);
         free(off);
     }
-    if (quirks & PU_QUIRK_UNSIGNED)
-        c3dgen_param_string(g, "ANALOG", "FORMAT", "UNSIGNED");
+    if (quirks & PU_QUIRK_UNSIGNED) c3dgen_param_string(g, "ANALOG", "FORMAT", "UNSIGNED");
     c3dgen_set_data(g, frames, points, channels, spf);
     uint64_t s = seed;
     for (uint32_t f = 0; f < frames; f++) {
@@ -124,8 +120,7 @@ static inline uint8_t *pu_build(int proc, int storage, uint32_t frames, uint32_t
             double w4 = (double)(((pu_rand(&s) & 0x7Fu) << 8) | (pu_rand(&s) & 0xFFu));
             if (r % 13u == 0) { /* invalid */
                 w4 = (r & 64) ? -1.0 : (is_float ? 65535.0 : -1.0);
-                if (!(quirks & PU_QUIRK_INVALID_COORDS))
-                    x = y = z = 0.0;
+                if (!(quirks & PU_QUIRK_INVALID_COORDS)) x = y = z = 0.0;
             }
             if ((quirks & PU_QUIRK_WORD4) && is_float && r % 29u == 1)
                 w4 = 1.0e38; /* an int16 word in the float's first half */
@@ -152,15 +147,14 @@ static inline uint8_t *pu_build(int proc, int storage, uint32_t frames, uint32_t
     if ((quirks & PU_QUIRK_DEC_PATTERNS) && proc == C3DGEN_DEC && is_float && frames) {
         /* exponent 1, exponent 2, exponent 0 with mantissa bits; in points
          * and in analog samples of a few frames */
-        static const uint8_t pat[3][4] = {{0x80, 0x00, 0x12, 0x34}, {0x00, 0x01, 0x00, 0x80},
-                                          {0x00, 0x00, 0x56, 0x78}};
+        static const uint8_t pat[3][4] = {
+            {0x80, 0x00, 0x12, 0x34}, {0x00, 0x01, 0x00, 0x80}, {0x00, 0x00, 0x56, 0x78}};
         for (uint32_t f = 0; f < frames; f += 7) {
             uint8_t *fb = bytes + l->data_offset + (uint64_t)f * l->frame_bytes;
             for (int k = 0; k < 3; k++) {
                 size_t words = (size_t)(l->frame_bytes / 4);
                 size_t w = (f * 5u + (unsigned)k * 11u) % words;
-                if (w % 4 == 3 && w < (size_t)points * 4)
-                    w--; /* not a fourth word */
+                if (w % 4 == 3 && w < (size_t)points * 4) w--; /* not a fourth word */
                 memcpy(fb + 4 * w, pat[k], 4);
             }
         }
@@ -173,40 +167,37 @@ static inline uint8_t *pu_build(int proc, int storage, uint32_t frames, uint32_t
 
 /* A trial made through the writer API, saved in the given encoding. */
 static inline uint8_t *pu_written(c3d_processor proc, c3d_storage storage, uint32_t frames,
-                                  uint32_t points, uint32_t channels, uint32_t spf,
-                                  uint64_t seed, size_t *size)
+                                  uint32_t points, uint32_t channels, uint32_t spf, uint64_t seed,
+                                  size_t *size)
 {
     c3d_new_options no;
-    memset(&no, 0, sizeof no); no.size = sizeof no;
+    memset(&no, 0, sizeof no);
+    no.size = sizeof no;
     no.processor = proc;
     no.storage = storage;
     no.point_rate = 120.0;
     no.samples_per_frame = spf;
     no.gen_scale = 1.0;
     c3d_file *f = NULL;
-    if (c3d_new(&f, &no, NULL) != C3D_OK)
-        abort();
+    if (c3d_new(&f, &no, NULL) != C3D_OK) abort();
     char label[32];
     for (uint32_t p = 0; p < points; p++) {
         snprintf(label, sizeof label, "M%u", p + 1);
-        if (c3d_add_point(f, label, NULL, NULL) != C3D_OK)
-            abort();
+        if (c3d_add_point(f, label, NULL, NULL) != C3D_OK) abort();
     }
     for (uint32_t c = 0; c < channels; c++) {
         snprintf(label, sizeof label, "A%u", c + 1);
-        if (c3d_add_analog(f, label, NULL, "V", (double)((int)c % 5 - 2),
-                           10.0 / 32768.0 * (c + 1), NULL) != C3D_OK)
+        if (c3d_add_analog(f, label, NULL, "V", (double)((int)c % 5 - 2), 10.0 / 32768.0 * (c + 1),
+                           NULL) != C3D_OK)
             abort();
     }
-    if (c3d_set_frame_count(f, frames) != C3D_OK)
-        abort();
+    if (c3d_set_frame_count(f, frames) != C3D_OK) abort();
     size_t np = (size_t)frames * points;
     float *xyz = malloc((3 * np + 1) * sizeof *xyz), *res = malloc((np + 1) * sizeof *res);
     uint8_t *cam = malloc(np + 1);
     uint64_t ns = (uint64_t)frames * spf;
     float *raw = malloc(((size_t)ns * channels + 1) * sizeof *raw);
-    if (!xyz || !res || !cam || !raw)
-        abort();
+    if (!xyz || !res || !cam || !raw) abort();
     uint64_t s = seed;
     for (size_t i = 0; i < np; i++) {
         uint32_t r = pu_rand(&s);
@@ -226,7 +217,8 @@ static inline uint8_t *pu_written(c3d_processor proc, c3d_storage storage, uint3
         (ns && channels && c3d_set_analog_raw(f, 0, ns, NULL, 0, raw) != C3D_OK))
         abort();
     c3d_save_options so;
-    memset(&so, 0, sizeof so); so.size = sizeof so;
+    memset(&so, 0, sizeof so);
+    so.size = sizeof so;
     so.processor = proc;
     so.storage = storage;
     void *out = NULL;
@@ -236,8 +228,7 @@ static inline uint8_t *pu_written(c3d_processor proc, c3d_storage storage, uint3
         abort();
     }
     uint8_t *copy = malloc(*size);
-    if (!copy)
-        abort();
+    if (!copy) abort();
     memcpy(copy, out, *size);
     c3d_free(out);
     c3d_close(f);
@@ -251,8 +242,7 @@ static inline uint8_t *pu_written(c3d_processor proc, c3d_storage storage, uint3
 static inline int pu_is_c3d_name(const char *name)
 {
     size_t n = strlen(name);
-    if (n < 4)
-        return 0;
+    if (n < 4) return 0;
     const char *e = name + n - 4;
     return e[0] == '.' && (e[1] | 0x20) == 'c' && e[2] == '3' && (e[3] | 0x20) == 'd';
 }
@@ -260,8 +250,7 @@ static inline int pu_is_c3d_name(const char *name)
 static inline uint8_t *pu_read_file(const char *path, size_t *size)
 {
     FILE *f = fopen(path, "rb");
-    if (f == NULL)
-        return NULL;
+    if (f == NULL) return NULL;
     fseek(f, 0, SEEK_END);
     long n = ftell(f);
     fseek(f, 0, SEEK_SET);
@@ -280,21 +269,17 @@ static inline size_t pu_add_samples(pu_files *fs)
 {
     size_t added = 0;
     DIR *top = opendir(samples_dir());
-    if (top == NULL)
-        return 0;
+    if (top == NULL) return 0;
     struct dirent *d;
     while ((d = readdir(top)) != NULL) {
-        if (d->d_name[0] == '.')
-            continue;
+        if (d->d_name[0] == '.') continue;
         char sub[1024];
         snprintf(sub, sizeof sub, "%s/%s", samples_dir(), d->d_name);
         DIR *dir = opendir(sub);
-        if (dir == NULL)
-            continue;
+        if (dir == NULL) continue;
         struct dirent *e;
         while ((e = readdir(dir)) != NULL) {
-            if (!pu_is_c3d_name(e->d_name))
-                continue;
+            if (!pu_is_c3d_name(e->d_name)) continue;
             char path[2048], name[600];
             snprintf(path, sizeof path, "%s/%s", sub, e->d_name);
             snprintf(name, sizeof name, "%s/%s", d->d_name, e->d_name);
@@ -324,15 +309,11 @@ typedef struct pu_io {
 static inline int64_t pu_io_read(void *ctx, void *buf, size_t n)
 {
     pu_io *m = ctx;
-    if (m->fail_at && ++m->reads >= m->fail_at)
-        return -1;
-    if (m->pos >= m->size)
-        return 0;
+    if (m->fail_at && ++m->reads >= m->fail_at) return -1;
+    if (m->pos >= m->size) return 0;
     size_t left = m->size - m->pos;
-    if (n > left)
-        n = left;
-    if (m->chunk && n > m->chunk)
-        n = m->chunk;
+    if (n > left) n = left;
+    if (m->chunk && n > m->chunk) n = m->chunk;
     memcpy(buf, m->bytes + m->pos, n);
     m->pos += n;
     return (int64_t)n;
@@ -341,13 +322,15 @@ static inline int64_t pu_io_read(void *ctx, void *buf, size_t n)
 static inline int pu_io_seek(void *ctx, uint64_t off)
 {
     pu_io *m = ctx;
-    if (off > m->size)
-        return -1;
+    if (off > m->size) return -1;
     m->pos = (size_t)off;
     return 0;
 }
 
-static inline int64_t pu_io_size(void *ctx) { return (int64_t)((pu_io *)ctx)->size; }
+static inline int64_t pu_io_size(void *ctx)
+{
+    return (int64_t)((pu_io *)ctx)->size;
+}
 
 static inline c3d_io pu_io_of(pu_io *m)
 {
@@ -361,8 +344,7 @@ static inline int pu_temp_file(const uint8_t *bytes, size_t size, char *path, si
     const char *dir = getenv("TMPDIR");
     snprintf(path, cap, "%s/c3dperf-XXXXXX", dir && dir[0] ? dir : "/tmp");
     int fd = mkstemp(path);
-    if (fd < 0)
-        return -1;
+    if (fd < 0) return -1;
     size_t done = 0;
     while (done < size) {
         ssize_t w = write(fd, bytes + done, size - done);
@@ -381,10 +363,8 @@ static inline int pu_temp_file(const uint8_t *bytes, size_t size, char *path, si
 
 static inline int pu_same(const void *a, const void *b, size_t n)
 {
-    if (n == 0)
-        return 1;
-    if (a == NULL || b == NULL)
-        return a == b;
+    if (n == 0) return 1;
+    if (a == NULL || b == NULL) return a == b;
     return memcmp(a, b, n) == 0;
 }
 
@@ -400,7 +380,7 @@ static inline int pu_same_handles(const c3d_file *a, const c3d_file *b, char *wh
     }
     size_t k = (size_t)ia.frames * ia.points;
     size_t v = (size_t)c3d_analog_samples(a) * ia.analog_channels;
-    const char *what = !pu_same(c3d_points(a), c3d_points(b), 12 * k)             ? "points"
+    const char *what = !pu_same(c3d_points(a), c3d_points(b), 12 * k)            ? "points"
                        : !pu_same(c3d_residuals(a), c3d_residuals(b), 4 * k)     ? "residuals"
                        : !pu_same(c3d_cameras(a), c3d_cameras(b), k)             ? "cameras"
                        : !pu_same(c3d_point_word4(a), c3d_point_word4(b), 4 * k) ? "word4"

@@ -26,7 +26,7 @@
 #include <sys/stat.h>
 
 #define ANALOG_REL_TOL (1.0 / 4194304.0) /* 2^-22 */
-#define TEST_PI 3.14159265358979323846
+#define TEST_PI        3.14159265358979323846
 
 /* ------------------------------------------------------------------------ */
 /* Small helpers                                                            */
@@ -68,16 +68,14 @@ static int same_double(double a, double b)
 static double *copy_doubles(const double *v, size_t n)
 {
     double *d = malloc((n ? n : 1) * sizeof *d);
-    if (d && n)
-        memcpy(d, v, n * sizeof *d);
+    if (d && n) memcpy(d, v, n * sizeof *d);
     return d;
 }
 
 static float *copy_floats(const float *v, size_t n)
 {
     float *d = malloc((n ? n : 1) * sizeof *d);
-    if (d && n)
-        memcpy(d, v, n * sizeof *d);
+    if (d && n) memcpy(d, v, n * sizeof *d);
     return d;
 }
 
@@ -87,10 +85,10 @@ static int sample_dir_exists(void)
     return stat(samples_dir(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-#define NEED_SAMPLES()                                                      \
-    do {                                                                    \
-        if (!sample_dir_exists())                                           \
-            SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir()); \
+#define NEED_SAMPLES()                                                                             \
+    do {                                                                                           \
+        if (!sample_dir_exists())                                                                  \
+            SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());                      \
     } while (0)
 
 static c3d_file *open_sample(test_ctx *t, const char *rel)
@@ -118,8 +116,7 @@ static c3d_file *save_reopen(test_ctx *t, const c3d_file *f, const c3d_save_opti
     c3d_status st = c3d_save_memory(f, options, &bytes, &size, &err);
     CHECK_MSG(st == C3D_OK, "save failed: %s (%s) [%s]", c3d_strerror(st),
               err.message ? err.message : "", err.param);
-    if (st != C3D_OK)
-        return NULL;
+    if (st != C3D_OK) return NULL;
     c3d_file *g = OPEN_MEM(bytes, size, NULL);
     c3d_free(bytes);
     return g;
@@ -129,16 +126,16 @@ static c3d_file *save_reopen(test_ctx *t, const c3d_file *f, const c3d_save_opti
 /* Synthetic files with the independent builder                             */
 /* ------------------------------------------------------------------------ */
 
-#define SYN_MAXCH 8
+#define SYN_MAXCH  8
 #define SYN_FRAMES 100u
-#define SYN_SPF 10u
-#define SYN_N (SYN_FRAMES * SYN_SPF) /* samples per channel */
+#define SYN_SPF    10u
+#define SYN_N      (SYN_FRAMES * SYN_SPF) /* samples per channel */
 
 typedef struct synth {
-    int proc, storage;          /* C3DGEN_* */
-    int bits;                   /* ANALOG:BITS; 0: absent */
-    const char *format;         /* ANALOG:FORMAT; NULL: absent */
-    double gen;                 /* ANALOG:GEN_SCALE */
+    int proc, storage;  /* C3DGEN_* */
+    int bits;           /* ANALOG:BITS; 0: absent */
+    const char *format; /* ANALOG:FORMAT; NULL: absent */
+    double gen;         /* ANALOG:GEN_SCALE */
     int nch;
     const char *label[SYN_MAXCH];
     const char *unit[SYN_MAXCH];
@@ -150,8 +147,7 @@ typedef struct synth {
 static synth *synth_new(int proc, int storage, int bits, const char *format, double gen, int nch)
 {
     synth *s = calloc(1, sizeof *s);
-    if (s == NULL)
-        abort();
+    if (s == NULL) abort();
     s->proc = proc;
     s->storage = storage;
     s->bits = bits;
@@ -192,10 +188,8 @@ static c3d_file *synth_open(test_ctx *t, const synth *s)
     c3dgen_param_ints(g, "ANALOG", "OFFSET", s->noffset ? s->noffset : s->nch, s->offset);
     c3dgen_param_strings(g, "ANALOG", "LABELS", s->nch, s->label, 0);
     c3dgen_param_strings(g, "ANALOG", "UNITS", s->nch, s->unit, 4);
-    if (s->bits)
-        c3dgen_param_int(g, "ANALOG", "BITS", s->bits);
-    if (s->format)
-        c3dgen_param_string(g, "ANALOG", "FORMAT", s->format);
+    if (s->bits) c3dgen_param_int(g, "ANALOG", "BITS", s->bits);
+    if (s->format) c3dgen_param_string(g, "ANALOG", "FORMAT", s->format);
     c3dgen_set_data(g, SYN_FRAMES, 0, (uint32_t)s->nch, SYN_SPF);
     for (uint32_t i = 0; i < SYN_N; i++)
         for (int c = 0; c < s->nch; c++)
@@ -237,8 +231,7 @@ static void want_one(wantset *s, c3d_audit_code code, int channel)
 static int in_set(const wantset *s, c3d_audit_code code, int channel)
 {
     for (size_t i = 0; s && i < s->n; i++)
-        if (s->w[i].code == code && s->w[i].channel == channel)
-            return 1;
+        if (s->w[i].code == code && s->w[i].channel == channel) return 1;
     return 0;
 }
 
@@ -246,8 +239,7 @@ static const c3d_finding *find_finding(const c3d_finding *x, size_t n, c3d_audit
                                        int channel)
 {
     for (size_t i = 0; i < n; i++)
-        if (x[i].code == code && x[i].channel + 1 == channel)
-            return &x[i];
+        if (x[i].code == code && x[i].channel + 1 == channel) return &x[i];
     return NULL;
 }
 
@@ -288,8 +280,7 @@ static void audit_expect(test_ctx *t, const char *what, const c3d_file *f, const
     size_t n = 0;
     c3d_status st = c3d_audit(f, &x, &n);
     CHECK_MSG(st == C3D_OK, "%s: c3d_audit: %s", what, c3d_strerror(st));
-    if (st != C3D_OK)
-        return;
+    if (st != C3D_OK) return;
     check_findings(t, what, x, n, must, may);
     c3d_free(x);
 }
@@ -344,7 +335,8 @@ static void test_scaling_table(test_ctx *t)
         for (uint32_t i = 0; i < SYN_N; i++)
             for (int c = 0; c < 2; c++) {
                 double want = ((s->v[i][c] - s->offset[c]) * s->scale[c]) * 0.5;
-                bad_raw += praw[i * 2 + c] != (float)s->v[i][c] || raw[i * 2 + c] != praw[i * 2 + c];
+                bad_raw +=
+                    praw[i * 2 + c] != (float)s->v[i][c] || raw[i * 2 + c] != praw[i * 2 + c];
                 bad_phys += pphys[i * 2 + c] != want || phys[i * 2 + c] != want;
                 bad_f32 += pf32[i * 2 + c] != (float)want;
             }
@@ -388,7 +380,7 @@ static void test_scaling_table_continuation(test_ctx *t)
     static char names[NC][8], units[NC][8];
     const char *lp[NC], *up[NC];
     for (int c = 0; c < NC; c++) {
-        scale[c] = 0.5 + c;      /* exact in float */
+        scale[c] = 0.5 + c; /* exact in float */
         offset[c] = 1000 + c;
         snprintf(names[c], sizeof names[c], "C%d", c + 1);
         snprintf(units[c], sizeof units[c], "u%d", c % 7);
@@ -454,11 +446,11 @@ static void test_scaling_table_continuation(test_ctx *t)
 /* ------------------------------------------------------------------------ */
 
 #define GEN16_10V 0.00030517578125  /* 20 V / 2^16 */
-#define GEN16_5V 0.000152587890625  /* 10 V / 2^16 */
+#define GEN16_5V  0.000152587890625 /* 10 V / 2^16 */
 #define LSB12_10V 0.0048828125      /* 20 V / 2^12 */
-#define LSB12_5V 0.00244140625      /* 10 V / 2^12 */
+#define LSB12_5V  0.00244140625     /* 10 V / 2^12 */
 #define LSB14_10V 0.001220703125    /* 20 V / 2^14 */
-#define LSB14_5V 0.0006103515625    /* 10 V / 2^14 */
+#define LSB14_5V  0.0006103515625   /* 10 V / 2^14 */
 
 /* Three independent sines (3, 7 and 11 cycles per file): no clipping, no
  * correlation between neighbours. */
@@ -545,8 +537,7 @@ static void test_audit_14bit_dead_and_clipped(test_ctx *t)
 {
     synth *s = synth_new(C3DGEN_DEC, C3DGEN_INT, 14, "SIGNED", 1.0, 6);
     static const char *names[6] = {"SIG1", "GHOST", "CLIP", "CONST", "NOISE", "SIG2"};
-    for (int c = 0; c < 6; c++)
-        synth_channel(s, c, names[c], "V", 0, LSB14_10V);
+    for (int c = 0; c < 6; c++) synth_channel(s, c, names[c], "V", 0, LSB14_10V);
     uint32_t seed = 99;
     size_t at_rails = 0;
     for (uint32_t i = 0; i < SYN_N; i++) {
@@ -648,8 +639,9 @@ static void test_audit_bits_and_offsets(test_ctx *t)
         double lo, hi, b;
         CHECK_EQ_INT(c3d_audit(f, &x, &n), C3D_OK);
         const c3d_finding *k = find_finding(x, n, C3D_AUDIT_BITS_EXCEEDED, 1);
-        CHECK(k == NULL || (finding_value(k, "low", &lo) && finding_value(k, "high", &hi) &&
-                            finding_value(k, "bits", &b) && lo == -20000 && hi == 20000 && b == 12));
+        CHECK(k == NULL ||
+              (finding_value(k, "low", &lo) && finding_value(k, "high", &hi) &&
+               finding_value(k, "bits", &b) && lo == -20000 && hi == 20000 && b == 12));
         c3d_free(x);
         c3d_close(f);
     }
@@ -726,8 +718,7 @@ static void test_audit_non_finite(test_ctx *t)
     synth_channel(s, 1, "B", "V", 0, 1);
     fill_clean(s, 0, 2, 8000, 0);
     static const uint32_t nan_at[] = {100, 101, 500, 700, SYN_N - 1};
-    for (size_t k = 0; k < 5; k++)
-        s->v[nan_at[k]][0] = NAN;
+    for (size_t k = 0; k < 5; k++) s->v[nan_at[k]][0] = NAN;
     c3d_file *f = synth_open(t, s);
     if (f != NULL) {
         wantset must = {0};
@@ -793,10 +784,10 @@ static void test_audit_short_lists(test_ctx *t)
         CHECK_EQ_INT(c3d_audit(f, &x, &n), C3D_OK);
         for (size_t i = 0; i < n; i++) {
             double v, ch;
-            if (x[i].code != C3D_AUDIT_SHORT_SCALE_LIST)
-                continue;
+            if (x[i].code != C3D_AUDIT_SHORT_SCALE_LIST) continue;
             lists++;
-            if (finding_value(&x[i], "values", &v) && finding_value(&x[i], "channels", &ch) && ch == 4) {
+            if (finding_value(&x[i], "values", &v) && finding_value(&x[i], "channels", &ch) &&
+                ch == 4) {
                 seen2 |= v == 2;
                 seen3 |= v == 3;
             }
@@ -821,7 +812,8 @@ static void fill_prescaled(synth *s, int32_t k12[SYN_N], int32_t k14[SYN_N], int
 {
     uint32_t seed = 4242;
     for (uint32_t i = 0; i < SYN_N; i++) {
-        k12[i] = (int32_t)clampd(floor(1800 * sine(3, i, SYN_N) + 0.5) + noise_int(&seed, 2), -2048, 2047);
+        k12[i] = (int32_t)clampd(floor(1800 * sine(3, i, SYN_N) + 0.5) + noise_int(&seed, 2), -2048,
+                                 2047);
         k14[i] = (int32_t)floor(7000 * sine(11, i, SYN_N) + 0.5);
         kodd[i] = (int32_t)floor(20000 * sine(5, i, SYN_N) + 0.5) + noise_int(&seed, 3);
         s->v[i][0] = (float)((double)k12[i] * LSB12_10V);
@@ -859,7 +851,8 @@ static void test_audit_prescaled(test_ctx *t)
         double v;
         CHECK_EQ_INT(c3d_audit(f, &x, &n), C3D_OK);
         const c3d_finding *k = find_finding(x, n, C3D_AUDIT_ADC_GRID, 1);
-        CHECK_MSG(k == NULL || (finding_value(k, "step", &v) && fabs(v - LSB12_10V) <= 1e-6 * LSB12_10V),
+        CHECK_MSG(k == NULL ||
+                      (finding_value(k, "step", &v) && fabs(v - LSB12_10V) <= 1e-6 * LSB12_10V),
                   "12-bit grid step %.9g", k && finding_value(k, "step", &v) ? v : -1.0);
         k = find_finding(x, n, C3D_AUDIT_RAW_RECOVERABLE, 1);
         CHECK(k == NULL || (finding_value(k, "scale", &v) && v == LSB12_10V));
@@ -905,8 +898,8 @@ static void test_audit_prescaled_unipolar(test_ctx *t)
     const double *p = c3d_analog_physical(f);
     size_t wrong = 0;
     for (uint32_t i = 0; rebuilt == 1 && i < SYN_N; i++)
-        wrong += r[i] != floorf(r[i]) || r[i] < -32768 || r[i] > 32767 ||
-                 p[i] != (double)k[i] * step;
+        wrong +=
+            r[i] != floorf(r[i]) || r[i] < -32768 || r[i] > 32767 || p[i] != (double)k[i] * step;
     CHECK_EQ_UINT(wrong, 0);
     /* any OFFSET that puts the counts in range is right: -32768 - min(k)
      * up to 32767 - max(k), within int16 */
@@ -915,7 +908,8 @@ static void test_audit_prescaled_unipolar(test_ctx *t)
         if (k[i] < kmin) kmin = k[i];
         if (k[i] > kmax) kmax = k[i];
     }
-    CHECK(rebuilt == 0 || (cs.offset >= -32768 && cs.offset + kmin >= -32768 && cs.offset + kmax <= 32767));
+    CHECK(rebuilt == 0 ||
+          (cs.offset >= -32768 && cs.offset + kmin >= -32768 && cs.offset + kmax <= 32767));
     c3d_close(f);
 }
 
@@ -923,7 +917,8 @@ static void test_audit_prescaled_unipolar(test_ctx *t)
 static void test_no_channels(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.point_rate = 50;
     o.samples_per_frame = 1;
     c3d_file *f = NULL;
@@ -960,8 +955,7 @@ static void test_audit_no_grid_near_float_precision(test_ctx *t)
         v += (7 + (int)(lcg_next(&seed) % 34u)) * ulp;
         s->v[i][0] = (i % 2) ? v : 6.0305 - v; /* both ends of [3, 3.03) */
     }
-    for (uint32_t i = 0; i < SYN_N; i++)
-        s->v[i][0] = (float)s->v[i][0];
+    for (uint32_t i = 0; i < SYN_N; i++) s->v[i][0] = (float)s->v[i][0];
     c3d_file *f = synth_open(t, s);
     if (f != NULL) {
         wantset must = {0};
@@ -989,23 +983,19 @@ static int take_snapshot(const c3d_file *f, snapshot *s)
 {
     c3d_info info;
     memset(s, 0, sizeof *s);
-    if (c3d_file_info(f, &info) != C3D_OK)
-        return 0;
+    if (c3d_file_info(f, &info) != C3D_OK) return 0;
     s->a = info.analog_channels;
     s->n = c3d_analog_samples(f);
     s->g = info.gen_scale;
-    if (!s->a || !s->n || !c3d_analog_raw(f) || !c3d_analog_physical(f))
-        return 0;
+    if (!s->a || !s->n || !c3d_analog_raw(f) || !c3d_analog_physical(f)) return 0;
     s->raw = copy_floats(c3d_analog_raw(f), (size_t)s->n * s->a);
     s->phys = copy_doubles(c3d_analog_physical(f), (size_t)s->n * s->a);
     s->scale = malloc(s->a * sizeof *s->scale);
     s->offset = malloc(s->a * sizeof *s->offset);
-    if (!s->raw || !s->phys || !s->scale || !s->offset)
-        abort();
+    if (!s->raw || !s->phys || !s->scale || !s->offset) abort();
     for (size_t c = 0; c < s->a; c++) {
         c3d_channel_scaling cs;
-        if (c3d_analog_scaling(f, c, &cs) != C3D_OK)
-            return 0;
+        if (c3d_analog_scaling(f, c, &cs) != C3D_OK) return 0;
         s->scale[c] = cs.scale;
         s->offset[c] = cs.offset;
     }
@@ -1032,12 +1022,10 @@ static size_t changed_channels(const c3d_file *f, const snapshot *s, double *wor
         int differs = 0;
         for (uint64_t i = 0; i < s->n; i++) {
             double was = s->phys[i * s->a + c], now = p[i * s->a + c];
-            if (same_double(was, now))
-                continue;
+            if (same_double(was, now)) continue;
             differs = 1;
             double rel = was != 0 ? fabs(now - was) / fabs(was) : INFINITY;
-            if (!(rel <= *worst_rel))
-                *worst_rel = rel;
+            if (!(rel <= *worst_rel)) *worst_rel = rel;
         }
         bad += (size_t)differs;
     }
@@ -1057,8 +1045,7 @@ static void gen_scale_on_file(test_ctx *t, const char *path, size_t *files, size
 {
     c3d_file *f = NULL;
     snapshot s;
-    if (c3d_open_path(&f, path, NULL, NULL) != C3D_OK)
-        return; /* the deliberately broken sample */
+    if (c3d_open_path(&f, path, NULL, NULL) != C3D_OK) return; /* the deliberately broken sample */
     if (!take_snapshot(f, &s)) {
         c3d_close(f);
         return;
@@ -1107,7 +1094,8 @@ static void gen_scale_on_file(test_ctx *t, const char *path, size_t *files, size
         size_t differ = 0;
         for (size_t i = 0; p1 && p2 && i < (size_t)s.n * s.a; i++)
             differ += !same_double(p1[i], p2[i]);
-        CHECK_MSG(p1 && p2 && differ == 0, "%s: %zu physical values differ after save", path, differ);
+        CHECK_MSG(p1 && p2 && differ == 0, "%s: %zu physical values differ after save", path,
+                  differ);
         c3d_close(g);
     }
     c3d_close(f);
@@ -1124,8 +1112,8 @@ static void gen_scale_on_file(test_ctx *t, const char *path, size_t *files, size
     for (size_t c = 0; c < s.a; c++) {
         c3d_channel_scaling cs;
         c3d_analog_scaling(f, c, &cs);
-        CHECK_MSG(cs.scale == s.scale[c] && cs.offset == s.offset[c], "%s: rescale changed channel %zu",
-                  path, c + 1);
+        CHECK_MSG(cs.scale == s.scale[c] && cs.offset == s.offset[c],
+                  "%s: rescale changed channel %zu", path, c + 1);
         for (uint64_t i = 0; i < s.n; i++) {
             size_t k = (size_t)i * s.a + c;
             double want = (((double)s.raw[k] - s.offset[c]) * s.scale[c]) * g2;
@@ -1135,7 +1123,8 @@ static void gen_scale_on_file(test_ctx *t, const char *path, size_t *files, size
                 off_ratio++;
         }
     }
-    CHECK_MSG(wrong == 0, "%s: rescale: %zu values not ((raw - OFFSET) * SCALE) * GEN_SCALE'", path, wrong);
+    CHECK_MSG(wrong == 0, "%s: rescale: %zu values not ((raw - OFFSET) * SCALE) * GEN_SCALE'", path,
+              wrong);
     CHECK_MSG(off_ratio == 0, "%s: rescale: %zu values not changed by new/old", path, off_ratio);
     c3d_close(f);
     free_snapshot(&s);
@@ -1144,8 +1133,7 @@ static void gen_scale_on_file(test_ctx *t, const char *path, size_t *files, size
 static int is_c3d_name(const char *name)
 {
     size_t n = strlen(name);
-    if (n < 4)
-        return 0;
+    if (n < 4) return 0;
     const char *e = name + n - 4;
     return e[0] == '.' && (e[1] | 0x20) == 'c' && e[2] == '3' && (e[3] | 0x20) == 'd';
 }
@@ -1158,17 +1146,14 @@ static void test_gen_scale_every_sample(test_ctx *t)
     size_t files = 0, inexact_files = 0;
     struct dirent *d;
     while ((d = readdir(top)) != NULL) {
-        if (d->d_name[0] == '.')
-            continue;
+        if (d->d_name[0] == '.') continue;
         char sub[1024];
         snprintf(sub, sizeof sub, "%s/%s", samples_dir(), d->d_name);
         DIR *dir = opendir(sub);
-        if (dir == NULL)
-            continue;
+        if (dir == NULL) continue;
         struct dirent *e;
         while ((e = readdir(dir)) != NULL) {
-            if (!is_c3d_name(e->d_name))
-                continue;
+            if (!is_c3d_name(e->d_name)) continue;
             char path[2048];
             snprintf(path, sizeof path, "%s/%s", sub, e->d_name);
             gen_scale_on_file(t, path, &files, &inexact_files);
@@ -1218,15 +1203,15 @@ enum { CH_FRAMES = 50, CH_SPF = 4, CH_N = CH_FRAMES * CH_SPF };
 static c3d_file *channel_file(test_ctx *t, c3d_storage storage, float raw[CH_N][3])
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.storage = storage;
     o.point_rate = 100;
     o.samples_per_frame = CH_SPF;
     o.gen_scale = 0.125;
     c3d_file *f = NULL;
     CHECK_EQ_INT(c3d_new(&f, &o, NULL), C3D_OK);
-    if (f == NULL)
-        return NULL;
+    if (f == NULL) return NULL;
     CHECK_EQ_INT(c3d_add_analog(f, "A", "", "V", 10, 0.5, NULL), C3D_OK);
     CHECK_EQ_INT(c3d_add_analog(f, "B", "", "N", -20, 0.25, NULL), C3D_OK);
     CHECK_EQ_INT(c3d_add_analog(f, "C", "", "N", 0, 1, NULL), C3D_OK);
@@ -1240,11 +1225,11 @@ static c3d_file *channel_file(test_ctx *t, c3d_storage storage, float raw[CH_N][
     return f;
 }
 
-static size_t param_bytes_differ(const c3d_file *f, const char *name, const void *bytes, size_t size)
+static size_t param_bytes_differ(const c3d_file *f, const char *name, const void *bytes,
+                                 size_t size)
 {
     const c3d_param *p = c3d_find_param(f, name);
-    if (p == NULL || c3d_param_data_size(p) != size)
-        return 1;
+    if (p == NULL || c3d_param_data_size(p) != size) return 1;
     return memcmp(c3d_param_data(p), bytes, size) != 0;
 }
 
@@ -1258,15 +1243,14 @@ typedef struct frozen {
 static void freeze(const c3d_file *f, frozen *z)
 {
     take_snapshot(f, &z->s);
-    const c3d_param *sp = c3d_find_param(f, "ANALOG:SCALE"), *op = c3d_find_param(f, "ANALOG:OFFSET");
+    const c3d_param *sp = c3d_find_param(f, "ANALOG:SCALE"),
+                    *op = c3d_find_param(f, "ANALOG:OFFSET");
     z->scale_size = sp ? c3d_param_data_size(sp) : 0;
     z->offset_size = op ? c3d_param_data_size(op) : 0;
     z->scale_bytes = malloc(z->scale_size + 1);
     z->offset_bytes = malloc(z->offset_size + 1);
-    if (sp)
-        memcpy(z->scale_bytes, c3d_param_data(sp), z->scale_size);
-    if (op)
-        memcpy(z->offset_bytes, c3d_param_data(op), z->offset_size);
+    if (sp) memcpy(z->scale_bytes, c3d_param_data(sp), z->scale_size);
+    if (op) memcpy(z->offset_bytes, c3d_param_data(op), z->offset_size);
 }
 
 static void check_frozen(test_ctx *t, const c3d_file *f, frozen *z, const char *what)
@@ -1318,12 +1302,14 @@ static void test_channel_edits_integer(test_ctx *t)
     frozen z;
     freeze(f, &z);
     inexact = 12345;
-    CHECK_EQ_INT(c3d_set_channel_scale(f, 0, 0.75, C3D_SCALE_KEEP_PHYSICAL, &inexact), C3D_ERR_INEXACT);
+    CHECK_EQ_INT(c3d_set_channel_scale(f, 0, 0.75, C3D_SCALE_KEEP_PHYSICAL, &inexact),
+                 C3D_ERR_INEXACT);
     check_frozen(t, f, &z, "SCALE ratio 1/3");
 
     /* C: SCALE 1 -> 0.5 doubles counts up to 40000: beyond int16, refused */
     freeze(f, &z);
-    CHECK_EQ_INT(c3d_set_channel_scale(f, 2, 0.5, C3D_SCALE_KEEP_PHYSICAL, &inexact), C3D_ERR_INEXACT);
+    CHECK_EQ_INT(c3d_set_channel_scale(f, 2, 0.5, C3D_SCALE_KEEP_PHYSICAL, &inexact),
+                 C3D_ERR_INEXACT);
     check_frozen(t, f, &z, "SCALE doubling beyond int16");
 
     /* B: OFFSET -20 -> -10: raw' = raw + 10 */
@@ -1332,8 +1318,7 @@ static void test_channel_edits_integer(test_ctx *t)
     CHECK_EQ_UINT(inexact, 0);
     r = c3d_analog_raw(f);
     wrong = 0;
-    for (int i = 0; i < CH_N; i++)
-        wrong += r[i * 3 + 1] != raw[i][1] + 10;
+    for (int i = 0; i < CH_N; i++) wrong += r[i * 3 + 1] != raw[i][1] + 10;
     CHECK_EQ_UINT(wrong, 0);
     CHECK_EQ_UINT(changed_channels(f, &s, &worst), 0);
     CHECK_EQ_INT(c3d_analog_scaling(f, 1, &cs), C3D_OK);
@@ -1341,7 +1326,8 @@ static void test_channel_edits_integer(test_ctx *t)
 
     /* C: OFFSET 0 -> 20000 would need counts up to 40000: refused */
     freeze(f, &z);
-    CHECK_EQ_INT(c3d_set_channel_offset(f, 2, 20000, C3D_SCALE_KEEP_PHYSICAL, &inexact), C3D_ERR_INEXACT);
+    CHECK_EQ_INT(c3d_set_channel_offset(f, 2, 20000, C3D_SCALE_KEEP_PHYSICAL, &inexact),
+                 C3D_ERR_INEXACT);
     check_frozen(t, f, &z, "OFFSET beyond int16");
     /* a fractional OFFSET cannot be stored in the int16 parameter */
     freeze(f, &z);
@@ -1351,7 +1337,8 @@ static void test_channel_edits_integer(test_ctx *t)
     freeze(f, &z);
     CHECK(c3d_set_channel_scale(f, 2, 0.0, C3D_SCALE_KEEP_PHYSICAL, &inexact) != C3D_OK);
     check_frozen(t, f, &z, "SCALE 0");
-    CHECK_EQ_INT(c3d_set_channel_scale(f, 3, 1.0, C3D_SCALE_KEEP_PHYSICAL, &inexact), C3D_ERR_RANGE);
+    CHECK_EQ_INT(c3d_set_channel_scale(f, 3, 1.0, C3D_SCALE_KEEP_PHYSICAL, &inexact),
+                 C3D_ERR_RANGE);
     CHECK_EQ_INT(c3d_set_channel_offset(f, 3, 1.0, C3D_SCALE_RESCALE, &inexact), C3D_ERR_RANGE);
     free_snapshot(&s);
 
@@ -1428,8 +1415,7 @@ static void test_channel_offset_inferred_unsigned(test_ctx *t)
     CHECK_EQ_INT(c3d_set_channel_offset(f, 1, 1000, C3D_SCALE_RESCALE, &inexact), C3D_OK);
     for (int pass = 0; pass < 2; pass++) {
         c3d_file *g = pass == 0 ? f : save_reopen(t, f, NULL);
-        if (g == NULL)
-            break;
+        if (g == NULL) break;
         const char *where = pass == 0 ? "in the handle" : "after save";
         const double *p = c3d_analog_physical(g);
         REQUIRE(p != NULL);
@@ -1438,15 +1424,16 @@ static void test_channel_offset_inferred_unsigned(test_ctx *t)
             wrong_a += p[i * 2 + 0] != ((s->v[i][0] - 32768) * 1.0) * (double)(float)GEN16_10V;
             wrong_b += p[i * 2 + 1] != ((s->v[i][1] - 1000) * 1.0) * (double)(float)GEN16_10V;
         }
-        CHECK_MSG(wrong_a == 0, "%s: %zu physical values of the untouched channel A changed", where, wrong_a);
-        CHECK_MSG(wrong_b == 0, "%s: %zu physical values of B are not (raw - 1000) x factor", where, wrong_b);
+        CHECK_MSG(wrong_a == 0, "%s: %zu physical values of the untouched channel A changed", where,
+                  wrong_a);
+        CHECK_MSG(wrong_b == 0, "%s: %zu physical values of B are not (raw - 1000) x factor", where,
+                  wrong_b);
         c3d_channel_scaling cs;
         c3d_analog_scaling(g, 0, &cs);
         CHECK_MSG(cs.format == C3D_ANALOG_UNSIGNED && cs.offset == 32768,
                   "%s: channel A read %s with OFFSET %g", where,
                   cs.format == C3D_ANALOG_UNSIGNED ? "unsigned" : "signed", cs.offset);
-        if (g != f)
-            c3d_close(g);
+        if (g != f) c3d_close(g);
     }
     c3d_close(f);
     free(s);
@@ -1459,8 +1446,7 @@ static void test_channel_offset_inferred_unsigned(test_ctx *t)
 static void audit_sample(test_ctx *t, const char *rel, const wantset *must, const wantset *may)
 {
     c3d_file *f = open_sample(t, rel);
-    if (f == NULL)
-        return;
+    if (f == NULL) return;
     audit_expect(t, rel, f, must, may);
     c3d_close(f);
 }
@@ -1552,7 +1538,8 @@ static void test_audit_sample25(test_ctx *t)
 static void test_audit_sample02(test_ctx *t)
 {
     NEED_SAMPLES();
-    static const char *const files[] = {"pc_int", "pc_real", "dec_int", "dec_real", "sgi_int", "sgi_real"};
+    static const char *const files[] = {"pc_int",   "pc_real", "dec_int",
+                                        "dec_real", "sgi_int", "sgi_real"};
     for (size_t i = 0; i < 6; i++) {
         char rel[64];
         snprintf(rel, sizeof rel, "sample_02/%s.c3d", files[i]);
@@ -1580,8 +1567,7 @@ static size_t rail_run(const float *raw, size_t a, uint64_t n, size_t c)
         float v = raw[i * a + c];
         int rail = v == 32767.0f || v == -32767.0f || v == -32768.0f;
         run = rail && i > 0 && raw[(i - 1) * a + c] == v ? run + 1 : (size_t)rail;
-        if (run > best)
-            best = run;
+        if (run > best) best = run;
     }
     return best;
 }
@@ -1599,8 +1585,7 @@ static void test_int_analog_sample25_04(test_ctx *t)
     CHECK_EQ_INT(c3d_plan_int_analog(f, plan), C3D_OK);
     double accept = 0;
     for (size_t c = 0; c < a; c++) {
-        if (plan[c].max_error > accept)
-            accept = plan[c].max_error;
+        if (plan[c].max_error > accept) accept = plan[c].max_error;
         /* the least resolution lost: a step of at most max(range, max|v|)
          * / 65000 is always possible with an int16 OFFSET */
         double lo = INFINITY, hi = -INFINITY;
@@ -1612,8 +1597,10 @@ static void test_int_analog_sample25_04(test_ctx *t)
         double bound = 0.5 * fmax(hi - lo, fmax(fabs(lo), fabs(hi))) / 65000.0;
         CHECK_MSG(plan[c].max_error <= bound, "04 channel %zu: plan max_error %.9g > %.9g", c + 1,
                   plan[c].max_error, bound);
-        CHECK_MSG(plan[c].offset >= -32768 && plan[c].offset <= 32767 && plan[c].offset == floor(plan[c].offset),
-                  "04 channel %zu: plan OFFSET %.9g is not an int16 (signed data)", c + 1, plan[c].offset);
+        CHECK_MSG(plan[c].offset >= -32768 && plan[c].offset <= 32767 &&
+                      plan[c].offset == floor(plan[c].offset),
+                  "04 channel %zu: plan OFFSET %.9g is not an int16 (signed data)", c + 1,
+                  plan[c].offset);
     }
     /* Mx1 spans -48401..40676 Nmm: it cannot be exact */
     CHECK(!plan[3].exact && plan[3].max_error > 0);
@@ -1626,7 +1613,8 @@ static void test_int_analog_sample25_04(test_ctx *t)
     c3d_status st = c3d_make_int_analog(f, accept, &err);
     CHECK_MSG(st == C3D_OK, "make_int_analog(%.9g): %s", accept, c3d_strerror(st));
     c3d_save_options so;
-    memset(&so, 0, sizeof so); so.size = sizeof so;
+    memset(&so, 0, sizeof so);
+    so.size = sizeof so;
     so.processor = C3D_PROC_DEC;
     so.storage = C3D_STORAGE_INT;
     c3d_file *g = st == C3D_OK ? save_reopen(t, f, &so) : NULL;
@@ -1646,9 +1634,11 @@ static void test_int_analog_sample25_04(test_ctx *t)
                 worst = e > worst ? e : worst;
                 beyond += !(e <= plan[c].max_error * (1 + 1e-9) + 1e-300);
             }
-            CHECK_MSG(beyond == 0, "04 -> int channel %zu: %zu values beyond max_error %.9g (worst %.9g)",
-                      c + 1, beyond, plan[c].max_error, worst);
-            CHECK_MSG(rail_run(r, a, s.n, c) < 2, "04 -> int channel %zu sits at the int16 limit", c + 1);
+            CHECK_MSG(beyond == 0,
+                      "04 -> int channel %zu: %zu values beyond max_error %.9g (worst %.9g)", c + 1,
+                      beyond, plan[c].max_error, worst);
+            CHECK_MSG(rail_run(r, a, s.n, c) < 2, "04 -> int channel %zu sits at the int16 limit",
+                      c + 1);
         }
         /* Mx1 keeps its sign where 04i wrapped it */
         size_t flips = 0;
@@ -1693,7 +1683,8 @@ static void test_int_analog_exact_grid(test_ctx *t)
     c3d_status st = c3d_make_int_analog(f, plan[1].max_error, NULL);
     CHECK_MSG(st == C3D_OK, "make_int_analog accepting FREE's loss: %s", c3d_strerror(st));
     c3d_save_options so;
-    memset(&so, 0, sizeof so); so.size = sizeof so;
+    memset(&so, 0, sizeof so);
+    so.size = sizeof so;
     so.storage = C3D_STORAGE_INT;
     c3d_file *g = st == C3D_OK ? save_reopen(t, f, &so) : NULL;
     if (g != NULL) {
@@ -1703,7 +1694,8 @@ static void test_int_analog_exact_grid(test_ctx *t)
         for (uint32_t i = 0; i < SYN_N; i++) {
             grid_changed += (float)p[i * 3 + 0] != (float)before.phys[i * 3 + 0];
             grid_changed += (float)p[i * 3 + 2] != (float)before.phys[i * 3 + 2];
-            free_far += !(fabs(p[i * 3 + 1] - before.phys[i * 3 + 1]) <= plan[1].max_error * (1 + 1e-9));
+            free_far +=
+                !(fabs(p[i * 3 + 1] - before.phys[i * 3 + 1]) <= plan[1].max_error * (1 + 1e-9));
         }
         CHECK_EQ_UINT(grid_changed, 0);
         CHECK_EQ_UINT(free_far, 0);
@@ -1784,7 +1776,8 @@ static void test_reconstruct_then_integer(test_ctx *t)
     CHECK_EQ_INT(c3d_reconstruct_raw(f, &rebuilt), C3D_OK);
     CHECK_EQ_UINT(rebuilt, 1);
     c3d_save_options so;
-    memset(&so, 0, sizeof so); so.size = sizeof so;
+    memset(&so, 0, sizeof so);
+    so.size = sizeof so;
     so.storage = C3D_STORAGE_INT;
     c3d_file *g = save_reopen(t, f, &so);
     if (g != NULL) {
@@ -1810,8 +1803,7 @@ static void test_reconstruct_then_integer(test_ctx *t)
 static void reconstruct_sample(test_ctx *t, const char *rel, int first, int last, double lsb)
 {
     c3d_file *f = open_sample(t, rel);
-    if (f == NULL)
-        return;
+    if (f == NULL) return;
     snapshot s;
     if (!take_snapshot(f, &s)) {
         CHECK_MSG(0, "%s: no analog data", rel);

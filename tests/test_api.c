@@ -137,7 +137,8 @@ static void test_last_error(test_ctx *t)
     REQUIRE(e != NULL);
     CHECK_EQ_INT(e->code, C3D_OK);
     int16_t v = 3;
-    CHECK_EQ_INT(c3d_set_param(f, "POINT:USED", C3D_TYPE_INT16, 0, NULL, &v, NULL), C3D_ERR_MANAGED);
+    CHECK_EQ_INT(c3d_set_param(f, "POINT:USED", C3D_TYPE_INT16, 0, NULL, &v, NULL),
+                 C3D_ERR_MANAGED);
     CHECK_EQ_INT(e->code, C3D_ERR_MANAGED);
     CHECK_EQ_STR(e->param, "POINT:USED");
     CHECK(e->message && strstr(e->message, "c3d_set_param POINT:USED") != NULL);

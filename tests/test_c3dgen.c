@@ -11,8 +11,7 @@
 
 static unsigned rd16(const uint8_t *p, int proc)
 {
-    return proc == C3DGEN_MIPS ? (unsigned)(p[0] << 8 | p[1])
-                               : (unsigned)(p[1] << 8 | p[0]);
+    return proc == C3DGEN_MIPS ? (unsigned)(p[0] << 8 | p[1]) : (unsigned)(p[1] << 8 | p[0]);
 }
 
 static int rds16(const uint8_t *p, int proc)
@@ -25,14 +24,19 @@ static float rdf(const uint8_t *p, int proc)
 {
     uint8_t b[4];
     if (proc == C3DGEN_MIPS) {
-        b[0] = p[3]; b[1] = p[2]; b[2] = p[1]; b[3] = p[0];
+        b[0] = p[3];
+        b[1] = p[2];
+        b[2] = p[1];
+        b[3] = p[0];
     } else if (proc == C3DGEN_DEC) {
-        b[0] = p[2]; b[1] = p[3]; b[2] = p[0]; b[3] = p[1];
+        b[0] = p[2];
+        b[1] = p[3];
+        b[2] = p[0];
+        b[3] = p[1];
     } else {
         memcpy(b, p, 4);
     }
-    uint32_t u = (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 |
-                 (uint32_t)b[3] << 24;
+    uint32_t u = (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
     float f;
     memcpy(&f, &u, 4);
     return proc == C3DGEN_DEC ? f / 4.0f : f;
@@ -70,8 +74,8 @@ static void test_float_patterns(test_ctx *t)
 /* Walk the parameter records the way the spec describes them. */
 typedef struct walked {
     int records, groups;
-    size_t end;              /* offset after the last record */
-    long data_start;         /* POINT:DATA_START */
+    size_t end;      /* offset after the last record */
+    long data_start; /* POINT:DATA_START */
     int saw_event_times;
 } walked;
 
@@ -83,10 +87,8 @@ static walked walk(test_ctx *t, const uint8_t *f, size_t size, int proc)
     while (pos + 4 < size) {
         int n = (int8_t)f[pos];
         int id = (int8_t)f[pos + 1];
-        if (n < 0)
-            n = -n;
-        if (!CHECK(n > 0))
-            break;
+        if (n < 0) n = -n;
+        if (!CHECK(n > 0)) break;
         char name[128];
         memcpy(name, f + pos + 2, (size_t)n);
         name[n] = '\0';
@@ -101,8 +103,7 @@ static walked walk(test_ctx *t, const uint8_t *f, size_t size, int proc)
             int type = (int8_t)f[off_pos + 2];
             int nd = f[off_pos + 3];
             size_t count = 1;
-            for (int i = 0; i < nd; i++)
-                count *= f[off_pos + 4 + i];
+            for (int i = 0; i < nd; i++) count *= f[off_pos + 4 + i];
             size_t data = off_pos + 4 + (size_t)nd;
             size_t m = f[data + count * (size_t)abs(type)];
             w.end = data + count * (size_t)abs(type) + 1 + m;
@@ -114,8 +115,7 @@ static walked walk(test_ctx *t, const uint8_t *f, size_t size, int proc)
                 w.saw_event_times = 1;
             }
         }
-        if (next == 0)
-            break;
+        if (next == 0) break;
         CHECK_EQ_UINT(off_pos + next, w.end); /* exact next-offset */
         pos = off_pos + next;
     }
@@ -214,13 +214,13 @@ static void test_layout_knobs(test_ctx *t)
     size_t size;
     uint8_t *f = c3dgen_build(g, &size);
     CHECK_EQ_UINT(f[0], 3);
-    CHECK_EQ_UINT(f[1024 + 2], 9);          /* block count as forced */
+    CHECK_EQ_UINT(f[1024 + 2], 9); /* block count as forced */
     CHECK_EQ_UINT(c3dgen_get_layout(g)->data_start, 3 + 1 + 2);
     CHECK_EQ_UINT(c3dgen_record_offset(g, 0), 1024 + 4);
     CHECK_EQ_UINT(c3dgen_record_offset(g, used), 1024 + 4 + 2 + 5 + 3);
-    CHECK_EQ_INT((int8_t)f[c3dgen_record_offset(g, used)], -4); /* locked */
+    CHECK_EQ_INT((int8_t)f[c3dgen_record_offset(g, used)], -4);  /* locked */
     CHECK_EQ_INT((int8_t)f[c3dgen_record_offset(g, 0) + 1], -1); /* group id */
-    CHECK_EQ_UINT(size, 5u * 512);  /* header, 1 empty, params, 2 gap */
+    CHECK_EQ_UINT(size, 5u * 512); /* header, 1 empty, params, 2 gap */
     free(f);
     c3dgen_free(g);
 }

@@ -41,11 +41,9 @@ static void check_example_points(test_ctx *t, const c3d_file *f)
                 CHECK_NEAR(res[i], example_residual_byte(p) * 0.1, 1e-5);
                 CHECK_EQ_UINT(cam[i], (unsigned)example_camera_mask(p));
             } else {
-                CHECK_MSG(isnan(xyz[3 * i]) && isnan(xyz[3 * i + 1]) &&
-                              isnan(xyz[3 * i + 2]),
+                CHECK_MSG(isnan(xyz[3 * i]) && isnan(xyz[3 * i + 1]) && isnan(xyz[3 * i + 2]),
                           "frame %d point %d: invalid point not NaN (%g %g %g)", fr, p,
-                          (double)xyz[3 * i], (double)xyz[3 * i + 1],
-                          (double)xyz[3 * i + 2]);
+                          (double)xyz[3 * i], (double)xyz[3 * i + 1], (double)xyz[3 * i + 2]);
                 CHECK_EQ_DBL(res[i], -1.0);
                 CHECK_EQ_UINT(cam[i], 0);
             }
@@ -76,8 +74,7 @@ static void check_example_analog(test_ctx *t, const c3d_file *f)
     CHECK(c3d_analog_scaling(f, 2, &sc) != C3D_OK);
 }
 
-static void check_example_info(test_ctx *t, const c3d_file *f, int proc, int storage,
-                               size_t size)
+static void check_example_info(test_ctx *t, const c3d_file *f, int proc, int storage, size_t size)
 {
     c3d_info info;
     REQUIRE(c3d_file_info(f, &info) == C3D_OK);
@@ -145,8 +142,7 @@ static void test_example_all_encodings(test_ctx *t)
                     fprintf(stderr, "  (in example %s %s)\n", proc_names[i],
                             storages[k] == C3DGEN_INT ? "int" : "float");
                 CHECK_EQ_UINT(c3d_diagnostic_count(f), 0);
-                if (c3d_diagnostic_count(f) != 0)
-                    print_diags(f);
+                if (c3d_diagnostic_count(f) != 0) print_diags(f);
             }
             c3d_close(f);
             free(bytes);
@@ -191,8 +187,7 @@ static void test_copy_out(test_ctx *t)
     float raw[5 * 2];
     CHECK_EQ_INT(c3d_copy_analog_physical(f, 5, 5, ch, 1, phys), C3D_OK);
     for (int s = 0; s < 5; s++)
-        CHECK_NEAR(phys[s], (double)(example_analog_raw(1, 5 + s) - 2048) * 0.001f * 0.5,
-                   1e-9);
+        CHECK_NEAR(phys[s], (double)(example_analog_raw(1, 5 + s) - 2048) * 0.001f * 0.5, 1e-9);
     CHECK_EQ_INT(c3d_copy_analog_raw(f, 35, 5, NULL, 0, raw), C3D_OK);
     CHECK_EQ_DBL(raw[0], (double)example_analog_raw(0, 35));
     CHECK_EQ_DBL(raw[9], (double)example_analog_raw(1, 39));
@@ -212,8 +207,7 @@ static void test_events(test_ctx *t)
     for (size_t i = 0; i < 3; i++) {
         c3d_event e;
         REQUIRE(c3d_event_at(f, i, &e) == C3D_OK);
-        REQUIRE(e.label != NULL && e.context != NULL && e.description != NULL &&
-                e.subject != NULL);
+        REQUIRE(e.label != NULL && e.context != NULL && e.description != NULL && e.subject != NULL);
         if (strcmp(e.label, "RHS1") == 0) {
             seen |= 1;
             CHECK_EQ_INT(e.source, C3D_EVENT_HEADER);
@@ -259,15 +253,14 @@ static void test_word4_float(test_ctx *t)
         g->point_scale = -0.25;
         gen_minimal(g, 5, 1);
         c3dgen_set_data(g, 1, 5, 0, 0);
-        c3dgen_point(g, 0, 0, 1, 2, 3, 65535.0);  /* = int16 -1: invalid */
-        c3dgen_point(g, 0, 1, 1, 2, 3, -1.0);     /* invalid */
-        c3dgen_point(g, 0, 2, 1, 2, 3, 15888.0);  /* 0x3E10: mask 62, res 16 */
-        c3dgen_point(g, 0, 3, 1, 2, 3, 0.0);      /* valid, computed */
+        c3dgen_point(g, 0, 0, 1, 2, 3, 65535.0);         /* = int16 -1: invalid */
+        c3dgen_point(g, 0, 1, 1, 2, 3, -1.0);            /* invalid */
+        c3dgen_point(g, 0, 2, 1, 2, 3, 15888.0);         /* 0x3E10: mask 62, res 16 */
+        c3dgen_point(g, 0, 3, 1, 2, 3, 0.0);             /* valid, computed */
         c3dgen_point(g, 0, 4, -7.5, 0.125, 1e4, 0x7F05); /* 7 cameras, res 5 */
         c3d_file *f = OPEN_GEN(g);
         c3dgen_free(g);
-        if (f == NULL)
-            continue;
+        if (f == NULL) continue;
         const float *xyz = c3d_points(f), *res = c3d_residuals(f), *w4 = c3d_point_word4(f);
         const uint8_t *cam = c3d_cameras(f);
         if (xyz && res && w4 && cam) {
@@ -352,7 +345,8 @@ static void test_nonfinite_points_invalid(test_ctx *t)
         c3d_error err;
         REQUIRE(c3d_stream_open_memory(&s, bytes, size, NULL, &err) == C3D_OK);
         float sx[2 * 3 * 3], sr[2 * 3];
-        REQUIRE(c3d_stream_read(s, 0, 2, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = sx, .residual = sr}) == C3D_OK);
+        REQUIRE(c3d_stream_read(s, 0, 2, NULL, 0, NULL, 0,
+                                &(c3d_stream_out){.xyz = sx, .residual = sr}) == C3D_OK);
         CHECK(isnan(sx[1]) && isnan(sx[3]) && sr[0] == -1.0f && sr[1] == -1.0f);
         CHECK_EQ_DBL(sx[6], 4.0);
         c3d_stream_close(s);
@@ -365,7 +359,8 @@ static void test_nonfinite_points_invalid(test_ctx *t)
         c3d_free(out);
         /* another processor: invalid points */
         c3d_save_options so;
-        memset(&so, 0, sizeof so); so.size = sizeof so;
+        memset(&so, 0, sizeof so);
+        so.size = sizeof so;
         so.processor = proc == C3DGEN_INTEL ? C3D_PROC_MIPS : C3D_PROC_INTEL;
         REQUIRE(c3d_save_memory(f, &so, &out, &n, &err) == C3D_OK);
         c3d_file *back = OPEN_MEM(out, n, NULL);
@@ -389,8 +384,8 @@ static void test_word4_int(test_ctx *t)
     g->point_scale = 0.5;
     gen_minimal(g, 3, 1);
     c3dgen_set_data(g, 1, 3, 0, 0);
-    c3dgen_point(g, 0, 0, 10, -20, 30, -32768);   /* any negative: invalid */
-    c3dgen_point(g, 0, 1, 10, -20, 30, 0x7FFF);   /* mask 127, res 255 */
+    c3dgen_point(g, 0, 0, 10, -20, 30, -32768); /* any negative: invalid */
+    c3dgen_point(g, 0, 1, 10, -20, 30, 0x7FFF); /* mask 127, res 255 */
     c3dgen_point(g, 0, 2, -32768, 32767, 0, 0x0003);
     c3d_file *f = OPEN_GEN(g);
     c3dgen_free(g);
@@ -430,8 +425,7 @@ static void analog_group(c3dgen *g, int channels, int spf, const double *scale,
     c3dgen_param_float(g, "ANALOG", "GEN_SCALE", gen);
     c3dgen_param_floats(g, "ANALOG", "SCALE", channels, scale);
     c3dgen_param_ints(g, "ANALOG", "OFFSET", channels, offset);
-    if (format != NULL)
-        c3dgen_param_string(g, "ANALOG", "FORMAT", format);
+    if (format != NULL) c3dgen_param_string(g, "ANALOG", "FORMAT", format);
 }
 
 static void point_group_no_points(c3dgen *g, int frames)
@@ -455,12 +449,10 @@ static void test_analog_unsigned(test_ctx *t)
         c3dgen_set_data(g, 3, 0, 2, 1);
         const double samples[3][2] = {{0, 65535}, {32768, 40000}, {65535, 1}};
         for (uint32_t fr = 0; fr < 3; fr++)
-            for (uint32_t c = 0; c < 2; c++)
-                c3dgen_analog(g, fr, 0, c, samples[fr][c]);
+            for (uint32_t c = 0; c < 2; c++) c3dgen_analog(g, fr, 0, c, samples[fr][c]);
         c3d_file *f = OPEN_GEN(g);
         c3dgen_free(g);
-        if (f == NULL)
-            continue;
+        if (f == NULL) continue;
         c3d_info info;
         c3d_file_info(f, &info);
         CHECK_EQ_INT(info.analog_format, C3D_ANALOG_UNSIGNED);
@@ -477,8 +469,8 @@ static void test_analog_unsigned(test_ctx *t)
             for (int fr = 0; fr < 3; fr++)
                 for (int c = 0; c < 2; c++) {
                     CHECK_EQ_DBL(raw[fr * 2 + c], samples[fr][c]);
-                    CHECK_NEAR(phys[fr * 2 + c],
-                               (samples[fr][c] - offset[c]) * scale[c] * 0.25, 1e-9);
+                    CHECK_NEAR(phys[fr * 2 + c], (samples[fr][c] - offset[c]) * scale[c] * 0.25,
+                               1e-9);
                 }
         } else {
             CHECK_MSG(0, "analog arrays missing (%s)", proc_names[i]);
@@ -525,13 +517,12 @@ static void test_analog_signed_float(test_ctx *t)
 /* More than 255 points and channels: LABELS2, SCALE2, ...                  */
 /* ------------------------------------------------------------------------ */
 
-static void add_names(c3dgen *g, const char *group, const char *param, const char *fmt,
-                      int first, int n)
+static void add_names(c3dgen *g, const char *group, const char *param, const char *fmt, int first,
+                      int n)
 {
-    char (*buf)[12] = calloc((size_t)n, sizeof *buf);
+    char(*buf)[12] = calloc((size_t)n, sizeof *buf);
     const char **ptr = calloc((size_t)n, sizeof *ptr);
-    if (buf == NULL || ptr == NULL)
-        abort();
+    if (buf == NULL || ptr == NULL) abort();
     for (int i = 0; i < n; i++) {
         snprintf(buf[i], sizeof buf[i], fmt, first + i + 1);
         ptr[i] = buf[i];
@@ -581,10 +572,8 @@ static void test_continuation_parameters(test_ctx *t)
 
     c3dgen_set_data(g, 2, NP, NC, 1);
     for (uint32_t fr = 0; fr < 2; fr++) {
-        for (uint32_t p = 0; p < NP; p++)
-            c3dgen_point(g, fr, p, p, fr, 1, 1);
-        for (uint32_t c = 0; c < NC; c++)
-            c3dgen_analog(g, fr, 0, c, 100 + c + fr);
+        for (uint32_t p = 0; p < NP; p++) c3dgen_point(g, fr, p, p, fr, 1, 1);
+        for (uint32_t c = 0; c < NC; c++) c3dgen_analog(g, fr, 0, c, 100 + c + fr);
     }
     c3d_file *f = OPEN_GEN(g);
     c3dgen_free(g);
@@ -660,8 +649,7 @@ static c3dgen *frames_file(int proc, uint32_t frames)
     c3dgen_param_float(g, "POINT", "RATE", 100.0);
     c3dgen_param_data_start(g);
     c3dgen_set_data(g, frames, 1, 0, 0);
-    for (uint32_t fr = 0; fr < frames; fr++)
-        c3dgen_point(g, fr, 0, fr % 30000, 1, 2, 0);
+    for (uint32_t fr = 0; fr < frames; fr++) c3dgen_point(g, fr, 0, fr % 30000, 1, 2, 0);
     return g;
 }
 
@@ -685,8 +673,7 @@ static void check_frames(test_ctx *t, c3dgen *g, uint32_t want, const char *what
     if (xyz != NULL && info.frames == want)
         CHECK_EQ_DBL(xyz[(size_t)(want - 1) * 3], (double)((want - 1) % 30000));
     CHECK_NO_DIAG(f, C3D_DIAG_TRUNCATED_DATA);
-    if (t->failures != before)
-        fprintf(stderr, "  (%s)\n", what);
+    if (t->failures != before) fprintf(stderr, "  (%s)\n", what);
     c3d_close(f);
 }
 
@@ -757,11 +744,9 @@ static void test_truncated_data(test_ctx *t)
         CHECK_EQ_UINT(c3d_analog_samples(f), 24);
         CHECK_DIAG(f, C3D_DIAG_TRUNCATED_DATA);
         const float *xyz = c3d_points(f);
-        if (xyz != NULL)
-            CHECK_NEAR(xyz[(5 * 3 + 1) * 3], example_x(1, 5), 1e-3);
+        if (xyz != NULL) CHECK_NEAR(xyz[(5 * 3 + 1) * 3], example_x(1, 5), 1e-3);
         const float *raw = c3d_analog_raw(f);
-        if (raw != NULL)
-            CHECK_EQ_DBL(raw[23 * 2], (double)example_analog_raw(0, 23));
+        if (raw != NULL) CHECK_EQ_DBL(raw[23 * 2], (double)example_analog_raw(0, 23));
     }
     c3d_close(f);
     /* cut inside frame 7: at least the 6 whole frames, at most 7 */
@@ -827,11 +812,10 @@ static void test_missing_data_start(test_ctx *t)
     if (f != NULL) {
         c3d_info info;
         c3d_file_info(f, &info);
-        CHECK_EQ_UINT(info.data_start, 4);  /* header word 9 */
+        CHECK_EQ_UINT(info.data_start, 4); /* header word 9 */
         CHECK_DIAG(f, C3D_DIAG_MISSING_PARAM);
         const float *xyz = c3d_points(f);
-        if (xyz != NULL)
-            CHECK_NEAR(xyz[3 + 2], 3.0, 1e-5);
+        if (xyz != NULL) CHECK_NEAR(xyz[3 + 2], 3.0, 1e-5);
     }
     c3d_close(f);
     c3dgen_free(g);
@@ -844,8 +828,8 @@ static void test_missing_data_start(test_ctx *t)
 typedef struct mem_io {
     const uint8_t *data;
     size_t size, pos;
-    size_t chunk;       /* hand out at most this many bytes a read, 0 = all */
-    int fail_read_at;   /* fail the n-th read (1-based), 0 = never */
+    size_t chunk;     /* hand out at most this many bytes a read, 0 = all */
+    int fail_read_at; /* fail the n-th read (1-based), 0 = never */
     int fail_seek;
     int fail_size;
     int reads;
@@ -855,13 +839,10 @@ static int64_t mem_read(void *ctx, void *buf, size_t n)
 {
     mem_io *m = ctx;
     m->reads++;
-    if (m->fail_read_at && m->reads >= m->fail_read_at)
-        return -1;
+    if (m->fail_read_at && m->reads >= m->fail_read_at) return -1;
     size_t left = m->pos < m->size ? m->size - m->pos : 0;
-    if (n > left)
-        n = left;
-    if (m->chunk && n > m->chunk)
-        n = m->chunk;
+    if (n > left) n = left;
+    if (m->chunk && n > m->chunk) n = m->chunk;
     memcpy(buf, m->data + m->pos, n);
     m->pos += n;
     return (int64_t)n;
@@ -870,8 +851,7 @@ static int64_t mem_read(void *ctx, void *buf, size_t n)
 static int mem_seek(void *ctx, uint64_t offset)
 {
     mem_io *m = ctx;
-    if (m->fail_seek || offset > m->size)
-        return -1;
+    if (m->fail_seek || offset > m->size) return -1;
     m->pos = (size_t)offset;
     return 0;
 }
@@ -882,8 +862,7 @@ static int64_t mem_size(void *ctx)
     return m->fail_size ? -1 : (int64_t)m->size;
 }
 
-static void compare_files(test_ctx *t, const c3d_file *a, const c3d_file *b,
-                          const char *what)
+static void compare_files(test_ctx *t, const c3d_file *a, const c3d_file *b, const char *what)
 {
     int before = t->failures;
     c3d_info ia, ib;
@@ -916,8 +895,7 @@ static void compare_files(test_ctx *t, const c3d_file *a, const c3d_file *b,
         if (c3d_param_data_size(pa) == c3d_param_data_size(pb) && c3d_param_data_size(pa))
             CHECK_EQ_MEM(c3d_param_data(pa), c3d_param_data(pb), c3d_param_data_size(pa));
     }
-    if (t->failures != before)
-        fprintf(stderr, "  (%s)\n", what);
+    if (t->failures != before) fprintf(stderr, "  (%s)\n", what);
 }
 
 static void test_memory_path_io_identical(test_ctx *t)
@@ -966,8 +944,7 @@ static void test_io_short_reads(test_ctx *t)
     c3d_file *fi = NULL;
     c3d_error err;
     CHECK_EQ_INT(c3d_open_io(&fi, &io, NULL, &err), C3D_OK);
-    if (fm && fi)
-        compare_files(t, fm, fi, "memory vs io with 7-byte reads");
+    if (fm && fi) compare_files(t, fm, fi, "memory vs io with 7-byte reads");
     c3d_close(fm);
     c3d_close(fi);
     free(bytes);
@@ -1024,31 +1001,27 @@ static void test_io_failures(test_ctx *t)
 /* ------------------------------------------------------------------------ */
 
 typedef struct counting_alloc {
-    long live;        /* blocks not yet freed */
-    long calls;       /* malloc + realloc calls */
-    long fail_at;     /* fail the n-th call (1-based), 0 = never */
-    long bad_frees;   /* frees of pointers we never handed out */
+    long live;      /* blocks not yet freed */
+    long calls;     /* malloc + realloc calls */
+    long fail_at;   /* fail the n-th call (1-based), 0 = never */
+    long bad_frees; /* frees of pointers we never handed out */
 } counting_alloc;
 
 static void *ca_malloc(void *ctx, size_t size)
 {
     counting_alloc *a = ctx;
     a->calls++;
-    if (a->fail_at && a->calls == a->fail_at)
-        return NULL;
+    if (a->fail_at && a->calls == a->fail_at) return NULL;
     void *p = malloc(size ? size : 1);
-    if (p != NULL)
-        a->live++;
+    if (p != NULL) a->live++;
     return p;
 }
 
 static void ca_free(void *ctx, void *ptr)
 {
     counting_alloc *a = ctx;
-    if (ptr == NULL)
-        return;
-    if (a->live <= 0)
-        a->bad_frees++;
+    if (ptr == NULL) return;
+    if (a->live <= 0) a->bad_frees++;
     a->live--;
     free(ptr);
 }
@@ -1056,11 +1029,9 @@ static void ca_free(void *ctx, void *ptr)
 static void *ca_realloc(void *ctx, void *ptr, size_t size)
 {
     counting_alloc *a = ctx;
-    if (ptr == NULL)
-        return ca_malloc(ctx, size);
+    if (ptr == NULL) return ca_malloc(ctx, size);
     a->calls++;
-    if (a->fail_at && a->calls == a->fail_at)
-        return NULL;
+    if (a->fail_at && a->calls == a->fail_at) return NULL;
     return realloc(ptr, size ? size : 1);
 }
 
@@ -1095,8 +1066,7 @@ static void test_custom_allocator(test_ctx *t)
             successes++; /* an allocation the reader could do without */
             c3d_close(g);
         } else {
-            CHECK_MSG(st == C3D_ERR_NOMEM, "alloc %ld failing: status %s", n,
-                      c3d_strerror(st));
+            CHECK_MSG(st == C3D_ERR_NOMEM, "alloc %ld failing: status %s", n, c3d_strerror(st));
             CHECK(g == NULL);
             CHECK_EQ_INT(err.code, C3D_ERR_NOMEM);
         }

@@ -37,7 +37,10 @@ static double v_dot(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-static double v_norm(const double a[3]) { return sqrt(v_dot(a, a)); }
+static double v_norm(const double a[3])
+{
+    return sqrt(v_dot(a, a));
+}
 
 /* lab = R v, R[i][k] = lab component i of plate axis k */
 static void r_apply(double R[3][3], const double v[3], double o[3])
@@ -104,36 +107,42 @@ static int solve(int n, const double *A, const double *b, double *x)
 
 typedef struct synth_plate {
     int type;
-    double R[3][3];         /* plate axes in the lab (columns)              */
-    double centre[3];       /* lab, centre of the working surface           */
-    double half[2];         /* half sizes along plate x and y               */
-    double origin[3];       /* ORIGIN as the reader should use it           */
-    int flip_origin;        /* store ORIGIN with the known sign error       */
-    double cal[144];        /* row-major n x n for types 4, 6, 7            */
-    double scale, offset;   /* ANALOG:SCALE / OFFSET of its channels        */
-    double bias[12];        /* added to each channel in every sample        */
-    int negate_ab;          /* types 3, 6, 7: store ORIGIN x, y negated     */
+    double R[3][3];       /* plate axes in the lab (columns)              */
+    double centre[3];     /* lab, centre of the working surface           */
+    double half[2];       /* half sizes along plate x and y               */
+    double origin[3];     /* ORIGIN as the reader should use it           */
+    int flip_origin;      /* store ORIGIN with the known sign error       */
+    double cal[144];      /* row-major n x n for types 4, 6, 7            */
+    double scale, offset; /* ANALOG:SCALE / OFFSET of its channels        */
+    double bias[12];      /* added to each channel in every sample        */
+    int negate_ab;        /* types 3, 6, 7: store ORIGIN x, y negated     */
 } synth_plate;
 
 /* A load: ground reaction force (lab) at a point of the surface, plus a
  * free moment about the outward normal. */
 typedef struct load {
-    double F[3];            /* lab, N */
-    double u, v;            /* point on the surface: centre + u x + v y    */
-    double Tn;              /* N mm about the outward normal               */
+    double F[3]; /* lab, N */
+    double u, v; /* point on the surface: centre + u x + v y    */
+    double Tn;   /* N mm about the outward normal               */
 } load;
 
 static uint32_t outputs_of(int type)
 {
     switch (type) {
-    case 1: case 2: case 4: return 6;
-    case 3: case 7: return 8;
+    case 1:
+    case 2:
+    case 4: return 6;
+    case 3:
+    case 7: return 8;
     case 6: return 12;
     default: return 0;
     }
 }
 
-static int uses_sensors(int type) { return type == 3 || type == 6 || type == 7; }
+static int uses_sensors(int type)
+{
+    return type == 3 || type == 6 || type == 7;
+}
 
 /* Vector from the plate origin to the surface centre (plate frame). */
 static void o_to_c(const synth_plate *p, double r[3])
@@ -168,10 +177,13 @@ static void plate_outputs(synth_plate *p, const load *l, int twist_seed, double 
         out[0] = F[0], out[1] = F[1], out[2] = F[2];
         out[3] = l->u + r[0], out[4] = l->v + r[1], out[5] = Tz;
         return;
-    case 2: case 4:
+    case 2:
+    case 4:
         for (int i = 0; i < 3; i++) f[i] = F[i], f[3 + i] = M[i];
         break;
-    case 3: case 7: case 6: {
+    case 3:
+    case 7:
+    case 6: {
         /* vertical: sum, Mx = b(fz1+fz2-fz3-fz4), My = a(-fz1+fz2+fz3-fz4),
          * and a free "twist" fz1-fz2+fz3-fz4 = w; horizontal: fx34-fx12 = s */
         double S = F[2], U = M[0] / b, V = M[1] / a;
@@ -183,15 +195,15 @@ static void plate_outputs(synth_plate *p, const load *l, int twist_seed, double 
         if (p->type == 6) {
             double fx[4] = {fx12 / 2, fx12 / 2, fx34 / 2, fx34 / 2};
             double fy[4] = {fy14 / 2, fy23 / 2, fy23 / 2, fy14 / 2};
-            for (int k = 0; k < 4; k++) f[3 * k] = fx[k], f[3 * k + 1] = fy[k], f[3 * k + 2] = fz[k];
+            for (int k = 0; k < 4; k++)
+                f[3 * k] = fx[k], f[3 * k + 1] = fy[k], f[3 * k + 2] = fz[k];
         } else {
             f[0] = fx12, f[1] = fx34, f[2] = fy14, f[3] = fy23;
             for (int k = 0; k < 4; k++) f[4 + k] = fz[k];
         }
         break;
     }
-    default:
-        return;
+    default: return;
     }
     uint32_t n = outputs_of(p->type);
     if (p->type == 4 || p->type == 6 || p->type == 7) {
@@ -228,19 +240,20 @@ typedef struct synth_file {
     int nplates;
     uint32_t frames, spf;
     load_fn loads;
-    int zero[2];            /* FORCE_PLATFORM:ZERO, or -1,-1 for none       */
-    const char *units;      /* POINT:UNITS                                  */
-    int by_row;             /* store CAL_MATRIX row by row + MATRIX_STORE   */
+    int zero[2];       /* FORCE_PLATFORM:ZERO, or -1,-1 for none       */
+    const char *units; /* POINT:UNITS                                  */
+    int by_row;        /* store CAL_MATRIX row by row + MATRIX_STORE   */
     double gen_scale;
-    int channel_rows;       /* > 0: CHANNEL with these rows, columns of
+    int channel_rows; /* > 0: CHANNEL with these rows, columns of
                              * consecutive channels (as EVaRT writes it)    */
-    int plain_labels;       /* channel labels "A<n>" that name no plate     */
+    int plain_labels; /* channel labels "A<n>" that name no plate     */
 } synth_file;
 
 static c3d_file *build(test_ctx *t, const synth_file *s)
 {
     c3d_new_options no;
-    memset(&no, 0, sizeof no); no.size = sizeof no;
+    memset(&no, 0, sizeof no);
+    no.size = sizeof no;
     no.point_rate = 50;
     no.samples_per_frame = s->spf;
     no.storage = C3D_STORAGE_FLOAT;
@@ -319,8 +332,10 @@ static c3d_file *build(test_ctx *t, const synth_file *s)
     int d1[1] = {np}, d2[2] = {rows, np}, d3[3] = {3, 4, np}, d2o[2] = {3, np};
     CHECK(c3d_set_param(f, "FORCE_PLATFORM:TYPE", C3D_TYPE_INT16, 1, d1, types, NULL) == C3D_OK);
     CHECK(c3d_set_param(f, "FORCE_PLATFORM:CHANNEL", C3D_TYPE_INT16, 2, d2, chans, NULL) == C3D_OK);
-    CHECK(c3d_set_param(f, "FORCE_PLATFORM:CORNERS", C3D_TYPE_FLOAT, 3, d3, corners, NULL) == C3D_OK);
-    CHECK(c3d_set_param(f, "FORCE_PLATFORM:ORIGIN", C3D_TYPE_FLOAT, 2, d2o, origin, NULL) == C3D_OK);
+    CHECK(c3d_set_param(f, "FORCE_PLATFORM:CORNERS", C3D_TYPE_FLOAT, 3, d3, corners, NULL) ==
+          C3D_OK);
+    CHECK(c3d_set_param(f, "FORCE_PLATFORM:ORIGIN", C3D_TYPE_FLOAT, 2, d2o, origin, NULL) ==
+          C3D_OK);
     if (s->zero[0] >= 0) {
         int16_t z[2] = {(int16_t)s->zero[0], (int16_t)s->zero[1]};
         int dz[1] = {2};
@@ -339,7 +354,8 @@ static c3d_file *build(test_ctx *t, const synth_file *s)
         CHECK(c3d_set_param(f, "FORCE_PLATFORM:CAL_MATRIX", C3D_TYPE_FLOAT, 3, dc, cal, NULL) ==
               C3D_OK);
         free(cal);
-        if (s->by_row) CHECK(c3d_set_param_string(f, "FORCE_PLATFORM:MATRIX_STORE", "BYROW") == C3D_OK);
+        if (s->by_row)
+            CHECK(c3d_set_param_string(f, "FORCE_PLATFORM:MATRIX_STORE", "BYROW") == C3D_OK);
     }
     /* through the writer and the reader */
     void *bytes = NULL;
@@ -401,12 +417,12 @@ static void walk_load(int plate, uint64_t s, load *l)
 }
 
 /* |a - b| <= tol for three components */
-#define CHECK_VEC(a, b, tol, what, plate, smp)                                               \
-    do {                                                                                     \
-        for (int i_ = 0; i_ < 3; i_++)                                                       \
-            CHECK_MSG(fabs((a)[i_] - (b)[i_]) <= (tol),                                       \
-                      "%s[%d] type %d sample %llu: got %.9g, expected %.9g (tol %g)", what, i_, \
-                      plate, (unsigned long long)(smp), (a)[i_], (b)[i_], (double)(tol));       \
+#define CHECK_VEC(a, b, tol, what, plate, smp)                                                     \
+    do {                                                                                           \
+        for (int i_ = 0; i_ < 3; i_++)                                                             \
+            CHECK_MSG(fabs((a)[i_] - (b)[i_]) <= (tol),                                            \
+                      "%s[%d] type %d sample %llu: got %.9g, expected %.9g (tol %g)", what, i_,    \
+                      plate, (unsigned long long)(smp), (a)[i_], (b)[i_], (double)(tol));          \
     } while (0)
 
 /* Compare every output of every sample with the load. */
@@ -465,7 +481,8 @@ static void test_every_type(test_ctx *t)
             CHECK_EQ_UINT(m.nchannels, outputs_of(types[i]));
             CHECK_EQ_INT(m.origin_repaired, 0);
             CHECK_EQ_UINT(m.cal_size, (types[i] == 4 || types[i] == 6 || types[i] == 7)
-                                          ? outputs_of(types[i]) : 0);
+                                          ? outputs_of(types[i])
+                                          : 0);
             CHECK_VEC(m.centre, p[k].centre, 1e-4, "centre", types[i], 0);
             for (int a = 0; a < 3; a++) {
                 double col[3] = {p[k].R[0][a], p[k].R[1][a], p[k].R[2][a]};
@@ -542,7 +559,8 @@ static void test_baseline(test_ctx *t)
     synth_default(&p[0], 2, 0);
     synth_default(&p[1], 4, 1);
     for (int k = 0; k < 2; k++)
-        for (int j = 0; j < 12; j++) p[k].bias[j] = 5.0 + 3.0 * j - 11.0 * k + (j >= 3 ? (k ? 40 : 400) : 0);
+        for (int j = 0; j < 12; j++)
+            p[k].bias[j] = 5.0 + 3.0 * j - 11.0 * k + (j >= 3 ? (k ? 40 : 400) : 0);
     /* ZERO 1,2: frames 1-2 = samples 0-7 at 4 samples per frame */
     synth_file s = {p, 2, 6, 4, step_load, {1, 2}, "mm", 0, 0};
     c3d_file *f = build(t, &s);
@@ -790,7 +808,10 @@ static void test_sensor_offsets(test_ctx *t)
 
 /* 30 frames of 4 samples at 50 Hz: unloaded frames 0-6 (noise +-2 N) and
  * 20-29 (noise +-0.2 N), loaded in between. */
-static double rest_noise(uint64_t s) { return (double)((s * 7u) % 5u) / 2.0 - 1.0; }
+static double rest_noise(uint64_t s)
+{
+    return (double)((s * 7u) % 5u) / 2.0 - 1.0;
+}
 
 static void rest_load(int plate, uint64_t s, load *l)
 {
@@ -830,8 +851,8 @@ static void test_zero_options(test_ctx *t)
     REQUIRE(c3d_plate_baseline(f, 0, &o, &z, NULL) == C3D_OK);
     CHECK_EQ_INT(z.has_window, 0);
     REQUIRE(c3d_plate_forces(f, 0, &o, 0, 120, out, NULL) == C3D_OK);
-    CHECK_NEAR(out[100].force[2], 71.0, 0.25);   /* lab z = -plate z */
-    CHECK(!isnan(out[100].cop[0]));             /* a CoP on an unloaded plate */
+    CHECK_NEAR(out[100].force[2], 71.0, 0.25); /* lab z = -plate z */
+    CHECK(!isnan(out[100].cop[0]));            /* a CoP on an unloaded plate */
 
     /* auto: the quiet window at the end, 5 frames (0.1 s at 50 Hz) */
     o.zero = C3D_ZERO_AUTO;
@@ -855,7 +876,8 @@ static void test_zero_options(test_ctx *t)
         if (i >= 80) CHECK(isnan(out[i].cop[0]) && isnan(out[i].free_moment));
     }
     /* the same as the window given explicitly */
-    c3d_force_options ex = {sizeof(c3d_force_options), 0, 0, C3D_ZERO_FRAMES, {z.frames[0], z.frames[1]}};
+    c3d_force_options ex = {
+        sizeof(c3d_force_options), 0, 0, C3D_ZERO_FRAMES, {z.frames[0], z.frames[1]}};
     REQUIRE(c3d_plate_forces(f, 0, &ex, 0, 120, ref, NULL) == C3D_OK);
     CHECK(memcmp(out, ref, sizeof out) == 0);
 
@@ -884,7 +906,8 @@ static void test_zero_options(test_ctx *t)
     ex.zero = 7;
     CHECK_EQ_INT(c3d_plate_baseline(f, 0, &ex, &z, NULL), C3D_ERR_INVALID_ARG);
     /* C3D_FORCES_NO_BASELINE wins over any source */
-    c3d_force_options nb = {sizeof(c3d_force_options), C3D_FORCES_NO_BASELINE, 0, C3D_ZERO_AUTO, {0, 0}};
+    c3d_force_options nb = {
+        sizeof(c3d_force_options), C3D_FORCES_NO_BASELINE, 0, C3D_ZERO_AUTO, {0, 0}};
     REQUIRE(c3d_plate_baseline(f, 0, &nb, &z, NULL) == C3D_OK);
     CHECK_EQ_INT(z.has_window, 0);
     c3d_close(f);
@@ -921,7 +944,8 @@ static void test_zero_options(test_ctx *t)
     for (uint64_t i = 0; i < 120; i += 7) {
         rest_load(0, i, &l);
         expected(&p[0], &l, 1.0, &e);
-        CHECK_VEC(out[i].force, e.force, 0.25, "auto-baselined force (offset against the load)", 2, i);
+        CHECK_VEC(out[i].force, e.force, 0.25, "auto-baselined force (offset against the load)", 2,
+                  i);
     }
     c3d_close(f);
     p[0].bias[2] = -71;
@@ -959,20 +983,20 @@ static c3d_file *one_plate_file(test_ctx *t, int type)
     return build(t, &s);
 }
 
-#define CHECK_PLATE_ERR(f, want_, param_name)                                                  \
-    do {                                                                                      \
-        c3d_plate m_;                                                                         \
-        c3d_error e_;                                                                         \
-        memset(&e_, 0, sizeof e_);                                                            \
-        c3d_status st_ = c3d_plate_at((f), 0, &m_, &e_);                                     \
-        CHECK_EQ_INT(st_, (want_));                                                            \
-        CHECK_EQ_INT(e_.code, (want_));                                                        \
-        CHECK_EQ_STR(e_.param, (param_name));                                                 \
-        CHECK(e_.message != NULL && e_.message[0] != '\0');                                   \
-        const c3d_param *p_ = c3d_find_param((f), (param_name));                              \
-        if (p_) CHECK_EQ_UINT(e_.offset, c3d_param_offset(p_));                               \
-        c3d_force_sample o_;                                                                  \
-        CHECK_EQ_INT(c3d_plate_forces((f), 0, NULL, 0, 1, &o_, NULL), (want_));                \
+#define CHECK_PLATE_ERR(f, want_, param_name)                                                      \
+    do {                                                                                           \
+        c3d_plate m_;                                                                              \
+        c3d_error e_;                                                                              \
+        memset(&e_, 0, sizeof e_);                                                                 \
+        c3d_status st_ = c3d_plate_at((f), 0, &m_, &e_);                                           \
+        CHECK_EQ_INT(st_, (want_));                                                                \
+        CHECK_EQ_INT(e_.code, (want_));                                                            \
+        CHECK_EQ_STR(e_.param, (param_name));                                                      \
+        CHECK(e_.message != NULL && e_.message[0] != '\0');                                        \
+        const c3d_param *p_ = c3d_find_param((f), (param_name));                                   \
+        if (p_) CHECK_EQ_UINT(e_.offset, c3d_param_offset(p_));                                    \
+        c3d_force_sample o_;                                                                       \
+        CHECK_EQ_INT(c3d_plate_forces((f), 0, NULL, 0, 1, &o_, NULL), (want_));                    \
     } while (0)
 
 static void set_i16(test_ctx *t, c3d_file *f, const char *name, int ndims, const int *dims,
@@ -1021,9 +1045,11 @@ static void test_errors(test_ctx *t)
     /* CORNERS: wrong dimensions, degenerate, missing */
     float corners[12] = {0};
     int d3[3] = {3, 3, 1}, d34[3] = {3, 4, 1};
-    CHECK(c3d_set_param(f, "FORCE_PLATFORM:CORNERS", C3D_TYPE_FLOAT, 3, d3, corners, NULL) == C3D_OK);
+    CHECK(c3d_set_param(f, "FORCE_PLATFORM:CORNERS", C3D_TYPE_FLOAT, 3, d3, corners, NULL) ==
+          C3D_OK);
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:CORNERS");
-    CHECK(c3d_set_param(f, "FORCE_PLATFORM:CORNERS", C3D_TYPE_FLOAT, 3, d34, corners, NULL) == C3D_OK);
+    CHECK(c3d_set_param(f, "FORCE_PLATFORM:CORNERS", C3D_TYPE_FLOAT, 3, d34, corners, NULL) ==
+          C3D_OK);
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:CORNERS");
     CHECK(c3d_remove_param(f, "FORCE_PLATFORM:CORNERS") == C3D_OK);
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:CORNERS");
@@ -1072,7 +1098,10 @@ static void test_errors(test_ctx *t)
     CHECK_EQ_INT(c3d_plate_forces(f, 0, &si, 0, 1, out, &err), C3D_OK);
 
     /* TYPE: types without a confirmed definition, unknown types */
-    static const struct { int16_t type; const char *message; } unsupported[] = {
+    static const struct {
+        int16_t type;
+        const char *message;
+    } unsupported[] = {
         {5, "plate type 5 is not supported"},   {11, "plate type 11 is not supported"},
         {12, "plate type 12 is not supported"}, {21, "plate type 21 is not supported"},
         {0, "plate type 0 is not supported"},   {99, "plate type is not supported"},
@@ -1092,10 +1121,12 @@ static void test_errors(test_ctx *t)
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:CAL_MATRIX");
     float cal[36] = {0};
     int dc[3] = {6, 5, 1};
-    CHECK(c3d_set_param(f, "FORCE_PLATFORM:CAL_MATRIX", C3D_TYPE_FLOAT, 3, dc, cal, NULL) == C3D_OK);
+    CHECK(c3d_set_param(f, "FORCE_PLATFORM:CAL_MATRIX", C3D_TYPE_FLOAT, 3, dc, cal, NULL) ==
+          C3D_OK);
     CHECK_PLATE_ERR(f, C3D_ERR_BAD_PARAMETERS, "FORCE_PLATFORM:CAL_MATRIX");
     dc[1] = 6;
-    CHECK(c3d_set_param(f, "FORCE_PLATFORM:CAL_MATRIX", C3D_TYPE_FLOAT, 3, dc, cal, NULL) == C3D_OK);
+    CHECK(c3d_set_param(f, "FORCE_PLATFORM:CAL_MATRIX", C3D_TYPE_FLOAT, 3, dc, cal, NULL) ==
+          C3D_OK);
     CHECK_EQ_INT(c3d_plate_at(f, 0, &m, NULL), C3D_OK);
     CHECK_EQ_UINT(m.cal_size, 6);
     CHECK(c3d_set_param_string(f, "FORCE_PLATFORM:MATRIX_STORE", "SIDEWAYS") == C3D_OK);
@@ -1153,9 +1184,9 @@ static int have_samples(void)
     return stat(samples_dir(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-#define NEED_SAMPLES()                                                                     \
-    do {                                                                                   \
-        if (!have_samples()) SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir()); \
+#define NEED_SAMPLES()                                                                             \
+    do {                                                                                           \
+        if (!have_samples()) SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());     \
     } while (0)
 
 static c3d_file *open_sample(test_ctx *t, const char *rel)
@@ -1197,63 +1228,291 @@ typedef struct pin {
 } pin;
 
 static const pin pins[] = {
-    {"sample_10/TYPE-2.C3D", 0, 1194, {-57.7402381, -9.45088242, 381.175819, -8131.60182, 5527.47287, -1178.77745, 88113.4555, -80176.5234, 11275.4075, 210.241758, 231.145983, 0.652733156, -84.0468519}},
-    {"sample_10/TYPE-2.C3D", 0, 1596, {55.8090247, -10.2935518, 365.294895, -2385.76122, -28540.8923, -1666.53658, 89803.9672, -114761.773, -18180.6955, 314.282841, 245.818038, 0.728246029, -1226.74886}},
-    {"sample_10/TYPE-2.C3D", 0, 1644, {84.891844, -9.32185941, 398.247886, -3601.4096, -32357.1278, -1000.08504, 96974.5748, -127240.367, -24660.1454, 319.661848, 243.485299, 0.723326525, -1010.39071}},
-    {"sample_10/TYPE-4.C3D", 0, 1193, {-61.5310285, -9.99940379, 379.665112, -10614.5119, 7322.11498, -1134.65073, 85227.5486, -77894.3809, 12153.7612, 205.060646, 224.464544, 0.631987188, 392.712801}},
-    {"sample_10/TYPE-4.C3D", 0, 1595, {58.0106754, -12.3745332, 358.200381, -3784.22262, -33727.3819, -2017.57083, 86531.1729, -118394.572, -19569.1268, 330.654589, 241.545731, 0.721344046, -1465.20568}},
-    {"sample_10/TYPE-4.C3D", 0, 1644, {89.652994, -11.1155976, 390.878992, -5556.94257, -38328.0618, -1251.56624, 93085.7433, -131688.521, -26531.4345, 337.077724, 238.123175, 0.713651382, -1436.16455}},
-    {"sample_10/TYPE-2a.c3d", 0, 1826, {-25.9401649, -49.9060773, 527.956945, 66743.4601, -40643.9828, 3086.85608, 186971.351, -173419.2, -3556.78973, 328.47224, 354.141285, 0, 3649.48791}},
-    {"sample_10/TYPE-2a.c3d", 0, 1848, {-3.93246552, -45.7986772, 490.136146, 61346.2826, -39848.638, 570.606962, 172982.218, -163896.164, -10124.8053, 334.389059, 352.926875, 0, 3801.89847}},
-    {"sample_10/TYPE-2a.c3d", 0, 2082, {14.877534, -9.01877696, 416.635348, 49178.1005, -53170.6632, -3037.59932, 145236.69, -159324.796, -8765.61876, 382.408255, 348.594257, 0, -130.541101}},
-    {"sample_10/TYPE-2a.c3d", 1, 2226, {-17.5147496, 28.1570019, 588.222063, -53399.5079, -18267.0459, -3727.96697, 139011.571, -465698.08, 23418.8358, 791.704544, 236.324986, 0, -3012.36348}},
-    {"sample_10/TYPE-2a.c3d", 1, 2252, {0.086849996, 34.0424418, 544.220933, -52818.7628, -20799.1744, -1752.26796, 125550.908, -435477.578, 24158.4847, 800.185277, 230.698417, 0, -3061.73982}},
-    {"sample_10/TYPE-2a.c3d", 1, 2484, {12.6858896, 16.3861222, 422.316166, -49624.665, -50171.8644, 5479.53599, 88349.0784, -372518.07, 13842.1915, 882.083376, 209.20127, 0, 2042.16977}},
-    {"sample_10/TYPE-4a.c3d", 0, 1826, {-26.1010242, -51.0033029, 527.114971, 66776.2832, -40826.9368, 2807.10716, 186766.659, -173382.541, -4077.35279, 328.927369, 354.318639, 0, 3450.95008}},
-    {"sample_10/TYPE-4a.c3d", 0, 1848, {-4.08643755, -46.36927, 488.939068, 61374.2446, -40085.1154, 343.728259, 172710.98, -163823.313, -10460.6431, 335.05875, 353.236204, 0, 3632.30884}},
-    {"sample_10/TYPE-4a.c3d", 0, 2083, {14.0531492, -8.69648064, 414.108502, 48695.7169, -53071.7488, -3391.86745, 144182.131, -158553.511, -8847.45438, 382.879149, 348.174767, 0, -624.801312}},
-    {"sample_10/TYPE-4a.c3d", 1, 2226, {-16.8216411, 29.5492965, 588.62518, -53332.9765, -18035.4644, -4179.56009, 139270.376, -465804.155, 23802.8553, 791.342556, 236.602818, 0, -3560.80827}},
-    {"sample_10/TYPE-4a.c3d", 1, 2252, {0.671279131, 35.4371139, 544.704281, -52788.5429, -20564.151, -2123.52982, 125799.581, -435636.561, 24659.9678, 799.767096, 230.950234, 0, -3526.43785}},
-    {"sample_10/TYPE-4a.c3d", 1, 2484, {12.6489405, 18.1666061, 422.718194, -49788.2988, -49965.5182, 5231.32859, 88394.4448, -372616.427, 14962.6501, 881.477145, 209.109629, 0, 1594.21729}},
-    {"sample_10/TYPE-3.c3d", 0, 173, {-36.8732793, -28.4552795, 674.513587, 118623.038, 30907.9674, 9223.00463, 317091.36, -371425.011, 3099.60028, 550.656084, 470.10374, 0, 1434.40651}},
-    {"sample_10/TYPE-3.c3d", 0, 176, {-20.4764796, -27.0888794, 724.289585, 129749.437, 27277.2474, 7153.88466, 343213.902, -406676.959, -3041.39158, 561.483924, 473.862815, 0, 2465.53645}},
-    {"sample_10/TYPE-3.c3d", 0, 207, {51.942719, -25.7224795, 634.009588, 123600.638, -26188.0315, -9617.699, 310254.529, -413108.018, -40607.5333, 651.58008, 489.353056, 0, 1571.05024}},
-    {"sample_10/TYPE-3.c3d", 1, 125, {-4.65551991, -4.34807992, 139.787597, -4826.3199, 22273.2956, 132.150397, 36461.1218, -5214.01638, 652.207105, 37.2995636, 260.832309, 0, -399.92142}},
-    {"sample_10/TYPE-3.c3d", 1, 148, {30.4804794, 35.5703193, 657.067588, -27664.7195, 95707.5342, -4712.71352, 172062.558, -38784.5118, -6697.07275, 59.0266702, 261.864321, 0, -814.920216}},
-    {"sample_10/TYPE-3.c3d", 1, 155, {48.8292791, 35.8631193, 577.035589, -22979.9195, 76382.7345, -3514.18554, 152887.379, -43956.1404, -10917.1015, 76.1757876, 264.953119, 0, -711.53307}},
-    {"sample_10/TYPE-3.c3d", 2, 268, {4.31298601, -12.9431446, 405.614587, 61663.2098, 67399.9962, 2199.43646, 182351.235, -692488.645, -23331.8799, 1707.25774, 449.567744, 0, 704.383382}},
-    {"sample_10/TYPE-3.c3d", 2, 279, {21.8398615, -37.827161, 727.120842, 114720.099, 106476.917, 6941.97131, 330485.263, -1256294.01, -70434.4887, 1727.7651, 454.512157, 0, 4848.44252}},
-    {"sample_10/TYPE-3.c3d", 2, 297, {40.3977296, -21.5834281, 564.932419, 84798.4811, 59399.9966, -2818.02795, 252748.249, -1000334.33, -55315.4384, 1770.71504, 447.395548, 0, 976.426887}},
-    {"sample_10/TYPE-3.c3d", 3, 223, {-3.78620273, 22.6244615, 468.344461, -5243.16982, 56405.3955, -2295.39699, 129751.999, -516243.577, 26459.0666, 1102.27326, 277.043949, 0, 471.782962}},
-    {"sample_10/TYPE-3.c3d", 3, 231, {13.391939, 42.3131926, 787.653114, -14676.159, 84004.3657, -6226.35209, 212509.733, -879777.503, 41685.892, 1116.96061, 269.801172, 0, -1963.11664}},
-    {"sample_10/TYPE-3.c3d", 3, 253, {47.7482224, 30.0077357, 600.887675, -24266.3646, 14222.8784, 1424.9712, 148968.233, -722381.685, 24444.5663, 1202.19088, 247.91361, 0, 206.974177}},
-    {"sample_27/kyowadengyo.c3d", 0, 24, {-36.0448843, -101.371923, 786.82658, -12113.8891, 193286.878, -40346.5776, -646443.394, -41589.6374, -99666.1517, 52.8574383, -821.583066, 0, -64694.025}},
-    {"sample_27/kyowadengyo.c3d", 0, 26, {-40.2268875, -73.6895902, 709.207577, -2473.3292, 171014.524, -34377.8689, -573652.718, -40440.3757, -88746.7097, 57.0219171, -808.864339, 0, -52006.6932}},
-    {"sample_27/kyowadengyo.c3d", 0, 44, {-25.4903049, 87.7257027, 618.942005, 40526.3611, 142954.309, 14509.43, -453014.042, -41899.8575, 20383.9162, 67.6959346, -731.916784, 0, 33102.0248}},
-    {"sample_27/kyowadengyo.c3d", 1, 82, {-8.14932826, -31.7635648, 281.062776, 108084.66, 72372.6393, -11509.9207, 107052.344, -11681.3403, -21038.9901, 41.5613211, 380.884105, 0, -22822.804}},
-    {"sample_27/kyowadengyo.c3d", 1, 84, {-30.023841, -38.9014445, 301.26652, 117092.822, 77579.8334, -21311.9728, 115828.525, -11824.3479, -32982.4061, 39.2487949, 384.471944, 0, -42998.8958}},
-    {"sample_27/kyowadengyo.c3d", 1, 88, {-33.2406811, -26.410155, 160.730525, 62353.9512, 40355.2311, -19097.387, 61495.6212, -6783.60435, -27020.4335, 42.2048291, 382.60076, 0, -38623.7073}},
-    {"sample_27/kyowadengyo.c3d", 2, 89, {-18.1781881, -44.8059965, 548.491138, -172185.54, 132203.502, -18641.7668, 266248.158, -31753.0484, -17504.6589, 57.8916343, 485.419252, 0, -23734.809}},
-    {"sample_27/kyowadengyo.c3d", 2, 105, {-24.0211771, 56.2204519, 586.831354, -164585.099, 140749.768, 6531.89826, 307880.811, -34518.9498, 42663.0179, 58.8226065, 524.64956, 0, 26753.2844}},
-    {"sample_27/kyowadengyo.c3d", 2, 106, {-25.1032121, 68.4867323, 582.041783, -162515.499, 139975.34, 9454.26137, 306507.829, -33821.3401, 50133.0572, 58.1080966, 526.607949, 0, 32933.8725}},
-    {"sample_28/type1.C3D", 0, 91, {-115.012979, 731.664304, -29.5549293, -23993.0223, -6486.83778, -76953.8035, -172607.48, -21355.6972, 133284.488, 182.038419, 0.801375882, 235.879815, 393.414032}},
-    {"sample_28/type1.C3D", 0, 94, {-80.4202009, 671.153086, -24.6189345, -22483.3029, -4273.58118, -65546.3015, -158805.25, -13534.7252, 127288.727, 189.559343, 0.779027877, 236.590231, 825.167114}},
-    {"sample_28/type1.C3D", 0, 120, {82.2543258, 617.318062, -4.07644054, -21152.8498, 826.541929, 471.861215, -146528.332, 18702.7418, 177740.556, 288.003112, 0.514845357, 237.350794, -1994.43335}},
-    {"sample_03/gait-pig.c3d", 0, 571, {-66.1671985, -16.8505774, 661.686849, 8102.32171, -2362.62804, 1019.38513, 402159.841, -463202.199, 28688.4695, 700.032349, 607.779709, 0, 269.338062}},
-    {"sample_03/gait-pig.c3d", 0, 797, {66.0549507, -17.5468539, 712.757026, 20353.5849, -81859.1525, -8207.50655, 444848.737, -583622.981, -59900.2736, 818.824592, 624.123959, 0, -4306.0008}},
-    {"sample_03/gait-pig.c3d", 0, 800, {70.0290125, -16.5484325, 714.175642, 20378.3092, -82240.7975, -8300.70748, 445758.643, -585153.159, -61664.8573, 819.340683, 624.158284, 0, -4396.86508}},
-    {"sample_03/gait-pig.c3d", 1, 935, {-96.7902642, 18.8355698, 676.737596, -52291.0238, -68322.0642, -7229.3403, 372805.495, -921168.6, 77307.1998, 1361.19023, 550.886337, 0, -1652.02788}},
-    {"sample_03/gait-pig.c3d", 1, 943, {-86.380108, 24.4249106, 672.431679, -52697.1152, -67965.468, -5692.33248, 369894.44, -915728.349, 79386.9976, 1361.81619, 550.084791, 0, -1391.62489}},
-    {"sample_03/gait-pig.c3d", 1, 1166, {68.6154634, 7.05866329, 633.678429, -59046.9488, -125681.281, 9677.74573, 338631.467, -929836.919, -24425.7111, 1467.36401, 534.390082, 0, 1884.08356}},
-    {"sample_25/analogfpscale03.c3d", 1, 1290, {-18.2756842, -8.35335269, 508.251708, -1155.16059, 1384.94102, -14.3453916, 127198.592, -115614.471, 2678.05146, 227.474831, 250.266925, 0, 4.42965477}},
-    {"sample_25/analogfpscale03.c3d", 1, 1383, {-18.0931444, 0.306335556, 605.63098, -421.867655, 1320.45797, -9.08847838, 152954.948, -138250.37, 4643.61997, 228.274931, 252.554695, 0, 4.18266509}},
-    {"sample_25/analogfpscale03.c3d", 1, 1754, {-26.7741275, 41.7877648, 569.455138, 3603.31145, 1959.8669, 45.067351, 149561.537, -128864.056, 16507.7224, 226.293605, 262.639719, 0, 19.4690867}},
-    {"sample_02/pc_int.c3d", 0, 194, {55.3695237, -71.1522985, 824.402613, 183.694677, 83229.5601, 7985.56709, 1231854.24, -158687.762, -95616.7061, 192.449159, 1494.29064, -0.574427517, 814.657326}},
-    {"sample_02/pc_int.c3d", 0, 195, {52.8114634, -66.7210059, 822.910327, 2580.97244, 83675.4808, 7248.44884, 1232116.37, -157750.038, -91233.3836, 191.660479, 1497.31537, -0.575000334, 629.813941}},
-    {"sample_02/pc_int.c3d", 0, 252, {45.0879607, 89.8234109, 729.217605, 86339.9116, 67851.9265, -12062.187, 1179152.51, -146048.498, -53283.6627, 200.249165, 1616.95439, -0.500023192, 1634.45536}},
-    {"sample_02/pc_int.c3d", 1, 97, {-51.7096526, -114.787316, 843.018602, -49009.4952, -25478.1337, -3839.61931, 692675.995, -264711.865, 9079.78852, 313.996542, 821.65853, 0.00606300404, 2634.94057}},
-    {"sample_02/pc_int.c3d", 1, 101, {-46.8557601, -109.878694, 821.663421, -34523.4935, -28737.2363, -3377.9149, 688413.556, -261981.223, 6656.87556, 318.832591, 837.821246, 0.0432692194, 2433.04127}},
-    {"sample_02/pc_int.c3d", 1, 157, {-44.026306, 59.6483281, 724.423394, 39655.5588, -28408.6078, 6798.45582, 680149.068, -233995.253, 62651.7914, 322.983954, 938.905596, 0.294519382, 2049.80049}},
+    {"sample_10/TYPE-2.C3D",
+     0,
+     1194,
+     {-57.7402381, -9.45088242, 381.175819, -8131.60182, 5527.47287, -1178.77745, 88113.4555,
+      -80176.5234, 11275.4075, 210.241758, 231.145983, 0.652733156, -84.0468519}},
+    {"sample_10/TYPE-2.C3D",
+     0,
+     1596,
+     {55.8090247, -10.2935518, 365.294895, -2385.76122, -28540.8923, -1666.53658, 89803.9672,
+      -114761.773, -18180.6955, 314.282841, 245.818038, 0.728246029, -1226.74886}},
+    {"sample_10/TYPE-2.C3D",
+     0,
+     1644,
+     {84.891844, -9.32185941, 398.247886, -3601.4096, -32357.1278, -1000.08504, 96974.5748,
+      -127240.367, -24660.1454, 319.661848, 243.485299, 0.723326525, -1010.39071}},
+    {"sample_10/TYPE-4.C3D",
+     0,
+     1193,
+     {-61.5310285, -9.99940379, 379.665112, -10614.5119, 7322.11498, -1134.65073, 85227.5486,
+      -77894.3809, 12153.7612, 205.060646, 224.464544, 0.631987188, 392.712801}},
+    {"sample_10/TYPE-4.C3D",
+     0,
+     1595,
+     {58.0106754, -12.3745332, 358.200381, -3784.22262, -33727.3819, -2017.57083, 86531.1729,
+      -118394.572, -19569.1268, 330.654589, 241.545731, 0.721344046, -1465.20568}},
+    {"sample_10/TYPE-4.C3D",
+     0,
+     1644,
+     {89.652994, -11.1155976, 390.878992, -5556.94257, -38328.0618, -1251.56624, 93085.7433,
+      -131688.521, -26531.4345, 337.077724, 238.123175, 0.713651382, -1436.16455}},
+    {"sample_10/TYPE-2a.c3d",
+     0,
+     1826,
+     {-25.9401649, -49.9060773, 527.956945, 66743.4601, -40643.9828, 3086.85608, 186971.351,
+      -173419.2, -3556.78973, 328.47224, 354.141285, 0, 3649.48791}},
+    {"sample_10/TYPE-2a.c3d",
+     0,
+     1848,
+     {-3.93246552, -45.7986772, 490.136146, 61346.2826, -39848.638, 570.606962, 172982.218,
+      -163896.164, -10124.8053, 334.389059, 352.926875, 0, 3801.89847}},
+    {"sample_10/TYPE-2a.c3d",
+     0,
+     2082,
+     {14.877534, -9.01877696, 416.635348, 49178.1005, -53170.6632, -3037.59932, 145236.69,
+      -159324.796, -8765.61876, 382.408255, 348.594257, 0, -130.541101}},
+    {"sample_10/TYPE-2a.c3d",
+     1,
+     2226,
+     {-17.5147496, 28.1570019, 588.222063, -53399.5079, -18267.0459, -3727.96697, 139011.571,
+      -465698.08, 23418.8358, 791.704544, 236.324986, 0, -3012.36348}},
+    {"sample_10/TYPE-2a.c3d",
+     1,
+     2252,
+     {0.086849996, 34.0424418, 544.220933, -52818.7628, -20799.1744, -1752.26796, 125550.908,
+      -435477.578, 24158.4847, 800.185277, 230.698417, 0, -3061.73982}},
+    {"sample_10/TYPE-2a.c3d",
+     1,
+     2484,
+     {12.6858896, 16.3861222, 422.316166, -49624.665, -50171.8644, 5479.53599, 88349.0784,
+      -372518.07, 13842.1915, 882.083376, 209.20127, 0, 2042.16977}},
+    {"sample_10/TYPE-4a.c3d",
+     0,
+     1826,
+     {-26.1010242, -51.0033029, 527.114971, 66776.2832, -40826.9368, 2807.10716, 186766.659,
+      -173382.541, -4077.35279, 328.927369, 354.318639, 0, 3450.95008}},
+    {"sample_10/TYPE-4a.c3d",
+     0,
+     1848,
+     {-4.08643755, -46.36927, 488.939068, 61374.2446, -40085.1154, 343.728259, 172710.98,
+      -163823.313, -10460.6431, 335.05875, 353.236204, 0, 3632.30884}},
+    {"sample_10/TYPE-4a.c3d",
+     0,
+     2083,
+     {14.0531492, -8.69648064, 414.108502, 48695.7169, -53071.7488, -3391.86745, 144182.131,
+      -158553.511, -8847.45438, 382.879149, 348.174767, 0, -624.801312}},
+    {"sample_10/TYPE-4a.c3d",
+     1,
+     2226,
+     {-16.8216411, 29.5492965, 588.62518, -53332.9765, -18035.4644, -4179.56009, 139270.376,
+      -465804.155, 23802.8553, 791.342556, 236.602818, 0, -3560.80827}},
+    {"sample_10/TYPE-4a.c3d",
+     1,
+     2252,
+     {0.671279131, 35.4371139, 544.704281, -52788.5429, -20564.151, -2123.52982, 125799.581,
+      -435636.561, 24659.9678, 799.767096, 230.950234, 0, -3526.43785}},
+    {"sample_10/TYPE-4a.c3d",
+     1,
+     2484,
+     {12.6489405, 18.1666061, 422.718194, -49788.2988, -49965.5182, 5231.32859, 88394.4448,
+      -372616.427, 14962.6501, 881.477145, 209.109629, 0, 1594.21729}},
+    {"sample_10/TYPE-3.c3d",
+     0,
+     173,
+     {-36.8732793, -28.4552795, 674.513587, 118623.038, 30907.9674, 9223.00463, 317091.36,
+      -371425.011, 3099.60028, 550.656084, 470.10374, 0, 1434.40651}},
+    {"sample_10/TYPE-3.c3d",
+     0,
+     176,
+     {-20.4764796, -27.0888794, 724.289585, 129749.437, 27277.2474, 7153.88466, 343213.902,
+      -406676.959, -3041.39158, 561.483924, 473.862815, 0, 2465.53645}},
+    {"sample_10/TYPE-3.c3d",
+     0,
+     207,
+     {51.942719, -25.7224795, 634.009588, 123600.638, -26188.0315, -9617.699, 310254.529,
+      -413108.018, -40607.5333, 651.58008, 489.353056, 0, 1571.05024}},
+    {"sample_10/TYPE-3.c3d",
+     1,
+     125,
+     {-4.65551991, -4.34807992, 139.787597, -4826.3199, 22273.2956, 132.150397, 36461.1218,
+      -5214.01638, 652.207105, 37.2995636, 260.832309, 0, -399.92142}},
+    {"sample_10/TYPE-3.c3d",
+     1,
+     148,
+     {30.4804794, 35.5703193, 657.067588, -27664.7195, 95707.5342, -4712.71352, 172062.558,
+      -38784.5118, -6697.07275, 59.0266702, 261.864321, 0, -814.920216}},
+    {"sample_10/TYPE-3.c3d",
+     1,
+     155,
+     {48.8292791, 35.8631193, 577.035589, -22979.9195, 76382.7345, -3514.18554, 152887.379,
+      -43956.1404, -10917.1015, 76.1757876, 264.953119, 0, -711.53307}},
+    {"sample_10/TYPE-3.c3d",
+     2,
+     268,
+     {4.31298601, -12.9431446, 405.614587, 61663.2098, 67399.9962, 2199.43646, 182351.235,
+      -692488.645, -23331.8799, 1707.25774, 449.567744, 0, 704.383382}},
+    {"sample_10/TYPE-3.c3d",
+     2,
+     279,
+     {21.8398615, -37.827161, 727.120842, 114720.099, 106476.917, 6941.97131, 330485.263,
+      -1256294.01, -70434.4887, 1727.7651, 454.512157, 0, 4848.44252}},
+    {"sample_10/TYPE-3.c3d",
+     2,
+     297,
+     {40.3977296, -21.5834281, 564.932419, 84798.4811, 59399.9966, -2818.02795, 252748.249,
+      -1000334.33, -55315.4384, 1770.71504, 447.395548, 0, 976.426887}},
+    {"sample_10/TYPE-3.c3d",
+     3,
+     223,
+     {-3.78620273, 22.6244615, 468.344461, -5243.16982, 56405.3955, -2295.39699, 129751.999,
+      -516243.577, 26459.0666, 1102.27326, 277.043949, 0, 471.782962}},
+    {"sample_10/TYPE-3.c3d",
+     3,
+     231,
+     {13.391939, 42.3131926, 787.653114, -14676.159, 84004.3657, -6226.35209, 212509.733,
+      -879777.503, 41685.892, 1116.96061, 269.801172, 0, -1963.11664}},
+    {"sample_10/TYPE-3.c3d",
+     3,
+     253,
+     {47.7482224, 30.0077357, 600.887675, -24266.3646, 14222.8784, 1424.9712, 148968.233,
+      -722381.685, 24444.5663, 1202.19088, 247.91361, 0, 206.974177}},
+    {"sample_27/kyowadengyo.c3d",
+     0,
+     24,
+     {-36.0448843, -101.371923, 786.82658, -12113.8891, 193286.878, -40346.5776, -646443.394,
+      -41589.6374, -99666.1517, 52.8574383, -821.583066, 0, -64694.025}},
+    {"sample_27/kyowadengyo.c3d",
+     0,
+     26,
+     {-40.2268875, -73.6895902, 709.207577, -2473.3292, 171014.524, -34377.8689, -573652.718,
+      -40440.3757, -88746.7097, 57.0219171, -808.864339, 0, -52006.6932}},
+    {"sample_27/kyowadengyo.c3d",
+     0,
+     44,
+     {-25.4903049, 87.7257027, 618.942005, 40526.3611, 142954.309, 14509.43, -453014.042,
+      -41899.8575, 20383.9162, 67.6959346, -731.916784, 0, 33102.0248}},
+    {"sample_27/kyowadengyo.c3d",
+     1,
+     82,
+     {-8.14932826, -31.7635648, 281.062776, 108084.66, 72372.6393, -11509.9207, 107052.344,
+      -11681.3403, -21038.9901, 41.5613211, 380.884105, 0, -22822.804}},
+    {"sample_27/kyowadengyo.c3d",
+     1,
+     84,
+     {-30.023841, -38.9014445, 301.26652, 117092.822, 77579.8334, -21311.9728, 115828.525,
+      -11824.3479, -32982.4061, 39.2487949, 384.471944, 0, -42998.8958}},
+    {"sample_27/kyowadengyo.c3d",
+     1,
+     88,
+     {-33.2406811, -26.410155, 160.730525, 62353.9512, 40355.2311, -19097.387, 61495.6212,
+      -6783.60435, -27020.4335, 42.2048291, 382.60076, 0, -38623.7073}},
+    {"sample_27/kyowadengyo.c3d",
+     2,
+     89,
+     {-18.1781881, -44.8059965, 548.491138, -172185.54, 132203.502, -18641.7668, 266248.158,
+      -31753.0484, -17504.6589, 57.8916343, 485.419252, 0, -23734.809}},
+    {"sample_27/kyowadengyo.c3d",
+     2,
+     105,
+     {-24.0211771, 56.2204519, 586.831354, -164585.099, 140749.768, 6531.89826, 307880.811,
+      -34518.9498, 42663.0179, 58.8226065, 524.64956, 0, 26753.2844}},
+    {"sample_27/kyowadengyo.c3d",
+     2,
+     106,
+     {-25.1032121, 68.4867323, 582.041783, -162515.499, 139975.34, 9454.26137, 306507.829,
+      -33821.3401, 50133.0572, 58.1080966, 526.607949, 0, 32933.8725}},
+    {"sample_28/type1.C3D",
+     0,
+     91,
+     {-115.012979, 731.664304, -29.5549293, -23993.0223, -6486.83778, -76953.8035, -172607.48,
+      -21355.6972, 133284.488, 182.038419, 0.801375882, 235.879815, 393.414032}},
+    {"sample_28/type1.C3D",
+     0,
+     94,
+     {-80.4202009, 671.153086, -24.6189345, -22483.3029, -4273.58118, -65546.3015, -158805.25,
+      -13534.7252, 127288.727, 189.559343, 0.779027877, 236.590231, 825.167114}},
+    {"sample_28/type1.C3D",
+     0,
+     120,
+     {82.2543258, 617.318062, -4.07644054, -21152.8498, 826.541929, 471.861215, -146528.332,
+      18702.7418, 177740.556, 288.003112, 0.514845357, 237.350794, -1994.43335}},
+    {"sample_03/gait-pig.c3d",
+     0,
+     571,
+     {-66.1671985, -16.8505774, 661.686849, 8102.32171, -2362.62804, 1019.38513, 402159.841,
+      -463202.199, 28688.4695, 700.032349, 607.779709, 0, 269.338062}},
+    {"sample_03/gait-pig.c3d",
+     0,
+     797,
+     {66.0549507, -17.5468539, 712.757026, 20353.5849, -81859.1525, -8207.50655, 444848.737,
+      -583622.981, -59900.2736, 818.824592, 624.123959, 0, -4306.0008}},
+    {"sample_03/gait-pig.c3d",
+     0,
+     800,
+     {70.0290125, -16.5484325, 714.175642, 20378.3092, -82240.7975, -8300.70748, 445758.643,
+      -585153.159, -61664.8573, 819.340683, 624.158284, 0, -4396.86508}},
+    {"sample_03/gait-pig.c3d",
+     1,
+     935,
+     {-96.7902642, 18.8355698, 676.737596, -52291.0238, -68322.0642, -7229.3403, 372805.495,
+      -921168.6, 77307.1998, 1361.19023, 550.886337, 0, -1652.02788}},
+    {"sample_03/gait-pig.c3d",
+     1,
+     943,
+     {-86.380108, 24.4249106, 672.431679, -52697.1152, -67965.468, -5692.33248, 369894.44,
+      -915728.349, 79386.9976, 1361.81619, 550.084791, 0, -1391.62489}},
+    {"sample_03/gait-pig.c3d",
+     1,
+     1166,
+     {68.6154634, 7.05866329, 633.678429, -59046.9488, -125681.281, 9677.74573, 338631.467,
+      -929836.919, -24425.7111, 1467.36401, 534.390082, 0, 1884.08356}},
+    {"sample_25/analogfpscale03.c3d",
+     1,
+     1290,
+     {-18.2756842, -8.35335269, 508.251708, -1155.16059, 1384.94102, -14.3453916, 127198.592,
+      -115614.471, 2678.05146, 227.474831, 250.266925, 0, 4.42965477}},
+    {"sample_25/analogfpscale03.c3d",
+     1,
+     1383,
+     {-18.0931444, 0.306335556, 605.63098, -421.867655, 1320.45797, -9.08847838, 152954.948,
+      -138250.37, 4643.61997, 228.274931, 252.554695, 0, 4.18266509}},
+    {"sample_25/analogfpscale03.c3d",
+     1,
+     1754,
+     {-26.7741275, 41.7877648, 569.455138, 3603.31145, 1959.8669, 45.067351, 149561.537,
+      -128864.056, 16507.7224, 226.293605, 262.639719, 0, 19.4690867}},
+    {"sample_02/pc_int.c3d",
+     0,
+     194,
+     {55.3695237, -71.1522985, 824.402613, 183.694677, 83229.5601, 7985.56709, 1231854.24,
+      -158687.762, -95616.7061, 192.449159, 1494.29064, -0.574427517, 814.657326}},
+    {"sample_02/pc_int.c3d",
+     0,
+     195,
+     {52.8114634, -66.7210059, 822.910327, 2580.97244, 83675.4808, 7248.44884, 1232116.37,
+      -157750.038, -91233.3836, 191.660479, 1497.31537, -0.575000334, 629.813941}},
+    {"sample_02/pc_int.c3d",
+     0,
+     252,
+     {45.0879607, 89.8234109, 729.217605, 86339.9116, 67851.9265, -12062.187, 1179152.51,
+      -146048.498, -53283.6627, 200.249165, 1616.95439, -0.500023192, 1634.45536}},
+    {"sample_02/pc_int.c3d",
+     1,
+     97,
+     {-51.7096526, -114.787316, 843.018602, -49009.4952, -25478.1337, -3839.61931, 692675.995,
+      -264711.865, 9079.78852, 313.996542, 821.65853, 0.00606300404, 2634.94057}},
+    {"sample_02/pc_int.c3d",
+     1,
+     101,
+     {-46.8557601, -109.878694, 821.663421, -34523.4935, -28737.2363, -3377.9149, 688413.556,
+      -261981.223, 6656.87556, 318.832591, 837.821246, 0.0432692194, 2433.04127}},
+    {"sample_02/pc_int.c3d",
+     1,
+     157,
+     {-44.026306, 59.6483281, 724.423394, 39655.5588, -28408.6078, 6798.45582, 680149.068,
+      -233995.253, 62651.7914, 322.983954, 938.905596, 0.294519382, 2049.80049}},
 };
 
 static void check_pin(test_ctx *t, const pin *p, const c3d_force_sample *s)
@@ -1266,8 +1525,8 @@ static void check_pin(test_ctx *t, const pin *p, const c3d_force_sample *s)
         got[9 + i] = s->cop[i];
     }
     got[12] = s->free_moment;
-    static const char *const names[13] = {"fx", "fy", "fz", "mx", "my", "mz", "mlx", "mly",
-                                          "mlz", "copx", "copy", "copz", "tz"};
+    static const char *const names[13] = {"fx",  "fy",  "fz",   "mx",   "my",   "mz", "mlx",
+                                          "mly", "mlz", "copx", "copy", "copz", "tz"};
     for (int i = 0; i < 13; i++) {
         /* the reference read the physical values printed with %.9g */
         double tol = (i == 12 ? 1e-4 : 2e-6) * (fabs(p->v[i]) > 1 ? fabs(p->v[i]) : 1) +
@@ -1286,8 +1545,8 @@ static void test_sample_pins(test_ctx *t)
         c3d_force_sample s;
         c3d_error err;
         memset(&err, 0, sizeof err);
-        c3d_status st = c3d_plate_forces(f, (size_t)pins[i].plate, NULL, (uint64_t)pins[i].sample,
-                                         1, &s, &err);
+        c3d_status st =
+            c3d_plate_forces(f, (size_t)pins[i].plate, NULL, (uint64_t)pins[i].sample, 1, &s, &err);
         CHECK_MSG(st == C3D_OK, "%s: %s", pins[i].file, err.message ? err.message : "");
         if (st == C3D_OK) check_pin(t, &pins[i], &s);
         c3d_close(f);
@@ -1320,15 +1579,17 @@ static void check_inside(test_ctx *t, const char *rel, double min_fz, double mar
             stance++;
             double d[3] = {out[s].cop[0] - m.centre[0], out[s].cop[1] - m.centre[1],
                            out[s].cop[2] - m.centre[2]};
-            double x = fabs(v_dot(d, m.axes[0])) - fabs(hx), y = fabs(v_dot(d, m.axes[1])) - fabs(hy);
+            double x = fabs(v_dot(d, m.axes[0])) - fabs(hx),
+                   y = fabs(v_dot(d, m.axes[1])) - fabs(hy);
             double w = x > y ? x : y;
             if (w > worst) worst = w;
             if (w > margin) outside++;
             CHECK(fabs(v_dot(d, m.axes[2])) < 1e-6); /* on the surface */
         }
-        CHECK_MSG(outside == 0, "%s plate %zu: %llu of %llu stance samples have the CoP outside "
-                  "the corners (worst by %.1f mm)", rel, k + 1, (unsigned long long)outside,
-                  (unsigned long long)stance, worst);
+        CHECK_MSG(outside == 0,
+                  "%s plate %zu: %llu of %llu stance samples have the CoP outside "
+                  "the corners (worst by %.1f mm)",
+                  rel, k + 1, (unsigned long long)outside, (unsigned long long)stance, worst);
         free(out);
     }
     c3d_close(f);
@@ -1338,8 +1599,8 @@ static void test_sample_cop_inside(test_ctx *t)
 {
     NEED_SAMPLES();
     static const char *const files[] = {
-        "sample_10/TYPE-2.C3D", "sample_10/TYPE-4.C3D", "sample_10/TYPE-3.c3d",
-        "sample_27/kyowadengyo.c3d", "sample_28/type1.C3D", "sample_03/gait-pig.c3d",
+        "sample_10/TYPE-2.C3D",          "sample_10/TYPE-4.C3D", "sample_10/TYPE-3.c3d",
+        "sample_27/kyowadengyo.c3d",     "sample_28/type1.C3D",  "sample_03/gait-pig.c3d",
         "sample_25/analogfpscale03.c3d", "sample_02/pc_int.c3d"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) check_inside(t, files[i], 50, 0);
     /* TYPE-2a / TYPE-4a: plate 1's first ~7 ms of contact (heel strike,
@@ -1375,7 +1636,8 @@ static void compare_pair(test_ctx *t, const char *two, const char *four, double 
                 uint64_t s0 = (m.zero[0] - 1u) * (uint64_t)info.samples_per_frame;
                 uint64_t s1 = (uint64_t)m.zero[1] * info.samples_per_frame;
                 for (int j = 0; j < 6; j++) {
-                    for (uint64_t s = s0; s < s1; s++) base[j] += phys[s * info.analog_channels + m.channels[j]];
+                    for (uint64_t s = s0; s < s1; s++)
+                        base[j] += phys[s * info.analog_channels + m.channels[j]];
                     base[j] /= (double)(s1 - s0);
                 }
                 for (uint64_t s = 0; s < n; s++) {
@@ -1383,7 +1645,8 @@ static void compare_pair(test_ctx *t, const char *two, const char *four, double 
                              fa[s].force[2] * m.axes[2][2]) <= 50)
                         continue;
                     double v[6], xt[6];
-                    for (int j = 0; j < 6; j++) v[j] = phys[s * info.analog_channels + m.channels[j]] - base[j];
+                    for (int j = 0; j < 6; j++)
+                        v[j] = phys[s * info.analog_channels + m.channels[j]] - base[j];
                     for (int r = 0; r < 6; r++) {
                         xt[r] = 0;
                         for (int c = 0; c < 6; c++)
@@ -1399,10 +1662,14 @@ static void compare_pair(test_ctx *t, const char *two, const char *four, double 
                     if (ef > *worst_f) *worst_f = ef;
                     if (em > *worst_m) *worst_m = em;
                 }
-                CHECK_MSG(*worst_f <= gain_tol_f, "%s vs %s plate %zu: force differs by %.4f of |F| "
-                          "beyond the cross-talk", two, four, k + 1, *worst_f);
-                CHECK_MSG(*worst_m <= gain_tol_m, "%s vs %s plate %zu: moment differs by %.4f of |M| "
-                          "beyond the cross-talk", two, four, k + 1, *worst_m);
+                CHECK_MSG(*worst_f <= gain_tol_f,
+                          "%s vs %s plate %zu: force differs by %.4f of |F| "
+                          "beyond the cross-talk",
+                          two, four, k + 1, *worst_f);
+                CHECK_MSG(*worst_m <= gain_tol_m,
+                          "%s vs %s plate %zu: moment differs by %.4f of |M| "
+                          "beyond the cross-talk",
+                          two, four, k + 1, *worst_m);
             }
             free(fa);
             free(fb);
@@ -1426,7 +1693,10 @@ static void test_sample_type2_type4(test_ctx *t)
     compare_pair(t, "sample_10/TYPE-2.C3D", "sample_10/TYPE-4.C3D", 0.025, 0.25, &wf, &wm);
 
     /* The gains themselves: TYPE-2 SCALE / (TYPE-4 SCALE x CAL[i][i]). */
-    static const struct { const char *two, *four; double lo, hi; } pairs[] = {
+    static const struct {
+        const char *two, *four;
+        double lo, hi;
+    } pairs[] = {
         {"sample_10/TYPE-2a.c3d", "sample_10/TYPE-4a.c3d", 0.997, 1.003},
         {"sample_10/TYPE-2.C3D", "sample_10/TYPE-4.C3D", 0.74, 1.02},
     };
@@ -1439,8 +1709,8 @@ static void test_sample_type2_type4(test_ctx *t)
                 c3d_channel_scaling sa, sb;
                 REQUIRE(c3d_analog_scaling(a, m.channels[j], &sa) == C3D_OK);
                 REQUIRE(c3d_analog_scaling(b, m.channels[j], &sb) == C3D_OK);
-                double ratio = (sa.scale * sa.gen_scale) /
-                               (sb.scale * sb.gen_scale * m.cal_matrix[j * 6 + j]);
+                double ratio =
+                    (sa.scale * sa.gen_scale) / (sb.scale * sb.gen_scale * m.cal_matrix[j * 6 + j]);
                 CHECK_MSG(ratio >= pairs[i].lo && ratio <= pairs[i].hi,
                           "%s/%s channel %d: gain ratio %.4f", pairs[i].two, pairs[i].four, j + 1,
                           ratio);
@@ -1546,7 +1816,7 @@ static void test_sample_kyowa(test_ctx *t)
 static void test_sample_encodings(test_ctx *t)
 {
     NEED_SAMPLES();
-    static const char *const names[] = {"sample_02/pc_int.c3d", "sample_02/pc_real.c3d",
+    static const char *const names[] = {"sample_02/pc_int.c3d",  "sample_02/pc_real.c3d",
                                         "sample_02/dec_int.c3d", "sample_02/dec_real.c3d",
                                         "sample_02/sgi_int.c3d", "sample_02/sgi_real.c3d"};
     c3d_force_sample *ref[2] = {NULL, NULL};

@@ -30,14 +30,12 @@ static c3dgen *odd_header_file(int proc, int storage)
 /* Reserved bytes per the header doc: 24-293, 302-303, 394-395, 468-511. */
 static void fill_reserved(uint8_t *f)
 {
-    for (int i = 24; i <= 293; i++)
-        f[i] = (uint8_t)(i * 7 + 3);
+    for (int i = 24; i <= 293; i++) f[i] = (uint8_t)(i * 7 + 3);
     f[302] = 0xA5;
     f[303] = 0x5A;
     f[394] = 0x11;
     f[395] = 0x22;
-    for (int i = 468; i <= 511; i++)
-        f[i] = (uint8_t)(255 - i);
+    for (int i = 468; i <= 511; i++) f[i] = (uint8_t)(255 - i);
 }
 
 static void check_header(test_ctx *t, int proc, int storage)
@@ -134,8 +132,8 @@ static void test_wrong_header_copies(test_ctx *t)
     c3dgen_set_data(g, 3, 2, 0, 0);
     size_t size;
     uint8_t *bytes = c3dgen_build(g, &size);
-    c3dgen_put_header_u16(bytes, 2, 7, C3DGEN_INTEL);        /* points */
-    c3dgen_put_header_f32(bytes, 11, 60.0, C3DGEN_INTEL);    /* rate */
+    c3dgen_put_header_u16(bytes, 2, 7, C3DGEN_INTEL);     /* points */
+    c3dgen_put_header_f32(bytes, 11, 60.0, C3DGEN_INTEL); /* rate */
     c3d_file *f = OPEN_MEM(bytes, size, NULL);
     if (f != NULL) {
         c3d_info info;
@@ -174,16 +172,15 @@ static void test_parameter_block_not_2(test_ctx *t)
         CHECK(c3d_find_param(f, "POINT:USED") != NULL);
         const float *xyz = c3d_points(f);
         CHECK(xyz != NULL);
-        if (xyz != NULL)
-            CHECK_EQ_DBL(xyz[3 + 1], 2.5);
+        if (xyz != NULL) CHECK_EQ_DBL(xyz[3 + 1], 2.5);
     }
     c3d_close(f);
     free(bytes);
     c3dgen_free(g);
 }
 
-static void expect_open_error(test_ctx *t, const uint8_t *bytes, size_t size,
-                              c3d_status want, int check_offset, uint64_t offset)
+static void expect_open_error(test_ctx *t, const uint8_t *bytes, size_t size, c3d_status want,
+                              int check_offset, uint64_t offset)
 {
     c3d_file *f = (c3d_file *)&f; /* must be reset to NULL */
     c3d_error err;
@@ -193,10 +190,8 @@ static void expect_open_error(test_ctx *t, const uint8_t *bytes, size_t size,
     CHECK(f == NULL);
     CHECK_EQ_INT(err.code, want);
     CHECK(err.message != NULL && err.message[0] != '\0');
-    if (check_offset)
-        CHECK_EQ_UINT(err.offset, offset);
-    if (st == C3D_OK)
-        c3d_close(f);
+    if (check_offset) CHECK_EQ_UINT(err.offset, offset);
+    if (st == C3D_OK) c3d_close(f);
 }
 
 static void test_open_errors(test_ctx *t)

@@ -15,7 +15,8 @@
 static c3d_file *new_file(test_ctx *t, const char *units)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.point_rate = 100.0;
     o.point_units = units;
     c3d_file *f = NULL;
@@ -39,7 +40,8 @@ static int set_strings(test_ctx *t, c3d_file *f, const char *name, const char *c
 
 static int set_int(test_ctx *t, c3d_file *f, const char *name, double v)
 {
-    return CHECK_MSG(c3d_set_param_numbers(f, name, C3D_TYPE_INT16, &v, 1) == C3D_OK, "set %s", name);
+    return CHECK_MSG(c3d_set_param_numbers(f, name, C3D_TYPE_INT16, &v, 1) == C3D_OK, "set %s",
+                     name);
 }
 
 static c3d_kind kind_of(const c3d_file *f, const char *label)
@@ -104,8 +106,8 @@ static c3d_file *reopen(test_ctx *t, const c3d_file *f)
 /* ---- a file made from nothing ------------------------------------------------- */
 
 static const char *const gait_labels[] = {
-    "LASI", "PELO", "LHipAngles", "LKneeAngles", "LAnkleForce", "LAnkleMoment",
-    "LAnklePower", "Speed", "Reaction1", "Both"};
+    "LASI",         "PELO",        "LHipAngles", "LKneeAngles", "LAnkleForce",
+    "LAnkleMoment", "LAnklePower", "Speed",      "Reaction1",   "Both"};
 enum { NGAIT = sizeof gait_labels / sizeof gait_labels[0] };
 
 static c3d_file *make_gait(test_ctx *t)
@@ -126,9 +128,9 @@ static c3d_file *make_gait(test_ctx *t)
     ok &= set_strings(t, f, "POINT:SCALARS", scalars, 1);
     ok &= set_strings(t, f, "POINT:REACTIONS", reactions, 1);
     /* TYPE_GROUPS as Vicon writes it: char (20, 2, n), pairs in order */
-    static const char *const pairs[] = {"ANGLES", "ANGLE", "FORCES", "FORCE", "MOMENTS", "MOMENT",
-                                        "POWERS", "POWER", "SCALARS", "SCALAR", "REACTIONS",
-                                        "REACTION"};
+    static const char *const pairs[] = {"ANGLES",  "ANGLE",  "FORCES",    "FORCE",
+                                        "MOMENTS", "MOMENT", "POWERS",    "POWER",
+                                        "SCALARS", "SCALAR", "REACTIONS", "REACTION"};
     char tg[20 * 12];
     memset(tg, ' ', sizeof tg);
     for (int i = 0; i < 12; i++) memcpy(tg + 20 * i, pairs[i], strlen(pairs[i]));
@@ -153,16 +155,13 @@ static const struct {
     c3d_kind kind;
     const char *unit;
 } gait_expect[NGAIT] = {
-    {"LASI", C3D_KIND_MARKER, "mm"},        /* in no list                    */
-    {"PELO", C3D_KIND_MARKER, "mm"},        /* a computed position: no list  */
-    {"LHipAngles", C3D_KIND_ANGLE, "deg"},
-    {"LKneeAngles", C3D_KIND_ANGLE, "deg"},
-    {"LAnkleForce", C3D_KIND_FORCE, "N"},
-    {"LAnkleMoment", C3D_KIND_MOMENT, "Nmm"},
-    {"LAnklePower", C3D_KIND_POWER, "W"},
-    {"Speed", C3D_KIND_SCALAR, "mm"},
-    {"Reaction1", C3D_KIND_OTHER, "N"},     /* type REACTION: unknown kind, own units */
-    {"Both", C3D_KIND_OTHER, ""},           /* ANGLES and FORCES: ambiguous  */
+    {"LASI", C3D_KIND_MARKER, "mm"}, /* in no list                    */
+    {"PELO", C3D_KIND_MARKER, "mm"}, /* a computed position: no list  */
+    {"LHipAngles", C3D_KIND_ANGLE, "deg"}, {"LKneeAngles", C3D_KIND_ANGLE, "deg"},
+    {"LAnkleForce", C3D_KIND_FORCE, "N"},  {"LAnkleMoment", C3D_KIND_MOMENT, "Nmm"},
+    {"LAnklePower", C3D_KIND_POWER, "W"},  {"Speed", C3D_KIND_SCALAR, "mm"},
+    {"Reaction1", C3D_KIND_OTHER, "N"}, /* type REACTION: unknown kind, own units */
+    {"Both", C3D_KIND_OTHER, ""},       /* ANGLES and FORCES: ambiguous  */
 };
 
 static void check_gait(test_ctx *t, const c3d_file *f)
@@ -252,8 +251,8 @@ static void test_subjects(test_ctx *t)
 {
     c3d_file *f = new_file(t, "mm");
     REQUIRE(f != NULL);
-    static const char *const labels[] = {"Bob:LASI", "Ann:LASI", "Bob:LHipAngles",
-                                         "Ann:LHipAngles", "Bob:", "Bo", "bob:RASI", "LASI"};
+    static const char *const labels[] = {"Bob:LASI", "Ann:LASI", "Bob:LHipAngles", "Ann:LHipAngles",
+                                         "Bob:",     "Bo",       "bob:RASI",       "LASI"};
     static const char *const names[] = {"Bob", "Ann"}, *const prefixes[] = {"Bob:", "Ann:"};
     static const char *const angles[] = {"LHipAngles"}; /* written without prefix */
     REQUIRE(add_points(t, f, labels, 8));
@@ -272,7 +271,7 @@ static void test_subjects(test_ctx *t)
     /* subject, bare label, per point */
     static const long want_subject[8] = {0, 1, 0, 1, -1, -1, 0, -1};
     static const char *const want_bare[8] = {"LASI", "LASI", "LHipAngles", "LHipAngles",
-                                             "Bob:", "Bo", "RASI", "LASI"};
+                                             "Bob:", "Bo",   "RASI",       "LASI"};
     for (size_t i = 0; i < 8; i++) {
         CHECK_MSG(c3d_point_subject(f, i) == want_subject[i], "%s: subject %ld", labels[i],
                   c3d_point_subject(f, i));
@@ -375,7 +374,10 @@ static void test_unit_factors(test_ctx *t)
 #define CF 4
 /* distinct values per point, frame and axis; some not representable after
  * scaling, so the expected value is computed the way the doc says */
-static float val(size_t p, size_t fr, int c) { return (float)(1000.5 * (double)(p + 1) + 10.25 * (double)fr + c * 0.3); }
+static float val(size_t p, size_t fr, int c)
+{
+    return (float)(1000.5 * (double)(p + 1) + 10.25 * (double)fr + c * 0.3);
+}
 
 static void test_convert_points(test_ctx *t)
 {
@@ -436,12 +438,14 @@ static void test_convert_points(test_ctx *t)
     float sentinel[CF * NGAIT * 3];
     for (size_t i = 0; i < CF * NGAIT * 3; i++) sentinel[i] = out[i] = 7.0f;
     c3d_unit_target bad = {"parsec", NULL, NULL, NULL};
-    CHECK(c3d_copy_points_converted(f, 0, CF, NULL, 0, &bad, out, NULL, &err) == C3D_ERR_INVALID_ARG);
+    CHECK(c3d_copy_points_converted(f, 0, CF, NULL, 0, &bad, out, NULL, &err) ==
+          C3D_ERR_INVALID_ARG);
     CHECK_EQ_STR(err.param, "POINT:UNITS");
     CHECK_EQ_MEM(out, sentinel, sizeof out);
     /* the file's moment unit not understood: refused for moment points only */
     REQUIRE(c3d_set_param_string(f, "POINT:MOMENT_UNITS", "foo") == C3D_OK);
-    CHECK(c3d_copy_points_converted(f, 0, CF, NULL, 0, &to, out, NULL, &err) == C3D_ERR_UNSUPPORTED);
+    CHECK(c3d_copy_points_converted(f, 0, CF, NULL, 0, &to, out, NULL, &err) ==
+          C3D_ERR_UNSUPPORTED);
     CHECK_EQ_STR(err.param, "POINT:MOMENT_UNITS");
     CHECK_EQ_MEM(out, sentinel, sizeof out);
     uint32_t no_moment[3] = {0, 2, 4};
@@ -464,8 +468,8 @@ static void test_edits_keep_lists(test_ctx *t)
     REQUIRE(c3d_set_point_label(f, (size_t)hip, "LHipAnglesNew") == C3D_OK);
     const char *items[8];
     size_t n = param_strings(f, "POINT:ANGLES", items, 8);
-    CHECK(n == 3 && strcmp(items[0], "LHipAnglesNew") == 0 && strcmp(items[1], "LKneeAngles") == 0 &&
-          strcmp(items[2], "Both") == 0);
+    CHECK(n == 3 && strcmp(items[0], "LHipAnglesNew") == 0 &&
+          strcmp(items[1], "LKneeAngles") == 0 && strcmp(items[2], "Both") == 0);
     CHECK(kind_of(f, "LHipAnglesNew") == C3D_KIND_ANGLE);
     CHECK_EQ_STR(unit_of(f, "LHipAnglesNew"), "deg");
     /* a point in two lists is renamed in both */
@@ -582,7 +586,7 @@ static c3d_kind expected_kind(const c3d_file *f, const char *label, const char *
 typedef struct sample_expect {
     const char *path;
     size_t points;
-    size_t per_kind[C3D_KIND_COUNT];  /* pinned from the listing (c3dtool params) */
+    size_t per_kind[C3D_KIND_COUNT]; /* pinned from the listing (c3dtool params) */
     const char *subject, *prefix;
     size_t with_subject;
 } sample_expect;
@@ -595,9 +599,13 @@ static void check_sample(test_ctx *t, const sample_expect *e)
     c3d_file_info(f, &info);
     CHECK_EQ_UINT(info.points, e->points);
     size_t per_kind[C3D_KIND_COUNT] = {0}, with_subject = 0;
-    static const char *const unit_param[C3D_KIND_COUNT] = {
-        "POINT:UNITS", "POINT:ANGLE_UNITS", "POINT:FORCE_UNITS", "POINT:MOMENT_UNITS",
-        "POINT:POWER_UNITS", "POINT:SCALAR_UNITS", NULL};
+    static const char *const unit_param[C3D_KIND_COUNT] = {"POINT:UNITS",
+                                                           "POINT:ANGLE_UNITS",
+                                                           "POINT:FORCE_UNITS",
+                                                           "POINT:MOMENT_UNITS",
+                                                           "POINT:POWER_UNITS",
+                                                           "POINT:SCALAR_UNITS",
+                                                           NULL};
     for (size_t i = 0; i < info.points; i++) {
         const char *label = c3d_point_label(f, i);
         c3d_kind want = expected_kind(f, label, e->prefix), got;
@@ -614,8 +622,8 @@ static void check_sample(test_ctx *t, const sample_expect *e)
         CHECK_EQ_STR(c3d_point_label_unprefixed(f, i), prefixed ? label + pl : label);
     }
     for (int k = 0; k < C3D_KIND_COUNT; k++) {
-        CHECK_MSG(per_kind[k] == e->per_kind[k], "%s: %zu %s points derived, %zu pinned",
-                  e->path, per_kind[k], c3d_kind_name((c3d_kind)k), e->per_kind[k]);
+        CHECK_MSG(per_kind[k] == e->per_kind[k], "%s: %zu %s points derived, %zu pinned", e->path,
+                  per_kind[k], c3d_kind_name((c3d_kind)k), e->per_kind[k]);
         size_t n = 0;
         CHECK(c3d_points_of_kind(f, (c3d_kind)k, NULL, NULL, 0, &n) == C3D_OK);
         CHECK_EQ_UINT(n, e->per_kind[k]);

@@ -15,10 +15,10 @@
 /* ---- a counting allocator that can be told to fail ------------------------- */
 
 typedef struct counting {
-    atomic_size_t calls;      /* malloc and realloc calls */
-    atomic_size_t live;       /* bytes held now */
+    atomic_size_t calls; /* malloc and realloc calls */
+    atomic_size_t live;  /* bytes held now */
     atomic_size_t peak;
-    atomic_size_t fail_from;  /* sizes of at least this many bytes fail (0: none) */
+    atomic_size_t fail_from; /* sizes of at least this many bytes fail (0: none) */
 } counting;
 
 /* Each block carries its size in front (16 bytes keep the alignment). */
@@ -27,23 +27,19 @@ static void *count_malloc(void *ctx, size_t n)
     counting *c = ctx;
     atomic_fetch_add(&c->calls, 1);
     size_t limit = atomic_load(&c->fail_from);
-    if (limit && n >= limit)
-        return NULL;
+    if (limit && n >= limit) return NULL;
     unsigned char *p = malloc(n + 16);
-    if (!p)
-        return NULL;
+    if (!p) return NULL;
     memcpy(p, &n, sizeof n);
     size_t now = atomic_fetch_add(&c->live, n) + n, peak = atomic_load(&c->peak);
-    while (now > peak && !atomic_compare_exchange_weak(&c->peak, &peak, now)) {
-    }
+    while (now > peak && !atomic_compare_exchange_weak(&c->peak, &peak, now)) {}
     return p + 16;
 }
 
 static void count_free(void *ctx, void *ptr)
 {
     counting *c = ctx;
-    if (!ptr)
-        return;
+    if (!ptr) return;
     unsigned char *p = (unsigned char *)ptr - 16;
     size_t n;
     memcpy(&n, p, sizeof n);
@@ -53,11 +49,9 @@ static void count_free(void *ctx, void *ptr)
 
 static void *count_realloc(void *ctx, void *ptr, size_t n)
 {
-    if (!ptr)
-        return count_malloc(ctx, n);
+    if (!ptr) return count_malloc(ctx, n);
     unsigned char *q = count_malloc(ctx, n);
-    if (!q)
-        return NULL;
+    if (!q) return NULL;
     size_t old;
     memcpy(&old, (unsigned char *)ptr - 16, sizeof old);
     memcpy(q, ptr, old < n ? old : n);
@@ -68,7 +62,8 @@ static void *count_realloc(void *ctx, void *ptr, size_t n)
 static c3d_status open_counted(const pu_file *pf, counting *c, c3d_file **out)
 {
     c3d_open_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     c3d_allocator al = {count_malloc, count_realloc, count_free, c};
     o.allocator = &al;
     return c3d_open_memory(out, pf->bytes, pf->size, &o, NULL);
@@ -95,8 +90,7 @@ typedef struct decoded {
 static int stream_values(const pu_file *pf, decoded *d)
 {
     c3d_stream *s = NULL;
-    if (c3d_stream_open_memory(&s, pf->bytes, pf->size, NULL, NULL) != C3D_OK)
-        return -1;
+    if (c3d_stream_open_memory(&s, pf->bytes, pf->size, NULL, NULL) != C3D_OK) return -1;
     c3d_info in;
     c3d_stream_info(s, &in);
     d->npts = (size_t)in.frames * in.points;
@@ -180,8 +174,7 @@ typedef struct racer {
 static void *race(void *arg)
 {
     racer *r = arg;
-    while (!atomic_load(r->go)) {
-    }
+    while (!atomic_load(r->go)) {}
     /* different threads ask in different orders */
     if (r->order & 1) {
         r->phys = c3d_analog_physical(r->f);
@@ -216,8 +209,7 @@ static void test_concurrent_first_calls(test_ctx *t)
             REQUIRE(pthread_create(&th[i], NULL, race, &r[i]) == 0);
         }
         atomic_store(&go, 1);
-        for (int i = 0; i < 8; i++)
-            pthread_join(th[i], NULL);
+        for (int i = 0; i < 8; i++) pthread_join(th[i], NULL);
         CHECK_MSG(atomic_load(&c.calls) - calls == 3, "round %d: %zu allocations, not 3", round,
                   atomic_load(&c.calls) - calls);
         for (int i = 0; i < 8; i++)
@@ -278,8 +270,7 @@ static c3d_status edit(c3d_file *f)
 {
     size_t inexact = 0, idx = 0;
     float raw[10];
-    for (int i = 0; i < 10; i++)
-        raw[i] = (float)(100 * i - 300);
+    for (int i = 0; i < 10; i++) raw[i] = (float)(100 * i - 300);
     uint32_t ch = 2, pt[2] = {1, 7};
     float xyz[2 * 3 * 2] = {1.5f, 2.5f, 3.5f, 4, 5, 6, NAN, 0, 0, 7, 8, 9};
     float res[4] = {1.234f, 0.5f, 2.0f, 300.0f};
@@ -343,8 +334,7 @@ static void test_edits_after_lazy(test_ctx *t)
     }
     for (uint64_t s = 0; s < c3d_analog_samples(late); s++)
         for (size_t c = 0; c < a; c++)
-            if (ph[s * a + c] != (((double)raw[s * a + c] - off[c]) * sc[c]) * in.gen_scale)
-                bad++;
+            if (ph[s * a + c] != (((double)raw[s * a + c] - off[c]) * sc[c]) * in.gen_scale) bad++;
     CHECK_MSG(bad == 0, "%zu physical values do not follow raw and factors", bad);
     c3d_close(early);
     c3d_close(late);

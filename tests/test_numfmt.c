@@ -141,8 +141,8 @@ static void test_f32_extremes(test_ctx *t)
 {
     uint8_t b[4];
     /* tiny and huge in IEEE formats: exact round trip */
-    const float ieee_values[] = {FLT_MIN, FLT_MAX, -FLT_MAX, 1e-30f, 1e30f,
-                                 FLT_TRUE_MIN, -123.456f, 65535.0f};
+    const float ieee_values[] = {FLT_MIN, FLT_MAX,      -FLT_MAX,  1e-30f,
+                                 1e30f,   FLT_TRUE_MIN, -123.456f, 65535.0f};
     for (size_t k = 0; k < sizeof ieee_values / sizeof ieee_values[0]; k++) {
         const c3d_processor ieee[2] = {C3D_PROC_INTEL, C3D_PROC_MIPS};
         for (int i = 0; i < 2; i++) {
@@ -165,15 +165,15 @@ static void test_f32_extremes(test_ctx *t)
 
     /* DEC: tiny and large values inside its range round trip exactly; the
      * range ends just below 2^127 (exponent field 255 is a number in DEC) */
-    const float dec_ok[] = {1e-30f, 3e-38f, 3e37f, -3e37f, FLT_MAX / 4.0f * 0.99f,
-                            1e38f, -1.7e38f, 1.7014117e38f};
+    const float dec_ok[] = {1e-30f, 3e-38f,   3e37f,        -3e37f, FLT_MAX / 4.0f * 0.99f,
+                            1e38f,  -1.7e38f, 1.7014117e38f};
     for (size_t k = 0; k < sizeof dec_ok / sizeof dec_ok[0]; k++) {
         CHECK_EQ_INT(c3d_encode_f32(b, dec_ok[k], C3D_PROC_DEC), C3D_OK);
         CHECK_EQ_UINT(to_bits(c3d_decode_f32(b, C3D_PROC_DEC)), to_bits(dec_ok[k]));
     }
     /* DEC: no NaN, no infinity, nothing >= 2^127 */
-    const float dec_bad[] = {NAN, INFINITY, -INFINITY, FLT_MAX, -FLT_MAX,
-                             1.7014118e38f, -1.7014118e38f, 3e38f};
+    const float dec_bad[] = {NAN,      INFINITY,      -INFINITY,      FLT_MAX,
+                             -FLT_MAX, 1.7014118e38f, -1.7014118e38f, 3e38f};
     for (size_t k = 0; k < sizeof dec_bad / sizeof dec_bad[0]; k++) {
         memset(b, 0xAA, 4);
         CHECK_EQ_INT(c3d_encode_f32(b, dec_bad[k], C3D_PROC_DEC), C3D_ERR_RANGE);
@@ -189,8 +189,7 @@ static void test_f32_random_round_trip(test_ctx *t)
     for (int n = 0; n < 200000; n++) {
         uint32_t bits = xorshift32(&state);
         unsigned exp = (bits >> 23) & 0xFFu;
-        if (exp == 0xFFu)
-            continue; /* NaN / Inf */
+        if (exp == 0xFFu) continue; /* NaN / Inf */
         float v = from_bits(bits);
         uint8_t lib[4], mine[4];
         for (int i = 0; i < 3; i++) {
@@ -203,15 +202,16 @@ static void test_f32_random_round_trip(test_ctx *t)
             }
             c3dgen_put_f32(mine, v, (int)p);
             if (memcmp(lib, mine, 4) != 0) {
-                CHECK_MSG(0, "encode %a proc %d: bytes %02x%02x%02x%02x, expected "
-                          "%02x%02x%02x%02x", (double)v, (int)p, lib[0], lib[1],
-                          lib[2], lib[3], mine[0], mine[1], mine[2], mine[3]);
+                CHECK_MSG(0,
+                          "encode %a proc %d: bytes %02x%02x%02x%02x, expected "
+                          "%02x%02x%02x%02x",
+                          (double)v, (int)p, lib[0], lib[1], lib[2], lib[3], mine[0], mine[1],
+                          mine[2], mine[3]);
                 return;
             }
             float back = c3d_decode_f32(lib, p);
             if (to_bits(back) != bits) {
-                CHECK_MSG(0, "round trip %a proc %d gave %a", (double)v, (int)p,
-                          (double)back);
+                CHECK_MSG(0, "round trip %a proc %d gave %a", (double)v, (int)p, (double)back);
                 return;
             }
             dec_checked += p == C3D_PROC_DEC;

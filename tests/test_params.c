@@ -6,10 +6,32 @@
 #include "testutil.h"
 
 enum {
-    R_FIRST, R_POINT, R_USED, R_SCALE, R_RATE, R_DATA_START, R_FRAMES,
-    R_ANALOG, R_AUSED, R_EXTRA, R_NEG, R_BYTES, R_FLOATS, R_STR, R_STRS,
-    R_CUBE, R_CH, R_EMPTY, R_SEVEN, R_MIXED, R_LOST, R_DUP1, R_DUPX1,
-    R_DUP2, R_DUPX2, R_COUNT
+    R_FIRST,
+    R_POINT,
+    R_USED,
+    R_SCALE,
+    R_RATE,
+    R_DATA_START,
+    R_FRAMES,
+    R_ANALOG,
+    R_AUSED,
+    R_EXTRA,
+    R_NEG,
+    R_BYTES,
+    R_FLOATS,
+    R_STR,
+    R_STRS,
+    R_CUBE,
+    R_CH,
+    R_EMPTY,
+    R_SEVEN,
+    R_MIXED,
+    R_LOST,
+    R_DUP1,
+    R_DUPX1,
+    R_DUP2,
+    R_DUPX2,
+    R_COUNT
 };
 
 static c3dgen *params_file(int proc, int rec[R_COUNT])
@@ -17,8 +39,7 @@ static c3dgen *params_file(int proc, int rec[R_COUNT])
     c3dgen *g = c3dgen_new(proc, C3DGEN_INT);
     double v;
     v = 42;
-    rec[R_FIRST] = c3dgen_param_raw(g, 3, "FIRST", C3DGEN_INT16, 0, NULL, &v, NULL,
-                                    "before group");
+    rec[R_FIRST] = c3dgen_param_raw(g, 3, "FIRST", C3DGEN_INT16, 0, NULL, &v, NULL, "before group");
     rec[R_POINT] = c3dgen_group(g, 1, "POINT", "points");
     rec[R_USED] = c3dgen_param_int(g, "POINT", "USED", 0);
     c3dgen_lock(g, rec[R_USED]);
@@ -41,16 +62,14 @@ static c3dgen *params_file(int proc, int rec[R_COUNT])
     rec[R_BYTES] = c3dgen_param_raw(g, 3, "BYTES", C3DGEN_BYTE, 1, d3, bytes, NULL, NULL);
     const double floats[6] = {0.5, 1.5, 2.5, -3.5, 1e10, -0.0};
     int d23[2] = {2, 3};
-    rec[R_FLOATS] = c3dgen_param_raw(g, 3, "FLOATS", C3DGEN_FLOAT32, 2, d23, floats,
-                                     NULL, "2 by 3");
+    rec[R_FLOATS] =
+        c3dgen_param_raw(g, 3, "FLOATS", C3DGEN_FLOAT32, 2, d23, floats, NULL, "2 by 3");
     int d8[1] = {8};
-    rec[R_STR] = c3dgen_param_raw(g, 3, "STR", C3DGEN_CHAR, 1, d8, NULL,
-                                  "abc \0 \0\0", NULL);
+    rec[R_STR] = c3dgen_param_raw(g, 3, "STR", C3DGEN_CHAR, 1, d8, NULL, "abc \0 \0\0", NULL);
     const char *const strs[3] = {"one", "two", "three"};
     rec[R_STRS] = c3dgen_param_strings(g, "EXTRA", "STRS", 3, strs, 5);
     int d222[3] = {2, 2, 2};
-    rec[R_CUBE] = c3dgen_param_raw(g, 3, "CUBE", C3DGEN_CHAR, 3, d222, NULL,
-                                   "abcdefgh", NULL);
+    rec[R_CUBE] = c3dgen_param_raw(g, 3, "CUBE", C3DGEN_CHAR, 3, d222, NULL, "abcdefgh", NULL);
     rec[R_CH] = c3dgen_param_raw(g, 3, "CH", C3DGEN_CHAR, 0, NULL, NULL, "X", NULL);
     int d0[1] = {0};
     rec[R_EMPTY] = c3dgen_param_raw(g, 3, "EMPTY", C3DGEN_INT16, 1, d0, NULL, NULL, NULL);
@@ -58,8 +77,7 @@ static c3dgen *params_file(int proc, int rec[R_COUNT])
     const double seven[8] = {1, 2, 3, 4, 5, 6, 7, 8};
     rec[R_SEVEN] = c3dgen_param_raw(g, 3, "SEVEN", C3DGEN_BYTE, 7, d7, seven, NULL, NULL);
     v = 3.0;
-    rec[R_MIXED] = c3dgen_param_raw(g, 3, "Mixed", C3DGEN_FLOAT32, 0, NULL, &v, NULL,
-                                    "mixed case");
+    rec[R_MIXED] = c3dgen_param_raw(g, 3, "Mixed", C3DGEN_FLOAT32, 0, NULL, &v, NULL, "mixed case");
     c3dgen_lock(g, rec[R_MIXED]);
     v = 5;
     rec[R_LOST] = c3dgen_param_raw(g, 9, "LOST", C3DGEN_INT16, 0, NULL, &v, NULL, NULL);
@@ -75,7 +93,7 @@ static c3dgen *params_file(int proc, int rec[R_COUNT])
 typedef struct expect_rec {
     int is_group;
     const char *name;
-    const char *group;  /* owning group name for parameters */
+    const char *group; /* owning group name for parameters */
     int id;
     int locked;
     int type;
@@ -254,8 +272,7 @@ static void check_values(test_ctx *t, int proc)
     double all[8] = {9, 9, 9, 9, 9, 9, 9, 9};
     CHECK_EQ_INT(c3d_param_doubles(fl, all, 8), C3D_OK);
     const double want[6] = {0.5, 1.5, 2.5, -3.5, 1e10, 0.0};
-    for (int i = 0; i < 6; i++)
-        CHECK_NEAR(all[i], want[i], fabs(want[i]) * 1e-7);
+    for (int i = 0; i < 6; i++) CHECK_NEAR(all[i], want[i], fabs(want[i]) * 1e-7);
     CHECK_EQ_DBL(all[6], 9.0); /* capacity beyond elements untouched */
     double two[2] = {0, 0};
     CHECK_EQ_INT(c3d_param_doubles(fl, two, 2), C3D_OK);
@@ -366,8 +383,7 @@ static void test_understated_block_count(test_ctx *t)
         CHECK_EQ_UINT(info.frames, 2);
         const float *xyz = c3d_points(f);
         CHECK(xyz != NULL);
-        if (xyz != NULL)
-            CHECK_NEAR(xyz[3 + 2], 3.0, 1e-6);
+        if (xyz != NULL) CHECK_NEAR(xyz[3 + 2], 3.0, 1e-6);
     }
     c3d_close(f);
     free(bytes);
@@ -444,8 +460,7 @@ static void test_zero_length_strings(test_ctx *t)
             const c3d_param *p = c3d_find_param(f, names[i]);
             if (CHECK(p != NULL)) {
                 CHECK_EQ_UINT(c3d_param_elements(p), i == 2 ? 3 : 0);
-                if (i == 2)
-                    CHECK_EQ_STR(c3d_param_string(p, 2), "");
+                if (i == 2) CHECK_EQ_STR(c3d_param_string(p, 2), "");
                 CHECK_EQ_UINT(c3d_param_data_size(p), 0);
                 CHECK_EQ_INT(c3d_param_dim(p, 1), i == 2 ? 3 : 255);
             }

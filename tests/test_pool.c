@@ -15,7 +15,8 @@
 static c3d_status open_pooled(const pu_file *pf, c3d_pool *pool, c3d_file **out)
 {
     c3d_open_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.allocator = c3d_pool_allocator(pool);
     c3d_status st = c3d_open_memory(out, pf->bytes, pf->size, &o, NULL);
     /* the derived arrays too, so that every array of the handle is made */
@@ -72,8 +73,7 @@ static void test_reuse(test_ctx *t)
     /* the same blocks again (each array the size it had before) */
     CHECK((const void *)c3d_points(b) == (const void *)points);
     CHECK((const void *)c3d_analog_physical(b) == (const void *)phys);
-    CHECK_MSG(pu_same_handles(ref, b, why, sizeof why), "reused blocks give other values: %s",
-              why);
+    CHECK_MSG(pu_same_handles(ref, b, why, sizeof why), "reused blocks give other values: %s", why);
     c3d_close(b);
     c3d_close(ref);
     c3d_pool_free(pool);

@@ -15,7 +15,7 @@
 #include <string.h>
 
 #define FRAMES 240u
-#define RATE 100.0
+#define RATE   100.0
 
 /* A rigid body turning about z and moving along x; points 0..3 are its
  * markers (point 0 the one the tests cut), point 4 moves on its own. */
@@ -36,7 +36,8 @@ static void body(uint32_t frame, uint32_t p, float out[3])
 
 static c3d_file *make_file(test_ctx *t)
 {
-    c3d_new_options o = {sizeof(c3d_new_options), NULL, C3D_PROC_INTEL, C3D_STORAGE_FLOAT, RATE, 2, 1.0, NULL};
+    c3d_new_options o = {
+        sizeof(c3d_new_options), NULL, C3D_PROC_INTEL, C3D_STORAGE_FLOAT, RATE, 2, 1.0, NULL};
     c3d_file *f = NULL;
     static const char *labels[5] = {"T", "S1", "S2", "S3", "D"};
     float *xyz = malloc(FRAMES * 5 * 3 * sizeof *xyz), *res = malloc(FRAMES * 5 * sizeof *res);
@@ -163,10 +164,10 @@ static void test_fill_spline(test_ctx *t)
 {
     c3d_file *f = make_file(t);
     REQUIRE(f != NULL);
-    cut(t, f, 0, 0, 4);      /* leading: left */
-    cut(t, f, 0, 60, 66);    /* filled */
-    cut(t, f, 0, 120, 140);  /* longer than max_gap: left */
-    cut(t, f, 0, 236, 240);  /* trailing: left */
+    cut(t, f, 0, 0, 4);     /* leading: left */
+    cut(t, f, 0, 60, 66);   /* filled */
+    cut(t, f, 0, 120, 140); /* longer than max_gap: left */
+    cut(t, f, 0, 236, 240); /* trailing: left */
     float before[FRAMES * 5 * 3], res[FRAMES * 5];
     memcpy(before, c3d_points(f), sizeof before);
     memcpy(res, c3d_residuals(f), sizeof res);

@@ -22,8 +22,7 @@ static double touch_all(const c3d_file *f)
 {
     double acc = 0;
     c3d_info info;
-    if (c3d_file_info(f, &info) != C3D_OK)
-        return -1;
+    if (c3d_file_info(f, &info) != C3D_OK) return -1;
     const c3d_header *h = c3d_file_header(f);
     acc += h ? h->raw[0] : 0;
     for (size_t i = 0; i < c3d_group_count(f); i++) {
@@ -45,8 +44,7 @@ static double touch_all(const c3d_file *f)
         }
         const uint8_t *data = c3d_param_data(p);
         size_t sz = c3d_param_data_size(p);
-        if (data != NULL && sz > 0)
-            acc += data[sz - 1];
+        if (data != NULL && sz > 0) acc += data[sz - 1];
     }
     for (size_t i = 0; i < info.points; i++) {
         const char *l = c3d_point_label(f, i), *d = c3d_point_description(f, i);
@@ -56,19 +54,15 @@ static double touch_all(const c3d_file *f)
         const char *l = c3d_analog_label(f, i), *u = c3d_analog_unit(f, i);
         acc += (l ? (double)strlen(l) : 0) + (u ? (double)strlen(u) : 0);
         c3d_channel_scaling sc;
-        if (c3d_analog_scaling(f, i, &sc) == C3D_OK && isfinite(sc.scale))
-            acc += sc.scale * 1e-9;
+        if (c3d_analog_scaling(f, i, &sc) == C3D_OK && isfinite(sc.scale)) acc += sc.scale * 1e-9;
     }
     size_t np = (size_t)info.frames * info.points;
     const float *xyz = c3d_points(f), *res = c3d_residuals(f);
-    if (xyz != NULL && np > 0)
-        acc += isnan(xyz[3 * np - 1]) ? 1 : 0;
-    if (res != NULL && np > 0)
-        acc += isnan(res[np - 1]) ? 1 : 0;
+    if (xyz != NULL && np > 0) acc += isnan(xyz[3 * np - 1]) ? 1 : 0;
+    if (res != NULL && np > 0) acc += isnan(res[np - 1]) ? 1 : 0;
     size_t na = (size_t)c3d_analog_samples(f) * info.analog_channels;
     const double *phys = c3d_analog_physical(f);
-    if (phys != NULL && na > 0)
-        acc += isfinite(phys[na - 1]) ? 1 : 0;
+    if (phys != NULL && na > 0) acc += isfinite(phys[na - 1]) ? 1 : 0;
     for (size_t i = 0; i < c3d_event_count(f); i++) {
         c3d_event e;
         if (c3d_event_at(f, i, &e) == C3D_OK)
@@ -76,15 +70,13 @@ static double touch_all(const c3d_file *f)
     }
     for (size_t i = 0; i < c3d_diagnostic_count(f); i++) {
         c3d_diagnostic d;
-        if (c3d_diagnostic_at(f, i, &d) == C3D_OK)
-            acc += (double)strlen(d.message);
+        if (c3d_diagnostic_at(f, i, &d) == C3D_OK) acc += (double)strlen(d.message);
     }
     return acc;
 }
 
 /* Open; on failure the error must be filled in.  Returns 1 if opened. */
-static int try_open(test_ctx *t, const uint8_t *bytes, size_t size, const char *what,
-                    long which)
+static int try_open(test_ctx *t, const uint8_t *bytes, size_t size, const char *what, long which)
 {
     c3d_file *f = NULL;
     c3d_error err;

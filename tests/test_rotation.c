@@ -22,7 +22,10 @@ typedef struct spec {
 
 /* ---- the poses: a turn about z and a translation per frame and segment ---- */
 
-static bool pose_invalid(uint32_t fr, uint32_t s) { return fr == 3 && s == 1; }
+static bool pose_invalid(uint32_t fr, uint32_t s)
+{
+    return fr == 3 && s == 1;
+}
 
 /* Column-major element i of the pose (frame fr, segment s). */
 static float pose_value(uint32_t fr, uint32_t s, int i)
@@ -35,9 +38,9 @@ static float pose_value(uint32_t fr, uint32_t s, int i)
     case 4: return -sn;
     case 5: return c;
     case 10: return 1.0f;
-    case 12: return 10.0f * (float)fr + (float)s;     /* tx */
-    case 13: return -5.5f * (float)fr - 0.125f;        /* ty (never -0: DEC has no -0) */
-    case 14: return 1000.0f + 0.25f * (float)s;        /* tz */
+    case 12: return 10.0f * (float)fr + (float)s; /* tx */
+    case 13: return -5.5f * (float)fr - 0.125f;   /* ty (never -0: DEC has no -0) */
+    case 14: return 1000.0f + 0.25f * (float)s;   /* tz */
     case 15: return 1.0f;
     default: return 0.0f;
     }
@@ -59,7 +62,10 @@ typedef struct built {
 } built;
 
 /* Offset of the value of a scalar parameter record (name of len n). */
-static uint64_t value_at(const c3dgen *g, int rec, size_t n) { return c3dgen_record_offset(g, rec) + 2 + n + 2 + 2; }
+static uint64_t value_at(const c3dgen *g, int rec, size_t n)
+{
+    return c3dgen_record_offset(g, rec) + 2 + n + 2 + 2;
+}
 
 static built build_file(const spec *sp)
 {
@@ -115,7 +121,9 @@ static built build_file(const spec *sp)
         for (uint32_t s = 0; s < sp->segs; s++) {
             bool blank = pose_invalid(fr, s);
             for (int i = 0; i < 16; i++, p += 4) /* invalid: NaN (ezc3d's way), DEC: zeros */
-                c3dgen_put_f32(p, blank ? (sp->proc == C3DGEN_DEC ? 0.0 : NAN) : pose_value(fr, s, i), sp->proc);
+                c3dgen_put_f32(p,
+                               blank ? (sp->proc == C3DGEN_DEC ? 0.0 : NAN) : pose_value(fr, s, i),
+                               sp->proc);
             c3dgen_put_f32(p, reliability_value(fr, s), sp->proc);
             p += 4;
         }
@@ -133,15 +141,18 @@ static spec default_spec(int proc, int storage)
 
 /* ---- checks ------------------------------------------------------------- */
 
-static bool same_bits(float a, float b) { return memcmp(&a, &b, sizeof a) == 0; }
+static bool same_bits(float a, float b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
 
 /* Rotation frames [0, n) of f equal expected frames [from, from + n);
  * beyond `have` expected frames the poses are invalid (frames an edit
  * added).  zeros: invalid poses went through DEC (zeros) rather than NaN;
  * ZEROS_ADDED: the added ones too. */
 #define ZEROS_ADDED 2
-static void check_poses_from(test_ctx *t, const c3d_file *f, uint32_t segs, uint32_t n, uint32_t from,
-                             uint32_t have, int zeros)
+static void check_poses_from(test_ctx *t, const c3d_file *f, uint32_t segs, uint32_t n,
+                             uint32_t from, uint32_t have, int zeros)
 {
     CHECK_EQ_UINT(c3d_rotation_count(f), segs);
     CHECK_EQ_UINT(c3d_rotation_frames(f), n);
@@ -156,18 +167,24 @@ static void check_poses_from(test_ctx *t, const c3d_file *f, uint32_t segs, uint
             if (e >= have || pose_invalid(e, s)) {
                 bad += c3d_rotation_valid(f, fr, s) != 0 || rel[k] != -1.0f;
                 for (int i = 0; i < 16; i++)
-                    bad += (e < have ? zeros & 1 : zeros & ZEROS_ADDED) ? m[16 * k + i] != 0.0f : !isnan(m[16 * k + i]);
+                    bad += (e < have ? zeros & 1 : zeros & ZEROS_ADDED) ? m[16 * k + i] != 0.0f
+                                                                        : !isnan(m[16 * k + i]);
             } else {
-                bad += c3d_rotation_valid(f, fr, s) != 1 || !same_bits(rel[k], reliability_value(e, s));
+                bad += c3d_rotation_valid(f, fr, s) != 1 ||
+                       !same_bits(rel[k], reliability_value(e, s));
                 for (int i = 0; i < 16; i++)
                     if (!same_bits(m[16 * k + i], pose_value(e, s, i))) {
-                        if (bad < 3) fprintf(stderr, "  element %d: %.9g, expected %.9g\n", i, m[16 * k + i], pose_value(e, s, i));
+                        if (bad < 3)
+                            fprintf(stderr, "  element %d: %.9g, expected %.9g\n", i, m[16 * k + i],
+                                    pose_value(e, s, i));
                         bad++;
                     }
             }
             if (bad != before && before < 3)
-                fprintf(stderr, "  rotation frame %u segment %u: r11 %.9g tx %.9g reliability %.9g valid %d\n", fr, s,
-                        m[16 * k], m[16 * k + 12], rel[k], c3d_rotation_valid(f, fr, s));
+                fprintf(
+                    stderr,
+                    "  rotation frame %u segment %u: r11 %.9g tx %.9g reliability %.9g valid %d\n",
+                    fr, s, m[16 * k], m[16 * k + 12], rel[k], c3d_rotation_valid(f, fr, s));
         }
     CHECK_MSG(bad == 0, "%d rotation values differ from the expected ones", bad);
 }
@@ -199,7 +216,8 @@ static void check_layout(test_ctx *t, const uint8_t *bytes, size_t size, const c
     c3d_file_info(g, &in);
     uint32_t ds = c3d_decode_u16(bytes + 16, in.processor); /* header word 9 */
     size_t word = in.storage == C3D_STORAGE_FLOAT ? 4 : 2;
-    size_t frame_bytes = ((size_t)in.points * 4 + (size_t)in.analog_channels * in.samples_per_frame) * word;
+    size_t frame_bytes =
+        ((size_t)in.points * 4 + (size_t)in.analog_channels * in.samples_per_frame) * word;
     size_t data_blocks = (in.frames * frame_bytes + 511) / 512;
     uint32_t want = ds + (uint32_t)data_blocks;
     CHECK_EQ_UINT(param_u(g, "ROTATION:DATA_START"), want);
@@ -210,18 +228,20 @@ static void check_layout(test_ctx *t, const uint8_t *bytes, size_t size, const c
     CHECK_EQ_UINT(param_u(g, "ROTATION:RATIO"), c3d_rotation_ratio(g));
     /* the first stored float is the first pose's r11, in the file's format */
     if (block && c3d_rotations(g))
-        CHECK(same_bits(c3d_decode_f32(bytes + (size_t)(want - 1) * 512, in.processor), c3d_rotations(g)[0]));
+        CHECK(same_bits(c3d_decode_f32(bytes + (size_t)(want - 1) * 512, in.processor),
+                        c3d_rotations(g)[0]));
 }
 
 /* Save f (opts may be NULL), check the layout, reopen. */
-static c3d_file *save_reopen(test_ctx *t, const c3d_file *f, const c3d_save_options *opts, uint8_t **out,
-                             size_t *out_size)
+static c3d_file *save_reopen(test_ctx *t, const c3d_file *f, const c3d_save_options *opts,
+                             uint8_t **out, size_t *out_size)
 {
     void *mem = NULL;
     size_t n = 0;
     c3d_error err = {0};
     c3d_status st = c3d_save_memory(f, opts, &mem, &n, &err);
-    CHECK_MSG(st == C3D_OK, "save: %s %s %s", c3d_strerror(st), err.message ? err.message : "", err.param);
+    CHECK_MSG(st == C3D_OK, "save: %s %s %s", c3d_strerror(st), err.message ? err.message : "",
+              err.param);
     if (st != C3D_OK) return NULL;
     c3d_file *g = OPEN_MEM(mem, n, NULL);
     if (g) CHECK_EQ_UINT(c3d_diagnostic_count(g), 0);
@@ -245,7 +265,8 @@ static void test_read_every_encoding(test_ctx *t)
             built b = build_file(&sp);
             c3d_file *f = OPEN_MEM(b.bytes, b.size, NULL);
             if (f) {
-                CHECK_MSG(c3d_diagnostic_count(f) == 0, "%s/%d: diagnostics", proc_names[i], storage);
+                CHECK_MSG(c3d_diagnostic_count(f) == 0, "%s/%d: diagnostics", proc_names[i],
+                          storage);
                 print_diags(f);
                 check_poses(t, f, &sp, procs[i] == C3DGEN_DEC);
                 /* unedited: the bytes come back */
@@ -334,11 +355,26 @@ static void test_copy_out(test_ctx *t)
 
 typedef c3d_status (*edit_fn)(c3d_file *f);
 
-static c3d_status edit_label(c3d_file *f) { return c3d_set_point_label(f, 0, "RENAMED"); }
-static c3d_status edit_add_point(c3d_file *f) { return c3d_add_point(f, "NEW", "", NULL); }
-static c3d_status edit_remove_point(c3d_file *f) { return c3d_remove_point(f, 1); }
-static c3d_status edit_remove_analog(c3d_file *f) { return c3d_remove_analog(f, 0); }
-static c3d_status edit_add_analog(c3d_file *f) { return c3d_add_analog(f, "NEWCH", "", "V", 0, 0.5, NULL); }
+static c3d_status edit_label(c3d_file *f)
+{
+    return c3d_set_point_label(f, 0, "RENAMED");
+}
+static c3d_status edit_add_point(c3d_file *f)
+{
+    return c3d_add_point(f, "NEW", "", NULL);
+}
+static c3d_status edit_remove_point(c3d_file *f)
+{
+    return c3d_remove_point(f, 1);
+}
+static c3d_status edit_remove_analog(c3d_file *f)
+{
+    return c3d_remove_analog(f, 0);
+}
+static c3d_status edit_add_analog(c3d_file *f)
+{
+    return c3d_add_analog(f, "NEWCH", "", "V", 0, 0.5, NULL);
+}
 static c3d_status edit_point_data(c3d_file *f)
 {
     float xyz[3] = {1.5f, 2.5f, 3.5f};
@@ -353,10 +389,17 @@ static c3d_status edit_analog_data(c3d_file *f)
 
 static void test_edits_keep_rotations(test_ctx *t)
 {
-    static const struct { const char *name; edit_fn fn; } edits[] = {
-        {"label", edit_label}, {"add point", edit_add_point}, {"remove point", edit_remove_point},
-        {"remove analog", edit_remove_analog}, {"add analog", edit_add_analog},
-        {"point data", edit_point_data}, {"analog data", edit_analog_data},
+    static const struct {
+        const char *name;
+        edit_fn fn;
+    } edits[] = {
+        {"label", edit_label},
+        {"add point", edit_add_point},
+        {"remove point", edit_remove_point},
+        {"remove analog", edit_remove_analog},
+        {"add analog", edit_add_analog},
+        {"point data", edit_point_data},
+        {"analog data", edit_analog_data},
     };
     for (int i = 0; i < 3; i++)
         for (size_t e = 0; e < sizeof edits / sizeof edits[0]; e++) {
@@ -373,7 +416,9 @@ static void test_edits_keep_rotations(test_ctx *t)
                 /* the same processor: the rotation block is the bytes read */
                 size_t block = (size_t)sp.frames * sp.ratio * sp.segs * 68;
                 size_t at = (size_t)(param_u(g, "ROTATION:DATA_START") - 1) * 512;
-                CHECK_MSG(at + block <= n && memcmp(out + at, b.bytes + (size_t)(b.rot_block - 1) * 512, block) == 0,
+                CHECK_MSG(at + block <= n &&
+                              memcmp(out + at, b.bytes + (size_t)(b.rot_block - 1) * 512, block) ==
+                                  0,
                           "%s on %s: rotation block bytes changed", edits[e].name, proc_names[i]);
                 c3d_close(g);
             }
@@ -479,7 +524,8 @@ static void make_poses(uint32_t frames, uint32_t segs, float *m, float *rel)
     for (uint32_t fr = 0; fr < frames; fr++)
         for (uint32_t s = 0; s < segs; s++) {
             size_t k = (size_t)fr * segs + s;
-            for (int i = 0; i < 16; i++) m[16 * k + i] = pose_invalid(fr, s) ? NAN : pose_value(fr, s, i);
+            for (int i = 0; i < 16; i++)
+                m[16 * k + i] = pose_invalid(fr, s) ? NAN : pose_value(fr, s, i);
             rel[k] = reliability_value(fr, s);
         }
 }
@@ -500,7 +546,8 @@ static void test_new_file(test_ctx *t)
             uint32_t rf = sp.frames * sp.ratio;
             float m[12 * 3 * 16], rel[12 * 3];
             make_poses(rf, sp.segs, m, rel);
-            CHECK(c3d_set_rotations(f, seg_labels, sp.segs, rf, POINT_RATE * sp.ratio, m, rel) == C3D_OK);
+            CHECK(c3d_set_rotations(f, seg_labels, sp.segs, rf, POINT_RATE * sp.ratio, m, rel) ==
+                  C3D_OK);
             check_poses(t, f, &sp, false);
             uint8_t *out = NULL;
             size_t n = 0;
@@ -533,14 +580,16 @@ static void test_set_refusals(test_ctx *t)
     float m[4 * 16] = {0}, rel[4] = {0};
     const char *dup[2] = {"A", "a"};
     const char *ok[2] = {"A", "B"};
-    CHECK(c3d_set_rotations(f, ok, 2, 2, 150.0, m, rel) == C3D_ERR_INVALID_ARG); /* not a multiple */
+    CHECK(c3d_set_rotations(f, ok, 2, 2, 150.0, m, rel) ==
+          C3D_ERR_INVALID_ARG); /* not a multiple */
     CHECK(c3d_set_rotations(f, ok, 2, 2, -100.0, m, rel) == C3D_ERR_INVALID_ARG);
     CHECK(c3d_set_rotations(f, ok, 2, 2, NAN, m, rel) == C3D_ERR_INVALID_ARG);
     CHECK(c3d_set_rotations(f, dup, 2, 2, 100.0, m, rel) == C3D_ERR_EXISTS);
     CHECK(c3d_set_rotations(f, ok, 2, 2, 100.0, NULL, rel) == C3D_ERR_INVALID_ARG);
     CHECK(c3d_set_rotations(f, NULL, 2, 2, 100.0, m, rel) == C3D_ERR_INVALID_ARG);
     check_poses(t, f, &sp, false); /* unchanged */
-    CHECK(c3d_set_param_numbers(f, "ROTATION:USED", C3D_TYPE_INT16, (const double[]){1}, 1) == C3D_ERR_MANAGED);
+    CHECK(c3d_set_param_numbers(f, "ROTATION:USED", C3D_TYPE_INT16, (const double[]){1}, 1) ==
+          C3D_ERR_MANAGED);
     /* reliability NULL: finite poses get 0, others -1 */
     m[16] = NAN;
     CHECK(c3d_set_rotations(f, ok, 2, 1, 100.0, m, NULL) == C3D_OK);
@@ -582,7 +631,8 @@ static void check_saves(test_ctx *t, const c3d_file *f)
     o.processor = C3D_PROC_MIPS;
     void *mem = NULL;
     size_t n = 0;
-    if (c3d_save_memory(f, &o, &mem, &n, NULL) != C3D_OK) return; /* e.g. garbage floats: refused, fine */
+    if (c3d_save_memory(f, &o, &mem, &n, NULL) != C3D_OK)
+        return; /* e.g. garbage floats: refused, fine */
     c3d_file *g = NULL;
     CHECK(c3d_open_memory(&g, mem, n, NULL, NULL) == C3D_OK);
     if (g) {
@@ -621,7 +671,10 @@ static void test_truncated_block(test_ctx *t)
     free(b.bytes);
 }
 
-static void patch_u16(built *b, uint64_t at, long v) { c3dgen_put_u16(b->bytes + at, v, C3DGEN_INTEL); }
+static void patch_u16(built *b, uint64_t at, long v)
+{
+    c3dgen_put_u16(b->bytes + at, v, C3DGEN_INTEL);
+}
 
 static void test_hostile_values(test_ctx *t)
 {
@@ -661,7 +714,8 @@ static void test_hostile_values(test_ctx *t)
             /* FRAMES: the 7 frames of 136 bytes in the two padded blocks;
              * USED: not one frame of 65535 x 68 bytes */
             CHECK_EQ_UINT(c3d_rotation_frames(f), which ? 0 : 7);
-            if (which == 0) CHECK(same_bits(c3d_rotations(f)[16 * 2 * 5 + 12], pose_value(5, 0, 12)));
+            if (which == 0)
+                CHECK(same_bits(c3d_rotations(f)[16 * 2 * 5 + 12], pose_value(5, 0, 12)));
             check_saves(t, f);
             c3d_close(f);
         }

@@ -14,10 +14,9 @@ static int have_samples(void)
     return stat(samples_dir(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-#define NEED_SAMPLES()                                                          \
-    do {                                                                        \
-        if (!have_samples())                                                    \
-            SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());   \
+#define NEED_SAMPLES()                                                                             \
+    do {                                                                                           \
+        if (!have_samples()) SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());     \
     } while (0)
 
 static c3d_file *open_sample(test_ctx *t, const char *rel)
@@ -37,16 +36,13 @@ static c3d_file *open_sample(test_ctx *t, const char *rel)
  * same numbers: within one scale unit, and identically within a storage
  * kind when `exact` (sample_02's writer rounded a few values differently
  * per variant: the stored words differ by one). */
-static void compare_set(test_ctx *t, const char *const *names, const int *is_int, int n,
-                        int exact)
+static void compare_set(test_ctx *t, const char *const *names, const int *is_int, int n, int exact)
 {
     c3d_file *files[6] = {NULL};
-    for (int i = 0; i < n; i++)
-        files[i] = open_sample(t, names[i]);
+    for (int i = 0; i < n; i++) files[i] = open_sample(t, names[i]);
     for (int i = 1; i < n; i++) {
         c3d_file *a = files[0], *b = files[i];
-        if (a == NULL || b == NULL)
-            continue;
+        if (a == NULL || b == NULL) continue;
         c3d_info ia, ib;
         c3d_file_info(a, &ia);
         c3d_file_info(b, &ib);
@@ -54,8 +50,7 @@ static void compare_set(test_ctx *t, const char *const *names, const int *is_int
         CHECK_EQ_UINT(ib.frames, ia.frames);
         CHECK_EQ_UINT(ib.analog_channels, ia.analog_channels);
         CHECK_EQ_UINT(c3d_param_count(b), c3d_param_count(a));
-        if (ib.points != ia.points || ib.frames != ia.frames)
-            continue;
+        if (ib.points != ia.points || ib.frames != ia.frames) continue;
         const float *pa = c3d_points(a), *pb = c3d_points(b);
         if (pa == NULL || pb == NULL) {
             CHECK(pa == NULL && pb == NULL);
@@ -71,20 +66,18 @@ static void compare_set(test_ctx *t, const char *const *names, const int *is_int
                               (double)pa[k], (double)pb[k]);
             }
         }
-        CHECK_MSG(bad == 0, "%s vs %s: %zu of %zu point values differ", names[0],
-                  names[i], bad, nv);
+        CHECK_MSG(bad == 0, "%s vs %s: %zu of %zu point values differ", names[0], names[i], bad,
+                  nv);
         const float *ca = c3d_analog_raw(a), *cb = c3d_analog_raw(b);
         if (ca != NULL && cb != NULL) {
             size_t na = (size_t)c3d_analog_samples(a) * ia.analog_channels;
             size_t abad = 0;
-            for (size_t k = 0; k < na; k++)
-                abad += fabs(ca[k] - cb[k]) > (exact ? 1e-3 : 1.001);
-            CHECK_MSG(abad == 0, "%s vs %s: %zu of %zu analog samples differ", names[0],
-                      names[i], abad, na);
+            for (size_t k = 0; k < na; k++) abad += fabs(ca[k] - cb[k]) > (exact ? 1e-3 : 1.001);
+            CHECK_MSG(abad == 0, "%s vs %s: %zu of %zu analog samples differ", names[0], names[i],
+                      abad, na);
         }
     }
-    for (int i = 0; i < n; i++)
-        c3d_close(files[i]);
+    for (int i = 0; i < n; i++) c3d_close(files[i]);
 }
 
 static void test_sample01_six_variants(test_ctx *t)
@@ -108,8 +101,8 @@ static void test_sample01_six_variants(test_ctx *t)
 static void test_sample02_six_variants(test_ctx *t)
 {
     NEED_SAMPLES();
-    const char *const names[6] = {"sample_02/pc_int.c3d", "sample_02/dec_int.c3d",
-                                  "sample_02/sgi_int.c3d", "sample_02/pc_real.c3d",
+    const char *const names[6] = {"sample_02/pc_int.c3d",   "sample_02/dec_int.c3d",
+                                  "sample_02/sgi_int.c3d",  "sample_02/pc_real.c3d",
                                   "sample_02/dec_real.c3d", "sample_02/sgi_real.c3d"};
     const int is_int[6] = {1, 1, 1, 0, 0, 0};
     compare_set(t, names, is_int, 6, 0);
@@ -150,16 +143,13 @@ static void check_any(test_ctx *t, const char *path, int *opened)
         CHECK_MSG(diag_count(f, C3D_DIAG_HEADER_MISMATCH) > 0,
                   "%s: POINT:USED %u, info.points %u, no diagnostic", path, u, info.points);
     CHECK_MSG(info.last_frame + 1 == info.first_frame + info.frames,
-              "%s: first %u last %u frames %u", path, info.first_frame,
-              info.last_frame, info.frames);
+              "%s: first %u last %u frames %u", path, info.first_frame, info.last_frame,
+              info.frames);
     for (size_t p = 0; p < info.points; p++)
-        if (!CHECK(c3d_point_label(f, p) != NULL))
-            break;
+        if (!CHECK(c3d_point_label(f, p) != NULL)) break;
     for (size_t c = 0; c < info.analog_channels; c++)
-        if (!CHECK(c3d_analog_label(f, c) != NULL))
-            break;
-    if (info.frames > 0 && info.points > 0)
-        CHECK(c3d_points(f) != NULL);
+        if (!CHECK(c3d_analog_label(f, c) != NULL)) break;
+    if (info.frames > 0 && info.points > 0) CHECK(c3d_points(f) != NULL);
     if (info.frames > 0 && info.analog_channels > 0 && info.samples_per_frame > 0)
         CHECK(c3d_analog_physical(f) != NULL);
     CHECK_EQ_UINT(c3d_event_count(f), info.events);
@@ -172,16 +162,15 @@ static void check_any(test_ctx *t, const char *path, int *opened)
         CHECK(c3d_diagnostic_at(f, i, &d) == C3D_OK && d.message != NULL &&
               strchr(d.message, '\n') == NULL);
     }
-    printf("  %s: %u points %u channels %u frames, %zu diagnostics\n", path,
-           info.points, info.analog_channels, info.frames, c3d_diagnostic_count(f));
+    printf("  %s: %u points %u channels %u frames, %zu diagnostics\n", path, info.points,
+           info.analog_channels, info.frames, c3d_diagnostic_count(f));
     c3d_close(f);
 }
 
 static int is_c3d_name(const char *name)
 {
     size_t n = strlen(name);
-    if (n < 4)
-        return 0;
+    if (n < 4) return 0;
     const char *e = name + n - 4;
     return e[0] == '.' && (e[1] | 0x20) == 'c' && e[2] == '3' && (e[3] | 0x20) == 'd';
 }
@@ -194,17 +183,14 @@ static void test_every_sample_opens(test_ctx *t)
     int files = 0, opened = 0;
     struct dirent *d;
     while ((d = readdir(top)) != NULL) {
-        if (d->d_name[0] == '.')
-            continue;
+        if (d->d_name[0] == '.') continue;
         char sub[1024];
         snprintf(sub, sizeof sub, "%s/%s", samples_dir(), d->d_name);
         DIR *dir = opendir(sub);
-        if (dir == NULL)
-            continue;
+        if (dir == NULL) continue;
         struct dirent *e;
         while ((e = readdir(dir)) != NULL) {
-            if (!is_c3d_name(e->d_name))
-                continue;
+            if (!is_c3d_name(e->d_name)) continue;
             char path[2048];
             snprintf(path, sizeof path, "%s/%s", sub, e->d_name);
             files++;

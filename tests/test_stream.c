@@ -22,11 +22,9 @@ static c3d_status open_door(door d, const pu_file *pf, size_t io_chunk, opened *
     memset(o, 0, sizeof *o);
     c3d_error err;
     switch (d) {
-    case DOOR_MEMORY:
-        return c3d_stream_open_memory(&o->s, pf->bytes, pf->size, NULL, &err);
+    case DOOR_MEMORY: return c3d_stream_open_memory(&o->s, pf->bytes, pf->size, NULL, &err);
     case DOOR_PATH:
-        if (pu_temp_file(pf->bytes, pf->size, o->path, sizeof o->path) != 0)
-            return C3D_ERR_IO;
+        if (pu_temp_file(pf->bytes, pf->size, o->path, sizeof o->path) != 0) return C3D_ERR_IO;
         return c3d_stream_open_path(&o->s, o->path, NULL, &err);
     default: {
         o->io.bytes = pf->bytes;
@@ -41,8 +39,7 @@ static c3d_status open_door(door d, const pu_file *pf, size_t io_chunk, opened *
 static void close_door(opened *o)
 {
     c3d_stream_close(o->s);
-    if (o->path[0])
-        unlink(o->path);
+    if (o->path[0]) unlink(o->path);
 }
 
 /* Buffers for one read of nframes x np points and nc channels. */
@@ -58,8 +55,8 @@ static void bufs_alloc(bufs *b, size_t nframes, size_t np, size_t rows_nc)
     b->out.word4 = malloc((nframes * np + 1) * sizeof(float));
     b->out.analog_raw = malloc((nframes * rows_nc + 1) * sizeof(float));
     b->out.analog_phys = malloc((nframes * rows_nc + 1) * sizeof(double));
-    if (!b->out.xyz || !b->out.residual || !b->out.cameras || !b->out.word4 ||
-        !b->out.analog_raw || !b->out.analog_phys)
+    if (!b->out.xyz || !b->out.residual || !b->out.cameras || !b->out.word4 || !b->out.analog_raw ||
+        !b->out.analog_phys)
         abort();
 }
 
@@ -86,8 +83,8 @@ static int check_read(test_ctx *t, const char *what, c3d_stream *s, const c3d_fi
     size_t spf = in.samples_per_frame;
     bufs b;
     bufs_alloc(&b, n, np, spf * nc);
-    c3d_stream_out o = {mask & 1 ? b.out.xyz : NULL,       mask & 2 ? b.out.residual : NULL,
-                        mask & 4 ? b.out.cameras : NULL,   mask & 8 ? b.out.word4 : NULL,
+    c3d_stream_out o = {mask & 1 ? b.out.xyz : NULL,         mask & 2 ? b.out.residual : NULL,
+                        mask & 4 ? b.out.cameras : NULL,     mask & 8 ? b.out.word4 : NULL,
                         mask & 16 ? b.out.analog_raw : NULL, mask & 32 ? b.out.analog_phys : NULL};
     c3d_status st = c3d_stream_read(s, first, n, pts, npts, chs, nchs, &o);
     int ok = CHECK_MSG(st == C3D_OK, "%s: read %u+%u: %s", what, first, n, c3d_strerror(st));
@@ -123,11 +120,9 @@ static int check_read(test_ctx *t, const char *what, c3d_stream *s, const c3d_fi
 /* A random selection of up to max indices below limit (repeats allowed). */
 static size_t random_selection(uint64_t *seed, uint32_t limit, uint32_t *out, size_t max)
 {
-    if (limit == 0)
-        return 0;
+    if (limit == 0) return 0;
     size_t n = 1 + pu_rand(seed) % max;
-    for (size_t i = 0; i < n; i++)
-        out[i] = pu_rand(seed) % limit;
+    for (size_t i = 0; i < n; i++) out[i] = pu_rand(seed) % limit;
     return n;
 }
 
@@ -157,8 +152,7 @@ static void check_file_door(test_ctx *t, const pu_file *pf, door d, size_t io_ch
               "%s: stream info differs from the full open's", what);
     const c3d_file *pf_handle = c3d_stream_file(o.s);
     CHECK(pf_handle != NULL && c3d_points(pf_handle) == NULL);
-    if (a.points)
-        CHECK_EQ_STR(c3d_point_label(pf_handle, 0), c3d_point_label(full, 0));
+    if (a.points) CHECK_EQ_STR(c3d_point_label(pf_handle, 0), c3d_point_label(full, 0));
 
     int ok = check_read(t, what, o.s, full, 0, a.frames, NULL, 0, NULL, 0, 63);
     /* frame by frame, every output */
@@ -183,20 +177,21 @@ static void check_file_door(test_ctx *t, const pu_file *pf, door d, size_t io_ch
     /* a selection naming every point (last first) reads them all */
     if (ok && a.points && a.points <= 4096) {
         uint32_t *all = malloc(a.points * sizeof *all);
-        for (uint32_t i = 0; all && i < a.points; i++)
-            all[a.points - 1 - i] = i;
-        if (all)
-            ok = check_read(t, what, o.s, full, 0, a.frames, all, a.points, NULL, 0, 15);
+        for (uint32_t i = 0; all && i < a.points; i++) all[a.points - 1 - i] = i;
+        if (all) ok = check_read(t, what, o.s, full, 0, a.frames, all, a.points, NULL, 0, 15);
         free(all);
     }
     /* ranges and indices out of bounds; nothing to read */
     float dummy[8];
-    CHECK_EQ_INT(c3d_stream_read(o.s, a.frames, 1, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = dummy}),
-                 C3D_ERR_RANGE);
-    CHECK_EQ_INT(c3d_stream_read(o.s, 0, a.frames + 1, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = dummy}),
-                 C3D_ERR_RANGE);
+    CHECK_EQ_INT(
+        c3d_stream_read(o.s, a.frames, 1, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = dummy}),
+        C3D_ERR_RANGE);
+    CHECK_EQ_INT(
+        c3d_stream_read(o.s, 0, a.frames + 1, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = dummy}),
+        C3D_ERR_RANGE);
     uint32_t bad = a.points;
-    CHECK_EQ_INT(c3d_stream_read(o.s, 0, 0, &bad, 1, NULL, 0, &(c3d_stream_out){.xyz = dummy}), C3D_ERR_RANGE);
+    CHECK_EQ_INT(c3d_stream_read(o.s, 0, 0, &bad, 1, NULL, 0, &(c3d_stream_out){.xyz = dummy}),
+                 C3D_ERR_RANGE);
     bad = a.analog_channels;
     CHECK_EQ_INT(c3d_stream_read(o.s, 0, 0, NULL, 0, &bad, 1, &(c3d_stream_out){0}), C3D_ERR_RANGE);
     CHECK_EQ_INT(c3d_stream_read(o.s, 0, a.frames, NULL, 0, NULL, 0, &(c3d_stream_out){0}), C3D_OK);
@@ -221,8 +216,8 @@ static void test_quirky_files(test_ctx *t)
     for (int p = 0; p < 3; p++)
         for (int storage = C3DGEN_INT; storage <= C3DGEN_FLOAT; storage++) {
             size_t size;
-            unsigned all = PU_QUIRK_INVALID_COORDS | PU_QUIRK_WORD4 | PU_QUIRK_DEC_PATTERNS |
-                           PU_QUIRK_NAN;
+            unsigned all =
+                PU_QUIRK_INVALID_COORDS | PU_QUIRK_WORD4 | PU_QUIRK_DEC_PATTERNS | PU_QUIRK_NAN;
             uint8_t *b = pu_build(procs[p], storage, 40, 7, 5, 3, all, 11u + (unsigned)p, &size);
             snprintf(name, sizeof name, "quirks proc %d storage %d", procs[p], storage);
             pu_add(&fs, name, b, size);
@@ -251,7 +246,10 @@ static void test_writer_six_encodings(test_ctx *t)
         for (int s = C3D_STORAGE_INT; s <= C3D_STORAGE_FLOAT; s++) {
             size_t size;
             uint8_t *b = pu_written(wp[p], (c3d_storage)s, 60, 9, 6, 4, 100u + (unsigned)p, &size);
-            snprintf(name, sizeof name, "written %s %s", p == 0 ? "intel" : p == 1 ? "dec" : "mips",
+            snprintf(name, sizeof name, "written %s %s",
+                     p == 0   ? "intel"
+                     : p == 1 ? "dec"
+                              : "mips",
                      s == C3D_STORAGE_INT ? "int" : "float");
             pu_add(&fs, name, b, size);
         }
@@ -265,8 +263,8 @@ static void test_large_shapes(test_ctx *t)
 {
     pu_files fs = {0};
     size_t size;
-    uint8_t *b = pu_build(C3DGEN_MIPS, C3DGEN_FLOAT, 12, 6000, 40, 50, PU_QUIRK_INVALID_COORDS,
-                          21, &size);
+    uint8_t *b =
+        pu_build(C3DGEN_MIPS, C3DGEN_FLOAT, 12, 6000, 40, 50, PU_QUIRK_INVALID_COORDS, 21, &size);
     pu_add(&fs, "wide frames mips float", b, size);
     b = pu_build(C3DGEN_DEC, C3DGEN_INT, 10, 9000, 0, 1, 0, 22, &size);
     pu_add(&fs, "wide frames dec int", b, size);
@@ -279,8 +277,7 @@ static void test_large_shapes(test_ctx *t)
 static void test_samples(test_ctx *t)
 {
     pu_files fs = {0};
-    if (pu_add_samples(&fs) == 0)
-        SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());
+    if (pu_add_samples(&fs) == 0) SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());
     printf("  %zu sample files\n", fs.count);
     check_files(t, &fs, 0);
     pu_free_files(&fs);
@@ -363,7 +360,9 @@ static void test_pipe_path(test_ctx *t)
                 size_t n = 20 * 5 * 3;
                 float *xyz = malloc(n * sizeof *xyz);
                 REQUIRE(xyz != NULL);
-                CHECK_EQ_INT(c3d_stream_read(s, 0, 20, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = xyz}), C3D_OK);
+                CHECK_EQ_INT(
+                    c3d_stream_read(s, 0, 20, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = xyz}),
+                    C3D_OK);
                 CHECK(pu_same(xyz, c3d_points(ref), n * sizeof *xyz));
                 free(xyz);
                 c3d_stream_close(s);

@@ -15,13 +15,12 @@ static c3d_status open_with(door d, const pu_file *pf, const char *path, unsigne
                             unsigned long fail_at, c3d_file **out, c3d_error *err)
 {
     c3d_open_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.threads = threads;
     memset(err, 0, sizeof *err);
-    if (d == DOOR_MEMORY)
-        return c3d_open_memory(out, pf->bytes, pf->size, &o, err);
-    if (d == DOOR_PATH)
-        return c3d_open_path(out, path, &o, err);
+    if (d == DOOR_MEMORY) return c3d_open_memory(out, pf->bytes, pf->size, &o, err);
+    if (d == DOOR_PATH) return c3d_open_path(out, path, &o, err);
     pu_io m = {pf->bytes, pf->size, 0, 0, 0, fail_at};
     c3d_io io = pu_io_of(&m);
     return c3d_open_io(out, &io, &o, err);
@@ -43,8 +42,7 @@ static void check_threads(test_ctx *t, const pu_file *pf, const unsigned *counts
 {
     c3d_file *ref = NULL;
     c3d_error err;
-    if (c3d_open_memory(&ref, pf->bytes, pf->size, NULL, &err) != C3D_OK)
-        return;
+    if (c3d_open_memory(&ref, pf->bytes, pf->size, NULL, &err) != C3D_OK) return;
     /* the saved bytes of an unedited file are the file's own */
     void *saved = NULL;
     size_t nsaved = 0;
@@ -62,8 +60,8 @@ static void check_threads(test_ctx *t, const pu_file *pf, const unsigned *counts
                            counts[k], c3d_strerror(st)))
                 continue;
             char why[300];
-            CHECK_MSG(pu_same_handles(ref, f, why, sizeof why), "%s (%s, %u threads): %s",
-                      pf->name, door_names[d], counts[k], why);
+            CHECK_MSG(pu_same_handles(ref, f, why, sizeof why), "%s (%s, %u threads): %s", pf->name,
+                      door_names[d], counts[k], why);
             CHECK_MSG(same_saves(ref, f), "%s (%s, %u threads): saved bytes differ", pf->name,
                       door_names[d], counts[k]);
             c3d_close(f);
@@ -83,15 +81,14 @@ static void test_large_quirky(test_ctx *t)
     for (int p = 0; p < 3; p++)
         for (int storage = C3DGEN_INT; storage <= C3DGEN_FLOAT; storage++) {
             size_t size;
-            unsigned quirks = PU_QUIRK_INVALID_COORDS | PU_QUIRK_WORD4 | PU_QUIRK_DEC_PATTERNS |
-                              PU_QUIRK_NAN;
+            unsigned quirks =
+                PU_QUIRK_INVALID_COORDS | PU_QUIRK_WORD4 | PU_QUIRK_DEC_PATTERNS | PU_QUIRK_NAN;
             uint32_t frames = storage == C3DGEN_FLOAT ? 2500 : 5000;
             pu_file pf;
-            pf.bytes = pu_build(procs[p], storage, frames, 30, 16, 5, quirks, 31u + (unsigned)p,
-                                &size);
+            pf.bytes =
+                pu_build(procs[p], storage, frames, 30, 16, 5, quirks, 31u + (unsigned)p, &size);
             pf.size = size;
-            snprintf(pf.name, sizeof pf.name, "large quirky proc %d storage %d", procs[p],
-                     storage);
+            snprintf(pf.name, sizeof pf.name, "large quirky proc %d storage %d", procs[p], storage);
             check_threads(t, &pf, counts, NCOUNTS);
             free(pf.bytes);
         }
@@ -103,16 +100,16 @@ static void test_large_clean_and_truncated(test_ctx *t)
     for (int p = 0; p < 3; p++)
         for (int s = C3D_STORAGE_INT; s <= C3D_STORAGE_FLOAT; s++) {
             pu_file pf;
-            pf.bytes = pu_written(wp[p], (c3d_storage)s, 3000, 40, 12, 4, 7u + (unsigned)p,
-                                  &pf.size);
+            pf.bytes =
+                pu_written(wp[p], (c3d_storage)s, 3000, 40, 12, 4, 7u + (unsigned)p, &pf.size);
             snprintf(pf.name, sizeof pf.name, "written proc %d storage %d", (int)wp[p], s);
             check_threads(t, &pf, counts, NCOUNTS);
             free(pf.bytes);
         }
     pu_file pf;
-    pf.bytes = pu_build(C3DGEN_INTEL, C3DGEN_INT, 9000, 25, 8, 4,
-                        PU_QUIRK_UNSIGNED | PU_QUIRK_TRUNCATED | PU_QUIRK_INVALID_COORDS, 41,
-                        &pf.size);
+    pf.bytes =
+        pu_build(C3DGEN_INTEL, C3DGEN_INT, 9000, 25, 8, 4,
+                 PU_QUIRK_UNSIGNED | PU_QUIRK_TRUNCATED | PU_QUIRK_INVALID_COORDS, 41, &pf.size);
     snprintf(pf.name, sizeof pf.name, "large unsigned truncated");
     check_threads(t, &pf, counts, NCOUNTS);
     free(pf.bytes);
@@ -121,11 +118,9 @@ static void test_large_clean_and_truncated(test_ctx *t)
 static void test_samples(test_ctx *t)
 {
     pu_files fs = {0};
-    if (pu_add_samples(&fs) == 0)
-        SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());
+    if (pu_add_samples(&fs) == 0) SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());
     static const unsigned two[] = {1, 2};
-    for (size_t i = 0; i < fs.count; i++)
-        check_threads(t, &fs.items[i], two, 2);
+    for (size_t i = 0; i < fs.count; i++) check_threads(t, &fs.items[i], two, 2);
     pu_free_files(&fs);
 }
 
@@ -135,8 +130,8 @@ static void test_samples(test_ctx *t)
 static void test_io_failures(test_ctx *t)
 {
     pu_file pf;
-    pf.bytes = pu_build(C3DGEN_MIPS, C3DGEN_FLOAT, 2000, 30, 10, 5, PU_QUIRK_INVALID_COORDS, 51,
-                        &pf.size);
+    pf.bytes =
+        pu_build(C3DGEN_MIPS, C3DGEN_FLOAT, 2000, 30, 10, 5, PU_QUIRK_INVALID_COORDS, 51, &pf.size);
     snprintf(pf.name, sizeof pf.name, "io failures");
     c3d_file *ref = NULL;
     c3d_error err;
@@ -166,8 +161,8 @@ static void test_io_failures(test_ctx *t)
 static void test_cache_bypassing_stores(test_ctx *t)
 {
     pu_file pf;
-    pf.bytes = pu_build(C3DGEN_INTEL, C3DGEN_FLOAT, 140000, 10, 21, 4, PU_QUIRK_INVALID_COORDS,
-                        61, &pf.size);
+    pf.bytes = pu_build(C3DGEN_INTEL, C3DGEN_FLOAT, 140000, 10, 21, 4, PU_QUIRK_INVALID_COORDS, 61,
+                        &pf.size);
     snprintf(pf.name, sizeof pf.name, "67 MB");
     REQUIRE(pf.size >= ((size_t)64 << 20));
     static const unsigned some[] = {1, 2};
@@ -183,7 +178,9 @@ static void test_cache_bypassing_stores(test_ctx *t)
     double *phys = malloc(n * sizeof *phys);
     float *xyz = malloc((size_t)in.frames * in.points * 3 * sizeof *xyz);
     REQUIRE(phys != NULL && xyz != NULL);
-    CHECK_EQ_INT(c3d_stream_read(s, 0, in.frames, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = xyz, .analog_phys = phys}), C3D_OK);
+    CHECK_EQ_INT(c3d_stream_read(s, 0, in.frames, NULL, 0, NULL, 0,
+                                 &(c3d_stream_out){.xyz = xyz, .analog_phys = phys}),
+                 C3D_OK);
     CHECK(memcmp(phys, c3d_analog_physical(f), n * sizeof *phys) == 0);
     CHECK(memcmp(xyz, c3d_points(f), (size_t)in.frames * in.points * 12) == 0);
     free(phys);

@@ -18,8 +18,7 @@
 uint8_t *wt_read_file(const char *path, size_t *size)
 {
     FILE *fp = fopen(path, "rb");
-    if (fp == NULL)
-        return NULL;
+    if (fp == NULL) return NULL;
     size_t cap = 1 << 16, n = 0;
     uint8_t *buf = malloc(cap);
     while (buf != NULL) {
@@ -34,8 +33,7 @@ uint8_t *wt_read_file(const char *path, size_t *size)
             cap *= 2;
         }
         size_t got = fread(buf + n, 1, cap - n, fp);
-        if (got == 0)
-            break;
+        if (got == 0) break;
         n += got;
     }
     fclose(fp);
@@ -52,12 +50,10 @@ int wt_exists(const char *path)
 char *wt_make_temp_dir(void)
 {
     const char *base = getenv("TMPDIR");
-    if (base == NULL || base[0] == '\0')
-        base = "/tmp";
+    if (base == NULL || base[0] == '\0') base = "/tmp";
     size_t n = strlen(base) + 32;
     char *tmpl = malloc(n);
-    if (tmpl == NULL)
-        return NULL;
+    if (tmpl == NULL) return NULL;
     snprintf(tmpl, n, "%s/c3d-wtest-XXXXXX", base);
     if (mkdtemp(tmpl) == NULL) {
         free(tmpl);
@@ -75,20 +71,16 @@ size_t wt_list_dir(const char *dir, char *buf, size_t cap)
 {
     char *names[256];
     size_t n = 0;
-    if (cap)
-        buf[0] = '\0';
+    if (cap) buf[0] = '\0';
     DIR *d = opendir(dir);
-    if (d == NULL)
-        return 0;
+    if (d == NULL) return 0;
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
-            continue;
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
         if (n < 256) {
             size_t len = strlen(e->d_name) + 1;
             names[n] = malloc(len);
-            if (names[n] == NULL)
-                break;
+            if (names[n] == NULL) break;
             memcpy(names[n], e->d_name, len);
         }
         n++;
@@ -100,8 +92,7 @@ size_t wt_list_dir(const char *dir, char *buf, size_t cap)
     for (size_t i = 0; i < kept; i++) {
         size_t len = strlen(names[i]);
         if (used + len + 2 < cap) {
-            if (used)
-                buf[used++] = '\n';
+            if (used) buf[used++] = '\n';
             memcpy(buf + used, names[i], len);
             used += len;
             buf[used] = '\0';
@@ -117,8 +108,7 @@ void wt_remove_dir(const char *dir)
     if (d != NULL) {
         struct dirent *e;
         while ((e = readdir(d)) != NULL) {
-            if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
-                continue;
+            if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
             char path[4096];
             snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
             unlink(path);
@@ -142,8 +132,7 @@ void wt_sample_path(char *buf, size_t cap, const char *rel)
 static int ends_c3d(const char *name)
 {
     size_t n = strlen(name);
-    if (n < 4)
-        return 0;
+    if (n < 4) return 0;
     const char *e = name + n - 4;
     return e[0] == '.' && (e[1] == 'c' || e[1] == 'C') && e[2] == '3' &&
            (e[3] == 'd' || e[3] == 'D');
@@ -159,15 +148,13 @@ static void list_push(name_list *l, const char *s)
     if (l->n == l->cap) {
         size_t cap = l->cap ? l->cap * 2 : 64;
         char **items = realloc(l->items, cap * sizeof *items);
-        if (items == NULL)
-            return;
+        if (items == NULL) return;
         l->items = items;
         l->cap = cap;
     }
     size_t len = strlen(s) + 1;
     char *copy = malloc(len);
-    if (copy == NULL)
-        return;
+    if (copy == NULL) return;
     memcpy(copy, s, len);
     l->items[l->n++] = copy;
 }
@@ -180,12 +167,10 @@ static void walk(name_list *l, const char *root, const char *rel, int depth)
     else
         snprintf(path, sizeof path, "%s", root);
     DIR *d = opendir(path);
-    if (d == NULL)
-        return;
+    if (d == NULL) return;
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.')
-            continue;
+        if (e->d_name[0] == '.') continue;
         char sub[4096], full[8192];
         if (rel[0])
             snprintf(sub, sizeof sub, "%s/%s", rel, e->d_name);
@@ -193,8 +178,7 @@ static void walk(name_list *l, const char *root, const char *rel, int depth)
             snprintf(sub, sizeof sub, "%s", e->d_name);
         snprintf(full, sizeof full, "%s/%s", root, sub);
         struct stat st;
-        if (stat(full, &st) != 0)
-            continue;
+        if (stat(full, &st) != 0) continue;
         if (S_ISDIR(st.st_mode) && depth < 4)
             walk(l, root, sub, depth + 1);
         else if (S_ISREG(st.st_mode) && ends_c3d(e->d_name))
@@ -207,16 +191,14 @@ size_t wt_list_samples(char ***out)
 {
     name_list l = {NULL, 0, 0};
     walk(&l, samples_dir(), "", 0);
-    if (l.n)
-        qsort(l.items, l.n, sizeof l.items[0], cmp_str);
+    if (l.n) qsort(l.items, l.n, sizeof l.items[0], cmp_str);
     *out = l.items;
     return l.n;
 }
 
 void wt_free_list(char **list, size_t n)
 {
-    for (size_t i = 0; i < n; i++)
-        free(list[i]);
+    for (size_t i = 0; i < n; i++) free(list[i]);
     free(list);
 }
 
@@ -226,8 +208,7 @@ void wt_free_list(char **list, size_t n)
 
 uint16_t wt_u16(const uint8_t *p, int proc)
 {
-    if (proc == C3DGEN_MIPS)
-        return (uint16_t)((p[0] << 8) | p[1]);
+    if (proc == C3DGEN_MIPS) return (uint16_t)((p[0] << 8) | p[1]);
     return (uint16_t)(p[0] | (p[1] << 8));
 }
 
@@ -248,8 +229,7 @@ float wt_f32(const uint8_t *p, int proc)
          * exponent 0 is zero */
         u = (uint32_t)p[2] | ((uint32_t)p[3] << 8) | ((uint32_t)p[0] << 16) |
             ((uint32_t)p[1] << 24);
-        if (((u >> 23) & 0xFFu) == 0)
-            return 0.0f;
+        if (((u >> 23) & 0xFFu) == 0) return 0.0f;
         memcpy(&f, &u, sizeof f);
         return (float)((double)f / 4.0);
     } else {
@@ -274,14 +254,10 @@ static int name_eq(const char *a, const char *b)
 {
     for (;; a++, b++) {
         char x = *a, y = *b;
-        if (x >= 'a' && x <= 'z')
-            x = (char)(x - 32);
-        if (y >= 'a' && y <= 'z')
-            y = (char)(y - 32);
-        if (x != y)
-            return 0;
-        if (x == '\0')
-            return 1;
+        if (x >= 'a' && x <= 'z') x = (char)(x - 32);
+        if (y >= 'a' && y <= 'z') y = (char)(y - 32);
+        if (x != y) return 0;
+        if (x == '\0') return 1;
     }
 }
 
@@ -313,8 +289,8 @@ int wt_parse(const uint8_t *f, size_t size, wt_params *out)
             /* a zero byte instead of a last next offset of 0: the walk
              * ends (as readers do), but the chain was not exact */
             snprintf(out->error, sizeof out->error,
-                     "record at %zu: name length %d id %d instead of a last next offset 0",
-                     pos, nlen, id);
+                     "record at %zu: name length %d id %d instead of a last next offset 0", pos,
+                     nlen, id);
             out->exact = 0;
             out->end = pos;
             break;
@@ -327,8 +303,7 @@ int wt_parse(const uint8_t *f, size_t size, wt_params *out)
         if (out->count == cap) {
             cap = cap ? cap * 2 : 64;
             wt_rec *r = realloc(out->rec, cap * sizeof *r);
-            if (r == NULL)
-                return -1;
+            if (r == NULL) return -1;
             out->rec = r;
         }
         wt_rec *r = &out->rec[out->count];
@@ -354,8 +329,8 @@ int wt_parse(const uint8_t *f, size_t size, wt_params *out)
             r->type = (int8_t)f[q];
             r->ndims = f[q + 1];
             if (r->ndims > 7 || !(r->type == -1 || r->type == 1 || r->type == 2 || r->type == 4)) {
-                snprintf(out->error, sizeof out->error, "parameter %s: type %d dims %d",
-                         r->name, r->type, r->ndims);
+                snprintf(out->error, sizeof out->error, "parameter %s: type %d dims %d", r->name,
+                         r->type, r->ndims);
                 return -1;
             }
             q += 2;
@@ -394,8 +369,7 @@ int wt_parse(const uint8_t *f, size_t size, wt_params *out)
             if (out->exact)
                 snprintf(out->error, sizeof out->error,
                          "record %s at %zu: next offset %u lands at %zu, record ends at %zu",
-                         r->name, pos, (unsigned)r->next, r->next_word + r->next,
-                         pos + r->length);
+                         r->name, pos, (unsigned)r->next, r->next_word + r->next, pos + r->length);
             out->exact = 0;
         }
         pos = r->next_word + r->next;
@@ -403,8 +377,7 @@ int wt_parse(const uint8_t *f, size_t size, wt_params *out)
     /* owning group names */
     for (size_t i = 0; i < out->count; i++) {
         wt_rec *r = &out->rec[i];
-        if (r->is_group)
-            continue;
+        if (r->is_group) continue;
         for (size_t k = 0; k < out->count; k++)
             if (out->rec[k].is_group && out->rec[k].id == r->id) {
                 memcpy(r->group, out->rec[k].name, sizeof r->group);
@@ -424,8 +397,7 @@ void wt_params_free(wt_params *p)
 const wt_rec *wt_find(const wt_params *p, const char *group, const char *name)
 {
     for (size_t i = 0; i < p->count; i++)
-        if (!p->rec[i].is_group && name_eq(p->rec[i].group, group) &&
-            name_eq(p->rec[i].name, name))
+        if (!p->rec[i].is_group && name_eq(p->rec[i].group, group) && name_eq(p->rec[i].name, name))
             return &p->rec[i];
     return NULL;
 }
@@ -443,8 +415,7 @@ double wt_num(const uint8_t *file, const wt_params *p, const wt_rec *r, size_t i
 
 unsigned wt_unum(const uint8_t *file, const wt_params *p, const wt_rec *r, size_t i)
 {
-    if (r->type == 2)
-        return wt_u16(file + r->data + 2 * i, p->proc);
+    if (r->type == 2) return wt_u16(file + r->data + 2 * i, p->proc);
     return (unsigned)wt_num(file, p, r, i);
 }
 
@@ -453,12 +424,10 @@ const char *wt_str(const uint8_t *file, const wt_rec *r, size_t i, char *buf, si
     size_t len = r->ndims >= 1 ? (size_t)r->dims[0] : 1;
     size_t off = i * len;
     buf[0] = '\0';
-    if (r->type != -1 || off + len > r->data_size || len + 1 > cap)
-        return buf;
+    if (r->type != -1 || off + len > r->data_size || len + 1 > cap) return buf;
     memcpy(buf, file + r->data + off, len);
     buf[len] = '\0';
-    while (len > 0 && (buf[len - 1] == ' ' || buf[len - 1] == '\0'))
-        buf[--len] = '\0';
+    while (len > 0 && (buf[len - 1] == ' ' || buf[len - 1] == '\0')) buf[--len] = '\0';
     return buf;
 }
 
@@ -466,23 +435,22 @@ const char *wt_str(const uint8_t *file, const wt_rec *r, size_t i, char *buf, si
 /* Layout rules (spec section 10)                                           */
 /* ------------------------------------------------------------------------ */
 
-#define LCHECK(cond, ...)                                                         \
-    do {                                                                          \
-        t->checks++;                                                              \
-        if (!(cond)) {                                                            \
-            ok = 0;                                                               \
-            test_failf(t, file, line, "%s: ", what);                              \
-            fprintf(stderr, "    ");                                              \
-            fprintf(stderr, __VA_ARGS__);                                         \
-            fputc('\n', stderr);                                                  \
-        }                                                                         \
+#define LCHECK(cond, ...)                                                                          \
+    do {                                                                                           \
+        t->checks++;                                                                               \
+        if (!(cond)) {                                                                             \
+            ok = 0;                                                                                \
+            test_failf(t, file, line, "%s: ", what);                                               \
+            fprintf(stderr, "    ");                                                               \
+            fprintf(stderr, __VA_ARGS__);                                                          \
+            fputc('\n', stderr);                                                                   \
+        }                                                                                          \
     } while (0)
 
 static const wt_rec *scalar(const wt_params *p, const char *g, const char *n)
 {
     const wt_rec *r = wt_find(p, g, n);
-    if (r == NULL || r->type == -1 || r->data_size < (size_t)(r->type))
-        return NULL;
+    if (r == NULL || r->type == -1 || r->data_size < (size_t)(r->type)) return NULL;
     return r;
 }
 
@@ -494,8 +462,7 @@ int wt_check_layout(test_ctx *t, const char *file, int line, const uint8_t *b, s
     memset(&lay, 0, sizeof lay);
     LCHECK(size >= 1024, "file of %zu bytes", size);
     if (size < 1024) {
-        if (out)
-            *out = lay;
+        if (out) *out = lay;
         return 0;
     }
     LCHECK(size % 512 == 0, "file size %zu is not a multiple of 512", size);
@@ -505,8 +472,7 @@ int wt_check_layout(test_ctx *t, const char *file, int line, const uint8_t *b, s
     LCHECK(pr == 0 && p.exact, "parameter chain: %s", p.error);
     if (pr != 0) {
         wt_params_free(&p);
-        if (out)
-            *out = lay;
+        if (out) *out = lay;
         return 0;
     }
     int proc = p.proc;
@@ -515,13 +481,11 @@ int wt_check_layout(test_ctx *t, const char *file, int line, const uint8_t *b, s
     lay.param_blocks = p.blocks;
     LCHECK(proc >= 84 && proc <= 86, "processor byte %d", proc);
     size_t need = (p.end - p.start + 511) / 512;
-    LCHECK((size_t)p.blocks == need, "parameter block count %d, records need %zu", p.blocks,
-           need);
+    LCHECK((size_t)p.blocks == need, "parameter block count %d, records need %zu", p.blocks, need);
     size_t sec_end = p.start + (size_t)p.blocks * 512;
     int pad_ok = 1;
     for (size_t i = p.end; i < sec_end && i < size; i++)
-        if (b[i] != 0)
-            pad_ok = 0;
+        if (b[i] != 0) pad_ok = 0;
     LCHECK(pad_ok, "parameter section padding after the last record is not all 0x00");
 
     const wt_rec *used = scalar(&p, "POINT", "USED"), *sc = scalar(&p, "POINT", "SCALE"),
@@ -535,8 +499,7 @@ int wt_check_layout(test_ctx *t, const char *file, int line, const uint8_t *b, s
     LCHECK(aused && aused->type == 2, "ANALOG:USED missing or not int16");
     if (!(used && sc && ds && rate && fr && aused)) {
         wt_params_free(&p);
-        if (out)
-            *out = lay;
+        if (out) *out = lay;
         return 0;
     }
     lay.points = wt_unum(b, &p, used, 0);
@@ -575,8 +538,8 @@ int wt_check_layout(test_ctx *t, const char *file, int line, const uint8_t *b, s
            wt_hword(b, 2, proc), lay.points);
     unsigned long words = (unsigned long)lay.analog * lay.samples_per_frame;
     LCHECK(wt_hword(b, 3, proc) == (words > 65535 ? 65535 : words),
-           "header word 3 = %u, ANALOG:USED %u x samples %u", wt_hword(b, 3, proc),
-           lay.analog, lay.samples_per_frame);
+           "header word 3 = %u, ANALOG:USED %u x samples %u", wt_hword(b, 3, proc), lay.analog,
+           lay.samples_per_frame);
     LCHECK(wt_hfloat(b, 7, proc) == lay.scale, "header words 7-8 = %.9g, POINT:SCALE = %.9g",
            (double)wt_hfloat(b, 7, proc), (double)lay.scale);
     LCHECK(wt_hword(b, 9, proc) == lay.data_start, "header word 9 = %u, DATA_START = %u",
@@ -590,8 +553,8 @@ int wt_check_layout(test_ctx *t, const char *file, int line, const uint8_t *b, s
     lay.last_frame = wt_hword(b, 5, proc);
     /* spec 10.3: data after the parameters, on a block boundary */
     LCHECK(lay.data_start >= lay.param_block + (unsigned)p.blocks,
-           "DATA_START %u inside the parameter section (block %u + %d blocks)",
-           lay.data_start, lay.param_block, p.blocks);
+           "DATA_START %u inside the parameter section (block %u + %d blocks)", lay.data_start,
+           lay.param_block, p.blocks);
     lay.frame_bytes = (4 * (size_t)lay.points + (size_t)lay.analog * lay.samples_per_frame) *
                       (lay.storage == 2 ? 4u : 2u);
     uint64_t data_end = (uint64_t)(lay.data_start ? lay.data_start - 1 : 0) * 512 +
@@ -599,26 +562,23 @@ int wt_check_layout(test_ctx *t, const char *file, int line, const uint8_t *b, s
     uint64_t want_size = (data_end + 511) / 512 * 512;
     /* bytes kept from the original after the last frame (same offsets, the
      * data where they were) may make the file longer than the layout needs */
-    int kept_tail = orig != NULL && size > want_size && size <= orig_size &&
-                    data_end <= size && memcmp(b + data_end, orig + data_end, size - data_end) == 0;
+    int kept_tail = orig != NULL && size > want_size && size <= orig_size && data_end <= size &&
+                    memcmp(b + data_end, orig + data_end, size - data_end) == 0;
     LCHECK(size == want_size || kept_tail,
            "file is %zu bytes; DATA_START %u + %u frames x %zu bytes gives %llu", size,
            lay.data_start, (unsigned)lay.frames, lay.frame_bytes, (unsigned long long)want_size);
     if (size == want_size) {
         int tail_ok = 1, kept = orig != NULL && orig_size >= size;
         for (uint64_t i = data_end; i < size; i++) {
-            if (b[i] != 0)
-                tail_ok = 0;
-            if (kept && b[i] != orig[i])
-                kept = 0;
+            if (b[i] != 0) tail_ok = 0;
+            if (kept && b[i] != orig[i]) kept = 0;
         }
         LCHECK(tail_ok || kept,
                "padding after the last frame is neither 0x00 nor the original's bytes");
     }
     wt_params_free(&p);
     lay.ok = ok;
-    if (out)
-        *out = lay;
+    if (out) *out = lay;
     return ok;
 }
 
@@ -627,16 +587,13 @@ static int skipped(const wt_rec *r, const char *const *skip)
     for (size_t i = 0; skip && skip[i]; i++) {
         const char *colon = strchr(skip[i], ':');
         if (colon == NULL) {
-            if (r->is_group && name_eq(r->name, skip[i]))
-                return 1;
+            if (r->is_group && name_eq(r->name, skip[i])) return 1;
             continue;
         }
-        if (r->is_group)
-            continue;
+        if (r->is_group) continue;
         char g[128];
         size_t gl = (size_t)(colon - skip[i]);
-        if (gl >= sizeof g)
-            continue;
+        if (gl >= sizeof g) continue;
         memcpy(g, skip[i], gl);
         g[gl] = '\0';
         if (name_eq(r->group, g) && (!strcmp(colon + 1, "*") || name_eq(r->name, colon + 1)))
@@ -653,8 +610,7 @@ size_t wt_same_records(test_ctx *t, const char *file, int line, const uint8_t *a
     size_t compared = 0;
     t->checks++;
     if (ra != 0 || rb != 0) {
-        test_failf(t, file, line, "%s: cannot walk parameters (%s / %s)", what, pa.error,
-                   pb.error);
+        test_failf(t, file, line, "%s: cannot walk parameters (%s / %s)", what, pa.error, pb.error);
         wt_params_free(&pa);
         wt_params_free(&pb);
         return 0;
@@ -662,8 +618,7 @@ size_t wt_same_records(test_ctx *t, const char *file, int line, const uint8_t *a
     char *taken = calloc(pb.count + 1, 1);
     for (size_t i = 0; i < pa.count && taken; i++) {
         const wt_rec *r = &pa.rec[i];
-        if (skipped(r, skip))
-            continue;
+        if (skipped(r, skip)) continue;
         const wt_rec *m = NULL;
         for (size_t k = 0; k < pb.count; k++) {
             const wt_rec *c = &pb.rec[k];
@@ -676,15 +631,14 @@ size_t wt_same_records(test_ctx *t, const char *file, int line, const uint8_t *a
         }
         t->checks++;
         if (m == NULL) {
-            test_failf(t, file, line, "%s: record %s%s%s missing after the save", what,
-                       r->group, r->is_group ? "" : ":", r->name);
+            test_failf(t, file, line, "%s: record %s%s%s missing after the save", what, r->group,
+                       r->is_group ? "" : ":", r->name);
             continue;
         }
         size_t head = r->next_word - r->offset; /* bytes before the next word */
-        int same = m->length == r->length &&
-                   memcmp(a + r->offset, b + m->offset, head) == 0 &&
-                   memcmp(a + r->offset + head + 2, b + m->offset + head + 2,
-                          r->length - head - 2) == 0;
+        int same =
+            m->length == r->length && memcmp(a + r->offset, b + m->offset, head) == 0 &&
+            memcmp(a + r->offset + head + 2, b + m->offset + head + 2, r->length - head - 2) == 0;
         if (!same)
             test_failf(t, file, line, "%s: record %s%s%s changed (%zu -> %zu bytes)", what,
                        r->group, r->is_group ? "" : ":", r->name, r->length, m->length);
@@ -700,17 +654,16 @@ size_t wt_same_records(test_ctx *t, const char *file, int line, const uint8_t *a
 /* Comparisons through the API                                              */
 /* ------------------------------------------------------------------------ */
 
-const char *const wt_layout_params[] = {"POINT:USED",   "POINT:SCALE", "POINT:DATA_START",
-                                        "POINT:RATE",   "POINT:FRAMES", "ANALOG:USED",
-                                        "ANALOG:RATE",  NULL};
+const char *const wt_layout_params[] = {
+    "POINT:USED",   "POINT:SCALE", "POINT:DATA_START", "POINT:RATE",
+    "POINT:FRAMES", "ANALOG:USED", "ANALOG:RATE",      NULL};
 
 static int in_list(const char *group, const char *name, const char *const *list)
 {
     char full[300];
     snprintf(full, sizeof full, "%s:%s", group, name);
     for (size_t i = 0; list && list[i]; i++)
-        if (name_eq(full, list[i]))
-            return 1;
+        if (name_eq(full, list[i])) return 1;
     return 0;
 }
 
@@ -727,15 +680,14 @@ static void record_name(const c3d_file *f, size_t i, char *buf, size_t cap)
         snprintf(buf, cap, "param %s:%s", c3d_param_group_name(p), c3d_param_name(p));
 }
 
-void wt_compare_params(test_ctx *t, const c3d_file *a, const c3d_file *b,
-                       const char *const *layout, const char *what)
+void wt_compare_params(test_ctx *t, const c3d_file *a, const c3d_file *b, const char *const *layout,
+                       const char *what)
 {
     size_t nga = c3d_group_count(a), ngb = c3d_group_count(b);
     size_t npa = c3d_param_count(a), npb = c3d_param_count(b);
-    CHECK_MSG(ngb >= nga && npb >= npa, "%s: %zu/%zu groups, %zu/%zu params after save", what,
-              ngb, nga, npb, npa);
-    if (ngb < nga || npb < npa)
-        return;
+    CHECK_MSG(ngb >= nga && npb >= npa, "%s: %zu/%zu groups, %zu/%zu params after save", what, ngb,
+              nga, npb, npa);
+    if (ngb < nga || npb < npa) return;
     for (size_t i = 0; i < nga; i++) {
         const c3d_group *ga = c3d_group_at(a, i), *gb = c3d_group_at(b, i);
         CHECK_MSG(!strcmp(c3d_group_name(ga), c3d_group_name(gb)) &&
@@ -743,8 +695,8 @@ void wt_compare_params(test_ctx *t, const c3d_file *a, const c3d_file *b,
                       c3d_group_locked(ga) == c3d_group_locked(gb) &&
                       !strcmp(c3d_group_description(ga), c3d_group_description(gb)),
                   "%s: group %zu %s (id %d lock %d) became %s (id %d lock %d)", what, i,
-                  c3d_group_name(ga), c3d_group_id(ga), c3d_group_locked(ga),
-                  c3d_group_name(gb), c3d_group_id(gb), c3d_group_locked(gb));
+                  c3d_group_name(ga), c3d_group_id(ga), c3d_group_locked(ga), c3d_group_name(gb),
+                  c3d_group_id(gb), c3d_group_locked(gb));
     }
     for (size_t i = nga; i < ngb; i++) {
         const char *n = c3d_group_name(c3d_group_at(b, i));
@@ -760,17 +712,15 @@ void wt_compare_params(test_ctx *t, const c3d_file *a, const c3d_file *b,
     for (size_t i = 0; i < npa; i++) {
         const c3d_param *pa = c3d_param_at(a, i), *pb = c3d_param_at(b, i);
         const char *g = c3d_param_group_name(pa), *n = c3d_param_name(pa);
-        int same_id = !strcmp(n, c3d_param_name(pb)) &&
-                      !strcmp(g, c3d_param_group_name(pb)) &&
+        int same_id = !strcmp(n, c3d_param_name(pb)) && !strcmp(g, c3d_param_group_name(pb)) &&
                       c3d_param_group_id(pa) == c3d_param_group_id(pb) &&
                       c3d_param_locked(pa) == c3d_param_locked(pb) &&
                       !strcmp(c3d_param_description(pa), c3d_param_description(pb));
-        if (!CHECK_MSG(same_id, "%s: param %zu %s:%s (lock %d) became %s:%s (lock %d)", what, i,
-                       g, n, c3d_param_locked(pa), c3d_param_group_name(pb),
-                       c3d_param_name(pb), c3d_param_locked(pb)))
+        if (!CHECK_MSG(same_id, "%s: param %zu %s:%s (lock %d) became %s:%s (lock %d)", what, i, g,
+                       n, c3d_param_locked(pa), c3d_param_group_name(pb), c3d_param_name(pb),
+                       c3d_param_locked(pb)))
             continue;
-        if (in_list(g, n, layout))
-            continue;
+        if (in_list(g, n, layout)) continue;
         int shape = c3d_param_type(pa) == c3d_param_type(pb) &&
                     c3d_param_ndims(pa) == c3d_param_ndims(pb) &&
                     c3d_param_data_size(pa) == c3d_param_data_size(pb);
@@ -789,8 +739,7 @@ void wt_compare_params(test_ctx *t, const c3d_file *a, const c3d_file *b,
                 float x, y;
                 memcpy(&x, (const uint8_t *)da + 4 * k, 4);
                 memcpy(&y, (const uint8_t *)db + 4 * k, 4);
-                if (!(x == y || (isnan(x) && isnan(y))))
-                    same = 0, where = k;
+                if (!(x == y || (isnan(x) && isnan(y)))) same = 0, where = k;
             }
         } else if (size) {
             same = memcmp(da, db, size) == 0;
@@ -813,8 +762,7 @@ void wt_compare_params(test_ctx *t, const c3d_file *a, const c3d_file *b,
         char x[300], y[300];
         record_name(a, i, x, sizeof x);
         record_name(b, i, y, sizeof y);
-        if (!CHECK_MSG(!strcmp(x, y), "%s: record %zu is %s, was %s", what, i, y, x))
-            break;
+        if (!CHECK_MSG(!strcmp(x, y), "%s: record %zu is %s, was %s", what, i, y, x)) break;
     }
 }
 
@@ -827,8 +775,7 @@ void wt_compare_events(test_ctx *t, const c3d_file *a, const c3d_file *b, const 
 {
     size_t n = c3d_event_count(a);
     CHECK_MSG(c3d_event_count(b) == n, "%s: %zu events, was %zu", what, c3d_event_count(b), n);
-    if (c3d_event_count(b) != n)
-        return;
+    if (c3d_event_count(b) != n) return;
     for (size_t i = 0; i < n; i++) {
         c3d_event x, y;
         if (c3d_event_at(a, i, &x) != C3D_OK || c3d_event_at(b, i, &y) != C3D_OK) {
@@ -836,10 +783,9 @@ void wt_compare_events(test_ctx *t, const c3d_file *a, const c3d_file *b, const 
             continue;
         }
         CHECK_MSG(x.source == y.source && str_same(x.label, y.label) &&
-                      str_same(x.context, y.context) &&
-                      str_same(x.description, y.description) &&
-                      str_same(x.subject, y.subject) && x.time == y.time &&
-                      x.frame == y.frame && x.icon_id == y.icon_id && x.status == y.status,
+                      str_same(x.context, y.context) && str_same(x.description, y.description) &&
+                      str_same(x.subject, y.subject) && x.time == y.time && x.frame == y.frame &&
+                      x.icon_id == y.icon_id && x.status == y.status,
                   "%s: event %zu \"%s\" t=%.9g f=%lld became \"%s\" t=%.9g f=%lld", what, i,
                   x.label, x.time, (long long)x.frame, y.label, y.time, (long long)y.frame);
     }
@@ -868,8 +814,7 @@ static void *wt_malloc(void *ctx, size_t n)
         return NULL;
     }
     block_head *b = malloc(sizeof *b + n);
-    if (b == NULL)
-        return NULL;
+    if (b == NULL) return NULL;
     b->h.magic = WT_MAGIC;
     b->h.size = n;
     a->live++;
@@ -879,8 +824,7 @@ static void *wt_malloc(void *ctx, size_t n)
 static void wt_free(void *ctx, void *p)
 {
     wt_alloc *a = ctx;
-    if (p == NULL)
-        return;
+    if (p == NULL) return;
     block_head *b = (block_head *)p - 1;
     if (b->h.magic != WT_MAGIC) {
         a->bad_frees++;
@@ -894,8 +838,7 @@ static void wt_free(void *ctx, void *p)
 static void *wt_realloc(void *ctx, void *p, size_t n)
 {
     wt_alloc *a = ctx;
-    if (p == NULL)
-        return wt_malloc(ctx, n);
+    if (p == NULL) return wt_malloc(ctx, n);
     a->calls++;
     if (a->fail_at && a->calls == a->fail_at) {
         a->failed++;
@@ -907,8 +850,7 @@ static void *wt_realloc(void *ctx, void *p, size_t n)
         return NULL;
     }
     block_head *nb = realloc(b, sizeof *nb + n);
-    if (nb == NULL)
-        return NULL;
+    if (nb == NULL) return NULL;
     nb->h.size = n;
     return nb + 1;
 }
@@ -941,13 +883,34 @@ const char *const wg_gev_labels[2] = {"Foot Strike", "Foot Off"};
 const char *const wg_gev_contexts[2] = {"Right", "Left"};
 const double wg_gev_times[2] = {0.03125, 0.1875};
 
-double wg_x(int p, int f) { return 10.25 * p + 3.0 * f - 200.0; }
-double wg_y(int p, int f) { return -50.0 * p + 0.5 * f + 1234.75; }
-double wg_z(int p, int f) { return 1000.0 + 7.75 * p - f; }
-int wg_valid(int p, int f) { return !(p == 2 && (f == 3 || f == 4)); }
-int wg_residual_byte(int p) { return 4 + 9 * p; }
-int wg_cameras(int p) { return 0x11 << (p % 3); }
-long wg_raw(int c, long s) { return c * 1000L + s * 3L - 500L; }
+double wg_x(int p, int f)
+{
+    return 10.25 * p + 3.0 * f - 200.0;
+}
+double wg_y(int p, int f)
+{
+    return -50.0 * p + 0.5 * f + 1234.75;
+}
+double wg_z(int p, int f)
+{
+    return 1000.0 + 7.75 * p - f;
+}
+int wg_valid(int p, int f)
+{
+    return !(p == 2 && (f == 3 || f == 4));
+}
+int wg_residual_byte(int p)
+{
+    return 4 + 9 * p;
+}
+int wg_cameras(int p)
+{
+    return 0x11 << (p % 3);
+}
+long wg_raw(int c, long s)
+{
+    return c * 1000L + s * 3L - 500L;
+}
 
 c3dgen *wg_new(int proc, int storage)
 {
@@ -975,8 +938,7 @@ c3dgen *wg_new(int proc, int storage)
     c3dgen_group(g, 3, "FORCE_PLATFORM", "Force platforms");
     c3dgen_param_int(g, "FORCE_PLATFORM", "USED", 1);
     double type[1] = {2}, chan[6];
-    for (int i = 0; i < 6; i++)
-        chan[i] = wg_plate_channels[i];
+    for (int i = 0; i < 6; i++) chan[i] = wg_plate_channels[i];
     c3dgen_param_ints(g, "FORCE_PLATFORM", "TYPE", 1, type);
     int d61[2] = {6, 1};
     c3dgen_param_raw(g, 3, "CHANNEL", C3DGEN_INT16, 2, d61, chan, NULL, "plate channels");
@@ -1002,8 +964,7 @@ c3dgen *wg_new(int proc, int storage)
     c3dgen_param_strings(g, "WTEST", "STRS", 2, strs, 5);
     int lk = c3dgen_param_int(g, "WTEST", "LOCKED", 7);
     c3dgen_lock(g, lk);
-    for (int i = 0; i < 2; i++)
-        c3dgen_header_event(g, wg_hev_labels[i], wg_hev_times[i], 1);
+    for (int i = 0; i < 2; i++) c3dgen_header_event(g, wg_hev_labels[i], wg_hev_times[i], 1);
 
     c3dgen_set_data(g, WG_FRAMES, WG_POINTS, WG_CHANNELS, WG_SPF);
     for (int f = 0; f < WG_FRAMES; f++) {

@@ -48,31 +48,31 @@ float wt_hfloat(const uint8_t *file, int word, int proc);
 
 typedef struct wt_rec {
     int is_group;
-    int id;              /* positive group id (of the group, or owning group) */
+    int id; /* positive group id (of the group, or owning group) */
     int locked;
     char name[128];
-    char group[128];     /* for parameters: owning group's name, "" if none */
-    size_t offset;       /* file offset of the record */
-    size_t length;       /* bytes the record's fields occupy */
-    size_t next_word;    /* file offset of the next-offset word */
-    uint16_t next;       /* stored next offset */
-    int type;            /* parameters: -1, 1, 2, 4 */
+    char group[128];  /* for parameters: owning group's name, "" if none */
+    size_t offset;    /* file offset of the record */
+    size_t length;    /* bytes the record's fields occupy */
+    size_t next_word; /* file offset of the next-offset word */
+    uint16_t next;    /* stored next offset */
+    int type;         /* parameters: -1, 1, 2, 4 */
     int ndims;
     int dims[7];
-    size_t data;         /* file offset of the value bytes */
+    size_t data; /* file offset of the value bytes */
     size_t data_size;
     char desc[256];
 } wt_rec;
 
 typedef struct wt_params {
-    int proc;            /* parameter section byte 3 */
-    size_t start;        /* file offset of the section */
-    int blocks;          /* byte 2 */
-    size_t end;          /* file offset just after the last record */
+    int proc;     /* parameter section byte 3 */
+    size_t start; /* file offset of the section */
+    int blocks;   /* byte 2 */
+    size_t end;   /* file offset just after the last record */
     size_t count;
-    wt_rec *rec;         /* malloc'd */
-    int exact;           /* every next offset lands on the next record; last 0 */
-    char error[256];     /* first problem found, "" if none */
+    wt_rec *rec;     /* malloc'd */
+    int exact;       /* every next offset lands on the next record; last 0 */
+    char error[256]; /* first problem found, "" if none */
 } wt_params;
 
 /* Walks the parameter section of a whole file in memory (follows the next
@@ -90,9 +90,9 @@ const char *wt_str(const uint8_t *file, const wt_rec *r, size_t i, char *buf, si
 
 /* What a consistent file says about itself (filled by wt_check_layout). */
 typedef struct wt_layout {
-    int ok;              /* all layout checks passed */
+    int ok; /* all layout checks passed */
     int proc;
-    int storage;         /* 1 int, 2 float */
+    int storage; /* 1 int, 2 float */
     unsigned points, analog, samples_per_frame;
     uint32_t frames;
     float scale;
@@ -101,31 +101,29 @@ typedef struct wt_layout {
     unsigned param_block;
     int param_blocks;
     size_t frame_bytes;
-    uint16_t first_frame, last_frame;  /* header words 4, 5 */
+    uint16_t first_frame, last_frame; /* header words 4, 5 */
 } wt_layout;
 
 /* Every consistency rule of spec section 10 that can be checked from the
  * bytes: header copies, block count, exact next offsets, 0x00 padding,
  * DATA_START after the parameters, file size.  Failures are test failures
  * labelled with `what`. */
-#define WT_CHECK_LAYOUT(bytes, size, what, out) \
+#define WT_CHECK_LAYOUT(bytes, size, what, out)                                                    \
     wt_check_layout(t, __FILE__, __LINE__, (bytes), (size), (what), (out), NULL, 0)
 /* The same, for a file saved from an opened one (orig): bytes after the
  * last frame may also be the original's bytes at the same offsets (kept, as
  * the writer keeps what it does not understand, even whole blocks), else
  * they must be 0x00 up to the next 512-byte boundary. */
-#define WT_CHECK_LAYOUT_FROM(bytes, size, orig, orig_size, what, out)                \
-    wt_check_layout(t, __FILE__, __LINE__, (bytes), (size), (what), (out), (orig), \
-                    (orig_size))
-int wt_check_layout(test_ctx *t, const char *file, int line, const uint8_t *bytes,
-                    size_t size, const char *what, wt_layout *out, const uint8_t *orig,
-                    size_t orig_size);
+#define WT_CHECK_LAYOUT_FROM(bytes, size, orig, orig_size, what, out)                              \
+    wt_check_layout(t, __FILE__, __LINE__, (bytes), (size), (what), (out), (orig), (orig_size))
+int wt_check_layout(test_ctx *t, const char *file, int line, const uint8_t *bytes, size_t size,
+                    const char *what, wt_layout *out, const uint8_t *orig, size_t orig_size);
 
 /* Records of `a` and `b` (walked with wt_parse) with the same kind, group
  * and name have identical bytes apart from the next offset, except the
  * parameters named in `skip` ("GROUP:NAME", NULL-terminated list; "GROUP:*"
  * skips a whole group's parameters).  Returns the number compared. */
-#define WT_SAME_RECORDS(a, na, b, nb, skip, what) \
+#define WT_SAME_RECORDS(a, na, b, nb, skip, what)                                                  \
     wt_same_records(t, __FILE__, __LINE__, (a), (na), (b), (nb), (skip), (what))
 size_t wt_same_records(test_ctx *t, const char *file, int line, const uint8_t *a, size_t na,
                        const uint8_t *b, size_t nb, const char *const *skip, const char *what);
@@ -138,8 +136,8 @@ size_t wt_same_records(test_ctx *t, const char *file, int line, const uint8_t *a
  * NULL-terminated) may differ in type and value (the caller checks them
  * against the layout); parameters from that list missing in a may be
  * appended at the end of b. */
-void wt_compare_params(test_ctx *t, const c3d_file *a, const c3d_file *b,
-                       const char *const *layout, const char *what);
+void wt_compare_params(test_ctx *t, const c3d_file *a, const c3d_file *b, const char *const *layout,
+                       const char *what);
 /* Events identical (source, label, context, description, subject, time,
  * frame, icon, status). */
 void wt_compare_events(test_ctx *t, const c3d_file *a, const c3d_file *b, const char *what);
@@ -150,11 +148,11 @@ extern const char *const wt_layout_params[];
 /* ---- allocation ------------------------------------------------------------ */
 
 typedef struct wt_alloc {
-    size_t live;         /* blocks not yet freed */
-    size_t calls;        /* malloc + realloc calls */
-    size_t fail_at;      /* fail call number fail_at (1-based); 0 = never */
-    size_t failed;       /* how many calls were failed */
-    size_t bad_frees;    /* frees of pointers this allocator did not hand out */
+    size_t live;      /* blocks not yet freed */
+    size_t calls;     /* malloc + realloc calls */
+    size_t fail_at;   /* fail call number fail_at (1-based); 0 = never */
+    size_t failed;    /* how many calls were failed */
+    size_t bad_frees; /* frees of pointers this allocator did not hand out */
 } wt_alloc;
 
 /* An allocator over ctx (a wt_alloc); every block carries a header so that
@@ -170,21 +168,21 @@ c3d_allocator wt_allocator(wt_alloc *ctx);
  * with CHANNEL (6,1) = 3,2,1,3,2,1; two header events; two EVENT group
  * events; a group WTEST with one parameter of each type (WTEST:LOCKED
  * locked, WTEST:I16 described). */
-#define WG_POINTS 4
-#define WG_CHANNELS 3
-#define WG_SPF 2
-#define WG_FRAMES 12
-#define WG_RATE 50.0
-#define WG_SCALE 0.25
+#define WG_POINTS    4
+#define WG_CHANNELS  3
+#define WG_SPF       2
+#define WG_FRAMES    12
+#define WG_RATE      50.0
+#define WG_SCALE     0.25
 #define WG_GEN_SCALE 0.5
 
 double wg_x(int p, int f);
 double wg_y(int p, int f);
 double wg_z(int p, int f);
 int wg_valid(int p, int f);
-int wg_residual_byte(int p);   /* residual = byte x 0.25 */
+int wg_residual_byte(int p); /* residual = byte x 0.25 */
 int wg_cameras(int p);
-long wg_raw(int c, long s);    /* raw count of channel c at sample s */
+long wg_raw(int c, long s); /* raw count of channel c at sample s */
 extern const char *const wg_point_labels[WG_POINTS];
 extern const char *const wg_point_descs[WG_POINTS];
 extern const char *const wg_analog_labels[WG_CHANNELS];

@@ -43,25 +43,23 @@ static const char *const int_refused[] = {
 static int pinned_refused(const char *name)
 {
     for (size_t i = 0; i < NREFUSED; i++)
-        if (!strcmp(int_refused[i], name))
-            return 1;
+        if (!strcmp(int_refused[i], name)) return 1;
     return 0;
 }
 
 /* DEC F-floating holds finite values with 2^-128 <= |v| < 2^127, and 0. */
 static int dec_ok(double v)
 {
-    if (!isfinite(v))
-        return 0;
+    if (!isfinite(v)) return 0;
     double a = fabs(v);
     return a == 0.0 || (a >= ldexp(1.0, -128) && a < ldexp(1.0, 127));
 }
 
 typedef struct source_facts {
-    int analog_int;      /* every raw sample an integer in the 16-bit range */
-    int dec_ok;          /* every float the file holds fits DEC */
-    double max_coord;    /* max |coordinate| of valid points */
-    double max_res;      /* largest residual */
+    int analog_int;   /* every raw sample an integer in the 16-bit range */
+    int dec_ok;       /* every float the file holds fits DEC */
+    double max_coord; /* max |coordinate| of valid points */
+    double max_res;   /* largest residual */
     char dec_why[128];
 } source_facts;
 
@@ -78,8 +76,7 @@ static void facts_of(const c3d_file *f, source_facts *sf)
     double hi = in.analog_format == C3D_ANALOG_UNSIGNED ? 65535 : 32767;
     for (size_t i = 0; raw && i < na; i++) {
         double v = raw[i];
-        if (v != floor(v) || v < lo || v > hi)
-            sf->analog_int = 0;
+        if (v != floor(v) || v < lo || v > hi) sf->analog_int = 0;
         if (!dec_ok(v) && sf->dec_ok) {
             sf->dec_ok = 0;
             snprintf(sf->dec_why, sizeof sf->dec_why, "analog sample %zu = %g", i, v);
@@ -89,14 +86,11 @@ static void facts_of(const c3d_file *f, source_facts *sf)
     const float *res = c3d_residuals(f);
     size_t np = (size_t)in.frames * in.points;
     for (size_t k = 0; xyz && k < np; k++) {
-        if (res[k] < 0)
-            continue;
-        if (res[k] > sf->max_res)
-            sf->max_res = res[k];
+        if (res[k] < 0) continue;
+        if (res[k] > sf->max_res) sf->max_res = res[k];
         for (int i = 0; i < 3; i++) {
             double v = xyz[3 * k + (size_t)i];
-            if (isfinite(v) && fabs(v) > sf->max_coord)
-                sf->max_coord = fabs(v);
+            if (isfinite(v) && fabs(v) > sf->max_coord) sf->max_coord = fabs(v);
             if (!dec_ok(v) && sf->dec_ok) {
                 sf->dec_ok = 0;
                 snprintf(sf->dec_why, sizeof sf->dec_why, "coordinate %zu = %g", k, v);
@@ -105,8 +99,7 @@ static void facts_of(const c3d_file *f, source_facts *sf)
     }
     for (size_t i = 0; i < c3d_param_count(f); i++) {
         const c3d_param *p = c3d_param_at(f, i);
-        if (c3d_param_type(p) != C3D_TYPE_FLOAT)
-            continue;
+        if (c3d_param_type(p) != C3D_TYPE_FLOAT) continue;
         const float *v = c3d_param_data(p);
         for (size_t k = 0; k < c3d_param_data_size(p) / 4; k++) {
             float x;
@@ -132,8 +125,8 @@ static void facts_of(const c3d_file *f, source_facts *sf)
 }
 
 /* Points, residuals, cameras and analog of b against a. */
-static void compare_data(test_ctx *t, const c3d_file *a, const c3d_file *b, double tol,
-                         double rtol, const char *what)
+static void compare_data(test_ctx *t, const c3d_file *a, const c3d_file *b, double tol, double rtol,
+                         const char *what)
 {
     c3d_info ia, ib;
     c3d_file_info(a, &ia);
@@ -154,25 +147,23 @@ static void compare_data(test_ctx *t, const c3d_file *a, const c3d_file *b, doub
             continue;
         }
         if (!va) {
-            if (!(isnan(xb[3 * k]) && isnan(xb[3 * k + 1]) && isnan(xb[3 * k + 2])))
-                bad_pattern++;
+            if (!(isnan(xb[3 * k]) && isnan(xb[3 * k + 1]) && isnan(xb[3 * k + 2]))) bad_pattern++;
             continue;
         }
         for (int i = 0; i < 3; i++) {
             double x = xa[3 * k + (size_t)i], y = xb[3 * k + (size_t)i];
             int ok = tol == 0 ? (x == y) : fabs(x - y) <= tol + 1e-6 * fabs(x);
             if (!ok && bad_xyz++ < 3)
-                CHECK_MSG(0, "%s: coordinate %zu.%d %.9g -> %.9g (tolerance %g)", what, k, i,
-                          x, y, tol);
+                CHECK_MSG(0, "%s: coordinate %zu.%d %.9g -> %.9g (tolerance %g)", what, k, i, x, y,
+                          tol);
         }
         double dr = fabs((double)ra[k] - (double)rb[k]);
         int rok = rtol == 0 ? ra[k] == rb[k] : dr <= rtol + 1e-6 * fabs((double)ra[k]);
         if (!rok) {
-            if (dr > worst_res)
-                worst_res = dr;
+            if (dr > worst_res) worst_res = dr;
             if (bad_res++ < 3)
-                CHECK_MSG(0, "%s: residual %zu %.9g -> %.9g (tolerance %g)", what, k,
-                          (double)ra[k], (double)rb[k], rtol);
+                CHECK_MSG(0, "%s: residual %zu %.9g -> %.9g (tolerance %g)", what, k, (double)ra[k],
+                          (double)rb[k], rtol);
         }
         if (ca[k] != cb[k] && bad_cam++ < 3)
             CHECK_MSG(0, "%s: cameras %zu 0x%02x -> 0x%02x", what, k, ca[k], cb[k]);
@@ -214,7 +205,8 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
     int expect_dec_refusal = procs[pi] == C3D_PROC_DEC && from_ieee && !sf->dec_ok;
 
     c3d_save_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.processor = procs[pi];
     o.storage = storage;
     void *out = NULL;
@@ -226,12 +218,10 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
         CHECK_MSG(st == C3D_ERR_ENCODE, "%s: expected C3D_ERR_ENCODE (%s), got %s", what,
                   expect_int_refusal ? "analog samples not 16-bit integers" : sf->dec_why,
                   c3d_strerror(st));
-        if (st == C3D_OK)
-            c3d_free(out);
+        if (st == C3D_OK) c3d_free(out);
         if (expect_int_refusal) {
             tl->refused_int++;
-            if (st == C3D_ERR_ENCODE)
-                (*int_refusals)++;
+            if (st == C3D_ERR_ENCODE) (*int_refusals)++;
         } else {
             tl->refused_dec++;
         }
@@ -316,7 +306,8 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
         size_t data_at = (size_t)(ia.data_start ? ia.data_start - 1 : 0) * 512;
         if (data_at > sec_end) {
             size_t gap = data_at - sec_end, dst_at = (size_t)(lay.data_start - 1) * 512;
-            CHECK_MSG(dst_at >= gap && dst_at <= n && !memcmp(nb + dst_at - gap, bytes + sec_end, gap),
+            CHECK_MSG(dst_at >= gap && dst_at <= n &&
+                          !memcmp(nb + dst_at - gap, bytes + sec_end, gap),
                       "%s: the %zu private bytes after the parameters not kept before the data",
                       what, gap);
         }
@@ -335,10 +326,10 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
                   ib.first_frame, ia.first_frame);
         /* offset-binary data inferred without ANALOG:FORMAT: the writer may
          * declare it (and only then) */
-        int inferred = ia.analog_format == C3D_ANALOG_UNSIGNED &&
-                       c3d_find_param(a, "ANALOG:FORMAT") == NULL;
-        const char *const with_format[] = {"POINT:USED",  "POINT:SCALE", "POINT:DATA_START",
-                                           "POINT:RATE",  "POINT:FRAMES", "ANALOG:USED",
+        int inferred =
+            ia.analog_format == C3D_ANALOG_UNSIGNED && c3d_find_param(a, "ANALOG:FORMAT") == NULL;
+        const char *const with_format[] = {"POINT:USED",  "POINT:SCALE",   "POINT:DATA_START",
+                                           "POINT:RATE",  "POINT:FRAMES",  "ANALOG:USED",
                                            "ANALOG:RATE", "ANALOG:FORMAT", NULL};
         wt_compare_params(t, a, b, inferred ? with_format : wt_layout_params, what);
         const c3d_param *fmt = c3d_find_param(b, "ANALOG:FORMAT");
@@ -358,8 +349,7 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
 
 static void test_convert_every_sample(test_ctx *t)
 {
-    if (!wt_have_samples())
-        SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());
+    if (!wt_have_samples()) SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());
     char **list = NULL;
     size_t n = wt_list_samples(&list);
     tally tl = {0, 0, 0, 0};
@@ -370,8 +360,7 @@ static void test_convert_every_sample(test_ctx *t)
         wt_sample_path(path, sizeof path, list[i]);
         size_t size = 0;
         uint8_t *bytes = wt_read_file(path, &size);
-        if (!CHECK_MSG(bytes != NULL, "cannot read %s", path))
-            continue;
+        if (!CHECK_MSG(bytes != NULL, "cannot read %s", path)) continue;
         c3d_file *a = NULL;
         if (!CHECK_MSG(c3d_open_memory(&a, bytes, size, NULL, NULL) == C3D_OK, "open %s",
                        list[i])) {
@@ -426,19 +415,20 @@ static void test_convert_generated(test_ctx *t)
                     snprintf(what, sizeof what, "wg %s/%d -> %s/%d", proc_names[sp], ss,
                              proc_names[tp], ts);
                     c3d_save_options o;
-                    memset(&o, 0, sizeof o); o.size = sizeof o;
+                    memset(&o, 0, sizeof o);
+                    o.size = sizeof o;
                     o.processor = procs[tp];
                     o.storage = (c3d_storage)ts;
                     o.point_scale = WG_SCALE;
                     void *out = NULL;
                     size_t n = 0;
-                    if (!CHECK_MSG(c3d_save_memory(a, &o, &out, &n, NULL) == C3D_OK,
-                                   "%s: save", what))
+                    if (!CHECK_MSG(c3d_save_memory(a, &o, &out, &n, NULL) == C3D_OK, "%s: save",
+                                   what))
                         continue;
                     wt_layout lay;
                     WT_CHECK_LAYOUT(out, n, what, &lay);
-                    CHECK_MSG(lay.scale == (float)(ts == 1 ? WG_SCALE : -WG_SCALE),
-                              "%s: scale %g", what, (double)lay.scale);
+                    CHECK_MSG(lay.scale == (float)(ts == 1 ? WG_SCALE : -WG_SCALE), "%s: scale %g",
+                              what, (double)lay.scale);
                     c3d_file *b = OPEN_MEM(out, n, NULL);
                     if (b != NULL) {
                         const float *xyz = c3d_points(b), *res = c3d_residuals(b);

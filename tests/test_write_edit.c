@@ -16,13 +16,13 @@ typedef struct base {
     const char *name;
     uint8_t *bytes;
     size_t size;
-    int is_wg;                 /* built by wg_new: values known by formula */
-    const char *int_param;     /* an unlocked int16 scalar */
-    const char *str_param;     /* a char parameter */
-    const char *group_rm;      /* a group to remove */
-    const char *param_rm;      /* a parameter to remove */
-    const char *lock_param;    /* unlocked -> locked */
-    const char *unlock_param;  /* locked -> unlocked */
+    int is_wg;                /* built by wg_new: values known by formula */
+    const char *int_param;    /* an unlocked int16 scalar */
+    const char *str_param;    /* a char parameter */
+    const char *group_rm;     /* a group to remove */
+    const char *param_rm;     /* a parameter to remove */
+    const char *lock_param;   /* unlocked -> locked */
+    const char *unlock_param; /* locked -> unlocked */
     const char *desc_param;
 } base;
 
@@ -34,7 +34,7 @@ static c3d_file *open_base(test_ctx *t, const base *b)
 typedef struct saved {
     uint8_t *bytes;
     size_t n;
-    c3d_file *f;     /* reopened */
+    c3d_file *f; /* reopened */
     wt_layout lay;
 } saved;
 
@@ -61,17 +61,14 @@ static int save_check(test_ctx *t, const base *b, const c3d_file *f, const char 
                    err.message ? err.message : ""))
         return 0;
     s->bytes = malloc(n);
-    if (s->bytes)
-        memcpy(s->bytes, out, n);
+    if (s->bytes) memcpy(s->bytes, out, n);
     s->n = n;
     c3d_free(out);
-    if (s->bytes == NULL)
-        return 0;
+    if (s->bytes == NULL) return 0;
     char label[256];
     snprintf(label, sizeof label, "%s / %s", b->name, what);
     WT_CHECK_LAYOUT_FROM(s->bytes, n, b->bytes, b->size, label, &s->lay);
-    if (skip != NULL)
-        WT_SAME_RECORDS(b->bytes, b->size, s->bytes, n, skip, label);
+    if (skip != NULL) WT_SAME_RECORDS(b->bytes, b->size, s->bytes, n, skip, label);
     s->f = OPEN_MEM(s->bytes, n, NULL);
     return s->f != NULL;
 }
@@ -88,14 +85,12 @@ static void same_points_at(test_ctx *t, const c3d_file *a, const c3d_file *b, co
     const float *xa = c3d_points(a), *xb = c3d_points(b);
     const float *ra = c3d_residuals(a), *rb = c3d_residuals(b);
     const uint8_t *ca = c3d_cameras(a), *cb = c3d_cameras(b);
-    if (!CHECK_MSG(xa && xb && ra && rb && ca && cb, "%s: point arrays", what))
-        return;
+    if (!CHECK_MSG(xa && xb && ra && rb && ca && cb, "%s: point arrays", what)) return;
     size_t bad = 0;
     for (uint32_t k = 0; k < nframes; k++)
         for (size_t j = 0; j < nb_points; j++) {
             long src = map ? map[j] : (long)j;
-            if (src < 0)
-                continue;
+            if (src < 0) continue;
             size_t ka = (size_t)(frame0 + k) * ia.points + (size_t)src;
             size_t kb = (size_t)(bframe0 + k) * ib.points + j;
             int same = ra[ka] == rb[kb] && ca[ka] == cb[kb];
@@ -123,16 +118,13 @@ static void same_analog_at(test_ctx *t, const c3d_file *a, const c3d_file *b, co
     c3d_file_info(a, &ia);
     c3d_file_info(b, &ib);
     const float *ra = c3d_analog_raw(a), *rb = c3d_analog_raw(b);
-    if (nsamples == 0 || nb_ch == 0)
-        return;
-    if (!CHECK_MSG(ra && rb, "%s: analog arrays", what))
-        return;
+    if (nsamples == 0 || nb_ch == 0) return;
+    if (!CHECK_MSG(ra && rb, "%s: analog arrays", what)) return;
     size_t bad = 0;
     for (uint64_t s = 0; s < nsamples; s++)
         for (size_t c = 0; c < nb_ch; c++) {
             long src = map ? map[c] : (long)c;
-            if (src < 0)
-                continue;
+            if (src < 0) continue;
             float x = ra[(sample0 + s) * ia.analog_channels + (size_t)src];
             float y = rb[(bsample0 + s) * ib.analog_channels + c];
             if (x != y && bad++ < 3)
@@ -156,14 +148,12 @@ static void wg_points_are(test_ctx *t, const c3d_file *b, const int *gp, size_t 
     c3d_file_info(b, &in);
     const float *x = c3d_points(b), *r = c3d_residuals(b);
     const uint8_t *c = c3d_cameras(b);
-    if (!CHECK_MSG(x && r && c, "%s: no points", what))
-        return;
+    if (!CHECK_MSG(x && r && c, "%s: no points", what)) return;
     size_t bad = 0;
     for (uint32_t f = 0; f < in.frames; f++)
         for (size_t j = 0; j < n; j++) {
             int p = gp[j], gf = frame0 + (int)f;
-            if (p < 0)
-                continue;
+            if (p < 0) continue;
             size_t k = (size_t)f * in.points + j;
             if (!wg_valid(p, gf)) {
                 bad += !(r[k] < 0 && isnan(x[3 * k]));
@@ -182,8 +172,7 @@ static void wg_analog_is(test_ctx *t, const c3d_file *b, const int *gc, size_t n
     c3d_info in;
     c3d_file_info(b, &in);
     const float *raw = c3d_analog_raw(b);
-    if (!CHECK_MSG(raw != NULL, "%s: no analog", what))
-        return;
+    if (!CHECK_MSG(raw != NULL, "%s: no analog", what)) return;
     size_t bad = 0;
     for (uint64_t s = 0; s < c3d_analog_samples(b); s++)
         for (size_t j = 0; j < n; j++)
@@ -194,13 +183,12 @@ static void wg_analog_is(test_ctx *t, const c3d_file *b, const int *gc, size_t n
 }
 
 /* Our own decoding of an int16 array parameter of the saved bytes. */
-static int saved_ints(test_ctx *t, const saved *s, const char *group, const char *name,
-                      long *out, size_t cap, size_t *n)
+static int saved_ints(test_ctx *t, const saved *s, const char *group, const char *name, long *out,
+                      size_t cap, size_t *n)
 {
     wt_params p;
     *n = 0;
-    if (!CHECK(wt_parse(s->bytes, s->n, &p) == 0))
-        return 0;
+    if (!CHECK(wt_parse(s->bytes, s->n, &p) == 0)) return 0;
     const wt_rec *r = wt_find(&p, group, name);
     int ok = r != NULL && r->type == 2;
     for (size_t i = 0; ok && i < r->data_size / 2 && i < cap; i++)
@@ -215,11 +203,9 @@ static int saved_ints(test_ctx *t, const saved *s, const char *group, const char
 
 static void edit_set_param(test_ctx *t, const base *b)
 {
-    if (!b->int_param)
-        return;
+    if (!b->int_param) return;
     c3d_file *f = open_base(t, b);
-    if (!f)
-        return;
+    if (!f) return;
     char full[128];
     snprintf(full, sizeof full, "%s", b->int_param);
     c3d_info in;
@@ -254,8 +240,7 @@ static void edit_set_param(test_ctx *t, const base *b)
             CHECK(c3d_param_ndims(p) == 2 && c3d_param_dim(p, 0) == 2 && c3d_param_dim(p, 1) == 3);
             double got[6];
             CHECK(c3d_param_doubles(p, got, 6) == C3D_OK);
-            for (int i = 0; i < 6; i++)
-                CHECK_EQ_DBL(got[i], (double)fv[i]);
+            for (int i = 0; i < 6; i++) CHECK_EQ_DBL(got[i], (double)fv[i]);
             CHECK_EQ_STR(c3d_param_description(p), "now floats");
         }
         /* our decoding of the record */
@@ -307,12 +292,11 @@ static void edit_set_param(test_ctx *t, const base *b)
 static void edit_managed(test_ctx *t, const base *b)
 {
     c3d_file *f = open_base(t, b);
-    if (!f)
-        return;
+    if (!f) return;
     static const char *const managed[] = {
-        "POINT:USED",       "POINT:FRAMES",        "POINT:DATA_START",        "POINT:SCALE",
-        "POINT:LONG_FRAMES", "ANALOG:USED",        "TRIAL:ACTUAL_START_FIELD",
-        "TRIAL:ACTUAL_END_FIELD", "point:used",    "Analog:Used"};
+        "POINT:USED",        "POINT:FRAMES", "POINT:DATA_START",         "POINT:SCALE",
+        "POINT:LONG_FRAMES", "ANALOG:USED",  "TRIAL:ACTUAL_START_FIELD", "TRIAL:ACTUAL_END_FIELD",
+        "point:used",        "Analog:Used"};
     int16_t v = 3;
     double d = 3;
     const char *s1 = "x";
@@ -350,8 +334,7 @@ static void edit_managed(test_ctx *t, const base *b)
 static void edit_groups(test_ctx *t, const base *b)
 {
     c3d_file *f = open_base(t, b);
-    if (!f)
-        return;
+    if (!f) return;
     size_t ng = c3d_group_count(f), np = c3d_param_count(f);
     CHECK_EQ_INT(c3d_add_group(f, "NewGrp", "a new group"), C3D_OK);
     CHECK_EQ_INT(c3d_add_group(f, "NEWGRP", "again"), C3D_ERR_EXISTS);
@@ -401,11 +384,9 @@ static void edit_groups(test_ctx *t, const base *b)
     }
     c3d_close(f);
 
-    if (!b->group_rm)
-        return;
+    if (!b->group_rm) return;
     f = open_base(t, b);
-    if (!f)
-        return;
+    if (!f) return;
     const c3d_group *g = c3d_find_group(f, b->group_rm);
     REQUIRE(g != NULL);
     int id = c3d_group_id(g);
@@ -427,10 +408,8 @@ static void edit_groups(test_ctx *t, const base *b)
         wt_params wp;
         if (CHECK(wt_parse(s.bytes, s.n, &wp) == 0)) {
             size_t left = 0;
-            for (size_t i = 0; i < wp.count; i++)
-                left += wp.rec[i].id == id;
-            CHECK_MSG(left == 0, "%s: %zu records with the removed group's id left", b->name,
-                      left);
+            for (size_t i = 0; i < wp.count; i++) left += wp.rec[i].id == id;
+            CHECK_MSG(left == 0, "%s: %zu records with the removed group's id left", b->name, left);
         }
         wt_params_free(&wp);
         saved_free(&s);
@@ -438,11 +417,9 @@ static void edit_groups(test_ctx *t, const base *b)
     CHECK_EQ_INT(c3d_remove_group(f, "POINT"), C3D_ERR_MANAGED);
     c3d_close(f);
 
-    if (!b->param_rm)
-        return;
+    if (!b->param_rm) return;
     f = open_base(t, b);
-    if (!f)
-        return;
+    if (!f) return;
     np = c3d_param_count(f);
     CHECK_EQ_INT(c3d_remove_param(f, b->param_rm), C3D_OK);
     CHECK_EQ_INT(c3d_remove_param(f, b->param_rm), C3D_ERR_NOT_FOUND);
@@ -462,8 +439,7 @@ static int record_locked(test_ctx *t, const saved *s, const char *full)
         const char *colon = strchr(full, ':');
         for (size_t i = 0; i < p.count; i++) {
             const wt_rec *r = &p.rec[i];
-            if (colon == NULL && r->is_group && !strcmp(r->name, full))
-                locked = r->locked;
+            if (colon == NULL && r->is_group && !strcmp(r->name, full)) locked = r->locked;
         }
         if (colon) {
             char g[64];
@@ -471,8 +447,7 @@ static int record_locked(test_ctx *t, const saved *s, const char *full)
             memcpy(g, full, gl);
             g[gl] = '\0';
             const wt_rec *r = wt_find(&p, g, colon + 1);
-            if (r)
-                locked = r->locked;
+            if (r) locked = r->locked;
         }
     }
     wt_params_free(&p);
@@ -482,11 +457,9 @@ static int record_locked(test_ctx *t, const saved *s, const char *full)
 
 static void edit_locks(test_ctx *t, const base *b)
 {
-    if (!b->lock_param || !b->unlock_param || !b->desc_param)
-        return;
+    if (!b->lock_param || !b->unlock_param || !b->desc_param) return;
     c3d_file *f = open_base(t, b);
-    if (!f)
-        return;
+    if (!f) return;
     CHECK(c3d_param_locked(c3d_find_param(f, b->lock_param)) == 0);
     CHECK(c3d_param_locked(c3d_find_param(f, b->unlock_param)) == 1);
     CHECK_EQ_INT(c3d_set_locked(f, b->lock_param, 1), C3D_OK);
@@ -502,8 +475,7 @@ static void edit_locks(test_ctx *t, const base *b)
                   "%s: %s still locked", b->name, b->unlock_param);
         CHECK(c3d_group_locked(c3d_find_group(s.f, "POINT")) == 1);
         CHECK_MSG(record_locked(t, &s, b->lock_param) == 1, "%s: lock sign not stored", b->name);
-        CHECK_MSG(record_locked(t, &s, b->unlock_param) == 0, "%s: lock sign not cleared",
-                  b->name);
+        CHECK_MSG(record_locked(t, &s, b->unlock_param) == 0, "%s: lock sign not cleared", b->name);
         CHECK(record_locked(t, &s, "POINT") == 1);
         saved_free(&s);
     }
@@ -517,8 +489,8 @@ static void edit_locks(test_ctx *t, const base *b)
     CHECK_EQ_INT(c3d_set_description(f, b->desc_param, "a new description"), C3D_OK);
     CHECK_EQ_INT(c3d_set_description(f, "POINT", "points, described anew"), C3D_OK);
     CHECK_EQ_INT(c3d_set_description(f, "NOSUCH", "x"), C3D_ERR_NOT_FOUND);
-    if (save_check(t, b, f, SKIP_LIST(b->desc_param, "POINT", "POINT:DATA_START"),
-                   "descriptions", &s)) {
+    if (save_check(t, b, f, SKIP_LIST(b->desc_param, "POINT", "POINT:DATA_START"), "descriptions",
+                   &s)) {
         CHECK_EQ_STR(c3d_param_description(c3d_find_param(s.f, b->desc_param)),
                      "a new description");
         CHECK_EQ_STR(c3d_group_description(c3d_find_group(s.f, "POINT")), "points, described anew");
@@ -532,8 +504,7 @@ static void edit_locks(test_ctx *t, const base *b)
 static void edit_labels(test_ctx *t, const base *b)
 {
     c3d_file *f = open_base(t, b);
-    if (!f)
-        return;
+    if (!f) return;
     c3d_info in;
     c3d_file_info(f, &in);
     if (in.points < 3 || in.analog_channels < 2) {
@@ -555,8 +526,8 @@ static void edit_labels(test_ctx *t, const base *b)
     CHECK_EQ_INT(c3d_set_analog_description(f, 1, "described channel"), C3D_OK);
     saved s;
     if (save_check(t, b, f,
-                   SKIP_LIST("POINT:LABELS", "POINT:DESCRIPTIONS", "ANALOG:LABELS",
-                             "ANALOG:UNITS", "ANALOG:DESCRIPTIONS", "POINT:DATA_START"),
+                   SKIP_LIST("POINT:LABELS", "POINT:DESCRIPTIONS", "ANALOG:LABELS", "ANALOG:UNITS",
+                             "ANALOG:DESCRIPTIONS", "POINT:DATA_START"),
                    "rename point and channel", &s)) {
         CHECK_EQ_STR(c3d_point_label(s.f, 0), l0);
         CHECK_EQ_STR(c3d_point_label(s.f, 1), "RENAMED");
@@ -595,9 +566,10 @@ static void edit_points(test_ctx *t, const base *b)
     CHECK_EQ_UINT(idx, in.points);
     CHECK_EQ_INT(c3d_add_point(f, "newpt", NULL, NULL), C3D_ERR_EXISTS);
     saved s;
-    if (save_check(t, b, f, SKIP_LIST("POINT:USED", "POINT:LABELS", "POINT:DESCRIPTIONS",
-                                      "POINT:DATA_START"),
-                   "add point", &s)) {
+    if (save_check(
+            t, b, f,
+            SKIP_LIST("POINT:USED", "POINT:LABELS", "POINT:DESCRIPTIONS", "POINT:DATA_START"),
+            "add point", &s)) {
         CHECK_EQ_UINT(s.lay.points, in.points + 1);
         CHECK_EQ_STR(c3d_point_label(s.f, idx), "NEWPT");
         CHECK_EQ_STR(c3d_point_description(s.f, idx), "a new point");
@@ -625,19 +597,18 @@ static void edit_points(test_ctx *t, const base *b)
     REQUIRE(f != NULL);
     CHECK_EQ_INT(c3d_remove_point(f, 1), C3D_OK);
     CHECK_EQ_INT(c3d_remove_point(f, in.points), C3D_ERR_RANGE);
-    if (save_check(t, b, f, SKIP_LIST("POINT:USED", "POINT:LABELS", "POINT:DESCRIPTIONS",
-                                      "POINT:DATA_START"),
-                   "remove point", &s)) {
+    if (save_check(
+            t, b, f,
+            SKIP_LIST("POINT:USED", "POINT:LABELS", "POINT:DESCRIPTIONS", "POINT:DATA_START"),
+            "remove point", &s)) {
         CHECK_EQ_UINT(s.lay.points, in.points - 1);
         long map[512] = {0};
         size_t n = in.points - 1 < 512 ? in.points - 1 : 512;
-        for (size_t j = 0; j < n; j++)
-            map[j] = j == 0 ? 0 : (long)j + 1;
+        for (size_t j = 0; j < n; j++) map[j] = j == 0 ? 0 : (long)j + 1;
         same_points(t, a, s.f, map, n, 0, in.frames, "remove point");
         for (size_t j = 1; j < n; j++)
             CHECK_EQ_STR(c3d_point_label(s.f, j), c3d_point_label(a, j + 1));
-        same_analog(t, a, s.f, NULL, in.analog_channels, 0, c3d_analog_samples(a),
-                    "remove point");
+        same_analog(t, a, s.f, NULL, in.analog_channels, 0, c3d_analog_samples(a), "remove point");
         if (b->is_wg) {
             int gp[WG_POINTS - 1] = {0, 2, 3};
             wg_points_are(t, s.f, gp, WG_POINTS - 1, 0, "remove point");
@@ -667,17 +638,22 @@ static void edit_channels(test_ctx *t, const base *b)
     CHECK_EQ_INT(c3d_add_analog(f, "NEWCH", "new channel", "mV", 5, 0.125, &idx), C3D_OK);
     CHECK_EQ_UINT(idx, in.analog_channels);
     saved s;
-    static const char *const chan_params[] = {
-        "ANALOG:USED",  "ANALOG:LABELS", "ANALOG:DESCRIPTIONS", "ANALOG:UNITS",
-        "ANALOG:SCALE", "ANALOG:OFFSET", "ANALOG:GEN_SCALE",    "POINT:DATA_START",
-        "FORCE_PLATFORM:CHANNEL", NULL};
+    static const char *const chan_params[] = {"ANALOG:USED",
+                                              "ANALOG:LABELS",
+                                              "ANALOG:DESCRIPTIONS",
+                                              "ANALOG:UNITS",
+                                              "ANALOG:SCALE",
+                                              "ANALOG:OFFSET",
+                                              "ANALOG:GEN_SCALE",
+                                              "POINT:DATA_START",
+                                              "FORCE_PLATFORM:CHANNEL",
+                                              NULL};
     if (save_check(t, b, f, chan_params, "add channel", &s)) {
         CHECK_EQ_UINT(s.lay.analog, in.analog_channels + 1);
         CHECK_EQ_STR(c3d_analog_label(s.f, idx), "NEWCH");
         CHECK_EQ_STR(c3d_analog_unit(s.f, idx), "mV");
         c3d_channel_scaling sc;
-        CHECK(c3d_analog_scaling(s.f, idx, &sc) == C3D_OK && sc.offset == 5 &&
-              sc.scale == 0.125);
+        CHECK(c3d_analog_scaling(s.f, idx, &sc) == C3D_OK && sc.offset == 5 && sc.scale == 0.125);
         for (size_t c = 0; c < in.analog_channels; c++) {
             c3d_channel_scaling x, y;
             c3d_analog_scaling(a, c, &x);
@@ -721,8 +697,7 @@ static void edit_channels(test_ctx *t, const base *b)
             CHECK_EQ_UINT(s.lay.analog, in.analog_channels - 1);
             long map[512];
             size_t n = in.analog_channels - 1;
-            for (size_t j = 0; j < n && j < 512; j++)
-                map[j] = j < ch ? (long)j : (long)j + 1;
+            for (size_t j = 0; j < n && j < 512; j++) map[j] = j < ch ? (long)j : (long)j + 1;
             same_analog(t, a, s.f, map, n, 0, c3d_analog_samples(a), what);
             same_points(t, a, s.f, NULL, in.points, 0, in.frames, what);
             for (size_t j = 0; j < n; j++) {
@@ -740,8 +715,9 @@ static void edit_channels(test_ctx *t, const base *b)
                     CHECK_EQ_UINT(na, nb);
                     long gone = (long)ch + 1;
                     for (size_t i = 0; i < na && i < nb; i++) {
-                        long want = before[i] == gone ? 0 : before[i] > gone ? before[i] - 1
-                                                                             : before[i];
+                        long want = before[i] == gone  ? 0
+                                    : before[i] > gone ? before[i] - 1
+                                                       : before[i];
                         CHECK_MSG(after[i] == want,
                                   "%s: %s: FORCE_PLATFORM:CHANNEL[%zu] = %ld, expected %ld "
                                   "(was %ld)",
@@ -857,8 +833,7 @@ static void edit_cut_frames(test_ctx *t, const base *b)
         const float *raw = c3d_analog_raw(s.f);
         size_t bad = 0;
         for (uint32_t fr = n; fr < n + 4; fr++) {
-            for (size_t p = 0; r && p < in.points; p++)
-                bad += !(r[(size_t)fr * in.points + p] < 0);
+            for (size_t p = 0; r && p < in.points; p++) bad += !(r[(size_t)fr * in.points + p] < 0);
             for (size_t k = 0; raw && k < (size_t)in.samples_per_frame * in.analog_channels; k++)
                 bad += raw[(size_t)fr * in.samples_per_frame * in.analog_channels + k] != 0;
         }
@@ -905,12 +880,10 @@ static void edit_data(test_ctx *t, const base *b)
     CHECK_EQ_INT(c3d_set_point_data(f, 0, 1, badp, 1, xyz, res, cam), C3D_ERR_RANGE);
     /* analog samples 4..9 of channels {1, 0} */
     float raw[6 * 2];
-    for (int k = 0; k < 12; k++)
-        raw[k] = (float)(1000 + 17 * k);
+    for (int k = 0; k < 12; k++) raw[k] = (float)(1000 + 17 * k);
     uint32_t chs[2] = {1, 0};
     int have_analog = in.analog_channels >= 2 && c3d_analog_samples(a) >= 10;
-    if (have_analog)
-        CHECK_EQ_INT(c3d_set_analog_raw(f, 4, 6, chs, 2, raw), C3D_OK);
+    if (have_analog) CHECK_EQ_INT(c3d_set_analog_raw(f, 4, 6, chs, 2, raw), C3D_OK);
     saved sv;
     /* data edits leave every parameter record as it was */
     if (save_check(t, b, f, SKIP_LIST("POINT:DATA_START"), "replace data", &sv)) {
@@ -933,8 +906,7 @@ static void edit_data(test_ctx *t, const base *b)
         /* the rest unchanged */
         long map[2048];
         size_t np = in.points < 2048 ? in.points : 2048;
-        for (size_t j = 0; j < np; j++)
-            map[j] = j == 0 || j == 3 ? -1 : (long)j;
+        for (size_t j = 0; j < np; j++) map[j] = j == 0 || j == 3 ? -1 : (long)j;
         same_points(t, a, sv.f, map, np, 0, in.frames, "replace data (other points)");
         same_points(t, a, sv.f, NULL, in.points, 0, 2, "replace data (frames 0-1)");
         same_points_at(t, a, sv.f, NULL, in.points, 5, 5, in.frames - 5,
@@ -947,19 +919,17 @@ static void edit_data(test_ctx *t, const base *b)
                     abad += ar[(size_t)(4 + sm) * in.analog_channels + chs[j]] != raw[sm * 2 + j];
             CHECK_MSG(abad == 0, "%s: %zu replaced analog samples not read back", b->name, abad);
             same_analog(t, a, sv.f, NULL, in.analog_channels, 0, 4, "replace analog (before)");
-            same_analog_at(t, a, sv.f, NULL, in.analog_channels, 10, 10,
-                           c3d_analog_samples(a) - 10, "replace analog (after)");
+            same_analog_at(t, a, sv.f, NULL, in.analog_channels, 10, 10, c3d_analog_samples(a) - 10,
+                           "replace analog (after)");
             long amap[256];
             size_t na = in.analog_channels < 256 ? in.analog_channels : 256;
-            for (size_t j = 0; j < na; j++)
-                amap[j] = j < 2 ? -1 : (long)j;
+            for (size_t j = 0; j < na; j++) amap[j] = j < 2 ? -1 : (long)j;
             same_analog(t, a, sv.f, amap, na, 0, c3d_analog_samples(a), "replace analog (others)");
         }
         saved_free(&sv);
     }
     float bad_raw = INFINITY;
-    if (have_analog)
-        CHECK_EQ_INT(c3d_set_analog_raw(f, 0, 1, chs, 1, &bad_raw), C3D_ERR_ENCODE);
+    if (have_analog) CHECK_EQ_INT(c3d_set_analog_raw(f, 0, 1, chs, 1, &bad_raw), C3D_ERR_ENCODE);
     c3d_close(f);
     c3d_close(a);
 }
@@ -977,8 +947,8 @@ static void check_header_events(test_ctx *t, const saved *s, const char *const *
     for (int i = 0; i < n; i++) {
         char l[5] = "    ";
         memcpy(l, labels[i], strlen(labels[i]));
-        CHECK_MSG(!memcmp(s->bytes + 396 + 4 * i, l, 4), "%s: header event %d label \"%.4s\"",
-                  what, i, (const char *)s->bytes + 396 + 4 * i);
+        CHECK_MSG(!memcmp(s->bytes + 396 + 4 * i, l, 4), "%s: header event %d label \"%.4s\"", what,
+                  i, (const char *)s->bytes + 396 + 4 * i);
         CHECK_MSG(wt_f32(s->bytes + 304 + 4 * i, proc) == times[i],
                   "%s: header event %d time %.9g, expected %.9g", what, i,
                   (double)wt_f32(s->bytes + 304 + 4 * i, proc), (double)times[i]);
@@ -989,8 +959,7 @@ static void check_group_events(test_ctx *t, const saved *s, const char *const *l
                                const double *times, int n, const char *what)
 {
     wt_params p;
-    if (!CHECK(wt_parse(s->bytes, s->n, &p) == 0))
-        return;
+    if (!CHECK(wt_parse(s->bytes, s->n, &p) == 0)) return;
     const wt_rec *u = wt_find(&p, "EVENT", "USED"), *l = wt_find(&p, "EVENT", "LABELS"),
                  *tm = wt_find(&p, "EVENT", "TIMES"), *cx = wt_find(&p, "EVENT", "CONTEXTS");
     if (CHECK_MSG(u && l && tm && cx, "%s: EVENT parameters missing", what)) {
@@ -1007,8 +976,8 @@ static void check_group_events(test_ctx *t, const saved *s, const char *const *l
             CHECK_EQ_STR(wt_str(s->bytes, l, (size_t)i, buf, sizeof buf), labels[i]);
             double tt = 60 * wt_num(s->bytes, &p, tm, 2 * (size_t)i) +
                         wt_num(s->bytes, &p, tm, 2 * (size_t)i + 1);
-            CHECK_MSG(fabs(tt - times[i]) < 1e-6, "%s: EVENT:TIMES %d = %.9g, expected %.9g",
-                      what, i, tt, times[i]);
+            CHECK_MSG(fabs(tt - times[i]) < 1e-6, "%s: EVENT:TIMES %d = %.9g, expected %.9g", what,
+                      i, tt, times[i]);
         }
     }
     wt_params_free(&p);
@@ -1076,8 +1045,7 @@ static void edit_events(test_ctx *t, const base *b)
         return;
     }
     c3d_file *f = open_base(t, b);
-    if (!f)
-        return;
+    if (!f) return;
     static const char *const event_params[] = {"EVENT:*", "POINT:DATA_START", NULL};
     c3d_event e;
     saved s;
@@ -1172,8 +1140,7 @@ static void edit_events(test_ctx *t, const base *b)
     }
     /* remove everything */
     while (c3d_event_count(f) > 0)
-        if (!CHECK(c3d_remove_event(f, 0) == C3D_OK))
-            break;
+        if (!CHECK(c3d_remove_event(f, 0) == C3D_OK)) break;
     if (save_check(t, b, f, event_params, "remove all events", &s)) {
         CHECK_EQ_UINT(c3d_event_count(s.f), 0);
         CHECK_EQ_UINT(wt_hword(s.bytes, 151, s.lay.proc), 0);
@@ -1197,8 +1164,7 @@ static void edit_grow_section(test_ctx *t, const base *b)
     c3d_file_info(a, &in);
     char *text = malloc(200 * 200);
     REQUIRE(text != NULL);
-    for (int i = 0; i < 200 * 200; i++)
-        text[i] = (char)('A' + i % 26);
+    for (int i = 0; i < 200 * 200; i++) text[i] = (char)('A' + i % 26);
     int d[2] = {200, 200};
     CHECK_EQ_INT(c3d_set_param(f, "BIG:TEXT", C3D_TYPE_CHAR, 2, d, text, "40000 bytes"), C3D_OK);
     saved s;
@@ -1213,8 +1179,7 @@ static void edit_grow_section(test_ctx *t, const base *b)
                       "%s: DATA_START %u, parameters end before block %u", b->name,
                       s.lay.data_start, s.lay.param_block + (unsigned)s.lay.param_blocks);
         same_points(t, a, s.f, NULL, in.points, 0, in.frames, "grown section");
-        same_analog(t, a, s.f, NULL, in.analog_channels, 0, c3d_analog_samples(a),
-                    "grown section");
+        same_analog(t, a, s.f, NULL, in.analog_channels, 0, c3d_analog_samples(a), "grown section");
         const c3d_param *p = c3d_find_param(s.f, "BIG:TEXT");
         CHECK(p && c3d_param_data_size(p) == 40000 && !memcmp(c3d_param_data(p), text, 40000));
         saved_free(&s);
@@ -1228,8 +1193,7 @@ static void edit_grow_section(test_ctx *t, const base *b)
     c3d_status st = c3d_save_memory(f, NULL, &out, &n, NULL);
     CHECK_MSG(st != C3D_OK, "%s: a 160000-byte parameter section (> 255 blocks) was saved",
               b->name);
-    if (st == C3D_OK)
-        c3d_free(out);
+    if (st == C3D_OK) c3d_free(out);
     free(text);
     c3d_close(f);
     c3d_close(a);
@@ -1240,21 +1204,19 @@ static void edit_grow_section(test_ctx *t, const base *b)
 static void edit_rates(test_ctx *t, const base *b)
 {
     c3d_file *f = open_base(t, b);
-    if (!f)
-        return;
+    if (!f) return;
     c3d_info in;
     c3d_file_info(f, &in);
     CHECK_EQ_INT(c3d_set_rates(f, 0, in.samples_per_frame), C3D_ERR_INVALID_ARG);
     CHECK_EQ_INT(c3d_set_rates(f, 125, in.samples_per_frame), C3D_OK);
     saved s;
-    if (save_check(t, b, f, SKIP_LIST("POINT:RATE", "ANALOG:RATE", "POINT:DATA_START"),
-                   "set rates", &s)) {
+    if (save_check(t, b, f, SKIP_LIST("POINT:RATE", "ANALOG:RATE", "POINT:DATA_START"), "set rates",
+                   &s)) {
         CHECK_EQ_DBL(s.lay.rate, 125);
         c3d_info out;
         c3d_file_info(s.f, &out);
         CHECK_EQ_DBL(out.point_rate, 125);
-        if (in.analog_channels)
-            CHECK_EQ_DBL(out.analog_rate, 125.0 * in.samples_per_frame);
+        if (in.analog_channels) CHECK_EQ_DBL(out.analog_rate, 125.0 * in.samples_per_frame);
         saved_free(&s);
     }
     c3d_close(f);
@@ -1265,19 +1227,18 @@ static void edit_rates(test_ctx *t, const base *b)
 static void edit_then_convert(test_ctx *t, const base *b)
 {
     c3d_file *f = open_base(t, b);
-    if (!f)
-        return;
+    if (!f) return;
     CHECK_EQ_INT(c3d_add_point(f, "CONVPT", "", NULL), C3D_OK);
     CHECK_EQ_INT(c3d_set_param_string(f, "CONV:NOTE", "edited then converted"), C3D_OK);
     static const c3d_processor procs[3] = {C3D_PROC_INTEL, C3D_PROC_DEC, C3D_PROC_MIPS};
     for (int pi = 0; pi < 3; pi++) {
         c3d_save_options o;
-        memset(&o, 0, sizeof o); o.size = sizeof o;
+        memset(&o, 0, sizeof o);
+        o.size = sizeof o;
         o.processor = procs[pi];
         void *out = NULL;
         size_t n = 0;
-        if (!CHECK(c3d_save_memory(f, &o, &out, &n, NULL) == C3D_OK))
-            continue;
+        if (!CHECK(c3d_save_memory(f, &o, &out, &n, NULL) == C3D_OK)) continue;
         char what[128];
         snprintf(what, sizeof what, "%s edited -> processor %d", b->name, (int)procs[pi]);
         WT_CHECK_LAYOUT(out, n, what, NULL);
@@ -1367,7 +1328,8 @@ static void test_int_refusals_leave_target(test_ctx *t)
         }
         /* max |coordinate| is 1234.75 + ...: at a fixed 0.01 it needs > 32767 */
         c3d_save_options o;
-        memset(&o, 0, sizeof o); o.size = sizeof o;
+        memset(&o, 0, sizeof o);
+        o.size = sizeof o;
         o.storage = C3D_STORAGE_INT;
         o.point_scale = 0.01;
         c3d_error err;
@@ -1386,8 +1348,8 @@ static void test_int_refusals_leave_target(test_ctx *t)
         free(now);
         CHECK_MSG(!wt_exists(absent), "refused save created the target");
         char listing[1024];
-        CHECK_MSG(wt_list_dir(dir, listing, sizeof listing) == 1,
-                  "refused save left files: %s", listing);
+        CHECK_MSG(wt_list_dir(dir, listing, sizeof listing) == 1, "refused save left files: %s",
+                  listing);
         /* the same scale works where the data fit it (at 0.25) */
         o.point_scale = WG_SCALE;
         CHECK_EQ_INT(c3d_save_path(f, absent, &o, NULL), C3D_OK);
@@ -1399,7 +1361,8 @@ static void test_int_refusals_leave_target(test_ctx *t)
 
     /* the int16 boundary at a fixed scale of 0.1 */
     c3d_new_options no;
-    memset(&no, 0, sizeof no); no.size = sizeof no;
+    memset(&no, 0, sizeof no);
+    no.size = sizeof no;
     no.point_rate = 10;
     no.storage = C3D_STORAGE_INT;
     c3d_file *f = NULL;
@@ -1407,7 +1370,8 @@ static void test_int_refusals_leave_target(test_ctx *t)
     CHECK(c3d_add_point(f, "B", NULL, NULL) == C3D_OK);
     CHECK(c3d_set_frame_count(f, 1) == C3D_OK);
     c3d_save_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.point_scale = 0.1;
     float fit[3] = {3276.7f, -3276.8f, 0};
     CHECK(c3d_set_point_data(f, 0, 1, NULL, 0, fit, NULL, NULL) == C3D_OK);
@@ -1432,8 +1396,7 @@ static void test_int_refusals_leave_target(test_ctx *t)
     CHECK(!wt_exists(absent));
     /* with the scale left to the library the same data are stored */
     o.point_scale = 0;
-    if (CHECK(c3d_save_memory(f, &o, &out, &n, NULL) == C3D_OK))
-        c3d_free(out);
+    if (CHECK(c3d_save_memory(f, &o, &out, &n, NULL) == C3D_OK)) c3d_free(out);
     /* residuals: the byte holds residual / SCALE up to 255; a caller's scale
      * too fine for them is refused, never clipped */
     float small[3] = {1.0f, -1.0f, 0.5f}, res[1] = {10.0f};
@@ -1458,8 +1421,7 @@ static void test_int_refusals_leave_target(test_ctx *t)
         if (g) {
             const float *r = c3d_residuals(g);
             CHECK(r != NULL);
-            if (r)
-                CHECK_NEAR(r[0], 10.0, 10.0 / 255.0);
+            if (r) CHECK_NEAR(r[0], 10.0, 10.0 / 255.0);
             c3d_close(g);
         }
         c3d_free(out);
@@ -1480,13 +1442,11 @@ static void test_header_words_kept(test_ctx *t)
     size_t size = 0;
     uint8_t *bytes = c3dgen_build(g, &size);
     c3dgen_free(g);
-    for (int i = 24; i < 294; i++)
-        bytes[i] = (uint8_t)(i * 7 + 1); /* words 13-147 */
-    bytes[302] = 0xAB;                   /* word 152 */
+    for (int i = 24; i < 294; i++) bytes[i] = (uint8_t)(i * 7 + 1); /* words 13-147 */
+    bytes[302] = 0xAB;                                              /* word 152 */
     bytes[303] = 0x01;
-    bytes[394] = 0xCD;                   /* word 198 */
-    for (int i = 468; i < 512; i++)
-        bytes[i] = (uint8_t)(255 - i);   /* words 235-256 */
+    bytes[394] = 0xCD;                                             /* word 198 */
+    for (int i = 468; i < 512; i++) bytes[i] = (uint8_t)(255 - i); /* words 235-256 */
     c3d_file *f = OPEN_MEM(bytes, size, NULL);
     REQUIRE(f != NULL);
     CHECK(c3d_set_param_string(f, "WTEST:EXTRA", "an edit") == C3D_OK);
@@ -1494,12 +1454,12 @@ static void test_header_words_kept(test_ctx *t)
     static const c3d_processor procs[3] = {C3D_PROC_INTEL, C3D_PROC_DEC, C3D_PROC_MIPS};
     for (int pi = 0; pi < 3; pi++) {
         c3d_save_options o;
-        memset(&o, 0, sizeof o); o.size = sizeof o;
+        memset(&o, 0, sizeof o);
+        o.size = sizeof o;
         o.processor = procs[pi];
         void *out = NULL;
         size_t n = 0;
-        if (!CHECK(c3d_save_memory(f, &o, &out, &n, NULL) == C3D_OK))
-            continue;
+        if (!CHECK(c3d_save_memory(f, &o, &out, &n, NULL) == C3D_OK)) continue;
         const uint8_t *b = out;
         int tp = (int)procs[pi];
         WT_CHECK_LAYOUT(b, n, "reserved words", NULL);
@@ -1533,7 +1493,8 @@ static void test_save_keeps_handle(test_ctx *t)
     c3d_file_info(f, &before);
     REQUIRE(c3d_save_memory(f, NULL, &first, &n1, NULL) == C3D_OK);
     c3d_save_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.processor = C3D_PROC_MIPS;
     o.storage = C3D_STORAGE_INT;
     CHECK(c3d_save_memory(f, &o, &other, &n3, NULL) == C3D_OK);
@@ -1576,8 +1537,7 @@ typedef void (*edit_fn)(test_ctx *, const base *);
 static void run_edits(test_ctx *t, base *bases, size_t nb, edit_fn fn)
 {
     for (size_t i = 0; i < nb; i++)
-        if (bases[i].bytes)
-            fn(t, &bases[i]);
+        if (bases[i].bytes) fn(t, &bases[i]);
 }
 
 static size_t make_bases(base *b)
@@ -1612,32 +1572,28 @@ static size_t make_bases(base *b)
         b[n].lock_param = "SUBJECT:NUMBER";
         b[n].unlock_param = "POINT:RATE";
         b[n].desc_param = "SUBJECT:WEIGHT";
-        if (b[n].bytes)
-            n++;
+        if (b[n].bytes) n++;
         wt_sample_path(path, sizeof path, "sample_34/Basketball.c3d"); /* TRIAL fields */
         memset(&b[n], 0, sizeof b[n]);
         b[n].name = "Basketball.c3d";
         b[n].bytes = wt_read_file(path, &b[n].size);
-        if (b[n].bytes)
-            n++;
+        if (b[n].bytes) n++;
         wt_sample_path(path, sizeof path, "sample_10/TYPE-2.C3D");
         memset(&b[n], 0, sizeof b[n]);
         b[n].name = "TYPE-2.C3D";
         b[n].bytes = wt_read_file(path, &b[n].size);
-        if (b[n].bytes)
-            n++;
+        if (b[n].bytes) n++;
     }
     return n;
 }
 
-#define EDIT_TEST(fn)                                                 \
-    static void test_##fn(test_ctx *t)                                \
-    {                                                                 \
-        base b[5];                                                    \
-        size_t n = make_bases(b);                                     \
-        run_edits(t, b, n, fn);                                       \
-        for (size_t i = 0; i < n; i++)                                \
-            free(b[i].bytes);                                         \
+#define EDIT_TEST(fn)                                                                              \
+    static void test_##fn(test_ctx *t)                                                             \
+    {                                                                                              \
+        base b[5];                                                                                 \
+        size_t n = make_bases(b);                                                                  \
+        run_edits(t, b, n, fn);                                                                    \
+        for (size_t i = 0; i < n; i++) free(b[i].bytes);                                           \
     }
 
 EDIT_TEST(edit_set_param)
@@ -1658,8 +1614,7 @@ int main(void)
 {
     test_ctx t = TEST_INIT;
     if (!wt_have_samples())
-        printf("note: samples not found at %s; edits run on generated files only\n",
-               samples_dir());
+        printf("note: samples not found at %s; edits run on generated files only\n", samples_dir());
     TEST_RUN(&t, test_edit_set_param);
     TEST_RUN(&t, test_edit_managed);
     TEST_RUN(&t, test_edit_groups);

@@ -18,17 +18,17 @@
 /* ---- injected file-system calls ---------------------------------------------- */
 
 enum { OP_OPEN, OP_WRITE, OP_FSYNC, OP_CLOSE, OP_RENAME, OP_UNLINK, OP_COUNT };
-static const char *const op_names[OP_COUNT] = {"open_temp", "write", "fsync",
+static const char *const op_names[OP_COUNT] = {"open_temp", "write",  "fsync",
                                                "close",     "rename", "unlink"};
 
 typedef struct faults {
-    int fail_op;       /* OP_* whose call number fail_at fails; -1 none */
+    int fail_op; /* OP_* whose call number fail_at fails; -1 none */
     int fail_at;
     int calls[OP_COUNT];
     int injected;
-    int open_fds;      /* temp files opened and not yet closed */
-    size_t chunk;      /* at most this many bytes per write */
-    char temp[4096];   /* the temporary file's name */
+    int open_fds;    /* temp files opened and not yet closed */
+    size_t chunk;    /* at most this many bytes per write */
+    char temp[4096]; /* the temporary file's name */
 } faults;
 
 static int hit(faults *f, int op)
@@ -63,8 +63,7 @@ static int64_t fs_write(void *ctx, int fd, const void *buf, size_t n)
         errno = ENOSPC;
         return -1;
     }
-    if (n > f->chunk)
-        n = f->chunk;
+    if (n > f->chunk) n = f->chunk;
     return (int64_t)write(fd, buf, n);
 }
 
@@ -84,8 +83,7 @@ static int fs_close(void *ctx, int fd)
     faults *f = ctx;
     int failed = hit(f, OP_CLOSE);
     int r = close(fd); /* the descriptor is gone either way, as with EIO */
-    if (r == 0)
-        f->open_fds--;
+    if (r == 0) f->open_fds--;
     if (failed) {
         errno = EIO;
         return -1;
@@ -163,7 +161,8 @@ static void test_fault_injection(test_ctx *t)
             fl.chunk = 1000; /* several writes per save */
             c3d_fs_ops fs = ops_for(&fl);
             c3d_save_options o;
-            memset(&o, 0, sizeof o); o.size = sizeof o;
+            memset(&o, 0, sizeof o);
+            o.size = sizeof o;
             c3d_error err;
             memset(&err, 0, sizeof err);
             c3d_status st = c3d__save_path_fs(f, target, &o, &fs, &err);
@@ -247,8 +246,7 @@ static int64_t failing_write(void *ctx, const void *buf, size_t n)
 {
     wctx *w = ctx;
     (void)buf;
-    if (++w->calls == w->fail_at)
-        return -1;
+    if (++w->calls == w->fail_at) return -1;
     return (int64_t)(n < 700 ? n : 700);
 }
 
@@ -348,7 +346,8 @@ static void test_allocator_sees_everything(test_ctx *t)
     c3d_close(f);
     CHECK_EQ_UINT(a.live, 0);
     c3d_new_options no;
-    memset(&no, 0, sizeof no); no.size = sizeof no;
+    memset(&no, 0, sizeof no);
+    no.size = sizeof no;
     no.allocator = &al;
     no.point_rate = 100;
     no.samples_per_frame = 2;
@@ -356,8 +355,7 @@ static void test_allocator_sees_everything(test_ctx *t)
     CHECK(c3d_add_point(f, "P", NULL, NULL) == C3D_OK);
     CHECK(c3d_add_analog(f, "A", NULL, NULL, 0, 1, NULL) == C3D_OK);
     CHECK(c3d_set_frame_count(f, 5) == C3D_OK);
-    if (CHECK(c3d_save_memory(f, NULL, &out, &n, NULL) == C3D_OK))
-        c3d_free(out);
+    if (CHECK(c3d_save_memory(f, NULL, &out, &n, NULL) == C3D_OK)) c3d_free(out);
     c3d_close(f);
     CHECK_EQ_UINT(a.live, 0);
     CHECK_EQ_UINT(a.bad_frees, 0);
@@ -369,8 +367,8 @@ static void test_allocator_sees_everything(test_ctx *t)
 
 /* One run of open + edits + saves with allocation number `nth` failing.
  * Returns 1 when the failure was injected somewhere. */
-static int nomem_run(test_ctx *t, const uint8_t *bytes, size_t size, const char *path,
-                     size_t nth, size_t *where)
+static int nomem_run(test_ctx *t, const uint8_t *bytes, size_t size, const char *path, size_t nth,
+                     size_t *where)
 {
     wt_alloc a;
     memset(&a, 0, sizeof a);
@@ -401,9 +399,8 @@ static int nomem_run(test_ctx *t, const uint8_t *bytes, size_t size, const char 
                 stage = 3;
                 st = c3d_save_path(f, path, NULL, &err);
                 if (st != C3D_OK) {
-                    CHECK_MSG(st == C3D_ERR_NOMEM,
-                              "allocation %zu failing: save_path returned %s", nth,
-                              c3d_strerror(st));
+                    CHECK_MSG(st == C3D_ERR_NOMEM, "allocation %zu failing: save_path returned %s",
+                              nth, c3d_strerror(st));
                     CHECK_MSG(!wt_exists(path), "allocation %zu failing: save_path left a file",
                               nth);
                 } else {
@@ -441,8 +438,7 @@ static void test_allocator_failing_nth(test_ctx *t)
             done = 1;
         else
             stages[where]++;
-        if (t->failures - before > 0 && t->failures > 20)
-            break; /* enough said */
+        if (t->failures - before > 0 && t->failures > 20) break; /* enough said */
     }
     CHECK_MSG(done, "the sequence never completed (stopped at allocation %zu)", nth);
     printf("    %zu allocations failed in turn: %zu in open, %zu in edits, %zu in save_memory, "
@@ -467,7 +463,8 @@ static void test_allocator_failing_new(test_ctx *t)
         a.fail_at = nth;
         c3d_allocator al = wt_allocator(&a);
         c3d_new_options no;
-        memset(&no, 0, sizeof no); no.size = sizeof no;
+        memset(&no, 0, sizeof no);
+        no.size = sizeof no;
         no.allocator = &al;
         no.point_rate = 50;
         no.samples_per_frame = 2;
@@ -489,8 +486,7 @@ static void test_allocator_failing_new(test_ctx *t)
                 void *out = NULL;
                 size_t n = 0;
                 st = c3d_save_memory(f, NULL, &out, &n, NULL);
-                if (st == C3D_OK)
-                    c3d_free(out);
+                if (st == C3D_OK) c3d_free(out);
             }
             c3d_close(f);
         } else {
@@ -501,8 +497,7 @@ static void test_allocator_failing_new(test_ctx *t)
         CHECK_MSG(a.live == 0, "allocation %zu failing: %zu blocks leaked", nth, a.live);
         CHECK_MSG(a.failed == 0 || st == C3D_ERR_NOMEM,
                   "allocation %zu failed but the calls reported success", nth);
-        if (a.failed == 0)
-            done = 1;
+        if (a.failed == 0) done = 1;
     }
     CHECK(done);
 }

@@ -15,25 +15,46 @@ static const char *const proc_names[3] = {"intel", "dec", "mips"};
 
 /* ---- the small file ---------------------------------------------------------- */
 
-#define NP 5
-#define NC 3
-#define SPF 4
-#define NF 20
+#define NP   5
+#define NC   3
+#define SPF  4
+#define NF   20
 #define RATE 100.0
-#define GEN 0.5
+#define GEN  0.5
 
 static const double ch_offset[NC] = {0, 2048, -100};
 static const double ch_scale[NC] = {1.0, 0.01, -2.5};
 static const char *const ch_units[NC] = {"N", "V", "deg"};
 
 /* multiples of 0.25, so exact in integer storage at that scale */
-static float px(int p, int f) { return (float)(f * 1.25 + p * 100.0 - 300.0); }
-static float py(int p, int f) { return (float)(-f * 0.5 + p * 7.75); }
-static float pz(int p, int f) { return (float)(1500.0 - f - p * 0.25); }
-static int pvalid(int p, int f) { return !(p == 3 && (f == 7 || f == 8)); }
-static float pres(int p) { return (float)((p + 1) * 0.5); }
-static uint8_t pcam(int p) { return (uint8_t)(p * 3 + 1); }
-static float araw(int c, long s) { return (float)((c * 7 + s * 13) % 4000 - 2000); }
+static float px(int p, int f)
+{
+    return (float)(f * 1.25 + p * 100.0 - 300.0);
+}
+static float py(int p, int f)
+{
+    return (float)(-f * 0.5 + p * 7.75);
+}
+static float pz(int p, int f)
+{
+    return (float)(1500.0 - f - p * 0.25);
+}
+static int pvalid(int p, int f)
+{
+    return !(p == 3 && (f == 7 || f == 8));
+}
+static float pres(int p)
+{
+    return (float)((p + 1) * 0.5);
+}
+static uint8_t pcam(int p)
+{
+    return (uint8_t)(p * 3 + 1);
+}
+static float araw(int c, long s)
+{
+    return (float)((c * 7 + s * 13) % 4000 - 2000);
+}
 
 static void make_event(c3d_event *e, c3d_event_source src, const char *label, double time,
                        int status)
@@ -51,7 +72,8 @@ static void make_event(c3d_event *e, c3d_event_source src, const char *label, do
 static c3d_file *make_small(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.point_rate = RATE;
     o.samples_per_frame = SPF;
     o.gen_scale = GEN;
@@ -60,8 +82,7 @@ static c3d_file *make_small(test_ctx *t)
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_status st = c3d_new(&f, &o, &err);
-    if (!CHECK_MSG(st == C3D_OK && f, "c3d_new: %s", c3d_strerror(st)))
-        return NULL;
+    if (!CHECK_MSG(st == C3D_OK && f, "c3d_new: %s", c3d_strerror(st))) return NULL;
     int ok = 1;
     for (int p = 0; p < NP; p++) {
         char label[16], desc[32];
@@ -76,8 +97,8 @@ static c3d_file *make_small(test_ctx *t)
         snprintf(label, sizeof label, "AN%d", c + 1);
         snprintf(desc, sizeof desc, "analog channel %d", c + 1);
         size_t idx = 99;
-        ok &= CHECK(c3d_add_analog(f, label, desc, ch_units[c], ch_offset[c], ch_scale[c],
-                                   &idx) == C3D_OK);
+        ok &= CHECK(c3d_add_analog(f, label, desc, ch_units[c], ch_offset[c], ch_scale[c], &idx) ==
+                    C3D_OK);
         CHECK_EQ_UINT(idx, (unsigned)c);
     }
     ok &= CHECK(c3d_set_frame_count(f, NF) == C3D_OK);
@@ -95,8 +116,7 @@ static c3d_file *make_small(test_ctx *t)
     ok &= CHECK(c3d_set_point_data(f, 0, NF, NULL, 0, xyz, res, cam) == C3D_OK);
     float raw[NF * SPF * NC];
     for (long s = 0; s < NF * SPF; s++)
-        for (int c = 0; c < NC; c++)
-            raw[(size_t)s * NC + (size_t)c] = araw(c, s);
+        for (int c = 0; c < NC; c++) raw[(size_t)s * NC + (size_t)c] = araw(c, s);
     ok &= CHECK(c3d_set_analog_raw(f, 0, NF * SPF, NULL, 0, raw) == C3D_OK);
 
     c3d_event e;
@@ -125,8 +145,8 @@ static c3d_file *make_small(test_ctx *t)
     ok &= CHECK(c3d_set_param_numbers(f, "SUBJECTS:WEIGHTS", C3D_TYPE_FLOAT, w, 2) == C3D_OK);
     uint8_t bytes[6] = {0, 1, 2, 200, 254, 255};
     int d23[2] = {2, 3};
-    ok &= CHECK(c3d_set_param(f, "mygrp:bytes", C3D_TYPE_BYTE, 2, d23, bytes, "six bytes") ==
-                C3D_OK);
+    ok &=
+        CHECK(c3d_set_param(f, "mygrp:bytes", C3D_TYPE_BYTE, 2, d23, bytes, "six bytes") == C3D_OK);
     float cube[8] = {1, -2, 3.5f, -4.25f, 1e-20f, 1e20f, 0, -0.125f};
     int d222[3] = {2, 2, 2};
     ok &= CHECK(c3d_set_param(f, "MYGRP:CUBE", C3D_TYPE_FLOAT, 3, d222, cube, NULL) == C3D_OK);
@@ -200,8 +220,7 @@ static void check_small_params(test_ctx *t, const c3d_file *b, const char *what)
         CHECK(c3d_param_ndims(p) == 3 && c3d_param_dim(p, 2) == 2);
         double v[8];
         CHECK(c3d_param_doubles(p, v, 8) == C3D_OK);
-        for (int i = 0; i < 8; i++)
-            CHECK_EQ_DBL(v[i], (double)want[i]);
+        for (int i = 0; i < 8; i++) CHECK_EQ_DBL(v[i], (double)want[i]);
     }
     p = c3d_find_param(b, "MYGRP:I16");
     if (CHECK(p != NULL)) {
@@ -210,14 +229,13 @@ static void check_small_params(test_ctx *t, const c3d_file *b, const char *what)
         CHECK(c3d_param_int(p, 2, &v) == C3D_OK && v == 32767);
     }
     p = c3d_find_param(b, "MANUFACTURER:SOFTWARE");
-    if (CHECK(p != NULL))
-        CHECK_EQ_STR(c3d_param_string(p, 0), "libc3d writer test");
+    if (CHECK(p != NULL)) CHECK_EQ_STR(c3d_param_string(p, 0), "libc3d writer test");
     /* spec 7.10: the minimum parameter set */
     static const char *const needed[] = {
-        "POINT:USED",   "POINT:DATA_START", "POINT:FRAMES",   "POINT:SCALE",
-        "POINT:RATE",   "POINT:LABELS",     "POINT:DESCRIPTIONS", "POINT:UNITS",
-        "ANALOG:USED",  "ANALOG:RATE",      "ANALOG:GEN_SCALE",   "ANALOG:SCALE",
-        "ANALOG:OFFSET", "ANALOG:LABELS",   "ANALOG:DESCRIPTIONS", "ANALOG:UNITS",
+        "POINT:USED",         "POINT:DATA_START", "POINT:FRAMES",        "POINT:SCALE",
+        "POINT:RATE",         "POINT:LABELS",     "POINT:DESCRIPTIONS",  "POINT:UNITS",
+        "ANALOG:USED",        "ANALOG:RATE",      "ANALOG:GEN_SCALE",    "ANALOG:SCALE",
+        "ANALOG:OFFSET",      "ANALOG:LABELS",    "ANALOG:DESCRIPTIONS", "ANALOG:UNITS",
         "FORCE_PLATFORM:USED"};
     for (size_t i = 0; i < sizeof needed / sizeof needed[0]; i++)
         CHECK_MSG(c3d_find_param(b, needed[i]) != NULL, "%s: %s missing", what, needed[i]);
@@ -361,23 +379,19 @@ static void check_small_bytes(test_ctx *t, const uint8_t *b, size_t n, const cha
                   what))
         CHECK_EQ_STR(wt_str(b, r, 4, buf, sizeof buf), "MK4");
     r = wt_find(&p, "POINT", "UNITS");
-    if (CHECK(r != NULL))
-        CHECK_EQ_STR(wt_str(b, r, 0, buf, sizeof buf), "cm");
+    if (CHECK(r != NULL)) CHECK_EQ_STR(wt_str(b, r, 0, buf, sizeof buf), "cm");
     r = wt_find(&p, "ANALOG", "OFFSET");
     if (CHECK_MSG(r && r->type == 2 && r->ndims == 1 && r->dims[0] == NC, "%s: ANALOG:OFFSET",
                   what))
-        for (int c = 0; c < NC; c++)
-            CHECK_EQ_DBL(wt_num(b, &p, r, (size_t)c), ch_offset[c]);
+        for (int c = 0; c < NC; c++) CHECK_EQ_DBL(wt_num(b, &p, r, (size_t)c), ch_offset[c]);
     r = wt_find(&p, "ANALOG", "SCALE");
     if (CHECK_MSG(r && r->type == 4 && r->dims[0] == NC, "%s: ANALOG:SCALE", what))
         for (int c = 0; c < NC; c++)
             CHECK_EQ_DBL(wt_num(b, &p, r, (size_t)c), (double)(float)ch_scale[c]);
     r = wt_find(&p, "ANALOG", "GEN_SCALE");
-    if (CHECK(r && r->type == 4))
-        CHECK_EQ_DBL(wt_num(b, &p, r, 0), GEN);
+    if (CHECK(r && r->type == 4)) CHECK_EQ_DBL(wt_num(b, &p, r, 0), GEN);
     r = wt_find(&p, "EVENT", "USED");
-    if (CHECK(r != NULL))
-        CHECK_EQ_UINT(wt_unum(b, &p, r, 0), 2);
+    if (CHECK(r != NULL)) CHECK_EQ_UINT(wt_unum(b, &p, r, 0), 2);
     r = wt_find(&p, "EVENT", "TIMES");
     if (CHECK_MSG(r && r->type == 4 && r->ndims == 2 && r->dims[0] == 2 && r->dims[1] == 2,
                   "%s: EVENT:TIMES (2,2)", what)) {
@@ -387,16 +401,13 @@ static void check_small_bytes(test_ctx *t, const uint8_t *b, size_t n, const cha
         CHECK_EQ_DBL(wt_num(b, &p, r, 3), 15.5);
     }
     r = wt_find(&p, "EVENT", "CONTEXTS");
-    if (CHECK(r != NULL))
-        CHECK_EQ_STR(wt_str(b, r, 1, buf, sizeof buf), "Left");
+    if (CHECK(r != NULL)) CHECK_EQ_STR(wt_str(b, r, 1, buf, sizeof buf), "Left");
     r = wt_find(&p, "SUBJECTS", "NAMES");
-    if (CHECK(r != NULL))
-        CHECK_MSG(r->locked, "%s: SUBJECTS:NAMES lock flag not stored", what);
+    if (CHECK(r != NULL)) CHECK_MSG(r->locked, "%s: SUBJECTS:NAMES lock flag not stored", what);
     for (size_t i = 0; i < p.count; i++)
         if (p.rec[i].is_group && !strcmp(p.rec[i].name, "MYGRP"))
             CHECK_MSG(p.rec[i].locked && !strcmp(p.rec[i].desc, "my group"),
-                      "%s: MYGRP record lock %d desc \"%s\"", what, p.rec[i].locked,
-                      p.rec[i].desc);
+                      "%s: MYGRP record lock %d desc \"%s\"", what, p.rec[i].locked, p.rec[i].desc);
     wt_params_free(&p);
 }
 
@@ -411,7 +422,8 @@ static void test_new_small_all_encodings(test_ctx *t)
                 snprintf(what, sizeof what, "new file %s %s scale %s", proc_names[pi],
                          s == 1 ? "int" : "float", fixed ? "0.25" : "auto");
                 c3d_save_options o;
-                memset(&o, 0, sizeof o); o.size = sizeof o;
+                memset(&o, 0, sizeof o);
+                o.size = sizeof o;
                 o.processor = procs[pi];
                 o.storage = (c3d_storage)s;
                 o.point_scale = fixed ? 0.25 : 0;
@@ -460,13 +472,13 @@ static void test_new_file_own_encoding(test_ctx *t)
     for (int pi = 0; pi < 3; pi++)
         for (int s = 1; s <= 2; s++) {
             c3d_new_options o;
-            memset(&o, 0, sizeof o); o.size = sizeof o;
+            memset(&o, 0, sizeof o);
+            o.size = sizeof o;
             o.point_rate = 60;
             o.processor = procs[pi];
             o.storage = (c3d_storage)s;
             c3d_file *f = NULL;
-            if (!CHECK(c3d_new(&f, &o, NULL) == C3D_OK))
-                continue;
+            if (!CHECK(c3d_new(&f, &o, NULL) == C3D_OK)) continue;
             c3d_info in;
             c3d_file_info(f, &in);
             CHECK_EQ_INT(in.processor, procs[pi]);
@@ -496,8 +508,7 @@ static void test_new_file_own_encoding(test_ctx *t)
                     const float *r = c3d_residuals(b);
                     double tol = s == 1 ? 6.0 / 32000.0 : 0.0;
                     REQUIRE(p && r);
-                    for (int i = 0; i < 6; i++)
-                        CHECK_NEAR(p[i], xyz[i], tol);
+                    for (int i = 0; i < 6; i++) CHECK_NEAR(p[i], xyz[i], tol);
                     CHECK(isnan(p[6]) && r[2] < 0);
                     CHECK(r[0] == 0 && r[1] == 0);
                     CHECK_EQ_STR(c3d_point_label(b, 0), "A");
@@ -513,7 +524,8 @@ static void test_new_file_own_encoding(test_ctx *t)
 static void test_new_empty_file(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.point_rate = 120;
     c3d_file *f = NULL;
     REQUIRE(c3d_new(&f, &o, NULL) == C3D_OK);
@@ -543,7 +555,8 @@ static void test_new_empty_file(test_ctx *t)
 static void test_new_refusals(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     c3d_file *f = (c3d_file *)&o;
     CHECK_EQ_INT(c3d_new(&f, &o, NULL), C3D_ERR_INVALID_ARG); /* rate 0 */
     CHECK(f == NULL);
@@ -587,7 +600,8 @@ static void test_new_refusals(test_ctx *t)
 static void test_new_70000_frames(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.point_rate = 1000;
     o.samples_per_frame = 1;
     c3d_file *f = NULL;
@@ -616,7 +630,8 @@ static void test_new_70000_frames(test_ctx *t)
             snprintf(what, sizeof what, "70000 frames %s %s", proc_names[pi],
                      s == 1 ? "int" : "float");
             c3d_save_options so;
-            memset(&so, 0, sizeof so); so.size = sizeof so;
+            memset(&so, 0, sizeof so);
+            so.size = sizeof so;
             so.processor = procs[pi];
             so.storage = (c3d_storage)s;
             so.point_scale = 0.5;
@@ -662,10 +677,8 @@ static void test_new_70000_frames(test_ctx *t)
                 const float *ar = c3d_analog_raw(back);
                 REQUIRE(px2 && ar);
                 size_t bad = 0;
-                for (size_t i = 0; i < (size_t)BIGF * 6; i++)
-                    bad += px2[i] != xyz[i];
-                for (size_t i = 0; i < BIGF; i++)
-                    bad += ar[i] != raw[i];
+                for (size_t i = 0; i < (size_t)BIGF * 6; i++) bad += px2[i] != xyz[i];
+                for (size_t i = 0; i < BIGF; i++) bad += ar[i] != raw[i];
                 CHECK_MSG(bad == 0, "%s: %zu values differ", what, bad);
                 c3d_close(back);
             }
@@ -741,19 +754,25 @@ static void check_numbers(test_ctx *t, const uint8_t *b, const wt_params *p, con
                        "%s: ANALOG:%s missing or not (%d)", what, pname, n))
             continue;
         size_t bad = 0;
-        for (int i = 0; i < n; i++)
-            bad += wt_num(b, p, r, (size_t)i) != value(part * 255 + i);
+        for (int i = 0; i < n; i++) bad += wt_num(b, p, r, (size_t)i) != value(part * 255 + i);
         CHECK_MSG(bad == 0, "%s: %zu values of ANALOG:%s wrong", what, bad, pname);
     }
 }
 
-static double many_offset(int c) { return c - 150; }
-static double many_scale(int c) { return (double)(float)(0.001 * (c + 1)); }
+static double many_offset(int c)
+{
+    return c - 150;
+}
+static double many_scale(int c)
+{
+    return (double)(float)(0.001 * (c + 1));
+}
 
 static void test_new_300_points_and_channels(test_ctx *t)
 {
     c3d_new_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.point_rate = 100;
     o.samples_per_frame = 1;
     c3d_file *f = NULL;
@@ -762,8 +781,7 @@ static void test_new_300_points_and_channels(test_ctx *t)
         char l[16], d[32], u[16];
         snprintf(l, sizeof l, "M%03d", i);
         snprintf(d, sizeof d, "marker %d", i);
-        if (!CHECK(c3d_add_point(f, l, d, NULL) == C3D_OK))
-            break;
+        if (!CHECK(c3d_add_point(f, l, d, NULL) == C3D_OK)) break;
         snprintf(l, sizeof l, "A%03d", i);
         snprintf(d, sizeof d, "channel %d", i);
         snprintf(u, sizeof u, "U%d", i);
@@ -785,7 +803,8 @@ static void test_new_300_points_and_channels(test_ctx *t)
             char what[64];
             snprintf(what, sizeof what, "300x300 %s %s", proc_names[pi], s == 1 ? "int" : "float");
             c3d_save_options so;
-            memset(&so, 0, sizeof so); so.size = sizeof so;
+            memset(&so, 0, sizeof so);
+            so.size = sizeof so;
             so.processor = procs[pi];
             so.storage = (c3d_storage)s;
             so.point_scale = 0.5;
@@ -803,8 +822,7 @@ static void test_new_300_points_and_channels(test_ctx *t)
                 check_list(t, b, &p, "POINT", "LABELS", 255, MANY - 255, "M%03d", what);
                 check_list(t, b, &p, "POINT", "DESCRIPTIONS", 255, MANY - 255, "marker %d", what);
                 check_list(t, b, &p, "ANALOG", "LABELS", 255, MANY - 255, "A%03d", what);
-                check_list(t, b, &p, "ANALOG", "DESCRIPTIONS", 255, MANY - 255, "channel %d",
-                           what);
+                check_list(t, b, &p, "ANALOG", "DESCRIPTIONS", 255, MANY - 255, "channel %d", what);
                 check_list(t, b, &p, "ANALOG", "UNITS", 255, MANY - 255, "U%d", what);
                 check_numbers(t, b, &p, "OFFSET", 2, many_offset, what);
                 check_numbers(t, b, &p, "SCALE", 4, many_scale, what);
@@ -828,10 +846,8 @@ static void test_new_300_points_and_channels(test_ctx *t)
                 }
                 const float *bx = c3d_points(back), *br = c3d_analog_raw(back);
                 REQUIRE(bx && br);
-                for (int i = 0; i < 2 * MANY * 3; i++)
-                    bad += bx[i] != xyz[i];
-                for (int i = 0; i < 2 * MANY; i++)
-                    bad += br[i] != raw[i];
+                for (int i = 0; i < 2 * MANY * 3; i++) bad += bx[i] != xyz[i];
+                for (int i = 0; i < 2 * MANY; i++) bad += br[i] != raw[i];
                 CHECK_MSG(bad == 0, "%s: %zu labels, units, scalings or values wrong", what, bad);
                 c3d_close(back);
             }
@@ -851,8 +867,8 @@ static void test_new_300_points_and_channels(test_ctx *t)
         wt_params p;
         if (CHECK(wt_parse(out, n, &p) == 0)) {
             static const char *const gone[][2] = {
-                {"POINT", "LABELS2"},  {"POINT", "DESCRIPTIONS2"}, {"ANALOG", "LABELS2"},
-                {"ANALOG", "SCALE2"},  {"ANALOG", "OFFSET2"},      {"ANALOG", "UNITS2"},
+                {"POINT", "LABELS2"},       {"POINT", "DESCRIPTIONS2"}, {"ANALOG", "LABELS2"},
+                {"ANALOG", "SCALE2"},       {"ANALOG", "OFFSET2"},      {"ANALOG", "UNITS2"},
                 {"ANALOG", "DESCRIPTIONS2"}};
             for (size_t i = 0; i < sizeof gone / sizeof gone[0]; i++)
                 CHECK_MSG(wt_find(&p, gone[i][0], gone[i][1]) == NULL, "255x255: %s:%s left",

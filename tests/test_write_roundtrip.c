@@ -20,15 +20,12 @@ static int64_t collect_write(void *ctx, const void *buf, size_t n)
 {
     collect *c = ctx;
     c->calls++;
-    if (n > 1000)
-        n = 1000;
+    if (n > 1000) n = 1000;
     if (c->n + n > c->cap) {
         size_t cap = c->cap ? c->cap : 4096;
-        while (cap < c->n + n)
-            cap *= 2;
+        while (cap < c->n + n) cap *= 2;
         uint8_t *p = realloc(c->p, cap);
-        if (p == NULL)
-            return -1;
+        if (p == NULL) return -1;
         c->p = p;
         c->cap = cap;
     }
@@ -41,17 +38,16 @@ static size_t first_diff(const uint8_t *a, size_t na, const uint8_t *b, size_t n
 {
     size_t n = na < nb ? na : nb;
     for (size_t i = 0; i < n; i++)
-        if (a[i] != b[i])
-            return i;
+        if (a[i] != b[i]) return i;
     return n;
 }
 
-#define CHECK_SAME_BYTES(a, na, b, nb, ...)                                         \
-    do {                                                                            \
-        int same_ = (na) == (nb) && memcmp((a), (b), (na)) == 0;                    \
-        if (!CHECK_MSG(same_, __VA_ARGS__))                                         \
-            fprintf(stderr, "    sizes %zu vs %zu, first difference at byte %zu\n", \
-                    (size_t)(na), (size_t)(nb), first_diff((a), (na), (b), (nb)));  \
+#define CHECK_SAME_BYTES(a, na, b, nb, ...)                                                        \
+    do {                                                                                           \
+        int same_ = (na) == (nb) && memcmp((a), (b), (na)) == 0;                                   \
+        if (!CHECK_MSG(same_, __VA_ARGS__))                                                        \
+            fprintf(stderr, "    sizes %zu vs %zu, first difference at byte %zu\n", (size_t)(na),  \
+                    (size_t)(nb), first_diff((a), (na), (b), (nb)));                               \
     } while (0)
 
 /* c3d_save_path with the system's calls but no disk flush (the round trip
@@ -91,7 +87,8 @@ static int roundtrip_bytes(test_ctx *t, const uint8_t *bytes, size_t size, const
     c3d_info info;
     c3d_file_info(f, &info);
     c3d_save_options so;
-    memset(&so, 0, sizeof so); so.size = sizeof so;
+    memset(&so, 0, sizeof so);
+    so.size = sizeof so;
     so.processor = info.processor;
     so.storage = info.storage;
     st = c3d_save_memory(f, &so, &out, &n, &err);
@@ -120,7 +117,8 @@ static int roundtrip_bytes(test_ctx *t, const uint8_t *bytes, size_t size, const
         memset(&fs, 0, sizeof fs);
         fs.fsync = no_fsync;
         c3d_save_options po;
-        memset(&po, 0, sizeof po); po.size = sizeof po;
+        memset(&po, 0, sizeof po);
+        po.size = sizeof po;
         st = c3d__save_path_fs(f, path, quick ? &po : NULL, quick ? &fs : NULL, &err);
         CHECK_MSG(st == C3D_OK, "%s: save_path: %s (%s)", name, c3d_strerror(st),
                   err.message ? err.message : "");
@@ -140,24 +138,24 @@ static int roundtrip_bytes(test_ctx *t, const uint8_t *bytes, size_t size, const
 
 /* The damaged and odd samples: each must open and come back byte for byte. */
 static const char *const damaged[] = {
-    "sample_13/Dance.c3d",          /* DATA_START 0, 0-length strings, float OFFSET */
-    "sample_13/golfswing.c3d",      /* same */
-    "sample_13/Dance1.c3d",         /* partly corrected */
+    "sample_13/Dance.c3d",     /* DATA_START 0, 0-length strings, float OFFSET */
+    "sample_13/golfswing.c3d", /* same */
+    "sample_13/Dance1.c3d",    /* partly corrected */
     "sample_13/golfswing1.c3d",
-    "sample_15/FP1.C3D",            /* no FORCE_PLATFORM group */
+    "sample_15/FP1.C3D", /* no FORCE_PLATFORM group */
     "sample_15/FP2.C3D",
-    "sample_16/giant.c3d",          /* all points invalid, duplicate labels */
+    "sample_16/giant.c3d",                 /* all points invalid, duplicate labels */
     "sample_18/bad_parameter_section.c3d", /* corrupt parameter section */
     "sample_20/phasespace_sample.c3d",     /* no parameters at all */
-    "sample_21/sample21.c3d",       /* rates that contradict the data */
-    "sample_24/MotionMonitorC3D.c3d", /* blank labels */
-    "sample_28/dynamic.C3D",        /* POINT:RATE, DATA_START missing */
+    "sample_21/sample21.c3d",              /* rates that contradict the data */
+    "sample_24/MotionMonitorC3D.c3d",      /* blank labels */
+    "sample_28/dynamic.C3D",               /* POINT:RATE, DATA_START missing */
     "sample_28/standing.C3D",
-    "sample_06/MACsample.c3d",      /* odd group and parameter names */
-    "sample_08/TESTBPI.c3d",        /* parameters at block 11 */
-    "sample_08/TESTCPI.c3d",        /* private blocks after the parameters */
-    "sample_08/TESTDPI.c3d",        /* both */
-    "sample_33/bigparlove.c3d",     /* DATA_START 188, duplicated group */
+    "sample_06/MACsample.c3d",  /* odd group and parameter names */
+    "sample_08/TESTBPI.c3d",    /* parameters at block 11 */
+    "sample_08/TESTCPI.c3d",    /* private blocks after the parameters */
+    "sample_08/TESTDPI.c3d",    /* both */
+    "sample_33/bigparlove.c3d", /* DATA_START 188, duplicated group */
 };
 #define NDAMAGED (sizeof damaged / sizeof damaged[0])
 
@@ -166,8 +164,7 @@ static const char *const damaged[] = {
 
 static void test_roundtrip_every_sample(test_ctx *t)
 {
-    if (!wt_have_samples())
-        SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());
+    if (!wt_have_samples()) SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());
     char **list = NULL;
     size_t n = wt_list_samples(&list);
     CHECK_MSG(n == EXPECTED_SAMPLES, "found %zu sample files, expected %d", n, EXPECTED_SAMPLES);
@@ -180,8 +177,7 @@ static void test_roundtrip_every_sample(test_ctx *t)
         wt_sample_path(path, sizeof path, list[i]);
         size_t size = 0;
         uint8_t *bytes = wt_read_file(path, &size);
-        if (!CHECK_MSG(bytes != NULL, "cannot read %s", path))
-            continue;
+        if (!CHECK_MSG(bytes != NULL, "cannot read %s", path)) continue;
         int ok = roundtrip_bytes(t, bytes, size, list[i], dir, i >= 3);
         free(bytes);
 
@@ -200,11 +196,9 @@ static void test_roundtrip_every_sample(test_ctx *t)
             free(again);
             c3d_close(f);
         }
-        if (ok)
-            exact++;
+        if (ok) exact++;
         for (size_t k = 0; k < NDAMAGED; k++)
-            if (!strcmp(list[i], damaged[k]))
-                ok_damaged[k] = ok;
+            if (!strcmp(list[i], damaged[k])) ok_damaged[k] = ok;
     }
     for (size_t k = 0; k < NDAMAGED; k++)
         CHECK_MSG(ok_damaged[k], "damaged sample %s not reproduced exactly (or not found)",
@@ -222,8 +216,7 @@ static void check_gen(test_ctx *t, c3dgen *g, const char *name, void (*patch)(ui
 {
     size_t size = 0;
     uint8_t *b = c3dgen_build(g, &size);
-    if (patch)
-        patch(b, &size);
+    if (patch) patch(b, &size);
     roundtrip_bytes(t, b, size, name, NULL, 1);
     free(b);
 }
@@ -231,12 +224,10 @@ static void check_gen(test_ctx *t, c3dgen *g, const char *name, void (*patch)(ui
 static void patch_reserved(uint8_t *b, size_t *n)
 {
     (void)n;
-    for (int i = 24; i < 294; i++)
-        b[i] = (uint8_t)(i * 7 + 1); /* reserved words 13-147 */
-    b[302] = 0xAB;                    /* word 152 */
-    b[394] = 0xCD;                    /* word 198 */
-    for (int i = 468; i < 512; i++)
-        b[i] = (uint8_t)(255 - i);   /* words 235-256 */
+    for (int i = 24; i < 294; i++) b[i] = (uint8_t)(i * 7 + 1); /* reserved words 13-147 */
+    b[302] = 0xAB;                                              /* word 152 */
+    b[394] = 0xCD;                                              /* word 198 */
+    for (int i = 468; i < 512; i++) b[i] = (uint8_t)(255 - i);  /* words 235-256 */
 }
 
 static void patch_header_copies(uint8_t *b, size_t *n)
@@ -366,13 +357,15 @@ static void test_shared_group_id(test_ctx *t)
     for (size_t i = 0; i < c3d_diagnostic_count(f); i++) {
         c3d_diagnostic d;
         c3d_diagnostic_at(f, i, &d);
-        said |= d.code == C3D_DIAG_DUPLICATE && strstr(d.message, "has the id 1 of group ANALOG") != NULL;
+        said |= d.code == C3D_DIAG_DUPLICATE &&
+                strstr(d.message, "has the id 1 of group ANALOG") != NULL;
     }
     CHECK_MSG(said, "no diagnostic for POINT sharing ANALOG's id");
     static const c3d_processor to[2] = {C3D_PROC_MIPS, C3D_PROC_DEC};
     for (int k = 0; k < 2; k++) {
         c3d_save_options so;
-        memset(&so, 0, sizeof so); so.size = sizeof so;
+        memset(&so, 0, sizeof so);
+        so.size = sizeof so;
         so.processor = to[k];
         void *out = NULL;
         size_t n = 0;
@@ -412,8 +405,8 @@ static c3dgen *huge_scale_file(void)
     c3dgen_param_int(g, "ANALOG", "USED", 0);
     c3dgen_set_data(g, 3, 2, 0, 1);
     for (uint32_t fr = 0; fr < 3; fr++) {
-        c3dgen_point(g, fr, 0, 32767, -32768, 1, 0);    /* 1.1e41: infinite as float */
-        c3dgen_point(g, fr, 1, 0, 1, 0, 0);             /* 3.4e36: finite */
+        c3dgen_point(g, fr, 0, 32767, -32768, 1, 0); /* 1.1e41: infinite as float */
+        c3dgen_point(g, fr, 1, 0, 1, 0, 0);          /* 3.4e36: finite */
     }
     return g;
 }
@@ -433,7 +426,8 @@ static void test_overflowing_scale(test_ctx *t)
     CHECK(c3d_point_word4(f)[0] == 0.0f);
     CHECK(c3d_residuals(f)[1] == 0.0f && isfinite(c3d_points(f)[4]));
     c3d_save_options so;
-    memset(&so, 0, sizeof so); so.size = sizeof so;
+    memset(&so, 0, sizeof so);
+    so.size = sizeof so;
     so.processor = C3D_PROC_MIPS;
     void *out = NULL;
     size_t n = 0;

@@ -13,9 +13,8 @@
 /* Open bytes from memory; a failed open is a test failure (returns NULL). */
 #define OPEN_MEM(bytes, size, options) open_mem_(t, __FILE__, __LINE__, (bytes), (size), (options))
 
-static inline c3d_file *open_mem_(test_ctx *t, const char *file, int line,
-                                  const uint8_t *bytes, size_t size,
-                                  const c3d_open_options *options)
+static inline c3d_file *open_mem_(test_ctx *t, const char *file, int line, const uint8_t *bytes,
+                                  size_t size, const c3d_open_options *options)
 {
     c3d_file *f = NULL;
     c3d_error err;
@@ -51,8 +50,7 @@ static inline size_t diag_count(const c3d_file *f, c3d_diagnostic_code code)
     size_t n = 0, total = c3d_diagnostic_count(f);
     for (size_t i = 0; i < total; i++) {
         c3d_diagnostic d;
-        if (c3d_diagnostic_at(f, i, &d) == C3D_OK && d.code == code)
-            n++;
+        if (c3d_diagnostic_at(f, i, &d) == C3D_OK && d.code == code) n++;
     }
     return n;
 }
@@ -63,27 +61,27 @@ static inline void print_diags(const c3d_file *f)
     for (size_t i = 0; i < total; i++) {
         c3d_diagnostic d;
         if (c3d_diagnostic_at(f, i, &d) == C3D_OK)
-            fprintf(stderr, "  diag %d @%llu: %s\n", (int)d.code,
-                    (unsigned long long)d.offset, d.message ? d.message : "(null)");
+            fprintf(stderr, "  diag %d @%llu: %s\n", (int)d.code, (unsigned long long)d.offset,
+                    d.message ? d.message : "(null)");
     }
 }
 
-#define CHECK_DIAG(f, code)                                                  \
-    do {                                                                     \
-        t->checks++;                                                         \
-        if (diag_count((f), (code)) == 0) {                                  \
-            TEST_FAIL_("expected a diagnostic %s; have:", #code);            \
-            print_diags(f);                                                  \
-        }                                                                    \
+#define CHECK_DIAG(f, code)                                                                        \
+    do {                                                                                           \
+        t->checks++;                                                                               \
+        if (diag_count((f), (code)) == 0) {                                                        \
+            TEST_FAIL_("expected a diagnostic %s; have:", #code);                                  \
+            print_diags(f);                                                                        \
+        }                                                                                          \
     } while (0)
 
-#define CHECK_NO_DIAG(f, code)                                               \
-    do {                                                                     \
-        t->checks++;                                                         \
-        if (diag_count((f), (code)) != 0) {                                  \
-            TEST_FAIL_("unexpected diagnostic %s; have:", #code);            \
-            print_diags(f);                                                  \
-        }                                                                    \
+#define CHECK_NO_DIAG(f, code)                                                                     \
+    do {                                                                                           \
+        t->checks++;                                                                               \
+        if (diag_count((f), (code)) != 0) {                                                        \
+            TEST_FAIL_("unexpected diagnostic %s; have:", #code);                                  \
+            print_diags(f);                                                                        \
+        }                                                                                          \
     } while (0)
 
 /* The minimal parameter set for points-only (or empty) files:
@@ -113,8 +111,7 @@ static inline void gen_minimal(c3dgen *g, int points, int frames)
 static inline const char *samples_dir(void)
 {
     const char *env = getenv("C3D_SAMPLES");
-    if (env != NULL && env[0] != '\0')
-        return env;
+    if (env != NULL && env[0] != '\0') return env;
 #ifdef C3D_SAMPLES_DIR
     return C3D_SAMPLES_DIR;
 #else

@@ -6,15 +6,10 @@
 #include <string.h>
 
 static const cli_command *const commands[] = {
-    &cmd_info, &cmd_params, &cmd_get, &cmd_points, &cmd_analog, &cmd_events,
-    &cmd_forces, &cmd_rotations,
-    &cmd_convert, &cmd_set, &cmd_cut, &cmd_rename,
-    &cmd_scale, &cmd_audit, &cmd_diff,
-    &cmd_export, &cmd_plot, &cmd_view,
-    &cmd_fill, &cmd_filter,
-    &cmd_index, &cmd_query,
-    &cmd_synth, &cmd_bench
-};
+    &cmd_info,   &cmd_params,    &cmd_get,     &cmd_points, &cmd_analog, &cmd_events,
+    &cmd_forces, &cmd_rotations, &cmd_convert, &cmd_set,    &cmd_cut,    &cmd_rename,
+    &cmd_scale,  &cmd_audit,     &cmd_diff,    &cmd_export, &cmd_plot,   &cmd_view,
+    &cmd_fill,   &cmd_filter,    &cmd_index,   &cmd_query,  &cmd_synth,  &cmd_bench};
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
 static void print_main_help(FILE *out)
@@ -26,7 +21,8 @@ static void print_main_help(FILE *out)
           "\n"
           "Inspect, export and edit C3D motion-capture files.\n"
           "\n"
-          "Commands:\n", out);
+          "Commands:\n",
+          out);
     for (i = 0; i < NCOMMANDS; i++)
         fprintf(out, "  %-9s %s\n", commands[i]->name, commands[i]->summary);
     fputs("\n"
@@ -44,23 +40,22 @@ static void print_main_help(FILE *out)
           "repair gives one warning line on stderr,\n"
           "  c3dtool: FILE: warning: N repairs: ... (c3dtool info FILE lists them)\n"
           "and the command goes on (--no-warnings: no line; --strict: an error).\n"
-          "See c3dtool(1).\n", out);
+          "See c3dtool(1).\n",
+          out);
 }
 
 /* COMMAND --help: its own text, then the reading options it also takes. */
 static void print_command_help(const cli_command *command, FILE *out)
 {
     fputs(command->help, out);
-    if (!command->no_input)
-        fputs(cli_reading_help, out);
+    if (!command->no_input) fputs(cli_reading_help, out);
 }
 
 static const cli_command *find_command(const char *name)
 {
     size_t i;
     for (i = 0; i < NCOMMANDS; i++)
-        if (strcmp(commands[i]->name, name) == 0)
-            return commands[i];
+        if (strcmp(commands[i]->name, name) == 0) return commands[i];
     return NULL;
 }
 
@@ -69,8 +64,7 @@ static int finish_output(int rc)
 {
     if ((fflush(stdout) != 0 || ferror(stdout)) && rc == CLI_OK) {
         int e = errno;
-        cli_file_error("<stdout>", 0, "write error: %s",
-                       e ? strerror(e) : "unknown error");
+        cli_file_error("<stdout>", 0, "write error: %s", e ? strerror(e) : "unknown error");
         return CLI_FAIL;
     }
     return rc;
@@ -82,14 +76,12 @@ int main(int argc, char **argv)
     cli_parsed args;
     int help = 0, rc;
 
-    if (argc < 2)
-        return cli_usage_error("missing command (try 'c3dtool --help')");
+    if (argc < 2) return cli_usage_error("missing command (try 'c3dtool --help')");
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
         strcmp(argv[1], "help") == 0) {
         if (argc > 2 && strcmp(argv[1], "help") == 0) {
             command = find_command(argv[2]);
-            if (command == NULL)
-                return cli_usage_error("unknown command '%s'", argv[2]);
+            if (command == NULL) return cli_usage_error("unknown command '%s'", argv[2]);
             print_command_help(command, stdout);
             return finish_output(CLI_OK);
         }
@@ -103,14 +95,11 @@ int main(int argc, char **argv)
     command = find_command(argv[1]);
     if (command == NULL) {
         if (argv[1][0] == '-')
-            return cli_usage_error("unknown option '%s' (try 'c3dtool --help')",
-                                   argv[1]);
-        return cli_usage_error("unknown command '%s' (try 'c3dtool --help')",
-                               argv[1]);
+            return cli_usage_error("unknown option '%s' (try 'c3dtool --help')", argv[1]);
+        return cli_usage_error("unknown command '%s' (try 'c3dtool --help')", argv[1]);
     }
     rc = cli_parse(command, argc, argv, 2, &args, &help);
-    if (rc != CLI_OK)
-        return rc;
+    if (rc != CLI_OK) return rc;
     if (help) {
         cli_parsed_free(&args);
         print_command_help(command, stdout);

@@ -55,8 +55,20 @@ static const char schema[] =
     "INSERT OR IGNORE INTO catalogue VALUES ('schema_version', '" CAT_SCHEMA_VERSION "');";
 
 enum {
-    ST_FIND, ST_UNDER, ST_DELETE, ST_TRIAL, ST_TOUCH, ST_POINT, ST_CHANNEL, ST_EVENT,
-    ST_PLATE, ST_DIAG, ST_PARAM, ST_BEGIN, ST_COMMIT, ST_COUNT
+    ST_FIND,
+    ST_UNDER,
+    ST_DELETE,
+    ST_TRIAL,
+    ST_TOUCH,
+    ST_POINT,
+    ST_CHANNEL,
+    ST_EVENT,
+    ST_PLATE,
+    ST_DIAG,
+    ST_PARAM,
+    ST_BEGIN,
+    ST_COMMIT,
+    ST_COUNT
 };
 
 static const char *const statements[ST_COUNT] = {
@@ -92,8 +104,8 @@ struct cat_writer {
     sqlite3 *db;
     sqlite3_stmt *st[ST_COUNT];
     strbuf text;
-    strbuf utf8;               /* bind_text's conversions */
-    c3d_force_sample *forces;  /* one plate's frames, reused */
+    strbuf utf8;              /* bind_text's conversions */
+    c3d_force_sample *forces; /* one plate's frames, reused */
     size_t forces_cap;
     char message[256];
 };
@@ -108,13 +120,11 @@ static void sb_reset(strbuf *b)
 
 static void sb_add(strbuf *b, const char *s, size_t n)
 {
-    if (b->failed)
-        return;
+    if (b->failed) return;
     if (b->len + n + 1 > b->cap) {
         size_t cap = b->cap ? b->cap : 256;
         char *p;
-        while (cap < b->len + n + 1)
-            cap *= 2;
+        while (cap < b->len + n + 1) cap *= 2;
         if ((p = realloc(b->s, cap)) == NULL) {
             b->failed = 1;
             return;
@@ -139,8 +149,7 @@ static void sb_printf(strbuf *b, const char *fmt, ...)
     va_start(ap, fmt);
     n = vsnprintf(tmp, sizeof tmp, fmt, ap);
     va_end(ap);
-    if (n > 0)
-        sb_add(b, tmp, (size_t)n < sizeof tmp ? (size_t)n : sizeof tmp - 1);
+    if (n > 0) sb_add(b, tmp, (size_t)n < sizeof tmp ? (size_t)n : sizeof tmp - 1);
 }
 
 /* A JSON number; null for NaN and infinities (JSON has no such numbers). */
@@ -201,8 +210,9 @@ int cat_open_write(const char *path, sqlite3 **db, char *msg, size_t msg_size)
 {
     if (open_db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, db, msg, msg_size) != 0)
         return -1;
-    if (sqlite3_exec(*db, "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON;"
-                          "PRAGMA synchronous = NORMAL;",
+    if (sqlite3_exec(*db,
+                     "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON;"
+                     "PRAGMA synchronous = NORMAL;",
                      NULL, NULL, NULL) != SQLITE_OK ||
         sqlite3_exec(*db, schema, NULL, NULL, NULL) != SQLITE_OK) {
         db_fail(*db, msg, msg_size, "cannot set up the catalogue");
@@ -240,10 +250,8 @@ cat_writer *cat_writer_new(sqlite3 *db, char *msg, size_t msg_size)
 void cat_writer_free(cat_writer *w)
 {
     size_t i;
-    if (w == NULL)
-        return;
-    for (i = 0; i < ST_COUNT; i++)
-        sqlite3_finalize(w->st[i]);
+    if (w == NULL) return;
+    for (i = 0; i < ST_COUNT; i++) sqlite3_finalize(w->st[i]);
     free(w->text.s);
     free(w->utf8.s);
     free(w->forces);
@@ -281,8 +289,7 @@ static const char *as_utf8(strbuf *b, const char *s)
     uint32_t cp;
     while (*p && (*p < 0x80 || cli_utf8_decode(p, &cp) > 0))
         p += *p < 0x80 ? 1 : cli_utf8_decode(p, &cp);
-    if (*p == '\0')
-        return s;
+    if (*p == '\0') return s;
     sb_reset(b);
     for (p = (const unsigned char *)s; *p;) {
         size_t n = *p < 0x80 ? 1 : cli_utf8_decode(p, &cp);
@@ -346,13 +353,11 @@ int cat_find(cat_writer *w, const char *path, int64_t *id, cat_stamp *stamp)
     }
     sqlite3_reset(s);
     sqlite3_clear_bindings(s);
-    if (rc != SQLITE_ROW && rc != SQLITE_DONE)
-        return fail(w, "cannot look the file up");
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) return fail(w, "cannot look the file up");
     return found;
 }
 
-int cat_paths_under(cat_writer *w, const char *root, void (*each)(const char *, void *),
-                    void *ctx)
+int cat_paths_under(cat_writer *w, const char *root, void (*each)(const char *, void *), void *ctx)
 {
     sqlite3_stmt *s = w->st[ST_UNDER];
     size_t n = strlen(root);
@@ -363,12 +368,10 @@ int cat_paths_under(cat_writer *w, const char *root, void (*each)(const char *, 
         return -1;
     }
     memcpy(prefix, root, n + 1);
-    if (n == 0 || root[n - 1] != '/')
-        memcpy(prefix + n, "/", 2);
+    if (n == 0 || root[n - 1] != '/') memcpy(prefix + n, "/", 2);
     sqlite3_bind_text(s, 1, root, -1, SQLITE_STATIC);
     sqlite3_bind_text(s, 2, prefix, -1, SQLITE_STATIC);
-    while ((rc = sqlite3_step(s)) == SQLITE_ROW)
-        each((const char *)sqlite3_column_text(s, 0), ctx);
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) each((const char *)sqlite3_column_text(s, 0), ctx);
     sqlite3_reset(s);
     sqlite3_clear_bindings(s);
     free(prefix);
@@ -399,20 +402,17 @@ static const char *param_text(cat_writer *w, const c3d_file *f, const char *name
 {
     const c3d_param *p = c3d_find_param(f, name);
     size_t i, n;
-    if (p == NULL || (n = c3d_param_elements(p)) == 0)
-        return NULL;
+    if (p == NULL || (n = c3d_param_elements(p)) == 0) return NULL;
     sb_reset(&w->text);
     for (i = 0; i < n; i++) {
         if (c3d_param_type(p) == C3D_TYPE_CHAR) {
             const char *s = c3d_param_string(p, i);
-            if (i)
-                sb_add(&w->text, " ", 1);
+            if (i) sb_add(&w->text, " ", 1);
             sb_add(&w->text, s ? s : "", s ? strlen(s) : 0);
         } else {
             double v = 0.0;
             c3d_param_double(p, i, &v);
-            if (i)
-                sb_add(&w->text, ",", 1);
+            if (i) sb_add(&w->text, ",", 1);
             sb_printf(&w->text, "%.9g", v);
         }
     }
@@ -425,14 +425,11 @@ static int64_t trial_field(const c3d_file *f, const char *name)
 {
     const c3d_param *p = c3d_find_param(f, name);
     uint32_t lo = 0, hi = 0;
-    if (p == NULL || c3d_param_type(p) == C3D_TYPE_CHAR || c3d_param_elements(p) == 0)
-        return -1;
+    if (p == NULL || c3d_param_type(p) == C3D_TYPE_CHAR || c3d_param_elements(p) == 0) return -1;
     int32_t v;
-    if (c3d_param_int(p, 0, &v) != C3D_OK)
-        return -1;
+    if (c3d_param_int(p, 0, &v) != C3D_OK) return -1;
     lo = (uint32_t)v & 0xffffu;
-    if (c3d_param_elements(p) > 1 && c3d_param_int(p, 1, &v) == C3D_OK)
-        hi = (uint32_t)v & 0xffffu;
+    if (c3d_param_elements(p) > 1 && c3d_param_int(p, 1, &v) == C3D_OK) hi = (uint32_t)v & 0xffffu;
     return (int64_t)lo + 65536 * (int64_t)hi;
 }
 
@@ -445,8 +442,8 @@ static char *now_utc(char buf[32])
     return buf;
 }
 
-static int put_trial_row(cat_writer *w, const char *path, const cat_stamp *stamp,
-                         const c3d_file *f, int data_read, const char *error)
+static int put_trial_row(cat_writer *w, const char *path, const cat_stamp *stamp, const c3d_file *f,
+                         int data_read, const char *error)
 {
     sqlite3_stmt *s = w->st[ST_TRIAL];
     char when[32];
@@ -508,8 +505,8 @@ static int put_points(cat_writer *w, int64_t id, const c3d_file *f, uint32_t n)
         return -1;
     }
     for (i = 0; i < n && rc == 0; i++) {
-        const char *unit = kinds[i] == C3D_KIND_OTHER ? c3d_point_unit(f, i)
-                                                     : c3d_kind_units(f, kinds[i]);
+        const char *unit =
+            kinds[i] == C3D_KIND_OTHER ? c3d_point_unit(f, i) : c3d_kind_units(f, kinds[i]);
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int64(s, 2, i + 1);
         bind_text(w, s, 3, c3d_point_label(f, i));
@@ -517,8 +514,7 @@ static int put_points(cat_writer *w, int64_t id, const c3d_file *f, uint32_t n)
         bind_text(w, s, 5, c3d_kind_name(kinds[i]));
         bind_text(w, s, 6, unit);
         bind_text(w, s, 7, subjects[i] >= 0 ? c3d_subject_name(f, (size_t)subjects[i]) : NULL);
-        if (step_done(w, ST_POINT, "cannot add a point") != 0)
-            rc = -1;
+        if (step_done(w, ST_POINT, "cannot add a point") != 0) rc = -1;
     }
     free(subjects);
     free(kinds);
@@ -541,8 +537,7 @@ static int put_channels(cat_writer *w, int64_t id, const c3d_file *f, uint32_t n
             bind_real(s, 7, sc.offset);
             bind_real(s, 8, sc.gen_scale);
         }
-        if (step_done(w, ST_CHANNEL, "cannot add a channel") != 0)
-            return -1;
+        if (step_done(w, ST_CHANNEL, "cannot add a channel") != 0) return -1;
     }
     return 0;
 }
@@ -557,8 +552,7 @@ static int put_events(cat_writer *w, int64_t id, const c3d_file *f, const c3d_in
     for (i = 0; i < n; i++) {
         c3d_event e;
         double t;
-        if (c3d_event_at(f, i, &e) != C3D_OK)
-            continue;
+        if (c3d_event_at(f, i, &e) != C3D_OK) continue;
         t = e.time;
         if (e.source == C3D_EVENT_HEADER && in->point_rate > 0.0 && in->first_frame > 0)
             t += (double)(in->first_frame - 1) / in->point_rate;
@@ -571,8 +565,7 @@ static int put_events(cat_writer *w, int64_t id, const c3d_file *f, const c3d_in
         bind_real(s, 7, t);
         sqlite3_bind_int64(s, 8, e.frame);
         bind_text(w, s, 9, e.source == C3D_EVENT_HEADER ? "header" : "parameter");
-        if (step_done(w, ST_EVENT, "cannot add an event") != 0)
-            return -1;
+        if (step_done(w, ST_EVENT, "cannot add an event") != 0) return -1;
     }
     return 0;
 }
@@ -584,11 +577,9 @@ static void json_triples(strbuf *b, const double *v, size_t n)
     sb_add(b, "[", 1);
     for (i = 0; i < n; i++) {
         sb_add(b, i == 0 ? "" : ",", i == 0 ? 0 : 1);
-        if (i % 3 == 0)
-            sb_add(b, "[", 1);
+        if (i % 3 == 0) sb_add(b, "[", 1);
         sb_json_number(b, v[i]);
-        if (i % 3 == 2)
-            sb_add(b, "]", 1);
+        if (i % 3 == 2) sb_add(b, "]", 1);
     }
     sb_add(b, "]", 1);
 }
@@ -603,12 +594,10 @@ static const char *plate_loads(cat_writer *w, const c3d_file *f, const c3d_info 
     uint32_t k, run_start = 0;
     int in_run = 0, first = 1;
     *loaded_frames = 0;
-    if (c3d_analog_raw(f) == NULL && in->analog_channels > 0)
-        return NULL;
+    if (c3d_analog_raw(f) == NULL && in->analog_channels > 0) return NULL;
     if (in->frames > w->forces_cap) {
         c3d_force_sample *p = realloc(w->forces, (size_t)in->frames * sizeof *p);
-        if (p == NULL)
-            return NULL;
+        if (p == NULL) return NULL;
         w->forces = p, w->forces_cap = in->frames;
     }
     if (in->frames > 0 && c3d_plate_forces(f, i, &o, 0, in->frames, w->forces, NULL) != C3D_OK)
@@ -621,8 +610,7 @@ static const char *plate_loads(cat_writer *w, const c3d_file *f, const c3d_info 
             const double *F = w->forces[k].force;
             loaded = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]) >= CAT_LOAD_THRESHOLD_N;
         }
-        if (loaded && !in_run)
-            run_start = k, in_run = 1;
+        if (loaded && !in_run) run_start = k, in_run = 1;
         if (!loaded && in_run) {
             sb_printf(&w->text, "%s[%u,%u]", first ? "" : ",", in->first_frame + run_start,
                       in->first_frame + k - 1);
@@ -659,12 +647,11 @@ static int put_plates(cat_writer *w, int64_t id, const c3d_file *f, const c3d_in
         } else {
             const c3d_param *t = c3d_find_param(f, "FORCE_PLATFORM:TYPE");
             int32_t type;
-            if (t != NULL && c3d_param_int(t, i, &type) == C3D_OK)
-                sqlite3_bind_int(s, 3, type);
-            bind_text(w, s, 8, err.message && err.message[0] ? err.message : "plate cannot be modelled");
+            if (t != NULL && c3d_param_int(t, i, &type) == C3D_OK) sqlite3_bind_int(s, 3, type);
+            bind_text(w, s, 8,
+                      err.message && err.message[0] ? err.message : "plate cannot be modelled");
         }
-        if (step_done(w, ST_PLATE, "cannot add a plate") != 0)
-            return -1;
+        if (step_done(w, ST_PLATE, "cannot add a plate") != 0) return -1;
     }
     return 0;
 }
@@ -675,15 +662,13 @@ static int put_diagnostics(cat_writer *w, int64_t id, const c3d_file *f)
     size_t i, n = c3d_diagnostic_count(f);
     for (i = 0; i < n; i++) {
         c3d_diagnostic d;
-        if (c3d_diagnostic_at(f, i, &d) != C3D_OK)
-            continue;
+        if (c3d_diagnostic_at(f, i, &d) != C3D_OK) continue;
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int64(s, 2, (sqlite3_int64)i + 1);
         bind_text(w, s, 3, c3d_diagnostic_name(d.code));
         sqlite3_bind_int64(s, 4, (sqlite3_int64)d.offset);
         bind_text(w, s, 5, d.message);
-        if (step_done(w, ST_DIAG, "cannot add a diagnostic") != 0)
-            return -1;
+        if (step_done(w, ST_DIAG, "cannot add a diagnostic") != 0) return -1;
     }
     return 0;
 }
@@ -693,14 +678,12 @@ static int put_diagnostics(cat_writer *w, int64_t id, const c3d_file *f)
 static const char *param_json(strbuf *b, const c3d_param *p)
 {
     size_t i, n = c3d_param_elements(p);
-    int scalar = c3d_param_ndims(p) == 0 ||
-                 (c3d_param_type(p) == C3D_TYPE_CHAR && c3d_param_ndims(p) == 1);
+    int scalar =
+        c3d_param_ndims(p) == 0 || (c3d_param_type(p) == C3D_TYPE_CHAR && c3d_param_ndims(p) == 1);
     sb_reset(b);
-    if (!scalar)
-        sb_add(b, "[", 1);
+    if (!scalar) sb_add(b, "[", 1);
     for (i = 0; i < n; i++) {
-        if (i)
-            sb_add(b, ",", 1);
+        if (i) sb_add(b, ",", 1);
         if (c3d_param_type(p) == C3D_TYPE_CHAR) {
             sb_json_string(b, c3d_param_string(p, i));
         } else {
@@ -709,10 +692,8 @@ static const char *param_json(strbuf *b, const c3d_param *p)
             sb_json_number(b, v);
         }
     }
-    if (!scalar)
-        sb_add(b, "]", 1);
-    if (scalar && n == 0)
-        sb_add(b, "null", 4);
+    if (!scalar) sb_add(b, "]", 1);
+    if (scalar && n == 0) sb_add(b, "null", 4);
     return b->failed ? NULL : b->s;
 }
 
@@ -738,21 +719,20 @@ static int put_parameters(cat_writer *w, int64_t id, const c3d_file *f)
         bind_text(w, s, 6, param_json(&w->text, p));
         bind_text(w, s, 7, c3d_param_description(p));
         sqlite3_bind_int(s, 8, c3d_param_locked(p) != 0);
-        if (step_done(w, ST_PARAM, "cannot add a parameter") != 0)
-            return -1;
+        if (step_done(w, ST_PARAM, "cannot add a parameter") != 0) return -1;
     }
     return 0;
 }
 
-int cat_put_trial(cat_writer *w, const char *path, const cat_stamp *stamp,
-                  const c3d_file *file, int data_read, const char *error)
+int cat_put_trial(cat_writer *w, const char *path, const cat_stamp *stamp, const c3d_file *file,
+                  int data_read, const char *error)
 {
     int64_t id;
     c3d_info in;
-    if (cat_remove_trial(w, path) != 0 || put_trial_row(w, path, stamp, file, data_read, error) != 0)
+    if (cat_remove_trial(w, path) != 0 ||
+        put_trial_row(w, path, stamp, file, data_read, error) != 0)
         return -1;
-    if (file == NULL)
-        return 0;
+    if (file == NULL) return 0;
     id = sqlite3_last_insert_rowid(w->db);
     c3d_file_info(file, &in);
     if (put_points(w, id, file, in.points) != 0 ||

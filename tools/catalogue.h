@@ -18,8 +18,8 @@ typedef struct cat_writer cat_writer;
  * size or mtime changed and then its content hash too. */
 typedef struct cat_stamp {
     int64_t size;
-    int64_t mtime_ns;      /* nanoseconds since the epoch */
-    char sha256[65];       /* "" when not computed        */
+    int64_t mtime_ns; /* nanoseconds since the epoch */
+    char sha256[65];  /* "" when not computed        */
 } cat_stamp;
 
 /* Opens (creating it and its tables when needed) the catalogue at path for
@@ -38,15 +38,14 @@ void cat_writer_free(cat_writer *w);
 int cat_find(cat_writer *w, const char *path, int64_t *id, cat_stamp *stamp);
 /* Every catalogued path under root (root itself, or root + '/' ...), for
  * removing the rows of files that are gone: calls each(path, ctx). */
-int cat_paths_under(cat_writer *w, const char *root, void (*each)(const char *, void *),
-                    void *ctx);
+int cat_paths_under(cat_writer *w, const char *root, void (*each)(const char *, void *), void *ctx);
 
 /* Replaces path's rows (if any) by those of an open file (data_read: opened
  * with its data decoded); file NULL makes a trials row holding only the
  * stamp and error (an unreadable file).
  * Returns 0, or -1 on a database error (message in the writer). */
-int cat_put_trial(cat_writer *w, const char *path, const cat_stamp *stamp,
-                  const c3d_file *file, int data_read, const char *error);
+int cat_put_trial(cat_writer *w, const char *path, const cat_stamp *stamp, const c3d_file *file,
+                  int data_read, const char *error);
 /* A new size/mtime for a file whose content did not change. */
 int cat_touch_trial(cat_writer *w, int64_t id, const cat_stamp *stamp);
 /* Deletes path's rows (every table). */

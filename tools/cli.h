@@ -33,12 +33,12 @@ typedef struct cli_option {
 typedef struct cli_parsed cli_parsed;
 typedef struct cli_command {
     const char *name;
-    const char *summary;  /* one line for `c3dtool --help`          */
-    const char *help;     /* full text for `c3dtool COMMAND --help` */
+    const char *summary; /* one line for `c3dtool --help`          */
+    const char *help;    /* full text for `c3dtool COMMAND --help` */
     const cli_option *options;
     size_t noptions;
-    size_t npositional;     /* minimum number of positional arguments  */
-    size_t max_positional;  /* maximum (CLI_UNLIMITED: no maximum)     */
+    size_t npositional;    /* minimum number of positional arguments  */
+    size_t max_positional; /* maximum (CLI_UNLIMITED: no maximum)     */
     int (*run)(const cli_parsed *args, FILE *out);
     /* 1 for a command that reads no C3D file (synth): it takes none of the
      * reading options (cli_reading) */
@@ -53,7 +53,7 @@ typedef struct cli_command {
 typedef struct cli_reading {
     int strict;
     int no_warnings;
-    c3d_time_base time_base;  /* C3D_TIME_CAPTURE unless --time trial */
+    c3d_time_base time_base; /* C3D_TIME_CAPTURE unless --time trial */
 } cli_reading;
 
 /* The help paragraph of those options, printed after a reading command's
@@ -62,8 +62,8 @@ extern const char cli_reading_help[];
 
 /* One option given on the command line, in command-line order. */
 typedef struct cli_occurrence {
-    size_t option;        /* index into command->options */
-    const char *value;    /* "" for a flag               */
+    size_t option;     /* index into command->options */
+    const char *value; /* "" for a flag               */
 } cli_occurrence;
 
 /* Arguments after parsing; values[i] belongs to command->options[i] and is
@@ -77,7 +77,7 @@ struct cli_parsed {
     const char *values[CLI_MAX_OPTIONS];
     cli_occurrence *occurrences;
     size_t noccurrences;
-    cli_reading reading;  /* --strict, --no-warnings, --time */
+    cli_reading reading; /* --strict, --no-warnings, --time */
 };
 
 /* Value of the option named `name` (NULL if absent). */
@@ -89,8 +89,8 @@ const char *cli_value_at(const cli_parsed *args, const char *name, size_t k);
 /* Parses argv[first..argc) for `command`.  Returns CLI_OK, or CLI_USAGE
  * (CLI_FAIL when out of memory) after printing the error line; on failure
  * nothing is left to free.  *help is set when --help was seen. */
-int cli_parse(const cli_command *command, int argc, char **argv, int first,
-              cli_parsed *out, int *help);
+int cli_parse(const cli_command *command, int argc, char **argv, int first, cli_parsed *out,
+              int *help);
 void cli_parsed_free(cli_parsed *args);
 
 /* "c3dtool: message" on stderr; returns CLI_USAGE. */
@@ -119,15 +119,14 @@ int cli_error(const char *path, const char *fmt, ...)
 /* Opens path with the given c3d_open_flags; on failure prints the error
  * line and returns CLI_FAIL with *out NULL.  A file the library repaired
  * (it has diagnostics) gives its warning line (cli_opened). */
-int cli_open(const cli_reading *reading, const char *path, unsigned flags,
-             c3d_file **out);
+int cli_open(const cli_reading *reading, const char *path, unsigned flags, c3d_file **out);
 /* cli_open through an allocator (NULL: the library's), e.g. a c3d_pool's
  * for a command going through many files. */
 int cli_open_with(const cli_reading *reading, const char *path, unsigned flags,
                   const c3d_allocator *alloc, c3d_file **out);
 /* cli_open, then c3d_file_info into *info. */
-int cli_open_info(const cli_reading *reading, const char *path, unsigned flags,
-                  c3d_file **out, c3d_info *info);
+int cli_open_info(const cli_reading *reading, const char *path, unsigned flags, c3d_file **out,
+                  c3d_info *info);
 /* The error line of a failed open: the system's reason for a path that
  * cannot be read ("cannot open: No such file or directory"), else the
  * library's message at its offset.  Returns CLI_FAIL. */
@@ -144,8 +143,7 @@ int cli_opened(const cli_reading *reading, const char *path, c3d_file **file);
  * --no-warnings), CLI_OK; with --strict it is an error instead: the error
  * line "c3dtool: FILE: refused (--strict): MESSAGE (offset N)" and
  * CLI_FAIL, and the command must then write nothing. */
-int cli_warning(const cli_reading *reading, const char *path, uint64_t offset,
-                const char *fmt, ...)
+int cli_warning(const cli_reading *reading, const char *path, uint64_t offset, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
@@ -198,8 +196,7 @@ int cli_strcaseeq(const char *a, const char *b);
 /* Saves `file` to path with c3d_save_path (atomic) and the given options
  * (NULL: the file's own encoding); on failure prints the error line for
  * path and returns CLI_FAIL. */
-int cli_save(const c3d_file *file, const char *path,
-             const c3d_save_options *options);
+int cli_save(const c3d_file *file, const char *path, const c3d_save_options *options);
 /* The error line of a failed save or replacement of path (a target with
  * other hard links names --break-links); returns CLI_FAIL. */
 int cli_save_error(const char *path, c3d_status st, const c3d_error *err);
@@ -208,14 +205,21 @@ int cli_save_error(const char *path, c3d_status st, const c3d_error *err);
 
 /* --break-links and --no-wait, for the option tables of the commands that
  * write files (CLI_EDIT_OPTIONS) or only replace outputs (CLI_OUT_OPTIONS). */
-#define CLI_OUT_OPTIONS { "--break-links", 0 }
-#define CLI_EDIT_OPTIONS { "--break-links", 0 }, { "--no-wait", 0 }
+#define CLI_OUT_OPTIONS                                                                            \
+    {                                                                                              \
+        "--break-links", 0                                                                         \
+    }
+#define CLI_EDIT_OPTIONS                                                                           \
+    {"--break-links", 0},                                                                          \
+    {                                                                                              \
+        "--no-wait", 0                                                                             \
+    }
 /* c3d_save_options.flags for the options given (C3D_SAVE_BREAK_LINKS). */
 unsigned cli_save_flags(const cli_parsed *args);
 /* cli_save with options (NULL: the file's own encoding) and the flags of
  * the options given. */
-int cli_save_for(const cli_parsed *args, const c3d_file *file,
-                 const char *path, const c3d_save_options *options);
+int cli_save_for(const cli_parsed *args, const c3d_file *file, const char *path,
+                 const c3d_save_options *options);
 
 /* An in-place edit (out NULL, or the same file as in) holds an advisory
  * lock (flock) on the file from before it is read until after it is
@@ -225,19 +229,17 @@ int cli_save_for(const cli_parsed *args, const c3d_file *file,
 typedef struct cli_edit_lock {
     int fd;
 } cli_edit_lock;
-int cli_lock_edit(cli_edit_lock *lock, const cli_parsed *args, const char *in,
-                  const char *out);
+int cli_lock_edit(cli_edit_lock *lock, const cli_parsed *args, const char *in, const char *out);
 void cli_unlock_edit(cli_edit_lock *lock);
 
 /* "cannot WHAT: <c3d_strerror(st)>" error line for an edit the library
  * refused; returns CLI_FAIL. */
-int cli_edit_error(const char *path, uint64_t offset, c3d_status st,
-                   const char *what);
+int cli_edit_error(const char *path, uint64_t offset, c3d_status st, const char *what);
 /* The error line for a failed library call, "PREFIXMESSAGE [PARAM]" at
  * offset: err's message (c3d_strerror(st) when it has none) and the
  * GROUP:PARAM it names, if any.  Returns CLI_FAIL. */
-int cli_status_error(const char *path, uint64_t offset, const char *prefix,
-                     c3d_status st, const c3d_error *err);
+int cli_status_error(const char *path, uint64_t offset, const char *prefix, c3d_status st,
+                     const c3d_error *err);
 
 /* ---- names that are not there ---------------------------------------- */
 
@@ -268,9 +270,8 @@ typedef struct cli_selection {
  * c3d_point_index or c3d_analog_index; labels_param is no longer used
  * (an unknown item's error line has no offset: cli_no_label).  Prints an
  * error line and returns non-zero on failure. */
-int cli_select(const c3d_file *file, const char *path, const char *list,
-               uint32_t total, const char *kind,
-               long (*lookup)(const c3d_file *, const char *),
+int cli_select(const c3d_file *file, const char *path, const char *list, uint32_t total,
+               const char *kind, long (*lookup)(const c3d_file *, const char *),
                const char *labels_param, cli_selection *out);
 void cli_selection_free(cli_selection *sel);
 
@@ -362,14 +363,13 @@ int cli_plate_warning(const char *path, const char *fmt, ...)
 /* "N1,N2,...": 1-based plate numbers, none twice, each <= max (0: no
  * bound) into 0-based out->index.  CLI_OK, or CLI_USAGE after the error
  * line naming `option`. */
-int cli_parse_plate_list(const char *option, const char *list, uint64_t max,
-                         cli_selection *out);
+int cli_parse_plate_list(const char *option, const char *list, uint64_t max, cli_selection *out);
 
 /* --zero: NULL (the file's FORCE_PLATFORM:ZERO), "auto" or "A:B" (frames
  * in the file's numbering). */
 typedef struct cli_zero {
-    int source;          /* c3d_zero_source */
-    uint64_t lo, hi;     /* C3D_ZERO_FRAMES: the file's frame numbers */
+    int source;      /* c3d_zero_source */
+    uint64_t lo, hi; /* C3D_ZERO_FRAMES: the file's frame numbers */
 } cli_zero;
 /* CLI_OK, or CLI_USAGE after the error line. */
 int cli_parse_zero(const char *value, cli_zero *out);
@@ -377,8 +377,8 @@ int cli_parse_zero(const char *value, cli_zero *out);
 /* The usable plates of a selection and each one's options. */
 typedef struct cli_plate_set {
     size_t count;
-    uint32_t *index;               /* 0-based plates, in output order    */
-    c3d_force_options *options;    /* per plate: baseline settled        */
+    uint32_t *index;            /* 0-based plates, in output order    */
+    c3d_force_options *options; /* per plate: baseline settled        */
 } cli_plate_set;
 
 /* The plates of `wanted` (NULL or index NULL: every plate) that can be
@@ -436,7 +436,7 @@ extern const cli_command cmd_scale;
 extern const cli_command cmd_audit;
 extern const cli_command cmd_diff;
 extern const cli_command cmd_plot;
-extern const cli_command cmd_view;    /* cmd_view.c: the browser viewer page */
+extern const cli_command cmd_view; /* cmd_view.c: the browser viewer page */
 extern const cli_command cmd_rotations;
 extern const cli_command cmd_synth;
 extern const cli_command cmd_bench;
@@ -444,8 +444,8 @@ extern const cli_command cmd_bench;
 int cli_events_detect(const cli_parsed *args, FILE *out);
 extern const cli_command cmd_fill;
 extern const cli_command cmd_filter;
-extern const cli_command cmd_index;   /* cmd_index.c, or cmd_nocatalogue.c */
-extern const cli_command cmd_query;   /* cmd_query.c, or cmd_nocatalogue.c */
+extern const cli_command cmd_index; /* cmd_index.c, or cmd_nocatalogue.c */
+extern const cli_command cmd_query; /* cmd_query.c, or cmd_nocatalogue.c */
 
 /* ---- Many files, several at a time (cli_jobs.c) ----------------------- */
 
@@ -463,15 +463,14 @@ void cli_reuse_freed_memory(void);
 /* The files through each, with a progress bar (tools/progress.h) labelled
  * `label` on stderr while several files are worked through, unless quiet or
  * stderr is not a terminal. */
-int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs,
-                    cli_job_fn each, void *ctx, FILE *out, const char *label,
-                    int quiet);
+int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs, cli_job_fn each, void *ctx,
+                 FILE *out, const char *label, int quiet);
 /* What a command over FILE... tells each file's call (its ctx). */
 typedef struct cli_batch {
     const cli_reading *reading; /* the command's --strict, --no-warnings, --time */
-    int json;        /* --json given */
-    int several;     /* more than one FILE: each output says which file */
-    c3d_pool *pool;  /* several files, full opens: the arrays of a file done
+    int json;                   /* --json given */
+    int several;                /* more than one FILE: each output says which file */
+    c3d_pool *pool;             /* several files, full opens: the arrays of a file done
                       * go to the next (NULL: the library's allocator) */
 } cli_batch;
 /* A command's FILE... arguments through cli_run_jobs with its --jobs and

@@ -33,8 +33,7 @@ static int reading_option(const cli_command *command, int argc, char **argv, int
                           size_t name_len, const char *eq, cli_reading *r)
 {
     const char *arg = argv[*i], *value;
-    if (command->no_input)
-        return 0;
+    if (command->no_input) return 0;
     if ((name_len == 8 && strncmp(arg, "--strict", 8) == 0) ||
         (name_len == 13 && strncmp(arg, "--no-warnings", 13) == 0)) {
         if (eq) {
@@ -47,8 +46,7 @@ static int reading_option(const cli_command *command, int argc, char **argv, int
             r->no_warnings = 1;
         return 1;
     }
-    if (!(name_len == 6 && strncmp(arg, "--time", 6) == 0))
-        return 0;
+    if (!(name_len == 6 && strncmp(arg, "--time", 6) == 0)) return 0;
     if (eq) {
         value = eq + 1;
     } else if (*i + 1 < argc) {
@@ -72,20 +70,17 @@ const char *cli_value(const cli_parsed *args, const char *name)
 {
     size_t i;
     for (i = 0; i < args->command->noptions; i++)
-        if (strcmp(args->command->options[i].name, name) == 0)
-            return args->values[i];
+        if (strcmp(args->command->options[i].name, name) == 0) return args->values[i];
     return NULL;
 }
 
 /* Finds the option whose name is the text before '=' (or all of arg). */
-static long find_option(const cli_command *command, const char *arg,
-                        size_t name_len)
+static long find_option(const cli_command *command, const char *arg, size_t name_len)
 {
     size_t i;
     for (i = 0; i < command->noptions; i++) {
         const char *name = command->options[i].name;
-        if (strlen(name) == name_len && strncmp(name, arg, name_len) == 0)
-            return (long)i;
+        if (strlen(name) == name_len && strncmp(name, arg, name_len) == 0) return (long)i;
     }
     return -1;
 }
@@ -94,9 +89,7 @@ size_t cli_count(const cli_parsed *args, const char *name)
 {
     size_t i, n = 0;
     for (i = 0; i < args->noccurrences; i++)
-        if (strcmp(args->command->options[args->occurrences[i].option].name,
-                   name) == 0)
-            n++;
+        if (strcmp(args->command->options[args->occurrences[i].option].name, name) == 0) n++;
     return n;
 }
 
@@ -104,8 +97,7 @@ const char *cli_value_at(const cli_parsed *args, const char *name, size_t k)
 {
     size_t i;
     for (i = 0; i < args->noccurrences; i++)
-        if (strcmp(args->command->options[args->occurrences[i].option].name,
-                   name) == 0 && k-- == 0)
+        if (strcmp(args->command->options[args->occurrences[i].option].name, name) == 0 && k-- == 0)
             return args->occurrences[i].value;
     return NULL;
 }
@@ -125,8 +117,8 @@ static int parse_failed(cli_parsed *out, int rc)
     return rc;
 }
 
-int cli_parse(const cli_command *command, int argc, char **argv, int first,
-              cli_parsed *out, int *help)
+int cli_parse(const cli_command *command, int argc, char **argv, int first, cli_parsed *out,
+              int *help)
 {
     int i, options_done = 0;
     size_t room = argc > first ? (size_t)(argc - first) : 0u;
@@ -151,30 +143,26 @@ int cli_parse(const cli_command *command, int argc, char **argv, int first,
             const char *eq = strchr(arg, '=');
             size_t name_len = eq ? (size_t)(eq - arg) : strlen(arg);
             long k = find_option(command, arg, name_len);
-            int common = k < 0 ? reading_option(command, argc, argv, &i, name_len, eq,
-                                                &out->reading)
-                               : 0;
-            if (common == 1)
-                continue;
-            if (common != 0)
-                return parse_failed(out, CLI_USAGE);
+            int common =
+                k < 0 ? reading_option(command, argc, argv, &i, name_len, eq, &out->reading) : 0;
+            if (common == 1) continue;
+            if (common != 0) return parse_failed(out, CLI_USAGE);
             if (k < 0)
-                return parse_failed(out, cli_usage_error(
-                    "unknown option '%.*s' for %s (try 'c3dtool %s --help')",
-                    (int)name_len, arg, command->name, command->name));
+                return parse_failed(
+                    out, cli_usage_error("unknown option '%.*s' for %s (try 'c3dtool %s --help')",
+                                         (int)name_len, arg, command->name, command->name));
             if (command->options[k].takes_value) {
                 if (eq) {
                     out->values[k] = eq + 1;
                 } else if (i + 1 < argc) {
                     out->values[k] = argv[++i];
                 } else {
-                    return parse_failed(out, cli_usage_error(
-                        "option '%s' needs a value", arg));
+                    return parse_failed(out, cli_usage_error("option '%s' needs a value", arg));
                 }
             } else {
                 if (eq)
-                    return parse_failed(out, cli_usage_error(
-                        "option '%.*s' takes no value", (int)name_len, arg));
+                    return parse_failed(
+                        out, cli_usage_error("option '%.*s' takes no value", (int)name_len, arg));
                 out->values[k] = cli_flag_given;
             }
             out->occurrences[out->noccurrences].option = (size_t)k;
@@ -182,19 +170,17 @@ int cli_parse(const cli_command *command, int argc, char **argv, int first,
             out->noccurrences++;
         } else {
             if (out->npositional >= command->max_positional) {
-                if (*help)
-                    continue;
-                return parse_failed(out, cli_usage_error(
-                    "unexpected argument '%s' for %s", arg, command->name));
+                if (*help) continue;
+                return parse_failed(
+                    out, cli_usage_error("unexpected argument '%s' for %s", arg, command->name));
             }
             out->positional[out->npositional++] = arg;
         }
     }
     if (!*help && out->npositional < command->npositional)
-        return parse_failed(out, cli_usage_error(
-            "missing %s for %s (try 'c3dtool %s --help')",
-            out->npositional == 0 ? "FILE" : "argument",
-            command->name, command->name));
+        return parse_failed(out, cli_usage_error("missing %s for %s (try 'c3dtool %s --help')",
+                                                 out->npositional == 0 ? "FILE" : "argument",
+                                                 command->name, command->name));
     return CLI_OK;
 }
 
@@ -248,8 +234,7 @@ int cli_error(const char *path, const char *fmt, ...)
     return CLI_FAIL;
 }
 
-int cli_open(const cli_reading *reading, const char *path, unsigned flags,
-             c3d_file **out)
+int cli_open(const cli_reading *reading, const char *path, unsigned flags, c3d_file **out)
 {
     return cli_open_with(reading, path, flags, NULL, out);
 }
@@ -268,24 +253,23 @@ int cli_open_with(const cli_reading *reading, const char *path, unsigned flags,
     c3d_error err;
     c3d_status st;
 
-    memset(&options, 0, sizeof options); options.size = sizeof options;
+    memset(&options, 0, sizeof options);
+    options.size = sizeof options;
     memset(&err, 0, sizeof err);
     options.flags = flags;
     options.allocator = alloc;
     *out = NULL;
     st = c3d_open_path(out, path, &options, &err);
-    if (st == C3D_OK && *out != NULL)
-        return cli_opened(reading, path, out);
+    if (st == C3D_OK && *out != NULL) return cli_opened(reading, path, out);
     *out = NULL;
     return cli_open_error(path, st, &err);
 }
 
-int cli_open_info(const cli_reading *reading, const char *path, unsigned flags,
-                  c3d_file **out, c3d_info *info)
+int cli_open_info(const cli_reading *reading, const char *path, unsigned flags, c3d_file **out,
+                  c3d_info *info)
 {
     c3d_status st;
-    if (cli_open(reading, path, flags, out) != CLI_OK)
-        return CLI_FAIL;
+    if (cli_open(reading, path, flags, out) != CLI_OK) return CLI_FAIL;
     st = c3d_file_info(*out, info);
     if (st != C3D_OK) {
         c3d_close(*out);
@@ -330,15 +314,12 @@ static void warning_line(const char *path, const char *message)
 static int warn_or_refuse(const cli_reading *reading, const char *path, uint64_t offset,
                           const char *message)
 {
-    if (cli_strict(reading))
-        return cli_file_error(path, offset, "refused (--strict): %s", message);
-    if (reading == NULL || !reading->no_warnings)
-        warning_line(path, message);
+    if (cli_strict(reading)) return cli_file_error(path, offset, "refused (--strict): %s", message);
+    if (reading == NULL || !reading->no_warnings) warning_line(path, message);
     return CLI_OK;
 }
 
-int cli_warning(const cli_reading *reading, const char *path, uint64_t offset,
-                const char *fmt, ...)
+int cli_warning(const cli_reading *reading, const char *path, uint64_t offset, const char *fmt, ...)
 {
     char buf[1024];
     va_list ap;
@@ -356,8 +337,8 @@ int cli_opened(const cli_reading *reading, const char *path, c3d_file **file)
 
     if (n == 0 || c3d_diagnostic_at(*file, c3d_diagnostic_principal(*file), &d) != C3D_OK)
         return CLI_OK;
-    rc = cli_warning(reading, path, d.offset, "%zu repair%s: %s (c3dtool info %s lists them)",
-                     n, n == 1 ? "" : "s", d.message, path);
+    rc = cli_warning(reading, path, d.offset, "%zu repair%s: %s (c3dtool info %s lists them)", n,
+                     n == 1 ? "" : "s", d.message, path);
     if (rc != CLI_OK) {
         c3d_close(*file);
         *file = NULL;
@@ -372,16 +353,14 @@ int cli_layout(const char *value, int *wide)
     else if (strcmp(value, "long") == 0)
         *wide = 0;
     else
-        return cli_usage_error("--layout must be wide or long, not '%s'",
-                               value);
+        return cli_usage_error("--layout must be wide or long, not '%s'", value);
     return CLI_OK;
 }
 
 uint64_t cli_param_section_offset(const c3d_file *file)
 {
     const c3d_header *h = c3d_file_header(file);
-    if (h == NULL || h->parameter_block == 0)
-        return 0;
+    if (h == NULL || h->parameter_block == 0) return 0;
     return (uint64_t)(h->parameter_block - 1u) * 512u;
 }
 
@@ -389,15 +368,12 @@ int cli_parse_u64(const char *s, size_t len, uint64_t *out)
 {
     uint64_t v = 0;
     size_t i;
-    if (len == 0)
-        return -1;
+    if (len == 0) return -1;
     for (i = 0; i < len; i++) {
         unsigned d;
-        if (s[i] < '0' || s[i] > '9')
-            return -1;
+        if (s[i] < '0' || s[i] > '9') return -1;
         d = (unsigned)(s[i] - '0');
-        if (v > (UINT64_MAX - d) / 10u)
-            return -1;
+        if (v > (UINT64_MAX - d) / 10u) return -1;
         v = v * 10u + d;
     }
     *out = v;
@@ -409,10 +385,8 @@ static int select_all(const char *path, uint32_t total, cli_selection *out)
     uint32_t i;
     out->count = 0;
     out->index = malloc(((size_t)total + 1u) * sizeof *out->index);
-    if (out->index == NULL)
-        return cli_file_error(path, 0, "out of memory");
-    for (i = 0; i < total; i++)
-        out->index[i] = i;
+    if (out->index == NULL) return cli_file_error(path, 0, "out of memory");
+    for (i = 0; i < total; i++) out->index[i] = i;
     out->count = total;
     return 0;
 }
@@ -424,9 +398,8 @@ void cli_selection_free(cli_selection *sel)
     sel->count = 0;
 }
 
-int cli_select(const c3d_file *file, const char *path, const char *list,
-               uint32_t total, const char *kind,
-               long (*lookup)(const c3d_file *, const char *),
+int cli_select(const c3d_file *file, const char *path, const char *list, uint32_t total,
+               const char *kind, long (*lookup)(const c3d_file *, const char *),
                const char *labels_param, cli_selection *out)
 {
     size_t tokens = 1, len, pos = 0;
@@ -436,12 +409,10 @@ int cli_select(const c3d_file *file, const char *path, const char *list,
     (void)labels_param;
     out->index = NULL;
     out->count = 0;
-    if (list == NULL)
-        return select_all(path, total, out);
+    if (list == NULL) return select_all(path, total, out);
     len = strlen(list);
     for (p = list; *p; p++)
-        if (*p == ',')
-            tokens++;
+        if (*p == ',') tokens++;
     out->index = malloc(tokens * sizeof *out->index);
     token = malloc(len + 1u);
     if (out->index == NULL || token == NULL) {
@@ -453,8 +424,7 @@ int cli_select(const c3d_file *file, const char *path, const char *list,
         size_t end = pos, n;
         long found;
         uint64_t number;
-        while (end < len && list[end] != ',')
-            end++;
+        while (end < len && list[end] != ',') end++;
         n = end - pos;
         memcpy(token, list + pos, n);
         token[n] = '\0';
@@ -464,8 +434,7 @@ int cli_select(const c3d_file *file, const char *path, const char *list,
             return cli_usage_error("empty %s name in '%s'", kind, list);
         }
         found = lookup(file, token);
-        if (found < 0 && cli_parse_u64(token, n, &number) == 0 &&
-            number >= 1 && number <= total)
+        if (found < 0 && cli_parse_u64(token, n, &number) == 0 && number >= 1 && number <= total)
             found = (long)(number - 1u);
         if (found < 0 || (uint64_t)found >= total) {
             int rc = cli_no_label(file, path, kind, token);
@@ -494,20 +463,16 @@ static char upper_ascii(char c)
 static size_t edit_distance(const char *a, const char *b)
 {
     size_t row[CLI_NAME_MAX + 1u], la = strlen(a), lb = strlen(b), i, j;
-    if (la > CLI_NAME_MAX || lb > CLI_NAME_MAX)
-        return CLI_NAME_MAX + 1u;
-    for (j = 0; j <= lb; j++)
-        row[j] = j;
+    if (la > CLI_NAME_MAX || lb > CLI_NAME_MAX) return CLI_NAME_MAX + 1u;
+    for (j = 0; j <= lb; j++) row[j] = j;
     for (i = 1; i <= la; i++) {
         size_t diagonal = row[0];
         row[0] = i;
         for (j = 1; j <= lb; j++) {
             size_t above = row[j];
             size_t best = diagonal + (upper_ascii(a[i - 1]) == upper_ascii(b[j - 1]) ? 0u : 1u);
-            if (above + 1u < best)
-                best = above + 1u;
-            if (row[j - 1] + 1u < best)
-                best = row[j - 1] + 1u;
+            if (above + 1u < best) best = above + 1u;
+            if (row[j - 1] + 1u < best) best = row[j - 1] + 1u;
             row[j] = best;
             diagonal = above;
         }
@@ -527,22 +492,21 @@ void cli_suggest(const char *name, size_t n, const char *(*name_at)(const void *
         size_t d = candidate ? edit_distance(name, candidate) : CLI_NAME_MAX + 1u;
         size_t k;
         int seen = 0;
-        if (d > best)
-            continue;
+        if (d > best) continue;
         if (d < best) {
             best = d;
             found = 0;
         }
-        for (k = 0; k < found; k++)
-            seen |= cli_strcaseeq(picked[k], candidate);
-        if (!seen && found < 3)
-            snprintf(picked[found++], sizeof picked[0], "%s", candidate);
+        for (k = 0; k < found; k++) seen |= cli_strcaseeq(picked[k], candidate);
+        if (!seen && found < 3) snprintf(picked[found++], sizeof picked[0], "%s", candidate);
     }
-    if (best > limit || found == 0 || cap < 32)
-        return;
+    if (best > limit || found == 0 || cap < 32) return;
     for (i = 0; i < found; i++) {
-        int w = snprintf(out + len, cap - len, "%s%s", i == 0 ? "; did you mean " :
-                         i + 1 == found ? " or " : ", ", picked[i]);
+        int w = snprintf(out + len, cap - len, "%s%s",
+                         i == 0           ? "; did you mean "
+                         : i + 1 == found ? " or "
+                                          : ", ",
+                         picked[i]);
         if (w < 0 || (size_t)w >= cap - len - 1u) {
             out[0] = '\0';
             return;
@@ -568,8 +532,7 @@ int cli_no_label(const c3d_file *file, const char *path, const char *kind, const
     char hint[CLI_HINT_MAX];
     c3d_info info;
     int points = strcmp(kind, "point") == 0;
-    if (c3d_file_info(file, &info) != C3D_OK)
-        memset(&info, 0, sizeof info);
+    if (c3d_file_info(file, &info) != C3D_OK) memset(&info, 0, sizeof info);
     cli_suggest(name, points ? info.points : info.analog_channels,
                 points ? point_name_at : channel_name_at, file, hint, sizeof hint);
     return cli_error(path, "no %s '%s'%s", kind, name, hint);
@@ -578,8 +541,7 @@ int cli_no_label(const c3d_file *file, const char *path, const char *kind, const
 int cli_no_frame(const char *path, const char *range, const char *what, uint64_t first,
                  uint64_t count)
 {
-    if (count == 0)
-        return cli_error(path, "no %s to write: the file holds none", what);
+    if (count == 0) return cli_error(path, "no %s to write: the file holds none", what);
     return cli_error(path, "no %s in %s: the file holds %ss %llu to %llu", what,
                      range ? range : "the selection", what, (unsigned long long)first,
                      (unsigned long long)(first + count - 1u));
@@ -591,18 +553,13 @@ int cli_parse_frames(const char *s, uint64_t *lo, uint64_t *hi)
     *lo = 0;
     *hi = UINT64_MAX;
     if (colon == NULL) {
-        if (cli_parse_u64(s, strlen(s), lo) != 0)
-            return -1;
+        if (cli_parse_u64(s, strlen(s), lo) != 0) return -1;
         *hi = *lo;
         return 0;
     }
-    if (colon != s && cli_parse_u64(s, (size_t)(colon - s), lo) != 0)
-        return -1;
-    if (colon[1] != '\0' &&
-        cli_parse_u64(colon + 1, strlen(colon + 1), hi) != 0)
-        return -1;
-    if (colon == s && colon[1] == '\0')
-        return -1; /* ":" alone is most likely a mistake */
+    if (colon != s && cli_parse_u64(s, (size_t)(colon - s), lo) != 0) return -1;
+    if (colon[1] != '\0' && cli_parse_u64(colon + 1, strlen(colon + 1), hi) != 0) return -1;
+    if (colon == s && colon[1] == '\0') return -1; /* ":" alone is most likely a mistake */
     return *lo <= *hi ? 0 : -1;
 }
 
@@ -623,16 +580,12 @@ int cli_parse_number(const char *s, size_t len, double *out, int *integer)
     char *end;
     double v;
 
-    while (b < e && is_blank(s[b]))
-        b++;
-    while (e > b && is_blank(s[e - 1]))
-        e--;
-    if (e - b == 0 || e - b >= sizeof buf)
-        return -1;
+    while (b < e && is_blank(s[b])) b++;
+    while (e > b && is_blank(s[e - 1])) e--;
+    if (e - b == 0 || e - b >= sizeof buf) return -1;
     i = b;
     *integer = 1;
-    if (s[i] == '+' || s[i] == '-')
-        i++;
+    if (s[i] == '+' || s[i] == '-') i++;
     while (i < e && is_digit(s[i])) {
         i++;
         digits++;
@@ -645,28 +598,23 @@ int cli_parse_number(const char *s, size_t len, double *out, int *integer)
             digits++;
         }
     }
-    if (digits == 0)
-        return -1;
+    if (digits == 0) return -1;
     if (i < e && (s[i] == 'e' || s[i] == 'E')) {
         size_t exp_digits = 0;
         *integer = 0;
         i++;
-        if (i < e && (s[i] == '+' || s[i] == '-'))
-            i++;
+        if (i < e && (s[i] == '+' || s[i] == '-')) i++;
         while (i < e && is_digit(s[i])) {
             i++;
             exp_digits++;
         }
-        if (exp_digits == 0)
-            return -1;
+        if (exp_digits == 0) return -1;
     }
-    if (i != e)
-        return -1;
+    if (i != e) return -1;
     memcpy(buf, s + b, e - b);
     buf[e - b] = '\0';
     v = strtod(buf, &end);
-    if (*end != '\0' || !isfinite(v))
-        return -1;
+    if (*end != '\0' || !isfinite(v)) return -1;
     *out = v;
     return 0;
 }
@@ -679,7 +627,8 @@ int cli_parse_storage(const char *value, c3d_storage *out)
         *out = C3D_STORAGE_FLOAT;
     else
         return cli_usage_error("--storage must be int (or integer, as info says) or float, "
-                               "not '%s'", value);
+                               "not '%s'",
+                               value);
     return CLI_OK;
 }
 
@@ -687,33 +636,31 @@ int cli_strcaseeq(const char *a, const char *b)
 {
     for (;; a++, b++) {
         char x = *a, y = *b;
-        if (x >= 'a' && x <= 'z')
-            x = (char)(x - 'a' + 'A');
-        if (y >= 'a' && y <= 'z')
-            y = (char)(y - 'a' + 'A');
-        if (x != y)
-            return 0;
-        if (x == '\0')
-            return 1;
+        if (x >= 'a' && x <= 'z') x = (char)(x - 'a' + 'A');
+        if (y >= 'a' && y <= 'z') y = (char)(y - 'a' + 'A');
+        if (x != y) return 0;
+        if (x == '\0') return 1;
     }
 }
 
-int cli_status_error(const char *path, uint64_t offset, const char *prefix,
-                     c3d_status st, const c3d_error *err)
+int cli_status_error(const char *path, uint64_t offset, const char *prefix, c3d_status st,
+                     const c3d_error *err)
 {
     const char *message = err->message ? err->message : c3d_strerror(st);
     if (err->param[0] != '\0')
-        return cli_file_error(path, offset, "%s%s [%.*s]", prefix, message,
-                              (int)sizeof err->param, err->param);
+        return cli_file_error(path, offset, "%s%s [%.*s]", prefix, message, (int)sizeof err->param,
+                              err->param);
     return cli_file_error(path, offset, "%s%s", prefix, message);
 }
 
 int cli_save_error(const char *path, c3d_status st, const c3d_error *err)
 {
     if (st == C3D_ERR_LINKED)
-        return cli_file_error(path, 0, "cannot write: %s (--break-links "
+        return cli_file_error(path, 0,
+                              "cannot write: %s (--break-links "
                               "replaces it, the other names keep the old "
-                              "contents)", c3d_strerror(st));
+                              "contents)",
+                              c3d_strerror(st));
     return cli_status_error(path, err->offset, "cannot write: ", st, err);
 }
 
@@ -724,8 +671,7 @@ static int64_t write_stdout(void *ctx, const void *buf, size_t n)
     return n > 0 ? (int64_t)n : -1;
 }
 
-int cli_save(const c3d_file *file, const char *path,
-             const c3d_save_options *options)
+int cli_save(const c3d_file *file, const char *path, const c3d_save_options *options)
 {
     c3d_error err;
     c3d_status st;
@@ -739,16 +685,13 @@ int cli_save(const c3d_file *file, const char *path,
     } else {
         st = c3d_save_path(file, path, options, &err);
     }
-    if (st == C3D_OK)
-        return CLI_OK;
+    if (st == C3D_OK) return CLI_OK;
     return cli_save_error(path, st, &err);
 }
 
-int cli_edit_error(const char *path, uint64_t offset, c3d_status st,
-                   const char *what)
+int cli_edit_error(const char *path, uint64_t offset, c3d_status st, const char *what)
 {
-    return cli_file_error(path, offset, "cannot %s: %s", what,
-                          c3d_strerror(st));
+    return cli_file_error(path, offset, "cannot %s: %s", what, c3d_strerror(st));
 }
 
 uint64_t cli_param_offset(const c3d_file *file, const char *name)

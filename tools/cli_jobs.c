@@ -19,11 +19,9 @@ int cli_jobs_option(const char *value, unsigned *jobs)
 {
     uint64_t v;
     *jobs = 1;
-    if (value == NULL)
-        return CLI_OK;
+    if (value == NULL) return CLI_OK;
     if (cli_parse_u64(value, strlen(value), &v) != 0 || v < 1 || v > CLI_MAX_JOBS)
-        return cli_usage_error("--jobs wants a number from 1 to %u, not '%s'",
-                               CLI_MAX_JOBS, value);
+        return cli_usage_error("--jobs wants a number from 1 to %u, not '%s'", CLI_MAX_JOBS, value);
     *jobs = (unsigned)v;
     return CLI_OK;
 }
@@ -52,8 +50,8 @@ typedef struct job_runner {
     cli_job_fn each;
     void *ctx;
     job_slot *slots;
-    size_t finished;   /* slots done, for the progress bar */
-    int waiting;       /* the writer sleeps on ready */
+    size_t finished; /* slots done, for the progress bar */
+    int waiting;     /* the writer sleeps on ready */
     pthread_mutex_t lock;
     pthread_cond_t ready;
 } job_runner;
@@ -80,8 +78,7 @@ static void do_file(job_runner *r, size_t i)
         flockfile(mem); /* its own: every character written without a lock's atomics */
         rc = r->each(r->paths[i], mem, r->ctx);
         funlockfile(mem);
-        if (fclose(mem) != 0 && rc == CLI_OK)
-            rc = cli_file_error(r->paths[i], 0, "out of memory");
+        if (fclose(mem) != 0 && rc == CLI_OK) rc = cli_file_error(r->paths[i], 0, "out of memory");
     }
     pthread_mutex_lock(&r->lock);
     r->slots[i].buf = buf;
@@ -98,8 +95,7 @@ static void *job_worker(void *arg)
 {
     job_runner *r = arg;
     size_t i;
-    while (take_file(r, &i))
-        do_file(r, i);
+    while (take_file(r, &i)) do_file(r, i);
     return NULL;
 }
 
@@ -113,8 +109,8 @@ static int on_terminal(FILE *out)
 
 /* One file after the other straight to out; the bar is off the line while
  * a file is worked on, so its output and error lines never land on it. */
-static int run_in_turn(const char *const *paths, size_t n, cli_job_fn each,
-                       void *ctx, FILE *out, progress_bar *bar)
+static int run_in_turn(const char *const *paths, size_t n, cli_job_fn each, void *ctx, FILE *out,
+                       progress_bar *bar)
 {
     size_t i;
     int worst = CLI_OK;
@@ -124,8 +120,7 @@ static int run_in_turn(const char *const *paths, size_t n, cli_job_fn each,
         rc = each(paths[i], out, ctx);
         fflush(out);
         progress_set(bar, i + 1u);
-        if (rc > worst)
-            worst = rc;
+        if (rc > worst) worst = rc;
     }
     return worst;
 }
@@ -171,22 +166,18 @@ static void write_slot(job_runner *r, size_t i, FILE *out, int shared, progress_
                        int *worst)
 {
     if (r->slots[i].len > 0) {
-        if (shared)
-            progress_clear(bar);
+        if (shared) progress_clear(bar);
         fwrite(r->slots[i].buf, 1, r->slots[i].len, out);
-        if (shared)
-            fflush(out);
+        if (shared) fflush(out);
     }
     free(r->slots[i].buf);
     r->slots[i].buf = NULL;
     progress_set(bar, finished_count(r));
-    if (r->slots[i].rc > *worst)
-        *worst = r->slots[i].rc;
+    if (r->slots[i].rc > *worst) *worst = r->slots[i].rc;
 }
 
-int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs,
-                    cli_job_fn each, void *ctx, FILE *out, const char *label,
-                    int quiet)
+int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs, cli_job_fn each, void *ctx,
+                 FILE *out, const char *label, int quiet)
 {
     job_runner r;
     pthread_t threads[CLI_MAX_JOBS];
@@ -195,8 +186,7 @@ int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs,
     int worst = CLI_OK, shared = on_terminal(out);
 
     /* a bar only for many files: one file's command is its own business */
-    progress_begin(&bar, n > 1 && progress_wanted(quiet), label,
-                   PROGRESS_ITEMS, "files", n);
+    progress_begin(&bar, n > 1 && progress_wanted(quiet), label, PROGRESS_ITEMS, "files", n);
     if (jobs <= 1 || n <= 1) {
         worst = run_in_turn(paths, n, each, ctx, out, &bar);
         progress_end(&bar);
@@ -214,19 +204,15 @@ int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs,
     }
     pthread_mutex_init(&r.lock, NULL);
     pthread_cond_init(&r.ready, NULL);
-    if (jobs > n)
-        jobs = (unsigned)n;
+    if (jobs > n) jobs = (unsigned)n;
     /* jobs - 1 threads; this one works too, writing out each file's output
      * as soon as every earlier one is out (no thread sits idle waiting) */
     for (i = 0; i + 1 < jobs; i++)
-        if (pthread_create(&threads[started], NULL, job_worker, &r) == 0)
-            started++;
+        if (pthread_create(&threads[started], NULL, job_worker, &r) == 0) started++;
     for (i = 0;;) {
         size_t mine;
-        while (i < n && slot_done(&r, i))
-            write_slot(&r, i++, out, shared, &bar, &worst);
-        if (!take_file(&r, &mine))
-            break;
+        while (i < n && slot_done(&r, i)) write_slot(&r, i++, out, shared, &bar, &worst);
+        if (!take_file(&r, &mine)) break;
         do_file(&r, mine);
     }
     for (; i < n; i++) {
@@ -235,33 +221,29 @@ int cli_run_jobs(const char *const *paths, size_t n, unsigned jobs,
     }
     fflush(out);
     progress_end(&bar);
-    for (i = 0; i < started; i++)
-        pthread_join(threads[i], NULL);
+    for (i = 0; i < started; i++) pthread_join(threads[i], NULL);
     pthread_cond_destroy(&r.ready);
     pthread_mutex_destroy(&r.lock);
     free(r.slots);
     return worst;
 }
 
-int cli_each_file(const cli_parsed *args, cli_job_fn each, FILE *out, const char *label,
-                  int pooled)
+int cli_each_file(const cli_parsed *args, cli_job_fn each, FILE *out, const char *label, int pooled)
 {
     unsigned jobs;
     cli_batch b;
     int rc;
-    if (cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK)
-        return CLI_USAGE;
+    if (cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK) return CLI_USAGE;
     b.reading = &args->reading;
     b.json = cli_value(args, "--json") != NULL;
     b.several = args->npositional > 1;
     b.pool = NULL;
     if (b.several) {
         cli_reuse_freed_memory();
-        if (pooled && (b.pool = c3d_pool_new(0)) == NULL)
-            return cli_usage_error("out of memory");
+        if (pooled && (b.pool = c3d_pool_new(0)) == NULL) return cli_usage_error("out of memory");
     }
-    rc = cli_run_jobs((const char *const *)args->positional, args->npositional, jobs,
-                         each, &b, out, label, cli_value(args, "--quiet") != NULL);
+    rc = cli_run_jobs((const char *const *)args->positional, args->npositional, jobs, each, &b, out,
+                      label, cli_value(args, "--quiet") != NULL);
     c3d_pool_free(b.pool);
     return rc;
 }

@@ -25,16 +25,14 @@ int cli_output_open(cli_output *o, const char *path, unsigned flags)
     }
     memset(&err, 0, sizeof err);
     st = c3d_replace_begin(path, flags, &o->replacement, &err);
-    if (st != C3D_OK)
-        return cli_save_error(path, st, &err);
+    if (st != C3D_OK) return cli_save_error(path, st, &err);
     /* the stream gets its own descriptor: the replacement's stays open
      * for the fsync and the rename */
     fd = dup(c3d_replace_fd(o->replacement));
     o->fp = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (o->fp == NULL) {
         int e = errno;
-        if (fd >= 0)
-            close(fd);
+        if (fd >= 0) close(fd);
         c3d_replace_abort(o->replacement);
         o->replacement = NULL;
         return cli_file_error(path, 0, "cannot write: %s", strerror(e));
@@ -44,8 +42,7 @@ int cli_output_open(cli_output *o, const char *path, unsigned flags)
 
 void cli_output_abort(cli_output *o)
 {
-    if (o->fp != NULL && o->fp != stdout)
-        fclose(o->fp);
+    if (o->fp != NULL && o->fp != stdout) fclose(o->fp);
     c3d_replace_abort(o->replacement);
     o->fp = NULL;
     o->replacement = NULL;
@@ -57,25 +54,23 @@ int cli_output_commit(cli_output *o)
     c3d_status st;
     int e = 0;
 
-    if (fflush(o->fp) != 0 || ferror(o->fp))
-        e = errno ? errno : EIO;
+    if (fflush(o->fp) != 0 || ferror(o->fp)) e = errno ? errno : EIO;
     if (o->fp == stdout) {
         o->fp = NULL;
-        return e ? cli_file_error(o->path, 0, "cannot write: %s", strerror(e))
-                 : CLI_OK;
+        return e ? cli_file_error(o->path, 0, "cannot write: %s", strerror(e)) : CLI_OK;
     }
-    if (fclose(o->fp) != 0 && e == 0)
-        e = errno ? errno : EIO;
+    if (fclose(o->fp) != 0 && e == 0) e = errno ? errno : EIO;
     o->fp = NULL;
     if (e != 0) {
         cli_output_abort(o);
-        return cli_file_error(o->path, 0, "cannot write: writing the "
-                              "temporary file failed: %s", strerror(e));
+        return cli_file_error(o->path, 0,
+                              "cannot write: writing the "
+                              "temporary file failed: %s",
+                              strerror(e));
     }
     memset(&err, 0, sizeof err);
     st = c3d_replace_commit(o->replacement, &err);
     o->replacement = NULL;
-    if (st != C3D_OK)
-        return cli_save_error(o->path, st, &err);
+    if (st != C3D_OK) return cli_save_error(o->path, st, &err);
     return CLI_OK;
 }

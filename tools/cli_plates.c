@@ -50,29 +50,24 @@ static void plate_note(const char *path, const char *fmt, ...)
     va_end(ap);
 }
 
-int cli_parse_plate_list(const char *option, const char *list, uint64_t max,
-                         cli_selection *out)
+int cli_parse_plate_list(const char *option, const char *list, uint64_t max, cli_selection *out)
 {
     size_t n = 1, k = 0;
     const char *s;
     memset(out, 0, sizeof *out);
-    for (s = list; *s; s++)
-        n += *s == ',';
+    for (s = list; *s; s++) n += *s == ',';
     out->index = malloc(n * sizeof *out->index);
-    if (out->index == NULL)
-        return cli_usage_error("out of memory");
+    if (out->index == NULL) return cli_usage_error("out of memory");
     s = list;
     for (k = 0; k < n; k++) {
         size_t len = strcspn(s, ","), j;
         uint64_t v;
-        if (cli_parse_u64(s, len, &v) != 0 || v < 1 || (max > 0 && v > max) ||
-            v > UINT32_MAX) {
+        if (cli_parse_u64(s, len, &v) != 0 || v < 1 || (max > 0 && v > max) || v > UINT32_MAX) {
             cli_selection_free(out);
             if (max > 0)
                 return cli_usage_error("%s: '%.*s' is not a plate number from 1 to %" PRIu64,
                                        option, (int)len, s, max);
-            return cli_usage_error("%s must list plate numbers from 1, not '%s'", option,
-                                   list);
+            return cli_usage_error("%s must list plate numbers from 1, not '%s'", option, list);
         }
         for (j = 0; j < k; j++)
             if (out->index[j] == v - 1u) {
@@ -90,8 +85,7 @@ int cli_parse_zero(const char *value, cli_zero *out)
 {
     memset(out, 0, sizeof *out);
     out->source = C3D_ZERO_FILE;
-    if (value == NULL)
-        return CLI_OK;
+    if (value == NULL) return CLI_OK;
     if (strcmp(value, "auto") == 0) {
         out->source = C3D_ZERO_AUTO;
         return CLI_OK;
@@ -111,9 +105,9 @@ static int zero_indices(const char *path, const c3d_info *info, const cli_zero *
     uint64_t last = info->first_frame + (uint64_t)info->frames; /* one past */
     if (zero->lo < info->first_frame || zero->hi >= last)
         return cli_file_error(path, 0,
-                              "--zero %" PRIu64 ":%" PRIu64 " is outside the file's frames %"
-                              PRIu64 ":%" PRIu64, zero->lo, zero->hi,
-                              (uint64_t)info->first_frame, last - 1u);
+                              "--zero %" PRIu64 ":%" PRIu64 " is outside the file's frames %" PRIu64
+                              ":%" PRIu64,
+                              zero->lo, zero->hi, (uint64_t)info->first_frame, last - 1u);
     out[0] = zero->lo - info->first_frame;
     out[1] = zero->hi - info->first_frame;
     return CLI_OK;
@@ -122,8 +116,7 @@ static int zero_indices(const char *path, const c3d_info *info, const cli_zero *
 /* " [PARAM]" of an error, or "". */
 static const char *param_suffix(const c3d_error *err, char *buf, size_t size)
 {
-    if (err->param[0] == '\0')
-        return "";
+    if (err->param[0] == '\0') return "";
     snprintf(buf, size, " [%s]", err->param);
     return buf;
 }
@@ -145,18 +138,15 @@ static int check_unbaselined(const char *path, const c3d_file *file, size_t plat
     char zero_text[64];
     int32_t z0 = 0, z1 = 0;
 
-    if (o->flags & C3D_FORCES_NO_BASELINE)
-        return CLI_OK;
-    if (c3d_plate_baseline(file, plate, o, &z, NULL) != C3D_OK || z.has_window)
-        return CLI_OK;
+    if (o->flags & C3D_FORCES_NO_BASELINE) return CLI_OK;
+    if (c3d_plate_baseline(file, plate, o, &z, NULL) != C3D_OK || z.has_window) return CLI_OK;
     probe.zero = C3D_ZERO_AUTO;
     if (c3d_plate_baseline(file, plate, &probe, &z, NULL) != C3D_OK || !z.has_window ||
         !(fabs(z.normal_force) > threshold))
         return CLI_OK;
-    if (zp != NULL && c3d_param_int(zp, 0, &z0) == C3D_OK &&
-        c3d_param_int(zp, 1, &z1) == C3D_OK)
-        snprintf(zero_text, sizeof zero_text, "FORCE_PLATFORM:ZERO is %" PRId32 ",%" PRId32,
-                 z0, z1);
+    if (zp != NULL && c3d_param_int(zp, 0, &z0) == C3D_OK && c3d_param_int(zp, 1, &z1) == C3D_OK)
+        snprintf(zero_text, sizeof zero_text, "FORCE_PLATFORM:ZERO is %" PRId32 ",%" PRId32, z0,
+                 z1);
     else
         snprintf(zero_text, sizeof zero_text, "there is no FORCE_PLATFORM:ZERO");
     return cli_plate_warning(path,
@@ -170,8 +160,8 @@ static int check_unbaselined(const char *path, const c3d_file *file, size_t plat
  * the window found once (reported), else the file's ZERO (checked). */
 static c3d_status settle_baseline(const char *path, const c3d_file *file, size_t plate,
                                   const cli_zero *zero, const uint64_t frames[2],
-                                  const c3d_info *info, c3d_force_options *o,
-                                  c3d_error *err, int *rc)
+                                  const c3d_info *info, c3d_force_options *o, c3d_error *err,
+                                  int *rc)
 {
     c3d_plate_zero z;
     c3d_status st;
@@ -194,9 +184,9 @@ static c3d_status settle_baseline(const char *path, const c3d_file *file, size_t
     o->zero = C3D_ZERO_FRAMES;
     o->zero_frames[0] = z.frames[0];
     o->zero_frames[1] = z.frames[1];
-    plate_note(path, "plate %zu baseline: frames %" PRIu64 ":%" PRIu64
-               " (--zero auto; %.3g N unloaded)", plate + 1u,
-               info->first_frame + z.frames[0], info->first_frame + z.frames[1],
+    plate_note(path,
+               "plate %zu baseline: frames %" PRIu64 ":%" PRIu64 " (--zero auto; %.3g N unloaded)",
+               plate + 1u, info->first_frame + z.frames[0], info->first_frame + z.frames[1],
                z.normal_force);
     return C3D_OK;
 }
@@ -209,8 +199,7 @@ static c3d_status probe_plate(const c3d_file *file, size_t plate, const c3d_forc
     c3d_force_sample one;
     uint64_t rows = (o->flags & C3D_FORCES_POINT_RATE) ? info->frames : c3d_analog_samples(file);
     c3d_status st = c3d_plate_at(file, plate, &model, err);
-    if (st != C3D_OK || info->analog_channels == 0 || info->samples_per_frame == 0)
-        return st;
+    if (st != C3D_OK || info->analog_channels == 0 || info->samples_per_frame == 0) return st;
     return c3d_plate_forces(file, plate, o, 0, rows > 0 ? 1u : 0u, &one, err);
 }
 
@@ -225,8 +214,7 @@ static int none_usable(const char *path, const cli_selection *wanted, const c3d_
         int w = snprintf(line + used, sizeof line - used, "%splate %" PRIu32 ": %s%s",
                          k ? "; " : "", wanted->index[k] + 1u, reason(&errs[k], sts[k]),
                          param_suffix(&errs[k], param, sizeof param));
-        if (w < 0)
-            break;
+        if (w < 0) break;
         used += (size_t)w;
     }
     return cli_file_error(path, wanted->count ? errs[0].offset : 0, "no usable force plate: %s",
@@ -241,12 +229,12 @@ int cli_plate_set_open(cli_plate_set *set, const char *path, const c3d_file *fil
                        const c3d_force_options *base, const cli_zero *zero,
                        const cli_selection *wanted)
 {
-    cli_selection all = { NULL, 0 };
+    cli_selection all = {NULL, 0};
     const cli_selection *w = wanted;
     c3d_error *errs = NULL;
     c3d_status *sts = NULL;
     c3d_info info;
-    uint64_t frames[2] = { 0, 0 };
+    uint64_t frames[2] = {0, 0};
     size_t k, skipped = 0;
     int rc = CLI_OK;
 
@@ -257,10 +245,8 @@ int cli_plate_set_open(cli_plate_set *set, const char *path, const c3d_file *fil
     if (w == NULL || w->index == NULL) {
         all.count = c3d_plate_count(file);
         all.index = malloc((all.count + 1u) * sizeof *all.index);
-        if (all.index == NULL)
-            return cli_file_error(path, 0, "out of memory");
-        for (k = 0; k < all.count; k++)
-            all.index[k] = (uint32_t)k;
+        if (all.index == NULL) return cli_file_error(path, 0, "out of memory");
+        for (k = 0; k < all.count; k++) all.index[k] = (uint32_t)k;
         w = &all;
     }
     set->index = malloc((w->count + 1u) * sizeof *set->index);
@@ -284,8 +270,7 @@ int cli_plate_set_open(cli_plate_set *set, const char *path, const c3d_file *fil
         }
     }
     /* none left: one error line with every reason; else a warning each */
-    if (rc == CLI_OK && set->count == 0 && w->count > 0)
-        rc = none_usable(path, w, errs, sts);
+    if (rc == CLI_OK && set->count == 0 && w->count > 0) rc = none_usable(path, w, errs, sts);
     for (k = 0; k < w->count && rc == CLI_OK; k++)
         if (sts[k] != C3D_OK && skipped++ < SKIPPED_PLATES_SHOWN) {
             char param[80];
@@ -299,8 +284,7 @@ int cli_plate_set_open(cli_plate_set *set, const char *path, const c3d_file *fil
     free(errs);
     free(sts);
     free(all.index);
-    if (rc != CLI_OK)
-        cli_plate_set_free(set);
+    if (rc != CLI_OK) cli_plate_set_free(set);
     return rc;
 }
 

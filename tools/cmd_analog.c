@@ -25,8 +25,7 @@ static const char analog_help[] =
     "                        (case-insensitive) or a 1-based index.\n";
 
 static const cli_option analog_options[] = {
-    { "--raw", 0 }, { "--layout", 1 }, { "--channels", 1 }, { "--physical", 0 }
-};
+    {"--raw", 0}, {"--layout", 1}, {"--channels", 1}, {"--physical", 0}};
 
 typedef struct analog_view {
     const double *physical; /* exactly one of these is used */
@@ -41,8 +40,7 @@ static double sample_value(const analog_view *v, uint64_t sample, uint32_t ch)
 }
 
 static void write_wide(FILE *out, const c3d_file *file, const analog_view *v,
-                       const cli_selection *sel, uint64_t samples, double rate,
-                       double origin)
+                       const cli_selection *sel, uint64_t samples, double rate, double origin)
 {
     uint64_t s;
     size_t k;
@@ -92,12 +90,10 @@ static int run_analog(const cli_parsed *args, FILE *out)
     cli_selection sel;
     analog_view view;
 
-    if (cli_layout(layout, &wide) != CLI_OK)
-        return CLI_USAGE;
+    if (cli_layout(layout, &wide) != CLI_OK) return CLI_USAGE;
     if (cli_value(args, "--raw") && cli_value(args, "--physical"))
         return cli_usage_error("--raw and --physical exclude each other");
-    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK)
-        return CLI_FAIL;
+    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK) return CLI_FAIL;
     samples = c3d_analog_samples(file);
     view.nchannels = info.analog_channels;
     view.raw = NULL;
@@ -106,18 +102,16 @@ static int run_analog(const cli_parsed *args, FILE *out)
         view.raw = c3d_analog_raw(file);
     else
         view.physical = c3d_analog_physical(file);
-    if (samples > 0 && info.analog_channels > 0 && view.raw == NULL &&
-        view.physical == NULL) {
+    if (samples > 0 && info.analog_channels > 0 && view.raw == NULL && view.physical == NULL) {
         c3d_close(file);
         return cli_file_error(path, 0, "no analog data");
     }
-    if (info.analog_channels == 0)
-        samples = 0;
-    rc = cli_select(file, path, list, info.analog_channels, "channel",
-                    c3d_analog_index, "ANALOG:LABELS", &sel);
+    if (info.analog_channels == 0) samples = 0;
+    rc = cli_select(file, path, list, info.analog_channels, "channel", c3d_analog_index,
+                    "ANALOG:LABELS", &sel);
     if (rc == 0 && sel.count == 0)
         rc = cli_error(path, "no analog channel to write: the file has none "
-                       "(ANALOG:USED is 0)");
+                             "(ANALOG:USED is 0)");
     else if (rc == 0 && samples == 0)
         rc = cli_error(path, "no analog sample to write: the file holds %s",
                        info.frames == 0 ? "no frame" : "no sample per frame");
@@ -136,8 +130,11 @@ static int run_analog(const cli_parsed *args, FILE *out)
     return CLI_OK;
 }
 
-const cli_command cmd_analog = {
-    "analog", "analog samples as CSV (physical units or --raw)",
-    analog_help, analog_options,
-    sizeof analog_options / sizeof analog_options[0], 1, 1, run_analog
-};
+const cli_command cmd_analog = {"analog",
+                                "analog samples as CSV (physical units or --raw)",
+                                analog_help,
+                                analog_options,
+                                sizeof analog_options / sizeof analog_options[0],
+                                1,
+                                1,
+                                run_analog};

@@ -33,9 +33,7 @@ static const char audit_help[] =
     "with --json each file is one line, {\"file\": PATH, \"findings\": [...]}.\n"
     "The exit status is 1 if any file could not be read.\n";
 
-static const cli_option audit_options[] = {
-    { "--json", 0 }, { "--jobs", 1 }, { "--quiet", 0 }
-};
+static const cli_option audit_options[] = {{"--json", 0}, {"--jobs", 1}, {"--quiet", 0}};
 
 /* Sort key: file-level findings (-1) first, then by channel; the library's
  * order is kept among equal keys. */
@@ -84,8 +82,7 @@ static void print_json(FILE *out, const ordered *list, size_t n, const char *pat
         fputs(",\"message\":", out);
         json_string(out, x->message);
         for (k = 0; k < x->nvalues && k < C3D_AUDIT_MAX_VALUES; k++) {
-            if (x->value_names[k] == NULL || reserved_key(x->value_names[k]))
-                continue;
+            if (x->value_names[k] == NULL || reserved_key(x->value_names[k])) continue;
             fputc(',', out);
             json_string(out, x->value_names[k]);
             fputc(':', out);
@@ -99,8 +96,7 @@ static void print_json(FILE *out, const ordered *list, size_t n, const char *pat
         fputs(n ? "\n]\n" : "]\n", out);
 }
 
-static void print_text(FILE *out, const c3d_file *file, const ordered *list,
-                       size_t n)
+static void print_text(FILE *out, const c3d_file *file, const ordered *list, size_t n)
 {
     size_t i;
     long group = -2;
@@ -156,8 +152,7 @@ static int audit_file(const char *path, FILE *out, void *vctx)
     if (ctx->json) {
         print_json(out, list, n, ctx->several ? path : NULL);
     } else {
-        if (ctx->several)
-            cli_file_heading(out, path);
+        if (ctx->several) cli_file_heading(out, path);
         print_text(out, file, list, n);
     }
     free(list);
@@ -171,8 +166,11 @@ static int run_audit(const cli_parsed *args, FILE *out)
     return cli_each_file(args, audit_file, out, "audit", 1);
 }
 
-const cli_command cmd_audit = {
-    "audit", "audit the analog scaling (findings per file and channel)",
-    audit_help, audit_options,
-    sizeof audit_options / sizeof audit_options[0], 1, CLI_UNLIMITED, run_audit
-};
+const cli_command cmd_audit = {"audit",
+                               "audit the analog scaling (findings per file and channel)",
+                               audit_help,
+                               audit_options,
+                               sizeof audit_options / sizeof audit_options[0],
+                               1,
+                               CLI_UNLIMITED,
+                               run_audit};

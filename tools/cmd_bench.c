@@ -77,12 +77,10 @@ static const char bench_help[] =
     "  --quiet      no progress bar (one is shown on stderr over several\n"
     "               files when stderr is a terminal)\n";
 
-static const cli_option bench_options[] = {
-    { "--repeat", 1 }, { "--threads", 1 }, { "--from", 1 },
-    { "--params-only", 0 }, { "--stream", 0 }, { "--points", 1 },
-    { "--channels", 1 }, { "--write", 1 }, { "--jobs", 1 }, { "--reuse", 0 },
-    { "--quiet", 0 }
-};
+static const cli_option bench_options[] = {{"--repeat", 1},      {"--threads", 1}, {"--from", 1},
+                                           {"--params-only", 0}, {"--stream", 0},  {"--points", 1},
+                                           {"--channels", 1},    {"--write", 1},   {"--jobs", 1},
+                                           {"--reuse", 0},       {"--quiet", 0}};
 
 enum bench_mode { M_FULL, M_PARAMS, M_STREAM, M_SUBSET, M_WRITE };
 enum bench_door { D_PATH, D_MEMORY, D_IO };
@@ -95,7 +93,7 @@ typedef struct bench_opts {
     const char *points, *channels; /* M_SUBSET */
     const char *encoding;          /* M_WRITE */
     c3d_save_options save;
-    const cli_reading *reading;    /* --strict, --no-warnings */
+    const cli_reading *reading; /* --strict, --no-warnings */
 } bench_opts;
 
 static double now_s(void)
@@ -143,8 +141,7 @@ static double peak_bytes(void)
         }
         fclose(f);
     }
-    if (getrusage(RUSAGE_SELF, &ru) == 0)
-        return (double)ru.ru_maxrss * 1024.0;
+    if (getrusage(RUSAGE_SELF, &ru) == 0) return (double)ru.ru_maxrss * 1024.0;
     return 0.0;
 }
 
@@ -156,11 +153,9 @@ static void *big_alloc(size_t n)
     const size_t huge = (size_t)2 << 20;
     void *p = NULL;
     size_t whole;
-    if (n < huge)
-        return malloc(n ? n : 1u);
+    if (n < huge) return malloc(n ? n : 1u);
     whole = (n + huge - 1u) & ~(huge - 1u);
-    if (posix_memalign(&p, huge, whole) != 0)
-        return NULL;
+    if (posix_memalign(&p, huge, whole) != 0) return NULL;
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     (void)madvise(p, whole, MADV_HUGEPAGE);
 #endif
@@ -172,8 +167,7 @@ static void *big_alloc(size_t n)
 static int64_t fd_read(void *ctx, void *buf, size_t n)
 {
     ssize_t r;
-    do
-        r = read(*(int *)ctx, buf, n);
+    do r = read(*(int *)ctx, buf, n);
     while (r < 0 && errno == EINTR);
     return r;
 }
@@ -203,8 +197,7 @@ static int load_file(const char *path, loaded *l)
     size_t got = 0;
     l->bytes = NULL;
     l->size = 0;
-    if (f == NULL)
-        return cli_file_error(path, 0, "cannot open: %s", strerror(errno));
+    if (f == NULL) return cli_file_error(path, 0, "cannot open: %s", strerror(errno));
     if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
         fclose(f);
         return cli_file_error(path, 0, "not a regular file");
@@ -217,8 +210,7 @@ static int load_file(const char *path, loaded *l)
     }
     while (got < l->size) {
         size_t r = fread(l->bytes + got, 1, l->size - got, f);
-        if (r == 0)
-            break;
+        if (r == 0) break;
         got += r;
     }
     fclose(f);
@@ -236,17 +228,16 @@ typedef struct bench_run {
     const char *path;
     const bench_opts *o;
     const c3d_allocator *alloc; /* --reuse, else NULL */
-    const loaded *mem;       /* D_MEMORY */
+    const loaded *mem;          /* D_MEMORY */
     uint32_t *points, *channels;
     size_t npoints, nchannels;
-    c3d_file *opened;        /* M_WRITE */
-    size_t written;          /* M_WRITE */
+    c3d_file *opened; /* M_WRITE */
+    size_t written;   /* M_WRITE */
 } bench_run;
 
 static int report_open(const char *path, c3d_status st, const c3d_error *err)
 {
-    return cli_file_error(path, err->offset, "%s",
-                          err->message ? err->message : c3d_strerror(st));
+    return cli_file_error(path, err->offset, "%s", err->message ? err->message : c3d_strerror(st));
 }
 
 static int open_file(const bench_run *b, unsigned flags, unsigned threads, c3d_file **f)
@@ -254,7 +245,8 @@ static int open_file(const bench_run *b, unsigned flags, unsigned threads, c3d_f
     c3d_open_options oo;
     c3d_error err;
     c3d_status st;
-    memset(&oo, 0, sizeof oo); oo.size = sizeof oo;
+    memset(&oo, 0, sizeof oo);
+    oo.size = sizeof oo;
     memset(&err, 0, sizeof err);
     oo.flags = flags;
     oo.threads = threads;
@@ -264,8 +256,7 @@ static int open_file(const bench_run *b, unsigned flags, unsigned threads, c3d_f
     } else if (b->o->door == D_IO) {
         int fd = open(b->path, O_RDONLY);
         c3d_io io = {fd_read, fd_seek, fd_size, &fd};
-        if (fd < 0)
-            return cli_file_error(b->path, 0, "cannot open: %s", strerror(errno));
+        if (fd < 0) return cli_file_error(b->path, 0, "cannot open: %s", strerror(errno));
         st = c3d_open_io(f, &io, &oo, &err);
         close(fd);
     } else {
@@ -280,7 +271,8 @@ static int open_stream(const bench_run *b, c3d_stream **s, int *fd)
     c3d_status st;
     c3d_open_options oo;
     memset(&err, 0, sizeof err);
-    memset(&oo, 0, sizeof oo); oo.size = sizeof oo;
+    memset(&oo, 0, sizeof oo);
+    oo.size = sizeof oo;
     oo.allocator = b->alloc;
     *fd = -1;
     if (b->o->door == D_MEMORY) {
@@ -289,17 +281,14 @@ static int open_stream(const bench_run *b, c3d_stream **s, int *fd)
         static const c3d_io proto = {fd_read, fd_seek, fd_size, NULL};
         c3d_io io = proto;
         *fd = open(b->path, O_RDONLY);
-        if (*fd < 0)
-            return cli_file_error(b->path, 0, "cannot open: %s", strerror(errno));
+        if (*fd < 0) return cli_file_error(b->path, 0, "cannot open: %s", strerror(errno));
         io.ctx = fd;
         st = c3d_stream_open_io(s, &io, &oo, &err);
     } else {
         st = c3d_stream_open_path(s, b->path, &oo, &err);
     }
-    if (st == C3D_OK)
-        return CLI_OK;
-    if (*fd >= 0)
-        close(*fd);
+    if (st == C3D_OK) return CLI_OK;
+    if (*fd >= 0) close(*fd);
     return report_open(b->path, st, &err);
 }
 
@@ -318,8 +307,7 @@ static int run_stream(bench_run *b)
     size_t np, nc, run;
     uint32_t fr;
 
-    if (open_stream(b, &s, &fd) != CLI_OK)
-        return CLI_FAIL;
+    if (open_stream(b, &s, &fd) != CLI_OK) return CLI_FAIL;
     c3d_stream_info(s, &in);
     run = b->o->mode == M_STREAM ? 1u : SUBSET_RUN;
     np = b->o->mode == M_STREAM ? in.points : b->npoints;
@@ -328,17 +316,21 @@ static int run_stream(bench_run *b)
         xyz = malloc(run * np * 3u * sizeof *xyz);
         res = malloc(run * np * sizeof *res);
     }
-    if (nc)
-        phys = malloc(run * in.samples_per_frame * nc * sizeof *phys + 1u);
+    if (nc) phys = malloc(run * in.samples_per_frame * nc * sizeof *phys + 1u);
     if ((np && (!xyz || !res)) || (nc && !phys)) {
         rc = cli_file_error(b->path, 0, "out of memory");
     } else {
         for (fr = 0; fr < in.frames && st == C3D_OK; fr += (uint32_t)run) {
             uint32_t n = in.frames - fr < run ? in.frames - fr : (uint32_t)run;
             if (b->o->mode == M_STREAM)
-                st = c3d_stream_read(s, fr, n, NULL, 0, NULL, 0, &(c3d_stream_out){.xyz = xyz, .residual = res, .analog_phys = phys});
+                st = c3d_stream_read(
+                    s, fr, n, NULL, 0, NULL, 0,
+                    &(c3d_stream_out){.xyz = xyz, .residual = res, .analog_phys = phys});
             else
-                st = c3d_stream_read(s, fr, n, b->points, b->npoints, b->channels, b->nchannels, &(c3d_stream_out){.xyz = np ? xyz : NULL, .residual = np ? res : NULL, .analog_phys = nc ? phys : NULL});
+                st = c3d_stream_read(s, fr, n, b->points, b->npoints, b->channels, b->nchannels,
+                                     &(c3d_stream_out){.xyz = np ? xyz : NULL,
+                                                       .residual = np ? res : NULL,
+                                                       .analog_phys = nc ? phys : NULL});
         }
         if (st != C3D_OK)
             rc = cli_file_error(b->path, 0, "stream read failed: %s", c3d_strerror(st));
@@ -347,8 +339,7 @@ static int run_stream(bench_run *b)
     free(res);
     free(phys);
     c3d_stream_close(s);
-    if (fd >= 0)
-        close(fd);
+    if (fd >= 0) close(fd);
     return rc;
 }
 
@@ -363,25 +354,22 @@ static int run_once(bench_run *b)
     switch (b->o->mode) {
     case M_FULL:
     case M_PARAMS:
-        if (open_file(b, b->o->mode == M_PARAMS ? C3D_OPEN_PARAMS_ONLY : 0u, b->o->threads,
-                      &f) != CLI_OK)
+        if (open_file(b, b->o->mode == M_PARAMS ? C3D_OPEN_PARAMS_ONLY : 0u, b->o->threads, &f) !=
+            CLI_OK)
             return CLI_FAIL;
         memset(&err, 0, sizeof err);
         /* the physical values are derived: made on request */
         st = b->o->mode == M_FULL ? c3d_prepare(f, C3D_DERIVED_ANALOG_PHYSICAL, &err) : C3D_OK;
         c3d_close(f);
-        if (st != C3D_OK)
-            return cli_file_error(b->path, 0, "%s", c3d_strerror(st));
+        if (st != C3D_OK) return cli_file_error(b->path, 0, "%s", c3d_strerror(st));
         return CLI_OK;
     case M_STREAM:
-    case M_SUBSET:
-        return run_stream(b);
+    case M_SUBSET: return run_stream(b);
     case M_WRITE:
         memset(&err, 0, sizeof err);
         st = c3d_save_memory(b->opened, &b->o->save, &out, &size, &err);
         if (st != C3D_OK)
-            return cli_file_error(b->path, err.offset, "cannot save as %s: %s",
-                                  b->o->encoding,
+            return cli_file_error(b->path, err.offset, "cannot save as %s: %s", b->o->encoding,
                                   err.message ? err.message : c3d_strerror(st));
         b->written = size;
         c3d_free(out);
@@ -397,8 +385,7 @@ static int resolve_subset(bench_run *b)
     c3d_info in;
     cli_selection sel;
     int rc = CLI_OK;
-    if (open_file(b, C3D_OPEN_PARAMS_ONLY, 0, &f) != CLI_OK)
-        return CLI_FAIL;
+    if (open_file(b, C3D_OPEN_PARAMS_ONLY, 0, &f) != CLI_OK) return CLI_FAIL;
     c3d_file_info(f, &in);
     if (b->o->points) {
         rc = cli_select(f, b->path, b->o->points, in.points, "point", c3d_point_index,
@@ -407,8 +394,8 @@ static int resolve_subset(bench_run *b)
         b->npoints = sel.count;
     }
     if (rc == CLI_OK && b->o->channels) {
-        rc = cli_select(f, b->path, b->o->channels, in.analog_channels, "channel",
-                        c3d_analog_index, "ANALOG:LABELS", &sel);
+        rc = cli_select(f, b->path, b->o->channels, in.analog_channels, "channel", c3d_analog_index,
+                        "ANALOG:LABELS", &sel);
         b->channels = sel.index;
         b->nchannels = sel.count;
     }
@@ -453,8 +440,7 @@ static double open_bytes(const bench_run *b)
     c3d_info in;
     bench_run plain = *b;
     plain.alloc = NULL; /* (the --reuse pool is gone by now) */
-    if (open_file(&plain, C3D_OPEN_PARAMS_ONLY, 0, &f) != CLI_OK)
-        return 0.0;
+    if (open_file(&plain, C3D_OPEN_PARAMS_ONLY, 0, &f) != CLI_OK) return 0.0;
     c3d_file_info(f, &in);
     c3d_close(f);
     double samples = (double)in.frames * in.samples_per_frame * in.analog_channels;
@@ -466,12 +452,10 @@ static double pread_s(const char *path, uint8_t *buf, size_t chunk)
 {
     int fd = open(path, O_RDONLY);
     double t0 = now_s();
-    if (fd < 0)
-        return 0.0;
+    if (fd < 0) return 0.0;
     for (off_t off = 0;; off += (off_t)chunk) {
         ssize_t r = pread(fd, buf, chunk, off);
-        if (r <= 0)
-            break;
+        if (r <= 0) break;
     }
     t0 = now_s() - t0;
     close(fd);
@@ -484,10 +468,8 @@ static double fresh_touch_s(size_t n)
 {
     double t0 = now_s();
     volatile uint8_t *p = big_alloc(n);
-    if (p == NULL)
-        return 0.0;
-    for (size_t k = 0; k < n; k += 4096u)
-        p[k] = 1;
+    if (p == NULL) return 0.0;
+    for (size_t k = 0; k < n; k += 4096u) p[k] = 1;
     free((void *)(uintptr_t)p);
     return now_s() - t0;
 }
@@ -585,25 +567,20 @@ static int bench_file(const char *path, FILE *out, void *ctx)
     b.path = path;
     b.o = o;
     b.mem = &mem;
-    if (stat(path, &sb) != 0)
-        return cli_error(path, "cannot open: %s", strerror(errno));
+    if (stat(path, &sb) != 0) return cli_error(path, "cannot open: %s", strerror(errno));
     /* the repairs of the file: its warning, or the refusal of --strict
      * (one open, before the timed ones) */
-    if (cli_open(o->reading, path, C3D_OPEN_PARAMS_ONLY, &b.opened) != CLI_OK)
-        return CLI_FAIL;
+    if (cli_open(o->reading, path, C3D_OPEN_PARAMS_ONLY, &b.opened) != CLI_OK) return CLI_FAIL;
     c3d_close(b.opened);
     b.opened = NULL;
-    if (o->door == D_MEMORY && load_file(path, &mem) != CLI_OK)
-        return CLI_FAIL;
+    if (o->door == D_MEMORY && load_file(path, &mem) != CLI_OK) return CLI_FAIL;
     if (o->reuse && (pl = c3d_pool_new(0)) == NULL) {
         free(mem.bytes);
         return cli_file_error(path, 0, "out of memory");
     }
     b.alloc = c3d_pool_allocator(pl);
-    if (o->mode == M_SUBSET)
-        rc = resolve_subset(&b);
-    if (rc == CLI_OK && o->mode == M_WRITE)
-        rc = open_file(&b, 0, o->threads, &b.opened);
+    if (o->mode == M_SUBSET) rc = resolve_subset(&b);
+    if (rc == CLI_OK && o->mode == M_WRITE) rc = open_file(&b, 0, o->threads, &b.opened);
     reset_peak();
     for (i = 0; i < o->repeat && rc == CLI_OK; i++) {
         double t0 = now_s();
@@ -633,10 +610,10 @@ static int bench_file(const char *path, FILE *out, void *ctx)
         snprintf(mode, sizeof mode, "%s", mode_name(o->mode));
     fputs("file ", out);
     fputs(path, out);
-    fprintf(out, "\nbytes %.0f\nmode %s\nfrom %s\nthreads %u\nalloc %s\nrepeat %u\n", bytes,
-            mode, door_name(o->door), o->threads, o->reuse ? "reuse" : "default", o->repeat);
-    fprintf(out, "%s %.3f\n%s %.1f\n", o->mode == M_WRITE ? "write_ms" : "decode_ms",
-            decode * 1e3, o->mode == M_WRITE ? "write_MBps" : "decode_MBps",
+    fprintf(out, "\nbytes %.0f\nmode %s\nfrom %s\nthreads %u\nalloc %s\nrepeat %u\n", bytes, mode,
+            door_name(o->door), o->threads, o->reuse ? "reuse" : "default", o->repeat);
+    fprintf(out, "%s %.3f\n%s %.1f\n", o->mode == M_WRITE ? "write_ms" : "decode_ms", decode * 1e3,
+            o->mode == M_WRITE ? "write_MBps" : "decode_MBps",
             decode > 0 ? bytes / decode / 1e6 : 0.0);
     fprintf(out, "memcpy_ms %.3f\nmemcpy_MBps %.1f\nratio_to_memcpy %.4f\npeak_rss_MB %.1f\n",
             copy * 1e3, copy > 0 ? bytes / copy / 1e6 : 0.0, decode > 0 ? copy / decode : 0.0,
@@ -662,12 +639,12 @@ static int parse_encoding(const char *v, c3d_save_options *so)
         so->processor = C3D_PROC_MIPS;
     if (so->processor && strcmp(dash + 1, "float") == 0)
         so->storage = C3D_STORAGE_FLOAT;
-    else if (so->processor && (strcmp(dash + 1, "int") == 0 ||
-                               strcmp(dash + 1, "integer") == 0))
+    else if (so->processor && (strcmp(dash + 1, "int") == 0 || strcmp(dash + 1, "integer") == 0))
         so->storage = C3D_STORAGE_INT;
     if (!so->storage)
         return cli_usage_error("--write wants PROCESSOR-STORAGE (intel, dec or mips; "
-                               "int or float), e.g. intel-float, not '%s'", v);
+                               "int or float), e.g. intel-float, not '%s'",
+                               v);
     return CLI_OK;
 }
 
@@ -676,8 +653,7 @@ static int parse_uint(const char *name, const char *v, unsigned def, unsigned lo
 {
     uint64_t x;
     *out = def;
-    if (v == NULL)
-        return CLI_OK;
+    if (v == NULL) return CLI_OK;
     if (cli_parse_u64(v, strlen(v), &x) != 0 || x < lo || x > hi)
         return cli_usage_error("%s wants a number from %u to %u, not '%s'", name, lo, hi, v);
     *out = (unsigned)x;
@@ -722,21 +698,22 @@ static int run_bench(const cli_parsed *args, FILE *out)
     }
     o.encoding = cli_value(args, "--write");
     if (o.encoding) {
-        if (parse_encoding(o.encoding, &o.save) != CLI_OK)
-            return CLI_USAGE;
+        if (parse_encoding(o.encoding, &o.save) != CLI_OK) return CLI_USAGE;
         o.mode = M_WRITE;
         modes++;
     }
     if (modes > 1)
         return cli_usage_error("--params-only, --stream, --points/--channels and --write "
                                "exclude each other");
-    return cli_run_jobs((const char *const *)args->positional, args->npositional,
-                           jobs, bench_file, &o, out, "bench",
-                           cli_value(args, "--quiet") != NULL);
+    return cli_run_jobs((const char *const *)args->positional, args->npositional, jobs, bench_file,
+                        &o, out, "bench", cli_value(args, "--quiet") != NULL);
 }
 
-const cli_command cmd_bench = {
-    "bench", "time open, decode, stream and save (key value lines)",
-    bench_help, bench_options, sizeof bench_options / sizeof bench_options[0],
-    1, CLI_UNLIMITED, run_bench
-};
+const cli_command cmd_bench = {"bench",
+                               "time open, decode, stream and save (key value lines)",
+                               bench_help,
+                               bench_options,
+                               sizeof bench_options / sizeof bench_options[0],
+                               1,
+                               CLI_UNLIMITED,
+                               run_bench};

@@ -40,16 +40,15 @@ static const char convert_help[] =
     "an analog sample that is not an integer) is an error: nothing is\n"
     "written, and OUT is left as it was.\n";
 
-static const cli_option convert_options[] = {
-    { "--processor", 1 }, { "--storage", 1 }, { "--scale", 1 },
-    { "--accept-loss", 0 }, { "--quiet", 0 }, CLI_EDIT_OPTIONS
-};
+static const cli_option convert_options[] = {{"--processor", 1}, {"--storage", 1},
+                                             {"--scale", 1},     {"--accept-loss", 0},
+                                             {"--quiet", 0},     CLI_EDIT_OPTIONS};
 
 /* Integer storage: analog samples that are not integer counts go through
  * the library's integer plan first.  *lossy gets the plan (NULL when the
  * analog data needed no change), for the notes printed after the save. */
-static int int_analog(c3d_file *file, const char *in, const char *out,
-                      int accept, c3d_int_analog **lossy)
+static int int_analog(c3d_file *file, const char *in, const char *out, int accept,
+                      c3d_int_analog **lossy)
 {
     c3d_info info;
     c3d_channel_scaling cs;
@@ -60,21 +59,16 @@ static int int_analog(c3d_file *file, const char *in, const char *out,
     double limit = 0.0;
 
     *lossy = NULL;
-    if (c3d_file_info(file, &info) != C3D_OK || info.analog_channels == 0)
-        return CLI_OK;
+    if (c3d_file_info(file, &info) != C3D_OK || info.analog_channels == 0) return CLI_OK;
     plan = calloc(info.analog_channels, sizeof *plan);
-    if (plan == NULL)
-        return cli_file_error(in, 0, "out of memory");
+    if (plan == NULL) return cli_file_error(in, 0, "out of memory");
     st = c3d_plan_int_analog(file, plan);
     for (c = 0; st == C3D_OK && c < info.analog_channels; c++) {
         st = c3d_analog_scaling(file, c, &cs);
-        if (st == C3D_OK && (cs.offset != plan[c].offset || cs.scale != plan[c].scale))
-            changed++;
+        if (st == C3D_OK && (cs.offset != plan[c].offset || cs.scale != plan[c].scale)) changed++;
         if (!plan[c].exact) {
-            if (inexact++ == 0 || plan[c].max_error > plan[worst].max_error)
-                worst = c;
-            if (plan[c].max_error > limit)
-                limit = plan[c].max_error;
+            if (inexact++ == 0 || plan[c].max_error > plan[worst].max_error) worst = c;
+            if (plan[c].max_error > limit) limit = plan[c].max_error;
         }
     }
     if (st != C3D_OK) {
@@ -86,12 +80,12 @@ static int int_analog(c3d_file *file, const char *in, const char *out,
         return CLI_OK;
     }
     if (inexact && !accept) {
-        int rc = cli_file_error(
-            out, 0, "cannot write: analog samples are not integer counts; as "
-            "integers %zu channel(s) would change, by up to %.9g %s (use "
-            "--accept-loss) [ANALOG:LABELS %s]", inexact,
-            plan[worst].max_error, c3d_analog_unit(file, worst),
-            c3d_analog_label(file, worst));
+        int rc = cli_file_error(out, 0,
+                                "cannot write: analog samples are not integer counts; as "
+                                "integers %zu channel(s) would change, by up to %.9g %s (use "
+                                "--accept-loss) [ANALOG:LABELS %s]",
+                                inexact, plan[worst].max_error, c3d_analog_unit(file, worst),
+                                c3d_analog_label(file, worst));
         free(plan);
         return rc;
     }
@@ -110,16 +104,13 @@ static void loss_notes(const c3d_file *file, const c3d_int_analog *plan)
 {
     c3d_info info;
     size_t c;
-    if (plan == NULL || c3d_file_info(file, &info) != C3D_OK)
-        return;
+    if (plan == NULL || c3d_file_info(file, &info) != C3D_OK) return;
     for (c = 0; c < info.analog_channels; c++) {
-        if (plan[c].exact)
-            continue;
+        if (plan[c].exact) continue;
         fprintf(stderr, "c3dtool: accept-loss: channel %zu ", c + 1u);
         text_quoted(stderr, c3d_analog_label(file, c));
-        fprintf(stderr, ": max error %.9g %s (OFFSET %.9g, SCALE %.9g)\n",
-                plan[c].max_error, c3d_analog_unit(file, c), plan[c].offset,
-                plan[c].scale);
+        fprintf(stderr, ": max error %.9g %s (OFFSET %.9g, SCALE %.9g)\n", plan[c].max_error,
+                c3d_analog_unit(file, c), plan[c].offset, plan[c].scale);
     }
 }
 
@@ -137,7 +128,8 @@ static int run_convert(const cli_parsed *args, FILE *out)
     int rc, integer;
 
     (void)out;
-    memset(&options, 0, sizeof options); options.size = sizeof options;
+    memset(&options, 0, sizeof options);
+    options.size = sizeof options;
     if (processor != NULL) {
         if (strcmp(processor, "intel") == 0)
             options.processor = C3D_PROC_INTEL;
@@ -146,21 +138,16 @@ static int run_convert(const cli_parsed *args, FILE *out)
         else if (strcmp(processor, "mips") == 0)
             options.processor = C3D_PROC_MIPS;
         else
-            return cli_usage_error(
-                "--processor must be intel, dec or mips, not '%s'", processor);
+            return cli_usage_error("--processor must be intel, dec or mips, not '%s'", processor);
     }
     if (storage != NULL) {
-        if (cli_parse_storage(storage, &options.storage) != CLI_OK)
-            return CLI_USAGE;
+        if (cli_parse_storage(storage, &options.storage) != CLI_OK) return CLI_USAGE;
     }
     if (scale != NULL &&
-        (cli_parse_number(scale, strlen(scale), &options.point_scale,
-                          &integer) != 0 ||
+        (cli_parse_number(scale, strlen(scale), &options.point_scale, &integer) != 0 ||
          !(options.point_scale > 0.0)))
-        return cli_usage_error("--scale wants a positive number, not '%s'",
-                               scale);
-    if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
-        return CLI_FAIL;
+        return cli_usage_error("--scale wants a positive number, not '%s'", scale);
+    if (cli_lock_edit(&lock, args, in, path) != CLI_OK) return CLI_FAIL;
     if (progress_open(&args->reading, in, 0, "convert", cli_value(args, "--quiet") != NULL,
                       (uint64_t)16 << 20, &file) != CLI_OK) {
         cli_unlock_edit(&lock);
@@ -169,20 +156,20 @@ static int run_convert(const cli_parsed *args, FILE *out)
     rc = CLI_OK;
     if (c3d_file_info(file, &info) == C3D_OK &&
         (options.storage ? options.storage : info.storage) == C3D_STORAGE_INT)
-        rc = int_analog(file, in, path,
-                        cli_value(args, "--accept-loss") != NULL, &lossy);
-    if (rc == CLI_OK)
-        rc = cli_save_for(args, file, path, &options);
-    if (rc == CLI_OK)
-        loss_notes(file, lossy);
+        rc = int_analog(file, in, path, cli_value(args, "--accept-loss") != NULL, &lossy);
+    if (rc == CLI_OK) rc = cli_save_for(args, file, path, &options);
+    if (rc == CLI_OK) loss_notes(file, lossy);
     free(lossy);
     c3d_close(file);
     cli_unlock_edit(&lock);
     return rc;
 }
 
-const cli_command cmd_convert = {
-    "convert", "copy to another encoding (processor, storage, scale)",
-    convert_help, convert_options,
-    sizeof convert_options / sizeof convert_options[0], 2, 2, run_convert
-};
+const cli_command cmd_convert = {"convert",
+                                 "copy to another encoding (processor, storage, scale)",
+                                 convert_help,
+                                 convert_options,
+                                 sizeof convert_options / sizeof convert_options[0],
+                                 2,
+                                 2,
+                                 run_convert};

@@ -20,7 +20,7 @@ static const char cut_help[] =
     "  --no-wait      an edit in place (OUT is IN) holds a lock on the file\n"
     "                 and waits for another one's; fail at once instead.\n";
 
-static const cli_option cut_options[] = { { "--frames", 1 }, CLI_EDIT_OPTIONS };
+static const cli_option cut_options[] = {{"--frames", 1}, CLI_EDIT_OPTIONS};
 
 static int run_cut(const cli_parsed *args, FILE *out)
 {
@@ -34,23 +34,17 @@ static int run_cut(const cli_parsed *args, FILE *out)
     int rc;
 
     (void)out;
-    if (frames == NULL)
-        return cli_usage_error("cut needs --frames A:B");
+    if (frames == NULL) return cli_usage_error("cut needs --frames A:B");
     if (cli_parse_frames(frames, &lo, &hi) != 0)
-        return cli_usage_error("--frames wants A:B with A <= B, not '%s'",
-                               frames);
-    if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
-        return CLI_FAIL;
+        return cli_usage_error("--frames wants A:B with A <= B, not '%s'", frames);
+    if (cli_lock_edit(&lock, args, in, path) != CLI_OK) return CLI_FAIL;
     if (cli_open_info(&args->reading, in, 0, &file, &info) != CLI_OK) {
         cli_unlock_edit(&lock);
         return CLI_FAIL;
     }
-    if (lo == 0)
-        lo = info.first_frame;
-    if (hi == UINT64_MAX)
-        hi = info.last_frame;
-    if (info.frames == 0 || lo < info.first_frame || hi > info.last_frame ||
-        lo > hi) {
+    if (lo == 0) lo = info.first_frame;
+    if (hi == UINT64_MAX) hi = info.last_frame;
+    if (info.frames == 0 || lo < info.first_frame || hi > info.last_frame || lo > hi) {
         rc = cli_file_error(in, cli_param_offset(file, "POINT:FRAMES"),
                             "frames %s are not all in the file (it holds "
                             "frames %" PRIu32 ":%" PRIu32 ")",
@@ -59,11 +53,9 @@ static int run_cut(const cli_parsed *args, FILE *out)
         cli_unlock_edit(&lock);
         return rc;
     }
-    st = c3d_cut_frames(file, (uint32_t)(lo - info.first_frame),
-                        (uint32_t)(hi - lo + 1u));
+    st = c3d_cut_frames(file, (uint32_t)(lo - info.first_frame), (uint32_t)(hi - lo + 1u));
     if (st != C3D_OK)
-        rc = cli_edit_error(in, cli_param_offset(file, "POINT:FRAMES"), st,
-                            "cut the frames");
+        rc = cli_edit_error(in, cli_param_offset(file, "POINT:FRAMES"), st, "cut the frames");
     else
         rc = cli_save_for(args, file, path, NULL);
     c3d_close(file);
@@ -71,8 +63,11 @@ static int run_cut(const cli_parsed *args, FILE *out)
     return rc;
 }
 
-const cli_command cmd_cut = {
-    "cut", "keep frames A:B (the file's own numbering)",
-    cut_help, cut_options, sizeof cut_options / sizeof cut_options[0],
-    2, 2, run_cut
-};
+const cli_command cmd_cut = {"cut",
+                             "keep frames A:B (the file's own numbering)",
+                             cut_help,
+                             cut_options,
+                             sizeof cut_options / sizeof cut_options[0],
+                             2,
+                             2,
+                             run_cut};

@@ -62,14 +62,13 @@ static const char events_help[] =
     "events as EVENT group events and written to OUT (--replace: the Foot\n"
     "Strike / Foot Off events IN has are removed first).\n";
 
-static const cli_option events_options[] = {
-    { "--add", 1 }, { "--remove", 1 }, { "-o", 1 }, { "--jobs", 1 }, { "--quiet", 0 },
-    { "--from", 1 }, { "--threshold", 1 }, { "--replace", 0 }, CLI_EDIT_OPTIONS
-};
+static const cli_option events_options[] = {{"--add", 1},       {"--remove", 1},  {"-o", 1},
+                                            {"--jobs", 1},      {"--quiet", 0},   {"--from", 1},
+                                            {"--threshold", 1}, {"--replace", 0}, CLI_EDIT_OPTIONS};
 
 /* "LABEL@TIME[:CONTEXT]" split in place into a copy; 0 on success. */
 typedef struct event_spec {
-    char *text;           /* owns the strings below */
+    char *text; /* owns the strings below */
     const char *label;
     const char *context;
     double time;
@@ -82,18 +81,14 @@ static int parse_event_spec(const char *arg, event_spec *out)
     int integer;
 
     out->text = malloc(len + 1u);
-    if (out->text == NULL)
-        return -1;
+    if (out->text == NULL) return -1;
     memcpy(out->text, arg, len + 1u);
     at = strrchr(out->text, '@');
-    if (at == NULL || at == out->text)
-        return -1;
+    if (at == NULL || at == out->text) return -1;
     *at = '\0';
     colon = strchr(at + 1, ':');
-    if (colon != NULL)
-        *colon = '\0';
-    if (cli_parse_number(at + 1, strlen(at + 1), &out->time, &integer) != 0 ||
-        !(out->time >= 0.0))
+    if (colon != NULL) *colon = '\0';
+    if (cli_parse_number(at + 1, strlen(at + 1), &out->time, &integer) != 0 || !(out->time >= 0.0))
         return -1;
     out->label = out->text;
     out->context = colon ? colon + 1 : "";
@@ -105,8 +100,7 @@ static int removed(const cli_parsed *args, const char *label)
 {
     size_t k, n = cli_count(args, "--remove");
     for (k = 0; k < n; k++)
-        if (cli_strcaseeq(label, cli_value_at(args, "--remove", k)))
-            return 1;
+        if (cli_strcaseeq(label, cli_value_at(args, "--remove", k))) return 1;
     return 0;
 }
 
@@ -134,27 +128,25 @@ static int edit_events(const cli_parsed *args)
     event_spec *specs;
     c3d_file *file = NULL;
     c3d_status st;
-    cli_edit_lock lock = { -1 };
+    cli_edit_lock lock = {-1};
     int rc = CLI_OK;
 
     if (target == NULL || target[0] == '\0')
         return cli_usage_error("events --add/--remove need -o OUT");
     specs = calloc(nadd + 1u, sizeof *specs);
-    if (specs == NULL)
-        return cli_file_error(path, 0, "out of memory");
+    if (specs == NULL) return cli_file_error(path, 0, "out of memory");
     for (k = 0; k < nadd && rc == CLI_OK; k++) {
         const char *a = cli_value_at(args, "--add", k);
         if (parse_event_spec(a, &specs[k]) != 0)
             rc = cli_usage_error("--add wants LABEL@TIME[:CONTEXT] with TIME "
-                                 ">= 0 seconds, not '%s'", a);
+                                 ">= 0 seconds, not '%s'",
+                                 a);
     }
     for (k = 0; k < nremove && rc == CLI_OK; k++)
         if (cli_value_at(args, "--remove", k)[0] == '\0')
             rc = cli_usage_error("--remove wants a label");
-    if (rc == CLI_OK)
-        rc = cli_lock_edit(&lock, args, path, target);
-    if (rc == CLI_OK)
-        rc = cli_open(&args->reading, path, 0, &file);
+    if (rc == CLI_OK) rc = cli_lock_edit(&lock, args, path, target);
+    if (rc == CLI_OK) rc = cli_open(&args->reading, path, 0, &file);
     /* Every --remove label must name an event of the file as read. */
     n = file ? c3d_event_count(file) : 0;
     for (k = 0; k < nremove && rc == CLI_OK; k++) {
@@ -162,21 +154,17 @@ static int edit_events(const cli_parsed *args)
         int found = 0;
         for (i = 0; i < n && !found; i++) {
             c3d_event e;
-            found = c3d_event_at(file, i, &e) == C3D_OK &&
-                    cli_strcaseeq(e.label, label);
+            found = c3d_event_at(file, i, &e) == C3D_OK && cli_strcaseeq(e.label, label);
         }
-        if (!found)
-            rc = no_event(file, path, label);
+        if (!found) rc = no_event(file, path, label);
     }
     /* From the end, so that the indices still to visit do not move. */
     for (i = n; i-- > 0 && rc == CLI_OK;) {
         c3d_event e;
         st = c3d_event_at(file, i, &e);
-        if (st == C3D_OK && removed(args, e.label))
-            st = c3d_remove_event(file, i);
+        if (st == C3D_OK && removed(args, e.label)) st = c3d_remove_event(file, i);
         if (st != C3D_OK)
-            rc = cli_edit_error(path, cli_param_offset(file, "EVENT:USED"),
-                                st, "remove an event");
+            rc = cli_edit_error(path, cli_param_offset(file, "EVENT:USED"), st, "remove an event");
     }
     for (k = 0; k < nadd && rc == CLI_OK; k++) {
         c3d_event e;
@@ -192,16 +180,13 @@ static int edit_events(const cli_parsed *args)
         if (st != C3D_OK) {
             char what[300];
             snprintf(what, sizeof what, "add event '%s'", specs[k].label);
-            rc = cli_edit_error(path, cli_param_offset(file, "EVENT:USED"),
-                                st, what);
+            rc = cli_edit_error(path, cli_param_offset(file, "EVENT:USED"), st, what);
         }
     }
-    if (rc == CLI_OK)
-        rc = cli_save_for(args, file, target, NULL);
+    if (rc == CLI_OK) rc = cli_save_for(args, file, target, NULL);
     c3d_close(file);
     cli_unlock_edit(&lock);
-    for (k = 0; k < nadd; k++)
-        free(specs[k].text);
+    for (k = 0; k < nadd; k++) free(specs[k].text);
     free(specs);
     return rc;
 }
@@ -214,8 +199,7 @@ static int events_file(const char *path, FILE *out, void *vctx)
     c3d_file *file;
     size_t i, n;
 
-    if (cli_open(b->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
-        return CLI_FAIL;
+    if (cli_open(b->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK) return CLI_FAIL;
     if (!b->several) /* (several files: one header above them all) */
         fputs("source,label,context,time,frame,description\n", out);
     n = c3d_event_count(file);
@@ -223,8 +207,7 @@ static int events_file(const char *path, FILE *out, void *vctx)
         c3d_event e;
         c3d_status st = c3d_event_at(file, i, &e);
         if (st != C3D_OK) {
-            int rc = cli_file_error(path, 0, "event %zu: %s", i + 1u,
-                                    c3d_strerror(st));
+            int rc = cli_file_error(path, 0, "event %zu: %s", i + 1u, c3d_strerror(st));
             c3d_close(file);
             return rc;
         }
@@ -251,8 +234,7 @@ static int run_events(const cli_parsed *args, FILE *out)
     int several = args->npositional > 1;
     unsigned jobs;
 
-    if (strcmp(args->positional[0], "detect") == 0)
-        return cli_events_detect(args, out);
+    if (strcmp(args->positional[0], "detect") == 0) return cli_events_detect(args, out);
     if (cli_value(args, "--from") || cli_value(args, "--threshold") || cli_value(args, "--replace"))
         return cli_usage_error("--from, --threshold and --replace are options of events detect");
     if (cli_count(args, "--add") || cli_count(args, "--remove")) {
@@ -261,17 +243,18 @@ static int run_events(const cli_parsed *args, FILE *out)
                                    args->npositional);
         return edit_events(args);
     }
-    if (cli_value(args, "-o") != NULL)
-        return cli_usage_error("events -o needs --add or --remove");
+    if (cli_value(args, "-o") != NULL) return cli_usage_error("events -o needs --add or --remove");
     if (cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK)
         return CLI_USAGE; /* before the table's first line */
-    if (several)
-        fputs("file,source,label,context,time,frame,description\n", out);
+    if (several) fputs("file,source,label,context,time,frame,description\n", out);
     return cli_each_file(args, events_file, out, "events", 0);
 }
 
-const cli_command cmd_events = {
-    "events", "events as CSV; --add/--remove -o OUT edits them",
-    events_help, events_options,
-    sizeof events_options / sizeof events_options[0], 1, CLI_UNLIMITED, run_events
-};
+const cli_command cmd_events = {"events",
+                                "events as CSV; --add/--remove -o OUT edits them",
+                                events_help,
+                                events_options,
+                                sizeof events_options / sizeof events_options[0],
+                                1,
+                                CLI_UNLIMITED,
+                                run_events};

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #define LABEL_STRIKE "Foot Strike"
-#define LABEL_OFF "Foot Off"
+#define LABEL_OFF    "Foot Off"
 
 static const char *side_name(int side)
 {
@@ -46,8 +46,7 @@ static c3d_status remove_gait_events(c3d_file *file)
         if (c3d_event_at(file, i, &e) == C3D_OK &&
             (cli_strcaseeq(e.label, LABEL_STRIKE) || cli_strcaseeq(e.label, LABEL_OFF))) {
             c3d_status st = c3d_remove_event(file, i);
-            if (st != C3D_OK)
-                return st;
+            if (st != C3D_OK) return st;
         }
     }
     return C3D_OK;
@@ -68,8 +67,7 @@ static c3d_status add_events(c3d_file *file, const c3d_gait_event *ev, size_t n)
         e.description = desc;
         e.subject = "";
         e.time = ev[i].time;
-        if ((st = c3d_add_event(file, &e, NULL)) != C3D_OK)
-            return st;
+        if ((st = c3d_add_event(file, &e, NULL)) != C3D_OK) return st;
     }
     return C3D_OK;
 }
@@ -99,14 +97,12 @@ int cli_events_detect(const cli_parsed *args, FILE *out)
         o.source = C3D_GAIT_MARKERS;
     else if (from != NULL && strcmp(from, "forces") != 0)
         return cli_usage_error("--from wants forces or markers, not '%s'", from);
-    if (thr && (cli_parse_number(thr, strlen(thr), &o.threshold, &integer) != 0 ||
-                !(o.threshold > 0)))
+    if (thr &&
+        (cli_parse_number(thr, strlen(thr), &o.threshold, &integer) != 0 || !(o.threshold > 0)))
         return cli_usage_error("--threshold wants newtons above 0, not '%s'", thr);
-    if (path && cli_lock_edit(&lock, args, in, path) != CLI_OK)
-        return CLI_FAIL;
+    if (path && cli_lock_edit(&lock, args, in, path) != CLI_OK) return CLI_FAIL;
     if (cli_open(&args->reading, in, 0, &file) != CLI_OK) {
-        if (path)
-            cli_unlock_edit(&lock);
+        if (path) cli_unlock_edit(&lock);
         return CLI_FAIL;
     }
     if (from == NULL && c3d_plate_count(file) == 0)
@@ -124,20 +120,18 @@ int cli_events_detect(const cli_parsed *args, FILE *out)
         rc = cli_status_error(in, 0, "cannot detect events: ", st, &err);
     else if (n == 0)
         rc = cli_error(in, "no foot strike or foot off found %s",
-                            o.source == C3D_GAIT_MARKERS ? "from the markers" : "from the forces");
+                       o.source == C3D_GAIT_MARKERS ? "from the markers" : "from the forces");
     else if (path == NULL) {
         print_events(out, ev, n);
         rc = CLI_OK;
     } else {
         st = cli_value(args, "--replace") ? remove_gait_events(file) : C3D_OK;
-        if (st == C3D_OK)
-            st = add_events(file, ev, n);
+        if (st == C3D_OK) st = add_events(file, ev, n);
         rc = st == C3D_OK ? cli_save_for(args, file, path, NULL)
                           : cli_edit_error(in, 0, st, "store the events");
     }
     free(ev);
     c3d_close(file);
-    if (path)
-        cli_unlock_edit(&lock);
+    if (path) cli_unlock_edit(&lock);
     return rc;
 }

@@ -73,21 +73,19 @@ static const char export_help[] =
     "as stored.\n";
 
 static const cli_option export_options[] = {
-    { "--format", 1 }, { "--frames", 1 }, { "--points", 1 }, { "--channels", 1 },
-    { "--rotate", 1 }, { "--units", 1 }, { "--analog", 0 }, { "--forces", 0 },
-    { "--rate", 1 }, { "--mat-version", 1 }, { "--all-points", 0 },
-    { "--plates", 1 }, { "--threshold", 1 }, { "--zero", 1 }, CLI_OUT_OPTIONS
-};
+    {"--format", 1},    {"--frames", 1},      {"--points", 1},     {"--channels", 1},
+    {"--rotate", 1},    {"--units", 1},       {"--analog", 0},     {"--forces", 0},
+    {"--rate", 1},      {"--mat-version", 1}, {"--all-points", 0}, {"--plates", 1},
+    {"--threshold", 1}, {"--zero", 1},        CLI_OUT_OPTIONS};
 
 typedef struct format_name {
     const char *name;
     export_format format;
 } format_name;
 
-static const format_name format_names[] = {
-    { "trc", EXPORT_TRC }, { "mot", EXPORT_MOT }, { "sto", EXPORT_MOT },
-    { "csv", EXPORT_CSV }, { "json", EXPORT_JSON }, { "mat", EXPORT_MAT }
-};
+static const format_name format_names[] = {{"trc", EXPORT_TRC},   {"mot", EXPORT_MOT},
+                                           {"sto", EXPORT_MOT},   {"csv", EXPORT_CSV},
+                                           {"json", EXPORT_JSON}, {"mat", EXPORT_MAT}};
 
 static int find_format(const char *name, export_format *out)
 {
@@ -101,24 +99,26 @@ static int find_format(const char *name, export_format *out)
 }
 
 /* --format, else the extension of OUT's last path component. */
-static int choose_format(const char *option, const char *out_path,
-                         export_format *out)
+static int choose_format(const char *option, const char *out_path, export_format *out)
 {
     const char *slash, *dot;
     if (option != NULL) {
         if (find_format(option, out) != 0)
             return cli_usage_error("unknown export format '%s' "
-                                   "(trc, mot, sto, csv, json, mat)", option);
+                                   "(trc, mot, sto, csv, json, mat)",
+                                   option);
         return CLI_OK;
     }
     slash = strrchr(out_path, '/');
     dot = strrchr(slash ? slash + 1 : out_path, '.');
     if (dot == NULL || dot[1] == '\0')
         return cli_usage_error("cannot tell the format of '%s': give it an "
-                               "extension or --format", out_path);
+                               "extension or --format",
+                               out_path);
     if (find_format(dot + 1, out) != 0)
         return cli_usage_error("unknown export format '%s' "
-                               "(trc, mot, sto, csv, json, mat)", dot + 1);
+                               "(trc, mot, sto, csv, json, mat)",
+                               dot + 1);
     return CLI_OK;
 }
 
@@ -130,11 +130,11 @@ typedef struct named_rotation {
 } named_rotation;
 
 static const named_rotation named_rotations[] = {
-    { "none", "x,y,z" },
+    {"none", "x,y,z"},
     /* OpenSim's ground frame is Y up, X forward; a Z-up lab's vertical
      * becomes Y and its Y (left) becomes -Z. */
-    { "zup-to-yup", "x,z,-y" },
-    { "yup-to-zup", "x,-z,y" }  /* the inverse: back to a Z-up lab */
+    {"zup-to-yup", "x,z,-y"},
+    {"yup-to-zup", "x,-z,y"} /* the inverse: back to a Z-up lab */
 };
 
 static double determinant(double m[3][3])
@@ -154,12 +154,14 @@ static int parse_axis(const char *s, size_t len, double m[3][3], int row)
         s++;
         len--;
     }
-    if (len != 1)
-        return -1;
+    if (len != 1) return -1;
     switch (s[0]) {
-    case 'x': case 'X': axis = 0; break;
-    case 'y': case 'Y': axis = 1; break;
-    case 'z': case 'Z': axis = 2; break;
+    case 'x':
+    case 'X': axis = 0; break;
+    case 'y':
+    case 'Y': axis = 1; break;
+    case 'z':
+    case 'Z': axis = 2; break;
     default: return -1;
     }
     m[row][0] = m[row][1] = m[row][2] = 0.0;
@@ -175,8 +177,7 @@ static int parse_rotation(const char *value, double m[3][3])
     double det;
 
     for (i = 0; i < sizeof named_rotations / sizeof named_rotations[0]; i++)
-        if (cli_strcaseeq(value, named_rotations[i].name))
-            axes = named_rotations[i].axes;
+        if (cli_strcaseeq(value, named_rotations[i].name)) axes = named_rotations[i].axes;
     p = axes;
     for (row = 0; row < 3; row++) {
         const char *end = strchr(p, ',');
@@ -188,11 +189,11 @@ static int parse_rotation(const char *value, double m[3][3])
         p = end ? end + 1 : p + len;
     }
     det = determinant(m);
-    if (det == 0.0)
-        return cli_usage_error("--rotate '%s' uses a lab axis twice", value);
+    if (det == 0.0) return cli_usage_error("--rotate '%s' uses a lab axis twice", value);
     if (det < 0.0)
         return cli_usage_error("--rotate '%s' is a reflection (determinant -1), "
-                               "not a rotation", value);
+                               "not a rotation",
+                               value);
     return CLI_OK;
 }
 
@@ -212,15 +213,14 @@ static int set_length_unit(export_request *req, const char *wanted)
 
     req->length_factor = 1.0;
     req->length_unit = from;
-    if (wanted == NULL || cli_strcaseeq(wanted, from))
-        return CLI_OK;
+    if (wanted == NULL || cli_strcaseeq(wanted, from)) return CLI_OK;
     if (export_unit_metres(wanted, &to_m) == 0)
-        return cli_usage_error("--units wants mm, cm, dm, m, in or ft, not '%s'",
-                               wanted);
+        return cli_usage_error("--units wants mm, cm, dm, m, in or ft, not '%s'", wanted);
     if (export_unit_metres(from, &from_m) == 0)
         return cli_file_error(req->in_path, cli_param_offset(req->file, "POINT:UNITS"),
                               "POINT:UNITS '%s' is not a length c3dtool can convert "
-                              "(mm, cm, dm, m, in, ft)", from);
+                              "(mm, cm, dm, m, in, ft)",
+                              from);
     req->length_factor = from_m / to_m;
     req->length_unit = wanted;
     return CLI_OK;
@@ -245,13 +245,11 @@ static int parse_plate_options(const cli_parsed *args, export_request *req)
     if ((plates != NULL || threshold != NULL || zero != NULL) && !writes_plates(req))
         return cli_usage_error("--plates, --threshold and --zero are for mot/sto (without "
                                "--analog) and csv --forces");
-    if (cli_parse_zero(zero, &req->zero) != CLI_OK)
-        return CLI_USAGE;
+    if (cli_parse_zero(zero, &req->zero) != CLI_OK) return CLI_USAGE;
     if (threshold != NULL &&
         (cli_parse_number(threshold, strlen(threshold), &req->threshold, &integer) != 0 ||
          !(req->threshold > 0.0) || !isfinite(req->threshold)))
-        return cli_usage_error("--threshold wants a force in newtons > 0, not '%s'",
-                               threshold);
+        return cli_usage_error("--threshold wants a force in newtons > 0, not '%s'", threshold);
     return CLI_OK;
 }
 
@@ -271,8 +269,7 @@ static int parse_options(const cli_parsed *args, export_request *req)
     memset(req, 0, sizeof *req);
     req->in_path = args->positional[0];
     req->out_path = args->positional[1];
-    for (i = 0; i < 3; i++)
-        req->axes[i][i] = 1.0;
+    for (i = 0; i < 3; i++) req->axes[i][i] = 1.0;
     req->length_factor = 1.0;
     req->mat_version = 5;
     if (choose_format(cli_value(args, "--format"), req->out_path, &req->format) != CLI_OK)
@@ -304,8 +301,7 @@ static int parse_options(const cli_parsed *args, export_request *req)
         else
             return cli_usage_error("--mat-version wants 5 or 7.3, not '%s'", mat);
     }
-    if (rotate != NULL && parse_rotation(rotate, req->axes) != CLI_OK)
-        return CLI_USAGE;
+    if (rotate != NULL && parse_rotation(rotate, req->axes) != CLI_OK) return CLI_USAGE;
     return parse_plate_options(args, req);
 }
 
@@ -314,20 +310,17 @@ static int parse_options(const cli_parsed *args, export_request *req)
 static int select_markers(export_request *req)
 {
     size_t count = 0;
-    c3d_status st = c3d_points_of_kind(req->file, C3D_KIND_MARKER, NULL,
-                                       req->points.index, req->points.count, &count);
+    c3d_status st = c3d_points_of_kind(req->file, C3D_KIND_MARKER, NULL, req->points.index,
+                                       req->points.count, &count);
     if (st != C3D_OK)
         return cli_file_error(req->in_path, cli_param_offset(req->file, "POINT:LABELS"),
-                              "cannot tell markers from model outputs: %s",
-                              c3d_strerror(st));
-    if (count < req->points.count)
-        req->points.count = count;
+                              "cannot tell markers from model outputs: %s", c3d_strerror(st));
+    if (count < req->points.count) req->points.count = count;
     return CLI_OK;
 }
 
 /* Rows [frame_lo, frame_end) are the frames of [lo, hi] the file holds. */
-static void set_frames(export_request *req, const c3d_info *info,
-                       uint64_t lo, uint64_t hi)
+static void set_frames(export_request *req, const c3d_info *info, uint64_t lo, uint64_t hi)
 {
     req->frame_lo = lo > info->first_frame ? lo - info->first_frame : 0;
     req->frame_end = info->frames;
@@ -335,33 +328,33 @@ static void set_frames(export_request *req, const c3d_info *info,
         req->frame_end = 0;
     else if (hi - info->first_frame < req->frame_end) /* hi may be UINT64_MAX */
         req->frame_end = hi - info->first_frame + 1u;
-    if (req->frame_lo > req->frame_end)
-        req->frame_lo = req->frame_end;
+    if (req->frame_lo > req->frame_end) req->frame_lo = req->frame_end;
 }
 
 /* A selection that leaves a table empty is an error, with its reason (as
  * in points, analog, forces and rotations).  JSON and MAT hold the
  * parameters and events too: only an explicit --frames range must select
  * something there. */
-static int check_not_empty(const export_request *req, const c3d_info *info,
-                           const char *frames)
+static int check_not_empty(const export_request *req, const c3d_info *info, const char *frames)
 {
     int table = req->format != EXPORT_JSON && req->format != EXPORT_MAT;
-    int points_table = req->format == EXPORT_TRC ||
-                       (req->format == EXPORT_CSV && !req->analog && !req->forces);
+    int points_table =
+        req->format == EXPORT_TRC || (req->format == EXPORT_CSV && !req->analog && !req->forces);
     if (req->frame_lo == req->frame_end && (table || frames != NULL))
         return cli_no_frame(req->in_path, frames, "frame", info->first_frame, info->frames);
     if (points_table && req->points.count == 0) {
         if (info->points == 0)
             return cli_error(req->in_path, "no point to write: the file has none "
-                             "(POINT:USED is 0)");
-        return cli_error(req->in_path, "no marker to write: the file's %u points are model "
+                                           "(POINT:USED is 0)");
+        return cli_error(req->in_path,
+                         "no marker to write: the file's %u points are model "
                          "outputs (POINT:ANGLES, FORCES, ...; --all-points or --points "
-                         "takes them)", info->points);
+                         "takes them)",
+                         info->points);
     }
     if (req->analog && table && req->channels.count == 0)
         return cli_error(req->in_path, "no analog channel to write: the file has none "
-                         "(ANALOG:USED is 0)");
+                                       "(ANALOG:USED is 0)");
     if (req->forces && req->format == EXPORT_CSV && info->force_plates == 0)
         return cli_error(req->in_path, "no force plates (FORCE_PLATFORM:USED is 0)");
     return CLI_OK;
@@ -391,39 +384,32 @@ static int run_export(const cli_parsed *args, FILE *out)
 
     (void)out;
     rc = parse_options(args, &req);
-    if (rc != CLI_OK)
-        return rc;
+    if (rc != CLI_OK) return rc;
     req.save_flags = cli_save_flags(args);
     if (frames != NULL && cli_parse_frames(frames, &lo, &hi) != 0)
         return cli_usage_error("--frames wants A:B with A <= B, not '%s'", frames);
-    if (units != NULL && export_unit_metres(units, &(double){ 0.0 }) == 0)
-        return cli_usage_error("--units wants mm, cm, dm, m, in or ft, not '%s'",
-                               units);
-    if (cli_open_info(&args->reading, req.in_path, 0, &file, &info) != CLI_OK)
-        return CLI_FAIL;
+    if (units != NULL && export_unit_metres(units, &(double){0.0}) == 0)
+        return cli_usage_error("--units wants mm, cm, dm, m, in or ft, not '%s'", units);
+    if (cli_open_info(&args->reading, req.in_path, 0, &file, &info) != CLI_OK) return CLI_FAIL;
     req.file = file;
     req.time_base = cli_time_base(&args->reading);
     req.time_origin = cli_time_origin(&args->reading, file);
     set_frames(&req, &info, lo, hi);
     /* OpenSim works in metres: the storage file's lengths default to m. */
-    if (units == NULL && req.format == EXPORT_MOT && !req.analog)
-        units = "m";
+    if (units == NULL && req.format == EXPORT_MOT && !req.analog) units = "m";
     rc = set_length_unit(&req, units);
     if (rc == CLI_OK)
-        rc = cli_select(file, req.in_path, cli_value(args, "--points"), info.points,
-                        "point", c3d_point_index, "POINT:LABELS", &req.points);
+        rc = cli_select(file, req.in_path, cli_value(args, "--points"), info.points, "point",
+                        c3d_point_index, "POINT:LABELS", &req.points);
     if (rc == CLI_OK && req.format == EXPORT_TRC && cli_value(args, "--points") == NULL &&
         cli_value(args, "--all-points") == NULL) {
         rc = select_markers(&req);
-        if (rc != CLI_OK)
-            cli_selection_free(&req.points);
+        if (rc != CLI_OK) cli_selection_free(&req.points);
     }
     if (rc == CLI_OK) {
-        rc = cli_select(file, req.in_path, cli_value(args, "--channels"),
-                        info.analog_channels, "channel", c3d_analog_index,
-                        "ANALOG:LABELS", &req.channels);
-        if (rc != CLI_OK)
-            cli_selection_free(&req.points);
+        rc = cli_select(file, req.in_path, cli_value(args, "--channels"), info.analog_channels,
+                        "channel", c3d_analog_index, "ANALOG:LABELS", &req.channels);
+        if (rc != CLI_OK) cli_selection_free(&req.points);
     }
     if (rc == CLI_OK && cli_value(args, "--plates") != NULL) {
         rc = select_plates(&req, cli_value(args, "--plates"), &req.plates);
@@ -432,8 +418,7 @@ static int run_export(const cli_parsed *args, FILE *out)
             cli_selection_free(&req.channels);
         }
     }
-    if (rc == CLI_OK)
-        rc = check_not_empty(&req, &info, frames);
+    if (rc == CLI_OK) rc = check_not_empty(&req, &info, frames);
     if (rc != CLI_OK) {
         cli_selection_free(&req.points);
         cli_selection_free(&req.channels);
@@ -449,8 +434,11 @@ static int run_export(const cli_parsed *args, FILE *out)
     return rc;
 }
 
-const cli_command cmd_export = {
-    "export", "write TRC, MOT/STO, CSV, JSON or MAT files for other tools",
-    export_help, export_options,
-    sizeof export_options / sizeof export_options[0], 2, 2, run_export
-};
+const cli_command cmd_export = {"export",
+                                "write TRC, MOT/STO, CSV, JSON or MAT files for other tools",
+                                export_help,
+                                export_options,
+                                sizeof export_options / sizeof export_options[0],
+                                2,
+                                2,
+                                run_export};

@@ -34,9 +34,8 @@ static const char fill_help[] =
     "                   editor's lock; fail at once instead\n"
     "See docs/processing.md for the methods.\n";
 
-static const cli_option fill_options[] = {
-    {"--points", 1}, {"--max-gap", 1}, {"--method", 1}, {"--donor", 1}, {"--segment", 1},
-    CLI_EDIT_OPTIONS};
+static const cli_option fill_options[] = {{"--points", 1}, {"--max-gap", 1}, {"--method", 1},
+                                          {"--donor", 1},  {"--segment", 1}, CLI_EDIT_OPTIONS};
 
 static int parse_method(const char *s, c3d_fill_method *m)
 {
@@ -57,8 +56,7 @@ static int markers(const c3d_file *file, uint32_t points, cli_selection *sel)
     uint32_t p;
     sel->count = 0;
     sel->index = malloc((points ? points : 1) * sizeof *sel->index);
-    if (sel->index == NULL)
-        return cli_usage_error("out of memory");
+    if (sel->index == NULL) return cli_usage_error("out of memory");
     for (p = 0; p < points; p++) {
         c3d_kind k;
         if (c3d_point_kind(file, p, &k) != C3D_OK || k == C3D_KIND_MARKER)
@@ -69,12 +67,12 @@ static int markers(const c3d_file *file, uint32_t points, cli_selection *sel)
 
 static void report_line(const c3d_file *file, uint32_t p, const c3d_fill_report *r)
 {
-    if (r->gaps == 0)
-        return;
+    if (r->gaps == 0) return;
     fputs("fill: ", stderr);
     text_one_line(stderr, c3d_point_label(file, p));
-    fprintf(stderr, ": %" PRIu32 " of %" PRIu32 " gaps filled, %" PRIu32
-                    " frames, longest gap left %" PRIu32 " frames\n",
+    fprintf(stderr,
+            ": %" PRIu32 " of %" PRIu32 " gaps filled, %" PRIu32
+            " frames, longest gap left %" PRIu32 " frames\n",
             r->gaps_filled, r->gaps, r->frames_filled, r->longest_left);
 }
 
@@ -93,18 +91,17 @@ static int run_fill(const cli_parsed *args, FILE *out)
     size_t i;
 
     (void)out;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
-    if (parse_method(cli_value(args, "--method"), &o.method) != CLI_OK)
-        return CLI_USAGE;
-    if (gap && (cli_parse_u64(gap, strlen(gap), &max_gap) != 0 || max_gap == 0 ||
-                max_gap > UINT32_MAX))
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
+    if (parse_method(cli_value(args, "--method"), &o.method) != CLI_OK) return CLI_USAGE;
+    if (gap &&
+        (cli_parse_u64(gap, strlen(gap), &max_gap) != 0 || max_gap == 0 || max_gap > UINT32_MAX))
         return cli_usage_error("--max-gap wants a number of frames (1 or more), not '%s'", gap);
     if (o.method == C3D_FILL_PATTERN && donor == NULL)
         return cli_usage_error("--method pattern needs --donor D");
     if (o.method == C3D_FILL_RIGID && segment == NULL)
         return cli_usage_error("--method rigid needs --segment M1,M2,M3");
-    if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
-        return CLI_FAIL;
+    if (cli_lock_edit(&lock, args, in, path) != CLI_OK) return CLI_FAIL;
     if (cli_open_info(&args->reading, in, 0, &file, &info) != CLI_OK) {
         cli_unlock_edit(&lock);
         return CLI_FAIL;
@@ -117,15 +114,13 @@ static int run_fill(const cli_parsed *args, FILE *out)
     if (rc == CLI_OK && donor)
         rc = cli_select(file, in, donor, info.points, "point", c3d_point_index, "POINT:LABELS",
                         &don);
-    if (rc == CLI_OK && donor && don.count != 1)
-        rc = cli_usage_error("--donor wants one marker");
+    if (rc == CLI_OK && donor && don.count != 1) rc = cli_usage_error("--donor wants one marker");
     if (rc == CLI_OK && segment)
-        rc = cli_select(file, in, segment, info.points, "point", c3d_point_index,
-                        "POINT:LABELS", &seg);
+        rc = cli_select(file, in, segment, info.points, "point", c3d_point_index, "POINT:LABELS",
+                        &seg);
     if (rc == CLI_OK && segment && seg.count < 3)
         rc = cli_usage_error("--segment wants at least three markers");
-    if (rc == CLI_OK && sel.count == 0)
-        rc = cli_error(in, "no point to fill");
+    if (rc == CLI_OK && sel.count == 0) rc = cli_error(in, "no point to fill");
     for (i = 0; rc == CLI_OK && i < sel.count; i++) {
         c3d_fill_report r;
         c3d_error err;
@@ -134,10 +129,9 @@ static int run_fill(const cli_parsed *args, FILE *out)
         c3d_status st;
         memset(&err, 0, sizeof err);
         if (o.method == C3D_FILL_PATTERN && don.index[0] == sel.index[i])
-            continue; /* the donor itself */
+            continue;                              /* the donor itself */
         for (k = 0; k < seg.count && n < 256; k++) /* the segment, less the point */
-            if (seg.index[k] != sel.index[i])
-                others[n++] = seg.index[k];
+            if (seg.index[k] != sel.index[i]) others[n++] = seg.index[k];
         o.donor = don.count ? don.index[0] : 0;
         o.segment = others, o.nsegment = n;
         if (o.method == C3D_FILL_RIGID && n < 3)
@@ -148,8 +142,7 @@ static int run_fill(const cli_parsed *args, FILE *out)
         else
             report_line(file, sel.index[i], &r);
     }
-    if (rc == CLI_OK)
-        rc = cli_save_for(args, file, path, NULL);
+    if (rc == CLI_OK) rc = cli_save_for(args, file, path, NULL);
     cli_selection_free(&sel);
     cli_selection_free(&seg);
     cli_selection_free(&don);
@@ -158,6 +151,11 @@ static int run_fill(const cli_parsed *args, FILE *out)
     return rc;
 }
 
-const cli_command cmd_fill = {"fill", "fill marker gaps (spline, pattern or rigid)", fill_help,
-                              fill_options, sizeof fill_options / sizeof fill_options[0], 2, 2,
+const cli_command cmd_fill = {"fill",
+                              "fill marker gaps (spline, pattern or rigid)",
+                              fill_help,
+                              fill_options,
+                              sizeof fill_options / sizeof fill_options[0],
+                              2,
+                              2,
                               run_fill};

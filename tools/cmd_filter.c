@@ -37,8 +37,8 @@ static int select_list(const c3d_file *file, const char *in, const char *list, u
                        const char *kind, long (*lookup)(const c3d_file *, const char *),
                        const char *param, cli_selection *sel)
 {
-    return cli_select(file, in, list && strcmp(list, "all") != 0 ? list : NULL, total, kind,
-                      lookup, param, sel);
+    return cli_select(file, in, list && strcmp(list, "all") != 0 ? list : NULL, total, kind, lookup,
+                      param, sel);
 }
 
 static int run_filter(const cli_parsed *args, FILE *out)
@@ -57,22 +57,18 @@ static int run_filter(const cli_parsed *args, FILE *out)
     int integer, rc;
 
     (void)out;
-    if (lowpass == NULL)
-        return cli_usage_error("filter needs --lowpass HZ");
+    if (lowpass == NULL) return cli_usage_error("filter needs --lowpass HZ");
     if (cli_parse_number(lowpass, strlen(lowpass), &hz, &integer) != 0 || !(hz > 0))
         return cli_usage_error("--lowpass wants a frequency in Hz above 0, not '%s'", lowpass);
     if (order) {
         double n;
-        if (cli_parse_number(order, strlen(order), &n, &integer) != 0 || !integer || n < 1 ||
-            n > 8)
+        if (cli_parse_number(order, strlen(order), &n, &integer) != 0 || !integer || n < 1 || n > 8)
             return cli_usage_error("--order wants 1 to 8, not '%s'", order);
         o.order = (int)n;
     }
     o.cutoff = hz;
-    if (points == NULL && analog == NULL)
-        points = "all";
-    if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
-        return CLI_FAIL;
+    if (points == NULL && analog == NULL) points = "all";
+    if (cli_lock_edit(&lock, args, in, path) != CLI_OK) return CLI_FAIL;
     if (cli_open_info(&args->reading, in, 0, &file, &info) != CLI_OK) {
         cli_unlock_edit(&lock);
         return CLI_FAIL;
@@ -89,10 +85,8 @@ static int run_filter(const cli_parsed *args, FILE *out)
         st = c3d_filter_points(file, ps.index, ps.count, &o, &err);
     if (rc == CLI_OK && st == C3D_OK && analog && cs.count > 0)
         st = c3d_filter_analog(file, cs.index, cs.count, &o, &err);
-    if (rc == CLI_OK && st != C3D_OK)
-        rc = cli_status_error(in, 0, "cannot filter: ", st, &err);
-    if (rc == CLI_OK)
-        rc = cli_save_for(args, file, path, NULL);
+    if (rc == CLI_OK && st != C3D_OK) rc = cli_status_error(in, 0, "cannot filter: ", st, &err);
+    if (rc == CLI_OK) rc = cli_save_for(args, file, path, NULL);
     cli_selection_free(&ps);
     cli_selection_free(&cs);
     c3d_close(file);
@@ -100,7 +94,11 @@ static int run_filter(const cli_parsed *args, FILE *out)
     return rc;
 }
 
-const cli_command cmd_filter = {"filter", "zero-lag low-pass Butterworth of points and analog",
-                                filter_help, filter_options,
-                                sizeof filter_options / sizeof filter_options[0], 2, 2,
+const cli_command cmd_filter = {"filter",
+                                "zero-lag low-pass Butterworth of points and analog",
+                                filter_help,
+                                filter_options,
+                                sizeof filter_options / sizeof filter_options[0],
+                                2,
+                                2,
                                 run_filter};

@@ -46,16 +46,13 @@ static const char forces_help[] =
     "                least 0.1 s, reported on stderr with its frames.\n";
 
 static const cli_option forces_options[] = {
-    { "--plate", 1 }, { "--point-rate", 0 }, { "--si", 0 }, { "--layout", 1 },
-    { "--zero", 1 }
-};
+    {"--plate", 1}, {"--point-rate", 0}, {"--si", 0}, {"--layout", 1}, {"--zero", 1}};
 
 #define FORCES_CHUNK 1024u
 
 #define NCOLUMNS 10
-static const char *const column_names[NCOLUMNS] = {
-    "fx", "fy", "fz", "mx", "my", "mz", "copx", "copy", "copz", "tz"
-};
+static const char *const column_names[NCOLUMNS] = {"fx", "fy",   "fz",   "mx",   "my",
+                                                   "mz", "copx", "copy", "copz", "tz"};
 
 static void sample_values(const c3d_force_sample *s, double v[NCOLUMNS])
 {
@@ -68,8 +65,7 @@ static void sample_values(const c3d_force_sample *s, double v[NCOLUMNS])
     v[9] = s->free_moment;
 }
 
-static void write_header(FILE *out, int wide, const uint32_t *plates,
-                         size_t nplates)
+static void write_header(FILE *out, int wide, const uint32_t *plates, size_t nplates)
 {
     size_t k;
     int c;
@@ -87,15 +83,15 @@ static void write_header(FILE *out, int wide, const uint32_t *plates,
 typedef struct forces_run {
     const char *path;
     const c3d_file *file;
-    const c3d_force_options *options;  /* [nplates] */
+    const c3d_force_options *options; /* [nplates] */
     const uint32_t *plates;
     size_t nplates;
-    uint64_t rows;          /* samples or frames */
-    uint64_t number_base;   /* added to the row index in the first column */
-    double rate;            /* rows per second */
-    double origin;          /* time of row 0 (--time) */
+    uint64_t rows;        /* samples or frames */
+    uint64_t number_base; /* added to the row index in the first column */
+    double rate;          /* rows per second */
+    double origin;        /* time of row 0 (--time) */
     int wide;
-    c3d_force_sample *buf;  /* nplates x FORCES_CHUNK */
+    c3d_force_sample *buf; /* nplates x FORCES_CHUNK */
 } forces_run;
 
 static int compute_chunk(const forces_run *r, uint64_t first, uint64_t n)
@@ -107,14 +103,12 @@ static int compute_chunk(const forces_run *r, uint64_t first, uint64_t n)
         memset(&err, 0, sizeof err);
         st = c3d_plate_forces(r->file, r->plates[k], &r->options[k], first, n,
                               r->buf + k * FORCES_CHUNK, &err);
-        if (st != C3D_OK)
-            return cli_status_error(r->path, err.offset, "", st, &err);
+        if (st != C3D_OK) return cli_status_error(r->path, err.offset, "", st, &err);
     }
     return CLI_OK;
 }
 
-static void write_chunk(FILE *out, const forces_run *r, uint64_t first,
-                        uint64_t n)
+static void write_chunk(FILE *out, const forces_run *r, uint64_t first, uint64_t n)
 {
     uint64_t i;
     size_t k;
@@ -129,17 +123,14 @@ static void write_chunk(FILE *out, const forces_run *r, uint64_t first,
             double v[NCOLUMNS];
             sample_values(r->buf + k * FORCES_CHUNK + i, v);
             if (!r->wide)
-                fprintf(out, "%" PRIu64 ",%" PRIu32, r->number_base + row,
-                        r->plates[k] + 1u);
+                fprintf(out, "%" PRIu64 ",%" PRIu32, r->number_base + row, r->plates[k] + 1u);
             for (c = 0; c < NCOLUMNS; c++) {
                 fputc(',', out);
                 csv_number(out, v[c]);
             }
-            if (!r->wide)
-                fputc('\n', out);
+            if (!r->wide) fputc('\n', out);
         }
-        if (r->wide)
-            fputc('\n', out);
+        if (r->wide) fputc('\n', out);
     }
 }
 
@@ -157,16 +148,14 @@ static int wanted_plates(const char *path, const c3d_file *file, const char *lis
     size_t count = c3d_plate_count(file), k;
     int rc;
     memset(wanted, 0, sizeof *wanted);
-    if (list == NULL)
-        return CLI_OK;
+    if (list == NULL) return CLI_OK;
     rc = cli_parse_plate_list("--plate", list, 0, wanted);
     for (k = 0; rc == CLI_OK && k < wanted->count; k++)
         if (wanted->index[k] >= count)
             rc = cli_file_error(path, used_offset(file),
                                 "no force plate %" PRIu32 " (FORCE_PLATFORM:USED is %zu)",
                                 wanted->index[k] + 1u, count);
-    if (rc != CLI_OK)
-        cli_selection_free(wanted);
+    if (rc != CLI_OK) cli_selection_free(wanted);
     return rc;
 }
 
@@ -184,17 +173,13 @@ static int run_forces(const cli_parsed *args, FILE *out)
     cli_zero zero;
     forces_run r;
 
-    if (cli_layout(cli_value(args, "--layout"), &wide) != CLI_OK)
-        return CLI_USAGE;
-    if (cli_parse_zero(cli_value(args, "--zero"), &zero) != CLI_OK)
-        return CLI_USAGE;
+    if (cli_layout(cli_value(args, "--layout"), &wide) != CLI_OK) return CLI_USAGE;
+    if (cli_parse_zero(cli_value(args, "--zero"), &zero) != CLI_OK) return CLI_USAGE;
     /* the list's syntax is a usage error before the file is opened */
     if (plate_arg != NULL && cli_parse_plate_list("--plate", plate_arg, 0, &probe) != CLI_OK)
         return CLI_USAGE;
-    if (plate_arg != NULL)
-        cli_selection_free(&probe);
-    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK)
-        return CLI_FAIL;
+    if (plate_arg != NULL) cli_selection_free(&probe);
+    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK) return CLI_FAIL;
     if (c3d_plate_count(file) == 0) { /* an empty selection is an error, as in every command */
         c3d_close(file);
         return cli_error(path, "no force plates (FORCE_PLATFORM:USED is 0)");
@@ -203,11 +188,10 @@ static int run_forces(const cli_parsed *args, FILE *out)
         c3d_close(file);
         return CLI_FAIL;
     }
-    memset(&base, 0, sizeof base); base.size = sizeof base;
-    if (cli_value(args, "--si"))
-        base.flags |= C3D_FORCES_SI;
-    if (cli_value(args, "--point-rate"))
-        base.flags |= C3D_FORCES_POINT_RATE;
+    memset(&base, 0, sizeof base);
+    base.size = sizeof base;
+    if (cli_value(args, "--si")) base.flags |= C3D_FORCES_SI;
+    if (cli_value(args, "--point-rate")) base.flags |= C3D_FORCES_POINT_RATE;
     /* Every plate written is checked before anything is written. */
     rc = cli_plate_set_open(&set, path, file, &base, &zero, &wanted);
     cli_selection_free(&wanted);
@@ -231,21 +215,16 @@ static int run_forces(const cli_parsed *args, FILE *out)
         r.rate = info.analog_rate;
     }
     r.origin = cli_time_origin(&args->reading, file);
-    if (r.nplates == 0 || info.analog_channels == 0)
-        r.rows = 0;
+    if (r.nplates == 0 || info.analog_channels == 0) r.rows = 0;
     r.buf = malloc((r.nplates + 1u) * FORCES_CHUNK * sizeof *r.buf);
-    if (r.buf == NULL)
-        rc = cli_file_error(path, 0, "out of memory");
+    if (r.buf == NULL) rc = cli_file_error(path, 0, "out of memory");
     /* The first chunk is computed before the header: a file whose plates
      * cannot be computed prints only the error line. */
     first = 0;
     do {
-        uint64_t n = r.rows - first < FORCES_CHUNK ? r.rows - first
-                                                    : FORCES_CHUNK;
-        if (rc != CLI_OK || (n > 0 && (rc = compute_chunk(&r, first, n)) != CLI_OK))
-            break;
-        if (first == 0)
-            write_header(out, wide, set.index, r.nplates);
+        uint64_t n = r.rows - first < FORCES_CHUNK ? r.rows - first : FORCES_CHUNK;
+        if (rc != CLI_OK || (n > 0 && (rc = compute_chunk(&r, first, n)) != CLI_OK)) break;
+        if (first == 0) write_header(out, wide, set.index, r.nplates);
         write_chunk(out, &r, first, n);
         first += n;
     } while (first < r.rows);
@@ -255,11 +234,14 @@ static int run_forces(const cli_parsed *args, FILE *out)
     return rc;
 }
 
-const cli_command cmd_forces = {
-    "forces", "force platforms: force, moments, CoP, free moment (CSV)",
-    forces_help, forces_options,
-    sizeof forces_options / sizeof forces_options[0], 1, 1, run_forces
-};
+const cli_command cmd_forces = {"forces",
+                                "force platforms: force, moments, CoP, free moment (CSV)",
+                                forces_help,
+                                forces_options,
+                                sizeof forces_options / sizeof forces_options[0],
+                                1,
+                                1,
+                                run_forces};
 
 /* ---- c3dtool info: one entry per plate -------------------------------- */
 
@@ -298,8 +280,7 @@ void cli_plates_text(FILE *out, const c3d_file *file)
         int k;
         memset(&err, 0, sizeof err);
         if (c3d_plate_at(file, i, &p, &err) != C3D_OK) {
-            if (unusable++ >= UNUSABLE_PLATES_SHOWN)
-                continue;
+            if (unusable++ >= UNUSABLE_PLATES_SHOWN) continue;
             fprintf(out, "plate: %zu unusable: ", i + 1u);
             text_one_line(out, err.message ? err.message : "unknown error");
             if (err.param[0] != '\0') {
@@ -320,8 +301,7 @@ void cli_plates_text(FILE *out, const c3d_file *file)
         }
         fputs(" origin ", out);
         put_triple_text(out, p.origin);
-        if (p.origin_repaired)
-            fputs(" origin_repaired", out);
+        if (p.origin_repaired) fputs(" origin_repaired", out);
         fputc('\n', out);
     }
     if (unusable > UNUSABLE_PLATES_SHOWN)
@@ -352,14 +332,12 @@ void cli_plates_json(FILE *out, const c3d_file *file)
             fprintf(out, "%s%" PRIu32, j ? "," : "", p.channels[j] + 1u);
         fputs("],\"corners\":[", out);
         for (k = 0; k < 4; k++) {
-            if (k)
-                fputc(',', out);
+            if (k) fputc(',', out);
             put_triple_json(out, p.corners[k]);
         }
         fputs("],\"origin\":", out);
         put_triple_json(out, p.origin);
-        fprintf(out, ",\"origin_repaired\":%s}",
-                p.origin_repaired ? "true" : "false");
+        fprintf(out, ",\"origin_repaired\":%s}", p.origin_repaired ? "true" : "false");
     }
     fputc(']', out);
 }

@@ -39,26 +39,25 @@ static const char index_help[] =
     "  --jobs N      read N files at a time (default 1)\n"
     "  --quiet       no progress bar\n";
 
-static const cli_option index_options[] = {
-    {"-o", 1}, {"--full", 0}, {"--jobs", 1}, {"--quiet", 0}};
+static const cli_option index_options[] = {{"-o", 1}, {"--full", 0}, {"--jobs", 1}, {"--quiet", 0}};
 
 /* Files above it are hashed by reading in chunks and opened by path; smaller
  * ones are read once into memory for both. */
 #define WHOLE_READ_MAX ((size_t)64 << 20)
-#define BATCH 256
+#define BATCH          256
 
 typedef enum job_action { ACT_NONE, ACT_TOUCH, ACT_PUT } job_action;
 
 /* One file to look at again: what the catalogue had, what the disk says. */
 typedef struct job {
     const char *path;
-    int known;              /* the catalogue has a row for it */
-    int full;               /* decode the data whatever the file holds */
+    int known; /* the catalogue has a row for it */
+    int full;  /* decode the data whatever the file holds */
     int64_t id;
     cat_stamp old_stamp, stamp;
     job_action action;
-    c3d_file *file;         /* ACT_PUT, NULL when unreadable */
-    int data_read;          /* file was opened with its data */
+    c3d_file *file; /* ACT_PUT, NULL when unreadable */
+    int data_read;  /* file was opened with its data */
     char error[300];
 } job;
 
@@ -75,12 +74,10 @@ static int push_path(path_list *l, const char *p)
     if (l->n == l->cap) {
         size_t cap = l->cap ? 2 * l->cap : 256;
         char **v = realloc(l->v, cap * sizeof *v);
-        if (v == NULL)
-            return -1;
+        if (v == NULL) return -1;
         l->v = v, l->cap = cap;
     }
-    if ((copy = strdup(p)) == NULL)
-        return -1;
+    if ((copy = strdup(p)) == NULL) return -1;
     l->v[l->n++] = copy;
     return 0;
 }
@@ -98,14 +95,12 @@ static int walk(const char *dir, path_list *out)
     DIR *d = opendir(dir);
     struct dirent *e;
     int rc = 0;
-    if (d == NULL)
-        return cli_error(dir, "cannot read the folder: %s", strerror(errno));
+    if (d == NULL) return cli_error(dir, "cannot read the folder: %s", strerror(errno));
     while (rc == 0 && (e = readdir(d)) != NULL) {
         struct stat st;
         char *p;
         size_t n;
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
         n = strlen(dir) + strlen(e->d_name) + 2;
         if ((p = malloc(n)) == NULL) {
             rc = -1;
@@ -132,8 +127,7 @@ static int cmp_paths(const void *a, const void *b)
 static void free_paths(path_list *l)
 {
     size_t i;
-    for (i = 0; i < l->n; i++)
-        free(l->v[i]);
+    for (i = 0; i < l->n; i++) free(l->v[i]);
     free(l->v);
 }
 
@@ -144,10 +138,8 @@ static int read_whole(const char *path, size_t size, uint8_t **out)
     FILE *fp = fopen(path, "rb");
     uint8_t *b = malloc(size ? size : 1);
     size_t got = 0;
-    if (fp != NULL && b != NULL)
-        got = fread(b, 1, size, fp);
-    if (fp != NULL)
-        fclose(fp);
+    if (fp != NULL && b != NULL) got = fread(b, 1, size, fp);
+    if (fp != NULL) fclose(fp);
     if (fp == NULL || b == NULL || got != size) {
         free(b);
         return -1;
@@ -166,15 +158,13 @@ static int hash_by_chunks(const char *path, char hex[65])
     int rc = -1;
     if (fp != NULL && b != NULL) {
         sha256_init(&c);
-        while ((n = fread(b, 1, chunk, fp)) > 0)
-            sha256_update(&c, b, n);
+        while ((n = fread(b, 1, chunk, fp)) > 0) sha256_update(&c, b, n);
         if (!ferror(fp)) {
             sha256_hex(&c, hex);
             rc = 0;
         }
     }
-    if (fp != NULL)
-        fclose(fp);
+    if (fp != NULL) fclose(fp);
     free(b);
     return rc;
 }
@@ -211,8 +201,7 @@ static void open_trial(job *j, const uint8_t *bytes)
         }
         st = C3D_OK; /* parameters are there: catalogue them without loads */
     }
-    if (st != C3D_OK)
-        set_open_error(j, st, &err);
+    if (st != C3D_OK) set_open_error(j, st, &err);
 }
 
 static void do_job(job *j)
@@ -256,8 +245,7 @@ static void *worker(void *arg)
         pthread_mutex_lock(&q->lock);
         i = q->next < q->n ? q->next++ : q->n;
         pthread_mutex_unlock(&q->lock);
-        if (i >= q->n)
-            return NULL;
+        if (i >= q->n) return NULL;
         do_job(&q->jobs[i]);
     }
 }
@@ -271,11 +259,9 @@ static void run_jobs(job *jobs, size_t n, unsigned threads)
     q.jobs = jobs, q.n = n, q.next = 0;
     pthread_mutex_init(&q.lock, NULL);
     for (k = 1; k < threads && k < 64 && k < n; k++)
-        if (pthread_create(&t[started], NULL, worker, &q) == 0)
-            started++;
+        if (pthread_create(&t[started], NULL, worker, &q) == 0) started++;
     worker(&q);
-    for (k = 0; k < started; k++)
-        pthread_join(t[k], NULL);
+    for (k = 0; k < started; k++) pthread_join(t[k], NULL);
     pthread_mutex_destroy(&q.lock);
 }
 
@@ -288,8 +274,7 @@ typedef struct counts {
 static int stamp_of(const char *path, cat_stamp *s)
 {
     struct stat st;
-    if (stat(path, &st) != 0)
-        return -1;
+    if (stat(path, &st) != 0) return -1;
     s->size = (int64_t)st.st_size;
     s->mtime_ns = (int64_t)st.st_mtim.tv_sec * 1000000000 + (int64_t)st.st_mtim.tv_nsec;
     s->sha256[0] = '\0';
@@ -301,8 +286,7 @@ static int write_batch(cat_writer *w, job *jobs, size_t n, counts *c, const char
 {
     size_t i;
     int rc = 0;
-    if (cat_begin(w) != 0)
-        return cli_error(db_path, "%s", cat_error(w));
+    if (cat_begin(w) != 0) return cli_error(db_path, "%s", cat_error(w));
     for (i = 0; i < n && rc == 0; i++) {
         job *j = &jobs[i];
         if (j->action == ACT_TOUCH) {
@@ -315,12 +299,10 @@ static int write_batch(cat_writer *w, job *jobs, size_t n, counts *c, const char
                 c->updated++;
             else
                 c->added++;
-            if (j->file == NULL)
-                c->unreadable++;
+            if (j->file == NULL) c->unreadable++;
         }
     }
-    if (rc == 0 && cat_commit(w) != 0)
-        rc = -1;
+    if (rc == 0 && cat_commit(w) != 0) rc = -1;
     if (rc != 0) {
         cat_rollback(w);
         return cli_error(db_path, "%s", cat_error(w));
@@ -338,17 +320,16 @@ static void close_files(job *jobs, size_t n)
 }
 
 /* Looks at every walked file; reads again, in batches, those that changed. */
-static int index_files(cat_writer *w, const path_list *files, unsigned threads, int full,
-                       counts *c, const char *db_path, int quiet)
+static int index_files(cat_writer *w, const path_list *files, unsigned threads, int full, counts *c,
+                       const char *db_path, int quiet)
 {
     job *jobs = calloc(BATCH, sizeof *jobs);
     size_t i, n = 0;
     int rc = CLI_OK;
     progress_bar bar;
-    if (jobs == NULL)
-        return cli_usage_error("out of memory");
-    progress_begin(&bar, progress_wanted(quiet) && files->n > 1, "index", PROGRESS_ITEMS,
-                   "files", files->n);
+    if (jobs == NULL) return cli_usage_error("out of memory");
+    progress_begin(&bar, progress_wanted(quiet) && files->n > 1, "index", PROGRESS_ITEMS, "files",
+                   files->n);
     for (i = 0; i <= files->n && rc == CLI_OK; i++) {
         progress_set(&bar, i);
         if (i < files->n) {
@@ -357,8 +338,7 @@ static int index_files(cat_writer *w, const path_list *files, unsigned threads, 
             memset(j, 0, sizeof *j);
             j->path = files->v[i];
             j->full = full;
-            if (stamp_of(j->path, &j->stamp) != 0)
-                continue; /* gone since the walk */
+            if (stamp_of(j->path, &j->stamp) != 0) continue; /* gone since the walk */
             found = cat_find(w, j->path, &j->id, &j->old_stamp);
             if (found < 0) {
                 rc = cli_error(db_path, "%s", cat_error(w));
@@ -401,8 +381,8 @@ static void note_if_gone(const char *path, void *vctx)
 
 /* Removes the rows of catalogued files under the roots that the walk did
  * not find. */
-static int remove_gone(cat_writer *w, const path_list *roots, const path_list *files,
-                       counts *c, const char *db_path)
+static int remove_gone(cat_writer *w, const path_list *roots, const path_list *files, counts *c,
+                       const char *db_path)
 {
     gone_ctx g;
     size_t i;
@@ -417,10 +397,8 @@ static int remove_gone(cat_writer *w, const path_list *roots, const path_list *f
     }
     if (rc == 0 && g.gone.n > 0) {
         rc = cat_begin(w);
-        for (i = 0; i < g.gone.n && rc == 0; i++)
-            rc = cat_remove_trial(w, g.gone.v[i]);
-        if (rc == 0)
-            rc = cat_commit(w);
+        for (i = 0; i < g.gone.n && rc == 0; i++) rc = cat_remove_trial(w, g.gone.v[i]);
+        if (rc == 0) rc = cat_commit(w);
         c->removed += g.gone.n;
     }
     free_paths(&g.gone);
@@ -437,11 +415,9 @@ static int collect(const cli_parsed *args, path_list *roots, path_list *files)
         const char *arg = args->positional[i];
         if (realpath(arg, real) == NULL || stat(real, &st) != 0)
             return cli_error(arg, "cannot open: %s", strerror(errno));
-        if (push_path(roots, real) != 0)
-            return cli_usage_error("out of memory");
+        if (push_path(roots, real) != 0) return cli_usage_error("out of memory");
         if (S_ISDIR(st.st_mode)) {
-            if (walk(real, files) != CLI_OK)
-                return CLI_FAIL;
+            if (walk(real, files) != CLI_OK) return CLI_FAIL;
         } else if (push_path(files, real) != 0) {
             return cli_usage_error("out of memory");
         }
@@ -462,8 +438,7 @@ static int run_index(const cli_parsed *args, FILE *out)
     int rc;
     if (db_path == NULL || db_path[0] == '\0')
         return cli_usage_error("index: -o CATALOGUE is required");
-    if (cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK)
-        return CLI_USAGE;
+    if (cli_jobs_option(cli_value(args, "--jobs"), &jobs) != CLI_OK) return CLI_USAGE;
     rc = collect(args, &roots, &files);
     if (rc == CLI_OK && cat_open_write(db_path, &db, msg, sizeof msg) != 0)
         rc = cli_error(db_path, "%s", msg);
@@ -472,13 +447,11 @@ static int run_index(const cli_parsed *args, FILE *out)
     if (rc == CLI_OK)
         rc = index_files(w, &files, jobs, cli_value(args, "--full") != NULL, &c, db_path,
                          cli_value(args, "--quiet") != NULL);
-    if (rc == CLI_OK)
-        rc = remove_gone(w, &roots, &files, &c, db_path);
+    if (rc == CLI_OK) rc = remove_gone(w, &roots, &files, &c, db_path);
     if (rc == CLI_OK) {
         fprintf(out, "%zu added, %zu updated, %zu removed, %zu unchanged\n", c.added, c.updated,
                 c.removed, c.unchanged);
-        if (c.unreadable > 0)
-            fprintf(out, "%zu unreadable\n", c.unreadable);
+        if (c.unreadable > 0) fprintf(out, "%zu unreadable\n", c.unreadable);
     }
     cat_writer_free(w);
     sqlite3_close(db);
@@ -487,7 +460,11 @@ static int run_index(const cli_parsed *args, FILE *out)
     return rc;
 }
 
-const cli_command cmd_index = {"index", "catalogue folders of C3D files in an SQLite database",
-                               index_help, index_options,
-                               sizeof index_options / sizeof index_options[0], 1,
-                               CLI_UNLIMITED, run_index};
+const cli_command cmd_index = {"index",
+                               "catalogue folders of C3D files in an SQLite database",
+                               index_help,
+                               index_options,
+                               sizeof index_options / sizeof index_options[0],
+                               1,
+                               CLI_UNLIMITED,
+                               run_index};

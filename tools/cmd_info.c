@@ -45,9 +45,7 @@ static const char info_help[] =
     "or each file is one JSON object on its own line whose first member is\n"
     "\"file\".  The exit status is 1 if any file could not be read.\n";
 
-static const cli_option info_options[] = {
-    { "--json", 0 }, { "--jobs", 1 }, { "--quiet", 0 }
-};
+static const cli_option info_options[] = {{"--json", 0}, {"--jobs", 1}, {"--quiet", 0}};
 
 /* The library's stable name, in lower case (the output contract). */
 static const char *diag_name(c3d_diagnostic_code code, char *buf, size_t cap)
@@ -77,8 +75,7 @@ typedef struct info_field {
 
 #define NFIELDS 18
 
-static void fill_fields(const c3d_file *file, const c3d_info *in,
-                        info_field f[NFIELDS])
+static void fill_fields(const c3d_file *file, const c3d_info *in, info_field f[NFIELDS])
 {
     size_t n = 0;
 #define FS(k, v) (f[n].key = (k), f[n].kind = F_STRING, f[n].s = (v), n++)
@@ -111,20 +108,18 @@ static void fill_fields(const c3d_file *file, const c3d_info *in,
  * 'diagnostics_not_shown: CODE NAME N' line (a 43 KB file can carry tens of
  * thousands of them); --json lists them all. */
 #define DIAGS_SHOWN_PER_CODE 10u
-#define DIAG_CODES 64
+#define DIAG_CODES           64
 
 static void print_diagnostics_text(FILE *out, const c3d_file *file)
 {
-    size_t i, n = c3d_diagnostic_count(file), seen[DIAG_CODES] = { 0 };
+    size_t i, n = c3d_diagnostic_count(file), seen[DIAG_CODES] = {0};
     int code;
     for (i = 0; i < n; i++) {
         c3d_diagnostic d;
         char name[32];
-        if (c3d_diagnostic_at(file, i, &d) != C3D_OK)
-            continue;
+        if (c3d_diagnostic_at(file, i, &d) != C3D_OK) continue;
         code = (int)d.code >= 0 && (int)d.code < DIAG_CODES ? (int)d.code : 0;
-        if (seen[code]++ >= DIAGS_SHOWN_PER_CODE)
-            continue;
+        if (seen[code]++ >= DIAGS_SHOWN_PER_CODE) continue;
         fprintf(out, "diagnostic: %d %s offset %" PRIu64 ": ", (int)d.code,
                 diag_name(d.code, name, sizeof name), d.offset);
         text_one_line(out, d.message);
@@ -139,12 +134,10 @@ static void print_diagnostics_text(FILE *out, const c3d_file *file)
     }
 }
 
-static void print_text(FILE *out, const c3d_file *file, const info_field *f,
-                       const char *path)
+static void print_text(FILE *out, const c3d_file *file, const info_field *f, const char *path)
 {
     size_t i;
-    if (path != NULL)
-        cli_file_heading(out, path);
+    if (path != NULL) cli_file_heading(out, path);
     for (i = 0; i < NFIELDS; i++) {
         fprintf(out, "%s: ", f[i].key);
         if (f[i].kind == F_STRING)
@@ -161,8 +154,7 @@ static void print_text(FILE *out, const c3d_file *file, const info_field *f,
     cli_kinds_text(out, file);
 }
 
-static void print_json(FILE *out, const c3d_file *file, const info_field *f,
-                       const char *path)
+static void print_json(FILE *out, const c3d_file *file, const info_field *f, const char *path)
 {
     size_t i, n = c3d_diagnostic_count(file), written = 0;
     fputc('{', out);
@@ -186,10 +178,8 @@ static void print_json(FILE *out, const c3d_file *file, const info_field *f,
     fputs("\"diagnostics\":[", out);
     for (i = 0; i < n; i++) {
         c3d_diagnostic d;
-        if (c3d_diagnostic_at(file, i, &d) != C3D_OK)
-            continue;
-        if (written++ > 0)
-            fputc(',', out);
+        if (c3d_diagnostic_at(file, i, &d) != C3D_OK) continue;
+        if (written++ > 0) fputc(',', out);
         char name[32];
         fprintf(out, "{\"code\":%d,\"name\":", (int)d.code);
         json_string(out, diag_name(d.code, name, sizeof name));
@@ -236,8 +226,11 @@ static int run_info(const cli_parsed *args, FILE *out)
     return cli_each_file(args, info_file, out, "info", 1);
 }
 
-const cli_command cmd_info = {
-    "info", "summary: encoding, counts, rates, scales, diagnostics",
-    info_help, info_options, sizeof info_options / sizeof info_options[0],
-    1, CLI_UNLIMITED, run_info
-};
+const cli_command cmd_info = {"info",
+                              "summary: encoding, counts, rates, scales, diagnostics",
+                              info_help,
+                              info_options,
+                              sizeof info_options / sizeof info_options[0],
+                              1,
+                              CLI_UNLIMITED,
+                              run_info};

@@ -38,9 +38,7 @@ static const char get_help[] =
     "numbers in their shortest form.  The name is matched\n"
     "case-insensitively.  An unknown parameter is an error (status 1).\n";
 
-static const cli_option params_options[] = {
-    { "--json", 0 }, { "--jobs", 1 }, { "--quiet", 0 }
-};
+static const cli_option params_options[] = {{"--json", 0}, {"--jobs", 1}, {"--quiet", 0}};
 
 /* "GROUP:PARAM", or "#ID:PARAM" for an orphan parameter. */
 static void print_param_name(FILE *out, const c3d_param *p, int json)
@@ -50,8 +48,7 @@ static void print_param_name(FILE *out, const c3d_param *p, int json)
     if (group[0] != '\0')
         snprintf(name, sizeof name, "%s:%s", group, c3d_param_name(p));
     else
-        snprintf(name, sizeof name, "#%d:%s", c3d_param_group_id(p),
-                 c3d_param_name(p));
+        snprintf(name, sizeof name, "#%d:%s", c3d_param_group_id(p), c3d_param_name(p));
     if (json)
         json_string(out, name);
     else
@@ -71,8 +68,7 @@ static void print_value(FILE *out, const c3d_param *p, size_t i, int style)
             text_one_line(out, s);
     } else {
         double v = 0.0;
-        if (c3d_param_double(p, i, &v) != C3D_OK)
-            v = 0.0;
+        if (c3d_param_double(p, i, &v) != C3D_OK) v = 0.0;
         if (style == 1)
             json_number(out, v);
         else
@@ -84,8 +80,7 @@ static void print_dims(FILE *out, const c3d_param *p, char open, char close)
 {
     int d, n = c3d_param_ndims(p);
     fputc(open, out);
-    for (d = 0; d < n; d++)
-        fprintf(out, "%s%d", d ? "," : "", c3d_param_dim(p, d));
+    for (d = 0; d < n; d++) fprintf(out, "%s%d", d ? "," : "", c3d_param_dim(p, d));
     fputc(close, out);
 }
 
@@ -122,8 +117,7 @@ static void print_text(FILE *out, const c3d_file *file)
     while (gi < ng || pi < np) {
         const c3d_group *g = gi < ng ? c3d_group_at(file, gi) : NULL;
         const c3d_param *p = pi < np ? c3d_param_at(file, pi) : NULL;
-        if (g != NULL &&
-            (p == NULL || c3d_group_offset(g) <= c3d_param_offset(p))) {
+        if (g != NULL && (p == NULL || c3d_group_offset(g) <= c3d_param_offset(p))) {
             text_group(out, g);
             gi++;
         } else if (p != NULL) {
@@ -139,8 +133,8 @@ static void json_group(FILE *out, const c3d_group *g)
 {
     fputs("{\"name\":", out);
     json_string(out, c3d_group_name(g));
-    fprintf(out, ",\"id\":%d,\"locked\":%s,\"description\":",
-            c3d_group_id(g), c3d_group_locked(g) ? "true" : "false");
+    fprintf(out, ",\"id\":%d,\"locked\":%s,\"description\":", c3d_group_id(g),
+            c3d_group_locked(g) ? "true" : "false");
     json_string(out, c3d_group_description(g));
     fprintf(out, ",\"offset\":%" PRIu64 "}", c3d_group_offset(g));
 }
@@ -154,16 +148,14 @@ static void json_param(FILE *out, const c3d_param *p)
     json_string(out, c3d_param_group_name(p));
     fputs(",\"parameter\":", out);
     json_string(out, c3d_param_name(p));
-    fprintf(out, ",\"group_id\":%d,\"type\":\"%s\",\"dimensions\":",
-            c3d_param_group_id(p), c3d_type_name(c3d_param_type(p)));
+    fprintf(out, ",\"group_id\":%d,\"type\":\"%s\",\"dimensions\":", c3d_param_group_id(p),
+            c3d_type_name(c3d_param_type(p)));
     print_dims(out, p, '[', ']');
-    fprintf(out, ",\"locked\":%s,\"description\":",
-            c3d_param_locked(p) ? "true" : "false");
+    fprintf(out, ",\"locked\":%s,\"description\":", c3d_param_locked(p) ? "true" : "false");
     json_string(out, c3d_param_description(p));
     fprintf(out, ",\"offset\":%" PRIu64 ",\"values\":[", c3d_param_offset(p));
     for (i = 0; i < n; i++) {
-        if (i)
-            fputc(',', out);
+        if (i) fputc(',', out);
         print_value(out, p, i, 1);
     }
     fputs("]}", out);
@@ -197,13 +189,11 @@ static int params_file(const char *path, FILE *out, void *vctx)
 {
     const cli_batch *ctx = vctx;
     c3d_file *file;
-    if (cli_open(ctx->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
-        return CLI_FAIL;
+    if (cli_open(ctx->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK) return CLI_FAIL;
     if (ctx->json) {
         print_json(out, file, ctx->several ? path : NULL);
     } else {
-        if (ctx->several)
-            cli_file_heading(out, path);
+        if (ctx->several) cli_file_heading(out, path);
         print_text(out, file);
     }
     c3d_close(file);
@@ -225,8 +215,7 @@ static const char *param_name_at(const void *vctx, size_t i)
 {
     param_names *ctx = (param_names *)(uintptr_t)vctx;
     const c3d_param *p = c3d_param_at(ctx->file, i);
-    if (p == NULL)
-        return NULL;
+    if (p == NULL) return NULL;
     snprintf(ctx->buf, sizeof ctx->buf, "%s:%s", c3d_param_group_name(p), c3d_param_name(p));
     return ctx->buf;
 }
@@ -251,10 +240,8 @@ static int run_get(const cli_parsed *args, FILE *out)
     size_t i, n;
 
     if (strchr(name, ':') == NULL)
-        return cli_usage_error("'%s' is not of the form GROUP:PARAM",
-                               name);
-    if (cli_open(&args->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
-        return CLI_FAIL;
+        return cli_usage_error("'%s' is not of the form GROUP:PARAM", name);
+    if (cli_open(&args->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK) return CLI_FAIL;
     p = c3d_find_param(file, name);
     if (p == NULL) {
         int rc = no_parameter(file, path, name);
@@ -270,13 +257,14 @@ static int run_get(const cli_parsed *args, FILE *out)
     return CLI_OK;
 }
 
-const cli_command cmd_params = {
-    "params", "every group and parameter in file order",
-    params_help, params_options,
-    sizeof params_options / sizeof params_options[0], 1, CLI_UNLIMITED, run_params
-};
+const cli_command cmd_params = {"params",
+                                "every group and parameter in file order",
+                                params_help,
+                                params_options,
+                                sizeof params_options / sizeof params_options[0],
+                                1,
+                                CLI_UNLIMITED,
+                                run_params};
 
 const cli_command cmd_get = {
-    "get", "the value(s) of one parameter, one per line",
-    get_help, NULL, 0, 2, 2, run_get
-};
+    "get", "the value(s) of one parameter, one per line", get_help, NULL, 0, 2, 2, run_get};

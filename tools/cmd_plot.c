@@ -55,30 +55,27 @@ static const char plot_help[] =
     "                      (they keep the old contents).  OUT '-' is\n"
     "                      standard output.\n";
 
-static const cli_option plot_options[] = {
-    { "-o", 1 }, { "--analog", 1 }, { "--forces", 0 }, { "--points", 1 },
-    { "--frames", 1 }, { "--quiet", 0 }, { "--zero", 1 }, CLI_OUT_OPTIONS
-};
+static const cli_option plot_options[] = {{"-o", 1},       {"--analog", 1}, {"--forces", 0},
+                                          {"--points", 1}, {"--frames", 1}, {"--quiet", 0},
+                                          {"--zero", 1},   CLI_OUT_OPTIONS};
 
 /* ---- geometry (pixels) ---------------------------------------------------- */
-#define IMAGE_WIDTH 1000
-#define AREA_LEFT 90       /* y tick labels and the y axis label     */
-#define AREA_WIDTH 720     /* pixel columns of every panel            */
-#define LEGEND_LEFT (AREA_LEFT + AREA_WIDTH + 16)
-#define TITLE_HEIGHT 40
-#define PANEL_HEIGHT 200
-#define PANEL_GAP 60       /* x tick labels, x axis label             */
-#define LEGEND_STEP 16
+#define IMAGE_WIDTH      1000
+#define AREA_LEFT        90  /* y tick labels and the y axis label     */
+#define AREA_WIDTH       720 /* pixel columns of every panel            */
+#define LEGEND_LEFT      (AREA_LEFT + AREA_WIDTH + 16)
+#define TITLE_HEIGHT     40
+#define PANEL_HEIGHT     200
+#define PANEL_GAP        60 /* x tick labels, x axis label             */
+#define LEGEND_STEP      16
 #define DEFAULT_CHANNELS 4
-#define DEFAULT_POINTS 3
-#define FORCE_CHUNK 4096
+#define DEFAULT_POINTS   3
+#define FORCE_CHUNK      4096
 /* Files this large are read with a progress bar. */
 #define PROGRESS_MIN_BYTES ((uint64_t)16 << 20)
 
-static const char *const palette[] = {
-    "#1b64b0", "#d1495b", "#2e8b57", "#e08e0b", "#7a4fbf", "#00a6a6",
-    "#8c564b", "#5f6b7a"
-};
+static const char *const palette[] = {"#1b64b0", "#d1495b", "#2e8b57", "#e08e0b",
+                                      "#7a4fbf", "#00a6a6", "#8c564b", "#5f6b7a"};
 #define NCOLOURS (sizeof palette / sizeof palette[0])
 
 /* ---- one series: its vertices, decimated while the samples come --------- */
@@ -89,27 +86,27 @@ typedef struct vertex {
 } vertex;
 
 typedef struct series {
-    const char *label;   /* owned by the file handle              */
-    const char *suffix;  /* " X", " Fx" ... or ""                 */
+    const char *label;  /* owned by the file handle              */
+    const char *suffix; /* " X", " Fx" ... or ""                 */
     char id[96];
     size_t panel;
     vertex *vx;
     size_t nvx, cap;
-    double vmin, vmax;   /* over the finite samples               */
+    double vmin, vmax; /* over the finite samples               */
     uint64_t nfinite;
-    int failed;          /* out of memory                         */
+    int failed; /* out of memory                         */
     /* decimation: per pixel column the lowest and highest sample */
     int decimate;
-    int pen;             /* the next vertex may join the last one */
-    long col;            /* column being gathered, -1: none       */
+    int pen;  /* the next vertex may join the last one */
+    long col; /* column being gathered, -1: none       */
     int col_any, col_broken;
     double lo_t, lo_v, hi_t, hi_v;
 } series;
 
 typedef struct panel {
     char ylabel[160];
-    size_t first, count;  /* series [first, first + count)        */
-    double lo, hi, step;  /* y axis                               */
+    size_t first, count; /* series [first, first + count)        */
+    double lo, hi, step; /* y axis                               */
     int top, height;
 } panel;
 
@@ -117,9 +114,9 @@ typedef struct plot {
     const char *path;
     const c3d_file *file;
     c3d_info info;
-    uint64_t row_lo, row_end;  /* frames [row_lo, row_end), 0-based */
-    double t0, t1;             /* the time axis                     */
-    double origin;             /* time of frame index 0 (--time)    */
+    uint64_t row_lo, row_end; /* frames [row_lo, row_end), 0-based */
+    double t0, t1;            /* the time axis                     */
+    double origin;            /* time of frame index 0 (--time)    */
     series *series;
     size_t nseries, series_cap;
     panel *panels;
@@ -150,16 +147,13 @@ static int push_vertex(series *s, double t, double v, int move)
  * even when it is narrower than a pixel). */
 static void flush_column(series *s)
 {
-    if (s->col < 0)
-        return;
+    if (s->col < 0) return;
     if (s->col_any) {
         int move = s->col_broken || !s->pen;
         int lo_first = s->lo_t <= s->hi_t;
-        push_vertex(s, lo_first ? s->lo_t : s->hi_t,
-                    lo_first ? s->lo_v : s->hi_v, move);
+        push_vertex(s, lo_first ? s->lo_t : s->hi_t, lo_first ? s->lo_v : s->hi_v, move);
         if (s->lo_t != s->hi_t)
-            push_vertex(s, lo_first ? s->hi_t : s->lo_t,
-                        lo_first ? s->hi_v : s->lo_v, 0);
+            push_vertex(s, lo_first ? s->hi_t : s->lo_t, lo_first ? s->hi_v : s->lo_v, 0);
     }
     s->pen = s->col_any && !s->col_broken;
     s->col = -1;
@@ -169,10 +163,8 @@ static void flush_column(series *s)
 static long column_of(const plot *p, double t)
 {
     double f = (t - p->t0) / (p->t1 - p->t0) * AREA_WIDTH;
-    if (!(f >= 0.0))
-        return 0;
-    if (f >= AREA_WIDTH - 1)
-        return AREA_WIDTH - 1;
+    if (!(f >= 0.0)) return 0;
+    if (f >= AREA_WIDTH - 1) return AREA_WIDTH - 1;
     return (long)f;
 }
 
@@ -181,15 +173,12 @@ static void series_add(const plot *p, series *s, double t, double v)
 {
     int finite = isfinite(v);
     if (finite) {
-        if (s->nfinite == 0 || v < s->vmin)
-            s->vmin = v;
-        if (s->nfinite == 0 || v > s->vmax)
-            s->vmax = v;
+        if (s->nfinite == 0 || v < s->vmin) s->vmin = v;
+        if (s->nfinite == 0 || v > s->vmax) s->vmax = v;
         s->nfinite++;
     }
     if (!s->decimate) {
-        if (finite)
-            push_vertex(s, t, v, !s->pen);
+        if (finite) push_vertex(s, t, v, !s->pen);
         s->pen = finite;
         return;
     }
@@ -217,8 +206,7 @@ static void series_add(const plot *p, series *s, double t, double v)
 
 static void series_done(series *s)
 {
-    if (s->decimate)
-        flush_column(s);
+    if (s->decimate) flush_column(s);
 }
 
 /* ---- building the plot ----------------------------------------------------- */
@@ -229,8 +217,7 @@ static int add_panel(plot *p, const char *ylabel, size_t *index)
     if (p->npanels == p->panels_cap) {
         size_t cap = p->panels_cap ? p->panels_cap * 2u : 8u;
         pn = realloc(p->panels, cap * sizeof *pn);
-        if (pn == NULL)
-            return cli_file_error(p->path, 0, "out of memory");
+        if (pn == NULL) return cli_file_error(p->path, 0, "out of memory");
         p->panels = pn;
         p->panels_cap = cap;
     }
@@ -249,10 +236,8 @@ static void unique_id(const plot *p, char *id, size_t cap)
     unsigned n = 1;
     for (;;) {
         int taken = 0;
-        for (k = 0; k < p->nseries && !taken; k++)
-            taken = strcmp(p->series[k].id, id) == 0;
-        if (!taken)
-            return;
+        for (k = 0; k < p->nseries && !taken; k++) taken = strcmp(p->series[k].id, id) == 0;
+        if (!taken) return;
         n++;
         if (base + 12 < cap)
             snprintf(id + base, cap - base, "-%u", n);
@@ -262,8 +247,8 @@ static void unique_id(const plot *p, char *id, size_t cap)
 }
 
 /* A series of the last panel; samples expected: decides the decimation. */
-static series *add_series(plot *p, const char *label, const char *suffix,
-                          const char *id_prefix, uint64_t samples)
+static series *add_series(plot *p, const char *label, const char *suffix, const char *id_prefix,
+                          uint64_t samples)
 {
     series *s;
     char tail[8];
@@ -286,8 +271,7 @@ static series *add_series(plot *p, const char *label, const char *suffix,
     s->decimate = samples > 2u * AREA_WIDTH;
     svg_name(s->id, sizeof s->id, id_prefix, label);
     svg_name(tail, sizeof tail, suffix[0] ? "-" : "", suffix + (suffix[0] == ' '));
-    if (strlen(s->id) + strlen(tail) < sizeof s->id)
-        strcat(s->id, tail);
+    if (strlen(s->id) + strlen(tail) < sizeof s->id) strcat(s->id, tail);
     unique_id(p, s->id, sizeof s->id);
     p->nseries++;
     p->panels[s->panel].count++;
@@ -307,10 +291,8 @@ static int add_analog(plot *p, const cli_selection *sel)
     uint64_t s_lo = p->row_lo * spf, s_end = p->row_end * spf;
     size_t k, j;
 
-    if (sel->count == 0)
-        return CLI_OK;
-    if (phys == NULL && s_end > s_lo)
-        return cli_file_error(p->path, 0, "no analog data");
+    if (sel->count == 0) return CLI_OK;
+    if (phys == NULL && s_end > s_lo) return cli_file_error(p->path, 0, "no analog data");
     if (!rate_ok(p->info.analog_rate))
         return cli_file_error(p->path, cli_param_offset(p->file, "ANALOG:RATE"),
                               "cannot plot analog data: the analog rate is not positive");
@@ -321,21 +303,16 @@ static int add_analog(plot *p, const cli_selection *sel)
         int seen = 0;
         for (j = 0; j < k && !seen; j++)
             seen = strcmp(c3d_analog_unit(p->file, sel->index[j]), unit) == 0;
-        if (seen)
-            continue;
+        if (seen) continue;
         snprintf(ylabel, sizeof ylabel, "Analog (%s)", unit[0] ? unit : "no unit");
-        if (add_panel(p, ylabel, &panel_index) != CLI_OK)
-            return CLI_FAIL;
+        if (add_panel(p, ylabel, &panel_index) != CLI_OK) return CLI_FAIL;
         for (j = k; j < sel->count; j++) {
             uint32_t ch = sel->index[j];
             uint64_t smp;
             series *s;
-            if (strcmp(c3d_analog_unit(p->file, ch), unit) != 0)
-                continue;
-            s = add_series(p, c3d_analog_label(p->file, ch), "", "analog-",
-                           s_end - s_lo);
-            if (s == NULL)
-                return CLI_FAIL;
+            if (strcmp(c3d_analog_unit(p->file, ch), unit) != 0) continue;
+            s = add_series(p, c3d_analog_label(p->file, ch), "", "analog-", s_end - s_lo);
+            if (s == NULL) return CLI_FAIL;
             for (smp = s_lo; smp < s_end; smp++)
                 series_add(p, s, p->origin + (double)smp / p->info.analog_rate,
                            phys[smp * nch + ch]);
@@ -345,10 +322,9 @@ static int add_analog(plot *p, const cli_selection *sel)
     return CLI_OK;
 }
 
-static int add_plate(plot *p, size_t plate, const c3d_force_options *o,
-                     c3d_force_sample *buf)
+static int add_plate(plot *p, size_t plate, const c3d_force_options *o, c3d_force_sample *buf)
 {
-    static const char *const names[3] = { " Fx", " Fy", " Fz" };
+    static const char *const names[3] = {" Fx", " Fy", " Fz"};
     uint32_t spf = p->info.samples_per_frame;
     uint64_t s_lo = p->row_lo * spf, s_end = p->row_end * spf, at;
     char ylabel[160], prefix[32];
@@ -357,28 +333,23 @@ static int add_plate(plot *p, size_t plate, const c3d_force_options *o,
 
     snprintf(ylabel, sizeof ylabel, "Plate %zu force (N)", plate + 1u);
     snprintf(prefix, sizeof prefix, "plate%zu", plate + 1u);
-    if (add_panel(p, ylabel, &panel_index) != CLI_OK)
-        return CLI_FAIL;
+    if (add_panel(p, ylabel, &panel_index) != CLI_OK) return CLI_FAIL;
     first = p->nseries;
     for (c = 0; c < 3; c++)
-        if (add_series(p, "", names[c], prefix, s_end - s_lo) == NULL)
-            return CLI_FAIL;
+        if (add_series(p, "", names[c], prefix, s_end - s_lo) == NULL) return CLI_FAIL;
     for (at = s_lo; at < s_end; at += FORCE_CHUNK) {
         uint64_t n = s_end - at < FORCE_CHUNK ? s_end - at : FORCE_CHUNK, i;
         c3d_error err;
         c3d_status st;
         memset(&err, 0, sizeof err);
         st = c3d_plate_forces(p->file, plate, o, at, n, buf, &err);
-        if (st != C3D_OK)
-            return cli_status_error(p->path, err.offset, "", st, &err);
+        if (st != C3D_OK) return cli_status_error(p->path, err.offset, "", st, &err);
         for (i = 0; i < n; i++)
             for (c = 0; c < 3; c++)
                 series_add(p, &p->series[first + (size_t)c],
-                           p->origin + (double)(at + i) / p->info.analog_rate,
-                           buf[i].force[c]);
+                           p->origin + (double)(at + i) / p->info.analog_rate, buf[i].force[c]);
     }
-    for (c = 0; c < 3; c++)
-        series_done(&p->series[first + (size_t)c]);
+    for (c = 0; c < 3; c++) series_done(&p->series[first + (size_t)c]);
     return CLI_OK;
 }
 
@@ -396,9 +367,9 @@ static int add_forces(plot *p, const cli_zero *zero)
     if (!rate_ok(p->info.analog_rate))
         return cli_file_error(p->path, cli_param_offset(p->file, "ANALOG:RATE"),
                               "cannot plot forces: the analog rate is not positive");
-    memset(&base, 0, sizeof base); base.size = sizeof base;
-    if (cli_plate_set_open(&set, p->path, p->file, &base, zero, NULL) != CLI_OK)
-        return CLI_FAIL;
+    memset(&base, 0, sizeof base);
+    base.size = sizeof base;
+    if (cli_plate_set_open(&set, p->path, p->file, &base, zero, NULL) != CLI_OK) return CLI_FAIL;
     buf = malloc(FORCE_CHUNK * sizeof *buf);
     rc = buf == NULL ? cli_file_error(p->path, 0, "out of memory") : CLI_OK;
     for (k = 0; k < set.count && rc == CLI_OK; k++)
@@ -410,16 +381,14 @@ static int add_forces(plot *p, const cli_zero *zero)
 
 static int add_points(plot *p, const cli_selection *sel)
 {
-    static const char *const axes[3] = { " X", " Y", " Z" };
+    static const char *const axes[3] = {" X", " Y", " Z"};
     const float *xyz = c3d_points(p->file);
     const char *units = c3d_kind_units(p->file, C3D_KIND_MARKER);
     uint32_t np = p->info.points;
     size_t k;
 
-    if (sel->count == 0)
-        return CLI_OK;
-    if (xyz == NULL && p->row_end > p->row_lo)
-        return cli_file_error(p->path, 0, "no point data");
+    if (sel->count == 0) return CLI_OK;
+    if (xyz == NULL && p->row_end > p->row_lo) return cli_file_error(p->path, 0, "no point data");
     for (k = 0; k < sel->count; k++) {
         uint32_t pt = sel->index[k];
         const char *label = c3d_point_label(p->file, pt);
@@ -428,8 +397,7 @@ static int add_points(plot *p, const cli_selection *sel)
         uint64_t row;
         int c;
         snprintf(ylabel, sizeof ylabel, "%s (%s)", label, units[0] ? units : "no unit");
-        if (add_panel(p, ylabel, &panel_index) != CLI_OK)
-            return CLI_FAIL;
+        if (add_panel(p, ylabel, &panel_index) != CLI_OK) return CLI_FAIL;
         for (c = 0; c < 3; c++)
             if (add_series(p, label, axes[c], "point-", p->row_end - p->row_lo) == NULL)
                 return CLI_FAIL;
@@ -438,8 +406,7 @@ static int add_points(plot *p, const cli_selection *sel)
                 series_add(p, &p->series[first + (size_t)c],
                            p->origin + (double)row / p->info.point_rate,
                            (double)xyz[(row * np + pt) * 3u + (unsigned)c]);
-        for (c = 0; c < 3; c++)
-            series_done(&p->series[first + (size_t)c]);
+        for (c = 0; c < 3; c++) series_done(&p->series[first + (size_t)c]);
     }
     return CLI_OK;
 }
@@ -454,19 +421,16 @@ static void panel_axis(plot *p, panel *pn)
     int any = 0;
     for (k = pn->first; k < pn->first + pn->count; k++) {
         const series *s = &p->series[k];
-        if (s->nfinite == 0)
-            continue;
-        if (!any || s->vmin < lo)
-            lo = s->vmin;
-        if (!any || s->vmax > hi)
-            hi = s->vmax;
+        if (s->nfinite == 0) continue;
+        if (!any || s->vmin < lo) lo = s->vmin;
+        if (!any || s->vmax > hi) hi = s->vmax;
         any = 1;
     }
     if (!any) {
         lo = 0.0;
         hi = 1.0;
     } else if (!(hi - lo > fabs(hi) * 1e-12)) {
-        double pad = lo == 0.0 ? 1.0 : fabs(lo) * 0.05;  /* a flat line mid-panel */
+        double pad = lo == 0.0 ? 1.0 : fabs(lo) * 0.05; /* a flat line mid-panel */
         lo -= pad;
         hi += pad;
     }
@@ -479,8 +443,7 @@ static void panel_axis(plot *p, panel *pn)
     pn->step = svg_nice_step(hi - lo, 5);
     pn->lo = floor(lo / pn->step) * pn->step;
     pn->hi = ceil(hi / pn->step) * pn->step;
-    if (!(pn->hi > pn->lo))
-        pn->hi = pn->lo + pn->step;
+    if (!(pn->hi > pn->lo)) pn->hi = pn->lo + pn->step;
 }
 
 static void layout(plot *p)
@@ -515,8 +478,7 @@ static void write_y_ticks(FILE *out, const panel *pn)
 {
     char label[64];
     double first, last, k;
-    if (!(pn->step > 0.0))
-        return;
+    if (!(pn->step > 0.0)) return;
     first = ceil(pn->lo / pn->step - 1e-9);
     last = floor(pn->hi / pn->step + 1e-9);
     fputs("<g class=\"yticks\" font-size=\"11\" text-anchor=\"end\">\n", out);
@@ -531,8 +493,7 @@ static void write_y_ticks(FILE *out, const panel *pn)
         svg_coord(out, y);
         fputs("\" y2=\"", out);
         svg_coord(out, y);
-        fprintf(out, "\" stroke=\"#dddddd\"/><text class=\"ytick\" x=\"%d\" y=\"",
-                AREA_LEFT - 8);
+        fprintf(out, "\" stroke=\"#dddddd\"/><text class=\"ytick\" x=\"%d\" y=\"", AREA_LEFT - 8);
         svg_coord(out, y + 4.0);
         fputs("\">", out);
         svg_text(out, label);
@@ -556,36 +517,40 @@ static void write_x_ticks(FILE *out, const plot *p, const panel *pn)
         svg_coord(out, x);
         fputs("\" x2=\"", out);
         svg_coord(out, x);
-        fprintf(out, "\" y1=\"%d\" y2=\"%d\" stroke=\"#444444\"/>"
-                "<text class=\"xtick\" x=\"", bottom, bottom + 5);
+        fprintf(out,
+                "\" y1=\"%d\" y2=\"%d\" stroke=\"#444444\"/>"
+                "<text class=\"xtick\" x=\"",
+                bottom, bottom + 5);
         svg_coord(out, x);
         fprintf(out, "\" y=\"%d\">", bottom + 18);
         svg_text(out, label);
         fputs("</text>\n", out);
     }
     fputs("</g>\n", out);
-    fprintf(out, "<text class=\"xlabel\" x=\"%d\" y=\"%d\" text-anchor=\"middle\">"
-            "Time (s)</text>\n", AREA_LEFT + AREA_WIDTH / 2, bottom + 36);
+    fprintf(out,
+            "<text class=\"xlabel\" x=\"%d\" y=\"%d\" text-anchor=\"middle\">"
+            "Time (s)</text>\n",
+            AREA_LEFT + AREA_WIDTH / 2, bottom + 36);
 }
 
-static void write_path(FILE *out, const plot *p, const panel *pn,
-                       const series *s, const char *colour)
+static void write_path(FILE *out, const plot *p, const panel *pn, const series *s,
+                       const char *colour)
 {
     size_t i;
-    fprintf(out, "<path class=\"series\" id=\"%s\" fill=\"none\" stroke=\"%s\" "
+    fprintf(out,
+            "<path class=\"series\" id=\"%s\" fill=\"none\" stroke=\"%s\" "
             "stroke-width=\"1.2\" stroke-linejoin=\"round\" "
-            "stroke-linecap=\"round\" d=\"", s->id, colour);
+            "stroke-linecap=\"round\" d=\"",
+            s->id, colour);
     for (i = 0; i < s->nvx; i++) {
         const vertex *v = &s->vx[i];
-        if (i > 0)
-            fputc(' ', out);
+        if (i > 0) fputc(' ', out);
         fputs(v->move ? "M" : "L", out);
         svg_coord(out, x_pixel(p, v->t));
         fputc(' ', out);
         svg_coord(out, y_pixel(pn, v->v));
         /* a lone valid sample between gaps: a dot (round cap) */
-        if (v->move && (i + 1 == s->nvx || s->vx[i + 1].move))
-            fputs(" h0", out);
+        if (v->move && (i + 1 == s->nvx || s->vx[i + 1].move)) fputs(" h0", out);
     }
     fputs("\"><title>", out);
     svg_text(out, s->label);
@@ -593,14 +558,14 @@ static void write_path(FILE *out, const plot *p, const panel *pn,
     fputs("</title></path>\n", out);
 }
 
-static void write_legend(FILE *out, const panel *pn, const series *s,
-                         size_t k, const char *colour)
+static void write_legend(FILE *out, const panel *pn, const series *s, size_t k, const char *colour)
 {
     int y = pn->top + 14 + (int)k * LEGEND_STEP;
-    fprintf(out, "<g class=\"legend-entry\"><line x1=\"%d\" x2=\"%d\" y1=\"%d\" "
+    fprintf(out,
+            "<g class=\"legend-entry\"><line x1=\"%d\" x2=\"%d\" y1=\"%d\" "
             "y2=\"%d\" stroke=\"%s\" stroke-width=\"2\"/><text class=\"legend\" "
-            "x=\"%d\" y=\"%d\">", LEGEND_LEFT, LEGEND_LEFT + 18, y - 4, y - 4,
-            colour, LEGEND_LEFT + 24, y);
+            "x=\"%d\" y=\"%d\">",
+            LEGEND_LEFT, LEGEND_LEFT + 18, y - 4, y - 4, colour, LEGEND_LEFT + 24, y);
     svg_text(out, s->label);
     svg_text(out, s->label[0] ? s->suffix : s->suffix + 1);
     fputs("</text></g>\n", out);
@@ -613,18 +578,22 @@ static void write_panel(FILE *out, const plot *p, size_t index)
     size_t k;
 
     /* data-* give the data-to-pixel mapping to readers of the file */
-    fprintf(out, "<g class=\"panel\" id=\"panel-%zu\" data-t0=\"%.17g\" "
+    fprintf(out,
+            "<g class=\"panel\" id=\"panel-%zu\" data-t0=\"%.17g\" "
             "data-t1=\"%.17g\" data-y0=\"%.17g\" data-y1=\"%.17g\" "
             "data-left=\"%d\" data-top=\"%d\" data-width=\"%d\" "
-            "data-height=\"%d\">\n", index + 1u, p->t0, p->t1, pn->lo, pn->hi,
-            AREA_LEFT, pn->top, AREA_WIDTH, pn->height);
+            "data-height=\"%d\">\n",
+            index + 1u, p->t0, p->t1, pn->lo, pn->hi, AREA_LEFT, pn->top, AREA_WIDTH, pn->height);
     write_y_ticks(out, pn);
-    fprintf(out, "<rect class=\"frame\" x=\"%d\" y=\"%d\" width=\"%d\" "
+    fprintf(out,
+            "<rect class=\"frame\" x=\"%d\" y=\"%d\" width=\"%d\" "
             "height=\"%d\" fill=\"none\" stroke=\"#444444\"/>\n",
             AREA_LEFT, pn->top, AREA_WIDTH, pn->height);
     write_x_ticks(out, p, pn);
-    fprintf(out, "<text class=\"ylabel\" x=\"%d\" y=\"%d\" text-anchor=\"middle\" "
-            "transform=\"rotate(-90 %d %d)\">", 20, mid, 20, mid);
+    fprintf(out,
+            "<text class=\"ylabel\" x=\"%d\" y=\"%d\" text-anchor=\"middle\" "
+            "transform=\"rotate(-90 %d %d)\">",
+            20, mid, 20, mid);
     svg_text(out, pn->ylabel);
     fputs("</text>\n", out);
     for (k = 0; k < pn->count; k++) {
@@ -636,7 +605,8 @@ static void write_panel(FILE *out, const plot *p, size_t index)
     for (k = 0; k < pn->count && p->series[pn->first + k].nfinite == 0; k++)
         ;
     if (k == pn->count)
-        fprintf(out, "<text class=\"note\" x=\"%d\" y=\"%d\" text-anchor=\"middle\" "
+        fprintf(out,
+                "<text class=\"note\" x=\"%d\" y=\"%d\" text-anchor=\"middle\" "
                 "fill=\"#888888\">no valid samples</text>\n",
                 AREA_LEFT + AREA_WIDTH / 2, mid);
     fputs("</g>\n", out);
@@ -648,7 +618,8 @@ static void write_svg(FILE *out, const plot *p)
     int height = last->top + last->height + PANEL_GAP;
     size_t k;
 
-    fprintf(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    fprintf(out,
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
             "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" "
             "width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\" "
             "font-family=\"sans-serif\" font-size=\"12\">\n",
@@ -656,15 +627,12 @@ static void write_svg(FILE *out, const plot *p)
     fputs("<title>", out);
     svg_text(out, p->path);
     fputs("</title>\n", out);
-    fprintf(out, "<rect width=\"%d\" height=\"%d\" fill=\"#ffffff\"/>\n",
-            IMAGE_WIDTH, height);
-    fprintf(out, "<text class=\"title\" x=\"%d\" y=\"24\" font-size=\"14\">",
-            AREA_LEFT);
+    fprintf(out, "<rect width=\"%d\" height=\"%d\" fill=\"#ffffff\"/>\n", IMAGE_WIDTH, height);
+    fprintf(out, "<text class=\"title\" x=\"%d\" y=\"24\" font-size=\"14\">", AREA_LEFT);
     svg_text(out, p->path);
-    fprintf(out, ", frames %" PRIu64 " to %" PRIu64 "</text>\n",
-            p->info.first_frame + p->row_lo, p->info.first_frame + p->row_end - 1u);
-    for (k = 0; k < p->npanels; k++)
-        write_panel(out, p, k);
+    fprintf(out, ", frames %" PRIu64 " to %" PRIu64 "</text>\n", p->info.first_frame + p->row_lo,
+            p->info.first_frame + p->row_end - 1u);
+    for (k = 0; k < p->npanels; k++) write_panel(out, p, k);
     fputs("</svg>\n", out);
 }
 
@@ -676,10 +644,8 @@ static char *joined_values(const cli_parsed *args, const char *name, int *failed
 {
     size_t n = cli_count(args, name), k, len = 0;
     char *s;
-    if (n == 0)
-        return NULL;
-    for (k = 0; k < n; k++)
-        len += strlen(cli_value_at(args, name, k)) + 1u;
+    if (n == 0) return NULL;
+    for (k = 0; k < n; k++) len += strlen(cli_value_at(args, name, k)) + 1u;
     s = malloc(len);
     if (s == NULL) {
         *failed = 1;
@@ -687,8 +653,7 @@ static char *joined_values(const cli_parsed *args, const char *name, int *failed
     }
     s[0] = '\0';
     for (k = 0; k < n; k++) {
-        if (k > 0)
-            strcat(s, ",");
+        if (k > 0) strcat(s, ",");
         strcat(s, cli_value_at(args, name, k));
     }
     return s;
@@ -704,8 +669,7 @@ static void frame_rows(plot *p, uint64_t lo, uint64_t hi)
         p->row_end = 0;
     else if (hi - first < p->row_end) /* hi may be UINT64_MAX: no +1 first */
         p->row_end = hi - first + 1u;
-    if (p->row_lo > p->row_end)
-        p->row_lo = p->row_end;
+    if (p->row_lo > p->row_end) p->row_lo = p->row_end;
 }
 
 /* Time axis: from the first selected frame to the last sample drawn. */
@@ -714,10 +678,9 @@ static void time_axis(plot *p, int analog)
     double end = p->origin + (double)(p->row_end - 1u) / p->info.point_rate;
     p->t0 = p->origin + (double)p->row_lo / p->info.point_rate;
     if (analog && rate_ok(p->info.analog_rate) && p->info.samples_per_frame > 0) {
-        double a = p->origin + (double)(p->row_end * p->info.samples_per_frame - 1u) /
-                   p->info.analog_rate;
-        if (a > end)
-            end = a;
+        double a =
+            p->origin + (double)(p->row_end * p->info.samples_per_frame - 1u) / p->info.analog_rate;
+        if (a > end) end = a;
     }
     p->t1 = end > p->t0 ? end : p->t0 + 1.0 / p->info.point_rate;
 }
@@ -725,7 +688,7 @@ static void time_axis(plot *p, int analog)
 typedef struct plot_request {
     cli_selection channels, points;
     int forces;
-    cli_zero zero;         /* --zero, for --forces */
+    cli_zero zero; /* --zero, for --forces */
 } plot_request;
 
 static int select_items(const cli_parsed *args, plot *p, plot_request *rq)
@@ -736,14 +699,13 @@ static int select_items(const cli_parsed *args, plot *p, plot_request *rq)
     const c3d_file *f = p->file;
 
     rq->forces = cli_value(args, "--forces") != NULL;
-    if (failed)
-        rc = cli_file_error(p->path, 0, "out of memory");
+    if (failed) rc = cli_file_error(p->path, 0, "out of memory");
     if (rc == CLI_OK && analog != NULL)
-        rc = cli_select(f, p->path, analog, p->info.analog_channels, "channel",
-                        c3d_analog_index, "ANALOG:LABELS", &rq->channels);
+        rc = cli_select(f, p->path, analog, p->info.analog_channels, "channel", c3d_analog_index,
+                        "ANALOG:LABELS", &rq->channels);
     if (rc == CLI_OK && points != NULL)
-        rc = cli_select(f, p->path, points, p->info.points, "point",
-                        c3d_point_index, "POINT:LABELS", &rq->points);
+        rc = cli_select(f, p->path, points, p->info.points, "point", c3d_point_index,
+                        "POINT:LABELS", &rq->points);
     if (rc == CLI_OK && analog == NULL && points == NULL && !rq->forces) {
         /* the default: a glance at the first few channels, else points */
         char first_channels[] = "1,2,3,4", first_points[] = "1,2,3";
@@ -752,13 +714,13 @@ static int select_items(const cli_parsed *args, plot *p, plot_request *rq)
             n = p->info.analog_channels < DEFAULT_CHANNELS ? p->info.analog_channels
                                                            : DEFAULT_CHANNELS;
             first_channels[2u * n - 1u] = '\0';
-            rc = cli_select(f, p->path, first_channels, p->info.analog_channels,
-                            "channel", c3d_analog_index, "ANALOG:LABELS", &rq->channels);
+            rc = cli_select(f, p->path, first_channels, p->info.analog_channels, "channel",
+                            c3d_analog_index, "ANALOG:LABELS", &rq->channels);
         } else if (p->info.points > 0) {
             n = p->info.points < DEFAULT_POINTS ? p->info.points : DEFAULT_POINTS;
             first_points[2u * n - 1u] = '\0';
-            rc = cli_select(f, p->path, first_points, p->info.points, "point",
-                            c3d_point_index, "POINT:LABELS", &rq->points);
+            rc = cli_select(f, p->path, first_points, p->info.points, "point", c3d_point_index,
+                            "POINT:LABELS", &rq->points);
         } else {
             rc = cli_file_error(p->path, 0,
                                 "nothing to plot: the file has no analog channels or points");
@@ -773,13 +735,10 @@ static int build(plot *p, const plot_request *rq)
 {
     int rc = add_analog(p, &rq->channels);
     size_t k;
-    if (rc == CLI_OK && rq->forces)
-        rc = add_forces(p, &rq->zero);
-    if (rc == CLI_OK)
-        rc = add_points(p, &rq->points);
+    if (rc == CLI_OK && rq->forces) rc = add_forces(p, &rq->zero);
+    if (rc == CLI_OK) rc = add_points(p, &rq->points);
     for (k = 0; rc == CLI_OK && k < p->nseries; k++)
-        if (p->series[k].failed)
-            rc = cli_file_error(p->path, 0, "out of memory");
+        if (p->series[k].failed) rc = cli_file_error(p->path, 0, "out of memory");
     return rc;
 }
 
@@ -792,10 +751,8 @@ static void write_svg_of(FILE *out, const void *p)
 static int write_output(const plot *p, const char *out_path, unsigned flags)
 {
     cli_output o;
-    if (plot_is_png(out_path))
-        return plot_png_write(p->path, out_path, flags, write_svg_of, p);
-    if (cli_output_open(&o, out_path, flags) != CLI_OK)
-        return CLI_FAIL;
+    if (plot_is_png(out_path)) return plot_png_write(p->path, out_path, flags, write_svg_of, p);
+    if (cli_output_open(&o, out_path, flags) != CLI_OK) return CLI_FAIL;
     write_svg(o.fp, p);
     return cli_output_commit(&o);
 }
@@ -803,8 +760,7 @@ static int write_output(const plot *p, const char *out_path, unsigned flags)
 static void plot_free(plot *p)
 {
     size_t k;
-    for (k = 0; k < p->nseries; k++)
-        free(p->series[k].vx);
+    for (k = 0; k < p->nseries; k++) free(p->series[k].vx);
     free(p->series);
     free(p->panels);
 }
@@ -820,16 +776,14 @@ static int run_plot(const cli_parsed *args, FILE *out)
     int rc;
 
     (void)out;
-    if (out_path == NULL || out_path[0] == '\0')
-        return cli_usage_error("plot needs -o OUT.svg");
+    if (out_path == NULL || out_path[0] == '\0') return cli_usage_error("plot needs -o OUT.svg");
     if (frames != NULL && cli_parse_frames(frames, &lo, &hi) != 0)
         return cli_usage_error("--frames wants A:B with A <= B, not '%s'", frames);
     memset(&p, 0, sizeof p);
     memset(&rq, 0, sizeof rq);
     if (cli_value(args, "--zero") != NULL && cli_value(args, "--forces") == NULL)
         return cli_usage_error("--zero is for --forces");
-    if (cli_parse_zero(cli_value(args, "--zero"), &rq.zero) != CLI_OK)
-        return CLI_USAGE;
+    if (cli_parse_zero(cli_value(args, "--zero"), &rq.zero) != CLI_OK) return CLI_USAGE;
     p.path = args->positional[0];
     if (progress_open(&args->reading, p.path, 0, "plot", cli_value(args, "--quiet") != NULL,
                       PROGRESS_MIN_BYTES, &file) != CLI_OK)
@@ -847,8 +801,8 @@ static int run_plot(const cli_parsed *args, FILE *out)
         p.origin = cli_time_origin(&args->reading, file);
         frame_rows(&p, lo, hi);
         if (p.row_end <= p.row_lo)
-            rc = cli_no_frame(p.path, cli_value(args, "--frames"), "frame",
-                              p.info.first_frame, p.info.frames);
+            rc = cli_no_frame(p.path, cli_value(args, "--frames"), "frame", p.info.first_frame,
+                              p.info.frames);
     }
     if (rc == CLI_OK) {
         time_axis(&p, rq.channels.count > 0 || rq.forces);
@@ -865,8 +819,11 @@ static int run_plot(const cli_parsed *args, FILE *out)
     return rc;
 }
 
-const cli_command cmd_plot = {
-    "plot", "time series of channels, forces and points as an SVG image",
-    plot_help, plot_options, sizeof plot_options / sizeof plot_options[0],
-    1, 1, run_plot
-};
+const cli_command cmd_plot = {"plot",
+                              "time series of channels, forces and points as an SVG image",
+                              plot_help,
+                              plot_options,
+                              sizeof plot_options / sizeof plot_options[0],
+                              1,
+                              1,
+                              run_plot};

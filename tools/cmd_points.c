@@ -39,15 +39,13 @@ static const char points_help[] =
     "--kind and --subject keep the matching points of the --points list\n"
     "(or of all points), in that order.\n";
 
-static const cli_option points_options[] = {
-    { "--layout", 1 }, { "--frames", 1 }, { "--points", 1 },
-    { "--kind", 1 }, { "--subject", 1 }, { "--strip-prefix", 0 }
-};
+static const cli_option points_options[] = {{"--layout", 1},  {"--frames", 1},
+                                            {"--points", 1},  {"--kind", 1},
+                                            {"--subject", 1}, {"--strip-prefix", 0}};
 
 /* The label a column or row shows: in full, or without its prefix
  * (strip: every point's prefix length, from c3d_point_subjects). */
-static const char *shown_label(const c3d_file *file, uint32_t point,
-                               const size_t *strip)
+static const char *shown_label(const c3d_file *file, uint32_t point, const size_t *strip)
 {
     const char *label = c3d_point_label(file, point);
     return strip != NULL && label != NULL ? label + strip[point] : label;
@@ -68,8 +66,8 @@ static int no_subject(const c3d_file *file, const char *path, const char *subjec
 
 /* --kind / --subject: keeps the selected points that match, in order.
  * kind C3D_KIND_ANY and subject NULL keep everything. */
-static int filter_points(const c3d_file *file, const char *path, c3d_kind kind,
-                         const char *subject, cli_selection *sel)
+static int filter_points(const c3d_file *file, const char *path, c3d_kind kind, const char *subject,
+                         cli_selection *sel)
 {
     size_t i, kept = 0;
     long want = -1;
@@ -77,16 +75,13 @@ static int filter_points(const c3d_file *file, const char *path, c3d_kind kind,
     long *of;
     c3d_info info;
 
-    if (kind == C3D_KIND_ANY && subject == NULL)
-        return 0;
-    if (subject != NULL && subject[0] != '\0' &&
-        (want = c3d_subject_index(file, subject)) < 0)
+    if (kind == C3D_KIND_ANY && subject == NULL) return 0;
+    if (subject != NULL && subject[0] != '\0' && (want = c3d_subject_index(file, subject)) < 0)
         return no_subject(file, path, subject);
     c3d_file_info(file, &info);
     kinds = malloc(((size_t)info.points + 1u) * sizeof *kinds);
     of = malloc(((size_t)info.points + 1u) * sizeof *of);
-    if (kinds == NULL || of == NULL ||
-        c3d_point_kinds(file, kinds, info.points) != C3D_OK ||
+    if (kinds == NULL || of == NULL || c3d_point_kinds(file, kinds, info.points) != C3D_OK ||
         c3d_point_subjects(file, of, NULL, info.points) != C3D_OK) {
         free(kinds);
         free(of);
@@ -94,10 +89,8 @@ static int filter_points(const c3d_file *file, const char *path, c3d_kind kind,
     }
     for (i = 0; i < sel->count; i++) {
         uint32_t p = sel->index[i];
-        if (kind != C3D_KIND_ANY && kinds[p] != kind)
-            continue;
-        if (subject != NULL && of[p] != want)
-            continue;
+        if (kind != C3D_KIND_ANY && kinds[p] != kind) continue;
+        if (subject != NULL && of[p] != want) continue;
         sel->index[kept++] = p;
     }
     sel->count = kept;
@@ -114,9 +107,8 @@ typedef struct point_view {
 } point_view;
 
 static void write_wide(FILE *out, const c3d_file *file, const point_view *v,
-                       const cli_selection *sel, uint32_t first_frame,
-                       double rate, double origin, uint64_t row_lo, uint64_t row_end,
-                       const size_t *strip)
+                       const cli_selection *sel, uint32_t first_frame, double rate, double origin,
+                       uint64_t row_lo, uint64_t row_end, const size_t *strip)
 {
     uint64_t row;
     size_t k;
@@ -142,8 +134,8 @@ static void write_wide(FILE *out, const c3d_file *file, const point_view *v,
 }
 
 static void write_long(FILE *out, const c3d_file *file, const point_view *v,
-                       const cli_selection *sel, uint32_t first_frame,
-                       uint64_t row_lo, uint64_t row_end, const size_t *strip)
+                       const cli_selection *sel, uint32_t first_frame, uint64_t row_lo,
+                       uint64_t row_end, const size_t *strip)
 {
     uint64_t row;
     size_t k;
@@ -153,8 +145,8 @@ static void write_long(FILE *out, const c3d_file *file, const point_view *v,
             uint64_t at = row * v->npoints + sel->index[k];
             const float *p = v->xyz + at * 3u;
             int c;
-            fprintf(out, "%" PRIu64 ",%" PRIu32 ",",
-                    (uint64_t)first_frame + row, sel->index[k] + 1u);
+            fprintf(out, "%" PRIu64 ",%" PRIu32 ",", (uint64_t)first_frame + row,
+                    sel->index[k] + 1u);
             csv_field(out, shown_label(file, sel->index[k], strip), NULL);
             for (c = 0; c < 3; c++) {
                 fputc(',', out);
@@ -174,8 +166,7 @@ static int no_point_selected(const char *path, const c3d_info *info, const char 
     if (info->points == 0)
         return cli_error(path, "no point to write: the file has none (POINT:USED is 0)");
     return cli_error(path, "no point selected: none is%s%s%s%s%s", kind ? " of kind " : "",
-                     kind ? kind : "", kind && subject ? " and" : "",
-                     subject ? " of subject " : "",
+                     kind ? kind : "", kind && subject ? " and" : "", subject ? " of subject " : "",
                      subject ? (subject[0] ? subject : "'' (no subject)") : "");
 }
 
@@ -197,16 +188,14 @@ static int run_points(const cli_parsed *args, FILE *out)
     point_view view;
     size_t *prefix_len = NULL;
 
-    if (cli_layout(layout, &wide) != CLI_OK)
-        return CLI_USAGE;
+    if (cli_layout(layout, &wide) != CLI_OK) return CLI_USAGE;
     if (frames != NULL && cli_parse_frames(frames, &lo, &hi) != 0)
-        return cli_usage_error("--frames wants A:B with A <= B, not '%s'",
-                               frames);
+        return cli_usage_error("--frames wants A:B with A <= B, not '%s'", frames);
     if (kind_name != NULL && c3d_kind_from_name(kind_name, &kind) != C3D_OK)
         return cli_usage_error("--kind wants marker, angle, force, moment, power, "
-                               "scalar or other, not '%s'", kind_name);
-    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK)
-        return CLI_FAIL;
+                               "scalar or other, not '%s'",
+                               kind_name);
+    if (cli_open_info(&args->reading, path, 0, &file, &info) != CLI_OK) return CLI_FAIL;
     view.xyz = c3d_points(file);
     view.residual = c3d_residuals(file);
     view.cameras = c3d_cameras(file);
@@ -216,8 +205,7 @@ static int run_points(const cli_parsed *args, FILE *out)
         c3d_close(file);
         return cli_file_error(path, 0, "no point data");
     }
-    rc = cli_select(file, path, list, info.points, "point", c3d_point_index,
-                    "POINT:LABELS", &sel);
+    rc = cli_select(file, path, list, info.points, "point", c3d_point_index, "POINT:LABELS", &sel);
     if (rc == 0 && (rc = filter_points(file, path, kind, subject, &sel)) != 0)
         cli_selection_free(&sel);
     if (rc == 0 && strip) {
@@ -240,8 +228,7 @@ static int run_points(const cli_parsed *args, FILE *out)
         row_end = 0;
     else if (hi - info.first_frame < row_end) /* no +1 before comparing: hi may be UINT64_MAX */
         row_end = hi - info.first_frame + 1u;
-    if (row_lo > row_end)
-        row_lo = row_end;
+    if (row_lo > row_end) row_lo = row_end;
     rc = CLI_OK;
     if (sel.count == 0)
         rc = no_point_selected(path, &info, kind_name, subject);
@@ -256,32 +243,31 @@ static int run_points(const cli_parsed *args, FILE *out)
         write_wide(out, file, &view, &sel, info.first_frame, info.point_rate,
                    cli_time_origin(&args->reading, file), row_lo, row_end, prefix_len);
     else
-        write_long(out, file, &view, &sel, info.first_frame, row_lo,
-                   row_end, prefix_len);
+        write_long(out, file, &view, &sel, info.first_frame, row_lo, row_end, prefix_len);
     free(prefix_len);
     cli_selection_free(&sel);
     c3d_close(file);
     return CLI_OK;
 }
 
-const cli_command cmd_points = {
-    "points", "3D point data as CSV (wide or long layout)",
-    points_help, points_options,
-    sizeof points_options / sizeof points_options[0], 1, 1, run_points
-};
+const cli_command cmd_points = {"points",
+                                "3D point data as CSV (wide or long layout)",
+                                points_help,
+                                points_options,
+                                sizeof points_options / sizeof points_options[0],
+                                1,
+                                1,
+                                run_points};
 
 /* ---- c3dtool info's kind and subject entries ------------------------- */
 
 static int has_kind_lists(const c3d_file *file)
 {
-    static const char *const lists[] = {
-        "POINT:ANGLES", "POINT:FORCES", "POINT:MOMENTS", "POINT:POWERS",
-        "POINT:SCALARS", "POINT:TYPE_GROUPS"
-    };
+    static const char *const lists[] = {"POINT:ANGLES", "POINT:FORCES",  "POINT:MOMENTS",
+                                        "POINT:POWERS", "POINT:SCALARS", "POINT:TYPE_GROUPS"};
     size_t i;
     for (i = 0; i < sizeof lists / sizeof lists[0]; i++)
-        if (c3d_find_param(file, lists[i]) != NULL)
-            return 1;
+        if (c3d_find_param(file, lists[i]) != NULL) return 1;
     return 0;
 }
 
@@ -298,8 +284,7 @@ static int count_kinds(const c3d_file *file, size_t per_kind[C3D_KIND_COUNT])
         free(kinds);
         return 0;
     }
-    for (i = 0; i < info.points; i++)
-        per_kind[kinds[i]]++;
+    for (i = 0; i < info.points; i++) per_kind[kinds[i]]++;
     free(kinds);
     return 1;
 }
@@ -310,8 +295,7 @@ static size_t *count_subjects(const c3d_file *file, size_t count)
     c3d_info info;
     size_t i, *n = calloc(count + 1u, sizeof *n);
     long *of;
-    if (n == NULL)
-        return NULL;
+    if (n == NULL) return NULL;
     c3d_file_info(file, &info);
     of = malloc(((size_t)info.points + 1u) * sizeof *of);
     if (of == NULL || c3d_point_subjects(file, of, NULL, info.points) != C3D_OK) {
@@ -336,17 +320,14 @@ void cli_kinds_text(FILE *out, const c3d_file *file)
         fputc('\n', out);
         for (k = C3D_KIND_ANGLE; k < C3D_KIND_OTHER; k++) {
             const char *u = c3d_kind_units(file, (c3d_kind)k);
-            if (u == NULL || u[0] == '\0')
-                continue;
+            if (u == NULL || u[0] == '\0') continue;
             fputs(units++ ? ", " : "point_kind_units: ", out);
             fprintf(out, "%s ", c3d_kind_name((c3d_kind)k));
             text_one_line(out, u);
         }
-        if (units)
-            fputc('\n', out);
+        if (units) fputc('\n', out);
     }
-    if (count == 0 || (n = count_subjects(file, count)) == NULL)
-        return;
+    if (count == 0 || (n = count_subjects(file, count)) == NULL) return;
     fprintf(out, "subjects: %zu\n", count);
     for (s = 0; s < count; s++) {
         fprintf(out, "subject: %zu ", s + 1u);
@@ -370,15 +351,13 @@ void cli_kinds_json(FILE *out, const c3d_file *file)
         fputs("},\"point_kind_units\":{", out);
         for (k = C3D_KIND_ANGLE; k < C3D_KIND_OTHER; k++) {
             const char *u = c3d_kind_units(file, (c3d_kind)k);
-            if (u == NULL || u[0] == '\0')
-                continue;
+            if (u == NULL || u[0] == '\0') continue;
             fprintf(out, "%s\"%s\":", units++ ? "," : "", c3d_kind_name((c3d_kind)k));
             json_string(out, u);
         }
         fputc('}', out);
     }
-    if (count == 0 || (n = count_subjects(file, count)) == NULL)
-        return;
+    if (count == 0 || (n = count_subjects(file, count)) == NULL) return;
     fputs(",\"subjects\":[", out);
     for (s = 0; s < count; s++) {
         fputs(s ? ",{\"name\":" : "{\"name\":", out);

@@ -24,17 +24,10 @@ static const cli_option query_options[] = {{"--list", 0}};
 static void print_cell(FILE *out, sqlite3_stmt *s, int col)
 {
     switch (sqlite3_column_type(s, col)) {
-    case SQLITE_NULL:
-        break;
-    case SQLITE_INTEGER:
-        fprintf(out, "%lld", (long long)sqlite3_column_int64(s, col));
-        break;
-    case SQLITE_FLOAT:
-        csv_number(out, sqlite3_column_double(s, col));
-        break;
-    default:
-        csv_field(out, (const char *)sqlite3_column_text(s, col), NULL);
-        break;
+    case SQLITE_NULL: break;
+    case SQLITE_INTEGER: fprintf(out, "%lld", (long long)sqlite3_column_int64(s, col)); break;
+    case SQLITE_FLOAT: csv_number(out, sqlite3_column_double(s, col)); break;
+    default: csv_field(out, (const char *)sqlite3_column_text(s, col), NULL); break;
     }
 }
 
@@ -42,8 +35,7 @@ static int list_column(sqlite3_stmt *s)
 {
     int i, n = sqlite3_column_count(s);
     for (i = 0; i < n; i++)
-        if (cli_strcaseeq(sqlite3_column_name(s, i), "path"))
-            return i;
+        if (cli_strcaseeq(sqlite3_column_name(s, i), "path")) return i;
     return 0;
 }
 
@@ -55,18 +47,16 @@ static int run_query(const cli_parsed *args, FILE *out)
     sqlite3_stmt *s = NULL;
     char msg[300];
     int rc, i, ncol, col;
-    if (cat_open_read(path, &db, msg, sizeof msg) != 0)
-        return cli_error(path, "%s", msg);
+    if (cat_open_read(path, &db, msg, sizeof msg) != 0) return cli_error(path, "%s", msg);
     if (sqlite3_prepare_v2(db, sql, -1, &s, &tail) != SQLITE_OK || s == NULL) {
-        rc = cli_error(path, "query: %s", s == NULL && sqlite3_errcode(db) == SQLITE_OK
-                                                      ? "no SQL statement"
-                                                      : sqlite3_errmsg(db));
+        rc = cli_error(path, "query: %s",
+                       s == NULL && sqlite3_errcode(db) == SQLITE_OK ? "no SQL statement"
+                                                                     : sqlite3_errmsg(db));
         sqlite3_finalize(s);
         sqlite3_close(db);
         return rc;
     }
-    while (tail != NULL && (*tail == ' ' || *tail == '\n' || *tail == '\t' || *tail == ';'))
-        tail++;
+    while (tail != NULL && (*tail == ' ' || *tail == '\n' || *tail == '\t' || *tail == ';')) tail++;
     if (tail != NULL && *tail != '\0') {
         sqlite3_finalize(s);
         sqlite3_close(db);
@@ -83,8 +73,7 @@ static int run_query(const cli_parsed *args, FILE *out)
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
         if (list) {
             const unsigned char *v = sqlite3_column_text(s, col);
-            if (v != NULL)
-                fprintf(out, "%s\n", (const char *)v);
+            if (v != NULL) fprintf(out, "%s\n", (const char *)v);
             continue;
         }
         for (i = 0; i < ncol; i++) {
@@ -101,6 +90,11 @@ static int run_query(const cli_parsed *args, FILE *out)
     return rc;
 }
 
-const cli_command cmd_query = {"query", "run SQL over a catalogue made by index", query_help,
-                               query_options, sizeof query_options / sizeof query_options[0],
-                               2, 2, run_query};
+const cli_command cmd_query = {"query",
+                               "run SQL over a catalogue made by index",
+                               query_help,
+                               query_options,
+                               sizeof query_options / sizeof query_options[0],
+                               2,
+                               2,
+                               run_query};

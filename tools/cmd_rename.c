@@ -19,15 +19,14 @@ static const char rename_help[] =
     "  --no-wait      an edit in place (OUT is IN) holds a lock on the file\n"
     "                 and waits for another one's; fail at once instead.\n";
 
-static const cli_option rename_options[] = { CLI_EDIT_OPTIONS };
+static const cli_option rename_options[] = {CLI_EDIT_OPTIONS};
 
 /* Label i of the points, then of the channels. */
 static const char *label_at(const void *vfile, size_t i)
 {
     const c3d_file *file = vfile;
     c3d_info info;
-    if (c3d_file_info(file, &info) != C3D_OK)
-        return NULL;
+    if (c3d_file_info(file, &info) != C3D_OK) return NULL;
     return i < info.points ? c3d_point_label(file, i) : c3d_analog_label(file, i - info.points);
 }
 
@@ -35,10 +34,8 @@ static int no_point_or_channel(const c3d_file *file, const char *path, const cha
 {
     char hint[CLI_HINT_MAX];
     c3d_info info;
-    if (c3d_file_info(file, &info) != C3D_OK)
-        memset(&info, 0, sizeof info);
-    cli_suggest(old, (size_t)info.points + info.analog_channels, label_at, file, hint,
-                sizeof hint);
+    if (c3d_file_info(file, &info) != C3D_OK) memset(&info, 0, sizeof info);
+    cli_suggest(old, (size_t)info.points + info.analog_channels, label_at, file, hint, sizeof hint);
     return cli_error(path, "no point or channel '%s'%s", old, hint);
 }
 
@@ -53,8 +50,7 @@ static int rename_one(c3d_file *file, const char *path, const char *pair)
     int rc = CLI_OK;
     char what[600];
 
-    if (old == NULL)
-        return cli_file_error(path, 0, "out of memory");
+    if (old == NULL) return cli_file_error(path, 0, "out of memory");
     memcpy(old, pair, n);
     old[n] = '\0';
     point = c3d_point_index(file, old);
@@ -65,20 +61,15 @@ static int rename_one(c3d_file *file, const char *path, const char *pair)
         if (point >= 0) {
             st = c3d_set_point_label(file, (size_t)point, label);
             if (st != C3D_OK) {
-                snprintf(what, sizeof what, "rename point %s to %s", old,
-                         label);
-                rc = cli_edit_error(path, cli_param_offset(file, "POINT:LABELS"),
-                                    st, what);
+                snprintf(what, sizeof what, "rename point %s to %s", old, label);
+                rc = cli_edit_error(path, cli_param_offset(file, "POINT:LABELS"), st, what);
             }
         }
         if (rc == CLI_OK && channel >= 0) {
             st = c3d_set_analog_label(file, (size_t)channel, label);
             if (st != C3D_OK) {
-                snprintf(what, sizeof what, "rename channel %s to %s", old,
-                         label);
-                rc = cli_edit_error(path,
-                                    cli_param_offset(file, "ANALOG:LABELS"),
-                                    st, what);
+                snprintf(what, sizeof what, "rename channel %s to %s", old, label);
+                rc = cli_edit_error(path, cli_param_offset(file, "ANALOG:LABELS"), st, what);
             }
         }
     }
@@ -100,24 +91,24 @@ static int run_rename(const cli_parsed *args, FILE *out)
         if (eq == NULL || eq == a || eq[1] == '\0')
             return cli_usage_error("'%s' is not of the form OLD=NEW", a);
     }
-    if (cli_lock_edit(&lock, args, in, path) != CLI_OK)
-        return CLI_FAIL;
+    if (cli_lock_edit(&lock, args, in, path) != CLI_OK) return CLI_FAIL;
     if (cli_open(&args->reading, in, 0, &file) != CLI_OK) {
         cli_unlock_edit(&lock);
         return CLI_FAIL;
     }
     for (i = 2; i < args->npositional && rc == CLI_OK; i++)
         rc = rename_one(file, in, args->positional[i]);
-    if (rc == CLI_OK)
-        rc = cli_save_for(args, file, path, NULL);
+    if (rc == CLI_OK) rc = cli_save_for(args, file, path, NULL);
     c3d_close(file);
     cli_unlock_edit(&lock);
     return rc;
 }
 
-const cli_command cmd_rename = {
-    "rename", "rename points and analog channels (OLD=NEW)",
-    rename_help, rename_options,
-    sizeof rename_options / sizeof rename_options[0], 3, CLI_UNLIMITED,
-    run_rename
-};
+const cli_command cmd_rename = {"rename",
+                                "rename points and analog channels (OLD=NEW)",
+                                rename_help,
+                                rename_options,
+                                sizeof rename_options / sizeof rename_options[0],
+                                3,
+                                CLI_UNLIMITED,
+                                run_rename};

@@ -23,11 +23,9 @@ static const char synth_help[] =
     "HZ (default 100).  Storage float by default, processor intel.\n"
     "The same options and seed (default 1) give the same file.\n";
 
-static const cli_option synth_options[] = {
-    { "--points", 1 }, { "--frames", 1 }, { "--analog", 1 },
-    { "--samples", 1 }, { "--storage", 1 }, { "--processor", 1 },
-    { "--seed", 1 }, { "--rate", 1 }
-};
+static const cli_option synth_options[] = {{"--points", 1},  {"--frames", 1},  {"--analog", 1},
+                                           {"--samples", 1}, {"--storage", 1}, {"--processor", 1},
+                                           {"--seed", 1},    {"--rate", 1}};
 
 /* splitmix64: a small, seedable, portable generator. */
 typedef struct rng {
@@ -56,11 +54,11 @@ static double rng_normal(rng *r)
 }
 
 typedef struct marker {
-    double base[3];        /* mm */
+    double base[3]; /* mm */
     double amp1[3], amp2[3];
     double ph1[3], ph2[3]; /* as cos/sin pairs below */
     double c1[3], s1[3], c2[3], s2[3];
-    int hidden;            /* frames left in the current gap */
+    int hidden; /* frames left in the current gap */
     uint8_t cameras;
 } marker;
 
@@ -68,15 +66,15 @@ enum channel_kind { CH_FORCE, CH_MOMENT, CH_EMG, CH_SLOW };
 
 typedef struct channel {
     enum channel_kind kind;
-    double gain;     /* physical units per volt */
-    double offset;   /* counts */
-    double scale;    /* physical units per count */
-    double level;    /* physical amplitude */
+    double gain;   /* physical units per volt */
+    double offset; /* counts */
+    double scale;  /* physical units per count */
+    double level;  /* physical amplitude */
     double phase;
 } channel;
 
-static int parse_count(const cli_parsed *args, const char *name, uint64_t def,
-                       uint64_t max, uint64_t *out)
+static int parse_count(const cli_parsed *args, const char *name, uint64_t def, uint64_t max,
+                       uint64_t *out)
 {
     const char *v = cli_value(args, name);
     if (v == NULL) {
@@ -84,8 +82,8 @@ static int parse_count(const cli_parsed *args, const char *name, uint64_t def,
         return CLI_OK;
     }
     if (cli_parse_u64(v, strlen(v), out) != 0 || *out > max)
-        return cli_usage_error("%s wants an integer from 0 to %llu, not '%s'",
-                               name, (unsigned long long)max, v);
+        return cli_usage_error("%s wants an integer from 0 to %llu, not '%s'", name,
+                               (unsigned long long)max, v);
     return CLI_OK;
 }
 
@@ -111,14 +109,13 @@ static int parse_opts(const cli_parsed *args, synth_opts *o)
     v = cli_value(args, "--rate");
     if (v != NULL) {
         int integer;
-        if (cli_parse_number(v, strlen(v), &o->rate, &integer) != 0 ||
-            !(o->rate > 0) || o->rate > 1e6)
+        if (cli_parse_number(v, strlen(v), &o->rate, &integer) != 0 || !(o->rate > 0) ||
+            o->rate > 1e6)
             return cli_usage_error("--rate wants a positive number, not '%s'", v);
     }
     v = cli_value(args, "--storage");
     o->storage = C3D_STORAGE_FLOAT;
-    if (v != NULL && cli_parse_storage(v, &o->storage) != CLI_OK)
-        return CLI_USAGE;
+    if (v != NULL && cli_parse_storage(v, &o->storage) != CLI_OK) return CLI_USAGE;
     v = cli_value(args, "--processor");
     if (v == NULL || strcmp(v, "intel") == 0)
         o->processor = C3D_PROC_INTEL;
@@ -163,11 +160,11 @@ static void init_channel(channel *c, size_t i, rng *r)
         c->level = i % 8 == 2 ? 800.0 : 60.0; /* Fz carries the weight */
         break;
     case CH_MOMENT:
-        c->gain = 200.0;                      /* N m per volt */
+        c->gain = 200.0; /* N m per volt */
         c->level = 40.0;
         break;
     case CH_EMG:
-        c->gain = 1.0;                        /* volts */
+        c->gain = 1.0; /* volts */
         c->level = 0.5;
         break;
     default:
@@ -188,21 +185,16 @@ static float channel_counts(const channel *c, double t, double cycle, rng *r)
     case CH_FORCE:
     case CH_MOMENT:
         /* loaded during the stance half of the cycle */
-        v = stance > 0 ? c->level * stance * (1.0 + 0.2 * sin(12.566370614359172 * cycle * t)) : 0.0;
+        v = stance > 0 ? c->level * stance * (1.0 + 0.2 * sin(12.566370614359172 * cycle * t))
+                       : 0.0;
         v += 0.002 * c->level * rng_normal(r);
         break;
-    case CH_EMG:
-        v = c->level * (stance > 0.3 ? 1.0 : 0.05) * rng_normal(r) * 0.3;
-        break;
-    default:
-        v = c->level * sin(0.6283185307179586 * t + c->phase);
-        break;
+    case CH_EMG: v = c->level * (stance > 0.3 ? 1.0 : 0.05) * rng_normal(r) * 0.3; break;
+    default: v = c->level * sin(0.6283185307179586 * t + c->phase); break;
     }
     double counts = floor(v / c->scale + c->offset + 0.5 + rng_normal(r) * 0.7);
-    if (counts > 32767.0)
-        counts = 32767.0;
-    if (counts < -32768.0)
-        counts = -32768.0;
+    if (counts > 32767.0) counts = 32767.0;
+    if (counts < -32768.0) counts = -32768.0;
     return (float)counts;
 }
 
@@ -263,8 +255,8 @@ static void fill_points(const synth_opts *o, synth_bufs *b, rng *r, uint64_t fir
     }
 }
 
-static void fill_analog(const synth_opts *o, synth_bufs *b, rng *r, uint64_t first_sample,
-                        size_t n, double cycle)
+static void fill_analog(const synth_opts *o, synth_bufs *b, rng *r, uint64_t first_sample, size_t n,
+                        double cycle)
 {
     size_t s, c;
     double analog_rate = o->rate * (double)o->samples;
@@ -275,8 +267,7 @@ static void fill_analog(const synth_opts *o, synth_bufs *b, rng *r, uint64_t fir
     }
 }
 
-static int synth_fail(const char *path, c3d_status st, const char *what, c3d_file *f,
-                      synth_bufs *b)
+static int synth_fail(const char *path, c3d_status st, const char *what, c3d_file *f, synth_bufs *b)
 {
     c3d_close(f);
     free_bufs(b);
@@ -301,20 +292,19 @@ static int run_synth(const cli_parsed *args, FILE *out)
     int rc = parse_opts(args, &o);
 
     (void)out;
-    if (rc != CLI_OK)
-        return rc;
+    if (rc != CLI_OK) return rc;
     memset(&b, 0, sizeof b);
     r.s = o.seed;
     cycle = 0.9 + 0.2 * rng_unit(&r); /* Hz: one step cycle */
-    memset(&no, 0, sizeof no); no.size = sizeof no;
+    memset(&no, 0, sizeof no);
+    no.size = sizeof no;
     no.processor = o.processor;
     no.storage = o.storage;
     no.point_rate = o.rate;
     no.samples_per_frame = o.channels ? (uint32_t)o.samples : 1u;
     no.gen_scale = 1.0;
     st = c3d_new(&f, &no, &err);
-    if (st != C3D_OK)
-        return synth_fail(path, st, "create the file", NULL, &b);
+    if (st != C3D_OK) return synth_fail(path, st, "create the file", NULL, &b);
     b.markers = calloc(o.points ? o.points : 1u, sizeof *b.markers);
     b.channels = calloc(o.channels ? o.channels : 1u, sizeof *b.channels);
     b.xyz = malloc((size_t)SYNTH_BLOCK * (o.points ? o.points : 1u) * 3u * sizeof(float));
@@ -328,8 +318,7 @@ static int run_synth(const cli_parsed *args, FILE *out)
         snprintf(label, sizeof label, "M%03zu", i + 1u);
         init_marker(&b.markers[i], &r);
         st = c3d_add_point(f, label, "synthetic marker", NULL);
-        if (st != C3D_OK)
-            return synth_fail(path, st, "add a point", f, &b);
+        if (st != C3D_OK) return synth_fail(path, st, "add a point", f, &b);
     }
     for (i = 0; i < o.channels; i++) {
         static const char *const names[] = {"FX", "FY", "FZ", "MX", "MY", "MZ", "EMG", "AUX"};
@@ -338,35 +327,31 @@ static int run_synth(const cli_parsed *args, FILE *out)
         snprintf(label, sizeof label, "%s%zu", names[i % 8], i / 8u + 1u);
         st = c3d_add_analog(f, label, "synthetic channel", units[i % 8], b.channels[i].offset,
                             b.channels[i].scale, NULL);
-        if (st != C3D_OK)
-            return synth_fail(path, st, "add a channel", f, &b);
+        if (st != C3D_OK) return synth_fail(path, st, "add a channel", f, &b);
     }
     if (o.channels) {
         double bits = 16.0;
         st = c3d_set_param_numbers(f, "ANALOG:BITS", C3D_TYPE_INT16, &bits, 1);
-        if (st != C3D_OK)
-            return synth_fail(path, st, "set ANALOG:BITS", f, &b);
+        if (st != C3D_OK) return synth_fail(path, st, "set ANALOG:BITS", f, &b);
     }
     st = c3d_set_frame_count(f, (uint32_t)o.frames);
-    if (st != C3D_OK)
-        return synth_fail(path, st, "set the frame count", f, &b);
+    if (st != C3D_OK) return synth_fail(path, st, "set the frame count", f, &b);
     for (fr = 0; fr < o.frames; fr += SYNTH_BLOCK) {
         size_t n = o.frames - fr < SYNTH_BLOCK ? (size_t)(o.frames - fr) : SYNTH_BLOCK;
         if (o.points) {
             fill_points(&o, &b, &r, fr, n, cycle);
             st = c3d_set_point_data(f, (uint32_t)fr, (uint32_t)n, NULL, 0, b.xyz, b.residual,
                                     b.cameras);
-            if (st != C3D_OK)
-                return synth_fail(path, st, "set the point data", f, &b);
+            if (st != C3D_OK) return synth_fail(path, st, "set the point data", f, &b);
         }
         if (o.channels) {
             fill_analog(&o, &b, &r, fr * o.samples, n * o.samples, cycle);
             st = c3d_set_analog_raw(f, fr * o.samples, n * o.samples, NULL, 0, b.raw);
-            if (st != C3D_OK)
-                return synth_fail(path, st, "set the analog samples", f, &b);
+            if (st != C3D_OK) return synth_fail(path, st, "set the analog samples", f, &b);
         }
     }
-    memset(&so, 0, sizeof so); so.size = sizeof so;
+    memset(&so, 0, sizeof so);
+    so.size = sizeof so;
     so.processor = o.processor;
     so.storage = o.storage;
     rc = cli_save(f, path, &so);
@@ -375,8 +360,12 @@ static int run_synth(const cli_parsed *args, FILE *out)
     return rc;
 }
 
-const cli_command cmd_synth = {
-    "synth", "write a realistic synthetic trial (benchmarks, examples)",
-    synth_help, synth_options, sizeof synth_options / sizeof synth_options[0],
-    1, 1, run_synth, 1
-};
+const cli_command cmd_synth = {"synth",
+                               "write a realistic synthetic trial (benchmarks, examples)",
+                               synth_help,
+                               synth_options,
+                               sizeof synth_options / sizeof synth_options[0],
+                               1,
+                               1,
+                               run_synth,
+                               1};

@@ -40,7 +40,7 @@ static const char view_help[] =
     "  -o OUT.html    the page to write ('-' for standard output).\n"
     "  --break-links  replace OUT even when it has other hard links.\n";
 
-static const cli_option view_options[] = { { "-o", 1 }, CLI_OUT_OPTIONS };
+static const cli_option view_options[] = {{"-o", 1}, CLI_OUT_OPTIONS};
 
 /* The marker in index.html after which the trial's name and bytes go
  * (viewer/src/index.html). */
@@ -88,7 +88,7 @@ static int is_file(const char *path)
  * $C3D_VIEWER_DIR, when set, is the only place looked at. */
 static const char *find_page(char *buf, size_t cap, const char *chosen)
 {
-    const char *dirs[2] = { C3D_VIEWER_BUILD_DIR, C3D_VIEWER_SHARE_DIR };
+    const char *dirs[2] = {C3D_VIEWER_BUILD_DIR, C3D_VIEWER_SHARE_DIR};
     size_t k;
     if (chosen != NULL) {
         int n = snprintf(buf, cap, "%s/index.html", chosen);
@@ -105,8 +105,7 @@ static const char *find_page(char *buf, size_t cap, const char *chosen)
 
 static void put_base64(FILE *out, const unsigned char *p, size_t n)
 {
-    static const char digits[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    static const char digits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     char line[77];
     size_t i = 0, k = 0;
     while (i < n) {
@@ -208,8 +207,8 @@ static void open_in_browser(const char *path)
     }
 }
 
-static int write_to_temp(const bytes *page, size_t split, const char *path,
-                         const bytes *trial, FILE *out)
+static int write_to_temp(const bytes *page, size_t split, const char *path, const bytes *trial,
+                         FILE *out)
 {
     char tmp[4096];
     FILE *fp = NULL;
@@ -238,27 +237,28 @@ static int run_view(const cli_parsed *args, FILE *out)
     size_t split;
     int rc;
 
-    if (out_path != NULL && out_path[0] == '\0')
-        return cli_usage_error("-o needs a file name");
+    if (out_path != NULL && out_path[0] == '\0') return cli_usage_error("-o needs a file name");
     if (chosen != NULL && chosen[0] == '\0') chosen = NULL;
     page_path = find_page(where, sizeof where, chosen);
     if (page_path == NULL && chosen != NULL)
-        return cli_error(path, "no viewer page %s/index.html (C3D_VIEWER_DIR): `make viewer` "
-                         "builds it in BUILD/viewer", chosen);
+        return cli_error(path,
+                         "no viewer page %s/index.html (C3D_VIEWER_DIR): `make viewer` "
+                         "builds it in BUILD/viewer",
+                         chosen);
     if (page_path == NULL)
         return cli_error(path, "the viewer is not built: run `make viewer` in the libc3d "
-                         "source tree (needs emscripten, nodejs and npm; docs/viewer.md), "
-                         "or set C3D_VIEWER_DIR to a folder holding its index.html");
+                               "source tree (needs emscripten, nodejs and npm; docs/viewer.md), "
+                               "or set C3D_VIEWER_DIR to a folder holding its index.html");
     /* the library must read it: the page would show nothing otherwise */
-    if (cli_open(&args->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK)
-        return CLI_FAIL;
+    if (cli_open(&args->reading, path, C3D_OPEN_PARAMS_ONLY, &file) != CLI_OK) return CLI_FAIL;
     c3d_close(file);
     if (read_whole(page_path, &page) != 0)
         return cli_error(page_path, "cannot read the viewer page: %s", strerror(errno));
     split = marker_end(&page);
     if (split == 0) {
         free(page.data);
-        return cli_error(page_path, "not a viewer page (no trial marker): rebuild with make viewer");
+        return cli_error(page_path,
+                         "not a viewer page (no trial marker): rebuild with make viewer");
     }
     if (read_whole(path, &trial) != 0) {
         rc = cli_error(path, "cannot read: %s", strerror(errno));
@@ -277,8 +277,11 @@ static int run_view(const cli_parsed *args, FILE *out)
     return rc;
 }
 
-const cli_command cmd_view = {
-    "view", "the trial in a browser: one self-contained HTML page (3D, charts)",
-    view_help, view_options, sizeof view_options / sizeof view_options[0],
-    1, 1, run_view
-};
+const cli_command cmd_view = {"view",
+                              "the trial in a browser: one self-contained HTML page (3D, charts)",
+                              view_help,
+                              view_options,
+                              sizeof view_options / sizeof view_options[0],
+                              1,
+                              1,
+                              run_view};

@@ -14,7 +14,7 @@
 
 typedef enum export_format {
     EXPORT_TRC,
-    EXPORT_MOT,  /* .mot and .sto: OpenSim storage files */
+    EXPORT_MOT, /* .mot and .sto: OpenSim storage files */
     EXPORT_CSV,
     EXPORT_JSON,
     EXPORT_MAT
@@ -22,14 +22,14 @@ typedef enum export_format {
 
 typedef struct export_request {
     const c3d_file *file;
-    const char *in_path;      /* for error lines                        */
+    const char *in_path; /* for error lines                        */
     const char *out_path;
     export_format format;
     /* frames [frame_lo, frame_end) as 0-based rows of the file's frames */
     uint64_t frame_lo, frame_end;
-    cli_selection points;     /* 0-based point indices, in output order  */
-    cli_selection channels;   /* 0-based analog channel indices          */
-    int analog;               /* --analog: MOT/STO of analog channels     */
+    cli_selection points;   /* 0-based point indices, in output order  */
+    cli_selection channels; /* 0-based analog channel indices          */
+    int analog;             /* --analog: MOT/STO of analog channels     */
     /* output = axes * lab, applied to positions, forces, moments and
      * centres of pressure alike; the identity unless --rotate */
     double axes[3][3];
@@ -37,19 +37,19 @@ typedef struct export_request {
      * (1 when unchanged) and the output unit's name ("mm", "m") */
     double length_factor;
     const char *length_unit;
-    int mat_version;          /* 5 or 73 (v7.3, HDF5) for .mat          */
+    int mat_version; /* 5 or 73 (v7.3, HDF5) for .mat          */
     int quiet;
-    int forces;               /* --forces: CSV of the plate outputs      */
-    int per_frame;            /* --rate point: one row per frame (analog
+    int forces;              /* --forces: CSV of the plate outputs      */
+    int per_frame;           /* --rate point: one row per frame (analog
                                * samples and plate outputs averaged)     */
-    cli_selection plates;     /* --plates: 0-based plates, in output
+    cli_selection plates;    /* --plates: 0-based plates, in output
                                * order (index NULL: every plate)         */
-    double threshold;         /* --threshold: N below which a plate is
+    double threshold;        /* --threshold: N below which a plate is
                                * unloaded (0: the library's 10 N)        */
-    cli_zero zero;            /* --zero: the plates' baseline            */
-    unsigned save_flags;      /* --break-links: C3D_SAVE_BREAK_LINKS     */
-    c3d_time_base time_base;  /* --time: of every time written          */
-    double time_origin;       /* the first frame's time in that base     */
+    cli_zero zero;           /* --zero: the plates' baseline            */
+    unsigned save_flags;     /* --break-links: C3D_SAVE_BREAK_LINKS     */
+    c3d_time_base time_base; /* --time: of every time written          */
+    double time_origin;      /* the first frame's time in that base     */
 } export_request;
 
 /* out = req->axes * v (the --rotate mapping; lengths are not scaled). */

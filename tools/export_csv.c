@@ -7,9 +7,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-static void write_points(FILE *out, const export_request *req,
-                         const c3d_info *info, const float *xyz,
-                         const unsigned char *position)
+static void write_points(FILE *out, const export_request *req, const c3d_info *info,
+                         const float *xyz, const unsigned char *position)
 {
     uint64_t row;
     size_t k;
@@ -36,8 +35,8 @@ static void write_points(FILE *out, const export_request *req,
     }
 }
 
-static void write_analog(FILE *out, const export_request *req,
-                         const c3d_info *info, const double *physical)
+static void write_analog(FILE *out, const export_request *req, const c3d_info *info,
+                         const double *physical)
 {
     export_row_range r;
     uint64_t row;
@@ -54,20 +53,17 @@ static void write_analog(FILE *out, const export_request *req,
         csv_number(out, export_row_time(&r, row));
         for (k = 0; k < req->channels.count; k++) {
             fputc(',', out);
-            csv_number(out, export_analog_value(&r, physical, info, row,
-                                                req->channels.index[k]));
+            csv_number(out, export_analog_value(&r, physical, info, row, req->channels.index[k]));
         }
         fputc('\n', out);
     }
 }
 
 #define NFORCE_COLUMNS 10
-static const char *const force_columns[NFORCE_COLUMNS] = {
-    "fx", "fy", "fz", "mx", "my", "mz", "copx", "copy", "copz", "tz"
-};
+static const char *const force_columns[NFORCE_COLUMNS] = {"fx", "fy",   "fz",   "mx",   "my",
+                                                          "mz", "copx", "copy", "copz", "tz"};
 
-static void write_force_chunk(FILE *out, const export_plates *p,
-                              uint64_t first, uint64_t n)
+static void write_force_chunk(FILE *out, const export_plates *p, uint64_t first, uint64_t n)
 {
     uint64_t i;
     size_t k;
@@ -94,29 +90,25 @@ static void write_force_chunk(FILE *out, const export_plates *p,
     }
 }
 
-static int write_forces(cli_output *o, const export_request *req,
-                        const c3d_info *info)
+static int write_forces(cli_output *o, const export_request *req, const c3d_info *info)
 {
     export_plates p;
     uint64_t first, end;
     size_t k;
     int c, rc = CLI_OK;
 
-    if (export_plates_open(&p, req, info) != CLI_OK)
-        return CLI_FAIL;
+    if (export_plates_open(&p, req, info) != CLI_OK) return CLI_FAIL;
     fputs(p.rows.per_frame ? "frame,time" : "sample,time", o->fp);
     for (k = 0; k < p.nplates; k++)
         for (c = 0; c < NFORCE_COLUMNS; c++)
             fprintf(o->fp, ",FP%u_%s", (unsigned)p.number[k] + 1u, force_columns[c]);
     fputc('\n', o->fp);
     end = p.rows.first + p.rows.count;
-    if (p.nplates == 0)
-        end = p.rows.first;
+    if (p.nplates == 0) end = p.rows.first;
     for (first = p.rows.first; first < end && rc == CLI_OK; first += EXPORT_CHUNK) {
         uint64_t n = end - first < EXPORT_CHUNK ? end - first : EXPORT_CHUNK;
         rc = export_plates_chunk(&p, first, n);
-        if (rc == CLI_OK)
-            write_force_chunk(o->fp, &p, first, n);
+        if (rc == CLI_OK) write_force_chunk(o->fp, &p, first, n);
     }
     export_plates_free(&p);
     return rc;
@@ -134,14 +126,13 @@ int export_csv(const export_request *req)
         return cli_file_error(req->in_path, 0, "cannot read the file summary");
     xyz = c3d_points(req->file);
     physical = c3d_analog_physical(req->file);
-    if (!req->analog && !req->forces && xyz == NULL &&
-        req->points.count > 0 && req->frame_end > req->frame_lo)
+    if (!req->analog && !req->forces && xyz == NULL && req->points.count > 0 &&
+        req->frame_end > req->frame_lo)
         return cli_file_error(req->in_path, 0, "no point data");
     if (req->analog && physical == NULL && req->channels.count > 0 &&
         req->frame_end > req->frame_lo && info.samples_per_frame > 0)
         return cli_file_error(req->in_path, 0, "no analog data");
-    if (cli_output_open(&o, req->out_path, req->save_flags) != CLI_OK)
-        return CLI_FAIL;
+    if (cli_output_open(&o, req->out_path, req->save_flags) != CLI_OK) return CLI_FAIL;
     if (req->forces)
         rc = write_forces(&o, req, &info);
     else if (req->analog)

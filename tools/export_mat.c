@@ -31,8 +31,8 @@ int export_mat(const export_request *req)
 #include <matio.h>
 
 /* MATLAB's namelengthmax: longer identifiers are not valid names. */
-#define MAT_NAME_MAX 63
-#define FORCE_CHUNK 4096u
+#define MAT_NAME_MAX            63
+#define FORCE_CHUNK             4096u
 
 /* ---- sizes --------------------------------------------------------------- */
 
@@ -40,14 +40,11 @@ int export_mat(const export_request *req)
 static int checked_count(size_t a, size_t b, size_t c, size_t size, size_t *out)
 {
     size_t n = a;
-    if (b != 0 && n > SIZE_MAX / b)
-        return -1;
+    if (b != 0 && n > SIZE_MAX / b) return -1;
     n *= b;
-    if (c != 0 && n > SIZE_MAX / c)
-        return -1;
+    if (c != 0 && n > SIZE_MAX / c) return -1;
     n *= c;
-    if (size != 0 && n > SIZE_MAX / size)
-        return -1;
+    if (size != 0 && n > SIZE_MAX / size) return -1;
     *out = n;
     return 0;
 }
@@ -56,8 +53,7 @@ static int checked_count(size_t a, size_t b, size_t c, size_t size, size_t *out)
 static double *alloc_doubles(size_t a, size_t b, size_t c)
 {
     size_t n;
-    if (checked_count(a, b, c, sizeof(double), &n) != 0)
-        return NULL;
+    if (checked_count(a, b, c, sizeof(double), &n) != 0) return NULL;
     return malloc(n == 0 ? sizeof(double) : n * sizeof(double));
 }
 
@@ -68,8 +64,7 @@ static matvar_t *mat_doubles(int rank, size_t *dims, const double *data)
 {
     size_t n = 1;
     int i;
-    for (i = 0; i < rank; i++)
-        n *= dims[i];
+    for (i = 0; i < rank; i++) n *= dims[i];
     return Mat_VarCreate(NULL, MAT_C_DOUBLE, MAT_T_DOUBLE, rank, dims,
                          n == 0 ? NULL : (void *)(uintptr_t)data, 0);
 }
@@ -96,8 +91,7 @@ static char *utf8_of(const char *str, size_t *chars)
     const unsigned char *s = (const unsigned char *)str;
     size_t k = 0, n = 0;
     unsigned char *u = malloc(2u * strlen(str) + 1u); /* a byte gives at most 2 */
-    if (u == NULL)
-        return NULL;
+    if (u == NULL) return NULL;
     while (*s) {
         uint32_t cp;
         size_t used = cli_utf8_decode(s, &cp);
@@ -135,8 +129,7 @@ static matvar_t *mat_string(const char *s)
         return Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UINT8, 2, dims,
                              dims[1] == 0 ? NULL : (void *)(uintptr_t)s, 0);
     u = utf8_of(s, &n);
-    if (u == NULL)
-        return NULL;
+    if (u == NULL) return NULL;
     dims[1] = n;
     v = Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UTF8, 2, dims, u, 0);
     free(u);
@@ -152,8 +145,7 @@ static matvar_t *mat_cell(int rank, size_t *dims)
 /* Puts value (owned from here on) in cell i; -1 when value is NULL. */
 static int set_cell(matvar_t *cell, size_t i, matvar_t *value)
 {
-    if (value == NULL)
-        return -1;
+    if (value == NULL) return -1;
     Mat_VarSetCell(cell, (int)i, value);
     return 0;
 }
@@ -161,16 +153,15 @@ static int set_cell(matvar_t *cell, size_t i, matvar_t *value)
 typedef const char *(*string_at_fn)(const c3d_file *file, size_t i);
 
 /* A 1 x n cell of char: string_at(file, index[k]) (index NULL: k). */
-static matvar_t *mat_cellstr(const c3d_file *file, string_at_fn string_at,
-                             const uint32_t *index, size_t n)
+static matvar_t *mat_cellstr(const c3d_file *file, string_at_fn string_at, const uint32_t *index,
+                             size_t n)
 {
     size_t dims[2], k;
     matvar_t *cell;
     dims[0] = 1;
     dims[1] = n;
     cell = mat_cell(2, dims);
-    if (cell == NULL)
-        return NULL;
+    if (cell == NULL) return NULL;
     for (k = 0; k < n; k++) {
         const char *s = string_at(file, index ? index[k] : k);
         if (set_cell(cell, k, mat_string(s ? s : "")) != 0) {
@@ -184,7 +175,7 @@ static matvar_t *mat_cellstr(const c3d_file *file, string_at_fn string_at,
 /* A 1 x 1 struct with no fields yet (name: NULL but for the variable). */
 static matvar_t *mat_named_struct(const char *name)
 {
-    size_t dims[2] = { 1, 1 };
+    size_t dims[2] = {1, 1};
     return Mat_VarCreateStruct2(name, 2, dims, NULL);
 }
 
@@ -196,10 +187,8 @@ static matvar_t *mat_struct(void)
 /* Adds field `name` = value (owned from here on) to element i of s. */
 static int set_field(matvar_t *s, const char *name, size_t i, matvar_t *value)
 {
-    if (value == NULL)
-        return -1;
-    if (Mat_VarGetStructFieldByName(s, name, 0) == NULL &&
-        Mat_VarAddStructField(s, name) != 0) {
+    if (value == NULL) return -1;
+    if (Mat_VarGetStructFieldByName(s, name, 0) == NULL && Mat_VarAddStructField(s, name) != 0) {
         Mat_VarFree(value);
         return -1;
     }
@@ -221,11 +210,10 @@ static void matlab_base_name(const char *in, char out[MAT_NAME_MAX + 1])
 {
     size_t n = 0;
     const unsigned char *p = (const unsigned char *)in;
-    if (!((*p >= 'A' && *p <= 'Z') || (*p >= 'a' && *p <= 'z')))
-        out[n++] = 'x';
+    if (!((*p >= 'A' && *p <= 'Z') || (*p >= 'a' && *p <= 'z'))) out[n++] = 'x';
     for (; *p != '\0' && n < MAT_NAME_MAX; p++) {
-        int ok = (*p >= 'A' && *p <= 'Z') || (*p >= 'a' && *p <= 'z') ||
-                 (*p >= '0' && *p <= '9') || *p == '_';
+        int ok = (*p >= 'A' && *p <= 'Z') || (*p >= 'a' && *p <= 'z') || (*p >= '0' && *p <= '9') ||
+                 *p == '_';
         out[n++] = ok ? (char)*p : '_';
     }
     out[n] = '\0';
@@ -250,8 +238,7 @@ static size_t name_slot(const name_set *t, const char *name)
     uint64_t h = 1469598103934665603u;
     const unsigned char *p;
     size_t i;
-    for (p = (const unsigned char *)name; *p; p++)
-        h = (h ^ *p) * 1099511628211u;
+    for (p = (const unsigned char *)name; *p; p++) h = (h ^ *p) * 1099511628211u;
     for (i = (size_t)h & (t->cap - 1); t->e[i].name[0] != '\0' && strcmp(t->e[i].name, name) != 0;
          i = (i + 1) & (t->cap - 1))
         ;
@@ -266,11 +253,9 @@ static int name_add(name_set *t, const char *name)
         bigger.cap = t->cap ? 2 * t->cap : 64;
         bigger.count = t->count;
         bigger.e = calloc(bigger.cap, sizeof *bigger.e);
-        if (bigger.e == NULL)
-            return -1;
+        if (bigger.e == NULL) return -1;
         for (i = 0; i < t->cap; i++)
-            if (t->e[i].name[0] != '\0')
-                bigger.e[name_slot(&bigger, t->e[i].name)] = t->e[i];
+            if (t->e[i].name[0] != '\0') bigger.e[name_slot(&bigger, t->e[i].name)] = t->e[i];
         free(t->e);
         *t = bigger;
     }
@@ -296,14 +281,12 @@ static int matlab_unique_name(name_set *taken, const char *in, char out[MAT_NAME
     unsigned k;
     matlab_base_name(in, base);
     strcpy(out, base);
-    if (!name_taken(taken, base))
-        return name_add(taken, out);
+    if (!name_taken(taken, base)) return name_add(taken, out);
     for (k = taken->e[name_slot(taken, base)].next; name_taken(taken, out); k++) {
         char suffix[16];
         int len = snprintf(suffix, sizeof suffix, "_%u", k);
         size_t keep = strlen(base);
-        if (keep > (size_t)(MAT_NAME_MAX - len))
-            keep = (size_t)(MAT_NAME_MAX - len);
+        if (keep > (size_t)(MAT_NAME_MAX - len)) keep = (size_t)(MAT_NAME_MAX - len);
         memcpy(out, base, keep);
         memcpy(out + keep, suffix, (size_t)len + 1u);
     }
@@ -315,8 +298,7 @@ static int matlab_unique_name(name_set *taken, const char *in, char out[MAT_NAME
  * of the fields by name. */
 static int add_new_field(matvar_t *s, const char *name, matvar_t *value)
 {
-    if (value == NULL)
-        return -1;
+    if (value == NULL) return -1;
     if (Mat_VarAddStructField(s, name) != 0) {
         Mat_VarFree(value);
         return -1;
@@ -338,7 +320,7 @@ typedef struct mat_view {
     uint64_t rows;         /* frames exported                     */
     uint64_t first_sample; /* analog samples of those frames      */
     uint64_t samples;
-    int identity;          /* req->axes is the identity           */
+    int identity;                              /* req->axes is the identity           */
     size_t points_left_out, channels_left_out; /* a file without frames */
 } mat_view;
 
@@ -346,8 +328,7 @@ static void rotate(const mat_view *v, const double in[3], double out[3])
 {
     int i;
     if (v->identity) {
-        for (i = 0; i < 3; i++)
-            out[i] = in[i];
+        for (i = 0; i < 3; i++) out[i] = in[i];
         return;
     }
     export_rotate(v->req, in, out);
@@ -358,8 +339,7 @@ static int axes_are_identity(const double axes[3][3])
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
-            if (axes[i][j] != (i == j ? 1.0 : 0.0))
-                return 0;
+            if (axes[i][j] != (i == j ? 1.0 : 0.0)) return 0;
     return 1;
 }
 
@@ -377,20 +357,16 @@ static matvar_t *build_points(const mat_view *v)
     dims[1] = 3;
     dims[2] = sel->count;
     data = alloc_doubles(dims[0], 3, dims[2]);
-    if (data == NULL)
-        return NULL;
+    if (data == NULL) return NULL;
     for (k = 0; k < sel->count; k++)
         for (r = 0; r < dims[0]; r++) {
-            const float *p = xyz + ((v->req->frame_lo + r) * v->info.points +
-                                    sel->index[k]) * 3u;
+            const float *p = xyz + ((v->req->frame_lo + r) * v->info.points + sel->index[k]) * 3u;
             double lab[3], out[3];
             int c;
-            for (c = 0; c < 3; c++)
-                lab[c] = (double)p[c];
+            for (c = 0; c < 3; c++) lab[c] = (double)p[c];
             rotate(v, lab, out);
             for (c = 0; c < 3; c++)
-                data[r + dims[0] * ((size_t)c + 3u * k)] =
-                    out[c] * v->req->length_factor;
+                data[r + dims[0] * ((size_t)c + 3u * k)] = out[c] * v->req->length_factor;
         }
     var = mat_doubles(3, dims, data);
     free(data);
@@ -405,12 +381,10 @@ static matvar_t *build_residuals(const mat_view *v)
     size_t rows = (size_t)v->rows, r, k;
     double *data = alloc_doubles(rows, sel->count, 1);
     matvar_t *var;
-    if (data == NULL)
-        return NULL;
+    if (data == NULL) return NULL;
     for (k = 0; k < sel->count; k++)
         for (r = 0; r < rows; r++) {
-            double x = (double)res[(v->req->frame_lo + r) * v->info.points +
-                                   sel->index[k]];
+            double x = (double)res[(v->req->frame_lo + r) * v->info.points + sel->index[k]];
             data[r + rows * k] = x < 0.0 ? x : x * v->req->length_factor;
         }
     var = mat_matrix(rows, sel->count, data);
@@ -428,8 +402,7 @@ static matvar_t *build_analog(const mat_view *v, int raw)
     const float *stored = c3d_analog_raw(v->req->file);
     uint32_t nch = v->info.analog_channels;
     matvar_t *var;
-    if (data == NULL)
-        return NULL;
+    if (data == NULL) return NULL;
     for (k = 0; k < sel->count; k++)
         for (s = 0; s < rows; s++) {
             uint64_t at = (v->first_sample + s) * nch + sel->index[k];
@@ -453,9 +426,7 @@ static matvar_t *build_events(const c3d_file *file, c3d_time_base time_base)
     dims[1] = n;
     labels = mat_cell(2, dims);
     contexts = mat_cell(2, dims);
-    if (s == NULL || times == NULL || frames == NULL || labels == NULL ||
-        contexts == NULL)
-        rc = -1;
+    if (s == NULL || times == NULL || frames == NULL || labels == NULL || contexts == NULL) rc = -1;
     for (i = 0; rc == 0 && i < n; i++) {
         c3d_event e;
         if (c3d_event_at(file, i, &e) != C3D_OK) {
@@ -477,10 +448,8 @@ static matvar_t *build_events(const c3d_file *file, c3d_time_base time_base)
     }
     free(times);
     free(frames);
-    if (labels)
-        Mat_VarFree(labels);
-    if (contexts)
-        Mat_VarFree(contexts);
+    if (labels) Mat_VarFree(labels);
+    if (contexts) Mat_VarFree(contexts);
     if (rc != 0 && s != NULL) {
         Mat_VarFree(s);
         return NULL;
@@ -503,8 +472,8 @@ static void free_plate_arrays(plate_arrays *a)
 }
 
 /* Sample `row` of n into the samples x 3 arrays, axes and length applied. */
-static void store_sample(const mat_view *v, const c3d_force_sample *s,
-                         size_t row, size_t n, plate_arrays *a)
+static void store_sample(const mat_view *v, const c3d_force_sample *s, size_t row, size_t n,
+                         plate_arrays *a)
 {
     double f[3], m[3], cop[3];
     double len = v->req->length_factor;
@@ -514,7 +483,7 @@ static void store_sample(const mat_view *v, const c3d_force_sample *s,
     rotate(v, s->cop, cop);
     for (c = 0; c < 3; c++) {
         a->force[row + n * (size_t)c] = f[c];
-        a->moment[row + n * (size_t)c] = m[c] * len;  /* N x length */
+        a->moment[row + n * (size_t)c] = m[c] * len; /* N x length */
         a->cop[row + n * (size_t)c] = cop[c] * len;
     }
     a->free_moment[row] = s->free_moment * len;
@@ -522,26 +491,22 @@ static void store_sample(const mat_view *v, const c3d_force_sample *s,
 
 /* The samples of plate p over the exported frames; on a library error
  * *message is set and the arrays stay unfilled. */
-static int plate_samples(const mat_view *v, size_t p, plate_arrays *a,
-                         const char **message)
+static int plate_samples(const mat_view *v, size_t p, plate_arrays *a, const char **message)
 {
     size_t n = (size_t)v->samples, done = 0;
     c3d_force_sample *chunk = malloc(FORCE_CHUNK * sizeof *chunk);
-    if (chunk == NULL)
-        return -1;
+    if (chunk == NULL) return -1;
     while (done < n) {
         size_t want = n - done < FORCE_CHUNK ? n - done : FORCE_CHUNK, i;
         c3d_error err;
         c3d_status st;
         memset(&err, 0, sizeof err);
-        st = c3d_plate_forces(v->req->file, p, NULL, v->first_sample + done,
-                              want, chunk, &err);
+        st = c3d_plate_forces(v->req->file, p, NULL, v->first_sample + done, want, chunk, &err);
         if (st != C3D_OK) {
             *message = err.message ? err.message : c3d_strerror(st);
             break;
         }
-        for (i = 0; i < want; i++)
-            store_sample(v, &chunk[i], done + i, n, a);
+        for (i = 0; i < want; i++) store_sample(v, &chunk[i], done + i, n, a);
         done += want;
     }
     free(chunk);
@@ -572,16 +537,14 @@ static int build_plate(const mat_view *v, matvar_t *forces, size_t slot, size_t 
         free_plate_arrays(&a);
         return -1;
     }
-    if (message[0] == '\0' && plate_samples(v, p, &a, &message) != 0)
-        rc = -1;
+    if (message[0] == '\0' && plate_samples(v, p, &a, &message) != 0) rc = -1;
     rows = message[0] == '\0' ? n : 0;
     if (rc == 0) {
         rc |= set_field(forces, "plate", slot, mat_scalar((double)p + 1.0));
         rc |= set_field(forces, "force", slot, mat_matrix(rows, 3, a.force));
         rc |= set_field(forces, "moment", slot, mat_matrix(rows, 3, a.moment));
         rc |= set_field(forces, "cop", slot, mat_matrix(rows, 3, a.cop));
-        rc |= set_field(forces, "free_moment", slot,
-                        mat_matrix(rows, 1, a.free_moment));
+        rc |= set_field(forces, "free_moment", slot, mat_matrix(rows, 1, a.free_moment));
         rc |= set_field(forces, "error", slot, mat_string(message));
     }
     free_plate_arrays(&a);
@@ -600,8 +563,7 @@ static size_t *plates_to_write(const c3d_file *file, size_t *count, size_t *left
     size_t n = c3d_plate_count(file), p, unusable = 0;
     size_t *which = malloc((n + 1u) * sizeof *which);
     *count = *left_out = 0;
-    if (which == NULL)
-        return NULL;
+    if (which == NULL) return NULL;
     for (p = 0; p < n; p++) {
         c3d_plate plate;
         if (c3d_plate_at(file, p, &plate, NULL) != C3D_OK &&
@@ -616,14 +578,12 @@ static size_t *plates_to_write(const c3d_file *file, size_t *count, size_t *left
 
 static matvar_t *build_forces(const mat_view *v, size_t *left_out)
 {
-    static const char *const fields[] = {
-        "plate", "force", "moment", "cop", "free_moment", "error", NULL
-    };
+    static const char *const fields[] = {"plate",       "force", "moment", "cop",
+                                         "free_moment", "error", NULL};
     size_t n, k, dims[2];
     size_t *which = plates_to_write(v->req->file, &n, left_out);
     matvar_t *forces;
-    if (which == NULL)
-        return NULL;
+    if (which == NULL) return NULL;
     dims[0] = 1;
     dims[1] = n;
     forces = Mat_VarCreateStruct2(NULL, 2, dims, fields);
@@ -652,8 +612,7 @@ static int numeric_dims(const c3d_param *param, size_t dims[C3D_MAX_DIMS])
         dims[1] = (size_t)c3d_param_dim(param, 0);
         return 2;
     }
-    for (i = 0; i < nd; i++)
-        dims[i] = (size_t)c3d_param_dim(param, i);
+    for (i = 0; i < nd; i++) dims[i] = (size_t)c3d_param_dim(param, i);
     return nd;
 }
 
@@ -663,8 +622,7 @@ static matvar_t *param_numbers(const c3d_param *param)
     int rank = numeric_dims(param, dims);
     double *values = alloc_doubles(n, 1, 1);
     matvar_t *var = NULL;
-    if (values == NULL)
-        return NULL;
+    if (values == NULL) return NULL;
     if (n == 0 || c3d_param_doubles(param, values, n) == C3D_OK)
         var = mat_doubles(rank, dims, values);
     free(values);
@@ -687,12 +645,10 @@ static matvar_t *param_strings(const c3d_param *param)
     dims[1] = (size_t)c3d_param_dim(param, 1);
     if (nd > 2) {
         rank = nd - 1;
-        for (i = 1; i < nd; i++)
-            dims[i - 1] = (size_t)c3d_param_dim(param, i);
+        for (i = 1; i < nd; i++) dims[i - 1] = (size_t)c3d_param_dim(param, i);
     }
     cell = mat_cell(rank, dims);
-    if (cell == NULL)
-        return NULL;
+    if (cell == NULL) return NULL;
     for (k = 0; k < n; k++) {
         const char *s = c3d_param_string(param, k);
         if (set_cell(cell, k, mat_string(s ? s : "")) != 0) {
@@ -706,16 +662,15 @@ static matvar_t *param_strings(const c3d_param *param)
 static int add_group_params(const c3d_file *file, int id, matvar_t *group)
 {
     size_t i, n = c3d_param_count(file);
-    name_set taken = { NULL, 0, 0 };
+    name_set taken = {NULL, 0, 0};
     int rc = 0;
     for (i = 0; i < n && rc == 0; i++) {
         const c3d_param *param = c3d_param_at(file, i);
         char name[MAT_NAME_MAX + 1];
         matvar_t *value;
-        if (c3d_param_group_id(param) != id)
-            continue;
-        value = c3d_param_type(param) == C3D_TYPE_CHAR ? param_strings(param)
-                                                       : param_numbers(param);
+        if (c3d_param_group_id(param) != id) continue;
+        value =
+            c3d_param_type(param) == C3D_TYPE_CHAR ? param_strings(param) : param_numbers(param);
         if (matlab_unique_name(&taken, c3d_param_name(param), name) != 0) {
             Mat_VarFree(value);
             rc = -1;
@@ -739,8 +694,7 @@ static int group_id_seen(const c3d_file *file, size_t g, int id, unsigned char s
         return was;
     }
     for (i = 0; i < g; i++)
-        if (c3d_group_id(c3d_group_at(file, i)) == id)
-            return 1;
+        if (c3d_group_id(c3d_group_at(file, i)) == id) return 1;
     return 0;
 }
 
@@ -748,22 +702,19 @@ static matvar_t *build_parameters(const c3d_file *file)
 {
     size_t g, n = c3d_group_count(file);
     matvar_t *all = mat_struct();
-    name_set taken = { NULL, 0, 0 };
-    unsigned char seen[256] = { 0 };
-    if (all == NULL)
-        return NULL;
+    name_set taken = {NULL, 0, 0};
+    unsigned char seen[256] = {0};
+    if (all == NULL) return NULL;
     for (g = 0; g < n && all != NULL; g++) {
         const c3d_group *group = c3d_group_at(file, g);
         int id = c3d_group_id(group);
         char name[MAT_NAME_MAX + 1];
         matvar_t *s;
-        if (group_id_seen(file, g, id, seen))
-            continue;
+        if (group_id_seen(file, g, id, seen)) continue;
         s = mat_struct();
         if (s == NULL || add_group_params(file, id, s) != 0 ||
             matlab_unique_name(&taken, c3d_group_name(group), name) != 0) {
-            if (s)
-                Mat_VarFree(s);
+            if (s) Mat_VarFree(s);
             Mat_VarFree(all);
             all = NULL;
         } else if (add_new_field(all, name, s) != 0) {
@@ -799,28 +750,23 @@ static matvar_t *build_c3d(const mat_view *v)
     matvar_t *s = mat_named_struct("c3d");
     size_t plates_left_out = 0;
     int rc = 0;
-    if (s == NULL)
-        return NULL;
+    if (s == NULL) return NULL;
     rc |= set_field(s, "points", 0, build_points(v));
     rc |= set_field(s, "residuals", 0, build_residuals(v));
     rc |= set_field(s, "point_labels", 0,
-                    mat_cellstr(file, point_label_at, req->points.index,
-                                req->points.count));
-    rc |= set_field(s, "point_units", 0,
-                    mat_string(req->length_unit ? req->length_unit
-                                                : c3d_kind_units(file, C3D_KIND_MARKER)));
+                    mat_cellstr(file, point_label_at, req->points.index, req->points.count));
+    rc |= set_field(
+        s, "point_units", 0,
+        mat_string(req->length_unit ? req->length_unit : c3d_kind_units(file, C3D_KIND_MARKER)));
     rc |= set_field(s, "point_rate", 0, mat_scalar(v->info.point_rate));
     rc |= set_field(s, "first_frame", 0,
-                    mat_scalar((double)v->info.first_frame +
-                               (double)req->frame_lo));
+                    mat_scalar((double)v->info.first_frame + (double)req->frame_lo));
     rc |= set_field(s, "analog", 0, build_analog(v, 0));
     rc |= set_field(s, "analog_raw", 0, build_analog(v, 1));
     rc |= set_field(s, "analog_labels", 0,
-                    mat_cellstr(file, analog_label_at, req->channels.index,
-                                req->channels.count));
+                    mat_cellstr(file, analog_label_at, req->channels.index, req->channels.count));
     rc |= set_field(s, "analog_units", 0,
-                    mat_cellstr(file, analog_unit_at, req->channels.index,
-                                req->channels.count));
+                    mat_cellstr(file, analog_unit_at, req->channels.index, req->channels.count));
     rc |= set_field(s, "analog_rate", 0, mat_scalar(v->info.analog_rate));
     rc |= set_field(s, "events", 0, build_events(file, req->time_base));
     rc |= set_field(s, "forces", 0, build_forces(v, &plates_left_out));
@@ -829,8 +775,8 @@ static matvar_t *build_c3d(const mat_view *v)
     if (v->points_left_out > 0)
         rc |= set_field(s, "points_not_shown", 0, mat_scalar((double)v->points_left_out));
     if (v->channels_left_out > 0)
-        rc |= set_field(s, "analog_channels_not_shown", 0,
-                        mat_scalar((double)v->channels_left_out));
+        rc |=
+            set_field(s, "analog_channels_not_shown", 0, mat_scalar((double)v->channels_left_out));
     rc |= set_field(s, "parameters", 0, build_parameters(file));
     if (rc != 0) {
         Mat_VarFree(s);
@@ -854,11 +800,9 @@ static int write_mat(const char *path, matvar_t *var, int version)
     enum mat_ft ft = version == 73 ? MAT_FT_MAT73 : MAT_FT_MAT5;
     mat_t *mat = Mat_CreateVer(path, NULL, ft);
     int rc;
-    if (mat == NULL)
-        return -1;
+    if (mat == NULL) return -1;
     rc = Mat_VarWrite(mat, var, MAT_COMPRESSION_ZLIB);
-    if (Mat_Close(mat) != 0)
-        rc = -1;
+    if (Mat_Close(mat) != 0) rc = -1;
     return rc == 0 ? 0 : -1;
 }
 
@@ -870,8 +814,7 @@ static int check_data(const export_request *req, const c3d_info *info)
         (c3d_points(req->file) == NULL || c3d_residuals(req->file) == NULL))
         return cli_file_error(req->in_path, 0, "no point data");
     if (c3d_analog_samples(req->file) > 0 && info->analog_channels > 0 &&
-        (c3d_analog_physical(req->file) == NULL ||
-         c3d_analog_raw(req->file) == NULL))
+        (c3d_analog_physical(req->file) == NULL || c3d_analog_raw(req->file) == NULL))
         return cli_file_error(req->in_path, 0, "no analog data");
     return CLI_OK;
 }
@@ -882,8 +825,7 @@ static int check_data(const export_request *req, const c3d_info *info)
 static void leave_out_declared(export_request *local, mat_view *v)
 {
     v->points_left_out = v->channels_left_out = 0;
-    if (v->rows > 0)
-        return;
+    if (v->rows > 0) return;
     v->points_left_out = local->points.count;
     v->channels_left_out = local->channels.count;
     local->points.count = 0;
@@ -909,10 +851,8 @@ int export_mat(const export_request *in)
         return cli_usage_error("--rate point is not for mat (analog and forces "
                                "are kept at the analog rate)");
     st = c3d_file_info(req->file, &v.info);
-    if (st != C3D_OK)
-        return cli_file_error(req->in_path, 0, "%s", c3d_strerror(st));
-    if (check_data(req, &v.info) != CLI_OK)
-        return CLI_FAIL;
+    if (st != C3D_OK) return cli_file_error(req->in_path, 0, "%s", c3d_strerror(st));
+    if (check_data(req, &v.info) != CLI_OK) return CLI_FAIL;
     v.req = req;
     v.rows = req->frame_end - req->frame_lo;
     v.first_sample = req->frame_lo * v.info.samples_per_frame;
@@ -923,8 +863,7 @@ int export_mat(const export_request *in)
         return cli_file_error(req->in_path, 0, "too many frames for memory");
     Mat_LogInitFunc("c3dtool", quiet_matio_log);
     var = build_c3d(&v);
-    if (var == NULL)
-        return cli_file_error(req->out_path, 0, "out of memory");
+    if (var == NULL) return cli_file_error(req->out_path, 0, "out of memory");
     if (strcmp(req->out_path, "-") == 0) {
         Mat_VarFree(var);
         return cli_usage_error("mat cannot be written to standard output");
@@ -933,9 +872,8 @@ int export_mat(const export_request *in)
      * file (or of the special file written straight to) */
     memset(&err, 0, sizeof err);
     st = c3d_replace_begin(req->out_path,
-                           req->save_flags |
-                               (req->mat_version == 73 ? C3D_REPLACE_NAMED : 0u),
-                           &r, &err);
+                           req->save_flags | (req->mat_version == 73 ? C3D_REPLACE_NAMED : 0u), &r,
+                           &err);
     if (st != C3D_OK) {
         Mat_VarFree(var);
         return cli_save_error(req->out_path, st, &err);
@@ -945,13 +883,11 @@ int export_mat(const export_request *in)
     if (rc != 0) {
         c3d_replace_abort(r);
         return cli_file_error(req->out_path, 0,
-                              req->mat_version == 73
-                                  ? "cannot write MAT v7.3 (HDF5) file"
-                                  : "cannot write MAT file");
+                              req->mat_version == 73 ? "cannot write MAT v7.3 (HDF5) file"
+                                                     : "cannot write MAT file");
     }
     st = c3d_replace_commit(r, &err);
-    if (st != C3D_OK)
-        return cli_save_error(req->out_path, st, &err);
+    if (st != C3D_OK) return cli_save_error(req->out_path, st, &err);
     return CLI_OK;
 }
 

@@ -14,8 +14,7 @@ void export_rotate(const export_request *req, const double v[3], double out[3])
 {
     int i;
     for (i = 0; i < 3; i++)
-        out[i] = req->axes[i][0] * v[0] + req->axes[i][1] * v[1] +
-                 req->axes[i][2] * v[2];
+        out[i] = req->axes[i][0] * v[0] + req->axes[i][1] * v[1] + req->axes[i][2] * v[2];
 }
 
 /* Metres per `unit`, by the library's length table (c3d_unit_factor), so
@@ -27,8 +26,7 @@ int export_unit_metres(const char *unit, double *metres)
 
 /* ---- rows of analog samples and plate outputs -------------------------- */
 
-void export_rows(const export_request *req, const c3d_info *info,
-                 export_row_range *out)
+void export_rows(const export_request *req, const c3d_info *info, export_row_range *out)
 {
     uint64_t spf = info->samples_per_frame;
     uint64_t frames = req->frame_end - req->frame_lo;
@@ -45,8 +43,7 @@ void export_rows(const export_request *req, const c3d_info *info,
         out->rate = info->analog_rate;
         out->number_base = 0;
     }
-    if (spf == 0 || info->analog_channels == 0)
-        out->count = 0;
+    if (spf == 0 || info->analog_channels == 0) out->count = 0;
 }
 
 double export_row_time(const export_row_range *r, uint64_t row)
@@ -54,32 +51,29 @@ double export_row_time(const export_row_range *r, uint64_t row)
     return cli_row_time(r->origin, row, r->rate);
 }
 
-double export_analog_value(const export_row_range *r, const double *physical,
-                           const c3d_info *info, uint64_t row, uint32_t channel)
+double export_analog_value(const export_row_range *r, const double *physical, const c3d_info *info,
+                           uint64_t row, uint32_t channel)
 {
     uint64_t spf = info->samples_per_frame, s;
     double sum = 0.0;
-    if (!r->per_frame)
-        return physical[row * info->analog_channels + channel];
-    for (s = 0; s < spf; s++)
-        sum += physical[(row * spf + s) * info->analog_channels + channel];
+    if (!r->per_frame) return physical[row * info->analog_channels + channel];
+    for (s = 0; s < spf; s++) sum += physical[(row * spf + s) * info->analog_channels + channel];
     return sum / (double)spf;
 }
 
-int export_plates_open(export_plates *p, const export_request *req,
-                       const c3d_info *info)
+int export_plates_open(export_plates *p, const export_request *req, const c3d_info *info)
 {
     c3d_force_options base;
     size_t k;
     memset(p, 0, sizeof *p);
     p->req = req;
     export_rows(req, info, &p->rows);
-    memset(&base, 0, sizeof base); base.size = sizeof base;
-    if (req->per_frame)
-        base.flags |= C3D_FORCES_POINT_RATE;
+    memset(&base, 0, sizeof base);
+    base.size = sizeof base;
+    if (req->per_frame) base.flags |= C3D_FORCES_POINT_RATE;
     base.cop_threshold = req->threshold;
-    if (cli_plate_set_open(&p->set, req->in_path, req->file, &base, &req->zero,
-                           &req->plates) != CLI_OK)
+    if (cli_plate_set_open(&p->set, req->in_path, req->file, &base, &req->zero, &req->plates) !=
+        CLI_OK)
         return CLI_FAIL;
     p->nplates = p->set.count;
     p->number = p->set.index;
@@ -104,14 +98,12 @@ int export_plates_chunk(export_plates *p, uint64_t first, uint64_t n)
         memset(&err, 0, sizeof err);
         st = c3d_plate_forces(p->req->file, p->number[k], &p->options[k], first, n,
                               p->buf + k * EXPORT_CHUNK, &err);
-        if (st != C3D_OK)
-            return cli_status_error(p->req->in_path, err.offset, "", st, &err);
+        if (st != C3D_OK) return cli_status_error(p->req->in_path, err.offset, "", st, &err);
     }
     return CLI_OK;
 }
 
-void export_plate_load(const export_plates *p, size_t plate, size_t i,
-                       export_load *out)
+void export_plate_load(const export_plates *p, size_t plate, size_t i, export_load *out)
 {
     const export_request *req = p->req;
     const c3d_force_sample *s = p->buf + plate * EXPORT_CHUNK + i;
@@ -120,18 +112,15 @@ void export_plate_load(const export_plates *p, size_t plate, size_t i,
     int c;
 
     export_rotate(req, s->force, out->force);
-    for (c = 0; c < 3; c++)
-        scaled[c] = s->moment[c] * req->length_factor;
+    for (c = 0; c < 3; c++) scaled[c] = s->moment[c] * req->length_factor;
     export_rotate(req, scaled, out->moment);
     out->loaded = !isnan(s->cop[0]);
-    for (c = 0; c < 3; c++)
-        scaled[c] = s->cop[c] * req->length_factor;
+    for (c = 0; c < 3; c++) scaled[c] = s->cop[c] * req->length_factor;
     export_rotate(req, scaled, out->cop);
     out->free_moment = s->free_moment * req->length_factor;
     /* The free moment acts along the outward normal, -z of the plate
      * (whose z points down into it, docs/forces.md). */
-    for (c = 0; c < 3; c++)
-        normal[c] = -z[c] * out->free_moment;
+    for (c = 0; c < 3; c++) normal[c] = -z[c] * out->free_moment;
     export_rotate(req, normal, out->torque);
 }
 
@@ -180,17 +169,14 @@ unsigned char *export_position_flags(const export_request *req)
     return flags;
 }
 
-void export_point_value(const export_request *req, const float *p, int position,
-                        double out[3])
+void export_point_value(const export_request *req, const float *p, int position, double out[3])
 {
     double lab[3];
     int c;
     if (!position) {
-        for (c = 0; c < 3; c++)
-            out[c] = (double)p[c];
+        for (c = 0; c < 3; c++) out[c] = (double)p[c];
         return;
     }
-    for (c = 0; c < 3; c++)
-        lab[c] = (double)p[c] * req->length_factor;
+    for (c = 0; c < 3; c++) lab[c] = (double)p[c] * req->length_factor;
     export_rotate(req, lab, out);
 }

@@ -14,8 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void write_header(FILE *out, const export_request *req,
-                         const c3d_info *info)
+static void write_header(FILE *out, const export_request *req, const c3d_info *info)
 {
     size_t k;
     uint64_t rows = req->frame_end - req->frame_lo;
@@ -23,7 +22,8 @@ static void write_header(FILE *out, const export_request *req,
     fputs("PathFileType\t4\t(X/Y/Z)\t", out);
     export_tsv_text(out, export_base_name(req->out_path));
     fputs("\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\t"
-          "OrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n", out);
+          "OrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n",
+          out);
     /* OrigDataStartFrame: the Frame# of the first row, so that OpenSim's
      * t = (frame - OrigDataStartFrame) / DataRate holds for a whole file. */
     cli_put_number(out, info->point_rate);
@@ -46,8 +46,7 @@ static void write_header(FILE *out, const export_request *req,
     fputs("\n\n", out);
 }
 
-static void write_rows(FILE *out, const export_request *req,
-                       const c3d_info *info, const float *xyz,
+static void write_rows(FILE *out, const export_request *req, const c3d_info *info, const float *xyz,
                        const unsigned char *position)
 {
     uint64_t row;
@@ -60,7 +59,7 @@ static void write_rows(FILE *out, const export_request *req,
             const float *p = xyz + (row * info->points + req->points.index[k]) * 3u;
             double v[3];
             if (isnan(p[0]) || isnan(p[1]) || isnan(p[2])) {
-                fputs("\t\t\t", out);  /* invalid: three empty cells */
+                fputs("\t\t\t", out); /* invalid: three empty cells */
                 continue;
             }
             export_point_value(req, p, position[k], v);
@@ -83,16 +82,14 @@ int export_trc(const export_request *req)
     if (c3d_file_info(req->file, &info) != C3D_OK)
         return cli_file_error(req->in_path, 0, "cannot read the file summary");
     if (!(info.point_rate > 0.0) || !isfinite(info.point_rate))
-        return cli_file_error(req->in_path,
-                              cli_param_offset(req->file, "POINT:RATE"),
+        return cli_file_error(req->in_path, cli_param_offset(req->file, "POINT:RATE"),
                               "POINT:RATE is %g: a TRC file needs a positive frame rate",
                               info.point_rate);
     xyz = c3d_points(req->file);
     if (xyz == NULL && req->points.count > 0 && req->frame_end > req->frame_lo)
         return cli_file_error(req->in_path, 0, "no point data");
     position = export_position_flags(req);
-    if (position == NULL)
-        return CLI_FAIL;
+    if (position == NULL) return CLI_FAIL;
     if (cli_output_open(&o, req->out_path, req->save_flags) != CLI_OK) {
         free(position);
         return CLI_FAIL;

@@ -36,8 +36,7 @@ const char *cli_number_text(double v, char *buf, size_t cap)
      * (9 always do: float32 needs at most 9 significant digits) */
     digits = 6;
     if (float_round_trips(buf, cap, digits, f)) {
-        while (digits > 1 && float_round_trips(buf, cap, digits - 1, f))
-            digits--;
+        while (digits > 1 && float_round_trips(buf, cap, digits - 1, f)) digits--;
     } else {
         while (digits < 9 && !float_round_trips(buf, cap, ++digits, f))
             ;
@@ -82,8 +81,7 @@ static size_t put_clean_char(FILE *out, const unsigned char *s, int quote)
         return 1;
     }
     if (*s < 0x80) {
-        if (quote && *s == quote)
-            fputc(quote, out);
+        if (quote && *s == quote) fputc(quote, out);
         fputc(*s, out);
         return 1;
     }
@@ -106,20 +104,17 @@ static size_t put_clean_char(FILE *out, const unsigned char *s, int quote)
 void text_clean(FILE *out, const char *str, int quote)
 {
     const unsigned char *s = (const unsigned char *)(str ? str : "");
-    while (*s)
-        s += put_clean_char(out, s, quote);
+    while (*s) s += put_clean_char(out, s, quote);
 }
 
 void csv_field(FILE *out, const char *s, const char *suffix)
 {
     int formula;
-    if (s == NULL)
-        s = "";
+    if (s == NULL) s = "";
     formula = csv_formula_start(s);
     if (formula || csv_needs_quotes(s) || csv_needs_quotes(suffix)) {
         fputc('"', out);
-        if (formula)
-            fputc('\'', out); /* shown as text, not run */
+        if (formula) fputc('\'', out); /* shown as text, not run */
         text_clean(out, s, '"');
         text_clean(out, suffix, '"');
         fputc('"', out);
@@ -131,7 +126,7 @@ void csv_field(FILE *out, const char *s, const char *suffix)
 
 void csv_xyz_fields(FILE *out, const char *label)
 {
-    static const char *const suffix[3] = { "_X", "_Y", "_Z" };
+    static const char *const suffix[3] = {"_X", "_Y", "_Z"};
     int c;
     for (c = 0; c < 3; c++) {
         fputc(',', out);
@@ -141,8 +136,7 @@ void csv_xyz_fields(FILE *out, const char *label)
 
 void csv_number(FILE *out, double v)
 {
-    if (!isnan(v))
-        cli_put_number(out, v);
+    if (!isnan(v)) cli_put_number(out, v);
 }
 
 size_t cli_utf8_decode(const unsigned char *s, uint32_t *cp)
@@ -175,11 +169,9 @@ size_t cli_utf8_decode(const unsigned char *s, uint32_t *cp)
         lo = 0x90;
     else if (c == 0xf4)
         hi = 0x8f;
-    if (s[1] < lo || s[1] > hi)
-        return 0;
+    if (s[1] < lo || s[1] > hi) return 0;
     for (i = 1; i < n; i++) {
-        if (i > 1 && (s[i] < 0x80 || s[i] > 0xbf))
-            return 0;
+        if (i > 1 && (s[i] < 0x80 || s[i] > 0xbf)) return 0;
         v = (v << 6) | (s[i] & 0x3fu);
     }
     *cp = v;
@@ -196,13 +188,34 @@ void json_string(FILE *out, const char *str)
         size_t n;
         uint32_t cp;
         switch (c) {
-        case '"': fputs("\\\"", out); s++; continue;
-        case '\\': fputs("\\\\", out); s++; continue;
-        case '\b': fputs("\\b", out); s++; continue;
-        case '\f': fputs("\\f", out); s++; continue;
-        case '\n': fputs("\\n", out); s++; continue;
-        case '\r': fputs("\\r", out); s++; continue;
-        case '\t': fputs("\\t", out); s++; continue;
+        case '"':
+            fputs("\\\"", out);
+            s++;
+            continue;
+        case '\\':
+            fputs("\\\\", out);
+            s++;
+            continue;
+        case '\b':
+            fputs("\\b", out);
+            s++;
+            continue;
+        case '\f':
+            fputs("\\f", out);
+            s++;
+            continue;
+        case '\n':
+            fputs("\\n", out);
+            s++;
+            continue;
+        case '\r':
+            fputs("\\r", out);
+            s++;
+            continue;
+        case '\t':
+            fputs("\\t", out);
+            s++;
+            continue;
         default: break;
         }
         if (c < 0x20 || c == 0x7f) {
@@ -260,4 +273,3 @@ void text_number(FILE *out, double v)
 {
     cli_put_number(out, v);
 }
-

@@ -21,12 +21,9 @@ static int casecmp(const char *x, const char *y)
 {
     for (;; x++, y++) {
         int cx = (unsigned char)*x, cy = (unsigned char)*y;
-        if (cx >= 'a' && cx <= 'z')
-            cx -= 32;
-        if (cy >= 'a' && cy <= 'z')
-            cy -= 32;
-        if (cx != cy || cx == 0)
-            return cx - cy;
+        if (cx >= 'a' && cx <= 'z') cx -= 32;
+        if (cy >= 'a' && cy <= 'z') cy -= 32;
+        if (cx != cy || cx == 0) return cx - cy;
     }
 }
 
@@ -39,12 +36,9 @@ static int before(const entry *x, const entry *y, uint64_t *count)
 {
     int c = casecmp(x->group, y->group);
     (*count)++;
-    if (c == 0)
-        c = casecmp(x->name, y->name);
-    if (c != 0)
-        return c < 0;
-    if (x->side != y->side)
-        return x->side < y->side;
+    if (c == 0) c = casecmp(x->name, y->name);
+    if (c != 0) return c < 0;
+    if (x->side != y->side) return x->side < y->side;
     return x->index < y->index;
 }
 
@@ -58,12 +52,9 @@ static void sort_entries(entry *e, entry *tmp, size_t n, uint64_t *count)
             size_t mid = lo + width < n ? lo + width : n;
             size_t hi = lo + 2 * width < n ? lo + 2 * width : n;
             size_t i = lo, j = mid, k = lo;
-            while (i < mid && j < hi)
-                tmp[k++] = before(&e[j], &e[i], count) ? e[j++] : e[i++];
-            while (i < mid)
-                tmp[k++] = e[i++];
-            while (j < hi)
-                tmp[k++] = e[j++];
+            while (i < mid && j < hi) tmp[k++] = before(&e[j], &e[i], count) ? e[j++] : e[i++];
+            while (i < mid) tmp[k++] = e[i++];
+            while (j < hi) tmp[k++] = e[j++];
         }
         memcpy(e, tmp, n * sizeof *e);
     }
@@ -98,8 +89,7 @@ int cli_pair_params(const c3d_file *a, const c3d_file *b, long *a_to_b, long *b_
     sort_entries(e, tmp, n, &count);
     while (i < n) {
         size_t end = i + 1, first_b, k;
-        while (end < n && same_name(&e[i], &e[end]))
-            end++;
+        while (end < n && same_name(&e[i], &e[end])) end++;
         count += end - i;
         for (first_b = i; first_b < end && e[first_b].side == 0; first_b++)
             ;
@@ -111,7 +101,6 @@ int cli_pair_params(const c3d_file *a, const c3d_file *b, long *a_to_b, long *b_
     }
     free(e);
     free(tmp);
-    if (comparisons != NULL)
-        *comparisons += count;
+    if (comparisons != NULL) *comparisons += count;
     return 0;
 }

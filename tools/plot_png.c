@@ -33,24 +33,20 @@ static int render(const char *svg, size_t len, FILE *out, const char **why)
     *why = "the SVG could not be rendered";
     if (h != NULL && rsvg_handle_get_intrinsic_size_in_pixels(h, &w, &ht) && w >= 1 && ht >= 1 &&
         w <= 100000 && ht <= 100000) {
-        cairo_surface_t *surface =
-            cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)w, (int)ht);
+        cairo_surface_t *surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)w, (int)ht);
         cairo_t *cr = cairo_create(surface);
-        RsvgRectangle viewport = { 0.0, 0.0, w, ht };
+        RsvgRectangle viewport = {0.0, 0.0, w, ht};
         cairo_set_source_rgb(cr, 1.0, 1.0, 1.0); /* opaque white page */
         cairo_paint(cr);
         ok = rsvg_handle_render_document(h, cr, &viewport, &error) &&
              cairo_surface_write_to_png_stream(surface, write_png_bytes, out) ==
                  CAIRO_STATUS_SUCCESS;
-        if (!ok && error == NULL)
-            *why = "writing the PNG failed";
+        if (!ok && error == NULL) *why = "writing the PNG failed";
         cairo_destroy(cr);
         cairo_surface_destroy(surface);
     }
-    if (error != NULL)
-        g_error_free(error);
-    if (h != NULL)
-        g_object_unref(h);
+    if (error != NULL) g_error_free(error);
+    if (h != NULL) g_object_unref(h);
     return ok;
 }
 
@@ -63,8 +59,7 @@ int plot_png_write(const char *in_path, const char *out_path, unsigned flags,
     FILE *mem = open_memstream(&svg, &len);
     cli_output o;
     int rc;
-    if (mem == NULL)
-        return cli_file_error(in_path, 0, "out of memory");
+    if (mem == NULL) return cli_file_error(in_path, 0, "out of memory");
     write_svg(mem, ctx);
     if (fclose(mem) != 0) {
         free(svg);
@@ -92,6 +87,6 @@ int plot_png_write(const char *in_path, const char *out_path, unsigned flags,
     (void)write_svg;
     (void)ctx;
     return cli_error(out_path, "PNG output needs librsvg and cairo (this c3dtool was "
-                     "built without them); write OUT.svg instead");
+                               "built without them); write OUT.svg instead");
 }
 #endif

@@ -18,12 +18,12 @@
 typedef enum progress_unit { PROGRESS_ITEMS, PROGRESS_BYTES } progress_unit;
 
 typedef struct progress_bar {
-    FILE *term;            /* stderr while the bar is shown, NULL: off   */
-    const char *label;     /* e.g. "info", "plot"                        */
-    const char *items;     /* item name for PROGRESS_ITEMS ("files")     */
+    FILE *term;        /* stderr while the bar is shown, NULL: off   */
+    const char *label; /* e.g. "info", "plot"                        */
+    const char *items; /* item name for PROGRESS_ITEMS ("files")     */
     progress_unit unit;
     uint64_t total, done;
-    int drawn;             /* per mille last drawn, -1: nothing on screen */
+    int drawn; /* per mille last drawn, -1: nothing on screen */
 } progress_bar;
 
 /* 1 when a bar should be shown: not quiet and stderr is a terminal. */
@@ -31,8 +31,8 @@ int progress_wanted(int quiet);
 
 /* Starts a bar of `total` (0: nothing is ever drawn).  show is the answer
  * of progress_wanted (or 0 for a job too small to be worth a bar). */
-void progress_begin(progress_bar *bar, int show, const char *label,
-                    progress_unit unit, const char *items, uint64_t total);
+void progress_begin(progress_bar *bar, int show, const char *label, progress_unit unit,
+                    const char *items, uint64_t total);
 /* Sets the count done (clamped to total); redraws when the bar moved by at
  * least 1/1000 or was cleared. */
 void progress_set(progress_bar *bar, uint64_t done);
@@ -56,14 +56,13 @@ typedef struct progress_reader {
 
 /* Opens path for reading into *r and fills *io; the bar (may be NULL) gets
  * total = the file size.  Returns 0, or -1 with errno set. */
-int progress_reader_open(progress_reader *r, const char *path,
-                         progress_bar *bar, c3d_io *io);
+int progress_reader_open(progress_reader *r, const char *path, progress_bar *bar, c3d_io *io);
 void progress_reader_close(progress_reader *r);
 
 /* Opens path like cli_open (same error line on failure) through a
  * progress_reader: a bar labelled `label` while a file of at least
  * min_bytes is read, when progress_wanted(quiet). */
-int progress_open(const cli_reading *reading, const char *path, unsigned flags,
-                  const char *label, int quiet, uint64_t min_bytes, c3d_file **out);
+int progress_open(const cli_reading *reading, const char *path, unsigned flags, const char *label,
+                  int quiet, uint64_t min_bytes, c3d_file **out);
 
 #endif /* C3DTOOL_PROGRESS_H */

@@ -13,16 +13,14 @@
 #endif
 
 static const uint32_t round_constants[64] = {
-    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4,
-    0xab1c5ed5, 0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe,
-    0x9bdc06a7, 0xc19bf174, 0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f,
-    0x4a7484aa, 0x5cb0a9dc, 0x76f988da, 0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7,
-    0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967, 0x27b70a85, 0x2e1b2138, 0x4d2c6dfc,
-    0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85, 0xa2bfe8a1, 0xa81a664b,
-    0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070, 0x19a4c116,
-    0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
-    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7,
-    0xc67178f2};
+    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
+    0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
+    0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
+    0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
+    0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
+    0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
+    0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
+    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
 
 static uint32_t rotr(uint32_t x, unsigned n)
 {
@@ -56,23 +54,20 @@ static void compress(uint32_t h[8], const uint8_t *p)
 static int cpu_has_sha(void)
 {
     unsigned a, b, c, d;
-    if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & (1u << 9)) || !(c & (1u << 19)))
-        return 0;
-    if (!__get_cpuid_count(7, 0, &a, &b, &c, &d))
-        return 0;
+    if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & (1u << 9)) || !(c & (1u << 19))) return 0;
+    if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return 0;
     return (b & (1u << 29)) != 0;
 }
 
 /* The 64 rounds as 16 groups of four: the state kept as ABEF and CDGH, the
  * message schedule four words at a time (sha256msg1/msg2). */
-__attribute__((target("sha,sse4.1,ssse3"))) static void compress_sha(uint32_t h[8],
-                                                                      const uint8_t *p,
-                                                                      size_t blocks)
+__attribute__((target("sha,sse4.1,ssse3"))) static void
+compress_sha(uint32_t h[8], const uint8_t *p, size_t blocks)
 {
     const __m128i swap = _mm_set_epi64x(0x0c0d0e0f08090a0bLL, 0x0405060700010203LL);
     __m128i abef, cdgh, t, x[4], w, abef0, cdgh0;
     unsigned j;
-    t = _mm_shuffle_epi32(_mm_loadu_si128((const __m128i *)&h[0]), 0xB1); /* CDAB */
+    t = _mm_shuffle_epi32(_mm_loadu_si128((const __m128i *)&h[0]), 0xB1);    /* CDAB */
     cdgh = _mm_shuffle_epi32(_mm_loadu_si128((const __m128i *)&h[4]), 0x1B); /* EFGH */
     abef = _mm_alignr_epi8(t, cdgh, 8);
     cdgh = _mm_blend_epi16(cdgh, t, 0xF0);
@@ -94,10 +89,10 @@ __attribute__((target("sha,sse4.1,ssse3"))) static void compress_sha(uint32_t h[
         abef = _mm_add_epi32(abef, abef0);
         cdgh = _mm_add_epi32(cdgh, cdgh0);
     }
-    t = _mm_shuffle_epi32(abef, 0x1B);  /* FEBA */
-    cdgh = _mm_shuffle_epi32(cdgh, 0xB1); /* DCHG */
-    _mm_storeu_si128((__m128i *)&h[0], _mm_blend_epi16(t, cdgh, 0xF0));    /* DCBA */
-    _mm_storeu_si128((__m128i *)&h[4], _mm_alignr_epi8(cdgh, t, 8));       /* HGFE */
+    t = _mm_shuffle_epi32(abef, 0x1B);                                  /* FEBA */
+    cdgh = _mm_shuffle_epi32(cdgh, 0xB1);                               /* DCHG */
+    _mm_storeu_si128((__m128i *)&h[0], _mm_blend_epi16(t, cdgh, 0xF0)); /* DCBA */
+    _mm_storeu_si128((__m128i *)&h[4], _mm_alignr_epi8(cdgh, t, 8));    /* HGFE */
 }
 #endif
 
@@ -109,8 +104,7 @@ static void compress_blocks(sha256_ctx *c, const uint8_t *p, size_t blocks)
         return;
     }
 #endif
-    for (; blocks > 0; blocks--, p += 64)
-        compress(c->state, p);
+    for (; blocks > 0; blocks--, p += 64) compress(c->state, p);
 }
 
 void sha256_init(sha256_ctx *c)
@@ -135,8 +129,7 @@ void sha256_update(sha256_ctx *c, const void *data, size_t n)
         size_t take = 64 - c->used < n ? 64 - c->used : n;
         memcpy(c->block + c->used, p, take);
         c->used += take, p += take, n -= take;
-        if (c->used < 64)
-            return;
+        if (c->used < 64) return;
         compress_blocks(c, c->block, 1);
         c->used = 0;
     }
@@ -158,9 +151,7 @@ void sha256_hex(sha256_ctx *c, char out[65])
         c->used = 0;
     }
     memset(c->block + c->used, 0, 56 - c->used);
-    for (i = 0; i < 8; i++)
-        c->block[56 + i] = (uint8_t)(bits >> (56 - 8 * i));
+    for (i = 0; i < 8; i++) c->block[56 + i] = (uint8_t)(bits >> (56 - 8 * i));
     compress_blocks(c, c->block, 1);
-    for (i = 0; i < 8; i++)
-        snprintf(out + 8 * i, 9, "%08x", (unsigned)c->state[i]);
+    for (i = 0; i < 8; i++) snprintf(out + 8 * i, 9, "%08x", (unsigned)c->state[i]);
 }

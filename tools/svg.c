@@ -15,8 +15,7 @@
 /* XML 1.0 Char production (surrogates cannot come out of cli_utf8_decode). */
 static int xml_char_allowed(uint32_t cp)
 {
-    if (cp < 0x20)
-        return cp == 0x09 || cp == 0x0a || cp == 0x0d;
+    if (cp < 0x20) return cp == 0x09 || cp == 0x0a || cp == 0x0d;
     return cp != 0xfffe && cp != 0xffff;
 }
 
@@ -54,14 +53,12 @@ void svg_text(FILE *out, const char *str)
 void svg_name(char *buf, size_t cap, const char *prefix, const char *s)
 {
     size_t n = 0;
-    if (cap == 0)
-        return;
-    for (; prefix && *prefix && n + 1 < cap; prefix++)
-        buf[n++] = *prefix;
+    if (cap == 0) return;
+    for (; prefix && *prefix && n + 1 < cap; prefix++) buf[n++] = *prefix;
     for (; s && *s && n + 1 < cap; s++) {
         char c = *s;
-        int keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-                   (c >= '0' && c <= '9') || c == '-' || c == '_' || c == '.';
+        int keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                   c == '-' || c == '_' || c == '.';
         buf[n++] = keep ? c : '_';
     }
     buf[n] = '\0';
@@ -69,45 +66,35 @@ void svg_name(char *buf, size_t cap, const char *prefix, const char *s)
 
 void svg_coord(FILE *out, double v)
 {
-    if (!isfinite(v))
-        v = 0.0;
-    if (fabs(v) < 0.005)
-        v = 0.0; /* "-0.00" */
+    if (!isfinite(v)) v = 0.0;
+    if (fabs(v) < 0.005) v = 0.0; /* "-0.00" */
     fprintf(out, "%.2f", v);
 }
 
 double svg_nice_step(double span, int target)
 {
     double raw, magnitude, norm;
-    if (!(span > 0.0) || !isfinite(span) || target < 1)
-        return 1.0;
+    if (!(span > 0.0) || !isfinite(span) || target < 1) return 1.0;
     raw = span / target;
     magnitude = pow(10.0, floor(log10(raw)));
-    if (!(magnitude > 0.0) || !isfinite(magnitude))
-        return raw;
+    if (!(magnitude > 0.0) || !isfinite(magnitude)) return raw;
     norm = raw / magnitude;
-    if (norm <= 1.0)
-        return magnitude;
-    if (norm <= 2.0)
-        return 2.0 * magnitude;
-    if (norm <= 5.0)
-        return 5.0 * magnitude;
+    if (norm <= 1.0) return magnitude;
+    if (norm <= 2.0) return 2.0 * magnitude;
+    if (norm <= 5.0) return 5.0 * magnitude;
     return 10.0 * magnitude;
 }
 
 void svg_tick_label(char *buf, size_t cap, double v, double step)
 {
     int decimals = 0;
-    if (fabs(v) < fabs(step) * 1e-9)
-        v = 0.0; /* k * step rounding: no "-0" or "1e-17" */
+    if (fabs(v) < fabs(step) * 1e-9) v = 0.0; /* k * step rounding: no "-0" or "1e-17" */
     if (fabs(v) >= 1e7 || (step > 0.0 && step < 1e-6)) {
         snprintf(buf, cap, "%g", v);
         return;
     }
-    if (step > 0.0 && step < 1.0)
-        decimals = (int)ceil(-log10(step) - 1e-9);
+    if (step > 0.0 && step < 1.0) decimals = (int)ceil(-log10(step) - 1e-9);
     snprintf(buf, cap, "%.*f", decimals, v);
 }
 
 /* ---- the output file ---------------------------------------------------- */
-

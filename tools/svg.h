@@ -30,5 +30,4 @@ double svg_nice_step(double span, int target);
  * step, %g for very large or very small magnitudes. */
 void svg_tick_label(char *buf, size_t cap, double v, double step);
 
-
 #endif /* C3DTOOL_SVG_H */

@@ -14,28 +14,38 @@ static PyObject *pyc3d_Error_base; /* _libc3d.C3DError */
 /* ---- allocator: PyMem_Raw* (thread-safe without the GIL, and traced by
  * tracemalloc, so a test can see the handle's memory come and go) -------- */
 
-static void *raw_malloc(void *ctx, size_t n) { (void)ctx; return PyMem_RawMalloc(n); }
-static void *raw_realloc(void *ctx, void *p, size_t n) { (void)ctx; return PyMem_RawRealloc(p, n); }
-static void raw_free(void *ctx, void *p) { (void)ctx; PyMem_RawFree(p); }
+static void *raw_malloc(void *ctx, size_t n)
+{
+    (void)ctx;
+    return PyMem_RawMalloc(n);
+}
+static void *raw_realloc(void *ctx, void *p, size_t n)
+{
+    (void)ctx;
+    return PyMem_RawRealloc(p, n);
+}
+static void raw_free(void *ctx, void *p)
+{
+    (void)ctx;
+    PyMem_RawFree(p);
+}
 
-const c3d_allocator pyc3d_allocator = { raw_malloc, raw_realloc, raw_free, NULL };
+const c3d_allocator pyc3d_allocator = {raw_malloc, raw_realloc, raw_free, NULL};
 
 /* ---- status names --------------------------------------------------------- */
 
 /* ---- errors -------------------------------------------------------------- */
 
-PyObject *pyc3d_raise(c3d_status code, const char *what, const char *message,
-                      long long offset, const char *param)
+PyObject *pyc3d_raise(c3d_status code, const char *what, const char *message, long long offset,
+                      const char *param)
 {
-    if (message == NULL)
-        message = c3d_strerror(code);
+    if (message == NULL) message = c3d_strerror(code);
     PyObject *msg = pyc3d_str(message);
     PyObject *off = offset >= 0 ? PyLong_FromLongLong(offset) : Py_NewRef(Py_None);
     PyObject *par = pyc3d_str(param ? param : "");
     PyObject *wh = pyc3d_str(what ? what : "");
     PyObject *args = NULL;
-    if (msg && off && par && wh)
-        args = Py_BuildValue("(iOOOO)", (int)code, msg, off, par, wh);
+    if (msg && off && par && wh) args = Py_BuildValue("(iOOOO)", (int)code, msg, off, par, wh);
     if (args) {
         PyErr_SetObject(pyc3d_Error, args);
         Py_DECREF(args);
@@ -68,8 +78,7 @@ static PyObject *raise_system(const char *what, const c3d_error *err)
 
 PyObject *pyc3d_raise_err(const char *what, const c3d_error *err, c3d_status code)
 {
-    if (err->code == C3D_ERR_IO && err->sys_errno != 0)
-        return raise_system(what, err);
+    if (err->code == C3D_ERR_IO && err->sys_errno != 0) return raise_system(what, err);
     if (err->code != C3D_OK && err->message != NULL)
         return pyc3d_raise(err->code, what, err->message, (long long)err->offset, err->param);
     return pyc3d_raise(code, what, NULL, -1, NULL);
@@ -77,8 +86,7 @@ PyObject *pyc3d_raise_err(const char *what, const c3d_error *err, c3d_status cod
 
 PyObject *pyc3d_edit_failed(c3d_status st, const char *what)
 {
-    if (st == C3D_ERR_NOMEM)
-        return PyErr_NoMemory();
+    if (st == C3D_ERR_NOMEM) return PyErr_NoMemory();
     return pyc3d_raise(st, what, NULL, -1, NULL);
 }
 
@@ -91,8 +99,7 @@ static size_t utf8_sequence(const unsigned char *s, size_t left)
 {
     unsigned char c = s[0], lo = 0x80, hi = 0xbf;
     size_t n;
-    if (c < 0x80)
-        return 1;
+    if (c < 0x80) return 1;
     if (c >= 0xc2 && c <= 0xdf)
         n = 2;
     else if (c >= 0xe0 && c <= 0xef)
@@ -101,8 +108,7 @@ static size_t utf8_sequence(const unsigned char *s, size_t left)
         n = 4;
     else
         return 0;
-    if (n > left)
-        return 0;
+    if (n > left) return 0;
     if (c == 0xe0)
         lo = 0xa0;
     else if (c == 0xed)
@@ -111,28 +117,22 @@ static size_t utf8_sequence(const unsigned char *s, size_t left)
         lo = 0x90;
     else if (c == 0xf4)
         hi = 0x8f;
-    if (s[1] < lo || s[1] > hi)
-        return 0;
+    if (s[1] < lo || s[1] > hi) return 0;
     for (size_t i = 2; i < n; i++)
-        if (s[i] < 0x80 || s[i] > 0xbf)
-            return 0;
+        if (s[i] < 0x80 || s[i] > 0xbf) return 0;
     return n;
 }
 
 PyObject *pyc3d_str_n(const char *str, size_t len)
 {
-    if (str == NULL)
-        return PyUnicode_FromStringAndSize("", 0);
-    if (len > (size_t)PY_SSIZE_T_MAX)
-        return PyErr_NoMemory();
+    if (str == NULL) return PyUnicode_FromStringAndSize("", 0);
+    if (len > (size_t)PY_SSIZE_T_MAX) return PyErr_NoMemory();
     PyObject *u = PyUnicode_DecodeUTF8(str, (Py_ssize_t)len, NULL);
-    if (u != NULL || !PyErr_ExceptionMatches(PyExc_UnicodeDecodeError))
-        return u;
+    if (u != NULL || !PyErr_ExceptionMatches(PyExc_UnicodeDecodeError)) return u;
     PyErr_Clear();
     /* Mixed: UTF-8 sequences decoded, other bytes as Latin-1. */
     Py_UCS4 *buf = PyMem_Malloc((len ? len : 1) * sizeof *buf);
-    if (buf == NULL)
-        return PyErr_NoMemory();
+    if (buf == NULL) return PyErr_NoMemory();
     const unsigned char *s = (const unsigned char *)str;
     size_t i = 0, n = 0;
     while (i < len) {
@@ -173,8 +173,7 @@ const char *pyc3d_utf8(PyObject *obj, const char *what)
         return NULL;
     }
     const char *s = PyUnicode_AsUTF8AndSize(obj, &n);
-    if (s == NULL)
-        return NULL;
+    if (s == NULL) return NULL;
     if (strlen(s) != (size_t)n) {
         PyErr_Format(PyExc_ValueError, "%s must not contain NUL characters", what);
         return NULL;
@@ -190,15 +189,22 @@ typedef struct {
 } enum_name;
 
 static const enum_name processors[] = {
-    { "intel", C3D_PROC_INTEL }, { "dec", C3D_PROC_DEC }, { "mips", C3D_PROC_MIPS },
-    { "sgi", C3D_PROC_MIPS }, { NULL, 0 },
+    {"intel", C3D_PROC_INTEL},
+    {"dec", C3D_PROC_DEC},
+    {"mips", C3D_PROC_MIPS},
+    {"sgi", C3D_PROC_MIPS},
+    {NULL, 0},
 };
 static const enum_name storages[] = {
-    { "int", C3D_STORAGE_INT }, { "integer", C3D_STORAGE_INT }, { "float", C3D_STORAGE_FLOAT },
-    { NULL, 0 },
+    {"int", C3D_STORAGE_INT},
+    {"integer", C3D_STORAGE_INT},
+    {"float", C3D_STORAGE_FLOAT},
+    {NULL, 0},
 };
 static const enum_name scale_modes[] = {
-    { "keep_physical", C3D_SCALE_KEEP_PHYSICAL }, { "rescale", C3D_SCALE_RESCALE }, { NULL, 0 },
+    {"keep_physical", C3D_SCALE_KEEP_PHYSICAL},
+    {"rescale", C3D_SCALE_RESCALE},
+    {NULL, 0},
 };
 
 static int parse_enum(PyObject *obj, const enum_name *names, int *out, const char *what,
@@ -214,8 +220,7 @@ static int parse_enum(PyObject *obj, const enum_name *names, int *out, const cha
     }
     if (PyUnicode_Check(obj)) {
         const char *s = PyUnicode_AsUTF8(obj);
-        if (s == NULL)
-            return -1;
+        if (s == NULL) return -1;
         for (const enum_name *e = names; e->name; e++) {
             if (PyOS_stricmp(s, e->name) == 0) {
                 *out = e->value;
@@ -224,8 +229,7 @@ static int parse_enum(PyObject *obj, const enum_name *names, int *out, const cha
         }
     } else if (PyLong_Check(obj)) {
         long v = PyLong_AsLong(obj);
-        if (v == -1 && PyErr_Occurred())
-            return -1;
+        if (v == -1 && PyErr_Occurred()) return -1;
         for (const enum_name *e = names; e->name; e++) {
             if (e->value == v) {
                 *out = e->value;
@@ -245,8 +249,7 @@ static int parse_enum(PyObject *obj, const enum_name *names, int *out, const cha
 int pyc3d_parse_processor(PyObject *obj, c3d_processor *out)
 {
     int v;
-    if (parse_enum(obj, processors, &v, "processor", 1) < 0)
-        return -1;
+    if (parse_enum(obj, processors, &v, "processor", 1) < 0) return -1;
     *out = (c3d_processor)v;
     return 0;
 }
@@ -254,8 +257,7 @@ int pyc3d_parse_processor(PyObject *obj, c3d_processor *out)
 int pyc3d_parse_storage(PyObject *obj, c3d_storage *out)
 {
     int v;
-    if (parse_enum(obj, storages, &v, "storage", 1) < 0)
-        return -1;
+    if (parse_enum(obj, storages, &v, "storage", 1) < 0) return -1;
     *out = (c3d_storage)v;
     return 0;
 }
@@ -263,8 +265,7 @@ int pyc3d_parse_storage(PyObject *obj, c3d_storage *out)
 int pyc3d_parse_scale_mode(PyObject *obj, c3d_scale_mode *out)
 {
     int v;
-    if (parse_enum(obj, scale_modes, &v, "mode", 0) < 0)
-        return -1;
+    if (parse_enum(obj, scale_modes, &v, "mode", 0) < 0) return -1;
     *out = (c3d_scale_mode)v;
     return 0;
 }
@@ -274,8 +275,7 @@ int pyc3d_parse_scale_mode(PyObject *obj, c3d_scale_mode *out)
 int pyc3d_as_u64(PyObject *obj, uint64_t *out, const char *what)
 {
     PyObject *idx = PyNumber_Index(obj);
-    if (idx == NULL)
-        return -1;
+    if (idx == NULL) return -1;
     int overflow;
     long long sv = PyLong_AsLongLongAndOverflow(idx, &overflow);
     if (sv == -1 && PyErr_Occurred()) {
@@ -303,8 +303,7 @@ int pyc3d_as_u64(PyObject *obj, uint64_t *out, const char *what)
 int pyc3d_as_u32(PyObject *obj, uint32_t *out, const char *what)
 {
     uint64_t v;
-    if (pyc3d_as_u64(obj, &v, what) < 0)
-        return -1;
+    if (pyc3d_as_u64(obj, &v, what) < 0) return -1;
     if (v > UINT32_MAX) {
         PyErr_Format(PyExc_OverflowError, "%s is too large", what);
         return -1;
@@ -316,8 +315,7 @@ int pyc3d_as_u32(PyObject *obj, uint32_t *out, const char *what)
 int pyc3d_as_size(PyObject *obj, size_t *out, const char *what)
 {
     uint64_t v;
-    if (pyc3d_as_u64(obj, &v, what) < 0)
-        return -1;
+    if (pyc3d_as_u64(obj, &v, what) < 0) return -1;
     if (v > SIZE_MAX) {
         PyErr_Format(PyExc_OverflowError, "%s is too large", what);
         return -1;
@@ -332,8 +330,7 @@ static PyObject *mod_strerror(PyObject *mod, PyObject *arg)
 {
     (void)mod;
     long code = PyLong_AsLong(arg);
-    if (code == -1 && PyErr_Occurred())
-        return NULL;
+    if (code == -1 && PyErr_Occurred()) return NULL;
     return pyc3d_str(c3d_strerror((c3d_status)code));
 }
 
@@ -341,8 +338,7 @@ static PyObject *mod_status_name(PyObject *mod, PyObject *arg)
 {
     (void)mod;
     long code = PyLong_AsLong(arg);
-    if (code == -1 && PyErr_Occurred())
-        return NULL;
+    if (code == -1 && PyErr_Occurred()) return NULL;
     return PyUnicode_FromString(c3d_status_name((c3d_status)code));
 }
 
@@ -350,8 +346,7 @@ static PyObject *mod_diag_name(PyObject *mod, PyObject *arg)
 {
     (void)mod;
     long code = PyLong_AsLong(arg);
-    if (code == -1 && PyErr_Occurred())
-        return NULL;
+    if (code == -1 && PyErr_Occurred()) return NULL;
     return pyc3d_str(c3d_diagnostic_name((c3d_diagnostic_code)code));
 }
 
@@ -359,8 +354,7 @@ static PyObject *mod_audit_name(PyObject *mod, PyObject *arg)
 {
     (void)mod;
     long code = PyLong_AsLong(arg);
-    if (code == -1 && PyErr_Occurred())
-        return NULL;
+    if (code == -1 && PyErr_Occurred()) return NULL;
     return pyc3d_str(c3d_audit_name((c3d_audit_code)code));
 }
 
@@ -379,14 +373,15 @@ static PyObject *mod_set_error_class(PyObject *mod, PyObject *cls)
 }
 
 static PyMethodDef module_methods[] = {
-    { "_set_error_class", mod_set_error_class, METH_O, "_set_error_class(cls)" },
-    { "strerror", mod_strerror, METH_O, "strerror(code) -> c3d_strerror(code)" },
-    { "status_name", mod_status_name, METH_O, "status_name(code) -> 'TRUNCATED', ..." },
-    { "diagnostic_name", mod_diag_name, METH_O, "diagnostic_name(code) -> c3d_diagnostic_name(code)" },
-    { "audit_name", mod_audit_name, METH_O, "audit_name(code) -> c3d_audit_name(code)" },
-    { "filtfilt", pyc3d_filtfilt, METH_VARARGS,
-      "filtfilt(x, rate, cutoff, order) -> c3d_filtfilt of a 1-D array (a new array)" },
-    { NULL, NULL, 0, NULL },
+    {"_set_error_class", mod_set_error_class, METH_O, "_set_error_class(cls)"},
+    {"strerror", mod_strerror, METH_O, "strerror(code) -> c3d_strerror(code)"},
+    {"status_name", mod_status_name, METH_O, "status_name(code) -> 'TRUNCATED', ..."},
+    {"diagnostic_name", mod_diag_name, METH_O,
+     "diagnostic_name(code) -> c3d_diagnostic_name(code)"},
+    {"audit_name", mod_audit_name, METH_O, "audit_name(code) -> c3d_audit_name(code)"},
+    {"filtfilt", pyc3d_filtfilt, METH_VARARGS,
+     "filtfilt(x, rate, cutoff, order) -> c3d_filtfilt of a 1-D array (a new array)"},
+    {NULL, NULL, 0, NULL},
 };
 
 /* ---- the File type's method table, assembled from the files -------------- */
@@ -396,8 +391,8 @@ static PyMethodDef all_methods[160];
 
 static int assemble_methods(void)
 {
-    PyMethodDef *tables[] = { pyc3d_file_methods, pyc3d_param_methods, pyc3d_edit_methods,
-                              pyc3d_save_methods, pyc3d_process_methods };
+    PyMethodDef *tables[] = {pyc3d_file_methods, pyc3d_param_methods, pyc3d_edit_methods,
+                             pyc3d_save_methods, pyc3d_process_methods};
     size_t n = 0;
     for (size_t t = 0; t < sizeof tables / sizeof tables[0]; t++) {
         for (PyMethodDef *m = tables[t]; m->ml_name; m++) {
@@ -414,9 +409,15 @@ static int assemble_methods(void)
 }
 
 static struct PyModuleDef moduledef = {
-    PyModuleDef_HEAD_INIT, "_libc3d",
+    PyModuleDef_HEAD_INIT,
+    "_libc3d",
     "CPython binding of libc3d (include/c3d.h); use the libc3d package.",
-    -1, module_methods, NULL, NULL, NULL, NULL,
+    -1,
+    module_methods,
+    NULL,
+    NULL,
+    NULL,
+    NULL,
 };
 
 PyMODINIT_FUNC PyInit__libc3d(void);
@@ -424,19 +425,16 @@ PyMODINIT_FUNC PyInit__libc3d(void);
 PyMODINIT_FUNC PyInit__libc3d(void)
 {
     import_array();
-    if (assemble_methods() < 0)
-        return NULL;
+    if (assemble_methods() < 0) return NULL;
     if (PyType_Ready(&pyc3d_FileType) < 0 || PyType_Ready(&pyc3d_OwnerType) < 0 ||
         PyType_Ready(&pyc3d_PoolType) < 0)
         return NULL;
     PyObject *m = PyModule_Create(&moduledef);
-    if (m == NULL)
-        return NULL;
+    if (m == NULL) return NULL;
     /* C3DError(code, message, offset, param, call): attributes and str()
      * are made in libc3d/__init__.py, which subclasses this. */
     pyc3d_Error_base = PyErr_NewExceptionWithDoc(
-        "_libc3d.C3DError",
-        "A libc3d call failed: args are (code, message, offset, param, call).",
+        "_libc3d.C3DError", "A libc3d call failed: args are (code, message, offset, param, call).",
         NULL, NULL);
     if (pyc3d_Error_base == NULL || PyModule_AddObjectRef(m, "C3DError", pyc3d_Error_base) < 0)
         goto fail;
@@ -445,13 +443,11 @@ PyMODINIT_FUNC PyInit__libc3d(void)
         PyModule_AddObjectRef(m, "ArrayOwner", (PyObject *)&pyc3d_OwnerType) < 0 ||
         PyModule_AddObjectRef(m, "Pool", (PyObject *)&pyc3d_PoolType) < 0)
         goto fail;
-    if (PyModule_AddStringConstant(m, "C3D_VERSION", C3D_VERSION_STRING) < 0)
-        goto fail;
+    if (PyModule_AddStringConstant(m, "C3D_VERSION", C3D_VERSION_STRING) < 0) goto fail;
     for (int i = 0; i < C3D_STATUS_COUNT; i++) {
         char name[40];
         PyOS_snprintf(name, sizeof name, "%s%s", i ? "ERR_" : "", c3d_status_name((c3d_status)i));
-        if (PyModule_AddIntConstant(m, name, i) < 0)
-            goto fail;
+        if (PyModule_AddIntConstant(m, name, i) < 0) goto fail;
     }
     if (PyModule_AddIntConstant(m, "FORCES_SI", C3D_FORCES_SI) < 0 ||
         PyModule_AddIntConstant(m, "FORCES_NO_BASELINE", C3D_FORCES_NO_BASELINE) < 0 ||

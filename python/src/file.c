@@ -10,9 +10,8 @@
 /* ---- ArrayOwner: the base object of every exported array ---------------- */
 
 typedef struct {
-    PyObject_HEAD
-    FileObject *file;   /* strong reference */
-    const char *name;   /* "points", "analog", ... (static) */
+    PyObject_HEAD FileObject *file; /* strong reference */
+    const char *name;               /* "points", "analog", ... (static) */
 } OwnerObject;
 
 static void free_handle(FileObject *self)
@@ -30,8 +29,7 @@ static void owner_dealloc(OwnerObject *o)
     if (f != NULL) {
         f->exports--;
         /* close() was called while views lived: free the handle now. */
-        if (f->exports == 0 && f->closed)
-            free_handle(f);
+        if (f->exports == 0 && f->closed) free_handle(f);
         Py_DECREF(f);
     }
     PyObject_Free(o);
@@ -49,21 +47,20 @@ static PyObject *owner_get_name(OwnerObject *o, void *closure)
 }
 
 static PyMemberDef owner_members[] = {
-    { "file", T_OBJECT, offsetof(OwnerObject, file), READONLY,
-      "the libc3d.File whose handle owns the memory" },
-    { "base", T_OBJECT, offsetof(OwnerObject, file), READONLY,
-      "the same as file (so that a .base chain reaches the File)" },
-    { NULL, 0, 0, 0, NULL },
+    {"file", T_OBJECT, offsetof(OwnerObject, file), READONLY,
+     "the libc3d.File whose handle owns the memory"},
+    {"base", T_OBJECT, offsetof(OwnerObject, file), READONLY,
+     "the same as file (so that a .base chain reaches the File)"},
+    {NULL, 0, 0, 0, NULL},
 };
 
 static PyGetSetDef owner_getset[] = {
-    { "name", (getter)owner_get_name, NULL, "which array", NULL },
-    { NULL, NULL, NULL, NULL, NULL },
+    {"name", (getter)owner_get_name, NULL, "which array", NULL},
+    {NULL, NULL, NULL, NULL, NULL},
 };
 
 PyTypeObject pyc3d_OwnerType = {
-    PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "libc3d.ArrayOwner",
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "libc3d.ArrayOwner",
     .tp_basicsize = sizeof(OwnerObject),
     .tp_dealloc = (destructor)owner_dealloc,
     .tp_repr = (reprfunc)owner_repr,
@@ -79,24 +76,22 @@ static PyObject *make_view(FileObject *self, const char *name, const void *data,
                            npy_intp *dims, int typenum)
 {
     npy_intp total = 1;
-    for (int i = 0; i < nd; i++)
-        total *= dims[i];
+    for (int i = 0; i < nd; i++) total *= dims[i];
     if (data == NULL || total == 0) {
         if (self->params_only)
-            return pyc3d_raise(C3D_ERR_NO_DATA, name,
-                               "the file was opened with params_only=True", -1, NULL);
+            return pyc3d_raise(C3D_ERR_NO_DATA, name, "the file was opened with params_only=True",
+                               -1, NULL);
         /* No such data (0 frames, points or channels): an empty array. */
         return PyArray_ZEROS(nd, dims, typenum, 0);
     }
     OwnerObject *o = PyObject_New(OwnerObject, &pyc3d_OwnerType);
-    if (o == NULL)
-        return NULL;
+    if (o == NULL) return NULL;
     Py_INCREF(self);
     o->file = self;
     o->name = name;
     self->exports++;
-    PyObject *arr = PyArray_New(&PyArray_Type, nd, dims, typenum, NULL, (void *)(uintptr_t)data,
-                                0, NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED, NULL);
+    PyObject *arr = PyArray_New(&PyArray_Type, nd, dims, typenum, NULL, (void *)(uintptr_t)data, 0,
+                                NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED, NULL);
     if (arr == NULL) {
         Py_DECREF(o);
         return NULL;
@@ -121,20 +116,18 @@ static int check_open(FileObject *self)
 
 int pyc3d_enter(FileObject *self)
 {
-    if (check_open(self) < 0)
-        return -1;
+    if (check_open(self) < 0) return -1;
     unsigned long me = PyThread_get_thread_ident();
     if (self->owner == me) {
         PyErr_SetString(PyExc_RuntimeError, "re-entrant call on a libc3d.File");
         return -1;
     }
     if (!PyThread_acquire_lock(self->lock, NOWAIT_LOCK)) {
-        Py_BEGIN_ALLOW_THREADS
-        PyThread_acquire_lock(self->lock, WAIT_LOCK);
+        Py_BEGIN_ALLOW_THREADS PyThread_acquire_lock(self->lock, WAIT_LOCK);
         Py_END_ALLOW_THREADS
     }
     self->owner = me;
-    if (check_open(self) < 0) {   /* closed while we waited */
+    if (check_open(self) < 0) { /* closed while we waited */
         pyc3d_leave(self);
         return -1;
     }
@@ -143,8 +136,7 @@ int pyc3d_enter(FileObject *self)
 
 int pyc3d_enter_edit(FileObject *self)
 {
-    if (pyc3d_enter(self) < 0)
-        return -1;
+    if (pyc3d_enter(self) < 0) return -1;
     if (self->exports > 0) {
         pyc3d_leave(self);
         PyErr_Format(PyExc_BufferError,
@@ -187,11 +179,9 @@ PyObject *pyc3d_file_wrap(PyTypeObject *type, c3d_file *file, int params_only)
  * and releases the heap type around this. */
 static void file_dealloc(FileObject *self)
 {
-    if (self->weakreflist != NULL)
-        PyObject_ClearWeakRefs((PyObject *)self);
+    if (self->weakreflist != NULL) PyObject_ClearWeakRefs((PyObject *)self);
     free_handle(self);
-    if (self->lock != NULL)
-        PyThread_free_lock(self->lock);
+    if (self->lock != NULL) PyThread_free_lock(self->lock);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
@@ -204,13 +194,14 @@ static unsigned open_flags(int params_only, int strict)
 /* File._open_path(path, params_only=False, strict=False, pool=None) */
 static PyObject *file_open_path(PyTypeObject *type, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "path", "params_only", "strict", "pool", NULL };
+    static char *kwlist[] = {"path", "params_only", "strict", "pool", NULL};
     PyObject *path = NULL, *pool = Py_None;
     int params_only = 0, strict = 0;
     if (!PyArg_ParseTupleAndKeywords(args, kw, "O&|ppO:_open_path", kwlist, PyUnicode_FSConverter,
                                      &path, &params_only, &strict, &pool))
         return NULL;
-    c3d_open_options o = { sizeof(c3d_open_options), pyc3d_pool_allocator(pool), open_flags(params_only, strict) };
+    c3d_open_options o = {sizeof(c3d_open_options), pyc3d_pool_allocator(pool),
+                          open_flags(params_only, strict)};
     if (o.allocator == NULL) {
         Py_DECREF(path);
         return NULL;
@@ -220,10 +211,9 @@ static PyObject *file_open_path(PyTypeObject *type, PyObject *args, PyObject *kw
     memset(&err, 0, sizeof err);
     c3d_status st;
     const char *p = PyBytes_AS_STRING(path);
-    Py_BEGIN_ALLOW_THREADS
-    st = c3d_open_path(&f, p, &o, &err);
-    Py_END_ALLOW_THREADS
-    if (st != C3D_OK) {
+    Py_BEGIN_ALLOW_THREADS st = c3d_open_path(&f, p, &o, &err);
+    Py_END_ALLOW_THREADS if (st != C3D_OK)
+    {
         pyc3d_raise_err(p, &err, st);
         Py_DECREF(path);
         return NULL;
@@ -235,14 +225,15 @@ static PyObject *file_open_path(PyTypeObject *type, PyObject *args, PyObject *kw
 /* File._open_memory(buffer, params_only=False, strict=False, pool=None) */
 static PyObject *file_open_memory(PyTypeObject *type, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "data", "params_only", "strict", "pool", NULL };
+    static char *kwlist[] = {"data", "params_only", "strict", "pool", NULL};
     Py_buffer view;
     PyObject *pool = Py_None;
     int params_only = 0, strict = 0;
     if (!PyArg_ParseTupleAndKeywords(args, kw, "y*|ppO:_open_memory", kwlist, &view, &params_only,
                                      &strict, &pool))
         return NULL;
-    c3d_open_options o = { sizeof(c3d_open_options), pyc3d_pool_allocator(pool), open_flags(params_only, strict) };
+    c3d_open_options o = {sizeof(c3d_open_options), pyc3d_pool_allocator(pool),
+                          open_flags(params_only, strict)};
     if (o.allocator == NULL) {
         PyBuffer_Release(&view);
         return NULL;
@@ -251,12 +242,9 @@ static PyObject *file_open_memory(PyTypeObject *type, PyObject *args, PyObject *
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_status st;
-    Py_BEGIN_ALLOW_THREADS
-    st = c3d_open_memory(&f, view.buf, (size_t)view.len, &o, &err);
-    Py_END_ALLOW_THREADS
-    PyBuffer_Release(&view);
-    if (st != C3D_OK)
-        return pyc3d_raise_err("<memory>", &err, st);
+    Py_BEGIN_ALLOW_THREADS st = c3d_open_memory(&f, view.buf, (size_t)view.len, &o, &err);
+    Py_END_ALLOW_THREADS PyBuffer_Release(&view);
+    if (st != C3D_OK) return pyc3d_raise_err("<memory>", &err, st);
     return pyc3d_file_wrap(type, f, params_only);
 }
 
@@ -264,44 +252,41 @@ static PyObject *file_open_memory(PyTypeObject *type, PyObject *args, PyObject *
  *           gen_scale=0.0, point_units=None) */
 static PyObject *file_new(PyTypeObject *type, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "point_rate", "samples_per_frame", "processor", "storage",
-                              "gen_scale", "point_units", NULL };
+    static char *kwlist[] = {"point_rate", "samples_per_frame", "processor", "storage",
+                             "gen_scale",  "point_units",       NULL};
     double rate, gen_scale = 0.0;
     PyObject *spf = NULL, *proc = Py_None, *storage = Py_None, *units = Py_None;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "d|OOOdO:new", kwlist, &rate, &spf, &proc,
-                                     &storage, &gen_scale, &units))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "d|OOOdO:new", kwlist, &rate, &spf, &proc, &storage,
+                                     &gen_scale, &units))
         return NULL;
     c3d_new_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.allocator = &pyc3d_allocator;
     o.point_rate = rate;
     o.gen_scale = gen_scale;
     if (spf != NULL && spf != Py_None &&
         pyc3d_as_u32(spf, &o.samples_per_frame, "samples_per_frame") < 0)
         return NULL;
-    if (pyc3d_parse_processor(proc, &o.processor) < 0 || pyc3d_parse_storage(storage, &o.storage) < 0)
+    if (pyc3d_parse_processor(proc, &o.processor) < 0 ||
+        pyc3d_parse_storage(storage, &o.storage) < 0)
         return NULL;
-    if (units != Py_None && (o.point_units = pyc3d_utf8(units, "point_units")) == NULL)
-        return NULL;
+    if (units != Py_None && (o.point_units = pyc3d_utf8(units, "point_units")) == NULL) return NULL;
     c3d_file *f = NULL;
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_status st = c3d_new(&f, &o, &err);
-    if (st != C3D_OK)
-        return pyc3d_raise_err("new", &err, st);
+    if (st != C3D_OK) return pyc3d_raise_err("new", &err, st);
     return pyc3d_file_wrap(type, f, 0);
 }
 
 static PyObject *file_close(FileObject *self, PyObject *unused)
 {
     (void)unused;
-    if (self->closed)
-        Py_RETURN_NONE;
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (self->closed) Py_RETURN_NONE;
+    if (pyc3d_enter(self) < 0) return NULL;
     self->closed = 1;
-    if (self->exports == 0)
-        free_handle(self);
+    if (self->exports == 0) free_handle(self);
     pyc3d_leave(self);
     Py_RETURN_NONE;
 }
@@ -309,8 +294,7 @@ static PyObject *file_close(FileObject *self, PyObject *unused)
 static PyObject *file_enter_ctx(FileObject *self, PyObject *unused)
 {
     (void)unused;
-    if (check_open(self) < 0)
-        return NULL;
+    if (check_open(self) < 0) return NULL;
     return Py_NewRef(self);
 }
 
@@ -341,17 +325,34 @@ static PyObject *file_get_freed(FileObject *self, void *closure)
 /* ---- summary: c3d_file_info ----------------------------------------------- */
 
 enum info_field {
-    I_PROCESSOR, I_STORAGE, I_ANALOG_FORMAT, I_POINTS, I_CHANNELS, I_SPF, I_FRAMES,
-    I_FRAMES_DECLARED, I_FIRST, I_LAST, I_POINT_RATE, I_ANALOG_RATE, I_POINT_SCALE,
-    I_GEN_SCALE, I_PARAM_BLOCK, I_PARAM_BLOCKS, I_DATA_START, I_PLATES, I_EVENTS,
-    I_FILE_SIZE, I_COUNT
+    I_PROCESSOR,
+    I_STORAGE,
+    I_ANALOG_FORMAT,
+    I_POINTS,
+    I_CHANNELS,
+    I_SPF,
+    I_FRAMES,
+    I_FRAMES_DECLARED,
+    I_FIRST,
+    I_LAST,
+    I_POINT_RATE,
+    I_ANALOG_RATE,
+    I_POINT_SCALE,
+    I_GEN_SCALE,
+    I_PARAM_BLOCK,
+    I_PARAM_BLOCKS,
+    I_DATA_START,
+    I_PLATES,
+    I_EVENTS,
+    I_FILE_SIZE,
+    I_COUNT
 };
 
 static const char *const info_keys[I_COUNT] = {
-    "processor", "storage", "analog_format", "points", "analog_channels",
-    "samples_per_frame", "frames", "frames_declared", "first_frame", "last_frame",
-    "point_rate", "analog_rate", "point_scale", "gen_scale", "parameter_block",
-    "parameter_blocks", "data_start", "force_plates", "events", "file_size",
+    "processor",         "storage",     "analog_format",   "points",      "analog_channels",
+    "samples_per_frame", "frames",      "frames_declared", "first_frame", "last_frame",
+    "point_rate",        "analog_rate", "point_scale",     "gen_scale",   "parameter_block",
+    "parameter_blocks",  "data_start",  "force_plates",    "events",      "file_size",
 };
 
 static PyObject *info_value(const c3d_info *in, int field)
@@ -386,8 +387,7 @@ static PyObject *info_value(const c3d_info *in, int field)
 
 static int get_info(FileObject *self, c3d_info *info)
 {
-    if (pyc3d_enter(self) < 0)
-        return -1;
+    if (pyc3d_enter(self) < 0) return -1;
     c3d_status st = c3d_file_info(self->file, info);
     pyc3d_leave(self);
     if (st != C3D_OK) {
@@ -400,8 +400,7 @@ static int get_info(FileObject *self, c3d_info *info)
 static PyObject *file_get_info_field(FileObject *self, void *closure)
 {
     c3d_info info;
-    if (get_info(self, &info) < 0)
-        return NULL;
+    if (get_info(self, &info) < 0) return NULL;
     return info_value(&info, (int)(intptr_t)closure);
 }
 
@@ -410,13 +409,11 @@ static PyObject *file_info(FileObject *self, PyObject *unused)
 {
     (void)unused;
     c3d_info info;
-    if (get_info(self, &info) < 0)
-        return NULL;
+    if (get_info(self, &info) < 0) return NULL;
     PyObject *d = PyDict_New();
     for (int i = 0; d != NULL && i < I_COUNT; i++) {
         PyObject *v = info_value(&info, i);
-        if (v == NULL || PyDict_SetItemString(d, info_keys[i], v) < 0)
-            Py_CLEAR(d);
+        if (v == NULL || PyDict_SetItemString(d, info_keys[i], v) < 0) Py_CLEAR(d);
         Py_XDECREF(v);
     }
     return d;
@@ -424,8 +421,7 @@ static PyObject *file_info(FileObject *self, PyObject *unused)
 
 static int dict_put(PyObject *d, const char *key, PyObject *v)
 {
-    if (v == NULL)
-        return -1;
+    if (v == NULL) return -1;
     int r = PyDict_SetItemString(d, key, v);
     Py_DECREF(v);
     return r;
@@ -435,13 +431,11 @@ static int dict_put(PyObject *d, const char *key, PyObject *v)
 static PyObject *file_header(FileObject *self, PyObject *unused)
 {
     (void)unused;
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     c3d_header h = *c3d_file_header(self->file);
     pyc3d_leave(self);
     PyObject *d = PyDict_New();
-    if (d == NULL)
-        return NULL;
+    if (d == NULL) return NULL;
     PyObject *times = PyList_New(C3D_HEADER_EVENTS), *status = PyList_New(C3D_HEADER_EVENTS),
              *labels = PyList_New(C3D_HEADER_EVENTS);
     int ok = times && status && labels;
@@ -488,12 +482,20 @@ static PyObject *file_header(FileObject *self, PyObject *unused)
 
 /* ---- data arrays ------------------------------------------------------------ */
 
-enum array_kind { A_POINTS, A_RESIDUALS, A_CAMERAS, A_WORD4, A_ANALOG, A_ANALOG_RAW,
-                  A_ROTATIONS, A_ROTATION_RELIABILITY };
+enum array_kind {
+    A_POINTS,
+    A_RESIDUALS,
+    A_CAMERAS,
+    A_WORD4,
+    A_ANALOG,
+    A_ANALOG_RAW,
+    A_ROTATIONS,
+    A_ROTATION_RELIABILITY
+};
 
 static const char *const array_names[] = {
-    "points", "residuals", "cameras", "point_word4", "analog", "analog_raw",
-    "rotations", "rotation_reliability",
+    "points", "residuals",  "cameras",   "point_word4",
+    "analog", "analog_raw", "rotations", "rotation_reliability",
 };
 
 /* Pointer, shape and type of one of the handle's arrays (handle held). */
@@ -568,8 +570,7 @@ static PyObject *file_get_array(FileObject *self, void *closure)
     int kind = (int)(intptr_t)closure, nd, typenum;
     const void *data;
     npy_intp dims[4];
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     PyObject *arr = NULL;
     if (array_layout(self, kind, &data, &nd, dims, &typenum) == 0)
         arr = make_view(self, array_names[kind], data, nd, dims, typenum);
@@ -590,12 +591,10 @@ static PyObject *file_get_array(FileObject *self, void *closure)
 static PyObject *file_address(FileObject *self, PyObject *arg)
 {
     const char *name = pyc3d_utf8(arg, "name");
-    if (name == NULL)
-        return NULL;
+    if (name == NULL) return NULL;
     int kind = -1;
     for (int i = 0; i < (int)(sizeof array_names / sizeof array_names[0]); i++)
-        if (strcmp(name, array_names[i]) == 0)
-            kind = i;
+        if (strcmp(name, array_names[i]) == 0) kind = i;
     if (kind < 0) {
         PyErr_Format(PyExc_ValueError, "no array %R", arg);
         return NULL;
@@ -603,12 +602,10 @@ static PyObject *file_address(FileObject *self, PyObject *arg)
     int nd, typenum;
     const void *data;
     npy_intp dims[4];
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     int r = array_layout(self, kind, &data, &nd, dims, &typenum);
     pyc3d_leave(self);
-    if (r < 0)
-        return NULL;
+    if (r < 0) return NULL;
     return PyLong_FromVoidPtr((void *)(uintptr_t)data);
 }
 
@@ -616,16 +613,14 @@ static PyObject *file_address(FileObject *self, PyObject *arg)
  * float32, copied (c3d_copy_analog_physical_f32). */
 static PyObject *file_analog_f32(FileObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "first", "count", "channels", NULL };
+    static char *kwlist[] = {"first", "count", "channels", NULL};
     PyObject *first_o = NULL, *count_o = Py_None, *ch_o = Py_None;
     if (!PyArg_ParseTupleAndKeywords(args, kw, "|OOO:analog_f32", kwlist, &first_o, &count_o,
                                      &ch_o))
         return NULL;
     uint64_t first = 0, count = 0;
-    if (first_o != NULL && pyc3d_as_u64(first_o, &first, "first") < 0)
-        return NULL;
-    if (count_o != Py_None && pyc3d_as_u64(count_o, &count, "count") < 0)
-        return NULL;
+    if (first_o != NULL && pyc3d_as_u64(first_o, &first, "first") < 0) return NULL;
+    if (count_o != Py_None && pyc3d_as_u64(count_o, &count, "count") < 0) return NULL;
     PyObject *seq = NULL;
     if (ch_o != Py_None && (seq = PySequence_Fast(ch_o, "channels must be a sequence")) == NULL)
         return NULL;
@@ -657,21 +652,19 @@ static PyObject *file_analog_f32(FileObject *self, PyObject *args, PyObject *kw)
             chans[i] = (uint32_t)c;
         }
     }
-    if (count_o == Py_None)
-        count = first <= samples ? samples - first : 0;
+    if (count_o == Py_None) count = first <= samples ? samples - first : 0;
     if (count > (uint64_t)NPY_MAX_INTP) {
         PyErr_SetString(PyExc_OverflowError, "count is too large");
         goto done;
     }
-    npy_intp dims[2] = { (npy_intp)count, (npy_intp)nch };
+    npy_intp dims[2] = {(npy_intp)count, (npy_intp)nch};
     result = PyArray_EMPTY(2, dims, NPY_FLOAT32, 0);
-    if (result == NULL)
-        goto done;
+    if (result == NULL) goto done;
     float *out = PyArray_DATA((PyArrayObject *)result);
-    Py_BEGIN_ALLOW_THREADS
-    st = c3d_copy_analog_physical_f32(self->file, first, count, chans, seq ? nch : 0, out);
-    Py_END_ALLOW_THREADS
-    if (st != C3D_OK) {
+    Py_BEGIN_ALLOW_THREADS st =
+        c3d_copy_analog_physical_f32(self->file, first, count, chans, seq ? nch : 0, out);
+    Py_END_ALLOW_THREADS if (st != C3D_OK)
+    {
         Py_CLEAR(result);
         pyc3d_raise(st, "analog_f32", NULL, -1, NULL);
     }
@@ -684,14 +677,21 @@ done:
 
 /* ---- labels ----------------------------------------------------------------- */
 
-enum label_kind { L_POINT_LABELS, L_POINT_DESCRIPTIONS, L_POINT_KINDS, L_POINT_UNITS,
-                  L_ANALOG_LABELS, L_ANALOG_DESCRIPTIONS, L_ANALOG_UNITS, L_ROTATION_LABELS };
+enum label_kind {
+    L_POINT_LABELS,
+    L_POINT_DESCRIPTIONS,
+    L_POINT_KINDS,
+    L_POINT_UNITS,
+    L_ANALOG_LABELS,
+    L_ANALOG_DESCRIPTIONS,
+    L_ANALOG_UNITS,
+    L_ROTATION_LABELS
+};
 
 static PyObject *file_get_labels(FileObject *self, void *closure)
 {
     int kind = (int)(intptr_t)closure;
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     c3d_info info;
     c3d_status st = c3d_file_info(self->file, &info);
     PyObject *list = NULL;
@@ -700,7 +700,7 @@ static PyObject *file_get_labels(FileObject *self, void *closure)
         pyc3d_raise(st, "c3d_file_info", NULL, -1, NULL);
         goto done;
     }
-    size_t n = kind <= L_POINT_UNITS        ? info.points
+    size_t n = kind <= L_POINT_UNITS       ? info.points
                : kind == L_ROTATION_LABELS ? c3d_rotation_count(self->file)
                                            : info.analog_channels;
     if (kind == L_POINT_KINDS || kind == L_POINT_UNITS) {
@@ -747,8 +747,7 @@ done:
 static PyObject *file_get_units(FileObject *self, void *closure)
 {
     (void)closure;
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     PyObject *u = pyc3d_str(c3d_kind_units(self->file, C3D_KIND_MARKER));
     pyc3d_leave(self);
     return u;
@@ -763,8 +762,7 @@ static PyObject *subject_entry(const c3d_file *f, size_t s, PyObject *pts)
     ok = ok && dict_put(d, "name", pyc3d_str(c3d_subject_name(f, s))) == 0 &&
          dict_put(d, "prefix", pyc3d_str(c3d_subject_prefix(f, s))) == 0 &&
          dict_put(d, "points", Py_NewRef(pts)) == 0;
-    if (!ok)
-        Py_CLEAR(d);
+    if (!ok) Py_CLEAR(d);
     return d;
 }
 
@@ -773,8 +771,7 @@ static PyObject *subject_entry(const c3d_file *f, size_t s, PyObject *pts)
 static PyObject *file_get_subjects(FileObject *self, void *closure)
 {
     (void)closure;
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     c3d_info info;
     c3d_file_info(self->file, &info);
     size_t n = c3d_subject_count(self->file);
@@ -794,15 +791,12 @@ static PyObject *file_get_subjects(FileObject *self, void *closure)
         PyList_SET_ITEM(list, (Py_ssize_t)s, d);
     }
     for (size_t i = 0; list != NULL && i < info.points; i++) {
-        if (of[i] < 0 || (size_t)of[i] >= n)
-            continue;
+        if (of[i] < 0 || (size_t)of[i] >= n) continue;
         PyObject *k = PyLong_FromSize_t(i);
-        if (k == NULL || PyList_Append(pts[of[i]], k) != 0)
-            Py_CLEAR(list);
+        if (k == NULL || PyList_Append(pts[of[i]], k) != 0) Py_CLEAR(list);
         Py_XDECREF(k);
     }
-    for (size_t s = 0; pts && s < n; s++)
-        Py_XDECREF(pts[s]);
+    for (size_t s = 0; pts && s < n; s++) Py_XDECREF(pts[s]);
     PyMem_Free(pts);
     PyMem_Free(of);
     pyc3d_leave(self);
@@ -813,12 +807,12 @@ static int label_arg(FileObject *self, PyObject *obj, size_t *out, int analog)
 {
     if (PyUnicode_Check(obj)) {
         const char *s = pyc3d_utf8(obj, analog ? "channel" : "point");
-        if (s == NULL)
-            return -1;
+        if (s == NULL) return -1;
         long i = analog ? c3d_analog_index(self->file, s) : c3d_point_index(self->file, s);
         if (i < 0) {
             char msg[200];
-            PyOS_snprintf(msg, sizeof msg, "no %s labelled '%.150s'", analog ? "channel" : "point", s);
+            PyOS_snprintf(msg, sizeof msg, "no %s labelled '%.150s'", analog ? "channel" : "point",
+                          s);
             pyc3d_raise(C3D_ERR_NOT_FOUND, analog ? "channel" : "point", msg, -1, NULL);
             return -1;
         }
@@ -845,22 +839,26 @@ static PyObject *index_common(FileObject *self, PyObject *arg, int analog)
         PyErr_SetString(PyExc_TypeError, "label must be str");
         return NULL;
     }
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     size_t i;
     int r = label_arg(self, arg, &i, analog);
     pyc3d_leave(self);
     return r < 0 ? NULL : PyLong_FromSize_t(i);
 }
 
-static PyObject *file_point_index(FileObject *self, PyObject *arg) { return index_common(self, arg, 0); }
-static PyObject *file_analog_index(FileObject *self, PyObject *arg) { return index_common(self, arg, 1); }
+static PyObject *file_point_index(FileObject *self, PyObject *arg)
+{
+    return index_common(self, arg, 0);
+}
+static PyObject *file_analog_index(FileObject *self, PyObject *arg)
+{
+    return index_common(self, arg, 1);
+}
 
 /* analog_scaling(channel) -> (offset, scale, gen_scale) */
 static PyObject *file_analog_scaling(FileObject *self, PyObject *arg)
 {
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     size_t c;
     PyObject *r = NULL;
     if (pyc3d_channel_arg(self, arg, &c) == 0) {
@@ -878,8 +876,7 @@ static PyObject *file_analog_scaling(FileObject *self, PyObject *arg)
 /* channel_scaling(channel) -> dict (c3d_channel_scaling) */
 static PyObject *file_channel_scaling(FileObject *self, PyObject *arg)
 {
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     size_t c;
     PyObject *r = NULL;
     if (pyc3d_channel_arg(self, arg, &c) == 0) {
@@ -910,8 +907,7 @@ static PyObject *file_channel_scaling(FileObject *self, PyObject *arg)
 static PyObject *file_events(FileObject *self, PyObject *unused)
 {
     (void)unused;
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     size_t n = c3d_event_count(self->file);
     PyObject *list = PyList_New((Py_ssize_t)n);
     for (size_t i = 0; list != NULL && i < n; i++) {
@@ -924,9 +920,9 @@ static PyObject *file_events(FileObject *self, PyObject *unused)
             PyObject *l = pyc3d_str(ev.label), *c = pyc3d_str(ev.context),
                      *d = pyc3d_str(ev.description), *s = pyc3d_str(ev.subject);
             if (l && c && d && s)
-                t = Py_BuildValue("(sOOOOdLii)",
-                                  ev.source == C3D_EVENT_HEADER ? "header" : "event", l, c, d, s,
-                                  ev.time, (long long)ev.frame, (int)ev.icon_id, ev.status);
+                t = Py_BuildValue("(sOOOOdLii)", ev.source == C3D_EVENT_HEADER ? "header" : "event",
+                                  l, c, d, s, ev.time, (long long)ev.frame, (int)ev.icon_id,
+                                  ev.status);
             Py_XDECREF(l);
             Py_XDECREF(c);
             Py_XDECREF(d);
@@ -946,8 +942,7 @@ static PyObject *file_events(FileObject *self, PyObject *unused)
 static PyObject *file_diagnostics(FileObject *self, PyObject *unused)
 {
     (void)unused;
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     size_t n = c3d_diagnostic_count(self->file);
     PyObject *list = PyList_New((Py_ssize_t)n);
     for (size_t i = 0; list != NULL && i < n; i++) {
@@ -991,8 +986,7 @@ static int time_base_of(PyObject *name, c3d_time_base *out)
 static PyObject *file_time_origin(FileObject *self, PyObject *base)
 {
     c3d_time_base b;
-    if (time_base_of(base, &b) < 0 || pyc3d_enter(self) < 0)
-        return NULL;
+    if (time_base_of(base, &b) < 0 || pyc3d_enter(self) < 0) return NULL;
     double t = c3d_time_origin(self->file, b);
     pyc3d_leave(self);
     return PyFloat_FromDouble(t);
@@ -1002,8 +996,7 @@ static PyObject *file_time_origin(FileObject *self, PyObject *base)
 static PyObject *file_event_times(FileObject *self, PyObject *base)
 {
     c3d_time_base b;
-    if (time_base_of(base, &b) < 0 || pyc3d_enter(self) < 0)
-        return NULL;
+    if (time_base_of(base, &b) < 0 || pyc3d_enter(self) < 0) return NULL;
     size_t n = c3d_event_count(self->file);
     PyObject *list = PyList_New((Py_ssize_t)n);
     for (size_t i = 0; list != NULL && i < n; i++) {
@@ -1026,13 +1019,11 @@ static PyObject *file_event_times(FileObject *self, PyObject *base)
 static PyObject *file_diagnostic_principal(FileObject *self, PyObject *unused)
 {
     (void)unused;
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     size_t n = c3d_diagnostic_count(self->file);
     size_t i = c3d_diagnostic_principal(self->file);
     pyc3d_leave(self);
-    if (i >= n)
-        Py_RETURN_NONE;
+    if (i >= n) Py_RETURN_NONE;
     return PyLong_FromSize_t(i);
 }
 
@@ -1041,50 +1032,57 @@ static PyObject *file_diagnostic_principal(FileObject *self, PyObject *unused)
 #define METH_KW(f) (PyCFunction)(void (*)(void))(f)
 
 PyMethodDef pyc3d_file_methods[] = {
-    { "_open_path", METH_KW(file_open_path), METH_VARARGS | METH_KEYWORDS | METH_CLASS,
-      "_open_path(path, params_only=False, strict=False, pool=None) -> File (c3d_open_path)" },
-    { "_open_memory", METH_KW(file_open_memory), METH_VARARGS | METH_KEYWORDS | METH_CLASS,
-      "_open_memory(data, params_only=False, strict=False, pool=None) -> File (c3d_open_memory)" },
-    { "_new", METH_KW(file_new), METH_VARARGS | METH_KEYWORDS | METH_CLASS,
-      "_new(point_rate, samples_per_frame=0, processor=None, storage=None, gen_scale=0.0, "
-      "point_units=None) -> File (c3d_new)" },
-    { "close", (PyCFunction)file_close, METH_NOARGS,
-      "close(): free the handle (deferred while numpy views of its data are alive)" },
-    { "__enter__", (PyCFunction)file_enter_ctx, METH_NOARGS, NULL },
-    { "__exit__", (PyCFunction)file_exit_ctx, METH_VARARGS, NULL },
-    { "info", (PyCFunction)file_info, METH_NOARGS, "info() -> dict (c3d_file_info)" },
-    { "header", (PyCFunction)file_header, METH_NOARGS, "header() -> dict (c3d_file_header)" },
-    { "_address", (PyCFunction)file_address, METH_O, "_address(name) -> data pointer as int" },
-    { "analog_f32", METH_KW(file_analog_f32), METH_VARARGS | METH_KEYWORDS,
-      "analog_f32(first=0, count=None, channels=None) -> float32 copy of physical values" },
-    { "point_index", (PyCFunction)file_point_index, METH_O, "point_index(label) -> int" },
-    { "analog_index", (PyCFunction)file_analog_index, METH_O, "analog_index(label) -> int" },
-    { "analog_scaling", (PyCFunction)file_analog_scaling, METH_O,
-      "analog_scaling(channel) -> (offset, scale, gen_scale)" },
-    { "channel_scaling", (PyCFunction)file_channel_scaling, METH_O,
-      "channel_scaling(channel) -> dict (c3d_analog_scaling)" },
-    { "_events", (PyCFunction)file_events, METH_NOARGS, "_events() -> list of tuples" },
-    { "_diagnostics", (PyCFunction)file_diagnostics, METH_NOARGS,
-      "_diagnostics() -> list of (code, name, offset, message)" },
-    { "_diagnostic_principal", (PyCFunction)file_diagnostic_principal, METH_NOARGS,
-      "_diagnostic_principal() -> index or None (c3d_diagnostic_principal)" },
-    { "_time_origin", (PyCFunction)file_time_origin, METH_O,
-      "_time_origin(base) -> float (c3d_time_origin; base 'capture' or 'trial')" },
-    { "_event_times", (PyCFunction)file_event_times, METH_O,
-      "_event_times(base) -> list of float (c3d_event_time)" },
-    { NULL, NULL, 0, NULL },
+    {"_open_path", METH_KW(file_open_path), METH_VARARGS | METH_KEYWORDS | METH_CLASS,
+     "_open_path(path, params_only=False, strict=False, pool=None) -> File (c3d_open_path)"},
+    {"_open_memory", METH_KW(file_open_memory), METH_VARARGS | METH_KEYWORDS | METH_CLASS,
+     "_open_memory(data, params_only=False, strict=False, pool=None) -> File (c3d_open_memory)"},
+    {"_new", METH_KW(file_new), METH_VARARGS | METH_KEYWORDS | METH_CLASS,
+     "_new(point_rate, samples_per_frame=0, processor=None, storage=None, gen_scale=0.0, "
+     "point_units=None) -> File (c3d_new)"},
+    {"close", (PyCFunction)file_close, METH_NOARGS,
+     "close(): free the handle (deferred while numpy views of its data are alive)"},
+    {"__enter__", (PyCFunction)file_enter_ctx, METH_NOARGS, NULL},
+    {"__exit__", (PyCFunction)file_exit_ctx, METH_VARARGS, NULL},
+    {"info", (PyCFunction)file_info, METH_NOARGS, "info() -> dict (c3d_file_info)"},
+    {"header", (PyCFunction)file_header, METH_NOARGS, "header() -> dict (c3d_file_header)"},
+    {"_address", (PyCFunction)file_address, METH_O, "_address(name) -> data pointer as int"},
+    {"analog_f32", METH_KW(file_analog_f32), METH_VARARGS | METH_KEYWORDS,
+     "analog_f32(first=0, count=None, channels=None) -> float32 copy of physical values"},
+    {"point_index", (PyCFunction)file_point_index, METH_O, "point_index(label) -> int"},
+    {"analog_index", (PyCFunction)file_analog_index, METH_O, "analog_index(label) -> int"},
+    {"analog_scaling", (PyCFunction)file_analog_scaling, METH_O,
+     "analog_scaling(channel) -> (offset, scale, gen_scale)"},
+    {"channel_scaling", (PyCFunction)file_channel_scaling, METH_O,
+     "channel_scaling(channel) -> dict (c3d_analog_scaling)"},
+    {"_events", (PyCFunction)file_events, METH_NOARGS, "_events() -> list of tuples"},
+    {"_diagnostics", (PyCFunction)file_diagnostics, METH_NOARGS,
+     "_diagnostics() -> list of (code, name, offset, message)"},
+    {"_diagnostic_principal", (PyCFunction)file_diagnostic_principal, METH_NOARGS,
+     "_diagnostic_principal() -> index or None (c3d_diagnostic_principal)"},
+    {"_time_origin", (PyCFunction)file_time_origin, METH_O,
+     "_time_origin(base) -> float (c3d_time_origin; base 'capture' or 'trial')"},
+    {"_event_times", (PyCFunction)file_event_times, METH_O,
+     "_event_times(base) -> list of float (c3d_event_time)"},
+    {NULL, NULL, 0, NULL},
 };
 
-#define INFO(name, field, doc) \
-    { name, (getter)file_get_info_field, NULL, doc, (void *)(intptr_t)(field) }
-#define ARRAY(name, kind, doc) { name, (getter)file_get_array, NULL, doc, (void *)(intptr_t)(kind) }
-#define LABELS(name, kind, doc) \
-    { name, (getter)file_get_labels, NULL, doc, (void *)(intptr_t)(kind) }
+#define INFO(name, field, doc)                                                                     \
+    {                                                                                              \
+        name, (getter)file_get_info_field, NULL, doc, (void *)(intptr_t)(field)                    \
+    }
+#define ARRAY(name, kind, doc)                                                                     \
+    {                                                                                              \
+        name, (getter)file_get_array, NULL, doc, (void *)(intptr_t)(kind)                          \
+    }
+#define LABELS(name, kind, doc)                                                                    \
+    {                                                                                              \
+        name, (getter)file_get_labels, NULL, doc, (void *)(intptr_t)(kind)                         \
+    }
 
 static PyGetSetDef file_getset[] = {
-    { "closed", (getter)file_get_closed, NULL, "True after close()", NULL },
-    { "_exports", (getter)file_get_exports, NULL, "number of live array owners", NULL },
-    { "_freed", (getter)file_get_freed, NULL, "True once the handle is freed", NULL },
+    {"closed", (getter)file_get_closed, NULL, "True after close()", NULL},
+    {"_exports", (getter)file_get_exports, NULL, "number of live array owners", NULL},
+    {"_freed", (getter)file_get_freed, NULL, "True once the handle is freed", NULL},
     INFO("processor", I_PROCESSOR, "'intel', 'dec' or 'mips'"),
     INFO("storage", I_STORAGE, "'int' or 'float'"),
     INFO("analog_format", I_ANALOG_FORMAT, "'signed' or 'unsigned'"),
@@ -1112,7 +1110,8 @@ static PyGetSetDef file_getset[] = {
     LABELS("point_descriptions", L_POINT_DESCRIPTIONS, "list of str"),
     LABELS("point_kinds", L_POINT_KINDS,
            "list of str: 'marker', 'angle', 'force', 'moment', 'power', 'scalar', 'other'"),
-    LABELS("point_units", L_POINT_UNITS, "list of str: each point's units (POINT:UNITS or *_UNITS)"),
+    LABELS("point_units", L_POINT_UNITS,
+           "list of str: each point's units (POINT:UNITS or *_UNITS)"),
     LABELS("analog_labels", L_ANALOG_LABELS, "list of str"),
     LABELS("analog_descriptions", L_ANALOG_DESCRIPTIONS, "list of str"),
     LABELS("analog_units", L_ANALOG_UNITS, "list of str"),
@@ -1121,15 +1120,14 @@ static PyGetSetDef file_getset[] = {
     ARRAY("rotation_reliability", A_ROTATION_RELIABILITY,
           "float32 [frames, segments], < 0 for an invalid pose (zero-copy)"),
     LABELS("rotation_labels", L_ROTATION_LABELS, "list of str: ROTATION:LABELS"),
-    { "units", (getter)file_get_units, NULL, "POINT:UNITS", NULL },
-    { "subjects", (getter)file_get_subjects, NULL,
-      "list of {'name', 'prefix', 'points': [indices]} (SUBJECTS group)", NULL },
-    { NULL, NULL, NULL, NULL, NULL },
+    {"units", (getter)file_get_units, NULL, "POINT:UNITS", NULL},
+    {"subjects", (getter)file_get_subjects, NULL,
+     "list of {'name', 'prefix', 'points': [indices]} (SUBJECTS group)", NULL},
+    {NULL, NULL, NULL, NULL, NULL},
 };
 
 PyTypeObject pyc3d_FileType = {
-    PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "libc3d._File",
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "libc3d._File",
     .tp_basicsize = sizeof(FileObject),
     .tp_dealloc = (destructor)file_dealloc,
     .tp_flags = Py_TPFLAGS_DEFAULT | Py_TPFLAGS_BASETYPE,

@@ -14,17 +14,15 @@ static void pool_dealloc(pyc3d_Pool *self)
 /* Pool(max_bytes=0): 0 keeps up to 1 GiB of free blocks. */
 static PyObject *pool_new(PyTypeObject *type, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "max_bytes", NULL };
+    static char *kwlist[] = {"max_bytes", NULL};
     Py_ssize_t max_bytes = 0;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|n:Pool", kwlist, &max_bytes))
-        return NULL;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|n:Pool", kwlist, &max_bytes)) return NULL;
     if (max_bytes < 0) {
         PyErr_SetString(PyExc_ValueError, "max_bytes must be >= 0");
         return NULL;
     }
     pyc3d_Pool *self = (pyc3d_Pool *)type->tp_alloc(type, 0);
-    if (self == NULL)
-        return NULL;
+    if (self == NULL) return NULL;
     self->pool = c3d_pool_new((size_t)max_bytes);
     if (self->pool == NULL) {
         Py_DECREF(self);
@@ -46,15 +44,14 @@ static PyObject *pool_stats(pyc3d_Pool *self, PyObject *unused)
 }
 
 static PyMethodDef pool_methods[] = {
-    { "stats", (PyCFunction)pool_stats, METH_NOARGS,
-      "stats() -> dict: reused, allocated, kept_blocks, kept_bytes, outstanding" },
-    { NULL, NULL, 0, NULL },
+    {"stats", (PyCFunction)pool_stats, METH_NOARGS,
+     "stats() -> dict: reused, allocated, kept_blocks, kept_bytes, outstanding"},
+    {NULL, NULL, 0, NULL},
 };
 
 const c3d_allocator *pyc3d_pool_allocator(PyObject *pool)
 {
-    if (pool == NULL || pool == Py_None)
-        return &pyc3d_allocator;
+    if (pool == NULL || pool == Py_None) return &pyc3d_allocator;
     if (!PyObject_TypeCheck(pool, &pyc3d_PoolType)) {
         PyErr_SetString(PyExc_TypeError, "pool must be a libc3d.Pool or None");
         return NULL;
@@ -63,8 +60,7 @@ const c3d_allocator *pyc3d_pool_allocator(PyObject *pool)
 }
 
 PyTypeObject pyc3d_PoolType = {
-    PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "_libc3d.Pool",
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "_libc3d.Pool",
     .tp_basicsize = sizeof(pyc3d_Pool),
     .tp_dealloc = (destructor)pool_dealloc,
     .tp_flags = Py_TPFLAGS_DEFAULT,

@@ -10,11 +10,9 @@ static int index_list(PyObject *obj, uint32_t **out, size_t *n, const char *what
 {
     *out = NULL;
     *n = 0;
-    if (obj == NULL || obj == Py_None)
-        return 0;
+    if (obj == NULL || obj == Py_None) return 0;
     PyObject *seq = PySequence_Fast(obj, what);
-    if (seq == NULL)
-        return -1;
+    if (seq == NULL) return -1;
     Py_ssize_t len = PySequence_Fast_GET_SIZE(seq);
     *out = malloc((size_t)(len > 0 ? len : 1) * sizeof **out);
     if (*out == NULL) {
@@ -37,8 +35,7 @@ static int index_list(PyObject *obj, uint32_t **out, size_t *n, const char *what
 
 static PyObject *failed(c3d_status st, const c3d_error *err, const char *what)
 {
-    if (st == C3D_ERR_NOMEM)
-        return PyErr_NoMemory();
+    if (st == C3D_ERR_NOMEM) return PyErr_NoMemory();
     return pyc3d_raise_err(what, err, st);
 }
 
@@ -48,12 +45,10 @@ static PyObject *f_filter(FileObject *self, PyObject *args)
     int analog, order;
     PyObject *sel_o;
     double cutoff;
-    if (!PyArg_ParseTuple(args, "pOdi:_filter", &analog, &sel_o, &cutoff, &order))
-        return NULL;
+    if (!PyArg_ParseTuple(args, "pOdi:_filter", &analog, &sel_o, &cutoff, &order)) return NULL;
     uint32_t *sel;
     size_t n;
-    if (index_list(sel_o, &sel, &n, "indices") < 0)
-        return NULL;
+    if (index_list(sel_o, &sel, &n, "indices") < 0) return NULL;
     if (pyc3d_enter_edit(self) < 0) {
         free(sel);
         return NULL;
@@ -61,14 +56,11 @@ static PyObject *f_filter(FileObject *self, PyObject *args)
     c3d_filter_options o = {sizeof(c3d_filter_options), cutoff, order};
     c3d_error err = {0};
     c3d_status st;
-    Py_BEGIN_ALLOW_THREADS
-    st = analog ? c3d_filter_analog(self->file, sel, n, &o, &err)
-                : c3d_filter_points(self->file, sel, n, &o, &err);
-    Py_END_ALLOW_THREADS
-    pyc3d_leave(self);
+    Py_BEGIN_ALLOW_THREADS st = analog ? c3d_filter_analog(self->file, sel, n, &o, &err)
+                                       : c3d_filter_points(self->file, sel, n, &o, &err);
+    Py_END_ALLOW_THREADS pyc3d_leave(self);
     free(sel);
-    if (st != C3D_OK)
-        return failed(st, &err, analog ? "filter_analog" : "filter_points");
+    if (st != C3D_OK) return failed(st, &err, analog ? "filter_analog" : "filter_points");
     Py_RETURN_NONE;
 }
 
@@ -81,23 +73,20 @@ static PyObject *f_fill_gaps(FileObject *self, PyObject *args)
         return NULL;
     uint32_t *seg;
     size_t nseg;
-    if (index_list(seg_o, &seg, &nseg, "segment") < 0)
-        return NULL;
+    if (index_list(seg_o, &seg, &nseg, "segment") < 0) return NULL;
     if (pyc3d_enter_edit(self) < 0) {
         free(seg);
         return NULL;
     }
-    c3d_fill_options o = {sizeof(c3d_fill_options), (c3d_fill_method)method, max_gap, donor, seg, nseg};
+    c3d_fill_options o = {
+        sizeof(c3d_fill_options), (c3d_fill_method)method, max_gap, donor, seg, nseg};
     c3d_fill_report r;
     c3d_error err = {0};
     c3d_status st;
-    Py_BEGIN_ALLOW_THREADS
-    st = c3d_fill_gaps(self->file, point, &o, &r, &err);
-    Py_END_ALLOW_THREADS
-    pyc3d_leave(self);
+    Py_BEGIN_ALLOW_THREADS st = c3d_fill_gaps(self->file, point, &o, &r, &err);
+    Py_END_ALLOW_THREADS pyc3d_leave(self);
     free(seg);
-    if (st != C3D_OK)
-        return failed(st, &err, "fill_gaps");
+    if (st != C3D_OK) return failed(st, &err, "fill_gaps");
     return Py_BuildValue("(IIII)", r.gaps, r.gaps_filled, r.frames_filled, r.longest_left);
 }
 
@@ -109,21 +98,19 @@ static PyObject *f_detect_gait_events(FileObject *self, PyObject *args)
     double threshold, min_duration;
     if (!PyArg_ParseTuple(args, "pdd:_detect_gait_events", &markers, &threshold, &min_duration))
         return NULL;
-    if (pyc3d_enter(self) < 0)
-        return NULL;
-    c3d_gait_options o = {sizeof(c3d_gait_options), markers ? C3D_GAIT_MARKERS : C3D_GAIT_FORCES, threshold, min_duration};
+    if (pyc3d_enter(self) < 0) return NULL;
+    c3d_gait_options o = {sizeof(c3d_gait_options), markers ? C3D_GAIT_MARKERS : C3D_GAIT_FORCES,
+                          threshold, min_duration};
     c3d_error err = {0};
     c3d_gait_event *ev = NULL;
     size_t n = 0, got = 0;
     c3d_status st;
-    Py_BEGIN_ALLOW_THREADS
-    st = c3d_detect_gait_events(self->file, &o, NULL, 0, &n, &err);
+    Py_BEGIN_ALLOW_THREADS st = c3d_detect_gait_events(self->file, &o, NULL, 0, &n, &err);
     if (st == C3D_OK && n > 0) {
         ev = malloc(n * sizeof *ev);
         st = ev ? c3d_detect_gait_events(self->file, &o, ev, n, &got, &err) : C3D_ERR_NOMEM;
     }
-    Py_END_ALLOW_THREADS
-    pyc3d_leave(self);
+    Py_END_ALLOW_THREADS pyc3d_leave(self);
     if (st != C3D_OK) {
         free(ev);
         return failed(st, &err, "detect_gait_events");
@@ -144,13 +131,13 @@ static PyObject *f_detect_gait_events(FileObject *self, PyObject *args)
 }
 
 PyMethodDef pyc3d_process_methods[] = {
-    { "_detect_gait_events", (PyCFunction)f_detect_gait_events, METH_VARARGS,
-      "_detect_gait_events(markers, threshold, min_duration): c3d_detect_gait_events" },
-    { "_filter", (PyCFunction)f_filter, METH_VARARGS,
-      "_filter(analog, indices, cutoff, order): c3d_filter_points / c3d_filter_analog" },
-    { "_fill_gaps", (PyCFunction)f_fill_gaps, METH_VARARGS,
-      "_fill_gaps(point, method, max_gap, donor, segment): c3d_fill_gaps" },
-    { NULL, NULL, 0, NULL },
+    {"_detect_gait_events", (PyCFunction)f_detect_gait_events, METH_VARARGS,
+     "_detect_gait_events(markers, threshold, min_duration): c3d_detect_gait_events"},
+    {"_filter", (PyCFunction)f_filter, METH_VARARGS,
+     "_filter(analog, indices, cutoff, order): c3d_filter_points / c3d_filter_analog"},
+    {"_fill_gaps", (PyCFunction)f_fill_gaps, METH_VARARGS,
+     "_fill_gaps(point, method, max_gap, donor, segment): c3d_fill_gaps"},
+    {NULL, NULL, 0, NULL},
 };
 
 /* filtfilt(x, rate, cutoff, order): a new float64 array, c3d_filtfilt of the
@@ -161,12 +148,9 @@ PyObject *pyc3d_filtfilt(PyObject *mod, PyObject *args)
     double rate, cutoff;
     int order;
     (void)mod;
-    if (!PyArg_ParseTuple(args, "Oddi:filtfilt", &x_o, &rate, &cutoff, &order))
-        return NULL;
-    PyArrayObject *x = (PyArrayObject *)PyArray_FROMANY(x_o, NPY_FLOAT64, 1, 1,
-                                                        NPY_ARRAY_IN_ARRAY);
-    if (x == NULL)
-        return NULL;
+    if (!PyArg_ParseTuple(args, "Oddi:filtfilt", &x_o, &rate, &cutoff, &order)) return NULL;
+    PyArrayObject *x = (PyArrayObject *)PyArray_FROMANY(x_o, NPY_FLOAT64, 1, 1, NPY_ARRAY_IN_ARRAY);
+    if (x == NULL) return NULL;
     npy_intp n = PyArray_DIM(x, 0);
     PyArrayObject *y = (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_FLOAT64);
     if (y == NULL) {
@@ -176,11 +160,9 @@ PyObject *pyc3d_filtfilt(PyObject *mod, PyObject *args)
     c3d_filter_options o = {sizeof(c3d_filter_options), cutoff, order};
     c3d_error err = {0};
     c3d_status st;
-    Py_BEGIN_ALLOW_THREADS
-    st = c3d_filtfilt((const double *)PyArray_DATA(x), (size_t)n, rate, &o,
-                      (double *)PyArray_DATA(y), &err);
-    Py_END_ALLOW_THREADS
-    Py_DECREF(x);
+    Py_BEGIN_ALLOW_THREADS st = c3d_filtfilt((const double *)PyArray_DATA(x), (size_t)n, rate, &o,
+                                             (double *)PyArray_DATA(y), &err);
+    Py_END_ALLOW_THREADS Py_DECREF(x);
     if (st != C3D_OK) {
         Py_DECREF(y);
         if (st == C3D_ERR_INVALID_ARG)

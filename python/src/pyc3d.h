@@ -21,7 +21,7 @@
 #include <Python.h>
 #include <structmember.h>
 
-#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#define NPY_NO_DEPRECATED_API  NPY_1_7_API_VERSION
 #define PY_ARRAY_UNIQUE_SYMBOL pyc3d_ARRAY_API
 #ifndef PYC3D_IMPORT_ARRAY
 #define NO_IMPORT_ARRAY
@@ -43,11 +43,10 @@
  * exports marks the file closed but frees the handle when the last view
  * goes. */
 typedef struct {
-    PyObject_HEAD
-    c3d_file *file;           /* NULL once freed */
+    PyObject_HEAD c3d_file *file; /* NULL once freed */
     PyThread_type_lock lock;
-    unsigned long owner;      /* thread id holding `lock`, 0 when free */
-    Py_ssize_t exports;       /* live ArrayOwner objects */
+    unsigned long owner; /* thread id holding `lock`, 0 when free */
+    Py_ssize_t exports;  /* live ArrayOwner objects */
     int closed;
     int params_only;
     PyObject *weakreflist;
@@ -57,21 +56,20 @@ extern PyTypeObject pyc3d_FileType;
 extern PyTypeObject pyc3d_OwnerType;
 extern PyTypeObject pyc3d_PoolType;
 typedef struct pyc3d_Pool {
-    PyObject_HEAD
-    c3d_pool *pool;
+    PyObject_HEAD c3d_pool *pool;
 } pyc3d_Pool;
 /* The allocator for an open: pool's (a libc3d.Pool), or PyMem_Raw's for
  * None; NULL with TypeError set for anything else. */
 const c3d_allocator *pyc3d_pool_allocator(PyObject *pool);
-extern PyObject *pyc3d_Error;      /* libc3d.C3DError */
+extern PyObject *pyc3d_Error;               /* libc3d.C3DError */
 extern const c3d_allocator pyc3d_allocator; /* PyMem_Raw*: seen by tracemalloc */
 
 /* ---- _libc3d.c ---------------------------------------------------------- */
 
 /* Raises C3DError(code, message, offset, param); returns NULL.  message
  * NULL: c3d_strerror(code).  offset < 0: unknown (None). */
-PyObject *pyc3d_raise(c3d_status code, const char *what, const char *message,
-                      long long offset, const char *param);
+PyObject *pyc3d_raise(c3d_status code, const char *what, const char *message, long long offset,
+                      const char *param);
 /* From a filled c3d_error. */
 PyObject *pyc3d_raise_err(const char *what, const c3d_error *err, c3d_status code);
 
@@ -117,7 +115,7 @@ PyObject *pyc3d_file_wrap(PyTypeObject *type, c3d_file *file, int params_only);
 extern PyMethodDef pyc3d_param_methods[];
 extern PyMethodDef pyc3d_edit_methods[];
 extern PyMethodDef pyc3d_save_methods[];
-extern PyMethodDef pyc3d_process_methods[];  /* process.c */
+extern PyMethodDef pyc3d_process_methods[]; /* process.c */
 /* libc3d._libc3d.filtfilt (process.c) */
 PyObject *pyc3d_filtfilt(PyObject *mod, PyObject *args);
 

@@ -13,7 +13,8 @@ static int save_options(PyObject *proc, PyObject *storage, double scale, c3d_sav
 {
     memset(o, 0, sizeof *o);
     o->size = sizeof *o;
-    if (pyc3d_parse_processor(proc, &o->processor) < 0 || pyc3d_parse_storage(storage, &o->storage) < 0)
+    if (pyc3d_parse_processor(proc, &o->processor) < 0 ||
+        pyc3d_parse_storage(storage, &o->storage) < 0)
         return -1;
     o->point_scale = scale;
     return 0;
@@ -23,7 +24,7 @@ static int save_options(PyObject *proc, PyObject *storage, double scale, c3d_sav
  *      break_links=False): atomic */
 static PyObject *f_save(FileObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "path", "processor", "storage", "point_scale", "break_links", NULL };
+    static char *kwlist[] = {"path", "processor", "storage", "point_scale", "break_links", NULL};
     PyObject *path = NULL, *proc = Py_None, *storage = Py_None;
     double scale = 0.0;
     int break_links = 0;
@@ -35,16 +36,13 @@ static PyObject *f_save(FileObject *self, PyObject *args, PyObject *kw)
         Py_DECREF(path);
         return NULL;
     }
-    if (break_links)
-        o.flags = C3D_SAVE_BREAK_LINKS;
+    if (break_links) o.flags = C3D_SAVE_BREAK_LINKS;
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_status st;
     const char *p = PyBytes_AS_STRING(path);
-    Py_BEGIN_ALLOW_THREADS
-    st = c3d_save_path(self->file, p, &o, &err);
-    Py_END_ALLOW_THREADS
-    pyc3d_leave(self);
+    Py_BEGIN_ALLOW_THREADS st = c3d_save_path(self->file, p, &o, &err);
+    Py_END_ALLOW_THREADS pyc3d_leave(self);
     PyObject *r = st == C3D_OK ? Py_NewRef(Py_None) : pyc3d_raise_err(p, &err, st);
     Py_DECREF(path);
     return r;
@@ -53,31 +51,27 @@ static PyObject *f_save(FileObject *self, PyObject *args, PyObject *kw)
 /* to_bytes(processor=None, storage=None, point_scale=0.0) -> bytes */
 static PyObject *f_to_bytes(FileObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "processor", "storage", "point_scale", NULL };
+    static char *kwlist[] = {"processor", "storage", "point_scale", NULL};
     PyObject *proc = Py_None, *storage = Py_None;
     double scale = 0.0;
     if (!PyArg_ParseTupleAndKeywords(args, kw, "|OOd:to_bytes", kwlist, &proc, &storage, &scale))
         return NULL;
     c3d_save_options o;
-    if (save_options(proc, storage, scale, &o) < 0 || pyc3d_enter(self) < 0)
-        return NULL;
+    if (save_options(proc, storage, scale, &o) < 0 || pyc3d_enter(self) < 0) return NULL;
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_status st;
     void *out = NULL;
     size_t size = 0;
-    Py_BEGIN_ALLOW_THREADS
-    st = c3d_save_memory(self->file, &o, &out, &size, &err);
-    Py_END_ALLOW_THREADS
-    PyObject *r;
+    Py_BEGIN_ALLOW_THREADS st = c3d_save_memory(self->file, &o, &out, &size, &err);
+    Py_END_ALLOW_THREADS PyObject *r;
     if (st != C3D_OK)
         r = pyc3d_raise_err("to_bytes", &err, st);
     else if (size > (size_t)PY_SSIZE_T_MAX)
         r = PyErr_NoMemory();
     else
         r = PyBytes_FromStringAndSize(out, (Py_ssize_t)size);
-    if (out != NULL)
-        c3d_free(out);
+    if (out != NULL) c3d_free(out);
     pyc3d_leave(self);
     return r;
 }
@@ -102,15 +96,13 @@ static PyObject *matrix(const double *v, int nd, npy_intp *dims)
 static PyObject *f_plate(FileObject *self, PyObject *arg)
 {
     size_t i;
-    if (pyc3d_as_size(arg, &i, "plate") < 0 || pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_as_size(arg, &i, "plate") < 0 || pyc3d_enter(self) < 0) return NULL;
     c3d_plate p;
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_status st = c3d_plate_at(self->file, i, &p, &err);
     pyc3d_leave(self);
-    if (st != C3D_OK)
-        return pyc3d_raise_err("plate", &err, st);
+    if (st != C3D_OK) return pyc3d_raise_err("plate", &err, st);
     uint32_t nc = p.nchannels < C3D_PLATE_MAX_CHANNELS ? p.nchannels : C3D_PLATE_MAX_CHANNELS;
     PyObject *chans = PyTuple_New(nc);
     for (uint32_t k = 0; chans != NULL && k < nc; k++) {
@@ -121,15 +113,14 @@ static PyObject *f_plate(FileObject *self, PyObject *arg)
         }
         PyTuple_SET_ITEM(chans, k, c);
     }
-    npy_intp cd[2] = { 4, 3 }, ad[2] = { 3, 3 }, md[2] = { p.cal_size, p.cal_size };
-    if (p.cal_size > C3D_PLATE_MAX_CHANNELS)
-        md[0] = md[1] = 0;
+    npy_intp cd[2] = {4, 3}, ad[2] = {3, 3}, md[2] = {p.cal_size, p.cal_size};
+    if (p.cal_size > C3D_PLATE_MAX_CHANNELS) md[0] = md[1] = 0;
     PyObject *corners = matrix(&p.corners[0][0], 2, cd), *axes = matrix(&p.axes[0][0], 2, ad);
     PyObject *cal = p.cal_size ? matrix(p.cal_matrix, 2, md) : Py_NewRef(Py_None);
     PyObject *origin = vec3(p.origin), *centre = vec3(p.centre), *d = NULL;
     if (chans && corners && axes && cal && origin && centre)
-        d = Py_BuildValue("{sisOsOsOsOsOs(kk)sOsO}", "type", p.type, "channels", chans,
-                          "corners", corners, "origin", origin, "origin_repaired",
+        d = Py_BuildValue("{sisOsOsOsOsOs(kk)sOsO}", "type", p.type, "channels", chans, "corners",
+                          corners, "origin", origin, "origin_repaired",
                           p.origin_repaired ? Py_True : Py_False, "cal_matrix", cal, "zero",
                           (unsigned long)p.zero[0], (unsigned long)p.zero[1], "centre", centre,
                           "axes", axes);
@@ -157,16 +148,14 @@ static PyArray_Descr *force_dtype(void)
         Py_INCREF(cached);
         return cached;
     }
-    PyObject *spec = Py_BuildValue("[(ss(i))(ss(i))(ss(i))(ss(i))(ss)]", "force", "f8", 3,
-                                   "moment", "f8", 3, "moment_lab", "f8", 3, "cop", "f8", 3,
-                                   "free_moment", "f8");
-    if (spec == NULL)
-        return NULL;
+    PyObject *spec =
+        Py_BuildValue("[(ss(i))(ss(i))(ss(i))(ss(i))(ss)]", "force", "f8", 3, "moment", "f8", 3,
+                      "moment_lab", "f8", 3, "cop", "f8", 3, "free_moment", "f8");
+    if (spec == NULL) return NULL;
     PyArray_Descr *d = NULL;
     int ok = PyArray_DescrConverter(spec, &d);
     Py_DECREF(spec);
-    if (!ok)
-        return NULL;
+    if (!ok) return NULL;
     if (d->elsize != (int)sizeof(c3d_force_sample)) {
         Py_DECREF(d);
         PyErr_SetString(PyExc_SystemError, "force dtype does not match c3d_force_sample");
@@ -192,17 +181,17 @@ static int zero_options(int zero, PyObject *zf_o, PyObject *zl_o, c3d_force_opti
  * (c3d_plate_baseline; frame indices 0-based) */
 static PyObject *f_plate_baseline(FileObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "plate", "flags", "cop_threshold", "zero", "zero_first",
-                              "zero_last", NULL };
+    static char *kwlist[] = {"plate",     "flags", "cop_threshold", "zero", "zero_first",
+                             "zero_last", NULL};
     PyObject *plate_o, *zf_o = NULL, *zl_o = NULL;
     unsigned int flags = 0;
     double threshold = 0.0;
     int zero = 0;
     size_t plate;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "O|IdiOO:_plate_baseline", kwlist, &plate_o,
-                                     &flags, &threshold, &zero, &zf_o, &zl_o))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O|IdiOO:_plate_baseline", kwlist, &plate_o, &flags,
+                                     &threshold, &zero, &zf_o, &zl_o))
         return NULL;
-    c3d_force_options o = {sizeof(c3d_force_options), flags, threshold, 0, { 0, 0 } };
+    c3d_force_options o = {sizeof(c3d_force_options), flags, threshold, 0, {0, 0}};
     if (pyc3d_as_size(plate_o, &plate, "plate") < 0 || zero_options(zero, zf_o, zl_o, &o) < 0 ||
         pyc3d_enter(self) < 0)
         return NULL;
@@ -210,14 +199,10 @@ static PyObject *f_plate_baseline(FileObject *self, PyObject *args, PyObject *kw
     c3d_error err;
     c3d_status st;
     memset(&err, 0, sizeof err);
-    Py_BEGIN_ALLOW_THREADS
-    st = c3d_plate_baseline(self->file, plate, &o, &z, &err);
-    Py_END_ALLOW_THREADS
-    pyc3d_leave(self);
-    if (st != C3D_OK)
-        return pyc3d_raise_err("plate_baseline", &err, st);
-    if (!z.has_window)
-        Py_RETURN_NONE;
+    Py_BEGIN_ALLOW_THREADS st = c3d_plate_baseline(self->file, plate, &o, &z, &err);
+    Py_END_ALLOW_THREADS pyc3d_leave(self);
+    if (st != C3D_OK) return pyc3d_raise_err("plate_baseline", &err, st);
+    if (!z.has_window) Py_RETURN_NONE;
     return Py_BuildValue("(KK(ddd)d)", (unsigned long long)z.frames[0],
                          (unsigned long long)z.frames[1], z.force[0], z.force[1], z.force[2],
                          z.normal_force);
@@ -228,8 +213,8 @@ static PyObject *f_plate_baseline(FileObject *self, PyObject *args, PyObject *kw
  * moment_lab, cop, free_moment) */
 static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = { "plate", "flags", "cop_threshold", "first", "count", "zero",
-                              "zero_first", "zero_last", NULL };
+    static char *kwlist[] = {"plate", "flags",      "cop_threshold", "first", "count",
+                             "zero",  "zero_first", "zero_last",     NULL};
     PyObject *plate_o, *first_o = NULL, *count_o = Py_None, *zf_o = NULL, *zl_o = NULL;
     unsigned int flags = 0;
     double threshold = 0.0;
@@ -239,15 +224,14 @@ static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
         return NULL;
     size_t plate;
     uint64_t first = 0, count = 0;
-    c3d_force_options o = {sizeof(c3d_force_options), flags, threshold, 0, { 0, 0 } };
+    c3d_force_options o = {sizeof(c3d_force_options), flags, threshold, 0, {0, 0}};
     if (pyc3d_as_size(plate_o, &plate, "plate") < 0 ||
         (first_o && pyc3d_as_u64(first_o, &first, "first") < 0) ||
         (count_o != Py_None && pyc3d_as_u64(count_o, &count, "count") < 0) ||
         zero_options(zero, zf_o, zl_o, &o) < 0)
         return NULL;
     PyArray_Descr *dt = force_dtype();
-    if (dt == NULL)
-        return NULL;
+    if (dt == NULL) return NULL;
     if (pyc3d_enter(self) < 0) {
         Py_DECREF(dt);
         return NULL;
@@ -255,7 +239,8 @@ static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
     if (count_o == Py_None) {
         c3d_info info;
         c3d_file_info(self->file, &info);
-        uint64_t total = (flags & C3D_FORCES_POINT_RATE) ? info.frames : c3d_analog_samples(self->file);
+        uint64_t total =
+            (flags & C3D_FORCES_POINT_RATE) ? info.frames : c3d_analog_samples(self->file);
         count = first <= total ? total - first : 0;
     }
     if (count > (uint64_t)NPY_MAX_INTP) {
@@ -264,7 +249,7 @@ static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
         PyErr_SetString(PyExc_OverflowError, "count is too large");
         return NULL;
     }
-    npy_intp dims[1] = { (npy_intp)count };
+    npy_intp dims[1] = {(npy_intp)count};
     PyObject *arr = PyArray_Empty(1, dims, dt, 0); /* steals dt */
     if (arr == NULL) {
         pyc3d_leave(self);
@@ -274,10 +259,8 @@ static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
     memset(&err, 0, sizeof err);
     c3d_status st;
     c3d_force_sample *out = PyArray_DATA((PyArrayObject *)arr);
-    Py_BEGIN_ALLOW_THREADS
-    st = c3d_plate_forces(self->file, plate, &o, first, count, out, &err);
-    Py_END_ALLOW_THREADS
-    pyc3d_leave(self);
+    Py_BEGIN_ALLOW_THREADS st = c3d_plate_forces(self->file, plate, &o, first, count, out, &err);
+    Py_END_ALLOW_THREADS pyc3d_leave(self);
     if (st != C3D_OK) {
         Py_DECREF(arr);
         return pyc3d_raise_err("forces", &err, st);
@@ -288,26 +271,25 @@ static PyObject *f_forces(FileObject *self, PyObject *args, PyObject *kw)
 static PyObject *f_plate_total(FileObject *self, PyObject *unused)
 {
     (void)unused;
-    if (pyc3d_enter(self) < 0)
-        return NULL;
+    if (pyc3d_enter(self) < 0) return NULL;
     size_t n = c3d_plate_count(self->file);
     pyc3d_leave(self);
     return PyLong_FromSize_t(n);
 }
 
 PyMethodDef pyc3d_save_methods[] = {
-    { "save", METH_KW(f_save), METH_VARARGS | METH_KEYWORDS,
-      "save(path, processor=None, storage=None, point_scale=0.0, break_links=False): atomic write\n"
-      "(c3d_save_path); processor 'intel'|'dec'|'mips', storage 'int'|'float', None: the file's\n"
-      "own; a path with other hard links raises C3DError ERR_LINKED unless break_links" },
-    { "to_bytes", METH_KW(f_to_bytes), METH_VARARGS | METH_KEYWORDS,
-      "to_bytes(processor=None, storage=None, point_scale=0.0) -> bytes (c3d_save_memory)" },
-    { "_plate", (PyCFunction)f_plate, METH_O, "_plate(i) -> dict (c3d_plate_at)" },
-    { "_plate_count", (PyCFunction)f_plate_total, METH_NOARGS, "c3d_plate_count" },
-    { "_plate_baseline", METH_KW(f_plate_baseline), METH_VARARGS | METH_KEYWORDS,
-      "_plate_baseline(plate, flags=0, cop_threshold=0.0, zero=0, zero_first=0, zero_last=0)"
-      " -> None or (first, last, force, normal_force)" },
-    { "_forces", METH_KW(f_forces), METH_VARARGS | METH_KEYWORDS,
-      "_forces(plate, flags=0, cop_threshold=0.0, first=0, count=None) -> structured array" },
-    { NULL, NULL, 0, NULL },
+    {"save", METH_KW(f_save), METH_VARARGS | METH_KEYWORDS,
+     "save(path, processor=None, storage=None, point_scale=0.0, break_links=False): atomic write\n"
+     "(c3d_save_path); processor 'intel'|'dec'|'mips', storage 'int'|'float', None: the file's\n"
+     "own; a path with other hard links raises C3DError ERR_LINKED unless break_links"},
+    {"to_bytes", METH_KW(f_to_bytes), METH_VARARGS | METH_KEYWORDS,
+     "to_bytes(processor=None, storage=None, point_scale=0.0) -> bytes (c3d_save_memory)"},
+    {"_plate", (PyCFunction)f_plate, METH_O, "_plate(i) -> dict (c3d_plate_at)"},
+    {"_plate_count", (PyCFunction)f_plate_total, METH_NOARGS, "c3d_plate_count"},
+    {"_plate_baseline", METH_KW(f_plate_baseline), METH_VARARGS | METH_KEYWORDS,
+     "_plate_baseline(plate, flags=0, cop_threshold=0.0, zero=0, zero_first=0, zero_last=0)"
+     " -> None or (first, last, force, normal_force)"},
+    {"_forces", METH_KW(f_forces), METH_VARARGS | METH_KEYWORDS,
+     "_forces(plate, flags=0, cop_threshold=0.0, first=0, count=None) -> structured array"},
+    {NULL, NULL, 0, NULL},
 };

@@ -15,11 +15,9 @@ static void check(const char *what, const char *data, size_t n, size_t repeat, s
     char hex[65];
     size_t r, i;
     sha256_init(&c);
-    if (portable)
-        c.wide = 0;
+    if (portable) c.wide = 0;
     for (r = 0; r < repeat; r++)
-        for (i = 0; i < n; i += piece)
-            sha256_update(&c, data + i, n - i < piece ? n - i : piece);
+        for (i = 0; i < n; i += piece) sha256_update(&c, data + i, n - i < piece ? n - i : piece);
     sha256_hex(&c, hex);
     if (strcmp(hex, want) != 0) {
         printf("FAIL: %s (piece %zu, %s): %s, expected %s\n", what, piece,

@@ -19,11 +19,11 @@
 #include <stdint.h>
 
 typedef struct corpus_ctx {
-    const char *dir;      /* sample directory */
-    const char *where;    /* current file (relative name) for messages */
+    const char *dir;   /* sample directory */
+    const char *where; /* current file (relative name) for messages */
     long checks;
     long failures;
-    long quiet_after;     /* stop printing after this many failures per file */
+    long quiet_after; /* stop printing after this many failures per file */
     long file_failures;
 } corpus_ctx;
 
@@ -41,29 +41,26 @@ int corpus_fail(corpus_ctx *cx, const char *file, int line, const char *fmt, ...
 #define CX_FAIL(cx, ...) corpus_fail((cx), __FILE__, __LINE__, __VA_ARGS__)
 
 /* Each evaluates to 1 when the check holds. */
-#define CX_CHECK(cx, cond, ...) \
-    ((cx)->checks++, (cond) ? 1 : CX_FAIL((cx), __VA_ARGS__))
+#define CX_CHECK(cx, cond, ...) ((cx)->checks++, (cond) ? 1 : CX_FAIL((cx), __VA_ARGS__))
 
 int corpus_eq_u(corpus_ctx *cx, const char *file, int line, const char *what,
                 unsigned long long got, unsigned long long expected);
-int corpus_eq_i(corpus_ctx *cx, const char *file, int line, const char *what,
-                long long got, long long expected);
+int corpus_eq_i(corpus_ctx *cx, const char *file, int line, const char *what, long long got,
+                long long expected);
 /* |got - expected| <= tol; NaN expected matches only NaN. */
-int corpus_near(corpus_ctx *cx, const char *file, int line, const char *what,
-                double got, double expected, double tol);
-int corpus_eq_str(corpus_ctx *cx, const char *file, int line, const char *what,
-                  const char *got, const char *expected);
+int corpus_near(corpus_ctx *cx, const char *file, int line, const char *what, double got,
+                double expected, double tol);
+int corpus_eq_str(corpus_ctx *cx, const char *file, int line, const char *what, const char *got,
+                  const char *expected);
 
-#define CX_EQ_U(cx, what, got, exp) \
-    corpus_eq_u((cx), __FILE__, __LINE__, (what), (unsigned long long)(got), \
+#define CX_EQ_U(cx, what, got, exp)                                                                \
+    corpus_eq_u((cx), __FILE__, __LINE__, (what), (unsigned long long)(got),                       \
                 (unsigned long long)(exp))
-#define CX_EQ_I(cx, what, got, exp) \
+#define CX_EQ_I(cx, what, got, exp)                                                                \
     corpus_eq_i((cx), __FILE__, __LINE__, (what), (long long)(got), (long long)(exp))
-#define CX_NEAR(cx, what, got, exp, tol) \
-    corpus_near((cx), __FILE__, __LINE__, (what), (double)(got), (double)(exp), \
-                (double)(tol))
-#define CX_EQ_STR(cx, what, got, exp) \
-    corpus_eq_str((cx), __FILE__, __LINE__, (what), (got), (exp))
+#define CX_NEAR(cx, what, got, exp, tol)                                                           \
+    corpus_near((cx), __FILE__, __LINE__, (what), (double)(got), (double)(exp), (double)(tol))
+#define CX_EQ_STR(cx, what, got, exp) corpus_eq_str((cx), __FILE__, __LINE__, (what), (got), (exp))
 
 /* Set the file that messages refer to (resets the per-file print budget). */
 void corpus_set_file(corpus_ctx *cx, const char *rel);
@@ -79,14 +76,13 @@ uint8_t *corpus_read_file(const char *path, size_t *size);
 c3d_file *corpus_open(corpus_ctx *cx, const char *rel, unsigned flags);
 
 /* The three doors.  Each fills *err and returns the status. */
-c3d_status corpus_open_path(const char *path, unsigned flags, c3d_file **out,
-                            c3d_error *err);
-c3d_status corpus_open_memory(const uint8_t *bytes, size_t size, unsigned flags,
-                              c3d_file **out, c3d_error *err);
+c3d_status corpus_open_path(const char *path, unsigned flags, c3d_file **out, c3d_error *err);
+c3d_status corpus_open_memory(const uint8_t *bytes, size_t size, unsigned flags, c3d_file **out,
+                              c3d_error *err);
 /* c3d_open_io over a memory buffer whose read callback returns at most
  * `chunk` bytes per call (short reads are legal for c3d_io). */
-c3d_status corpus_open_io(const uint8_t *bytes, size_t size, size_t chunk,
-                          unsigned flags, c3d_file **out, c3d_error *err);
+c3d_status corpus_open_io(const uint8_t *bytes, size_t size, size_t chunk, unsigned flags,
+                          c3d_file **out, c3d_error *err);
 
 size_t corpus_diag_count(const c3d_file *f, c3d_diagnostic_code code);
 void corpus_print_diags(const c3d_file *f);

@@ -15,19 +15,34 @@
 
 static int same_str(const char *a, const char *b)
 {
-    if (a == NULL || b == NULL)
-        return a == b;
+    if (a == NULL || b == NULL) return a == b;
     return strcmp(a, b) == 0;
 }
 
 static void cmp_info(corpus_ctx *cx, const char *door, const c3d_info *a, const c3d_info *b)
 {
-#define F(field)                                                                   \
+#define F(field)                                                                                   \
     CX_CHECK(cx, a->field == b->field, "%s: info." #field " differs from open_path", door)
-    F(processor); F(storage); F(analog_format); F(points); F(analog_channels);
-    F(samples_per_frame); F(frames); F(frames_declared); F(first_frame); F(last_frame);
-    F(point_rate); F(analog_rate); F(point_scale); F(gen_scale); F(parameter_block);
-    F(parameter_blocks); F(data_start); F(force_plates); F(events); F(file_size);
+    F(processor);
+    F(storage);
+    F(analog_format);
+    F(points);
+    F(analog_channels);
+    F(samples_per_frame);
+    F(frames);
+    F(frames_declared);
+    F(first_frame);
+    F(last_frame);
+    F(point_rate);
+    F(analog_rate);
+    F(point_scale);
+    F(gen_scale);
+    F(parameter_block);
+    F(parameter_blocks);
+    F(data_start);
+    F(force_plates);
+    F(events);
+    F(file_size);
 #undef F
 }
 
@@ -36,13 +51,12 @@ static void cmp_params(corpus_ctx *cx, const char *door, const c3d_file *a, cons
     char what[96];
     snprintf(what, sizeof what, "%s: group count", door);
     size_t ng = c3d_group_count(a);
-    if (!CX_EQ_U(cx, what, c3d_group_count(b), ng))
-        return;
+    if (!CX_EQ_U(cx, what, c3d_group_count(b), ng)) return;
     for (size_t i = 0; i < ng; i++) {
         const c3d_group *ga = c3d_group_at(a, i), *gb = c3d_group_at(b, i);
-        if (!CX_CHECK(cx, ga != NULL && gb != NULL, "%s: group %zu NULL", door, i))
-            return;
-        CX_CHECK(cx, same_str(c3d_group_name(ga), c3d_group_name(gb)) &&
+        if (!CX_CHECK(cx, ga != NULL && gb != NULL, "%s: group %zu NULL", door, i)) return;
+        CX_CHECK(cx,
+                 same_str(c3d_group_name(ga), c3d_group_name(gb)) &&
                      same_str(c3d_group_description(ga), c3d_group_description(gb)) &&
                      c3d_group_id(ga) == c3d_group_id(gb) &&
                      c3d_group_locked(ga) == c3d_group_locked(gb) &&
@@ -51,12 +65,10 @@ static void cmp_params(corpus_ctx *cx, const char *door, const c3d_file *a, cons
     }
     snprintf(what, sizeof what, "%s: parameter count", door);
     size_t np = c3d_param_count(a);
-    if (!CX_EQ_U(cx, what, c3d_param_count(b), np))
-        return;
+    if (!CX_EQ_U(cx, what, c3d_param_count(b), np)) return;
     for (size_t i = 0; i < np; i++) {
         const c3d_param *pa = c3d_param_at(a, i), *pb = c3d_param_at(b, i);
-        if (!CX_CHECK(cx, pa != NULL && pb != NULL, "%s: param %zu NULL", door, i))
-            return;
+        if (!CX_CHECK(cx, pa != NULL && pb != NULL, "%s: param %zu NULL", door, i)) return;
         int same = same_str(c3d_param_name(pa), c3d_param_name(pb)) &&
                    same_str(c3d_param_group_name(pa), c3d_param_group_name(pb)) &&
                    same_str(c3d_param_description(pa), c3d_param_description(pb)) &&
@@ -84,8 +96,7 @@ static void cmp_events(corpus_ctx *cx, const char *door, const c3d_file *a, cons
     char what[96];
     snprintf(what, sizeof what, "%s: event count", door);
     size_t n = c3d_event_count(a);
-    if (!CX_EQ_U(cx, what, c3d_event_count(b), n))
-        return;
+    if (!CX_EQ_U(cx, what, c3d_event_count(b), n)) return;
     for (size_t i = 0; i < n; i++) {
         c3d_event ea, eb;
         memset(&ea, 0, sizeof ea);
@@ -95,8 +106,7 @@ static void cmp_events(corpus_ctx *cx, const char *door, const c3d_file *a, cons
              same_str(ea.context, eb.context) && same_str(ea.description, eb.description) &&
              same_str(ea.subject, eb.subject) && ea.time == eb.time && ea.frame == eb.frame &&
              ea.icon_id == eb.icon_id && ea.status == eb.status;
-        if (!CX_CHECK(cx, ok, "%s: event %zu differs", door, i))
-            return;
+        if (!CX_CHECK(cx, ok, "%s: event %zu differs", door, i)) return;
     }
 }
 
@@ -105,16 +115,14 @@ static void cmp_diags(corpus_ctx *cx, const char *door, const c3d_file *a, const
     char what[96];
     snprintf(what, sizeof what, "%s: diagnostic count", door);
     size_t n = c3d_diagnostic_count(a);
-    if (!CX_EQ_U(cx, what, c3d_diagnostic_count(b), n))
-        return;
+    if (!CX_EQ_U(cx, what, c3d_diagnostic_count(b), n)) return;
     for (size_t i = 0; i < n; i++) {
         c3d_diagnostic da, db;
         memset(&da, 0, sizeof da);
         memset(&db, 0, sizeof db);
         int ok = c3d_diagnostic_at(a, i, &da) == C3D_OK && c3d_diagnostic_at(b, i, &db) == C3D_OK &&
                  da.code == db.code && da.offset == db.offset && same_str(da.message, db.message);
-        if (!CX_CHECK(cx, ok, "%s: diagnostic %zu differs", door, i))
-            return;
+        if (!CX_CHECK(cx, ok, "%s: diagnostic %zu differs", door, i)) return;
     }
 }
 
@@ -122,8 +130,9 @@ static void cmp_labels(corpus_ctx *cx, const char *door, const c3d_file *a, cons
                        const c3d_info *in)
 {
     for (uint32_t p = 0; p < in->points; p++)
-        if (!CX_CHECK(cx, same_str(c3d_point_label(a, p), c3d_point_label(b, p)) &&
-                              same_str(c3d_point_description(a, p), c3d_point_description(b, p)),
+        if (!CX_CHECK(cx,
+                      same_str(c3d_point_label(a, p), c3d_point_label(b, p)) &&
+                          same_str(c3d_point_description(a, p), c3d_point_description(b, p)),
                       "%s: point %u label/description differs", door, p))
             return;
     for (uint32_t c = 0; c < in->analog_channels; c++) {
@@ -131,14 +140,16 @@ static void cmp_labels(corpus_ctx *cx, const char *door, const c3d_file *a, cons
         memset(&sa, 0, sizeof sa);
         memset(&sb, 0, sizeof sb);
         c3d_status s1 = c3d_analog_scaling(a, c, &sa), s2 = c3d_analog_scaling(b, c, &sb);
-        if (!CX_CHECK(cx, same_str(c3d_analog_label(a, c), c3d_analog_label(b, c)) &&
-                              same_str(c3d_analog_unit(a, c), c3d_analog_unit(b, c)) &&
-                              s1 == s2 && sa.offset == sb.offset && sa.scale == sb.scale &&
-                              sa.gen_scale == sb.gen_scale,
+        if (!CX_CHECK(cx,
+                      same_str(c3d_analog_label(a, c), c3d_analog_label(b, c)) &&
+                          same_str(c3d_analog_unit(a, c), c3d_analog_unit(b, c)) && s1 == s2 &&
+                          sa.offset == sb.offset && sa.scale == sb.scale &&
+                          sa.gen_scale == sb.gen_scale,
                       "%s: channel %u label/unit/scaling differs", door, c))
             return;
     }
-    CX_CHECK(cx, same_str(c3d_kind_units(a, C3D_KIND_MARKER), c3d_kind_units(b, C3D_KIND_MARKER)), "%s: point units differ", door);
+    CX_CHECK(cx, same_str(c3d_kind_units(a, C3D_KIND_MARKER), c3d_kind_units(b, C3D_KIND_MARKER)),
+             "%s: point units differ", door);
 }
 
 static void cmp_block(corpus_ctx *cx, const char *door, const char *what, const void *a,
@@ -177,12 +188,14 @@ static void cmp_files(corpus_ctx *cx, const char *door, const c3d_file *ref, con
     cmp_info(cx, door, &ia, &ib);
     CX_CHECK(cx, c3d_analog_samples(ref) == c3d_analog_samples(f),
              "%s: c3d_analog_samples %llu vs %llu from open_path", door,
-             (unsigned long long)c3d_analog_samples(f), (unsigned long long)c3d_analog_samples(ref));
+             (unsigned long long)c3d_analog_samples(f),
+             (unsigned long long)c3d_analog_samples(ref));
     const c3d_header *ha = c3d_file_header(ref), *hb = c3d_file_header(f);
     if (CX_CHECK(cx, ha != NULL && hb != NULL, "%s: header NULL", door))
-        CX_CHECK(cx, memcmp(ha->raw, hb->raw, sizeof ha->raw) == 0 &&
-                         ha->event_count == hb->event_count && ha->scale == hb->scale &&
-                         ha->frame_rate == hb->frame_rate,
+        CX_CHECK(cx,
+                 memcmp(ha->raw, hb->raw, sizeof ha->raw) == 0 &&
+                     ha->event_count == hb->event_count && ha->scale == hb->scale &&
+                     ha->frame_rate == hb->frame_rate,
                  "%s: header differs", door);
     cmp_params(cx, door, ref, f);
     cmp_events(cx, door, ref, f);
@@ -197,9 +210,10 @@ static void check_params_only(corpus_ctx *cx, const char *door, const c3d_file *
                               const c3d_file *f)
 {
     cmp_files(cx, door, ref, f, 0);
-    CX_CHECK(cx, c3d_points(f) == NULL && c3d_residuals(f) == NULL && c3d_cameras(f) == NULL &&
-                     c3d_point_word4(f) == NULL && c3d_analog_raw(f) == NULL &&
-                     c3d_analog_physical(f) == NULL,
+    CX_CHECK(cx,
+             c3d_points(f) == NULL && c3d_residuals(f) == NULL && c3d_cameras(f) == NULL &&
+                 c3d_point_word4(f) == NULL && c3d_analog_raw(f) == NULL &&
+                 c3d_analog_physical(f) == NULL,
              "%s: params-only open has data arrays", door);
     c3d_info in;
     memset(&in, 0, sizeof in);
@@ -237,8 +251,7 @@ static void check_file(corpus_ctx *cx, const char *rel)
     corpus_path(cx, rel, path, sizeof path);
     size_t size = 0;
     uint8_t *bytes = corpus_read_file(path, &size);
-    if (!CX_CHECK(cx, bytes != NULL, "cannot read %s", path))
-        return;
+    if (!CX_CHECK(cx, bytes != NULL, "cannot read %s", path)) return;
 
     c3d_file *fp = NULL, *fm = NULL, *fi = NULL, *pp = NULL, *pm = NULL;
     c3d_error ep, em, ei, epp, epm;
@@ -265,19 +278,15 @@ static void check_file(corpus_ctx *cx, const char *rel)
         CX_EQ_I(cx, "open_io status", si, C3D_OK);
         CX_EQ_I(cx, "open_path PARAMS_ONLY status", spp, C3D_OK);
         CX_EQ_I(cx, "open_memory PARAMS_ONLY status", spm, C3D_OK);
-        if (fp && fm)
-            cmp_files(cx, "open_memory", fp, fm, 1);
-        if (fp && fi)
-            cmp_files(cx, "open_io", fp, fi, 1);
-        if (fp && pp)
-            check_params_only(cx, "open_path PARAMS_ONLY", fp, pp);
-        if (fp && pm)
-            check_params_only(cx, "open_memory PARAMS_ONLY", fp, pm);
+        if (fp && fm) cmp_files(cx, "open_memory", fp, fm, 1);
+        if (fp && fi) cmp_files(cx, "open_io", fp, fi, 1);
+        if (fp && pp) check_params_only(cx, "open_path PARAMS_ONLY", fp, pp);
+        if (fp && pm) check_params_only(cx, "open_memory PARAMS_ONLY", fp, pm);
     } else {
         /* The table expects every sample to open: report the refusal. */
-        CX_FAIL(cx, "refused: %s (status %d) \"%s\" at offset %llu param \"%s\"",
-                c3d_strerror(sp), (int)sp, ep.message ? ep.message : "(null)",
-                (unsigned long long)ep.offset, ep.param);
+        CX_FAIL(cx, "refused: %s (status %d) \"%s\" at offset %llu param \"%s\"", c3d_strerror(sp),
+                (int)sp, ep.message ? ep.message : "(null)", (unsigned long long)ep.offset,
+                ep.param);
         CX_CHECK(cx, fp == NULL, "failed open_path left a handle");
         check_refusal(cx, "open_memory", sm, &em, sp, &ep, size);
         check_refusal(cx, "open_io", si, &ei, sp, &ep, size);
@@ -294,6 +303,5 @@ static void check_file(corpus_ctx *cx, const char *rel)
 
 void corpus_test_doors(corpus_ctx *cx)
 {
-    for (size_t i = 0; i < corpus_file_count(); i++)
-        check_file(cx, corpus_file_at(i));
+    for (size_t i = 0; i < corpus_file_count(); i++) check_file(cx, corpus_file_at(i));
 }

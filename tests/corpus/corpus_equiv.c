@@ -47,8 +47,7 @@ static int load(corpus_ctx *cx, const char *rel, loaded *l)
     l->rel = rel;
     corpus_set_file(cx, rel);
     l->f = corpus_open(cx, rel, 0);
-    if (l->f == NULL)
-        return 0;
+    if (l->f == NULL) return 0;
     if (!CX_CHECK(cx, c3d_file_info(l->f, &l->in) == C3D_OK, "c3d_file_info")) {
         c3d_close(l->f);
         l->f = NULL;
@@ -70,8 +69,8 @@ static int load(corpus_ctx *cx, const char *rel, loaded *l)
 }
 
 typedef struct pstats {
-    size_t coord_diff;    /* point-frames whose xyz differ at all */
-    size_t coord_over;    /* ... by more than the tolerance */
+    size_t coord_diff; /* point-frames whose xyz differ at all */
+    size_t coord_over; /* ... by more than the tolerance */
     double coord_max;
     size_t mask_diff, mask_plus1, res_diff, w4_diff, w4_plus256, nan_diff, invalid;
 } pstats;
@@ -81,14 +80,13 @@ static int cmp_points(corpus_ctx *cx, const loaded *a, const loaded *b, double t
 {
     memset(s, 0, sizeof *s);
     if (!CX_CHECK(cx, a->in.points == b->in.points && a->in.frames == b->in.frames,
-                  "%s vs %s: shapes differ (%u x %u vs %u x %u)", a->rel, b->rel,
-                  a->in.frames, a->in.points, b->in.frames, b->in.points))
+                  "%s vs %s: shapes differ (%u x %u vs %u x %u)", a->rel, b->rel, a->in.frames,
+                  a->in.points, b->in.frames, b->in.points))
         return 0;
     size_t n = (size_t)a->in.frames * a->in.points;
     for (size_t i = 0; i < n; i++) {
         int na = isnan(a->xyz[3 * i]), nb = isnan(b->xyz[3 * i]);
-        if (na)
-            s->invalid++;
+        if (na) s->invalid++;
         if (na != nb) {
             s->nan_diff++;
             continue;
@@ -98,29 +96,26 @@ static int cmp_points(corpus_ctx *cx, const loaded *a, const loaded *b, double t
             s->res_diff++;
         if (a->cam[i] != b->cam[i]) {
             s->mask_diff++;
-            if (b->cam[i] == a->cam[i] + 1)
-                s->mask_plus1++;
+            if (b->cam[i] == a->cam[i] + 1) s->mask_plus1++;
         }
         if (a->w4[i] != b->w4[i]) {
             s->w4_diff++;
-            if (b->w4[i] == a->w4[i] + 256.0f)
-                s->w4_plus256++;
+            if (b->w4[i] == a->w4[i] + 256.0f) s->w4_plus256++;
         }
-        if (na)
-            continue;
+        if (na) continue;
         int differs = 0;
         for (int k = 0; k < 3; k++) {
             double d = fabs((double)a->xyz[3 * i + (size_t)k] - (double)b->xyz[3 * i + (size_t)k]);
-            if (d > 0)
-                differs = 1;
-            if (d > s->coord_max)
-                s->coord_max = d;
+            if (d > 0) differs = 1;
+            if (d > s->coord_max) s->coord_max = d;
             if (!(d <= tol)) {
                 if (s->coord_over == 0)
-                    CX_FAIL(cx, "%s vs %s: frame index %zu point %zu coordinate %d: %.9g vs %.9g "
-                            "(tolerance %.9g)", a->rel, b->rel, i / a->in.points,
-                            i % a->in.points, k, (double)a->xyz[3 * i + (size_t)k],
-                            (double)b->xyz[3 * i + (size_t)k], tol);
+                    CX_FAIL(cx,
+                            "%s vs %s: frame index %zu point %zu coordinate %d: %.9g vs %.9g "
+                            "(tolerance %.9g)",
+                            a->rel, b->rel, i / a->in.points, i % a->in.points, k,
+                            (double)a->xyz[3 * i + (size_t)k], (double)b->xyz[3 * i + (size_t)k],
+                            tol);
                 s->coord_over++;
             }
         }
@@ -128,15 +123,16 @@ static int cmp_points(corpus_ctx *cx, const loaded *a, const loaded *b, double t
     }
     cx->checks++;
     if (s->coord_over > 0)
-        CX_FAIL(cx, "%s vs %s: %zu point-frames beyond tolerance (max diff %.9g)", a->rel,
-                b->rel, s->coord_over, s->coord_max);
+        CX_FAIL(cx, "%s vs %s: %zu point-frames beyond tolerance (max diff %.9g)", a->rel, b->rel,
+                s->coord_over, s->coord_max);
     return 1;
 }
 
 static void cmp_analog(corpus_ctx *cx, const loaded *a, const loaded *b)
 {
-    if (!CX_CHECK(cx, a->in.analog_channels == b->in.analog_channels &&
-                          c3d_analog_samples(a->f) == c3d_analog_samples(b->f),
+    if (!CX_CHECK(cx,
+                  a->in.analog_channels == b->in.analog_channels &&
+                      c3d_analog_samples(a->f) == c3d_analog_samples(b->f),
                   "%s vs %s: analog shapes differ", a->rel, b->rel))
         return;
     size_t n = (size_t)c3d_analog_samples(a->f) * a->in.analog_channels;
@@ -144,15 +140,14 @@ static void cmp_analog(corpus_ctx *cx, const loaded *a, const loaded *b)
     for (size_t i = 0; i < n; i++) {
         if (a->araw[i] != b->araw[i]) {
             raw_diff++;
-            if (first == n)
-                first = i;
+            if (first == n) first = i;
         }
         double pa = a->aphys[i], pb = b->aphys[i];
-        if (!(fabs(pa - pb) <= 1e-12 * fabs(pa)))
-            phys_diff++;
+        if (!(fabs(pa - pb) <= 1e-12 * fabs(pa))) phys_diff++;
     }
-    CX_CHECK(cx, raw_diff == 0, "%s vs %s: %zu raw analog values differ (first at %zu: %.9g vs %.9g)",
-             a->rel, b->rel, raw_diff, first, first < n ? (double)a->araw[first] : 0.0,
+    CX_CHECK(cx, raw_diff == 0,
+             "%s vs %s: %zu raw analog values differ (first at %zu: %.9g vs %.9g)", a->rel, b->rel,
+             raw_diff, first, first < n ? (double)a->araw[first] : 0.0,
              first < n ? (double)b->araw[first] : 0.0);
     CX_CHECK(cx, phys_diff == 0, "%s vs %s: %zu physical analog values differ", a->rel, b->rel,
              phys_diff);
@@ -163,18 +158,16 @@ static void cmp_param_sets(corpus_ctx *cx, const loaded *a, const loaded *b, siz
                            const char *const *skip)
 {
     CX_EQ_U(cx, "parameter count", c3d_param_count(a->f), count);
-    CX_CHECK(cx, c3d_param_count(b->f) == count, "%s: %zu parameters, expected %zu (as %s)",
-             b->rel, c3d_param_count(b->f), count, a->rel);
+    CX_CHECK(cx, c3d_param_count(b->f) == count, "%s: %zu parameters, expected %zu (as %s)", b->rel,
+             c3d_param_count(b->f), count, a->rel);
     for (size_t i = 0; i < c3d_param_count(a->f); i++) {
         const c3d_param *pa = c3d_param_at(a->f, i);
         char name[160];
         snprintf(name, sizeof name, "%s:%s", c3d_param_group_name(pa), c3d_param_name(pa));
         int skipped = 0;
         for (const char *const *s = skip; s && *s; s++)
-            if (strcmp(*s, name) == 0)
-                skipped = 1;
-        if (skipped)
-            continue;
+            if (strcmp(*s, name) == 0) skipped = 1;
+        if (skipped) continue;
         const c3d_param *pb = c3d_find_param(b->f, name);
         if (!CX_CHECK(cx, pb != NULL, "%s: parameter %s missing (present in %s)", b->rel, name,
                       a->rel))
@@ -193,8 +186,7 @@ static void cmp_param_sets(corpus_ctx *cx, const loaded *a, const loaded *b, siz
         } else if (same && ne > 0) {
             double *va = calloc(ne, sizeof *va), *vb = calloc(ne, sizeof *vb);
             same = va && vb && c3d_param_doubles(pa, va, ne) == C3D_OK &&
-                   c3d_param_doubles(pb, vb, ne) == C3D_OK &&
-                   memcmp(va, vb, ne * sizeof *va) == 0;
+                   c3d_param_doubles(pb, vb, ne) == C3D_OK && memcmp(va, vb, ne * sizeof *va) == 0;
             free(va);
             free(vb);
         }
@@ -211,10 +203,8 @@ static void check_header_events(corpus_ctx *cx, const loaded *l, const char *con
     size_t got = 0;
     for (size_t i = 0; i < c3d_event_count(l->f); i++) {
         c3d_event e;
-        if (c3d_event_at(l->f, i, &e) != C3D_OK || e.source != C3D_EVENT_HEADER)
-            continue;
-        if (got < n)
-            CX_EQ_STR(cx, "header event label", e.label, labels[got]);
+        if (c3d_event_at(l->f, i, &e) != C3D_OK || e.source != C3D_EVENT_HEADER) continue;
+        if (got < n) CX_EQ_STR(cx, "header event label", e.label, labels[got]);
         got++;
     }
     CX_EQ_U(cx, "header events in the event list", got, n);
@@ -222,8 +212,7 @@ static void check_header_events(corpus_ctx *cx, const loaded *l, const char *con
 
 static void close_all(loaded *l, size_t n)
 {
-    for (size_t i = 0; i < n; i++)
-        c3d_close(l[i].f);
+    for (size_t i = 0; i < n; i++) c3d_close(l[i].f);
 }
 
 void corpus_test_equiv_sample01(corpus_ctx *cx)
@@ -240,8 +229,7 @@ void corpus_test_equiv_sample01(corpus_ctx *cx)
     static const char *const hev[] = {"RIC", "RHS", "RTO"};
     loaded l[N];
     int ok = 1;
-    for (size_t i = 0; i < N; i++)
-        ok &= load(cx, files[i], &l[i]);
+    for (size_t i = 0; i < N; i++) ok &= load(cx, files[i], &l[i]);
     if (!ok) {
         close_all(l, N);
         return;
@@ -271,8 +259,8 @@ void corpus_test_equiv_sample01(corpus_ctx *cx)
         const c3d_param *sc = c3d_find_param(l[i].f, "POINT:SCALE");
         double v = 0;
         if (CX_CHECK(cx, sc && c3d_param_double(sc, 0, &v) == C3D_OK, "POINT:SCALE"))
-            CX_NEAR(cx, "POINT:SCALE", v, int_b ? (double)0.0833333358168602f
-                                                : (double)-0.0833333358168602f, 0.0);
+            CX_NEAR(cx, "POINT:SCALE", v,
+                    int_b ? (double)0.0833333358168602f : (double)-0.0833333358168602f, 0.0);
         check_header_events(cx, &l[i], hev, 3);
     }
     check_header_events(cx, pi, hev, 3);
@@ -282,7 +270,7 @@ void corpus_test_equiv_sample01(corpus_ctx *cx)
 void corpus_test_equiv_sample02(corpus_ctx *cx)
 {
     static const char *const files[] = {
-        "sample_02/pc_int.c3d", "sample_02/sgi_int.c3d", "sample_02/dec_int.c3d",
+        "sample_02/pc_int.c3d",  "sample_02/sgi_int.c3d",  "sample_02/dec_int.c3d",
         "sample_02/pc_real.c3d", "sample_02/sgi_real.c3d", "sample_02/dec_real.c3d",
     };
     enum { N = sizeof files / sizeof files[0] };
@@ -291,8 +279,7 @@ void corpus_test_equiv_sample02(corpus_ctx *cx)
                                       "LMS", "STOP", "LTO", "EOF"};
     loaded l[N];
     int ok = 1;
-    for (size_t i = 0; i < N; i++)
-        ok &= load(cx, files[i], &l[i]);
+    for (size_t i = 0; i < N; i++) ok &= load(cx, files[i], &l[i]);
     if (!ok) {
         close_all(l, N);
         return;
@@ -349,7 +336,6 @@ void corpus_test_equiv_sample02(corpus_ctx *cx)
     check_header_events(cx, pc, hev, 9);
     check_header_events(cx, sgi, hev, 9);
     check_header_events(cx, dec, hev, 8); /* dec_int: 8 header events, no EOF */
-    for (size_t i = 3; i < N; i++)
-        check_header_events(cx, &l[i], hev, 9);
+    for (size_t i = 3; i < N; i++) check_header_events(cx, &l[i], hev, 9);
     close_all(l, N);
 }

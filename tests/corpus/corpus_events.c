@@ -55,19 +55,16 @@ static void check_event_group(corpus_ctx *cx, const char *rel, const event_spot 
 {
     corpus_set_file(cx, rel);
     c3d_file *f = corpus_open(cx, rel, 0);
-    if (f == NULL)
-        return;
+    if (f == NULL) return;
     CX_EQ_U(cx, "c3d_event_count", c3d_event_count(f), n);
     size_t k = 0;
     for (size_t i = 0; i < c3d_event_count(f); i++) {
         c3d_event e;
         memset(&e, 0, sizeof e);
-        if (!CX_CHECK(cx, c3d_event_at(f, i, &e) == C3D_OK, "c3d_event_at(%zu)", i))
-            continue;
+        if (!CX_CHECK(cx, c3d_event_at(f, i, &e) == C3D_OK, "c3d_event_at(%zu)", i)) continue;
         if (!CX_CHECK(cx, e.source == C3D_EVENT_PARAMETER, "event %zu is not from EVENT", i))
             continue;
-        if (k >= n)
-            break;
+        if (k >= n) break;
         char what[64];
         const event_spot *x = &ev[k];
         snprintf(what, sizeof what, "EVENT %zu label", k);
@@ -116,13 +113,11 @@ static const header_event s01[] = {
     {"RTO", 7.320000171661377, 367},
 };
 
-static void check_header_events(corpus_ctx *cx, const char *rel, const header_event *ev,
-                                size_t n)
+static void check_header_events(corpus_ctx *cx, const char *rel, const header_event *ev, size_t n)
 {
     corpus_set_file(cx, rel);
     c3d_file *f = corpus_open(cx, rel, 0);
-    if (f == NULL)
-        return;
+    if (f == NULL) return;
     const c3d_header *h = c3d_file_header(f);
     CX_EQ_U(cx, "header.event_label_key", h->event_label_key, 12345);
     CX_EQ_I(cx, "header.event_count", h->event_count, (long long)n);
@@ -130,8 +125,7 @@ static void check_header_events(corpus_ctx *cx, const char *rel, const header_ev
     for (size_t i = 0; i < c3d_event_count(f) && k < n; i++) {
         c3d_event e;
         memset(&e, 0, sizeof e);
-        if (c3d_event_at(f, i, &e) != C3D_OK || e.source != C3D_EVENT_HEADER)
-            continue;
+        if (c3d_event_at(f, i, &e) != C3D_OK || e.source != C3D_EVENT_HEADER) continue;
         char what[64];
         snprintf(what, sizeof what, "header event %zu label", k);
         CX_EQ_STR(cx, what, e.label, ev[k].label);
@@ -191,11 +185,9 @@ static void check_labels(corpus_ctx *cx, const c3d_file *f, const size_t *pidx,
 
 static int printable_name(const char *s)
 {
-    if (s == NULL || *s == '\0')
-        return 0;
+    if (s == NULL || *s == '\0') return 0;
     for (; *s; s++)
-        if ((unsigned char)*s < 0x20 || (unsigned char)*s > 0x7e)
-            return 0;
+        if ((unsigned char)*s < 0x20 || (unsigned char)*s > 0x7e) return 0;
     return 1;
 }
 
@@ -309,8 +301,8 @@ void corpus_test_labels_params(corpus_ctx *cx)
             CX_EQ_STR(cx, "last parameter group", c3d_param_group_name(last), "PROCESSING");
             CX_EQ_U(cx, "last parameter offset", c3d_param_offset(last), 95644);
             CX_EQ_STR(cx, "parameter 1000", c3d_param_name(p1000), "LStaticOffsetFFXRot");
-            CX_CHECK(cx, c3d_param_double(p1000, 0, &v) == C3D_OK &&
-                             v == (double)-45.707298278808594f,
+            CX_CHECK(cx,
+                     c3d_param_double(p1000, 0, &v) == C3D_OK && v == (double)-45.707298278808594f,
                      "parameter 1000 value %.17g", v);
         }
         const c3d_param *sw = c3d_find_param(f, "MANUFACTURER:SOFTWARE");
@@ -382,10 +374,10 @@ void corpus_test_labels_params(corpus_ctx *cx)
         const char *rel = corpus_file_at(i);
         corpus_set_file(cx, rel);
         f = corpus_open(cx, rel, C3D_OPEN_PARAMS_ONLY);
-        if (f == NULL)
-            continue;
-        CX_CHECK(cx, c3d_find_param(f, "POINT:LABELS2") == NULL &&
-                         c3d_find_param(f, "ANALOG:LABELS2") == NULL,
+        if (f == NULL) continue;
+        CX_CHECK(cx,
+                 c3d_find_param(f, "POINT:LABELS2") == NULL &&
+                     c3d_find_param(f, "ANALOG:LABELS2") == NULL,
                  "unexpected LABELS2");
         c3d_close(f);
     }

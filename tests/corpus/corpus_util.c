@@ -20,8 +20,7 @@ int corpus_fail(corpus_ctx *cx, const char *file, int line, const char *fmt, ...
         return 0;
     }
     const char *base = strrchr(file, '/');
-    fprintf(stderr, "FAIL [%s] %s:%d: ", cx->where ? cx->where : "-",
-            base ? base + 1 : file, line);
+    fprintf(stderr, "FAIL [%s] %s:%d: ", cx->where ? cx->where : "-", base ? base + 1 : file, line);
     va_list ap;
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
@@ -34,41 +33,36 @@ int corpus_eq_u(corpus_ctx *cx, const char *file, int line, const char *what,
                 unsigned long long got, unsigned long long expected)
 {
     cx->checks++;
-    if (got == expected)
-        return 1;
+    if (got == expected) return 1;
     return corpus_fail(cx, file, line, "%s: got %llu, expected %llu", what, got, expected);
 }
 
-int corpus_eq_i(corpus_ctx *cx, const char *file, int line, const char *what,
-                long long got, long long expected)
+int corpus_eq_i(corpus_ctx *cx, const char *file, int line, const char *what, long long got,
+                long long expected)
 {
     cx->checks++;
-    if (got == expected)
-        return 1;
+    if (got == expected) return 1;
     return corpus_fail(cx, file, line, "%s: got %lld, expected %lld", what, got, expected);
 }
 
-int corpus_near(corpus_ctx *cx, const char *file, int line, const char *what,
-                double got, double expected, double tol)
+int corpus_near(corpus_ctx *cx, const char *file, int line, const char *what, double got,
+                double expected, double tol)
 {
     cx->checks++;
     if (isnan(expected)) {
-        if (isnan(got))
-            return 1;
+        if (isnan(got)) return 1;
         return corpus_fail(cx, file, line, "%s: got %.17g, expected NaN", what, got);
     }
-    if (fabs(got - expected) <= tol)
-        return 1;
-    return corpus_fail(cx, file, line, "%s: got %.17g, expected %.17g (tol %g)", what,
-                       got, expected, tol);
+    if (fabs(got - expected) <= tol) return 1;
+    return corpus_fail(cx, file, line, "%s: got %.17g, expected %.17g (tol %g)", what, got,
+                       expected, tol);
 }
 
-int corpus_eq_str(corpus_ctx *cx, const char *file, int line, const char *what,
-                  const char *got, const char *expected)
+int corpus_eq_str(corpus_ctx *cx, const char *file, int line, const char *what, const char *got,
+                  const char *expected)
 {
     cx->checks++;
-    if (got != NULL && expected != NULL && strcmp(got, expected) == 0)
-        return 1;
+    if (got != NULL && expected != NULL && strcmp(got, expected) == 0) return 1;
     return corpus_fail(cx, file, line, "%s: got \"%s\", expected \"%s\"", what,
                        got ? got : "(null)", expected ? expected : "(null)");
 }
@@ -88,8 +82,7 @@ char *corpus_path(const corpus_ctx *cx, const char *rel, char *buf, size_t size)
 uint8_t *corpus_read_file(const char *path, size_t *size)
 {
     FILE *fp = fopen(path, "rb");
-    if (fp == NULL)
-        return NULL;
+    if (fp == NULL) return NULL;
     uint8_t *buf = NULL;
     size_t len = 0, cap = 0;
     for (;;) {
@@ -106,8 +99,7 @@ uint8_t *corpus_read_file(const char *path, size_t *size)
         }
         size_t n = fread(buf + len, 1, cap - len, fp);
         len += n;
-        if (n == 0)
-            break;
+        if (n == 0) break;
     }
     int bad = ferror(fp);
     fclose(fp);
@@ -119,22 +111,23 @@ uint8_t *corpus_read_file(const char *path, size_t *size)
     return buf;
 }
 
-c3d_status corpus_open_path(const char *path, unsigned flags, c3d_file **out,
-                            c3d_error *err)
+c3d_status corpus_open_path(const char *path, unsigned flags, c3d_file **out, c3d_error *err)
 {
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
+    memset(&opt, 0, sizeof opt);
+    opt.size = sizeof opt;
     opt.flags = flags;
     memset(err, 0, sizeof *err);
     *out = NULL;
     return c3d_open_path(out, path, &opt, err);
 }
 
-c3d_status corpus_open_memory(const uint8_t *bytes, size_t size, unsigned flags,
-                              c3d_file **out, c3d_error *err)
+c3d_status corpus_open_memory(const uint8_t *bytes, size_t size, unsigned flags, c3d_file **out,
+                              c3d_error *err)
 {
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
+    memset(&opt, 0, sizeof opt);
+    opt.size = sizeof opt;
     opt.flags = flags;
     memset(err, 0, sizeof *err);
     *out = NULL;
@@ -151,13 +144,10 @@ typedef struct mem_io {
 static int64_t mem_read(void *ctx, void *buf, size_t n)
 {
     mem_io *m = ctx;
-    if (m->pos >= m->size)
-        return 0;
+    if (m->pos >= m->size) return 0;
     size_t left = m->size - m->pos;
-    if (n > left)
-        n = left;
-    if (m->chunk > 0 && n > m->chunk)
-        n = m->chunk;
+    if (n > left) n = left;
+    if (m->chunk > 0 && n > m->chunk) n = m->chunk;
     memcpy(buf, m->bytes + m->pos, n);
     m->pos += n;
     return (int64_t)n;
@@ -166,8 +156,7 @@ static int64_t mem_read(void *ctx, void *buf, size_t n)
 static int mem_seek(void *ctx, uint64_t offset)
 {
     mem_io *m = ctx;
-    if (offset > m->size)
-        return -1;
+    if (offset > m->size) return -1;
     m->pos = (size_t)offset;
     return 0;
 }
@@ -178,8 +167,8 @@ static int64_t mem_size(void *ctx)
     return (int64_t)m->size;
 }
 
-c3d_status corpus_open_io(const uint8_t *bytes, size_t size, size_t chunk,
-                          unsigned flags, c3d_file **out, c3d_error *err)
+c3d_status corpus_open_io(const uint8_t *bytes, size_t size, size_t chunk, unsigned flags,
+                          c3d_file **out, c3d_error *err)
 {
     mem_io m = {bytes, size, 0, chunk};
     c3d_io io;
@@ -188,7 +177,8 @@ c3d_status corpus_open_io(const uint8_t *bytes, size_t size, size_t chunk,
     io.size = mem_size;
     io.ctx = &m;
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
+    memset(&opt, 0, sizeof opt);
+    opt.size = sizeof opt;
     opt.flags = flags;
     memset(err, 0, sizeof *err);
     *out = NULL;
@@ -218,8 +208,7 @@ size_t corpus_diag_count(const c3d_file *f, c3d_diagnostic_code code)
     size_t n = 0, total = c3d_diagnostic_count(f);
     for (size_t i = 0; i < total; i++) {
         c3d_diagnostic d;
-        if (c3d_diagnostic_at(f, i, &d) == C3D_OK && d.code == code)
-            n++;
+        if (c3d_diagnostic_at(f, i, &d) == C3D_OK && d.code == code) n++;
     }
     return n;
 }

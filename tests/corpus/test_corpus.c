@@ -49,8 +49,7 @@ static int is_dir(const char *path)
 int main(int argc, char **argv)
 {
     const char *dir = getenv("C3D_SAMPLES");
-    if (dir == NULL || dir[0] == '\0')
-        dir = C3D_SAMPLES_DIR;
+    if (dir == NULL || dir[0] == '\0') dir = C3D_SAMPLES_DIR;
     if (!is_dir(dir)) {
         printf("SKIP: samples not found at %s\n", dir);
         return 77;
@@ -74,10 +73,8 @@ int main(int argc, char **argv)
     for (size_t g = 0; g < sizeof groups / sizeof groups[0]; g++) {
         int selected = argc <= 1;
         for (int a = 1; a < argc; a++)
-            if (strcmp(argv[a], groups[g].name) == 0)
-                selected = 1;
-        if (!selected)
-            continue;
+            if (strcmp(argv[a], groups[g].name) == 0) selected = 1;
+        if (!selected) continue;
         long before = cx.failures, checks = cx.checks;
         groups[g].run(&cx);
         ran++;

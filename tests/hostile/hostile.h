@@ -19,13 +19,13 @@
 /* ---- allocator ------------------------------------------------------------ */
 
 typedef struct hz_alloc {
-    size_t calls;       /* malloc + realloc calls                              */
-    size_t fail_at;     /* fail call number fail_at (1-based); 0 = never       */
-    size_t cap;         /* refuse a block that would take live bytes past cap; 0 = none */
-    size_t failed;      /* calls refused                                       */
-    size_t live;        /* blocks not freed                                    */
+    size_t calls;   /* malloc + realloc calls                              */
+    size_t fail_at; /* fail call number fail_at (1-based); 0 = never       */
+    size_t cap;     /* refuse a block that would take live bytes past cap; 0 = none */
+    size_t failed;  /* calls refused                                       */
+    size_t live;    /* blocks not freed                                    */
     size_t live_bytes, peak_bytes;
-    size_t bad_frees;   /* pointers this allocator did not hand out            */
+    size_t bad_frees; /* pointers this allocator did not hand out            */
 } hz_alloc;
 
 typedef union hz_head {
@@ -52,18 +52,15 @@ static inline int hz_refuse(hz_alloc *a, size_t old, size_t n)
 static inline void hz_account(hz_alloc *a, size_t old, size_t n)
 {
     a->live_bytes = a->live_bytes - old + n;
-    if (a->live_bytes > a->peak_bytes)
-        a->peak_bytes = a->live_bytes;
+    if (a->live_bytes > a->peak_bytes) a->peak_bytes = a->live_bytes;
 }
 
 static inline void *hz_malloc(void *ctx, size_t n)
 {
     hz_alloc *a = ctx;
-    if (hz_refuse(a, 0, n) || n > SIZE_MAX - sizeof(hz_head))
-        return NULL;
+    if (hz_refuse(a, 0, n) || n > SIZE_MAX - sizeof(hz_head)) return NULL;
     hz_head *b = malloc(sizeof *b + n);
-    if (b == NULL)
-        return NULL;
+    if (b == NULL) return NULL;
     b->h.magic = HZ_MAGIC;
     b->h.size = n;
     a->live++;
@@ -74,8 +71,7 @@ static inline void *hz_malloc(void *ctx, size_t n)
 static inline void hz_free(void *ctx, void *p)
 {
     hz_alloc *a = ctx;
-    if (p == NULL)
-        return;
+    if (p == NULL) return;
     hz_head *b = (hz_head *)p - 1;
     if (b->h.magic != HZ_MAGIC) {
         a->bad_frees++;
@@ -90,19 +86,16 @@ static inline void hz_free(void *ctx, void *p)
 static inline void *hz_realloc(void *ctx, void *p, size_t n)
 {
     hz_alloc *a = ctx;
-    if (p == NULL)
-        return hz_malloc(ctx, n);
+    if (p == NULL) return hz_malloc(ctx, n);
     hz_head *b = (hz_head *)p - 1;
     if (b->h.magic != HZ_MAGIC) {
         a->bad_frees++;
         return NULL;
     }
     size_t old = b->h.size;
-    if (hz_refuse(a, old, n) || n > SIZE_MAX - sizeof(hz_head))
-        return NULL;
+    if (hz_refuse(a, old, n) || n > SIZE_MAX - sizeof(hz_head)) return NULL;
     hz_head *nb = realloc(b, sizeof *nb + n);
-    if (nb == NULL)
-        return NULL;
+    if (nb == NULL) return NULL;
     nb->h.size = n;
     hz_account(a, old, n);
     return nb + 1;
@@ -119,8 +112,7 @@ static inline c3d_allocator hz_allocator(hz_alloc *a)
 static inline uint8_t *hz_read_file(const char *path, size_t *size)
 {
     FILE *fp = fopen(path, "rb");
-    if (fp == NULL)
-        return NULL;
+    if (fp == NULL) return NULL;
     uint8_t *b = NULL;
     if (fseek(fp, 0, SEEK_END) == 0) {
         long n = ftell(fp);
@@ -142,10 +134,9 @@ static inline int hz_have_samples(void)
     return stat(samples_dir(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-#define HZ_NEED_SAMPLES()                                                        \
-    do {                                                                         \
-        if (!hz_have_samples())                                                  \
-            SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());    \
+#define HZ_NEED_SAMPLES()                                                                          \
+    do {                                                                                           \
+        if (!hz_have_samples()) SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());  \
     } while (0)
 
 static inline int hz_is_c3d(const char *name)
@@ -165,41 +156,34 @@ static inline int hz_cmp(const void *a, const void *b)
 static inline size_t hz_find_c3d(const char *dir, char ***list, size_t n)
 {
     DIR *d = opendir(dir);
-    if (d == NULL)
-        return n;
+    if (d == NULL) return n;
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
-        if (e->d_name[0] == '.')
-            continue;
+        if (e->d_name[0] == '.') continue;
         char path[4096];
         snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
         struct stat st;
-        if (stat(path, &st) != 0)
-            continue;
+        if (stat(path, &st) != 0) continue;
         if (S_ISDIR(st.st_mode)) {
             n = hz_find_c3d(path, list, n);
         } else if (hz_is_c3d(e->d_name)) {
             char **l = realloc(*list, (n + 1) * sizeof *l);
-            if (l == NULL)
-                break;
+            if (l == NULL) break;
             *list = l;
             l[n] = malloc(strlen(path) + 1);
-            if (l[n] == NULL)
-                break;
+            if (l[n] == NULL) break;
             memcpy(l[n], path, strlen(path) + 1);
             n++;
         }
     }
     closedir(d);
-    if (n > 1)
-        qsort(*list, n, sizeof **list, hz_cmp);
+    if (n > 1) qsort(*list, n, sizeof **list, hz_cmp);
     return n;
 }
 
 static inline void hz_free_list(char **list, size_t n)
 {
-    for (size_t i = 0; i < n; i++)
-        free(list[i]);
+    for (size_t i = 0; i < n; i++) free(list[i]);
     free(list);
 }
 

@@ -26,15 +26,14 @@
  * (the counts are 16-bit) but not one the file length bounds.  Generating
  * missing labels on demand would remove it. */
 #define BOUND_FACTOR 8u
-#define BOUND_SLACK (8u * 1024u * 1024u)
+#define BOUND_SLACK  (8u * 1024u * 1024u)
 /* Allocations: a few per declared point and channel (label, description,
  * unit; at most 65535 of each kind) and per stored byte, never a product of
  * two counts. */
 #define CALLS_PER_DECLARED 4u
-#define CALLS_PER_BYTE 1u
-#define CALLS_SLACK 1000u
-#define CALLS_BOUND(size) \
-    (CALLS_PER_DECLARED * 2u * 65535u + CALLS_PER_BYTE * (size) + CALLS_SLACK)
+#define CALLS_PER_BYTE     1u
+#define CALLS_SLACK        1000u
+#define CALLS_BOUND(size)  (CALLS_PER_DECLARED * 2u * 65535u + CALLS_PER_BYTE * (size) + CALLS_SLACK)
 
 static void base(c3dgen *g, long points, long channels, long spf, double frames)
 {
@@ -44,8 +43,7 @@ static void base(c3dgen *g, long points, long channels, long spf, double frames)
     c3dgen_param_float(g, "POINT", "RATE", g->point_rate);
     c3dgen_param_data_start(g);
     c3dgen_param_int(g, "POINT", "FRAMES", frames > 65535 ? 65535 : (long)frames);
-    if (frames > 65535)
-        c3dgen_param_float(g, "POINT", "LONG_FRAMES", frames);
+    if (frames > 65535) c3dgen_param_float(g, "POINT", "LONG_FRAMES", frames);
     c3dgen_group(g, 2, "ANALOG", "");
     c3dgen_param_int(g, "ANALOG", "USED", channels);
     c3dgen_param_float(g, "ANALOG", "RATE", g->point_rate * (double)spf);
@@ -58,8 +56,7 @@ static uint8_t *build_with_data(c3dgen *g, size_t blocks, size_t *size)
     size_t n;
     uint8_t *b = c3dgen_build(g, &n);
     uint8_t *big = calloc(n + blocks * 512, 1);
-    if (big != NULL)
-        memcpy(big, b, n);
+    if (big != NULL) memcpy(big, b, n);
     free(b);
     *size = n + blocks * 512;
     return big;
@@ -114,7 +111,8 @@ static size_t make_files(crafted *c)
     int r = c3dgen_param_raw(g, 3, "CUBE", C3DGEN_FLOAT32, 3, dims, &one, NULL, NULL);
     size_t size;
     uint8_t *b = c3dgen_build(g, &size);
-    size_t at = (size_t)c3dgen_record_offset(g, r) + 2 + 4 + 2 + 2; /* nlen id "CUBE" next type ndims */
+    size_t at =
+        (size_t)c3dgen_record_offset(g, r) + 2 + 4 + 2 + 2; /* nlen id "CUBE" next type ndims */
     b[at] = b[at + 1] = b[at + 2] = 255;
     c[n].name = "a parameter declaring 66 MB of values";
     c[n].bytes = b;
@@ -132,10 +130,10 @@ static size_t make_files(crafted *c)
     c3dgen_group(g, 5, "OTHER", "");
     c3dgen_param_int(g, "OTHER", "X", 1);
     b = c3dgen_build(g, &size);
-    c3dgen_put_header_u16(b, 2, 65535, C3DGEN_INTEL);  /* points */
-    c3dgen_put_header_u16(b, 3, 65535, C3DGEN_INTEL);  /* analog words per frame */
-    c3dgen_put_header_u16(b, 10, 1, C3DGEN_INTEL);     /* samples per frame */
-    c3dgen_put_header_u16(b, 5, 65535, C3DGEN_INTEL);  /* last frame */
+    c3dgen_put_header_u16(b, 2, 65535, C3DGEN_INTEL); /* points */
+    c3dgen_put_header_u16(b, 3, 65535, C3DGEN_INTEL); /* analog words per frame */
+    c3dgen_put_header_u16(b, 10, 1, C3DGEN_INTEL);    /* samples per frame */
+    c3dgen_put_header_u16(b, 5, 65535, C3DGEN_INTEL); /* last frame */
     c[n].name = "parameters without POINT/ANALOG, header counts 65535";
     c[n].bytes = b;
     c[n].size = size;
@@ -195,8 +193,8 @@ static void test_peak_bounded_by_input(test_ctx *t)
                (double)a.peak_bytes / (double)c[i].size, a.calls, dt);
         CHECK_MSG(a.peak_bytes <= bound, "%s: peak allocation %zu > bound %zu", c[i].name,
                   a.peak_bytes, bound);
-        CHECK_MSG(a.calls <= CALLS_BOUND(c[i].size), "%s: %zu allocations > bound %zu",
-                  c[i].name, a.calls, (size_t)CALLS_BOUND(c[i].size));
+        CHECK_MSG(a.calls <= CALLS_BOUND(c[i].size), "%s: %zu allocations > bound %zu", c[i].name,
+                  a.calls, (size_t)CALLS_BOUND(c[i].size));
         if (st == C3D_OK) {
             a.peak_bytes = a.live_bytes;
             fz_walk_all(f);
@@ -255,8 +253,7 @@ static void test_capped_allocator(test_ctx *t)
     for (size_t i = 0; i < sizeof samples / sizeof samples[0] && hz_have_samples(); i++) {
         char path[4096];
         snprintf(path, sizeof path, "%s/%s", samples_dir(), samples[i]);
-        if ((bytes = hz_read_file(path, &size)) != NULL)
-            cap_sweep(t, samples[i], bytes, size);
+        if ((bytes = hz_read_file(path, &size)) != NULL) cap_sweep(t, samples[i], bytes, size);
         free(bytes);
     }
 }
@@ -268,8 +265,7 @@ static void test_counts_beyond_16_bits(test_ctx *t)
     crafted c[16];
     size_t n = make_files(c), k = n;
     for (size_t i = 0; i < n; i++)
-        if (strstr(c[i].name, "as floats"))
-            k = i;
+        if (strstr(c[i].name, "as floats")) k = i;
     REQUIRE(k < n);
     c3d_file *f = NULL;
     REQUIRE(c3d_open_memory(&f, c[k].bytes, c[k].size, NULL, NULL) == C3D_OK);
@@ -282,16 +278,14 @@ static void test_counts_beyond_16_bits(test_ctx *t)
     for (size_t i = 0; i < c3d_diagnostic_count(f); i++) {
         c3d_diagnostic d;
         c3d_diagnostic_at(f, i, &d);
-        if (d.code == C3D_DIAG_BAD_VALUE && strstr(d.message, "more than a 16-bit count"))
-            bad++;
+        if (d.code == C3D_DIAG_BAD_VALUE && strstr(d.message, "more than a 16-bit count")) bad++;
     }
     CHECK_MSG(bad == 3, "%d diagnostics for the three counts", bad);
     c3d_close(f);
     c3d_open_options o = {sizeof(c3d_open_options), NULL, C3D_OPEN_STRICT, 0};
     f = NULL;
     CHECK(c3d_open_memory(&f, c[k].bytes, c[k].size, &o, NULL) != C3D_OK && f == NULL);
-    for (size_t i = 0; i < n; i++)
-        free(c[i].bytes);
+    for (size_t i = 0; i < n; i++) free(c[i].bytes);
 }
 
 int main(void)

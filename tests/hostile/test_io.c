@@ -32,7 +32,8 @@ static size_t load_inputs(input *in)
     static const char *const samples[] = {
         "sample_16/basketball.c3d", "sample_10/TYPE-2.C3D", "sample_30/admarche2.c3d",
         "sample_18/bad_parameter_section.c3d", "sample_02/sgi_real.c3d"};
-    for (size_t i = 0; i < sizeof samples / sizeof samples[0] && hz_have_samples() && !hz_quick(); i++) {
+    for (size_t i = 0; i < sizeof samples / sizeof samples[0] && hz_have_samples() && !hz_quick();
+         i++) {
         char path[4096];
         snprintf(path, sizeof path, "%s/%s", samples_dir(), samples[i]);
         if ((in[n].bytes = hz_read_file(path, &in[n].size)) != NULL)
@@ -43,8 +44,7 @@ static size_t load_inputs(input *in)
 
 static void free_inputs(input *in, size_t n)
 {
-    for (size_t i = 0; i < n; i++)
-        free(in[i].bytes);
+    for (size_t i = 0; i < n; i++) free(in[i].bytes);
 }
 
 /* Everything observable is the same. */
@@ -73,8 +73,7 @@ static void check_same(test_ctx *t, const c3d_file *a, const c3d_file *b, int sa
                   "%s: diagnostic %zu: \"%s\" vs \"%s\"", what, i, x.message, y.message);
     }
     CHECK_MSG(c3d_event_count(a) == c3d_event_count(b), "%s: events", what);
-    if (!saves)
-        return; /* params-only handles do not save */
+    if (!saves) return; /* params-only handles do not save */
     void *sa = NULL, *sb = NULL;
     size_t na = 0, nb = 0;
     if (CHECK(c3d_save_memory(a, NULL, &sa, &na, NULL) == C3D_OK) &&
@@ -102,12 +101,10 @@ static void test_short_reads(test_ctx *t)
             char what[400];
             snprintf(what, sizeof what, "%.300s%s, 1-byte reads", in[i].name,
                      k ? " (params only)" : "");
-            CHECK_MSG(sa == C3D_OK && sb == C3D_OK, "%s: memory %s, io %s", what,
-                      c3d_strerror(sa), c3d_strerror(sb));
-            if (sa == C3D_OK && sb == C3D_OK)
-                check_same(t, a, b, k == 0, what);
-            if (i == 0 && k == 0)
-                printf("  %s: %lu callback calls\n", what, m.calls);
+            CHECK_MSG(sa == C3D_OK && sb == C3D_OK, "%s: memory %s, io %s", what, c3d_strerror(sa),
+                      c3d_strerror(sb));
+            if (sa == C3D_OK && sb == C3D_OK) check_same(t, a, b, k == 0, what);
+            if (i == 0 && k == 0) printf("  %s: %lu callback calls\n", what, m.calls);
             c3d_close(a);
             c3d_close(b);
         }
@@ -151,8 +148,7 @@ static void test_failing_calls(test_ctx *t)
             c3d_close(f);
             CHECK_MSG(a.live == 0, "%s: call %lu failing: %zu blocks leaked", in[i].name, nth,
                       a.live);
-            if (t->failures > 20)
-                break;
+            if (t->failures > 20) break;
         }
         CHECK_MSG(done, "%s: never opened", in[i].name);
         printf("  %-36s %6lu failing calls, each C3D_ERR_IO\n", in[i].name, failures);

@@ -14,12 +14,13 @@
  * multiple of 512, force plates, a damaged parameter section (760 KB in
  * all: about 4600 cases, 2 s natively, 50 s under ASan at -O0). */
 static const char *const files[] = {
-    "sample_16/basketball.c3d", "sample_27/kyowadengyo.c3d", "sample_02/dec_int.c3d",
-    "sample_02/sgi_real.c3d",   "sample_30/admarche2.c3d",   "sample_10/TYPE-2.C3D",
+    "sample_16/basketball.c3d", "sample_27/kyowadengyo.c3d",
+    "sample_02/dec_int.c3d",    "sample_02/sgi_real.c3d",
+    "sample_30/admarche2.c3d",  "sample_10/TYPE-2.C3D",
     "sample_10/TYPE-3.c3d",     "sample_18/bad_parameter_section.c3d",
 };
 
-#define RANDOM_CUTS 40
+#define RANDOM_CUTS    40
 #define BYTE_MUTATIONS 250
 #define WORD_MUTATIONS 100
 
@@ -43,8 +44,7 @@ static uint32_t next_rand(uint32_t *s)
 static void run_case(test_ctx *t, stats *s, const uint8_t *buf, size_t n, const char *what)
 {
     uint8_t *copy = malloc(n ? n : 1);
-    if (!CHECK(copy != NULL))
-        return;
+    if (!CHECK(copy != NULL)) return;
     memcpy(copy, buf, n);
     fz_set_context(what);
     double t0 = hz_now();
@@ -135,8 +135,8 @@ static void mutate_file(test_ctx *t, stats *s, const char *rel, uint32_t seed)
         memcpy(m, bytes, size);
         size_t pos = (next_rand(&seed) % (structure / 2)) * 2;
         uint32_t r = next_rand(&seed);
-        uint16_t v = (r & 3) ? words[(r >> 2) % (sizeof words / sizeof words[0])]
-                             : (uint16_t)(r >> 16);
+        uint16_t v =
+            (r & 3) ? words[(r >> 2) % (sizeof words / sizeof words[0])] : (uint16_t)(r >> 16);
         m[pos] = (uint8_t)(v & 0xFF);
         m[pos + 1] = (uint8_t)(v >> 8);
         snprintf(what, sizeof what, "%s word %zu = 0x%04x", rel, pos, v);

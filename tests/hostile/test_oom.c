@@ -27,8 +27,7 @@ static uint8_t *with_kind_lists(const uint8_t *bytes, size_t size, size_t *out_s
     c3d_file *f = NULL;
     void *out = NULL;
     uint8_t *copy = NULL;
-    if (c3d_open_memory(&f, bytes, size, NULL, NULL) != C3D_OK)
-        return NULL;
+    if (c3d_open_memory(&f, bytes, size, NULL, NULL) != C3D_OK) return NULL;
     /* copies: an edit frees the labels the handle handed out */
     char a0[64] = "", a1[64] = "";
     const char *angle = a0, *moment = a1;
@@ -38,8 +37,7 @@ static uint8_t *with_kind_lists(const uint8_t *bytes, size_t size, size_t *out_s
         c3d_set_param_strings(f, "POINT:MOMENTS", &moment, 1) == C3D_OK &&
         c3d_save_memory(f, NULL, &out, out_size, NULL) == C3D_OK) {
         copy = malloc(*out_size);
-        if (copy)
-            memcpy(copy, out, *out_size);
+        if (copy) memcpy(copy, out, *out_size);
     }
     c3d_free(out);
     c3d_close(f);
@@ -64,16 +62,14 @@ static size_t load_inputs(input *in, size_t cap)
     for (size_t i = 0; i < 2 && n < cap && hz_have_samples() && !hz_quick(); i++) {
         char path[4096];
         snprintf(path, sizeof path, "%s/%s", samples_dir(), samples[i]);
-        if ((in[n].bytes = hz_read_file(path, &in[n].size)) != NULL)
-            in[n++].name = samples[i];
+        if ((in[n].bytes = hz_read_file(path, &in[n].size)) != NULL) in[n++].name = samples[i];
     }
     return n;
 }
 
 static void free_inputs(input *in, size_t n)
 {
-    for (size_t i = 0; i < n; i++)
-        free(in[i].bytes);
+    for (size_t i = 0; i < n; i++) free(in[i].bytes);
 }
 
 /* ---- open ---------------------------------------------------------------------- */
@@ -81,15 +77,12 @@ static void free_inputs(input *in, size_t n)
 enum door { DOOR_MEMORY, DOOR_IO, DOOR_PARAMS_ONLY, DOOR_STRICT };
 static const char *const door_names[] = {"memory", "io", "params-only", "strict"};
 
-static c3d_status open_door(enum door d, const input *in, hz_alloc *a, c3d_file **f,
-                            c3d_error *err)
+static c3d_status open_door(enum door d, const input *in, hz_alloc *a, c3d_file **f, c3d_error *err)
 {
     c3d_allocator al = hz_allocator(a);
     c3d_open_options o = {sizeof(c3d_open_options), &al, 0};
-    if (d == DOOR_PARAMS_ONLY)
-        o.flags = C3D_OPEN_PARAMS_ONLY;
-    if (d == DOOR_STRICT)
-        o.flags = C3D_OPEN_STRICT;
+    if (d == DOOR_PARAMS_ONLY) o.flags = C3D_OPEN_PARAMS_ONLY;
+    if (d == DOOR_STRICT) o.flags = C3D_OPEN_STRICT;
     if (d == DOOR_IO) {
         fz_mem_io m;
         c3d_io io = fz_mem_io_init(&m, in->bytes, in->size, 4096);
@@ -120,8 +113,7 @@ static void test_open_nomem(test_ctx *t)
                     CHECK_MSG(st == C3D_OK || d == DOOR_STRICT, "%s (%s): open %s", in[i].name,
                               door_names[d], c3d_strerror(st));
                     a.fail_at = 0; /* the walk allocates too (audit) */
-                    if (st == C3D_OK && d != DOOR_PARAMS_ONLY)
-                        fz_walk_all(f);
+                    if (st == C3D_OK && d != DOOR_PARAMS_ONLY) fz_walk_all(f);
                 } else {
                     failures++;
                     CHECK_MSG(st == C3D_ERR_NOMEM && f == NULL && err.code == C3D_ERR_NOMEM &&
@@ -133,8 +125,7 @@ static void test_open_nomem(test_ctx *t)
                 CHECK_MSG(a.live == 0 && a.bad_frees == 0,
                           "%s (%s), allocation %zu failing: %zu blocks leaked, %zu bad frees",
                           in[i].name, door_names[d], nth, a.live, a.bad_frees);
-                if (t->failures > 20)
-                    break;
+                if (t->failures > 20) break;
             }
             CHECK_MSG(done, "%s (%s): open never succeeded", in[i].name, door_names[d]);
             CHECK(failures > 0);
@@ -154,8 +145,7 @@ static c3d_status op_audit(c3d_file *f)
     c3d_finding *fi = NULL;
     size_t n = 0;
     c3d_status st = c3d_audit(f, &fi, &n);
-    if (st == C3D_OK)
-        c3d_free(fi);
+    if (st == C3D_OK) c3d_free(fi);
     return st;
 }
 
@@ -164,8 +154,7 @@ static c3d_status op_plan_int(c3d_file *f)
     c3d_info info;
     c3d_file_info(f, &info);
     c3d_int_analog plan[64];
-    if (info.analog_channels > 64)
-        return C3D_OK;
+    if (info.analog_channels > 64) return C3D_OK;
     c3d_status st = c3d_plan_int_analog(f, plan);
     return st == C3D_ERR_NOMEM ? st : C3D_OK; /* other refusals are not this test's */
 }
@@ -176,8 +165,7 @@ static c3d_status op_plates(c3d_file *f)
     for (size_t i = 0; i < c3d_plate_count(f) && i < 4; i++) {
         c3d_force_sample out[8];
         c3d_status st = c3d_plate_forces(f, i, NULL, 0, 8, out, NULL);
-        if (st == C3D_ERR_NOMEM)
-            return st;
+        if (st == C3D_ERR_NOMEM) return st;
     }
     return C3D_OK;
 }
@@ -209,8 +197,7 @@ static c3d_status op_cut_frames(c3d_file *f)
 {
     c3d_info info;
     c3d_file_info(f, &info);
-    if (info.frames < 3)
-        return c3d_cut_frames(f, 0, info.frames);
+    if (info.frames < 3) return c3d_cut_frames(f, 0, info.frames);
     return c3d_cut_frames(f, 1, info.frames - 2);
 }
 
@@ -294,8 +281,7 @@ static c3d_status op_channel_offset_keep(c3d_file *f)
     c3d_info info;
     c3d_channel_scaling sc;
     c3d_file_info(f, &info);
-    if (!info.analog_channels || c3d_analog_scaling(f, 0, &sc) != C3D_OK)
-        return C3D_OK;
+    if (!info.analog_channels || c3d_analog_scaling(f, 0, &sc) != C3D_OK) return C3D_OK;
     /* raw samples re-expressed under a new OFFSET: the data arrays change too */
     c3d_status st = c3d_set_channel_offset(f, 0, sc.offset + 2.0, C3D_SCALE_KEEP_PHYSICAL, NULL);
     return st == C3D_ERR_NOMEM ? st : C3D_OK; /* other refusals are not this test's */
@@ -315,8 +301,7 @@ static c3d_status op_set_rotations(c3d_file *f)
     float poses[16 * 4] = {0}, rel[4] = {0};
     for (int k = 0; k < 4; k++)
         poses[16 * k] = poses[16 * k + 5] = poses[16 * k + 10] = poses[16 * k + 15] = 1.0f;
-    if (info.frames < 4)
-        return C3D_OK;
+    if (info.frames < 4) return C3D_OK;
     return c3d_set_rotations(f, labels, 1, 4, info.point_rate, poses, rel);
 }
 
@@ -355,8 +340,7 @@ static const struct {
 static uint64_t fnv(uint64_t h, const void *p, size_t n)
 {
     const uint8_t *b = p;
-    for (size_t i = 0; i < n; i++)
-        h = (h ^ b[i]) * 1099511628211ull;
+    for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 1099511628211ull;
     return h;
 }
 
@@ -375,14 +359,12 @@ static uint64_t params_print(const c3d_file *f)
                    *d = c3d_param_description(p);
         int meta[4 + 7] = {c3d_param_type(p), c3d_param_ndims(p), c3d_param_locked(p),
                            c3d_param_group_id(p)};
-        for (int k = 0; k < 7; k++)
-            meta[4 + k] = c3d_param_dim(p, k);
+        for (int k = 0; k < 7; k++) meta[4 + k] = c3d_param_dim(p, k);
         h = fnv(h, g, strlen(g) + 1);
         h = fnv(h, n, strlen(n) + 1);
         h = fnv(h, d, strlen(d) + 1);
         h = fnv(h, meta, sizeof meta);
-        if (c3d_param_data(p))
-            h = fnv(h, c3d_param_data(p), c3d_param_data_size(p));
+        if (c3d_param_data(p)) h = fnv(h, c3d_param_data(p), c3d_param_data_size(p));
     }
     return h;
 }
@@ -394,12 +376,11 @@ static uint64_t data_print(const c3d_file *f)
     c3d_info in;
     uint64_t h = 14695981039346656037ull;
     c3d_file_info(f, &in);
-    size_t k = (size_t)in.frames * in.points, v = (size_t)c3d_analog_samples(f) * in.analog_channels;
+    size_t k = (size_t)in.frames * in.points,
+           v = (size_t)c3d_analog_samples(f) * in.analog_channels;
     h = fnv(h, &in, sizeof in);
-    if (c3d_points(f))
-        h = fnv(fnv(h, c3d_points(f), 12 * k), c3d_residuals(f), 4 * k);
-    if (c3d_analog_raw(f))
-        h = fnv(fnv(h, c3d_analog_raw(f), 4 * v), c3d_analog_physical(f), 8 * v);
+    if (c3d_points(f)) h = fnv(fnv(h, c3d_points(f), 12 * k), c3d_residuals(f), 4 * k);
+    if (c3d_analog_raw(f)) h = fnv(fnv(h, c3d_analog_raw(f), 4 * v), c3d_analog_physical(f), 8 * v);
     return h;
 }
 
@@ -421,8 +402,10 @@ static void check_usable(test_ctx *t, const c3d_file *f, const char *what)
         ok &= c3d_event_at(f, i, &e) == C3D_OK && e.label != NULL && e.context != NULL &&
               e.description != NULL && e.subject != NULL;
     }
-    if (!CHECK_MSG(ok, "%s: NULL labels, units or event strings afterwards (the handle lost "
-                       "its model)", what))
+    if (!CHECK_MSG(ok,
+                   "%s: NULL labels, units or event strings afterwards (the handle lost "
+                   "its model)",
+                   what))
         return;
     fz_set_context(what);
     fz_walk_all(f);
@@ -453,14 +436,13 @@ static void test_operations_nomem(test_ctx *t)
                 c3d_allocator al = hz_allocator(&a);
                 c3d_open_options o = {sizeof(c3d_open_options), &al, 0};
                 c3d_file *f = NULL;
-                if (!CHECK(c3d_open_memory(&f, in[i].bytes, in[i].size, &o, NULL) == C3D_OK))
-                    break;
+                if (!CHECK(c3d_open_memory(&f, in[i].bytes, in[i].size, &o, NULL) == C3D_OK)) break;
                 uint64_t print = params_print(f), data = data_print(f);
                 a.fail_at = a.calls + nth;
                 c3d_status st = operations[k].op(f);
                 char what[200];
-                snprintf(what, sizeof what, "%s on %s, allocation %zu failing",
-                         operations[k].name, in[i].name, nth);
+                snprintf(what, sizeof what, "%s on %s, allocation %zu failing", operations[k].name,
+                         in[i].name, nth);
                 if (a.failed == 0) {
                     done = 1;
                     CHECK_MSG(st == C3D_OK || operations[k].edits, "%s: %s", what,

@@ -39,8 +39,7 @@ static int setup(test_ctx *t, fixture *fx)
     fx->source = c3dgen_build(g, &n);
     c3dgen_free(g);
     fx->file = OPEN_MEM(fx->source, n, NULL);
-    if (fx->file == NULL)
-        return 0;
+    if (fx->file == NULL) return 0;
     CHECK(c3d_save_memory(fx->file, NULL, &fx->want, &fx->want_n, NULL) == C3D_OK);
     fx->dir = wt_make_temp_dir();
     return fx->dir != NULL && fx->want != NULL;
@@ -75,7 +74,8 @@ static int is_link(const char *path)
 static c3d_status save(const fixture *fx, const char *path, unsigned flags)
 {
     c3d_save_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     o.flags = flags;
     c3d_error err;
     memset(&err, 0, sizeof err);
@@ -92,8 +92,8 @@ static void test_symlinks_followed(test_ctx *t)
     snprintf(link2, sizeof link2, "%s/link2.c3d", fx.dir);
     snprintf(dangling, sizeof dangling, "%s/dangling.c3d", fx.dir);
     REQUIRE(c3dgen_write_file(real, before, sizeof before) == 0);
-    REQUIRE(symlink("real.c3d", link1) == 0);  /* relative to its folder */
-    REQUIRE(symlink(link1, link2) == 0);       /* a chain, absolute */
+    REQUIRE(symlink("real.c3d", link1) == 0); /* relative to its folder */
+    REQUIRE(symlink(link1, link2) == 0);      /* a chain, absolute */
     CHECK_EQ_INT(save(&fx, link2, 0), C3D_OK);
     CHECK_MSG(is_link(link1) && is_link(link2), "a link was replaced by a file");
     CHECK_MSG(holds(real, fx.want, fx.want_n), "the file the links name was not saved");
@@ -130,8 +130,7 @@ static void test_special_files_written_straight(test_ctx *t)
         char buf[4096];
         ssize_t n;
         while (in >= 0 && out >= 0 && (n = read(in, buf, sizeof buf)) > 0)
-            if (write(out, buf, (size_t)n) != n)
-                _exit(1);
+            if (write(out, buf, (size_t)n) != n) _exit(1);
         _exit(0);
     }
     REQUIRE(reader > 0);
@@ -165,7 +164,8 @@ static void test_hard_links_refused(test_ctx *t)
     c3d_error err;
     memset(&err, 0, sizeof err);
     c3d_save_options o;
-    memset(&o, 0, sizeof o); o.size = sizeof o;
+    memset(&o, 0, sizeof o);
+    o.size = sizeof o;
     CHECK_EQ_INT(c3d_save_path(fx.file, a, &o, &err), C3D_ERR_LINKED);
     CHECK_EQ_INT(err.code, C3D_ERR_LINKED);
     CHECK_MSG(holds(a, before, sizeof before) && holds(b, before, sizeof before),
@@ -210,10 +210,8 @@ typedef struct kill_plan {
 static int64_t write_then_signal(void *ctx, int fd, const void *buf, size_t n)
 {
     kill_plan *k = ctx;
-    if (++k->calls == 2)
-        raise(k->sig);
-    if (n > 100)
-        n = 100;
+    if (++k->calls == 2) raise(k->sig);
+    if (n > 100) n = 100;
     return (int64_t)write(fd, buf, n);
 }
 
@@ -229,13 +227,13 @@ static int save_in_child(const fixture *fx, const char *path, int sig)
         fs.write = write_then_signal;
         fs.ctx = &k;
         c3d_save_options o;
-        memset(&o, 0, sizeof o); o.size = sizeof o;
+        memset(&o, 0, sizeof o);
+        o.size = sizeof o;
         c3d_status st = c3d__save_path_fs(fx->file, path, &o, &fs, NULL);
         _exit(st == C3D_OK ? 0 : 3);
     }
     int status = 0;
-    if (pid < 0 || waitpid(pid, &status, 0) != pid)
-        return -1;
+    if (pid < 0 || waitpid(pid, &status, 0) != pid) return -1;
     return status;
 }
 
@@ -275,10 +273,8 @@ static void test_named_temporary_outlives_no_signal(test_ctx *t)
             pid_t pid = fork();
             if (pid == 0) {
                 c3d_replacement *r = NULL;
-                if (c3d_replace_begin(path, C3D_REPLACE_NAMED, &r, NULL) != C3D_OK)
-                    _exit(3);
-                if (write(c3d_replace_fd(r), "new", 3) != 3)
-                    _exit(4);
+                if (c3d_replace_begin(path, C3D_REPLACE_NAMED, &r, NULL) != C3D_OK) _exit(3);
+                if (write(c3d_replace_fd(r), "new", 3) != 3) _exit(4);
                 raise(sigs[i]); /* held: the temporary exists */
                 if (commit)
                     c3d_replace_commit(r, NULL);

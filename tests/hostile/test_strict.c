@@ -12,10 +12,11 @@ typedef struct tally {
     size_t clean, refused;
 } tally;
 
-static void check_file(test_ctx *t, tally *ty, const char *name, const uint8_t *bytes,
-                       size_t size, unsigned flags)
+static void check_file(test_ctx *t, tally *ty, const char *name, const uint8_t *bytes, size_t size,
+                       unsigned flags)
 {
-    c3d_open_options lo = {sizeof(c3d_open_options), NULL, flags}, so = {sizeof(c3d_open_options), NULL, flags | C3D_OPEN_STRICT};
+    c3d_open_options lo = {sizeof(c3d_open_options), NULL, flags},
+                     so = {sizeof(c3d_open_options), NULL, flags | C3D_OPEN_STRICT};
     c3d_file *lenient = NULL, *strict = NULL;
     c3d_error err;
     memset(&err, 0, sizeof err);
@@ -89,14 +90,14 @@ static void test_samples(test_ctx *t)
     for (size_t i = 0; i < n; i++) {
         size_t size = 0;
         uint8_t *b = hz_read_file(list[i], &size);
-        if (!CHECK_MSG(b != NULL, "cannot read %s", list[i]))
-            continue;
+        if (!CHECK_MSG(b != NULL, "cannot read %s", list[i])) continue;
         check_file(t, &ty, hz_rel(list[i]), b, size, 0);
         check_file(t, &ty, hz_rel(list[i]), b, size, C3D_OPEN_PARAMS_ONLY);
         free(b);
     }
     printf("  %zu sample files: %zu opens clean in strict mode, %zu refused at the first "
-           "diagnostic\n", n, ty.clean, ty.refused);
+           "diagnostic\n",
+           n, ty.clean, ty.refused);
     CHECK(n > 0 && ty.refused > 0);
     hz_free_list(list, n);
 }

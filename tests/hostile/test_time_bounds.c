@@ -151,7 +151,8 @@ static void test_label_match_linear(test_ctx *t)
         CHECK(c3d_point_match(f, f, m, n) == C3D_OK);
         work[k] = c3d__work_done(f) - before;
         for (size_t i = 0; i < n; i++)
-            if (m[i] != (long)i || (i % 97 == 0 && c3d_point_index(f, c3d_point_label(f, i)) != m[i]))
+            if (m[i] != (long)i ||
+                (i % 97 == 0 && c3d_point_index(f, c3d_point_label(f, i)) != m[i]))
                 wrong++;
         CHECK_MSG(wrong == 0, "%zu of %zu labels paired wrongly", wrong, n);
         CHECK(c3d_analog_match(f, f, NULL, 0) == C3D_OK);
@@ -160,8 +161,8 @@ static void test_label_match_linear(test_ctx *t)
         c3d_close(f);
         free(bytes);
     }
-    printf("    work: %llu steps to pair 510 labels, %llu for 2040\n",
-           (unsigned long long)work[0], (unsigned long long)work[1]);
+    printf("    work: %llu steps to pair 510 labels, %llu for 2040\n", (unsigned long long)work[0],
+           (unsigned long long)work[1]);
     CHECK_MSG(work[1] <= 8u * 2040u, "%llu steps for 2040 labels", (unsigned long long)work[1]);
     CHECK_MSG(work[1] <= 6u * work[0], "work grew %.1f-fold for 4-fold counts",
               (double)work[1] / (double)work[0]);
@@ -248,7 +249,8 @@ static void test_param_lookup_hashed(test_ctx *t)
     printf("    probes: %llu to look up 1000 parameters, %llu for 4000\n",
            (unsigned long long)probes[0], (unsigned long long)probes[1]);
     /* a pass over the list took n^2 / 2 (8 000 000 for 4000) */
-    CHECK_MSG(probes[1] <= 4u * 4000u, "%llu probes for 4000 lookups", (unsigned long long)probes[1]);
+    CHECK_MSG(probes[1] <= 4u * 4000u, "%llu probes for 4000 lookups",
+              (unsigned long long)probes[1]);
     CHECK_MSG(probes[1] <= 6u * probes[0], "probes grew %.1f-fold for 4-fold counts",
               (double)probes[1] / (double)probes[0]);
 }
@@ -326,7 +328,10 @@ static uint8_t *many_type_groups(size_t pairs, size_t *size)
 }
 
 /* An allocator that refuses everything once *refuse is set. */
-static void *refusing_malloc(void *ctx, size_t n) { return *(int *)ctx ? NULL : malloc(n); }
+static void *refusing_malloc(void *ctx, size_t n)
+{
+    return *(int *)ctx ? NULL : malloc(n);
+}
 static void *refusing_realloc(void *ctx, void *p, size_t n)
 {
     return *(int *)ctx ? NULL : realloc(p, n);
@@ -346,7 +351,8 @@ static void test_type_groups_without_memory(test_ctx *t)
     uint8_t *bytes = many_type_groups(510, &size);
     c3d_allocator al = {refusing_malloc, refusing_realloc, plain_free, &refuse};
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
+    memset(&opt, 0, sizeof opt);
+    opt.size = sizeof opt;
     opt.allocator = &al;
     c3d_file *f = NULL;
     REQUIRE(c3d_open_memory(&f, bytes, size, &opt, NULL) == C3D_OK);
@@ -383,7 +389,8 @@ static void test_type_groups_linear(test_ctx *t)
            (unsigned long long)work[0], (unsigned long long)work[1]);
     /* two calls, each a probe or two per pair, every one counted
      * (pairwise: 2 x 2 080 000 comparisons, uncounted) */
-    CHECK_MSG(work[0] >= 2u * 510u, "%llu steps counted for 510 pairs", (unsigned long long)work[0]);
+    CHECK_MSG(work[0] >= 2u * 510u, "%llu steps counted for 510 pairs",
+              (unsigned long long)work[0]);
     CHECK_MSG(work[1] <= 2u * 4u * 2040u + 200u, "%llu steps for 2040 pairs",
               (unsigned long long)work[1]);
     CHECK_MSG(work[1] <= 6u * work[0], "work grew %.1f-fold for 4-fold counts",
@@ -417,7 +424,8 @@ static uint64_t rename_work(test_ctx *t, size_t n)
             renamed += strcmp(c3d_param_string(angles, i), "Renamed") == 0;
             stale += strcmp(c3d_param_string(angles, i), old) == 0;
         }
-        CHECK_MSG(renamed == 1 && stale == 0, "ANGLES: %zu renamed, %zu old entries", renamed, stale);
+        CHECK_MSG(renamed == 1 && stale == 0, "ANGLES: %zu renamed, %zu old entries", renamed,
+                  stale);
     }
     free(old);
     free(entries);

@@ -23,17 +23,17 @@
 #include <string.h>
 
 typedef struct spec {
-    double point_rate;   /* POINT:RATE (NAN: the parameter holds NaN) */
-    double header_rate;  /* header words 11-12 */
-    double analog_rate;  /* ANALOG:RATE; 0 leaves it at 2 x point rate */
-    int analog_bad;      /* write analog_rate as given, even 0 or negative */
-    long point_frames;   /* POINT:FRAMES; 0: the frame count */
-    long first, last;    /* header frame range; 0: 1..frames */
+    double point_rate;  /* POINT:RATE (NAN: the parameter holds NaN) */
+    double header_rate; /* header words 11-12 */
+    double analog_rate; /* ANALOG:RATE; 0 leaves it at 2 x point rate */
+    int analog_bad;     /* write analog_rate as given, even 0 or negative */
+    long point_frames;  /* POINT:FRAMES; 0: the frame count */
+    long first, last;   /* header frame range; 0: 1..frames */
     uint32_t frames;
-    double gen_scale;    /* ANALOG:GEN_SCALE; 0: 1.0 (set gen_zero for 0) */
+    double gen_scale; /* ANALOG:GEN_SCALE; 0: 1.0 (set gen_zero for 0) */
     int gen_zero;
-    double scale;        /* ANALOG:SCALE[0]; 0: 1.0 */
-    int bits;            /* ANALOG:BITS; 0: none (bits_given for 0) */
+    double scale; /* ANALOG:SCALE[0]; 0: 1.0 */
+    int bits;     /* ANALOG:BITS; 0: none (bits_given for 0) */
     int bits_given;
     double header_event; /* one header event at this time; 0: none */
     double group_event;  /* one EVENT group event at this time (seconds); 0: none */
@@ -46,10 +46,8 @@ static uint8_t *build(const spec *s, size_t *size)
     c3dgen *g = c3dgen_new(C3DGEN_INTEL, C3DGEN_FLOAT);
     uint32_t frames = s->frames ? s->frames : 10;
     g->point_rate = s->header_rate;
-    if (s->first)
-        g->first_frame = s->first;
-    if (s->last)
-        g->last_frame = s->last;
+    if (s->first) g->first_frame = s->first;
+    if (s->last) g->last_frame = s->last;
     c3dgen_group(g, 1, "POINT", "");
     c3dgen_group(g, 2, "ANALOG", "");
     c3dgen_param_int(g, "POINT", "USED", 2);
@@ -60,19 +58,21 @@ static uint8_t *build(const spec *s, size_t *size)
     static const char *const labels[] = {"A", "B"};
     c3dgen_param_strings(g, "POINT", "LABELS", 2, labels, 0);
     c3dgen_param_int(g, "ANALOG", "USED", 1);
-    c3dgen_param_float(g, "ANALOG", "RATE",
-                       s->analog_bad ? s->analog_rate : 2.0 * (isfinite(s->point_rate) &&
-                                                               s->point_rate > 0
-                                                           ? s->point_rate : 100.0));
+    c3dgen_param_float(
+        g, "ANALOG", "RATE",
+        s->analog_bad
+            ? s->analog_rate
+            : 2.0 * (isfinite(s->point_rate) && s->point_rate > 0 ? s->point_rate : 100.0));
     c3dgen_param_float(g, "ANALOG", "GEN_SCALE",
-                       s->gen_zero ? 0.0 : s->gen_scale != 0.0 ? s->gen_scale : 1.0);
+                       s->gen_zero           ? 0.0
+                       : s->gen_scale != 0.0 ? s->gen_scale
+                                             : 1.0);
     static const char *const channel[] = {"EMG"};
     static const double zero[] = {0.0};
     double scale[1] = {s->scale != 0.0 ? s->scale : 1.0};
     c3dgen_param_strings(g, "ANALOG", "LABELS", 1, channel, 0);
     c3dgen_param_floats(g, "ANALOG", "SCALE", 1, scale);
-    if (s->bits || s->bits_given)
-        c3dgen_param_int(g, "ANALOG", "BITS", s->bits);
+    if (s->bits || s->bits_given) c3dgen_param_int(g, "ANALOG", "BITS", s->bits);
     if (s->header_event != 0.0) /* NaN is patched in after the build */
         c3dgen_header_event(g, "HEEL", isnan(s->header_event) ? 0.5 : s->header_event, 1);
     if (s->trial) {
@@ -93,8 +93,7 @@ static uint8_t *build(const spec *s, size_t *size)
     }
     c3dgen_param_ints(g, "ANALOG", "OFFSET", 1, zero);
     c3dgen_set_data(g, frames, 2, 1, 2);
-    for (uint32_t f = 0; f < frames; f++)
-        c3dgen_point(g, f, 0, f, 1, 2, 0);
+    for (uint32_t f = 0; f < frames; f++) c3dgen_point(g, f, 0, f, 1, 2, 0);
     uint8_t *b = c3dgen_build(g, size);
     if (isnan(s->header_event))
         c3dgen_put_header_f32(b, 153, NAN, C3DGEN_INTEL); /* the first event time */
@@ -136,14 +135,13 @@ static outcome open_spec(test_ctx *t, const spec *s)
         o.events = diag_count(f, C3D_DIAG_EVENTS);
         o.gen_scale = info.gen_scale;
         c3d_channel_scaling cs;
-        if (c3d_analog_scaling(f, 0, &cs) == C3D_OK)
-            o.scale = cs.scale;
-        if (getenv("VALUES_VERBOSE"))
-            show_diags(f);
+        if (c3d_analog_scaling(f, 0, &cs) == C3D_OK) o.scale = cs.scale;
+        if (getenv("VALUES_VERBOSE")) show_diags(f);
         c3d_close(f);
     }
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
+    memset(&opt, 0, sizeof opt);
+    opt.size = sizeof opt;
     opt.flags = C3D_OPEN_STRICT;
     c3d_file *sf = NULL;
     o.strict_refuses = c3d_open_memory(&sf, b, size, &opt, NULL) != C3D_OK;
@@ -176,8 +174,8 @@ static void test_header_rate(test_ctx *t)
         spec s = {100.0, header[i], 0, 0, 0, 0, 0, 0};
         outcome o = open_spec(t, &s);
         CHECK_MSG(o.mismatch == 1 && o.point_rate == 100.0 && o.strict_refuses,
-                  "header rate %g: %zu HEADER_MISMATCH, rate %g, strict %d", header[i],
-                  o.mismatch, o.point_rate, o.strict_refuses);
+                  "header rate %g: %zu HEADER_MISMATCH, rate %g, strict %d", header[i], o.mismatch,
+                  o.point_rate, o.strict_refuses);
     }
     spec same = {100.0, 100.0, 0, 0, 0, 0, 0, 0};
     outcome o = open_spec(t, &same);
@@ -319,13 +317,15 @@ static uint8_t *build_plates(size_t n, int bad_channel, int nan_corner, int all_
         types[k] = 2;
         for (int j = 0; j < 6; j++) chan[6 * k + (size_t)j] = (double)((k % 2) * 6 + (size_t)j + 1);
         if (all_bad) chan[6 * k] = 0;
-        for (int i = 0; i < 12; i++) corners[12 * k + (size_t)i] = 100.0 * unit[i] + 300.0 * (double)k;
+        for (int i = 0; i < 12; i++)
+            corners[12 * k + (size_t)i] = 100.0 * unit[i] + 300.0 * (double)k;
         origin[3 * k] = origin[3 * k + 1] = 0.0;
         origin[3 * k + 2] = -40.0;
     }
     if (bad_channel) chan[6 + 2] = bad_channel;
     if (nan_corner) corners[0] = NAN;
-    int cdims[2] = {6, (int)n}, kdims[3] = {3, 4, (int)n}, odims[2] = {3, (int)n}, tdims[1] = {(int)n};
+    int cdims[2] = {6, (int)n}, kdims[3] = {3, 4, (int)n}, odims[2] = {3, (int)n},
+        tdims[1] = {(int)n};
     c3dgen_param_int(g, "FORCE_PLATFORM", "USED", (long)n);
     c3dgen_param_raw(g, 3, "TYPE", C3DGEN_INT16, 1, tdims, types, NULL, "");
     c3dgen_param_raw(g, 3, "CHANNEL", C3DGEN_INT16, 2, cdims, chan, NULL, "");
@@ -346,7 +346,8 @@ typedef struct plate_outcome {
     int strict_refuses;
 } plate_outcome;
 
-static plate_outcome open_plates(test_ctx *t, size_t n, int bad_channel, int nan_corner, int all_bad)
+static plate_outcome open_plates(test_ctx *t, size_t n, int bad_channel, int nan_corner,
+                                 int all_bad)
 {
     plate_outcome o = {0, 0, 0};
     size_t size = 0;
@@ -358,12 +359,12 @@ static plate_outcome open_plates(test_ctx *t, size_t n, int bad_channel, int nan
             c3d_plate p;
             o.usable += c3d_plate_at(f, k, &p, NULL) == C3D_OK;
         }
-        if (getenv("VALUES_VERBOSE"))
-            show_diags(f);
+        if (getenv("VALUES_VERBOSE")) show_diags(f);
         c3d_close(f);
     }
     c3d_open_options opt;
-    memset(&opt, 0, sizeof opt); opt.size = sizeof opt;
+    memset(&opt, 0, sizeof opt);
+    opt.size = sizeof opt;
     opt.flags = C3D_OPEN_STRICT;
     c3d_file *sf = NULL;
     o.strict_refuses = c3d_open_memory(&sf, b, size, &opt, NULL) != C3D_OK;

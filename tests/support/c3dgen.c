@@ -21,8 +21,7 @@ static void die(const char *what)
 static void *xcalloc(size_t n, size_t size)
 {
     void *p = calloc(n ? n : 1, size ? size : 1);
-    if (p == NULL)
-        die("out of memory");
+    if (p == NULL) die("out of memory");
     return p;
 }
 
@@ -40,8 +39,7 @@ static char *xstrdup(const char *s)
 
 void c3dgen_put_u16(uint8_t *p, long v, int proc)
 {
-    if (v < -32768 || v > 65535)
-        die("16-bit value out of range");
+    if (v < -32768 || v > 65535) die("16-bit value out of range");
     unsigned u = (unsigned)(v < 0 ? v + 65536 : v);
     uint8_t lo = (uint8_t)(u & 0xFFu), hi = (uint8_t)(u >> 8);
     if (proc == C3DGEN_MIPS) {
@@ -76,14 +74,12 @@ void c3dgen_put_f32(uint8_t *p, double v, int proc)
          * the same sign and fraction bits with the exponent field 2 higher,
          * stored as two little-endian 16-bit words, high word first
          * (spec section 3: "x4, word swap"). */
-        if (isnan(f) || isinf(f))
-            die("NaN/Inf has no DEC representation");
+        if (isnan(f) || isinf(f)) die("NaN/Inf has no DEC representation");
         uint32_t e = (b >> 23) & 0xFFu;
         if (e == 0u) {
             b = 0; /* zero (DEC has one) or IEEE denormal, written as 0 */
         } else {
-            if (e + 2u > 255u)
-                die("value out of DEC range");
+            if (e + 2u > 255u) die("value out of DEC range");
             b = (b & 0x807FFFFFu) | (e + 2u) << 23;
         }
         p[0] = (uint8_t)(b >> 16);
@@ -100,15 +96,13 @@ void c3dgen_put_f32(uint8_t *p, double v, int proc)
 
 void c3dgen_put_header_u16(uint8_t *file, int word, long v, int proc)
 {
-    if (word < 1 || word > 256)
-        die("header word out of range");
+    if (word < 1 || word > 256) die("header word out of range");
     c3dgen_put_u16(file + 2 * (word - 1), v, proc);
 }
 
 void c3dgen_put_header_f32(uint8_t *file, int word, double v, int proc)
 {
-    if (word < 1 || word > 255)
-        die("header word out of range");
+    if (word < 1 || word > 255) die("header word out of range");
     c3dgen_put_f32(file + 2 * (word - 1), v, proc);
 }
 
@@ -118,14 +112,14 @@ void c3dgen_put_header_f32(uint8_t *file, int word, double v, int proc)
 
 typedef struct record {
     int is_group;
-    int id;              /* positive */
+    int id; /* positive */
     char *name;
     char *desc;
     int locked;
     int type;
     int ndims;
     int dims[7];
-    size_t count;        /* number of values (or chars) */
+    size_t count; /* number of values (or chars) */
     double *values;
     char *chars;
     int has_next;
@@ -136,16 +130,14 @@ typedef struct record {
 struct c3dgen_records {
     record *items;
     int n, cap;
-    int data_start_rec;  /* -1 if none */
+    int data_start_rec; /* -1 if none */
     c3dgen_layout layout;
 };
 
 c3dgen *c3dgen_new(int proc, int storage)
 {
-    if (proc != C3DGEN_INTEL && proc != C3DGEN_DEC && proc != C3DGEN_MIPS)
-        die("bad processor");
-    if (storage != C3DGEN_INT && storage != C3DGEN_FLOAT)
-        die("bad storage");
+    if (proc != C3DGEN_INTEL && proc != C3DGEN_DEC && proc != C3DGEN_MIPS) die("bad processor");
+    if (storage != C3DGEN_INT && storage != C3DGEN_FLOAT) die("bad storage");
     c3dgen *g = xcalloc(1, sizeof *g);
     g->proc = proc;
     g->storage = storage;
@@ -173,8 +165,7 @@ static void free_data(c3dgen *g)
 
 void c3dgen_free(c3dgen *g)
 {
-    if (g == NULL)
-        return;
+    if (g == NULL) return;
     for (int i = 0; i < g->rec->n; i++) {
         record *r = &g->rec->items[i];
         free(r->name);
@@ -194,8 +185,7 @@ static record *new_record(c3dgen *g, int *index)
     if (rs->n == rs->cap) {
         int cap = rs->cap ? 2 * rs->cap : 16;
         record *items = realloc(rs->items, (size_t)cap * sizeof *items);
-        if (items == NULL)
-            die("out of memory");
+        if (items == NULL) die("out of memory");
         rs->items = items;
         rs->cap = cap;
     }
@@ -207,22 +197,19 @@ static record *new_record(c3dgen *g, int *index)
 
 static record *get_record(c3dgen *g, int index)
 {
-    if (index < 0 || index >= g->rec->n)
-        die("bad record index");
+    if (index < 0 || index >= g->rec->n) die("bad record index");
     return &g->rec->items[index];
 }
 
 static void check_name(const char *name)
 {
     size_t n = strlen(name);
-    if (n < 1 || n > 127)
-        die("name length must be 1..127");
+    if (n < 1 || n > 127) die("name length must be 1..127");
 }
 
 int c3dgen_group(c3dgen *g, int id, const char *name, const char *description)
 {
-    if (id < 1 || id > 127)
-        die("group id must be 1..127");
+    if (id < 1 || id > 127) die("group id must be 1..127");
     check_name(name);
     int index;
     record *r = new_record(g, &index);
@@ -233,22 +220,19 @@ int c3dgen_group(c3dgen *g, int id, const char *name, const char *description)
     return index;
 }
 
-int c3dgen_param_raw(c3dgen *g, int group_id, const char *name, int type,
-                     int ndims, const int *dims, const double *values,
-                     const char *chars, const char *description)
+int c3dgen_param_raw(c3dgen *g, int group_id, const char *name, int type, int ndims,
+                     const int *dims, const double *values, const char *chars,
+                     const char *description)
 {
-    if (group_id < 1 || group_id > 127)
-        die("group id must be 1..127");
+    if (group_id < 1 || group_id > 127) die("group id must be 1..127");
     if (type != C3DGEN_CHAR && type != C3DGEN_BYTE && type != C3DGEN_INT16 &&
         type != C3DGEN_FLOAT32)
         die("bad parameter type");
-    if (ndims < 0 || ndims > 7)
-        die("ndims must be 0..7");
+    if (ndims < 0 || ndims > 7) die("ndims must be 0..7");
     check_name(name);
     size_t count = 1;
     for (int i = 0; i < ndims; i++) {
-        if (dims[i] < 0 || dims[i] > 255)
-            die("dimension must be 0..255");
+        if (dims[i] < 0 || dims[i] > 255) die("dimension must be 0..255");
         count *= (size_t)dims[i];
     }
     int index;
@@ -258,21 +242,16 @@ int c3dgen_param_raw(c3dgen *g, int group_id, const char *name, int type,
     r->desc = xstrdup(description ? description : "");
     r->type = type;
     r->ndims = ndims;
-    for (int i = 0; i < ndims; i++)
-        r->dims[i] = dims[i];
+    for (int i = 0; i < ndims; i++) r->dims[i] = dims[i];
     r->count = count;
     if (type == C3DGEN_CHAR) {
         r->chars = xcalloc(count, 1);
-        if (count && chars == NULL)
-            die("char parameter without chars");
-        if (count)
-            memcpy(r->chars, chars, count);
+        if (count && chars == NULL) die("char parameter without chars");
+        if (count) memcpy(r->chars, chars, count);
     } else {
         r->values = xcalloc(count, sizeof *r->values);
-        if (count && values == NULL)
-            die("numeric parameter without values");
-        if (count)
-            memcpy(r->values, values, count * sizeof *values);
+        if (count && values == NULL) die("numeric parameter without values");
+        if (count) memcpy(r->values, values, count * sizeof *values);
     }
     return index;
 }
@@ -281,8 +260,7 @@ static int group_id_of(const c3dgen *g, const char *group)
 {
     for (int i = 0; i < g->rec->n; i++) {
         const record *r = &g->rec->items[i];
-        if (r->is_group && strcmp(r->name, group) == 0)
-            return r->id;
+        if (r->is_group && strcmp(r->name, group) == 0) return r->id;
     }
     fprintf(stderr, "c3dgen: group %s not declared\n", group);
     abort();
@@ -291,66 +269,56 @@ static int group_id_of(const c3dgen *g, const char *group)
 int c3dgen_param_int(c3dgen *g, const char *group, const char *name, long v)
 {
     double d = (double)v;
-    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_INT16, 0,
-                            NULL, &d, NULL, NULL);
+    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_INT16, 0, NULL, &d, NULL, NULL);
 }
 
 int c3dgen_param_byte(c3dgen *g, const char *group, const char *name, long v)
 {
     double d = (double)v;
-    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_BYTE, 0,
-                            NULL, &d, NULL, NULL);
+    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_BYTE, 0, NULL, &d, NULL, NULL);
 }
 
 int c3dgen_param_float(c3dgen *g, const char *group, const char *name, double v)
 {
-    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_FLOAT32, 0,
-                            NULL, &v, NULL, NULL);
+    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_FLOAT32, 0, NULL, &v, NULL,
+                            NULL);
 }
 
-int c3dgen_param_ints(c3dgen *g, const char *group, const char *name,
-                      int n, const double *v)
+int c3dgen_param_ints(c3dgen *g, const char *group, const char *name, int n, const double *v)
 {
     int dims[1] = {n};
-    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_INT16, 1,
-                            dims, v, NULL, NULL);
+    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_INT16, 1, dims, v, NULL, NULL);
 }
 
-int c3dgen_param_floats(c3dgen *g, const char *group, const char *name,
-                        int n, const double *v)
+int c3dgen_param_floats(c3dgen *g, const char *group, const char *name, int n, const double *v)
 {
     int dims[1] = {n};
-    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_FLOAT32, 1,
-                            dims, v, NULL, NULL);
+    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_FLOAT32, 1, dims, v, NULL, NULL);
 }
 
-int c3dgen_param_string(c3dgen *g, const char *group, const char *name,
-                        const char *s)
+int c3dgen_param_string(c3dgen *g, const char *group, const char *name, const char *s)
 {
     int dims[1] = {(int)strlen(s)};
-    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_CHAR, 1,
-                            dims, NULL, s, NULL);
+    return c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_CHAR, 1, dims, NULL, s, NULL);
 }
 
-int c3dgen_param_strings(c3dgen *g, const char *group, const char *name,
-                         int n, const char *const *s, int width)
+int c3dgen_param_strings(c3dgen *g, const char *group, const char *name, int n,
+                         const char *const *s, int width)
 {
     if (width == 0)
         for (int i = 0; i < n; i++)
-            if ((int)strlen(s[i]) > width)
-                width = (int)strlen(s[i]);
+            if ((int)strlen(s[i]) > width) width = (int)strlen(s[i]);
     size_t total = (size_t)width * (size_t)n;
     char *buf = xcalloc(total, 1);
     memset(buf, ' ', total);
     for (int i = 0; i < n; i++) {
         size_t len = strlen(s[i]);
-        if (len > (size_t)width)
-            len = (size_t)width;
+        if (len > (size_t)width) len = (size_t)width;
         memcpy(buf + (size_t)i * (size_t)width, s[i], len);
     }
     int dims[2] = {width, n};
-    int index = c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_CHAR,
-                                 2, dims, NULL, buf, NULL);
+    int index =
+        c3dgen_param_raw(g, group_id_of(g, group), name, C3DGEN_CHAR, 2, dims, NULL, buf, NULL);
     free(buf);
     return index;
 }
@@ -383,15 +351,13 @@ void c3dgen_set_next(c3dgen *g, int index, long next)
 
 uint64_t c3dgen_record_offset(const c3dgen *g, int index)
 {
-    if (index < 0 || index >= g->rec->n)
-        die("bad record index");
+    if (index < 0 || index >= g->rec->n) die("bad record index");
     return g->rec->items[index].offset;
 }
 
 void c3dgen_header_event(c3dgen *g, const char *label, double time, int status)
 {
-    if (g->nevents >= 18)
-        die("at most 18 header events");
+    if (g->nevents >= 18) die("at most 18 header events");
     c3dgen_event *e = &g->events[g->nevents++];
     memset(e->label, 0, sizeof e->label);
     strncpy(e->label, label, 4);
@@ -403,8 +369,8 @@ void c3dgen_header_event(c3dgen *g, const char *label, double time, int status)
 /* Data                                                                     */
 /* ------------------------------------------------------------------------ */
 
-void c3dgen_set_data(c3dgen *g, uint32_t frames, uint32_t points,
-                     uint32_t channels, uint32_t samples_per_frame)
+void c3dgen_set_data(c3dgen *g, uint32_t frames, uint32_t points, uint32_t channels,
+                     uint32_t samples_per_frame)
 {
     free_data(g);
     g->frames = frames;
@@ -412,15 +378,12 @@ void c3dgen_set_data(c3dgen *g, uint32_t frames, uint32_t points,
     g->channels = channels;
     g->samples_per_frame = samples_per_frame;
     g->point_values = xcalloc((size_t)frames * points * 4, sizeof(double));
-    g->analog_values = xcalloc((size_t)frames * samples_per_frame * channels,
-                               sizeof(double));
+    g->analog_values = xcalloc((size_t)frames * samples_per_frame * channels, sizeof(double));
 }
 
-void c3dgen_point(c3dgen *g, uint32_t f, uint32_t p,
-                  double x, double y, double z, double w4)
+void c3dgen_point(c3dgen *g, uint32_t f, uint32_t p, double x, double y, double z, double w4)
 {
-    if (f >= g->frames || p >= g->points)
-        die("point index out of range");
+    if (f >= g->frames || p >= g->points) die("point index out of range");
     double *v = g->point_values + ((size_t)f * g->points + p) * 4;
     v[0] = x;
     v[1] = y;
@@ -442,16 +405,14 @@ void c3dgen_analog(c3dgen *g, uint32_t f, uint32_t s, uint32_t c, double raw)
 static size_t record_size(const record *r)
 {
     size_t n = strlen(r->name), m = strlen(r->desc);
-    if (r->is_group)
-        return 2 + n + 2 + 1 + m;
+    if (r->is_group) return 2 + n + 2 + 1 + m;
     return 2 + n + 2 + 2 + (size_t)r->ndims + r->count * (size_t)abs(r->type) + 1 + m;
 }
 
 static size_t write_record(const c3dgen *g, const record *r, uint8_t *p, int last)
 {
     size_t n = strlen(r->name), m = strlen(r->desc);
-    if (m > 255)
-        die("description longer than 255");
+    if (m > 255) die("description longer than 255");
     size_t size = record_size(r);
     int len = (int)n;
     p[0] = (uint8_t)(r->locked ? 256 - len : len); /* negative = locked */
@@ -459,24 +420,19 @@ static size_t write_record(const c3dgen *g, const record *r, uint8_t *p, int las
     memcpy(p + 2, r->name, n);
     /* next-offset counts from the offset word itself */
     long next = last ? 0 : (long)(size - 2 - n);
-    if (r->has_next)
-        next = r->next;
+    if (r->has_next) next = r->next;
     c3dgen_put_u16(p + 2 + n, next, g->proc);
     uint8_t *q = p + 4 + n;
     if (!r->is_group) {
         *q++ = (uint8_t)(r->type < 0 ? 256 + r->type : r->type);
         *q++ = (uint8_t)r->ndims;
-        for (int i = 0; i < r->ndims; i++)
-            *q++ = (uint8_t)r->dims[i];
+        for (int i = 0; i < r->ndims; i++) *q++ = (uint8_t)r->dims[i];
         for (size_t i = 0; i < r->count; i++) {
             switch (r->type) {
-            case C3DGEN_CHAR:
-                *q++ = (uint8_t)r->chars[i];
-                break;
+            case C3DGEN_CHAR: *q++ = (uint8_t)r->chars[i]; break;
             case C3DGEN_BYTE: {
                 long v = lround(r->values[i]);
-                if (v < -128 || v > 255)
-                    die("byte value out of range");
+                if (v < -128 || v > 255) die("byte value out of range");
                 *q++ = (uint8_t)(v < 0 ? v + 256 : v);
                 break;
             }
@@ -508,30 +464,25 @@ uint8_t *c3dgen_build(c3dgen *g, size_t *size_out)
 {
     c3dgen_records *rs = g->rec;
     c3dgen_layout *L = &rs->layout;
-    if (g->param_block < 2 || g->param_block > 255)
-        die("param_block must be 2..255");
+    if (g->param_block < 2 || g->param_block > 255) die("param_block must be 2..255");
 
     size_t param_bytes = 4;
-    for (int i = 0; i < rs->n; i++)
-        param_bytes += record_size(&rs->items[i]);
+    for (int i = 0; i < rs->n; i++) param_bytes += record_size(&rs->items[i]);
     L->param_block = (uint32_t)g->param_block;
     L->param_blocks = (uint32_t)((param_bytes + C3DGEN_BLOCK - 1) / C3DGEN_BLOCK);
     L->data_start = g->data_start ? (uint32_t)g->data_start
                                   : L->param_block + L->param_blocks + (uint32_t)g->gap_blocks;
-    if (L->data_start > 65535)
-        die("data start beyond 65535");
-    if (rs->data_start_rec >= 0)
-        rs->items[rs->data_start_rec].values[0] = (double)L->data_start;
+    if (L->data_start > 65535) die("data start beyond 65535");
+    if (rs->data_start_rec >= 0) rs->items[rs->data_start_rec].values[0] = (double)L->data_start;
 
     size_t words = g->storage == C3DGEN_INT ? 2 : 4;
-    L->frame_bytes = words * (4u * (uint64_t)g->points +
-                              (uint64_t)g->channels * g->samples_per_frame);
+    L->frame_bytes =
+        words * (4u * (uint64_t)g->points + (uint64_t)g->channels * g->samples_per_frame);
     L->data_offset = (uint64_t)(L->data_start - 1) * C3DGEN_BLOCK;
     uint64_t end = L->data_offset + L->frame_bytes * g->frames;
-    uint64_t param_end = (uint64_t)(L->param_block - 1) * C3DGEN_BLOCK +
-                         (uint64_t)L->param_blocks * C3DGEN_BLOCK;
-    if (param_end > end)
-        end = param_end;
+    uint64_t param_end =
+        (uint64_t)(L->param_block - 1) * C3DGEN_BLOCK + (uint64_t)L->param_blocks * C3DGEN_BLOCK;
+    if (param_end > end) end = param_end;
     L->size = (end + C3DGEN_BLOCK - 1) / C3DGEN_BLOCK * C3DGEN_BLOCK;
 
     uint8_t *f = xcalloc((size_t)L->size, 1);
@@ -546,8 +497,7 @@ uint8_t *c3dgen_build(c3dgen *g, size_t *size_out)
     long last = g->last_frame;
     if (last < 0) {
         last = g->first_frame + (long)g->frames - 1;
-        if (last > 65535)
-            last = 65535;
+        if (last > 65535) last = 65535;
     }
     c3dgen_put_header_u16(f, 5, last, pr);
     c3dgen_put_header_u16(f, 6, g->max_gap, pr);
@@ -591,8 +541,7 @@ uint8_t *c3dgen_build(c3dgen *g, size_t *size_out)
                 d += words;
             }
         }
-        const double *a = g->analog_values +
-                          (size_t)fr * g->samples_per_frame * g->channels;
+        const double *a = g->analog_values + (size_t)fr * g->samples_per_frame * g->channels;
         for (size_t k = 0; k < (size_t)g->samples_per_frame * g->channels; k++) {
             put_value(g, d, a[k]);
             d += words;
@@ -611,8 +560,7 @@ const c3dgen_layout *c3dgen_get_layout(const c3dgen *g)
 int c3dgen_write_file(const char *path, const uint8_t *bytes, size_t size)
 {
     FILE *fp = fopen(path, "wb");
-    if (fp == NULL)
-        return -1;
+    if (fp == NULL) return -1;
     size_t w = fwrite(bytes, 1, size, fp);
     int rc = fclose(fp);
     return (w == size && rc == 0) ? 0 : -1;

@@ -76,37 +76,37 @@ typedef struct c3dgen_event {
 typedef struct c3dgen_records c3dgen_records; /* private */
 
 typedef struct c3dgen {
-    int proc;                /* C3DGEN_INTEL / DEC / MIPS                    */
-    int storage;             /* C3DGEN_INT / C3DGEN_FLOAT                    */
+    int proc;    /* C3DGEN_INTEL / DEC / MIPS                    */
+    int storage; /* C3DGEN_INT / C3DGEN_FLOAT                    */
 
     /* Layout */
-    int param_block;         /* header byte 0 and where the section goes (2) */
-    int param_blocks;        /* byte 2 of the parameter section; 0 = exact   */
-    int gap_blocks;          /* extra zero blocks between params and data    */
-    int data_start;          /* data block; 0 = right after params (+gap)    */
-    int processor_byte;      /* byte 3; 0 = proc                             */
-    uint8_t param_hdr[2];    /* bytes 0-1 of the parameter section (1, 0x50) */
-    uint8_t key;             /* header byte 1 (0x50)                         */
+    int param_block;      /* header byte 0 and where the section goes (2) */
+    int param_blocks;     /* byte 2 of the parameter section; 0 = exact   */
+    int gap_blocks;       /* extra zero blocks between params and data    */
+    int data_start;       /* data block; 0 = right after params (+gap)    */
+    int processor_byte;   /* byte 3; 0 = proc                             */
+    uint8_t param_hdr[2]; /* bytes 0-1 of the parameter section (1, 0x50) */
+    uint8_t key;          /* header byte 1 (0x50)                         */
 
     /* Header fields the builder writes */
-    double point_scale;      /* words 7-8 (default 0.1 int, -0.1 float)      */
-    double point_rate;       /* words 11-12 (default 100)                    */
-    long first_frame;        /* word 4 (default 1)                           */
-    long last_frame;         /* word 5; -1 = first_frame + frames - 1,
+    double point_scale;     /* words 7-8 (default 0.1 int, -0.1 float)      */
+    double point_rate;      /* words 11-12 (default 100)                    */
+    long first_frame;       /* word 4 (default 1)                           */
+    long last_frame;        /* word 5; -1 = first_frame + frames - 1,
                                 capped at 65535                              */
-    long max_gap;            /* word 6 (default 0)                           */
-    long event_label_key;    /* word 150 (default 12345)                     */
-    long label_range_key;    /* word 148 (default 0)                         */
-    long label_range_block;  /* word 149 (default 0)                         */
-    int nevents;             /* header events (0..18)                        */
+    long max_gap;           /* word 6 (default 0)                           */
+    long event_label_key;   /* word 150 (default 12345)                     */
+    long label_range_key;   /* word 148 (default 0)                         */
+    long label_range_block; /* word 149 (default 0)                         */
+    int nevents;            /* header events (0..18)                        */
     c3dgen_event events[18];
 
     /* Data shape and stored values (c3dgen_set_data) */
     uint32_t frames, points, channels, samples_per_frame;
-    double *point_values;    /* [frames][points][4]                          */
-    double *analog_values;   /* [frames][samples_per_frame][channels]        */
+    double *point_values;  /* [frames][points][4]                          */
+    double *analog_values; /* [frames][samples_per_frame][channels]        */
 
-    c3dgen_records *rec;     /* private */
+    c3dgen_records *rec; /* private */
 } c3dgen;
 
 /* proc: C3DGEN_INTEL/DEC/MIPS; storage: C3DGEN_INT/C3DGEN_FLOAT. */
@@ -122,25 +122,22 @@ int c3dgen_group(c3dgen *g, int id, const char *name, const char *description);
  * dims of them, 1 for ndims = 0; bytes as 0..255 or -128..127, int16 as
  * -32768..65535); for C3DGEN_CHAR pass chars instead (product of dims bytes).
  * Returns the record index. */
-int c3dgen_param_raw(c3dgen *g, int group_id, const char *name, int type,
-                     int ndims, const int *dims, const double *values,
-                     const char *chars, const char *description);
+int c3dgen_param_raw(c3dgen *g, int group_id, const char *name, int type, int ndims,
+                     const int *dims, const double *values, const char *chars,
+                     const char *description);
 
 /* Conveniences: the group is looked up by name among groups already added
  * (abort if absent).  Return the record index. */
 int c3dgen_param_int(c3dgen *g, const char *group, const char *name, long v);
 int c3dgen_param_float(c3dgen *g, const char *group, const char *name, double v);
-int c3dgen_param_ints(c3dgen *g, const char *group, const char *name,
-                      int n, const double *v);
-int c3dgen_param_floats(c3dgen *g, const char *group, const char *name,
-                        int n, const double *v);
+int c3dgen_param_ints(c3dgen *g, const char *group, const char *name, int n, const double *v);
+int c3dgen_param_floats(c3dgen *g, const char *group, const char *name, int n, const double *v);
 int c3dgen_param_byte(c3dgen *g, const char *group, const char *name, long v);
 /* char (len): one string, dims (strlen) */
-int c3dgen_param_string(c3dgen *g, const char *group, const char *name,
-                        const char *s);
+int c3dgen_param_string(c3dgen *g, const char *group, const char *name, const char *s);
 /* char (width, n): n strings padded with spaces; width 0 = longest. */
-int c3dgen_param_strings(c3dgen *g, const char *group, const char *name,
-                         int n, const char *const *s, int width);
+int c3dgen_param_strings(c3dgen *g, const char *group, const char *name, int n,
+                         const char *const *s, int width);
 /* int16 POINT:DATA_START whose value the builder fills in. */
 int c3dgen_param_data_start(c3dgen *g);
 
@@ -156,22 +153,21 @@ uint64_t c3dgen_record_offset(const c3dgen *g, int record);
 void c3dgen_header_event(c3dgen *g, const char *label, double time, int status);
 
 /* Data: allocate zeroed arrays for the shape.  Replaces earlier data. */
-void c3dgen_set_data(c3dgen *g, uint32_t frames, uint32_t points,
-                     uint32_t channels, uint32_t samples_per_frame);
+void c3dgen_set_data(c3dgen *g, uint32_t frames, uint32_t points, uint32_t channels,
+                     uint32_t samples_per_frame);
 /* Stored values of point p in frame f (all 0-based). */
-void c3dgen_point(c3dgen *g, uint32_t f, uint32_t p,
-                  double x, double y, double z, double w4);
+void c3dgen_point(c3dgen *g, uint32_t f, uint32_t p, double x, double y, double z, double w4);
 /* Stored raw sample of channel c, sample s within frame f. */
 void c3dgen_analog(c3dgen *g, uint32_t f, uint32_t s, uint32_t c, double raw);
 
 /* Layout results, valid after c3dgen_build(). */
 typedef struct c3dgen_layout {
-    uint32_t param_block;     /* 1-based */
-    uint32_t param_blocks;    /* exact count of blocks the records need */
-    uint32_t data_start;      /* 1-based */
-    uint64_t data_offset;     /* byte offset of frame 0 */
+    uint32_t param_block;  /* 1-based */
+    uint32_t param_blocks; /* exact count of blocks the records need */
+    uint32_t data_start;   /* 1-based */
+    uint64_t data_offset;  /* byte offset of frame 0 */
     uint64_t frame_bytes;
-    uint64_t size;            /* file size (multiple of 512) */
+    uint64_t size; /* file size (multiple of 512) */
 } c3dgen_layout;
 
 /* Encode the file.  Returns malloc'd bytes (caller frees), *size set.

@@ -9,23 +9,40 @@
 
 const char *const example_point_labels[EXAMPLE_POINTS] = {"LASI", "RASI", "LHEE"};
 const char *const example_analog_labels[EXAMPLE_CHANNELS] = {"FZ1", "EMG1"};
-static const char *const point_descriptions[EXAMPLE_POINTS] = {
-    "left asis", "right asis", "left heel"};
-static const char *const analog_descriptions[EXAMPLE_CHANNELS] = {
-    "vertical force", "emg"};
+static const char *const point_descriptions[EXAMPLE_POINTS] = {"left asis", "right asis",
+                                                               "left heel"};
+static const char *const analog_descriptions[EXAMPLE_CHANNELS] = {"vertical force", "emg"};
 static const char *const analog_units[EXAMPLE_CHANNELS] = {"N", "V"};
 
-double example_x(int p, int f) { return 100.0 * (p + 1) + f; }
-double example_y(int p, int f) { return 200.0 + 10.0 * p - 0.5 * f; }
-double example_z(int p, int f) { (void)p; return 1000.0 + 2.5 * f; }
-int example_point_valid(int p, int f) { return !(p == 2 && (f == 3 || f == 4)); }
-int example_residual_byte(int p) { return 10 + p; }
-int example_camera_mask(int p) { return 0x05 << p; }
+double example_x(int p, int f)
+{
+    return 100.0 * (p + 1) + f;
+}
+double example_y(int p, int f)
+{
+    return 200.0 + 10.0 * p - 0.5 * f;
+}
+double example_z(int p, int f)
+{
+    (void)p;
+    return 1000.0 + 2.5 * f;
+}
+int example_point_valid(int p, int f)
+{
+    return !(p == 2 && (f == 3 || f == 4));
+}
+int example_residual_byte(int p)
+{
+    return 10 + p;
+}
+int example_camera_mask(int p)
+{
+    return 0x05 << p;
+}
 
 int example_word4(int p, int f)
 {
-    if (!example_point_valid(p, f))
-        return -1;
+    if (!example_point_valid(p, f)) return -1;
     return example_camera_mask(p) << 8 | example_residual_byte(p);
 }
 
@@ -93,8 +110,7 @@ c3dgen *example_new(int proc, int storage)
     c3dgen_header_event(g, "RHS1", 0.03, 1);
     g->event_label_key = 12345;
 
-    c3dgen_set_data(g, EXAMPLE_FRAMES, EXAMPLE_POINTS, EXAMPLE_CHANNELS,
-                    EXAMPLE_SAMPLES_PER_FRAME);
+    c3dgen_set_data(g, EXAMPLE_FRAMES, EXAMPLE_POINTS, EXAMPLE_CHANNELS, EXAMPLE_SAMPLES_PER_FRAME);
     for (int f = 0; f < EXAMPLE_FRAMES; f++) {
         for (int p = 0; p < EXAMPLE_POINTS; p++) {
             double w4 = example_word4(p, f);
@@ -105,8 +121,8 @@ c3dgen *example_new(int proc, int storage)
                 c3dgen_point(g, (uint32_t)f, (uint32_t)p, round(example_x(p, f) / 0.1),
                              round(example_y(p, f) / 0.1), round(example_z(p, f) / 0.1), w4);
             } else {
-                c3dgen_point(g, (uint32_t)f, (uint32_t)p, example_x(p, f),
-                             example_y(p, f), example_z(p, f), w4);
+                c3dgen_point(g, (uint32_t)f, (uint32_t)p, example_x(p, f), example_y(p, f),
+                             example_z(p, f), w4);
             }
         }
         for (int j = 0; j < EXAMPLE_SAMPLES_PER_FRAME; j++) {

@@ -11,8 +11,7 @@
 
 static int usage(void)
 {
-    fputs("usage: mkexample OUT [--processor intel|dec|mips] [--storage int|float]\n",
-          stderr);
+    fputs("usage: mkexample OUT [--processor intel|dec|mips] [--storage int|float]\n", stderr);
     return 2;
 }
 
@@ -46,8 +45,7 @@ int main(int argc, char **argv)
             out = a;
         }
     }
-    if (out == NULL)
-        return usage();
+    if (out == NULL) return usage();
 
     c3dgen *g = example_new(proc, storage);
     size_t size;

@@ -19,12 +19,12 @@ int main(int argc, char **argv)
         return 1;
     }
     c3d_info info;
-    int ok = c3d_file_info(f, &info) == C3D_OK && info.points == 3 &&
-             info.frames == 10 && info.analog_channels == 2;
+    int ok = c3d_file_info(f, &info) == C3D_OK && info.points == 3 && info.frames == 10 &&
+             info.analog_channels == 2;
     const char *label = c3d_point_label(f, 0);
     ok = ok && label != NULL && strcmp(label, "LASI") == 0;
-    printf("consumer: %u points, %u frames, first label %s\n", info.points,
-           info.frames, label ? label : "(null)");
+    printf("consumer: %u points, %u frames, first label %s\n", info.points, info.frames,
+           label ? label : "(null)");
     c3d_close(f);
     return ok ? 0 : 1;
 }
