@@ -165,10 +165,13 @@ add_test(NAME abi_exports
   COMMAND ${C3D_SH} ${CMAKE_CURRENT_SOURCE_DIR}/abi/exports.sh $<TARGET_FILE:c3d_shared>
           ${PROJECT_SOURCE_DIR}/include/c3d.h)
 set_tests_properties(abi_exports PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
-add_test(NAME abi_check
-  COMMAND ${C3D_SH} ${PROJECT_SOURCE_DIR}/tools/api/abi.sh check $<TARGET_FILE:c3d_shared>
-          ${PROJECT_SOURCE_DIR})
-set_tests_properties(abi_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# (the recorded ABI is the one of the normal build: not in sanitizer builds)
+if(NOT C3D_SANITIZE)
+  add_test(NAME abi_check
+    COMMAND ${C3D_SH} ${PROJECT_SOURCE_DIR}/tools/api/abi.sh check $<TARGET_FILE:c3d_shared>
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(abi_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
 
 # --- the module graph of src/: data flows one way (docs/ARCHITECTURE.md) ---
 find_package(Python3 COMPONENTS Interpreter)

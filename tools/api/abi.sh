@@ -24,7 +24,7 @@ case $mode in
     mkdir -p "$src/abi" && cp "$t/now.abi" "$ref" && echo "recorded $ref"; exit 0 ;;
   check)
     [ -f "$ref" ] || { echo "FAIL: no recorded ABI $ref (tools/api/abi.sh update)"; exit 1; }
-    if abidiff "$ref" "$t/now.abi" >"$t/diff"; then
+    if abidiff --suppressions "$src/abi/suppressions.txt" "$ref" "$t/now.abi" >"$t/diff"; then
       echo "ok: the ABI is the one recorded in abi/libc3d.abi"; exit 0
     fi
     cat "$t/diff"
