@@ -18,7 +18,7 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_ENABLE_COMPONENT_DEPENDS ON)
 
-set(_c3d_so_major 0)
+set(_c3d_so_major ${PROJECT_VERSION_MAJOR}) # the SOVERSION (src/CMakeLists.txt)
 set(CPACK_DEBIAN_LIB_PACKAGE_NAME libc3d${_c3d_so_major})
 set(CPACK_DEBIAN_LIB_PACKAGE_SECTION libs)
 set(CPACK_COMPONENT_LIB_DESCRIPTION "C3D motion-capture files: the shared library")

@@ -122,6 +122,20 @@ enum c3d_open_flags {
     C3D_OPEN_STRICT = 1u << 1
 };
 
+/* The initialiser of an options struct: its size set, the rest 0 (the
+ * designated form keeps compilers' missing-initialiser warnings quiet). */
+#ifdef __cplusplus
+#define C3D__OPTIONS_INIT(type)                                                                    \
+    {                                                                                              \
+        sizeof(type)                                                                               \
+    }
+#else
+#define C3D__OPTIONS_INIT(type)                                                                    \
+    {                                                                                              \
+        .size = sizeof(type)                                                                       \
+    }
+#endif
+
 /* Options structs (c3d_open_options, c3d_new_options, c3d_save_options,
  * c3d_force_options, c3d_filter_options, c3d_fill_options,
  * c3d_gait_options) begin with their size, so that a later version can add
@@ -142,10 +156,7 @@ typedef struct c3d_open_options {
      * call at a time. */
     unsigned threads;
 } c3d_open_options;
-#define C3D_OPEN_OPTIONS_INIT                                                                      \
-    {                                                                                              \
-        sizeof(c3d_open_options)                                                                   \
-    }
+#define C3D_OPEN_OPTIONS_INIT C3D__OPTIONS_INIT(c3d_open_options)
 
 /* ------------------------------------------------------------------------ */
 /* Opening and closing                                                      */
@@ -882,10 +893,7 @@ typedef struct c3d_force_options {
     int zero;                /* c3d_zero_source; 0 (zeroed struct): FORCE_PLATFORM:ZERO */
     uint64_t zero_frames[2]; /* C3D_ZERO_FRAMES: first and last frame index */
 } c3d_force_options;
-#define C3D_FORCE_OPTIONS_INIT                                                                     \
-    {                                                                                              \
-        sizeof(c3d_force_options)                                                                  \
-    }
+#define C3D_FORCE_OPTIONS_INIT C3D__OPTIONS_INIT(c3d_force_options)
 
 typedef struct c3d_force_sample {
     double force[3];      /* N                                          */
@@ -944,10 +952,7 @@ typedef struct c3d_new_options {
     double gen_scale;               /* 0: 1.0                             */
     const char *point_units;        /* NULL: "mm"                         */
 } c3d_new_options;
-#define C3D_NEW_OPTIONS_INIT                                                                       \
-    {                                                                                              \
-        sizeof(c3d_new_options)                                                                    \
-    }
+#define C3D_NEW_OPTIONS_INIT C3D__OPTIONS_INIT(c3d_new_options)
 
 /* A file with no points, channels or frames and the minimum parameter set
  * (POINT, ANALOG, FORCE_PLATFORM groups). */
@@ -1041,10 +1046,7 @@ typedef struct c3d_filter_options {
     double cutoff; /* Hz, the cut-off of each pass's design (> 0, below Nyquist) */
     int order;     /* Butterworth order of each pass, 1..8; 0: 2 (4th order zero-lag) */
 } c3d_filter_options;
-#define C3D_FILTER_OPTIONS_INIT                                                                    \
-    {                                                                                              \
-        sizeof(c3d_filter_options)                                                                 \
-    }
+#define C3D_FILTER_OPTIONS_INIT C3D__OPTIONS_INIT(c3d_filter_options)
 
 /* Zero-lag low-pass Butterworth of x[0..n) sampled at rate Hz into y (x == y
  * allowed): the digital design of order N (bilinear transform, cut-off
@@ -1082,10 +1084,7 @@ typedef struct c3d_fill_options {
     const uint32_t *segment; /* C3D_FILL_RIGID: other markers of the segment */
     size_t nsegment;         /* at least 3                                   */
 } c3d_fill_options;
-#define C3D_FILL_OPTIONS_INIT                                                                      \
-    {                                                                                              \
-        sizeof(c3d_fill_options)                                                                   \
-    }
+#define C3D_FILL_OPTIONS_INIT C3D__OPTIONS_INIT(c3d_fill_options)
 
 typedef struct c3d_fill_report {
     uint32_t gaps; /* runs of invalid frames between valid ones    */
@@ -1122,10 +1121,7 @@ typedef struct c3d_gait_options {
     double threshold;    /* N, forces: 0 means 20 N                          */
     double min_duration; /* s, forces: a contact shorter is ignored; 0: 0.05 */
 } c3d_gait_options;
-#define C3D_GAIT_OPTIONS_INIT                                                                      \
-    {                                                                                              \
-        sizeof(c3d_gait_options)                                                                   \
-    }
+#define C3D_GAIT_OPTIONS_INIT C3D__OPTIONS_INIT(c3d_gait_options)
 
 typedef struct c3d_gait_event {
     int strike;     /* 1: foot strike, 0: foot off                      */
@@ -1163,10 +1159,7 @@ typedef struct c3d_save_options {
     double point_scale;
     unsigned flags; /* c3d_save_path only: C3D_SAVE_* bits        */
 } c3d_save_options;
-#define C3D_SAVE_OPTIONS_INIT                                                                      \
-    {                                                                                              \
-        sizeof(c3d_save_options)                                                                   \
-    }
+#define C3D_SAVE_OPTIONS_INIT C3D__OPTIONS_INIT(c3d_save_options)
 
 /* Replace a target that has other hard links by a new file (the other
  * names keep the old contents); without it such a save is C3D_ERR_LINKED. */
