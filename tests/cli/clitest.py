@@ -31,7 +31,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cliutil  # noqa: E402
 from cliutil import strip_repair_warnings  # noqa: E402
 
-ENCODINGS = [(p, s) for p in ('intel', 'dec', 'mips') for s in ('int', 'float')]
+ALL_ENCODINGS = [(p, s) for p in ('intel', 'dec', 'mips') for s in ('int', 'float')]
+ENCODINGS = ALL_ENCODINGS
 if os.environ.get('C3D_QUICK') == '1':
     # sanitizer builds: every processor and both storages, in three encodings
     ENCODINGS = [('intel', 'int'), ('dec', 'float'), ('mips', 'int')]

@@ -272,7 +272,7 @@ def check_conversion(tool, src, dst, proc, storage, scale=None, what=None):
 def test_convert(tool, mkexample, work):
     work = fresh(work, 'convert')
     files = {}
-    for proc, storage in ENCODINGS:
+    for proc, storage in clitest.ALL_ENCODINGS:  # the checks below name some of them
         files[(proc, storage)] = make_example(
             mkexample, os.path.join(work, 'ex-%s-%s.c3d' % (proc, storage)), proc, storage)
     # The example's coordinates: the scale chosen for float -> int.
@@ -280,6 +280,8 @@ def test_convert(tool, mkexample, work):
                  if ex.valid(p, f) for v in ex.xyz(p, f))
     jobs = []
     for (proc, storage), src in files.items():
+        if (proc, storage) not in ENCODINGS:
+            continue
         same = os.path.join(work, 'same-%s-%s.c3d' % (proc, storage))
         expect_ok(tool, ['convert', src, same])
         if read_bytes(same) != read_bytes(src):
