@@ -15,11 +15,12 @@ import sys
 build, label = sys.argv[1], sys.argv[2]
 out = subprocess.run(['ctest', '--show-only=json-v1', '-L', '^%s$' % label], cwd=build,
                      check=True, capture_output=True, text=True).stdout
-for test in json.loads(out).get('tests', []):
+# ctest prints where it looked for executables not built yet before the
+# JSON: the object starts at the first line that opens one
+start = 0 if out.startswith('{') else out.find('\n{') + 1
+for test in json.loads(out[start:]).get('tests', []):
     wd = next((p['value'] for p in test.get('properties', []) if p['name'] == 'WORKING_DIRECTORY'),
               None)
-    cmd = test.get('command') or []
-    if not cmd:
-        continue
+    cmd = test.get('command') or []  # none when the test is not built yet
     # ctest runs a test in its folder of the build: the executable's
-    print('\t'.join([test['name'], wd or os.path.dirname(cmd[0])] + cmd))
+    print('\t'.join([test['name'], wd or (os.path.dirname(cmd[0]) if cmd else build)] + cmd))
