@@ -254,13 +254,14 @@ static mxArray *time_vector(uint64_t n, double origin, double rate)
     return a;
 }
 
-static mxArray *time_struct(const c3d_file *f, const c3d_info *in, c3d_time_base base)
+static mxArray *time_struct(const c3d_file *f, const c3d_info *in, uint64_t analog_samples,
+                            c3d_time_base base)
 {
     static const char *fields[] = {"points", "analog", "base"};
     mxArray *s = mxCreateStructMatrix(1, 1, 3, fields);
     double origin = c3d_time_origin(f, base);
     mxSetField(s, 0, "points", time_vector(in->frames, origin, in->point_rate));
-    mxSetField(s, 0, "analog", time_vector(c3d_analog_samples(f), origin, in->analog_rate));
+    mxSetField(s, 0, "analog", time_vector(analog_samples, origin, in->analog_rate));
     mxSetField(s, 0, "base", mxCreateString(base == C3D_TIME_TRIAL ? "trial" : "capture"));
     return s;
 }
@@ -341,44 +342,50 @@ static c3d_status stream_arrays(c3d_stream *s, const c3d_info *in, mxArray *t)
     return st;
 }
 
+/* The fields of the struct c3dread returns, whichever way it reads. */
+static const char *read_fields[] = {"file",
+                                    "info",
+                                    "points",
+                                    "residuals",
+                                    "cameras",
+                                    "point_labels",
+                                    "point_descriptions",
+                                    "point_kinds",
+                                    "point_units",
+                                    "analog",
+                                    "analog_raw",
+                                    "analog_labels",
+                                    "analog_descriptions",
+                                    "analog_units",
+                                    "events",
+                                    "parameters",
+                                    "diagnostics",
+                                    "time"};
+enum { READ_FIELDS = sizeof read_fields / sizeof read_fields[0] };
+
 static void metadata_fields(mxArray *t, const c3d_file *f, const c3d_info *in, const char *path,
-                            c3d_time_base base);
+                            uint64_t analog_samples, c3d_time_base base);
 
 mxArray *c3dmex_stream_struct(c3d_stream *s, const char *path, c3d_time_base base)
 {
-    static const char *fields[] = {"file",
-                                   "info",
-                                   "points",
-                                   "residuals",
-                                   "cameras",
-                                   "point_labels",
-                                   "point_descriptions",
-                                   "point_kinds",
-                                   "point_units",
-                                   "analog",
-                                   "analog_raw",
-                                   "analog_labels",
-                                   "analog_descriptions",
-                                   "analog_units",
-                                   "events",
-                                   "parameters",
-                                   "diagnostics",
-                                   "time"};
     c3d_info in;
     c3d_stream_info(s, &in);
-    mxArray *t = mxCreateStructMatrix(1, 1, (int)(sizeof fields / sizeof fields[0]), fields);
+    mxArray *t = mxCreateStructMatrix(1, 1, READ_FIELDS, read_fields);
     c3d_status st = stream_arrays(s, &in, t);
     if (st != C3D_OK) {
         c3d_stream_close(s);
         c3dmex_fail(NULL, NULL, c3dmex_status_id(st), "%s: %s: %s", "c3dread", path,
                     c3d_strerror(st));
     }
-    metadata_fields(t, c3d_stream_file(s), &in, path, base);
+    metadata_fields(t, c3d_stream_file(s), &in, path, (uint64_t)in.frames * in.samples_per_frame,
+                    base);
     return t;
 }
 
+/* Everything but the data arrays: the summary, labels, events,
+ * parameters, diagnostics and the time vectors. */
 static void metadata_fields(mxArray *t, const c3d_file *f, const c3d_info *in, const char *path,
-                            c3d_time_base base)
+                            uint64_t analog_samples, c3d_time_base base)
 {
     size_t np = in->points;
     mxSetField(t, 0, "file", mxCreateString(path));
@@ -394,45 +401,18 @@ static void metadata_fields(mxArray *t, const c3d_file *f, const c3d_info *in, c
     mxSetField(t, 0, "events", events_struct(f, base));
     mxSetField(t, 0, "parameters", parameters_struct(f));
     mxSetField(t, 0, "diagnostics", diagnostics_struct(f));
-    static const char *tf[] = {"points", "analog", "base"};
-    mxArray *ts = mxCreateStructMatrix(1, 1, 3, tf);
-    double origin = c3d_time_origin(f, base);
-    mxSetField(ts, 0, "points", time_vector(in->frames, origin, in->point_rate));
-    mxSetField(ts, 0, "analog",
-               time_vector((uint64_t)in->frames * in->samples_per_frame, origin, in->analog_rate));
-    mxSetField(ts, 0, "base", mxCreateString(base == C3D_TIME_TRIAL ? "trial" : "capture"));
-    mxSetField(t, 0, "time", ts);
+    mxSetField(t, 0, "time", time_struct(f, in, analog_samples, base));
 }
 
 mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base)
 {
-    static const char *fields[] = {"file",
-                                   "info",
-                                   "points",
-                                   "residuals",
-                                   "cameras",
-                                   "point_labels",
-                                   "point_descriptions",
-                                   "point_kinds",
-                                   "point_units",
-                                   "analog",
-                                   "analog_raw",
-                                   "analog_labels",
-                                   "analog_descriptions",
-                                   "analog_units",
-                                   "events",
-                                   "parameters",
-                                   "diagnostics",
-                                   "time"};
     c3d_info in;
     c3d_file_info(f, &in);
     uint64_t samples = c3d_analog_samples(f);
     size_t nch = c3d_analog_raw(f) ? in.analog_channels : 0;
     size_t np = in.points;
     const float *xyz = c3d_points(f);
-    mxArray *t = mxCreateStructMatrix(1, 1, (int)(sizeof fields / sizeof fields[0]), fields);
-    mxSetField(t, 0, "file", mxCreateString(path));
-    mxSetField(t, 0, "info", info_struct(f, &in));
+    mxArray *t = mxCreateStructMatrix(1, 1, READ_FIELDS, read_fields);
     mxSetField(t, 0, "points", points_array(&in, xyz));
     const float *res = xyz ? c3d_residuals(f) : NULL;
     const uint8_t *cam = xyz ? c3d_cameras(f) : NULL;
@@ -440,22 +420,11 @@ mxArray *c3dmex_file_struct(c3d_file *f, const char *path, c3d_time_base base)
         c3dmex_fail(f, NULL, "libc3d:nomem", "%s: out of memory (residuals)", path);
     mxSetField(t, 0, "residuals", float_matrix(xyz ? in.frames : 0, np, res, mxDOUBLE_CLASS));
     mxSetField(t, 0, "cameras", cameras_matrix(xyz ? in.frames : 0, np, cam));
-    mxSetField(t, 0, "point_labels", strings_of(f, np, c3d_point_label));
-    mxSetField(t, 0, "point_descriptions", strings_of(f, np, c3d_point_description));
-    mxSetField(t, 0, "point_kinds", strings_of(f, np, kind_of));
-    mxSetField(t, 0, "point_units", strings_of(f, np, c3d_point_unit));
     int failed = 0;
     mxSetField(t, 0, "analog", analog_physical(f, nch ? samples : 0, nch, &failed));
     if (failed) c3dmex_fail(f, NULL, "libc3d:error", "%s: analog values could not be copied", path);
     mxSetField(t, 0, "analog_raw",
                float_matrix(nch ? samples : 0, nch, c3d_analog_raw(f), mxSINGLE_CLASS));
-    mxSetField(t, 0, "analog_labels", strings_of(f, in.analog_channels, c3d_analog_label));
-    mxSetField(t, 0, "analog_descriptions",
-               strings_of(f, in.analog_channels, c3d_analog_description));
-    mxSetField(t, 0, "analog_units", strings_of(f, in.analog_channels, c3d_analog_unit));
-    mxSetField(t, 0, "events", events_struct(f, base));
-    mxSetField(t, 0, "parameters", parameters_struct(f));
-    mxSetField(t, 0, "diagnostics", diagnostics_struct(f));
-    mxSetField(t, 0, "time", time_struct(f, &in, base));
+    metadata_fields(t, f, &in, path, samples, base);
     return t;
 }
