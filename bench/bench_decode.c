@@ -17,9 +17,7 @@ int main(int argc, char **argv)
     if (repeat < 1 || repeat > 64) repeat = 5;
     size_t size = (size_t)bu_file_size(path);
     uint8_t *bytes = memory ? bu_load(path, &size) : NULL;
-    c3d_open_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     o.threads = threads;
     double t[64], ct[64];
     c3d_info info;

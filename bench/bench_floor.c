@@ -55,9 +55,7 @@ int main(int argc, char **argv)
     if (repeat < 1 || repeat > 64) repeat = 5;
     c3d_file *f;
     c3d_error err;
-    c3d_open_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     o.flags = C3D_OPEN_PARAMS_ONLY;
     c3d_status st = c3d_open_path(&f, path, &o, &err);
     if (st != C3D_OK) bu_fail(path, st, &err);

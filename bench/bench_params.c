@@ -11,9 +11,7 @@ int main(int argc, char **argv)
     }
     int repeat = argc > 2 ? atoi(argv[2]) : 51;
     if (repeat < 1 || repeat > 64) repeat = 51;
-    c3d_open_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     o.flags = C3D_OPEN_PARAMS_ONLY;
     double t[64];
     bu_reset_peak();

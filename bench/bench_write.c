@@ -15,9 +15,7 @@ int main(int argc, char **argv)
     const char *path = argv[1], *enc = argv[2];
     int repeat = argc > 3 ? atoi(argv[3]) : 5;
     if (repeat < 1 || repeat > 64) repeat = 5;
-    c3d_save_options so;
-    memset(&so, 0, sizeof so);
-    so.size = sizeof so;
+    c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
     so.processor = strncmp(enc, "dec", 3) == 0    ? C3D_PROC_DEC
                    : strncmp(enc, "mips", 4) == 0 ? C3D_PROC_MIPS
                                                   : C3D_PROC_INTEL;

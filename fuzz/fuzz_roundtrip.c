@@ -65,9 +65,7 @@ int c3d_fuzz_roundtrip(const uint8_t *data, size_t size)
 
     /* another byte order, same storage: values kept bit for bit (DEC files
      * go to Intel, IEEE files swap byte order) */
-    c3d_save_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
     o.processor = info.processor == C3D_PROC_INTEL ? C3D_PROC_MIPS : C3D_PROC_INTEL;
     c3d_file *g = save_and_reopen(f, &o);
     if (g != NULL) {

@@ -74,9 +74,7 @@ static c3d_file *open_base(const mxArray *t)
 
 static c3d_file *new_base(builder *b)
 {
-    c3d_new_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.processor = info_is(b->t, "processor", "dec")    ? C3D_PROC_DEC
                   : info_is(b->t, "processor", "mips") ? C3D_PROC_MIPS
                                                        : C3D_PROC_INTEL;

@@ -48,9 +48,7 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
                     fn);
     char *path = c3dmex_string_arg(prhs[1], fn, "the path");
     c3dmex_options(nrhs, prhs, 2, opts, 3, fn);
-    c3d_save_options so;
-    memset(&so, 0, sizeof so);
-    so.size = sizeof so;
+    c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
     encoding(opts, &so);
     c3dmex_build_options bo = {fn};
     c3d_file *f = c3dmex_build(prhs[0], &bo);

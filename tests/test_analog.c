@@ -916,9 +916,7 @@ static void test_audit_prescaled_unipolar(test_ctx *t)
 /* No analog channels: nothing to audit, edits are no-ops. */
 static void test_no_channels(test_ctx *t)
 {
-    c3d_new_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.point_rate = 50;
     o.samples_per_frame = 1;
     c3d_file *f = NULL;
@@ -1202,9 +1200,7 @@ enum { CH_FRAMES = 50, CH_SPF = 4, CH_N = CH_FRAMES * CH_SPF };
  * +/-20000), GEN_SCALE 0.125. */
 static c3d_file *channel_file(test_ctx *t, c3d_storage storage, float raw[CH_N][3])
 {
-    c3d_new_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.storage = storage;
     o.point_rate = 100;
     o.samples_per_frame = CH_SPF;
@@ -1612,9 +1608,7 @@ static void test_int_analog_sample25_04(test_ctx *t)
     memset(&err, 0, sizeof err);
     c3d_status st = c3d_make_int_analog(f, accept, &err);
     CHECK_MSG(st == C3D_OK, "make_int_analog(%.9g): %s", accept, c3d_strerror(st));
-    c3d_save_options so;
-    memset(&so, 0, sizeof so);
-    so.size = sizeof so;
+    c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
     so.processor = C3D_PROC_DEC;
     so.storage = C3D_STORAGE_INT;
     c3d_file *g = st == C3D_OK ? save_reopen(t, f, &so) : NULL;
@@ -1682,9 +1676,7 @@ static void test_int_analog_exact_grid(test_ctx *t)
     CHECK_EQ_UINT(raw_changes(f, &before), 0);
     c3d_status st = c3d_make_int_analog(f, plan[1].max_error, NULL);
     CHECK_MSG(st == C3D_OK, "make_int_analog accepting FREE's loss: %s", c3d_strerror(st));
-    c3d_save_options so;
-    memset(&so, 0, sizeof so);
-    so.size = sizeof so;
+    c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
     so.storage = C3D_STORAGE_INT;
     c3d_file *g = st == C3D_OK ? save_reopen(t, f, &so) : NULL;
     if (g != NULL) {
@@ -1775,9 +1767,7 @@ static void test_reconstruct_then_integer(test_ctx *t)
     size_t rebuilt = 0;
     CHECK_EQ_INT(c3d_reconstruct_raw(f, &rebuilt), C3D_OK);
     CHECK_EQ_UINT(rebuilt, 1);
-    c3d_save_options so;
-    memset(&so, 0, sizeof so);
-    so.size = sizeof so;
+    c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
     so.storage = C3D_STORAGE_INT;
     c3d_file *g = save_reopen(t, f, &so);
     if (g != NULL) {

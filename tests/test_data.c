@@ -358,9 +358,7 @@ static void test_nonfinite_points_invalid(test_ctx *t)
         CHECK(n == size && memcmp(out, bytes, n) == 0);
         c3d_free(out);
         /* another processor: invalid points */
-        c3d_save_options so;
-        memset(&so, 0, sizeof so);
-        so.size = sizeof so;
+        c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
         so.processor = proc == C3DGEN_INTEL ? C3D_PROC_MIPS : C3D_PROC_INTEL;
         REQUIRE(c3d_save_memory(f, &so, &out, &n, &err) == C3D_OK);
         c3d_file *back = OPEN_MEM(out, n, NULL);

@@ -251,9 +251,7 @@ typedef struct synth_file {
 
 static c3d_file *build(test_ctx *t, const synth_file *s)
 {
-    c3d_new_options no;
-    memset(&no, 0, sizeof no);
-    no.size = sizeof no;
+    c3d_new_options no = C3D_NEW_OPTIONS_INIT;
     no.point_rate = 50;
     no.samples_per_frame = s->spf;
     no.storage = C3D_STORAGE_FLOAT;

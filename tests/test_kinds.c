@@ -14,9 +14,7 @@
 
 static c3d_file *new_file(test_ctx *t, const char *units)
 {
-    c3d_new_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.point_rate = 100.0;
     o.point_units = units;
     c3d_file *f = NULL;

@@ -61,9 +61,7 @@ static void *count_realloc(void *ctx, void *ptr, size_t n)
 
 static c3d_status open_counted(const pu_file *pf, counting *c, c3d_file **out)
 {
-    c3d_open_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     c3d_allocator al = {count_malloc, count_realloc, count_free, c};
     o.allocator = &al;
     return c3d_open_memory(out, pf->bytes, pf->size, &o, NULL);

@@ -14,9 +14,7 @@
 
 static c3d_status open_pooled(const pu_file *pf, c3d_pool *pool, c3d_file **out)
 {
-    c3d_open_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     o.allocator = c3d_pool_allocator(pool);
     c3d_status st = c3d_open_memory(out, pf->bytes, pf->size, &o, NULL);
     /* the derived arrays too, so that every array of the handle is made */

@@ -14,9 +14,7 @@ static const char *const door_names[DOOR_COUNT] = {"memory", "path", "io"};
 static c3d_status open_with(door d, const pu_file *pf, const char *path, unsigned threads,
                             unsigned long fail_at, c3d_file **out, c3d_error *err)
 {
-    c3d_open_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     o.threads = threads;
     memset(err, 0, sizeof *err);
     if (d == DOOR_MEMORY) return c3d_open_memory(out, pf->bytes, pf->size, &o, err);

@@ -204,9 +204,7 @@ static void convert_one(test_ctx *t, const char *name, const uint8_t *bytes, siz
     int expect_int_refusal = storage == C3D_STORAGE_INT && !sf->analog_int;
     int expect_dec_refusal = procs[pi] == C3D_PROC_DEC && from_ieee && !sf->dec_ok;
 
-    c3d_save_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
     o.processor = procs[pi];
     o.storage = storage;
     void *out = NULL;
@@ -414,9 +412,7 @@ static void test_convert_generated(test_ctx *t)
                     char what[128];
                     snprintf(what, sizeof what, "wg %s/%d -> %s/%d", proc_names[sp], ss,
                              proc_names[tp], ts);
-                    c3d_save_options o;
-                    memset(&o, 0, sizeof o);
-                    o.size = sizeof o;
+                    c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
                     o.processor = procs[tp];
                     o.storage = (c3d_storage)ts;
                     o.point_scale = WG_SCALE;

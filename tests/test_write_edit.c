@@ -1232,9 +1232,7 @@ static void edit_then_convert(test_ctx *t, const base *b)
     CHECK_EQ_INT(c3d_set_param_string(f, "CONV:NOTE", "edited then converted"), C3D_OK);
     static const c3d_processor procs[3] = {C3D_PROC_INTEL, C3D_PROC_DEC, C3D_PROC_MIPS};
     for (int pi = 0; pi < 3; pi++) {
-        c3d_save_options o;
-        memset(&o, 0, sizeof o);
-        o.size = sizeof o;
+        c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
         o.processor = procs[pi];
         void *out = NULL;
         size_t n = 0;
@@ -1327,9 +1325,7 @@ static void test_int_refusals_leave_target(test_ctx *t)
             continue;
         }
         /* max |coordinate| is 1234.75 + ...: at a fixed 0.01 it needs > 32767 */
-        c3d_save_options o;
-        memset(&o, 0, sizeof o);
-        o.size = sizeof o;
+        c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
         o.storage = C3D_STORAGE_INT;
         o.point_scale = 0.01;
         c3d_error err;
@@ -1360,18 +1356,14 @@ static void test_int_refusals_leave_target(test_ctx *t)
     }
 
     /* the int16 boundary at a fixed scale of 0.1 */
-    c3d_new_options no;
-    memset(&no, 0, sizeof no);
-    no.size = sizeof no;
+    c3d_new_options no = C3D_NEW_OPTIONS_INIT;
     no.point_rate = 10;
     no.storage = C3D_STORAGE_INT;
     c3d_file *f = NULL;
     REQUIRE(c3d_new(&f, &no, NULL) == C3D_OK);
     CHECK(c3d_add_point(f, "B", NULL, NULL) == C3D_OK);
     CHECK(c3d_set_frame_count(f, 1) == C3D_OK);
-    c3d_save_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
     o.point_scale = 0.1;
     float fit[3] = {3276.7f, -3276.8f, 0};
     CHECK(c3d_set_point_data(f, 0, 1, NULL, 0, fit, NULL, NULL) == C3D_OK);
@@ -1453,9 +1445,7 @@ static void test_header_words_kept(test_ctx *t)
     CHECK(c3d_add_point(f, "HDRPT", NULL, NULL) == C3D_OK);
     static const c3d_processor procs[3] = {C3D_PROC_INTEL, C3D_PROC_DEC, C3D_PROC_MIPS};
     for (int pi = 0; pi < 3; pi++) {
-        c3d_save_options o;
-        memset(&o, 0, sizeof o);
-        o.size = sizeof o;
+        c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
         o.processor = procs[pi];
         void *out = NULL;
         size_t n = 0;
@@ -1492,9 +1482,7 @@ static void test_save_keeps_handle(test_ctx *t)
     c3d_info before, after;
     c3d_file_info(f, &before);
     REQUIRE(c3d_save_memory(f, NULL, &first, &n1, NULL) == C3D_OK);
-    c3d_save_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
     o.processor = C3D_PROC_MIPS;
     o.storage = C3D_STORAGE_INT;
     CHECK(c3d_save_memory(f, &o, &other, &n3, NULL) == C3D_OK);

@@ -160,9 +160,7 @@ static void test_fault_injection(test_ctx *t)
             fl.fail_at = nth;
             fl.chunk = 1000; /* several writes per save */
             c3d_fs_ops fs = ops_for(&fl);
-            c3d_save_options o;
-            memset(&o, 0, sizeof o);
-            o.size = sizeof o;
+            c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
             c3d_error err;
             memset(&err, 0, sizeof err);
             c3d_status st = c3d__save_path_fs(f, target, &o, &fs, &err);
@@ -345,9 +343,7 @@ static void test_allocator_sees_everything(test_ctx *t)
     REQUIRE(c3d_open_path(&f, path, &oo, NULL) == C3D_OK);
     c3d_close(f);
     CHECK_EQ_UINT(a.live, 0);
-    c3d_new_options no;
-    memset(&no, 0, sizeof no);
-    no.size = sizeof no;
+    c3d_new_options no = C3D_NEW_OPTIONS_INIT;
     no.allocator = &al;
     no.point_rate = 100;
     no.samples_per_frame = 2;
@@ -462,9 +458,7 @@ static void test_allocator_failing_new(test_ctx *t)
         memset(&a, 0, sizeof a);
         a.fail_at = nth;
         c3d_allocator al = wt_allocator(&a);
-        c3d_new_options no;
-        memset(&no, 0, sizeof no);
-        no.size = sizeof no;
+        c3d_new_options no = C3D_NEW_OPTIONS_INIT;
         no.allocator = &al;
         no.point_rate = 50;
         no.samples_per_frame = 2;

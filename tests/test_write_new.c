@@ -71,9 +71,7 @@ static void make_event(c3d_event *e, c3d_event_source src, const char *label, do
 
 static c3d_file *make_small(test_ctx *t)
 {
-    c3d_new_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.point_rate = RATE;
     o.samples_per_frame = SPF;
     o.gen_scale = GEN;
@@ -421,9 +419,7 @@ static void test_new_small_all_encodings(test_ctx *t)
                 char what[128];
                 snprintf(what, sizeof what, "new file %s %s scale %s", proc_names[pi],
                          s == 1 ? "int" : "float", fixed ? "0.25" : "auto");
-                c3d_save_options o;
-                memset(&o, 0, sizeof o);
-                o.size = sizeof o;
+                c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
                 o.processor = procs[pi];
                 o.storage = (c3d_storage)s;
                 o.point_scale = fixed ? 0.25 : 0;
@@ -471,9 +467,7 @@ static void test_new_file_own_encoding(test_ctx *t)
 {
     for (int pi = 0; pi < 3; pi++)
         for (int s = 1; s <= 2; s++) {
-            c3d_new_options o;
-            memset(&o, 0, sizeof o);
-            o.size = sizeof o;
+            c3d_new_options o = C3D_NEW_OPTIONS_INIT;
             o.point_rate = 60;
             o.processor = procs[pi];
             o.storage = (c3d_storage)s;
@@ -523,9 +517,7 @@ static void test_new_file_own_encoding(test_ctx *t)
 
 static void test_new_empty_file(test_ctx *t)
 {
-    c3d_new_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.point_rate = 120;
     c3d_file *f = NULL;
     REQUIRE(c3d_new(&f, &o, NULL) == C3D_OK);
@@ -554,9 +546,7 @@ static void test_new_empty_file(test_ctx *t)
 
 static void test_new_refusals(test_ctx *t)
 {
-    c3d_new_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     c3d_file *f = (c3d_file *)&o;
     CHECK_EQ_INT(c3d_new(&f, &o, NULL), C3D_ERR_INVALID_ARG); /* rate 0 */
     CHECK(f == NULL);
@@ -599,9 +589,7 @@ static void test_new_refusals(test_ctx *t)
 
 static void test_new_70000_frames(test_ctx *t)
 {
-    c3d_new_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.point_rate = 1000;
     o.samples_per_frame = 1;
     c3d_file *f = NULL;
@@ -629,9 +617,7 @@ static void test_new_70000_frames(test_ctx *t)
             char what[64];
             snprintf(what, sizeof what, "70000 frames %s %s", proc_names[pi],
                      s == 1 ? "int" : "float");
-            c3d_save_options so;
-            memset(&so, 0, sizeof so);
-            so.size = sizeof so;
+            c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
             so.processor = procs[pi];
             so.storage = (c3d_storage)s;
             so.point_scale = 0.5;
@@ -770,9 +756,7 @@ static double many_scale(int c)
 
 static void test_new_300_points_and_channels(test_ctx *t)
 {
-    c3d_new_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.point_rate = 100;
     o.samples_per_frame = 1;
     c3d_file *f = NULL;
@@ -802,9 +786,7 @@ static void test_new_300_points_and_channels(test_ctx *t)
         for (int s = 1; s <= 2; s++) {
             char what[64];
             snprintf(what, sizeof what, "300x300 %s %s", proc_names[pi], s == 1 ? "int" : "float");
-            c3d_save_options so;
-            memset(&so, 0, sizeof so);
-            so.size = sizeof so;
+            c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
             so.processor = procs[pi];
             so.storage = (c3d_storage)s;
             so.point_scale = 0.5;

@@ -86,9 +86,7 @@ static int roundtrip_bytes(test_ctx *t, const uint8_t *bytes, size_t size, const
     /* options naming the file's own encoding are still "no change" */
     c3d_info info;
     c3d_file_info(f, &info);
-    c3d_save_options so;
-    memset(&so, 0, sizeof so);
-    so.size = sizeof so;
+    c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
     so.processor = info.processor;
     so.storage = info.storage;
     st = c3d_save_memory(f, &so, &out, &n, &err);
@@ -116,9 +114,7 @@ static int roundtrip_bytes(test_ctx *t, const uint8_t *bytes, size_t size, const
         c3d_fs_ops fs;
         memset(&fs, 0, sizeof fs);
         fs.fsync = no_fsync;
-        c3d_save_options po;
-        memset(&po, 0, sizeof po);
-        po.size = sizeof po;
+        c3d_save_options po = C3D_SAVE_OPTIONS_INIT;
         st = c3d__save_path_fs(f, path, quick ? &po : NULL, quick ? &fs : NULL, &err);
         CHECK_MSG(st == C3D_OK, "%s: save_path: %s (%s)", name, c3d_strerror(st),
                   err.message ? err.message : "");
@@ -363,9 +359,7 @@ static void test_shared_group_id(test_ctx *t)
     CHECK_MSG(said, "no diagnostic for POINT sharing ANALOG's id");
     static const c3d_processor to[2] = {C3D_PROC_MIPS, C3D_PROC_DEC};
     for (int k = 0; k < 2; k++) {
-        c3d_save_options so;
-        memset(&so, 0, sizeof so);
-        so.size = sizeof so;
+        c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
         so.processor = to[k];
         void *out = NULL;
         size_t n = 0;
@@ -425,9 +419,7 @@ static void test_overflowing_scale(test_ctx *t)
     CHECK(c3d_residuals(f)[0] == -1.0f && c3d_cameras(f)[0] == 0);
     CHECK(c3d_point_word4(f)[0] == 0.0f);
     CHECK(c3d_residuals(f)[1] == 0.0f && isfinite(c3d_points(f)[4]));
-    c3d_save_options so;
-    memset(&so, 0, sizeof so);
-    so.size = sizeof so;
+    c3d_save_options so = C3D_SAVE_OPTIONS_INIT;
     so.processor = C3D_PROC_MIPS;
     void *out = NULL;
     size_t n = 0;

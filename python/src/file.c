@@ -259,9 +259,7 @@ static PyObject *file_new(PyTypeObject *type, PyObject *args, PyObject *kw)
     if (!PyArg_ParseTupleAndKeywords(args, kw, "d|OOOdO:new", kwlist, &rate, &spf, &proc, &storage,
                                      &gen_scale, &units))
         return NULL;
-    c3d_new_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_new_options o = C3D_NEW_OPTIONS_INIT;
     o.allocator = &pyc3d_allocator;
     o.point_rate = rate;
     o.gen_scale = gen_scale;

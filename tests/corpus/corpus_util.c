@@ -113,9 +113,7 @@ uint8_t *corpus_read_file(const char *path, size_t *size)
 
 c3d_status corpus_open_path(const char *path, unsigned flags, c3d_file **out, c3d_error *err)
 {
-    c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
-    opt.size = sizeof opt;
+    c3d_open_options opt = C3D_OPEN_OPTIONS_INIT;
     opt.flags = flags;
     memset(err, 0, sizeof *err);
     *out = NULL;
@@ -125,9 +123,7 @@ c3d_status corpus_open_path(const char *path, unsigned flags, c3d_file **out, c3
 c3d_status corpus_open_memory(const uint8_t *bytes, size_t size, unsigned flags, c3d_file **out,
                               c3d_error *err)
 {
-    c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
-    opt.size = sizeof opt;
+    c3d_open_options opt = C3D_OPEN_OPTIONS_INIT;
     opt.flags = flags;
     memset(err, 0, sizeof *err);
     *out = NULL;
@@ -176,9 +172,7 @@ c3d_status corpus_open_io(const uint8_t *bytes, size_t size, size_t chunk, unsig
     io.seek = mem_seek;
     io.size = mem_size;
     io.ctx = &m;
-    c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
-    opt.size = sizeof opt;
+    c3d_open_options opt = C3D_OPEN_OPTIONS_INIT;
     opt.flags = flags;
     memset(err, 0, sizeof *err);
     *out = NULL;

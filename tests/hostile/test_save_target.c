@@ -73,9 +73,7 @@ static int is_link(const char *path)
 
 static c3d_status save(const fixture *fx, const char *path, unsigned flags)
 {
-    c3d_save_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
     o.flags = flags;
     c3d_error err;
     memset(&err, 0, sizeof err);
@@ -163,9 +161,7 @@ static void test_hard_links_refused(test_ctx *t)
     REQUIRE(link(a, b) == 0);
     c3d_error err;
     memset(&err, 0, sizeof err);
-    c3d_save_options o;
-    memset(&o, 0, sizeof o);
-    o.size = sizeof o;
+    c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
     CHECK_EQ_INT(c3d_save_path(fx.file, a, &o, &err), C3D_ERR_LINKED);
     CHECK_EQ_INT(err.code, C3D_ERR_LINKED);
     CHECK_MSG(holds(a, before, sizeof before) && holds(b, before, sizeof before),
@@ -226,9 +222,7 @@ static int save_in_child(const fixture *fx, const char *path, int sig)
         memset(&fs, 0, sizeof fs);
         fs.write = write_then_signal;
         fs.ctx = &k;
-        c3d_save_options o;
-        memset(&o, 0, sizeof o);
-        o.size = sizeof o;
+        c3d_save_options o = C3D_SAVE_OPTIONS_INIT;
         c3d_status st = c3d__save_path_fs(fx->file, path, &o, &fs, NULL);
         _exit(st == C3D_OK ? 0 : 3);
     }

@@ -350,9 +350,7 @@ static void test_type_groups_without_memory(test_ctx *t)
     int refuse = 0;
     uint8_t *bytes = many_type_groups(510, &size);
     c3d_allocator al = {refusing_malloc, refusing_realloc, plain_free, &refuse};
-    c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
-    opt.size = sizeof opt;
+    c3d_open_options opt = C3D_OPEN_OPTIONS_INIT;
     opt.allocator = &al;
     c3d_file *f = NULL;
     REQUIRE(c3d_open_memory(&f, bytes, size, &opt, NULL) == C3D_OK);

@@ -139,9 +139,7 @@ static outcome open_spec(test_ctx *t, const spec *s)
         if (getenv("VALUES_VERBOSE")) show_diags(f);
         c3d_close(f);
     }
-    c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
-    opt.size = sizeof opt;
+    c3d_open_options opt = C3D_OPEN_OPTIONS_INIT;
     opt.flags = C3D_OPEN_STRICT;
     c3d_file *sf = NULL;
     o.strict_refuses = c3d_open_memory(&sf, b, size, &opt, NULL) != C3D_OK;
@@ -362,9 +360,7 @@ static plate_outcome open_plates(test_ctx *t, size_t n, int bad_channel, int nan
         if (getenv("VALUES_VERBOSE")) show_diags(f);
         c3d_close(f);
     }
-    c3d_open_options opt;
-    memset(&opt, 0, sizeof opt);
-    opt.size = sizeof opt;
+    c3d_open_options opt = C3D_OPEN_OPTIONS_INIT;
     opt.flags = C3D_OPEN_STRICT;
     c3d_file *sf = NULL;
     o.strict_refuses = c3d_open_memory(&sf, b, size, &opt, NULL) != C3D_OK;

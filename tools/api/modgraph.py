@@ -12,7 +12,6 @@ import pathlib
 import re
 import sys
 
-DEF = re.compile(r'^(?:static\s+)?(?:inline\s+)?[A-Za-z_][\w \*]*?\b(c3d_?_?\w+)\s*\(([^;]*)$', re.M)
 CALL = re.compile(r'\b(c3d_\w+)\s*\(')
 COMMENT = re.compile(r'/\*.*?\*/|//[^\n]*', re.S)
 STRING = re.compile(r'"(?:\\.|[^"\\])*"')

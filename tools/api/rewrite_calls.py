@@ -5,9 +5,10 @@
 
 c3d_stream_read(s, first, n, points, np, channels, nc, xyz, residual, phys)
 (the 0.x shorthand, ten arguments) becomes the one read call with its
-output struct; c3d_point_kind_name(f, p) becomes c3d_kind_name of the
-point's kind through a helper the caller already has, so it is only
-reported.  Run before rename-1.0.sed (which renames c3d_stream_read_frames).
+output struct.  Run before rename-1.0.sed (which renames
+c3d_stream_read_frames).  c3d_point_kind_name has no one-line
+replacement: the compiler names each use (c3d_point_kind, then
+c3d_kind_name).
 """
 import re
 import sys
