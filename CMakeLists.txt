@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(libc3d VERSION 1.0.0 LANGUAGES C)
+project(libc3d VERSION 1.1.0 LANGUAGES C)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -89,7 +89,7 @@ install(EXPORT libc3dTargets NAMESPACE libc3d:: DESTINATION ${C3D_CMAKE_DIR} COM
 configure_package_config_file(cmake/libc3dConfig.cmake.in
   ${PROJECT_BINARY_DIR}/libc3dConfig.cmake INSTALL_DESTINATION ${C3D_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/libc3dConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
+  COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/libc3dConfig.cmake
               ${PROJECT_BINARY_DIR}/libc3dConfigVersion.cmake
         DESTINATION ${C3D_CMAKE_DIR} COMPONENT dev)

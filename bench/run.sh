@@ -62,12 +62,13 @@ for enc in intel-float intel-int dec-float dec-int mips-float mips-int; do
   "$b/bench_decode" "$work/mid-$enc.c3d" "$repeat" 1
 done
 
-section "each encoding, ratio to memcpy: fresh arrays (and ratio to their floor) / arrays from a c3d_pool (memory door) / stream frame by frame"
+section "each encoding, ratio to memcpy: fresh arrays (and ratios to their floor and store floor) / arrays from a c3d_pool (memory door) / stream frame by frame"
 # one line per encoding; the same files, c3dtool bench (median of REPEAT);
 # full = open + points + physical analog
 ratio() { "$tool" bench "$@" --repeat "$repeat" | awk '$1 == "ratio_to_memcpy" { print $2 }'; }
 floor() { "$tool" bench "$@" --repeat "$repeat" |
-  awk '$1 == "ratio_to_memcpy" { m = $2 } $1 == "ratio_to_floor" { print m " floor " $2 }'; }
+  awk '$1 == "ratio_to_memcpy" { m = $2 } $1 == "ratio_to_floor" { f = $2 }
+       $1 == "ratio_to_store_floor" { print m " floor " f " store_floor " $2 }'; }
 for enc in intel-float intel-int dec-float dec-int mips-float mips-int; do
   f="$work/mid-$enc.c3d"
   echo "$enc fresh $(floor "$f") pool $(ratio "$f" --reuse --from memory) stream $(ratio "$f" --stream)"
@@ -85,6 +86,22 @@ section "full decode of the large file: 1 and 2 threads, path and memory"
 section "parameters only: 1 MB and large, the same parameters"
 "$b/bench_params" "$work/small-1mb.c3d"
 "$b/bench_params" "$big"
+
+section "c3dtool info: 1 MB and large (best of 3: wall seconds, peak RSS KiB)"
+info_time() {
+  best=
+  for k in 1 2 3; do
+    r=$( { /usr/bin/time -f '%e %M' "$tool" info "$1" > /dev/null; } 2>&1 | tail -1)
+    { [ -z "$best" ] || [ "${r%% *}" \< "${best%% *}" ]; } && best=$r
+  done
+  echo "info_s_rss_KiB $1 $best"
+}
+if [ -x /usr/bin/time ]; then
+  info_time "$work/small-1mb.c3d"
+  info_time "$big"
+else
+  echo "info_skipped no_/usr/bin/time"
+fi
 
 section "streaming frame by frame: small, large, large not in the page cache"
 "$b/bench_stream" "$work/small.c3d"

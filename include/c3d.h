@@ -40,9 +40,9 @@ extern "C" {
 #endif
 
 #define C3D_VERSION_MAJOR  1
-#define C3D_VERSION_MINOR  0
+#define C3D_VERSION_MINOR  1
 #define C3D_VERSION_PATCH  0
-#define C3D_VERSION_STRING "1.0.0"
+#define C3D_VERSION_STRING "1.1.0"
 
 /* ------------------------------------------------------------------------ */
 /* Status codes and errors                                                  */
@@ -155,6 +155,12 @@ typedef struct c3d_open_options {
      * thread; c3d_io callbacks are called from the decoding threads, one
      * call at a time. */
     unsigned threads;
+    /* Derived arrays (c3d_derived bits) the open makes in its decoding
+     * pass, as c3d_prepare would after it, but without a second pass over
+     * the stored values (0: each on its getter's first call).  An array
+     * that cannot be allocated fails the open with C3D_ERR_NOMEM.  Added
+     * in 1.1: a struct of the 1.0 size (without it) is still read. */
+    unsigned derived;
 } c3d_open_options;
 #define C3D_OPEN_OPTIONS_INIT C3D__OPTIONS_INIT(c3d_open_options)
 

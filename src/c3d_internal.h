@@ -225,6 +225,10 @@ const char *c3d__length_units(const c3d_file *f);
  * layout (its size member not set from C3D_*_OPTIONS_INIT). */
 #define C3D__OPTIONS_BAD(o) ((o) != NULL && (o)->size != sizeof *(o))
 c3d_status c3d__options_error(c3d_error *err);
+/* Open options of this version or of 1.0 (without derived) into *out, the
+ * members the caller's struct lacks at their defaults; NULL in gives the
+ * defaults.  False for a size no version had. */
+bool c3d__open_options_in(const c3d_open_options *in, c3d_open_options *out);
 /* The end of a public edit: its status st kept for c3d_last_error, with
  * the call's name and the parameter (name, may be NULL) it concerned. */
 c3d_status c3d__edited(c3d_file *f, c3d_status st, const char *call, const char *name);
@@ -473,6 +477,7 @@ typedef struct layout_undo {
 struct c3d_file {
     c3d_alloc al;
     unsigned flags;
+    unsigned open_derived; /* c3d_open_options.derived: made by the decoding pass */
     uint64_t file_size;
     c3d_header header;
     c3d_processor processor;

@@ -12,6 +12,7 @@
 /* Below this many bytes of data per thread, more threads cost more than
  * they give. */
 #define MIN_THREAD_BYTES (1u << 20)
+#define POINT_DERIVED    (C3D_DERIVED_RESIDUALS | C3D_DERIVED_CAMERAS)
 
 static bool all_zero(const uint8_t *b, size_t n)
 {
@@ -97,6 +98,16 @@ static c3d_status allocate(c3d_file *f, size_t frames)
         f->analog_raw = c3d__malloc(&f->al, vals * sizeof(float));
         if (!f->analog_raw) return C3D_ERR_NOMEM;
     }
+    /* derived arrays asked for at open: written by the same pass */
+    if (pts && (f->open_derived & POINT_DERIVED)) {
+        f->residuals = c3d__malloc(&f->al, pts * sizeof(float));
+        f->cameras = c3d__malloc(&f->al, pts);
+        if (!f->residuals || !f->cameras) return C3D_ERR_NOMEM;
+    }
+    if (vals && (f->open_derived & C3D_DERIVED_ANALOG_PHYSICAL)) {
+        f->analog_phys = c3d__malloc(&f->al, vals * sizeof(double));
+        if (!f->analog_phys) return C3D_ERR_NOMEM;
+    }
     return C3D_OK;
 }
 
@@ -146,11 +157,12 @@ static c3d_frames_dst rows_from(c3d_file *f, size_t frame)
         d.xyz = f->points + 3 * k;
         d.word4 = f->word4 + k;
     }
-    if (f->residuals) { /* only when the stored bytes must explain them */
+    if (f->residuals) { /* asked for at open, or the stored bytes explain them */
         d.residual = f->residuals + k;
         d.cameras = f->cameras + k;
     }
     if (f->analog_raw) d.analog_raw = f->analog_raw + frame * a;
+    if (f->analog_phys) d.analog_phys = f->analog_phys + frame * a;
     return d;
 }
 
@@ -238,10 +250,10 @@ static c3d_status decode_all(c3d_file *f, const c3d_source *src, size_t frames, 
     c3d_codec codec;
     c3d__codec_init(&codec, f);
     codec.want_irregular = true;
-    /* arrays much larger than the last-level cache (typically 8-64 MiB):
-     * written once, read later, better not pulled into the cache first */
     size_t fb = f->frame_bytes;
-    codec.stream_stores = (uint64_t)frames * fb >= ((uint64_t)64 << 20);
+    /* a path or io source decodes from a read buffer just filled (in the
+     * cache); a memory source from the caller's bytes */
+    codec.prefetch = src->mem != NULL;
     job j = {f, src, &codec, CHUNK_BYTES / fb ? CHUNK_BYTES / fb : 1, NULL, NULL, 0};
     j.nparts = thread_count(src, frames, fb);
     j.parts = c3d__calloc(&f->al, j.nparts, sizeof *j.parts);
@@ -296,8 +308,8 @@ static c3d_status decode_with_stored_words(c3d_file *f, const c3d_source *src, s
                                            c3d_error *err)
 {
     size_t n = frames * f->info.points;
-    f->residuals = c3d__malloc(&f->al, n * sizeof(float));
-    f->cameras = c3d__malloc(&f->al, n);
+    if (!f->residuals) f->residuals = c3d__malloc(&f->al, n * sizeof(float));
+    if (!f->cameras) f->cameras = c3d__malloc(&f->al, n);
     if (!f->residuals || !f->cameras) return c3d__fail(err, C3D_ERR_NOMEM, NULL, 0, NULL);
     c3d__vec_free(&f->al, &f->exceptions);
     f->nonfinite_points = 0;
@@ -322,6 +334,8 @@ c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err)
         return st;
     if (bad_word4 && f->points && (st = decode_with_stored_words(f, src, frames, err)) != C3D_OK)
         return st;
+    if (f->residuals) c3d__set_derived(f, POINT_DERIVED, true);
+    if (f->analog_phys) c3d__set_derived(f, C3D_DERIVED_ANALOG_PHYSICAL, true);
     if (bad_word4)
         c3d__diag(f, C3D_DIAG_DATA_VALUE, f->data_offset,
                   "%llu float fourth point words hold an int16 word instead of a number; read as "

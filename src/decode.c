@@ -165,11 +165,29 @@ static inline void put_point(const c3d_codec *c, const point_out *o, size_t p, f
     o->xyz[3 * p] = inv ? NAN : x;
     o->xyz[3 * p + 1] = inv ? NAN : y;
     o->xyz[3 * p + 2] = inv ? NAN : z;
+    if (!o->residual) return; /* derived arrays not asked for */
     o->residual[p] = gone ? -1.0f : c->residual_lut[w & 0xFF];
     o->cameras[p] = (uint8_t)(gone ? 0 : (w >> 8) & 0x7F);
 }
 
 #if C3D_SSE2
+/* xyz of four points (lanes of x, y, z) as 12-byte records at out; more:
+ * another point follows in the frame, so 16 bytes may be stored last. */
+static inline void put4_xyz(float *out, bool more, __m128 x, __m128 y, __m128 z)
+{
+    __m128 d = _mm_setzero_ps();
+    _MM_TRANSPOSE4_PS(x, y, z, d); /* now one point per register: x y z 0 */
+    _mm_storeu_ps(out, x);
+    _mm_storeu_ps(out + 3, y);
+    _mm_storeu_ps(out + 6, z);
+    if (more) {
+        _mm_storeu_ps(out + 9, d);
+    } else { /* the frame's last point: 12 bytes */
+        _mm_storel_pi((__m64 *)(void *)(out + 9), d);
+        _mm_store_ss(out + 11, _mm_movehl_ps(d, d));
+    }
+}
+
 /* Four points at a time (SSE2, x86-64's baseline): the same arithmetic as
  * put_point lane by lane.  x, y, z, q hold points p..p+3; q are the fourth
  * words as floats and iw the int16 values they stand for.  Writes entries
@@ -198,6 +216,11 @@ static inline int put4(const c3d_codec *c, const point_out *o, size_t p, size_t 
     inv = _mm_or_ps(inv, _mm_castsi128_ps(nf));
     invi = _mm_castps_si128(inv);
     _mm_storeu_ps(o->word4 + p, q);
+    x = _mm_or_ps(_mm_andnot_ps(inv, x), _mm_and_ps(inv, nan));
+    y = _mm_or_ps(_mm_andnot_ps(inv, y), _mm_and_ps(inv, nan));
+    z = _mm_or_ps(_mm_andnot_ps(inv, z), _mm_and_ps(inv, nan));
+    put4_xyz(o->xyz + 3 * p, p + 4 < np, x, y, z);
+    if (!o->residual) return irregular;     /* derived arrays not asked for */
     __m128i gonei = _mm_or_si128(invi, nf); /* NaN or infinite: as invalid here */
     __m128 gone = _mm_castsi128_ps(gonei);
     __m128 res = _mm_mul_ps(_mm_cvtepi32_ps(_mm_and_si128(iw, _mm_set1_epi32(0xFF))),
@@ -210,21 +233,6 @@ static inline int put4(const c3d_codec *c, const point_out *o, size_t p, size_t 
     cam = _mm_packus_epi16(cam, cam);
     int cams = _mm_cvtsi128_si32(cam);
     memcpy(o->cameras + p, &cams, 4);
-    x = _mm_or_ps(_mm_andnot_ps(inv, x), _mm_and_ps(inv, nan));
-    y = _mm_or_ps(_mm_andnot_ps(inv, y), _mm_and_ps(inv, nan));
-    z = _mm_or_ps(_mm_andnot_ps(inv, z), _mm_and_ps(inv, nan));
-    __m128 d = _mm_setzero_ps();
-    _MM_TRANSPOSE4_PS(x, y, z, d); /* now one point per register: x y z 0 */
-    float *out = o->xyz + 3 * p;
-    _mm_storeu_ps(out, x);
-    _mm_storeu_ps(out + 3, y);
-    _mm_storeu_ps(out + 6, z);
-    if (p + 4 < np) {
-        _mm_storeu_ps(out + 9, d);
-    } else { /* the frame's last point: 12 bytes */
-        _mm_storel_pi((__m64 *)(void *)(out + 9), d);
-        _mm_store_ss(out + 11, _mm_movehl_ps(d, d));
-    }
     return irregular;
 }
 
@@ -402,39 +410,9 @@ static void phys_row(const float *restrict raw, size_t n, const double *restrict
     for (size_t i = 0; i < n; i++) out[i] = ((double)raw[i] - off[i]) * sc[i] * g;
 }
 
-#if C3D_SSE2
-/* The same with stores that bypass the cache (arrays larger than it: no
- * read of the destination lines first), two values a store. */
-static void phys_row_nt(const float *restrict raw, size_t n, const double *restrict off,
-                        const double *restrict sc, double g, double *restrict out)
-{
-    size_t i = 0;
-    if (((uintptr_t)out & 15u) && n) {
-        out[0] = ((double)raw[0] - off[0]) * sc[0] * g;
-        i = 1;
-    }
-    __m128d gg = _mm_set1_pd(g);
-    for (; i + 2 <= n; i += 2) {
-        __m128d r =
-            _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd((const double *)(const void *)(raw + i))));
-        __m128d v =
-            _mm_mul_pd(_mm_mul_pd(_mm_sub_pd(r, _mm_loadu_pd(off + i)), _mm_loadu_pd(sc + i)), gg);
-        _mm_stream_pd(out + i, v);
-    }
-    for (; i < n; i++) out[i] = ((double)raw[i] - off[i]) * sc[i] * g;
-}
-#endif
-
 static void phys_rows(const c3d_codec *c, const float *restrict raw, double *restrict out)
 {
     size_t a = c->channels;
-#if C3D_SSE2
-    if (c->stream_stores) {
-        for (size_t s = 0; s < c->samples; s++)
-            phys_row_nt(raw + s * a, a, c->offset, c->ascale, c->gen_scale, out + s * a);
-        return;
-    }
-#endif
     for (size_t s = 0; s < c->samples; s++)
         phys_row(raw + s * a, a, c->offset, c->ascale, c->gen_scale, out + s * a);
 }
@@ -520,19 +498,24 @@ void c3d__decode_frames(const c3d_codec *c, const uint8_t *bytes, size_t n, size
     size_t np = d->points ? d->npoints : c->points;
     size_t nc = d->channels ? d->nchannels : c->channels;
     bool pts = (d->xyz || d->residual || d->cameras || d->word4) && np;
+    bool derive = d->residual || d->cameras; /* both made, one maybe to scratch */
     bool ana = (d->analog_raw || d->analog_phys) && nc && c->samples;
     size_t rows = c->samples;
     for (size_t k = 0; k < n; k++) {
         const uint8_t *fb = bytes + k * stride;
         bool irregular = false;
         /* (k + 3 < n: the bytes up to the next frame's start are the caller's) */
-        if (k + 3 < n && !d->points && !d->channels)
+        if (c->prefetch && k + 3 < n && !d->points && !d->channels)
             prefetch_frame(bytes + (k + 2) * stride, stride);
         if (pts) {
             /* arrays the caller did not ask for go to scratch, row after row */
             point_out o = {d->xyz ? d->xyz + 3 * k * np : m.xyz,
-                           d->residual ? d->residual + k * np : m.residual,
-                           d->cameras ? d->cameras + k * np : m.cameras,
+                           d->residual ? d->residual + k * np
+                           : derive    ? m.residual
+                                       : NULL,
+                           d->cameras ? d->cameras + k * np
+                           : derive   ? m.cameras
+                                      : NULL,
                            d->word4 ? d->word4 + k * np : m.word4};
             if (d->points) {
                 point_out sel = {
@@ -588,7 +571,4 @@ void c3d__decode_frames(const c3d_codec *c, const uint8_t *bytes, size_t n, size
         }
         if (irregular && c->want_irregular) t->irregular = true;
     }
-#if C3D_SSE2
-    if (c->stream_stores) _mm_sfence();
-#endif
 }

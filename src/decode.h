@@ -14,8 +14,7 @@ typedef struct c3d_codec {
     bool host_words;     /* stored words read as host words (no conversion) */
     bool float_scale;    /* |POINT:SCALE| is exactly a float: float arithmetic */
     bool want_irregular; /* report frames a lossless save must patch       */
-    bool stream_stores;  /* outputs far larger than the caches: stores that
-                             * bypass them where the layout allows            */
+    bool prefetch;       /* frames in memory far larger than the caches    */
     uint32_t points, channels, samples;
     size_t word;          /* 2 or 4 bytes                                   */
     size_t point_bytes;   /* points x 4 words                               */

@@ -135,6 +135,7 @@ static c3d_status open_core(c3d_file **out, c3d_source *src, const c3d_open_opti
     f->al = *al;
     c3d__derived_init(f);
     f->flags = opt ? opt->flags : 0;
+    f->open_derived = opt ? opt->derived & C3D_DERIVED_ALL : 0u;
     f->file_size = src->size;
     src->threads = opt ? opt->threads : 0;
     src->al = &f->al;
@@ -162,6 +163,21 @@ c3d_status c3d__open_params(c3d_file **out, c3d_source *src, const c3d_open_opti
     return open_core(out, src, &o, &al, err);
 }
 
+bool c3d__open_options_in(const c3d_open_options *in, c3d_open_options *out)
+{
+    c3d_open_options d = C3D_OPEN_OPTIONS_INIT;
+    *out = d;
+    if (!in) return true;
+    /* 1.0's struct ended before derived (1.1) */
+    size_t known = in->size == sizeof *in                            ? sizeof *in
+                   : in->size == offsetof(c3d_open_options, derived) ? in->size
+                                                                     : 0;
+    if (!known) return false;
+    memcpy(out, in, known);
+    out->size = sizeof *out;
+    return true;
+}
+
 static bool start(c3d_file **out, c3d_alloc *al, const c3d_open_options *opt)
 {
     if (!out) return false;
@@ -173,10 +189,12 @@ static bool start(c3d_file **out, c3d_alloc *al, const c3d_open_options *opt)
 c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
                            const c3d_open_options *opt, c3d_error *err)
 {
-    if (C3D__OPTIONS_BAD(opt)) {
+    c3d_open_options o;
+    if (!c3d__open_options_in(opt, &o)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
+    opt = &o;
     c3d_alloc al;
     if (!start(out, &al, opt) || (!data && size))
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or buffer", 0, NULL);
@@ -187,10 +205,12 @@ c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
 c3d_status c3d_open_io(c3d_file **out, const c3d_io *io, const c3d_open_options *opt,
                        c3d_error *err)
 {
-    if (C3D__OPTIONS_BAD(opt)) {
+    c3d_open_options o;
+    if (!c3d__open_options_in(opt, &o)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
+    opt = &o;
     c3d_alloc al;
     if (!start(out, &al, opt) || !io || !io->read || !io->seek || !io->size)
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or incomplete callbacks", 0,
@@ -204,10 +224,12 @@ c3d_status c3d_open_io(c3d_file **out, const c3d_io *io, const c3d_open_options 
 c3d_status c3d_open_path(c3d_file **out, const char *path, const c3d_open_options *opt,
                          c3d_error *err)
 {
-    if (C3D__OPTIONS_BAD(opt)) {
+    c3d_open_options o;
+    if (!c3d__open_options_in(opt, &o)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
+    opt = &o;
     c3d_alloc al;
     if (!start(out, &al, opt) || !path)
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or path", 0, NULL);

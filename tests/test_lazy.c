@@ -1,6 +1,6 @@
 /*
  * Derived arrays (residuals, camera masks, physical analog values) made on
- * their getter's first call: an open allocates only the stored values; the
+ * their getter's first call, or by the open's pass when asked for there: an open allocates only the stored values; the
  * arrays made later equal the frame decoder's (a stream of the same bytes);
  * concurrent first calls make each array once; an allocation failure gives
  * NULL / C3D_ERR_NOMEM and a usable handle; edits give the same arrays
@@ -59,12 +59,22 @@ static void *count_realloc(void *ctx, void *ptr, size_t n)
     return q;
 }
 
-static c3d_status open_counted(const pu_file *pf, counting *c, c3d_file **out)
+/* An open through the counting allocator; derived: c3d_open_options.derived,
+ * threads its threads. */
+static c3d_status open_derived(const pu_file *pf, counting *c, unsigned derived, unsigned threads,
+                               c3d_file **out)
 {
     c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     c3d_allocator al = {count_malloc, count_realloc, count_free, c};
     o.allocator = &al;
+    o.derived = derived;
+    o.threads = threads;
     return c3d_open_memory(out, pf->bytes, pf->size, &o, NULL);
+}
+
+static c3d_status open_counted(const pu_file *pf, counting *c, c3d_file **out)
+{
+    return open_derived(pf, c, 0, 0, out);
 }
 
 static pu_file make_file(int proc, int storage, uint32_t frames, unsigned quirks, uint64_t seed)
@@ -295,6 +305,10 @@ static void test_edits_after_lazy(test_ctx *t)
     REQUIRE(c3d_open_memory(&early, pf.bytes, pf.size, NULL, NULL) == C3D_OK);
     REQUIRE(c3d_open_memory(&late, pf.bytes, pf.size, NULL, NULL) == C3D_OK);
     REQUIRE(c3d_prepare(early, C3D_DERIVED_ALL, NULL) == C3D_OK);
+    c3d_file *at_open = NULL; /* derived arrays made by the open's pass */
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
+    o.derived = C3D_DERIVED_ALL;
+    REQUIRE(c3d_open_memory(&at_open, pf.bytes, pf.size, &o, NULL) == C3D_OK);
     const double *phys = c3d_analog_physical(early);
     CHECK_EQ_INT(c3d_set_channel_scale(early, 0, 0.125, C3D_SCALE_RESCALE, NULL), C3D_OK);
     CHECK(c3d_analog_physical(early) == phys); /* updated in place */
@@ -306,10 +320,15 @@ static void test_edits_after_lazy(test_ctx *t)
     REQUIRE(c3d_analog_scaling(early, 2, &s2) == C3D_OK);
     CHECK_EQ_DBL(phys[5 * 40 + 2], ((1234.0 - s2.offset) * s2.scale) * s2.gen_scale);
     CHECK_EQ_INT(c3d_set_channel_scale(late, 0, 0.125, C3D_SCALE_RESCALE, NULL), C3D_OK);
+    CHECK_EQ_INT(c3d_set_channel_scale(at_open, 0, 0.125, C3D_SCALE_RESCALE, NULL), C3D_OK);
+    CHECK_EQ_INT(c3d_set_analog_raw(at_open, 5, 1, &two, 1, &r), C3D_OK);
     CHECK_EQ_INT(edit(early), C3D_OK);
     CHECK_EQ_INT(edit(late), C3D_OK);
+    CHECK_EQ_INT(edit(at_open), C3D_OK);
     char why[256] = "";
     CHECK_MSG(pu_same_handles(early, late, why, sizeof why), "edited handles differ: %s", why);
+    CHECK_MSG(pu_same_handles(at_open, late, why, sizeof why), "derived at open, edited: %s", why);
+    c3d_close(at_open);
     c3d_info in;
     c3d_file_info(late, &in);
     const float *res = c3d_residuals(late), *raw = c3d_analog_raw(late);
@@ -389,6 +408,117 @@ static void test_nonfinite_points_invalid(test_ctx *t)
     free(pf.bytes);
 }
 
+/* Derived arrays asked for at open (c3d_open_options.derived) are made by
+ * the decoding pass: equal to the decoder's and to those a lazy handle
+ * makes, on one thread and on three, in every encoding; the getters and
+ * c3d_prepare then allocate nothing; only the arrays asked for are made. */
+static void test_derived_at_open(test_ctx *t)
+{
+    static const int procs[] = {C3DGEN_INTEL, C3DGEN_DEC, C3DGEN_MIPS};
+    for (int i = 0; i < 3; i++)
+        for (int storage = C3DGEN_INT; storage <= C3DGEN_FLOAT; storage++) {
+            unsigned quirks = PU_QUIRK_INVALID_COORDS | PU_QUIRK_WORD4 | PU_QUIRK_NAN;
+            /* 12000 frames of 40 points and 40 x 4 samples: 8 MB or more,
+             * enough for three threads */
+            pu_file pf = make_file(procs[i], storage, 12000, quirks, 31u + (unsigned)i);
+            REQUIRE(pf.bytes != NULL);
+            decoded d = {0};
+            REQUIRE(stream_values(&pf, &d) == 0);
+            for (unsigned threads = 1; threads <= 3; threads += 2) {
+                counting c = {0};
+                c3d_file *f = NULL;
+                REQUIRE(open_derived(&pf, &c, C3D_DERIVED_ALL, threads, &f) == C3D_OK);
+                size_t calls = atomic_load(&c.calls);
+                CHECK_MSG(same_as_decoder(f, &d), "%s, %u threads: derived at open differ", pf.name,
+                          threads);
+                CHECK_EQ_INT(c3d_prepare(f, C3D_DERIVED_ALL, NULL), C3D_OK);
+                CHECK_MSG(atomic_load(&c.calls) == calls, "%s: getters allocated after the open",
+                          pf.name);
+                c3d_file *lazy = NULL;
+                REQUIRE(c3d_open_memory(&lazy, pf.bytes, pf.size, NULL, NULL) == C3D_OK);
+                char why[256] = "";
+                CHECK_MSG(pu_same_handles(f, lazy, why, sizeof why), "%s: %s", pf.name, why);
+                c3d_close(lazy);
+                c3d_close(f);
+            }
+            /* physical only: the point arrays stay lazy */
+            counting c = {0};
+            c3d_file *f = NULL;
+            REQUIRE(open_derived(&pf, &c, C3D_DERIVED_ANALOG_PHYSICAL, 1, &f) == C3D_OK);
+            size_t calls = atomic_load(&c.calls);
+            CHECK(c3d_analog_physical(f) != NULL && atomic_load(&c.calls) == calls);
+            if (storage == C3DGEN_INT) /* (float files: made at open for PU_QUIRK_WORD4) */
+                CHECK_MSG(c3d_residuals(f) != NULL && atomic_load(&c.calls) > calls,
+                          "%s: residuals made at open without being asked for", pf.name);
+            CHECK(same_as_decoder(f, &d));
+            c3d_close(f);
+            free_decoded(&d);
+            free(pf.bytes);
+        }
+}
+
+/* An open that cannot allocate a derived array it was asked for fails with
+ * C3D_ERR_NOMEM and leaves nothing allocated. */
+static void test_derived_at_open_nomem(test_ctx *t)
+{
+    pu_file pf = make_file(C3DGEN_INTEL, C3DGEN_INT, 3000, 0, 13);
+    REQUIRE(pf.bytes != NULL);
+    c3d_file *probe = NULL;
+    REQUIRE(c3d_open_memory(&probe, pf.bytes, pf.size, NULL, NULL) == C3D_OK);
+    size_t samples = (size_t)c3d_analog_samples(probe) * 40;
+    c3d_close(probe);
+    counting c = {0};
+    /* the physical doubles are the one block this large */
+    atomic_store(&c.fail_from, samples * sizeof(double));
+    c3d_file *f = (c3d_file *)&c;
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
+    c3d_allocator al = {count_malloc, count_realloc, count_free, &c};
+    o.allocator = &al;
+    o.derived = C3D_DERIVED_ANALOG_PHYSICAL;
+    c3d_error err;
+    memset(&err, 0, sizeof err);
+    CHECK_EQ_INT(c3d_open_memory(&f, pf.bytes, pf.size, &o, &err), C3D_ERR_NOMEM);
+    CHECK(f == NULL && err.code == C3D_ERR_NOMEM);
+    CHECK_EQ_UINT(atomic_load(&c.live), 0);
+    o.derived = 0; /* the same limit without asking: the open succeeds */
+    CHECK_EQ_INT(c3d_open_memory(&f, pf.bytes, pf.size, &o, &err), C3D_OK);
+    CHECK(f != NULL && c3d_analog_physical(f) == NULL);
+    c3d_close(f);
+    free(pf.bytes);
+}
+
+/* c3d_open_options of the 1.0 size (before derived) are still read, and
+ * their derived member, which 1.0 did not have, is not; a size no version
+ * had is refused. */
+static void test_open_options_sizes(test_ctx *t)
+{
+    pu_file pf = make_file(C3DGEN_INTEL, C3DGEN_FLOAT, 200, 0, 17);
+    REQUIRE(pf.bytes != NULL);
+    counting c = {0};
+    c3d_allocator al = {count_malloc, count_realloc, count_free, &c};
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
+    o.allocator = &al;
+    o.size = offsetof(c3d_open_options, derived);
+    o.derived = C3D_DERIVED_ALL; /* past the 1.0 struct's end: not read */
+    c3d_file *f = NULL;
+    REQUIRE(c3d_open_memory(&f, pf.bytes, pf.size, &o, NULL) == C3D_OK);
+    size_t calls = atomic_load(&c.calls);
+    CHECK(c3d_analog_physical(f) != NULL && atomic_load(&c.calls) == calls + 1);
+    c3d_close(f);
+    c3d_stream *s = NULL;
+    CHECK_EQ_INT(c3d_stream_open_memory(&s, pf.bytes, pf.size, &o, NULL), C3D_OK);
+    c3d_stream_close(s);
+    c3d_error err;
+    memset(&err, 0, sizeof err);
+    o.size = sizeof o + 8;
+    CHECK_EQ_INT(c3d_open_memory(&f, pf.bytes, pf.size, &o, &err), C3D_ERR_INVALID_ARG);
+    CHECK(f == NULL && err.code == C3D_ERR_INVALID_ARG);
+    o.size = offsetof(c3d_open_options, threads);
+    CHECK_EQ_INT(c3d_stream_open_memory(&s, pf.bytes, pf.size, &o, NULL), C3D_ERR_INVALID_ARG);
+    CHECK(s == NULL);
+    free(pf.bytes);
+}
+
 int main(void)
 {
     test_ctx t = TEST_INIT;
@@ -397,5 +527,8 @@ int main(void)
     TEST_RUN(&t, test_nomem_on_lazy_getter);
     TEST_RUN(&t, test_edits_after_lazy);
     TEST_RUN(&t, test_nonfinite_points_invalid);
+    TEST_RUN(&t, test_derived_at_open);
+    TEST_RUN(&t, test_derived_at_open_nomem);
+    TEST_RUN(&t, test_open_options_sizes);
     return test_finish(&t);
 }

@@ -48,12 +48,18 @@ static const char bench_help[] =
     "  memset_speedup   memset of those bytes (already touched) on one\n"
     "                   thread over the same on two: the memory bandwidth a\n"
     "                   second thread adds, the bound of --threads 2\n"
+    "  store_floor_ms   full only (else floor_ms): floor_ms plus storing\n"
+    "                   every one of those bytes once with ordinary stores\n"
+    "                   (into fresh memory as floor_ms touches it, or into\n"
+    "                   memory already touched with --reuse): what a decoder\n"
+    "                   that writes each output byte once cannot go below\n"
+    "  ratio_to_store_floor  store_floor_ms / decode_ms\n"
     "With --write the two decode_ keys are write_ms and write_MBps.\n"
     "\n"
     "Operations (mode):\n"
     "  full         open and decode everything (points to float arrays,\n"
-    "               raw analog, then the physical values with\n"
-    "               c3d_prepare), then close (default)\n"
+    "               raw analog and the physical values, made by the same\n"
+    "               pass: c3d_open_options.derived), then close (default)\n"
     "  params-only  --params-only: open for header and parameters only\n"
     "  stream       --stream: a stream read frame by frame, every point\n"
     "               and channel\n"
@@ -242,13 +248,14 @@ static int report_open(const char *path, c3d_status st, const c3d_error *err)
 
 static int open_file(const bench_run *b, unsigned flags, unsigned threads, c3d_file **f)
 {
-    c3d_open_options oo;
+    c3d_open_options oo = C3D_OPEN_OPTIONS_INIT;
     c3d_error err;
     c3d_status st;
-    memset(&oo, 0, sizeof oo);
-    oo.size = sizeof oo;
     memset(&err, 0, sizeof err);
     oo.flags = flags;
+    /* a full open: the physical values made by the decoding pass */
+    if (b->o->mode == M_FULL && !(flags & C3D_OPEN_PARAMS_ONLY))
+        oo.derived = C3D_DERIVED_ANALOG_PHYSICAL;
     oo.threads = threads;
     oo.allocator = b->alloc;
     if (b->o->door == D_MEMORY) {
@@ -358,7 +365,7 @@ static int run_once(bench_run *b)
             CLI_OK)
             return CLI_FAIL;
         memset(&err, 0, sizeof err);
-        /* the physical values are derived: made on request */
+        /* made by the open already: this only checks that they are there */
         st = b->o->mode == M_FULL ? c3d_prepare(f, C3D_DERIVED_ANALOG_PHYSICAL, &err) : C3D_OK;
         c3d_close(f);
         if (st != C3D_OK) return cli_file_error(b->path, 0, "%s", c3d_strerror(st));
@@ -474,6 +481,19 @@ static double fresh_touch_s(size_t n)
     return now_s() - t0;
 }
 
+/* Every byte of n stored once, 4 KiB at a time: ordinary stores (a memset
+ * of the whole bypasses the cache, which on pages the kernel has just
+ * zeroed into it is slower), into fresh memory or into p, touched before. */
+static double store_s(uint8_t *p, size_t n)
+{
+    double t0 = now_s();
+    uint8_t *q = p ? p : big_alloc(n);
+    if (q == NULL) return 0.0;
+    for (size_t k = 0; k < n; k += 4096u) memset(q + k, 0x5A, n - k < 4096u ? n - k : 4096u);
+    if (!p) free(q);
+    return now_s() - t0;
+}
+
 typedef struct fill_part {
     uint8_t *p;
     size_t n;
@@ -503,15 +523,15 @@ static double memset_s(uint8_t *p, size_t n, int threads)
 }
 
 typedef struct floor_figures {
-    double floor_s, memset_speedup;
+    double floor_s, memset_speedup, store_floor_s;
 } floor_figures;
 
 /* The floor of the operation and the second thread's memory bandwidth,
  * in the same run as the timings. */
 static floor_figures measure_floor(const bench_run *b, unsigned repeat)
 {
-    floor_figures r = {0.0, 0.0};
-    double tf[64], t1[64], t2[64], want = open_bytes(b);
+    floor_figures r = {0.0, 0.0, 0.0};
+    double tf[64], t1[64], t2[64], ts[64], want = open_bytes(b);
     size_t chunk = (size_t)1 << 20, n = want > 0 && want < 1e15 ? (size_t)want : 0;
     int reads = b->o->door != D_MEMORY, touches = b->o->mode == M_FULL && !b->o->reuse;
     uint8_t *buf = malloc(chunk), *big = big_alloc(n ? n : 1u);
@@ -522,13 +542,16 @@ static floor_figures measure_floor(const bench_run *b, unsigned repeat)
     }
     memset(big, 0, n ? n : 1u);
     for (unsigned i = 0; i < repeat; i++) {
-        tf[i] = (reads ? pread_s(b->path, buf, chunk) : 0.0) + (touches ? fresh_touch_s(n) : 0.0);
+        double rd = reads ? pread_s(b->path, buf, chunk) : 0.0;
+        tf[i] = rd + (touches ? fresh_touch_s(n) : 0.0);
+        ts[i] = b->o->mode != M_FULL ? tf[i] : rd + store_s(b->o->reuse ? big : NULL, n);
         t1[i] = memset_s(big, n, 1);
         t2[i] = memset_s(big, n, 2);
     }
     free(buf);
     free(big);
     r.floor_s = median(tf, repeat);
+    r.store_floor_s = median(ts, repeat);
     double m2 = median(t2, repeat);
     r.memset_speedup = m2 > 0 ? median(t1, repeat) / m2 : 0.0;
     return r;
@@ -620,6 +643,8 @@ static int bench_file(const char *path, FILE *out, void *ctx)
             peak / 1e6);
     fprintf(out, "floor_ms %.3f\nratio_to_floor %.4f\nmemset_speedup %.3f\n", fl.floor_s * 1e3,
             decode > 0 ? fl.floor_s / decode : 0.0, fl.memset_speedup);
+    fprintf(out, "store_floor_ms %.3f\nratio_to_store_floor %.4f\n", fl.store_floor_s * 1e3,
+            decode > 0 ? fl.store_floor_s / decode : 0.0);
     return CLI_OK;
 }
 

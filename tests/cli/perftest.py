@@ -64,7 +64,7 @@ def info_dict(text):
 BENCH_KEYS = ['file', 'bytes', 'mode', 'from', 'threads', 'alloc', 'repeat',
               'decode_ms', 'decode_MBps', 'memcpy_ms', 'memcpy_MBps',
               'ratio_to_memcpy', 'peak_rss_MB', 'floor_ms', 'ratio_to_floor',
-              'memset_speedup']
+              'memset_speedup', 'store_floor_ms', 'ratio_to_store_floor']
 WRITE_KEYS = [k.replace('decode_', 'write_') for k in BENCH_KEYS]
 
 
@@ -95,6 +95,10 @@ def check_block(block, keys, path, mode, what):
         fail('%s: file %r, wanted %r' % (what, d['file'], path))
     if d['mode'] != mode:
         fail('%s: mode %r, wanted %r' % (what, d['mode'], mode))
+    # the store floor is measured for full opens; other modes print floor_ms
+    if mode != 'full' and d.get('store_floor_ms') != d.get('floor_ms'):
+        fail('%s: store_floor_ms %r, wanted floor_ms %r' % (what, d.get('store_floor_ms'),
+                                                            d.get('floor_ms')))
     for k in keys[1:]:
         if k in ('mode', 'from', 'alloc'):
             continue

@@ -74,8 +74,8 @@ static void free_inputs(input *in, size_t n)
 
 /* ---- open ---------------------------------------------------------------------- */
 
-enum door { DOOR_MEMORY, DOOR_IO, DOOR_PARAMS_ONLY, DOOR_STRICT };
-static const char *const door_names[] = {"memory", "io", "params-only", "strict"};
+enum door { DOOR_MEMORY, DOOR_IO, DOOR_PARAMS_ONLY, DOOR_DERIVED, DOOR_STRICT };
+static const char *const door_names[] = {"memory", "io", "params-only", "derived", "strict"};
 
 static c3d_status open_door(enum door d, const input *in, hz_alloc *a, c3d_file **f, c3d_error *err)
 {
@@ -83,6 +83,7 @@ static c3d_status open_door(enum door d, const input *in, hz_alloc *a, c3d_file 
     c3d_open_options o = {sizeof(c3d_open_options), &al, 0};
     if (d == DOOR_PARAMS_ONLY) o.flags = C3D_OPEN_PARAMS_ONLY;
     if (d == DOOR_STRICT) o.flags = C3D_OPEN_STRICT;
+    if (d == DOOR_DERIVED) o.derived = C3D_DERIVED_ALL; /* made by the open's pass */
     if (d == DOOR_IO) {
         fz_mem_io m;
         c3d_io io = fz_mem_io_init(&m, in->bytes, in->size, 4096);

@@ -9,7 +9,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: consumer FILE\n");
         return 2;
     }
-    if (strcmp(C3D_VERSION_STRING, "1.0.0") != 0)
+    if (strcmp(C3D_VERSION_STRING, "1.1.0") != 0)
         fprintf(stderr, "note: version %s\n", C3D_VERSION_STRING);
     c3d_file *f = NULL;
     c3d_error err;
