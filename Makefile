@@ -12,6 +12,9 @@
 #   make octave     the MATLAB/GNU Octave binding in build/matlab (mkoctfile)
 #   make bench      bench/ programs and c3dtool bench on synth files (one of
 #                   >= 1 GB, made and deleted); numbers only, not a test
+#   make vs-ezc3d EZC3D_PREFIX=DIR [FILE=F]
+#                   c3dtool bench against ezc3d (built by you, installed
+#                   in DIR) on a 224 MB file, same run (bench/vs_ezc3d.sh)
 #   make viewer     the browser viewer and the JS package in BUILD/viewer
 #                   (emscripten, node, npm; see docs/viewer.md)
 #
@@ -36,7 +39,7 @@ FUZZ_CC ?= clang
 DEPS ?= 1
 DEB_BUILD ?= build/deb
 
-.PHONY: all configure run test asan fuzz bench install uninstall deb clean deps-run deps-test octave viewer
+.PHONY: all configure run test asan fuzz bench vs-ezc3d install uninstall deb clean deps-run deps-test octave viewer
 
 all: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -83,6 +86,12 @@ octave:
 
 bench: all
 	sh bench/run.sh $(BUILD)
+
+# only what it runs: c3dtool and the libc3d side of the value check
+vs-ezc3d: configure
+	@if [ -z "$(EZC3D_PREFIX)" ]; then echo "make vs-ezc3d: give EZC3D_PREFIX=ezc3d's install prefix" >&2; exit 2; fi
+	cmake --build $(BUILD) -j $(JOBS) --target c3dtool vs_ezc3d_sum
+	sh bench/vs_ezc3d.sh $(BUILD) $(EZC3D_PREFIX) $(FILE)
 
 # libc3d in WebAssembly, the page (index.html, self-contained) and the npm
 # package; c3dtool view of the same BUILD finds the page there
