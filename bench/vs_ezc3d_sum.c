@@ -33,8 +33,8 @@ static void sum_analog(const double *v, size_t n, sums *s)
 
 /* ezc3d drops the sign of ANALOG:OFFSET and subtracts it from the float
  * sample in float arithmetic, then multiplies by SCALE and GEN_SCALE. */
-static int sum_analog_ezc3d_rule(const c3d_file *f, const float *raw, uint64_t nsamples,
-                                 size_t nch, sums *s)
+static int sum_analog_ezc3d_rule(const c3d_file *f, const float *raw, uint64_t nsamples, size_t nch,
+                                 sums *s)
 {
     float *offset = malloc(nch * sizeof *offset);
     double *scale = malloc(nch * sizeof *scale);
