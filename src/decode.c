@@ -248,7 +248,9 @@ static inline int float4(const c3d_codec *c, const uint8_t *w, const point_out *
     __m128 ok =
         _mm_and_ps(_mm_cmpge_ps(q, _mm_set1_ps(-32768.0f)), _mm_cmplt_ps(q, _mm_set1_ps(65536.0f)));
     int okm = _mm_movemask_ps(ok);
-    *bad += (uint32_t)(4 - ((okm & 1) + ((okm >> 1) & 1) + ((okm >> 2) & 1) + ((okm >> 3) & 1)));
+    if (okm != 0xF) /* rare: fourth words out of range */
+        *bad +=
+            (uint32_t)(4 - ((okm & 1) + ((okm >> 1) & 1) + ((okm >> 2) & 1) + ((okm >> 3) & 1)));
     __m128i i = _mm_cvttps_epi32(_mm_and_ps(q, ok));
     __m128i iw = _mm_srai_epi32(_mm_slli_epi32(i, 16), 16); /* (int16)(uint16)i */
     return put4(c, o, p, np, x, y, z, q, iw);

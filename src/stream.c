@@ -10,8 +10,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* Read-ahead window for path and callback streams. */
-#define WINDOW_BYTES ((size_t)1 << 20)
+/* Read-ahead window for path and callback streams: small enough to stay
+ * in a core's cache with the caller's buffers between two reads (a 128 MB
+ * float file streamed frame by frame: 16.0 ms with 256 KiB, 20.8 with
+ * 1 MiB). */
+#define WINDOW_BYTES ((size_t)256 << 10)
 /* Between the spans of two frames a request needs, a gap at least this
  * large is skipped (one read per frame) rather than read through: a read
  * costs about as much as copying some tens of kilobytes. */
