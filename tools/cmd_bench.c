@@ -545,6 +545,12 @@ static floor_figures measure_floor(const bench_run *b, unsigned repeat)
         double rd = reads ? pread_s(b->path, buf, chunk) : 0.0;
         tf[i] = rd + (touches ? fresh_touch_s(n) : 0.0);
         ts[i] = b->o->mode != M_FULL ? tf[i] : rd + store_s(b->o->reuse ? big : NULL, n);
+    }
+    /* apart from the loop above, after one untimed pass: a memset timed
+     * right after fresh blocks were freed took 8.8-14 ms on one thread
+     * where it takes 6.1, which made memset_speedup 2.7 instead of 1.96 */
+    (void)memset_s(big, n, 1);
+    for (unsigned i = 0; i < repeat; i++) {
         t1[i] = memset_s(big, n, 1);
         t2[i] = memset_s(big, n, 2);
     }
