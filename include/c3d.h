@@ -119,7 +119,14 @@ enum c3d_open_flags {
     /* Refuse anything that deviates from the spec: the first diagnostic a
      * lenient open would report becomes the error (its code mapped to a
      * status, its offset and a static message). */
-    C3D_OPEN_STRICT = 1u << 1
+    C3D_OPEN_STRICT = 1u << 1,
+    /* With C3D_OPEN_PARAMS_ONLY (ignored otherwise, and by the stream
+     * opens): the data section is also read through once, a chunk at a
+     * time into buffers reused, for the diagnostics a full open finds in
+     * its values (fourth words, non-finite coordinates) and the rotation
+     * summary; no data array is kept, so memory does not grow with the
+     * file (added in 1.1).  What c3dtool info uses. */
+    C3D_OPEN_SCAN_DATA = 1u << 2
 };
 
 /* The initialiser of an options struct: its size set, the rest 0 (the

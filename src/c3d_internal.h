@@ -427,8 +427,9 @@ void c3d__free_events(c3d_file *f);
 
 /* The ROTATION block as the handle holds it. */
 typedef struct c3d_rotation_data {
-    bool present; /* poses held (read from the file or set)        */
-    bool in_file; /* the file read had a block (it is in the tail)  */
+    bool present;   /* poses held (read from the file or set)        */
+    bool described; /* summary only (C3D_OPEN_SCAN_DATA): no poses   */
+    bool in_file;   /* the file read had a block (it is in the tail)  */
     uint32_t segments, frames, ratio;
     double rate;
     float *poses;       /* [frames][segments][16], column-major           */

@@ -34,6 +34,8 @@ static c3d_status add_exception(c3d_file *f, uint64_t offset, const uint8_t *b, 
 /* Whether point record r (as stored) says "valid": its fourth word, from
  * the decoded value or, for a float word out of range, from the int16 in
  * its first half (as the decoder reads it). */
+/* (A point that reads invalid, its xyz NaN, although its record says
+ * valid has coordinates that are not finite: decode.c, put_point.) */
 static bool stored_valid(const c3d_file *f, const uint8_t *r, float word4)
 {
     int says = c3d__word4_says_valid(word4, f->info.storage);
@@ -60,8 +62,6 @@ static c3d_status note_exceptions(c3d_file *f, const uint8_t *b, size_t first, s
             /* residuals are made on first request: xyz is NaN exactly for
              * the points that read invalid */
             if (!isnan(f->points[3 * k])) continue;
-            /* read invalid although its fourth word says valid: the
-             * coordinates are not finite (decode.c, put_point) */
             bool nonfinite = stored_valid(f, rec, f->word4[k]);
             if (nonfinite) f->nonfinite_points++;
             if (nonfinite)
@@ -319,23 +319,9 @@ static c3d_status decode_with_stored_words(c3d_file *f, const c3d_source *src, s
     return st;
 }
 
-c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err)
+/* The diagnostics of the data values, from a full open or a scan. */
+static void report_values(c3d_file *f, uint64_t bad_word4)
 {
-    size_t frames = available_frames(f);
-    f->info.frames = (uint32_t)frames;
-    f->info.last_frame = frames ? f->info.first_frame + f->info.frames - 1
-                                : (f->info.first_frame ? f->info.first_frame - 1 : 0);
-    f->analog_samples = (uint64_t)frames * f->info.samples_per_frame;
-    if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_OK;
-    c3d_status st = allocate(f, frames);
-    if (st != C3D_OK) return c3d__fail(err, st, NULL, f->data_offset, NULL);
-    uint64_t bad_word4 = 0;
-    if (frames && f->frame_bytes && (st = decode_all(f, src, frames, &bad_word4, err)) != C3D_OK)
-        return st;
-    if (bad_word4 && f->points && (st = decode_with_stored_words(f, src, frames, err)) != C3D_OK)
-        return st;
-    if (f->residuals) c3d__set_derived(f, POINT_DERIVED, true);
-    if (f->analog_phys) c3d__set_derived(f, C3D_DERIVED_ANALOG_PHYSICAL, true);
     if (bad_word4)
         c3d__diag(f, C3D_DIAG_DATA_VALUE, f->data_offset,
                   "%llu float fourth point words hold an int16 word instead of a number; read as "
@@ -346,6 +332,166 @@ c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err)
                   "%llu point record%s stored valid with NaN or infinite coordinates; read as "
                   "invalid, stored words kept",
                   (unsigned long long)f->nonfinite_points, f->nonfinite_points == 1 ? "" : "s");
+}
+
+/* Records of n frames at b (decoded into xyz and word4, frame-relative)
+ * stored valid and read invalid: not finite. */
+static uint64_t count_nonfinite(const c3d_file *f, const uint8_t *b, size_t n, const float *xyz,
+                                const float *word4)
+{
+    size_t word = f->info.storage == C3D_STORAGE_FLOAT ? 4 : 2, np = f->info.points;
+    uint64_t count = 0;
+    for (size_t fr = 0; fr < n; fr++, b += f->frame_bytes)
+        for (size_t p = 0; p < np; p++) {
+            size_t k = fr * np + p;
+            if (isnan(xyz[3 * k]) && stored_valid(f, b + p * 4 * word, word4[k])) count++;
+        }
+    return count;
+}
+
+typedef struct scan_buffers {
+    uint8_t *read, *scratch;
+    float *xyz, *word4;
+} scan_buffers;
+
+static void scan_free(c3d_file *f, scan_buffers *sb)
+{
+    c3d__free(&f->al, sb->read);
+    c3d__free(&f->al, sb->scratch);
+    c3d__free(&f->al, sb->xyz);
+    c3d__free(&f->al, sb->word4);
+}
+
+/* IEEE float records (Intel, MIPS) of n frames at b, checked without
+ * decoding them: fourth words out of range (*bad) and records that say
+ * valid with a coordinate not finite (*nonfinite), as decode.c reads them.
+ * The exponent bits of all four words are looked at as stored: a float
+ * is infinite or NaN when its 8 exponent bits are all set, in either byte
+ * order (only the mask's place differs). */
+static inline uint32_t word_at(const uint8_t *p, bool be)
+{
+    return be ? c3d__be32(p) : c3d__le32(p);
+}
+
+static inline void check_records(const c3d_file *f, const uint8_t *b, size_t n, bool be,
+                                 uint64_t *bad, uint64_t *nonfinite)
+{
+    size_t np = f->info.points;
+    uint64_t out_of_range = 0;
+    for (size_t fr = 0; fr < n; fr++, b += f->frame_bytes) {
+        uint32_t any_nonfinite = 0;
+        for (size_t p = 0; p < np; p++) {
+            const uint8_t *r = b + 16 * p;
+            float q = c3d__bits_to_float(word_at(r + 12, be));
+            out_of_range += !(q >= -32768.0f && q < 65536.0f);
+            uint32_t e = 0x7F800000u;
+            any_nonfinite |= ((word_at(r, be) & e) == e) | ((word_at(r + 4, be) & e) == e) |
+                             ((word_at(r + 8, be) & e) == e);
+        }
+        if (!any_nonfinite) continue;
+        for (size_t p = 0; p < np; p++) { /* rare: which of them say valid */
+            const uint8_t *r = b + 16 * p;
+            uint32_t e = 0x7F800000u;
+            bool nf = ((word_at(r, be) & e) == e) | ((word_at(r + 4, be) & e) == e) |
+                      ((word_at(r + 8, be) & e) == e);
+            if (nf && stored_valid(f, r, c3d__bits_to_float(word_at(r + 12, be)))) ++*nonfinite;
+        }
+    }
+    *bad += out_of_range;
+}
+
+static void check_ieee_points(const c3d_file *f, const uint8_t *b, size_t n, uint64_t *bad,
+                              uint64_t *nonfinite)
+{
+    if (f->processor == C3D_PROC_MIPS)
+        check_records(f, b, n, true, bad, nonfinite);
+    else
+        check_records(f, b, n, false, bad, nonfinite);
+}
+
+/* Whether decoding can find anything to report: IEEE floats are checked
+ * by check_ieee_points; integer words times a POINT:SCALE that keeps
+ * 32767 finite cannot give a non-finite coordinate, nor a fourth word out
+ * of range. */
+static bool scan_needs_decoding(const c3d_file *f)
+{
+    if (f->info.storage == C3D_STORAGE_FLOAT) return f->processor == C3D_PROC_DEC;
+    return !(fabs(f->info.point_scale) * 32768.0 < 3.0e38);
+}
+
+/* C3D_OPEN_SCAN_DATA: the frames read a chunk at a time into a buffer
+ * reused, for the diagnostics of the values (only points give any). */
+static c3d_status scan_data(c3d_file *f, const c3d_source *src, size_t frames, c3d_error *err)
+{
+    size_t fb = f->frame_bytes, np = f->info.points;
+    if (!frames || !fb || !np) return C3D_OK;
+    bool ieee = f->info.storage == C3D_STORAGE_FLOAT && f->processor != C3D_PROC_DEC;
+    if (!ieee && !scan_needs_decoding(f)) return C3D_OK;
+    c3d_codec codec;
+    c3d__codec_init(&codec, f);
+    codec.want_irregular = true;
+    size_t per = CHUNK_BYTES / fb ? CHUNK_BYTES / fb : 1;
+    if (per > frames) per = frames;
+    scan_buffers sb = {NULL, NULL, NULL, NULL};
+    /* per x np x 12 cannot overflow: it is at most 1.5 x per x fb (8 bytes
+     * or more a point), a chunk in memory or one frame of the file */
+    if (!ieee) {
+        sb.scratch = c3d__malloc(&f->al, c3d__decode_scratch_size(&codec));
+        sb.xyz = c3d__malloc(&f->al, per * np * 3 * sizeof(float));
+        sb.word4 = c3d__malloc(&f->al, per * np * sizeof(float));
+    }
+    if (!src->mem) sb.read = c3d__malloc(&f->al, per * fb);
+    if ((!ieee && (!sb.scratch || !sb.xyz || !sb.word4)) || (!src->mem && !sb.read)) {
+        scan_free(f, &sb);
+        return c3d__fail(err, C3D_ERR_NOMEM, NULL, 0, NULL);
+    }
+    uint64_t bad_word4 = 0;
+    c3d_status st = C3D_OK;
+    for (size_t done = 0; done < frames && st == C3D_OK; done += per) {
+        size_t n = frames - done < per ? frames - done : per;
+        uint64_t off = f->data_offset + (uint64_t)done * fb;
+        const uint8_t *b;
+        st = c3d__source_read(src, off, n * fb, sb.read, &b);
+        if (st != C3D_OK) {
+            st = c3d__fail(err, st, "cannot read the data section", off, NULL);
+            break;
+        }
+        if (ieee) {
+            check_ieee_points(f, b, n, &bad_word4, &f->nonfinite_points);
+            continue;
+        }
+        c3d_frames_dst d = {0};
+        d.xyz = sb.xyz;
+        d.word4 = sb.word4;
+        c3d_tally t = {0, false};
+        c3d__decode_frames(&codec, b, n, fb, 0, &d, &t, sb.scratch);
+        bad_word4 += t.bad_word4;
+        if (t.irregular) f->nonfinite_points += count_nonfinite(f, b, n, sb.xyz, sb.word4);
+    }
+    scan_free(f, &sb);
+    if (st == C3D_OK) report_values(f, bad_word4);
+    return st;
+}
+
+c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err)
+{
+    size_t frames = available_frames(f);
+    f->info.frames = (uint32_t)frames;
+    f->info.last_frame = frames ? f->info.first_frame + f->info.frames - 1
+                                : (f->info.first_frame ? f->info.first_frame - 1 : 0);
+    f->analog_samples = (uint64_t)frames * f->info.samples_per_frame;
+    if (f->flags & C3D_OPEN_PARAMS_ONLY)
+        return f->flags & C3D_OPEN_SCAN_DATA ? scan_data(f, src, frames, err) : C3D_OK;
+    c3d_status st = allocate(f, frames);
+    if (st != C3D_OK) return c3d__fail(err, st, NULL, f->data_offset, NULL);
+    uint64_t bad_word4 = 0;
+    if (frames && f->frame_bytes && (st = decode_all(f, src, frames, &bad_word4, err)) != C3D_OK)
+        return st;
+    if (bad_word4 && f->points && (st = decode_with_stored_words(f, src, frames, err)) != C3D_OK)
+        return st;
+    if (f->residuals) c3d__set_derived(f, POINT_DERIVED, true);
+    if (f->analog_phys) c3d__set_derived(f, C3D_DERIVED_ANALOG_PHYSICAL, true);
+    report_values(f, bad_word4);
     return C3D_OK;
 }
 

@@ -157,6 +157,7 @@ c3d_status c3d__open_params(c3d_file **out, c3d_source *src, const c3d_open_opti
     c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     if (opt) o = *opt;
     o.flags |= C3D_OPEN_PARAMS_ONLY;
+    o.flags &= ~(unsigned)C3D_OPEN_SCAN_DATA; /* streams read the data on request */
     *out = NULL;
     c3d_alloc al;
     c3d__alloc_init(&al, o.allocator);

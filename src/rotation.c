@@ -174,7 +174,8 @@ static uint32_t declared_frames(const c3d_file *f)
 c3d_status c3d__read_rotations(c3d_file *f, c3d_source *src, c3d_error *err)
 {
     uint32_t used;
-    if (f->flags & C3D_OPEN_PARAMS_ONLY) return C3D_OK;
+    bool summary = (f->flags & C3D_OPEN_PARAMS_ONLY) != 0;
+    if (summary && !(f->flags & C3D_OPEN_SCAN_DATA)) return C3D_OK;
     if (!param_uint(f, "USED", &used) || used == 0) return C3D_OK;
     f->rot.in_file = true;
     if (used > C3D_MAX_COUNT) /* an int16 count read unsigned cannot be more */
@@ -193,6 +194,11 @@ c3d_status c3d__read_rotations(c3d_file *f, c3d_source *src, c3d_error *err)
     if (st != C3D_OK || !usable) {
         f->rot.segments = 0;
         return st;
+    }
+    if (summary) { /* the checks and the summary of a full open, no poses */
+        f->rot.frames = frames;
+        f->rot.described = true;
+        return C3D_OK;
     }
     st = alloc_arrays(&f->al, frames, used, &f->rot.poses, &f->rot.reliability);
     if (st != C3D_OK)
@@ -277,21 +283,28 @@ c3d_status c3d__encode_rotations(const c3d_file *f, c3d_processor proc, uint8_t 
 
 /* ---- accessors --------------------------------------------------------------- */
 
+/* The summary (count, frames, rate, ratio, labels) is known: poses held,
+ * or a C3D_OPEN_SCAN_DATA open described them. */
+static bool rot_known(const c3d_file *f)
+{
+    return f->rot.present || f->rot.described;
+}
+
 size_t c3d_rotation_count(const c3d_file *f)
 {
-    return f && f->rot.present ? f->rot.segments : 0;
+    return f && rot_known(f) ? f->rot.segments : 0;
 }
 uint32_t c3d_rotation_frames(const c3d_file *f)
 {
-    return f && f->rot.present ? f->rot.frames : 0;
+    return f && rot_known(f) ? f->rot.frames : 0;
 }
 double c3d_rotation_rate(const c3d_file *f)
 {
-    return f && f->rot.present ? f->rot.rate : 0.0;
+    return f && rot_known(f) ? f->rot.rate : 0.0;
 }
 uint32_t c3d_rotation_ratio(const c3d_file *f)
 {
-    return f && f->rot.present ? f->rot.ratio : 0;
+    return f && rot_known(f) ? f->rot.ratio : 0;
 }
 const float *c3d_rotations(const c3d_file *f)
 {
@@ -305,7 +318,7 @@ const float *c3d_rotation_reliability(const c3d_file *f)
 /* Entry i of LABELS, LABELS2, ... (255 a parameter when split). */
 const char *c3d_rotation_label(const c3d_file *f, size_t i)
 {
-    if (!f || !f->rot.present || i >= f->rot.segments) return NULL;
+    if (!f || !rot_known(f) || i >= f->rot.segments) return NULL;
     size_t seen = 0;
     for (size_t k = 1; k <= C3D_MAX_CONTINUATIONS; k++) {
         const c3d_param *p = c3d__continuation(f, "ROTATION", "LABELS", k);

@@ -158,6 +158,7 @@ c3d_add_test(test_process)
 # Derived arrays made on first request: once under concurrent first calls,
 # NOMEM with a usable handle, edits before and after, non-finite points.
 c3d_add_test(test_lazy TSAN NO_VALGRIND)
+c3d_add_test(test_scan)
 
 # --- the ABI: exported symbols against the header, abidiff against the ---
 # --- recorded ABI (abi/libc3d.abi, updated on purpose: tools/api/abi.sh) ---

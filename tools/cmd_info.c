@@ -202,10 +202,11 @@ static int info_file(const char *path, FILE *out, void *vctx)
     c3d_status st;
     info_field fields[NFIELDS];
 
-    /* a full open: the warning line of a repaired file sends the user here
-     * (c3dtool info FILE lists them), so the repairs found in the data
-     * values must be listed too; the derived arrays are not made */
-    if (cli_open_with(ctx->reading, path, 0, c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
+    /* the warning line of a repaired file sends the user here (c3dtool
+     * info FILE lists them), so the repairs found in the data values are
+     * listed too: a scan of the data section, which keeps no array */
+    if (cli_open_with(ctx->reading, path, C3D_OPEN_PARAMS_ONLY | C3D_OPEN_SCAN_DATA,
+                      c3d_pool_allocator(ctx->pool), &file) != CLI_OK)
         return CLI_FAIL;
     st = c3d_file_info(file, &info);
     if (st != C3D_OK) {
