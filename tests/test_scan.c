@@ -123,8 +123,7 @@ static int check_scan(test_ctx *t, const pu_file *pf, enum door door)
     static const char *const doors[] = {"memory", "path", "io"};
     c3d_file *full = NULL, *scan = NULL;
     c3d_status a = open_door(door, pf, 0, NULL, &full);
-    c3d_status b =
-        open_door(door, pf, C3D_OPEN_PARAMS_ONLY | C3D_OPEN_SCAN_DATA, NULL, &scan);
+    c3d_status b = open_door(door, pf, C3D_OPEN_PARAMS_ONLY | C3D_OPEN_SCAN_DATA, NULL, &scan);
     int ok = 1;
     CHECK_MSG(a == b, "%s (%s): full open %s, scan %s", pf->name, doors[door], c3d_strerror(a),
               c3d_strerror(b));
@@ -165,10 +164,10 @@ static void test_encodings(test_ctx *t)
                                   PU_QUIRK_DEC_PATTERNS | trunc;
                 pu_file pf;
                 memset(&pf, 0, sizeof pf);
-                snprintf(pf.name, sizeof pf.name, "proc %d storage %d quirks %u", procs[i],
-                         storage, quirks);
-                pf.bytes = pu_build(procs[i], storage, 3000, 40, 8, 4, quirks, 7u + (unsigned)i,
-                                    &pf.size);
+                snprintf(pf.name, sizeof pf.name, "proc %d storage %d quirks %u", procs[i], storage,
+                         quirks);
+                pf.bytes =
+                    pu_build(procs[i], storage, 3000, 40, 8, 4, quirks, 7u + (unsigned)i, &pf.size);
                 REQUIRE(pf.bytes != NULL);
                 for (int d = DOOR_MEMORY; d <= DOOR_IO; d++) check_scan(t, &pf, (enum door)d);
                 if (storage == C3DGEN_FLOAT && procs[i] != C3DGEN_DEC) {
@@ -231,8 +230,8 @@ static void test_memory_bounded(test_ctx *t)
     for (int d = DOOR_MEMORY; d <= DOOR_IO; d++) {
         peak_alloc pa = {0, 0};
         c3d_file *f = NULL;
-        REQUIRE(open_door((enum door)d, &pf, C3D_OPEN_PARAMS_ONLY | C3D_OPEN_SCAN_DATA, &pa,
-                          &f) == C3D_OK);
+        REQUIRE(open_door((enum door)d, &pf, C3D_OPEN_PARAMS_ONLY | C3D_OPEN_SCAN_DATA, &pa, &f) ==
+                C3D_OK);
         CHECK_MSG(atomic_load(&pa.peak) < ((size_t)3 << 20),
                   "door %d: the scan of %zu bytes peaked at %zu", d, pf.size,
                   atomic_load(&pa.peak));
@@ -254,8 +253,7 @@ static void test_samples(test_ctx *t)
     if (pu_add_samples(&fs) == 0) SKIP("samples not found at %s (set C3D_SAMPLES)", samples_dir());
     size_t agree = 0;
     for (size_t i = 0; i < fs.count; i++) agree += (size_t)check_scan(t, &fs.items[i], DOOR_PATH);
-    printf("  %zu of %zu sample files: the scan reports what a full open does\n", agree,
-           fs.count);
+    printf("  %zu of %zu sample files: the scan reports what a full open does\n", agree, fs.count);
     pu_free_files(&fs);
 }
 

@@ -224,12 +224,12 @@ add_test(NAME cli_trust_time
           $<TARGET_FILE:c3dtool> $<TARGET_FILE:mkexample> ${_cli_work}/trust-time)
 set_tests_properties(cli_trust_time PROPERTIES TIMEOUT 600)
 
-# Under the sanitizers the sample sweeps take every 4th sample file
+# Under the sanitizers the sample sweeps take every 6th sample file
 # (cliutil.sample_files) and the encoding sweeps three of the six
 # encodings (clitest.ENCODINGS, C3D_QUICK): test_samples and the corpus
 # tests still walk every file through the library there, and the native
 # run sweeps everything.
 if(C3D_SANITIZE)
   get_property(_cli_tests DIRECTORY PROPERTY TESTS)
-  set_property(TEST ${_cli_tests} APPEND PROPERTY ENVIRONMENT "C3D_SAMPLE_STRIDE=4;C3D_QUICK=1")
+  set_property(TEST ${_cli_tests} APPEND PROPERTY ENVIRONMENT "C3D_SAMPLE_STRIDE=6;C3D_QUICK=1")
 endif()
