@@ -373,6 +373,15 @@ static inline uint32_t word_at(const uint8_t *p, bool be)
     return be ? c3d__be32(p) : c3d__le32(p);
 }
 
+/* 1 when record r's x, y or z is infinite or NaN (all 8 exponent bits set) */
+static inline uint32_t xyz_nonfinite(const uint8_t *r, bool be)
+{
+    const uint32_t e = 0x7F800000u;
+    uint32_t x = (word_at(r, be) & e) == e, y = (word_at(r + 4, be) & e) == e,
+             z = (word_at(r + 8, be) & e) == e;
+    return x | y | z;
+}
+
 static inline void check_records(const c3d_file *f, const uint8_t *b, size_t n, bool be,
                                  uint64_t *bad, uint64_t *nonfinite)
 {
@@ -384,17 +393,13 @@ static inline void check_records(const c3d_file *f, const uint8_t *b, size_t n, 
             const uint8_t *r = b + 16 * p;
             float q = c3d__bits_to_float(word_at(r + 12, be));
             out_of_range += !(q >= -32768.0f && q < 65536.0f);
-            uint32_t e = 0x7F800000u;
-            any_nonfinite |= ((word_at(r, be) & e) == e) | ((word_at(r + 4, be) & e) == e) |
-                             ((word_at(r + 8, be) & e) == e);
+            any_nonfinite |= xyz_nonfinite(r, be);
         }
         if (!any_nonfinite) continue;
         for (size_t p = 0; p < np; p++) { /* rare: which of them say valid */
             const uint8_t *r = b + 16 * p;
-            uint32_t e = 0x7F800000u;
-            bool nf = ((word_at(r, be) & e) == e) | ((word_at(r + 4, be) & e) == e) |
-                      ((word_at(r + 8, be) & e) == e);
-            if (nf && stored_valid(f, r, c3d__bits_to_float(word_at(r + 12, be)))) ++*nonfinite;
+            if (xyz_nonfinite(r, be) && stored_valid(f, r, c3d__bits_to_float(word_at(r + 12, be))))
+                ++*nonfinite;
         }
     }
     *bad += out_of_range;

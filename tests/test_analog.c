@@ -586,6 +586,7 @@ static void test_audit_16bit_unsigned(test_ctx *t)
         s->v[i][1] = clampd(32768 + floor(40000 * sine(7, i, SYN_N) + 0.5), 0, 65535);
         at_rails += s->v[i][1] == 0 || s->v[i][1] == 65535;
     }
+    CHECK(at_rails > 0); /* the CLIPPED finding below has samples to find */
     c3d_file *f = synth_open(t, s);
     if (f != NULL) {
         wantset must = {0};

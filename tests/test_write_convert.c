@@ -446,7 +446,8 @@ static void test_convert_generated(test_ctx *t)
                             }
                         for (long s = 0; s < WG_FRAMES * WG_SPF; s++)
                             for (int c = 0; c < WG_CHANNELS; c++)
-                                bad += raw[(size_t)s * WG_CHANNELS + (size_t)c] != wg_raw(c, s);
+                                bad +=
+                                    raw[(size_t)s * WG_CHANNELS + (size_t)c] != (float)wg_raw(c, s);
                         CHECK_MSG(bad == 0, "%s: %zu values differ from the generator's", what,
                                   bad);
                         wt_compare_params(t, a, b, wt_layout_params, what);
