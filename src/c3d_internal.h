@@ -225,10 +225,14 @@ const char *c3d__length_units(const c3d_file *f);
  * layout (its size member not set from C3D_*_OPTIONS_INIT). */
 #define C3D__OPTIONS_BAD(o) ((o) != NULL && (o)->size != sizeof *(o))
 c3d_status c3d__options_error(c3d_error *err);
-/* Open options of this version or of 1.0 (without derived) into *out, the
- * members the caller's struct lacks at their defaults; NULL in gives the
- * defaults.  False for a size no version had. */
-bool c3d__open_options_in(const c3d_open_options *in, c3d_open_options *out);
+/* Open options are of this version or of 1.0, which ended before derived
+ * (1.1): members past a struct's size are never read. */
+#define C3D__OPEN_OPTIONS_BAD(o)                                                                   \
+    (C3D__OPTIONS_BAD(o) && (o)->size != offsetof(c3d_open_options, derived))
+static inline unsigned c3d__open_derived(const c3d_open_options *o)
+{
+    return o && o->size == sizeof *o ? o->derived & C3D_DERIVED_ALL : 0u;
+}
 /* The end of a public edit: its status st kept for c3d_last_error, with
  * the call's name and the parameter (name, may be NULL) it concerned. */
 c3d_status c3d__edited(c3d_file *f, c3d_status st, const char *call, const char *name);

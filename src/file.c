@@ -135,7 +135,7 @@ static c3d_status open_core(c3d_file **out, c3d_source *src, const c3d_open_opti
     f->al = *al;
     c3d__derived_init(f);
     f->flags = opt ? opt->flags : 0;
-    f->open_derived = opt ? opt->derived & C3D_DERIVED_ALL : 0u;
+    f->open_derived = c3d__open_derived(opt);
     f->file_size = src->size;
     src->threads = opt ? opt->threads : 0;
     src->al = &f->al;
@@ -154,29 +154,18 @@ static c3d_status open_core(c3d_file **out, c3d_source *src, const c3d_open_opti
 c3d_status c3d__open_params(c3d_file **out, c3d_source *src, const c3d_open_options *opt,
                             c3d_error *err)
 {
-    c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
-    if (opt) o = *opt;
+    c3d_open_options o = C3D_OPEN_OPTIONS_INIT; /* (opt may be of the 1.0 size) */
+    if (opt) {
+        o.allocator = opt->allocator;
+        o.flags = opt->flags;
+        o.threads = opt->threads;
+    }
     o.flags |= C3D_OPEN_PARAMS_ONLY;
     o.flags &= ~(unsigned)C3D_OPEN_SCAN_DATA; /* streams read the data on request */
     *out = NULL;
     c3d_alloc al;
     c3d__alloc_init(&al, o.allocator);
     return open_core(out, src, &o, &al, err);
-}
-
-bool c3d__open_options_in(const c3d_open_options *in, c3d_open_options *out)
-{
-    c3d_open_options d = C3D_OPEN_OPTIONS_INIT;
-    *out = d;
-    if (!in) return true;
-    /* 1.0's struct ended before derived (1.1) */
-    size_t known = in->size == sizeof *in                            ? sizeof *in
-                   : in->size == offsetof(c3d_open_options, derived) ? in->size
-                                                                     : 0;
-    if (!known) return false;
-    memcpy(out, in, known);
-    out->size = sizeof *out;
-    return true;
 }
 
 static bool start(c3d_file **out, c3d_alloc *al, const c3d_open_options *opt)
@@ -190,12 +179,10 @@ static bool start(c3d_file **out, c3d_alloc *al, const c3d_open_options *opt)
 c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
                            const c3d_open_options *opt, c3d_error *err)
 {
-    c3d_open_options o;
-    if (!c3d__open_options_in(opt, &o)) {
+    if (C3D__OPEN_OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
-    opt = &o;
     c3d_alloc al;
     if (!start(out, &al, opt) || (!data && size))
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or buffer", 0, NULL);
@@ -206,12 +193,10 @@ c3d_status c3d_open_memory(c3d_file **out, const void *data, size_t size,
 c3d_status c3d_open_io(c3d_file **out, const c3d_io *io, const c3d_open_options *opt,
                        c3d_error *err)
 {
-    c3d_open_options o;
-    if (!c3d__open_options_in(opt, &o)) {
+    if (C3D__OPEN_OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
-    opt = &o;
     c3d_alloc al;
     if (!start(out, &al, opt) || !io || !io->read || !io->seek || !io->size)
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or incomplete callbacks", 0,
@@ -225,12 +210,10 @@ c3d_status c3d_open_io(c3d_file **out, const c3d_io *io, const c3d_open_options 
 c3d_status c3d_open_path(c3d_file **out, const char *path, const c3d_open_options *opt,
                          c3d_error *err)
 {
-    c3d_open_options o;
-    if (!c3d__open_options_in(opt, &o)) {
+    if (C3D__OPEN_OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
-    opt = &o;
     c3d_alloc al;
     if (!start(out, &al, opt) || !path)
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL handle pointer or path", 0, NULL);

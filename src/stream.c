@@ -90,12 +90,10 @@ static c3d_status stream_start(c3d_stream **out, c3d_stream *s, const c3d_open_o
 c3d_status c3d_stream_open_memory(c3d_stream **out, const void *data, size_t size,
                                   const c3d_open_options *opt, c3d_error *err)
 {
-    c3d_open_options o;
-    if (!c3d__open_options_in(opt, &o)) {
+    if (C3D__OPEN_OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
-    opt = &o;
     if (!out || (!data && size))
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL stream pointer or buffer", 0, NULL);
     *out = NULL;
@@ -109,12 +107,10 @@ c3d_status c3d_stream_open_memory(c3d_stream **out, const void *data, size_t siz
 c3d_status c3d_stream_open_io(c3d_stream **out, const c3d_io *io, const c3d_open_options *opt,
                               c3d_error *err)
 {
-    c3d_open_options o;
-    if (!c3d__open_options_in(opt, &o)) {
+    if (C3D__OPEN_OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
-    opt = &o;
     if (!out || !io || !io->read || !io->seek || !io->size)
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL stream pointer or incomplete callbacks", 0,
                          NULL);
@@ -132,12 +128,10 @@ c3d_status c3d_stream_open_io(c3d_stream **out, const c3d_io *io, const c3d_open
 c3d_status c3d_stream_open_path(c3d_stream **out, const char *path, const c3d_open_options *opt,
                                 c3d_error *err)
 {
-    c3d_open_options o;
-    if (!c3d__open_options_in(opt, &o)) {
+    if (C3D__OPEN_OPTIONS_BAD(opt)) {
         if (out) *out = NULL;
         return c3d__options_error(err);
     }
-    opt = &o;
     if (!out || !path)
         return c3d__fail(err, C3D_ERR_INVALID_ARG, "NULL stream pointer or path", 0, NULL);
     *out = NULL;

@@ -508,6 +508,15 @@ static void test_open_options_sizes(test_ctx *t)
     c3d_stream *s = NULL;
     CHECK_EQ_INT(c3d_stream_open_memory(&s, pf.bytes, pf.size, &o, NULL), C3D_OK);
     c3d_stream_close(s);
+    /* a block of exactly the 1.0 size: a read past it is ASan's to see */
+    c3d_open_options *old = malloc(offsetof(c3d_open_options, derived));
+    REQUIRE(old != NULL);
+    memcpy(old, &o, offsetof(c3d_open_options, derived));
+    CHECK_EQ_INT(c3d_open_memory(&f, pf.bytes, pf.size, old, NULL), C3D_OK);
+    c3d_close(f);
+    CHECK_EQ_INT(c3d_stream_open_memory(&s, pf.bytes, pf.size, old, NULL), C3D_OK);
+    c3d_stream_close(s);
+    free(old);
     c3d_error err;
     memset(&err, 0, sizeof err);
     o.size = sizeof o + 8;
