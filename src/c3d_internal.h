@@ -339,6 +339,7 @@ void c3d__compute_physical(const c3d_file *f, double *out);
  * may change the arrays and the bits directly. */
 void c3d__derived_init(c3d_file *f); /* at handle creation */
 void c3d__derived_free(c3d_file *f); /* at close, after the arrays */
+#define C3D__POINT_DERIVED (C3D_DERIVED_RESIDUALS | C3D_DERIVED_CAMERAS) /* made together */
 bool c3d__has_derived(const c3d_file *f, unsigned what);
 /* Computes those of what not made yet: C3D_ERR_NOMEM leaves them as they were. */
 c3d_status c3d__derive(const c3d_file *f, unsigned what);

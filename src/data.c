@@ -12,7 +12,6 @@
 /* Below this many bytes of data per thread, more threads cost more than
  * they give. */
 #define MIN_THREAD_BYTES (1u << 20)
-#define POINT_DERIVED    (C3D_DERIVED_RESIDUALS | C3D_DERIVED_CAMERAS)
 
 static bool all_zero(const uint8_t *b, size_t n)
 {
@@ -80,6 +79,15 @@ static c3d_status note_exceptions(c3d_file *f, const uint8_t *b, size_t first, s
     return st;
 }
 
+/* Residuals and cameras for n point entries (those not there yet),
+ * written by the decoding pass. */
+static bool point_derived_arrays(c3d_file *f, size_t n)
+{
+    if (!f->residuals) f->residuals = c3d__malloc(&f->al, n * sizeof(float));
+    if (!f->cameras) f->cameras = c3d__malloc(&f->al, n);
+    return f->residuals && f->cameras;
+}
+
 static c3d_status allocate(c3d_file *f, size_t frames)
 {
     size_t pts, samples, vals;
@@ -99,11 +107,8 @@ static c3d_status allocate(c3d_file *f, size_t frames)
         if (!f->analog_raw) return C3D_ERR_NOMEM;
     }
     /* derived arrays asked for at open: written by the same pass */
-    if (pts && (f->open_derived & POINT_DERIVED)) {
-        f->residuals = c3d__malloc(&f->al, pts * sizeof(float));
-        f->cameras = c3d__malloc(&f->al, pts);
-        if (!f->residuals || !f->cameras) return C3D_ERR_NOMEM;
-    }
+    if (pts && (f->open_derived & C3D__POINT_DERIVED) && !point_derived_arrays(f, pts))
+        return C3D_ERR_NOMEM;
     if (vals && (f->open_derived & C3D_DERIVED_ANALOG_PHYSICAL)) {
         f->analog_phys = c3d__malloc(&f->al, vals * sizeof(double));
         if (!f->analog_phys) return C3D_ERR_NOMEM;
@@ -307,16 +312,12 @@ static c3d_status decode_all(c3d_file *f, const c3d_source *src, size_t frames, 
 static c3d_status decode_with_stored_words(c3d_file *f, const c3d_source *src, size_t frames,
                                            c3d_error *err)
 {
-    size_t n = frames * f->info.points;
-    if (!f->residuals) f->residuals = c3d__malloc(&f->al, n * sizeof(float));
-    if (!f->cameras) f->cameras = c3d__malloc(&f->al, n);
-    if (!f->residuals || !f->cameras) return c3d__fail(err, C3D_ERR_NOMEM, NULL, 0, NULL);
+    if (!point_derived_arrays(f, frames * f->info.points))
+        return c3d__fail(err, C3D_ERR_NOMEM, NULL, 0, NULL);
     c3d__vec_free(&f->al, &f->exceptions);
     f->nonfinite_points = 0;
     uint64_t bad;
-    c3d_status st = decode_all(f, src, frames, &bad, err);
-    if (st == C3D_OK) c3d__set_derived(f, C3D_DERIVED_RESIDUALS | C3D_DERIVED_CAMERAS, true);
-    return st;
+    return decode_all(f, src, frames, &bad, err); /* (c3d__read_data marks them made) */
 }
 
 /* The diagnostics of the data values, from a full open or a scan. */
@@ -494,7 +495,7 @@ c3d_status c3d__read_data(c3d_file *f, c3d_source *src, c3d_error *err)
         return st;
     if (bad_word4 && f->points && (st = decode_with_stored_words(f, src, frames, err)) != C3D_OK)
         return st;
-    if (f->residuals) c3d__set_derived(f, POINT_DERIVED, true);
+    if (f->residuals) c3d__set_derived(f, C3D__POINT_DERIVED, true);
     if (f->analog_phys) c3d__set_derived(f, C3D_DERIVED_ANALOG_PHYSICAL, true);
     report_values(f, bad_word4);
     return C3D_OK;

@@ -6,8 +6,6 @@
 #include <math.h>
 #include <string.h>
 
-#define POINT_DERIVED (C3D_DERIVED_RESIDUALS | C3D_DERIVED_CAMERAS)
-
 /* Getters take a const handle; the handle itself is never a const object
  * (c3d_open and c3d_new allocate it), so its lazy part may be written. */
 static c3d_file *lazy_part(const c3d_file *f)
@@ -142,9 +140,9 @@ c3d_status c3d__derive(const c3d_file *cf, unsigned what)
     c3d_status st = C3D_OK;
     pthread_mutex_lock(&f->derive_lock);
     unsigned made = atomic_load_explicit(&f->derived, memory_order_relaxed);
-    if ((what & POINT_DERIVED) && !(made & POINT_DERIVED)) {
+    if ((what & C3D__POINT_DERIVED) && !(made & C3D__POINT_DERIVED)) {
         st = make_point_arrays(f);
-        if (st == C3D_OK) made |= POINT_DERIVED;
+        if (st == C3D_OK) made |= C3D__POINT_DERIVED;
     }
     if (st == C3D_OK && (what & C3D_DERIVED_ANALOG_PHYSICAL) &&
         !(made & C3D_DERIVED_ANALOG_PHYSICAL)) {
