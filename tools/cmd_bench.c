@@ -469,27 +469,18 @@ static double pread_s(const char *path, uint8_t *buf, size_t chunk)
     return t0;
 }
 
-/* Fresh memory handed out and touched: one byte per 4 KiB page, so the
- * time is the kernel's (zeroing and mapping), as the open's arrays pay. */
-static double fresh_touch_s(size_t n)
-{
-    double t0 = now_s();
-    volatile uint8_t *p = big_alloc(n);
-    if (p == NULL) return 0.0;
-    for (size_t k = 0; k < n; k += 4096u) p[k] = 1;
-    free((void *)(uintptr_t)p);
-    return now_s() - t0;
-}
-
-/* Every byte of n stored once, 4 KiB at a time: ordinary stores (a memset
- * of the whole bypasses the cache, which on pages the kernel has just
- * zeroed into it is slower), into fresh memory or into p, touched before. */
-static double store_s(uint8_t *p, size_t n)
+/* Bytes written into each 4 KiB page of n bytes: into p (touched
+ * before), or into fresh memory handed out and freed here (NULL).  One
+ * byte a page times the kernel's first touch (zeroing, mapping), as the
+ * open's arrays pay; 4096 a page stores every byte once with ordinary
+ * stores (a memset of the whole bypasses the cache, which on pages the
+ * kernel has just zeroed into it is slower). */
+static double write_pages_s(uint8_t *p, size_t n, size_t per_page)
 {
     double t0 = now_s();
     uint8_t *q = p ? p : big_alloc(n);
     if (q == NULL) return 0.0;
-    for (size_t k = 0; k < n; k += 4096u) memset(q + k, 0x5A, n - k < 4096u ? n - k : 4096u);
+    for (size_t k = 0; k < n; k += 4096u) memset(q + k, 0x5A, n - k < per_page ? n - k : per_page);
     if (!p) free(q);
     return now_s() - t0;
 }
@@ -543,8 +534,9 @@ static floor_figures measure_floor(const bench_run *b, unsigned repeat)
     memset(big, 0, n ? n : 1u);
     for (unsigned i = 0; i < repeat; i++) {
         double rd = reads ? pread_s(b->path, buf, chunk) : 0.0;
-        tf[i] = rd + (touches ? fresh_touch_s(n) : 0.0);
-        ts[i] = b->o->mode != M_FULL ? tf[i] : rd + store_s(b->o->reuse ? big : NULL, n);
+        tf[i] = rd + (touches ? write_pages_s(NULL, n, 1) : 0.0);
+        ts[i] =
+            b->o->mode != M_FULL ? tf[i] : rd + write_pages_s(b->o->reuse ? big : NULL, n, 4096u);
     }
     /* apart from the loop above, after one untimed pass: a memset timed
      * right after fresh blocks were freed took 8.8-14 ms on one thread
