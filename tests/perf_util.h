@@ -2,7 +2,8 @@
  * Helpers for the stream and thread tests (test_stream.c, test_threads.c):
  * the files they read (c3dgen files with every quirk the decoder handles,
  * files made through the library's writer in the six encodings, the c3d.org
- * samples), the three doors, and comparisons of decoded arrays.
+ * samples), the three doors, comparisons of decoded arrays and a counting
+ * allocator (test_lazy.c, test_scan.c).
  * Header-only, no global state.
  */
 #ifndef C3D_PERF_UTIL_H
@@ -12,10 +13,64 @@
 
 #include <dirent.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+/* ---- a counting allocator that can be told to fail ------------------------- */
+
+typedef struct pu_counting {
+    atomic_size_t calls; /* malloc and realloc calls */
+    atomic_size_t live;  /* bytes held now */
+    atomic_size_t peak;
+    atomic_size_t fail_from; /* sizes of at least this many bytes fail (0: none) */
+} pu_counting;
+
+/* Each block carries its size in front (16 bytes keep the alignment). */
+static inline void *pu_count_malloc(void *ctx, size_t n)
+{
+    pu_counting *c = ctx;
+    atomic_fetch_add(&c->calls, 1);
+    size_t limit = atomic_load(&c->fail_from);
+    if (limit && n >= limit) return NULL;
+    unsigned char *p = malloc(n + 16);
+    if (!p) return NULL;
+    memcpy(p, &n, sizeof n);
+    size_t now = atomic_fetch_add(&c->live, n) + n, peak = atomic_load(&c->peak);
+    while (now > peak && !atomic_compare_exchange_weak(&c->peak, &peak, now)) {}
+    return p + 16;
+}
+
+static inline void pu_count_free(void *ctx, void *ptr)
+{
+    pu_counting *c = ctx;
+    if (!ptr) return;
+    unsigned char *p = (unsigned char *)ptr - 16;
+    size_t n;
+    memcpy(&n, p, sizeof n);
+    atomic_fetch_sub(&c->live, n);
+    free(p);
+}
+
+static inline void *pu_count_realloc(void *ctx, void *ptr, size_t n)
+{
+    if (!ptr) return pu_count_malloc(ctx, n);
+    unsigned char *q = pu_count_malloc(ctx, n);
+    if (!q) return NULL;
+    size_t old;
+    memcpy(&old, (unsigned char *)ptr - 16, sizeof old);
+    memcpy(q, ptr, old < n ? old : n);
+    pu_count_free(ctx, ptr);
+    return q;
+}
+
+static inline c3d_allocator pu_counting_allocator(pu_counting *c)
+{
+    c3d_allocator al = {pu_count_malloc, pu_count_realloc, pu_count_free, c};
+    return al;
+}
 
 /* ---- a small deterministic generator ---------------------------------- */
 

@@ -10,69 +10,21 @@
 #include "perf_util.h"
 
 #include <pthread.h>
-#include <stdatomic.h>
-
-/* ---- a counting allocator that can be told to fail ------------------------- */
-
-typedef struct counting {
-    atomic_size_t calls; /* malloc and realloc calls */
-    atomic_size_t live;  /* bytes held now */
-    atomic_size_t peak;
-    atomic_size_t fail_from; /* sizes of at least this many bytes fail (0: none) */
-} counting;
-
-/* Each block carries its size in front (16 bytes keep the alignment). */
-static void *count_malloc(void *ctx, size_t n)
-{
-    counting *c = ctx;
-    atomic_fetch_add(&c->calls, 1);
-    size_t limit = atomic_load(&c->fail_from);
-    if (limit && n >= limit) return NULL;
-    unsigned char *p = malloc(n + 16);
-    if (!p) return NULL;
-    memcpy(p, &n, sizeof n);
-    size_t now = atomic_fetch_add(&c->live, n) + n, peak = atomic_load(&c->peak);
-    while (now > peak && !atomic_compare_exchange_weak(&c->peak, &peak, now)) {}
-    return p + 16;
-}
-
-static void count_free(void *ctx, void *ptr)
-{
-    counting *c = ctx;
-    if (!ptr) return;
-    unsigned char *p = (unsigned char *)ptr - 16;
-    size_t n;
-    memcpy(&n, p, sizeof n);
-    atomic_fetch_sub(&c->live, n);
-    free(p);
-}
-
-static void *count_realloc(void *ctx, void *ptr, size_t n)
-{
-    if (!ptr) return count_malloc(ctx, n);
-    unsigned char *q = count_malloc(ctx, n);
-    if (!q) return NULL;
-    size_t old;
-    memcpy(&old, (unsigned char *)ptr - 16, sizeof old);
-    memcpy(q, ptr, old < n ? old : n);
-    count_free(ctx, ptr);
-    return q;
-}
 
 /* An open through the counting allocator; derived: c3d_open_options.derived,
  * threads its threads. */
-static c3d_status open_derived(const pu_file *pf, counting *c, unsigned derived, unsigned threads,
-                               c3d_file **out)
+static c3d_status open_derived(const pu_file *pf, pu_counting *c, unsigned derived,
+                               unsigned threads, c3d_file **out)
 {
     c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
-    c3d_allocator al = {count_malloc, count_realloc, count_free, c};
+    c3d_allocator al = pu_counting_allocator(c);
     o.allocator = &al;
     o.derived = derived;
     o.threads = threads;
     return c3d_open_memory(out, pf->bytes, pf->size, &o, NULL);
 }
 
-static c3d_status open_counted(const pu_file *pf, counting *c, c3d_file **out)
+static c3d_status open_counted(const pu_file *pf, pu_counting *c, c3d_file **out)
 {
     return open_derived(pf, c, 0, 0, out);
 }
@@ -141,7 +93,7 @@ static void test_open_holds_stored_values(test_ctx *t)
             unsigned quirks = PU_QUIRK_INVALID_COORDS | PU_QUIRK_WORD4 | PU_QUIRK_NAN;
             pu_file pf = make_file(procs[i], storage, 3000, quirks, 11u + (unsigned)i);
             REQUIRE(pf.bytes != NULL);
-            counting c = {0};
+            pu_counting c = {0};
             c3d_file *f = NULL;
             REQUIRE(open_counted(&pf, &c, &f) == C3D_OK);
             c3d_info in;
@@ -205,7 +157,7 @@ static void test_concurrent_first_calls(test_ctx *t)
     decoded d = {0};
     REQUIRE(stream_values(&pf, &d) == 0);
     for (int round = 0; round < 5; round++) {
-        counting c = {0};
+        pu_counting c = {0};
         c3d_file *f = NULL;
         REQUIRE(open_counted(&pf, &c, &f) == C3D_OK);
         size_t calls = atomic_load(&c.calls);
@@ -239,7 +191,7 @@ static void test_nomem_on_lazy_getter(test_ctx *t)
     REQUIRE(pf.bytes != NULL);
     decoded d = {0};
     REQUIRE(stream_values(&pf, &d) == 0);
-    counting c = {0};
+    pu_counting c = {0};
     c3d_file *f = NULL;
     REQUIRE(open_counted(&pf, &c, &f) == C3D_OK);
     const float *xyz = c3d_points(f), *raw = c3d_analog_raw(f);
@@ -425,7 +377,7 @@ static void test_derived_at_open(test_ctx *t)
             decoded d = {0};
             REQUIRE(stream_values(&pf, &d) == 0);
             for (unsigned threads = 1; threads <= 3; threads += 2) {
-                counting c = {0};
+                pu_counting c = {0};
                 c3d_file *f = NULL;
                 REQUIRE(open_derived(&pf, &c, C3D_DERIVED_ALL, threads, &f) == C3D_OK);
                 size_t calls = atomic_load(&c.calls);
@@ -442,7 +394,7 @@ static void test_derived_at_open(test_ctx *t)
                 c3d_close(f);
             }
             /* physical only: the point arrays stay lazy */
-            counting c = {0};
+            pu_counting c = {0};
             c3d_file *f = NULL;
             REQUIRE(open_derived(&pf, &c, C3D_DERIVED_ANALOG_PHYSICAL, 1, &f) == C3D_OK);
             size_t calls = atomic_load(&c.calls);
@@ -467,12 +419,12 @@ static void test_derived_at_open_nomem(test_ctx *t)
     REQUIRE(c3d_open_memory(&probe, pf.bytes, pf.size, NULL, NULL) == C3D_OK);
     size_t samples = (size_t)c3d_analog_samples(probe) * 40;
     c3d_close(probe);
-    counting c = {0};
+    pu_counting c = {0};
     /* the physical doubles are the one block this large */
     atomic_store(&c.fail_from, samples * sizeof(double));
     c3d_file *f = (c3d_file *)&c;
     c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
-    c3d_allocator al = {count_malloc, count_realloc, count_free, &c};
+    c3d_allocator al = pu_counting_allocator(&c);
     o.allocator = &al;
     o.derived = C3D_DERIVED_ANALOG_PHYSICAL;
     c3d_error err;
@@ -494,8 +446,8 @@ static void test_open_options_sizes(test_ctx *t)
 {
     pu_file pf = make_file(C3DGEN_INTEL, C3DGEN_FLOAT, 200, 0, 17);
     REQUIRE(pf.bytes != NULL);
-    counting c = {0};
-    c3d_allocator al = {count_malloc, count_realloc, count_free, &c};
+    pu_counting c = {0};
+    c3d_allocator al = pu_counting_allocator(&c);
     c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
     o.allocator = &al;
     o.size = offsetof(c3d_open_options, derived);

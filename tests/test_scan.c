@@ -8,57 +8,15 @@
  */
 #include "perf_util.h"
 
-#include <stdatomic.h>
-
-/* ---- an allocator that keeps the peak of live bytes ------------------------ */
-
-typedef struct peak_alloc {
-    atomic_size_t live, peak;
-} peak_alloc;
-
-static void *peak_malloc(void *ctx, size_t n)
-{
-    peak_alloc *a = ctx;
-    unsigned char *p = malloc(n + 16);
-    if (!p) return NULL;
-    memcpy(p, &n, sizeof n);
-    size_t now = atomic_fetch_add(&a->live, n) + n, peak = atomic_load(&a->peak);
-    while (now > peak && !atomic_compare_exchange_weak(&a->peak, &peak, now)) {}
-    return p + 16;
-}
-
-static void peak_free(void *ctx, void *ptr)
-{
-    peak_alloc *a = ctx;
-    if (!ptr) return;
-    unsigned char *p = (unsigned char *)ptr - 16;
-    size_t n;
-    memcpy(&n, p, sizeof n);
-    atomic_fetch_sub(&a->live, n);
-    free(p);
-}
-
-static void *peak_realloc(void *ctx, void *ptr, size_t n)
-{
-    if (!ptr) return peak_malloc(ctx, n);
-    unsigned char *q = peak_malloc(ctx, n);
-    if (!q) return NULL;
-    size_t old;
-    memcpy(&old, (unsigned char *)ptr - 16, sizeof old);
-    memcpy(q, ptr, old < n ? old : n);
-    peak_free(ctx, ptr);
-    return q;
-}
-
 /* ---- comparing a scan with a full open ------------------------------------------ */
 
 enum door { DOOR_MEMORY, DOOR_PATH, DOOR_IO };
 
-static c3d_status open_door(enum door door, const pu_file *pf, unsigned flags, peak_alloc *pa,
+static c3d_status open_door(enum door door, const pu_file *pf, unsigned flags, pu_counting *pa,
                             c3d_file **out)
 {
     c3d_open_options o = C3D_OPEN_OPTIONS_INIT;
-    c3d_allocator al = {peak_malloc, peak_realloc, peak_free, pa};
+    c3d_allocator al = pa ? pu_counting_allocator(pa) : (c3d_allocator){0};
     o.allocator = pa ? &al : NULL;
     o.flags = flags;
     if (door == DOOR_IO) {
@@ -228,7 +186,7 @@ static void test_memory_bounded(test_ctx *t)
     pf.bytes = pu_build(C3DGEN_INTEL, C3DGEN_FLOAT, 30000, 60, 20, 4, PU_QUIRK_NAN, 3, &pf.size);
     REQUIRE(pf.bytes != NULL);
     for (int d = DOOR_MEMORY; d <= DOOR_IO; d++) {
-        peak_alloc pa = {0, 0};
+        pu_counting pa = {0};
         c3d_file *f = NULL;
         REQUIRE(open_door((enum door)d, &pf, C3D_OPEN_PARAMS_ONLY | C3D_OPEN_SCAN_DATA, &pa, &f) ==
                 C3D_OK);
@@ -239,7 +197,7 @@ static void test_memory_bounded(test_ctx *t)
         c3d_close(f);
         CHECK_EQ_UINT(atomic_load(&pa.live), 0);
     }
-    peak_alloc pa = {0, 0};
+    pu_counting pa = {0};
     c3d_file *f = NULL;
     REQUIRE(open_door(DOOR_MEMORY, &pf, C3D_OPEN_SCAN_DATA, &pa, &f) == C3D_OK);
     CHECK(c3d_points(f) != NULL && atomic_load(&pa.peak) > pf.size);
